@@ -1,0 +1,87 @@
+cmake_minimum_required(VERSION 3.22)
+project(taskff VERSION 0.1.0 LANGUAGES C CXX)
+
+# taskff: a MuJoCo testbed for learning task-dependent feedforward control.
+# Targets: taskff_core (src/), taskff_learners (learners/), the taskff program and
+# benchmarks (tools/), GoogleTest suites (tests/). Dependencies: Debian 12 packages only.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+option(TASKFF_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(TASKFF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Debian's mujocoConfig.cmake lists /usr/include/libqhull_r/ as an include directory
+# that libmujoco-dev does not install, which makes the imported target unusable.
+# Locate the header and library directly instead.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h REQUIRED)
+find_library(MUJOCO_LIBRARY NAMES mujoco REQUIRED)
+add_library(taskff_mujoco INTERFACE)
+target_include_directories(taskff_mujoco SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
+target_link_libraries(taskff_mujoco INTERFACE ${MUJOCO_LIBRARY})
+
+# Warnings per target, not globally.
+add_library(taskff_warnings INTERFACE)
+target_compile_options(taskff_warnings INTERFACE
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+
+# --- core library --------------------------------------------------------------------
+add_library(taskff_core
+  src/analytic_plant.cc
+  src/arm_plant.cc
+  src/bspline.cc
+  src/csv.cc
+  src/mujoco_util.cc
+  src/plant.cc
+  src/random.cc
+  src/task_box.cc
+  src/trajectory.cc
+)
+target_include_directories(taskff_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(taskff_core PUBLIC cxx_std_17)
+target_link_libraries(taskff_core PUBLIC Eigen3::Eigen taskff_mujoco Threads::Threads
+                                  PRIVATE taskff_warnings)
+target_compile_definitions(taskff_core PRIVATE
+  TASKFF_DEFAULT_MODEL="${CMAKE_CURRENT_SOURCE_DIR}/models/flexible_arm.xml"
+  TASKFF_VERSION="${PROJECT_VERSION}")
+
+# --- programs --------------------------------------------------------------------------
+add_executable(taskff tools/taskff.cc)
+target_link_libraries(taskff PRIVATE taskff_core CLI11::CLI11 taskff_warnings)
+target_compile_definitions(taskff PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
+
+if(TASKFF_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(bench_plant tools/bench_plant.cc)
+  target_link_libraries(bench_plant PRIVATE taskff_core benchmark::benchmark taskff_warnings)
+endif()
+
+# --- tests -------------------------------------------------------------------------------
+if(TASKFF_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # taskff_add_test(NAME LABEL sources...): one test file per unit, labelled for ctest -L.
+  macro(taskff_add_test name label)
+    add_executable(${name} ${ARGN})
+    target_link_libraries(${name} PRIVATE taskff_core GTest::gtest GTest::gtest_main
+                                          taskff_warnings)
+    target_compile_definitions(${name} PRIVATE
+      TASKFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+      TASKFF_TOOL="$<TARGET_FILE:taskff>")
+    gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+  endmacro()
+
+  taskff_add_test(bspline_test unit tests/bspline_test.cc)
+  taskff_add_test(task_box_test unit tests/task_box_test.cc)
+  taskff_add_test(random_test unit tests/random_test.cc)
+  taskff_add_test(analytic_plant_test unit tests/analytic_plant_test.cc)
+  taskff_add_test(arm_plant_test unit tests/arm_plant_test.cc)
+  taskff_add_test(taskff_cli_test unit tests/taskff_cli_test.cc)
+  add_dependencies(taskff_cli_test taskff)
+endif()

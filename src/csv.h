@@ -1,0 +1,37 @@
+// CSV output with full precision and explicit non-finite values ("nan", "inf", "-inf").
+//
+// Written to `path.tmp` and renamed onto `path` by Close(), so a file that exists
+// under its final name is complete.
+#pragma once
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace taskff {
+
+/// Shortest decimal text that reads back to the same double; non-finite values as
+/// nan, inf, -inf.
+std::string FormatDouble(double x);
+
+class CsvWriter {
+ public:
+  /// Throws std::runtime_error naming the file if it cannot be opened.
+  CsvWriter(std::string path, const std::vector<std::string>& header);
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+
+  /// One row of header.size() numbers.
+  void Row(const double* values);
+  /// Flushes, closes and renames onto the final name.
+  void Close();
+
+ private:
+  std::string path_;
+  std::string tmp_path_;
+  std::size_t width_;
+  std::FILE* file_ = nullptr;
+};
+
+}  // namespace taskff

@@ -1,0 +1,45 @@
+// MuJoCo plumbing: owning pointers, a loader that reports MuJoCo's message, and error
+// and warning handlers (MuJoCo's defaults wait for a key press or write MUJOCO_LOG.TXT).
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <mujoco/mujoco.h>
+
+namespace taskff {
+
+struct MjModelDeleter {
+  void operator()(mjModel* m) const { mj_deleteModel(m); }
+};
+struct MjDataDeleter {
+  void operator()(mjData* d) const { mj_deleteData(d); }
+};
+using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
+using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+
+/// Thrown by the installed mju_user_error handler.
+class MujocoError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Installs taskff's handlers once per process: errors throw MujocoError; warnings
+/// are kept (per thread) for TakeMujocoWarning() instead of being printed or logged.
+void InstallMujocoHandlers();
+
+/// The last MuJoCo warning text on this thread since the previous call, or "".
+std::string TakeMujocoWarning();
+
+/// Loads and compiles an MJCF (or .mjb) file. Throws std::runtime_error with the
+/// file name and MuJoCo's own message on failure.
+MjModelPtr LoadMujocoModel(const std::string& path);
+
+/// A deep copy of a model.
+MjModelPtr CopyMujocoModel(const mjModel& model);
+
+/// MuJoCo's library version string, e.g. "2.2.2".
+std::string MujocoVersion();
+
+}  // namespace taskff

@@ -1,0 +1,26 @@
+// A recorded motion: named columns sampled at the integrator's steps (t first).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace taskff {
+
+struct Trajectory {
+  std::vector<std::string> columns;  // e.g. t, q1, q2, gamma1, gamma2, ...
+  std::vector<double> values;        // row-major, rows() × columns.size()
+
+  std::size_t rows() const { return columns.empty() ? 0 : values.size() / columns.size(); }
+  /// Index of a column; throws std::out_of_range naming the column if absent.
+  std::size_t column(const std::string& name) const;
+  double at(std::size_t row, std::size_t col) const { return values[row * columns.size() + col]; }
+  /// One column as a vector.
+  std::vector<double> Column(const std::string& name) const;
+  void Clear() { values.clear(); }
+};
+
+/// Writes the trajectory as CSV with a header row; full double precision.
+/// Throws std::runtime_error naming the file if it cannot be written.
+void WriteTrajectoryCsv(const Trajectory& trajectory, const std::string& path);
+
+}  // namespace taskff

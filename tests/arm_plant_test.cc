@@ -1,0 +1,445 @@
+// Tests of the MuJoCo arm plant (src/arm_plant.h) against an independent integration of
+// the equations of SPEC §1, written here without MuJoCo.
+#include "src/arm_plant.h"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include <Eigen/Dense>
+#include <Eigen/SVD>
+#include <gtest/gtest.h>
+
+namespace taskff {
+namespace {
+
+// ---- Independent reference: fixed-step RK4 of the 8-state ODE ----------------------
+// x = [q1, q2, q1', q2', γ1, γ2, γ1', γ2']. Links: uniform rods of mass 1 and length 1
+// (COM 0.5, inertia 1/12), a point payload mu at the tip of link 2.
+struct ReferenceArm {
+  double K[2] = {200, 200};
+  double J[2] = {2, 2};
+  double B[2] = {0, 0};
+  double kp[2] = {100, 100};
+  double kd[2] = {40, 40};
+  double mu = 0;
+  double T = 1.5;
+  double Tf = 2.0;
+  int intervals = 7;  // first-order B-splines: hats at the interior knots
+  int samples = 14;
+
+  // Piecewise-linear feedforward through the knot values U (zero at 0 and T), using
+  // the piece `span` (chosen from the step midpoint).
+  void Feedforward(const Eigen::VectorXd& U, double t, int span, double u[2]) const {
+    u[0] = u[1] = 0;
+    if (span < 0 || span >= intervals) return;
+    const double dt = T / intervals;
+    const double w = (t - span * dt) / dt;  // 0 at the left knot, 1 at the right
+    for (int c = 0; c < 2; ++c) {
+      const double left = span == 0 ? 0.0 : U[2 * (span - 1) + c];
+      const double right = span == intervals - 1 ? 0.0 : U[2 * span + c];
+      u[c] = (1 - w) * left + w * right;
+    }
+  }
+
+  Eigen::Matrix<double, 8, 1> Derivative(const Eigen::Matrix<double, 8, 1>& x, double t,
+                                         double t_mid, const Eigen::VectorXd& U,
+                                         const double lambda[2], const double nu[2]) const {
+    const double c2 = std::cos(x[1]), s2 = std::sin(x[1]);
+    const double a1 = 1.0 / 12 + 0.25 + 1.0 / 12 + 1.25 + 2 * mu;
+    const double a2 = 0.5 + mu;
+    const double a3 = 1.0 / 12 + 0.25 + mu;
+    Eigen::Matrix2d M;
+    M << a1 + 2 * a2 * c2, a3 + a2 * c2, a3 + a2 * c2, a3;
+    const Eigen::Vector2d C(-a2 * s2 * (2 * x[2] * x[3] + x[3] * x[3]), a2 * s2 * x[2] * x[2]);
+    const Eigen::Vector2d spring(K[0] * (x[0] - x[4]), K[1] * (x[1] - x[5]));
+    const Eigen::Vector2d qdd = M.ldlt().solve(-C - spring);
+    double s = 1, sd = 0;
+    if (t_mid < T) {
+      const double r = t / T;
+      s = 3 * r * r - 2 * r * r * r;
+      sd = (6 * r - 6 * r * r) / T;
+    }
+    double u[2];
+    Feedforward(U, t, t_mid < T ? static_cast<int>(t_mid / (T / intervals)) : intervals, u);
+    Eigen::Matrix<double, 8, 1> dx;
+    dx[0] = x[2];
+    dx[1] = x[3];
+    dx[2] = qdd[0];
+    dx[3] = qdd[1];
+    dx[4] = x[6];
+    dx[5] = x[7];
+    for (int i = 0; i < 2; ++i) {
+      const double qd = lambda[i] + (nu[i] - lambda[i]) * s;
+      const double qd_dot = (nu[i] - lambda[i]) * sd;
+      const double tau = kp[i] * (qd - x[4 + i]) + kd[i] * (qd_dot - x[6 + i]) + u[i];
+      dx[6 + i] = (tau - B[i] * x[6 + i] - K[i] * (x[4 + i] - x[i])) / J[i];
+    }
+    return dx;
+  }
+
+  // Y for task p with `steps_per_unit` RK4 steps per 1/182 s (so steps land on the
+  // knots T/7 and the samples 0.5/13).
+  Eigen::VectorXd Run(const Eigen::VectorXd& p, const Eigen::VectorXd& U, int steps_per_unit) const {
+    const double lambda[2] = {0.0, p[0]};
+    const double nu[2] = {p[2], p[1]};
+    const double h = 1.0 / 182 / steps_per_unit;
+    const int steps = static_cast<int>(std::lround(Tf / h));
+    Eigen::Matrix<double, 8, 1> x = Eigen::Matrix<double, 8, 1>::Zero();
+    x[0] = x[4] = lambda[0];
+    x[1] = x[5] = lambda[1];
+    Eigen::VectorXd Y(4 * samples);
+    int sample = 0;
+    const double sample_dt = (Tf - T) / (samples - 1);
+    for (int k = 0; k < steps; ++k) {
+      const double t = k * h;
+      const double tm = t + 0.5 * h;
+      const auto k1 = Derivative(x, t, tm, U, lambda, nu);
+      const auto k2 = Derivative(x + 0.5 * h * k1, t + 0.5 * h, tm, U, lambda, nu);
+      const auto k3 = Derivative(x + 0.5 * h * k2, t + 0.5 * h, tm, U, lambda, nu);
+      const auto k4 = Derivative(x + h * k3, t + h, tm, U, lambda, nu);
+      x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+      const double t_next = (k + 1) * h;
+      if (sample < samples && std::abs(t_next - (T + sample * sample_dt)) < 0.25 * h) {
+        Y[4 * sample + 0] = x[0] - nu[0];
+        Y[4 * sample + 1] = x[1] - nu[1];
+        Y[4 * sample + 2] = x[0] - x[4];
+        Y[4 * sample + 3] = x[1] - x[5];
+        ++sample;
+      }
+    }
+    EXPECT_EQ(sample, samples);
+    return Y;
+  }
+};
+
+Eigen::VectorXd Vec(std::initializer_list<double> v) {
+  Eigen::VectorXd out(static_cast<Eigen::Index>(v.size()));
+  Eigen::Index i = 0;
+  for (double x : v) out[i++] = x;
+  return out;
+}
+
+// A feedforward of realistic size (torques of a few N m).
+Eigen::VectorXd SomeU() { return Vec({3.0, -1.5, 5.0, 2.0, -2.5, 4.0, -6.0, 1.0, 2.0, -3.0, 1.5, 0.5}); }
+
+constexpr double kDeg = M_PI / 180;
+
+double RelativeError(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / b.norm();
+}
+
+// Tolerance of SPEC §7: no learner result may depend on the difference.
+constexpr double kPlantTolerance = 1e-4;
+
+
+TEST(ArmPlant, ReferenceIntegrationIsConverged) {
+  // The reference itself: halving its step changes Y by far less than the tolerance.
+  ReferenceArm ref;
+  const Eigen::VectorXd p = Vec({60 * kDeg, 105 * kDeg, 70 * kDeg});
+  const Eigen::VectorXd y8 = ref.Run(p, SomeU(), 8);
+  const Eigen::VectorXd y16 = ref.Run(p, SomeU(), 16);
+  EXPECT_LT(RelativeError(y8, y16), 1e-9);
+}
+
+TEST(ArmPlant, TestMotionMatchesReferenceWithZeroAndNonzeroU) {
+  ArmPlant plant;
+  ReferenceArm ref;
+  const Eigen::VectorXd p = plant.TestMotion();
+  EXPECT_NEAR(p[0], 60 * kDeg, 1e-15);
+  for (const Eigen::VectorXd& u : {Eigen::VectorXd(Eigen::VectorXd::Zero(12)), SomeU()}) {
+    const TaskResult r = plant.Run(p, u);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const Eigen::VectorXd y_ref = ref.Run(p, u, 16);
+    const double err = RelativeError(r.y, y_ref);
+    std::printf("test motion, |U| = %g: |Y| = %.6f, |dY|/|Y| = %.3g\n", u.norm(), y_ref.norm(), err);
+    EXPECT_LT(err, kPlantTolerance);
+  }
+}
+
+TEST(ArmPlant, OtherTasksMatchReference) {
+  ArmPlant plant;
+  ReferenceArm ref;
+  const Eigen::VectorXd tasks[] = {Vec({M_PI / 4, 3 * M_PI / 4, -M_PI / 2}),
+                                   Vec({2.2, 0.9, 1.3})};
+  for (const Eigen::VectorXd& p : tasks) {
+    const TaskResult r = plant.Run(p, SomeU());
+    ASSERT_TRUE(r.ok()) << r.message;
+    const double err = RelativeError(r.y, ref.Run(p, SomeU(), 16));
+    std::printf("task [%g %g %g]: |dY|/|Y| = %.3g\n", p[0], p[1], p[2], err);
+    EXPECT_LT(err, kPlantTolerance);
+  }
+}
+
+TEST(ArmPlant, OverriddenParametersAndPayloadMatchReference) {
+  ArmOptions options;
+  options.stiffness << 150, 250;
+  options.rotor_inertia << 1.5, 2.5;
+  options.drive_damping << 0.5, 1.0;
+  options.kp << 80, 120;
+  options.kd << 30, 50;
+  options.payload = 0.4;
+  ArmPlant plant(options);
+  ReferenceArm ref;
+  ref.K[0] = 150, ref.K[1] = 250;
+  ref.J[0] = 1.5, ref.J[1] = 2.5;
+  ref.B[0] = 0.5, ref.B[1] = 1.0;
+  ref.kp[0] = 80, ref.kp[1] = 120;
+  ref.kd[0] = 30, ref.kd[1] = 50;
+  ref.mu = 0.4;
+  const Eigen::VectorXd p = plant.TestMotion();
+  const TaskResult r = plant.Run(p, SomeU());
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LT(RelativeError(r.y, ref.Run(p, SomeU(), 16)), kPlantTolerance);
+  // And the parameters matter: the default reference is far from this plant.
+  EXPECT_GT(RelativeError(r.y, ReferenceArm().Run(p, SomeU(), 4)), 1e-2);
+}
+
+TEST(ArmPlant, PayloadAsTaskParameter) {
+  ArmOptions options;
+  options.payload_is_task_parameter = true;
+  options.payload_max = 0.5;
+  ArmPlant plant(options);
+  ASSERT_EQ(plant.np(), 4);
+  ReferenceArm ref;
+  ref.mu = 0.3;
+  const Eigen::VectorXd p = Vec({1.0, 2.0, -0.5, 0.3});
+  const TaskResult r = plant.Run(p, SomeU());
+  ASSERT_TRUE(r.ok());
+  EXPECT_LT(RelativeError(r.y, ref.Run(p, SomeU(), 16)), kPlantTolerance);
+  EXPECT_THROW(plant.Run(Vec({1.0, 2.0, -0.5, 0.6}), SomeU()), std::invalid_argument);
+}
+
+TEST(ArmPlant, IntegratorAccuracyTable) {
+  // Why the default is RK4 at h = 1/364: the error against the reference at each
+  // integrator and step (printed for the README), for the test motion with U ≠ 0.
+  ReferenceArm ref;
+  const Eigen::VectorXd p = ArmPlant().TestMotion();
+  const Eigen::VectorXd y_ref = ref.Run(p, SomeU(), 16);
+  struct Case {
+    const char* integrator;
+    double max_timestep;
+    double error = 0;
+  } cases[] = {{"RK4", 1.0 / 182}, {"RK4", 1.0 / 364}, {"RK4", 1.0 / 728},
+               {"Euler", 1.0 / 364}, {"Euler", 1.0 / 2912}, {"implicit", 1.0 / 364}};
+  for (Case& c : cases) {
+    ArmOptions options;
+    options.integrator = c.integrator;
+    options.max_timestep = c.max_timestep;
+    ArmPlant plant(options);
+    c.error = RelativeError(plant.Run(p, SomeU()).y, y_ref);
+    std::printf("%-8s h = 1/%-5.0f |dY|/|Y| = %.2e\n", c.integrator, 1 / plant.timestep(), c.error);
+  }
+  EXPECT_LT(cases[1].error, 1e-6);               // the default: two orders below SPEC §7
+  EXPECT_LT(cases[2].error, cases[1].error / 8);  // fourth order: halving h gains ~16×
+  EXPECT_GT(cases[3].error, 100 * cases[1].error);  // Euler at the same step: far worse
+}
+
+TEST(ArmPlant, StepLandsOnKnotsAndSamples) {
+  ArmPlant plant;
+  EXPECT_NEAR(plant.timestep(), 1.0 / 364, 1e-15);
+  EXPECT_EQ(plant.steps(), 728);
+  ASSERT_EQ(plant.sample_steps().size(), 14u);
+  EXPECT_EQ(plant.sample_steps().front(), 546);  // t = T
+  EXPECT_EQ(plant.sample_steps().back(), 728);   // t = Tf
+  ArmOptions coarse;
+  coarse.max_timestep = 0.01;
+  EXPECT_NEAR(ArmPlant(coarse).timestep(), 1.0 / 182, 1e-15);
+}
+
+TEST(ArmPlant, LowestModePeriods) {
+  ArmPlant plant;
+  // SPEC §1: about 1.11 at elbow 3π/4 ("about 1" in [S 6.4]), about 1.46 at π/4.
+  const std::vector<double> at_135 = plant.ModalPeriods(3 * M_PI / 4);
+  const std::vector<double> at_45 = plant.ModalPeriods(M_PI / 4);
+  std::printf("lowest-mode period: %.4f at 3pi/4, %.4f at pi/4\n", at_135[0], at_45[0]);
+  EXPECT_NEAR(at_135[0], 1.11, 0.01);
+  EXPECT_NEAR(at_45[0], 1.46, 0.01);
+  EXPECT_EQ(at_135.size(), 4u);
+}
+
+TEST(ArmPlant, JacobianWithRespectToUHasRankEight) {
+  ArmPlant plant;
+  const Eigen::VectorXd p = plant.TestMotion();
+  const Eigen::VectorXd u0 = SomeU() * 0.1;
+  const double h = 1e-3;
+  Eigen::MatrixXd G(plant.ny(), plant.nu());
+  for (int j = 0; j < plant.nu(); ++j) {
+    Eigen::VectorXd up = u0, um = u0;
+    up[j] += h;
+    um[j] -= h;
+    G.col(j) = (plant.Run(p, up).y - plant.Run(p, um).y) / (2 * h);
+  }
+  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(G).singularValues();
+  std::printf("singular values of dY/dU:");
+  for (int i = 0; i < sv.size(); ++i) std::printf(" %.3g", sv[i]);
+  std::printf("\n");
+  // Y depends on the 8-dimensional state at T only: 8 singular values from about 1e-2
+  // down to 1e-5, then a gap to finite-difference noise.
+  EXPECT_GT(sv[0], 1e-3);
+  EXPECT_LT(sv[0], 1e-1);
+  EXPECT_GT(sv[7], 1e-6);
+  EXPECT_LT(sv[8], 1e-3 * sv[7]);
+}
+
+TEST(ArmPlant, CloneGivesIdenticalResultsOnOtherThreads) {
+  ArmPlant plant;
+  const Eigen::VectorXd p = plant.TestMotion();
+  const Eigen::VectorXd y = plant.Run(p, SomeU()).y;
+  std::unique_ptr<Plant> a = plant.Clone();
+  std::unique_ptr<Plant> b = plant.Clone();
+  Eigen::VectorXd ya, yb;
+  // Different tasks at the same time on two threads: the servo context must not leak.
+  std::thread ta([&] {
+    for (int i = 0; i < 20; ++i) ya = a->Run(p, SomeU()).y;
+  });
+  std::thread tb([&] {
+    for (int i = 0; i < 20; ++i) yb = b->Run(Vec({2.0, 1.0, -1.0}), -SomeU()).y;
+  });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(ya, y);  // bit-identical
+  EXPECT_EQ(yb, plant.Run(Vec({2.0, 1.0, -1.0}), -SomeU()).y);
+}
+
+TEST(ArmPlant, TrajectoryRecordsTheMotion) {
+  ArmPlant plant;
+  Trajectory traj;
+  const Eigen::VectorXd p = plant.TestMotion();
+  const TaskResult r = plant.Run(p, SomeU(), &traj);
+  ASSERT_TRUE(r.ok());
+  EXPECT_EQ(traj.rows(), 729u);
+  const std::size_t t = traj.column("t"), q1 = traj.column("q1"), q2 = traj.column("q2");
+  const std::size_t g2 = traj.column("gamma2"), qd2 = traj.column("qd2"), u1 = traj.column("u1");
+  EXPECT_EQ(traj.at(0, t), 0.0);
+  EXPECT_NEAR(traj.at(728, t), 2.0, 1e-12);
+  EXPECT_EQ(traj.at(0, q2), p[0]);
+  EXPECT_NEAR(traj.at(728, qd2), p[1], 1e-15);
+  // u at the first knot (step 78 = T/7) equals U[0]; zero at 0 and after T.
+  EXPECT_NEAR(traj.at(78, u1), SomeU()[0], 1e-12);
+  EXPECT_EQ(traj.at(0, u1), 0.0);
+  EXPECT_EQ(traj.at(600, u1), 0.0);
+  // The recorded final state is the one Y was taken from.
+  EXPECT_NEAR(traj.at(728, q1) - p[2], r.y[52], 1e-15);
+  EXPECT_NEAR(traj.at(728, q2) - traj.at(728, g2), r.y[55], 1e-15);
+}
+
+TEST(ArmPlant, OtherSplineDegrees) {
+  for (int degree : {0, 3}) {
+    ArmOptions options;
+    options.spline_degree = degree;
+    ArmPlant plant(options);
+    EXPECT_EQ(plant.nu(), degree == 0 ? 14 : 16);
+    const TaskResult zero = plant.Run(plant.TestMotion(), Eigen::VectorXd::Zero(plant.nu()));
+    const TaskResult some = plant.Run(plant.TestMotion(), Eigen::VectorXd::Ones(plant.nu()));
+    ASSERT_TRUE(zero.ok() && some.ok());
+    // Zero feedforward is the same motion whatever the basis.
+    EXPECT_EQ(zero.y, ArmPlant().Run(plant.TestMotion(), Eigen::VectorXd::Zero(12)).y);
+    EXPECT_GT((some.y - zero.y).norm(), 1e-3);
+  }
+}
+
+TEST(ArmPlant, MeasurementNoiseIsSeededAndOfTheRightSize) {
+  ArmPlant clean;
+  const Eigen::VectorXd y0 = clean.Run(clean.TestMotion(), SomeU()).y;
+  ArmPlant a, b;
+  a.SetMeasurementNoise(1e-3, 7);
+  b.SetMeasurementNoise(1e-3, 7);
+  Eigen::VectorXd sum_sq = Eigen::VectorXd::Zero(y0.size());
+  const int runs = 40;
+  for (int i = 0; i < runs; ++i) {
+    const Eigen::VectorXd ya = a.Run(a.TestMotion(), SomeU()).y;
+    EXPECT_EQ(ya, b.Run(b.TestMotion(), SomeU()).y);
+    sum_sq += (ya - y0).cwiseAbs2();
+  }
+  const double rms = std::sqrt(sum_sq.sum() / (runs * y0.size()));
+  EXPECT_NEAR(rms, 1e-3, 1e-4);  // 2240 samples: the rms is within 3 % with certainty
+}
+
+
+// ---- Bad input -------------------------------------------------------------------
+
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(ArmPlantBadInput, WrongSizesAndNonFiniteValues) {
+  ArmPlant plant;
+  const Eigen::VectorXd p = plant.TestMotion();
+  EXPECT_EQ(ErrorOf([&] { plant.Run(p, Eigen::VectorXd::Zero(11)); }),
+            "arm: feedforward U: expected 12 values, got 11");
+  EXPECT_EQ(ErrorOf([&] { plant.Run(Vec({1, 2}), SomeU()); }),
+            "arm: task parameters p: expected 3 values, got 2");
+  Eigen::VectorXd u = SomeU();
+  u[4] = NAN;
+  EXPECT_EQ(ErrorOf([&] { plant.Run(p, u); }), "arm: feedforward U[5] = nan is not finite");
+  u[4] = INFINITY;
+  EXPECT_EQ(ErrorOf([&] { plant.Run(p, u); }), "arm: feedforward U[5] = inf is not finite");
+}
+
+TEST(ArmPlantBadInput, TaskOutsideTheBox) {
+  ArmPlant plant;
+  const std::string msg = ErrorOf([&] { plant.Run(Vec({1.0, 2.5, 0.0}), SomeU()); });
+  EXPECT_NE(msg.find("p2 (elbow goal) = 2.5 is outside the task box"), std::string::npos) << msg;
+  plant.set_allow_extrapolation(true);
+  EXPECT_TRUE(plant.Run(Vec({1.0, 2.5, 0.0}), SomeU()).ok());
+}
+
+TEST(ArmPlantBadInput, DivergingSimulationIsAFailedTask) {
+  ArmPlant plant;
+  const TaskResult r = plant.Run(plant.TestMotion(), Eigen::VectorXd::Constant(12, 1e300));
+  EXPECT_EQ(r.status, TaskStatus::kDiverged);
+  EXPECT_FALSE(r.message.empty());
+  std::printf("diverged: %s\n", r.message.c_str());
+  EXPECT_TRUE(r.y.array().isNaN().all());
+  // The plant is usable afterwards, with the same numbers as a fresh one.
+  EXPECT_EQ(plant.Run(plant.TestMotion(), SomeU()).y,
+            ArmPlant().Run(plant.TestMotion(), SomeU()).y);
+}
+
+TEST(ArmPlantBadInput, MissingBrokenOrWrongModelFile) {
+  ArmOptions options;
+  options.model_path = "/nonexistent/arm.xml";
+  EXPECT_EQ(ErrorOf([&] { ArmPlant plant(options); }),
+            "model file '/nonexistent/arm.xml' cannot be opened");
+
+  const std::string broken = ::testing::TempDir() + "broken_arm.xml";
+  std::ofstream(broken) << "<mujoco><worldbody><body name='a'><joint type='hinge'/>"
+                           "<geom type='sphere' size='0.1'/></body></worldbody";
+  options.model_path = broken;
+  std::string msg = ErrorOf([&] { ArmPlant plant(options); });
+  EXPECT_NE(msg.find("model file '" + broken + "' failed to load: "), std::string::npos) << msg;
+  EXPECT_NE(msg.find("XML"), std::string::npos) << msg;  // MuJoCo's own message
+
+  const std::string wrong = ::testing::TempDir() + "wrong_arm.xml";
+  std::ofstream(wrong) << "<mujoco><worldbody><body name='a'><joint name='q1' type='hinge'/>"
+                          "<geom type='sphere' size='0.1'/></body></worldbody></mujoco>";
+  options.model_path = wrong;
+  msg = ErrorOf([&] { ArmPlant plant(options); });
+  EXPECT_EQ(msg, "model '" + wrong + "': no joint named 'gamma1'");
+}
+
+TEST(ArmPlantBadInput, InvalidOptionsNameTheOption) {
+  ArmOptions options;
+  options.stiffness << 200, -1;
+  EXPECT_EQ(ErrorOf([&] { ArmPlant plant(options); }),
+            "arm options: stiffness must be positive, got [200, -1]");
+  options = ArmOptions();
+  options.integrator = "RK5";
+  EXPECT_EQ(ErrorOf([&] { ArmPlant plant(options); }),
+            "arm options: integrator must be RK4, Euler or implicit, got 'RK5'");
+  options = ArmOptions();
+  options.spline_degree = 5;
+  EXPECT_EQ(ErrorOf([&] { ArmPlant plant(options); }),
+            "arm options: spline_degree must be 0, 1, 2 or 3, got 5");
+}
+
+}  // namespace
+}  // namespace taskff

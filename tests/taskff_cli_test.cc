@@ -1,0 +1,83 @@
+// The taskff program from outside: what a script sees (stdout, exit codes, files).
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "src/arm_plant.h"
+
+namespace {
+
+struct Output {
+  int code;
+  std::string out;
+};
+
+Output RunTaskff(const std::string& args) {
+  const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  std::array<char, 4096> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) out += buffer.data();
+  const int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+TEST(TaskffSimulate, PrintsYAtFullPrecision) {
+  const Output o = RunTaskff("simulate --task 1.0471975511965976,1.8325957145940461,1.2217304763960306");
+  ASSERT_EQ(o.code, 0) << o.out;
+  std::istringstream in(o.out);
+  std::string label;
+  in >> label;
+  ASSERT_EQ(label, "Y:");
+  Eigen::VectorXd y(56);
+  for (int i = 0; i < 56; ++i) in >> y[i];
+  double norm = 0;
+  in >> label >> norm;
+  EXPECT_EQ(label, "norm_Y:");
+  taskff::ArmPlant plant;
+  const Eigen::VectorXd expected = plant.Run(plant.TestMotion(), Eigen::VectorXd::Zero(12)).y;
+  EXPECT_EQ(y, expected);  // bit-identical: printed with round-trip precision
+  EXPECT_EQ(norm, expected.norm());
+}
+
+TEST(TaskffSimulate, WritesTheTrajectory) {
+  const std::string file = ::testing::TempDir() + "traj.csv";
+  std::remove(file.c_str());
+  const Output o = RunTaskff("simulate --u 1,2,3,4,5,6,7,8,9,10,11,12 --payload 0.2 --trajectory " + file);
+  ASSERT_EQ(o.code, 0) << o.out;
+  std::ifstream in(file);
+  std::string header;
+  std::getline(in, header);
+  EXPECT_EQ(header, "t,q1,q2,gamma1,gamma2,qd1,qd2,u1,u2,tau1,tau2");
+  int rows = 0;
+  for (std::string line; std::getline(in, line);) ++rows;
+  EXPECT_EQ(rows, 729);
+}
+
+TEST(TaskffSimulate, BadInputExitCodes) {
+  Output o = RunTaskff("simulate --task 1,2");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("expected 3 values, got 2"), std::string::npos) << o.out;
+  o = RunTaskff("simulate --task 0.1,1,1");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("p1 (elbow start) = 0.1"), std::string::npos) << o.out;
+  o = RunTaskff("simulate --u 1,2,3");
+  EXPECT_EQ(o.code, 2);
+  o = RunTaskff("simulate --model /nonexistent.xml");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("/nonexistent.xml"), std::string::npos);
+  o = RunTaskff("simulate --trajectory /nonexistent/dir/t.csv");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("cannot write '/nonexistent/dir/t.csv'"), std::string::npos) << o.out;
+  o = RunTaskff("simulate --u 1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300");
+  EXPECT_EQ(o.code, 3);
+  EXPECT_NE(o.out.find("task failed"), std::string::npos) << o.out;
+  o = RunTaskff("frobnicate");
+  EXPECT_EQ(o.code, 2);
+}
+
+}  // namespace
