@@ -15,6 +15,7 @@ option(TASKFF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
 
 # Debian's mujocoConfig.cmake lists /usr/include/libqhull_r/ as an include directory
 # that libmujoco-dev does not install, which makes the imported target unusable.
@@ -36,19 +37,34 @@ add_library(taskff_core
   src/arm_plant.cc
   src/bspline.cc
   src/csv.cc
+  src/json_util.cc
+  src/lm.cc
   src/mujoco_util.cc
   src/plant.cc
   src/random.cc
+  src/rbf.cc
   src/task_box.cc
   src/trajectory.cc
 )
 target_include_directories(taskff_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(taskff_core PUBLIC cxx_std_17)
-target_link_libraries(taskff_core PUBLIC Eigen3::Eigen taskff_mujoco Threads::Threads
+target_link_libraries(taskff_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json taskff_mujoco Threads::Threads
                                   PRIVATE taskff_warnings)
 target_compile_definitions(taskff_core PRIVATE
   TASKFF_DEFAULT_MODEL="${CMAKE_CURRENT_SOURCE_DIR}/models/flexible_arm.xml"
   TASKFF_VERSION="${PROJECT_VERSION}")
+
+# --- learners ---------------------------------------------------------------------------
+add_library(taskff_learners
+  learners/adaptive_affine.cc
+  learners/fixed_interpolation.cc
+  learners/learner.cc
+  learners/sensitivity.cc
+  learners/single_task.cc
+  learners/zero.cc
+)
+target_compile_features(taskff_learners PUBLIC cxx_std_17)
+target_link_libraries(taskff_learners PUBLIC taskff_core PRIVATE taskff_warnings)
 
 # --- programs --------------------------------------------------------------------------
 add_executable(taskff tools/taskff.cc)
@@ -59,6 +75,8 @@ if(TASKFF_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_plant tools/bench_plant.cc)
   target_link_libraries(bench_plant PRIVATE taskff_core benchmark::benchmark taskff_warnings)
+  add_executable(bench_learners tools/bench_learners.cc)
+  target_link_libraries(bench_learners PRIVATE taskff_learners benchmark::benchmark taskff_warnings)
 endif()
 
 # --- tests -------------------------------------------------------------------------------
@@ -69,7 +87,7 @@ if(TASKFF_BUILD_TESTS)
   # taskff_add_test(NAME LABEL sources...): one test file per unit, labelled for ctest -L.
   macro(taskff_add_test name label)
     add_executable(${name} ${ARGN})
-    target_link_libraries(${name} PRIVATE taskff_core GTest::gtest GTest::gtest_main
+    target_link_libraries(${name} PRIVATE taskff_learners GTest::gtest GTest::gtest_main
                                           taskff_warnings)
     target_compile_definitions(${name} PRIVATE
       TASKFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -83,5 +101,13 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_test(analytic_plant_test unit tests/analytic_plant_test.cc)
   taskff_add_test(arm_plant_test unit tests/arm_plant_test.cc)
   taskff_add_test(taskff_cli_test unit tests/taskff_cli_test.cc)
+  taskff_add_test(rbf_test unit tests/rbf_test.cc)
+  taskff_add_test(lm_test unit tests/lm_test.cc)
+  taskff_add_test(learner_test unit tests/learner_test.cc)
+  taskff_add_test(zero_test unit tests/zero_test.cc)
+  taskff_add_test(fixed_interpolation_test unit tests/fixed_interpolation_test.cc)
+  taskff_add_test(single_task_test unit tests/single_task_test.cc)
+  taskff_add_test(sensitivity_test unit tests/sensitivity_test.cc)
+  taskff_add_test(adaptive_affine_test unit tests/adaptive_affine_test.cc)
   add_dependencies(taskff_cli_test taskff)
 endif()

@@ -1,0 +1,83 @@
+// Adaptive affine RBF learner [S 6], [T III] (Problem 4): starts knowing nothing.
+//
+// Affine model of the plant, Y ≈ Θ Φ̄(p, U), Φ̄(p, U) = Φ(p) ⊗ [c; U] [T 44, 45], so
+// Ĝ(p) = Σ_j φ_j(p) Θ_j[:, 1:] and Ẑ(p) = c Σ_j φ_j(p) Θ_j[:, 0] (Θ_j the j-th block of
+// NU + 1 columns). One task k with parameters p, in this order (SPEC §4):
+//   Propose:  U0 = K Φ(p); Ŷ = Ĝ U0 + Ẑ;
+//             s = −((ρ+μ)I + ĜᵀĜ)⁻¹ (ĜᵀŶ + ρ U0)            [T 52] (errata: Ĝᵀ)
+//             K += s Φ(p)ᵀ / ‖Φ(p)‖²;  U = K Φ(p) + ξ(k)     [T 53], |ξ_i(k)| ≤ a/k
+//   Observe:  e = Y − Θ Φ̄(p, U); if ‖e‖ > Δ: Θ += e Φ̄ᵀ / ‖Φ̄‖²   [T 54, 55]
+// Θ = 0 and K = 0 at the start. Per-task updates allocate nothing.
+//
+// Options: kernel, nodes, width; rho (ρ), mu (μ), c, deadzone (Δ), excitation (a),
+// excitation_decay (inverse_k: |ξ| ≤ a/k as in the papers; none: |ξ| ≤ a), seed (of ξ).
+#pragma once
+
+#include <Eigen/Cholesky>
+
+#include <utility>
+
+#include "learners/learner.h"
+#include "src/rbf.h"
+
+namespace taskff {
+
+class AdaptiveAffine final : public Learner {
+ public:
+  AdaptiveAffine(const Json& options, const LearnerContext& context);
+
+  using Learner::Predict;  // the allocating conveniences
+  using Learner::Propose;
+
+  std::string name() const override { return "adaptive_affine"; }
+  Json options() const override { return options_; }
+  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
+                  const TaskResult& result) override;
+
+  const RbfNetwork& network() const { return net_; }
+  const Eigen::MatrixXd& weights() const { return k_; }  // K, NU × Na
+  const Eigen::MatrixXd& model() const { return theta_; }  // Θ, NY × Na(NU+1)
+  long tasks() const { return tasks_; }
+  /// Ĝ(p), Ẑ(p) of the current model.
+  void ModelAt(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::MatrixXd* g, Eigen::VectorXd* z) const;
+
+  // The three steps separately, for the benchmark (Propose = UpdateControl + Control).
+  void UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p);             // [T 52]
+  void Control(Eigen::Ref<Eigen::VectorXd> u);                                // [T 53]
+  bool UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& y);  // [T 54]
+
+ protected:
+  Json State() const override;
+  void SetState(const Json& state) override;
+
+ private:
+  struct Config;
+  AdaptiveAffine(Config config, const LearnerContext& context, std::in_place_t);
+  void ModelAtPhi();  // g_, z_ from phi_
+
+  Json options_;
+  RbfNetwork net_;
+  double rho_, mu_, c_, deadzone_, excitation_;
+  std::uint64_t seed_;
+  bool decay_;  // |ξ(k)| ≤ a/k (the papers') or ≤ a
+  // State.
+  Eigen::MatrixXd k_;      // NU × Na
+  Eigen::MatrixXd theta_;  // NY × Na(NU+1)
+  long tasks_ = 0;
+  // Workspace, sized once.
+  Eigen::VectorXd phi_;     // Na
+  Eigen::VectorXd phibar_;  // Na(NU+1)
+  Eigen::MatrixXd g_;       // NY × NU
+  Eigen::VectorXd z_;       // NY
+  Eigen::VectorXd yhat_;    // NY
+  Eigen::VectorXd e_;       // NY
+  Eigen::VectorXd u0_;      // NU
+  Eigen::VectorXd s_;       // NU
+  Eigen::VectorXd xi_;      // NU
+  Eigen::MatrixXd a_;       // NU × NU
+  Eigen::LLT<Eigen::MatrixXd> llt_;
+};
+
+}  // namespace taskff

@@ -1,0 +1,84 @@
+#include "learners/fixed_interpolation.h"
+
+#include <sstream>
+#include <stdexcept>
+
+namespace taskff {
+
+namespace {
+
+std::string Fnv1aHex(const std::string& text) {
+  std::uint64_t h = 0xCBF29CE484222325ULL;
+  for (char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001B3ULL;
+  }
+  std::ostringstream os;
+  os << std::hex << h;
+  return os.str();
+}
+
+}  // namespace
+
+struct FixedInterpolation::Config {
+  Json options;
+  RbfNetwork net;
+  LmOptions lm;
+
+  static Config Parse(const Json& options, const LearnerContext& c) {
+    OptionReader r(options, "learner 'fixed_interpolation'");
+    RbfNetwork net = ReadRbfOptions(&r, c);
+    const LmOptions lm = LmOptions::FromReader(&r);
+    return Config{r.Finish(), std::move(net), lm};
+  }
+};
+
+NodeOptima OfflineNodeOptima(const LearnerContext& c, const RbfNetwork& net, const LmOptions& lm,
+                             const std::string& learner) {
+  if (!c.model) {
+    throw std::invalid_argument("learner '" + learner + "' needs an offline model plant");
+  }
+  std::string cache;
+  if (!c.cache_dir.empty()) {
+    const Json key{{"model", c.model_id},
+                   {"centers", MatrixToJson(net.centers(), "centers")},
+                   {"lm", lm.ToJson()}};
+    cache = c.cache_dir + "/node_optima_" + Fnv1aHex(key.dump()) + ".json";
+  }
+  return ComputeNodeOptima(*c.model, c.model_id, net.centers(), lm, c.threads, cache);
+}
+
+FixedInterpolation::FixedInterpolation(const Json& options, const LearnerContext& context)
+    : FixedInterpolation(Config::Parse(options, context), context, std::in_place) {}
+
+FixedInterpolation::FixedInterpolation(Config config, const LearnerContext& context, std::in_place_t)
+    : Learner(context), options_(std::move(config.options)), net_(std::move(config.net)) {
+  nodes_ = OfflineNodeOptima(context, net_, config.lm, name());
+  SolveReport report;
+  k_ = InterpolateAtNodes(net_, nodes_.u, &report);
+  condition_ = report.condition_number;
+}
+
+void FixedInterpolation::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                 Eigen::Ref<Eigen::VectorXd> u) {
+  Predict(p, u);
+}
+
+void FixedInterpolation::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                 Eigen::Ref<Eigen::VectorXd> u) const {
+  u.noalias() = k_ * net_.Regressor(p);
+}
+
+Outcome FixedInterpolation::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
+                                    const Eigen::Ref<const Eigen::VectorXd>& /*u*/,
+                                    const TaskResult& result) {
+  return result.ok() ? Outcome::kNoUpdate : Outcome::kDivergedTask;
+}
+
+Json FixedInterpolation::State() const { return Json{{"K", MatrixToJson(k_, "K")}}; }
+
+void FixedInterpolation::SetState(const Json& state) {
+  k_ = MatrixFromJson(state.at("K"), "fixed_interpolation state K", nu(), net_.size());
+}
+
+}  // namespace taskff

@@ -1,0 +1,140 @@
+#include "learners/learner.h"
+
+#include <map>
+#include <stdexcept>
+
+#include "learners/adaptive_affine.h"
+#include "learners/fixed_interpolation.h"
+#include "learners/sensitivity.h"
+#include "learners/single_task.h"
+#include "learners/zero.h"
+
+namespace taskff {
+
+const char* ToString(Outcome outcome) {
+  switch (outcome) {
+    case Outcome::kUpdated:
+      return "updated";
+    case Outcome::kInsideDeadzone:
+      return "deadzone";
+    case Outcome::kStepRejected:
+      return "rejected";
+    case Outcome::kDivergedTask:
+      return "diverged";
+    case Outcome::kNoUpdate:
+      return "none";
+  }
+  return "unknown";
+}
+
+LearnerContext LearnerContext::ForPlant(const Plant& plant) {
+  LearnerContext c;
+  c.np = plant.np();
+  c.nu = plant.nu();
+  c.ny = plant.ny();
+  c.box_lower = plant.task_box().lower();
+  c.box_upper = plant.task_box().upper();
+  return c;
+}
+
+TaskBox LearnerContext::box() const {
+  std::vector<std::string> names;
+  for (int i = 0; i < np; ++i) names.push_back("p" + std::to_string(i + 1));
+  return TaskBox(box_lower, box_upper, names);
+}
+
+Json Learner::SaveState() const {
+  return Json{{"learner", name()}, {"options", options()}, {"state", State()}};
+}
+
+void Learner::LoadState(const Json& saved) {
+  if (!saved.is_object() || !saved.contains("learner") || !saved.contains("state")) {
+    throw std::invalid_argument("learner state: expected {\"learner\", \"options\", \"state\"}");
+  }
+  if (saved["learner"] != name()) {
+    throw std::invalid_argument("learner state is of learner " + saved["learner"].dump() +
+                                ", not '" + name() + "'");
+  }
+  if (saved.value("options", Json()) != options()) {
+    throw std::invalid_argument("learner state of '" + name() + "' was saved with options " +
+                                saved.value("options", Json()).dump() + ", this learner has " +
+                                options().dump());
+  }
+  SetState(saved["state"]);
+}
+
+Eigen::VectorXd Learner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p) {
+  Eigen::VectorXd u(nu());
+  Propose(p, u);
+  return u;
+}
+
+Eigen::VectorXd Learner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p) const {
+  Eigen::VectorXd u(nu());
+  Predict(p, u);
+  return u;
+}
+
+RbfNetwork ReadRbfOptions(OptionReader* r, const LearnerContext& c) {
+  std::vector<int> nodes(c.np, 3);
+  if (c.np == 3) nodes = {3, 3, 5};
+  if (c.np == 2) nodes = {6, 6};
+  nodes = r->IntVector("nodes", nodes, 1);
+  if (static_cast<int>(nodes.size()) != c.np) {
+    r->Fail("nodes", nodes, "needs one entry per task parameter (" + std::to_string(c.np) + ")");
+  }
+  double spacing = 0;
+  for (int a = 0; a < c.np && spacing == 0; ++a) {
+    if (nodes[a] > 1) spacing = (c.box_upper[a] - c.box_lower[a]) / (nodes[a] - 1);
+  }
+  if (spacing == 0) spacing = 1;
+  const double width = r->Number("width", 1.5 * spacing, "positive", Positive);
+  const RbfKernel kernel = ParseRbfKernel(r->String("kernel", "gaussian"));
+  return RbfNetwork(c.box(), nodes, width, kernel);
+}
+
+void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eigen::VectorXd> xi) {
+  Rng rng(DeriveSeed(seed + static_cast<std::uint64_t>(k), "self-excitation"));
+  const double bound = amplitude / static_cast<double>(std::max(1L, k));
+  for (Eigen::Index i = 0; i < xi.size(); ++i) xi[i] = bound * (2 * rng.Uniform() - 1);
+}
+
+namespace {
+
+using Factory = std::function<std::unique_ptr<Learner>(const Json&, const LearnerContext&)>;
+
+const std::map<std::string, Factory>& Registry() {
+  static const std::map<std::string, Factory> registry = {
+      {"zero", [](const Json& o, const LearnerContext& c) { return std::make_unique<ZeroLearner>(o, c); }},
+      {"fixed_interpolation",
+       [](const Json& o, const LearnerContext& c) { return std::make_unique<FixedInterpolation>(o, c); }},
+      {"single_task",
+       [](const Json& o, const LearnerContext& c) { return std::make_unique<SingleTaskLearner>(o, c); }},
+      {"sensitivity",
+       [](const Json& o, const LearnerContext& c) { return std::make_unique<SensitivityLearner>(o, c); }},
+      {"adaptive_affine",
+       [](const Json& o, const LearnerContext& c) { return std::make_unique<AdaptiveAffine>(o, c); }},
+  };
+  return registry;
+}
+
+}  // namespace
+
+std::vector<std::string> LearnerNames() {
+  std::vector<std::string> names;
+  for (const auto& [name, factory] : Registry()) names.push_back(name);
+  return names;
+}
+
+std::unique_ptr<Learner> MakeLearner(const std::string& name, const Json& options,
+                                     const LearnerContext& context) {
+  const auto it = Registry().find(name);
+  if (it == Registry().end()) {
+    std::string known;
+    for (const std::string& n : LearnerNames()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown learner '" + name + "' (known: " + known + ")");
+  }
+  return it->second(options, context);
+}
+
+}  // namespace taskff

@@ -1,0 +1,115 @@
+// The one learner interface: "given p, propose U; given (p, U, Y), update".
+//
+// A learner never sees the plant's equations: only task parameters, the inputs it
+// proposed, and the measured outputs. What it may know of the set-up comes in a
+// LearnerContext: sizes, the task box, and — for the model-based learners — an
+// offline model plant (possibly with wrong parameters).
+//
+// Per task k the experiment loop calls, in this order:
+//   U = Propose(p)        the input to apply (with self-excitation where the learner uses it)
+//   result = plant.Run(p, U)
+//   outcome = Observe(p, U, result)
+// Predict(p) is the learned feedforward without excitation and changes nothing: it is
+// what the held-out evaluation applies with the learner frozen.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/json_util.h"
+#include "src/plant.h"
+#include "src/rbf.h"
+
+namespace taskff {
+
+enum class Outcome {
+  kUpdated,         // the learner's state changed
+  kInsideDeadzone,  // error inside the deadzone: state unchanged
+  kStepRejected,    // the update was computed and refused (see the learner)
+  kDivergedTask,    // the task failed; the learner took no update
+  kNoUpdate,        // the learner does not learn online
+};
+const char* ToString(Outcome outcome);
+
+struct LearnerContext {
+  int np = 0;
+  int nu = 0;
+  int ny = 0;
+  Eigen::VectorXd box_lower;  // np
+  Eigen::VectorXd box_upper;  // np
+  /// The offline model, for learners that use one; null if there is none.
+  std::shared_ptr<const Plant> model;
+  /// Identifies the model's configuration (its options), for caches.
+  std::string model_id;
+  /// Folder for offline results ("" disables caching).
+  std::string cache_dir;
+  /// Threads for offline computations.
+  int threads = 1;
+
+  /// Sizes and box from a plant (the model stays null).
+  static LearnerContext ForPlant(const Plant& plant);
+  TaskBox box() const;
+};
+
+class Learner {
+ public:
+  virtual ~Learner() = default;
+
+  /// The registry name, e.g. "adaptive_affine".
+  virtual std::string name() const = 0;
+  /// All options with their defaults filled in.
+  virtual Json options() const = 0;
+
+  /// The input to apply for task parameters p (NU, into *u). May change the state.
+  virtual void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) = 0;
+  /// The learned feedforward for p without excitation. Changes nothing.
+  virtual void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const = 0;
+  /// Learns from the task just run with input u.
+  virtual Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                          const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) = 0;
+
+  /// The complete state: {"learner": name, "options": …, "state": …}.
+  Json SaveState() const;
+  /// Restores a state saved by a learner of the same name and options. Throws
+  /// std::invalid_argument naming the mismatch.
+  void LoadState(const Json& saved);
+
+  int nu() const { return context_.nu; }
+  int np() const { return context_.np; }
+  int ny() const { return context_.ny; }
+  const LearnerContext& context() const { return context_; }
+
+  // Conveniences that allocate.
+  Eigen::VectorXd Propose(const Eigen::Ref<const Eigen::VectorXd>& p);
+  Eigen::VectorXd Predict(const Eigen::Ref<const Eigen::VectorXd>& p) const;
+
+ protected:
+  explicit Learner(LearnerContext context) : context_(std::move(context)) {}
+  virtual Json State() const = 0;
+  virtual void SetState(const Json& state) = 0;
+
+ private:
+  LearnerContext context_;
+};
+
+/// Reads the RBF network options "kernel", "nodes" (per axis) and "width". Defaults:
+/// Gaussian; 3 × 3 × 5 nodes for a 3-parameter task box (the arm, [T VI-B]), 6 per
+/// axis for 2 parameters ([T V-B]), else 3; width 1.5 grid spacings of the first axis.
+RbfNetwork ReadRbfOptions(OptionReader* reader, const LearnerContext& context);
+
+/// The self-excitation ξ(k) of [T 53]: uniform, |ξ_i(k)| ≤ amplitude / k, a pure
+/// function of (seed, k), so it needs no saved state. Allocates nothing.
+void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eigen::VectorXd> xi);
+
+/// Builds a learner by name from JSON options; throws std::invalid_argument for an
+/// unknown name (listing the known ones) or bad options.
+std::unique_ptr<Learner> MakeLearner(const std::string& name, const Json& options,
+                                     const LearnerContext& context);
+/// Names known to MakeLearner.
+std::vector<std::string> LearnerNames();
+
+}  // namespace taskff

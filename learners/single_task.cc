@@ -1,0 +1,153 @@
+#include "learners/single_task.h"
+
+#include <stdexcept>
+
+#include "src/lm.h"
+#include "src/rbf.h"
+
+namespace taskff {
+
+SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& context)
+    : Learner(context) {
+  OptionReader r(options, "learner 'single_task'");
+  const std::vector<double> task = r.NumberVector("task", {});
+  const std::string jacobian = r.String("jacobian", "projection");
+  if (jacobian == "given") variant_ = Jacobian::kGiven;
+  else if (jacobian == "broyden") variant_ = Jacobian::kBroyden;
+  else if (jacobian == "projection") variant_ = Jacobian::kProjection;
+  else r.Fail("jacobian", jacobian, "must be given, broyden or projection");
+  rho_ = r.Number("rho", 1e-6, "≥ 0", NonNegative);
+  mu_ = r.Number("mu", 1e-5, "≥ 0", NonNegative);
+  if (rho_ + mu_ <= 0) r.Fail("mu", mu_, "rho + mu must be positive");
+  c_ = r.Number("c", 1.0, "positive", Positive);
+  deadzone_ = r.Number("deadzone", 0.0, "≥ 0", NonNegative);
+  excitation_ = r.Number("excitation", variant_ == Jacobian::kProjection ? 1.0 : 0.0, "≥ 0", NonNegative);
+  seed_ = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
+  fd_step_ = r.Number("fd_step", 1e-3, "positive", Positive);
+  if (!task.empty() && static_cast<int>(task.size()) != context.np) {
+    r.Fail("task", task, "needs " + std::to_string(context.np) + " values");
+  }
+  options_ = r.Finish();
+  const int nu = context.nu, ny = context.ny;
+  u_ = Eigen::VectorXd::Zero(nu);
+  g_ = Eigen::MatrixXd::Zero(ny, nu);
+  theta_ = Eigen::MatrixXd::Zero(ny, nu + 1);
+  u_prev_ = Eigen::VectorXd::Zero(nu);
+  y_prev_ = Eigen::VectorXd::Zero(ny);
+  w_.resize(nu + 1);
+  e_.resize(ny);
+  s_.resize(nu);
+  yhat_.resize(ny);
+  xi_.resize(nu);
+  a_.resize(nu, nu);
+  llt_ = Eigen::LLT<Eigen::MatrixXd>(nu);
+  if (!task.empty()) CheckTask(Eigen::Map<const Eigen::VectorXd>(task.data(), context.np));
+}
+
+void SingleTaskLearner::CheckTask(const Eigen::Ref<const Eigen::VectorXd>& p) {
+  if (has_task_) {
+    if (p != task_) {
+      throw std::invalid_argument("learner 'single_task' learns one task; it was given another");
+    }
+    return;
+  }
+  task_ = p;
+  has_task_ = true;
+  if (variant_ != Jacobian::kProjection && context().model) {
+    std::unique_ptr<Plant> model = context().model->Clone();
+    g_ = FiniteDifferenceJacobian(model.get(), task_, Eigen::VectorXd::Zero(nu()), fd_step_);
+  }
+}
+
+void SingleTaskLearner::SetJacobian(const Eigen::Ref<const Eigen::MatrixXd>& g) {
+  if (g.rows() != ny() || g.cols() != nu()) throw std::invalid_argument("SetJacobian: wrong shape");
+  g_ = g;
+}
+
+// U ← base − ((ρ+μ)I + ĜᵀĜ)⁻¹ (ρ base + Ĝᵀ y).
+void SingleTaskLearner::LmStep(const Eigen::Ref<const Eigen::VectorXd>& base,
+                               const Eigen::Ref<const Eigen::VectorXd>& y) {
+  a_.noalias() = g_.transpose() * g_;
+  a_.diagonal().array() += rho_ + mu_;
+  s_.noalias() = g_.transpose() * y;
+  s_ += rho_ * base;
+  llt_.compute(a_);
+  llt_.solveInPlace(s_);
+  u_ = base - s_;
+}
+
+void SingleTaskLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
+  CheckTask(p);
+  if (variant_ == Jacobian::kProjection) {
+    // The step [T 11] on the current affine model, before the task is run.
+    g_ = theta_.rightCols(nu());
+    yhat_ = c_ * theta_.col(0);
+    yhat_.noalias() += g_ * u_;
+    LmStep(u_, yhat_);
+  }
+  ++tasks_;
+  u = u_;
+  if (excitation_ > 0) {
+    SelfExcitation(seed_, tasks_, excitation_, xi_);
+    u += xi_;
+  }
+}
+
+void SingleTaskLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
+                                Eigen::Ref<Eigen::VectorXd> u) const {
+  u = u_;
+}
+
+Outcome SingleTaskLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                   const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) {
+  CheckTask(p);
+  if (!result.ok()) return Outcome::kDivergedTask;
+  switch (variant_) {
+    case Jacobian::kProjection: {
+      w_[0] = c_;
+      w_.tail(nu()) = u;
+      return ProjectionUpdate(theta_, w_, result.y, deadzone_, 0.0, e_) ? Outcome::kUpdated
+                                                                         : Outcome::kInsideDeadzone;
+    }
+    case Jacobian::kBroyden:
+      if (has_previous_) {
+        s_ = u - u_prev_;
+        e_ = result.y - y_prev_;  // w
+        e_.noalias() -= g_ * s_;
+        e_ /= c_ * c_ + s_.squaredNorm();
+        g_.noalias() += e_ * s_.transpose();
+      }
+      u_prev_ = u;
+      y_prev_ = result.y;
+      has_previous_ = true;
+      LmStep(u, result.y);
+      return Outcome::kUpdated;
+    case Jacobian::kGiven:
+      LmStep(u, result.y);
+      return Outcome::kUpdated;
+  }
+  return Outcome::kNoUpdate;
+}
+
+Json SingleTaskLearner::State() const {
+  Json j{{"u", MatrixToJson(u_, "u")},        {"G", MatrixToJson(g_, "G")},
+         {"theta", MatrixToJson(theta_, "theta")}, {"u_prev", MatrixToJson(u_prev_, "u_prev")},
+         {"y_prev", MatrixToJson(y_prev_, "y_prev")}, {"has_previous", has_previous_},
+         {"tasks", tasks_},                      {"has_task", has_task_}};
+  if (has_task_) j["task"] = MatrixToJson(task_, "task");
+  return j;
+}
+
+void SingleTaskLearner::SetState(const Json& s) {
+  u_ = MatrixFromJson(s.at("u"), "single_task state u", nu(), 1);
+  g_ = MatrixFromJson(s.at("G"), "single_task state G", ny(), nu());
+  theta_ = MatrixFromJson(s.at("theta"), "single_task state theta", ny(), nu() + 1);
+  u_prev_ = MatrixFromJson(s.at("u_prev"), "single_task state u_prev", nu(), 1);
+  y_prev_ = MatrixFromJson(s.at("y_prev"), "single_task state y_prev", ny(), 1);
+  has_previous_ = s.at("has_previous").get<bool>();
+  tasks_ = s.at("tasks").get<long>();
+  has_task_ = s.at("has_task").get<bool>();
+  if (has_task_) task_ = MatrixFromJson(s.at("task"), "single_task state task", np(), 1);
+}
+
+}  // namespace taskff

@@ -1,0 +1,166 @@
+#include "src/json_util.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace taskff {
+
+bool Positive(double x) { return x > 0 && std::isfinite(x); }
+bool NonNegative(double x) { return x >= 0 && std::isfinite(x); }
+
+Json MatrixToJson(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::string& what) {
+  Json data = Json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      if (!std::isfinite(m(r, c))) {
+        std::ostringstream os;
+        os << what << "(" << r << ", " << c << ") = " << m(r, c) << " is not finite";
+        throw std::invalid_argument(os.str());
+      }
+      data.push_back(m(r, c));
+    }
+  }
+  return Json{{"rows", m.rows()}, {"cols", m.cols()}, {"data", std::move(data)}};
+}
+
+Eigen::MatrixXd MatrixFromJson(const Json& j, const std::string& what, Eigen::Index rows,
+                               Eigen::Index cols) {
+  auto fail = [&](const std::string& why) { throw std::invalid_argument(what + ": " + why); };
+  if (!j.is_object() || !j.contains("rows") || !j.contains("cols") || !j.contains("data") ||
+      !j["rows"].is_number_integer() || !j["cols"].is_number_integer() || !j["data"].is_array()) {
+    fail("expected {\"rows\", \"cols\", \"data\"}");
+  }
+  const Eigen::Index r = j["rows"].get<Eigen::Index>(), c = j["cols"].get<Eigen::Index>();
+  if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols)) {
+    std::ostringstream os;
+    os << "expected shape " << rows << " × " << cols << ", got " << r << " × " << c;
+    fail(os.str());
+  }
+  if (r < 0 || c < 0 || static_cast<Eigen::Index>(j["data"].size()) != r * c) {
+    fail("data has " + std::to_string(j["data"].size()) + " values, expected rows × cols");
+  }
+  Eigen::MatrixXd m(r, c);
+  Eigen::Index k = 0;
+  for (const Json& v : j["data"]) {
+    if (!v.is_number()) fail("data[" + std::to_string(k) + "] is not a number");
+    m(k / c, k % c) = v.get<double>();
+    ++k;
+  }
+  return m;
+}
+
+OptionReader::OptionReader(const Json& options, std::string context)
+    : options_(options.is_null() ? Json::object() : options), context_(std::move(context)) {
+  if (!options_.is_object()) {
+    throw std::invalid_argument(context_ + ": options must be an object, got " + options_.dump());
+  }
+}
+
+void OptionReader::Fail(const std::string& key, const Json& value, const std::string& why) const {
+  throw std::invalid_argument(context_ + ": option '" + key + "' = " + value.dump() + ": " + why);
+}
+
+const Json* OptionReader::Find(const std::string& key) {
+  read_.insert(key);
+  auto it = options_.find(key);
+  return it == options_.end() ? nullptr : &*it;
+}
+
+double OptionReader::Number(const std::string& key, double fallback, const char* condition,
+                            bool (*ok)(double)) {
+  const Json* v = Find(key);
+  double x = fallback;
+  if (v != nullptr) {
+    if (!v->is_number()) Fail(key, *v, "must be a number");
+    x = v->get<double>();
+  }
+  if (ok != nullptr && !ok(x)) Fail(key, x, std::string("must be ") + condition);
+  resolved_[key] = x;
+  return x;
+}
+
+int OptionReader::Integer(const std::string& key, int fallback, int min_value) {
+  const Json* v = Find(key);
+  int x = fallback;
+  if (v != nullptr) {
+    if (!v->is_number_integer()) Fail(key, *v, "must be an integer");
+    x = v->get<int>();
+  }
+  if (x < min_value) Fail(key, x, "must be ≥ " + std::to_string(min_value));
+  resolved_[key] = x;
+  return x;
+}
+
+bool OptionReader::Bool(const std::string& key, bool fallback) {
+  const Json* v = Find(key);
+  bool x = fallback;
+  if (v != nullptr) {
+    if (!v->is_boolean()) Fail(key, *v, "must be true or false");
+    x = v->get<bool>();
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+std::string OptionReader::String(const std::string& key, const std::string& fallback) {
+  const Json* v = Find(key);
+  std::string x = fallback;
+  if (v != nullptr) {
+    if (!v->is_string()) Fail(key, *v, "must be a string");
+    x = v->get<std::string>();
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+std::vector<int> OptionReader::IntVector(const std::string& key, const std::vector<int>& fallback,
+                                         int min_value) {
+  const Json* v = Find(key);
+  std::vector<int> x = fallback;
+  if (v != nullptr) {
+    if (!v->is_array() || v->empty()) Fail(key, *v, "must be a non-empty array of integers");
+    x.clear();
+    for (const Json& e : *v) {
+      if (!e.is_number_integer() || e.get<int>() < min_value) {
+        Fail(key, *v, "every entry must be an integer ≥ " + std::to_string(min_value));
+      }
+      x.push_back(e.get<int>());
+    }
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+std::vector<double> OptionReader::NumberVector(const std::string& key,
+                                               const std::vector<double>& fallback) {
+  const Json* v = Find(key);
+  std::vector<double> x = fallback;
+  if (v != nullptr) {
+    if (!v->is_array()) Fail(key, *v, "must be an array of numbers");
+    x.clear();
+    for (const Json& e : *v) {
+      if (!e.is_number() || !std::isfinite(e.get<double>())) {
+        Fail(key, *v, "every entry must be a finite number");
+      }
+      x.push_back(e.get<double>());
+    }
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+const Json* OptionReader::Object(const std::string& key) {
+  const Json* v = Find(key);
+  if (v != nullptr && !v->is_object()) Fail(key, *v, "must be an object");
+  return v;
+}
+
+Json OptionReader::Finish() {
+  for (auto it = options_.begin(); it != options_.end(); ++it) {
+    if (read_.count(it.key()) == 0) Fail(it.key(), it.value(), "unknown option");
+  }
+  return resolved_;
+}
+
+}  // namespace taskff

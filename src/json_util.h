@@ -1,0 +1,55 @@
+// JSON helpers: matrices with their shapes, and a reader that validates options once.
+#pragma once
+
+#include <set>
+#include <string>
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+namespace taskff {
+
+using Json = nlohmann::json;
+
+/// {"rows": r, "cols": c, "data": [row-major values]}. Doubles are written with
+/// round-trip precision, so a save and load is bit-identical. Non-finite entries are
+/// refused (JSON has no NaN): throws std::invalid_argument naming `what`.
+Json MatrixToJson(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::string& what);
+/// Throws std::invalid_argument naming `what` if malformed or of another shape
+/// (rows/cols < 0 mean "any").
+Eigen::MatrixXd MatrixFromJson(const Json& j, const std::string& what, Eigen::Index rows = -1,
+                               Eigen::Index cols = -1);
+
+/// Reads options from a JSON object: each Get names its key, checks the type and a
+/// condition, and fills the default when the key is absent; Finish() rejects keys
+/// that no Get asked for. Errors are std::invalid_argument of the form
+/// "<context>: option '<key>' = <value>: <why>".
+class OptionReader {
+ public:
+  OptionReader(const Json& options, std::string context);
+
+  double Number(const std::string& key, double fallback, const char* condition = nullptr,
+                bool (*ok)(double) = nullptr);
+  int Integer(const std::string& key, int fallback, int min_value);
+  bool Bool(const std::string& key, bool fallback);
+  std::string String(const std::string& key, const std::string& fallback);
+  std::vector<int> IntVector(const std::string& key, const std::vector<int>& fallback, int min_value);
+  std::vector<double> NumberVector(const std::string& key, const std::vector<double>& fallback);
+  const Json* Object(const std::string& key);
+  /// Throws if a key was not read. Returns the options with defaults filled in.
+  Json Finish();
+
+  [[noreturn]] void Fail(const std::string& key, const Json& value, const std::string& why) const;
+
+ private:
+  const Json* Find(const std::string& key);
+  Json options_;
+  std::string context_;
+  std::set<std::string> read_;
+  Json resolved_ = Json::object();
+};
+
+bool Positive(double x);
+bool NonNegative(double x);
+
+}  // namespace taskff
