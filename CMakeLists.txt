@@ -77,6 +77,8 @@ if(TASKFF_BUILD_BENCHMARKS)
   target_link_libraries(bench_plant PRIVATE taskff_core benchmark::benchmark taskff_warnings)
   add_executable(bench_learners tools/bench_learners.cc)
   target_link_libraries(bench_learners PRIVATE taskff_learners benchmark::benchmark taskff_warnings)
+  # It replaces operator new to count allocations; GCC 12 misreads the free() in it.
+  target_compile_options(bench_learners PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 endif()
 
 # --- tests -------------------------------------------------------------------------------

@@ -22,6 +22,9 @@ SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& 
   c_ = r.Number("c", 1.0, "positive", Positive);
   deadzone_ = r.Number("deadzone", 0.0, "≥ 0", NonNegative);
   excitation_ = r.Number("excitation", variant_ == Jacobian::kProjection ? 1.0 : 0.0, "≥ 0", NonNegative);
+  const std::string decay = r.String("excitation_decay", "inverse_k");
+  if (decay != "inverse_k" && decay != "none") r.Fail("excitation_decay", decay, "must be inverse_k or none");
+  decay_ = decay == "inverse_k";
   seed_ = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
   fd_step_ = r.Number("fd_step", 1e-3, "positive", Positive);
   if (!task.empty() && static_cast<int>(task.size()) != context.np) {
@@ -89,6 +92,7 @@ void SingleTaskLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eige
   u = u_;
   if (excitation_ > 0) {
     SelfExcitation(seed_, tasks_, excitation_, xi_);
+    if (!decay_) xi_ *= static_cast<double>(tasks_);  // |ξ| ≤ a instead of a/k
     u += xi_;
   }
 }

@@ -16,7 +16,7 @@
 // "projection" to identify Ĝ).
 //
 // Options: task (the fixed p; default: the first one proposed for), jacobian, rho, mu,
-// c, deadzone, excitation, seed, fd_step (for "given"/"broyden").
+// c, deadzone, excitation, excitation_decay (inverse_k | none), seed, fd_step (for "given"/"broyden").
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -58,6 +58,7 @@ class SingleTaskLearner final : public Learner {
   Jacobian variant_;
   double rho_, mu_, c_, deadzone_, excitation_, fd_step_;
   std::uint64_t seed_;
+  bool decay_ = true;  // |ξ(k)| ≤ a/k, or ≤ a
   // State.
   bool has_task_ = false;
   Eigen::VectorXd task_;    // np

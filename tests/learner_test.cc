@@ -1,1 +1,55 @@
+// The registry and the state envelope shared by every learner.
+#include "learners/learner.h"
+
 #include <gtest/gtest.h>
+
+#include "tests/affine_plant.h"
+
+namespace taskff {
+namespace {
+
+using testing_util::ErrorOf;
+
+TEST(Registry, BuildsEveryLearnerByName) {
+  testing_util::AffinePlant plant(2, 3, 1);
+  LearnerContext c = LearnerContext::ForPlant(plant);
+  c.model = std::make_shared<testing_util::AffinePlant>(plant);
+  const std::vector<std::string> names = LearnerNames();
+  EXPECT_EQ(names.size(), 5u);
+  for (const std::string& name : names) {
+    Json options = Json::object();
+    if (name == "fixed_interpolation" || name == "sensitivity") options["nodes"] = {2, 2};
+    const std::unique_ptr<Learner> learner = MakeLearner(name, options, c);
+    EXPECT_EQ(learner->name(), name);
+    EXPECT_EQ(learner->nu(), 2);
+  }
+  EXPECT_EQ(ErrorOf([&] { MakeLearner("newton", Json::object(), c); }),
+            "unknown learner 'newton' (known: adaptive_affine, fixed_interpolation, sensitivity, "
+            "single_task, zero)");
+}
+
+TEST(LearnerState, RefusesAStateOfAnotherLearnerOrOptions) {
+  testing_util::AffinePlant plant(2, 3, 1);
+  const LearnerContext c = LearnerContext::ForPlant(plant);
+  auto a = MakeLearner("adaptive_affine", Json{{"rho", 1e-3}}, c);
+  auto b = MakeLearner("adaptive_affine", Json{{"rho", 2e-3}}, c);
+  auto z = MakeLearner("zero", Json::object(), c);
+  EXPECT_EQ(ErrorOf([&] { z->LoadState(a->SaveState()); }),
+            "learner state is of learner \"adaptive_affine\", not 'zero'");
+  EXPECT_NE(ErrorOf([&] { b->LoadState(a->SaveState()); }).find("was saved with options"),
+            std::string::npos);
+}
+
+TEST(SelfExcitation, BoundedByAmplitudeOverK) {
+  Eigen::VectorXd xi(12);
+  for (long k = 1; k <= 100; ++k) {
+    SelfExcitation(3, k, 2.0, xi);
+    EXPECT_LE(xi.cwiseAbs().maxCoeff(), 2.0 / k);
+  }
+  Eigen::VectorXd again(12);
+  SelfExcitation(3, 100, 2.0, again);
+  EXPECT_EQ(xi, again);
+}
+
+}  // namespace
+}  // namespace taskff

@@ -1,1 +1,33 @@
+#include "src/lm.h"
+
 #include <gtest/gtest.h>
+
+#include "tests/affine_plant.h"
+
+namespace taskff {
+namespace {
+
+TEST(MinimizeTask, FindsTheClosedFormOptimumOfAnAffinePlant) {
+  testing_util::AffinePlant plant(3, 5, 4);
+  LmOptions options;
+  options.rho = 1e-3;
+  options.fd_step = 1e-2;
+  const Eigen::Vector2d p(0.6, 0.2);
+  const LmResult r = MinimizeTask(&plant, p, Eigen::VectorXd::Zero(3), options);
+  EXPECT_EQ(r.status, LmStatus::kConverged);
+  const Eigen::VectorXd u_star = plant.Optimum(p, 1e-3);
+  EXPECT_GT(u_star.norm(), 0.1);
+  EXPECT_LT((r.u - u_star).norm(), 1e-8 * u_star.norm());
+  EXPECT_LT((r.jacobian - plant.G(p)).norm(), 1e-10);  // central differences are exact here
+}
+
+TEST(MinimizeTask, BadOptions) {
+  testing_util::AffinePlant plant(3, 5, 4);
+  LmOptions options;
+  options.rho = -1;
+  EXPECT_THROW(MinimizeTask(&plant, Eigen::Vector2d(0.5, 0.5), Eigen::VectorXd::Zero(3), options),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace taskff

@@ -1,1 +1,89 @@
+#include "src/rbf.h"
+
+#include <cmath>
+
 #include <gtest/gtest.h>
+
+namespace taskff {
+namespace {
+
+TaskBox Arm() {
+  return TaskBox(Eigen::Vector3d(M_PI / 4, M_PI / 4, -M_PI / 2),
+                 Eigen::Vector3d(3 * M_PI / 4, 3 * M_PI / 4, M_PI / 2), {"p1", "p2", "p3"});
+}
+
+TEST(RbfNetwork, GridOfTheArm) {
+  // [T VI-B]: 3 × 3 × 5 nodes, equal spacing π/4 on every axis.
+  RbfNetwork net(Arm(), {3, 3, 5}, 1.5 * M_PI / 4);
+  ASSERT_EQ(net.size(), 45);
+  EXPECT_NEAR(net.centers()(1, 0) - net.centers()(0, 0), M_PI / 4, 1e-15);
+  EXPECT_NEAR(net.centers()(3, 1) - net.centers()(0, 1), M_PI / 4, 1e-15);
+  EXPECT_NEAR(net.centers()(9, 2) - net.centers()(0, 2), M_PI / 4, 1e-15);
+  EXPECT_NEAR(net.centers()(44, 2), M_PI / 2, 1e-15);
+}
+
+TEST(RbfNetwork, Kernels) {
+  const TaskBox box(Eigen::VectorXd::Zero(1), Eigen::VectorXd::Ones(1), {"p"});
+  const double r2 = 0.09, d = 0.3;
+  EXPECT_NEAR(RbfNetwork(box, {1}, d, RbfKernel::kGaussian).Kernel(r2), std::exp(-1.0), 1e-15);
+  EXPECT_NEAR(RbfNetwork(box, {1}, d, RbfKernel::kMultiquadric).Kernel(r2), std::sqrt(2.0), 1e-15);
+  EXPECT_NEAR(RbfNetwork(box, {1}, d, RbfKernel::kInverseMultiquadric).Kernel(r2), 1 / std::sqrt(2.0),
+              1e-15);
+}
+
+TEST(RbfNetwork, ExactInterpolationForEveryKernel) {
+  const TaskBox box(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), {"a", "b"});
+  for (RbfKernel k : {RbfKernel::kGaussian, RbfKernel::kMultiquadric, RbfKernel::kInverseMultiquadric}) {
+    RbfNetwork net(box, {4, 3}, 0.4, k);
+    Eigen::MatrixXd values(2, net.size());
+    for (int j = 0; j < net.size(); ++j) {
+      values(0, j) = std::sin(3 * net.centers()(j, 0)) + net.centers()(j, 1);
+      values(1, j) = std::cos(2 * net.centers()(j, 1));
+    }
+    SolveReport report;
+    const Eigen::MatrixXd w = InterpolateAtNodes(net, values, &report);
+    EXPECT_GT(report.condition_number, 1.0);
+    for (int j = 0; j < net.size(); ++j) {
+      EXPECT_LT((w * net.Regressor(net.centers().row(j).transpose()) - values.col(j)).norm(), 1e-10)
+          << ToString(k);
+    }
+  }
+}
+
+TEST(RbfNetwork, RegularizedFitMatchesTheNormalEquations) {
+  const TaskBox box(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), {"a", "b"});
+  RbfNetwork net(box, {3, 3}, 0.5);
+  Eigen::MatrixXd points(2, 30), outputs(1, 30);
+  for (int i = 0; i < 30; ++i) {
+    points.col(i) << (i % 6) / 5.0, (i / 6) / 4.0;
+    outputs(0, i) = points(0, i) * points(1, i);
+  }
+  const double alpha = 1e-3;
+  const Eigen::MatrixXd theta = FitRegularized(net, points, outputs, alpha);
+  // Independent check: the gradient of ‖𝐘 − θΦ‖² + α‖θ‖² vanishes.
+  Eigen::MatrixXd phi(net.size(), 30);
+  for (int i = 0; i < 30; ++i) phi.col(i) = net.Regressor(points.col(i));
+  const Eigen::MatrixXd grad = (theta * phi - outputs) * phi.transpose() + alpha * theta;
+  EXPECT_LT(grad.norm(), 1e-10);
+}
+
+TEST(RbfNetwork, ProjectionUpdateWithDeadzone) {
+  Eigen::MatrixXd theta = Eigen::MatrixXd::Zero(2, 3);
+  const Eigen::Vector3d x(1, 2, 2);
+  const Eigen::Vector2d y(3, -1);
+  Eigen::VectorXd e(2);
+  EXPECT_FALSE(ProjectionUpdate(theta, x, y, 10.0, 0.0, e));  // ‖e‖ = √10 < 10: no change
+  EXPECT_EQ(theta, Eigen::MatrixXd::Zero(2, 3));
+  EXPECT_TRUE(ProjectionUpdate(theta, x, y, 1.0, 0.0, e));
+  EXPECT_LT((theta * x - y).norm(), 1e-14);  // α = 0: the update interpolates the sample
+}
+
+TEST(RbfNetwork, BadArguments) {
+  EXPECT_THROW(RbfNetwork(Arm(), {3, 3}, 1.0), std::invalid_argument);
+  EXPECT_THROW(RbfNetwork(Arm(), {3, 0, 5}, 1.0), std::invalid_argument);
+  EXPECT_THROW(RbfNetwork(Arm(), {3, 3, 5}, 0.0), std::invalid_argument);
+  EXPECT_THROW(ParseRbfKernel("cubic"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace taskff
