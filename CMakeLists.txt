@@ -43,7 +43,9 @@ add_library(taskff_core
   src/plant.cc
   src/random.cc
   src/rbf.cc
+  src/scene.cc
   src/task_box.cc
+  src/tasks.cc
   src/trajectory.cc
 )
 target_include_directories(taskff_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -66,9 +68,14 @@ add_library(taskff_learners
 target_compile_features(taskff_learners PUBLIC cxx_std_17)
 target_link_libraries(taskff_learners PUBLIC taskff_core PRIVATE taskff_warnings)
 
+# --- experiments (the loop, held-out evaluation, result files, plots) ---------------------
+add_library(taskff_experiments src/experiment.cc src/plot.cc)
+target_link_libraries(taskff_experiments PUBLIC taskff_learners PRIVATE taskff_warnings)
+target_compile_definitions(taskff_experiments PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
+
 # --- programs --------------------------------------------------------------------------
 add_executable(taskff tools/taskff.cc)
-target_link_libraries(taskff PRIVATE taskff_core CLI11::CLI11 taskff_warnings)
+target_link_libraries(taskff PRIVATE taskff_experiments CLI11::CLI11 taskff_warnings)
 target_compile_definitions(taskff PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
 
 if(TASKFF_BUILD_BENCHMARKS)
@@ -89,7 +96,7 @@ if(TASKFF_BUILD_TESTS)
   # taskff_add_test(NAME LABEL sources...): one test file per unit, labelled for ctest -L.
   macro(taskff_add_test name label)
     add_executable(${name} ${ARGN})
-    target_link_libraries(${name} PRIVATE taskff_learners GTest::gtest GTest::gtest_main
+    target_link_libraries(${name} PRIVATE taskff_experiments GTest::gtest GTest::gtest_main
                                           taskff_warnings)
     target_compile_definitions(${name} PRIVATE
       TASKFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
@@ -111,5 +118,8 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_test(single_task_test unit tests/single_task_test.cc)
   taskff_add_test(sensitivity_test unit tests/sensitivity_test.cc)
   taskff_add_test(adaptive_affine_test unit tests/adaptive_affine_test.cc)
+  taskff_add_test(tasks_test unit tests/tasks_test.cc)
+  taskff_add_test(scene_test unit tests/scene_test.cc)
+  taskff_add_test(experiment_test unit tests/experiment_test.cc)
   add_dependencies(taskff_cli_test taskff)
 endif()

@@ -30,6 +30,7 @@ class AdaptiveAffine final : public Learner {
   using Learner::Propose;
 
   std::string name() const override { return "adaptive_affine"; }
+  std::unique_ptr<Learner> Clone() const override { return std::make_unique<AdaptiveAffine>(*this); }
   Json options() const override { return options_; }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
   void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;

@@ -30,6 +30,7 @@ class FixedInterpolation final : public Learner {
   using Learner::Propose;
 
   std::string name() const override { return "fixed_interpolation"; }
+  std::unique_ptr<Learner> Clone() const override { return std::make_unique<FixedInterpolation>(*this); }
   Json options() const override { return options_; }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
   void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;

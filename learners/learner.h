@@ -63,6 +63,8 @@ class Learner {
   virtual std::string name() const = 0;
   /// All options with their defaults filled in.
   virtual Json options() const = 0;
+  /// A deep copy (a frozen snapshot for the held-out evaluation, for instance).
+  virtual std::unique_ptr<Learner> Clone() const = 0;
 
   /// The input to apply for task parameters p (NU, into *u). May change the state.
   virtual void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) = 0;

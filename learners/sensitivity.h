@@ -28,6 +28,7 @@ class SensitivityLearner final : public Learner {
   using Learner::Propose;
 
   std::string name() const override { return "sensitivity"; }
+  std::unique_ptr<Learner> Clone() const override { return std::make_unique<SensitivityLearner>(*this); }
   Json options() const override { return options_; }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
   void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;

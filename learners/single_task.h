@@ -35,6 +35,7 @@ class SingleTaskLearner final : public Learner {
   using Learner::Propose;
 
   std::string name() const override { return "single_task"; }
+  std::unique_ptr<Learner> Clone() const override { return std::make_unique<SingleTaskLearner>(*this); }
   Json options() const override { return options_; }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
   void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;

@@ -15,6 +15,7 @@ class ZeroLearner final : public Learner {
   using Learner::Propose;
 
   std::string name() const override { return "zero"; }
+  std::unique_ptr<Learner> Clone() const override { return std::make_unique<ZeroLearner>(*this); }
   Json options() const override { return Json::object(); }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
   void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;

@@ -50,15 +50,21 @@ Eigen::MatrixXd MatrixFromJson(const Json& j, const std::string& what, Eigen::In
   return m;
 }
 
-OptionReader::OptionReader(const Json& options, std::string context)
-    : options_(options.is_null() ? Json::object() : options), context_(std::move(context)) {
+OptionReader::OptionReader(const Json& options, std::string context, std::string kind,
+                           std::string prefix)
+    : options_(options.is_null() ? Json::object() : options),
+      context_(std::move(context)),
+      kind_(std::move(kind)),
+      prefix_(std::move(prefix)) {
   if (!options_.is_object()) {
-    throw std::invalid_argument(context_ + ": options must be an object, got " + options_.dump());
+    const std::string where = prefix_.empty() ? kind_ + "s" : kind_ + " '" + prefix_.substr(0, prefix_.size() - 1) + "'";
+    throw std::invalid_argument(context_ + ": " + where + " must be an object, got " + options_.dump());
   }
 }
 
 void OptionReader::Fail(const std::string& key, const Json& value, const std::string& why) const {
-  throw std::invalid_argument(context_ + ": option '" + key + "' = " + value.dump() + ": " + why);
+  throw std::invalid_argument(context_ + ": " + kind_ + " '" + prefix_ + key + "' = " + value.dump() +
+                              ": " + why);
 }
 
 const Json* OptionReader::Find(const std::string& key) {
@@ -156,9 +162,15 @@ const Json* OptionReader::Object(const std::string& key) {
   return v;
 }
 
+const Json* OptionReader::Raw(const std::string& key) {
+  const Json* v = Find(key);
+  if (v != nullptr) resolved_[key] = *v;
+  return v;
+}
+
 Json OptionReader::Finish() {
   for (auto it = options_.begin(); it != options_.end(); ++it) {
-    if (read_.count(it.key()) == 0) Fail(it.key(), it.value(), "unknown option");
+    if (read_.count(it.key()) == 0) Fail(it.key(), it.value(), "unknown " + kind_);
   }
   return resolved_;
 }

@@ -23,10 +23,13 @@ Eigen::MatrixXd MatrixFromJson(const Json& j, const std::string& what, Eigen::In
 /// Reads options from a JSON object: each Get names its key, checks the type and a
 /// condition, and fills the default when the key is absent; Finish() rejects keys
 /// that no Get asked for. Errors are std::invalid_argument of the form
-/// "<context>: option '<key>' = <value>: <why>".
+/// "<context>: <kind> '<prefix><key>' = <value>: <why>".
 class OptionReader {
  public:
-  OptionReader(const Json& options, std::string context);
+  /// kind: the word for a key in messages ("option", or "field" for scenes); prefix:
+  /// prepended to keys in messages ("tasks." gives 'tasks.count').
+  OptionReader(const Json& options, std::string context, std::string kind = "option",
+               std::string prefix = "");
 
   double Number(const std::string& key, double fallback, const char* condition = nullptr,
                 bool (*ok)(double) = nullptr);
@@ -36,6 +39,8 @@ class OptionReader {
   std::vector<int> IntVector(const std::string& key, const std::vector<int>& fallback, int min_value);
   std::vector<double> NumberVector(const std::string& key, const std::vector<double>& fallback);
   const Json* Object(const std::string& key);
+  /// Any value (or null if absent), for the caller to check; marks the key as read.
+  const Json* Raw(const std::string& key);
   /// Throws if a key was not read. Returns the options with defaults filled in.
   Json Finish();
 
@@ -45,6 +50,8 @@ class OptionReader {
   const Json* Find(const std::string& key);
   Json options_;
   std::string context_;
+  std::string kind_;
+  std::string prefix_;
   std::set<std::string> read_;
   Json resolved_ = Json::object();
 };

@@ -1,5 +1,8 @@
 // taskff: the project's one program. Subcommands:
 //   simulate   run one task of the arm and print Y and ‖Y‖
+//   run        run an experiment from a scene; write curve, held-out, summary, state, plots
+//   compare    several learners × several seeds on the same tasks; a table and a plot
+//   eval       evaluate a saved learner state on given tasks
 //
 // Exit codes (scripts rely on them):
 //   0  success
@@ -7,6 +10,10 @@
 //   2  bad input: usage, options, model file, task outside the box
 //   3  the task failed: the simulation diverged
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <thread>
 #include <exception>
 #include <iostream>
 #include <optional>
@@ -16,6 +23,8 @@
 #include <CLI/CLI.hpp>
 
 #include "src/arm_plant.h"
+#include "src/experiment.h"
+#include "src/scene.h"
 #include "src/csv.h"
 #include "src/trajectory.h"
 
@@ -104,6 +113,154 @@ int RunSimulate(const SimulateArgs& a) {
   return kExitOk;
 }
 
+std::string DefaultCacheDir() {
+  if (const char* env = std::getenv("TASKFF_CACHE")) return env;
+  if (const char* home = std::getenv("HOME")) return std::string(home) + "/.cache/taskff";
+  return ".taskff_cache";
+}
+
+struct RunArgs {
+  std::string scene;
+  std::string out;
+  std::optional<unsigned long long> seed;
+  std::vector<std::string> set;
+  std::string cache = DefaultCacheDir();
+  int threads = 0;
+  bool no_plots = false;
+};
+
+void AddRun(CLI::App& app, RunArgs* a) {
+  CLI::App* run = app.add_subcommand("run", "Run the experiment of a scene file.");
+  run->add_option("scene", a->scene, "Scene file (JSON)")->required();
+  run->add_option("--out", a->out, "Output folder (default: out/<scene name>)");
+  run->add_option("--seed", a->seed, "Override the scene's seed");
+  run->add_option("--set", a->set, "Override a scene field: key.path=value (JSON value)");
+  run->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
+  run->add_option("--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str();
+  run->add_flag("--no-plots", a->no_plots, "Do not draw PNG plots");
+}
+
+taskff::Scene LoadWith(const std::string& path, const std::vector<std::string>& set,
+                       const std::optional<unsigned long long>& seed) {
+  std::vector<std::string> settings = set;
+  if (seed) settings.push_back("seed=" + std::to_string(*seed));
+  return taskff::LoadScene(path, settings);
+}
+
+int RunRun(const RunArgs& a) {
+  const taskff::Scene scene = LoadWith(a.scene, a.set, a.seed);
+  taskff::RunOptions options;
+  options.out_dir = a.out.empty() ? "out/" + scene.name : a.out;
+  options.cache_dir = a.cache;
+  options.threads = a.threads;
+  options.plots = !a.no_plots;
+  const taskff::RunResult r = taskff::RunScene(scene, options);
+  std::printf("scene %s, seed %llu, %d tasks of learner %s\n", scene.name.c_str(),
+              static_cast<unsigned long long>(scene.seed), scene.task_count, scene.learner.name.c_str());
+  for (const taskff::Checkpoint& cp : r.checkpoints) {
+    std::printf("  after %4d tasks: held-out mean |Y| %.5f (U = 0: %.5f), R = %.2f%s\n", cp.tasks, cp.mean_y,
+                cp.mean_y0, cp.reduction,
+                cp.diverged ? (" (" + std::to_string(cp.diverged) + " diverged)").c_str() : "");
+  }
+  const taskff::Json& t = r.summary["times"];
+  std::printf("  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",
+              t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
+              t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());
+  std::printf("  results in %s\n", options.out_dir.c_str());
+  return kExitOk;
+}
+
+struct CompareArgs {
+  std::string scene;
+  std::string out;
+  std::vector<std::string> set;
+  std::string cache = DefaultCacheDir();
+  int jobs = 0;
+};
+
+void AddCompare(CLI::App& app, CompareArgs* a) {
+  CLI::App* c = app.add_subcommand("compare", "Run every learner × seed of a scene's compare section.");
+  c->add_option("scene", a->scene, "Scene file (JSON) with a compare section")->required();
+  c->add_option("--out", a->out, "Output folder (default: out/<scene name>)");
+  c->add_option("--jobs", a->jobs, "Runs at once (0: all cores)")->capture_default_str();
+  c->add_option("--set", a->set, "Override a scene field: key.path=value");
+  c->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
+}
+
+int RunCompare(const CompareArgs& a) {
+  const taskff::Scene scene = LoadWith(a.scene, a.set, std::nullopt);
+  const std::string out = a.out.empty() ? "out/" + scene.name : a.out;
+  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  taskff::RunComparison(scene, out, jobs, a.cache);
+  std::ifstream md(out + "/comparison.md");
+  std::cout << md.rdbuf() << "results in " << out << "\n";
+  return kExitOk;
+}
+
+struct EvalArgs {
+  std::string state;
+  std::string tasks;
+  int heldout = 0;
+};
+
+void AddEval(CLI::App& app, EvalArgs* a) {
+  CLI::App* e = app.add_subcommand("eval", "Evaluate a saved learner state (learner_state.json) on tasks.");
+  e->add_option("state", a->state, "learner_state.json written by taskff run")->required();
+  e->add_option("--tasks", a->tasks, "Tasks 'p1,p2,p3;p1,p2,p3;...' (default: the scene's held-out set)");
+  e->add_option("--heldout", a->heldout, "Evaluate on a fresh uniform set of this many tasks instead");
+}
+
+int RunEval(const EvalArgs& a) {
+  std::ifstream in(a.state);
+  if (!in) throw std::runtime_error("state file '" + a.state + "' cannot be opened");
+  taskff::Json state;
+  try {
+    in >> state;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("state file '" + a.state + "' is not valid JSON: " + e.what());
+  }
+  if (state.value("format", "") != "taskff-learner-state") {
+    throw std::invalid_argument("state file '" + a.state + "' is not a taskff learner state");
+  }
+  const taskff::Scene scene = taskff::ParseScene(state.at("scene"), state.value("scene_file", a.state));
+  std::unique_ptr<taskff::Plant> plant = taskff::MakePlant(scene.plant, 0);
+  taskff::RunOptions options;
+  options.cache_dir = DefaultCacheDir();
+  std::unique_ptr<taskff::Learner> learner =
+      taskff::MakeSceneLearner(scene, scene.learner, taskff::MakeLearnerContext(scene, *plant, options));
+  learner->LoadState(state.at("learner"));
+  std::vector<Eigen::VectorXd> tasks;
+  if (!a.tasks.empty()) {
+    std::stringstream ss(a.tasks);
+    for (std::string item; std::getline(ss, item, ';');) {
+      std::vector<double> v;
+      std::stringstream is(item);
+      for (std::string x; std::getline(is, x, ',');) v.push_back(std::stod(x));
+      tasks.push_back(ToVector(v));
+    }
+  } else if (a.heldout > 0) {
+    tasks = taskff::MakeTasks(taskff::TaskGenerator::kUniform, plant->task_box(), a.heldout, 4242);
+  } else {
+    tasks = taskff::HeldoutTasks(scene, plant->task_box());
+  }
+  double sum0 = 0, sum = 0;
+  std::printf("task  p  |Y(U=0)|  |Y(U learned)|\n");
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    const Eigen::VectorXd u = learner->Predict(tasks[i]);
+    const taskff::TaskResult r0 = plant->Run(tasks[i], Eigen::VectorXd::Zero(plant->nu()));
+    const taskff::TaskResult r = plant->Run(tasks[i], u);
+    const double n0 = r0.ok() ? r0.y.norm() : INFINITY, n = r.ok() ? r.y.norm() : INFINITY;
+    sum0 += n0;
+    sum += n;
+    std::printf("%zu  [", i + 1);
+    for (Eigen::Index j = 0; j < tasks[i].size(); ++j) std::printf("%s%.4f", j ? ", " : "", tasks[i][j]);
+    std::printf("]  %s  %s\n", taskff::FormatDouble(n0).c_str(), taskff::FormatDouble(n).c_str());
+  }
+  std::printf("R = mean|Y(U=0)| / mean|Y| = %s over %zu tasks\n", taskff::FormatDouble(sum0 / sum).c_str(),
+              tasks.size());
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -112,6 +269,12 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("taskff ") + TASKFF_VERSION);
   SimulateArgs simulate;
   AddSimulate(app, &simulate);
+  RunArgs run;
+  AddRun(app, &run);
+  CompareArgs compare;
+  AddCompare(app, &compare);
+  EvalArgs eval;
+  AddEval(app, &eval);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -120,6 +283,9 @@ int main(int argc, char** argv) {
   }
   try {
     if (app.got_subcommand("simulate")) return RunSimulate(simulate);
+    if (app.got_subcommand("run")) return RunRun(run);
+    if (app.got_subcommand("compare")) return RunCompare(compare);
+    if (app.got_subcommand("eval")) return RunEval(eval);
   } catch (const std::invalid_argument& e) {
     std::cerr << "taskff: " << e.what() << "\n";
     return kExitBadInput;

@@ -1,0 +1,560 @@
+#include "src/experiment.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <queue>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <unistd.h>
+
+#include "src/arm_plant.h"
+#include "src/csv.h"
+#include "src/mujoco_util.h"
+#include "src/plot.h"
+#include "src/random.h"
+
+#ifndef TASKFF_VERSION
+#define TASKFF_VERSION "unknown"
+#endif
+
+namespace taskff {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+int Threads(int requested) {
+  if (requested > 0) return requested;
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+// Evaluates frozen learners on the held-out set: jobs are (slot, task), done by
+// background workers, each with its own plant; Wait() lets the caller help.
+class HeldoutPool {
+ public:
+  HeldoutPool(const Plant& plant, std::vector<Eigen::VectorXd> tasks, int background)
+      : prototype_(plant.Clone()), tasks_(std::move(tasks)) {
+    prototype_->SetMeasurementNoise(0.0, 0);  // the held-out measure is noise-free
+    for (int i = 0; i < background; ++i) workers_.emplace_back([this] { Work(false); });
+  }
+  ~HeldoutPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    for (std::thread& t : workers_) t.join();
+  }
+
+  // A null learner means U = 0.
+  int Submit(std::shared_ptr<const Learner> learner) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int slot = static_cast<int>(slots_.size());
+    slots_.push_back(Slot{std::move(learner), std::vector<double>(tasks_.size(), 0.0), 0});
+    for (std::size_t i = 0; i < tasks_.size(); ++i) queue_.push({slot, static_cast<int>(i)});
+    cv_.notify_all();
+    return slot;
+  }
+
+  // Works on the queue until it and every job in flight are done.
+  void Wait() {
+    Work(true);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_cv_.wait(lock, [this] { return queue_.empty() && in_flight_ == 0; });
+  }
+
+  const std::vector<double>& norms(int slot) const { return slots_[slot].norms; }
+  int diverged(int slot) const { return slots_[slot].diverged; }
+  const std::vector<Eigen::VectorXd>& tasks() const { return tasks_; }
+
+ private:
+  struct Slot {
+    std::shared_ptr<const Learner> learner;
+    std::vector<double> norms;
+    int diverged;
+  };
+
+  void Work(bool until_empty) {
+    std::unique_ptr<Plant> plant = prototype_->Clone();
+    Eigen::VectorXd u(plant->nu());
+    while (true) {
+      std::pair<int, int> job;
+      std::shared_ptr<const Learner> learner;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (until_empty) {
+          if (queue_.empty()) return;
+        } else {
+          cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+          if (queue_.empty()) return;  // stopping
+        }
+        job = queue_.front();
+        queue_.pop();
+        ++in_flight_;
+        learner = slots_[job.first].learner;
+      }
+      const Eigen::VectorXd& p = tasks_[job.second];
+      if (learner) learner->Predict(p, u);
+      else u.setZero();
+      const TaskResult r = plant->Run(p, u);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        slots_[job.first].norms[job.second] = r.ok() ? r.y.norm() : INFINITY;
+        if (!r.ok()) ++slots_[job.first].diverged;
+        --in_flight_;
+      }
+      done_cv_.notify_all();
+    }
+  }
+
+  std::unique_ptr<Plant> prototype_;
+  std::vector<Eigen::VectorXd> tasks_;
+  std::vector<Slot> slots_;
+  std::queue<std::pair<int, int>> queue_;
+  int in_flight_ = 0;
+  bool stop_ = false;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::condition_variable done_cv_;
+  std::vector<std::thread> workers_;
+};
+
+double Mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+}
+
+void WriteTextAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write '" + path + "'");
+}
+
+std::string PColumns(int np) {
+  std::string s;
+  for (int i = 0; i < np; ++i) s += ",p" + std::to_string(i + 1);
+  return s;
+}
+
+void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np, bool arm) {
+  std::ostringstream fig5;
+  fig5 << "set title \"" << scene.name << ": learning curve (online ‖Y‖ per task)\"\n"
+       << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key top right\n"
+       << "plot 'curve.csv' every ::1 using 1:" << (2 + np)
+       << " with linespoints pt 7 ps 0.4 lw 1 title 'online ‖Y(k)‖'";
+  if (!result.checkpoints.empty()) {
+    fig5 << ", 'heldout_curve.csv' every ::1 using 1:3 with linespoints lw 2 pt 5 title 'held-out mean ‖Y‖',"
+         << " 'heldout_curve.csv' every ::1 using 1:2 with lines dt 2 lw 2 title 'held-out mean ‖Y‖, U = 0'";
+  }
+  Plot(dir, "fig5_learning_curve", fig5.str());
+  if (!arm) return;
+  Plot(dir, "fig6_feedforward",
+       "set title 'learned feedforward u(t), test motion'\nset xlabel 't'\nset ylabel 'u'\nset grid\n"
+       "plot 'test_motion_learned.csv' every ::1 using 1:8 with lines lw 2 title 'shoulder u1',"
+       " '' every ::1 using 1:9 with lines lw 2 dt 2 title 'elbow u2'");
+  const char* deformation =
+      "set xlabel 't'\nset ylabel 'q − γ'\nset grid\nset arrow from 1.5, graph 0 to 1.5, graph 1 nohead dt 3\n"
+      "plot '%s' every ::1 using 1:($2-$4) with lines lw 2 title 'shoulder q1 − γ1',"
+      " '' every ::1 using 1:($3-$5) with lines lw 2 dt 2 title 'elbow q2 − γ2'";
+  char buffer[1024];
+  std::snprintf(buffer, sizeof buffer, deformation, "test_motion_learned.csv");
+  Plot(dir, "fig7_deformation_learned", std::string("set title 'joint deformation, learned feedforward'\n") + buffer);
+  std::snprintf(buffer, sizeof buffer, deformation, "test_motion_zero.csv");
+  Plot(dir, "fig8_deformation_zero", std::string("set title 'joint deformation, zero feedforward'\n") + buffer);
+}
+
+}  // namespace
+
+Json JsonNumber(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return x;
+}
+
+void EnsureWritableDir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string probe = dir + "/.taskff_write_test";
+  std::ofstream out(probe);
+  if (ec || !out) {
+    throw std::runtime_error("output folder '" + dir + "' cannot be written" +
+                             (ec ? ": " + ec.message() : std::string()));
+  }
+  out.close();
+  std::remove(probe.c_str());
+}
+
+LearnerContext MakeLearnerContext(const Scene& scene, const Plant& plant, const RunOptions& options) {
+  LearnerContext c = LearnerContext::ForPlant(plant);
+  const std::string& name = scene.learner.name;
+  if (name == "fixed_interpolation" || name == "sensitivity" || name == "single_task") {
+    c.model = MakePlant(scene.model_spec(), 0);
+    const_cast<Plant&>(*c.model).SetMeasurementNoise(0.0, 0);  // offline: exact evaluations
+    c.model_id = scene.model_spec().json.dump();
+  }
+  c.cache_dir = options.cache_dir;
+  c.threads = Threads(options.threads);
+  return c;
+}
+
+std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec& spec,
+                                          const LearnerContext& context) {
+  Json options = spec.options;
+  if ((spec.name == "adaptive_affine" || spec.name == "single_task") && !options.contains("seed")) {
+    options["seed"] = static_cast<int>(DeriveSeed(scene.seed, "self-excitation") & 0x7fffffff);
+  }
+  return MakeLearner(spec.name, options, context);
+}
+
+RunResult RunScene(const Scene& scene, const RunOptions& options) {
+  const Clock::time_point start = Clock::now();
+  EnsureWritableDir(options.out_dir);
+  const std::string& dir = options.out_dir;
+  const int threads = Threads(options.threads);
+
+  std::unique_ptr<Plant> plant = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
+  LearnerContext context = MakeLearnerContext(scene, *plant, options);
+  if (context.model == nullptr && (scene.learner.name == "fixed_interpolation" || scene.learner.name == "sensitivity")) {
+    throw std::invalid_argument("scene '" + scene.file + "': learner needs a model");
+  }
+  const Clock::time_point offline_start = Clock::now();
+  std::unique_ptr<Learner> learner = MakeSceneLearner(scene, scene.learner, context);
+  const double offline_s = Seconds(offline_start, Clock::now());
+
+  const std::vector<Eigen::VectorXd> tasks = SceneTasks(scene, plant->task_box());
+  std::vector<int> at = scene.heldout_at;
+  if (std::find(at.begin(), at.end(), scene.task_count) == at.end()) at.push_back(scene.task_count);
+  std::sort(at.begin(), at.end());
+  at.erase(std::unique(at.begin(), at.end()), at.end());
+
+  HeldoutPool pool(*plant, HeldoutTasks(scene, plant->task_box()), std::max(0, threads - 1));
+  const int zero_slot = pool.Submit(nullptr);
+  std::vector<int> slots;
+
+  const int np = plant->np();
+  std::FILE* curve = std::fopen((dir + "/curve.csv").c_str(), "w");
+  if (curve == nullptr) throw std::runtime_error("cannot write '" + dir + "/curve.csv'");
+  std::fprintf(curve, "k%s,norm_y,norm_u,outcome,update_us\n", PColumns(np).c_str());
+  std::fflush(curve);
+
+  RunResult result;
+  std::map<std::string, int> outcomes;
+  double physics_s = 0, learner_s = 0;
+  Eigen::VectorXd u(plant->nu());
+  const bool tty = isatty(fileno(stderr)) != 0;
+  const int every = std::max(1, scene.task_count / (tty ? 200 : 10));
+  std::size_t next_at = 0;
+  for (int k = 1; k <= scene.task_count; ++k) {
+    const Eigen::VectorXd& p = tasks[k - 1];
+    const Clock::time_point t0 = Clock::now();
+    learner->Propose(p, u);
+    const Clock::time_point t1 = Clock::now();
+    const TaskResult r = plant->Run(p, u);
+    const Clock::time_point t2 = Clock::now();
+    const Outcome outcome = learner->Observe(p, u, r);
+    const Clock::time_point t3 = Clock::now();
+    physics_s += Seconds(t1, t2);
+    const double update_s = Seconds(t0, t1) + Seconds(t2, t3);
+    learner_s += update_s;
+    ++outcomes[ToString(outcome)];
+    const double norm_y = r.ok() ? r.y.norm() : INFINITY;
+    result.online_norm_y.push_back(norm_y);
+    std::fprintf(curve, "%d", k);
+    for (int i = 0; i < np; ++i) std::fprintf(curve, ",%s", FormatDouble(p[i]).c_str());
+    std::fprintf(curve, ",%s,%s,%s,%.3f\n", FormatDouble(norm_y).c_str(), FormatDouble(u.norm()).c_str(),
+                 ToString(outcome), update_s * 1e6);
+    std::fflush(curve);
+    while (next_at < at.size() && at[next_at] == k) {
+      slots.push_back(pool.Submit(std::shared_ptr<const Learner>(learner->Clone())));
+      ++next_at;
+    }
+    if (options.progress && (k % every == 0 || k == scene.task_count)) {
+      const int window = std::min(k, 20);
+      const double recent = std::accumulate(result.online_norm_y.end() - window, result.online_norm_y.end(), 0.0) / window;
+      std::fprintf(stderr, "%staskff run %s: task %d/%d  ‖Y‖ %.4g  mean of last %d %.4g  %.1f s%s",
+                   tty ? "\r" : "", scene.name.c_str(), k, scene.task_count, norm_y, window, recent,
+                   Seconds(start, Clock::now()), tty ? "" : "\n");
+    }
+  }
+  if (options.progress && tty) std::fprintf(stderr, "\n");
+  std::fclose(curve);
+  const Clock::time_point heldout_wait = Clock::now();
+  pool.Wait();
+  const double heldout_tail_s = Seconds(heldout_wait, Clock::now());
+
+  // Held-out results.
+  const std::vector<double>& y0 = pool.norms(zero_slot);
+  const double mean_y0 = Mean(y0);
+  for (std::size_t c = 0; c < slots.size(); ++c) {
+    Checkpoint cp;
+    cp.tasks = at[c];
+    cp.mean_y0 = mean_y0;
+    cp.mean_y = Mean(pool.norms(slots[c]));
+    cp.reduction = cp.mean_y0 / cp.mean_y;
+    cp.diverged = pool.diverged(slots[c]);
+    result.checkpoints.push_back(cp);
+  }
+  {
+    std::vector<std::string> header = {"i"};
+    for (int i = 0; i < np; ++i) header.push_back("p" + std::to_string(i + 1));
+    header.push_back("norm_y0");
+    for (int a : at) header.push_back("norm_y_k" + std::to_string(a));
+    CsvWriter csv(dir + "/heldout.csv", header);
+    std::vector<double> row(header.size());
+    for (std::size_t i = 0; i < pool.tasks().size(); ++i) {
+      row[0] = static_cast<double>(i + 1);
+      for (int j = 0; j < np; ++j) row[1 + j] = pool.tasks()[i][j];
+      row[1 + np] = y0[i];
+      for (std::size_t c = 0; c < slots.size(); ++c) row[2 + np + c] = pool.norms(slots[c])[i];
+      csv.Row(row.data());
+    }
+    csv.Close();
+    CsvWriter hc(dir + "/heldout_curve.csv", {"tasks", "mean_norm_y0", "mean_norm_y", "reduction", "diverged"});
+    for (const Checkpoint& cp : result.checkpoints) {
+      const double r[] = {static_cast<double>(cp.tasks), cp.mean_y0, cp.mean_y, cp.reduction,
+                          static_cast<double>(cp.diverged)};
+      hc.Row(r);
+    }
+    hc.Close();
+  }
+
+  // The papers' test motion, learned and zero feedforward (Figs. 6–8).
+  const auto* arm = dynamic_cast<const ArmPlant*>(plant.get());
+  if (arm != nullptr) {
+    std::unique_ptr<Plant> clean = plant->Clone();
+    clean->SetMeasurementNoise(0.0, 0);
+    const Eigen::VectorXd p = arm->TestMotion();
+    Trajectory learned, zero;
+    learner->Predict(p, u);
+    clean->Run(p, u, &learned);
+    clean->Run(p, Eigen::VectorXd::Zero(plant->nu()), &zero);
+    WriteTrajectoryCsv(learned, dir + "/test_motion_learned.csv");
+    WriteTrajectoryCsv(zero, dir + "/test_motion_zero.csv");
+  }
+
+  // State and summary.
+  const Json state{{"format", "taskff-learner-state"}, {"version", 1},
+                   {"scene", scene.json},           {"scene_file", scene.file},
+                   {"seed", scene.seed},            {"tasks", scene.task_count},
+                   {"learner", learner->SaveState()}};
+  WriteTextAtomically(dir + "/learner_state.json", state.dump() + "\n");
+
+  const double total_s = Seconds(start, Clock::now());
+  const double task_cost = physics_s / scene.task_count;
+  const double heldout_tasks = static_cast<double>(pool.tasks().size()) * (1 + slots.size());
+  const double budget = task_cost * (scene.task_count + heldout_tasks / threads);
+  Json checkpoints = Json::array();
+  Json reduction_at = Json::object();
+  for (const Checkpoint& cp : result.checkpoints) {
+    checkpoints.push_back({{"tasks", cp.tasks}, {"mean_norm_y0", JsonNumber(cp.mean_y0)},
+                           {"mean_norm_y", JsonNumber(cp.mean_y)}, {"reduction", JsonNumber(cp.reduction)},
+                           {"diverged", cp.diverged}});
+    reduction_at[std::to_string(cp.tasks)] = JsonNumber(cp.reduction);
+  }
+  const std::vector<double>& on = result.online_norm_y;
+  const int tail = std::min<int>(50, static_cast<int>(on.size()));
+  Json summary{
+      {"program", "taskff"},
+      {"version", TASKFF_VERSION},
+      {"mujoco", MujocoVersion()},
+      {"scene_file", scene.file},
+      {"name", scene.name},
+      {"seed", scene.seed},
+      {"learner", scene.learner.name},
+      {"reduction", JsonNumber(result.checkpoints.back().reduction)},
+      {"reduction_at", reduction_at},
+      {"heldout", {{"count", scene.heldout_count}, {"seed", scene.heldout_seed}, {"checkpoints", checkpoints}}},
+      {"online",
+       {{"tasks", scene.task_count},
+        {"mean_norm_y_first10", JsonNumber(Mean(std::vector<double>(on.begin(), on.begin() + std::min<int>(10, on.size()))))},
+        {"mean_norm_y_last50", JsonNumber(Mean(std::vector<double>(on.end() - tail, on.end())))},
+        {"outcomes", outcomes}}},
+      {"times",
+       {{"total_s", total_s},
+        {"offline_s", offline_s},
+        {"physics_s", physics_s},
+        {"learner_s", learner_s},
+        {"heldout_tail_s", heldout_tail_s},
+        {"task_cost_ms", task_cost * 1e3},
+        {"threads", threads},
+        {"physics_budget_s", budget},
+        {"ratio_to_physics", (total_s - offline_s) / budget}}},
+      {"scene", scene.json}};
+  WriteTextAtomically(dir + "/summary.json", summary.dump(2) + "\n");
+  result.summary = summary;
+  if (options.plots && scene.plots) DrawRunPlots(dir, scene, result, np, arm != nullptr);
+  return result;
+}
+
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir) {
+  if (scene.compare_learners.empty()) {
+    throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
+  }
+  EnsureWritableDir(out_dir);
+  const std::vector<std::uint64_t> seeds = scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5}
+                                                                      : scene.compare_seeds;
+  // Offline work once, on every core, before the jobs share the cache.
+  for (const LearnerSpec& spec : scene.compare_learners) {
+    if (spec.name == "fixed_interpolation" || spec.name == "sensitivity") {
+      Scene s = scene;
+      s.learner = spec;
+      RunOptions o;
+      o.cache_dir = cache_dir;
+      o.threads = Threads(jobs);
+      std::unique_ptr<Plant> plant = MakePlant(s.plant, 0);
+      MakeSceneLearner(s, spec, MakeLearnerContext(s, *plant, o));
+    }
+  }
+  struct Job {
+    const LearnerSpec* spec;
+    std::uint64_t seed;
+    RunResult result;
+    double seconds = 0;
+    std::string error;
+  };
+  std::vector<Job> all;
+  for (const LearnerSpec& spec : scene.compare_learners) {
+    for (std::uint64_t seed : seeds) all.push_back(Job{&spec, seed, {}, 0, ""});
+  }
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex print;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < all.size(); i = next++) {
+      Job& job = all[i];
+      Scene s = scene;
+      s.learner = *job.spec;
+      s.seed = job.seed;
+      RunOptions o;
+      o.out_dir = out_dir + "/runs/" + job.spec->label + "/seed_" + std::to_string(job.seed);
+      o.cache_dir = cache_dir;
+      o.threads = 1;
+      o.progress = false;
+      o.plots = false;
+      const Clock::time_point t0 = Clock::now();
+      try {
+        job.result = RunScene(s, o);
+      } catch (const std::exception& e) {
+        job.error = e.what();
+      }
+      job.seconds = Seconds(t0, Clock::now());
+      std::lock_guard<std::mutex> lock(print);
+      std::fprintf(stderr, "taskff compare %s: %d/%zu runs done (%s, seed %llu%s)\n", scene.name.c_str(), ++done,
+                   all.size(), job.spec->label.c_str(), static_cast<unsigned long long>(job.seed),
+                   job.error.empty() ? "" : (": " + job.error).c_str());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, jobs); ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  for (const Job& job : all) {
+    if (!job.error.empty()) throw std::runtime_error("compare run " + job.spec->label + " failed: " + job.error);
+  }
+
+  // Table: median and range of R, tasks to reach R = 10 and 20, time.
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  auto first_reaching = [](const RunResult& r, double target) {
+    for (const Checkpoint& cp : r.checkpoints) {
+      if (cp.reduction >= target) return static_cast<double>(cp.tasks);
+    }
+    return static_cast<double>(INFINITY);
+  };
+  Json table = Json::array();
+  std::ofstream md(out_dir + "/comparison.md");
+  md << "| learner | R median | R min | R max | tasks to R=10 (median) | tasks to R=20 (median) | time per run (s) |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  CsvWriter csv(out_dir + "/comparison.csv",
+                {"learner_index", "seeds", "r_median", "r_min", "r_max", "tasks_to_r10", "tasks_to_r20", "seconds"});
+  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
+    std::vector<double> r, t10, t20, secs;
+    for (const Job& job : all) {
+      if (job.spec != &scene.compare_learners[l]) continue;
+      r.push_back(job.result.checkpoints.back().reduction);
+      t10.push_back(first_reaching(job.result, 10));
+      t20.push_back(first_reaching(job.result, 20));
+      secs.push_back(job.seconds);
+    }
+    const double row[] = {static_cast<double>(l), static_cast<double>(r.size()), median(r),
+                          *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()),
+                          median(t10), median(t20), median(secs)};
+    csv.Row(row);
+    auto cell = [](double x) {
+      if (std::isinf(x)) return std::string("not reached");
+      char b[32];
+      std::snprintf(b, sizeof b, "%.4g", x);
+      return std::string(b);
+    };
+    md << "| " << scene.compare_learners[l].label << " | " << cell(row[2]) << " | " << cell(row[3]) << " | "
+       << cell(row[4]) << " | " << cell(row[5]) << " | " << cell(row[6]) << " | " << cell(row[7]) << " |\n";
+    table.push_back({{"label", scene.compare_learners[l].label}, {"name", scene.compare_learners[l].name},
+                     {"reduction_median", JsonNumber(row[2])}, {"reduction_min", JsonNumber(row[3])},
+                     {"reduction_max", JsonNumber(row[4])}, {"tasks_to_r10", JsonNumber(row[5])},
+                     {"tasks_to_r20", JsonNumber(row[6])}, {"seconds", row[7]}});
+  }
+  csv.Close();
+  md.close();
+
+  // Learning curves: median and range over seeds of ‖Y(k)‖, smoothed over 10 tasks.
+  {
+    std::vector<std::string> header = {"k"};
+    for (const LearnerSpec& spec : scene.compare_learners) {
+      for (const char* s : {"_median", "_min", "_max"}) header.push_back(spec.label + s);
+    }
+    CsvWriter curves(out_dir + "/comparison_curves.csv", header);
+    std::vector<double> row(header.size());
+    for (int k = 0; k < scene.task_count; ++k) {
+      row[0] = k + 1;
+      for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
+        std::vector<double> v;
+        for (const Job& job : all) {
+          if (job.spec != &scene.compare_learners[l]) continue;
+          const int lo = std::max(0, k - 9);
+          double sum = 0;
+          for (int j = lo; j <= k; ++j) sum += job.result.online_norm_y[j];
+          v.push_back(sum / (k - lo + 1));
+        }
+        row[1 + 3 * l] = median(v);
+        row[2 + 3 * l] = *std::min_element(v.begin(), v.end());
+        row[3 + 3 * l] = *std::max_element(v.begin(), v.end());
+      }
+      curves.Row(row.data());
+    }
+    curves.Close();
+    std::ostringstream gp;
+    gp << "set title \"" << scene.name << ": online ‖Y‖ (10-task mean), median and range over "
+       << seeds.size() << " seeds\"\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\n"
+       << "set style fill transparent solid 0.2 noborder\nplot ";
+    for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
+      const int c = 2 + 3 * static_cast<int>(l);
+      gp << (l ? ", " : "") << "'comparison_curves.csv' every ::1 using 1:" << c + 1 << ":" << c + 2
+         << " with filledcurves lc " << l + 1 << " notitle, '' every ::1 using 1:" << c << " with lines lw 2 lc "
+         << l + 1 << " title '" << scene.compare_learners[l].label << "'";
+    }
+    Plot(out_dir, "comparison_curves", gp.str());
+  }
+  return table;
+}
+
+}  // namespace taskff

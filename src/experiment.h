@@ -1,0 +1,69 @@
+// Experiments: the learning loop, the held-out evaluation, the result files.
+//
+// RunScene owns the task sequence, the metrics and the files; the plant and the
+// learner know nothing of them. Per task k: U = Propose(p_k), Y = plant(p_k, U),
+// Observe(p_k, U, Y); a row of curve.csv (flushed). The held-out set (SPEC §6) is
+// evaluated with frozen snapshots of the learner at the scene's `heldout.at` task
+// counts and at the end, on background threads while learning goes on:
+//   R = mean ‖Y(U = 0)‖ / mean ‖Y(U = Predict(p))‖ over the held-out tasks.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "learners/learner.h"
+#include "src/json_util.h"
+#include "src/scene.h"
+
+namespace taskff {
+
+struct RunOptions {
+  std::string out_dir;    // created if missing; must be writable
+  std::string cache_dir;  // offline node optima ("" = no cache)
+  int threads = 0;        // held-out and offline workers; 0 = all cores
+  bool progress = true;   // a progress line on stderr
+  bool plots = true;      // and the scene's output.plots
+};
+
+struct Checkpoint {
+  int tasks = 0;            // learned tasks at the snapshot
+  double mean_y0 = 0;       // mean ‖Y(U=0)‖ over the held-out set
+  double mean_y = 0;        // mean ‖Y(U=Predict)‖
+  double reduction = 0;     // R = mean_y0 / mean_y
+  int diverged = 0;         // held-out tasks that diverged (counted as ‖Y‖ = ∞)
+};
+
+struct RunResult {
+  std::vector<Checkpoint> checkpoints;  // in task order; the last is the final one
+  std::vector<double> online_norm_y;    // ‖Y(k)‖ of the learning sequence
+  Json summary;                         // what summary.json holds
+};
+
+/// The learner context of a scene: sizes, box, the offline model (for learners that
+/// use one), cache and threads.
+LearnerContext MakeLearnerContext(const Scene& scene, const Plant& plant, const RunOptions& options);
+
+/// The scene's learner with its seed option derived from the scene seed when the
+/// learner takes one and the scene does not set it.
+std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec& spec,
+                                          const LearnerContext& context);
+
+/// Runs the experiment and writes into options.out_dir: curve.csv, heldout.csv,
+/// summary.json, learner_state.json and the plots. Throws std::runtime_error if the
+/// folder cannot be written (before any work is done).
+RunResult RunScene(const Scene& scene, const RunOptions& options);
+
+/// `taskff compare`: every learner of scene.compare × every seed, `jobs` at a time,
+/// on the same task sequences; writes runs/<label>/seed_<s>/…, comparison.csv,
+/// comparison.md and the learning-curve plot. Returns the table as JSON.
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
+                   const std::string& cache_dir);
+
+/// A finite number as a JSON number; NaN and ±∞ as the strings "nan", "inf", "-inf".
+Json JsonNumber(double x);
+
+/// Creates the folder (and parents) and checks that a file can be written in it.
+/// Throws std::runtime_error naming the folder.
+void EnsureWritableDir(const std::string& dir);
+
+}  // namespace taskff

@@ -1,0 +1,18 @@
+// Plots with gnuplot (pngcairo): each plot is a script written next to its data and
+// run in that folder, so a researcher can edit and rerun it.
+#pragma once
+
+#include <string>
+
+namespace taskff {
+
+/// True if `gnuplot` runs.
+bool GnuplotAvailable();
+
+/// Writes dir/name.gp (the terminal and output lines are prepended) and runs gnuplot
+/// on it in dir, producing dir/name.png. Returns false (with a warning on stderr) if
+/// gnuplot is missing or fails; plots never fail a run.
+bool Plot(const std::string& dir, const std::string& name, const std::string& script,
+          int width = 900, int height = 560);
+
+}  // namespace taskff

@@ -1,0 +1,93 @@
+// Scenes: one experiment described in a JSON file (comments allowed: // and /* */).
+//
+// {
+//   "name": "fig5", "description": "...", "seed": 1,
+//   "plant":   {"type": "arm" | "analytic", "noise": 0, "allow_extrapolation": false,
+//               arm options: "stiffness", "rotor_inertia", "drive_damping", "kp", "kd"
+//               (a number or [joint1, joint2]), "payload", "payload_is_task_parameter",
+//               "payload_max", "spline_degree", "max_timestep", "integrator", "model_path"},
+//   "model":   {like "plant"}            the offline model of model-based learners
+//                                        (default: the plant itself, the true model)
+//   "tasks":   {"generator": "chained" | "uniform" | "list", "count": 500, "list": [[p…], …]},
+//   "learner": {"name": "adaptive_affine", "options": {…}},
+//   "heldout": {"count": 200, "seed": 777, "at": [100, 200, 500]},
+//   "output":  {"plots": true},
+//   "compare": {"learners": [{"label": …, "name": …, "options": {…}}], "seeds": [1, 2, 3]}
+// }
+// Every object may hold a "comment" string. Every field is checked on load: an
+// unknown or malformed field is an error naming the file, the field and the value.
+//
+// Seeds: the scene's seed gives each random stream its own seed (DeriveSeed): tasks,
+// measurement noise, the learner's self-excitation. The held-out set has its own
+// seed, independent of the scene's, so that every run and learner is measured on the
+// same tasks.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/arm_plant.h"
+#include "src/json_util.h"
+#include "src/plant.h"
+#include "src/tasks.h"
+
+namespace taskff {
+
+struct PlantSpec {
+  std::string type = "arm";  // arm | analytic
+  ArmOptions arm;
+  double noise = 0.0;        // stddev of the measurement noise on Y
+  bool allow_extrapolation = false;
+  Json json;                 // the spec as written, with defaults filled (its identity)
+};
+
+struct LearnerSpec {
+  std::string label;  // for comparisons; default: the name
+  std::string name;
+  Json options = Json::object();
+};
+
+struct Scene {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;
+  PlantSpec plant;
+  std::optional<PlantSpec> model;
+  TaskGenerator generator = TaskGenerator::kChained;
+  int task_count = 500;
+  std::vector<Eigen::VectorXd> task_list;
+  LearnerSpec learner;
+  int heldout_count = 200;
+  std::uint64_t heldout_seed = 777;
+  std::vector<int> heldout_at;  // task counts at which the held-out set is evaluated
+  bool plots = true;
+  std::vector<LearnerSpec> compare_learners;
+  std::vector<std::uint64_t> compare_seeds;
+  Json json;  // the scene as loaded (after --set), echoed in summaries
+
+  const PlantSpec& model_spec() const { return model ? *model : plant; }
+};
+
+/// Applies "a.b.c=value" (value as JSON, else as a string) to a scene's JSON.
+/// Throws std::invalid_argument naming the assignment if malformed.
+void ApplySetting(Json* scene, const std::string& assignment);
+
+/// Reads and checks a scene. Throws std::invalid_argument with the file, field and
+/// value for a bad scene; std::runtime_error if the file cannot be read.
+Scene LoadScene(const std::string& path, const std::vector<std::string>& settings = {});
+Scene ParseScene(const Json& json, const std::string& file);
+
+/// A plant from a spec; noise_seed seeds its measurement noise.
+std::unique_ptr<Plant> MakePlant(const PlantSpec& spec, std::uint64_t noise_seed);
+
+/// The tasks of the learning sequence and the held-out set.
+std::vector<Eigen::VectorXd> SceneTasks(const Scene& scene, const TaskBox& box);
+std::vector<Eigen::VectorXd> HeldoutTasks(const Scene& scene, const TaskBox& box);
+
+}  // namespace taskff
