@@ -202,13 +202,15 @@ void EnsureWritableDir(const std::string& dir) {
   std::remove(probe.c_str());
 }
 
-LearnerContext MakeLearnerContext(const Scene& scene, const Plant& plant, const RunOptions& options) {
+LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, const Plant& plant,
+                                  const RunOptions& options) {
   LearnerContext c = LearnerContext::ForPlant(plant);
-  const std::string& name = scene.learner.name;
-  if (name == "fixed_interpolation" || name == "sensitivity" || name == "single_task") {
-    c.model = MakePlant(scene.model_spec(), 0);
-    const_cast<Plant&>(*c.model).SetMeasurementNoise(0.0, 0);  // offline: exact evaluations
-    c.model_id = scene.model_spec().json.dump();
+  if (spec.name == "fixed_interpolation" || spec.name == "sensitivity" || spec.name == "single_task") {
+    const PlantSpec& model = spec.true_model ? scene.plant : scene.model_spec();
+    std::unique_ptr<Plant> m = MakePlant(model, 0);
+    m->SetMeasurementNoise(0.0, 0);  // offline: exact evaluations
+    c.model = std::move(m);
+    c.model_id = model.json.dump();
   }
   c.cache_dir = options.cache_dir;
   c.threads = Threads(options.threads);
@@ -231,10 +233,7 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
   const int threads = Threads(options.threads);
 
   std::unique_ptr<Plant> plant = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
-  LearnerContext context = MakeLearnerContext(scene, *plant, options);
-  if (context.model == nullptr && (scene.learner.name == "fixed_interpolation" || scene.learner.name == "sensitivity")) {
-    throw std::invalid_argument("scene '" + scene.file + "': learner needs a model");
-  }
+  LearnerContext context = MakeLearnerContext(scene, scene.learner, *plant, options);
   const Clock::time_point offline_start = Clock::now();
   std::unique_ptr<Learner> learner = MakeSceneLearner(scene, scene.learner, context);
   const double offline_s = Seconds(offline_start, Clock::now());
@@ -262,6 +261,10 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
   const bool tty = isatty(fileno(stderr)) != 0;
   const int every = std::max(1, scene.task_count / (tty ? 200 : 10));
   std::size_t next_at = 0;
+  while (next_at < at.size() && at[next_at] == 0) {  // the learner before any task
+    slots.push_back(pool.Submit(std::shared_ptr<const Learner>(learner->Clone())));
+    ++next_at;
+  }
   for (int k = 1; k <= scene.task_count; ++k) {
     const Eigen::VectorXd& p = tasks[k - 1];
     const Clock::time_point t0 = Clock::now();
@@ -420,7 +423,7 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
       o.cache_dir = cache_dir;
       o.threads = Threads(jobs);
       std::unique_ptr<Plant> plant = MakePlant(s.plant, 0);
-      MakeSceneLearner(s, spec, MakeLearnerContext(s, *plant, o));
+      MakeSceneLearner(s, spec, MakeLearnerContext(s, spec, *plant, o));
     }
   }
   struct Job {

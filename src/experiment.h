@@ -41,7 +41,8 @@ struct RunResult {
 
 /// The learner context of a scene: sizes, box, the offline model (for learners that
 /// use one), cache and threads.
-LearnerContext MakeLearnerContext(const Scene& scene, const Plant& plant, const RunOptions& options);
+LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, const Plant& plant,
+                                  const RunOptions& options);
 
 /// The scene's learner with its seed option derived from the scene seed when the
 /// learner takes one and the scene does not set it.

@@ -121,11 +121,13 @@ std::string OptionReader::String(const std::string& key, const std::string& fall
 }
 
 std::vector<int> OptionReader::IntVector(const std::string& key, const std::vector<int>& fallback,
-                                         int min_value) {
+                                         int min_value, bool allow_empty) {
   const Json* v = Find(key);
   std::vector<int> x = fallback;
   if (v != nullptr) {
-    if (!v->is_array() || v->empty()) Fail(key, *v, "must be a non-empty array of integers");
+    if (!v->is_array() || (v->empty() && !allow_empty)) {
+      Fail(key, *v, allow_empty ? "must be an array of integers" : "must be a non-empty array of integers");
+    }
     x.clear();
     for (const Json& e : *v) {
       if (!e.is_number_integer() || e.get<int>() < min_value) {

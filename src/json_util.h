@@ -36,7 +36,8 @@ class OptionReader {
   int Integer(const std::string& key, int fallback, int min_value);
   bool Bool(const std::string& key, bool fallback);
   std::string String(const std::string& key, const std::string& fallback);
-  std::vector<int> IntVector(const std::string& key, const std::vector<int>& fallback, int min_value);
+  std::vector<int> IntVector(const std::string& key, const std::vector<int>& fallback, int min_value,
+                             bool allow_empty = false);
   std::vector<double> NumberVector(const std::string& key, const std::vector<double>& fallback);
   const Json* Object(const std::string& key);
   /// Any value (or null if absent), for the caller to check; marks the key as read.

@@ -3,6 +3,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <unistd.h>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -155,7 +157,11 @@ bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny,
   return true;
 }
 
+// Writes the cache atomically; a cache that cannot be written costs a warning, never
+// the computed results.
 void WriteCache(const std::string& file, const Json& key, const NodeOptima& n) {
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(file).parent_path(), ec);
   Json j{{"key", key},
          {"u", MatrixToJson(n.u, "u")},
          {"cost", MatrixToJson(n.cost, "cost")},
@@ -166,10 +172,17 @@ void WriteCache(const std::string& file, const Json& key, const NodeOptima& n) {
   {
     std::ofstream out(tmp);
     out << j.dump();
-    if (!out) throw std::runtime_error("cannot write node optima cache '" + file + "'");
+    out.flush();
+    if (!out) {
+      std::fprintf(stderr, "warning: cannot write node optima cache '%s'; results are kept in memory\n",
+                   file.c_str());
+      std::remove(tmp.c_str());
+      return;
+    }
   }
   if (std::rename(tmp.c_str(), file.c_str()) != 0) {
-    throw std::runtime_error("cannot write node optima cache '" + file + "'");
+    std::fprintf(stderr, "warning: cannot write node optima cache '%s'\n", file.c_str());
+    std::remove(tmp.c_str());
   }
 }
 
@@ -190,6 +203,7 @@ NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
   out.jacobian.assign(na, Eigen::MatrixXd());
   std::atomic<int> next{0};
   std::atomic<int> done{0};
+  const bool tty = isatty(fileno(stderr)) != 0;
   std::mutex mutex;
   std::string failure;
   auto worker = [&] {
@@ -213,13 +227,16 @@ NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
         std::lock_guard<std::mutex> lock(mutex);
         failure = "node " + std::to_string(j + 1) + ": " + e.what();
       }
-      std::fprintf(stderr, "\roffline LM at the RBF nodes: %d/%d", ++done, na);
+      const int finished = ++done;
+      if (tty) std::fprintf(stderr, "\roffline LM at the RBF nodes: %d/%d", finished, na);
+      else if (finished % std::max(1, na / 5) == 0 || finished == na)
+        std::fprintf(stderr, "offline LM at the RBF nodes: %d/%d\n", finished, na);
     }
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
-  std::fprintf(stderr, "\n");
+  if (tty) std::fprintf(stderr, "\n");
   if (!failure.empty()) throw std::runtime_error("offline LM failed at " + failure);
   if (!cache_file.empty()) WriteCache(cache_file, key, out);
   return out;

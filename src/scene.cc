@@ -75,6 +75,9 @@ LearnerSpec ParseLearner(const Json& j, const std::string& context, const std::s
   spec.label = r.String("label", spec.name);
   const Json* options = r.Object("options");
   spec.options = options != nullptr ? *options : Json::object();
+  const std::string model = r.String("model", "scene");
+  if (model != "scene" && model != "plant") r.Fail("model", model, "must be scene or plant");
+  spec.true_model = model == "plant";
   r.Finish();
   return spec;
 }
@@ -187,7 +190,7 @@ Scene ParseScene(const Json& json, const std::string& file) {
     h.String("comment", "");
     s.heldout_count = h.Integer("count", 200, 1);
     s.heldout_seed = ReadSeed(&h, "seed", 777);
-    s.heldout_at = h.IntVector("at", {}, 1);
+    s.heldout_at = h.IntVector("at", {}, 0, /*allow_empty=*/true);
     for (int at : s.heldout_at) {
       if (at > s.task_count) h.Fail("at", s.heldout_at, "every entry must be ≤ tasks.count = " + std::to_string(s.task_count));
     }

@@ -9,7 +9,8 @@
 //   "model":   {like "plant"}            the offline model of model-based learners
 //                                        (default: the plant itself, the true model)
 //   "tasks":   {"generator": "chained" | "uniform" | "list", "count": 500, "list": [[p…], …]},
-//   "learner": {"name": "adaptive_affine", "options": {…}},
+//   "learner": {"name": "adaptive_affine", "options": {…},
+//               "model": "scene" | "plant"}   offline model: the scene's model, or the plant
 //   "heldout": {"count": 200, "seed": 777, "at": [100, 200, 500]},
 //   "output":  {"plots": true},
 //   "compare": {"learners": [{"label": …, "name": …, "options": {…}}], "seeds": [1, 2, 3]}
@@ -50,6 +51,7 @@ struct LearnerSpec {
   std::string label;  // for comparisons; default: the name
   std::string name;
   Json options = Json::object();
+  bool true_model = false;  // "model": "plant" — the offline model is the plant itself
 };
 
 struct Scene {
@@ -65,7 +67,7 @@ struct Scene {
   LearnerSpec learner;
   int heldout_count = 200;
   std::uint64_t heldout_seed = 777;
-  std::vector<int> heldout_at;  // task counts at which the held-out set is evaluated
+  std::vector<int> heldout_at;  // task counts (0 = before learning) of held-out evaluations
   bool plots = true;
   std::vector<LearnerSpec> compare_learners;
   std::vector<std::uint64_t> compare_seeds;

@@ -1,1 +1,173 @@
+// End-to-end runs of each kind of scene on few tasks: the files, their columns, and
+// that the same scene and seed give identical results.
+#include "src/experiment.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
+
+namespace taskff {
+namespace {
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::vector<std::string> Lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream s(text);
+  for (std::string line; std::getline(s, line);) lines.push_back(line);
+  return lines;
+}
+
+// curve.csv without its last column (the wall-clock update time).
+std::string CurveWithoutTimes(const std::string& dir) {
+  std::string out;
+  for (const std::string& line : Lines(Read(dir + "/curve.csv"))) out += line.substr(0, line.rfind(',')) + "\n";
+  return out;
+}
+
+Scene Shipped(const std::string& name, const std::vector<std::string>& settings) {
+  return LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/" + name + ".json", settings);
+}
+
+RunOptions Options(const std::string& name) {
+  RunOptions o;
+  o.out_dir = ::testing::TempDir() + "taskff_run_" + name;
+  std::filesystem::remove_all(o.out_dir);
+  o.cache_dir = ::testing::TempDir() + "taskff_cache";
+  o.threads = 2;
+  o.progress = false;
+  return o;
+}
+
+const std::vector<std::string> kSmallOffline = {
+    "learner.options.nodes=[2,2,2]", "learner.options.width=2.0", "learner.options.max_iterations=2"};
+
+TEST(Experiment, AdaptiveArmRunWritesEveryFileWithItsColumns) {
+  const Scene scene = Shipped("fig5", {"tasks.count=12", "heldout.count=6", "heldout.at=[4,8]"});
+  const RunOptions o = Options("fig5");
+  const RunResult r = RunScene(scene, o);
+  for (const char* f : {"curve.csv", "heldout.csv", "heldout_curve.csv", "summary.json", "learner_state.json",
+                        "test_motion_learned.csv", "test_motion_zero.csv", "fig5_learning_curve.png",
+                        "fig6_feedforward.png", "fig7_deformation_learned.png", "fig8_deformation_zero.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/" + f)) << f;
+  }
+  const auto curve = Lines(Read(o.out_dir + "/curve.csv"));
+  ASSERT_EQ(curve.size(), 13u);
+  EXPECT_EQ(curve[0], "k,p1,p2,p3,norm_y,norm_u,outcome,update_us");
+  const auto heldout = Lines(Read(o.out_dir + "/heldout.csv"));
+  ASSERT_EQ(heldout.size(), 7u);
+  EXPECT_EQ(heldout[0], "i,p1,p2,p3,norm_y0,norm_y_k4,norm_y_k8,norm_y_k12");
+  const Json summary = Json::parse(Read(o.out_dir + "/summary.json"));
+  ASSERT_EQ(r.checkpoints.size(), 3u);
+  EXPECT_EQ(summary["reduction"], r.checkpoints.back().reduction);
+  EXPECT_EQ(summary["scene"], scene.json);
+  EXPECT_TRUE(summary.contains("version"));
+  EXPECT_GT(summary["times"]["physics_s"].get<double>(), 0.0);
+  // The held-out baseline is the mean of the U = 0 column.
+  double sum = 0;
+  for (std::size_t i = 1; i < heldout.size(); ++i) {
+    std::stringstream row(heldout[i]);
+    std::string cell;
+    for (int c = 0; c < 5; ++c) std::getline(row, cell, ',');
+    sum += std::stod(cell);
+  }
+  EXPECT_NEAR(r.checkpoints[0].mean_y0, sum / 6, 1e-12);
+}
+
+TEST(Experiment, SameSceneAndSeedGiveIdenticalFiles) {
+  const Scene scene = Shipped("fig5", {"tasks.count=8", "heldout.count=4", "heldout.at=[3]",
+                                       "plant.noise=1e-4"});
+  RunOptions a = Options("same_a"), b = Options("same_b");
+  a.plots = b.plots = false;
+  b.threads = 1;  // the number of held-out workers must not matter
+  RunScene(scene, a);
+  RunScene(scene, b);
+  EXPECT_EQ(CurveWithoutTimes(a.out_dir), CurveWithoutTimes(b.out_dir));
+  EXPECT_EQ(Read(a.out_dir + "/heldout.csv"), Read(b.out_dir + "/heldout.csv"));
+  EXPECT_EQ(Read(a.out_dir + "/learner_state.json"), Read(b.out_dir + "/learner_state.json"));
+  // A different seed gives different tasks.
+  RunOptions c = Options("same_c");
+  c.plots = false;
+  Scene other = scene;
+  other.seed = 2;
+  RunScene(other, c);
+  EXPECT_NE(CurveWithoutTimes(a.out_dir), CurveWithoutTimes(c.out_dir));
+}
+
+TEST(Experiment, IllustrativeSceneLearns) {
+  const Scene scene = Shipped("illustrative", {});
+  RunOptions o = Options("illustrative");
+  o.plots = false;
+  const RunResult r = RunScene(scene, o);
+  // 200 tasks: the mean |Y| over the held-out set drops by more than 5 (7.4 measured;
+  // the papers' 40 is on the maximum and is not reached, see the README).
+  EXPECT_GT(r.checkpoints.back().reduction, 5.0);
+  EXPECT_FALSE(std::filesystem::exists(o.out_dir + "/test_motion_learned.csv"));  // arm only
+}
+
+TEST(Experiment, ModelBasedScenesRunOnAFewNodes) {
+  for (const char* name : {"fixed_interpolation", "sensitivity_wrong_model"}) {
+    std::vector<std::string> settings = kSmallOffline;
+    if (std::string(name) == "sensitivity_wrong_model") {
+      settings = {"learner.options.nodes=[2,2,2]", "learner.options.width=2.0",
+                  "learner.options.offline.max_iterations=2"};
+    }
+    settings.push_back("tasks.count=5");
+    settings.push_back("heldout.count=4");
+    const Scene scene = Shipped(name, settings);
+    RunOptions o = Options(name);
+    o.plots = false;
+    const RunResult r = RunScene(scene, o);
+    EXPECT_GT(r.checkpoints.back().reduction, 1.0) << name;
+  }
+}
+
+TEST(Experiment, SingleTaskScene) {
+  const Scene scene = Shipped("single_task", {"tasks.count=4", "heldout.count=3", "heldout.at=[]"});
+  RunOptions o = Options("single_task");
+  o.plots = false;
+  const RunResult r = RunScene(scene, o);
+  ASSERT_EQ(r.online_norm_y.size(), 4u);
+  EXPECT_LT(r.online_norm_y.back(), 0.1 * r.online_norm_y.front());
+}
+
+TEST(Experiment, CompareWritesTheTable) {
+  const Scene scene = Shipped("compare", {"tasks.count=6", "heldout.count=3", "heldout.at=[3]",
+                                          "compare.seeds=[1,2]",
+                                          R"(compare.learners=[{"name":"zero"},{"label":"adaptive","name":"adaptive_affine","options":{"c":10}}])"});
+  const std::string out = ::testing::TempDir() + "taskff_compare";
+  std::filesystem::remove_all(out);
+  const Json table = RunComparison(scene, out, 2, "");
+  ASSERT_EQ(table.size(), 2u);
+  EXPECT_EQ(table[0]["label"], "zero");
+  EXPECT_EQ(table[0]["reduction_median"], 1.0);  // zero against zero
+  const auto md = Lines(Read(out + "/comparison.md"));
+  ASSERT_EQ(md.size(), 4u);
+  EXPECT_EQ(md[2].rfind("| zero | 1 | 1 | 1 |", 0), 0u) << md[2];
+  EXPECT_TRUE(std::filesystem::exists(out + "/runs/adaptive/seed_2/curve.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/comparison_curves.png"));
+}
+
+TEST(Experiment, UnwritableOutputFolderFailsBeforeAnyWork) {
+  const Scene scene = Shipped("fig5", {"tasks.count=3", "heldout.at=[1]"});
+  RunOptions o = Options("unwritable");
+  o.out_dir = "/proc/taskff_cannot_write_here";
+  try {
+    RunScene(scene, o);
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("output folder '/proc/taskff_cannot_write_here' cannot be written"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace taskff

@@ -1,1 +1,114 @@
+#include "src/scene.h"
+
+#include <fstream>
+
 #include <gtest/gtest.h>
+
+namespace taskff {
+namespace {
+
+std::string Write(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string ErrorOf(const std::string& text) {
+  const std::string path = Write("bad_scene.json", text);
+  try {
+    LoadScene(path);
+  } catch (const std::exception& e) {
+    std::string msg = e.what();
+    const std::string prefix = "scene '" + path + "': ";
+    if (msg.rfind(prefix, 0) == 0) return msg.substr(prefix.size());
+    return "(no file in message) " + msg;
+  }
+  return "(no error)";
+}
+
+TEST(Scene, EveryShippedSceneLoads) {
+  for (const char* name : {"fig5", "illustrative", "fixed_interpolation", "sensitivity_wrong_model",
+                           "single_task", "compare"}) {
+    const Scene s = LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/" + name + ".json");
+    EXPECT_EQ(s.name, name);
+  }
+}
+
+TEST(Scene, DefaultsCommentsAndValues) {
+  const Scene s = LoadScene(Write("good.json", R"(// a comment
+  { "seed": 7, /* another */ "comment": "free text",
+    "plant": {"type": "arm", "stiffness": [150, 250], "payload": 0.2, "noise": 1e-4},
+    "model": {"stiffness": 180},
+    "tasks": {"generator": "uniform", "count": 40},
+    "learner": {"name": "adaptive_affine", "options": {"rho": 1e-6}},
+    "heldout": {"count": 30, "seed": 5, "at": [10, 20]} })"));
+  EXPECT_EQ(s.seed, 7u);
+  EXPECT_EQ(s.plant.arm.stiffness, Eigen::Vector2d(150, 250));
+  EXPECT_EQ(s.model_spec().arm.stiffness, Eigen::Vector2d(180, 180));
+  EXPECT_EQ(s.plant.noise, 1e-4);
+  EXPECT_EQ(s.generator, TaskGenerator::kUniform);
+  EXPECT_EQ(s.task_count, 40);
+  EXPECT_EQ(s.learner.name, "adaptive_affine");
+  EXPECT_EQ(s.heldout_at, (std::vector<int>{10, 20}));
+  EXPECT_EQ(s.name, "good");  // from the file name
+}
+
+TEST(Scene, SetOverridesAField) {
+  const std::string path = Write("set.json", R"({"learner": {"name": "zero"}})");
+  const Scene s = LoadScene(path, {"tasks.count=12", "learner.name=adaptive_affine",
+                                   "learner.options.rho=1e-7", "plant.stiffness=[100,120]"});
+  EXPECT_EQ(s.task_count, 12);
+  EXPECT_EQ(s.learner.name, "adaptive_affine");
+  EXPECT_EQ(s.learner.options["rho"], 1e-7);
+  EXPECT_EQ(s.plant.arm.stiffness, Eigen::Vector2d(100, 120));
+  EXPECT_THROW(LoadScene(path, {"tasks.count"}), std::invalid_argument);
+}
+
+struct BadCase {
+  const char* scene;
+  const char* error;
+};
+
+class SceneBad : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(SceneBad, NamesTheFieldAndTheValue) {
+  EXPECT_EQ(ErrorOf(GetParam().scene), GetParam().error);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Fields, SceneBad,
+    ::testing::Values(
+        BadCase{R"({"sede": 1})", "field 'sede' = 1: unknown field"},
+        BadCase{R"({"seed": -1})", "field 'seed' = -1.0: must be an integer ≥ 0"},
+        BadCase{R"({"seed": "one"})", "field 'seed' = \"one\": must be a number"},
+        BadCase{R"({"plant": {"type": "crane"}})", "field 'plant.type' = \"crane\": must be arm or analytic"},
+        BadCase{R"({"plant": {"stiffnes": 1}})", "field 'plant.stiffnes' = 1: unknown field"},
+        BadCase{R"({"plant": {"stiffness": [1, 2, 3]}})",
+                "field 'plant.stiffness' = [1,2,3]: must be a number or [joint1, joint2]"},
+        BadCase{R"({"plant": {"stiffness": -5}})", "field 'plant': stiffness must be positive, got [-5, -5]"},
+        BadCase{R"({"plant": {"noise": -1}})", "field 'plant.noise' = -1.0: must be ≥ 0"},
+        BadCase{R"({"plant": 3})", "field 'plant' = 3: must be an object"},
+        BadCase{R"({"tasks": {"count": 0}})", "field 'tasks.count' = 0: must be ≥ 1"},
+        BadCase{R"({"tasks": {"count": 2.5}})", "field 'tasks.count' = 2.5: must be an integer"},
+        BadCase{R"({"tasks": {"generator": "random"}})",
+                "field 'tasks.generator' = \"random\": must be chained, uniform or list"},
+        BadCase{R"({"tasks": {"generator": "list"}})", "field 'tasks.list' = null: is required by the list generator"},
+        BadCase{R"({"tasks": {"generator": "list", "list": [[1, 2, 3]]}})",
+                "field 'tasks.list[0]': task parameter p3 (shoulder increment) = 3 is outside the task "
+                "box [-1.5707963267948966, 1.5707963267948966]"},
+        BadCase{R"({"learner": {"options": {}}})", "field 'learner.name' = null: is required"},
+        BadCase{R"({"learner": {"name": "zero", "option": {}}})", "field 'learner.option' = {}: unknown field"},
+        BadCase{R"({"heldout": {"count": 0}})", "field 'heldout.count' = 0: must be ≥ 1"},
+        BadCase{R"({"heldout": {"at": [600]}})", "field 'heldout.at' = [600]: every entry must be ≤ tasks.count = 500"},
+        BadCase{R"({"output": {"plot": true}})", "field 'output.plot' = true: unknown field"},
+        BadCase{R"({"compare": {"seeds": [1.5]}})", "field 'compare.seeds' = [1.5]: every entry must be an integer ≥ 0"},
+        BadCase{R"({"compare": {"learners": [{"label": "x"}]}})",
+                "field 'compare.learners[0].name' = null: is required"}));
+
+TEST(Scene, MalformedJsonAndMissingFile) {
+  EXPECT_NE(ErrorOf("{\"seed\": 1,").find("is not valid JSON"), std::string::npos);
+  EXPECT_THROW(LoadScene("/nonexistent/scene.json"), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace taskff

@@ -227,7 +227,7 @@ int RunEval(const EvalArgs& a) {
   taskff::RunOptions options;
   options.cache_dir = DefaultCacheDir();
   std::unique_ptr<taskff::Learner> learner =
-      taskff::MakeSceneLearner(scene, scene.learner, taskff::MakeLearnerContext(scene, *plant, options));
+      taskff::MakeSceneLearner(scene, scene.learner, taskff::MakeLearnerContext(scene, scene.learner, *plant, options));
   learner->LoadState(state.at("learner"));
   std::vector<Eigen::VectorXd> tasks;
   if (!a.tasks.empty()) {
