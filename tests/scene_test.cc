@@ -68,6 +68,7 @@ struct BadCase {
   const char* scene;
   const char* error;
 };
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.scene; }
 
 class SceneBad : public ::testing::TestWithParam<BadCase> {};
 
@@ -103,7 +104,9 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"output": {"plot": true}})", "field 'output.plot' = true: unknown field"},
         BadCase{R"({"compare": {"seeds": [1.5]}})", "field 'compare.seeds' = [1.5]: every entry must be an integer ≥ 0"},
         BadCase{R"({"compare": {"learners": [{"label": "x"}]}})",
-                "field 'compare.learners[0].name' = null: is required"}));
+                "field 'compare.learners[0].name' = null: is required"}),
+    // Stable names (the default would print the struct's pointers).
+    [](const ::testing::TestParamInfo<BadCase>& info) { return "case" + std::to_string(info.index); });
 
 TEST(Scene, MalformedJsonAndMissingFile) {
   EXPECT_NE(ErrorOf("{\"seed\": 1,").find("is not valid JSON"), std::string::npos);
