@@ -106,7 +106,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"compare": {"learners": [{"label": "x"}]}})",
                 "field 'compare.learners[0].name' = null: is required"}),
     // Stable names (the default would print the struct's pointers).
-    [](const ::testing::TestParamInfo<BadCase>& info) { return "case" + std::to_string(info.index); });
+    [](const ::testing::TestParamInfo<BadCase>& param) { return "case" + std::to_string(param.index); });
 
 TEST(Scene, MalformedJsonAndMissingFile) {
   EXPECT_NE(ErrorOf("{\"seed\": 1,").find("is not valid JSON"), std::string::npos);
