@@ -1,6 +1,7 @@
 #include "src/arm_plant.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -378,6 +379,21 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
   if (next_sample != sample_steps_.size()) {
     throw std::logic_error("arm: not every output sample was taken");
   }
+}
+
+double ArmPlant::TimeBareStepping() const {
+  MjModelPtr model = CopyMujocoModel(*model_);
+  MjDataPtr data(mj_makeData(model.get()));
+  mj_resetData(model.get(), data.get());
+  const Eigen::VectorXd p = TestMotion();
+  data->qpos[qadr_[1]] = data->qpos[gadr_[1]] = p[0];
+  data->ctrl[actuator_[0]] = data->ctrl[actuator_[1]] = 5.0;
+  // taskff's control callback stays installed (it is global, and other threads may be
+  // simulating); with no servo active on this thread it returns at once.
+  const auto start = std::chrono::steady_clock::now();
+  for (int k = 0; k < steps_; ++k) mj_step(model.get(), data.get());
+  const auto end = std::chrono::steady_clock::now();
+  return std::chrono::duration<double>(end - start).count();
 }
 
 std::vector<double> ArmPlant::ModalPeriods(double elbow) const {

@@ -85,6 +85,12 @@ class ArmPlant final : public Plant {
   /// from the longest (the lowest mode).
   std::vector<double> ModalPeriods(double elbow) const;
 
+  /// The "bare stepping" baseline of the speed targets: seconds for a plain mj_step
+  /// loop of steps() steps on a copy of this model, with no servo active, from the
+  /// test motion's start and constant drive torques (so the trigonometry sees real
+  /// angles; libm has fast paths for exactly zero). The copy is made outside the timing.
+  double TimeBareStepping() const;
+
 
  private:
   struct Servo;  // the per-run servo context read by the control callback

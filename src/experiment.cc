@@ -361,9 +361,18 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
   WriteTextAtomically(dir + "/learner_state.json", state.dump() + "\n");
 
   const double total_s = Seconds(start, Clock::now());
+  // The speed target's unit: one task at the bare-stepping cost (the arm), else the
+  // measured cost of a task.
+  double bare_task = physics_s / scene.task_count;
+  if (arm != nullptr) {
+    std::vector<double> t;
+    for (int i = 0; i < 5; ++i) t.push_back(arm->TimeBareStepping());
+    std::sort(t.begin(), t.end());
+    bare_task = t[2];
+  }
   const double task_cost = physics_s / scene.task_count;
   const double heldout_tasks = static_cast<double>(pool.tasks().size()) * (1 + slots.size());
-  const double budget = task_cost * (scene.task_count + heldout_tasks / threads);
+  const double budget = bare_task * (scene.task_count + heldout_tasks / threads);
   Json checkpoints = Json::array();
   Json reduction_at = Json::object();
   for (const Checkpoint& cp : result.checkpoints) {
@@ -397,6 +406,8 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
         {"learner_s", learner_s},
         {"heldout_tail_s", heldout_tail_s},
         {"task_cost_ms", task_cost * 1e3},
+        {"bare_stepping_task_ms", bare_task * 1e3},
+        {"heldout_tasks", heldout_tasks},
         {"threads", threads},
         {"physics_budget_s", budget},
         {"ratio_to_physics", (total_s - offline_s) / budget}}},

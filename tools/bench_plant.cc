@@ -13,25 +13,10 @@ namespace {
 
 void BM_BareStep(benchmark::State& state) {
   taskff::ArmPlant plant;
-  taskff::MjModelPtr model = taskff::CopyMujocoModel(plant.model());
-  taskff::MjDataPtr data(mj_makeData(model.get()));
-  mjfGeneric saved = mjcb_control;
-  mjcb_control = nullptr;  // bare stepping: no control callback at all
-  // Start where the test motion starts and push the drives with a constant torque,
-  // so that the trigonometry sees the same kind of arguments as in a real task (libm
-  // has fast paths for angles of exactly zero).
-  const Eigen::VectorXd p = plant.TestMotion();
-  for (auto _ : state) {
-    mj_resetData(model.get(), data.get());
-    data->qpos[3] = data->qpos[2] = p[0];  // q2 and gamma2 (tree order: γ1, q1, γ2, q2)
-    data->ctrl[0] = data->ctrl[1] = 5.0;
-    for (int k = 0; k < plant.steps(); ++k) mj_step(model.get(), data.get());
-    benchmark::DoNotOptimize(data->qpos[0]);
-  }
-  mjcb_control = saved;
+  for (auto _ : state) state.SetIterationTime(plant.TimeBareStepping());
   state.counters["steps"] = plant.steps();
 }
-BENCHMARK(BM_BareStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_BareStep)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 void BM_PlantRun(benchmark::State& state) {
   taskff::ArmPlant plant;
