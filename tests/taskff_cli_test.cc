@@ -81,3 +81,38 @@ TEST(TaskffSimulate, BadInputExitCodes) {
 }
 
 }  // namespace
+
+TEST(TaskffRun, RunThenEvalTheSavedState) {
+  const std::string out = ::testing::TempDir() + "cli_run";
+  const Output o = RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
+                             " --no-plots --set tasks.count=5 --set heldout.count=3 --set 'heldout.at=[2]'");
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_NE(o.out.find("after    5 tasks: held-out mean |Y|"), std::string::npos) << o.out;
+  const Output e = RunTaskff("eval " + out + "/learner_state.json --tasks '1.0,2.0,0.5;1.5,1.5,-1'");
+  ASSERT_EQ(e.code, 0) << e.out;
+  EXPECT_NE(e.out.find("R = mean|Y(U=0)| / mean|Y| = "), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("over 2 tasks"), std::string::npos) << e.out;
+}
+
+TEST(TaskffRun, BadSceneAndBadStateExitWithTwo) {
+  Output o = RunTaskff("run /nonexistent/scene.json");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("scene '/nonexistent/scene.json' cannot be opened"), std::string::npos) << o.out;
+  o = RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --set tasks.count=-3");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("field 'tasks.count' = -3: must be ≥ 1"), std::string::npos) << o.out;
+  o = RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out /proc/cannot --set tasks.count=2 --set 'heldout.at=[]'");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("output folder '/proc/cannot' cannot be written"), std::string::npos) << o.out;
+  o = RunTaskff("eval " TASKFF_SOURCE_DIR "/scenes/fig5.json");  // a scene, with comments
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("is not valid JSON"), std::string::npos) << o.out;
+  const std::string other = ::testing::TempDir() + "not_a_state.json";
+  std::ofstream(other) << "{\"format\": \"something else\"}";
+  o = RunTaskff("eval " + other);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.out.find("is not a taskff learner state"), std::string::npos) << o.out;
+  o = RunTaskff("run --help");
+  EXPECT_EQ(o.code, 0);
+  EXPECT_NE(o.out.find("--set"), std::string::npos);
+}

@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds taskff, and runs the papers' test
-# motion (λ = [0°, 60°], ν = [70°, 105°]) with zero feedforward on the MuJoCo arm,
-# writing its trajectory to out/test_motion.csv. (Later issues make this the papers'
-# Fig. 5 learning run.)
+# The main job: installs what is missing, builds taskff, and runs the papers' main
+# experiment — the Fig. 5 run of scenes/fig5.json: the adaptive affine RBF learner on the
+# flexible arm, 500 chained random tasks, no prior model — into out/fig5 (curve.csv,
+# heldout.csv, summary.json, learner_state.json, fig5–fig8 PNG plots).
+# Extra arguments go to `taskff run` (e.g. --seed 2, --set learner.options.rho=1e-7).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 cmake --preset default
 cmake --build --preset default -j "$(nproc)" --target taskff
-mkdir -p out
-./build/taskff simulate --trajectory out/test_motion.csv "$@"
-echo "main: trajectory written to out/test_motion.csv"
+./build/taskff run scenes/fig5.json --out out/fig5 "$@"
