@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 
 namespace taskff {
@@ -14,6 +16,19 @@ std::string FormatDouble(double x) {
   // %.17g always reads back exactly; it is longer than needed but portable.
   std::snprintf(buffer, sizeof buffer, "%.17g", x);
   return buffer;
+}
+
+void EnsureWritableDir(const std::string& dir) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const std::string probe = dir + "/.taskff_write_test";
+  std::ofstream out(probe);
+  if (ec || !out) {
+    throw std::runtime_error("output folder '" + dir + "' cannot be written" +
+                             (ec ? ": " + ec.message() : std::string()));
+  }
+  out.close();
+  std::remove(probe.c_str());
 }
 
 CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& header)

@@ -14,6 +14,10 @@ namespace taskff {
 /// nan, inf, -inf.
 std::string FormatDouble(double x);
 
+/// Creates the folder (and parents) and checks that a file can be written in it.
+/// Throws std::runtime_error naming the folder.
+void EnsureWritableDir(const std::string& dir);
+
 class CsvWriter {
  public:
   /// Throws std::runtime_error naming the file if it cannot be opened.

@@ -189,19 +189,6 @@ Json JsonNumber(double x) {
   return x;
 }
 
-void EnsureWritableDir(const std::string& dir) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  const std::string probe = dir + "/.taskff_write_test";
-  std::ofstream out(probe);
-  if (ec || !out) {
-    throw std::runtime_error("output folder '" + dir + "' cannot be written" +
-                             (ec ? ": " + ec.message() : std::string()));
-  }
-  out.close();
-  std::remove(probe.c_str());
-}
-
 LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, const Plant& plant,
                                   const RunOptions& options) {
   LearnerContext c = LearnerContext::ForPlant(plant);
@@ -416,6 +403,29 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
   result.summary = summary;
   if (options.plots && scene.plots) DrawRunPlots(dir, scene, result, np, arm != nullptr);
   return result;
+}
+
+SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_dir) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("state file '" + path + "' cannot be opened");
+  Json state;
+  try {
+    in >> state;
+  } catch (const std::exception& e) {
+    throw std::invalid_argument("state file '" + path + "' is not valid JSON: " + e.what());
+  }
+  if (!state.is_object() || state.value("format", "") != "taskff-learner-state" || !state.contains("scene") ||
+      !state.contains("learner")) {
+    throw std::invalid_argument("state file '" + path + "' is not a taskff learner state");
+  }
+  SavedLearner saved{ParseScene(state.at("scene"), state.value("scene_file", path)), nullptr, nullptr};
+  saved.plant = MakePlant(saved.scene.plant, 0);
+  RunOptions options;
+  options.cache_dir = cache_dir;
+  saved.learner = MakeSceneLearner(saved.scene, saved.scene.learner,
+                                   MakeLearnerContext(saved.scene, saved.scene.learner, *saved.plant, options));
+  saved.learner->LoadState(state.at("learner"));
+  return saved;
 }
 
 Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir) {

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "learners/learner.h"
+#include "src/csv.h"
 #include "src/json_util.h"
 #include "src/scene.h"
 
@@ -63,8 +64,13 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
 /// A finite number as a JSON number; NaN and ±∞ as the strings "nan", "inf", "-inf".
 Json JsonNumber(double x);
 
-/// Creates the folder (and parents) and checks that a file can be written in it.
-/// Throws std::runtime_error naming the folder.
-void EnsureWritableDir(const std::string& dir);
+/// A learner restored from a learner_state.json written by RunScene, with the scene
+/// it came from. Throws std::invalid_argument for a file that is not such a state.
+struct SavedLearner {
+  Scene scene;
+  std::unique_ptr<Plant> plant;
+  std::unique_ptr<Learner> learner;
+};
+SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_dir);
 
 }  // namespace taskff

@@ -211,24 +211,10 @@ void AddEval(CLI::App& app, EvalArgs* a) {
 }
 
 int RunEval(const EvalArgs& a) {
-  std::ifstream in(a.state);
-  if (!in) throw std::runtime_error("state file '" + a.state + "' cannot be opened");
-  taskff::Json state;
-  try {
-    in >> state;
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("state file '" + a.state + "' is not valid JSON: " + e.what());
-  }
-  if (state.value("format", "") != "taskff-learner-state") {
-    throw std::invalid_argument("state file '" + a.state + "' is not a taskff learner state");
-  }
-  const taskff::Scene scene = taskff::ParseScene(state.at("scene"), state.value("scene_file", a.state));
-  std::unique_ptr<taskff::Plant> plant = taskff::MakePlant(scene.plant, 0);
-  taskff::RunOptions options;
-  options.cache_dir = DefaultCacheDir();
-  std::unique_ptr<taskff::Learner> learner =
-      taskff::MakeSceneLearner(scene, scene.learner, taskff::MakeLearnerContext(scene, scene.learner, *plant, options));
-  learner->LoadState(state.at("learner"));
+  taskff::SavedLearner saved = taskff::LoadSavedLearner(a.state, DefaultCacheDir());
+  const taskff::Scene& scene = saved.scene;
+  taskff::Plant* plant = saved.plant.get();
+  taskff::Learner* learner = saved.learner.get();
   std::vector<Eigen::VectorXd> tasks;
   if (!a.tasks.empty()) {
     std::stringstream ss(a.tasks);
