@@ -44,15 +44,17 @@
 
   <worldbody>
     <light name="key" pos="0.5 -1.5 4" dir="0 0.3 -1" diffuse="0.6 0.6 0.6" castshadow="true"/>
-    <geom name="floor" type="plane" pos="0 0 -0.3" size="3 3 0.05" material="floor"/>
-    <camera name="top" pos="0 0 5.2" xyaxes="1 0 0 0 1 0" fovy="45"/>
-    <camera name="oblique" pos="0 -3.6 3.2" xyaxes="1 0 0 0 0.66 0.75" fovy="45"/>
+    <!-- The third size is the rendering grid of the plane: coarse, as software GL pays per quad. -->
+    <geom name="floor" type="plane" pos="0 0 -0.3" size="3 3 0.75" material="floor"/>
+    <camera name="top" pos="0.3 0.5 4.6" xyaxes="1 0 0 0 1 0" fovy="45"/>
+    <camera name="oblique" pos="0.3 -1.9 3.2" xyaxes="1 0 0 0 0.788 0.616" fovy="50"/>
 
     <body name="rotor1" pos="0 0 -0.12">
       <joint name="gamma1" type="hinge" axis="0 0 1" armature="2" damping="0"/>
       <inertial pos="0 0 0" mass="1e-9" diaginertia="1e-12 1e-12 1e-12"/>
       <geom name="rotor1" type="cylinder" size="0.16 0.05" material="rotor"/>
-      <geom name="rotor1_marker" type="box" pos="0.11 0 0.055" size="0.06 0.02 0.01" material="marker"/>
+      <!-- The dial: across the link at rest, so that it turns against the link by q1 − γ1. -->
+      <geom name="rotor1_marker" type="box" pos="0 0.09 0.055" size="0.018 0.075 0.012" material="marker"/>
     </body>
 
     <body name="link1" pos="0 0 0">
@@ -65,7 +67,7 @@
         <joint name="gamma2" type="hinge" axis="0 0 1" armature="2" damping="0"/>
         <inertial pos="0 0 0" mass="1e-9" diaginertia="1e-12 1e-12 1e-12"/>
         <geom name="rotor2" type="cylinder" size="0.13 0.05" material="rotor"/>
-        <geom name="rotor2_marker" type="box" pos="0.09 0 0.055" size="0.05 0.02 0.01" material="marker"/>
+        <geom name="rotor2_marker" type="box" pos="0 0.075 0.055" size="0.018 0.06 0.012" material="marker"/>
       </body>
 
       <body name="link2" pos="1 0 0">

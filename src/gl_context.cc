@@ -65,6 +65,10 @@ class EglContext final : public GlContext {
     if (display_ != nullptr) terminate_(display_);
   }
   const char* backend() const override { return "egl"; }
+  void* GetProcAddress(const char* name) const override {
+    auto get = reinterpret_cast<void* (*)(const char*)>(dlsym(lib_, "eglGetProcAddress"));
+    return get != nullptr ? get(name) : nullptr;
+  }
 
  private:
   void* lib_ = nullptr;
@@ -106,6 +110,10 @@ class OsMesaContext final : public GlContext {
     // The library stays loaded: MuJoCo keeps function pointers into it.
   }
   const char* backend() const override { return "osmesa"; }
+  void* GetProcAddress(const char* name) const override {
+    auto get = reinterpret_cast<void* (*)(const char*)>(dlsym(lib_, "OSMesaGetProcAddress"));
+    return get != nullptr ? get(name) : nullptr;
+  }
 
  private:
   void* lib_ = nullptr;

@@ -15,6 +15,8 @@ class GlContext {
   virtual ~GlContext() = default;
   /// The backend's name ("osmesa", "egl").
   virtual const char* backend() const = 0;
+  /// An OpenGL function of this context, or null.
+  virtual void* GetProcAddress(const char* name) const = 0;
 
   /// Creates a context (with a default framebuffer of width × height where the
   /// backend needs one) and makes it current. Throws std::runtime_error naming the

@@ -23,7 +23,12 @@ ArmRenderer::ArmRenderer(const ArmPlant& plant, const RenderOptions& options) : 
   m->vis.global.offwidth = std::max(m->vis.global.offwidth, options_.width);
   m->vis.global.offheight = std::max(m->vis.global.offheight, options_.height);
   m->vis.quality.offsamples = options_.high_quality ? 4 : 0;
-  m->vis.quality.shadowsize = options_.high_quality ? 2048 : 512;
+  m->vis.quality.shadowsize = options_.high_quality ? 1024 : 512;
+  if (!options_.high_quality) {  // coarser tessellation of the cylinders and spheres
+    m->vis.quality.numslices = 12;
+    m->vis.quality.numstacks = 6;
+    m->vis.quality.numquads = 1;
+  }
   data_.reset(mj_makeData(m));
   ghost_.reset(mj_makeData(m));
   camera_id_ = mj_name2id(m, mjOBJ_CAMERA, options_.camera.c_str());
@@ -44,7 +49,14 @@ ArmRenderer::ArmRenderer(const ArmPlant& plant, const RenderOptions& options) : 
   mjv_defaultScene(&scene_);
   mjv_makeScene(m, &scene_, 1000);
   scene_made_ = true;
-  scene_.flags[mjRND_SHADOW] = 1;
+  // Shadows, the floor's reflection and the skybox each cost another pass in software
+  // GL: fast has none; high has shadows (and 4× multisampling) but no reflection (it
+  // alone halves the frame rate) and no skybox (−15 %).
+  scene_.flags[mjRND_SHADOW] = options_.high_quality ? 1 : 0;
+  scene_.flags[mjRND_REFLECTION] = 0;
+  scene_.flags[mjRND_SKYBOX] = 0;
+  finish_ = reinterpret_cast<void (*)()>(gl_->GetProcAddress("glFinish"));
+  if (finish_ == nullptr) throw std::runtime_error("the OpenGL context has no glFinish");
   mjr_defaultContext(&context_);
   mjr_makeContext(m, &context_, mjFONTSCALE_150);
   context_made_ = true;
@@ -94,11 +106,7 @@ void ArmRenderer::Draw(const ArmPose& pose, const ArmPose* ghost, const std::str
   const mjrRect viewport = {x, 0, w, options_.height};
   mjr_render(viewport, &scene_, &context_);
   if (!overlay.empty()) {
-    const std::size_t nl = overlay.find('\n');
-    const std::string left = overlay.substr(0, nl);
-    const std::string right = nl == std::string::npos ? "" : overlay.substr(nl + 1);
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, left.c_str(), right.empty() ? nullptr : right.c_str(),
-                &context_);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay.c_str(), nullptr, &context_);
   }
 }
 
@@ -107,6 +115,8 @@ void ArmRenderer::Read(std::vector<unsigned char>* rgb) {
   const mjrRect viewport = {0, 0, options_.width, options_.height};
   mjr_readPixels(rgb->data(), nullptr, viewport, &context_);
 }
+
+void ArmRenderer::Finish() { finish_(); }
 
 void ArmRenderer::Render(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay,
                          std::vector<unsigned char>* rgb) {

@@ -4,7 +4,7 @@
 // mjvScene → mjrContext. The model's off-screen buffer is raised to the requested size
 // if it is smaller; the buffer in use is checked after mjr_setBuffer, not assumed.
 // Quality: "fast" — no multisampling, a 512 shadow map; "high" — 4× multisampling and
-// a 2048 shadow map. Frames come back as RGB8 rows bottom-up, as OpenGL reads them.
+// a 1024 shadow map, no floor reflection. Frames come back as RGB8 rows bottom-up, as OpenGL reads them.
 #pragma once
 
 #include <memory>
@@ -55,6 +55,9 @@ class ArmRenderer {
               std::vector<unsigned char>* rgb);
   /// Reads the current frame back.
   void Read(std::vector<unsigned char>* rgb);
+  /// Waits until OpenGL has drawn everything (software GL defers the rasterization
+  /// to the read-back otherwise; this separates the two in timings).
+  void Finish();
 
   /// Pixel (column, row from the top) of a world point, for the camera and a
   /// full-frame viewport, given the pose that was drawn.
@@ -81,6 +84,7 @@ class ArmRenderer {
   mjrContext context_;
   bool scene_made_ = false;
   bool context_made_ = false;
+  void (*finish_)() = nullptr;
 };
 
 }  // namespace taskff

@@ -3,6 +3,7 @@
 //   run        run an experiment from a scene; write curve, held-out, summary, state, plots
 //   compare    several learners × several seeds on the same tasks; a table and a plot
 //   eval       evaluate a saved learner state on given tasks
+//   render     render a task's motion to PNG frames (OSMesa, no display needed)
 //
 // Exit codes (scripts rely on them):
 //   0  success
@@ -25,6 +26,9 @@
 #include "src/arm_plant.h"
 #include "src/experiment.h"
 #include "src/scene.h"
+#ifdef TASKFF_WITH_RENDER
+#include "src/render_motion.h"
+#endif
 #include "src/csv.h"
 #include "src/trajectory.h"
 
@@ -247,6 +251,99 @@ int RunEval(const EvalArgs& a) {
   return kExitOk;
 }
 
+#ifdef TASKFF_WITH_RENDER
+struct RenderArgs {
+  std::vector<double> task;
+  std::string state;
+  std::vector<double> u;
+  std::string out;
+  std::string size = "640x480";
+  double fps = 30;
+  std::string quality = "fast";
+  std::string camera = "oblique";
+  bool side_by_side = false;
+  bool no_overlay = false;
+  bool no_ghost = false;
+  bool mp4 = false;
+};
+
+void AddRender(CLI::App& app, RenderArgs* a) {
+  CLI::App* r = app.add_subcommand("render", "Render one task's motion to a numbered PNG sequence.");
+  r->add_option("--task", a->task, "Task p1,p2,p3 (default: the papers' test motion)")->delimiter(',');
+  r->add_option("--state", a->state, "Feedforward from a saved learner (learner_state.json)");
+  r->add_option("--u", a->u, "Explicit feedforward weights U")->delimiter(',');
+  r->add_option("--out", a->out, "Output folder for frame_00000.png, ...")->required();
+  r->add_option("--size", a->size, "Frame size WxH")->capture_default_str();
+  r->add_option("--fps", a->fps, "Frames per second")->capture_default_str();
+  r->add_option("--quality", a->quality, "fast (no multisampling, small shadow map) or high (4x MSAA)")
+      ->capture_default_str();
+  r->add_option("--camera", a->camera, "oblique or top")->capture_default_str();
+  r->add_flag("--side-by-side", a->side_by_side, "Learned (left) and zero feedforward (right) in one frame");
+  r->add_flag("--no-overlay", a->no_overlay, "No time and task text");
+  r->add_flag("--no-ghost", a->no_ghost, "No translucent goal pose");
+  r->add_flag("--mp4", a->mp4, "Also assemble motion.mp4 with ffmpeg, if installed");
+}
+
+int RunRender(const RenderArgs& a) {
+  if (!a.state.empty() && !a.u.empty()) throw std::invalid_argument("--state and --u exclude each other");
+  taskff::MotionOptions options;
+  const std::size_t x = a.size.find('x');
+  try {
+    if (x == std::string::npos) throw std::invalid_argument("");
+    std::size_t used = 0;
+    options.render.width = std::stoi(a.size.substr(0, x), &used);
+    if (used != x) throw std::invalid_argument("");
+    options.render.height = std::stoi(a.size.substr(x + 1), &used);
+    if (used != a.size.size() - x - 1) throw std::invalid_argument("");
+  } catch (const std::exception&) {
+    throw std::invalid_argument("--size must be WxH, e.g. 640x480, got '" + a.size + "'");
+  }
+  if (a.quality != "fast" && a.quality != "high") {
+    throw std::invalid_argument("--quality must be fast or high, got '" + a.quality + "'");
+  }
+  options.render.high_quality = a.quality == "high";
+  options.render.camera = a.camera;
+  options.fps = a.fps;
+  options.side_by_side = a.side_by_side;
+  options.overlay = !a.no_overlay;
+  options.ghost = !a.no_ghost;
+  options.mp4 = a.mp4;
+  std::unique_ptr<taskff::ArmPlant> arm;
+  std::unique_ptr<taskff::Learner> learner;
+  if (!a.state.empty()) {
+    taskff::SavedLearner saved = taskff::LoadSavedLearner(a.state, DefaultCacheDir());
+    auto* plant = dynamic_cast<taskff::ArmPlant*>(saved.plant.get());
+    if (plant == nullptr) {
+      throw std::invalid_argument("state file '" + a.state + "' is of a '" + saved.plant->name() +
+                                  "' plant, not the arm: nothing to render");
+    }
+    arm = std::make_unique<taskff::ArmPlant>(*plant);
+    learner = std::move(saved.learner);
+  } else {
+    arm = std::make_unique<taskff::ArmPlant>();
+  }
+  const Eigen::VectorXd p = a.task.empty() ? arm->TestMotion() : ToVector(a.task);
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(arm->nu());
+  if (learner) {
+    if (p.size() != learner->np()) {
+      throw std::invalid_argument("--task has " + std::to_string(p.size()) + " values, the learner expects " +
+                                  std::to_string(learner->np()));
+    }
+    u = learner->Predict(p);
+  }
+  if (!a.u.empty()) u = ToVector(a.u);
+  const taskff::MotionStats s = taskff::RenderMotion(*arm, p, u, a.out, options);
+  std::printf("%d frames %dx%d at %g fps in %s (%s)\n", s.frames, options.render.width, options.render.height,
+              options.fps, a.out.c_str(), a.quality.c_str());
+  std::printf("  %.1f frames/s end to end; per frame: render %.2f ms, read-back %.2f ms, encode %.2f ms "
+              "(other thread)\n",
+              s.frames / s.total_s, 1e3 * s.render_s / s.frames, 1e3 * s.read_s / s.frames,
+              1e3 * s.encode_s / s.frames);
+  if (!s.mp4.empty()) std::printf("  %s\n", s.mp4.c_str());
+  return kExitOk;
+}
+#endif
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -261,6 +358,10 @@ int main(int argc, char** argv) {
   AddCompare(app, &compare);
   EvalArgs eval;
   AddEval(app, &eval);
+#ifdef TASKFF_WITH_RENDER
+  RenderArgs render;
+  AddRender(app, &render);
+#endif
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -272,6 +373,9 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("run")) return RunRun(run);
     if (app.got_subcommand("compare")) return RunCompare(compare);
     if (app.got_subcommand("eval")) return RunEval(eval);
+#ifdef TASKFF_WITH_RENDER
+    if (app.got_subcommand("render")) return RunRender(render);
+#endif
   } catch (const std::invalid_argument& e) {
     std::cerr << "taskff: " << e.what() << "\n";
     return kExitBadInput;
