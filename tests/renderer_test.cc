@@ -1,1 +1,212 @@
+// Rendering tests (CTest label "render"): pixels where the links must be, the frame
+// sequence, determinism, rows the right way up, and bad input.
+#include "src/renderer.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include <gtest/gtest.h>
+
+#include "src/render_motion.h"
+
+namespace taskff {
+namespace {
+
+struct Rgb {
+  int r, g, b;
+};
+
+Rgb At(const std::vector<unsigned char>& top_down, int width, int col, int row) {
+  const unsigned char* p = &top_down[(static_cast<std::size_t>(row) * width + col) * 3];
+  return {p[0], p[1], p[2]};
+}
+
+std::string Dir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "taskff_render_" + name;
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+ArmPose Pose(double q1, double q2) {
+  ArmPose p;
+  p.q[0] = p.gamma[0] = q1;
+  p.q[1] = p.gamma[1] = q2;
+  return p;
+}
+
+TEST(Renderer, LinksAreWhereTheCameraProjectsThemAndTheRowsAreUpright) {
+  ArmPlant plant;
+  RenderOptions o;
+  o.width = 320;
+  o.height = 240;
+  ArmRenderer renderer(plant, o);
+  const ArmPose pose = Pose(0.3, 1.2);
+  std::vector<unsigned char> rgb;
+  renderer.Render(pose, nullptr, "", &rgb);
+  const std::string png = Dir("pose") + ".png";
+  WritePngBottomUp(png, rgb.data(), o.width, o.height);
+  int w = 0, h = 0;
+  const std::vector<unsigned char> image = ReadPng(png, &w, &h);  // top-down, as viewers show it
+  ASSERT_EQ(w, 320);
+  ASSERT_EQ(h, 240);
+  const std::vector<Eigen::Vector3d> pts = renderer.LinkPoints(pose);
+  // Link 1 (blue, 0.20 0.45 0.80) at 35 % and 65 % of shoulder → elbow; link 2
+  // (orange, 0.90 0.50 0.15) likewise between elbow and tip.
+  for (double s : {0.35, 0.65}) {
+    const Eigen::Vector2d a = renderer.Project(pose, pts[0] + s * (pts[1] - pts[0]));
+    const Rgb c1 = At(image, w, static_cast<int>(a.x()), static_cast<int>(a.y()));
+    EXPECT_GT(c1.b, c1.r + 40) << "link 1 at " << a.transpose();
+    EXPECT_GT(c1.b, c1.g) << "link 1 at " << a.transpose();
+    const Eigen::Vector2d b = renderer.Project(pose, pts[1] + s * (pts[2] - pts[1]));
+    const Rgb c2 = At(image, w, static_cast<int>(b.x()), static_cast<int>(b.y()));
+    EXPECT_GT(c2.r, c2.b + 60) << "link 2 at " << b.transpose();
+    EXPECT_GT(c2.r, c2.g) << "link 2 at " << b.transpose();
+  }
+  // Elsewhere: the grey floor (R ≈ G ≈ B) at a floor point far from the arm, and the
+  // black background above the floor's far edge at the top of the image — so an image
+  // written upside down (floor on top) fails here.
+  const Eigen::Vector2d floor = renderer.Project(pose, Eigen::Vector3d(-1.2, -0.6, -0.3));
+  const Rgb f = At(image, w, static_cast<int>(floor.x()), static_cast<int>(floor.y()));
+  EXPECT_GT(f.r, 100);
+  EXPECT_LT(std::abs(f.r - f.b), 30);
+  const Rgb top = At(image, w, 5, 3);
+  EXPECT_LT(top.r + top.g + top.b, 30) << "top-left pixel should be background";
+  const Rgb bottom = At(image, w, w / 2, h - 3);
+  EXPECT_GT(bottom.r, 100) << "bottom-middle pixel should be floor";
+}
+
+TEST(Renderer, SequenceHasTheRightFramesInOrderAndIsDeterministic) {
+  ArmPlant plant;
+  MotionOptions o;
+  o.render.width = 160;
+  o.render.height = 120;
+  o.fps = 10;
+  o.overlay = false;
+  o.ghost = false;
+  const Eigen::VectorXd p = plant.TestMotion();
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(12, 2.0);
+  const std::string a = Dir("seq_a"), b = Dir("seq_b");
+  const MotionStats s = RenderMotion(plant, p, u, a, o);
+  RenderMotion(plant, p, u, b, o);
+  EXPECT_EQ(s.frames, 21);  // [0, Tf = 2] at 10 fps
+  int files = 0;
+  for (const auto& e : std::filesystem::directory_iterator(a)) {
+    ++files;
+    EXPECT_EQ(e.path().extension(), ".png") << e.path();
+  }
+  EXPECT_EQ(files, 21);
+  for (int f = 0; f < 21; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%05d.png", f);
+    ASSERT_TRUE(std::filesystem::exists(a + name)) << name;
+    EXPECT_EQ(Bytes(a + name), Bytes(b + name)) << name;  // same inputs, identical files
+  }
+  // Order: frame k shows the pose at t = k / fps.
+  Trajectory traj;
+  plant.Clone()->Run(p, u, &traj);
+  ArmRenderer renderer(plant, o.render);
+  for (int f : {0, 7, 20}) {
+    std::vector<unsigned char> rgb;
+    renderer.Render(PoseAt(traj, f / o.fps), nullptr, "", &rgb);
+    const std::string direct = Dir("direct") + ".png";
+    WritePngBottomUp(direct, rgb.data(), 160, 120, o.png);
+    char name[32];
+    std::snprintf(name, sizeof name, "/frame_%05d.png", f);
+    EXPECT_EQ(Bytes(direct), Bytes(a + name)) << "frame " << f;
+  }
+  EXPECT_NE(Bytes(a + "/frame_00000.png"), Bytes(a + "/frame_00020.png"));
+}
+
+TEST(Renderer, FramesLargerThanTheModelsBufferAreRendered) {
+  ArmPlant plant;
+  ASSERT_EQ(plant.model().vis.global.offwidth, 1920);
+  RenderOptions o;
+  o.width = 2000;  // wider than the model's 1920: the buffer is raised
+  o.height = 100;
+  ArmRenderer renderer(plant, o);
+  std::vector<unsigned char> rgb;
+  renderer.Render(Pose(0.0, 1.0), nullptr, "", &rgb);
+  EXPECT_EQ(rgb.size(), 2000u * 100 * 3);
+}
+
+template <typename F>
+std::string ErrorOf(F&& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Renderer, BadInput) {
+  ArmPlant plant;
+  const Eigen::VectorXd p = plant.TestMotion(), u = Eigen::VectorXd::Zero(12);
+  MotionOptions o;
+  o.fps = 0;
+  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }), "fps must be in (0, 10000], got 0");
+  o.fps = -5;
+  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }), "fps must be in (0, 10000], got -5");
+  o.fps = 30;
+  o.render.width = 0;
+  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }), "frame size must be positive, got 0x480");
+  o.render.width = 640;
+  o.render.height = -3;
+  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }), "frame size must be positive, got 640x-3");
+  o.render.height = 480;
+  EXPECT_NE(ErrorOf([&] { RenderMotion(plant, p, u, "/proc/taskff_frames", o); })
+                .find("output folder '/proc/taskff_frames' cannot be written"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { RenderMotion(plant, p, Eigen::VectorXd::Constant(12, 1e300), Dir("bad"), o); })
+                .find("the task diverged, nothing to render"),
+            std::string::npos);
+}
+
+TEST(Renderer, NoHalfWrittenFrame) {
+  std::vector<unsigned char> rgb(4 * 4 * 3, 128);
+  const std::string dir = Dir("half");
+  std::filesystem::create_directories(dir);
+  const std::string path = dir + "/frame_00000.png";
+  // A directory in the way of the rename: the write fails and leaves no file named
+  // like a frame, neither the frame nor its temporary.
+  std::filesystem::create_directories(path);
+  EXPECT_THROW(WritePngBottomUp(path, rgb.data(), 4, 4), std::runtime_error);
+  EXPECT_TRUE(std::filesystem::is_directory(path));
+  EXPECT_FALSE(std::filesystem::exists(path + ".tmp"));
+}
+
+TEST(Renderer, CommandRefusesAStateOfAnotherPlant) {
+  const std::string out = Dir("cli_state");
+  auto run = [](const std::string& args) {
+    const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
+    FILE* pipe = popen(cmd.c_str(), "r");
+    std::string text;
+    char buffer[512];
+    while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
+    return std::make_pair(WEXITSTATUS(pclose(pipe)), text);
+  };
+  auto r = run("run " TASKFF_SOURCE_DIR "/scenes/illustrative.json --out " + out +
+               " --no-plots --set tasks.count=3 --set 'heldout.at=[]' --set heldout.count=2");
+  ASSERT_EQ(r.first, 0) << r.second;
+  r = run("render --state " + out + "/learner_state.json --out " + out + "/frames");
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("is of a 'analytic' plant, not the arm"), std::string::npos) << r.second;
+  r = run("render --out " + out + "/frames --size 640by480");
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("--size must be WxH"), std::string::npos) << r.second;
+  r = run("render --out " + out + "/frames2 --fps 5 --size 64x48 --u 1,2,3,4,5,6,7,8,9,10,11,12");
+  EXPECT_EQ(r.first, 0) << r.second;
+  EXPECT_TRUE(std::filesystem::exists(out + "/frames2/frame_00010.png"));
+}
+
+}  // namespace
+}  // namespace taskff
