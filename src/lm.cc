@@ -168,7 +168,10 @@ void WriteCache(const std::string& file, const Json& key, const NodeOptima& n) {
          {"cost_zero", MatrixToJson(n.cost_zero, "cost_zero")},
          {"jacobian", Json::array()}};
   for (const Eigen::MatrixXd& g : n.jacobian) j["jacobian"].push_back(MatrixToJson(g, "jacobian"));
-  const std::string tmp = file + ".tmp";
+  // A temporary of this process and thread: several runs may fill the same cache.
+  std::ostringstream tmp_name;
+  tmp_name << file << ".tmp." << getpid() << "." << std::this_thread::get_id();
+  const std::string tmp = tmp_name.str();
   {
     std::ofstream out(tmp);
     out << j.dump();

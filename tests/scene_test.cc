@@ -13,8 +13,17 @@ std::string Write(const std::string& name, const std::string& text) {
   return path;
 }
 
+// A file name of the running test's own: CTest runs the cases in parallel processes.
+std::string OwnName(const std::string& suffix) {
+  std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  for (char& c : name) {
+    if (c == '/') c = '_';
+  }
+  return name + suffix;
+}
+
 std::string ErrorOf(const std::string& text) {
-  const std::string path = Write("bad_scene.json", text);
+  const std::string path = Write(OwnName("_bad_scene.json"), text);
   try {
     LoadScene(path);
   } catch (const std::exception& e) {
