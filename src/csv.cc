@@ -3,6 +3,9 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -29,6 +32,28 @@ void EnsureWritableDir(const std::string& dir) {
   }
   out.close();
   std::remove(probe.c_str());
+}
+
+void WriteFileDurably(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  auto fail = [&](const char* what) {
+    const std::string why = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write '" + path + "' (" + what + "): " + why);
+  };
+  std::FILE* file = std::fopen(tmp.c_str(), "wb");
+  if (file == nullptr) fail("open");
+  const bool written = std::fwrite(text.data(), 1, text.size(), file) == text.size();
+  const bool flushed = std::fflush(file) == 0 && fsync(fileno(file)) == 0;
+  if (std::fclose(file) != 0 || !written || !flushed) fail("write");
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) fail("rename");
+  std::string dir = std::filesystem::path(path).parent_path().string();
+  if (dir.empty()) dir = ".";
+  const int fd = open(dir.c_str(), O_RDONLY | O_DIRECTORY);
+  if (fd >= 0) {
+    fsync(fd);  // the rename itself is durable only once the folder is
+    close(fd);
+  }
 }
 
 CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& header)

@@ -18,6 +18,11 @@ std::string FormatDouble(double x);
 /// Throws std::runtime_error naming the folder.
 void EnsureWritableDir(const std::string& dir);
 
+/// Writes a whole file so that a crash leaves either the old file or the new one: a
+/// temporary in the same folder, flushed and fsync'ed, renamed, and the folder fsync'ed.
+/// Throws std::runtime_error naming the file.
+void WriteFileDurably(const std::string& path, const std::string& text);
+
 class CsvWriter {
  public:
   /// Throws std::runtime_error naming the file if it cannot be opened.

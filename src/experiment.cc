@@ -60,6 +60,13 @@ class HeldoutPool {
     for (std::thread& t : workers_) t.join();
   }
 
+  // A slot whose results are already known (restored from a checkpoint).
+  int AddCompleted(std::vector<double> norms, int diverged) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    slots_.push_back(Slot{nullptr, std::move(norms), diverged});
+    return static_cast<int>(slots_.size()) - 1;
+  }
+
   // A null learner means U = 0.
   int Submit(std::shared_ptr<const Learner> learner) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -137,16 +144,42 @@ double Mean(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
 }
 
-void WriteTextAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+// Keeps the first `rows` lines after the header of a CSV file written by an interrupted
+// run (the rows after its last checkpoint are recomputed); returns the kept text.
+std::string KeepRows(const std::string& path, int rows) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot resume: '" + path + "' is missing");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  std::size_t end = 0;
+  for (int line = 0; line <= rows; ++line) {  // the header and `rows` complete lines
+    const std::size_t nl = text.find('\n', end);
+    if (nl == std::string::npos) {
+      throw std::runtime_error("cannot resume: '" + path + "' has fewer rows than the checkpoint (" +
+                               std::to_string(rows) + ")");
+    }
+    end = nl + 1;
   }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) throw std::runtime_error("cannot write '" + path + "'");
+  return text.substr(0, end);
 }
+
+Json RngStateToJson(const Rng::State& st) {
+  return Json{{"s", {st.s[0], st.s[1], st.s[2], st.s[3]}}, {"spare_normal", st.spare_normal},
+              {"has_spare", st.has_spare}};
+}
+
+Rng::State RngStateFromJson(const Json& j) {
+  Rng::State st{};
+  for (int i = 0; i < 4; ++i) st.s[i] = j.at("s").at(i).get<std::uint64_t>();
+  st.spare_normal = j.at("spare_normal").get<double>();
+  st.has_spare = j.at("has_spare").get<bool>();
+  return st;
+}
+
+constexpr const char* kCheckpointFormat = "taskff-checkpoint";
+constexpr int kCheckpointVersion = 1;
+constexpr int kStateVersion = 2;
 
 std::string PColumns(int np) {
   std::string s;
@@ -232,27 +265,93 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
   at.erase(std::unique(at.begin(), at.end()), at.end());
 
   HeldoutPool pool(*plant, HeldoutTasks(scene, plant->task_box()), std::max(0, threads - 1));
-  const int zero_slot = pool.Submit(nullptr);
-  std::vector<int> slots;
-
   const int np = plant->np();
-  std::FILE* curve = std::fopen((dir + "/curve.csv").c_str(), "w");
-  if (curve == nullptr) throw std::runtime_error("cannot write '" + dir + "/curve.csv'");
-  std::fprintf(curve, "k%s,norm_y,norm_u,outcome,update_us\n", PColumns(np).c_str());
-  std::fflush(curve);
-
   RunResult result;
   std::map<std::string, int> outcomes;
   double physics_s = 0, learner_s = 0;
+  int done = 0;                 // tasks learned
+  int zero_slot = -1;
+  std::vector<int> slots;       // one per entry of `at` reached
+  const std::string checkpoint_path = dir + "/checkpoint.json";
+  const std::string curve_header = "k" + PColumns(np) + ",norm_y,norm_u,outcome\n";
+  const std::string timing_header = "k,propose_us,plant_ms,observe_us\n";
+
+  if (options.resume) {
+    std::ifstream in(checkpoint_path);
+    if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir + "'");
+    std::stringstream text;
+    text << in.rdbuf();
+    const Json cp = OpenSealedJson(text.str(), kCheckpointFormat, kCheckpointVersion, "checkpoint '" + checkpoint_path + "'");
+    if (cp.at("scene") != scene.json) {
+      throw std::invalid_argument("cannot resume: the checkpoint in '" + dir +
+                                  "' is of another scene or seed (run it with that scene, or use another --out)");
+    }
+    done = cp.at("tasks_done").get<int>();
+    learner->LoadState(cp.at("learner"));
+    plant->set_noise_state(RngStateFromJson(cp.at("noise")));
+    for (const Json& y : cp.at("online_norm_y")) result.online_norm_y.push_back(y.is_number() ? y.get<double>() : INFINITY);
+    outcomes = cp.at("outcomes").get<std::map<std::string, int>>();
+    physics_s = cp.at("physics_s").get<double>();
+    learner_s = cp.at("learner_s").get<double>();
+    auto norms = [](const Json& j) {
+      std::vector<double> v;
+      for (const Json& x : j) v.push_back(x.is_number() ? x.get<double>() : INFINITY);
+      return v;
+    };
+    zero_slot = pool.AddCompleted(norms(cp.at("zero").at("norms")), cp.at("zero").at("diverged").get<int>());
+    for (const Json& snap : cp.at("snapshots")) {
+      slots.push_back(pool.AddCompleted(norms(snap.at("norms")), snap.at("diverged").get<int>()));
+    }
+    WriteFileDurably(dir + "/curve.csv", KeepRows(dir + "/curve.csv", done));
+    WriteFileDurably(dir + "/timing.csv", KeepRows(dir + "/timing.csv", done));
+  } else {
+    WriteFileDurably(dir + "/curve.csv", curve_header);
+    WriteFileDurably(dir + "/timing.csv", timing_header);
+    zero_slot = pool.Submit(nullptr);
+  }
+  std::FILE* curve = std::fopen((dir + "/curve.csv").c_str(), "a");
+  std::FILE* timing = std::fopen((dir + "/timing.csv").c_str(), "a");
+  if (curve == nullptr || timing == nullptr) throw std::runtime_error("cannot write '" + dir + "/curve.csv'");
+
+  // Everything needed to continue after task `done`: the learner, the noise stream, the
+  // online figures and the held-out results so far. Pending held-out snapshots are
+  // finished first, so the checkpoint holds results, not learner copies.
+  auto write_checkpoint = [&] {
+    pool.Wait();
+    auto norms = [&](int slot) {
+      Json a = Json::array();
+      for (double x : pool.norms(slot)) a.push_back(JsonNumber(x));
+      return a;
+    };
+    Json snapshots = Json::array();
+    for (std::size_t c = 0; c < slots.size(); ++c) {
+      snapshots.push_back({{"tasks", at[c]}, {"norms", norms(slots[c])}, {"diverged", pool.diverged(slots[c])}});
+    }
+    Json online = Json::array();
+    for (double y : result.online_norm_y) online.push_back(JsonNumber(y));
+    const Json payload{{"scene", scene.json},
+                       {"scene_file", scene.file},
+                       {"tasks_done", done},
+                       {"learner", learner->SaveState()},
+                       {"noise", RngStateToJson(plant->noise_state())},
+                       {"online_norm_y", online},
+                       {"outcomes", outcomes},
+                       {"physics_s", physics_s},
+                       {"learner_s", learner_s},
+                       {"zero", {{"norms", norms(zero_slot)}, {"diverged", pool.diverged(zero_slot)}}},
+                       {"snapshots", snapshots}};
+    WriteFileDurably(checkpoint_path, SealJson(kCheckpointFormat, kCheckpointVersion, payload));
+  };
+
   Eigen::VectorXd u(plant->nu());
   const bool tty = isatty(fileno(stderr)) != 0;
   const int every = std::max(1, scene.task_count / (tty ? 200 : 10));
-  std::size_t next_at = 0;
-  while (next_at < at.size() && at[next_at] == 0) {  // the learner before any task
+  std::size_t next_at = slots.size();
+  while (next_at < at.size() && at[next_at] <= done) {  // the learner before any task (at = 0)
     slots.push_back(pool.Submit(std::shared_ptr<const Learner>(learner->Clone())));
     ++next_at;
   }
-  for (int k = 1; k <= scene.task_count; ++k) {
+  for (int k = done + 1; k <= scene.task_count; ++k) {
     const Eigen::VectorXd& p = tasks[k - 1];
     const Clock::time_point t0 = Clock::now();
     learner->Propose(p, u);
@@ -262,23 +361,26 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
     const Outcome outcome = learner->Observe(p, u, r);
     const Clock::time_point t3 = Clock::now();
     physics_s += Seconds(t1, t2);
-    const double update_s = Seconds(t0, t1) + Seconds(t2, t3);
-    learner_s += update_s;
+    learner_s += Seconds(t0, t1) + Seconds(t2, t3);
     ++outcomes[ToString(outcome)];
     const double norm_y = r.ok() ? r.y.norm() : INFINITY;
     result.online_norm_y.push_back(norm_y);
     std::fprintf(curve, "%d", k);
     for (int i = 0; i < np; ++i) std::fprintf(curve, ",%s", FormatDouble(p[i]).c_str());
-    std::fprintf(curve, ",%s,%s,%s,%.3f\n", FormatDouble(norm_y).c_str(), FormatDouble(u.norm()).c_str(),
-                 ToString(outcome), update_s * 1e6);
-    std::fflush(curve);
+    std::fprintf(curve, ",%s,%s,%s\n", FormatDouble(norm_y).c_str(), FormatDouble(u.norm()).c_str(), ToString(outcome));
+    std::fflush(curve);  // a killed run leaves a readable curve up to its last task
+    std::fprintf(timing, "%d,%.3f,%.4f,%.3f\n", k, Seconds(t0, t1) * 1e6, Seconds(t1, t2) * 1e3, Seconds(t2, t3) * 1e6);
+    std::fflush(timing);
+    done = k;
     while (next_at < at.size() && at[next_at] == k) {
       slots.push_back(pool.Submit(std::shared_ptr<const Learner>(learner->Clone())));
       ++next_at;
     }
+    if (scene.checkpoint_every > 0 && k % scene.checkpoint_every == 0 && k < scene.task_count) write_checkpoint();
     if (options.progress && (k % every == 0 || k == scene.task_count)) {
       const int window = std::min(k, 20);
-      const double recent = std::accumulate(result.online_norm_y.end() - window, result.online_norm_y.end(), 0.0) / window;
+      const double recent =
+          std::accumulate(result.online_norm_y.end() - window, result.online_norm_y.end(), 0.0) / window;
       std::fprintf(stderr, "%staskff run %s: task %d/%d  ‖Y‖ %.4g  mean of last %d %.4g  %.1f s%s",
                    tty ? "\r" : "", scene.name.c_str(), k, scene.task_count, norm_y, window, recent,
                    Seconds(start, Clock::now()), tty ? "" : "\n");
@@ -286,9 +388,11 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
   }
   if (options.progress && tty) std::fprintf(stderr, "\n");
   std::fclose(curve);
+  std::fclose(timing);
   const Clock::time_point heldout_wait = Clock::now();
   pool.Wait();
   const double heldout_tail_s = Seconds(heldout_wait, Clock::now());
+  write_checkpoint();  // at the end too: a resumed finished run rewrites the same results
 
   // Held-out results.
   const std::vector<double>& y0 = pool.norms(zero_slot);
@@ -340,26 +444,11 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
     WriteTrajectoryCsv(zero, dir + "/test_motion_zero.csv");
   }
 
-  // State and summary.
-  const Json state{{"format", "taskff-learner-state"}, {"version", 1},
-                   {"scene", scene.json},           {"scene_file", scene.file},
-                   {"seed", scene.seed},            {"tasks", scene.task_count},
-                   {"learner", learner->SaveState()}};
-  WriteTextAtomically(dir + "/learner_state.json", state.dump() + "\n");
+  // State and summary: deterministic (times go to timing.json).
+  const Json state{{"scene", scene.json}, {"scene_file", scene.file}, {"seed", scene.seed},
+                   {"tasks", scene.task_count}, {"learner", learner->SaveState()}};
+  WriteFileDurably(dir + "/learner_state.json", SealJson("taskff-learner-state", kStateVersion, state));
 
-  const double total_s = Seconds(start, Clock::now());
-  // The speed target's unit: one task at the bare-stepping cost (the arm), else the
-  // measured cost of a task.
-  double bare_task = physics_s / scene.task_count;
-  if (arm != nullptr) {
-    std::vector<double> t;
-    for (int i = 0; i < 5; ++i) t.push_back(arm->TimeBareStepping());
-    std::sort(t.begin(), t.end());
-    bare_task = t[2];
-  }
-  const double task_cost = physics_s / scene.task_count;
-  const double heldout_tasks = static_cast<double>(pool.tasks().size()) * (1 + slots.size());
-  const double budget = bare_task * (scene.task_count + heldout_tasks / threads);
   Json checkpoints = Json::array();
   Json reduction_at = Json::object();
   for (const Checkpoint& cp : result.checkpoints) {
@@ -370,7 +459,7 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
   }
   const std::vector<double>& on = result.online_norm_y;
   const int tail = std::min<int>(50, static_cast<int>(on.size()));
-  Json summary{
+  result.summary = Json{
       {"program", "taskff"},
       {"version", TASKFF_VERSION},
       {"mujoco", MujocoVersion()},
@@ -386,21 +475,34 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
         {"mean_norm_y_first10", JsonNumber(Mean(std::vector<double>(on.begin(), on.begin() + std::min<int>(10, on.size()))))},
         {"mean_norm_y_last50", JsonNumber(Mean(std::vector<double>(on.end() - tail, on.end())))},
         {"outcomes", outcomes}}},
-      {"times",
-       {{"total_s", total_s},
-        {"offline_s", offline_s},
-        {"physics_s", physics_s},
-        {"learner_s", learner_s},
-        {"heldout_tail_s", heldout_tail_s},
-        {"task_cost_ms", task_cost * 1e3},
-        {"bare_stepping_task_ms", bare_task * 1e3},
-        {"heldout_tasks", heldout_tasks},
-        {"threads", threads},
-        {"physics_budget_s", budget},
-        {"ratio_to_physics", (total_s - offline_s) / budget}}},
       {"scene", scene.json}};
-  WriteTextAtomically(dir + "/summary.json", summary.dump(2) + "\n");
-  result.summary = summary;
+  WriteFileDurably(dir + "/summary.json", result.summary.dump(2) + "\n");
+
+  // The speed target's unit: one task at the bare-stepping cost (the arm), else the
+  // measured cost of a task.
+  const double total_s = Seconds(start, Clock::now());
+  double bare_task = physics_s / scene.task_count;
+  if (arm != nullptr) {
+    std::vector<double> t;
+    for (int i = 0; i < 5; ++i) t.push_back(arm->TimeBareStepping());
+    std::sort(t.begin(), t.end());
+    bare_task = t[2];
+  }
+  const double heldout_tasks = static_cast<double>(pool.tasks().size()) * (1 + slots.size());
+  const double budget = bare_task * (scene.task_count + heldout_tasks / threads);
+  result.timing = Json{{"total_s", total_s},
+                       {"offline_s", offline_s},
+                       {"physics_s", physics_s},
+                       {"learner_s", learner_s},
+                       {"heldout_tail_s", heldout_tail_s},
+                       {"task_cost_ms", physics_s / scene.task_count * 1e3},
+                       {"bare_stepping_task_ms", bare_task * 1e3},
+                       {"heldout_tasks", heldout_tasks},
+                       {"threads", threads},
+                       {"physics_budget_s", budget},
+                       {"ratio_to_physics", (total_s - offline_s) / budget},
+                       {"resumed", options.resume}};
+  WriteFileDurably(dir + "/timing.json", result.timing.dump(2) + "\n");
   if (options.plots && scene.plots) DrawRunPlots(dir, scene, result, np, arm != nullptr);
   return result;
 }
@@ -408,15 +510,11 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
 SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_dir) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("state file '" + path + "' cannot be opened");
-  Json state;
-  try {
-    in >> state;
-  } catch (const std::exception& e) {
-    throw std::invalid_argument("state file '" + path + "' is not valid JSON: " + e.what());
-  }
-  if (!state.is_object() || state.value("format", "") != "taskff-learner-state" || !state.contains("scene") ||
-      !state.contains("learner")) {
-    throw std::invalid_argument("state file '" + path + "' is not a taskff learner state");
+  std::stringstream text;
+  text << in.rdbuf();
+  const Json state = OpenSealedJson(text.str(), "taskff-learner-state", kStateVersion, "state file '" + path + "'");
+  if (!state.is_object() || !state.contains("scene") || !state.contains("learner")) {
+    throw std::invalid_argument("state file '" + path + "' is truncated or corrupt (no scene or learner)");
   }
   SavedLearner saved{ParseScene(state.at("scene"), state.value("scene_file", path)), nullptr, nullptr};
   saved.plant = MakePlant(saved.scene.plant, 0);

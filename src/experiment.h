@@ -24,6 +24,7 @@ struct RunOptions {
   int threads = 0;        // held-out and offline workers; 0 = all cores
   bool progress = true;   // a progress line on stderr
   bool plots = true;      // and the scene's output.plots
+  bool resume = false;    // continue from out_dir/checkpoint.json
 };
 
 struct Checkpoint {
@@ -37,7 +38,8 @@ struct Checkpoint {
 struct RunResult {
   std::vector<Checkpoint> checkpoints;  // in task order; the last is the final one
   std::vector<double> online_norm_y;    // ‖Y(k)‖ of the learning sequence
-  Json summary;                         // what summary.json holds
+  Json summary;                         // what summary.json holds (deterministic)
+  Json timing;                          // what timing.json holds (wall-clock times)
 };
 
 /// The learner context of a scene: sizes, box, the offline model (for learners that
@@ -50,9 +52,12 @@ LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, c
 std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec& spec,
                                           const LearnerContext& context);
 
-/// Runs the experiment and writes into options.out_dir: curve.csv, heldout.csv,
-/// summary.json, learner_state.json and the plots. Throws std::runtime_error if the
-/// folder cannot be written (before any work is done).
+/// Runs the experiment and writes into options.out_dir: curve.csv (flushed per task),
+/// timing.csv, heldout.csv, heldout_curve.csv, summary.json, timing.json,
+/// learner_state.json, checkpoint.json (every scene.checkpoint_every tasks and at the
+/// end) and the plots. Every file but timing.* is the same for the same scene and seed,
+/// also across a kill and --resume. Throws std::runtime_error if the folder cannot be
+/// written (before any work is done).
 RunResult RunScene(const Scene& scene, const RunOptions& options);
 
 /// `taskff compare`: every learner of scene.compare × every seed, `jobs` at a time,

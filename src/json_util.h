@@ -20,6 +20,12 @@ Json MatrixToJson(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::string&
 Eigen::MatrixXd MatrixFromJson(const Json& j, const std::string& what, Eigen::Index rows = -1,
                                Eigen::Index cols = -1);
 
+/// A state file's envelope: {"format", "version", "checksum", "payload"}, the checksum
+/// being FNV-1a 64 of the payload's compact text. Open() refuses another format, another
+/// version, a truncated file and a checksum mismatch, each with a message naming `what`.
+std::string SealJson(const std::string& format, int version, const Json& payload);
+Json OpenSealedJson(const std::string& text, const std::string& format, int version, const std::string& what);
+
 /// Reads options from a JSON object: each Get names its key, checks the type and a
 /// condition, and fills the default when the key is absent; Finish() rejects keys
 /// that no Get asked for. Errors are std::invalid_argument of the form

@@ -65,6 +65,9 @@ class Plant {
   /// stddev = 0 disables the noise.
   void SetMeasurementNoise(double stddev, std::uint64_t seed);
   double noise_stddev() const { return noise_stddev_; }
+  /// The noise stream's state, so that an interrupted run resumes with the same noise.
+  Rng::State noise_state() const { return noise_rng_.state(); }
+  void set_noise_state(const Rng::State& state) { noise_rng_.set_state(state); }
 
  protected:
   Plant() = default;

@@ -43,6 +43,17 @@ std::uint64_t Rng::Next() {
   return result;
 }
 
+Rng::State Rng::state() const {
+  State st{{s_[0], s_[1], s_[2], s_[3]}, spare_normal_, has_spare_};
+  return st;
+}
+
+void Rng::set_state(const State& st) {
+  for (int i = 0; i < 4; ++i) s_[i] = st.s[i];
+  spare_normal_ = st.spare_normal;
+  has_spare_ = st.has_spare;
+}
+
 double Rng::Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
 
 double Rng::Normal() {

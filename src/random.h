@@ -28,6 +28,16 @@ class Rng {
   /// Standard normal.
   double Normal();
 
+  /// The complete state (four words, the cached normal and its flag), to save and
+  /// restore a stream exactly.
+  struct State {
+    std::uint64_t s[4];
+    double spare_normal;
+    bool has_spare;
+  };
+  State state() const;
+  void set_state(const State& state);
+
  private:
   std::uint64_t s_[4];
   double spare_normal_ = 0.0;

@@ -201,6 +201,7 @@ Scene ParseScene(const Json& json, const std::string& file) {
     OptionReader o(output ? *output : Json::object(), context, "field", "output.");
     o.String("comment", "");
     s.plots = o.Bool("plots", true);
+    s.checkpoint_every = o.Integer("checkpoint_every", 50, 0);
     o.Finish();
   }
   if (const Json* compare = r.Object("compare")) {

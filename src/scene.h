@@ -12,7 +12,7 @@
 //   "learner": {"name": "adaptive_affine", "options": {…},
 //               "model": "scene" | "plant"}   offline model: the scene's model, or the plant
 //   "heldout": {"count": 200, "seed": 777, "at": [100, 200, 500]},
-//   "output":  {"plots": true},
+//   "output":  {"plots": true, "checkpoint_every": 50},
 //   "compare": {"learners": [{"label": …, "name": …, "options": {…}}], "seeds": [1, 2, 3]}
 // }
 // Every object may hold a "comment" string. Every field is checked on load: an
@@ -69,6 +69,7 @@ struct Scene {
   std::uint64_t heldout_seed = 777;
   std::vector<int> heldout_at;  // task counts (0 = before learning) of held-out evaluations
   bool plots = true;
+  int checkpoint_every = 50;  // tasks between checkpoints (0: only at the end)
   std::vector<LearnerSpec> compare_learners;
   std::vector<std::uint64_t> compare_seeds;
   Json json;  // the scene as loaded (after --set), echoed in summaries

@@ -25,12 +25,9 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-// curve.csv without its last column (the wall-clock update time).
-std::string CurveWithoutTimes(const std::string& dir) {
-  std::string out;
-  for (const std::string& line : Lines(Read(dir + "/curve.csv"))) out += line.substr(0, line.rfind(',')) + "\n";
-  return out;
-}
+// The result files that must be identical for the same scene and seed.
+const char* const kResultFiles[] = {"curve.csv", "heldout.csv", "heldout_curve.csv", "summary.json",
+                                    "learner_state.json", "test_motion_learned.csv"};
 
 Scene Shipped(const std::string& name, const std::vector<std::string>& settings) {
   return LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/" + name + ".json", settings);
@@ -53,14 +50,15 @@ TEST(Experiment, AdaptiveArmRunWritesEveryFileWithItsColumns) {
   const Scene scene = Shipped("fig5", {"tasks.count=12", "heldout.count=6", "heldout.at=[4,8]"});
   const RunOptions o = Options("fig5");
   const RunResult r = RunScene(scene, o);
-  for (const char* f : {"curve.csv", "heldout.csv", "heldout_curve.csv", "summary.json", "learner_state.json",
+  for (const char* f : {"curve.csv", "timing.csv", "timing.json", "checkpoint.json", "heldout.csv", "heldout_curve.csv", "summary.json", "learner_state.json",
                         "test_motion_learned.csv", "test_motion_zero.csv", "fig5_learning_curve.png",
                         "fig6_feedforward.png", "fig7_deformation_learned.png", "fig8_deformation_zero.png"}) {
     EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/" + f)) << f;
   }
   const auto curve = Lines(Read(o.out_dir + "/curve.csv"));
   ASSERT_EQ(curve.size(), 13u);
-  EXPECT_EQ(curve[0], "k,p1,p2,p3,norm_y,norm_u,outcome,update_us");
+  EXPECT_EQ(curve[0], "k,p1,p2,p3,norm_y,norm_u,outcome");
+  EXPECT_EQ(Lines(Read(o.out_dir + "/timing.csv"))[0], "k,propose_us,plant_ms,observe_us");
   const auto heldout = Lines(Read(o.out_dir + "/heldout.csv"));
   ASSERT_EQ(heldout.size(), 7u);
   EXPECT_EQ(heldout[0], "i,p1,p2,p3,norm_y0,norm_y_k4,norm_y_k8,norm_y_k12");
@@ -69,7 +67,8 @@ TEST(Experiment, AdaptiveArmRunWritesEveryFileWithItsColumns) {
   EXPECT_EQ(summary["reduction"], r.checkpoints.back().reduction);
   EXPECT_EQ(summary["scene"], scene.json);
   EXPECT_TRUE(summary.contains("version"));
-  EXPECT_GT(summary["times"]["physics_s"].get<double>(), 0.0);
+  EXPECT_GT(r.timing["physics_s"].get<double>(), 0.0);
+  EXPECT_FALSE(summary.contains("times"));  // wall-clock times live in timing.json
   // The held-out baseline is the mean of the U = 0 column.
   double sum = 0;
   for (std::size_t i = 1; i < heldout.size(); ++i) {
@@ -89,16 +88,14 @@ TEST(Experiment, SameSceneAndSeedGiveIdenticalFiles) {
   b.threads = 1;  // the number of held-out workers must not matter
   RunScene(scene, a);
   RunScene(scene, b);
-  EXPECT_EQ(CurveWithoutTimes(a.out_dir), CurveWithoutTimes(b.out_dir));
-  EXPECT_EQ(Read(a.out_dir + "/heldout.csv"), Read(b.out_dir + "/heldout.csv"));
-  EXPECT_EQ(Read(a.out_dir + "/learner_state.json"), Read(b.out_dir + "/learner_state.json"));
+  for (const char* f : kResultFiles) EXPECT_EQ(Read(a.out_dir + "/" + f), Read(b.out_dir + "/" + f)) << f;
   // A different seed gives different tasks.
   RunOptions c = Options("same_c");
   c.plots = false;
   Scene other = scene;
   other.seed = 2;
   RunScene(other, c);
-  EXPECT_NE(CurveWithoutTimes(a.out_dir), CurveWithoutTimes(c.out_dir));
+  EXPECT_NE(Read(a.out_dir + "/curve.csv"), Read(c.out_dir + "/curve.csv"));
 }
 
 TEST(Experiment, IllustrativeSceneLearns) {

@@ -106,12 +106,12 @@ TEST(TaskffRun, BadSceneAndBadStateExitWithTwo) {
   EXPECT_NE(o.out.find("output folder '/proc/cannot' cannot be written"), std::string::npos) << o.out;
   o = RunTaskff("eval " TASKFF_SOURCE_DIR "/scenes/fig5.json");  // a scene, with comments
   EXPECT_EQ(o.code, 2);
-  EXPECT_NE(o.out.find("is not valid JSON"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("is truncated or corrupt (not valid JSON)"), std::string::npos) << o.out;
   const std::string other = ::testing::TempDir() + "not_a_state.json";
   std::ofstream(other) << "{\"format\": \"something else\"}";
   o = RunTaskff("eval " + other);
   EXPECT_EQ(o.code, 2);
-  EXPECT_NE(o.out.find("is not a taskff learner state"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("is not a taskff-learner-state file"), std::string::npos) << o.out;
   o = RunTaskff("run --help");
   EXPECT_EQ(o.code, 0);
   EXPECT_NE(o.out.find("--set"), std::string::npos);

@@ -126,6 +126,7 @@ std::string DefaultCacheDir() {
 struct RunArgs {
   std::string scene;
   std::string out;
+  std::string resume;
   std::optional<unsigned long long> seed;
   std::vector<std::string> set;
   std::string cache = DefaultCacheDir();
@@ -135,8 +136,9 @@ struct RunArgs {
 
 void AddRun(CLI::App& app, RunArgs* a) {
   CLI::App* run = app.add_subcommand("run", "Run the experiment of a scene file.");
-  run->add_option("scene", a->scene, "Scene file (JSON)")->required();
+  run->add_option("scene", a->scene, "Scene file (JSON); not needed with --resume");
   run->add_option("--out", a->out, "Output folder (default: out/<scene name>)");
+  run->add_option("--resume", a->resume, "Continue the interrupted run in this folder (its checkpoint.json)");
   run->add_option("--seed", a->seed, "Override the scene's seed");
   run->add_option("--set", a->set, "Override a scene field: key.path=value (JSON value)");
   run->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
@@ -151,10 +153,25 @@ taskff::Scene LoadWith(const std::string& path, const std::vector<std::string>& 
   return taskff::LoadScene(path, settings);
 }
 
+// The scene of an interrupted run, from its checkpoint (checked again on resume).
+taskff::Scene SceneOfCheckpoint(const std::string& dir) {
+  std::ifstream in(dir + "/checkpoint.json");
+  if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  const taskff::Json cp = taskff::OpenSealedJson(text.str(), "taskff-checkpoint", 1, "checkpoint in '" + dir + "'");
+  return taskff::ParseScene(cp.at("scene"), cp.value("scene_file", dir + "/checkpoint.json"));
+}
+
 int RunRun(const RunArgs& a) {
-  const taskff::Scene scene = LoadWith(a.scene, a.set, a.seed);
+  if (a.resume.empty() && a.scene.empty()) throw std::invalid_argument("taskff run: a scene file or --resume DIR is required");
+  if (!a.resume.empty() && (!a.set.empty() || a.seed || !a.out.empty())) {
+    throw std::invalid_argument("--resume continues a run as it was: no --set, --seed or --out with it");
+  }
+  const taskff::Scene scene = a.resume.empty() ? LoadWith(a.scene, a.set, a.seed) : SceneOfCheckpoint(a.resume);
   taskff::RunOptions options;
-  options.out_dir = a.out.empty() ? "out/" + scene.name : a.out;
+  options.out_dir = !a.resume.empty() ? a.resume : a.out.empty() ? "out/" + scene.name : a.out;
+  options.resume = !a.resume.empty();
   options.cache_dir = a.cache;
   options.threads = a.threads;
   options.plots = !a.no_plots;
@@ -166,7 +183,7 @@ int RunRun(const RunArgs& a) {
                 cp.mean_y0, cp.reduction,
                 cp.diverged ? (" (" + std::to_string(cp.diverged) + " diverged)").c_str() : "");
   }
-  const taskff::Json& t = r.summary["times"];
+  const taskff::Json& t = r.timing;
   std::printf("  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",
               t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
               t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());

@@ -1,0 +1,198 @@
+// Reliability: a run killed for real (SIGKILL) and resumed gives the files of an
+// uninterrupted run; corrupted and truncated state files are refused; a diverging task
+// is recorded and the run goes on.
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "src/experiment.h"
+
+extern char** environ;
+
+namespace taskff {
+namespace {
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int CountLines(const std::string& path) {
+  const std::string text = Read(path);
+  return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
+}
+
+std::pair<int, std::string> Taskff(const std::string& args) {
+  const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
+  return {WEXITSTATUS(pclose(pipe)), out};
+}
+
+std::string Dir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "taskff_reliability_" + name;
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+const std::vector<std::string> kSets = {"tasks.count=80", "heldout.count=8", "heldout.at=[0,20,40,60]",
+                                        "output.checkpoint_every=10", "plant.noise=1e-4"};
+
+std::vector<std::string> RunArgs(const std::string& out) {
+  std::vector<std::string> args = {TASKFF_TOOL, "run", TASKFF_SOURCE_DIR "/scenes/fig5.json", "--out", out,
+                                   "--no-plots", "--threads", "2"};
+  for (const std::string& s : kSets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  return args;
+}
+
+std::string Join(const std::vector<std::string>& args) {
+  std::string s;
+  for (std::size_t i = 1; i < args.size(); ++i) s += " '" + args[i] + "'";
+  return s;
+}
+
+TEST(Resume, RunKilledWithSigkillResumesToIdenticalFiles) {
+  const std::string ref = Dir("ref"), killed = Dir("killed");
+  auto r = Taskff(Join(RunArgs(ref)).substr(0));
+  ASSERT_EQ(r.first, 0) << r.second;
+
+  // The same run, killed for real at a random task between 12 and 75.
+  std::random_device device;
+  const int kill_at = 12 + static_cast<int>(device() % 64);
+  std::vector<std::string> args = RunArgs(killed);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (std::chrono::steady_clock::now() < deadline &&
+         (!std::filesystem::exists(killed + "/curve.csv") || CountLines(killed + "/curve.csv") < kill_at + 1)) {
+    std::this_thread::sleep_for(std::chrono::microseconds(200));
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  posix_spawn_file_actions_destroy(&actions);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  const int rows = CountLines(killed + "/curve.csv") - 1;
+  std::printf("killed at task %d (target %d); the curve is readable up to it\n", rows, kill_at);
+  EXPECT_LT(rows, 80);
+  EXPECT_FALSE(std::filesystem::exists(killed + "/summary.json"));
+
+  r = Taskff("run --resume '" + killed + "' --no-plots");
+  ASSERT_EQ(r.first, 0) << r.second;
+  // Every result file (timing.* and checkpoint.json hold wall-clock times).
+  for (const char* f : {"curve.csv", "heldout.csv", "heldout_curve.csv", "summary.json", "learner_state.json",
+                        "test_motion_learned.csv", "test_motion_zero.csv"}) {
+    EXPECT_TRUE(Read(ref + "/" + f) == Read(killed + "/" + f)) << f << " differs after resuming at task " << rows;
+  }
+  // Resuming a finished run rewrites the same results.
+  r = Taskff("run --resume '" + killed + "' --no-plots");
+  ASSERT_EQ(r.first, 0) << r.second;
+  EXPECT_EQ(Read(ref + "/summary.json"), Read(killed + "/summary.json"));
+}
+
+TEST(Resume, RefusesAnotherSceneAndAMissingCheckpoint) {
+  const std::string dir = Dir("other");
+  auto r = Taskff(Join(RunArgs(dir)) + " --set tasks.count=20 --set 'heldout.at=[10]'");
+  ASSERT_EQ(r.first, 0) << r.second;
+  const Scene other = LoadScene(TASKFF_SOURCE_DIR "/scenes/fig5.json", {"tasks.count=20", "heldout.at=[10]"});
+  RunOptions o;
+  o.out_dir = dir;
+  o.resume = true;
+  o.progress = false;
+  try {
+    RunScene(other, o);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("is of another scene or seed"), std::string::npos) << e.what();
+  }
+  r = Taskff("run --resume '" + Dir("empty") + "'");
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("no checkpoint in"), std::string::npos) << r.second;
+}
+
+TEST(StateFiles, TruncatedOrCorruptedStateIsRefused) {
+  const std::string dir = Dir("state");
+  auto r = Taskff(Join(RunArgs(dir)) + " --set tasks.count=6 --set 'heldout.at=[]'");
+  ASSERT_EQ(r.first, 0) << r.second;
+  const std::string state = Read(dir + "/learner_state.json");
+  r = Taskff("eval '" + dir + "/learner_state.json' --tasks '1,1,0'");
+  EXPECT_EQ(r.first, 0) << r.second;
+
+  std::ofstream(dir + "/truncated.json") << state.substr(0, state.size() / 2);
+  r = Taskff("eval '" + dir + "/truncated.json'");
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("is truncated or corrupt"), std::string::npos) << r.second;
+
+  std::string corrupt = state;
+  const std::size_t k = corrupt.find("\"K\"");
+  const std::size_t digit = corrupt.find_first_of("123456789", k + 40);
+  corrupt[digit] = corrupt[digit] == '9' ? '8' : static_cast<char>(corrupt[digit] + 1);
+  std::ofstream(dir + "/corrupt.json") << corrupt;
+  r = Taskff("eval '" + dir + "/corrupt.json'");
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("checksum does not match"), std::string::npos) << r.second;
+
+  std::string other_version = state;
+  other_version.replace(other_version.find("\"version\":2"), 11, "\"version\":9");
+  std::ofstream(dir + "/version.json") << other_version;
+  r = Taskff("eval '" + dir + "/version.json'");
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("has format version 9"), std::string::npos) << r.second;
+
+  std::string checkpoint = Read(dir + "/checkpoint.json");
+  std::ofstream(dir + "/checkpoint.json") << checkpoint.substr(0, checkpoint.size() - 20);
+  r = Taskff("run --resume '" + dir + "'");
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("is truncated or corrupt"), std::string::npos) << r.second;
+}
+
+TEST(Divergence, ADivergingTaskIsRecordedAndTheRunGoesOn) {
+  // A single-task learner with an absurd self-excitation (1e300) makes every task
+  // diverge for real (MuJoCo's BADCTRL). Each is recorded as diverged, with ‖Y‖ = inf
+  // written explicitly; the learner takes no update (its U stays 0) and the run goes
+  // on to the end and writes every result.
+  const std::string dir = Dir("diverge");
+  auto r = Taskff("run " TASKFF_SOURCE_DIR "/scenes/single_task.json --out '" + dir +
+                  "' --no-plots --set tasks.count=6 --set 'heldout.at=[3]' --set heldout.count=2"
+                  " --set learner.options.excitation=1e300");
+  ASSERT_EQ(r.first, 0) << r.second;
+  const std::string curve = Read(dir + "/curve.csv");
+  EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 7) << curve;
+  EXPECT_NE(curve.find(",inf,"), std::string::npos) << curve;  // ‖Y‖ written as inf, not null
+  const Json summary = Json::parse(Read(dir + "/summary.json"));
+  EXPECT_EQ(summary["online"]["outcomes"]["diverged"].get<int>(), 6);
+  EXPECT_TRUE(summary["reduction"].is_number());  // the frozen learner (U = 0) is finite
+  const std::string state = Read(dir + "/learner_state.json");
+  EXPECT_EQ(state.find("nan"), std::string::npos);
+  EXPECT_EQ(state.find("inf"), std::string::npos);
+  EXPECT_NE(state.find("\"u\":{\"cols\":1,\"data\":[0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0]"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace taskff
