@@ -12,6 +12,7 @@ endif()
 option(TASKFF_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TASKFF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TASKFF_BUILD_RENDER "Build off-screen rendering (taskff render)" ON)
+option(TASKFF_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OFF)
 set(TASKFF_GL_BACKEND "OSMESA" CACHE STRING "Off-screen OpenGL backend: OSMESA or EGL")
 set_property(CACHE TASKFF_GL_BACKEND PROPERTY STRINGS OSMESA EGL)
 
@@ -108,6 +109,15 @@ if(TASKFF_BUILD_BENCHMARKS)
   target_link_libraries(bench_learners PRIVATE taskff_learners benchmark::benchmark taskff_warnings)
   # It replaces operator new to count allocations; GCC 12 misreads the free() in it.
   target_compile_options(bench_learners PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
+endif()
+
+# --- fuzz targets (libFuzzer): the scene parser and the state loader ----------------------
+if(TASKFF_FUZZ)
+  foreach(target fuzz_scene fuzz_state)
+    add_executable(${target} tests/${target}.cc)
+    target_link_libraries(${target} PRIVATE taskff_experiments)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
 
 # --- tests -------------------------------------------------------------------------------

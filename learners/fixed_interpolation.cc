@@ -48,6 +48,10 @@ NodeOptima OfflineNodeOptima(const LearnerContext& c, const RbfNetwork& net, con
   return ComputeNodeOptima(*c.model, c.model_id, net.centers(), lm, c.threads, cache);
 }
 
+void FixedInterpolation::CheckOptions(const Json& options, const LearnerContext& context) {
+  Config::Parse(options, context);
+}
+
 FixedInterpolation::FixedInterpolation(const Json& options, const LearnerContext& context)
     : FixedInterpolation(Config::Parse(options, context), context, std::in_place) {}
 

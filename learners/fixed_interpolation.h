@@ -25,6 +25,8 @@ NodeOptima OfflineNodeOptima(const LearnerContext& context, const RbfNetwork& ne
 class FixedInterpolation final : public Learner {
  public:
   FixedInterpolation(const Json& options, const LearnerContext& context);
+  /// Validates the options only (no offline work).
+  static void CheckOptions(const Json& options, const LearnerContext& context);
 
   using Learner::Predict;  // the allocating conveniences
   using Learner::Propose;

@@ -120,6 +120,18 @@ const std::map<std::string, Factory>& Registry() {
 
 }  // namespace
 
+void CheckLearnerOptions(const std::string& name, const Json& options, const LearnerContext& context) {
+  if (name == "fixed_interpolation") {
+    FixedInterpolation::CheckOptions(options, context);
+  } else if (name == "sensitivity") {
+    SensitivityLearner::CheckOptions(options, context);
+  } else {
+    LearnerContext no_model = context;  // the others are cheap to build
+    no_model.model = nullptr;
+    MakeLearner(name, options, no_model);
+  }
+}
+
 std::vector<std::string> LearnerNames() {
   std::vector<std::string> names;
   for (const auto& [name, factory] : Registry()) names.push_back(name);

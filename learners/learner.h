@@ -111,6 +111,10 @@ void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eig
 /// unknown name (listing the known ones) or bad options.
 std::unique_ptr<Learner> MakeLearner(const std::string& name, const Json& options,
                                      const LearnerContext& context);
+/// Checks a learner's options as MakeLearner would, without its offline work. Throws
+/// std::invalid_argument like MakeLearner.
+void CheckLearnerOptions(const std::string& name, const Json& options, const LearnerContext& context);
+
 /// Names known to MakeLearner.
 std::vector<std::string> LearnerNames();
 

@@ -28,6 +28,10 @@ struct SensitivityLearner::Config {
   }
 };
 
+void SensitivityLearner::CheckOptions(const Json& options, const LearnerContext& context) {
+  Config::Parse(options, context);
+}
+
 SensitivityLearner::SensitivityLearner(const Json& options, const LearnerContext& context)
     : SensitivityLearner(Config::Parse(options, context), context, std::in_place) {}
 

@@ -23,6 +23,8 @@ namespace taskff {
 class SensitivityLearner final : public Learner {
  public:
   SensitivityLearner(const Json& options, const LearnerContext& context);
+  /// Validates the options only (no offline work).
+  static void CheckOptions(const Json& options, const LearnerContext& context);
 
   using Learner::Predict;  // the allocating conveniences
   using Learner::Propose;

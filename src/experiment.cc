@@ -246,8 +246,20 @@ std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec&
   return MakeLearner(spec.name, options, context);
 }
 
+// The learner's options are part of the scene: checked before any work or any file,
+// and reported with the scene's file and field.
+void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field) {
+  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
+  try {
+    CheckLearnerOptions(spec.name, spec.options, LearnerContext::ForPlant(*plant));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("scene '" + scene.file + "': field '" + field + "': " + e.what());
+  }
+}
+
 RunResult RunScene(const Scene& scene, const RunOptions& options) {
   const Clock::time_point start = Clock::now();
+  CheckSceneLearner(scene, scene.learner, "learner");
   EnsureWritableDir(options.out_dir);
   const std::string& dir = options.out_dir;
   const int threads = Threads(options.threads);
@@ -512,23 +524,36 @@ SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_
   if (!in) throw std::runtime_error("state file '" + path + "' cannot be opened");
   std::stringstream text;
   text << in.rdbuf();
-  const Json state = OpenSealedJson(text.str(), "taskff-learner-state", kStateVersion, "state file '" + path + "'");
+  const std::string what = "state file '" + path + "'";
+  return SavedLearnerFromPayload(OpenSealedJson(text.str(), "taskff-learner-state", kStateVersion, what), what,
+                                 cache_dir);
+}
+
+SavedLearner SavedLearnerFromPayload(const Json& state, const std::string& what, const std::string& cache_dir) {
   if (!state.is_object() || !state.contains("scene") || !state.contains("learner")) {
-    throw std::invalid_argument("state file '" + path + "' is truncated or corrupt (no scene or learner)");
+    throw std::invalid_argument(what + " is truncated or corrupt (no scene or learner)");
   }
-  SavedLearner saved{ParseScene(state.at("scene"), state.value("scene_file", path)), nullptr, nullptr};
+  const Json& file = state.contains("scene_file") && state["scene_file"].is_string() ? state["scene_file"] : Json(what);
+  SavedLearner saved{ParseScene(state.at("scene"), file.get<std::string>()), nullptr, nullptr};
   saved.plant = MakePlant(saved.scene.plant, 0);
   RunOptions options;
   options.cache_dir = cache_dir;
   saved.learner = MakeSceneLearner(saved.scene, saved.scene.learner,
                                    MakeLearnerContext(saved.scene, saved.scene.learner, *saved.plant, options));
-  saved.learner->LoadState(state.at("learner"));
+  try {
+    saved.learner->LoadState(state.at("learner"));
+  } catch (const Json::exception& e) {  // a wrong type or a missing key inside the state
+    throw std::invalid_argument(what + ": the learner's state is malformed: " + e.what());
+  }
   return saved;
 }
 
 Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir) {
   if (scene.compare_learners.empty()) {
     throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
+  }
+  for (std::size_t i = 0; i < scene.compare_learners.size(); ++i) {
+    CheckSceneLearner(scene, scene.compare_learners[i], "compare.learners[" + std::to_string(i) + "]");
   }
   EnsureWritableDir(out_dir);
   const std::vector<std::uint64_t> seeds = scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5}
@@ -607,8 +632,10 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
   std::ofstream md(out_dir + "/comparison.md");
   md << "| learner | R median | R min | R max | tasks to R=10 (median) | tasks to R=20 (median) | time per run (s) |\n"
      << "|---|---|---|---|---|---|---|\n";
+  // comparison.csv is deterministic (the same for any --jobs); wall-clock seconds go to
+  // comparison.md and the returned table only.
   CsvWriter csv(out_dir + "/comparison.csv",
-                {"learner_index", "seeds", "r_median", "r_min", "r_max", "tasks_to_r10", "tasks_to_r20", "seconds"});
+                {"learner_index", "seeds", "r_median", "r_min", "r_max", "tasks_to_r10", "tasks_to_r20"});
   for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
     std::vector<double> r, t10, t20, secs;
     for (const Job& job : all) {
@@ -621,7 +648,7 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
     const double row[] = {static_cast<double>(l), static_cast<double>(r.size()), median(r),
                           *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()),
                           median(t10), median(t20), median(secs)};
-    csv.Row(row);
+    csv.Row(row);  // the first seven columns
     auto cell = [](double x) {
       if (std::isinf(x)) return std::string("not reached");
       char b[32];

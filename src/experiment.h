@@ -77,5 +77,7 @@ struct SavedLearner {
   std::unique_ptr<Learner> learner;
 };
 SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_dir);
+/// The same from a state's payload (what names it in messages).
+SavedLearner SavedLearnerFromPayload(const Json& payload, const std::string& what, const std::string& cache_dir);
 
 }  // namespace taskff

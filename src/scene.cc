@@ -223,8 +223,17 @@ Scene ParseScene(const Json& json, const std::string& file) {
     c.Finish();
   }
   r.Finish();
-  // The task box of the plant decides whether listed tasks fit.
-  const std::unique_ptr<Plant> plant_for_box = MakePlant(s.plant, 0);
+  // The plants must build (their model files load); the task box decides whether
+  // listed tasks fit.
+  auto build = [&](const PlantSpec& spec, const std::string& field) {
+    try {
+      return MakePlant(spec, 0);
+    } catch (const std::exception& e) {
+      throw std::invalid_argument(context + ": field '" + field + "' = \"" + spec.arm.model_path + "\": " + e.what());
+    }
+  };
+  const std::unique_ptr<Plant> plant_for_box = build(s.plant, "plant.model_path");
+  if (s.model) build(*s.model, "model.model_path");
   for (std::size_t i = 0; i < s.task_list.size(); ++i) {
     const std::string why = plant_for_box->task_box().Violation(s.task_list[i]);
     if (!why.empty() && !s.plant.allow_extrapolation) {

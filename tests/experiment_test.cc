@@ -150,6 +150,14 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_EQ(md[2].rfind("| zero | 1 | 1 | 1 |", 0), 0u) << md[2];
   EXPECT_TRUE(std::filesystem::exists(out + "/runs/adaptive/seed_2/curve.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_curves.png"));
+  // The same comparison with one job at a time: identical results.
+  const std::string serial = ::testing::TempDir() + "taskff_compare_serial";
+  std::filesystem::remove_all(serial);
+  RunComparison(scene, serial, 1, "");
+  for (const char* f : {"comparison.csv", "comparison_curves.csv", "runs/adaptive/seed_2/curve.csv",
+                        "runs/adaptive/seed_2/summary.json", "runs/adaptive/seed_1/learner_state.json"}) {
+    EXPECT_TRUE(Read(out + "/" + f) == Read(serial + "/" + f)) << f;
+  }
 }
 
 TEST(Experiment, UnwritableOutputFolderFailsBeforeAnyWork) {

@@ -171,6 +171,107 @@ TEST(StateFiles, TruncatedOrCorruptedStateIsRefused) {
   EXPECT_NE(r.second.find("is truncated or corrupt"), std::string::npos) << r.second;
 }
 
+// Every scene field, tried systematically through the program: a wrong type, a value out
+// of range, an unknown key in every object, and the required fields missing. Each must
+// exit with 2, name the file, the field and the value, and write nothing.
+struct FieldCase {
+  const char* set;    // a --set style assignment on the fig5 scene (or "-key" to remove it)
+  const char* field;  // the field the message must name
+  const char* value;  // the value the message must show
+};
+
+const FieldCase kFieldCases[] = {
+    {"name=5", "name", "5"},
+    {"description=[1]", "description", "[1]"},
+    {"comment=2", "comment", "2"},
+    {"seed=\"x\"", "seed", "\"x\""},
+    {"seed=-1", "seed", "-1"},
+    {"seed=1.5", "seed", "1.5"},
+    {"frobnicate=1", "frobnicate", "1"},
+    {"plant=[]", "plant", "[]"},
+    {"plant.type=5", "plant.type", "5"},
+    {"plant.type=\"crane\"", "plant.type", "\"crane\""},
+    {"plant.noise=\"x\"", "plant.noise", "\"x\""},
+    {"plant.noise=-1", "plant.noise", "-1"},
+    {"plant.allow_extrapolation=1", "plant.allow_extrapolation", "1"},
+    {"plant.model_path=5", "plant.model_path", "5"},
+    {"plant.model_path=\"/nonexistent.xml\"", "plant.model_path", "/nonexistent.xml"},
+    {"plant.stiffness=\"x\"", "plant.stiffness", "\"x\""},
+    {"plant.stiffness=[1,2,3]", "plant.stiffness", "[1,2,3]"},
+    {"plant.stiffness=-5", "plant", "-5"},
+    {"plant.rotor_inertia=0", "plant", "0"},
+    {"plant.drive_damping=-1", "plant", "-1"},
+    {"plant.kp=-1", "plant", "-1"},
+    {"plant.kd=[1,-1]", "plant", "-1"},
+    {"plant.payload=-0.5", "plant.payload", "-0.5"},
+    {"plant.payload_is_task_parameter=3", "plant.payload_is_task_parameter", "3"},
+    {"plant.payload_max=0", "plant.payload_max", "0"},
+    {"plant.spline_degree=1.5", "plant.spline_degree", "1.5"},
+    {"plant.spline_degree=7", "plant", "7"},
+    {"plant.max_timestep=0", "plant.max_timestep", "0"},
+    {"plant.integrator=\"RK5\"", "plant", "RK5"},
+    {"plant.foo=1", "plant.foo", "1"},
+    {"model.stiffness=-1", "model", "-1"},
+    {"model.foo=1", "model.foo", "1"},
+    {"tasks=1", "tasks", "1"},
+    {"tasks.generator=5", "tasks.generator", "5"},
+    {"tasks.generator=\"random\"", "tasks.generator", "\"random\""},
+    {"tasks.count=\"x\"", "tasks.count", "\"x\""},
+    {"tasks.count=0", "tasks.count", "0"},
+    {"tasks.list=\"x\"", "tasks.list", "\"x\""},
+    {"tasks.list=[[1,1]]", "tasks.list[0]", "2 components"},
+    {"tasks.generator=\"list\"", "tasks.list", "null"},
+    {"tasks.foo=1", "tasks.foo", "1"},
+    {"learner=\"x\"", "learner", "\"x\""},
+    {"-learner.name", "learner.name", "null"},
+    {"learner.name=5", "learner.name", "5"},
+    {"learner.label=5", "learner.label", "5"},
+    {"learner.options=[]", "learner.options", "[]"},
+    {"learner.model=\"other\"", "learner.model", "\"other\""},
+    {"learner.foo=1", "learner.foo", "1"},
+    {"learner.options.rho=-1", "rho", "-1"},
+    {"learner.options.rh0=1", "rh0", "1"},
+    {"heldout.count=\"x\"", "heldout.count", "\"x\""},
+    {"heldout.count=0", "heldout.count", "0"},
+    {"heldout.seed=-1", "heldout.seed", "-1"},
+    {"heldout.at=\"x\"", "heldout.at", "\"x\""},
+    {"heldout.at=[-1]", "heldout.at", "[-1]"},
+    {"heldout.at=[9999]", "heldout.at", "[9999]"},
+    {"heldout.foo=1", "heldout.foo", "1"},
+    {"output.plots=1", "output.plots", "1"},
+    {"output.checkpoint_every=-1", "output.checkpoint_every", "-1"},
+    {"output.foo=1", "output.foo", "1"},
+    {"compare.learners=\"x\"", "compare.learners", "\"x\""},
+    {"compare.learners=[]", "compare.learners", "[]"},
+    {"compare.learners=[{\"label\":\"a\"}]", "compare.learners[0].name", "null"},
+    {"compare.seeds=[-1]", "compare.seeds", "[-1]"},
+    {"compare.foo=1", "compare.foo", "1"},
+};
+
+TEST(BadScenes, EveryFieldMalformedExitsTwoNamesItAndWritesNothing) {
+  const Json base = Json::parse(Read(TASKFF_SOURCE_DIR "/scenes/fig5.json"), nullptr, true, true);
+  int index = 0;
+  for (const FieldCase& c : kFieldCases) {
+    Json scene = base;
+    const std::string set = c.set;
+    if (set[0] == '-') {
+      const std::string path = set.substr(1);
+      scene[path.substr(0, path.find('.'))].erase(path.substr(path.find('.') + 1));
+    } else {
+      ApplySetting(&scene, set);
+    }
+    const std::string file = ::testing::TempDir() + "bad_field_" + std::to_string(index++) + ".json";
+    std::ofstream(file) << scene.dump();
+    const std::string out = Dir("bad_field_out");
+    const auto r = Taskff("run '" + file + "' --out '" + out + "' --no-plots");
+    EXPECT_EQ(r.first, 2) << set << ": " << r.second;
+    EXPECT_NE(r.second.find(file), std::string::npos) << set << ": no file in: " << r.second;
+    EXPECT_NE(r.second.find("'" + std::string(c.field)), std::string::npos) << set << ": no field in: " << r.second;
+    EXPECT_NE(r.second.find(c.value), std::string::npos) << set << ": no value in: " << r.second;
+    EXPECT_FALSE(std::filesystem::exists(out)) << set << ": the output folder was written";
+  }
+}
+
 TEST(Divergence, ADivergingTaskIsRecordedAndTheRunGoesOn) {
   // A single-task learner with an absurd self-excitation (1e300) makes every task
   // diverge for real (MuJoCo's BADCTRL). Each is recorded as diverged, with ‖Y‖ = inf

@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer targets (preset "fuzz", clang) and runs each for a bounded time
+# (FUZZ_SECONDS, default 20) on a corpus seeded with the shipped scenes and a saved
+# learner state. Exits non-zero on any crash; the crashing input is kept in build-fuzz/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${FUZZ_SECONDS:-20}
+cmake --preset fuzz > /dev/null
+cmake --build --preset fuzz -j "$(nproc)" --target fuzz_scene fuzz_state taskff > /dev/null
+corpus=build-fuzz/corpus
+rm -rf "$corpus" && mkdir -p "$corpus/scene" "$corpus/state"
+cp scenes/*.json "$corpus/scene/"
+# A real state: a short run, then the payload (first byte 0) and the sealed file (1).
+./build-fuzz/taskff run scenes/fig5.json --out build-fuzz/state_run --no-plots \
+  --set tasks.count=3 --set 'heldout.at=[]' --set heldout.count=2 > /dev/null 2>&1
+{ printf '\001'; cat build-fuzz/state_run/learner_state.json; } > "$corpus/state/sealed"
+{ printf '\000'; sed -e 's/^.*"payload"://' -e 's/}$//' build-fuzz/state_run/learner_state.json; } > "$corpus/state/payload"
+status=0
+for target in scene state; do
+  log=build-fuzz/fuzz_$target.log
+  if (cd build-fuzz && ./fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
+        -print_final_stats=1 "corpus/$target" > "fuzz_$target.log" 2>&1); then
+    echo "fuzz_$target: no crash in ${seconds} s, $(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$') inputs"
+  else
+    echo "fuzz_$target: FAILED (see $log and the crash-* input in build-fuzz/)"
+    grep -E "ERROR|SUMMARY" "$log" | head -5
+    status=1
+  fi
+done
+exit $status
