@@ -56,7 +56,9 @@ AdaptiveAffine::AdaptiveAffine(Config cfg, const LearnerContext& context, std::i
   s_.resize(nu);
   xi_.resize(nu);
   a_.resize(nu, nu);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(nu);
+  // Factor once so the solver is sized and its status set (a default LLT leaves it
+  // unset, and copying that, as Clone() does, reads an indeterminate value).
+  llt_.compute(Eigen::MatrixXd::Identity(nu, nu));
 }
 
 void AdaptiveAffine::ModelAtPhi() {

@@ -53,7 +53,9 @@ SensitivityLearner::SensitivityLearner(Config cfg, const LearnerContext& context
   gvec_.resize(gvecs.rows());
   du_.resize(context.nu);
   a_.resize(context.nu, context.nu);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(context.nu);
+  // Factor once so the solver is sized and its status set (a default LLT leaves it
+  // unset, and copying that, as Clone() does, reads an indeterminate value).
+  llt_.compute(Eigen::MatrixXd::Identity(context.nu, context.nu));
 }
 
 Eigen::MatrixXd SensitivityLearner::Jacobian(const Eigen::Ref<const Eigen::VectorXd>& p) const {

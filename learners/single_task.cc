@@ -43,7 +43,9 @@ SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& 
   yhat_.resize(ny);
   xi_.resize(nu);
   a_.resize(nu, nu);
-  llt_ = Eigen::LLT<Eigen::MatrixXd>(nu);
+  // Factor once so the solver is sized and its status set (a default LLT leaves it
+  // unset, and copying that, as Clone() does, reads an indeterminate value).
+  llt_.compute(Eigen::MatrixXd::Identity(nu, nu));
   if (!task.empty()) CheckTask(Eigen::Map<const Eigen::VectorXd>(task.data(), context.np));
 }
 

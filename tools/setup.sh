@@ -11,6 +11,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   nlohmann-json3-dev libcli11-dev
   gnuplot-nox                        # plots
+  clang libclang-rt-14-dev           # libFuzzer targets (tools/fuzz.sh)
 )
 
 missing=()
