@@ -32,7 +32,7 @@ Json OpenSealedJson(const std::string& text, const std::string& format, int vers
   Json j;
   try {
     j = Json::parse(text);
-  } catch (const Json::parse_error&) {
+  } catch (const Json::exception&) {  // parse errors, and numbers out of range (1e777)
     throw std::invalid_argument(what + " is truncated or corrupt (not valid JSON)");
   }
   if (!j.is_object() || !j.contains("format") || j["format"] != format) {

@@ -94,7 +94,7 @@ void ApplySetting(Json* scene, const std::string& assignment) {
   Json value;
   try {
     value = Json::parse(text);
-  } catch (const Json::parse_error&) {
+  } catch (const Json::exception&) {  // parse errors, and numbers out of range (1e777)
     value = text;  // a bare word is a string
   }
   Json* node = scene;
@@ -125,7 +125,7 @@ Scene LoadScene(const std::string& path, const std::vector<std::string>& setting
   Json json;
   try {
     json = Json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse errors, and numbers out of range (1e777)
     throw std::invalid_argument("scene '" + path + "' is not valid JSON: " + e.what());
   }
   for (const std::string& s : settings) ApplySetting(&json, s);

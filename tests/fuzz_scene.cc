@@ -12,7 +12,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   taskff::Json json;
   try {
     json = taskff::Json::parse(text, nullptr, true, /*ignore_comments=*/true);
-  } catch (const taskff::Json::parse_error&) {
+  } catch (const taskff::Json::exception&) {
     return 0;  // LoadScene reports this as "is not valid JSON"
   }
   try {

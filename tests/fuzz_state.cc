@@ -18,7 +18,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       taskff::Json payload;
       try {
         payload = taskff::Json::parse(text);
-      } catch (const taskff::Json::parse_error&) {
+      } catch (const taskff::Json::exception&) {
         return 0;
       }
       taskff::SavedLearnerFromPayload(payload, "fuzz state", "");

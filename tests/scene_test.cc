@@ -119,6 +119,8 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(Scene, MalformedJsonAndMissingFile) {
   EXPECT_NE(ErrorOf("{\"seed\": 1,").find("is not valid JSON"), std::string::npos);
+  // Found by fuzz_scene: a number beyond double range is a JSON error too, not a crash.
+  EXPECT_NE(ErrorOf("{\"seed\": 1e777}").find("is not valid JSON"), std::string::npos);
   EXPECT_THROW(LoadScene("/nonexistent/scene.json"), std::runtime_error);
 }
 
