@@ -1,24 +1,9 @@
 #include "learners/fixed_interpolation.h"
 
-#include <sstream>
 #include <stdexcept>
 
 namespace taskff {
 
-namespace {
-
-std::string Fnv1aHex(const std::string& text) {
-  std::uint64_t h = 0xCBF29CE484222325ULL;
-  for (char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 0x100000001B3ULL;
-  }
-  std::ostringstream os;
-  os << std::hex << h;
-  return os.str();
-}
-
-}  // namespace
 
 struct FixedInterpolation::Config {
   Json options;
@@ -43,7 +28,7 @@ NodeOptima OfflineNodeOptima(const LearnerContext& c, const RbfNetwork& net, con
     const Json key{{"model", c.model_id},
                    {"centers", MatrixToJson(net.centers(), "centers")},
                    {"lm", lm.ToJson()}};
-    cache = c.cache_dir + "/node_optima_" + Fnv1aHex(key.dump()) + ".json";
+    cache = c.cache_dir + "/node_optima_" + Fnv1a64Hex(key.dump()) + ".json";
   }
   return ComputeNodeOptima(*c.model, c.model_id, net.centers(), lm, c.threads, cache);
 }

@@ -8,8 +8,7 @@
 
 namespace taskff {
 
-namespace {
-std::string Fnv1a64(const std::string& text) {
+std::string Fnv1a64Hex(const std::string& text) {
   std::uint64_t h = 0xCBF29CE484222325ULL;
   for (char c : text) {
     h ^= static_cast<unsigned char>(c);
@@ -19,13 +18,12 @@ std::string Fnv1a64(const std::string& text) {
   std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
   return buffer;
 }
-}  // namespace
 
 std::string SealJson(const std::string& format, int version, const Json& payload) {
   const std::string text = payload.dump();
   // The payload is written as the exact text that was checksummed.
   return "{\"format\":" + Json(format).dump() + ",\"version\":" + std::to_string(version) +
-         ",\"checksum\":\"" + Fnv1a64(text) + "\",\"payload\":" + text + "}\n";
+         ",\"checksum\":\"" + Fnv1a64Hex(text) + "\",\"payload\":" + text + "}\n";
 }
 
 Json OpenSealedJson(const std::string& text, const std::string& format, int version, const std::string& what) {
@@ -51,7 +49,7 @@ Json OpenSealedJson(const std::string& text, const std::string& format, int vers
   const std::string payload = start == std::string::npos || end == std::string::npos || end <= start + 10
                                   ? std::string()
                                   : text.substr(start + 10, end - start - 10);
-  if (Fnv1a64(payload) != j["checksum"].get<std::string>()) {
+  if (Fnv1a64Hex(payload) != j["checksum"].get<std::string>()) {
     throw std::invalid_argument(what + " is corrupt: its checksum does not match its contents");
   }
   return j["payload"];

@@ -23,6 +23,9 @@ Eigen::MatrixXd MatrixFromJson(const Json& j, const std::string& what, Eigen::In
 /// A state file's envelope: {"format", "version", "checksum", "payload"}, the checksum
 /// being FNV-1a 64 of the payload's compact text. Open() refuses another format, another
 /// version, a truncated file and a checksum mismatch, each with a message naming `what`.
+/// FNV-1a 64 of a text, as 16 hex digits (checksums, cache keys).
+std::string Fnv1a64Hex(const std::string& text);
+
 std::string SealJson(const std::string& format, int version, const Json& payload);
 Json OpenSealedJson(const std::string& text, const std::string& format, int version, const std::string& what);
 

@@ -11,6 +11,7 @@
 #include "src/plant.h"
 #include "src/random.h"
 #include "src/rbf.h"
+#include "tests/test_util.h"
 
 namespace taskff {
 namespace testing_util {
@@ -90,16 +91,6 @@ inline std::vector<Outcome> Learn(Learner* learner, Plant* plant, const Eigen::M
     outcomes.push_back(learner->Observe(p, u, plant->Run(p, u)));
   }
   return outcomes;
-}
-
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 }  // namespace testing_util

@@ -11,6 +11,8 @@
 #include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 namespace taskff {
 namespace {
 
@@ -360,15 +362,7 @@ TEST(ArmPlant, MeasurementNoiseIsSeededAndOfTheRightSize) {
 
 // ---- Bad input -------------------------------------------------------------------
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing_util::ErrorOf;
 
 TEST(ArmPlantBadInput, WrongSizesAndNonFiniteValues) {
   ArmPlant plant;

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 #include "src/render_motion.h"
 
 namespace taskff {
@@ -138,15 +140,7 @@ TEST(Renderer, FramesLargerThanTheModelsBufferAreRendered) {
   EXPECT_EQ(rgb.size(), 2000u * 100 * 3);
 }
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+using testing_util::ErrorOf;
 
 TEST(Renderer, BadInput) {
   ArmPlant plant;
