@@ -248,10 +248,9 @@ std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec&
 
 // The learner's options are part of the scene: checked before any work or any file,
 // and reported with the scene's file and field.
-void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field) {
-  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
+void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field, const Plant& plant) {
   try {
-    CheckLearnerOptions(spec.name, spec.options, LearnerContext::ForPlant(*plant));
+    CheckLearnerOptions(spec.name, spec.options, LearnerContext::ForPlant(plant));
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("scene '" + scene.file + "': field '" + field + "': " + e.what());
   }
@@ -259,12 +258,12 @@ void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::s
 
 RunResult RunScene(const Scene& scene, const RunOptions& options) {
   const Clock::time_point start = Clock::now();
-  CheckSceneLearner(scene, scene.learner, "learner");
+  std::unique_ptr<Plant> plant = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
+  CheckSceneLearner(scene, scene.learner, "learner", *plant);
   EnsureWritableDir(options.out_dir);
   const std::string& dir = options.out_dir;
   const int threads = Threads(options.threads);
 
-  std::unique_ptr<Plant> plant = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
   LearnerContext context = MakeLearnerContext(scene, scene.learner, *plant, options);
   const Clock::time_point offline_start = Clock::now();
   std::unique_ptr<Learner> learner = MakeSceneLearner(scene, scene.learner, context);
@@ -552,8 +551,9 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
   if (scene.compare_learners.empty()) {
     throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
   }
+  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);  // for the checks and the offline work
   for (std::size_t i = 0; i < scene.compare_learners.size(); ++i) {
-    CheckSceneLearner(scene, scene.compare_learners[i], "compare.learners[" + std::to_string(i) + "]");
+    CheckSceneLearner(scene, scene.compare_learners[i], "compare.learners[" + std::to_string(i) + "]", *plant);
   }
   EnsureWritableDir(out_dir);
   const std::vector<std::uint64_t> seeds = scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5}
@@ -566,7 +566,6 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
       RunOptions o;
       o.cache_dir = cache_dir;
       o.threads = Threads(jobs);
-      std::unique_ptr<Plant> plant = MakePlant(s.plant, 0);
       MakeSceneLearner(s, spec, MakeLearnerContext(s, spec, *plant, o));
     }
   }
