@@ -47,6 +47,8 @@ add_library(taskff_core
   src/plant.cc
   src/random.cc
   src/rbf.cc
+  src/rls.cc
+  src/certainty_equivalent.cc
   src/scene.cc
   src/task_box.cc
   src/tasks.cc
@@ -149,6 +151,8 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_test(fixed_interpolation_test unit tests/fixed_interpolation_test.cc)
   taskff_add_test(single_task_test unit tests/single_task_test.cc)
   taskff_add_test(sensitivity_test unit tests/sensitivity_test.cc)
+  taskff_add_test(rls_test unit tests/rls_test.cc)
+  taskff_add_test(certainty_equivalent_test unit tests/certainty_equivalent_test.cc)
   taskff_add_test(adaptive_affine_test unit tests/adaptive_affine_test.cc)
   taskff_add_test(tasks_test unit tests/tasks_test.cc)
   taskff_add_test(scene_test unit tests/scene_test.cc)

@@ -1,8 +1,31 @@
 #include "learners/adaptive_affine.h"
 
+#include <algorithm>
 #include <stdexcept>
+#include <vector>
 
 namespace taskff {
+
+namespace {
+
+// Options that apply only with one choice of an update: absent otherwise, refused if set.
+void RefuseUnless(OptionReader* r, const Json& options, bool applies, const std::vector<const char*>& keys,
+                  const std::string& condition) {
+  if (applies) return;
+  for (const char* key : keys) {
+    if (options.is_object() && options.contains(key)) r->Fail(key, options[key], "applies only with " + condition);
+  }
+}
+
+RlsOptions ReadRls(OptionReader* r, const std::string& forgetting, const std::string& delta, double deadzone) {
+  RlsOptions o;
+  o.forgetting = r->Number(forgetting, 1.0, "in (0, 1]", [](double x) { return x > 0 && x <= 1; });
+  o.delta = r->Number(delta, o.delta, "positive", Positive);
+  o.deadzone = deadzone;
+  return o;
+}
+
+}  // namespace
 
 struct AdaptiveAffine::Config {
   Json options;
@@ -10,6 +33,10 @@ struct AdaptiveAffine::Config {
   double rho, mu, c, deadzone, excitation;
   std::uint64_t seed;
   bool decay;
+  std::optional<RlsOptions> model_rls, control_rls;
+  ControlUpdate control_update = ControlUpdate::kProjection;
+  int ce_every = 1;
+  double ce_ridge = 0;
 
   static Config Parse(const Json& options, const LearnerContext& ctx) {
     OptionReader r(options, "learner 'adaptive_affine'");
@@ -24,8 +51,32 @@ struct AdaptiveAffine::Config {
     if (decay != "inverse_k" && decay != "none") r.Fail("excitation_decay", decay, "must be inverse_k or none");
     const int seed = r.Integer("seed", 0, 0);
     if (rho + mu <= 0) r.Fail("mu", mu, "rho + mu must be positive (the LM matrix must be invertible)");
-    return Config{r.Finish(), std::move(net), rho, mu, c, deadzone, excitation,
-                  static_cast<std::uint64_t>(seed), decay == "inverse_k"};
+    Config cfg{Json(), std::move(net), rho, mu, c, deadzone, excitation, static_cast<std::uint64_t>(seed),
+               decay == "inverse_k", std::nullopt, std::nullopt};
+    cfg.ParseUpdates(&r, options);
+    cfg.options = r.Finish();
+    return cfg;
+  }
+
+  void ParseUpdates(OptionReader* r, const Json& given) {
+    const std::string model = r->String("model_update", "projection");
+    if (model != "projection" && model != "rls") r->Fail("model_update", model, "must be projection or rls");
+    RefuseUnless(r, given, model == "rls", {"forgetting", "delta"}, "model_update = rls");
+    if (model == "rls") model_rls = ReadRls(r, "forgetting", "delta", deadzone);
+    const std::string control = r->String("control_update", "projection");
+    if (control == "rls") control_update = ControlUpdate::kRls;
+    else if (control == "certainty_equivalent") control_update = ControlUpdate::kCertaintyEquivalent;
+    else if (control != "projection") {
+      r->Fail("control_update", control, "must be projection, rls or certainty_equivalent");
+    }
+    RefuseUnless(r, given, control == "rls", {"control_forgetting", "control_delta"}, "control_update = rls");
+    RefuseUnless(r, given, control == "certainty_equivalent", {"ce_every", "ce_ridge"},
+                 "control_update = certainty_equivalent");
+    if (control == "rls") control_rls = ReadRls(r, "control_forgetting", "control_delta", 0.0);
+    if (control == "certainty_equivalent") {
+      ce_every = r->Integer("ce_every", 10, 1);
+      ce_ridge = r->Number("ce_ridge", 1e-9, "positive", Positive);
+    }
   }
 };
 
@@ -42,10 +93,19 @@ AdaptiveAffine::AdaptiveAffine(Config cfg, const LearnerContext& context, std::i
       deadzone_(cfg.deadzone),
       excitation_(cfg.excitation),
       seed_(cfg.seed),
-      decay_(cfg.decay) {
+      decay_(cfg.decay),
+      control_update_(cfg.control_update),
+      ce_every_(cfg.ce_every) {
   const int na = net_.size(), nu = context.nu, ny = context.ny;
   k_ = Eigen::MatrixXd::Zero(nu, na);
   theta_ = Eigen::MatrixXd::Zero(ny, na * (nu + 1));
+  if (cfg.model_rls) model_rls_.emplace(ny, na * (nu + 1), *cfg.model_rls);
+  if (cfg.control_rls) control_rls_.emplace(nu, na, *cfg.control_rls);
+  if (control_update_ == ControlUpdate::kCertaintyEquivalent) {
+    ce_ = CertaintyEquivalentOptions{rho_, mu_, cfg.ce_ridge};
+    ce_solver_.emplace(nu, na);
+    seen_.resize(context.np, 64);
+  }
   phi_.resize(na);
   phibar_.resize(na * (nu + 1));
   g_.resize(ny, nu);
@@ -81,10 +141,7 @@ void AdaptiveAffine::ModelAt(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::
   *z = copy.z_;
 }
 
-void AdaptiveAffine::UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p) {
-  net_.Regressor(p, phi_);
-  u0_.noalias() = k_ * phi_;
-  ModelAtPhi();
+void AdaptiveAffine::LmStep() {
   yhat_ = z_;
   yhat_.noalias() += g_ * u0_;
   a_.noalias() = g_.transpose() * g_;
@@ -92,9 +149,37 @@ void AdaptiveAffine::UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p) {
   s_.noalias() = g_.transpose() * yhat_;
   s_ += rho_ * u0_;
   llt_.compute(a_);
-  llt_.solveInPlace(s_);
+  llt_.solveInPlace(s_);  // s = −s_; the sign is applied by the caller
+}
+
+void AdaptiveAffine::UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p) {
+  if (control_update_ == ControlUpdate::kCertaintyEquivalent && tasks_ % ce_every_ == 0 &&
+      SolveCertaintyEquivalent(p)) {
+    net_.Regressor(p, phi_);  // for Control()
+    return;
+  }
+  net_.Regressor(p, phi_);
+  u0_.noalias() = k_ * phi_;
+  ModelAtPhi();
+  LmStep();
+  if (control_rls_) {
+    s_ = -s_;
+    control_rls_->UpdateWithError(k_, phi_, s_);  // K += s gᵀ
+    return;
+  }
   s_ *= -1.0 / phi_.squaredNorm();  // the projection K += s Φᵀ/‖Φ‖²
   k_.noalias() += s_ * phi_.transpose();
+}
+
+bool AdaptiveAffine::SolveCertaintyEquivalent(const Eigen::Ref<const Eigen::VectorXd>& p) {
+  ce_solver_->Clear();
+  for (long i = 0; i <= seen_count_; ++i) {
+    if (i < seen_count_) net_.Regressor(seen_.col(i), phi_);
+    else net_.Regressor(p, phi_);
+    ModelAtPhi();
+    ce_solver_->Add(phi_, g_, z_);
+  }
+  return ce_solver_->Solve(ce_, k_, &k_);
 }
 
 void AdaptiveAffine::Control(Eigen::Ref<Eigen::VectorXd> u) {
@@ -115,6 +200,7 @@ bool AdaptiveAffine::UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u,
     phibar_[col] = phi_[j] * c_;
     phibar_.segment(col + 1, nu) = phi_[j] * u;
   }
+  if (model_rls_) return model_rls_->Update(theta_, phibar_, y, e_) == RlsStatus::kUpdated;
   e_ = y;
   e_.noalias() -= theta_ * phibar_;
   if (!(e_.norm() > deadzone_)) return false;
@@ -136,18 +222,35 @@ void AdaptiveAffine::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
 Outcome AdaptiveAffine::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
                                 const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) {
   if (!result.ok()) return Outcome::kDivergedTask;
+  if (ce_solver_) {
+    if (seen_count_ == seen_.cols()) seen_.conservativeResize(Eigen::NoChange, 2 * seen_.cols());
+    seen_.col(seen_count_++) = p;
+  }
   net_.Regressor(p, phi_);
   return UpdateModel(u, result.y) ? Outcome::kUpdated : Outcome::kInsideDeadzone;
 }
 
 Json AdaptiveAffine::State() const {
-  return Json{{"K", MatrixToJson(k_, "K")}, {"Theta", MatrixToJson(theta_, "Theta")}, {"tasks", tasks_}};
+  Json state{{"K", MatrixToJson(k_, "K")}, {"Theta", MatrixToJson(theta_, "Theta")}, {"tasks", tasks_}};
+  if (model_rls_) state["P_Theta"] = MatrixToJson(model_rls_->Covariance(), "P_Theta");
+  if (control_rls_) state["P_K"] = MatrixToJson(control_rls_->Covariance(), "P_K");
+  if (ce_solver_) state["seen"] = MatrixToJson(seen_.leftCols(seen_count_), "seen");
+  return state;
 }
 
 void AdaptiveAffine::SetState(const Json& state) {
-  k_ = MatrixFromJson(state.at("K"), "adaptive_affine state K", k_.rows(), k_.cols());
-  theta_ = MatrixFromJson(state.at("Theta"), "adaptive_affine state Theta", theta_.rows(), theta_.cols());
+  const std::string what = "adaptive_affine state ";
+  k_ = MatrixFromJson(state.at("K"), what + "K", k_.rows(), k_.cols());
+  theta_ = MatrixFromJson(state.at("Theta"), what + "Theta", theta_.rows(), theta_.cols());
   tasks_ = state.at("tasks").get<long>();
+  if (model_rls_) model_rls_->SetCovariance(MatrixFromJson(state.at("P_Theta"), what + "P_Theta"), what + "P_Theta");
+  if (control_rls_) control_rls_->SetCovariance(MatrixFromJson(state.at("P_K"), what + "P_K"), what + "P_K");
+  if (ce_solver_) {
+    const Eigen::MatrixXd seen = MatrixFromJson(state.at("seen"), what + "seen", np(), -1);
+    seen_count_ = seen.cols();
+    seen_.resize(np(), std::max<Eigen::Index>(64, 2 * seen_count_));
+    seen_.leftCols(seen_count_) = seen;
+  }
 }
 
 }  // namespace taskff

@@ -9,16 +9,33 @@
 //   Observe:  e = Y − Θ Φ̄(p, U); if ‖e‖ > Δ: Θ += e Φ̄ᵀ / ‖Φ̄‖²   [T 54, 55]
 // Θ = 0 and K = 0 at the start. Per-task updates allocate nothing.
 //
+// The least-squares counterparts of both updates (SPEC §8) are options; the papers'
+// algorithm above is the default:
+//   model_update = rls: Θ by recursive least squares over all tasks (src/rls.h), with
+//     forgetting λ and prior P0 = I/δ, the same deadzone, instead of [T 54];
+//   control_update = rls: the same step s, then K by recursive least squares on the
+//     pairs (Φ(p), U0 + s): K += s gᵀ, g = P_KΦ/(λ_K + ΦᵀP_KΦ), instead of sΦᵀ/‖Φ‖²;
+//   control_update = certainty_equivalent: every N tasks, K minimizes the current
+//     model's cost over the tasks seen so far and the task about to run
+//     (src/certainty_equivalent.h: ρ, step bound μ, ridge ε); the projection step
+//     [T 52] on the tasks in between.
+//
 // Options: kernel, nodes, width; rho (ρ), mu (μ), c, deadzone (Δ), excitation (a),
-// excitation_decay (inverse_k: |ξ| ≤ a/k as in the papers; none: |ξ| ≤ a), seed (of ξ).
+// excitation_decay (inverse_k: |ξ| ≤ a/k as in the papers; none: |ξ| ≤ a), seed (of ξ);
+// model_update (projection | rls), forgetting (λ), delta (δ); control_update
+// (projection | rls | certainty_equivalent), control_forgetting (λ_K), control_delta
+// (δ_K), ce_every (N), ce_ridge (ε).
 #pragma once
 
 #include <Eigen/Cholesky>
 
+#include <optional>
 #include <utility>
 
 #include "learners/learner.h"
+#include "src/certainty_equivalent.h"
 #include "src/rbf.h"
+#include "src/rls.h"
 
 namespace taskff {
 
@@ -45,9 +62,12 @@ class AdaptiveAffine final : public Learner {
   void ModelAt(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::MatrixXd* g, Eigen::VectorXd* z) const;
 
   // The three steps separately, for the benchmark (Propose = UpdateControl + Control).
-  void UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p);             // [T 52]
+  void UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p);             // [T 52] or its LS forms
   void Control(Eigen::Ref<Eigen::VectorXd> u);                                // [T 53]
-  bool UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& y);  // [T 54]
+  bool UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& y);  // [T 54] or RLS
+  /// The certainty-equivalent solve over the tasks seen and p (whatever ce_every says).
+  /// Returns false if the solve failed (K unchanged).
+  bool SolveCertaintyEquivalent(const Eigen::Ref<const Eigen::VectorXd>& p);
 
  protected:
   Json State() const override;
@@ -57,17 +77,26 @@ class AdaptiveAffine final : public Learner {
   struct Config;
   AdaptiveAffine(Config config, const LearnerContext& context, std::in_place_t);
   void ModelAtPhi();  // g_, z_ from phi_
+  void LmStep();      // s_ from phi_, g_, z_ [T 52]
 
   Json options_;
   RbfNetwork net_;
   double rho_, mu_, c_, deadzone_, excitation_;
   std::uint64_t seed_;
   bool decay_;  // |ξ(k)| ≤ a/k (the papers') or ≤ a
+  enum class ControlUpdate { kProjection, kRls, kCertaintyEquivalent } control_update_;
+  int ce_every_;
+  CertaintyEquivalentOptions ce_;
   // State.
   Eigen::MatrixXd k_;      // NU × Na
   Eigen::MatrixXd theta_;  // NY × Na(NU+1)
   long tasks_ = 0;
-  // Workspace, sized once.
+  std::optional<RecursiveLeastSquares> model_rls_;    // P of Θ, if model_update = rls
+  std::optional<RecursiveLeastSquares> control_rls_;  // P_K of K, if control_update = rls
+  Eigen::MatrixXd seen_;  // Np × capacity: the tasks seen (certainty_equivalent)
+  long seen_count_ = 0;
+  // Workspace, sized once (the certainty-equivalent solver grows with the tasks seen).
+  std::optional<CertaintyEquivalentSolver> ce_solver_;
   Eigen::VectorXd phi_;     // Na
   Eigen::VectorXd phibar_;  // Na(NU+1)
   Eigen::MatrixXd g_;       // NY × NU

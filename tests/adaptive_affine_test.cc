@@ -146,5 +146,155 @@ TEST(AdaptiveAffine, BadOptions) {
             "must be invertible)");
 }
 
+// --- the least-squares forms (SPEC §8) ---------------------------------------------------
+
+Json LsOptions(const std::string& model, const std::string& control) {
+  Json o = AffineOptions();
+  o["model_update"] = model;
+  o["control_update"] = control;
+  return o;
+}
+
+// The exact Θ of the affine plant for the learner's network and c: block j holds
+// [Z_j / c, G_j], the RBF coefficients of Z and G (found by interpolating at the nodes).
+Eigen::MatrixXd ExactTheta(const AffinePlant& plant, const RbfNetwork& net, double c) {
+  const int nu = plant.nu(), ny = plant.ny(), na = net.size();
+  Eigen::MatrixXd values(ny * (nu + 1), na);
+  for (int j = 0; j < na; ++j) {
+    const Eigen::VectorXd q = net.centers().row(j).transpose();
+    Eigen::MatrixXd block(ny, nu + 1);
+    block << plant.Z(q) / c, plant.G(q);
+    values.col(j) = Eigen::Map<const Eigen::VectorXd>(block.data(), block.size());
+  }
+  const Eigen::MatrixXd w = InterpolateAtNodes(net, values);
+  Eigen::MatrixXd theta(ny, na * (nu + 1));
+  for (int j = 0; j < na; ++j) {
+    theta.middleCols(j * (nu + 1), nu + 1) = Eigen::Map<const Eigen::MatrixXd>(w.col(j).data(), ny, nu + 1);
+  }
+  return theta;
+}
+
+TEST(AdaptiveAffineLs, RlsModelEqualsTheBatchRidgeSolutionOnTheSameData) {
+  // λ = 1, no deadzone: Θ = argmin Σ‖Y_k − ΘΦ̄_k‖² + δ‖Θ‖²_F over the tasks seen, with
+  // Φ̄_k = Φ(p_k) ⊗ [c; U_k] rebuilt here from what the learner was given.
+  AffinePlant plant(2, 3, 11);
+  Json o = LsOptions("rls", "projection");
+  o["deadzone"] = 0.0;
+  o["delta"] = 1e-2;
+  o["c"] = 2.0;
+  AdaptiveAffine learner(o, LearnerContext::ForPlant(plant));
+  const int n = learner.network().size() * 3;
+  Eigen::MatrixXd gram = 1e-2 * Eigen::MatrixXd::Identity(n, n), cross = Eigen::MatrixXd::Zero(3, n);
+  Rng rng(4);
+  for (int k = 0; k < 60; ++k) {
+    const Eigen::Vector2d p(rng.Uniform(), rng.Uniform());
+    const Eigen::VectorXd u = learner.Propose(p);
+    const TaskResult r = plant.Run(p, u);
+    ASSERT_EQ(learner.Observe(p, u, r), Outcome::kUpdated);
+    const Eigen::VectorXd phi = learner.network().Regressor(p);
+    Eigen::VectorXd phibar(n);
+    for (int j = 0; j < phi.size(); ++j) phibar.segment(3 * j, 3) << 2.0 * phi[j], phi[j] * u;
+    gram += phibar * phibar.transpose();
+    cross += r.y * phibar.transpose();
+  }
+  const Eigen::MatrixXd batch = gram.ldlt().solve(cross.transpose()).transpose();
+  const double err = (learner.model() - batch).cwiseAbs().maxCoeff();
+  std::printf("RLS model vs batch ridge after 60 tasks: max |ΔΘ| = %.2e\n", err);
+  EXPECT_LT(err, 1e-9);
+}
+
+TEST(AdaptiveAffineLs, OneCertaintyEquivalentSolveWithTheExactModelGivesTheOptimum) {
+  // With Θ exact and μ = 0, the solve over four tasks with independent regressors gives
+  // K with KΦ(p_i) = U*(p_i) = −(ρI + GᵀG)⁻¹GᵀZ at each: the closed form K* (up to ε).
+  AffinePlant plant(2, 3, 11);
+  Json o = LsOptions("projection", "certainty_equivalent");
+  o["mu"] = 0.0;
+  o["ce_ridge"] = 1e-12;
+  AdaptiveAffine learner(o, LearnerContext::ForPlant(plant));
+  const Eigen::MatrixXd points = FourTasks();
+  Json saved = learner.SaveState();
+  saved["state"]["Theta"] = MatrixToJson(ExactTheta(plant, learner.network(), 1.0), "Theta");
+  saved["state"]["seen"] = MatrixToJson(points.leftCols(3), "seen");
+  learner.LoadState(saved);
+  ASSERT_TRUE(learner.SolveCertaintyEquivalent(points.col(3)));
+  for (int i = 0; i < 4; ++i) {
+    const Eigen::VectorXd u_star = plant.Optimum(points.col(i), 1e-3);
+    const double err = (learner.Predict(points.col(i)) - u_star).norm() / u_star.norm();
+    std::printf("task %d: |KΦ − U*|/|U*| = %.2e\n", i, err);
+    EXPECT_LT(err, 1e-8);
+  }
+}
+
+TEST(AdaptiveAffineLs, LeastSquaresFormsConvergeToTheOptimumFromNothing) {
+  // From Θ = 0, K = 0, on the four tasks, each control form must reach U*(p_i). With
+  // the RLS model (λ = 1: the plant is exact; a small δ: a weak prior) 3000 tasks do;
+  // with the papers' projection model only the certainty-equivalent control gets there
+  // in the 40000 tasks of the projection test above (control rls stays at 0.24).
+  AffinePlant plant(2, 3, 11);
+  const Eigen::MatrixXd points = FourTasks();
+  struct Case {
+    const char* model;
+    const char* control;
+    int tasks;
+  };
+  for (const Case& c : {Case{"rls", "rls", 3000}, Case{"rls", "certainty_equivalent", 3000},
+                        Case{"projection", "certainty_equivalent", 40000}}) {
+    Json o = LsOptions(c.model, c.control);
+    if (std::string(c.model) == "rls") o["delta"] = 1e-8;
+    if (std::string(c.control) == "rls") o["control_forgetting"] = 0.95;  // U0 + s moves
+    AdaptiveAffine learner(o, LearnerContext::ForPlant(plant));
+    Learn(&learner, &plant, points, c.tasks, 3);
+    double worst = 0;
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::VectorXd u_star = plant.Optimum(points.col(i), 1e-3);
+      worst = std::max(worst, (learner.Predict(points.col(i)) - u_star).norm() / u_star.norm());
+    }
+    std::printf("model %s, control %s, %d tasks: worst |U − U*|/|U*| = %.2e\n", c.model, c.control, c.tasks,
+                worst);
+    EXPECT_LT(worst, 1e-7) << c.model << " / " << c.control;
+  }
+}
+
+TEST(AdaptiveAffineLs, SaveThenRestoreGivesBitIdenticalProposals) {
+  AffinePlant plant(2, 3, 11);
+  for (const char* control : {"projection", "rls", "certainty_equivalent"}) {
+    const Json o = LsOptions("rls", control);
+    AdaptiveAffine a(o, LearnerContext::ForPlant(plant));
+    Learn(&a, &plant, FourTasks(), 23, 3);
+    AdaptiveAffine b(o, LearnerContext::ForPlant(plant));
+    b.LoadState(Json::parse(a.SaveState().dump()));
+    for (int k = 0; k < 12; ++k) {
+      const Eigen::VectorXd p = FourTasks().col(k % 4);
+      const Eigen::VectorXd ua = a.Propose(p), ub = b.Propose(p);
+      ASSERT_EQ(ua, ub) << control << ", task " << k;
+      a.Observe(p, ua, plant.Run(p, ua));
+      b.Observe(p, ub, plant.Run(p, ub));
+    }
+  }
+}
+
+TEST(AdaptiveAffineLs, BadOptions) {
+  AffinePlant plant(2, 3, 11);
+  const LearnerContext c = LearnerContext::ForPlant(plant);
+  auto error = [&](Json o) { return ErrorOf([&] { AdaptiveAffine learner(o, c); }); };
+  const std::string who = "learner 'adaptive_affine': option ";
+  EXPECT_EQ(error({{"model_update", "lms"}}), who + "'model_update' = \"lms\": must be projection or rls");
+  EXPECT_EQ(error({{"control_update", "ce"}}),
+            who + "'control_update' = \"ce\": must be projection, rls or certainty_equivalent");
+  EXPECT_EQ(error({{"model_update", "rls"}, {"forgetting", 0}}), who + "'forgetting' = 0.0: must be in (0, 1]");
+  EXPECT_EQ(error({{"model_update", "rls"}, {"forgetting", 1.01}}), who + "'forgetting' = 1.01: must be in (0, 1]");
+  EXPECT_EQ(error({{"model_update", "rls"}, {"delta", -1}}), who + "'delta' = -1.0: must be positive");
+  EXPECT_EQ(error({{"forgetting", 0.9}}), who + "'forgetting' = 0.9: applies only with model_update = rls");
+  EXPECT_EQ(error({{"control_update", "rls"}, {"control_forgetting", 2}}),
+            who + "'control_forgetting' = 2.0: must be in (0, 1]");
+  EXPECT_EQ(error({{"control_update", "rls"}, {"control_delta", 0}}), who + "'control_delta' = 0.0: must be positive");
+  EXPECT_EQ(error({{"control_delta", 1}}), who + "'control_delta' = 1: applies only with control_update = rls");
+  EXPECT_EQ(error({{"control_update", "certainty_equivalent"}, {"ce_every", 0}}),
+            who + "'ce_every' = 0: must be ≥ 1");
+  EXPECT_EQ(error({{"control_update", "certainty_equivalent"}, {"ce_ridge", 0}}),
+            who + "'ce_ridge' = 0.0: must be positive");
+  EXPECT_EQ(error({{"ce_every", 5}}), who + "'ce_every' = 5: applies only with control_update = certainty_equivalent");
+}
+
 }  // namespace
 }  // namespace taskff
