@@ -65,6 +65,7 @@ target_compile_definitions(taskff_core PRIVATE
 # --- learners ---------------------------------------------------------------------------
 add_library(taskff_learners
   learners/adaptive_affine.cc
+  learners/best_fit.cc
   learners/fixed_interpolation.cc
   learners/learner.cc
   learners/sensitivity.cc
@@ -154,6 +155,7 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_test(rls_test unit tests/rls_test.cc)
   taskff_add_test(certainty_equivalent_test unit tests/certainty_equivalent_test.cc)
   taskff_add_test(adaptive_affine_test unit tests/adaptive_affine_test.cc)
+  taskff_add_test(best_fit_test unit tests/best_fit_test.cc)
   taskff_add_test(tasks_test unit tests/tasks_test.cc)
   taskff_add_test(scene_test unit tests/scene_test.cc)
   taskff_add_test(experiment_test unit tests/experiment_test.cc)

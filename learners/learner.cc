@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "learners/adaptive_affine.h"
+#include "learners/best_fit.h"
 #include "learners/fixed_interpolation.h"
 #include "learners/sensitivity.h"
 #include "learners/single_task.h"
@@ -114,6 +115,7 @@ const std::map<std::string, Factory>& Registry() {
        [](const Json& o, const LearnerContext& c) { return std::make_unique<SensitivityLearner>(o, c); }},
       {"adaptive_affine",
        [](const Json& o, const LearnerContext& c) { return std::make_unique<AdaptiveAffine>(o, c); }},
+      {"best_fit", [](const Json& o, const LearnerContext& c) { return std::make_unique<BestFit>(o, c); }},
   };
   return registry;
 }
@@ -125,6 +127,8 @@ void CheckLearnerOptions(const std::string& name, const Json& options, const Lea
     FixedInterpolation::CheckOptions(options, context);
   } else if (name == "sensitivity") {
     SensitivityLearner::CheckOptions(options, context);
+  } else if (name == "best_fit") {
+    BestFit::CheckOptions(options, context);
   } else {
     LearnerContext no_model = context;  // the others are cheap to build
     no_model.model = nullptr;

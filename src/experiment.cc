@@ -225,8 +225,10 @@ Json JsonNumber(double x) {
 LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, const Plant& plant,
                                   const RunOptions& options) {
   LearnerContext c = LearnerContext::ForPlant(plant);
-  if (spec.name == "fixed_interpolation" || spec.name == "sensitivity" || spec.name == "single_task") {
-    const PlantSpec& model = spec.true_model ? scene.plant : scene.model_spec();
+  if (spec.name == "fixed_interpolation" || spec.name == "sensitivity" || spec.name == "single_task" ||
+      spec.name == "best_fit") {
+    // best_fit is the network's floor on the plant itself, whatever the scene's model.
+    const PlantSpec& model = spec.true_model || spec.name == "best_fit" ? scene.plant : scene.model_spec();
     std::unique_ptr<Plant> m = MakePlant(model, 0);
     m->SetMeasurementNoise(0.0, 0);  // offline: exact evaluations
     c.model = std::move(m);

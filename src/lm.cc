@@ -191,6 +191,37 @@ void WriteCache(const std::string& file, const Json& key, const NodeOptima& n) {
 
 }  // namespace
 
+void ForEachTaskParallel(const Plant& model, int count, int threads, const std::string& label,
+                         const std::function<void(Plant*, int)>& fn) {
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  const bool tty = isatty(fileno(stderr)) != 0;
+  std::mutex mutex;
+  std::string failure;
+  auto worker = [&] {
+    std::unique_ptr<Plant> plant = model.Clone();
+    for (int i = next++; i < count; i = next++) {
+      try {
+        fn(plant.get(), i);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (failure.empty()) failure = std::to_string(i + 1) + ": " + e.what();
+      }
+      const int finished = ++done;
+      if (label.empty()) continue;
+      std::lock_guard<std::mutex> lock(mutex);
+      if (tty) std::fprintf(stderr, "\r%s: %d/%d", label.c_str(), finished, count);
+      else if (finished % std::max(1, count / 5) == 0 || finished == count)
+        std::fprintf(stderr, "%s: %d/%d\n", label.c_str(), finished, count);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (tty && !label.empty()) std::fprintf(stderr, "\n");
+  if (!failure.empty()) throw std::runtime_error(label + " failed at task " + failure);
+}
+
 NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
                              const Eigen::Ref<const Eigen::MatrixXd>& centers,
                              const LmOptions& options, int threads, const std::string& cache_file) {
@@ -204,43 +235,16 @@ NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
   out.cost.resize(na);
   out.cost_zero.resize(na);
   out.jacobian.assign(na, Eigen::MatrixXd());
-  std::atomic<int> next{0};
-  std::atomic<int> done{0};
-  const bool tty = isatty(fileno(stderr)) != 0;
-  std::mutex mutex;
-  std::string failure;
-  auto worker = [&] {
-    std::unique_ptr<Plant> plant = model.Clone();
-    for (int j = next++; j < na; j = next++) {
-      const Eigen::VectorXd q = centers.row(j).transpose();
-      const Eigen::VectorXd zero = Eigen::VectorXd::Zero(plant->nu());
-      try {
-        const LmResult r = MinimizeTask(plant.get(), q, zero, options);
-        const TaskResult r0 = plant->Run(q, zero);
-        std::lock_guard<std::mutex> lock(mutex);
-        if (r.status == LmStatus::kFailed) {
-          failure = "node " + std::to_string(j + 1) + ": " + r.message;
-          continue;
-        }
-        out.u.col(j) = r.u;
-        out.jacobian[j] = r.jacobian;
-        out.cost[j] = r.cost;
-        out.cost_zero[j] = r0.y.squaredNorm();
-      } catch (const std::exception& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        failure = "node " + std::to_string(j + 1) + ": " + e.what();
-      }
-      const int finished = ++done;
-      if (tty) std::fprintf(stderr, "\roffline LM at the RBF nodes: %d/%d", finished, na);
-      else if (finished % std::max(1, na / 5) == 0 || finished == na)
-        std::fprintf(stderr, "offline LM at the RBF nodes: %d/%d\n", finished, na);
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  if (tty) std::fprintf(stderr, "\n");
-  if (!failure.empty()) throw std::runtime_error("offline LM failed at " + failure);
+  ForEachTaskParallel(model, na, threads, "offline LM at the RBF nodes", [&](Plant* plant, int j) {
+    const Eigen::VectorXd q = centers.row(j).transpose();
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(plant->nu());
+    const LmResult r = MinimizeTask(plant, q, zero, options);
+    if (r.status == LmStatus::kFailed) throw std::runtime_error(r.message);
+    out.u.col(j) = r.u;  // each j is written by one thread only
+    out.jacobian[j] = r.jacobian;
+    out.cost[j] = r.cost;
+    out.cost_zero[j] = plant->Run(q, zero).y.squaredNorm();
+  });
   if (!cache_file.empty()) WriteCache(cache_file, key, out);
   return out;
 }

@@ -6,6 +6,7 @@
 // one), as commercial LM codes do — offline, evaluations are cheap.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -49,6 +50,12 @@ Eigen::MatrixXd FiniteDifferenceJacobian(Plant* plant, const Eigen::Ref<const Ei
 
 LmResult MinimizeTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                       const Eigen::Ref<const Eigen::VectorXd>& u0, const LmOptions& options);
+
+/// Runs fn(plant, i) for every i in [0, count) on `threads` clones of the model, each
+/// i once. A progress line "label: i/count" goes to stderr (none if label is empty).
+/// If fn throws, the others still run; then std::runtime_error names the first failed i.
+void ForEachTaskParallel(const Plant& model, int count, int threads, const std::string& label,
+                         const std::function<void(Plant*, int)>& fn);
 
 /// Optima and Jacobians at the RBF nodes of a model.
 struct NodeOptima {
