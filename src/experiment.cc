@@ -549,6 +549,63 @@ SavedLearner SavedLearnerFromPayload(const Json& state, const std::string& what,
   return saved;
 }
 
+namespace {
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// R of each run at the checkpoint after `tasks` tasks (NaN where a run has none).
+std::vector<double> ReductionsAt(const std::vector<const RunResult*>& runs, int tasks) {
+  std::vector<double> r;
+  for (const RunResult* run : runs) {
+    double value = NAN;
+    for (const Checkpoint& cp : run->checkpoints) {
+      if (cp.tasks == tasks) value = cp.reduction;
+    }
+    r.push_back(value);
+  }
+  return r;
+}
+
+// comparison_heldout.csv and its plot: median, min and max over seeds of the held-out R
+// at every checkpoint, per learner (every run of a comparison has the same checkpoints).
+void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
+                            const std::vector<std::vector<const RunResult*>>& by_learner) {
+  std::vector<std::string> header = {"tasks"};
+  for (const LearnerSpec& spec : scene.compare_learners) {
+    for (const char* s : {"_r_median", "_r_min", "_r_max"}) header.push_back(spec.label + s);
+  }
+  CsvWriter csv(out_dir + "/comparison_heldout.csv", header);
+  std::vector<double> row(header.size());
+  for (const Checkpoint& cp : by_learner.front().front()->checkpoints) {
+    row[0] = cp.tasks;
+    for (std::size_t l = 0; l < by_learner.size(); ++l) {
+      const std::vector<double> r = ReductionsAt(by_learner[l], cp.tasks);
+      row[1 + 3 * l] = Median(r);
+      row[2 + 3 * l] = *std::min_element(r.begin(), r.end());
+      row[3 + 3 * l] = *std::max_element(r.begin(), r.end());
+    }
+    csv.Row(row.data());
+  }
+  csv.Close();
+  std::ostringstream gp;
+  gp << "set title \"" << scene.name << ": held-out R, median and range over " << by_learner.front().size()
+     << " seeds\"\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key left top\n"
+     << "set style fill transparent solid 0.15 noborder\nplot ";
+  for (std::size_t l = 0; l < by_learner.size(); ++l) {
+    const int c = 2 + 3 * static_cast<int>(l);
+    gp << (l ? ", " : "") << "'comparison_heldout.csv' every ::1 using 1:" << c + 1 << ":" << c + 2
+       << " with filledcurves lc " << l + 1 << " notitle, '' every ::1 using 1:" << c << " with linespoints lw 2 lc "
+       << l + 1 << " title '" << scene.compare_learners[l].label << "'";
+  }
+  Plot(out_dir, "comparison_heldout", gp.str());
+}
+
+}  // namespace
+
 Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir) {
   if (scene.compare_learners.empty()) {
     throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
@@ -562,7 +619,7 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
                                                                       : scene.compare_seeds;
   // Offline work once, on every core, before the jobs share the cache.
   for (const LearnerSpec& spec : scene.compare_learners) {
-    if (spec.name == "fixed_interpolation" || spec.name == "sensitivity") {
+    if (spec.name == "fixed_interpolation" || spec.name == "sensitivity" || spec.name == "best_fit") {
       Scene s = scene;
       s.learner = spec;
       RunOptions o;
@@ -618,11 +675,9 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
   }
 
   // Table: median and range of R, tasks to reach R = 10 and 20, time.
-  auto median = [](std::vector<double> v) {
-    std::sort(v.begin(), v.end());
-    const std::size_t n = v.size();
-    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  };
+  std::vector<std::vector<const RunResult*>> by_learner(scene.compare_learners.size());
+  for (const Job& job : all) by_learner[static_cast<std::size_t>(job.spec - scene.compare_learners.data())].push_back(&job.result);
+  WriteHeldoutComparison(out_dir, scene, by_learner);
   auto first_reaching = [](const RunResult& r, double target) {
     for (const Checkpoint& cp : r.checkpoints) {
       if (cp.reduction >= target) return static_cast<double>(cp.tasks);
@@ -631,8 +686,11 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
   };
   Json table = Json::array();
   std::ofstream md(out_dir + "/comparison.md");
-  md << "| learner | R median | R min | R max | tasks to R=10 (median) | tasks to R=20 (median) | time per run (s) |\n"
-     << "|---|---|---|---|---|---|---|\n";
+  md << "| learner |";
+  for (int at : scene.compare_table_at) md << " R at " << at << " (median, min–max) |";
+  md << " R median | R min | R max | tasks to R=10 (median) | tasks to R=20 (median) | time per run (s) |\n|---|";
+  for (std::size_t i = 0; i < scene.compare_table_at.size() + 6; ++i) md << "---|";
+  md << "\n";
   // comparison.csv is deterministic (the same for any --jobs); wall-clock seconds go to
   // comparison.md and the returned table only.
   CsvWriter csv(out_dir + "/comparison.csv",
@@ -646,9 +704,9 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
       t20.push_back(first_reaching(job.result, 20));
       secs.push_back(job.seconds);
     }
-    const double row[] = {static_cast<double>(l), static_cast<double>(r.size()), median(r),
+    const double row[] = {static_cast<double>(l), static_cast<double>(r.size()), Median(r),
                           *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()),
-                          median(t10), median(t20), median(secs)};
+                          Median(t10), Median(t20), Median(secs)};
     csv.Row(row);  // the first seven columns
     auto cell = [](double x) {
       if (std::isinf(x)) return std::string("not reached");
@@ -656,7 +714,13 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
       std::snprintf(b, sizeof b, "%.4g", x);
       return std::string(b);
     };
-    md << "| " << scene.compare_learners[l].label << " | " << cell(row[2]) << " | " << cell(row[3]) << " | "
+    md << "| " << scene.compare_learners[l].label << " | ";
+    for (int at : scene.compare_table_at) {
+      const std::vector<double> r_at = ReductionsAt(by_learner[l], at);
+      md << cell(Median(r_at)) << " (" << cell(*std::min_element(r_at.begin(), r_at.end())) << "–"
+         << cell(*std::max_element(r_at.begin(), r_at.end())) << ") | ";
+    }
+    md << cell(row[2]) << " | " << cell(row[3]) << " | "
        << cell(row[4]) << " | " << cell(row[5]) << " | " << cell(row[6]) << " | " << cell(row[7]) << " |\n";
     table.push_back({{"label", scene.compare_learners[l].label}, {"name", scene.compare_learners[l].name},
                      {"reduction_median", JsonNumber(row[2])}, {"reduction_min", JsonNumber(row[3])},
@@ -685,7 +749,7 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
           for (int j = lo; j <= k; ++j) sum += job.result.online_norm_y[j];
           v.push_back(sum / (k - lo + 1));
         }
-        row[1 + 3 * l] = median(v);
+        row[1 + 3 * l] = Median(v);
         row[2 + 3 * l] = *std::min_element(v.begin(), v.end());
         row[3 + 3 * l] = *std::max_element(v.begin(), v.end());
       }

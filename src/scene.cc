@@ -1,5 +1,6 @@
 #include "src/scene.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -219,6 +220,12 @@ Scene ParseScene(const Json& json, const std::string& file) {
         c.Fail("seeds", compare->at("seeds"), "every entry must be an integer ≥ 0");
       }
       s.compare_seeds.push_back(static_cast<std::uint64_t>(seed));
+    }
+    s.compare_table_at = c.IntVector("table_at", {}, 0, /*allow_empty=*/true);
+    for (int at : s.compare_table_at) {
+      if (at != s.task_count && std::find(s.heldout_at.begin(), s.heldout_at.end(), at) == s.heldout_at.end()) {
+        c.Fail("table_at", s.compare_table_at, "every entry must be a held-out checkpoint (heldout.at or tasks.count)");
+      }
     }
     c.Finish();
   }

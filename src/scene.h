@@ -13,7 +13,8 @@
 //               "model": "scene" | "plant"}   offline model: the scene's model, or the plant
 //   "heldout": {"count": 200, "seed": 777, "at": [100, 200, 500]},
 //   "output":  {"plots": true, "checkpoint_every": 50},
-//   "compare": {"learners": [{"label": …, "name": …, "options": {…}}], "seeds": [1, 2, 3]}
+//   "compare": {"learners": [{"label": …, "name": …, "options": {…}}], "seeds": [1, 2, 3],
+//               "table_at": [100, 250]}   checkpoints whose R the table shows (besides the last)
 // }
 // Every object may hold a "comment" string. Every field is checked on load: an
 // unknown or malformed field is an error naming the file, the field and the value.
@@ -72,6 +73,7 @@ struct Scene {
   int checkpoint_every = 50;  // tasks between checkpoints (0: only at the end)
   std::vector<LearnerSpec> compare_learners;
   std::vector<std::uint64_t> compare_seeds;
+  std::vector<int> compare_table_at;  // task counts whose R the comparison table shows
   Json json;  // the scene as loaded (after --set), echoed in summaries
 
   const PlantSpec& model_spec() const { return model ? *model : plant; }

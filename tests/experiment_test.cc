@@ -137,7 +137,7 @@ TEST(Experiment, SingleTaskScene) {
 
 TEST(Experiment, CompareWritesTheTable) {
   const Scene scene = Shipped("compare", {"tasks.count=6", "heldout.count=3", "heldout.at=[3]",
-                                          "compare.seeds=[1,2]",
+                                          "compare.seeds=[1,2]", "compare.table_at=[3]",
                                           R"(compare.learners=[{"name":"zero"},{"label":"adaptive","name":"adaptive_affine","options":{"c":10}}])"});
   const std::string out = ::testing::TempDir() + "taskff_compare";
   std::filesystem::remove_all(out);
@@ -147,14 +147,21 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_EQ(table[0]["reduction_median"], 1.0);  // zero against zero
   const auto md = Lines(Read(out + "/comparison.md"));
   ASSERT_EQ(md.size(), 4u);
-  EXPECT_EQ(md[2].rfind("| zero | 1 | 1 | 1 |", 0), 0u) << md[2];
+  EXPECT_EQ(md[0].rfind("| learner | R at 3 (median, min–max) | R median |", 0), 0u) << md[0];
+  EXPECT_EQ(md[2].rfind("| zero | 1 (1–1) | 1 | 1 | 1 |", 0), 0u) << md[2];
+  // The held-out R at every checkpoint (0 is not one here; 3 and the last, 6), per learner.
+  const auto heldout = Lines(Read(out + "/comparison_heldout.csv"));
+  ASSERT_EQ(heldout.size(), 3u);
+  EXPECT_EQ(heldout[0], "tasks,zero_r_median,zero_r_min,zero_r_max,adaptive_r_median,adaptive_r_min,adaptive_r_max");
+  EXPECT_EQ(heldout[1].rfind("3,1,1,1,", 0), 0u) << heldout[1];
+  EXPECT_TRUE(std::filesystem::exists(out + "/comparison_heldout.png"));
   EXPECT_TRUE(std::filesystem::exists(out + "/runs/adaptive/seed_2/curve.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_curves.png"));
   // The same comparison with one job at a time: identical results.
   const std::string serial = ::testing::TempDir() + "taskff_compare_serial";
   std::filesystem::remove_all(serial);
   RunComparison(scene, serial, 1, "");
-  for (const char* f : {"comparison.csv", "comparison_curves.csv", "runs/adaptive/seed_2/curve.csv",
+  for (const char* f : {"comparison.csv", "comparison_curves.csv", "comparison_heldout.csv", "runs/adaptive/seed_2/curve.csv",
                         "runs/adaptive/seed_2/summary.json", "runs/adaptive/seed_1/learner_state.json"}) {
     EXPECT_TRUE(Read(out + "/" + f) == Read(serial + "/" + f)) << f;
   }

@@ -54,10 +54,12 @@ std::string Dir(const std::string& name) {
 const std::vector<std::string> kSets = {"tasks.count=80", "heldout.count=8", "heldout.at=[0,20,40,60]",
                                         "output.checkpoint_every=10", "plant.noise=1e-4"};
 
-std::vector<std::string> RunArgs(const std::string& out) {
+std::vector<std::string> RunArgs(const std::string& out, const std::vector<std::string>& extra = {}) {
   std::vector<std::string> args = {TASKFF_TOOL, "run", TASKFF_SOURCE_DIR "/scenes/fig5.json", "--out", out,
                                    "--no-plots", "--threads", "2"};
-  for (const std::string& s : kSets) {
+  std::vector<std::string> sets = kSets;
+  sets.insert(sets.end(), extra.begin(), extra.end());
+  for (const std::string& s : sets) {
     args.push_back("--set");
     args.push_back(s);
   }
@@ -70,15 +72,17 @@ std::string Join(const std::vector<std::string>& args) {
   return s;
 }
 
-TEST(Resume, RunKilledWithSigkillResumesToIdenticalFiles) {
-  const std::string ref = Dir("ref"), killed = Dir("killed");
-  auto r = Taskff(Join(RunArgs(ref)).substr(0));
+// Runs the fig5 scene (with `extra` settings) once through, and once killed for real at a
+// random task and resumed; every result file must be identical.
+void KillAndResume(const std::string& name, const std::vector<std::string>& extra) {
+  const std::string ref = Dir(name + "_ref"), killed = Dir(name + "_killed");
+  auto r = Taskff(Join(RunArgs(ref, extra)));
   ASSERT_EQ(r.first, 0) << r.second;
 
   // The same run, killed for real at a random task between 12 and 75.
   std::random_device device;
   const int kill_at = 12 + static_cast<int>(device() % 64);
-  std::vector<std::string> args = RunArgs(killed);
+  std::vector<std::string> args = RunArgs(killed, extra);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -113,6 +117,16 @@ TEST(Resume, RunKilledWithSigkillResumesToIdenticalFiles) {
   r = Taskff("run --resume '" + killed + "' --no-plots");
   ASSERT_EQ(r.first, 0) << r.second;
   EXPECT_EQ(Read(ref + "/summary.json"), Read(killed + "/summary.json"));
+}
+
+TEST(Resume, RunKilledWithSigkillResumesToIdenticalFiles) { KillAndResume("papers", {}); }
+
+TEST(Resume, LeastSquaresLearnersResumeToIdenticalFilesToo) {
+  // The RLS covariances and the certainty-equivalent set of tasks seen are in the state.
+  KillAndResume("rls_ce", {"learner.options.model_update=\"rls\"", "learner.options.control_update=\"certainty_equivalent\"",
+                           "learner.options.ce_every=7"});
+  KillAndResume("rls_rls", {"learner.options.model_update=\"rls\"", "learner.options.forgetting=0.99",
+                            "learner.options.control_update=\"rls\""});
 }
 
 TEST(Resume, RefusesAnotherSceneAndAMissingCheckpoint) {
@@ -231,6 +245,22 @@ const FieldCase kFieldCases[] = {
     {"learner.foo=1", "learner.foo", "1"},
     {"learner.options.rho=-1", "rho", "-1"},
     {"learner.options.rh0=1", "rh0", "1"},
+    {"learner.options.model_update=\"lms\"", "model_update", "lms"},
+    {"learner.options.forgetting=0.9", "forgetting", "0.9"},
+    {"learner.options.control_update=\"ce\"", "control_update", "ce"},
+    {"learner.options.ce_every=0", "ce_every", "0"},
+    {"learner.options.control_delta=1", "control_delta", "1"},
+    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"model_update\":\"rls\",\"delta\":0}}", "delta", "0"},
+    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"model_update\":\"rls\",\"forgetting\":1.5}}",
+     "forgetting", "1.5"},
+    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"control_update\":\"rls\",\"control_forgetting\":0}}",
+     "control_forgetting", "0"},
+    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"control_update\":\"certainty_equivalent\",\"ce_ridge\":-1}}",
+     "ce_ridge", "-1"},
+    {"learner={\"name\":\"best_fit\",\"options\":{\"training\":0}}", "training", "0"},
+    {"learner={\"name\":\"best_fit\",\"options\":{\"max_iterations\":0}}", "max_iterations", "0"},
+    {"learner={\"name\":\"best_fit\",\"options\":{\"tolerance\":-1}}", "tolerance", "-1"},
+    {"learner={\"name\":\"best_fit\",\"options\":{\"traning\":10}}", "traning", "10"},
     {"heldout.count=\"x\"", "heldout.count", "\"x\""},
     {"heldout.count=0", "heldout.count", "0"},
     {"heldout.seed=-1", "heldout.seed", "-1"},
@@ -246,6 +276,8 @@ const FieldCase kFieldCases[] = {
     {"compare.learners=[{\"label\":\"a\"}]", "compare.learners[0].name", "null"},
     {"compare.seeds=[-1]", "compare.seeds", "[-1]"},
     {"compare.foo=1", "compare.foo", "1"},
+    {"compare.table_at=[123]", "compare.table_at", "[123]"},
+    {"compare.table_at=\"x\"", "compare.table_at", "\"x\""},
 };
 
 TEST(BadScenes, EveryFieldMalformedExitsTwoNamesItAndWritesNothing) {

@@ -3,6 +3,12 @@
 // [T 54] and the control computation [T 53]. The papers report 0.33 s, 0.55 s and
 // 50 ms in Matlab on a 486/66; the target here is under 20 µs each, with no heap
 // allocation inside the per-task updates — counted by replacing operator new.
+//
+// The least-squares forms (SPEC §8): the RLS model update, the control RLS update, and
+// the certainty-equivalent solve over 250 and 500 tasks seen, against one arm task
+// (ArmPlant::Run) in the same run. Target: the learner's work per task, amortized over
+// ce_every = 10 tasks, at most the plant's task time (ratio ≤ 1.0); no heap allocation
+// in the per-task RLS updates.
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -11,7 +17,9 @@
 #include <benchmark/benchmark.h>
 
 #include "learners/adaptive_affine.h"
+#include "src/arm_plant.h"
 #include "src/random.h"
+#include "tools/bench_ratio.h"
 
 namespace {
 std::atomic<long> allocations{0};
@@ -33,25 +41,28 @@ struct ArmSized {
   std::unique_ptr<taskff::AdaptiveAffine> learner;
   Eigen::VectorXd p, u, y;
 
-  ArmSized() {
+  explicit ArmSized(taskff::Json options = taskff::Json::object(), int warm_up = 50) {
     context.np = 3;
     context.nu = 12;
     context.ny = 56;
     context.box_lower = Eigen::Vector3d(M_PI / 4, M_PI / 4, -M_PI / 2);
     context.box_upper = Eigen::Vector3d(3 * M_PI / 4, 3 * M_PI / 4, M_PI / 2);
-    learner = std::make_unique<taskff::AdaptiveAffine>(
-        taskff::Json{{"rho", 1e-6}, {"mu", 1e-5}, {"deadzone", 0.0}}, context);
+    options.update(taskff::Json{{"rho", 1e-6}, {"mu", 1e-5}, {"deadzone", 0.0}});
+    learner = std::make_unique<taskff::AdaptiveAffine>(options, context);
     taskff::Rng rng(1);
-    p = Eigen::Vector3d(1.0, 1.8, 1.2);
     u = Eigen::VectorXd(12);
     y = Eigen::VectorXd(56);
-    // Warm the model up with a few random observations.
-    for (int k = 0; k < 50; ++k) {
+    // Warm the model up with random observations at random tasks (these are the tasks
+    // seen by the certainty-equivalent solve).
+    for (int k = 0; k < warm_up; ++k) {
+      p = Eigen::Vector3d(rng.Uniform(M_PI / 4, 3 * M_PI / 4), rng.Uniform(M_PI / 4, 3 * M_PI / 4),
+                          rng.Uniform(-M_PI / 2, M_PI / 2));
       for (int i = 0; i < 12; ++i) u[i] = rng.Uniform(-1, 1);
       for (int i = 0; i < 56; ++i) y[i] = rng.Uniform(-0.1, 0.1);
-      learner->UpdateControl(p);
-      learner->UpdateModel(u, y);
+      learner->Propose(p, u);
+      learner->Observe(p, u, taskff::TaskResult{taskff::TaskStatus::kOk, y, ""});
     }
+    p = Eigen::Vector3d(1.0, 1.8, 1.2);
   }
 };
 
@@ -77,23 +88,76 @@ void BM_UpdateModel_T54(benchmark::State& state) {
 }
 BENCHMARK(BM_UpdateModel_T54);
 
+const taskff::Json kRlsModel{{"model_update", "rls"}, {"forgetting", 1.0}};
+const taskff::Json kRlsControl{{"control_update", "rls"}};
+
+void BM_UpdateModel_Rls(benchmark::State& state) {
+  ArmSized s(kRlsModel);
+  for (auto _ : state) s.learner->UpdateModel(s.u, s.y);
+}
+BENCHMARK(BM_UpdateModel_Rls);
+
+void BM_UpdateControl_Rls(benchmark::State& state) {
+  ArmSized s(kRlsControl);
+  for (auto _ : state) s.learner->UpdateControl(s.p);
+}
+BENCHMARK(BM_UpdateControl_Rls);
+
+// The certainty-equivalent solve over state.range(0) tasks seen (and the one to run).
+void BM_CertaintyEquivalentSolve(benchmark::State& state) {
+  ArmSized s(taskff::Json{{"model_update", "rls"}, {"control_update", "certainty_equivalent"}},
+             static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(s.learner->SolveCertaintyEquivalent(s.p));
+}
+BENCHMARK(BM_CertaintyEquivalentSolve)->Arg(250)->Arg(500)->Unit(benchmark::kMillisecond);
+
+void BM_PlantRun(benchmark::State& state) {
+  taskff::ArmPlant plant;
+  const Eigen::VectorXd p = plant.TestMotion();
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(plant.nu(), 1.0);
+  for (auto _ : state) benchmark::DoNotOptimize(plant.Run(p, u).y.data());
+}
+BENCHMARK(BM_PlantRun)->Unit(benchmark::kMillisecond);
+
+long AllocationsIn100Tasks(const taskff::Json& options) {
+  ArmSized s(options);
+  const long before = allocations.load();
+  for (int k = 0; k < 100; ++k) {
+    s.learner->UpdateControl(s.p);
+    s.learner->Control(s.u);
+    s.learner->UpdateModel(s.u, s.y);
+  }
+  return allocations.load() - before;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Allocation check, outside the timing: one full task's updates.
-  {
-    ArmSized s;
-    const long before = allocations.load();
-    for (int k = 0; k < 100; ++k) {
-      s.learner->UpdateControl(s.p);
-      s.learner->Control(s.u);
-      s.learner->UpdateModel(s.u, s.y);
-    }
-    std::printf("heap allocations in 100 tasks of [T 52] + [T 53] + [T 54]: %ld\n",
-                allocations.load() - before);
-  }
+  // Allocation checks, outside the timing: 100 tasks of each set of per-task updates.
+  std::printf("heap allocations in 100 tasks of [T 52] + [T 53] + [T 54]: %ld\n",
+              AllocationsIn100Tasks(taskff::Json::object()));
+  std::printf("heap allocations in 100 tasks with the RLS model: %ld\n", AllocationsIn100Tasks(kRlsModel));
+  std::printf("heap allocations in 100 tasks with the RLS model and control: %ld\n",
+              AllocationsIn100Tasks(taskff::Json{{"model_update", "rls"}, {"control_update", "rls"}}));
   benchmark::Initialize(&argc, argv);
-  benchmark::RunSpecifiedBenchmarks();
+  taskff::RatioReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const double ns = 1e-9, ms = 1e-3;  // reporter times are in each benchmark's unit
+  const double plant = reporter.time("BM_PlantRun") * ms;
+  const double model = reporter.time("BM_UpdateModel_Rls") * ns;
+  const double projection = reporter.time("BM_UpdateControl_T52") * ns;
+  const double control_rls = reporter.time("BM_UpdateControl_Rls") * ns;
+  const double solve500 = reporter.time("BM_CertaintyEquivalentSolve/500") * ms;
+  if (plant > 0) {
+    const int every = 10;
+    const double ce = model + ((every - 1) * projection + solve500) / every;
+    std::printf("\nper task, against one arm task (%.3f ms) measured in the same run:\n", plant / ms);
+    std::printf("  RLS model + RLS control:                        %.4f ms, ratio %.3f\n",
+                (model + control_rls) / ms, (model + control_rls) / plant);
+    std::printf("  RLS model + certainty equivalent every %d tasks\n"
+                "  over 500 tasks seen (amortized):                %.4f ms, ratio %.3f (target <= 1.0)\n",
+                every, ce / ms, ce / plant);
+  }
   benchmark::Shutdown();
   return 0;
 }

@@ -2,12 +2,11 @@
 // same number of steps on the same model, in the same run. Target: the plant adds at
 // most 10 % over bare stepping. Prints the ratio after the table.
 #include <cstdio>
-#include <map>
-#include <string>
 
 #include <benchmark/benchmark.h>
 
 #include "src/arm_plant.h"
+#include "tools/bench_ratio.h"
 
 namespace {
 
@@ -31,31 +30,11 @@ void BM_PlantRun(benchmark::State& state) {
 }
 BENCHMARK(BM_PlantRun)->Unit(benchmark::kMicrosecond);
 
-// Remembers each benchmark's time per iteration, to print ratios at the end.
-class RatioReporter : public benchmark::ConsoleReporter {
- public:
-  void ReportRuns(const std::vector<Run>& runs) override {
-    for (const Run& run : runs) {
-      if (run.run_type == Run::RT_Iteration || run.aggregate_name == "median") {
-        times_[run.run_name.function_name] = run.GetAdjustedRealTime();
-      }
-    }
-    ConsoleReporter::ReportRuns(runs);
-  }
-  double time(const std::string& name) const {
-    auto it = times_.find(name);
-    return it == times_.end() ? 0.0 : it->second;
-  }
-
- private:
-  std::map<std::string, double> times_;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
-  RatioReporter reporter;
+  taskff::RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
   const double bare = reporter.time("BM_BareStep");
   const double run = reporter.time("BM_PlantRun");
