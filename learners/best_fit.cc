@@ -29,7 +29,7 @@ struct BestFit::Config {
     const double mu = r.Number("mu", 1e-6, "positive", Positive);
     const double ridge = r.Number("ridge", 1e-9, "positive", Positive);
     const int max_iterations = r.Integer("max_iterations", 30, 1);
-    const double tolerance = r.Number("tolerance", 1e-4, "≥ 0", NonNegative);
+    const double tolerance = r.Number("tolerance", 1e-3, "≥ 0", NonNegative);
     const double fd_step = r.Number("fd_step", 1e-3, "positive", Positive);
     return Config{r.Finish(), std::move(net), rho, mu, ridge, tolerance, fd_step,
                   training, training_seed, max_iterations};
