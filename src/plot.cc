@@ -20,7 +20,8 @@ bool Plot(const std::string& dir, const std::string& name, const std::string& sc
   const std::string gp = dir + "/" + name + ".gp";
   {
     std::ofstream out(gp);
-    out << "set terminal pngcairo size " << width << "," << height << " font 'Sans,11'\n"
+    // noenhanced: names such as best_fit are printed as they are, not with subscripts.
+    out << "set terminal pngcairo noenhanced size " << width << "," << height << " font 'Sans,11'\n"
         << "set output '" << name << ".png.tmp'\n"
         << "set datafile separator ','\n"
         << script << "\nunset output\n";

@@ -155,6 +155,8 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_EQ(heldout[0], "tasks,zero_r_median,zero_r_min,zero_r_max,adaptive_r_median,adaptive_r_min,adaptive_r_max");
   EXPECT_EQ(heldout[1].rfind("3,1,1,1,", 0), 0u) << heldout[1];
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_heldout.png"));
+  // Labels are printed literally: gnuplot's enhanced text would lower what follows "_".
+  EXPECT_NE(Read(out + "/comparison_heldout.gp").find("set terminal pngcairo noenhanced"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out + "/runs/adaptive/seed_2/curve.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_curves.png"));
   // The same comparison with one job at a time: identical results.
