@@ -75,14 +75,13 @@ BestFit::BestFit(const Json& options, const LearnerContext& context)
     : BestFit(Config::Parse(options, context), context, std::in_place) {}
 
 BestFit::BestFit(Config config, const LearnerContext& context, std::in_place_t)
-    : Learner(context), options_(std::move(config.options)), net_(std::move(config.net)) {
+    : FixedWeightsLearner(context, std::move(config.net)), options_(std::move(config.options)) {
   if (!context.model) throw std::invalid_argument("learner 'best_fit' needs the plant as its offline model");
   Rng rng(DeriveSeed(static_cast<std::uint64_t>(config.training_seed), "best_fit training"));
   training_.resize(np(), config.training);
   for (int i = 0; i < config.training; ++i) {
     for (int a = 0; a < np(); ++a) training_(a, i) = rng.Uniform(context.box_lower[a], context.box_upper[a]);
   }
-  k_ = Eigen::MatrixXd::Zero(nu(), net_.size());
   const Json key{{"model", context.model_id}, {"centers", MatrixToJson(net_.centers(), "centers")},
                  {"options", options_}};
   const std::string cache =
@@ -160,23 +159,6 @@ void BestFit::WriteCache(const std::string& file, const Json& key) const {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "warning: cannot write best_fit cache (%s); the result is kept in memory\n", e.what());
   }
-}
-
-void BestFit::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) { Predict(p, u); }
-
-void BestFit::Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const {
-  u.noalias() = k_ * net_.Regressor(p);
-}
-
-Outcome BestFit::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/, const Eigen::Ref<const Eigen::VectorXd>& /*u*/,
-                         const TaskResult& result) {
-  return result.ok() ? Outcome::kNoUpdate : Outcome::kDivergedTask;
-}
-
-Json BestFit::State() const { return Json{{"K", MatrixToJson(k_, "K")}}; }
-
-void BestFit::SetState(const Json& state) {
-  k_ = MatrixFromJson(state.at("K"), "best_fit state K", nu(), net_.size());
 }
 
 }  // namespace taskff

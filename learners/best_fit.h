@@ -35,32 +35,19 @@ struct BestFitReport {
   bool converged = false;           // stopped by the tolerance, not by max_iterations
 };
 
-class BestFit final : public Learner {
+class BestFit final : public FixedWeightsLearner {
  public:
   BestFit(const Json& options, const LearnerContext& context);
   /// Validates the options only (no offline work).
   static void CheckOptions(const Json& options, const LearnerContext& context);
 
-  using Learner::Predict;  // the allocating conveniences
-  using Learner::Propose;
-
   std::string name() const override { return "best_fit"; }
   std::unique_ptr<Learner> Clone() const override { return std::make_unique<BestFit>(*this); }
   Json options() const override { return options_; }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-                  const TaskResult& result) override;
 
-  const RbfNetwork& network() const { return net_; }
-  const Eigen::MatrixXd& weights() const { return k_; }  // K, NU × Na
   const BestFitReport& report() const { return report_; }
   /// The training tasks, Np × M.
   const Eigen::MatrixXd& training() const { return training_; }
-
- protected:
-  Json State() const override;
-  void SetState(const Json& state) override;
 
  private:
   struct Config;
@@ -70,9 +57,7 @@ class BestFit final : public Learner {
   void WriteCache(const std::string& file, const Json& key) const;
 
   Json options_;
-  RbfNetwork net_;
   Eigen::MatrixXd training_;  // Np × M
-  Eigen::MatrixXd k_;         // NU × Na
   BestFitReport report_;
 };
 

@@ -4,7 +4,6 @@
 
 namespace taskff {
 
-
 struct FixedInterpolation::Config {
   Json options;
   RbfNetwork net;
@@ -41,33 +40,11 @@ FixedInterpolation::FixedInterpolation(const Json& options, const LearnerContext
     : FixedInterpolation(Config::Parse(options, context), context, std::in_place) {}
 
 FixedInterpolation::FixedInterpolation(Config config, const LearnerContext& context, std::in_place_t)
-    : Learner(context), options_(std::move(config.options)), net_(std::move(config.net)) {
+    : FixedWeightsLearner(context, std::move(config.net)), options_(std::move(config.options)) {
   nodes_ = OfflineNodeOptima(context, net_, config.lm, name());
   SolveReport report;
   k_ = InterpolateAtNodes(net_, nodes_.u, &report);
   condition_ = report.condition_number;
-}
-
-void FixedInterpolation::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                 Eigen::Ref<Eigen::VectorXd> u) {
-  Predict(p, u);
-}
-
-void FixedInterpolation::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                 Eigen::Ref<Eigen::VectorXd> u) const {
-  u.noalias() = k_ * net_.Regressor(p);
-}
-
-Outcome FixedInterpolation::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-                                    const Eigen::Ref<const Eigen::VectorXd>& /*u*/,
-                                    const TaskResult& result) {
-  return result.ok() ? Outcome::kNoUpdate : Outcome::kDivergedTask;
-}
-
-Json FixedInterpolation::State() const { return Json{{"K", MatrixToJson(k_, "K")}}; }
-
-void FixedInterpolation::SetState(const Json& state) {
-  k_ = MatrixFromJson(state.at("K"), "fixed_interpolation state K", nu(), net_.size());
 }
 
 }  // namespace taskff

@@ -22,40 +22,25 @@ namespace taskff {
 NodeOptima OfflineNodeOptima(const LearnerContext& context, const RbfNetwork& net,
                              const LmOptions& lm, const std::string& learner);
 
-class FixedInterpolation final : public Learner {
+class FixedInterpolation final : public FixedWeightsLearner {
  public:
   FixedInterpolation(const Json& options, const LearnerContext& context);
   /// Validates the options only (no offline work).
   static void CheckOptions(const Json& options, const LearnerContext& context);
 
-  using Learner::Predict;  // the allocating conveniences
-  using Learner::Propose;
-
   std::string name() const override { return "fixed_interpolation"; }
   std::unique_ptr<Learner> Clone() const override { return std::make_unique<FixedInterpolation>(*this); }
   Json options() const override { return options_; }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-                  const TaskResult& result) override;
 
-  const RbfNetwork& network() const { return net_; }
-  const Eigen::MatrixXd& weights() const { return k_; }  // K, NU × Na
   const NodeOptima& node_optima() const { return nodes_; }
   double condition_number() const { return condition_; }
-
- protected:
-  Json State() const override;
-  void SetState(const Json& state) override;
 
  private:
   struct Config;
   FixedInterpolation(Config config, const LearnerContext& context, std::in_place_t);
 
   Json options_;
-  RbfNetwork net_;
   NodeOptima nodes_;
-  Eigen::MatrixXd k_;  // NU × Na
   double condition_ = 0;
 };
 

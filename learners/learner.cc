@@ -76,6 +76,29 @@ Eigen::VectorXd Learner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p) con
   return u;
 }
 
+FixedWeightsLearner::FixedWeightsLearner(LearnerContext context, RbfNetwork net)
+    : Learner(std::move(context)), net_(std::move(net)), k_(Eigen::MatrixXd::Zero(nu(), net_.size())) {}
+
+void FixedWeightsLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
+  Predict(p, u);
+}
+
+void FixedWeightsLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                  Eigen::Ref<Eigen::VectorXd> u) const {
+  u.noalias() = k_ * net_.Regressor(p);
+}
+
+Outcome FixedWeightsLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
+                                     const Eigen::Ref<const Eigen::VectorXd>& /*u*/, const TaskResult& result) {
+  return result.ok() ? Outcome::kNoUpdate : Outcome::kDivergedTask;
+}
+
+Json FixedWeightsLearner::State() const { return Json{{"K", MatrixToJson(k_, "K")}}; }
+
+void FixedWeightsLearner::SetState(const Json& state) {
+  k_ = MatrixFromJson(state.at("K"), name() + " state K", nu(), net_.size());
+}
+
 RbfNetwork ReadRbfOptions(OptionReader* r, const LearnerContext& c) {
   std::vector<int> nodes(c.np, 3);
   if (c.np == 3) nodes = {3, 3, 5};

@@ -98,6 +98,32 @@ class Learner {
   LearnerContext context_;
 };
 
+/// Base of the offline learners whose online behaviour is U = KΦ(p) with a K fixed
+/// before the first task (fixed_interpolation, best_fit): Propose = Predict, no update,
+/// and the state is K (NU × Na).
+class FixedWeightsLearner : public Learner {
+ public:
+  using Learner::Predict;  // the allocating conveniences
+  using Learner::Propose;
+
+  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
+                  const TaskResult& result) override;
+
+  const RbfNetwork& network() const { return net_; }
+  const Eigen::MatrixXd& weights() const { return k_; }  // K, NU × Na
+
+ protected:
+  /// K = 0 until the derived learner sets it.
+  FixedWeightsLearner(LearnerContext context, RbfNetwork net);
+  Json State() const override;
+  void SetState(const Json& state) override;
+
+  RbfNetwork net_;
+  Eigen::MatrixXd k_;  // NU × Na
+};
+
 /// Reads the RBF network options "kernel", "nodes" (per axis) and "width". Defaults:
 /// Gaussian; 3 × 3 × 5 nodes for a 3-parameter task box (the arm, [T VI-B]), 6 per
 /// axis for 2 parameters ([T V-B]), else 3; width 1.5 grid spacings of the first axis.

@@ -112,21 +112,25 @@ TEST(AdaptiveAffine, DivergedTaskTakesNoUpdate) {
   EXPECT_EQ(learner.SaveState(), before);
 }
 
-TEST(AdaptiveAffine, SaveThenRestoreGivesBitIdenticalProposals) {
+// Learns 37 tasks, saves the state through text as on disk, restores it into a fresh
+// learner, and checks that both then propose bit-identical inputs for 12 more tasks.
+void ExpectIdenticalProposalsAfterReload(const Json& options) {
   AffinePlant plant(2, 3, 11);
-  AdaptiveAffine a(AffineOptions(), LearnerContext::ForPlant(plant));
+  AdaptiveAffine a(options, LearnerContext::ForPlant(plant));
   Learn(&a, &plant, FourTasks(), 37, 3);
-  AdaptiveAffine b(AffineOptions(), LearnerContext::ForPlant(plant));
-  b.LoadState(Json::parse(a.SaveState().dump()));  // through text, as on disk
+  AdaptiveAffine b(options, LearnerContext::ForPlant(plant));
+  b.LoadState(Json::parse(a.SaveState().dump()));
   AffinePlant plant_b = plant;
-  for (int k = 0; k < 10; ++k) {
+  for (int k = 0; k < 12; ++k) {
     const Eigen::VectorXd p = FourTasks().col(k % 4);
     const Eigen::VectorXd ua = a.Propose(p), ub = b.Propose(p);
-    ASSERT_EQ(ua, ub) << "task " << k;
+    ASSERT_EQ(ua, ub) << options.dump() << ", task " << k;
     a.Observe(p, ua, plant.Run(p, ua));
     b.Observe(p, ub, plant_b.Run(p, ub));
   }
 }
+
+TEST(AdaptiveAffine, SaveThenRestoreGivesBitIdenticalProposals) { ExpectIdenticalProposalsAfterReload(AffineOptions()); }
 
 TEST(AdaptiveAffine, BadOptions) {
   AffinePlant plant(2, 3, 11);
@@ -256,20 +260,8 @@ TEST(AdaptiveAffineLs, LeastSquaresFormsConvergeToTheOptimumFromNothing) {
 }
 
 TEST(AdaptiveAffineLs, SaveThenRestoreGivesBitIdenticalProposals) {
-  AffinePlant plant(2, 3, 11);
   for (const char* control : {"projection", "rls", "certainty_equivalent"}) {
-    const Json o = LsOptions("rls", control);
-    AdaptiveAffine a(o, LearnerContext::ForPlant(plant));
-    Learn(&a, &plant, FourTasks(), 23, 3);
-    AdaptiveAffine b(o, LearnerContext::ForPlant(plant));
-    b.LoadState(Json::parse(a.SaveState().dump()));
-    for (int k = 0; k < 12; ++k) {
-      const Eigen::VectorXd p = FourTasks().col(k % 4);
-      const Eigen::VectorXd ua = a.Propose(p), ub = b.Propose(p);
-      ASSERT_EQ(ua, ub) << control << ", task " << k;
-      a.Observe(p, ua, plant.Run(p, ua));
-      b.Observe(p, ub, plant.Run(p, ub));
-    }
+    ExpectIdenticalProposalsAfterReload(LsOptions("rls", control));
   }
 }
 

@@ -15,16 +15,17 @@ TEST(Registry, BuildsEveryLearnerByName) {
   LearnerContext c = LearnerContext::ForPlant(plant);
   c.model = std::make_shared<testing_util::AffinePlant>(plant);
   const std::vector<std::string> names = LearnerNames();
-  EXPECT_EQ(names.size(), 5u);
+  EXPECT_EQ(names.size(), 6u);
   for (const std::string& name : names) {
     Json options = Json::object();
     if (name == "fixed_interpolation" || name == "sensitivity") options["nodes"] = {2, 2};
+    if (name == "best_fit") options = Json{{"nodes", {2, 2}}, {"training", 8}, {"max_iterations", 2}};
     const std::unique_ptr<Learner> learner = MakeLearner(name, options, c);
     EXPECT_EQ(learner->name(), name);
     EXPECT_EQ(learner->nu(), 2);
   }
   EXPECT_EQ(ErrorOf([&] { MakeLearner("newton", Json::object(), c); }),
-            "unknown learner 'newton' (known: adaptive_affine, fixed_interpolation, sensitivity, "
+            "unknown learner 'newton' (known: adaptive_affine, best_fit, fixed_interpolation, sensitivity, "
             "single_task, zero)");
 }
 
