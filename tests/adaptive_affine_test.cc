@@ -231,9 +231,10 @@ TEST(AdaptiveAffineLs, OneCertaintyEquivalentSolveWithTheExactModelGivesTheOptim
 
 TEST(AdaptiveAffineLs, LeastSquaresFormsConvergeToTheOptimumFromNothing) {
   // From Θ = 0, K = 0, on the four tasks, each control form must reach U*(p_i). With
-  // the RLS model (λ = 1: the plant is exact; a small δ: a weak prior) 3000 tasks do;
-  // with the papers' projection model only the certainty-equivalent control gets there
-  // in the 40000 tasks of the projection test above (control rls stays at 0.24).
+  // the RLS model (λ = 1: the plant is exact; a small δ: a weak prior) 3000 tasks do.
+  // (With the papers' projection model the certainty-equivalent control needs the 40000
+  // tasks of the projection test above, 5.7e-9, and 96 s, since each solve covers every
+  // task seen; control rls stays at 0.24 there. Not repeated here.)
   AffinePlant plant(2, 3, 11);
   const Eigen::MatrixXd points = FourTasks();
   struct Case {
@@ -241,8 +242,7 @@ TEST(AdaptiveAffineLs, LeastSquaresFormsConvergeToTheOptimumFromNothing) {
     const char* control;
     int tasks;
   };
-  for (const Case& c : {Case{"rls", "rls", 3000}, Case{"rls", "certainty_equivalent", 3000},
-                        Case{"projection", "certainty_equivalent", 40000}}) {
+  for (const Case& c : {Case{"rls", "rls", 3000}, Case{"rls", "certainty_equivalent", 3000}}) {
     Json o = LsOptions(c.model, c.control);
     if (std::string(c.model) == "rls") o["delta"] = 1e-8;
     if (std::string(c.control) == "rls") o["control_forgetting"] = 0.95;  // U0 + s moves
