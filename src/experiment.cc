@@ -551,6 +551,14 @@ SavedLearner SavedLearnerFromPayload(const Json& state, const std::string& what,
 
 namespace {
 
+// The colour of the l-th learner of a comparison plot: twelve distinct colours (gnuplot's
+// default cycle repeats after eight, and a ninth learner took the first one's colour).
+std::string LearnerColor(std::size_t l) {
+  static const char* const kColors[] = {"#7f7f7f", "#1b9e77", "#1f78b4", "#e6ab02", "#a6761d", "#e7298a",
+                                        "#66a61e", "#d95f02", "#7570b3", "#e31a1c", "#000000", "#17becf"};
+  return std::string("rgb '") + kColors[l % 12] + "'";
+}
+
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
@@ -593,13 +601,13 @@ void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
   csv.Close();
   std::ostringstream gp;
   gp << "set title \"" << scene.name << ": held-out R, median and range over " << by_learner.front().size()
-     << " seeds\"\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key left top\n"
+     << " seeds\"\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key outside right top\n"
      << "set style fill transparent solid 0.15 noborder\nplot ";
   for (std::size_t l = 0; l < by_learner.size(); ++l) {
     const int c = 2 + 3 * static_cast<int>(l);
     gp << (l ? ", " : "") << "'comparison_heldout.csv' every ::1 using 1:" << c + 1 << ":" << c + 2
-       << " with filledcurves lc " << l + 1 << " notitle, '' every ::1 using 1:" << c << " with linespoints lw 2 lc "
-       << l + 1 << " title '" << scene.compare_learners[l].label << "'";
+       << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c
+       << " with linespoints lw 2 lc " << LearnerColor(l) << " title '" << scene.compare_learners[l].label << "'";
   }
   Plot(out_dir, "comparison_heldout", gp.str());
 }
@@ -758,13 +766,13 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
     curves.Close();
     std::ostringstream gp;
     gp << "set title \"" << scene.name << ": online ‖Y‖ (10-task mean), median and range over "
-       << seeds.size() << " seeds\"\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\n"
+       << seeds.size() << " seeds\"\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key outside right top\n"
        << "set style fill transparent solid 0.2 noborder\nplot ";
     for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
       const int c = 2 + 3 * static_cast<int>(l);
       gp << (l ? ", " : "") << "'comparison_curves.csv' every ::1 using 1:" << c + 1 << ":" << c + 2
-         << " with filledcurves lc " << l + 1 << " notitle, '' every ::1 using 1:" << c << " with lines lw 2 lc "
-         << l + 1 << " title '" << scene.compare_learners[l].label << "'";
+         << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c
+         << " with lines lw 2 lc " << LearnerColor(l) << " title '" << scene.compare_learners[l].label << "'";
     }
     Plot(out_dir, "comparison_curves", gp.str());
   }
