@@ -7,7 +7,7 @@
 // The least-squares forms (SPEC §8): the RLS model update, the control RLS update, and
 // the certainty-equivalent solve over 250 and 500 tasks seen, against one arm task
 // (ArmPlant::Run) in the same run. Target: the learner's work per task, amortized over
-// ce_every = 10 tasks, at most the plant's task time (ratio ≤ 1.0); no heap allocation
+// ce_every = 5 tasks (the fig5_ls setting), at most the plant's task time (ratio ≤ 1.0); no heap allocation
 // in the per-task RLS updates.
 #include <atomic>
 #include <cstdio>
@@ -149,7 +149,7 @@ int main(int argc, char** argv) {
   const double control_rls = reporter.time("BM_UpdateControl_Rls") * ns;
   const double solve500 = reporter.time("BM_CertaintyEquivalentSolve/500") * ms;
   if (plant > 0) {
-    const int every = 10;
+    const int every = 5;  // scenes/fig5_ls.json
     const double ce = model + ((every - 1) * projection + solve500) / every;
     std::printf("\nper task, against one arm task (%.3f ms) measured in the same run:\n", plant / ms);
     std::printf("  RLS model + RLS control:                        %.4f ms, ratio %.3f\n",

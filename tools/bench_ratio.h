@@ -1,6 +1,6 @@
 // A Google Benchmark reporter that remembers each benchmark's time per iteration (the
-// median where repetitions are aggregated), so that a program can print ratios between
-// benchmarks measured in the same run.
+// median where repetitions are aggregated), by name and arguments ("BM_Solve/500"), so
+// that a program can print ratios between benchmarks measured in the same run.
 #pragma once
 
 #include <map>
@@ -16,7 +16,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const Run& run : runs) {
       if (run.run_type == Run::RT_Iteration || run.aggregate_name == "median") {
-        times_[run.run_name.function_name] = run.GetAdjustedRealTime();
+        const std::string& args = run.run_name.args;
+        times_[run.run_name.function_name + (args.empty() ? "" : "/" + args)] = run.GetAdjustedRealTime();
       }
     }
     ConsoleReporter::ReportRuns(runs);
