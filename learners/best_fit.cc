@@ -31,8 +31,8 @@ struct BestFit::Config {
     const int max_iterations = r.Integer("max_iterations", 30, 1);
     const double tolerance = r.Number("tolerance", 1e-3, "≥ 0", NonNegative);
     const double fd_step = r.Number("fd_step", 1e-3, "positive", Positive);
-    return Config{r.Finish(), std::move(net), rho, mu, ridge, tolerance, fd_step,
-                  training, training_seed, max_iterations};
+    return Config{r.Finish(), std::move(net), rho,           mu, ridge, tolerance, fd_step,
+                  training,   training_seed,  max_iterations};
   }
 };
 
@@ -61,7 +61,9 @@ double Evaluate(const LearnerContext& c, const RbfNetwork& net, const Eigen::Mat
 double MeanNorm(const Eigen::MatrixXd& y) { return y.colwise().norm().mean(); }
 
 Json ReportToJson(const BestFitReport& r) {
-  return Json{{"cost", r.cost}, {"mean_norm_y", r.mean_norm_y}, {"iterations", r.iterations},
+  return Json{{"cost", r.cost},
+              {"mean_norm_y", r.mean_norm_y},
+              {"iterations", r.iterations},
               {"converged", r.converged}};
 }
 
@@ -76,16 +78,20 @@ BestFit::BestFit(const Json& options, const LearnerContext& context)
 
 BestFit::BestFit(Config config, const LearnerContext& context, std::in_place_t)
     : FixedWeightsLearner(context, std::move(config.net)), options_(std::move(config.options)) {
-  if (!context.model) throw std::invalid_argument("learner 'best_fit' needs the plant as its offline model");
+  if (!context.model)
+    throw std::invalid_argument("learner 'best_fit' needs the plant as its offline model");
   Rng rng(DeriveSeed(static_cast<std::uint64_t>(config.training_seed), "best_fit training"));
   training_.resize(np(), config.training);
   for (int i = 0; i < config.training; ++i) {
-    for (int a = 0; a < np(); ++a) training_(a, i) = rng.Uniform(context.box_lower[a], context.box_upper[a]);
+    for (int a = 0; a < np(); ++a)
+      training_(a, i) = rng.Uniform(context.box_lower[a], context.box_upper[a]);
   }
-  const Json key{{"model", context.model_id}, {"centers", MatrixToJson(net_.centers(), "centers")},
+  const Json key{{"model", context.model_id},
+                 {"centers", MatrixToJson(net_.centers(), "centers")},
                  {"options", options_}};
-  const std::string cache =
-      context.cache_dir.empty() ? "" : context.cache_dir + "/best_fit_" + Fnv1a64Hex(key.dump()) + ".json";
+  const std::string cache = context.cache_dir.empty() ? ""
+                                                      : context.cache_dir + "/best_fit_" +
+                                                            Fnv1a64Hex(key.dump()) + ".json";
   if (!cache.empty() && LoadCache(cache, key)) return;
   Fit(config);
   if (!cache.empty()) WriteCache(cache, key);
@@ -101,7 +107,8 @@ void BestFit::Fit(const Config& o) {
   CertaintyEquivalentSolver solver(nu(), net_.size(), o.training);
   for (report_.iterations = 1; report_.iterations <= o.max_iterations; ++report_.iterations) {
     if (report_.iterations > 1) {
-      const std::string label = "best_fit Jacobians, iteration " + std::to_string(report_.iterations);
+      const std::string label =
+          "best_fit Jacobians, iteration " + std::to_string(report_.iterations);
       Evaluate(c, net_, training_, k_, o.rho, o.fd_step, &y, &g, label);
     }
     solver.Clear();
@@ -114,7 +121,8 @@ void BestFit::Fit(const Config& o) {
       Eigen::MatrixXd k_new;
       if (!solver.Solve(CertaintyEquivalentOptions{o.rho, mu, o.ridge}, k_, &k_new)) continue;
       Eigen::MatrixXd y_new;
-      const double cost_new = Evaluate(c, net_, training_, k_new, o.rho, o.fd_step, &y_new, nullptr, "");
+      const double cost_new =
+          Evaluate(c, net_, training_, k_new, o.rho, o.fd_step, &y_new, nullptr, "");
       if (!(cost_new < cost)) continue;
       accepted = true;
       report_.converged = cost - cost_new <= o.tolerance * cost_new;
@@ -124,8 +132,9 @@ void BestFit::Fit(const Config& o) {
       report_.mean_norm_y.push_back(MeanNorm(y_new));
       mu = std::max(mu / 3, 1e-300);
     }
-    std::fprintf(stderr, "best_fit: iteration %d, mean |Y| %.5g, cost %.5g, mu %.3g%s\n", report_.iterations,
-                 report_.mean_norm_y.back(), cost, mu, accepted ? "" : " (no descent)");
+    std::fprintf(stderr, "best_fit: iteration %d, mean |Y| %.5g, cost %.5g, mu %.3g%s\n",
+                 report_.iterations, report_.mean_norm_y.back(), cost, mu,
+                 accepted ? "" : " (no descent)");
     if (!accepted) report_.converged = true;  // no descent left at this scale
     if (report_.converged) break;
   }
@@ -141,10 +150,12 @@ bool BestFit::LoadCache(const std::string& file, const Json& key) {
     if (j.at("key") != key) return false;
     k_ = MatrixFromJson(j.at("K"), "best_fit cache K", nu(), net_.size());
     const Json& r = j.at("report");
-    report_ = BestFitReport{r.at("cost").get<std::vector<double>>(), r.at("mean_norm_y").get<std::vector<double>>(),
+    report_ = BestFitReport{r.at("cost").get<std::vector<double>>(),
+                            r.at("mean_norm_y").get<std::vector<double>>(),
                             r.at("iterations").get<int>(), r.at("converged").get<bool>()};
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "best_fit cache '%s' is unreadable (%s): recomputing\n", file.c_str(), e.what());
+    std::fprintf(stderr, "best_fit cache '%s' is unreadable (%s): recomputing\n", file.c_str(),
+                 e.what());
     k_.setZero();
     return false;
   }
@@ -155,9 +166,13 @@ bool BestFit::LoadCache(const std::string& file, const Json& key) {
 void BestFit::WriteCache(const std::string& file, const Json& key) const {
   try {
     EnsureWritableDir(std::filesystem::path(file).parent_path().string());
-    WriteFileDurably(file, Json{{"key", key}, {"K", MatrixToJson(k_, "K")}, {"report", ReportToJson(report_)}}.dump());
+    WriteFileDurably(
+        file,
+        Json{{"key", key}, {"K", MatrixToJson(k_, "K")}, {"report", ReportToJson(report_)}}.dump());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "warning: cannot write best_fit cache (%s); the result is kept in memory\n", e.what());
+    std::fprintf(stderr,
+                 "warning: cannot write best_fit cache (%s); the result is kept in memory\n",
+                 e.what());
   }
 }
 

@@ -29,7 +29,8 @@
 namespace taskff {
 
 struct BestFitReport {
-  std::vector<double> cost;  // the mean cost Σ_i (‖Y_i‖² + ρ‖U_i‖²) / M after each accepted step; [0] at K = 0
+  std::vector<double>
+      cost;  // the mean cost Σ_i (‖Y_i‖² + ρ‖U_i‖²) / M after each accepted step; [0] at K = 0
   std::vector<double> mean_norm_y;  // mean ‖Y_i‖ over the training tasks, the same instants
   int iterations = 0;               // Jacobian evaluations
   bool converged = false;           // stopped by the tolerance, not by max_iterations

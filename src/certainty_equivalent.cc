@@ -11,15 +11,20 @@ namespace taskff {
 
 bool CertaintyEquivalentOptions::IsValid(std::string* why) const {
   std::ostringstream os;
-  if (!NonNegative(rho)) os << "rho must be ≥ 0, got " << rho;
-  else if (!NonNegative(mu)) os << "mu must be ≥ 0, got " << mu;
-  else if (!Positive(ridge)) os << "ridge must be positive, got " << ridge;
+  if (!NonNegative(rho))
+    os << "rho must be ≥ 0, got " << rho;
+  else if (!NonNegative(mu))
+    os << "mu must be ≥ 0, got " << mu;
+  else if (!Positive(ridge))
+    os << "ridge must be positive, got " << ridge;
   if (why != nullptr) *why = os.str();
   return os.str().empty();
 }
 
-CertaintyEquivalentSolver::CertaintyEquivalentSolver(int nu, int na, int capacity) : nu_(nu), na_(na) {
-  if (nu < 1 || na < 1) throw std::invalid_argument("certainty-equivalent solve: NU and Na must be ≥ 1");
+CertaintyEquivalentSolver::CertaintyEquivalentSolver(int nu, int na, int capacity)
+    : nu_(nu), na_(na) {
+  if (nu < 1 || na < 1)
+    throw std::invalid_argument("certainty-equivalent solve: NU and Na must be ≥ 1");
   capacity = std::max(1, capacity);
   phi_.resize(na, capacity);
   gtg_.resize(nu * nu, capacity);
@@ -59,7 +64,8 @@ void CertaintyEquivalentSolver::Assemble(const CertaintyEquivalentOptions& o,
   const auto phi = phi_.leftCols(size_);
   w_.resize(size_, na_ * (na_ + 1) / 2);
   for (int j = 0, col = 0; j < na_; ++j) {
-    for (int l = j; l < na_; ++l, ++col) w_.col(col) = phi.row(j).transpose().cwiseProduct(phi.row(l).transpose());
+    for (int l = j; l < na_; ++l, ++col)
+      w_.col(col) = phi.row(j).transpose().cwiseProduct(phi.row(l).transpose());
   }
   blocks_.noalias() = gtg_.leftCols(size_) * w_;
   const Eigen::MatrixXd phiphi = phi * phi.transpose();  // Na × Na, for the ρ and μ terms
@@ -68,7 +74,8 @@ void CertaintyEquivalentSolver::Assemble(const CertaintyEquivalentOptions& o,
     for (int l = j; l < na_; ++l, ++col) {
       // Block (l, j) of the lower triangle is the transpose of block (j, l).
       Eigen::Map<const Eigen::MatrixXd> block(blocks_.col(col).data(), nu_, nu_);
-      a_.block(nu_ * l, nu_ * j, nu_, nu_) = block.transpose() + (o.rho + o.mu) * phiphi(j, l) * eye;
+      a_.block(nu_ * l, nu_ * j, nu_, nu_) =
+          block.transpose() + (o.rho + o.mu) * phiphi(j, l) * eye;
     }
   }
   a_.diagonal().array() += o.ridge;
@@ -80,7 +87,8 @@ void CertaintyEquivalentSolver::Assemble(const CertaintyEquivalentOptions& o,
   Eigen::VectorXd u_old(nu_);
   for (int s = 0; s < size_; ++s) {
     u_old.noalias() = k_old * phi.col(s);
-    gradient_u.col(s).noalias() += Eigen::Map<const Eigen::MatrixXd>(gtg_.col(s).data(), nu_, nu_) * u_old;
+    gradient_u.col(s).noalias() +=
+        Eigen::Map<const Eigen::MatrixXd>(gtg_.col(s).data(), nu_, nu_) * u_old;
     gradient_u.col(s) += o.rho * u_old;
   }
   Eigen::MatrixXd rhs = -gradient_u * phi.transpose();  // NU × Na
@@ -88,7 +96,8 @@ void CertaintyEquivalentSolver::Assemble(const CertaintyEquivalentOptions& o,
 }
 
 bool CertaintyEquivalentSolver::Solve(const CertaintyEquivalentOptions& options,
-                                      const Eigen::Ref<const Eigen::MatrixXd>& k_old, Eigen::MatrixXd* k) {
+                                      const Eigen::Ref<const Eigen::MatrixXd>& k_old,
+                                      Eigen::MatrixXd* k) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("certainty-equivalent solve: " + why);
   if (k_old.rows() != nu_ || k_old.cols() != na_) {
@@ -104,7 +113,8 @@ bool CertaintyEquivalentSolver::Solve(const CertaintyEquivalentOptions& options,
   return true;
 }
 
-double CertaintyEquivalentSolver::ModelCost(const Eigen::Ref<const Eigen::MatrixXd>& k, double rho) const {
+double CertaintyEquivalentSolver::ModelCost(const Eigen::Ref<const Eigen::MatrixXd>& k,
+                                            double rho) const {
   double cost = 0;
   Eigen::VectorXd u(nu_);
   for (int s = 0; s < size_; ++s) {

@@ -46,8 +46,8 @@ class CertaintyEquivalentSolver {
   /// Solves the normal equations above into *k (NU × Na; may alias k_old).
   /// Returns false (and leaves *k unchanged) if the set is empty or the factorization
   /// fails. Throws std::invalid_argument on bad options.
-  bool Solve(const CertaintyEquivalentOptions& options, const Eigen::Ref<const Eigen::MatrixXd>& k_old,
-             Eigen::MatrixXd* k);
+  bool Solve(const CertaintyEquivalentOptions& options,
+             const Eigen::Ref<const Eigen::MatrixXd>& k_old, Eigen::MatrixXd* k);
 
   /// The model cost Σ_k ‖Ẑ_k + Ĝ_k KΦ_k‖² + ρ‖KΦ_k‖², from the stored terms and the
   /// stored Σ‖Ẑ_k‖².
@@ -55,7 +55,8 @@ class CertaintyEquivalentSolver {
 
  private:
   void Grow();
-  void Assemble(const CertaintyEquivalentOptions& options, const Eigen::Ref<const Eigen::MatrixXd>& k_old);
+  void Assemble(const CertaintyEquivalentOptions& options,
+                const Eigen::Ref<const Eigen::MatrixXd>& k_old);
 
   int nu_, na_, size_ = 0;
   Eigen::MatrixXd phi_;  // Na × capacity, column k = Φ_k

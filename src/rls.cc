@@ -1,10 +1,9 @@
 #include "src/rls.h"
 
+#include <Eigen/Core>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/Core>
 
 #include "src/json_util.h"
 
@@ -12,19 +11,23 @@ namespace taskff {
 
 bool RlsOptions::IsValid(std::string* why) const {
   std::ostringstream os;
-  if (!(forgetting > 0 && forgetting <= 1)) os << "forgetting must be in (0, 1], got " << forgetting;
-  else if (!Positive(delta)) os << "delta must be positive, got " << delta;
-  else if (!NonNegative(deadzone)) os << "deadzone must be ≥ 0, got " << deadzone;
+  if (!(forgetting > 0 && forgetting <= 1))
+    os << "forgetting must be in (0, 1], got " << forgetting;
+  else if (!Positive(delta))
+    os << "delta must be positive, got " << delta;
+  else if (!NonNegative(deadzone))
+    os << "deadzone must be ≥ 0, got " << deadzone;
   if (why != nullptr) *why = os.str();
   return os.str().empty();
 }
 
-RecursiveLeastSquares::RecursiveLeastSquares(int m, int n, const RlsOptions& options) : options_(options) {
+RecursiveLeastSquares::RecursiveLeastSquares(int m, int n, const RlsOptions& options)
+    : options_(options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("recursive least squares: " + why);
   if (m < 1 || n < 1) {
-    throw std::invalid_argument("recursive least squares: sizes must be ≥ 1, got " + std::to_string(m) +
-                                " × " + std::to_string(n));
+    throw std::invalid_argument("recursive least squares: sizes must be ≥ 1, got " +
+                                std::to_string(m) + " × " + std::to_string(n));
   }
   p_.resize(n, n);
   px_.resize(n);
@@ -37,7 +40,8 @@ void RecursiveLeastSquares::ResetCovariance() {
   p_ /= options_.delta;
 }
 
-RlsStatus RecursiveLeastSquares::Update(Eigen::Ref<Eigen::MatrixXd> theta, const Eigen::Ref<const Eigen::VectorXd>& x,
+RlsStatus RecursiveLeastSquares::Update(Eigen::Ref<Eigen::MatrixXd> theta,
+                                        const Eigen::Ref<const Eigen::VectorXd>& x,
                                         const Eigen::Ref<const Eigen::VectorXd>& y,
                                         Eigen::Ref<Eigen::VectorXd> e) {
   e = y;
@@ -66,13 +70,15 @@ Eigen::MatrixXd RecursiveLeastSquares::Covariance() const {
   return full;
 }
 
-void RecursiveLeastSquares::SetCovariance(const Eigen::Ref<const Eigen::MatrixXd>& p, const std::string& what) {
+void RecursiveLeastSquares::SetCovariance(const Eigen::Ref<const Eigen::MatrixXd>& p,
+                                          const std::string& what) {
   if (p.rows() != p_.rows() || p.cols() != p_.cols()) {
     throw std::invalid_argument(what + ": expected " + std::to_string(p_.rows()) + " × " +
-                                std::to_string(p_.cols()) + ", got " + std::to_string(p.rows()) + " × " +
-                                std::to_string(p.cols()));
+                                std::to_string(p_.cols()) + ", got " + std::to_string(p.rows()) +
+                                " × " + std::to_string(p.cols()));
   }
-  if (!p.isApprox(p.transpose(), 0.0) || !p.allFinite()) throw std::invalid_argument(what + ": not symmetric and finite");
+  if (!p.isApprox(p.transpose(), 0.0) || !p.allFinite())
+    throw std::invalid_argument(what + ": not symmetric and finite");
   p_ = p;
 }
 

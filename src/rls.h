@@ -22,7 +22,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <string>
 
 namespace taskff {
@@ -53,7 +52,8 @@ class RecursiveLeastSquares {
                    const Eigen::Ref<const Eigen::VectorXd>& y, Eigen::Ref<Eigen::VectorXd> e);
   /// The same step with the error given: Θ += e gᵀ (for the control update, whose
   /// target is Θx + e). No deadzone. Allocates nothing.
-  RlsStatus UpdateWithError(Eigen::Ref<Eigen::MatrixXd> theta, const Eigen::Ref<const Eigen::VectorXd>& x,
+  RlsStatus UpdateWithError(Eigen::Ref<Eigen::MatrixXd> theta,
+                            const Eigen::Ref<const Eigen::VectorXd>& x,
                             const Eigen::Ref<const Eigen::VectorXd>& e);
 
   /// The full symmetric covariance (allocates; for tests, inspection and saving).

@@ -1,9 +1,9 @@
 #include "learners/best_fit.h"
 
-#include <filesystem>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <filesystem>
 
 #include "tests/affine_plant.h"
 
@@ -24,8 +24,8 @@ LearnerContext WithModel(const AffinePlant& plant, const std::string& cache = ""
 
 // min_K Σ_i ‖Z_i + G_i K Φ_i‖² + ρ‖KΦ_i‖², written out with explicit Kronecker products:
 // vec(G K Φ) = (Φᵀ ⊗ G) vec(K).
-Eigen::MatrixXd LeastSquaresK(const AffinePlant& plant, const RbfNetwork& net, const Eigen::MatrixXd& points,
-                              double rho) {
+Eigen::MatrixXd LeastSquaresK(const AffinePlant& plant, const RbfNetwork& net,
+                              const Eigen::MatrixXd& points, double rho) {
   const int nu = plant.nu(), na = net.size(), n = nu * na;
   Eigen::MatrixXd a = Eigen::MatrixXd::Zero(n, n);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(n);
@@ -44,8 +44,8 @@ Eigen::MatrixXd LeastSquaresK(const AffinePlant& plant, const RbfNetwork& net, c
 }
 
 Json Options() {
-  return Json{{"nodes", {3, 3}}, {"width", 0.5}, {"rho", 1e-3}, {"training", 60}, {"mu", 1e-12},
-              {"ridge", 1e-14}, {"tolerance", 1e-12}};
+  return Json{{"nodes", {3, 3}}, {"width", 0.5},   {"rho", 1e-3},       {"training", 60},
+              {"mu", 1e-12},     {"ridge", 1e-14}, {"tolerance", 1e-12}};
 }
 
 TEST(BestFit, ReturnsTheLeastSquaresKOfItsTrainingTasksOnAnAffinePlant) {
@@ -55,8 +55,11 @@ TEST(BestFit, ReturnsTheLeastSquaresKOfItsTrainingTasksOnAnAffinePlant) {
   const BestFit fit(Options(), WithModel(plant));
   const Eigen::MatrixXd expected = LeastSquaresK(plant, fit.network(), fit.training(), 1e-3);
   const double err = (fit.weights() - expected).norm() / expected.norm();
-  std::printf("best_fit vs least-squares K*: relative error %.2e after %d iterations; mean |Y| %.4f → %.4f\n", err,
-              fit.report().iterations, fit.report().mean_norm_y.front(), fit.report().mean_norm_y.back());
+  std::printf(
+      "best_fit vs least-squares K*: relative error %.2e after %d iterations; mean |Y| %.4f → "
+      "%.4f\n",
+      err, fit.report().iterations, fit.report().mean_norm_y.front(),
+      fit.report().mean_norm_y.back());
   EXPECT_LT(err, 1e-8);
   EXPECT_TRUE(fit.report().converged);
   EXPECT_GT(fit.report().mean_norm_y.back(), 1e-3);  // a floor, not an exact fit
@@ -81,7 +84,9 @@ TEST(BestFit, CachedResultIsReadBackIdentically) {
   const std::string dir = ::testing::TempDir() + "/best_fit_cache_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   const BestFit first(Options(), WithModel(plant, dir));
-  ASSERT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 1);
+  ASSERT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            1);
   AffinePlant changed = plant;
   changed.PerturbJacobian(0.5, 3);  // same model_id: the cache must be what answers
   const BestFit second(Options(), WithModel(changed, dir));
@@ -102,8 +107,10 @@ TEST(BestFit, NeedsAModelAndNamesBadOptions) {
   EXPECT_EQ(error("training", 0), "learner 'best_fit': option 'training' = 0: must be ≥ 1");
   EXPECT_EQ(error("rho", -1), "learner 'best_fit': option 'rho' = -1.0: must be ≥ 0");
   EXPECT_EQ(error("mu", 0), "learner 'best_fit': option 'mu' = 0.0: must be positive");
-  EXPECT_EQ(error("max_iterations", 0), "learner 'best_fit': option 'max_iterations' = 0: must be ≥ 1");
-  EXPECT_EQ(error("fd_step", -1e-3), "learner 'best_fit': option 'fd_step' = -0.001: must be positive");
+  EXPECT_EQ(error("max_iterations", 0),
+            "learner 'best_fit': option 'max_iterations' = 0: must be ≥ 1");
+  EXPECT_EQ(error("fd_step", -1e-3),
+            "learner 'best_fit': option 'fd_step' = -0.001: must be positive");
   EXPECT_EQ(error("trainig", 3), "learner 'best_fit': option 'trainig' = 3: unknown option");
 }
 

@@ -1,7 +1,8 @@
 #include "src/certainty_equivalent.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+
+#include <Eigen/Dense>
 
 #include "src/random.h"
 #include "tests/affine_plant.h"
@@ -90,7 +91,8 @@ TEST(CertaintyEquivalent, MatchesAKroneckerSolveWrittenOutAndIsAMinimum) {
     b += -x.transpose() * plant.Z(p) + o.mu * u_of_k.transpose() * (k_old * phi);
   }
   const Eigen::VectorXd expected = a.ldlt().solve(b);
-  EXPECT_LT((Eigen::Map<const Eigen::VectorXd>(k.data(), n) - expected).norm(), 1e-10 * expected.norm());
+  EXPECT_LT((Eigen::Map<const Eigen::VectorXd>(k.data(), n) - expected).norm(),
+            1e-10 * expected.norm());
   const double c = Cost(plant, points, k, k_old, o);
   for (int t = 0; t < 20; ++t) {
     Eigen::MatrixXd dk(3, 6);

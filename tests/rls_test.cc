@@ -1,9 +1,9 @@
 #include "src/rls.h"
 
-#include <cmath>
+#include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <gtest/gtest.h>
+#include <cmath>
 
 #include "src/random.h"
 #include "tests/test_util.h"
@@ -15,7 +15,8 @@ using testing_util::ErrorOf;
 
 // The reference of SPEC §8: Θ = argmin Σ_k λ^(N−k)‖y_k − Θx_k‖² + λ^N δ‖Θ‖²_F, solved
 // in batch: Θ (Σ_k w_k x_k x_kᵀ + λ^N δ I) = Σ_k w_k y_k x_kᵀ, w_k = λ^(N−k).
-Eigen::MatrixXd BatchRidge(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, double lambda, double delta) {
+Eigen::MatrixXd BatchRidge(const Eigen::MatrixXd& x, const Eigen::MatrixXd& y, double lambda,
+                           double delta) {
   const long n = x.cols();
   Eigen::MatrixXd a = std::pow(lambda, n) * delta * Eigen::MatrixXd::Identity(x.rows(), x.rows());
   Eigen::MatrixXd b = Eigen::MatrixXd::Zero(y.rows(), x.rows());
@@ -61,7 +62,8 @@ TEST(Rls, EqualsTheBatchRidgeSolutionWithoutForgetting) {
   const RlsOptions o{1.0, 1e-2, 0.0};
   const Eigen::MatrixXd expected = BatchRidge(d.x, d.y, 1.0, 1e-2);
   const double err = (RunRls(d, o) - expected).cwiseAbs().maxCoeff();
-  std::printf("λ = 1: max |Θ_rls − Θ_batch| = %.2e (|Θ| ~ %.2f)\n", err, expected.cwiseAbs().maxCoeff());
+  std::printf("λ = 1: max |Θ_rls − Θ_batch| = %.2e (|Θ| ~ %.2f)\n", err,
+              expected.cwiseAbs().maxCoeff());
   EXPECT_LT(err, 1e-9);
 }
 
@@ -85,7 +87,8 @@ TEST(Rls, CovarianceStaysSymmetricPositiveDefiniteAndEqualsTheInverseGram) {
   EXPECT_EQ(Eigen::LLT<Eigen::MatrixXd>(p).info(), Eigen::Success);
   // P = (Σ_k λ^(N−k) x_k x_kᵀ + λ^N δ I)⁻¹.
   Eigen::MatrixXd gram = std::pow(0.98, 2000) * 1e-3 * Eigen::MatrixXd::Identity(15, 15);
-  for (int k = 0; k < 2000; ++k) gram += std::pow(0.98, 1999 - k) * d.x.col(k) * d.x.col(k).transpose();
+  for (int k = 0; k < 2000; ++k)
+    gram += std::pow(0.98, 1999 - k) * d.x.col(k) * d.x.col(k).transpose();
   // The Gram matrix of these overlapping regressors has a condition number near 1e8, so
   // P·Gram − I is at the round-off of that inverse, not at machine precision.
   const double err = ((p * gram) - Eigen::MatrixXd::Identity(15, 15)).cwiseAbs().maxCoeff();
@@ -100,10 +103,12 @@ TEST(Rls, DeadzoneSkipsTheStepEntirely) {
   Eigen::MatrixXd theta = Eigen::MatrixXd::Zero(1, 2);
   Eigen::VectorXd e(1);
   const Eigen::MatrixXd p0 = rls.Covariance();
-  EXPECT_EQ(rls.Update(theta, Eigen::Vector2d(1, 0), Eigen::VectorXd::Constant(1, 0.4), e), RlsStatus::kInsideDeadzone);
+  EXPECT_EQ(rls.Update(theta, Eigen::Vector2d(1, 0), Eigen::VectorXd::Constant(1, 0.4), e),
+            RlsStatus::kInsideDeadzone);
   EXPECT_EQ(theta.norm(), 0.0);
   EXPECT_EQ(rls.Covariance(), p0);  // no forgetting either
-  EXPECT_EQ(rls.Update(theta, Eigen::Vector2d(1, 0), Eigen::VectorXd::Constant(1, 0.6), e), RlsStatus::kUpdated);
+  EXPECT_EQ(rls.Update(theta, Eigen::Vector2d(1, 0), Eigen::VectorXd::Constant(1, 0.6), e),
+            RlsStatus::kUpdated);
   EXPECT_NEAR(theta(0, 0), 0.6 / (0.9 + 1.0), 1e-15);  // g = P x / (λ + xᵀPx)
 }
 
@@ -118,11 +123,17 @@ TEST(Rls, RejectsANonFiniteRegressorAndKeepsItsState) {
 }
 
 TEST(Rls, BadOptionsAreNamed) {
-  EXPECT_EQ(ErrorOf([] { RecursiveLeastSquares(1, 1, RlsOptions{1.5, 1, 0}); }),
+  EXPECT_EQ(ErrorOf([] {
+              RecursiveLeastSquares(1, 1, RlsOptions{1.5, 1, 0});
+            }),
             "recursive least squares: forgetting must be in (0, 1], got 1.5");
-  EXPECT_EQ(ErrorOf([] { RecursiveLeastSquares(1, 1, RlsOptions{1, 0, 0}); }),
+  EXPECT_EQ(ErrorOf([] {
+              RecursiveLeastSquares(1, 1, RlsOptions{1, 0, 0});
+            }),
             "recursive least squares: delta must be positive, got 0");
-  EXPECT_EQ(ErrorOf([] { RecursiveLeastSquares(1, 1, RlsOptions{1, 1, -1}); }),
+  EXPECT_EQ(ErrorOf([] {
+              RecursiveLeastSquares(1, 1, RlsOptions{1, 1, -1});
+            }),
             "recursive least squares: deadzone must be ≥ 0, got -1");
 }
 

@@ -3,11 +3,11 @@
 // that a program can print ratios between benchmarks measured in the same run.
 #pragma once
 
+#include <benchmark/benchmark.h>
+
 #include <map>
 #include <string>
 #include <vector>
-
-#include <benchmark/benchmark.h>
 
 namespace taskff {
 
@@ -17,7 +17,8 @@ class RatioReporter : public benchmark::ConsoleReporter {
     for (const Run& run : runs) {
       if (run.run_type == Run::RT_Iteration || run.aggregate_name == "median") {
         const std::string& args = run.run_name.args;
-        times_[run.run_name.function_name + (args.empty() ? "" : "/" + args)] = run.GetAdjustedRealTime();
+        times_[run.run_name.function_name + (args.empty() ? "" : "/" + args)] =
+            run.GetAdjustedRealTime();
       }
     }
     ConsoleReporter::ReportRuns(runs);
