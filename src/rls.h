@@ -21,8 +21,9 @@
 // Per-step work is O(n² + mn); a step allocates nothing.
 #pragma once
 
-#include <Eigen/Core>
 #include <string>
+
+#include <Eigen/Core>
 
 namespace taskff {
 
