@@ -2,9 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "src/certainty_equivalent.h"
@@ -142,38 +139,19 @@ void BestFit::Fit(const Config& o) {
 }
 
 bool BestFit::LoadCache(const std::string& file, const Json& key) {
-  std::ifstream in(file);
-  if (!in) return false;
-  try {
-    Json j;
-    in >> j;
-    if (j.at("key") != key) return false;
-    k_ = MatrixFromJson(j.at("K"), "best_fit cache K", nu(), net_.size());
+  return ReadJsonCache(file, key, "best_fit", [&](const Json& j) {
+    const Eigen::MatrixXd k = MatrixFromJson(j.at("K"), "best_fit cache K", nu(), net_.size());
     const Json& r = j.at("report");
     report_ = BestFitReport{r.at("cost").get<std::vector<double>>(),
                             r.at("mean_norm_y").get<std::vector<double>>(),
                             r.at("iterations").get<int>(), r.at("converged").get<bool>()};
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "best_fit cache '%s' is unreadable (%s): recomputing\n", file.c_str(),
-                 e.what());
-    k_.setZero();
-    return false;
-  }
-  return true;
+    k_ = k;
+  });
 }
 
-// A cache that cannot be written costs a warning, never the result.
 void BestFit::WriteCache(const std::string& file, const Json& key) const {
-  try {
-    EnsureWritableDir(std::filesystem::path(file).parent_path().string());
-    WriteFileDurably(
-        file,
-        Json{{"key", key}, {"K", MatrixToJson(k_, "K")}, {"report", ReportToJson(report_)}}.dump());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr,
-                 "warning: cannot write best_fit cache (%s); the result is kept in memory\n",
-                 e.what());
-  }
+  WriteJsonCache(file, key, Json{{"K", MatrixToJson(k_, "K")}, {"report", ReportToJson(report_)}},
+                 "best_fit");
 }
 
 }  // namespace taskff

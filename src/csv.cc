@@ -8,7 +8,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
+#include <thread>
 
 namespace taskff {
 
@@ -34,8 +36,38 @@ void EnsureWritableDir(const std::string& dir) {
   std::remove(probe.c_str());
 }
 
+bool ReadJsonCache(const std::string& file, const Json& key, const std::string& what,
+                   const std::function<void(const Json&)>& decode) {
+  std::ifstream in(file);
+  if (!in) return false;
+  try {
+    Json j;
+    in >> j;
+    if (j.at("key") != key) return false;
+    decode(j);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s cache '%s' is unreadable (%s): recomputing\n", what.c_str(), file.c_str(), e.what());
+    return false;
+  }
+  return true;
+}
+
+void WriteJsonCache(const std::string& file, const Json& key, Json payload, const std::string& what) {
+  try {
+    EnsureWritableDir(std::filesystem::path(file).parent_path().string());
+    payload["key"] = key;
+    WriteFileDurably(file, payload.dump());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "warning: cannot write the %s cache (%s); the results are kept in memory\n", what.c_str(),
+                 e.what());
+  }
+}
+
 void WriteFileDurably(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  // A temporary of this process and thread: several runs and threads may write one file.
+  std::ostringstream tmp_name;
+  tmp_name << path << ".tmp." << getpid() << "." << std::this_thread::get_id();
+  const std::string tmp = tmp_name.str();
   auto fail = [&](const char* what) {
     const std::string why = std::strerror(errno);
     std::remove(tmp.c_str());

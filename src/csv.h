@@ -1,12 +1,16 @@
-// CSV output with full precision and explicit non-finite values ("nan", "inf", "-inf").
+// CSV output with full precision and explicit non-finite values ("nan", "inf", "-inf");
+// durable whole-file writes and the JSON caches of offline results.
 //
 // Written to `path.tmp` and renamed onto `path` by Close(), so a file that exists
 // under its final name is complete.
 #pragma once
 
 #include <cstdio>
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "src/json_util.h"
 
 namespace taskff {
 
@@ -19,9 +23,19 @@ std::string FormatDouble(double x);
 void EnsureWritableDir(const std::string& dir);
 
 /// Writes a whole file so that a crash leaves either the old file or the new one: a
-/// temporary in the same folder, flushed and fsync'ed, renamed, and the folder fsync'ed.
+/// temporary in the same folder (of this process and thread), flushed and fsync'ed,
+/// renamed, and the folder fsync'ed.
 /// Throws std::runtime_error naming the file.
 void WriteFileDurably(const std::string& path, const std::string& text);
+
+/// Offline results cached in a JSON file {"key": key, …}. If the file exists, parses and
+/// holds `key`, calls decode(the whole object) and returns true. A file that does not
+/// parse or decode is reported on stderr (naming `what`) and counts as absent.
+bool ReadJsonCache(const std::string& file, const Json& key, const std::string& what,
+                   const std::function<void(const Json&)>& decode);
+/// Writes payload with "key" added, durably (WriteFileDurably; the folder is created).
+/// A cache that cannot be written costs a warning on stderr, never the results.
+void WriteJsonCache(const std::string& file, const Json& key, Json payload, const std::string& what);
 
 class CsvWriter {
  public:

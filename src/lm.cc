@@ -3,15 +3,15 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <unistd.h>
-#include <fstream>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include <Eigen/Cholesky>
+
+#include "src/csv.h"
 
 namespace taskff {
 
@@ -136,12 +136,7 @@ Json CacheKey(const std::string& model_id, const Eigen::Ref<const Eigen::MatrixX
 }
 
 bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny, NodeOptima* out) {
-  std::ifstream in(file);
-  if (!in) return false;
-  Json j;
-  try {
-    in >> j;
-    if (j.at("key") != key) return false;
+  return ReadJsonCache(file, key, "node optima", [&](const Json& j) {
     out->u = MatrixFromJson(j.at("u"), "cache u", nu, na);
     out->cost = MatrixFromJson(j.at("cost"), "cache cost", na, 1);
     out->cost_zero = MatrixFromJson(j.at("cost_zero"), "cache cost_zero", na, 1);
@@ -149,44 +144,16 @@ bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny,
     for (int i = 0; i < na; ++i) {
       out->jacobian.push_back(MatrixFromJson(j.at("jacobian").at(i), "cache jacobian", ny, nu));
     }
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "node optima cache '%s' is unreadable (%s): recomputing\n", file.c_str(),
-                 e.what());
-    return false;
-  }
-  return true;
+  });
 }
 
-// Writes the cache atomically; a cache that cannot be written costs a warning, never
-// the computed results.
 void WriteCache(const std::string& file, const Json& key, const NodeOptima& n) {
-  std::error_code ec;
-  std::filesystem::create_directories(std::filesystem::path(file).parent_path(), ec);
-  Json j{{"key", key},
-         {"u", MatrixToJson(n.u, "u")},
+  Json j{{"u", MatrixToJson(n.u, "u")},
          {"cost", MatrixToJson(n.cost, "cost")},
          {"cost_zero", MatrixToJson(n.cost_zero, "cost_zero")},
          {"jacobian", Json::array()}};
   for (const Eigen::MatrixXd& g : n.jacobian) j["jacobian"].push_back(MatrixToJson(g, "jacobian"));
-  // A temporary of this process and thread: several runs may fill the same cache.
-  std::ostringstream tmp_name;
-  tmp_name << file << ".tmp." << getpid() << "." << std::this_thread::get_id();
-  const std::string tmp = tmp_name.str();
-  {
-    std::ofstream out(tmp);
-    out << j.dump();
-    out.flush();
-    if (!out) {
-      std::fprintf(stderr, "warning: cannot write node optima cache '%s'; results are kept in memory\n",
-                   file.c_str());
-      std::remove(tmp.c_str());
-      return;
-    }
-  }
-  if (std::rename(tmp.c_str(), file.c_str()) != 0) {
-    std::fprintf(stderr, "warning: cannot write node optima cache '%s'\n", file.c_str());
-    std::remove(tmp.c_str());
-  }
+  WriteJsonCache(file, key, std::move(j), "node optima");
 }
 
 }  // namespace
