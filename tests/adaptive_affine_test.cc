@@ -50,6 +50,16 @@ TEST(AdaptiveAffine, ConvergesToTheExactParametricOptimumOnAnAffinePlant) {
   EXPECT_LT((g - plant.G(points.col(0))).norm(), 1e-6);
 }
 
+// The 200 tasks of the illustrative example [T V-B], uniform in the unit square.
+void LearnIllustrative(AdaptiveAffine* learner, AnalyticPlant* plant) {
+  Rng rng(2024);
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector2d p(rng.Uniform(), rng.Uniform());
+    const Eigen::VectorXd u = learner->Propose(p);
+    learner->Observe(p, u, plant->Run(p, u));
+  }
+}
+
 TEST(AdaptiveAffine, IllustrativeExampleOfThePaper) {
   // [T V-B]: 6 × 6 Gaussian grid, d = 0.3, ρ = 0.0004, μ = 5ρ, Δ = 0.002, |ξ| ≤ 1/k,
   // p uniform in the unit square. After 200 tasks the largest |Y| over a fine grid
@@ -58,12 +68,7 @@ TEST(AdaptiveAffine, IllustrativeExampleOfThePaper) {
   AdaptiveAffine learner(Json{{"nodes", {6, 6}}, {"width", 0.3}, {"rho", 4e-4}, {"mu", 2e-3},
                               {"deadzone", 0.002}, {"excitation", 1.0}, {"seed", 1}},
                          LearnerContext::ForPlant(plant));
-  Rng rng(2024);
-  for (int k = 0; k < 200; ++k) {
-    const Eigen::Vector2d p(rng.Uniform(), rng.Uniform());
-    const Eigen::VectorXd u = learner.Propose(p);
-    learner.Observe(p, u, plant.Run(p, u));
-  }
+  LearnIllustrative(&learner, &plant);
   double max_zero = 0, max_learned = 0, sum_zero = 0, sum_learned = 0;
   for (int i = 0; i <= 50; ++i) {
     for (int j = 0; j <= 50; ++j) {
@@ -338,12 +343,7 @@ TEST(AdaptiveAffineLs, IllustrativeExampleAndTheNetworksMinimaxBoundOnTheMaximum
                               {"excitation", 1.0}, {"seed", 1}, {"model_update", "rls"},
                               {"control_update", "certainty_equivalent"}, {"ce_every", 1}},
                          LearnerContext::ForPlant(plant));
-  Rng rng(2024);
-  for (int k = 0; k < 200; ++k) {
-    const Eigen::Vector2d p(rng.Uniform(), rng.Uniform());
-    const Eigen::VectorXd u = learner.Propose(p);
-    learner.Observe(p, u, plant.Run(p, u));
-  }
+  LearnIllustrative(&learner, &plant);
   const IllustrativeGrid grid(&plant);
   double max_learned = 0, sum_learned = 0;
   for (std::size_t i = 0; i < grid.p.size(); ++i) {
