@@ -565,6 +565,27 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// Writes the median, min and max of v into out[0..2] (a learner's three CSV columns).
+void MedianAndRange(std::vector<double> v, double* out) {
+  out[1] = *std::min_element(v.begin(), v.end());
+  out[2] = *std::max_element(v.begin(), v.end());
+  out[0] = Median(std::move(v));
+}
+
+// The plot clause of a comparison: per learner, its min–max band and its median as a
+// line (`with` is "lines" or "linespoints"), from a CSV whose columns 2, 3, 4 (and so on,
+// three per learner) hold median, min and max.
+std::string BandPlot(const std::string& csv, const std::vector<LearnerSpec>& learners, const char* with) {
+  std::ostringstream gp;
+  for (std::size_t l = 0; l < learners.size(); ++l) {
+    const int c = 2 + 3 * static_cast<int>(l);
+    gp << (l ? ", " : "") << "'" << csv << "' every ::1 using 1:" << c + 1 << ":" << c + 2
+       << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c << " with "
+       << with << " lw 2 lc " << LearnerColor(l) << " title '" << learners[l].label << "'";
+  }
+  return gp.str();
+}
+
 // R of each run at the checkpoint after `tasks` tasks (NaN where a run has none).
 std::vector<double> ReductionsAt(const std::vector<const RunResult*>& runs, int tasks) {
   std::vector<double> r;
@@ -591,10 +612,7 @@ void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
   for (const Checkpoint& cp : by_learner.front().front()->checkpoints) {
     row[0] = cp.tasks;
     for (std::size_t l = 0; l < by_learner.size(); ++l) {
-      const std::vector<double> r = ReductionsAt(by_learner[l], cp.tasks);
-      row[1 + 3 * l] = Median(r);
-      row[2 + 3 * l] = *std::min_element(r.begin(), r.end());
-      row[3 + 3 * l] = *std::max_element(r.begin(), r.end());
+      MedianAndRange(ReductionsAt(by_learner[l], cp.tasks), &row[1 + 3 * l]);
     }
     csv.Row(row.data());
   }
@@ -602,13 +620,8 @@ void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
   std::ostringstream gp;
   gp << "set title \"" << scene.name << ": held-out R, median and range over " << by_learner.front().size()
      << " seeds\"\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key outside right top\n"
-     << "set style fill transparent solid 0.15 noborder\nplot ";
-  for (std::size_t l = 0; l < by_learner.size(); ++l) {
-    const int c = 2 + 3 * static_cast<int>(l);
-    gp << (l ? ", " : "") << "'comparison_heldout.csv' every ::1 using 1:" << c + 1 << ":" << c + 2
-       << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c
-       << " with linespoints lw 2 lc " << LearnerColor(l) << " title '" << scene.compare_learners[l].label << "'";
-  }
+     << "set style fill transparent solid 0.15 noborder\nplot "
+     << BandPlot("comparison_heldout.csv", scene.compare_learners, "linespoints");
   Plot(out_dir, "comparison_heldout", gp.str());
 }
 
@@ -757,9 +770,7 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
           for (int j = lo; j <= k; ++j) sum += job.result.online_norm_y[j];
           v.push_back(sum / (k - lo + 1));
         }
-        row[1 + 3 * l] = Median(v);
-        row[2 + 3 * l] = *std::min_element(v.begin(), v.end());
-        row[3 + 3 * l] = *std::max_element(v.begin(), v.end());
+        MedianAndRange(std::move(v), &row[1 + 3 * l]);
       }
       curves.Row(row.data());
     }
@@ -767,13 +778,8 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
     std::ostringstream gp;
     gp << "set title \"" << scene.name << ": online ‖Y‖ (10-task mean), median and range over "
        << seeds.size() << " seeds\"\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key outside right top\n"
-       << "set style fill transparent solid 0.2 noborder\nplot ";
-    for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
-      const int c = 2 + 3 * static_cast<int>(l);
-      gp << (l ? ", " : "") << "'comparison_curves.csv' every ::1 using 1:" << c + 1 << ":" << c + 2
-         << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c
-         << " with lines lw 2 lc " << LearnerColor(l) << " title '" << scene.compare_learners[l].label << "'";
-    }
+       << "set style fill transparent solid 0.2 noborder\nplot "
+       << BandPlot("comparison_curves.csv", scene.compare_learners, "lines");
     Plot(out_dir, "comparison_curves", gp.str());
   }
   return table;
