@@ -133,6 +133,35 @@ RbfNetwork ReadRbfOptions(OptionReader* reader, const LearnerContext& context);
 /// function of (seed, k), so it needs no saved state. Allocates nothing.
 void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eigen::VectorXd> xi);
 
+// --- the registry: every learner by name, with what the experiment needs to know of it.
+// A new learner is a file pair in learners/ and one line in learner.cc's table (or one
+// RegisterLearner call, e.g. from a test file).
+
+using LearnerFactory = std::function<std::unique_ptr<Learner>(const Json& options, const LearnerContext&)>;
+/// Checks options as the factory would, without the offline work; throws std::invalid_argument.
+using LearnerCheck = std::function<void(const Json& options, const LearnerContext&)>;
+
+struct LearnerTraits {
+  /// The offline model the learner is given: none; the scene's model (or the plant with the
+  /// scene's "model": "plant"); or always the plant itself (the network's floor).
+  enum class Model { kNone, kScene, kPlant };
+  Model model = Model::kNone;
+  /// Takes a "seed" option, which the experiment derives from the scene seed when unset.
+  bool seeded = false;
+  /// Builds costly, cached offline results: a comparison builds them once before its runs.
+  bool offline_work = false;
+};
+
+struct LearnerRegistration {
+  LearnerFactory make;
+  LearnerCheck check;  // null: the options are checked by building the learner without a model
+  LearnerTraits traits;
+};
+
+/// Adds a learner to the registry. Throws std::logic_error if the name is taken. Returns
+/// true, so that `static const bool r = RegisterLearner(...)` registers at start-up.
+bool RegisterLearner(const std::string& name, LearnerRegistration registration);
+
 /// Builds a learner by name from JSON options; throws std::invalid_argument for an
 /// unknown name (listing the known ones) or bad options.
 std::unique_ptr<Learner> MakeLearner(const std::string& name, const Json& options,
@@ -140,8 +169,10 @@ std::unique_ptr<Learner> MakeLearner(const std::string& name, const Json& option
 /// Checks a learner's options as MakeLearner would, without its offline work. Throws
 /// std::invalid_argument like MakeLearner.
 void CheckLearnerOptions(const std::string& name, const Json& options, const LearnerContext& context);
+/// The registered traits of a learner; throws std::invalid_argument for an unknown name.
+const LearnerTraits& TraitsOfLearner(const std::string& name);
 
-/// Names known to MakeLearner.
+/// Names known to MakeLearner, sorted.
 std::vector<std::string> LearnerNames();
 
 }  // namespace taskff

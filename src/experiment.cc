@@ -225,10 +225,10 @@ Json JsonNumber(double x) {
 LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, const Plant& plant,
                                   const RunOptions& options) {
   LearnerContext c = LearnerContext::ForPlant(plant);
-  if (spec.name == "fixed_interpolation" || spec.name == "sensitivity" || spec.name == "single_task" ||
-      spec.name == "best_fit") {
-    // best_fit is the network's floor on the plant itself, whatever the scene's model.
-    const PlantSpec& model = spec.true_model || spec.name == "best_fit" ? scene.plant : scene.model_spec();
+  const LearnerTraits::Model wants = TraitsOfLearner(spec.name).model;
+  if (wants != LearnerTraits::Model::kNone) {
+    const bool plant_itself = spec.true_model || wants == LearnerTraits::Model::kPlant;
+    const PlantSpec& model = plant_itself ? scene.plant : scene.model_spec();
     std::unique_ptr<Plant> m = MakePlant(model, 0);
     m->SetMeasurementNoise(0.0, 0);  // offline: exact evaluations
     c.model = std::move(m);
@@ -242,11 +242,13 @@ LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, c
 std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec& spec,
                                           const LearnerContext& context) {
   Json options = spec.options;
-  if ((spec.name == "adaptive_affine" || spec.name == "single_task") && !options.contains("seed")) {
+  if (TraitsOfLearner(spec.name).seeded && !options.contains("seed")) {
     options["seed"] = static_cast<int>(DeriveSeed(scene.seed, "self-excitation") & 0x7fffffff);
   }
   return MakeLearner(spec.name, options, context);
 }
+
+namespace {
 
 // The learner's options are part of the scene: checked before any work or any file,
 // and reported with the scene's file and field.
@@ -258,210 +260,364 @@ void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::s
   }
 }
 
-RunResult RunScene(const Scene& scene, const RunOptions& options) {
-  const Clock::time_point start = Clock::now();
-  std::unique_ptr<Plant> plant = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
-  CheckSceneLearner(scene, scene.learner, "learner", *plant);
-  EnsureWritableDir(options.out_dir);
-  const std::string& dir = options.out_dir;
-  const int threads = Threads(options.threads);
+Json NumbersToJson(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (double x : v) a.push_back(JsonNumber(x));
+  return a;
+}
 
-  LearnerContext context = MakeLearnerContext(scene, scene.learner, *plant, options);
-  const Clock::time_point offline_start = Clock::now();
-  std::unique_ptr<Learner> learner = MakeSceneLearner(scene, scene.learner, context);
-  const double offline_s = Seconds(offline_start, Clock::now());
+// The inverse of NumbersToJson for norms: "inf" and "nan" read back as ∞ (a diverged task).
+std::vector<double> NormsFromJson(const Json& j) {
+  std::vector<double> v;
+  for (const Json& x : j) v.push_back(x.is_number() ? x.get<double>() : INFINITY);
+  return v;
+}
 
-  const std::vector<Eigen::VectorXd> tasks = SceneTasks(scene, plant->task_box());
+// How far learning has gone: what the task loop accumulates.
+struct LearningProgress {
+  int tasks_done = 0;
+  std::vector<double> online_norm_y;  // ‖Y(k)‖ per task, ∞ for a diverged one
+  std::map<std::string, int> outcomes;
+  double physics_s = 0;
+  double learner_s = 0;
+};
+
+struct HeldoutNorms {
+  std::vector<double> norms;  // ‖Y‖ per held-out task
+  int diverged = 0;
+};
+
+// Everything a checkpoint holds: what is needed to continue after progress.tasks_done.
+// Written and read side by side, so that a field added to one is not missed in the other.
+struct CheckpointState {
+  Json scene;
+  std::string scene_file;
+  LearningProgress progress;
+  Json learner;      // Learner::SaveState()
+  Rng::State noise;  // the plant's measurement-noise stream
+  HeldoutNorms zero;                                    // U = 0
+  std::vector<std::pair<int, HeldoutNorms>> snapshots;  // (tasks learned, results)
+
+  Json ToJson() const {
+    Json snaps = Json::array();
+    for (const auto& [tasks, h] : snapshots) {
+      snaps.push_back({{"tasks", tasks}, {"norms", NumbersToJson(h.norms)}, {"diverged", h.diverged}});
+    }
+    return Json{{"scene", scene},
+                {"scene_file", scene_file},
+                {"tasks_done", progress.tasks_done},
+                {"learner", learner},
+                {"noise", RngStateToJson(noise)},
+                {"online_norm_y", NumbersToJson(progress.online_norm_y)},
+                {"outcomes", progress.outcomes},
+                {"physics_s", progress.physics_s},
+                {"learner_s", progress.learner_s},
+                {"zero", {{"norms", NumbersToJson(zero.norms)}, {"diverged", zero.diverged}}},
+                {"snapshots", snaps}};
+  }
+
+  static CheckpointState FromJson(const Json& j) {
+    CheckpointState c;
+    c.scene = j.at("scene");
+    c.scene_file = j.at("scene_file").get<std::string>();
+    c.progress.tasks_done = j.at("tasks_done").get<int>();
+    c.learner = j.at("learner");
+    c.noise = RngStateFromJson(j.at("noise"));
+    c.progress.online_norm_y = NormsFromJson(j.at("online_norm_y"));
+    c.progress.outcomes = j.at("outcomes").get<std::map<std::string, int>>();
+    c.progress.physics_s = j.at("physics_s").get<double>();
+    c.progress.learner_s = j.at("learner_s").get<double>();
+    c.zero = {NormsFromJson(j.at("zero").at("norms")), j.at("zero").at("diverged").get<int>()};
+    for (const Json& s : j.at("snapshots")) {
+      c.snapshots.emplace_back(s.at("tasks").get<int>(),
+                               HeldoutNorms{NormsFromJson(s.at("norms")), s.at("diverged").get<int>()});
+    }
+    return c;
+  }
+};
+
+// The held-out checkpoints of a scene: heldout.at and the last task, sorted, unique.
+std::vector<int> HeldoutCheckpoints(const Scene& scene) {
   std::vector<int> at = scene.heldout_at;
-  if (std::find(at.begin(), at.end(), scene.task_count) == at.end()) at.push_back(scene.task_count);
+  at.push_back(scene.task_count);
   std::sort(at.begin(), at.end());
   at.erase(std::unique(at.begin(), at.end()), at.end());
+  return at;
+}
 
-  HeldoutPool pool(*plant, HeldoutTasks(scene, plant->task_box()), std::max(0, threads - 1));
-  const int np = plant->np();
-  RunResult result;
-  std::map<std::string, int> outcomes;
-  double physics_s = 0, learner_s = 0;
-  int done = 0;                 // tasks learned
-  int zero_slot = -1;
-  std::vector<int> slots;       // one per entry of `at` reached
-  const std::string checkpoint_path = dir + "/checkpoint.json";
-  const std::string curve_header = "k" + PColumns(np) + ",norm_y,norm_u,outcome\n";
-  const std::string timing_header = "k,propose_us,plant_ms,observe_us\n";
+// One run of a scene. Its public steps are the data path:
+//   SceneRun run(scene, options);          open the folder, or resume from its checkpoint
+//   while (!run.finished()) {
+//     run.LearnTask();                     propose → run → observe → record
+//     run.BetweenTasks();                  snapshots due, checkpoint, progress line
+//   }
+//   run.Finish();                          held-out results, result files, plots
+class SceneRun {
+ public:
+  SceneRun(const Scene& scene, const RunOptions& options);
+  ~SceneRun() { CloseLogs(); }
+  SceneRun(const SceneRun&) = delete;
+  SceneRun& operator=(const SceneRun&) = delete;
 
-  if (options.resume) {
-    std::ifstream in(checkpoint_path);
-    if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir + "'");
-    std::stringstream text;
-    text << in.rdbuf();
-    const Json cp = OpenSealedJson(text.str(), kCheckpointFormat, kCheckpointVersion, "checkpoint '" + checkpoint_path + "'");
-    if (cp.at("scene") != scene.json) {
-      throw std::invalid_argument("cannot resume: the checkpoint in '" + dir +
-                                  "' is of another scene or seed (run it with that scene, or use another --out)");
-    }
-    done = cp.at("tasks_done").get<int>();
-    learner->LoadState(cp.at("learner"));
-    plant->set_noise_state(RngStateFromJson(cp.at("noise")));
-    for (const Json& y : cp.at("online_norm_y")) result.online_norm_y.push_back(y.is_number() ? y.get<double>() : INFINITY);
-    outcomes = cp.at("outcomes").get<std::map<std::string, int>>();
-    physics_s = cp.at("physics_s").get<double>();
-    learner_s = cp.at("learner_s").get<double>();
-    auto norms = [](const Json& j) {
-      std::vector<double> v;
-      for (const Json& x : j) v.push_back(x.is_number() ? x.get<double>() : INFINITY);
-      return v;
-    };
-    zero_slot = pool.AddCompleted(norms(cp.at("zero").at("norms")), cp.at("zero").at("diverged").get<int>());
-    for (const Json& snap : cp.at("snapshots")) {
-      slots.push_back(pool.AddCompleted(norms(snap.at("norms")), snap.at("diverged").get<int>()));
-    }
-    WriteFileDurably(dir + "/curve.csv", KeepRows(dir + "/curve.csv", done));
-    WriteFileDurably(dir + "/timing.csv", KeepRows(dir + "/timing.csv", done));
-  } else {
-    WriteFileDurably(dir + "/curve.csv", curve_header);
-    WriteFileDurably(dir + "/timing.csv", timing_header);
-    zero_slot = pool.Submit(nullptr);
+  bool finished() const { return progress_.tasks_done >= scene_.task_count; }
+  void LearnTask();
+  // Between tasks: the only point at which the run's state is whole (every file and the
+  // learner agree on tasks_done). Scene events act here, before the next task.
+  void BetweenTasks();
+  RunResult Finish();
+
+ private:
+  void Open();
+  void Resume();
+  void OpenLogs();
+  void CloseLogs();
+  void SubmitSnapshotsDue();
+  CheckpointState Snapshot();
+  void WriteCheckpoint() {
+    WriteFileDurably(dir_ + "/checkpoint.json", SealJson(kCheckpointFormat, kCheckpointVersion, Snapshot().ToJson()));
   }
-  std::FILE* curve = std::fopen((dir + "/curve.csv").c_str(), "a");
-  std::FILE* timing = std::fopen((dir + "/timing.csv").c_str(), "a");
-  if (curve == nullptr || timing == nullptr) throw std::runtime_error("cannot write '" + dir + "/curve.csv'");
+  void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[3]);
+  void PrintProgress(double norm_y) const;
+  std::vector<Checkpoint> HeldoutResults() const;
+  void WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) const;
+  void WriteTestMotion();
+  Json Summary(const RunResult& result) const;
+  Json Timing(double heldout_tail_s) const;
 
-  // Everything needed to continue after task `done`: the learner, the noise stream, the
-  // online figures and the held-out results so far. Pending held-out snapshots are
-  // finished first, so the checkpoint holds results, not learner copies.
-  auto write_checkpoint = [&] {
-    pool.Wait();
-    auto norms = [&](int slot) {
-      Json a = Json::array();
-      for (double x : pool.norms(slot)) a.push_back(JsonNumber(x));
-      return a;
-    };
-    Json snapshots = Json::array();
-    for (std::size_t c = 0; c < slots.size(); ++c) {
-      snapshots.push_back({{"tasks", at[c]}, {"norms", norms(slots[c])}, {"diverged", pool.diverged(slots[c])}});
-    }
-    Json online = Json::array();
-    for (double y : result.online_norm_y) online.push_back(JsonNumber(y));
-    const Json payload{{"scene", scene.json},
-                       {"scene_file", scene.file},
-                       {"tasks_done", done},
-                       {"learner", learner->SaveState()},
-                       {"noise", RngStateToJson(plant->noise_state())},
-                       {"online_norm_y", online},
-                       {"outcomes", outcomes},
-                       {"physics_s", physics_s},
-                       {"learner_s", learner_s},
-                       {"zero", {{"norms", norms(zero_slot)}, {"diverged", pool.diverged(zero_slot)}}},
-                       {"snapshots", snapshots}};
-    WriteFileDurably(checkpoint_path, SealJson(kCheckpointFormat, kCheckpointVersion, payload));
-  };
+  const Scene& scene_;
+  const RunOptions& options_;
+  const std::string dir_;
+  const Clock::time_point start_ = Clock::now();
+  const int threads_;
+  std::unique_ptr<Plant> plant_;
+  const ArmPlant* arm_ = nullptr;  // the plant, if it is the arm (test motion, bare-stepping cost)
+  std::unique_ptr<Learner> learner_;
+  double offline_s_ = 0;
+  std::vector<Eigen::VectorXd> tasks_;
+  const std::vector<int> at_;  // held-out checkpoints
+  std::unique_ptr<HeldoutPool> pool_;
+  LearningProgress progress_;
+  int zero_slot_ = -1;
+  std::vector<int> slots_;  // one per entry of at_ reached
+  std::FILE* curve_ = nullptr;
+  std::FILE* timing_ = nullptr;
+  Eigen::VectorXd u_;
+  const bool tty_ = isatty(fileno(stderr)) != 0;
+};
 
-  Eigen::VectorXd u(plant->nu());
-  const bool tty = isatty(fileno(stderr)) != 0;
-  const int every = std::max(1, scene.task_count / (tty ? 200 : 10));
-  std::size_t next_at = slots.size();
-  while (next_at < at.size() && at[next_at] <= done) {  // the learner before any task (at = 0)
-    slots.push_back(pool.Submit(std::shared_ptr<const Learner>(learner->Clone())));
-    ++next_at;
+SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
+    : scene_(scene), options_(options), dir_(options.out_dir), threads_(Threads(options.threads)),
+      at_(HeldoutCheckpoints(scene)) {
+  plant_ = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
+  arm_ = dynamic_cast<const ArmPlant*>(plant_.get());
+  CheckSceneLearner(scene, scene.learner, "learner", *plant_);
+  EnsureWritableDir(dir_);
+  const LearnerContext context = MakeLearnerContext(scene, scene.learner, *plant_, options);
+  const Clock::time_point offline_start = Clock::now();
+  learner_ = MakeSceneLearner(scene, scene.learner, context);
+  offline_s_ = Seconds(offline_start, Clock::now());
+  tasks_ = SceneTasks(scene, plant_->task_box());
+  pool_ = std::make_unique<HeldoutPool>(*plant_, HeldoutTasks(scene, plant_->task_box()), std::max(0, threads_ - 1));
+  u_.resize(plant_->nu());
+  if (options.resume) Resume();
+  else Open();
+  OpenLogs();
+  SubmitSnapshotsDue();  // the learner before any task (at = 0)
+}
+
+void SceneRun::Open() {
+  WriteFileDurably(dir_ + "/curve.csv", "k" + PColumns(plant_->np()) + ",norm_y,norm_u,outcome\n");
+  WriteFileDurably(dir_ + "/timing.csv", "k,propose_us,plant_ms,observe_us\n");
+  zero_slot_ = pool_->Submit(nullptr);
+}
+
+void SceneRun::Resume() {
+  const std::string path = dir_ + "/checkpoint.json";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir_ + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  const CheckpointState cp = CheckpointState::FromJson(
+      OpenSealedJson(text.str(), kCheckpointFormat, kCheckpointVersion, "checkpoint '" + path + "'"));
+  if (cp.scene != scene_.json) {
+    throw std::invalid_argument("cannot resume: the checkpoint in '" + dir_ +
+                                "' is of another scene or seed (run it with that scene, or use another --out)");
   }
-  for (int k = done + 1; k <= scene.task_count; ++k) {
-    const Eigen::VectorXd& p = tasks[k - 1];
-    const Clock::time_point t0 = Clock::now();
-    learner->Propose(p, u);
-    const Clock::time_point t1 = Clock::now();
-    const TaskResult r = plant->Run(p, u);
-    const Clock::time_point t2 = Clock::now();
-    const Outcome outcome = learner->Observe(p, u, r);
-    const Clock::time_point t3 = Clock::now();
-    physics_s += Seconds(t1, t2);
-    learner_s += Seconds(t0, t1) + Seconds(t2, t3);
-    ++outcomes[ToString(outcome)];
-    const double norm_y = r.ok() ? r.y.norm() : INFINITY;
-    result.online_norm_y.push_back(norm_y);
-    std::fprintf(curve, "%d", k);
-    for (int i = 0; i < np; ++i) std::fprintf(curve, ",%s", FormatDouble(p[i]).c_str());
-    std::fprintf(curve, ",%s,%s,%s\n", FormatDouble(norm_y).c_str(), FormatDouble(u.norm()).c_str(), ToString(outcome));
-    std::fflush(curve);  // a killed run leaves a readable curve up to its last task
-    std::fprintf(timing, "%d,%.3f,%.4f,%.3f\n", k, Seconds(t0, t1) * 1e6, Seconds(t1, t2) * 1e3, Seconds(t2, t3) * 1e6);
-    std::fflush(timing);
-    done = k;
-    while (next_at < at.size() && at[next_at] == k) {
-      slots.push_back(pool.Submit(std::shared_ptr<const Learner>(learner->Clone())));
-      ++next_at;
-    }
-    if (scene.checkpoint_every > 0 && k % scene.checkpoint_every == 0 && k < scene.task_count) write_checkpoint();
-    if (options.progress && (k % every == 0 || k == scene.task_count)) {
-      const int window = std::min(k, 20);
-      const double recent =
-          std::accumulate(result.online_norm_y.end() - window, result.online_norm_y.end(), 0.0) / window;
-      std::fprintf(stderr, "%staskff run %s: task %d/%d  ‖Y‖ %.4g  mean of last %d %.4g  %.1f s%s",
-                   tty ? "\r" : "", scene.name.c_str(), k, scene.task_count, norm_y, window, recent,
-                   Seconds(start, Clock::now()), tty ? "" : "\n");
-    }
+  progress_ = cp.progress;
+  learner_->LoadState(cp.learner);
+  plant_->set_noise_state(cp.noise);
+  zero_slot_ = pool_->AddCompleted(cp.zero.norms, cp.zero.diverged);
+  for (const auto& snapshot : cp.snapshots) {
+    slots_.push_back(pool_->AddCompleted(snapshot.second.norms, snapshot.second.diverged));
   }
-  if (options.progress && tty) std::fprintf(stderr, "\n");
-  std::fclose(curve);
-  std::fclose(timing);
+  // The rows after the checkpoint are recomputed.
+  WriteFileDurably(dir_ + "/curve.csv", KeepRows(dir_ + "/curve.csv", progress_.tasks_done));
+  WriteFileDurably(dir_ + "/timing.csv", KeepRows(dir_ + "/timing.csv", progress_.tasks_done));
+}
+
+void SceneRun::OpenLogs() {
+  curve_ = std::fopen((dir_ + "/curve.csv").c_str(), "a");
+  timing_ = std::fopen((dir_ + "/timing.csv").c_str(), "a");
+  if (curve_ == nullptr || timing_ == nullptr) throw std::runtime_error("cannot write '" + dir_ + "/curve.csv'");
+}
+
+void SceneRun::CloseLogs() {
+  if (curve_ != nullptr) std::fclose(curve_);
+  if (timing_ != nullptr) std::fclose(timing_);
+  curve_ = timing_ = nullptr;
+}
+
+// Frozen copies of the learner for the held-out checkpoints reached.
+void SceneRun::SubmitSnapshotsDue() {
+  while (slots_.size() < at_.size() && at_[slots_.size()] <= progress_.tasks_done) {
+    slots_.push_back(pool_->Submit(std::shared_ptr<const Learner>(learner_->Clone())));
+  }
+}
+
+// Pending held-out snapshots are finished first, so the checkpoint holds results, not
+// learner copies.
+CheckpointState SceneRun::Snapshot() {
+  pool_->Wait();
+  CheckpointState cp;
+  cp.scene = scene_.json;
+  cp.scene_file = scene_.file;
+  cp.progress = progress_;
+  cp.learner = learner_->SaveState();
+  cp.noise = plant_->noise_state();
+  cp.zero = {pool_->norms(zero_slot_), pool_->diverged(zero_slot_)};
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    cp.snapshots.emplace_back(at_[c], HeldoutNorms{pool_->norms(slots_[c]), pool_->diverged(slots_[c])});
+  }
+  return cp;
+}
+
+void SceneRun::LearnTask() {
+  const Eigen::VectorXd& p = tasks_[progress_.tasks_done];
+  const Clock::time_point t0 = Clock::now();
+  learner_->Propose(p, u_);
+  const Clock::time_point t1 = Clock::now();
+  const TaskResult r = plant_->Run(p, u_);
+  const Clock::time_point t2 = Clock::now();
+  const Outcome outcome = learner_->Observe(p, u_, r);
+  const Clock::time_point t3 = Clock::now();
+  const double seconds[3] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3)};
+  Record(p, r.ok() ? r.y.norm() : INFINITY, outcome, seconds);
+}
+
+// seconds: propose, plant, observe.
+void SceneRun::Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[3]) {
+  const int k = ++progress_.tasks_done;
+  progress_.physics_s += seconds[1];
+  progress_.learner_s += seconds[0] + seconds[2];
+  ++progress_.outcomes[ToString(outcome)];
+  progress_.online_norm_y.push_back(norm_y);
+  std::fprintf(curve_, "%d", k);
+  for (Eigen::Index i = 0; i < p.size(); ++i) std::fprintf(curve_, ",%s", FormatDouble(p[i]).c_str());
+  std::fprintf(curve_, ",%s,%s,%s\n", FormatDouble(norm_y).c_str(), FormatDouble(u_.norm()).c_str(), ToString(outcome));
+  std::fflush(curve_);  // a killed run leaves a readable curve up to its last task
+  std::fprintf(timing_, "%d,%.3f,%.4f,%.3f\n", k, seconds[0] * 1e6, seconds[1] * 1e3, seconds[2] * 1e6);
+  std::fflush(timing_);
+}
+
+void SceneRun::BetweenTasks() {
+  const int k = progress_.tasks_done;
+  SubmitSnapshotsDue();
+  if (scene_.checkpoint_every > 0 && k % scene_.checkpoint_every == 0 && k < scene_.task_count) WriteCheckpoint();
+  const int every = std::max(1, scene_.task_count / (tty_ ? 200 : 10));
+  if (options_.progress && (k % every == 0 || k == scene_.task_count)) PrintProgress(progress_.online_norm_y.back());
+}
+
+void SceneRun::PrintProgress(double norm_y) const {
+  const std::vector<double>& on = progress_.online_norm_y;
+  const int k = progress_.tasks_done;
+  const int window = std::min(k, 20);
+  const double recent = std::accumulate(on.end() - window, on.end(), 0.0) / window;
+  std::fprintf(stderr, "%staskff run %s: task %d/%d  ‖Y‖ %.4g  mean of last %d %.4g  %.1f s%s", tty_ ? "\r" : "",
+               scene_.name.c_str(), k, scene_.task_count, norm_y, window, recent, Seconds(start_, Clock::now()),
+               tty_ ? "" : "\n");
+}
+
+RunResult SceneRun::Finish() {
+  if (options_.progress && tty_) std::fprintf(stderr, "\n");
+  CloseLogs();
   const Clock::time_point heldout_wait = Clock::now();
-  pool.Wait();
+  pool_->Wait();
   const double heldout_tail_s = Seconds(heldout_wait, Clock::now());
-  write_checkpoint();  // at the end too: a resumed finished run rewrites the same results
-
-  // Held-out results.
-  const std::vector<double>& y0 = pool.norms(zero_slot);
-  const double mean_y0 = Mean(y0);
-  for (std::size_t c = 0; c < slots.size(); ++c) {
-    Checkpoint cp;
-    cp.tasks = at[c];
-    cp.mean_y0 = mean_y0;
-    cp.mean_y = Mean(pool.norms(slots[c]));
-    cp.reduction = cp.mean_y0 / cp.mean_y;
-    cp.diverged = pool.diverged(slots[c]);
-    result.checkpoints.push_back(cp);
-  }
-  {
-    std::vector<std::string> header = {"i"};
-    for (int i = 0; i < np; ++i) header.push_back("p" + std::to_string(i + 1));
-    header.push_back("norm_y0");
-    for (int a : at) header.push_back("norm_y_k" + std::to_string(a));
-    CsvWriter csv(dir + "/heldout.csv", header);
-    std::vector<double> row(header.size());
-    for (std::size_t i = 0; i < pool.tasks().size(); ++i) {
-      row[0] = static_cast<double>(i + 1);
-      for (int j = 0; j < np; ++j) row[1 + j] = pool.tasks()[i][j];
-      row[1 + np] = y0[i];
-      for (std::size_t c = 0; c < slots.size(); ++c) row[2 + np + c] = pool.norms(slots[c])[i];
-      csv.Row(row.data());
-    }
-    csv.Close();
-    CsvWriter hc(dir + "/heldout_curve.csv", {"tasks", "mean_norm_y0", "mean_norm_y", "reduction", "diverged"});
-    for (const Checkpoint& cp : result.checkpoints) {
-      const double r[] = {static_cast<double>(cp.tasks), cp.mean_y0, cp.mean_y, cp.reduction,
-                          static_cast<double>(cp.diverged)};
-      hc.Row(r);
-    }
-    hc.Close();
-  }
-
-  // The papers' test motion, learned and zero feedforward (Figs. 6–8).
-  const auto* arm = dynamic_cast<const ArmPlant*>(plant.get());
-  if (arm != nullptr) {
-    std::unique_ptr<Plant> clean = plant->Clone();
-    clean->SetMeasurementNoise(0.0, 0);
-    const Eigen::VectorXd p = arm->TestMotion();
-    Trajectory learned, zero;
-    learner->Predict(p, u);
-    clean->Run(p, u, &learned);
-    clean->Run(p, Eigen::VectorXd::Zero(plant->nu()), &zero);
-    WriteTrajectoryCsv(learned, dir + "/test_motion_learned.csv");
-    WriteTrajectoryCsv(zero, dir + "/test_motion_zero.csv");
-  }
-
+  WriteCheckpoint();  // at the end too: a resumed finished run rewrites the same results
+  RunResult result;
+  result.checkpoints = HeldoutResults();
+  result.online_norm_y = progress_.online_norm_y;
+  WriteHeldoutFiles(result.checkpoints);
+  WriteTestMotion();
   // State and summary: deterministic (times go to timing.json).
-  const Json state{{"scene", scene.json}, {"scene_file", scene.file}, {"seed", scene.seed},
-                   {"tasks", scene.task_count}, {"learner", learner->SaveState()}};
-  WriteFileDurably(dir + "/learner_state.json", SealJson("taskff-learner-state", kStateVersion, state));
+  const Json state{{"scene", scene_.json}, {"scene_file", scene_.file}, {"seed", scene_.seed},
+                   {"tasks", scene_.task_count}, {"learner", learner_->SaveState()}};
+  WriteFileDurably(dir_ + "/learner_state.json", SealJson("taskff-learner-state", kStateVersion, state));
+  result.summary = Summary(result);
+  WriteFileDurably(dir_ + "/summary.json", result.summary.dump(2) + "\n");
+  result.timing = Timing(heldout_tail_s);
+  WriteFileDurably(dir_ + "/timing.json", result.timing.dump(2) + "\n");
+  if (options_.plots && scene_.plots) DrawRunPlots(dir_, scene_, result, plant_->np(), arm_ != nullptr);
+  return result;
+}
 
+std::vector<Checkpoint> SceneRun::HeldoutResults() const {
+  std::vector<Checkpoint> checkpoints;
+  const double mean_y0 = Mean(pool_->norms(zero_slot_));
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    Checkpoint cp;
+    cp.tasks = at_[c];
+    cp.mean_y0 = mean_y0;
+    cp.mean_y = Mean(pool_->norms(slots_[c]));
+    cp.reduction = cp.mean_y0 / cp.mean_y;
+    cp.diverged = pool_->diverged(slots_[c]);
+    checkpoints.push_back(cp);
+  }
+  return checkpoints;
+}
+
+// heldout.csv (‖Y‖ per held-out task and checkpoint) and heldout_curve.csv (the means).
+void SceneRun::WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) const {
+  const int np = plant_->np();
+  std::vector<std::string> header = {"i"};
+  for (int i = 0; i < np; ++i) header.push_back("p" + std::to_string(i + 1));
+  header.push_back("norm_y0");
+  for (int a : at_) header.push_back("norm_y_k" + std::to_string(a));
+  CsvWriter csv(dir_ + "/heldout.csv", header);
+  std::vector<double> row(header.size());
+  const std::vector<Eigen::VectorXd>& tasks = pool_->tasks();
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    row[0] = static_cast<double>(i + 1);
+    for (int j = 0; j < np; ++j) row[1 + j] = tasks[i][j];
+    row[1 + np] = pool_->norms(zero_slot_)[i];
+    for (std::size_t c = 0; c < slots_.size(); ++c) row[2 + np + c] = pool_->norms(slots_[c])[i];
+    csv.Row(row.data());
+  }
+  csv.Close();
+  CsvWriter hc(dir_ + "/heldout_curve.csv", {"tasks", "mean_norm_y0", "mean_norm_y", "reduction", "diverged"});
+  for (const Checkpoint& cp : checkpoints) {
+    const double r[] = {static_cast<double>(cp.tasks), cp.mean_y0, cp.mean_y, cp.reduction,
+                        static_cast<double>(cp.diverged)};
+    hc.Row(r);
+  }
+  hc.Close();
+}
+
+// The papers' test motion, learned and zero feedforward (Figs. 6–8), noise-free.
+void SceneRun::WriteTestMotion() {
+  if (arm_ == nullptr) return;
+  std::unique_ptr<Plant> clean = plant_->Clone();
+  clean->SetMeasurementNoise(0.0, 0);
+  const Eigen::VectorXd p = arm_->TestMotion();
+  Trajectory learned, zero;
+  learner_->Predict(p, u_);
+  clean->Run(p, u_, &learned);
+  clean->Run(p, Eigen::VectorXd::Zero(plant_->nu()), &zero);
+  WriteTrajectoryCsv(learned, dir_ + "/test_motion_learned.csv");
+  WriteTrajectoryCsv(zero, dir_ + "/test_motion_zero.csv");
+}
+
+Json SceneRun::Summary(const RunResult& result) const {
   Json checkpoints = Json::array();
   Json reduction_at = Json::object();
   for (const Checkpoint& cp : result.checkpoints) {
@@ -471,53 +627,64 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
     reduction_at[std::to_string(cp.tasks)] = JsonNumber(cp.reduction);
   }
   const std::vector<double>& on = result.online_norm_y;
+  const int head = std::min<int>(10, static_cast<int>(on.size()));
   const int tail = std::min<int>(50, static_cast<int>(on.size()));
-  result.summary = Json{
+  return Json{
       {"program", "taskff"},
       {"version", TASKFF_VERSION},
       {"mujoco", MujocoVersion()},
-      {"scene_file", scene.file},
-      {"name", scene.name},
-      {"seed", scene.seed},
-      {"learner", scene.learner.name},
+      {"scene_file", scene_.file},
+      {"name", scene_.name},
+      {"seed", scene_.seed},
+      {"learner", scene_.learner.name},
       {"reduction", JsonNumber(result.checkpoints.back().reduction)},
       {"reduction_at", reduction_at},
-      {"heldout", {{"count", scene.heldout_count}, {"seed", scene.heldout_seed}, {"checkpoints", checkpoints}}},
+      {"heldout", {{"count", scene_.heldout_count}, {"seed", scene_.heldout_seed}, {"checkpoints", checkpoints}}},
       {"online",
-       {{"tasks", scene.task_count},
-        {"mean_norm_y_first10", JsonNumber(Mean(std::vector<double>(on.begin(), on.begin() + std::min<int>(10, on.size()))))},
+       {{"tasks", scene_.task_count},
+        {"mean_norm_y_first10", JsonNumber(Mean(std::vector<double>(on.begin(), on.begin() + head)))},
         {"mean_norm_y_last50", JsonNumber(Mean(std::vector<double>(on.end() - tail, on.end())))},
-        {"outcomes", outcomes}}},
-      {"scene", scene.json}};
-  WriteFileDurably(dir + "/summary.json", result.summary.dump(2) + "\n");
+        {"outcomes", progress_.outcomes}}},
+      {"scene", scene_.json}};
+}
 
-  // The speed target's unit: one task at the bare-stepping cost (the arm), else the
-  // measured cost of a task.
-  const double total_s = Seconds(start, Clock::now());
-  double bare_task = physics_s / scene.task_count;
-  if (arm != nullptr) {
+// The speed target's unit: one task at the bare-stepping cost (the arm), else the
+// measured cost of a task.
+Json SceneRun::Timing(double heldout_tail_s) const {
+  const double total_s = Seconds(start_, Clock::now());
+  const double physics_s = progress_.physics_s;
+  double bare_task = physics_s / scene_.task_count;
+  if (arm_ != nullptr) {
     std::vector<double> t;
-    for (int i = 0; i < 5; ++i) t.push_back(arm->TimeBareStepping());
+    for (int i = 0; i < 5; ++i) t.push_back(arm_->TimeBareStepping());
     std::sort(t.begin(), t.end());
     bare_task = t[2];
   }
-  const double heldout_tasks = static_cast<double>(pool.tasks().size()) * (1 + slots.size());
-  const double budget = bare_task * (scene.task_count + heldout_tasks / threads);
-  result.timing = Json{{"total_s", total_s},
-                       {"offline_s", offline_s},
-                       {"physics_s", physics_s},
-                       {"learner_s", learner_s},
-                       {"heldout_tail_s", heldout_tail_s},
-                       {"task_cost_ms", physics_s / scene.task_count * 1e3},
-                       {"bare_stepping_task_ms", bare_task * 1e3},
-                       {"heldout_tasks", heldout_tasks},
-                       {"threads", threads},
-                       {"physics_budget_s", budget},
-                       {"ratio_to_physics", (total_s - offline_s) / budget},
-                       {"resumed", options.resume}};
-  WriteFileDurably(dir + "/timing.json", result.timing.dump(2) + "\n");
-  if (options.plots && scene.plots) DrawRunPlots(dir, scene, result, np, arm != nullptr);
-  return result;
+  const double heldout_tasks = static_cast<double>(pool_->tasks().size()) * (1 + slots_.size());
+  const double budget = bare_task * (scene_.task_count + heldout_tasks / threads_);
+  return Json{{"total_s", total_s},
+              {"offline_s", offline_s_},
+              {"physics_s", physics_s},
+              {"learner_s", progress_.learner_s},
+              {"heldout_tail_s", heldout_tail_s},
+              {"task_cost_ms", physics_s / scene_.task_count * 1e3},
+              {"bare_stepping_task_ms", bare_task * 1e3},
+              {"heldout_tasks", heldout_tasks},
+              {"threads", threads_},
+              {"physics_budget_s", budget},
+              {"ratio_to_physics", (total_s - offline_s_) / budget},
+              {"resumed", options_.resume}};
+}
+
+}  // namespace
+
+RunResult RunScene(const Scene& scene, const RunOptions& options) {
+  SceneRun run(scene, options);
+  while (!run.finished()) {
+    run.LearnTask();
+    run.BetweenTasks();
+  }
+  return run.Finish();
 }
 
 SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_dir) {
@@ -625,163 +792,206 @@ void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
   Plot(out_dir, "comparison_heldout", gp.str());
 }
 
-}  // namespace
+// One run of a comparison: a learner of scene.compare on one seed.
+struct CompareJob {
+  std::size_t learner;  // index into scene.compare_learners
+  std::uint64_t seed;
+  RunResult result;
+  double seconds = 0;
+  std::string error;
+};
 
-Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir) {
+// The scene of one comparison run: the scene with the job's learner and seed.
+Scene JobScene(const Scene& scene, const CompareJob& job) {
+  Scene s = scene;
+  s.learner = scene.compare_learners[job.learner];
+  s.seed = job.seed;
+  return s;
+}
+
+// Every learner of the comparison is checked before any work or any file.
+void CheckComparison(const Scene& scene, const Plant& plant) {
   if (scene.compare_learners.empty()) {
     throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
   }
-  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);  // for the checks and the offline work
   for (std::size_t i = 0; i < scene.compare_learners.size(); ++i) {
-    CheckSceneLearner(scene, scene.compare_learners[i], "compare.learners[" + std::to_string(i) + "]", *plant);
+    CheckSceneLearner(scene, scene.compare_learners[i], "compare.learners[" + std::to_string(i) + "]", plant);
   }
-  EnsureWritableDir(out_dir);
-  const std::vector<std::uint64_t> seeds = scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5}
-                                                                      : scene.compare_seeds;
-  // Offline work once, on every core, before the jobs share the cache.
+}
+
+// The learners' offline work, once and on every core, before the runs share the cache.
+void PrecomputeOffline(const Scene& scene, const Plant& plant, int jobs, const std::string& cache_dir) {
+  RunOptions o;
+  o.cache_dir = cache_dir;
+  o.threads = Threads(jobs);
   for (const LearnerSpec& spec : scene.compare_learners) {
-    if (spec.name == "fixed_interpolation" || spec.name == "sensitivity" || spec.name == "best_fit") {
-      Scene s = scene;
-      s.learner = spec;
-      RunOptions o;
-      o.cache_dir = cache_dir;
-      o.threads = Threads(jobs);
-      MakeSceneLearner(s, spec, MakeLearnerContext(s, spec, *plant, o));
-    }
+    if (!TraitsOfLearner(spec.name).offline_work) continue;
+    Scene s = scene;
+    s.learner = spec;
+    MakeSceneLearner(s, spec, MakeLearnerContext(s, spec, plant, o));
   }
-  struct Job {
-    const LearnerSpec* spec;
-    std::uint64_t seed;
-    RunResult result;
-    double seconds = 0;
-    std::string error;
-  };
-  std::vector<Job> all;
-  for (const LearnerSpec& spec : scene.compare_learners) {
-    for (std::uint64_t seed : seeds) all.push_back(Job{&spec, seed, {}, 0, ""});
+}
+
+// Every learner × seed, `jobs` runs at a time, each a RunScene into runs/<label>/seed_<s>.
+std::vector<CompareJob> RunCompareJobs(const Scene& scene, const std::vector<std::uint64_t>& seeds,
+                                       const std::string& out_dir, int jobs, const std::string& cache_dir) {
+  std::vector<CompareJob> all;
+  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
+    for (std::uint64_t seed : seeds) all.push_back(CompareJob{l, seed, {}, 0, ""});
   }
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
   std::mutex print;
   auto worker = [&] {
     for (std::size_t i = next++; i < all.size(); i = next++) {
-      Job& job = all[i];
-      Scene s = scene;
-      s.learner = *job.spec;
-      s.seed = job.seed;
+      CompareJob& job = all[i];
+      const std::string& label = scene.compare_learners[job.learner].label;
       RunOptions o;
-      o.out_dir = out_dir + "/runs/" + job.spec->label + "/seed_" + std::to_string(job.seed);
+      o.out_dir = out_dir + "/runs/" + label + "/seed_" + std::to_string(job.seed);
       o.cache_dir = cache_dir;
       o.threads = 1;
       o.progress = false;
       o.plots = false;
       const Clock::time_point t0 = Clock::now();
       try {
-        job.result = RunScene(s, o);
+        job.result = RunScene(JobScene(scene, job), o);
       } catch (const std::exception& e) {
         job.error = e.what();
       }
       job.seconds = Seconds(t0, Clock::now());
       std::lock_guard<std::mutex> lock(print);
       std::fprintf(stderr, "taskff compare %s: %d/%zu runs done (%s, seed %llu%s)\n", scene.name.c_str(), ++done,
-                   all.size(), job.spec->label.c_str(), static_cast<unsigned long long>(job.seed),
+                   all.size(), label.c_str(), static_cast<unsigned long long>(job.seed),
                    job.error.empty() ? "" : (": " + job.error).c_str());
     }
   };
   std::vector<std::thread> pool;
   for (int t = 0; t < std::max(1, jobs); ++t) pool.emplace_back(worker);
   for (std::thread& t : pool) t.join();
-  for (const Job& job : all) {
-    if (!job.error.empty()) throw std::runtime_error("compare run " + job.spec->label + " failed: " + job.error);
-  }
-
-  // Table: median and range of R, tasks to reach R = 10 and 20, time.
-  std::vector<std::vector<const RunResult*>> by_learner(scene.compare_learners.size());
-  for (const Job& job : all) by_learner[static_cast<std::size_t>(job.spec - scene.compare_learners.data())].push_back(&job.result);
-  WriteHeldoutComparison(out_dir, scene, by_learner);
-  auto first_reaching = [](const RunResult& r, double target) {
-    for (const Checkpoint& cp : r.checkpoints) {
-      if (cp.reduction >= target) return static_cast<double>(cp.tasks);
+  for (const CompareJob& job : all) {
+    if (!job.error.empty()) {
+      throw std::runtime_error("compare run " + scene.compare_learners[job.learner].label + " failed: " + job.error);
     }
-    return static_cast<double>(INFINITY);
-  };
-  Json table = Json::array();
+  }
+  return all;
+}
+
+// The runs of each learner, in seed order.
+std::vector<std::vector<const RunResult*>> ByLearner(const Scene& scene, const std::vector<CompareJob>& all) {
+  std::vector<std::vector<const RunResult*>> by_learner(scene.compare_learners.size());
+  for (const CompareJob& job : all) by_learner[job.learner].push_back(&job.result);
+  return by_learner;
+}
+
+double FirstReaching(const RunResult& r, double target) {
+  for (const Checkpoint& cp : r.checkpoints) {
+    if (cp.reduction >= target) return static_cast<double>(cp.tasks);
+  }
+  return static_cast<double>(INFINITY);
+}
+
+std::string TableCell(double x) {
+  if (std::isinf(x)) return "not reached";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", x);
+  return b;
+}
+
+// One learner's row of the comparison table: seeds, R median, min, max, median tasks to
+// R = 10 and 20, median seconds per run.
+std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_t l) {
+  std::vector<double> r, t10, t20, secs;
+  for (const CompareJob& job : all) {
+    if (job.learner != l) continue;
+    r.push_back(job.result.checkpoints.back().reduction);
+    t10.push_back(FirstReaching(job.result, 10));
+    t20.push_back(FirstReaching(job.result, 20));
+    secs.push_back(job.seconds);
+  }
+  return {static_cast<double>(r.size()), Median(r), *std::min_element(r.begin(), r.end()),
+          *std::max_element(r.begin(), r.end()), Median(t10), Median(t20), Median(secs)};
+}
+
+// comparison.csv (deterministic: the same for any --jobs), comparison.md (with the
+// wall-clock seconds) and the table as JSON.
+Json WriteComparisonTable(const std::string& out_dir, const Scene& scene, const std::vector<CompareJob>& all) {
+  const std::vector<std::vector<const RunResult*>> by_learner = ByLearner(scene, all);
   std::ofstream md(out_dir + "/comparison.md");
   md << "| learner |";
   for (int at : scene.compare_table_at) md << " R at " << at << " (median, min–max) |";
   md << " R median | R min | R max | tasks to R=10 (median) | tasks to R=20 (median) | time per run (s) |\n|---|";
   for (std::size_t i = 0; i < scene.compare_table_at.size() + 6; ++i) md << "---|";
   md << "\n";
-  // comparison.csv is deterministic (the same for any --jobs); wall-clock seconds go to
-  // comparison.md and the returned table only.
   CsvWriter csv(out_dir + "/comparison.csv",
                 {"learner_index", "seeds", "r_median", "r_min", "r_max", "tasks_to_r10", "tasks_to_r20"});
+  Json table = Json::array();
   for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
-    std::vector<double> r, t10, t20, secs;
-    for (const Job& job : all) {
-      if (job.spec != &scene.compare_learners[l]) continue;
-      r.push_back(job.result.checkpoints.back().reduction);
-      t10.push_back(first_reaching(job.result, 10));
-      t20.push_back(first_reaching(job.result, 20));
-      secs.push_back(job.seconds);
-    }
-    const double row[] = {static_cast<double>(l), static_cast<double>(r.size()), Median(r),
-                          *std::min_element(r.begin(), r.end()), *std::max_element(r.begin(), r.end()),
-                          Median(t10), Median(t20), Median(secs)};
-    csv.Row(row);  // the first seven columns
-    auto cell = [](double x) {
-      if (std::isinf(x)) return std::string("not reached");
-      char b[32];
-      std::snprintf(b, sizeof b, "%.4g", x);
-      return std::string(b);
-    };
-    md << "| " << scene.compare_learners[l].label << " | ";
+    const LearnerSpec& spec = scene.compare_learners[l];
+    std::vector<double> row = ComparisonRow(all, l);
+    row.insert(row.begin(), static_cast<double>(l));
+    csv.Row(row.data());  // the first seven columns
+    md << "| " << spec.label << " | ";
     for (int at : scene.compare_table_at) {
-      const std::vector<double> r_at = ReductionsAt(by_learner[l], at);
-      md << cell(Median(r_at)) << " (" << cell(*std::min_element(r_at.begin(), r_at.end())) << "–"
-         << cell(*std::max_element(r_at.begin(), r_at.end())) << ") | ";
+      double range[3];
+      MedianAndRange(ReductionsAt(by_learner[l], at), range);
+      md << TableCell(range[0]) << " (" << TableCell(range[1]) << "–" << TableCell(range[2]) << ") | ";
     }
-    md << cell(row[2]) << " | " << cell(row[3]) << " | "
-       << cell(row[4]) << " | " << cell(row[5]) << " | " << cell(row[6]) << " | " << cell(row[7]) << " |\n";
-    table.push_back({{"label", scene.compare_learners[l].label}, {"name", scene.compare_learners[l].name},
-                     {"reduction_median", JsonNumber(row[2])}, {"reduction_min", JsonNumber(row[3])},
-                     {"reduction_max", JsonNumber(row[4])}, {"tasks_to_r10", JsonNumber(row[5])},
-                     {"tasks_to_r20", JsonNumber(row[6])}, {"seconds", row[7]}});
+    for (int c = 2; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
+    table.push_back({{"label", spec.label}, {"name", spec.name}, {"reduction_median", JsonNumber(row[2])},
+                     {"reduction_min", JsonNumber(row[3])}, {"reduction_max", JsonNumber(row[4])},
+                     {"tasks_to_r10", JsonNumber(row[5])}, {"tasks_to_r20", JsonNumber(row[6])},
+                     {"seconds", row[7]}});
   }
   csv.Close();
-  md.close();
+  return table;
+}
 
-  // Learning curves: median and range over seeds of ‖Y(k)‖, smoothed over 10 tasks.
-  {
-    std::vector<std::string> header = {"k"};
-    for (const LearnerSpec& spec : scene.compare_learners) {
-      for (const char* s : {"_median", "_min", "_max"}) header.push_back(spec.label + s);
-    }
-    CsvWriter curves(out_dir + "/comparison_curves.csv", header);
-    std::vector<double> row(header.size());
-    for (int k = 0; k < scene.task_count; ++k) {
-      row[0] = k + 1;
-      for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
-        std::vector<double> v;
-        for (const Job& job : all) {
-          if (job.spec != &scene.compare_learners[l]) continue;
-          const int lo = std::max(0, k - 9);
-          double sum = 0;
-          for (int j = lo; j <= k; ++j) sum += job.result.online_norm_y[j];
-          v.push_back(sum / (k - lo + 1));
-        }
-        MedianAndRange(std::move(v), &row[1 + 3 * l]);
-      }
-      curves.Row(row.data());
-    }
-    curves.Close();
-    std::ostringstream gp;
-    gp << "set title \"" << scene.name << ": online ‖Y‖ (10-task mean), median and range over "
-       << seeds.size() << " seeds\"\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key outside right top\n"
-       << "set style fill transparent solid 0.2 noborder\nplot "
-       << BandPlot("comparison_curves.csv", scene.compare_learners, "lines");
-    Plot(out_dir, "comparison_curves", gp.str());
+// comparison_curves.csv and its plot: median and range over seeds of ‖Y(k)‖, smoothed
+// over 10 tasks.
+void WriteComparisonCurves(const std::string& out_dir, const Scene& scene, const std::vector<CompareJob>& all,
+                           std::size_t seeds) {
+  std::vector<std::string> header = {"k"};
+  for (const LearnerSpec& spec : scene.compare_learners) {
+    for (const char* s : {"_median", "_min", "_max"}) header.push_back(spec.label + s);
   }
+  CsvWriter curves(out_dir + "/comparison_curves.csv", header);
+  std::vector<double> row(header.size());
+  for (int k = 0; k < scene.task_count; ++k) {
+    row[0] = k + 1;
+    const int lo = std::max(0, k - 9);
+    for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
+      std::vector<double> v;
+      for (const CompareJob& job : all) {
+        if (job.learner != l) continue;
+        const std::vector<double>& y = job.result.online_norm_y;
+        v.push_back(std::accumulate(y.begin() + lo, y.begin() + k + 1, 0.0) / (k - lo + 1));
+      }
+      MedianAndRange(std::move(v), &row[1 + 3 * l]);
+    }
+    curves.Row(row.data());
+  }
+  curves.Close();
+  std::ostringstream gp;
+  gp << "set title \"" << scene.name << ": online ‖Y‖ (10-task mean), median and range over " << seeds
+     << " seeds\"\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key outside right top\n"
+     << "set style fill transparent solid 0.2 noborder\nplot "
+     << BandPlot("comparison_curves.csv", scene.compare_learners, "lines");
+  Plot(out_dir, "comparison_curves", gp.str());
+}
+
+}  // namespace
+
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir) {
+  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
+  CheckComparison(scene, *plant);
+  EnsureWritableDir(out_dir);
+  PrecomputeOffline(scene, *plant, jobs, cache_dir);
+  const std::vector<std::uint64_t> seeds = scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5}
+                                                                      : scene.compare_seeds;
+  const std::vector<CompareJob> all = RunCompareJobs(scene, seeds, out_dir, jobs, cache_dir);
+  WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all));
+  Json table = WriteComparisonTable(out_dir, scene, all);
+  WriteComparisonCurves(out_dir, scene, all, seeds.size());
   return table;
 }
 
