@@ -45,6 +45,7 @@ add_library(taskff_core
   src/lm.cc
   src/mujoco_util.cc
   src/plant.cc
+  src/plant_registry.cc
   src/random.cc
   src/rbf.cc
   src/rls.cc

@@ -4,6 +4,10 @@
 
 namespace taskff {
 
+std::unique_ptr<Plant> AnalyticPlant::FromOptions(OptionReader* /*reader*/, const Json& /*object*/) {
+  return std::make_unique<AnalyticPlant>();
+}
+
 AnalyticPlant::AnalyticPlant()
     : box_(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(1.0, 1.0), {"p1", "p2"}) {}
 

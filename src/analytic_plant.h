@@ -4,6 +4,7 @@
 // and Z(p) = 0.5 e^{p1} + cos(π p1) sin(π p2), so the optimum is known in closed form.
 #pragma once
 
+#include "src/json_util.h"
 #include "src/plant.h"
 
 namespace taskff {
@@ -11,6 +12,8 @@ namespace taskff {
 class AnalyticPlant final : public Plant {
  public:
   AnalyticPlant();
+  /// The plant registry's builder: the analytic plant has no options of its own.
+  static std::unique_ptr<Plant> FromOptions(OptionReader* reader, const Json& object);
 
   std::string name() const override { return "analytic"; }
   int nu() const override { return 1; }

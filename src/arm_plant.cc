@@ -70,6 +70,54 @@ TimeGrid MakeTimeGrid(const ArmOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// Reads a pair option: a number (both joints) or [joint1, joint2].
+Eigen::Vector2d ReadPair(OptionReader* r, const Json& obj, const std::string& key, const Eigen::Vector2d& fallback) {
+  if (!obj.contains(key)) {
+    r->NumberVector(key, {fallback[0], fallback[1]});
+    return fallback;
+  }
+  const Json& v = obj.at(key);
+  if (v.is_number()) {
+    const double x = r->Number(key, 0.0);
+    return Eigen::Vector2d(x, x);
+  }
+  const std::vector<double> x = r->NumberVector(key, {});
+  if (x.size() != 2) r->Fail(key, v, "must be a number or [joint1, joint2]");
+  return Eigen::Vector2d(x[0], x[1]);
+}
+
+ArmOptions ReadArmOptions(OptionReader* r, const Json& j) {
+  ArmOptions a;
+  a.model_path = r->String("model_path", a.model_path);
+  a.stiffness = ReadPair(r, j, "stiffness", a.stiffness);
+  a.rotor_inertia = ReadPair(r, j, "rotor_inertia", a.rotor_inertia);
+  a.drive_damping = ReadPair(r, j, "drive_damping", a.drive_damping);
+  a.kp = ReadPair(r, j, "kp", a.kp);
+  a.kd = ReadPair(r, j, "kd", a.kd);
+  a.payload = r->Number("payload", a.payload, "≥ 0", NonNegative);
+  a.payload_is_task_parameter = r->Bool("payload_is_task_parameter", a.payload_is_task_parameter);
+  a.payload_max = r->Number("payload_max", a.payload_max, "positive", Positive);
+  a.spline_degree = r->Integer("spline_degree", a.spline_degree, 0);
+  a.max_timestep = r->Number("max_timestep", a.max_timestep, "positive", Positive);
+  a.integrator = r->String("integrator", a.integrator);
+  std::string why;
+  if (!a.IsValid(&why)) r->FailAll(why);
+  return a;
+}
+
+}  // namespace
+
+std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& object) {
+  const ArmOptions options = ReadArmOptions(reader, object);
+  try {
+    return std::make_unique<ArmPlant>(options);
+  } catch (const std::exception& e) {  // the options are valid: the model file is not
+    reader->Fail("model_path", options.model_path, e.what());
+  }
+}
+
 bool ArmOptions::IsValid(std::string* why) const {
   std::ostringstream os;
   if (!AllFinite(stiffness) || !(stiffness.array() > 0).all())

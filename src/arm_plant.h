@@ -25,6 +25,7 @@
 
 #include "src/bspline.h"
 #include "src/mujoco_util.h"
+#include "src/json_util.h"
 #include "src/plant.h"
 
 namespace taskff {
@@ -59,6 +60,10 @@ class ArmPlant final : public Plant {
   /// Loads the model and applies the options. Throws std::invalid_argument for bad
   /// options and std::runtime_error for a missing or broken model file.
   explicit ArmPlant(const ArmOptions& options = ArmOptions());
+  /// The plant registry's builder: reads the ArmOptions keys of a scene's plant object
+  /// (a pair option is a number for both joints or [joint1, joint2]) and builds the arm;
+  /// a model file that does not load fails as option "model_path".
+  static std::unique_ptr<Plant> FromOptions(OptionReader* reader, const Json& object);
   ArmPlant(const ArmPlant& other);
   ArmPlant& operator=(const ArmPlant&) = delete;
 

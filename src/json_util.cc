@@ -116,6 +116,11 @@ void OptionReader::Fail(const std::string& key, const Json& value, const std::st
                               ": " + why);
 }
 
+void OptionReader::FailAll(const std::string& why) const {
+  const std::string name = !prefix_.empty() && prefix_.back() == '.' ? prefix_.substr(0, prefix_.size() - 1) : prefix_;
+  throw std::invalid_argument(context_ + ": " + kind_ + " '" + name + "': " + why);
+}
+
 const Json* OptionReader::Find(const std::string& key) {
   read_.insert(key);
   auto it = options_.find(key);

@@ -55,6 +55,8 @@ class OptionReader {
   Json Finish();
 
   [[noreturn]] void Fail(const std::string& key, const Json& value, const std::string& why) const;
+  /// A failure of the options as a whole (a combination of values), named by the prefix.
+  [[noreturn]] void FailAll(const std::string& why) const;
 
  private:
   const Json* Find(const std::string& key);

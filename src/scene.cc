@@ -5,58 +5,36 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "src/analytic_plant.h"
+#include "src/plant_registry.h"
 #include "src/random.h"
 
 namespace taskff {
 namespace {
 
-// Reads a pair option: a number (both joints) or [joint1, joint2].
-Eigen::Vector2d Pair(OptionReader* r, const Json& obj, const std::string& key, const Eigen::Vector2d& fallback) {
-  if (!obj.contains(key)) {
-    r->NumberVector(key, {fallback[0], fallback[1]});
-    return fallback;
-  }
-  const Json& v = obj.at(key);
-  if (v.is_number()) {
-    const double x = r->Number(key, 0.0);
-    return Eigen::Vector2d(x, x);
-  }
-  const std::vector<double> x = r->NumberVector(key, {});
-  if (x.size() != 2) r->Fail(key, v, "must be a number or [joint1, joint2]");
-  return Eigen::Vector2d(x[0], x[1]);
+// One word list for messages: "a", "a or b", "a, b or c".
+std::string OneOf(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return s;
 }
 
-PlantSpec ParsePlant(const Json& j, const std::string& context, const std::string& prefix) {
+// Reads a plant object (the keys every plant has, then the type's own through the plant
+// registry) and builds the plant; *spec receives what was read.
+std::unique_ptr<Plant> ReadAndBuildPlant(const Json& j, const std::string& context, const std::string& prefix,
+                                         PlantSpec* spec) {
   OptionReader r(j, context, "field", prefix);
   r.String("comment", "");
-  PlantSpec spec;
-  spec.type = r.String("type", "arm");
-  if (spec.type != "arm" && spec.type != "analytic") r.Fail("type", spec.type, "must be arm or analytic");
-  spec.noise = r.Number("noise", 0.0, "≥ 0", NonNegative);
-  spec.allow_extrapolation = r.Bool("allow_extrapolation", false);
-  if (spec.type == "arm") {
-    ArmOptions& a = spec.arm;
-    a.model_path = r.String("model_path", a.model_path);
-    a.stiffness = Pair(&r, j, "stiffness", a.stiffness);
-    a.rotor_inertia = Pair(&r, j, "rotor_inertia", a.rotor_inertia);
-    a.drive_damping = Pair(&r, j, "drive_damping", a.drive_damping);
-    a.kp = Pair(&r, j, "kp", a.kp);
-    a.kd = Pair(&r, j, "kd", a.kd);
-    a.payload = r.Number("payload", a.payload, "≥ 0", NonNegative);
-    a.payload_is_task_parameter = r.Bool("payload_is_task_parameter", a.payload_is_task_parameter);
-    a.payload_max = r.Number("payload_max", a.payload_max, "positive", Positive);
-    a.spline_degree = r.Integer("spline_degree", a.spline_degree, 0);
-    a.max_timestep = r.Number("max_timestep", a.max_timestep, "positive", Positive);
-    a.integrator = r.String("integrator", a.integrator);
-    std::string why;
-    if (!a.IsValid(&why)) {
-      throw std::invalid_argument(context + ": field '" + prefix.substr(0, prefix.size() - 1) + "': " + why);
-    }
-  }
-  spec.json = r.Finish();
-  if (spec.type == "arm") spec.json.erase("model_path");  // a path is not the model's identity
-  return spec;
+  spec->type = r.String("type", "arm");
+  const PlantRegistration* registration = FindPlant(spec->type);
+  if (registration == nullptr) r.Fail("type", spec->type, "must be " + OneOf(PlantTypes()));
+  spec->noise = r.Number("noise", 0.0, "≥ 0", NonNegative);
+  spec->allow_extrapolation = r.Bool("allow_extrapolation", false);
+  std::unique_ptr<Plant> plant = registration->build(&r, j);
+  spec->options = j;
+  spec->json = r.Finish();
+  for (const std::string& key : registration->not_identity) spec->json.erase(key);
+  plant->set_allow_extrapolation(spec->allow_extrapolation);
+  return plant;
 }
 
 std::uint64_t ReadSeed(OptionReader* r, const std::string& key, std::uint64_t fallback) {
@@ -133,6 +111,88 @@ Scene LoadScene(const std::string& path, const std::vector<std::string>& setting
   return ParseScene(json, path);
 }
 
+// "tasks": the generator, the count and a listed sequence.
+void ParseTasks(OptionReader* top, const std::string& context, Scene* s) {
+  const Json* tasks = top->Object("tasks");
+  OptionReader t(tasks ? *tasks : Json::object(), context, "field", "tasks.");
+  t.String("comment", "");
+  const std::string generator = t.String("generator", "chained");
+  try {
+    s->generator = ParseTaskGenerator(generator);
+  } catch (const std::invalid_argument&) {
+    t.Fail("generator", generator, "must be chained, uniform or list");
+  }
+  s->task_count = t.Integer("count", 500, 1);
+  if (const Json* list = t.Raw("list")) {
+    if (!list->is_array() || list->empty()) t.Fail("list", *list, "must be a non-empty array of tasks");
+    for (const Json& p : *list) {
+      if (!p.is_array() || p.empty()) t.Fail("list", p, "every task must be an array of numbers");
+      Eigen::VectorXd v(static_cast<Eigen::Index>(p.size()));
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!p[i].is_number()) t.Fail("list", p, "every task must be an array of numbers");
+        v[static_cast<Eigen::Index>(i)] = p[i].get<double>();
+      }
+      s->task_list.push_back(v);
+    }
+  }
+  if (s->generator == TaskGenerator::kList && s->task_list.empty()) {
+    t.Fail("list", Json(), "is required by the list generator");
+  }
+  t.Finish();
+}
+
+// "heldout": the set's size, seed and checkpoints.
+void ParseHeldout(OptionReader* top, const std::string& context, Scene* s) {
+  const Json* heldout = top->Object("heldout");
+  OptionReader h(heldout ? *heldout : Json::object(), context, "field", "heldout.");
+  h.String("comment", "");
+  s->heldout_count = h.Integer("count", 200, 1);
+  s->heldout_seed = ReadSeed(&h, "seed", 777);
+  s->heldout_at = h.IntVector("at", {}, 0, /*allow_empty=*/true);
+  for (int at : s->heldout_at) {
+    if (at > s->task_count) h.Fail("at", s->heldout_at, "every entry must be ≤ tasks.count = " + std::to_string(s->task_count));
+  }
+  h.Finish();
+}
+
+// "output": plots and checkpoints.
+void ParseOutput(OptionReader* top, const std::string& context, Scene* s) {
+  const Json* output = top->Object("output");
+  OptionReader o(output ? *output : Json::object(), context, "field", "output.");
+  o.String("comment", "");
+  s->plots = o.Bool("plots", true);
+  s->checkpoint_every = o.Integer("checkpoint_every", 50, 0);
+  o.Finish();
+}
+
+// "compare": the learners, seeds and table columns of taskff compare.
+void ParseCompare(OptionReader* top, const std::string& context, Scene* s) {
+  const Json* compare = top->Object("compare");
+  if (compare == nullptr) return;
+  OptionReader c(*compare, context, "field", "compare.");
+  c.String("comment", "");
+  if (const Json* list = c.Raw("learners")) {
+    if (!list->is_array() || list->empty()) c.Fail("learners", *list, "must be a non-empty array");
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      s->compare_learners.push_back(
+          ParseLearner(list->at(i), context, "compare.learners[" + std::to_string(i) + "]."));
+    }
+  }
+  for (double seed : c.NumberVector("seeds", {1, 2, 3, 4, 5})) {
+    if (seed < 0 || seed != static_cast<double>(static_cast<std::uint64_t>(seed))) {
+      c.Fail("seeds", compare->at("seeds"), "every entry must be an integer ≥ 0");
+    }
+    s->compare_seeds.push_back(static_cast<std::uint64_t>(seed));
+  }
+  s->compare_table_at = c.IntVector("table_at", {}, 0, /*allow_empty=*/true);
+  for (int at : s->compare_table_at) {
+    if (at != s->task_count && std::find(s->heldout_at.begin(), s->heldout_at.end(), at) == s->heldout_at.end()) {
+      c.Fail("table_at", s->compare_table_at, "every entry must be a held-out checkpoint (heldout.at or tasks.count)");
+    }
+  }
+  c.Finish();
+}
+
 Scene ParseScene(const Json& json, const std::string& file) {
   const std::string context = "scene '" + file + "'";
   OptionReader r(json, context, "field");
@@ -147,100 +207,22 @@ Scene ParseScene(const Json& json, const std::string& file) {
   s.seed = ReadSeed(&r, "seed", 1);
 
   const Json* plant = r.Object("plant");
-  s.plant = ParsePlant(plant ? *plant : Json::object(), context, "plant.");
-  if (const Json* model = r.Object("model")) s.model = ParsePlant(*model, context, "model.");
+  const std::unique_ptr<Plant> plant_for_box =
+      ReadAndBuildPlant(plant ? *plant : Json::object(), context, "plant.", &s.plant);
+  if (const Json* model = r.Object("model")) ReadAndBuildPlant(*model, context, "model.", &s.model.emplace());
 
-  {
-    const Json* tasks = r.Object("tasks");
-    OptionReader t(tasks ? *tasks : Json::object(), context, "field", "tasks.");
-    t.String("comment", "");
-    const std::string generator = t.String("generator", "chained");
-    try {
-      s.generator = ParseTaskGenerator(generator);
-    } catch (const std::invalid_argument&) {
-      t.Fail("generator", generator, "must be chained, uniform or list");
-    }
-    s.task_count = t.Integer("count", 500, 1);
-    if (const Json* list = t.Raw("list")) {
-      if (!list->is_array() || list->empty()) t.Fail("list", *list, "must be a non-empty array of tasks");
-      for (const Json& p : *list) {
-        if (!p.is_array() || p.empty()) t.Fail("list", p, "every task must be an array of numbers");
-        Eigen::VectorXd v(static_cast<Eigen::Index>(p.size()));
-        for (std::size_t i = 0; i < p.size(); ++i) {
-          if (!p[i].is_number()) t.Fail("list", p, "every task must be an array of numbers");
-          v[static_cast<Eigen::Index>(i)] = p[i].get<double>();
-        }
-        s.task_list.push_back(v);
-      }
-    }
-    if (s.generator == TaskGenerator::kList && s.task_list.empty()) {
-      t.Fail("list", Json(), "is required by the list generator");
-    }
-    t.Finish();
-  }
-
+  ParseTasks(&r, context, &s);
   if (const Json* learner = r.Object("learner")) {
     s.learner = ParseLearner(*learner, context, "learner.");
   } else {
     s.learner.name = s.learner.label = "zero";
   }
 
-  {
-    const Json* heldout = r.Object("heldout");
-    OptionReader h(heldout ? *heldout : Json::object(), context, "field", "heldout.");
-    h.String("comment", "");
-    s.heldout_count = h.Integer("count", 200, 1);
-    s.heldout_seed = ReadSeed(&h, "seed", 777);
-    s.heldout_at = h.IntVector("at", {}, 0, /*allow_empty=*/true);
-    for (int at : s.heldout_at) {
-      if (at > s.task_count) h.Fail("at", s.heldout_at, "every entry must be ≤ tasks.count = " + std::to_string(s.task_count));
-    }
-    h.Finish();
-  }
-  {
-    const Json* output = r.Object("output");
-    OptionReader o(output ? *output : Json::object(), context, "field", "output.");
-    o.String("comment", "");
-    s.plots = o.Bool("plots", true);
-    s.checkpoint_every = o.Integer("checkpoint_every", 50, 0);
-    o.Finish();
-  }
-  if (const Json* compare = r.Object("compare")) {
-    OptionReader c(*compare, context, "field", "compare.");
-    c.String("comment", "");
-    if (const Json* list = c.Raw("learners")) {
-      if (!list->is_array() || list->empty()) c.Fail("learners", *list, "must be a non-empty array");
-      for (std::size_t i = 0; i < list->size(); ++i) {
-        s.compare_learners.push_back(
-            ParseLearner(list->at(i), context, "compare.learners[" + std::to_string(i) + "]."));
-      }
-    }
-    for (double seed : c.NumberVector("seeds", {1, 2, 3, 4, 5})) {
-      if (seed < 0 || seed != static_cast<double>(static_cast<std::uint64_t>(seed))) {
-        c.Fail("seeds", compare->at("seeds"), "every entry must be an integer ≥ 0");
-      }
-      s.compare_seeds.push_back(static_cast<std::uint64_t>(seed));
-    }
-    s.compare_table_at = c.IntVector("table_at", {}, 0, /*allow_empty=*/true);
-    for (int at : s.compare_table_at) {
-      if (at != s.task_count && std::find(s.heldout_at.begin(), s.heldout_at.end(), at) == s.heldout_at.end()) {
-        c.Fail("table_at", s.compare_table_at, "every entry must be a held-out checkpoint (heldout.at or tasks.count)");
-      }
-    }
-    c.Finish();
-  }
+  ParseHeldout(&r, context, &s);
+  ParseOutput(&r, context, &s);
+  ParseCompare(&r, context, &s);
   r.Finish();
-  // The plants must build (their model files load); the task box decides whether
-  // listed tasks fit.
-  auto build = [&](const PlantSpec& spec, const std::string& field) {
-    try {
-      return MakePlant(spec, 0);
-    } catch (const std::exception& e) {
-      throw std::invalid_argument(context + ": field '" + field + "' = \"" + spec.arm.model_path + "\": " + e.what());
-    }
-  };
-  const std::unique_ptr<Plant> plant_for_box = build(s.plant, "plant.model_path");
-  if (s.model) build(*s.model, "model.model_path");
+  // The task box decides whether listed tasks fit.
   for (std::size_t i = 0; i < s.task_list.size(); ++i) {
     const std::string why = plant_for_box->task_box().Violation(s.task_list[i]);
     if (!why.empty() && !s.plant.allow_extrapolation) {
@@ -251,10 +233,8 @@ Scene ParseScene(const Json& json, const std::string& file) {
 }
 
 std::unique_ptr<Plant> MakePlant(const PlantSpec& spec, std::uint64_t noise_seed) {
-  std::unique_ptr<Plant> plant;
-  if (spec.type == "analytic") plant = std::make_unique<AnalyticPlant>();
-  else plant = std::make_unique<ArmPlant>(spec.arm);
-  plant->set_allow_extrapolation(spec.allow_extrapolation);
+  PlantSpec read;
+  std::unique_ptr<Plant> plant = ReadAndBuildPlant(spec.options, "plant", "", &read);
   plant->SetMeasurementNoise(spec.noise, noise_seed);
   return plant;
 }

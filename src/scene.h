@@ -33,7 +33,6 @@
 
 #include <Eigen/Core>
 
-#include "src/arm_plant.h"
 #include "src/json_util.h"
 #include "src/plant.h"
 #include "src/tasks.h"
@@ -41,11 +40,11 @@
 namespace taskff {
 
 struct PlantSpec {
-  std::string type = "arm";  // arm | analytic
-  ArmOptions arm;
+  std::string type = "arm";  // a registered plant type (src/plant_registry.h): arm | analytic
   double noise = 0.0;        // stddev of the measurement noise on Y
   bool allow_extrapolation = false;
-  Json json;                 // the spec as written, with defaults filled (its identity)
+  Json options = Json::object();  // the plant object as written (what MakePlant builds from)
+  Json json;                 // with defaults filled, less what is not its identity (a path)
 };
 
 struct LearnerSpec {

@@ -1,3 +1,4 @@
+#include "src/arm_plant.h"
 #include "src/scene.h"
 
 #include <fstream>
@@ -43,6 +44,12 @@ TEST(Scene, EveryShippedSceneLoads) {
   }
 }
 
+// The options of the arm that a plant spec builds.
+ArmOptions ArmOptionsOf(const PlantSpec& spec) {
+  const std::unique_ptr<Plant> plant = MakePlant(spec, 0);
+  return dynamic_cast<const ArmPlant&>(*plant).options();
+}
+
 TEST(Scene, DefaultsCommentsAndValues) {
   const Scene s = LoadScene(Write("good.json", R"(// a comment
   { "seed": 7, /* another */ "comment": "free text",
@@ -52,8 +59,8 @@ TEST(Scene, DefaultsCommentsAndValues) {
     "learner": {"name": "adaptive_affine", "options": {"rho": 1e-6}},
     "heldout": {"count": 30, "seed": 5, "at": [10, 20]} })"));
   EXPECT_EQ(s.seed, 7u);
-  EXPECT_EQ(s.plant.arm.stiffness, Eigen::Vector2d(150, 250));
-  EXPECT_EQ(s.model_spec().arm.stiffness, Eigen::Vector2d(180, 180));
+  EXPECT_EQ(ArmOptionsOf(s.plant).stiffness, Eigen::Vector2d(150, 250));
+  EXPECT_EQ(ArmOptionsOf(s.model_spec()).stiffness, Eigen::Vector2d(180, 180));
   EXPECT_EQ(s.plant.noise, 1e-4);
   EXPECT_EQ(s.generator, TaskGenerator::kUniform);
   EXPECT_EQ(s.task_count, 40);
@@ -69,7 +76,7 @@ TEST(Scene, SetOverridesAField) {
   EXPECT_EQ(s.task_count, 12);
   EXPECT_EQ(s.learner.name, "adaptive_affine");
   EXPECT_EQ(s.learner.options["rho"], 1e-7);
-  EXPECT_EQ(s.plant.arm.stiffness, Eigen::Vector2d(100, 120));
+  EXPECT_EQ(ArmOptionsOf(s.plant).stiffness, Eigen::Vector2d(100, 120));
   EXPECT_THROW(LoadScene(path, {"tasks.count"}), std::invalid_argument);
 }
 
