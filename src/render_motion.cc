@@ -1,5 +1,6 @@
 #include "src/render_motion.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -110,6 +111,23 @@ std::string TaskText(const Eigen::VectorXd& p) {
   return b;
 }
 
+// motion.mp4 from the frames with ffmpeg, where it is installed; its path, or "" (with a
+// one-line notice) if it is not made. The PNG frames stay the primary output.
+std::string MakeMp4(const std::string& out_dir, double fps) {
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) {
+    std::fprintf(stderr, "taskff render: ffmpeg not found, no MP4 (the PNG frames are written)\n");
+    return "";
+  }
+  char cmd[1024];
+  std::snprintf(cmd, sizeof cmd,
+                "ffmpeg -y -loglevel error -framerate %g -i '%s/frame_%%05d.png' -pix_fmt yuv420p "
+                "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '%s/motion.mp4'",
+                fps, out_dir.c_str(), out_dir.c_str());
+  if (std::system(cmd) == 0) return out_dir + "/motion.mp4";
+  std::fprintf(stderr, "taskff render: ffmpeg failed, no MP4\n");
+  return "";
+}
+
 }  // namespace
 
 ArmPose PoseAt(const Trajectory& trajectory, double t) {
@@ -153,6 +171,7 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
   stats.simulate_s = Seconds(start, Clock::now());
 
   ArmRenderer renderer(plant, options.render);
+  stats.backend = renderer.backend();
   ArmPose goal;
   goal.q[0] = goal.gamma[0] = p[2];
   goal.q[1] = goal.gamma[1] = p[1];
@@ -170,8 +189,8 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
                   task.c_str());
     const std::string overlay = options.overlay ? text : "";
     if (options.side_by_side) {  // half-width panels: the task goes under the right one
-      char left[64];
-      std::snprintf(left, sizeof left, "learned feedforward\nt = %.2f s", t);
+      char left[160];
+      std::snprintf(left, sizeof left, "%s\nt = %.2f s", options.label.c_str(), t);
       renderer.Draw(PoseAt(learned, t), options.ghost ? &goal : nullptr, options.overlay ? left : "", 0, w / 2);
       renderer.Draw(PoseAt(zero, t), options.ghost ? &goal : nullptr,
                     options.overlay ? "zero feedforward\n" + task : "", w / 2, w - w / 2);
@@ -188,21 +207,41 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
   }
   encoder.Finish();
   stats.encode_s = encoder.encode_s();
-  if (options.mp4) {
-    if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) {
-      std::fprintf(stderr, "taskff render: ffmpeg not found, no MP4 (the PNG frames are written)\n");
-    } else {
-      char cmd[1024];
-      std::snprintf(cmd, sizeof cmd,
-                    "ffmpeg -y -loglevel error -framerate %g -i '%s/frame_%%05d.png' -pix_fmt yuv420p "
-                    "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '%s/motion.mp4'",
-                    options.fps, out_dir.c_str(), out_dir.c_str());
-      if (std::system(cmd) == 0) stats.mp4 = out_dir + "/motion.mp4";
-      else std::fprintf(stderr, "taskff render: ffmpeg failed, no MP4\n");
-    }
-  }
+  if (options.mp4) stats.mp4 = MakeMp4(out_dir, options.fps);
   stats.total_s = Seconds(start, Clock::now());
   return stats;
+}
+
+int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Trajectory& learned,
+                      const Trajectory& zero, const std::string& path, const StripOptions& options) {
+  options.render.Check();
+  if (!(options.every > 0) || !std::isfinite(options.every)) {
+    throw std::invalid_argument("strip: the time between frames must be positive");
+  }
+  const Trajectory* rows[2] = {&learned, &zero};
+  const double tf = plant.options().motion_time + plant.options().observe_time;
+  const int columns = static_cast<int>(std::floor(tf / options.every + 1e-9)) + 1;
+  const int w = options.render.width, h = options.render.height;
+  ArmRenderer renderer(plant, options.render);
+  ArmPose goal;
+  goal.q[0] = goal.gamma[0] = p[2];
+  goal.q[1] = goal.gamma[1] = p[1];
+  std::vector<unsigned char> sheet(static_cast<std::size_t>(columns) * w * 2 * h * 3), cell;
+  for (int row = 0; row < 2; ++row) {
+    for (int c = 0; c < columns; ++c) {
+      const double t = c * options.every;
+      char text[64];
+      std::snprintf(text, sizeof text, "%st = %.2f s", c > 0 ? "" : row == 0 ? "learned\n" : "zero feedforward\n", t);
+      renderer.Render(PoseAt(*rows[row], t), &goal, text, &cell);
+      const int y0 = (1 - row) * h;  // bottom-up: the first row is on top
+      for (int y = 0; y < h; ++y) {
+        std::copy_n(&cell[static_cast<std::size_t>(y) * w * 3], w * 3,
+                    &sheet[(static_cast<std::size_t>(y0 + y) * columns * w + static_cast<std::size_t>(c) * w) * 3]);
+      }
+    }
+  }
+  WritePngBottomUp(path, sheet.data(), columns * w, 2 * h, options.png);
+  return columns;
 }
 
 }  // namespace taskff

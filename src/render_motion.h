@@ -21,6 +21,7 @@ struct MotionOptions {
   RenderOptions render;
   double fps = 30;
   bool side_by_side = false;  // left: U, right: zero feedforward
+  std::string label = "learned feedforward";  // what U is, on the left panel
   bool overlay = true;
   bool ghost = true;
   bool mp4 = false;
@@ -35,6 +36,7 @@ struct MotionStats {
   double encode_s = 0;   // libpng, on the encoder thread
   double total_s = 0;
   std::string mp4;       // path of the MP4, if one was made
+  std::string backend;   // the GL backend that rendered ("osmesa", "egl")
 };
 
 /// Renders task p with feedforward u into out_dir. Throws std::invalid_argument for
@@ -42,6 +44,19 @@ struct MotionStats {
 /// unwritable folder or a rendering failure.
 MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
                          const std::string& out_dir, const MotionOptions& options);
+
+struct StripOptions {
+  RenderOptions render{320, 240};  // one cell of the sheet
+  double every = 0.25;             // seconds between columns
+  PngOptions png;
+};
+
+/// A contact sheet of task p, written to the PNG `path`: a row of frames at t = 0, every,
+/// 2·every, … ≤ Tf of the recorded motion `learned`, above the same row of `zero` (the
+/// zero feedforward); each cell is labelled with its time, the first of each row with
+/// its feedforward. Returns the number of columns. Throws like RenderMotion.
+int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Trajectory& learned,
+                      const Trajectory& zero, const std::string& path, const StripOptions& options = StripOptions());
 
 /// The pose at time t of a recorded arm trajectory (linear interpolation).
 ArmPose PoseAt(const Trajectory& trajectory, double t);

@@ -106,8 +106,58 @@ void ArmRenderer::Draw(const ArmPose& pose, const ArmPose* ghost, const std::str
   const mjrRect viewport = {x, 0, w, options_.height};
   mjr_render(viewport, &scene_, &context_);
   if (!overlay.empty()) {
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, overlay.c_str(), nullptr, &context_);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, FitText(overlay, w).c_str(), nullptr, &context_);
   }
+}
+
+namespace {
+
+// The words of a line of text, split at spaces outside brackets: "goal [70, 105] deg" is
+// "goal", "[70, 105]", "deg", so that a wrapped line never splits a vector.
+std::vector<std::string> Words(const std::string& line) {
+  std::vector<std::string> words(1);
+  int depth = 0;
+  for (char c : line) {
+    depth += (c == '[') - (c == ']');
+    if (c == ' ' && depth <= 0) {
+      if (!words.back().empty()) words.emplace_back();
+    } else {
+      words.back() += c;
+    }
+  }
+  if (words.back().empty()) words.pop_back();
+  return words;
+}
+
+}  // namespace
+
+int ArmRenderer::TextWidth(const std::string& line) const {
+  int width = 0;
+  for (unsigned char c : line) width += c < 127 ? context_.charWidth[c] : context_.charWidth[static_cast<int>('m')];
+  return width;
+}
+
+std::string ArmRenderer::FitText(const std::string& text, int w) const {
+  const int room = w - 2 * context_.charHeight / 3;  // mjr_overlay's margin, on both sides
+  std::string out, line;
+  auto flush = [&] {
+    out += (out.empty() ? "" : "\n") + line;
+    line.clear();
+  };
+  std::stringstream lines(text);
+  for (std::string input; std::getline(lines, input);) {
+    if (TextWidth(input) <= room) {  // as written, spaces and all
+      line = input;
+      flush();
+      continue;
+    }
+    for (const std::string& word : Words(input)) {
+      if (!line.empty() && TextWidth(line + " " + word) > room) flush();
+      line += (line.empty() ? "" : " ") + word;
+    }
+    flush();
+  }
+  return out;
 }
 
 void ArmRenderer::Read(std::vector<unsigned char>* rgb) {

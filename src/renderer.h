@@ -48,8 +48,14 @@ class ArmRenderer {
 
   /// Draws `pose` into the viewport [x, x + w) × [0, height) of the frame; `ghost`
   /// (optional) is the goal pose, drawn translucent; `overlay` (optional) is text in
-  /// the top-left corner. Call Clear() once per frame first.
+  /// the top-left corner, wrapped to fit the viewport (FitText).
   void Draw(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay, int x, int w);
+  /// Overlay text fitted to a viewport w pixels wide: each line wrapped at spaces so
+  /// that it fits (a single word wider than the viewport stays whole on its own line).
+  /// Draw applies it to every overlay.
+  std::string FitText(const std::string& text, int w) const;
+  /// Width in pixels of one line of overlay text.
+  int TextWidth(const std::string& line) const;
   /// Renders one full-frame pose and reads it back (rgb: width·height·3, bottom-up).
   void Render(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay,
               std::vector<unsigned char>* rgb);

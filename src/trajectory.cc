@@ -1,5 +1,8 @@
 #include "src/trajectory.h"
 
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "src/csv.h"
@@ -26,6 +29,29 @@ void WriteTrajectoryCsv(const Trajectory& trajectory, const std::string& path) {
     csv.Row(&trajectory.values[r * trajectory.columns.size()]);
   }
   csv.Close();
+}
+
+Trajectory ReadTrajectoryCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("trajectory '" + path + "' cannot be opened");
+  Trajectory t;
+  std::string line;
+  if (!std::getline(in, line) || line.empty()) throw std::runtime_error("trajectory '" + path + "' has no header");
+  std::stringstream header(line);
+  for (std::string name; std::getline(header, name, ',');) t.columns.push_back(name);
+  for (int number = 2; std::getline(in, line); ++number) {
+    std::stringstream row(line);
+    std::size_t n = 0;
+    for (std::string cell; std::getline(row, cell, ','); ++n) {
+      char* end = nullptr;
+      t.values.push_back(std::strtod(cell.c_str(), &end));
+      if (cell.empty() || *end != '\0') n = t.columns.size() + 1;  // reported below
+    }
+    if (n != t.columns.size()) {
+      throw std::runtime_error("trajectory '" + path + "': line " + std::to_string(number) + " is malformed");
+    }
+  }
+  return t;
 }
 
 }  // namespace taskff

@@ -22,5 +22,8 @@ struct Trajectory {
 /// Writes the trajectory as CSV with a header row; full double precision.
 /// Throws std::runtime_error naming the file if it cannot be written.
 void WriteTrajectoryCsv(const Trajectory& trajectory, const std::string& path);
+/// Reads a file written by WriteTrajectoryCsv (the values round-trip exactly). Throws
+/// std::runtime_error naming the file and line if it is missing or malformed.
+Trajectory ReadTrajectoryCsv(const std::string& path);
 
 }  // namespace taskff

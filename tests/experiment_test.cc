@@ -8,6 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include "src/arm_plant.h"
+#include "src/plot.h"
+#include "src/trajectory.h"
+
 namespace taskff {
 namespace {
 
@@ -181,6 +185,43 @@ TEST(Experiment, UnwritableOutputFolderFailsBeforeAnyWork) {
               std::string::npos)
         << e.what();
   }
+}
+
+}  // namespace
+}  // namespace taskff
+
+namespace taskff {
+namespace {
+
+// gnuplot's enhanced text would print "best_fit" as "best" with "fit" as a subscript:
+// every plot turns it off, so names come out as written.
+TEST(Plot, NamesWithUnderscoresArePrintedLiterally) {
+  if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
+  const std::string dir = ::testing::TempDir() + "taskff_plot_underscore";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  ASSERT_TRUE(Plot(dir, "legend", "plot x title 'best_fit and rls_model+ce_control'"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/legend.png"));
+  const std::string gp = Read(dir + "/legend.gp");
+  const std::size_t terminal = gp.find("set terminal pngcairo noenhanced");
+  ASSERT_NE(terminal, std::string::npos) << gp;
+  EXPECT_LT(terminal, gp.find("plot x"));  // set before the plot that uses it
+  EXPECT_EQ(gp.find(" enhanced"), std::string::npos) << gp;
+}
+
+// The test motion's CSV reads back to the same values (the motion strip draws from it).
+TEST(Trajectory, CsvRoundTripsExactly) {
+  ArmPlant plant;
+  Trajectory t;
+  plant.Run(plant.TestMotion(), Eigen::VectorXd::Constant(plant.nu(), 0.7), &t);
+  const std::string path = ::testing::TempDir() + "taskff_trajectory.csv";
+  WriteTrajectoryCsv(t, path);
+  const Trajectory back = ReadTrajectoryCsv(path);
+  EXPECT_EQ(back.columns, t.columns);
+  EXPECT_EQ(back.values, t.values);  // bit for bit
+  std::ofstream(path, std::ios::app) << "1,2\n";
+  EXPECT_THROW(ReadTrajectoryCsv(path), std::runtime_error);
+  EXPECT_THROW(ReadTrajectoryCsv(path + ".missing"), std::runtime_error);
 }
 
 }  // namespace

@@ -204,3 +204,96 @@ TEST(Renderer, CommandRefusesAStateOfAnotherPlant) {
 
 }  // namespace
 }  // namespace taskff
+
+namespace taskff {
+namespace {
+
+// The overlay is fitted to its viewport: at 640 × 480 side by side, the task line of the
+// right panel (320 pixels) is wrapped, every word kept, every line inside the panel.
+TEST(Renderer, OverlayTextIsWrappedToTheViewportWidth) {
+  const ArmPlant plant;
+  RenderOptions o;  // 640 × 480
+  ArmRenderer renderer(plant, o);
+  const std::string task = "zero feedforward\nstart [0, 60] deg -> goal [70, 105] deg";
+  const int margin = 2 * 10;  // what mjr_overlay's margin could be at most, both sides
+  ASSERT_GT(renderer.TextWidth("start [0, 60] deg -> goal [70, 105] deg"), 320 - margin);  // the case at hand
+  for (int width : {640, 320, 160}) {
+    const std::string fitted = renderer.FitText(task, width);
+    std::stringstream lines(fitted), words_in(task), words_out(fitted);
+    EXPECT_EQ(fitted.find("[70,\n"), std::string::npos) << fitted;  // a vector stays on one line
+    for (std::string line; std::getline(lines, line);) {
+      EXPECT_LE(renderer.TextWidth(line), width - margin / 2) << width << ": '" << line << "'";
+    }
+    std::string a, b;
+    while (words_in >> a) {
+      ASSERT_TRUE(static_cast<bool>(words_out >> b)) << width;
+      EXPECT_EQ(a, b) << width;
+    }
+    EXPECT_FALSE(static_cast<bool>(words_out >> b)) << width;
+  }
+  EXPECT_EQ(renderer.FitText("t = 1.50 s  (after T)", 640), "t = 1.50 s  (after T)");  // fits: as written
+}
+
+// The contact sheet: 2 rows × 9 columns (every 0.25 s over Tf = 2 s); a cell is exactly the
+// frame of its trajectory at its time, learned on top.
+TEST(Renderer, MotionStripHasTheFramesOfBothMotionsInPlace) {
+  ArmPlant plant;
+  const Eigen::VectorXd p = plant.TestMotion();
+  const Eigen::VectorXd u = Eigen::VectorXd::Constant(plant.nu(), 3.0);
+  Trajectory learned, zero;
+  plant.Run(p, u, &learned);
+  plant.Run(p, Eigen::VectorXd::Zero(plant.nu()), &zero);
+  StripOptions o;
+  o.render.width = 64;
+  o.render.height = 48;
+  const std::string dir = Dir("strip");
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(RenderMotionStrip(plant, p, learned, zero, dir + "/strip.png", o), 9);
+  int width = 0, height = 0;
+  const std::vector<unsigned char> sheet = ReadPng(dir + "/strip.png", &width, &height);
+  ASSERT_EQ(width, 9 * 64);
+  ASSERT_EQ(height, 2 * 48);
+  ArmRenderer renderer(plant, o.render);
+  ArmPose goal = Pose(p[2], p[1]);
+  auto cell_matches = [&](const Trajectory& t, int row, int col, const std::string& text) {
+    std::vector<unsigned char> rgb;
+    renderer.Render(PoseAt(t, 0.25 * col), &goal, text, &rgb);
+    int mismatched = 0;
+    for (int y = 0; y < 48; ++y) {  // rgb is bottom-up, the sheet top-down
+      for (int x = 0; x < 64; ++x) {
+        const unsigned char* a = &rgb[(static_cast<std::size_t>(47 - y) * 64 + x) * 3];
+        const unsigned char* b = &sheet[(static_cast<std::size_t>(row * 48 + y) * width + col * 64 + x) * 3];
+        mismatched += a[0] != b[0] || a[1] != b[1] || a[2] != b[2];
+      }
+    }
+    return mismatched;
+  };
+  EXPECT_EQ(cell_matches(learned, 0, 4, "t = 1.00 s"), 0);
+  EXPECT_EQ(cell_matches(zero, 1, 4, "t = 1.00 s"), 0);
+  EXPECT_GT(cell_matches(zero, 0, 4, "t = 1.00 s"), 0);  // the rows differ: U = 3 moves the arm
+}
+
+TEST(Renderer, SideBySideNeedsAFeedforwardToCompare) {
+  const std::string cmd = std::string(TASKFF_TOOL) + " render --side-by-side --out " + Dir("sbs") + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string text;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
+  EXPECT_EQ(WEXITSTATUS(pclose(pipe)), 2);
+  EXPECT_NE(text.find("--side-by-side compares a feedforward"), std::string::npos) << text;
+}
+
+// Every run of the arm draws motion_strip.png, and --no-plots draws none.
+TEST(Renderer, RunWritesTheMotionStrip) {
+  for (const bool plots : {true, false}) {
+    const std::string out = Dir(plots ? "run_strip" : "run_nostrip");
+    const std::string cmd = std::string(TASKFF_TOOL) + " run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
+                            " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]'" +
+                            (plots ? "" : " --no-plots") + " > /dev/null 2>&1";
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    EXPECT_EQ(std::filesystem::exists(out + "/motion_strip.png"), plots) << out;
+  }
+}
+
+}  // namespace
+}  // namespace taskff

@@ -163,6 +163,27 @@ taskff::Scene SceneOfCheckpoint(const std::string& dir) {
   return taskff::ParseScene(cp.at("scene"), cp.value("scene_file", dir + "/checkpoint.json"));
 }
 
+// motion_strip.png: the test motion as recorded by the run (test_motion_*.csv), learned
+// above zero feedforward. A picture, not a result: if it cannot be drawn, a one-line
+// notice says why and the run still succeeds.
+void WriteMotionStrip(const taskff::Scene& scene, const std::string& dir) {
+#ifdef TASKFF_WITH_RENDER
+  try {
+    const std::unique_ptr<taskff::Plant> plant = taskff::MakePlant(scene.plant, 0);
+    const auto* arm = dynamic_cast<const taskff::ArmPlant*>(plant.get());
+    if (arm == nullptr) return;  // the test motion is the arm's
+    taskff::RenderMotionStrip(*arm, arm->TestMotion(), taskff::ReadTrajectoryCsv(dir + "/test_motion_learned.csv"),
+                              taskff::ReadTrajectoryCsv(dir + "/test_motion_zero.csv"), dir + "/motion_strip.png");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "taskff run: no motion_strip.png: %s\n", e.what());
+  }
+#else
+  (void)scene;
+  (void)dir;
+  std::fprintf(stderr, "taskff run: built without the render library (TASKFF_BUILD_RENDER=OFF): no motion_strip.png\n");
+#endif
+}
+
 int RunRun(const RunArgs& a) {
   if (a.resume.empty() && a.scene.empty()) throw std::invalid_argument("taskff run: a scene file or --resume DIR is required");
   if (!a.resume.empty() && (!a.set.empty() || a.seed || !a.out.empty())) {
@@ -176,6 +197,7 @@ int RunRun(const RunArgs& a) {
   options.threads = a.threads;
   options.plots = !a.no_plots;
   const taskff::RunResult r = taskff::RunScene(scene, options);
+  if (options.plots && scene.plots) WriteMotionStrip(scene, options.out_dir);
   std::printf("scene %s, seed %llu, %d tasks of learner %s\n", scene.name.c_str(),
               static_cast<unsigned long long>(scene.seed), scene.task_count, scene.learner.name.c_str());
   for (const taskff::Checkpoint& cp : r.checkpoints) {
@@ -303,6 +325,10 @@ void AddRender(CLI::App& app, RenderArgs* a) {
 
 int RunRender(const RenderArgs& a) {
   if (!a.state.empty() && !a.u.empty()) throw std::invalid_argument("--state and --u exclude each other");
+  if (a.side_by_side && a.state.empty() && a.u.empty()) {
+    throw std::invalid_argument(
+        "--side-by-side compares a feedforward (left) with zero feedforward (right): give it with --state or --u");
+  }
   taskff::MotionOptions options;
   const std::size_t x = a.size.find('x');
   try {
@@ -322,6 +348,7 @@ int RunRender(const RenderArgs& a) {
   options.render.camera = a.camera;
   options.fps = a.fps;
   options.side_by_side = a.side_by_side;
+  options.label = a.u.empty() ? "learned feedforward" : "given feedforward (--u)";
   options.overlay = !a.no_overlay;
   options.ghost = !a.no_ghost;
   options.mp4 = a.mp4;
@@ -350,8 +377,8 @@ int RunRender(const RenderArgs& a) {
   }
   if (!a.u.empty()) u = ToVector(a.u);
   const taskff::MotionStats s = taskff::RenderMotion(*arm, p, u, a.out, options);
-  std::printf("%d frames %dx%d at %g fps in %s (%s)\n", s.frames, options.render.width, options.render.height,
-              options.fps, a.out.c_str(), a.quality.c_str());
+  std::printf("%d frames %dx%d at %g fps in %s (%s, %s)\n", s.frames, options.render.width, options.render.height,
+              options.fps, a.out.c_str(), a.quality.c_str(), s.backend.c_str());
   std::printf("  %.1f frames/s end to end; per frame: render %.2f ms, read-back %.2f ms, encode %.2f ms "
               "(other thread)\n",
               s.frames / s.total_s, 1e3 * s.render_s / s.frames, 1e3 * s.read_s / s.frames,
