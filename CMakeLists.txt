@@ -166,6 +166,8 @@ if(TASKFF_BUILD_TESTS)
   if(TASKFF_BUILD_RENDER)
     taskff_add_test(renderer_test render tests/renderer_test.cc)
     target_link_libraries(renderer_test PRIVATE taskff_render)
+    string(TOLOWER "${TASKFF_GL_BACKEND}" backend)  # the tests check they ran on it
+    target_compile_definitions(renderer_test PRIVATE TASKFF_GL_BACKEND_NAME="${backend}")
   endif()
   add_dependencies(taskff_cli_test taskff)
 endif()

@@ -208,6 +208,16 @@ TEST(Renderer, CommandRefusesAStateOfAnotherPlant) {
 namespace taskff {
 namespace {
 
+// The tests run on the backend this build was configured with (under EGL in the egl preset).
+TEST(Renderer, RendersWithTheConfiguredBackend) {
+  const ArmPlant plant;
+  RenderOptions o;
+  o.width = 32;
+  o.height = 24;
+  ArmRenderer renderer(plant, o);
+  EXPECT_STREQ(renderer.backend(), TASKFF_GL_BACKEND_NAME);
+}
+
 // The overlay is fitted to its viewport: at 640 × 480 side by side, the task line of the
 // right panel (320 pixels) is wrapped, every word kept, every line inside the panel.
 TEST(Renderer, OverlayTextIsWrappedToTheViewportWidth) {

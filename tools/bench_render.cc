@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(plant.nu(), 2.0);
   std::printf("%-5s %8s %10s %9s %10s %9s %12s %8s\n", "", "frames", "frames/s", "render", "read-back", "encode",
               "render-only", "ratio");
+  std::string backend;
   for (bool high : {false, true}) {
     taskff::MotionOptions o;
     o.render.high_quality = high;
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
     const std::string dir = out + (high ? "/high" : "/fast");
     std::filesystem::remove_all(dir);
     const taskff::MotionStats s = taskff::RenderMotion(plant, p, u, dir, o);
+    backend = s.backend;
     // Rendering alone, same poses, same renderer settings.
     taskff::Trajectory traj;
     plant.Clone()->Run(p, u, &traj);
@@ -47,6 +49,7 @@ int main(int argc, char** argv) {
                 end_to_end, 1e3 * s.render_s / s.frames, 1e3 * s.read_s / s.frames, 1e3 * s.encode_s / s.frames,
                 s.frames / alone, end_to_end / (s.frames / alone));
   }
-  std::printf("(render and read-back on the main thread; encode on a second thread, overlapped)\n");
+  std::printf("(render and read-back on the main thread; encode on a second thread, overlapped; backend %s)\n",
+              backend.c_str());
   return 0;
 }

@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds taskff and runs the whole test suite three ways:
-#   1. the default build (RelWithDebInfo): every test;
-#   2. the sanitizer build (AddressSanitizer + UndefinedBehaviorSanitizer): every test;
-#   3. the libFuzzer targets for the scene parser and the state loader, FUZZ_SECONDS
+# Installs what is missing, builds taskff and runs the whole test suite four ways:
+#   1. the default build (RelWithDebInfo, OSMesa rendering): every test;
+#   2. the EGL build (Mesa's surfaceless platform): the render tests (ctest -L render),
+#      and the same frames from both backends, byte for byte;
+#   3. the sanitizer build (AddressSanitizer + UndefinedBehaviorSanitizer): every test;
+#   4. the libFuzzer targets for the scene parser and the state loader, FUZZ_SECONDS
 #      (default 20) each, on a corpus seeded with the shipped scenes.
 # Set TASKFF_QUICK=1 to run the first stage only.
 set -euo pipefail
@@ -12,6 +14,16 @@ cmake --preset default
 cmake --build --preset default -j "$(nproc)"
 ctest --preset default
 if [ "${TASKFF_QUICK:-0}" = 1 ]; then exit 0; fi
+echo "== rendering under EGL (EGL_PLATFORM=surfaceless) =="
+cmake --preset egl
+cmake --build --preset egl -j "$(nproc)" --target renderer_test taskff
+ctest --preset egl
+frames=$(mktemp -d)
+trap 'rm -rf "$frames"' EXIT
+./build/taskff render --out "$frames/osmesa" --fps 4 --side-by-side --u 1,2,3,4,5,6,7,8,9,10,11,12
+EGL_PLATFORM=surfaceless ./build-egl/taskff render --out "$frames/egl" --fps 4 --side-by-side \
+  --u 1,2,3,4,5,6,7,8,9,10,11,12
+diff -r "$frames/osmesa" "$frames/egl" && echo "OSMesa and EGL frames are byte-identical"
 echo "== sanitizers (ASan + UBSan) =="
 cmake --preset asan
 cmake --build --preset asan -j "$(nproc)"
