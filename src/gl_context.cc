@@ -2,7 +2,9 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace taskff {
@@ -14,7 +16,8 @@ using EGLDisplay = void*;
 using EGLContext = void*;
 using EGLConfig = void*;
 using EGLint = int;
-constexpr EGLint kEglPlatformSurfaceless = 0x31DD;
+constexpr EGLint kEglPlatformSurfaceless = 0x31DD;  // EGL_PLATFORM_SURFACELESS_MESA
+constexpr EGLint kEglPlatformDevice = 0x313F;       // EGL_PLATFORM_DEVICE_EXT
 constexpr EGLint kEglNone = 0x3038;
 constexpr EGLint kEglRenderableType = 0x3040;
 constexpr EGLint kEglOpenGlBit = 0x0008;
@@ -43,10 +46,15 @@ class EglContext final : public GlContext {
     auto make_current = reinterpret_cast<unsigned (*)(EGLDisplay, void*, void*, EGLContext)>(sym("eglMakeCurrent"));
     destroy_ = reinterpret_cast<unsigned (*)(EGLDisplay, EGLContext)>(sym("eglDestroyContext"));
     terminate_ = reinterpret_cast<unsigned (*)(EGLDisplay)>(sym("eglTerminate"));
-    display_ = get_platform_display(kEglPlatformSurfaceless, nullptr, nullptr);
+    const std::string platform = Platform();
+    auto get_proc = reinterpret_cast<void* (*)(const char*)>(sym("eglGetProcAddress"));
+    display_ = platform == "device" ? DeviceDisplay(get_platform_display, get_proc)
+                                    : get_platform_display(kEglPlatformSurfaceless, nullptr, nullptr);
     EGLint major = 0, minor = 0;
     if (display_ == nullptr || !initialize(display_, &major, &minor)) {
-      throw std::runtime_error("EGL: cannot initialize the surfaceless display");
+      throw std::runtime_error("EGL: cannot initialize the " + platform +
+                               " display (TASKFF_EGL_PLATFORM selects surfaceless, Mesa's, or device, "
+                               "for NVIDIA's and other vendors' drivers)");
     }
     const EGLint attributes[] = {kEglRenderableType, kEglOpenGlBit, kEglSurfaceType, kEglPbufferBit, kEglNone};
     EGLConfig config = nullptr;
@@ -65,6 +73,33 @@ class EglContext final : public GlContext {
     if (display_ != nullptr) terminate_(display_);
   }
   const char* backend() const override { return "egl"; }
+
+  // TASKFF_EGL_PLATFORM: "surfaceless" (the default: Mesa, llvmpipe on the CPU) or "device"
+  // (EGL_EXT_platform_device: NVIDIA's and other vendors' EGL, device TASKFF_EGL_DEVICE).
+  static std::string Platform() {
+    const char* env = std::getenv("TASKFF_EGL_PLATFORM");
+    const std::string platform = env != nullptr && *env != '\0' ? env : "surfaceless";
+    if (platform != "surfaceless" && platform != "device") {
+      throw std::runtime_error("TASKFF_EGL_PLATFORM must be surfaceless or device, got '" + platform + "'");
+    }
+    return platform;
+  }
+
+  template <typename GetPlatformDisplay, typename GetProc>
+  static EGLDisplay DeviceDisplay(GetPlatformDisplay get_platform_display, GetProc get_proc) {
+    auto query = reinterpret_cast<unsigned (*)(EGLint, void**, EGLint*)>(get_proc("eglQueryDevicesEXT"));
+    if (query == nullptr) throw std::runtime_error("EGL: no eglQueryDevicesEXT (EGL_EXT_device_enumeration)");
+    void* devices[16];
+    EGLint count = 0;
+    if (!query(16, devices, &count) || count < 1) throw std::runtime_error("EGL: no EGL device found");
+    const char* env = std::getenv("TASKFF_EGL_DEVICE");
+    const int index = env != nullptr ? std::atoi(env) : 0;
+    if (index < 0 || index >= count) {
+      throw std::runtime_error("TASKFF_EGL_DEVICE = " + std::string(env) + " is not one of the " +
+                               std::to_string(count) + " EGL devices (0 … " + std::to_string(count - 1) + ")");
+    }
+    return get_platform_display(kEglPlatformDevice, devices[index], nullptr);
+  }
   void* GetProcAddress(const char* name) const override {
     auto get = reinterpret_cast<void* (*)(const char*)>(dlsym(lib_, "eglGetProcAddress"));
     return get != nullptr ? get(name) : nullptr;

@@ -2,7 +2,7 @@
 # Installs what is missing, builds taskff and runs the whole test suite four ways:
 #   1. the default build (RelWithDebInfo, OSMesa rendering): every test;
 #   2. the EGL build (Mesa's surfaceless platform): the render tests (ctest -L render),
-#      and the same frames from both backends, byte for byte;
+#      and the same frames from OSMesa, EGL surfaceless and EGL device, byte for byte;
 #   3. the sanitizer build (AddressSanitizer + UndefinedBehaviorSanitizer): every test;
 #   4. the libFuzzer targets for the scene parser and the state loader, FUZZ_SECONDS
 #      (default 20) each, on a corpus seeded with the shipped scenes.
@@ -23,7 +23,10 @@ trap 'rm -rf "$frames"' EXIT
 ./build/taskff render --out "$frames/osmesa" --fps 4 --side-by-side --u 1,2,3,4,5,6,7,8,9,10,11,12
 EGL_PLATFORM=surfaceless ./build-egl/taskff render --out "$frames/egl" --fps 4 --side-by-side \
   --u 1,2,3,4,5,6,7,8,9,10,11,12
-diff -r "$frames/osmesa" "$frames/egl" && echo "OSMesa and EGL frames are byte-identical"
+TASKFF_EGL_PLATFORM=device ./build-egl/taskff render --out "$frames/egl_device" --fps 4 --side-by-side \
+  --u 1,2,3,4,5,6,7,8,9,10,11,12
+diff -r "$frames/osmesa" "$frames/egl" && diff -r "$frames/osmesa" "$frames/egl_device" &&
+  echo "OSMesa, EGL surfaceless and EGL device frames are byte-identical"
 echo "== sanitizers (ASan + UBSan) =="
 cmake --preset asan
 cmake --build --preset asan -j "$(nproc)"
