@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Checks that a change leaves every result file of every shipped scene byte-identical:
+# runs each scene (shortened: 60 tasks, 20 held-out tasks; compare scenes on 2 seeds of 40
+# tasks) and the full fig5 main job with two taskff binaries, and compares the folders.
+# Wall-clock files (timing.*, the time column of comparison.md, the two time fields and
+# the checksum of checkpoint.json) are left out; files only one side has are listed.
+#   tools/same_results.sh BEFORE_TASKFF AFTER_TASKFF [WORKDIR]
+set -euo pipefail
+before=$1 after=$2 work=${3:-$(mktemp -d)}
+scenes=$(cd "$(dirname "$0")/../scenes" && pwd)
+run_all() {  # binary, folder
+  local bin=$1 out=$2 n
+  rm -rf "$out" && mkdir -p "$out"
+  for f in "$scenes"/*.json; do
+    n=$(basename "$f" .json)
+    if grep -q '"compare"' "$f"; then
+      "$bin" compare "$f" --out "$out/$n" --jobs 2 --set tasks.count=40 --set heldout.count=20 \
+        --set 'heldout.at=[0,20]' --set 'compare.seeds=[1,2]' --set 'compare.table_at=[20]' > "$out/$n.log" 2>&1
+    elif [ "$(grep -o '"count": *[0-9]*' "$f" | head -1 | grep -o '[0-9]*$')" -le 60 ]; then
+      "$bin" run "$f" --out "$out/$n" --threads 2 --set heldout.count=20 --set 'heldout.at=[0,10]' > "$out/$n.log" 2>&1
+    else
+      "$bin" run "$f" --out "$out/$n" --threads 2 --set tasks.count=60 --set heldout.count=20 \
+        --set 'heldout.at=[0,30]' > "$out/$n.log" 2>&1
+    fi
+  done
+  "$bin" run "$scenes/fig5.json" --out "$out/fig5_full" --threads 2 > "$out/fig5_full.log" 2>&1
+}
+run_all "$before" "$work/before"
+run_all "$after" "$work/after"
+status=0 same=0
+list() { (cd "$1" && find . -type f ! -name '*.log' ! -name 'timing.csv' ! -name 'timing.json' | sort); }
+diff <(list "$work/before") <(list "$work/after") || echo "(files only one side has: < before, > after)"
+while read -r f; do
+  [ -f "$work/after/$f" ] || continue
+  case $f in
+    */checkpoint.json) strip='s/"(physics_s|learner_s|checksum)":"?[^,}"]*"?//g' ;;
+    */comparison.md) strip='s/\| [^|]* \|$//' ;;
+    *) strip='' ;;
+  esac
+  if cmp -s <(sed -E "$strip" "$work/before/$f") <(sed -E "$strip" "$work/after/$f"); then
+    same=$((same + 1))
+  else
+    echo "DIFFERS $f"
+    status=1
+  fi
+done < <(list "$work/before")
+echo "$same files identical (outputs in $work)"
+exit $status
