@@ -43,13 +43,19 @@ int Threads(int requested) {
 }
 
 // Evaluates frozen learners on the held-out set: jobs are (slot, task), done by
-// background workers, each with its own plant; Wait() lets the caller help.
+// background workers, each with its own copy of the slot's plant (the plant as it was
+// when the snapshot was taken: scene events change it); Wait() lets the caller help.
 class HeldoutPool {
  public:
-  HeldoutPool(const Plant& plant, std::vector<Eigen::VectorXd> tasks, int background)
-      : prototype_(plant.Clone()), tasks_(std::move(tasks)) {
-    prototype_->SetMeasurementNoise(0.0, 0);  // the held-out measure is noise-free
+  HeldoutPool(std::vector<Eigen::VectorXd> tasks, int background) : tasks_(std::move(tasks)) {
     for (int i = 0; i < background; ++i) workers_.emplace_back([this] { Work(false); });
+  }
+
+  // The held-out measure is noise-free: a noise-free copy of `plant`, for Submit.
+  static std::shared_ptr<const Plant> Prototype(const Plant& plant) {
+    std::shared_ptr<Plant> p = plant.Clone();
+    p->SetMeasurementNoise(0.0, 0);
+    return p;
   }
   ~HeldoutPool() {
     {
@@ -63,15 +69,16 @@ class HeldoutPool {
   // A slot whose results are already known (restored from a checkpoint).
   int AddCompleted(std::vector<double> norms, int diverged) {
     std::lock_guard<std::mutex> lock(mutex_);
-    slots_.push_back(Slot{nullptr, std::move(norms), diverged});
+    slots_.push_back(Slot{nullptr, nullptr, std::move(norms), diverged});
     return static_cast<int>(slots_.size()) - 1;
   }
 
-  // A null learner means U = 0.
-  int Submit(std::shared_ptr<const Learner> learner) {
+  // The held-out tasks with the learner's Predict on `plant` (a Prototype); a null learner
+  // means U = 0.
+  int Submit(std::shared_ptr<const Learner> learner, std::shared_ptr<const Plant> plant) {
     std::lock_guard<std::mutex> lock(mutex_);
     const int slot = static_cast<int>(slots_.size());
-    slots_.push_back(Slot{std::move(learner), std::vector<double>(tasks_.size(), 0.0), 0});
+    slots_.push_back(Slot{std::move(learner), std::move(plant), std::vector<double>(tasks_.size(), 0.0), 0});
     for (std::size_t i = 0; i < tasks_.size(); ++i) queue_.push({slot, static_cast<int>(i)});
     cv_.notify_all();
     return slot;
@@ -91,16 +98,18 @@ class HeldoutPool {
  private:
   struct Slot {
     std::shared_ptr<const Learner> learner;
+    std::shared_ptr<const Plant> plant;
     std::vector<double> norms;
     int diverged;
   };
 
   void Work(bool until_empty) {
-    std::unique_ptr<Plant> plant = prototype_->Clone();
-    Eigen::VectorXd u(plant->nu());
+    std::map<const Plant*, std::unique_ptr<Plant>> mine;  // a copy per prototype
+    Eigen::VectorXd u;
     while (true) {
       std::pair<int, int> job;
       std::shared_ptr<const Learner> learner;
+      std::shared_ptr<const Plant> prototype;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         if (until_empty) {
@@ -113,7 +122,11 @@ class HeldoutPool {
         queue_.pop();
         ++in_flight_;
         learner = slots_[job.first].learner;
+        prototype = slots_[job.first].plant;
       }
+      std::unique_ptr<Plant>& plant = mine[prototype.get()];
+      if (!plant) plant = prototype->Clone();
+      u.resize(plant->nu());
       const Eigen::VectorXd& p = tasks_[job.second];
       if (learner) learner->Predict(p, u);
       else u.setZero();
@@ -128,7 +141,6 @@ class HeldoutPool {
     }
   }
 
-  std::unique_ptr<Plant> prototype_;
   std::vector<Eigen::VectorXd> tasks_;
   std::vector<Slot> slots_;
   std::queue<std::pair<int, int>> queue_;
@@ -187,11 +199,22 @@ std::string PColumns(int np) {
   return s;
 }
 
+// The scene's events as labelled vertical lines of a plot over tasks (none without events).
+std::string EventLines(const Scene& scene) {
+  std::ostringstream gp;
+  for (std::size_t e = 0; e < scene.events.size(); ++e) {
+    const int a = scene.events[e].at;
+    gp << "set arrow from " << a << ", graph 0 to " << a << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#d62728'\n"
+       << "set label 'event " << e + 1 << "' at " << a << ", graph 0.97 offset 0.5, 0 tc rgb '#d62728'\n";
+  }
+  return gp.str();
+}
+
 void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np, bool arm) {
   std::ostringstream fig5;
   fig5 << "set title \"" << scene.name << ": learning curve (online ‖Y‖ per task)\"\n"
        << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key top right\n"
-       << "plot 'curve.csv' every ::1 using 1:" << (2 + np)
+       << EventLines(scene) << "plot 'curve.csv' every ::1 using 1:" << (2 + np)
        << " with linespoints pt 7 ps 0.4 lw 1 title 'online ‖Y(k)‖'";
   if (!result.checkpoints.empty()) {
     fig5 << ", 'heldout_curve.csv' every ::1 using 1:3 with linespoints lw 2 pt 5 title 'held-out mean ‖Y‖',"
@@ -296,14 +319,24 @@ struct CheckpointState {
   Json learner;      // Learner::SaveState()
   Rng::State noise;  // the plant's measurement-noise stream
   HeldoutNorms zero;                                    // U = 0
+  std::vector<HeldoutNorms> event_zero;                 // U = 0 on the plant of each event applied
   std::vector<std::pair<int, HeldoutNorms>> snapshots;  // (tasks learned, results)
+
+  static Json HeldoutToJson(const HeldoutNorms& h) {
+    return Json{{"norms", NumbersToJson(h.norms)}, {"diverged", h.diverged}};
+  }
+  static HeldoutNorms HeldoutFromJson(const Json& j) {
+    return {NormsFromJson(j.at("norms")), j.at("diverged").get<int>()};
+  }
 
   Json ToJson() const {
     Json snaps = Json::array();
     for (const auto& [tasks, h] : snapshots) {
-      snaps.push_back({{"tasks", tasks}, {"norms", NumbersToJson(h.norms)}, {"diverged", h.diverged}});
+      Json s = HeldoutToJson(h);
+      s["tasks"] = tasks;
+      snaps.push_back(s);
     }
-    return Json{{"scene", scene},
+    Json j{{"scene", scene},
                 {"scene_file", scene_file},
                 {"tasks_done", progress.tasks_done},
                 {"learner", learner},
@@ -312,8 +345,10 @@ struct CheckpointState {
                 {"outcomes", progress.outcomes},
                 {"physics_s", progress.physics_s},
                 {"learner_s", progress.learner_s},
-                {"zero", {{"norms", NumbersToJson(zero.norms)}, {"diverged", zero.diverged}}},
+                {"zero", HeldoutToJson(zero)},
                 {"snapshots", snaps}};
+    for (const HeldoutNorms& h : event_zero) j["event_zero"].push_back(HeldoutToJson(h));  // only with events
+    return j;
   }
 
   static CheckpointState FromJson(const Json& j) {
@@ -327,14 +362,20 @@ struct CheckpointState {
     c.progress.outcomes = j.at("outcomes").get<std::map<std::string, int>>();
     c.progress.physics_s = j.at("physics_s").get<double>();
     c.progress.learner_s = j.at("learner_s").get<double>();
-    c.zero = {NormsFromJson(j.at("zero").at("norms")), j.at("zero").at("diverged").get<int>()};
-    for (const Json& s : j.at("snapshots")) {
-      c.snapshots.emplace_back(s.at("tasks").get<int>(),
-                               HeldoutNorms{NormsFromJson(s.at("norms")), s.at("diverged").get<int>()});
-    }
+    c.zero = HeldoutFromJson(j.at("zero"));
+    for (const Json& e : j.value("event_zero", Json::array())) c.event_zero.push_back(HeldoutFromJson(e));
+    for (const Json& s : j.at("snapshots")) c.snapshots.emplace_back(s.at("tasks").get<int>(), HeldoutFromJson(s));
     return c;
   }
 };
+
+// The plant epoch of a held-out checkpoint after `tasks` tasks: the number of events
+// applied by then (a snapshot is measured on the plant of the task just run).
+std::size_t EpochAt(const Scene& scene, int tasks) {
+  std::size_t e = 0;
+  while (e < scene.events.size() && scene.events[e].at <= tasks) ++e;
+  return e;
+}
 
 // The held-out checkpoints of a scene: heldout.at and the last task, sorted, unique.
 std::vector<int> HeldoutCheckpoints(const Scene& scene) {
@@ -372,6 +413,9 @@ class SceneRun {
   void OpenLogs();
   void CloseLogs();
   void SubmitSnapshotsDue();
+  void SwitchPlant(const SceneEvent& event);
+  void ApplyEventsDue();
+  std::size_t events_applied() const { return heldout_plants_.size() - 1; }
   CheckpointState Snapshot();
   void WriteCheckpoint() {
     WriteFileDurably(dir_ + "/checkpoint.json", SealJson(kCheckpointFormat, kCheckpointVersion, Snapshot().ToJson()));
@@ -382,6 +426,7 @@ class SceneRun {
   void WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) const;
   void WriteTestMotion();
   Json Summary(const RunResult& result) const;
+  Json EventRecovery(std::size_t e, const RunResult& result) const;
   Json Timing(double heldout_tail_s) const;
 
   const Scene& scene_;
@@ -397,7 +442,10 @@ class SceneRun {
   const std::vector<int> at_;  // held-out checkpoints
   std::unique_ptr<HeldoutPool> pool_;
   LearningProgress progress_;
-  int zero_slot_ = -1;
+  // The plant of each epoch, noise-free, for the held-out set: the scene's, then each
+  // event's as it is applied; and the U = 0 slot of each.
+  std::vector<std::shared_ptr<const Plant>> heldout_plants_;
+  std::vector<int> zero_slots_;
   std::vector<int> slots_;  // one per entry of at_ reached
   std::FILE* curve_ = nullptr;
   std::FILE* timing_ = nullptr;
@@ -417,18 +465,20 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
   learner_ = MakeSceneLearner(scene, scene.learner, context);
   offline_s_ = Seconds(offline_start, Clock::now());
   tasks_ = SceneTasks(scene, plant_->task_box());
-  pool_ = std::make_unique<HeldoutPool>(*plant_, HeldoutTasks(scene, plant_->task_box()), std::max(0, threads_ - 1));
+  pool_ = std::make_unique<HeldoutPool>(HeldoutTasks(scene, plant_->task_box()), std::max(0, threads_ - 1));
+  heldout_plants_.push_back(HeldoutPool::Prototype(*plant_));
   u_.resize(plant_->nu());
   if (options.resume) Resume();
   else Open();
   OpenLogs();
   SubmitSnapshotsDue();  // the learner before any task (at = 0)
+  ApplyEventsDue();      // an event at task 1
 }
 
 void SceneRun::Open() {
   WriteFileDurably(dir_ + "/curve.csv", "k" + PColumns(plant_->np()) + ",norm_y,norm_u,outcome\n");
   WriteFileDurably(dir_ + "/timing.csv", "k,propose_us,plant_ms,observe_us\n");
-  zero_slot_ = pool_->Submit(nullptr);
+  zero_slots_.push_back(pool_->Submit(nullptr, heldout_plants_[0]));
 }
 
 void SceneRun::Resume() {
@@ -445,8 +495,13 @@ void SceneRun::Resume() {
   }
   progress_ = cp.progress;
   learner_->LoadState(cp.learner);
+  zero_slots_.push_back(pool_->AddCompleted(cp.zero.norms, cp.zero.diverged));
+  if (cp.event_zero.size() > scene_.events.size()) throw std::invalid_argument("cannot resume: the checkpoint has more events than the scene");
+  for (std::size_t e = 0; e < cp.event_zero.size(); ++e) {  // the plant as it was at the checkpoint
+    SwitchPlant(scene_.events[e]);
+    zero_slots_.push_back(pool_->AddCompleted(cp.event_zero[e].norms, cp.event_zero[e].diverged));
+  }
   plant_->set_noise_state(cp.noise);
-  zero_slot_ = pool_->AddCompleted(cp.zero.norms, cp.zero.diverged);
   for (const auto& snapshot : cp.snapshots) {
     slots_.push_back(pool_->AddCompleted(snapshot.second.norms, snapshot.second.diverged));
   }
@@ -467,10 +522,29 @@ void SceneRun::CloseLogs() {
   curve_ = timing_ = nullptr;
 }
 
-// Frozen copies of the learner for the held-out checkpoints reached.
+// Frozen copies of the learner for the held-out checkpoints reached, measured on the
+// plant of the task just run.
 void SceneRun::SubmitSnapshotsDue() {
   while (slots_.size() < at_.size() && at_[slots_.size()] <= progress_.tasks_done) {
-    slots_.push_back(pool_->Submit(std::shared_ptr<const Learner>(learner_->Clone())));
+    slots_.push_back(pool_->Submit(std::shared_ptr<const Learner>(learner_->Clone()), heldout_plants_.back()));
+  }
+}
+
+// The plant changes under the learner, which is not told; the noise stream goes on.
+void SceneRun::SwitchPlant(const SceneEvent& event) {
+  std::unique_ptr<Plant> next = MakePlant(event.plant, DeriveSeed(scene_.seed, "noise"));
+  next->set_noise_state(plant_->noise_state());
+  plant_ = std::move(next);
+  arm_ = dynamic_cast<const ArmPlant*>(plant_.get());
+  heldout_plants_.push_back(HeldoutPool::Prototype(*plant_));
+}
+
+// The events whose task is the next one: the plant for it, and U = 0 measured on it.
+void SceneRun::ApplyEventsDue() {
+  while (events_applied() < scene_.events.size() &&
+         scene_.events[events_applied()].at <= progress_.tasks_done + 1) {
+    SwitchPlant(scene_.events[events_applied()]);
+    zero_slots_.push_back(pool_->Submit(nullptr, heldout_plants_.back()));
   }
 }
 
@@ -484,7 +558,10 @@ CheckpointState SceneRun::Snapshot() {
   cp.progress = progress_;
   cp.learner = learner_->SaveState();
   cp.noise = plant_->noise_state();
-  cp.zero = {pool_->norms(zero_slot_), pool_->diverged(zero_slot_)};
+  cp.zero = {pool_->norms(zero_slots_[0]), pool_->diverged(zero_slots_[0])};
+  for (std::size_t e = 1; e < zero_slots_.size(); ++e) {
+    cp.event_zero.push_back({pool_->norms(zero_slots_[e]), pool_->diverged(zero_slots_[e])});
+  }
   for (std::size_t c = 0; c < slots_.size(); ++c) {
     cp.snapshots.emplace_back(at_[c], HeldoutNorms{pool_->norms(slots_[c]), pool_->diverged(slots_[c])});
   }
@@ -523,6 +600,7 @@ void SceneRun::BetweenTasks() {
   const int k = progress_.tasks_done;
   SubmitSnapshotsDue();
   if (scene_.checkpoint_every > 0 && k % scene_.checkpoint_every == 0 && k < scene_.task_count) WriteCheckpoint();
+  ApplyEventsDue();
   const int every = std::max(1, scene_.task_count / (tty_ ? 200 : 10));
   if (options_.progress && (k % every == 0 || k == scene_.task_count)) PrintProgress(progress_.online_norm_y.back());
 }
@@ -554,6 +632,7 @@ RunResult SceneRun::Finish() {
                    {"tasks", scene_.task_count}, {"learner", learner_->SaveState()}};
   WriteFileDurably(dir_ + "/learner_state.json", SealJson("taskff-learner-state", kStateVersion, state));
   result.summary = Summary(result);
+  for (std::size_t e = 0; e < scene_.events.size(); ++e) result.summary["events"].push_back(EventRecovery(e, result));
   WriteFileDurably(dir_ + "/summary.json", result.summary.dump(2) + "\n");
   result.timing = Timing(heldout_tail_s);
   WriteFileDurably(dir_ + "/timing.json", result.timing.dump(2) + "\n");
@@ -563,11 +642,10 @@ RunResult SceneRun::Finish() {
 
 std::vector<Checkpoint> SceneRun::HeldoutResults() const {
   std::vector<Checkpoint> checkpoints;
-  const double mean_y0 = Mean(pool_->norms(zero_slot_));
   for (std::size_t c = 0; c < slots_.size(); ++c) {
     Checkpoint cp;
     cp.tasks = at_[c];
-    cp.mean_y0 = mean_y0;
+    cp.mean_y0 = Mean(pool_->norms(zero_slots_[EpochAt(scene_, cp.tasks)]));  // the plant it was measured on
     cp.mean_y = Mean(pool_->norms(slots_[c]));
     cp.reduction = cp.mean_y0 / cp.mean_y;
     cp.diverged = pool_->diverged(slots_[c]);
@@ -582,6 +660,7 @@ void SceneRun::WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) con
   std::vector<std::string> header = {"i"};
   for (int i = 0; i < np; ++i) header.push_back("p" + std::to_string(i + 1));
   header.push_back("norm_y0");
+  for (std::size_t e = 1; e < zero_slots_.size(); ++e) header.push_back("norm_y0_event" + std::to_string(e));
   for (int a : at_) header.push_back("norm_y_k" + std::to_string(a));
   CsvWriter csv(dir_ + "/heldout.csv", header);
   std::vector<double> row(header.size());
@@ -589,8 +668,9 @@ void SceneRun::WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) con
   for (std::size_t i = 0; i < tasks.size(); ++i) {
     row[0] = static_cast<double>(i + 1);
     for (int j = 0; j < np; ++j) row[1 + j] = tasks[i][j];
-    row[1 + np] = pool_->norms(zero_slot_)[i];
-    for (std::size_t c = 0; c < slots_.size(); ++c) row[2 + np + c] = pool_->norms(slots_[c])[i];
+    const std::size_t z = zero_slots_.size();
+    for (std::size_t e = 0; e < z; ++e) row[1 + np + e] = pool_->norms(zero_slots_[e])[i];
+    for (std::size_t c = 0; c < slots_.size(); ++c) row[1 + np + z + c] = pool_->norms(slots_[c])[i];
     csv.Row(row.data());
   }
   csv.Close();
@@ -648,6 +728,43 @@ Json SceneRun::Summary(const RunResult& result) const {
       {"scene", scene_.json}};
 }
 
+// What an event did and how the learner recovered: the online mean ‖Y‖ over the 10 tasks
+// before and after it; held-out R at the last checkpoint before it (on the old plant),
+// the worst R on the new plant, and the tasks learned on the new plant until R is back
+// to 90 % of its value before, with the checkpoint spacing that bounds that number.
+Json SceneRun::EventRecovery(std::size_t e, const RunResult& result) const {
+  const SceneEvent& event = scene_.events[e];
+  const int a = event.at;
+  const int end = e + 1 < scene_.events.size() ? scene_.events[e + 1].at - 1 : scene_.task_count;
+  const std::vector<double>& on = result.online_norm_y;
+  auto mean = [&](int first, int last) {  // tasks first … last, 1-based, clipped
+    first = std::max(first, 1);
+    last = std::min(last, static_cast<int>(on.size()));
+    return last < first ? NAN : Mean(std::vector<double>(on.begin() + first - 1, on.begin() + last));
+  };
+  double before = NAN, worst = INFINITY, recovered = NAN, resolution = NAN;
+  int previous = -1;
+  for (const Checkpoint& cp : result.checkpoints) {
+    if (cp.tasks < a) before = cp.reduction;
+    if (cp.tasks >= a && cp.tasks <= end) {
+      worst = std::min(worst, cp.reduction);
+      if (std::isnan(recovered) && cp.reduction >= 0.9 * before) {
+        recovered = cp.tasks - (a - 1);
+        resolution = previous < 0 ? NAN : cp.tasks - std::max(previous, a - 1);
+      }
+    }
+    previous = cp.tasks;
+  }
+  return Json{{"at", a},
+              {"set", event.set},
+              {"online_mean_norm_y_before10", JsonNumber(mean(a - 10, a - 1))},
+              {"online_mean_norm_y_after10", JsonNumber(mean(a, a + 9))},
+              {"reduction_before", JsonNumber(before)},
+              {"reduction_worst_after", JsonNumber(std::isinf(worst) ? NAN : worst)},
+              {"tasks_to_90pct", std::isnan(recovered) ? Json("not reached") : Json(recovered)},
+              {"tasks_to_90pct_resolution", JsonNumber(resolution)}};
+}
+
 // The speed target's unit: one task at the bare-stepping cost (the arm), else the
 // measured cost of a task.
 Json SceneRun::Timing(double heldout_tail_s) const {
@@ -660,7 +777,7 @@ Json SceneRun::Timing(double heldout_tail_s) const {
     std::sort(t.begin(), t.end());
     bare_task = t[2];
   }
-  const double heldout_tasks = static_cast<double>(pool_->tasks().size()) * (1 + slots_.size());
+  const double heldout_tasks = static_cast<double>(pool_->tasks().size()) * (zero_slots_.size() + slots_.size());
   const double budget = bare_task * (scene_.task_count + heldout_tasks / threads_);
   return Json{{"total_s", total_s},
               {"offline_s", offline_s_},

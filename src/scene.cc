@@ -193,6 +193,60 @@ void ParseCompare(OptionReader* top, const std::string& context, Scene* s) {
   c.Finish();
 }
 
+// One event: its task and its settings, applied to *plant (the plant object so far).
+SceneEvent ParseEvent(const Json& j, const std::string& context, const std::string& prefix, Json* plant) {
+  OptionReader e(j, context, "field", prefix);
+  e.String("comment", "");
+  SceneEvent event;
+  if (!j.is_object() || !j.contains("at")) e.Fail("at", Json(), "is required");
+  event.at = e.Integer("at", 1, 1);
+  const Json* set = e.Object("set");
+  if (set == nullptr || set->empty()) e.Fail("set", set ? *set : Json(), "must be a non-empty object of plant options");
+  event.set = *set;
+  e.Finish();
+  for (const auto& [key, value] : set->items()) {
+    const std::string option = key.rfind("plant.", 0) == 0 ? key.substr(6) : "";
+    if (option.empty() || option.find('.') != std::string::npos || option == "type") {
+      throw std::invalid_argument(context + ": field '" + prefix + "set." + key +
+                                  "': an event sets a plant option, as plant.<option> (not the type)");
+    }
+    (*plant)[option] = value;
+  }
+  return event;
+}
+
+// "events": each builds the plant it leaves (named by its own field in errors), which must
+// have the sizes and the task box of the scene's plant.
+void ParseEvents(OptionReader* top, const std::string& context, const Plant& first, Scene* s) {
+  const Json* list = top->Raw("events");
+  if (list == nullptr) return;
+  if (!list->is_array()) top->Fail("events", *list, "must be an array of {\"at\": task, \"set\": {…}}");
+  Json plant = s->plant.options;
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const std::string prefix = "events[" + std::to_string(i) + "].";
+    if (!list->at(i).is_object()) {
+      top->Fail(prefix.substr(0, prefix.size() - 1), list->at(i), "must be an object {\"at\": task, \"set\": {…}}");
+    }
+    SceneEvent event = ParseEvent(list->at(i), context, prefix, &plant);
+    if (event.at > s->task_count) {
+      top->Fail(prefix + "at", event.at, "must be ≤ tasks.count = " + std::to_string(s->task_count));
+    }
+    if (!s->events.empty() && event.at <= s->events.back().at) {
+      top->Fail(prefix + "at", event.at, "events must be in task order, one per task (the previous is at " +
+                                             std::to_string(s->events.back().at) + ")");
+    }
+    const std::unique_ptr<Plant> changed = ReadAndBuildPlant(plant, context, prefix + "set.plant.", &event.plant);
+    if (changed->nu() != first.nu() || changed->ny() != first.ny() ||
+        changed->task_box().lower() != first.task_box().lower() ||
+        changed->task_box().upper() != first.task_box().upper()) {
+      throw std::invalid_argument(context + ": field '" + prefix + "set': the changed plant must keep the sizes of U "
+                                  "and Y and the task box (" + std::to_string(first.nu()) + ", " +
+                                  std::to_string(first.ny()) + ", " + std::to_string(first.np()) + " parameters)");
+    }
+    s->events.push_back(std::move(event));
+  }
+}
+
 Scene ParseScene(const Json& json, const std::string& file) {
   const std::string context = "scene '" + file + "'";
   OptionReader r(json, context, "field");
@@ -212,6 +266,7 @@ Scene ParseScene(const Json& json, const std::string& file) {
   if (const Json* model = r.Object("model")) ReadAndBuildPlant(*model, context, "model.", &s.model.emplace());
 
   ParseTasks(&r, context, &s);
+  ParseEvents(&r, context, *plant_for_box, &s);
   if (const Json* learner = r.Object("learner")) {
     s.learner = ParseLearner(*learner, context, "learner.");
   } else {

@@ -13,6 +13,9 @@
 //               "model": "scene" | "plant"}   offline model: the scene's model, or the plant
 //   "heldout": {"count": 200, "seed": 777, "at": [100, 200, 500]},
 //   "output":  {"plots": true, "checkpoint_every": 50},
+//   "events":  [{"at": 300, "set": {"plant.stiffness": [160, 200]}}, …]   the plant changes
+//              from task `at` on (any option of the plant but its type; the sizes of U, Y
+//              and the task box must stay); in task order, one event per task
 //   "compare": {"learners": [{"label": …, "name": …, "options": {…}}], "seeds": [1, 2, 3],
 //               "table_at": [100, 250]}   checkpoints whose R the table shows (besides the last)
 // }
@@ -54,6 +57,14 @@ struct LearnerSpec {
   bool true_model = false;  // "model": "plant" — the offline model is the plant itself
 };
 
+/// A change of the plant during a run (the learner is not told): from task `at` on, the
+/// plant is built with the options of `set` applied on top of every earlier event's.
+struct SceneEvent {
+  int at = 1;       // the first task on the changed plant, 1 … tasks.count
+  Json set;         // {"plant.stiffness": [160, 200], …} as written
+  PlantSpec plant;  // the plant from task `at` on
+};
+
 struct Scene {
   std::string file;
   std::string name;
@@ -73,6 +84,7 @@ struct Scene {
   std::vector<LearnerSpec> compare_learners;
   std::vector<std::uint64_t> compare_seeds;
   std::vector<int> compare_table_at;  // task counts whose R the comparison table shows
+  std::vector<SceneEvent> events;     // in task order
   Json json;  // the scene as loaded (after --set), echoed in summaries
 
   const PlantSpec& model_spec() const { return model ? *model : plant; }

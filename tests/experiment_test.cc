@@ -226,3 +226,49 @@ TEST(Trajectory, CsvRoundTripsExactly) {
 
 }  // namespace
 }  // namespace taskff
+
+namespace taskff {
+namespace {
+
+// A scene event changes the plant exactly at its task: the Y of task 5 on is that of a
+// plant built with the new option, the Y before it that of the scene's plant; the
+// held-out baseline follows the plant, and the learning curve marks the event.
+TEST(SceneEvents, ThePlantChangesExactlyAtTheEventsTask) {
+  const Scene scene = LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/fig5.json",
+                                {"learner.name=zero", "learner.options={}", "tasks.count=8", "heldout.count=4",
+                                 "heldout.at=[0,4,5]",
+                                 "events=[{\"at\":5,\"set\":{\"plant.stiffness\":[160,200],\"plant.drive_damping\":0.5}}]"});
+  ASSERT_EQ(scene.events.size(), 1u);
+  RunOptions o = Options("events");
+  const RunResult r = RunScene(scene, o);
+  const std::unique_ptr<Plant> before = MakePlant(scene.plant, 0), after = MakePlant(scene.events[0].plant, 0);
+  EXPECT_EQ(dynamic_cast<const ArmPlant&>(*after).options().stiffness, Eigen::Vector2d(160, 200));
+  const std::vector<Eigen::VectorXd> tasks = SceneTasks(scene, before->task_box());
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(before->nu());
+  ASSERT_EQ(r.online_norm_y.size(), 8u);
+  for (int k = 1; k <= 8; ++k) {
+    const double y_before = before->Run(tasks[k - 1], zero).y.norm(), y_after = after->Run(tasks[k - 1], zero).y.norm();
+    EXPECT_NE(y_before, y_after);
+    EXPECT_EQ(r.online_norm_y[k - 1], k < 5 ? y_before : y_after) << "task " << k;
+  }
+  // Held-out: U = 0 on the plant of the task just learned (checkpoints 0 and 4: before).
+  double y0_before = 0, y0_after = 0;
+  const std::vector<Eigen::VectorXd> heldout = HeldoutTasks(scene, before->task_box());
+  for (const Eigen::VectorXd& p : heldout) {
+    y0_before += before->Run(p, zero).y.norm() / heldout.size();
+    y0_after += after->Run(p, zero).y.norm() / heldout.size();
+  }
+  ASSERT_EQ(r.checkpoints.size(), 4u);  // 0, 4, 5, 8
+  EXPECT_DOUBLE_EQ(r.checkpoints[1].mean_y0, y0_before);
+  EXPECT_DOUBLE_EQ(r.checkpoints[2].mean_y0, y0_after);
+  EXPECT_DOUBLE_EQ(r.checkpoints[3].mean_y0, y0_after);
+  ASSERT_TRUE(r.summary.contains("events"));
+  EXPECT_EQ(r.summary["events"][0]["at"], 5);
+  EXPECT_EQ(r.summary["events"][0]["set"]["plant.drive_damping"], 0.5);
+  EXPECT_NE(Read(o.out_dir + "/fig5_learning_curve.gp").find("set arrow from 5, graph 0 to 5, graph 1"),
+            std::string::npos);
+  EXPECT_NE(Lines(Read(o.out_dir + "/heldout.csv"))[0].find("norm_y0,norm_y0_event1,norm_y_k0"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace taskff

@@ -129,6 +129,16 @@ TEST(Resume, LeastSquaresLearnersResumeToIdenticalFilesToo) {
                             "learner.options.control_update=\"rls\""});
 }
 
+TEST(Resume, RunsWithSceneEventsResumeToIdenticalFiles) {
+  // The plant changes at 25 (stiffness), 31 (noise) and 51 (payload, the task after a
+  // checkpoint): a run resumed after an event has the changed plant and its noise stream.
+  const std::string events =
+      "events=[{\"at\":25,\"set\":{\"plant.stiffness\":[160,200]}},{\"at\":31,\"set\":{\"plant.noise\":3e-4}},"
+      "{\"at\":51,\"set\":{\"plant.payload\":0.3}}]";
+  KillAndResume("events_a", {events});
+  KillAndResume("events_b", {events});  // another random task
+}
+
 TEST(Resume, RefusesAnotherSceneAndAMissingCheckpoint) {
   const std::string dir = Dir("other");
   auto r = Taskff(Join(RunArgs(dir)) + " --set tasks.count=20 --set 'heldout.at=[10]'");
@@ -278,6 +288,22 @@ const FieldCase kFieldCases[] = {
     {"compare.foo=1", "compare.foo", "1"},
     {"compare.table_at=[123]", "compare.table_at", "[123]"},
     {"compare.table_at=\"x\"", "compare.table_at", "\"x\""},
+    {"events=5", "events", "5"},
+    {"events=[7]", "events[0]", "7"},
+    {"events=[{\"set\":{\"plant.payload\":0.1}}]", "events[0].at", "null"},
+    {"events=[{\"at\":0,\"set\":{\"plant.payload\":0.1}}]", "events[0].at", "0"},
+    {"events=[{\"at\":501,\"set\":{\"plant.payload\":0.1}}]", "events[0].at", "501"},
+    {"events=[{\"at\":10}]", "events[0].set", "null"},
+    {"events=[{\"at\":10,\"set\":{}}]", "events[0].set", "{}"},
+    {"events=[{\"at\":10,\"set\":{\"plant.payload\":0.1},\"when\":1}]", "events[0].when", "1"},
+    {"events=[{\"at\":10,\"set\":{\"plant.stiffnes\":100}}]", "events[0].set.plant.stiffnes", "100"},
+    {"events=[{\"at\":10,\"set\":{\"plant.payload\":-1}}]", "events[0].set.plant.payload", "-1"},
+    {"events=[{\"at\":10,\"set\":{\"plant.stiffness\":\"soft\"}}]", "events[0].set.plant.stiffness", "soft"},
+    {"events=[{\"at\":10,\"set\":{\"plant.type\":\"analytic\"}}]", "events[0].set.plant.type", "plant.<option>"},
+    {"events=[{\"at\":10,\"set\":{\"learner.rho\":1}}]", "events[0].set.learner.rho", "plant.<option>"},
+    {"events=[{\"at\":10,\"set\":{\"plant.spline_degree\":3}}]", "events[0].set", "sizes of U"},
+    {"events=[{\"at\":10,\"set\":{\"plant.payload\":0.1}},{\"at\":10,\"set\":{\"plant.payload\":0.2}}]",
+     "events[1].at", "10"},
 };
 
 TEST(BadScenes, EveryFieldMalformedExitsTwoNamesItAndWritesNothing) {
