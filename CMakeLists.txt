@@ -50,6 +50,7 @@ add_library(taskff_core
   src/rbf.cc
   src/rls.cc
   src/certainty_equivalent.cc
+  src/change_detector.cc
   src/scene.cc
   src/task_box.cc
   src/tasks.cc
@@ -155,6 +156,7 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_test(sensitivity_test unit tests/sensitivity_test.cc)
   taskff_add_test(rls_test unit tests/rls_test.cc)
   taskff_add_test(certainty_equivalent_test unit tests/certainty_equivalent_test.cc)
+  taskff_add_test(change_detector_test unit tests/change_detector_test.cc)
   taskff_add_test(adaptive_affine_test unit tests/adaptive_affine_test.cc)
   taskff_add_test(best_fit_test unit tests/best_fit_test.cc)
   taskff_add_test(tasks_test unit tests/tasks_test.cc)

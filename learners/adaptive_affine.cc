@@ -34,6 +34,9 @@ struct AdaptiveAffine::Config {
   std::uint64_t seed;
   bool decay;
   std::optional<RlsOptions> model_rls, control_rls;
+  std::optional<CusumOptions> detector;
+  bool restart_ce = false;
+  double inflate = 0;  // 0: reset P to I/δ; > 1: P *= inflate
   ControlUpdate control_update = ControlUpdate::kProjection;
   int ce_every = 1;
   double ce_ridge = 0;
@@ -52,7 +55,7 @@ struct AdaptiveAffine::Config {
     const int seed = r.Integer("seed", 0, 0);
     if (rho + mu <= 0) r.Fail("mu", mu, "rho + mu must be positive (the LM matrix must be invertible)");
     Config cfg{Json(), std::move(net), rho, mu, c, deadzone, excitation, static_cast<std::uint64_t>(seed),
-               decay == "inverse_k", std::nullopt, std::nullopt};
+               decay == "inverse_k", std::nullopt, std::nullopt, std::nullopt};
     cfg.ParseUpdates(&r, options);
     cfg.options = r.Finish();
     return cfg;
@@ -77,6 +80,26 @@ struct AdaptiveAffine::Config {
       ce_every = r->Integer("ce_every", 10, 1);
       ce_ridge = r->Number("ce_ridge", 1e-9, "positive", Positive);
     }
+    ParseDetector(r, given, model == "rls");
+  }
+
+  void ParseDetector(OptionReader* r, const Json& given, bool rls) {
+    const std::string name = r->String("detector", "none");
+    if (name != "none" && name != "cusum") r->Fail("detector", name, "must be none or cusum");
+    if (name == "cusum" && !rls) r->Fail("detector", name, "applies only with model_update = rls");
+    RefuseUnless(r, given, name == "cusum",
+                 {"detector_threshold", "detector_drift", "detector_memory", "detector_warmup", "detector_restart_ce",
+                  "detector_inflate"},
+                 "detector = cusum");
+    if (name != "cusum") return;
+    CusumOptions o;
+    o.threshold = r->Number("detector_threshold", o.threshold, "positive", Positive);
+    o.drift = r->Number("detector_drift", o.drift, "≥ 0", NonNegative);
+    o.memory = r->Number("detector_memory", o.memory, "≥ 1", [](double x) { return x >= 1; });
+    o.warmup = r->Integer("detector_warmup", o.warmup, 1);
+    restart_ce = r->Bool("detector_restart_ce", false);
+    inflate = r->Number("detector_inflate", 0.0, "0 (reset) or > 1", [](double x) { return x == 0 || x > 1; });
+    detector = o;
   }
 };
 
@@ -101,6 +124,9 @@ AdaptiveAffine::AdaptiveAffine(Config cfg, const LearnerContext& context, std::i
   theta_ = Eigen::MatrixXd::Zero(ny, na * (nu + 1));
   if (cfg.model_rls) model_rls_.emplace(ny, na * (nu + 1), *cfg.model_rls);
   if (cfg.control_rls) control_rls_.emplace(nu, na, *cfg.control_rls);
+  if (cfg.detector) detector_.emplace(*cfg.detector);
+  restart_ce_ = cfg.restart_ce;
+  inflate_ = cfg.inflate;
   if (control_update_ == ControlUpdate::kCertaintyEquivalent) {
     ce_ = CertaintyEquivalentOptions{rho_, mu_, cfg.ce_ridge};
     ce_solver_.emplace(nu, na);
@@ -192,14 +218,33 @@ void AdaptiveAffine::Control(Eigen::Ref<Eigen::VectorXd> u) {
   }
 }
 
-bool AdaptiveAffine::UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u,
-                                 const Eigen::Ref<const Eigen::VectorXd>& y) {
+void AdaptiveAffine::FillPhiBar(const Eigen::Ref<const Eigen::VectorXd>& u) {
   const int nu = this->nu();
   for (int j = 0; j < net_.size(); ++j) {
     const Eigen::Index col = static_cast<Eigen::Index>(j) * (nu + 1);
     phibar_[col] = phi_[j] * c_;
     phibar_.segment(col + 1, nu) = phi_[j] * u;
   }
+}
+
+bool AdaptiveAffine::DetectChange(const Eigen::Ref<const Eigen::VectorXd>& y) {
+  e_ = y;
+  e_.noalias() -= theta_ * phibar_;
+  if (!detector_->Step(e_.norm())) return false;
+  if (inflate_ > 0) {  // allocates, once per alarm
+    model_rls_->SetCovariance(inflate_ * model_rls_->Covariance(), "P_Theta");
+    if (control_rls_) control_rls_->SetCovariance(inflate_ * control_rls_->Covariance(), "P_K");
+  } else {
+    model_rls_->ResetCovariance();
+    if (control_rls_) control_rls_->ResetCovariance();
+  }
+  if (restart_ce_) seen_count_ = 0;  // the certainty-equivalent set restarts with this task
+  return true;
+}
+
+bool AdaptiveAffine::UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u,
+                                 const Eigen::Ref<const Eigen::VectorXd>& y) {
+  FillPhiBar(u);
   if (model_rls_) return model_rls_->Update(theta_, phibar_, y, e_) == RlsStatus::kUpdated;
   e_ = y;
   e_.noalias() -= theta_ * phibar_;
@@ -222,12 +267,18 @@ void AdaptiveAffine::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
 Outcome AdaptiveAffine::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
                                 const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) {
   if (!result.ok()) return Outcome::kDivergedTask;
+  net_.Regressor(p, phi_);
+  bool change = false;
+  if (detector_) {
+    FillPhiBar(u);
+    change = DetectChange(result.y);
+  }
   if (ce_solver_) {
     if (seen_count_ == seen_.cols()) seen_.conservativeResize(Eigen::NoChange, 2 * seen_.cols());
     seen_.col(seen_count_++) = p;
   }
-  net_.Regressor(p, phi_);
-  return UpdateModel(u, result.y) ? Outcome::kUpdated : Outcome::kInsideDeadzone;
+  const bool updated = UpdateModel(u, result.y);
+  return change ? Outcome::kChangeDetected : updated ? Outcome::kUpdated : Outcome::kInsideDeadzone;
 }
 
 Json AdaptiveAffine::State() const {
@@ -235,6 +286,7 @@ Json AdaptiveAffine::State() const {
   if (model_rls_) state["P_Theta"] = MatrixToJson(model_rls_->Covariance(), "P_Theta");
   if (control_rls_) state["P_K"] = MatrixToJson(control_rls_->Covariance(), "P_K");
   if (ce_solver_) state["seen"] = MatrixToJson(seen_.leftCols(seen_count_), "seen");
+  if (detector_) state["detector"] = detector_->State();
   return state;
 }
 
@@ -245,6 +297,7 @@ void AdaptiveAffine::SetState(const Json& state) {
   tasks_ = state.at("tasks").get<long>();
   if (model_rls_) model_rls_->SetCovariance(MatrixFromJson(state.at("P_Theta"), what + "P_Theta"), what + "P_Theta");
   if (control_rls_) control_rls_->SetCovariance(MatrixFromJson(state.at("P_K"), what + "P_K"), what + "P_K");
+  if (detector_) detector_->SetState(state.at("detector"), what + "detector");
   if (ce_solver_) {
     const Eigen::MatrixXd seen = MatrixFromJson(state.at("seen"), what + "seen", np(), -1);
     seen_count_ = seen.cols();

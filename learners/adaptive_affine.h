@@ -19,12 +19,19 @@
 //     model's cost over the tasks seen so far and the task about to run
 //     (src/certainty_equivalent.h: ρ, step bound μ, ridge ε); the projection step
 //     [T 52] on the tasks in between.
+//   detector = cusum (with model_update = rls): a CUSUM on the model's prediction error
+//     ‖Y − ΘΦ̄‖ before each update (src/change_detector.h). On an alarm the plant is
+//     taken to have changed: P_Θ (and P_K) restart from I/δ, or are multiplied by
+//     detector_inflate, so that the new tasks outweigh the old; Θ and K are kept. The certainty-equivalent
+//     set holds task parameters only (its cost is the current model's), so it is kept,
+//     unless detector_restart_ce. The task's outcome is "change".
 //
 // Options: kernel, nodes, width; rho (ρ), mu (μ), c, deadzone (Δ), excitation (a),
 // excitation_decay (inverse_k: |ξ| ≤ a/k as in the papers; none: |ξ| ≤ a), seed (of ξ);
 // model_update (projection | rls), forgetting (λ), delta (δ); control_update
 // (projection | rls | certainty_equivalent), control_forgetting (λ_K), control_delta
-// (δ_K), ce_every (N), ce_ridge (ε).
+// (δ_K), ce_every (N), ce_ridge (ε); detector (none | cusum), detector_threshold (h),
+// detector_drift, detector_memory, detector_warmup, detector_restart_ce, detector_inflate.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -34,6 +41,7 @@
 
 #include "learners/learner.h"
 #include "src/certainty_equivalent.h"
+#include "src/change_detector.h"
 #include "src/rbf.h"
 #include "src/rls.h"
 
@@ -78,6 +86,8 @@ class AdaptiveAffine final : public Learner {
   AdaptiveAffine(Config config, const LearnerContext& context, std::in_place_t);
   void ModelAtPhi();  // g_, z_ from phi_
   void LmStep();      // s_ from phi_, g_, z_ [T 52]
+  void FillPhiBar(const Eigen::Ref<const Eigen::VectorXd>& u);  // phibar_ from phi_ and u
+  bool DetectChange(const Eigen::Ref<const Eigen::VectorXd>& y);  // a detector step on phibar_; restarts on an alarm
 
   Json options_;
   RbfNetwork net_;
@@ -93,6 +103,9 @@ class AdaptiveAffine final : public Learner {
   long tasks_ = 0;
   std::optional<RecursiveLeastSquares> model_rls_;    // P of Θ, if model_update = rls
   std::optional<RecursiveLeastSquares> control_rls_;  // P_K of K, if control_update = rls
+  std::optional<CusumDetector> detector_;             // if detector = cusum
+  bool restart_ce_ = false;                           // an alarm also restarts the CE set
+  double inflate_ = 0;                                // on an alarm P *= inflate_ (0: P = I/δ)
   Eigen::MatrixXd seen_;  // Np × capacity: the tasks seen (certainty_equivalent)
   long seen_count_ = 0;
   // Workspace, sized once (the certainty-equivalent solver grows with the tasks seen).

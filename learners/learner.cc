@@ -24,6 +24,8 @@ const char* ToString(Outcome outcome) {
       return "diverged";
     case Outcome::kNoUpdate:
       return "none";
+    case Outcome::kChangeDetected:
+      return "change";
   }
   return "unknown";
 }

@@ -32,6 +32,7 @@ enum class Outcome {
   kStepRejected,    // the update was computed and refused (see the learner)
   kDivergedTask,    // the task failed; the learner took no update
   kNoUpdate,        // the learner does not learn online
+  kChangeDetected,  // the learner detected a change of the plant, restarted its estimates and updated
 };
 const char* ToString(Outcome outcome);
 

@@ -291,6 +291,12 @@ TEST(AdaptiveAffineLs, BadOptions) {
   EXPECT_EQ(error({{"control_update", "certainty_equivalent"}, {"ce_ridge", 0}}),
             who + "'ce_ridge' = 0.0: must be positive");
   EXPECT_EQ(error({{"ce_every", 5}}), who + "'ce_every' = 5: applies only with control_update = certainty_equivalent");
+  EXPECT_EQ(error({{"detector", "cusum"}}), who + "'detector' = \"cusum\": applies only with model_update = rls");
+  EXPECT_EQ(error({{"detector", "page"}}), who + "'detector' = \"page\": must be none or cusum");
+  EXPECT_EQ(error({{"model_update", "rls"}, {"detector_threshold", 3}}),
+            who + "'detector_threshold' = 3: applies only with detector = cusum");
+  EXPECT_EQ(error({{"model_update", "rls"}, {"detector", "cusum"}, {"detector_inflate", 0.5}}),
+            who + "'detector_inflate' = 0.5: must be 0 (reset) or > 1");
 }
 
 // The 51 × 51 grid over the unit square of the illustrative example: Y = y0 + b U there
