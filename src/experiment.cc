@@ -761,7 +761,7 @@ Json SceneRun::EventRecovery(std::size_t e, const RunResult& result) const {
               {"online_mean_norm_y_after10", JsonNumber(mean(a, a + 9))},
               {"reduction_before", JsonNumber(before)},
               {"reduction_worst_after", JsonNumber(std::isinf(worst) ? NAN : worst)},
-              {"tasks_to_90pct", std::isnan(recovered) ? Json("not reached") : Json(recovered)},
+              {"tasks_to_90pct", std::isnan(recovered) ? Json("not reached") : Json(static_cast<int>(recovered))},
               {"tasks_to_90pct_resolution", JsonNumber(resolution)}};
 }
 
