@@ -84,7 +84,11 @@ struct AdaptiveAffine::Config {
   }
 
   void ParseDetector(OptionReader* r, const Json& given, bool rls) {
-    const std::string name = r->String("detector", "none");
+    // Echoed in options() only when given, so that states saved before the option existed
+    // still load (their options must equal the learner's).
+    const Json* given_name = r->Raw("detector");
+    if (given_name != nullptr && !given_name->is_string()) r->Fail("detector", *given_name, "must be none or cusum");
+    const std::string name = given_name != nullptr ? given_name->get<std::string>() : "none";
     if (name != "none" && name != "cusum") r->Fail("detector", name, "must be none or cusum");
     if (name == "cusum" && !rls) r->Fail("detector", name, "applies only with model_update = rls");
     RefuseUnless(r, given, name == "cusum",

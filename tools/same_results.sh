@@ -3,25 +3,28 @@
 # runs each scene (shortened: 60 tasks, 20 held-out tasks; compare scenes on 2 seeds of 40
 # tasks) and the full fig5 main job with two taskff binaries, and compares the folders.
 # Wall-clock files (timing.*, the time column of comparison.md, the two time fields and
-# the checksum of checkpoint.json) are left out; files only one side has are listed.
+# the checksum of checkpoint.json) are left out; files only one side has are listed, and
+# a scene that one binary cannot run (a scene newer than it) is reported and skipped.
 #   tools/same_results.sh BEFORE_TASKFF AFTER_TASKFF [WORKDIR]
 set -euo pipefail
 before=$1 after=$2 work=${3:-$(mktemp -d)}
 scenes=$(cd "$(dirname "$0")/../scenes" && pwd)
 run_all() {  # binary, folder
-  local bin=$1 out=$2 n
+  local bin=$1 out=$2 n events
   rm -rf "$out" && mkdir -p "$out"
   for f in "$scenes"/*.json; do
     n=$(basename "$f" .json)
+    events=()  # a scene with events keeps one, inside the shortened run
+    if grep -q '"events"' "$f"; then events=(--set 'events=[{"at":30,"set":{"plant.stiffness":[160,200]}}]'); fi
     if grep -q '"compare"' "$f"; then
-      "$bin" compare "$f" --out "$out/$n" --jobs 2 --set tasks.count=40 --set heldout.count=20 \
+      "$bin" compare "$f" --out "$out/$n" --jobs 2 --set tasks.count=40 --set heldout.count=20 "${events[@]}" \
         --set 'heldout.at=[0,20]' --set 'compare.seeds=[1,2]' --set 'compare.table_at=[20]' > "$out/$n.log" 2>&1
     elif [ "$(grep -o '"count": *[0-9]*' "$f" | head -1 | grep -o '[0-9]*$')" -le 60 ]; then
       "$bin" run "$f" --out "$out/$n" --threads 2 --set heldout.count=20 --set 'heldout.at=[0,10]' > "$out/$n.log" 2>&1
     else
-      "$bin" run "$f" --out "$out/$n" --threads 2 --set tasks.count=60 --set heldout.count=20 \
+      "$bin" run "$f" --out "$out/$n" --threads 2 --set tasks.count=60 --set heldout.count=20 "${events[@]}" \
         --set 'heldout.at=[0,30]' > "$out/$n.log" 2>&1
-    fi
+    fi || echo "$bin: $n failed (see $out/$n.log)"
   done
   "$bin" run "$scenes/fig5.json" --out "$out/fig5_full" --threads 2 > "$out/fig5_full.log" 2>&1
 }
