@@ -10,7 +10,8 @@ bool CusumOptions::IsValid(std::string* why) const {
     *why = what;
     return false;
   };
-  if (!(threshold > 0) || !std::isfinite(threshold)) return fail("detector threshold must be positive");
+  if (!(threshold > 0) || !std::isfinite(threshold))
+    return fail("detector threshold must be positive");
   if (!(drift >= 0) || !std::isfinite(drift)) return fail("detector drift must be ≥ 0");
   if (!(memory >= 1) || !std::isfinite(memory)) return fail("detector memory must be ≥ 1");
   if (warmup < 1) return fail("detector warmup must be ≥ 1");
@@ -48,7 +49,8 @@ void CusumDetector::SetState(const Json& state, const std::string& what) {
   } catch (const Json::exception& e) {
     throw std::invalid_argument(what + ": " + e.what());
   }
-  if (!(s_ >= 0) || !std::isfinite(level_) || steps_ < 0) throw std::invalid_argument(what + ": out of range");
+  if (!(s_ >= 0) || !std::isfinite(level_) || steps_ < 0)
+    throw std::invalid_argument(what + ": out of range");
 }
 
 }  // namespace taskff

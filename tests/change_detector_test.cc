@@ -2,9 +2,9 @@
 // level rises, and a saved state that continues identically.
 #include "src/change_detector.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 #include "src/random.h"
 
@@ -16,7 +16,8 @@ namespace {
 std::vector<double> Errors(std::uint64_t seed, int n, int change, double factor) {
   Rng rng(seed);
   std::vector<double> x;
-  for (int k = 1; k <= n; ++k) x.push_back(0.004 * std::exp(0.67 * rng.Normal()) * (k >= change ? factor : 1.0));
+  for (int k = 1; k <= n; ++k)
+    x.push_back(0.004 * std::exp(0.67 * rng.Normal()) * (k >= change ? factor : 1.0));
   return x;
 }
 
@@ -31,7 +32,8 @@ std::vector<int> Alarms(const std::vector<double>& x, const CusumOptions& o = Cu
 
 TEST(ChangeDetector, QuietOnAStationaryError) {
   int alarms = 0;
-  for (std::uint64_t seed = 1; seed <= 20; ++seed) alarms += static_cast<int>(Alarms(Errors(seed, 600, 601, 1)).size());
+  for (std::uint64_t seed = 1; seed <= 20; ++seed)
+    alarms += static_cast<int>(Alarms(Errors(seed, 600, 601, 1)).size());
   EXPECT_EQ(alarms, 0) << "false alarms in 20 runs of 600 steps";
 }
 
@@ -59,7 +61,8 @@ TEST(ChangeDetector, SavedStateContinuesIdentically) {
     ASSERT_EQ(a.Step(x[k]), b.Step(x[k])) << k;
     ASSERT_EQ(a.statistic(), b.statistic());
   }
-  EXPECT_THROW(b.SetState(Json{{"S", -1}, {"level", 0}, {"steps", 0}}, "state"), std::invalid_argument);
+  EXPECT_THROW(b.SetState(Json{{"S", -1}, {"level", 0}, {"steps", 0}}, "state"),
+               std::invalid_argument);
   EXPECT_THROW(b.SetState(Json{{"S", 0}}, "state"), std::invalid_argument);
 }
 
