@@ -337,16 +337,16 @@ struct CheckpointState {
       snaps.push_back(s);
     }
     Json j{{"scene", scene},
-                {"scene_file", scene_file},
-                {"tasks_done", progress.tasks_done},
-                {"learner", learner},
-                {"noise", RngStateToJson(noise)},
-                {"online_norm_y", NumbersToJson(progress.online_norm_y)},
-                {"outcomes", progress.outcomes},
-                {"physics_s", progress.physics_s},
-                {"learner_s", progress.learner_s},
-                {"zero", HeldoutToJson(zero)},
-                {"snapshots", snaps}};
+            {"scene_file", scene_file},
+            {"tasks_done", progress.tasks_done},
+            {"learner", learner},
+            {"noise", RngStateToJson(noise)},
+            {"online_norm_y", NumbersToJson(progress.online_norm_y)},
+            {"outcomes", progress.outcomes},
+            {"physics_s", progress.physics_s},
+            {"learner_s", progress.learner_s},
+            {"zero", HeldoutToJson(zero)},
+            {"snapshots", snaps}};
     for (const HeldoutNorms& h : event_zero) j["event_zero"].push_back(HeldoutToJson(h));  // only with events
     return j;
   }
@@ -686,8 +686,7 @@ void SceneRun::WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) con
 // The papers' test motion, learned and zero feedforward (Figs. 6–8), noise-free.
 void SceneRun::WriteTestMotion() {
   if (arm_ == nullptr) return;
-  std::unique_ptr<Plant> clean = plant_->Clone();
-  clean->SetMeasurementNoise(0.0, 0);
+  std::unique_ptr<Plant> clean = heldout_plants_.back()->Clone();  // the plant as it is now, noise-free
   const Eigen::VectorXd p = arm_->TestMotion();
   Trajectory learned, zero;
   learner_->Predict(p, u_);

@@ -104,6 +104,14 @@ class EncoderQueue {
   std::thread thread_;  // last: starts after the members it uses
 };
 
+// The goal pose of task p, at rest: q(T) = γ(T) = [p3, p2] (the shoulder turns by p3 from 0).
+ArmPose GoalPose(const Eigen::VectorXd& p) {
+  ArmPose goal;
+  goal.q[0] = goal.gamma[0] = p[2];
+  goal.q[1] = goal.gamma[1] = p[1];
+  return goal;
+}
+
 std::string TaskText(const Eigen::VectorXd& p) {
   char b[160];
   const double deg = 180 / M_PI;
@@ -172,9 +180,7 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
 
   ArmRenderer renderer(plant, options.render);
   stats.backend = renderer.backend();
-  ArmPose goal;
-  goal.q[0] = goal.gamma[0] = p[2];
-  goal.q[1] = goal.gamma[1] = p[1];
+  const ArmPose goal = GoalPose(p);
   const double tf = plant.options().motion_time + plant.options().observe_time;
   stats.frames = static_cast<int>(std::floor(tf * options.fps + 1e-9)) + 1;
   const std::string task = TaskText(p);
@@ -223,9 +229,7 @@ int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Tra
   const int columns = static_cast<int>(std::floor(tf / options.every + 1e-9)) + 1;
   const int w = options.render.width, h = options.render.height;
   ArmRenderer renderer(plant, options.render);
-  ArmPose goal;
-  goal.q[0] = goal.gamma[0] = p[2];
-  goal.q[1] = goal.gamma[1] = p[1];
+  const ArmPose goal = GoalPose(p);
   std::vector<unsigned char> sheet(static_cast<std::size_t>(columns) * w * 2 * h * 3), cell;
   for (int row = 0; row < 2; ++row) {
     for (int c = 0; c < columns; ++c) {

@@ -38,6 +38,16 @@ std::string Bytes(const std::string& path) {
   return s.str();
 }
 
+// Runs the taskff program with `args`: its exit code and what it printed (both streams).
+std::pair<int, std::string> RunTool(const std::string& args) {
+  const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string text;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
+  return {WEXITSTATUS(pclose(pipe)), text};
+}
+
 ArmPose Pose(double q1, double q2) {
   ArmPose p;
   p.q[0] = p.gamma[0] = q1;
@@ -180,14 +190,7 @@ TEST(Renderer, NoHalfWrittenFrame) {
 
 TEST(Renderer, CommandRefusesAStateOfAnotherPlant) {
   const std::string out = Dir("cli_state");
-  auto run = [](const std::string& args) {
-    const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
-    FILE* pipe = popen(cmd.c_str(), "r");
-    std::string text;
-    char buffer[512];
-    while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
-    return std::make_pair(WEXITSTATUS(pclose(pipe)), text);
-  };
+  const auto run = RunTool;
   auto r = run("run " TASKFF_SOURCE_DIR "/scenes/illustrative.json --out " + out +
                " --no-plots --set tasks.count=3 --set 'heldout.at=[]' --set heldout.count=2");
   ASSERT_EQ(r.first, 0) << r.second;
@@ -284,23 +287,18 @@ TEST(Renderer, MotionStripHasTheFramesOfBothMotionsInPlace) {
 }
 
 TEST(Renderer, SideBySideNeedsAFeedforwardToCompare) {
-  const std::string cmd = std::string(TASKFF_TOOL) + " render --side-by-side --out " + Dir("sbs") + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string text;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
-  EXPECT_EQ(WEXITSTATUS(pclose(pipe)), 2);
-  EXPECT_NE(text.find("--side-by-side compares a feedforward"), std::string::npos) << text;
+  const auto r = RunTool("render --side-by-side --out " + Dir("sbs"));
+  EXPECT_EQ(r.first, 2);
+  EXPECT_NE(r.second.find("--side-by-side compares a feedforward"), std::string::npos) << r.second;
 }
 
 // Every run of the arm draws motion_strip.png, and --no-plots draws none.
 TEST(Renderer, RunWritesTheMotionStrip) {
   for (const bool plots : {true, false}) {
     const std::string out = Dir(plots ? "run_strip" : "run_nostrip");
-    const std::string cmd = std::string(TASKFF_TOOL) + " run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
-                            " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]'" +
-                            (plots ? "" : " --no-plots") + " > /dev/null 2>&1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    const auto r = RunTool("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
+                           " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]'" + (plots ? "" : " --no-plots"));
+    ASSERT_EQ(r.first, 0) << r.second;
     EXPECT_EQ(std::filesystem::exists(out + "/motion_strip.png"), plots) << out;
   }
 }
