@@ -17,6 +17,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 #include "src/experiment.h"
 
 extern char** environ;
@@ -36,14 +38,7 @@ int CountLines(const std::string& path) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
-std::pair<int, std::string> Taskff(const std::string& args) {
-  const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
-  return {WEXITSTATUS(pclose(pipe)), out};
-}
+std::pair<int, std::string> Taskff(const std::string& args) { return testing_util::RunTaskffTool(args); }
 
 std::string Dir(const std::string& name) {
   const std::string d = ::testing::TempDir() + "taskff_reliability_" + name;

@@ -38,16 +38,6 @@ std::string Bytes(const std::string& path) {
   return s.str();
 }
 
-// Runs the taskff program with `args`: its exit code and what it printed (both streams).
-std::pair<int, std::string> RunTool(const std::string& args) {
-  const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::string text;
-  char buffer[512];
-  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) text += buffer;
-  return {WEXITSTATUS(pclose(pipe)), text};
-}
-
 ArmPose Pose(double q1, double q2) {
   ArmPose p;
   p.q[0] = p.gamma[0] = q1;
@@ -190,7 +180,7 @@ TEST(Renderer, NoHalfWrittenFrame) {
 
 TEST(Renderer, CommandRefusesAStateOfAnotherPlant) {
   const std::string out = Dir("cli_state");
-  const auto run = RunTool;
+  const auto run = testing_util::RunTaskffTool;
   auto r = run("run " TASKFF_SOURCE_DIR "/scenes/illustrative.json --out " + out +
                " --no-plots --set tasks.count=3 --set 'heldout.at=[]' --set heldout.count=2");
   ASSERT_EQ(r.first, 0) << r.second;
@@ -287,7 +277,7 @@ TEST(Renderer, MotionStripHasTheFramesOfBothMotionsInPlace) {
 }
 
 TEST(Renderer, SideBySideNeedsAFeedforwardToCompare) {
-  const auto r = RunTool("render --side-by-side --out " + Dir("sbs"));
+  const auto r = testing_util::RunTaskffTool("render --side-by-side --out " + Dir("sbs"));
   EXPECT_EQ(r.first, 2);
   EXPECT_NE(r.second.find("--side-by-side compares a feedforward"), std::string::npos) << r.second;
 }
@@ -296,7 +286,7 @@ TEST(Renderer, SideBySideNeedsAFeedforwardToCompare) {
 TEST(Renderer, RunWritesTheMotionStrip) {
   for (const bool plots : {true, false}) {
     const std::string out = Dir(plots ? "run_strip" : "run_nostrip");
-    const auto r = RunTool("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
+    const auto r = testing_util::RunTaskffTool("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
                            " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]'" + (plots ? "" : " --no-plots"));
     ASSERT_EQ(r.first, 0) << r.second;
     EXPECT_EQ(std::filesystem::exists(out + "/motion_strip.png"), plots) << out;

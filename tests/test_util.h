@@ -1,8 +1,12 @@
 // Helpers shared by the tests.
 #pragma once
 
+#include <sys/wait.h>
+
+#include <cstdio>
 #include <exception>
 #include <string>
+#include <utility>
 
 namespace taskff {
 namespace testing_util {
@@ -17,6 +21,19 @@ std::string ErrorOf(F&& f) {
   }
   return "(no error)";
 }
+
+#ifdef TASKFF_TOOL
+/// Runs the taskff program with `args` (a shell word list): its exit code and what it
+/// printed on both streams.
+inline std::pair<int, std::string> RunTaskffTool(const std::string& args) {
+  const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
+  FILE* pipe = popen(cmd.c_str(), "r");
+  std::string out;
+  char buffer[512];
+  while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
+  return {WEXITSTATUS(pclose(pipe)), out};
+}
+#endif
 
 }  // namespace testing_util
 }  // namespace taskff
