@@ -114,9 +114,11 @@ RbfNetwork ReadRbfOptions(OptionReader* r, const LearnerContext& c) {
     if (nodes[a] > 1) spacing = (c.box_upper[a] - c.box_lower[a]) / (nodes[a] - 1);
   }
   if (spacing == 0) spacing = 1;
-  const double width = r->Number("width", 1.5 * spacing, "positive", Positive);
+  const std::vector<double> widths = r->NumberOrVector(
+      "width", {1.5 * spacing}, c.np, "an array of one width per task parameter (" + std::to_string(c.np) + ")",
+      "positive", Positive);
   const RbfKernel kernel = ParseRbfKernel(r->String("kernel", "gaussian"));
-  return RbfNetwork(c.box(), nodes, width, kernel);
+  return RbfNetwork(c.box(), nodes, widths, kernel);
 }
 
 void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eigen::VectorXd> xi) {

@@ -128,6 +128,7 @@ class FixedWeightsLearner : public Learner {
 /// Reads the RBF network options "kernel", "nodes" (per axis) and "width". Defaults:
 /// Gaussian; 3 × 3 × 5 nodes for a 3-parameter task box (the arm, [T VI-B]), 6 per
 /// axis for 2 parameters ([T V-B]), else 3; width 1.5 grid spacings of the first axis.
+/// "width" is a number (every axis) or one width per task parameter.
 RbfNetwork ReadRbfOptions(OptionReader* reader, const LearnerContext& context);
 
 /// The self-excitation ξ(k) of [T 53]: uniform, |ξ_i(k)| ≤ amplitude / k, a pure

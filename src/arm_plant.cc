@@ -73,29 +73,19 @@ TimeGrid MakeTimeGrid(const ArmOptions& o) {
 namespace {
 
 // Reads a pair option: a number (both joints) or [joint1, joint2].
-Eigen::Vector2d ReadPair(OptionReader* r, const Json& obj, const std::string& key, const Eigen::Vector2d& fallback) {
-  if (!obj.contains(key)) {
-    r->NumberVector(key, {fallback[0], fallback[1]});
-    return fallback;
-  }
-  const Json& v = obj.at(key);
-  if (v.is_number()) {
-    const double x = r->Number(key, 0.0);
-    return Eigen::Vector2d(x, x);
-  }
-  const std::vector<double> x = r->NumberVector(key, {});
-  if (x.size() != 2) r->Fail(key, v, "must be a number or [joint1, joint2]");
+Eigen::Vector2d ReadPair(OptionReader* r, const std::string& key, const Eigen::Vector2d& fallback) {
+  const std::vector<double> x = r->NumberOrVector(key, {fallback[0], fallback[1]}, 2, "[joint1, joint2]");
   return Eigen::Vector2d(x[0], x[1]);
 }
 
-ArmOptions ReadArmOptions(OptionReader* r, const Json& j) {
+ArmOptions ReadArmOptions(OptionReader* r) {
   ArmOptions a;
   a.model_path = r->String("model_path", a.model_path);
-  a.stiffness = ReadPair(r, j, "stiffness", a.stiffness);
-  a.rotor_inertia = ReadPair(r, j, "rotor_inertia", a.rotor_inertia);
-  a.drive_damping = ReadPair(r, j, "drive_damping", a.drive_damping);
-  a.kp = ReadPair(r, j, "kp", a.kp);
-  a.kd = ReadPair(r, j, "kd", a.kd);
+  a.stiffness = ReadPair(r, "stiffness", a.stiffness);
+  a.rotor_inertia = ReadPair(r, "rotor_inertia", a.rotor_inertia);
+  a.drive_damping = ReadPair(r, "drive_damping", a.drive_damping);
+  a.kp = ReadPair(r, "kp", a.kp);
+  a.kd = ReadPair(r, "kd", a.kd);
   a.payload = r->Number("payload", a.payload, "≥ 0", NonNegative);
   a.payload_is_task_parameter = r->Bool("payload_is_task_parameter", a.payload_is_task_parameter);
   a.payload_max = r->Number("payload_max", a.payload_max, "positive", Positive);
@@ -109,8 +99,8 @@ ArmOptions ReadArmOptions(OptionReader* r, const Json& j) {
 
 }  // namespace
 
-std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& object) {
-  const ArmOptions options = ReadArmOptions(reader, object);
+std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& /*object*/) {
+  const ArmOptions options = ReadArmOptions(reader);
   try {
     return std::make_unique<ArmPlant>(options);
   } catch (const std::exception& e) {  // the options are valid: the model file is not

@@ -212,6 +212,32 @@ std::vector<double> OptionReader::NumberVector(const std::string& key,
   return x;
 }
 
+std::vector<double> OptionReader::NumberOrVector(const std::string& key, const std::vector<double>& fallback,
+                                                 std::size_t n, const std::string& shape, const char* condition,
+                                                 bool (*ok)(double)) {
+  const Json* v = Find(key);
+  std::vector<double> x = fallback;
+  Json written = fallback.size() == 1 ? Json(fallback[0]) : Json(fallback);
+  if (v != nullptr) {
+    if (v->is_number()) {
+      x = {v->get<double>()};
+    } else {
+      x = NumberVector(key, {});
+      if (x.size() != n) Fail(key, *v, "must be a number or " + shape);
+    }
+    written = x.size() == 1 ? Json(x[0]) : Json(x);
+  }
+  const bool one = x.size() == 1;
+  if (one) x.assign(n, x[0]);
+  for (double e : x) {
+    if (!std::isfinite(e) || (ok != nullptr && !ok(e))) {
+      Fail(key, written, std::string(one ? "must be " : "every entry must be ") + (condition ? condition : "finite"));
+    }
+  }
+  resolved_[key] = written;
+  return x;
+}
+
 const Json* OptionReader::Object(const std::string& key) {
   const Json* v = Find(key);
   if (v != nullptr && !v->is_object()) Fail(key, *v, "must be an object");

@@ -48,6 +48,12 @@ class OptionReader {
   std::vector<int> IntVector(const std::string& key, const std::vector<int>& fallback, int min_value,
                              bool allow_empty = false);
   std::vector<double> NumberVector(const std::string& key, const std::vector<double>& fallback);
+  /// A number (the same for all n entries) or an array of n numbers, recorded as written;
+  /// absent, the fallback (n entries, or 1 for all), recorded as given. shape names the
+  /// array form in messages ("[joint1, joint2]"); every entry must pass ok.
+  std::vector<double> NumberOrVector(const std::string& key, const std::vector<double>& fallback, std::size_t n,
+                                     const std::string& shape, const char* condition = nullptr,
+                                     bool (*ok)(double) = nullptr);
   const Json* Object(const std::string& key);
   /// Any value (or null if absent), for the caller to check; marks the key as read.
   const Json* Raw(const std::string& key);

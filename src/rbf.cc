@@ -33,21 +33,33 @@ RbfKernel ParseRbfKernel(const std::string& name) {
 
 RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, double width,
                        RbfKernel kernel)
-    : nodes_(std::move(nodes_per_axis)), width_(width), kernel_(kernel) {
+    : RbfNetwork(box, std::move(nodes_per_axis), std::vector<double>(box.dim(), width), kernel) {}
+
+RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, std::vector<double> widths,
+                       RbfKernel kernel)
+    : nodes_(std::move(nodes_per_axis)), widths_(std::move(widths)), kernel_(kernel) {
   std::ostringstream why;
   if (static_cast<int>(nodes_.size()) != box.dim()) {
     why << "RBF grid: nodes has " << nodes_.size() << " entries, the task box has " << box.dim()
         << " dimensions";
   } else if (nodes_.empty()) {
     why << "RBF grid: empty grid";
-  } else if (!(width > 0) || !std::isfinite(width)) {
-    why << "RBF width must be positive, got " << width;
+  } else if (widths_.size() != nodes_.size()) {
+    why << "RBF width: " << widths_.size() << " entries, the task box has " << box.dim() << " dimensions";
+  }
+  for (std::size_t a = 0; a < widths_.size() && why.str().empty(); ++a) {
+    if (!(widths_[a] > 0) || !std::isfinite(widths_[a])) {
+      why << "RBF width must be positive, got " << widths_[a];
+      if (widths_.size() > 1) why << " on axis " << a + 1;
+    }
   }
   for (std::size_t i = 0; i < nodes_.size() && why.str().empty(); ++i) {
     if (nodes_[i] < 1) why << "RBF grid: nodes[" << i << "] = " << nodes_[i] << " must be ≥ 1";
   }
   if (!why.str().empty()) throw std::invalid_argument(why.str());
 
+  scale_.resize(box.dim());
+  for (int a = 0; a < box.dim(); ++a) scale_[a] = widths_[a] == widths_[0] ? 1.0 : widths_[0] / widths_[a];
   int total = 1;
   for (int n : nodes_) total *= n;
   centers_.resize(total, box.dim());
@@ -64,7 +76,7 @@ RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, doub
 }
 
 double RbfNetwork::Kernel(double r2) const {
-  const double x = r2 / (width_ * width_);
+  const double x = r2 / (widths_[0] * widths_[0]);
   switch (kernel_) {
     case RbfKernel::kGaussian:
       return std::exp(-x);
@@ -81,7 +93,7 @@ void RbfNetwork::Regressor(const Eigen::Ref<const Eigen::VectorXd>& p,
   for (int j = 0; j < size(); ++j) {
     double r2 = 0;
     for (int a = 0; a < dim(); ++a) {
-      const double d = p[a] - centers_(j, a);
+      const double d = (p[a] - centers_(j, a)) * scale_[a];
       r2 += d * d;
     }
     phi[j] = Kernel(r2);

@@ -3,6 +3,10 @@
 // Kernels [S 25] of r = ‖p − Q_j‖ and width d: Gaussian exp(−r²/d²), Hardy
 // multiquadric (1 + r²/d²)^{1/2}, inverse multiquadric (1 + r²/d²)^{−1/2}. Centers Q_j on
 // a uniform grid with the given number of nodes per axis (first axis fastest).
+// The width may differ per axis, d_a, for task parameters of different ranges (a payload
+// in kg next to angles in rad): r²/d² is then Σ_a (p_a − Q_ja)²/d_a², computed as
+// Σ_a ((p_a − Q_ja)·d_1/d_a)² / d_1², so that equal widths give the isotropic numbers
+// bit for bit.
 // Regressor Φ(p) = [h(p − Q_1) … h(p − Q_Na)]ᵀ [S 33]. Also: exact interpolation
 // K = [U_1 … U_Na] H⁻¹ [S 41, 42], the regularized batch fit θ = 𝐘Φᵀ(αI + ΦΦᵀ)⁻¹
 // [S 32], and the recursive projection update with deadzone [S 36, 38]. Systems are
@@ -30,15 +34,20 @@ class RbfNetwork {
   /// the middle); width d > 0. Throws std::invalid_argument on bad arguments.
   RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, double width,
              RbfKernel kernel = RbfKernel::kGaussian);
+  /// The same with one width d_a > 0 per box dimension.
+  RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, std::vector<double> widths,
+             RbfKernel kernel = RbfKernel::kGaussian);
 
   int size() const { return static_cast<int>(centers_.rows()); }  // Na
   int dim() const { return static_cast<int>(centers_.cols()); }   // Np
-  double width() const { return width_; }
+  double width() const { return widths_[0]; }                  // d_1
+  const std::vector<double>& widths() const { return widths_; }  // d_a, one per axis
   RbfKernel kernel() const { return kernel_; }
   const std::vector<int>& nodes_per_axis() const { return nodes_; }
   const Eigen::MatrixXd& centers() const { return centers_; }  // Na × Np, a row per node
 
-  /// The kernel h as a function of r².
+  /// The kernel h as a function of r², the squared distance in units of the first axis
+  /// (Σ_a ((p_a − Q_ja)·d_1/d_a)²).
   double Kernel(double r2) const;
   /// Φ(p) into phi (Na). Allocates nothing.
   void Regressor(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> phi) const;
@@ -48,7 +57,8 @@ class RbfNetwork {
 
  private:
   std::vector<int> nodes_;
-  double width_;
+  std::vector<double> widths_;  // d_a
+  Eigen::VectorXd scale_;       // d_1/d_a (all 1 when isotropic)
   RbfKernel kernel_;
   Eigen::MatrixXd centers_;  // Na × Np
 };

@@ -143,6 +143,11 @@ TEST(AdaptiveAffine, BadOptions) {
   auto error = [&](Json o) { return ErrorOf([&] { AdaptiveAffine learner(o, c); }); };
   EXPECT_EQ(error({{"rho", -1}}), "learner 'adaptive_affine': option 'rho' = -1.0: must be ≥ 0");
   EXPECT_EQ(error({{"width", 0}}), "learner 'adaptive_affine': option 'width' = 0.0: must be positive");
+  EXPECT_EQ(error({{"width", {1, 0}}}),
+            "learner 'adaptive_affine': option 'width' = [1.0,0.0]: every entry must be positive");
+  EXPECT_EQ(error({{"width", {1, 1, 1}}}),
+            "learner 'adaptive_affine': option 'width' = [1,1,1]: must be a number or an array of one width per "
+            "task parameter (2)");
   EXPECT_EQ(error({{"nodes", Json::array()}}),
             "learner 'adaptive_affine': option 'nodes' = []: must be a non-empty array of integers");
   EXPECT_EQ(error({{"nodes", {3, 3, 3}}}),

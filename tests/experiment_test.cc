@@ -270,5 +270,41 @@ TEST(SceneEvents, ThePlantChangesExactlyAtTheEventsTask) {
   EXPECT_NE(Lines(Read(o.out_dir + "/heldout.csv"))[0].find("norm_y0,norm_y0_event1,norm_y_k0"), std::string::npos);
 }
 
+TEST(PayloadScene, TheFourParameterBoxAndGridRoundTripThroughTheSavedState) {
+  // The shipped scene with a per-axis width (narrow on μ), on few tasks.
+  const Scene scene = Shipped("payload", {"tasks.count=8", "heldout.count=6", "heldout.at=[4]",
+                                          "learner.options.width=[3.14,3.14,3.14,0.25]", "compare.table_at=[]"});
+  RunOptions o = Options("payload");
+  const RunResult r = RunScene(scene, o);
+  const SavedLearner saved = LoadSavedLearner(o.out_dir + "/learner_state.json", o.cache_dir);
+  const TaskBox& box = saved.plant->task_box();
+  ASSERT_EQ(box.dim(), 4);
+  EXPECT_EQ(box.upper()[3], 0.5);
+  EXPECT_EQ(box.name(3), "p4 (payload)");
+  EXPECT_EQ(saved.learner->options()["nodes"], Json({3, 3, 5, 2}));
+  EXPECT_EQ(saved.learner->options()["width"], Json({3.14, 3.14, 3.14, 0.25}));
+  // μ is drawn per task, in the box, for the learning sequence and the held-out set.
+  const std::vector<Eigen::VectorXd> tasks = SceneTasks(scene, box), heldout = HeldoutTasks(scene, box);
+  for (const std::vector<Eigen::VectorXd>* set : {&tasks, &heldout}) {
+    double lo = 1, hi = 0;
+    for (const Eigen::VectorXd& p : *set) {
+      ASSERT_EQ(p.size(), 4);
+      lo = std::min(lo, p[3]);
+      hi = std::max(hi, p[3]);
+    }
+    EXPECT_GE(lo, 0.0);
+    EXPECT_LE(hi, 0.5);
+    EXPECT_GT(hi - lo, 0.1);
+  }
+  // The reloaded learner on the reloaded plant gives the run's final held-out figure.
+  double mean_y = 0;
+  for (const Eigen::VectorXd& p : heldout) {
+    mean_y += saved.plant->Run(p, saved.learner->Predict(p)).y.norm() / heldout.size();
+  }
+  ASSERT_EQ(r.checkpoints.back().tasks, 8);
+  EXPECT_DOUBLE_EQ(mean_y, r.checkpoints.back().mean_y);
+  EXPECT_NE(mean_y, r.checkpoints.back().mean_y0);  // K is no longer 0 (after 8 tasks, not better yet)
+}
+
 }  // namespace
 }  // namespace taskff

@@ -78,7 +78,36 @@ TEST(RbfNetwork, ProjectionUpdateWithDeadzone) {
   EXPECT_LT((theta * x - y).norm(), 1e-14);  // α = 0: the update interpolates the sample
 }
 
+TEST(RbfNetwork, EqualPerAxisWidthsAreTheIsotropicNetworkBitForBit) {
+  const RbfNetwork iso(Arm(), {3, 3, 5}, M_PI);
+  const RbfNetwork axes(Arm(), {3, 3, 5}, std::vector<double>{M_PI, M_PI, M_PI});
+  const Eigen::Vector3d p(1.0, 2.0, 0.3);
+  EXPECT_EQ(iso.Regressor(p), axes.Regressor(p));  // exact, not near
+  EXPECT_EQ(axes.widths(), std::vector<double>(3, M_PI));
+}
+
+TEST(RbfNetwork, PerAxisWidthIsTheIsotropicNetworkOnARescaledAxis) {
+  // A payload axis μ ∈ [0, 0.5] with width 0.25 next to an angle with width 2: the same
+  // regressor as an isotropic width 2 over the box with μ stretched by 2/0.25 = 8.
+  const TaskBox box(Eigen::Vector2d(0, 0), Eigen::Vector2d(M_PI, 0.5), {"angle", "payload"});
+  const TaskBox stretched(Eigen::Vector2d(0, 0), Eigen::Vector2d(M_PI, 4.0), {"angle", "payload"});
+  const RbfNetwork axes(box, {4, 3}, std::vector<double>{2.0, 0.25});
+  const RbfNetwork iso(stretched, {4, 3}, 2.0);
+  EXPECT_EQ(axes.width(), 2.0);
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.3, 0.1), Eigen::Vector2d(2.9, 0.45)}) {
+    const Eigen::Vector2d q(p[0], 8 * p[1]);
+    EXPECT_LT((axes.Regressor(p) - iso.Regressor(q)).cwiseAbs().maxCoeff(), 1e-15);
+  }
+  // One node's value by hand: exp(−(Δ1²/d1² + Δ2²/d2²)).
+  const Eigen::Vector2d p(1.0, 0.2);
+  const Eigen::RowVector2d q = axes.centers().row(5);
+  const double expect = std::exp(-(std::pow((p[0] - q[0]) / 2.0, 2) + std::pow((p[1] - q[1]) / 0.25, 2)));
+  EXPECT_NEAR(axes.Regressor(p)[5], expect, 1e-15);
+}
+
 TEST(RbfNetwork, BadArguments) {
+  EXPECT_THROW(RbfNetwork(Arm(), {3, 3, 5}, std::vector<double>{1.0, 1.0}), std::invalid_argument);
+  EXPECT_THROW(RbfNetwork(Arm(), {3, 3, 5}, std::vector<double>{1.0, -1.0, 1.0}), std::invalid_argument);
   EXPECT_THROW(RbfNetwork(Arm(), {3, 3}, 1.0), std::invalid_argument);
   EXPECT_THROW(RbfNetwork(Arm(), {3, 0, 5}, 1.0), std::invalid_argument);
   EXPECT_THROW(RbfNetwork(Arm(), {3, 3, 5}, 0.0), std::invalid_argument);
