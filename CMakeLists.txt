@@ -78,7 +78,7 @@ target_compile_features(taskff_learners PUBLIC cxx_std_17)
 target_link_libraries(taskff_learners PUBLIC taskff_core PRIVATE taskff_warnings)
 
 # --- experiments (the loop, held-out evaluation, result files, plots) ---------------------
-add_library(taskff_experiments src/experiment.cc src/plot.cc)
+add_library(taskff_experiments src/experiment.cc src/plot.cc src/sweep.cc)
 target_link_libraries(taskff_experiments PUBLIC taskff_learners PRIVATE taskff_warnings)
 target_compile_definitions(taskff_experiments PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
 
@@ -165,6 +165,8 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_test(registry_test unit tests/registry_test.cc)
   taskff_add_test(reliability_test unit tests/reliability_test.cc)
   add_dependencies(reliability_test taskff)
+  taskff_add_test(sweep_test unit tests/sweep_test.cc)
+  add_dependencies(sweep_test taskff)
   if(TASKFF_BUILD_RENDER)
     taskff_add_test(renderer_test render tests/renderer_test.cc)
     target_link_libraries(renderer_test PRIVATE taskff_render)

@@ -64,9 +64,12 @@ void WriteJsonCache(const std::string& file, const Json& key, Json payload, cons
 }
 
 void WriteFileDurably(const std::string& path, const std::string& text) {
-  // A temporary of this process and thread: several runs and threads may write one file.
+  // A temporary of this machine, process and thread: several runs, threads and machines
+  // sharing a folder may write one file (the last rename wins; no file is ever torn).
+  char host[256] = "host";
+  gethostname(host, sizeof host - 1);
   std::ostringstream tmp_name;
-  tmp_name << path << ".tmp." << getpid() << "." << std::this_thread::get_id();
+  tmp_name << path << ".tmp." << host << "." << getpid() << "." << std::this_thread::get_id();
   const std::string tmp = tmp_name.str();
   auto fail = [&](const char* what) {
     const std::string why = std::strerror(errno);

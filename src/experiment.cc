@@ -283,6 +283,15 @@ void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::s
   }
 }
 
+}  // namespace
+
+void CheckSceneRunnable(const Scene& scene) {
+  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
+  CheckSceneLearner(scene, scene.learner, "learner", *plant);
+}
+
+namespace {
+
 Json NumbersToJson(const std::vector<double>& v) {
   Json a = Json::array();
   for (double x : v) a.push_back(JsonNumber(x));

@@ -52,6 +52,10 @@ LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, c
 std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec& spec,
                                           const LearnerContext& context);
 
+/// Checks what loading a scene does not: its learner's options against its plant.
+/// Throws std::invalid_argument naming the scene and the field (as RunScene would).
+void CheckSceneRunnable(const Scene& scene);
+
 /// Runs the experiment and writes into options.out_dir: curve.csv (flushed per task),
 /// timing.csv, heldout.csv, heldout_curve.csv, summary.json, timing.json,
 /// learner_state.json, checkpoint.json (every scene.checkpoint_every tasks and at the

@@ -22,16 +22,20 @@ std::string ErrorOf(F&& f) {
   return "(no error)";
 }
 
-#ifdef TASKFF_TOOL
-/// Runs the taskff program with `args` (a shell word list): its exit code and what it
-/// printed on both streams.
-inline std::pair<int, std::string> RunTaskffTool(const std::string& args) {
-  const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
+/// Runs a shell command: its exit code and what it printed on both streams.
+inline std::pair<int, std::string> RunShell(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   std::string out;
   char buffer[512];
   while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
   return {WEXITSTATUS(pclose(pipe)), out};
+}
+
+#ifdef TASKFF_TOOL
+/// Runs the taskff program with `args` (a shell word list): its exit code and what it
+/// printed on both streams.
+inline std::pair<int, std::string> RunTaskffTool(const std::string& args) {
+  return RunShell(std::string(TASKFF_TOOL) + " " + args);
 }
 #endif
 

@@ -12,6 +12,8 @@ packages=(
   nlohmann-json3-dev libcli11-dev
   gnuplot-nox                        # plots
   clang libclang-rt-14-dev           # libFuzzer targets (tools/fuzz.sh)
+  parallel                           # GNU parallel: running a sweep's jobs.txt
+  slurm-wlm munge                    # a one-node Slurm for the sweep test (label slurm)
 )
 
 missing=()

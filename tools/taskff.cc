@@ -2,6 +2,8 @@
 //   simulate   run one task of the arm and print Y and ‖Y‖
 //   run        run an experiment from a scene; write curve, held-out, summary, state, plots
 //   compare    several learners × several seeds on the same tasks; a table and a plot
+//   sweep      a grid of scene fields × learners × seeds, one run per cell (or its job list)
+//   collect    merge a sweep's finished cells into sweep.csv, sweep.md and plots
 //   eval       evaluate a saved learner state on given tasks
 //   render     render a task's motion to PNG frames (OSMesa, no display needed)
 //
@@ -10,8 +12,13 @@
 //   1  internal error (a bug in taskff)
 //   2  bad input: usage, options, model file, task outside the box
 //   3  the task failed: the simulation diverged
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <thread>
@@ -26,6 +33,7 @@
 #include "src/arm_plant.h"
 #include "src/experiment.h"
 #include "src/scene.h"
+#include "src/sweep.h"
 #ifdef TASKFF_WITH_RENDER
 #include "src/render_motion.h"
 #endif
@@ -132,6 +140,7 @@ struct RunArgs {
   std::string cache = DefaultCacheDir();
   int threads = 0;
   bool no_plots = false;
+  bool keep_going = false;  // --continue
 };
 
 void AddRun(CLI::App& app, RunArgs* a) {
@@ -144,6 +153,9 @@ void AddRun(CLI::App& app, RunArgs* a) {
   run->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
   run->add_option("--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str();
   run->add_flag("--no-plots", a->no_plots, "Do not draw PNG plots");
+  run->add_flag("--continue", a->keep_going,
+                "A sweep cell: skip if --out holds this scene's finished results, resume from its checkpoint "
+                "if it has one, else start; one process at a time per folder (a lock)");
 }
 
 taskff::Scene LoadWith(const std::string& path, const std::vector<std::string>& set,
@@ -184,15 +196,35 @@ void WriteMotionStrip(const taskff::Scene& scene, const std::string& dir) {
 #endif
 }
 
+// Holds an exclusive lock on DIR.lock until the process ends (flock: released on exit,
+// also when killed), so that one folder is written by one run at a time.
+void LockFolder(const std::string& dir) {
+  const std::string lock = std::filesystem::path(dir).lexically_normal().string() + ".lock";
+  const std::filesystem::path parent = std::filesystem::path(lock).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  const int fd = open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+  if (fd < 0 || flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock '" + lock + "'");
+}
+
 int RunRun(const RunArgs& a) {
   if (a.resume.empty() && a.scene.empty()) throw std::invalid_argument("taskff run: a scene file or --resume DIR is required");
   if (!a.resume.empty() && (!a.set.empty() || a.seed || !a.out.empty())) {
     throw std::invalid_argument("--resume continues a run as it was: no --set, --seed or --out with it");
   }
+  if (!a.resume.empty() && a.keep_going) throw std::invalid_argument("--continue is for a scene and --out, not --resume");
   const taskff::Scene scene = a.resume.empty() ? LoadWith(a.scene, a.set, a.seed) : SceneOfCheckpoint(a.resume);
   taskff::RunOptions options;
   options.out_dir = !a.resume.empty() ? a.resume : a.out.empty() ? "out/" + scene.name : a.out;
   options.resume = !a.resume.empty();
+  if (a.keep_going) {
+    LockFolder(options.out_dir);
+    const taskff::RunStatus status = taskff::StatusOfRun(options.out_dir, scene.json);
+    if (status == taskff::RunStatus::kDone) {
+      std::printf("scene %s: finished before, results in %s\n", scene.name.c_str(), options.out_dir.c_str());
+      return kExitOk;
+    }
+    options.resume = status == taskff::RunStatus::kResumable;
+  }
   options.cache_dir = a.cache;
   options.threads = a.threads;
   options.plots = !a.no_plots;
@@ -228,6 +260,70 @@ void AddCompare(CLI::App& app, CompareArgs* a) {
   c->add_option("--jobs", a->jobs, "Runs at once (0: all cores)")->capture_default_str();
   c->add_option("--set", a->set, "Override a scene field: key.path=value");
   c->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
+}
+
+struct SweepArgs {
+  std::string scene;
+  std::string resume;
+  std::vector<std::string> grid;
+  std::string seeds;
+  std::vector<std::string> set;
+  bool validation = false;
+  std::string out;
+  std::string cache = DefaultCacheDir();
+  int jobs = 0;
+  bool plan = false;
+  bool plots = false;
+};
+
+void AddSweep(CLI::App& app, SweepArgs* a) {
+  CLI::App* s = app.add_subcommand("sweep", "Run a grid of scene fields × learners × seeds, or write its job list.");
+  s->add_option("scene", a->scene, "Scene file (JSON); its compare section's learners are swept too");
+  s->add_option("--resume", a->resume, "Run the cells of this sweep folder that are not done");
+  s->add_option("--grid", a->grid, "FIELD=v1,v2,... (any scene field, as --set takes it); several allowed");
+  s->add_option("--seeds", a->seeds, "Seeds: 1-5 or 1,2,7 (default: the compare section's, else the scene's)");
+  s->add_option("--set", a->set, "Override a scene field in every cell: key.path=value");
+  s->add_flag("--validation", a->validation,
+              "Measure on the validation held-out set (seed 9001, 100 tasks), for choosing hyperparameters");
+  s->add_option("--out", a->out, "Sweep folder (default: out/sweep_<scene name>)");
+  s->add_option("--cache", a->cache, "Offline cache shared by every cell")->capture_default_str();
+  s->add_option("--jobs", a->jobs, "Cells at once (0: all cores)")->capture_default_str();
+  s->add_flag("--plan", a->plan, "Only write jobs.txt, slurm.sbatch and README.txt; run nothing");
+  s->add_flag("--plots", a->plots, "Cells draw their own plots too");
+  app.add_subcommand("collect", "Merge a sweep folder's finished cells: sweep.csv, sweep.md, plots.")
+      ->add_option("dir", a->out, "Sweep folder")
+      ->required();
+}
+
+int Jobs(int jobs) { return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+
+int RunCollect(const std::string& dir) {
+  const taskff::CollectReport r = taskff::CollectSweep(dir);
+  std::ifstream md(dir + "/sweep.md");
+  std::cout << md.rdbuf() << "results in " << dir << "/sweep.csv, sweep.md\n";
+  return r.left_out.empty() ? kExitOk : kExitTaskFailed;
+}
+
+int RunSweep(const SweepArgs& a) {
+  if (a.resume.empty() == a.scene.empty()) throw std::invalid_argument("taskff sweep: give a scene file or --resume DIR");
+  std::string dir = a.resume;
+  if (dir.empty()) {
+    std::vector<taskff::GridField> grid;
+    for (const std::string& g : a.grid) grid.push_back(taskff::ParseGrid(g));
+    std::vector<std::string> base = a.set;
+    if (a.validation) base.insert(base.end(), {"heldout.seed=9001", "heldout.count=100"});
+    const taskff::SweepPlan plan =
+        taskff::MakeSweepPlan(a.scene, base, grid, a.seeds.empty() ? std::vector<std::uint64_t>{} : taskff::ParseSeeds(a.seeds));
+    dir = a.out.empty() ? "out/sweep_" + taskff::LoadScene(a.scene).name : a.out;
+    const std::filesystem::path abs = std::filesystem::absolute(dir).lexically_normal();
+    taskff::WriteSweepPlan(plan, {abs.string(), std::filesystem::read_symlink("/proc/self/exe").string(),
+                                  std::filesystem::absolute(a.cache).lexically_normal().string(), a.plots});
+    std::printf("%zu cells planned in %s (jobs.txt, slurm.sbatch, README.txt)\n", plan.cells.size(), dir.c_str());
+    if (a.plan) return kExitOk;
+  }
+  const std::vector<std::string> failed = taskff::RunSweepJobs(dir, Jobs(a.jobs));
+  for (const std::string& f : failed) std::fprintf(stderr, "taskff sweep: cell %s failed (cells/%s.log)\n", f.c_str(), f.c_str());
+  return RunCollect(dir);
 }
 
 int RunCompare(const CompareArgs& a) {
@@ -400,6 +496,8 @@ int main(int argc, char** argv) {
   AddRun(app, &run);
   CompareArgs compare;
   AddCompare(app, &compare);
+  SweepArgs sweep;
+  AddSweep(app, &sweep);
   EvalArgs eval;
   AddEval(app, &eval);
 #ifdef TASKFF_WITH_RENDER
@@ -416,6 +514,8 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("simulate")) return RunSimulate(simulate);
     if (app.got_subcommand("run")) return RunRun(run);
     if (app.got_subcommand("compare")) return RunCompare(compare);
+    if (app.got_subcommand("sweep")) return RunSweep(sweep);
+    if (app.got_subcommand("collect")) return RunCollect(sweep.out);
     if (app.got_subcommand("eval")) return RunEval(eval);
 #ifdef TASKFF_WITH_RENDER
     if (app.got_subcommand("render")) return RunRender(render);

@@ -1,0 +1,561 @@
+#include "src/sweep.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "src/csv.h"
+#include "src/experiment.h"
+#include "src/plot.h"
+#include "src/scene.h"
+
+namespace taskff {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Splits at commas outside [] and {} (and outside "strings").
+std::vector<std::string> SplitTopLevel(const std::string& text) {
+  std::vector<std::string> parts(1);
+  int depth = 0;
+  bool quoted = false;
+  for (char ch : text) {
+    if (ch == '"') quoted = !quoted;
+    if (!quoted && (ch == '[' || ch == '{')) ++depth;
+    if (!quoted && (ch == ']' || ch == '}')) --depth;
+    if (ch == ',' && depth == 0 && !quoted) {
+      parts.emplace_back();
+    } else {
+      parts.back() += ch;
+    }
+  }
+  return parts;
+}
+
+std::string ShellQuote(const std::string& s) {
+  std::string q = "'";
+  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  return q + "'";
+}
+
+// A folder-name piece: letters, digits and . _ = + - kept, anything else '-'.
+std::string Sanitize(const std::string& s) {
+  std::string out;
+  for (char ch : s) out += std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("._=+-", ch) ? ch : '-';
+  return out;
+}
+
+std::string ShortName(const std::string& field) {
+  const std::size_t dot = field.rfind('.');
+  return dot == std::string::npos ? field : field.substr(dot + 1);
+}
+
+// Names of the grid fields in cell names: the last path component, or the whole path
+// where two fields would share it.
+std::vector<std::string> FieldNames(const std::vector<GridField>& grid) {
+  std::map<std::string, int> count;
+  for (const GridField& g : grid) ++count[ShortName(g.field)];
+  std::vector<std::string> names;
+  for (const GridField& g : grid) names.push_back(count[ShortName(g.field)] > 1 ? g.field : ShortName(g.field));
+  return names;
+}
+
+std::vector<std::string> SettingsOf(const SweepPlan& plan, const SweepCell& cell) {
+  std::vector<std::string> s = plan.base_settings;
+  s.insert(s.end(), cell.settings.begin(), cell.settings.end());
+  return s;
+}
+
+std::string CellDir(const std::string& dir, const SweepCell& cell) { return dir + "/cells/" + cell.name; }
+
+// The learners of a scene: (label, --set assignment), the compare section's or its own.
+std::vector<std::pair<std::string, std::string>> SweptLearners(const Scene& scene) {
+  std::vector<std::pair<std::string, std::string>> learners;
+  const Json& json = scene.json;
+  if (json.contains("compare") && json["compare"].contains("learners")) {
+    for (std::size_t i = 0; i < scene.compare_learners.size(); ++i) {
+      learners.emplace_back(scene.compare_learners[i].label, "learner=" + json["compare"]["learners"][i].dump());
+    }
+  }
+  if (learners.empty()) learners.emplace_back(scene.learner.label, "");
+  return learners;
+}
+
+SweepCell MakeCell(const std::vector<GridField>& grid, const std::vector<std::size_t>& index,
+                   const std::vector<std::string>& field_names, const std::pair<std::string, std::string>& learner,
+                   bool several_learners, std::uint64_t seed) {
+  SweepCell cell;
+  std::string name;
+  for (std::size_t f = 0; f < grid.size(); ++f) {
+    const std::string& v = grid[f].values[index[f]];
+    cell.settings.push_back(grid[f].field + "=" + v);
+    cell.values.push_back(v);
+    name += Sanitize(field_names[f] + "=" + v) + "_";
+  }
+  if (!learner.second.empty()) cell.settings.push_back(learner.second);
+  if (several_learners) name += Sanitize(learner.first) + "_";
+  cell.settings.push_back("seed=" + std::to_string(seed));
+  cell.learner = learner.first;
+  cell.seed = seed;
+  cell.name = name + "seed=" + std::to_string(seed);
+  return cell;
+}
+
+// Loads every distinct setting once: a bad grid value fails here, before any cell runs.
+void CheckCells(const SweepPlan& plan) {
+  std::set<std::vector<std::string>> checked;
+  for (const SweepCell& cell : plan.cells) {
+    std::vector<std::string> s(cell.settings.begin(), cell.settings.end() - 1);  // all but the seed
+    if (!checked.insert(s).second) continue;
+    try {
+      CheckSceneRunnable(LoadScene(plan.scene_file, SettingsOf(plan, cell)));
+    } catch (const std::invalid_argument& e) {
+      std::string grid;
+      for (std::size_t f = 0; f < plan.grid.size(); ++f) grid += " --grid " + plan.grid[f].field + "=" + cell.values[f];
+      throw std::invalid_argument("sweep cell" + grid + ": " + e.what());
+    }
+  }
+}
+
+std::string SbatchScript(const SweepPlan& plan, const SweepPaths& paths) {
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# A Slurm job array over jobs.txt: array task i runs line i. Submit: sbatch slurm.sbatch\n"
+    << "#SBATCH --job-name=taskff-sweep\n"
+    << "#SBATCH --array=1-" << plan.cells.size() << "\n"
+    << "#SBATCH --output=" << paths.dir << "/slurm-%A_%a.out\n"
+    << "# --- edit for your cluster: one cell is one single-threaded taskff run ---\n"
+    << "#SBATCH --cpus-per-task=1   # EDIT\n"
+    << "#SBATCH --mem=2G            # EDIT\n"
+    << "#SBATCH --time=02:00:00     # EDIT\n"
+    << "##SBATCH --partition=...    # EDIT (remove one #)\n"
+    << "# ---\n"
+    << "set -euo pipefail\n"
+    << "line=$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" " << ShellQuote(paths.dir + "/jobs.txt") << ")\n"
+    << "[ -n \"$line\" ] || { echo \"no line ${SLURM_ARRAY_TASK_ID} in jobs.txt\" >&2; exit 2; }\n"
+    << "bash -c \"$line\"\n";
+  return s.str();
+}
+
+std::string ReadmeText(const SweepPlan& plan, const SweepPaths& paths) {
+  std::ostringstream s;
+  s << "A taskff sweep of " << plan.scene_file << ": " << plan.cells.size() << " cells, one line of jobs.txt each.\n"
+    << "Each line is self-contained and safe to run again: a finished cell is skipped, a killed\n"
+    << "one resumes from its checkpoint, and a cell runs only once at a time (a lock).\n\n"
+    << "Run the cells on this machine, N at a time:\n"
+    << "  parallel -j N < " << paths.dir << "/jobs.txt\n"
+    << "or over SSH on machines that share this folder (and have taskff at the same path):\n"
+    << "  parallel --sshlogin 8/node1,8/node2 < " << paths.dir << "/jobs.txt\n"
+    << "or as a Slurm job array (edit the lines marked EDIT first):\n"
+    << "  sbatch " << paths.dir << "/slurm.sbatch\n"
+    << "or let taskff run them:\n"
+    << "  " << paths.taskff << " sweep --resume " << paths.dir << " --jobs N\n"
+    << "Then merge what has finished (sweep.csv, sweep.md, one plot per grid field):\n"
+    << "  " << paths.taskff << " collect " << paths.dir << "\n";
+  return s.str();
+}
+
+bool LogEndsInError(const std::string& log, std::string* line) {
+  std::ifstream in(log);
+  std::string last, l;
+  while (std::getline(in, l)) {
+    if (!l.empty()) last = l;
+  }
+  if (last.rfind("taskff: ", 0) != 0) return false;
+  *line = last;
+  return true;
+}
+
+}  // namespace
+
+GridField ParseGrid(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw std::invalid_argument("--grid '" + text + "': expected FIELD=v1,v2,..., e.g. learner.options.rho=1e-7,1e-6");
+  }
+  GridField g{text.substr(0, eq), SplitTopLevel(text.substr(eq + 1))};
+  if (text.size() == eq + 1) throw std::invalid_argument("--grid '" + text + "': empty list of values");
+  for (const std::string& v : g.values) {
+    if (v.empty()) throw std::invalid_argument("--grid '" + text + "': an empty value");
+  }
+  return g;
+}
+
+std::vector<std::uint64_t> ParseSeeds(const std::string& text) {
+  std::vector<std::uint64_t> seeds;
+  auto bad = [&] { return std::invalid_argument("--seeds '" + text + "': expected e.g. 1-5 or 1,2,7"); };
+  for (const std::string& part : SplitTopLevel(text)) {
+    const std::size_t dash = part.find('-');
+    try {
+      std::size_t used = 0;
+      const unsigned long long a = std::stoull(part.substr(0, dash), &used);
+      if (used != (dash == std::string::npos ? part.size() : dash)) throw bad();
+      const unsigned long long b = dash == std::string::npos ? a : std::stoull(part.substr(dash + 1), &used);
+      if (dash != std::string::npos && used != part.size() - dash - 1) throw bad();
+      if (b < a || b - a > 100000) throw bad();
+      for (unsigned long long s = a; s <= b; ++s) seeds.push_back(s);
+    } catch (const std::logic_error&) {
+      throw bad();
+    }
+  }
+  return seeds;
+}
+
+Json SweepPlan::ToJson() const {
+  Json grid_json = Json::array(), cells_json = Json::array();
+  for (const GridField& g : grid) grid_json.push_back({{"field", g.field}, {"values", g.values}});
+  for (const SweepCell& c : cells) {
+    cells_json.push_back(
+        {{"name", c.name}, {"settings", c.settings}, {"values", c.values}, {"learner", c.learner}, {"seed", c.seed}});
+  }
+  return Json{{"scene_file", scene_file}, {"base_settings", base_settings}, {"grid", grid_json},
+              {"learners", learners},     {"seeds", seeds},                 {"cells", cells_json}};
+}
+
+SweepPlan SweepPlan::FromJson(const Json& j, const std::string& what) {
+  try {
+    SweepPlan p;
+    p.scene_file = j.at("scene_file").get<std::string>();
+    p.base_settings = j.at("base_settings").get<std::vector<std::string>>();
+    for (const Json& g : j.at("grid")) p.grid.push_back({g.at("field"), g.at("values")});
+    p.learners = j.at("learners").get<std::vector<std::string>>();
+    p.seeds = j.at("seeds").get<std::vector<std::uint64_t>>();
+    for (const Json& c : j.at("cells")) {
+      p.cells.push_back({c.at("name"), c.at("settings"), c.at("values"), c.at("learner"), c.at("seed")});
+    }
+    return p;
+  } catch (const Json::exception& e) {
+    throw std::runtime_error(what + ": not a sweep plan (" + e.what() + ")");
+  }
+}
+
+SweepPlan MakeSweepPlan(const std::string& scene_file, const std::vector<std::string>& base_settings,
+                        const std::vector<GridField>& grid, std::vector<std::uint64_t> seeds) {
+  SweepPlan plan;
+  plan.scene_file = fs::absolute(scene_file).lexically_normal().string();
+  plan.base_settings = base_settings;
+  plan.grid = grid;
+  const Scene scene = LoadScene(plan.scene_file, base_settings);
+  if (seeds.empty()) seeds = scene.compare_seeds;
+  if (seeds.empty()) seeds = {scene.seed};
+  plan.seeds = seeds;
+  const auto learners = SweptLearners(scene);
+  for (const auto& l : learners) plan.learners.push_back(l.first);
+  const std::vector<std::string> names = FieldNames(grid);
+  std::vector<std::size_t> index(grid.size(), 0);
+  for (bool more = true; more;) {
+    for (const auto& learner : learners) {
+      for (std::uint64_t seed : seeds) plan.cells.push_back(MakeCell(grid, index, names, learner, learners.size() > 1, seed));
+    }
+    more = false;  // the odometer, last field fastest
+    for (std::size_t f = grid.size(); f-- > 0 && !more;) {
+      if (++index[f] < grid[f].values.size()) more = true;
+      else index[f] = 0;
+    }
+  }
+  CheckCells(plan);
+  return plan;
+}
+
+std::string CellCommand(const SweepPlan& plan, const SweepCell& cell, const SweepPaths& paths) {
+  std::ostringstream s;
+  s << ShellQuote(paths.taskff) << " run " << ShellQuote(plan.scene_file);
+  for (const std::string& setting : SettingsOf(plan, cell)) s << " --set " << ShellQuote(setting);
+  s << " --out " << ShellQuote(CellDir(paths.dir, cell)) << " --cache " << ShellQuote(paths.cache)
+    << " --threads 1" << (paths.plots ? "" : " --no-plots") << " --continue > "
+    << ShellQuote(CellDir(paths.dir, cell) + ".log") << " 2>&1";
+  return s.str();
+}
+
+void WriteSweepPlan(const SweepPlan& plan, const SweepPaths& paths) {
+  EnsureWritableDir(paths.dir + "/cells");
+  std::string jobs;
+  for (const SweepCell& cell : plan.cells) jobs += CellCommand(plan, cell, paths) + "\n";
+  Json j = plan.ToJson();
+  j["taskff"] = paths.taskff;
+  j["cache"] = paths.cache;
+  WriteFileDurably(paths.dir + "/sweep.json", j.dump(2) + "\n");
+  WriteFileDurably(paths.dir + "/jobs.txt", jobs);
+  WriteFileDurably(paths.dir + "/slurm.sbatch", SbatchScript(plan, paths));
+  WriteFileDurably(paths.dir + "/README.txt", ReadmeText(plan, paths));
+}
+
+RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json) {
+  const std::string summary = out_dir + "/summary.json", checkpoint = out_dir + "/checkpoint.json";
+  if (fs::exists(summary) && fs::exists(out_dir + "/timing.json")) {
+    const Json s = Json::parse(ReadText(summary), nullptr, /*allow_exceptions=*/false);
+    if (s.is_object() && s.contains("scene") && s["scene"] == scene_json) return RunStatus::kDone;
+  }
+  if (fs::exists(checkpoint)) {
+    const Json cp = OpenSealedJson(ReadText(checkpoint), "taskff-checkpoint", 1, "checkpoint in '" + out_dir + "'");
+    if (cp.at("scene") == scene_json) return RunStatus::kResumable;
+    throw std::runtime_error("folder '" + out_dir +
+                             "' holds a run of another scene (its checkpoint.json): use another --out");
+  }
+  return RunStatus::kFresh;
+}
+
+const char* ToString(CellStatus status) {
+  switch (status) {
+    case CellStatus::kDone:
+      return "done";
+    case CellStatus::kMissing:
+      return "missing";
+    case CellStatus::kFailed:
+      return "failed";
+    case CellStatus::kUnfinished:
+      return "unfinished";
+  }
+  return "?";
+}
+
+std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs) {
+  const SweepPlan plan = SweepPlan::FromJson(Json::parse(ReadText(dir + "/sweep.json")), dir + "/sweep.json");
+  std::vector<std::string> lines;
+  std::istringstream text(ReadText(dir + "/jobs.txt"));
+  for (std::string line; std::getline(text, line);) lines.push_back(line);
+  if (lines.size() != plan.cells.size()) throw std::runtime_error(dir + "/jobs.txt does not match sweep.json");
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.cells.size(); ++i) {
+    const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, plan.cells[i])).json;
+    if (StatusOfRun(CellDir(dir, plan.cells[i]), scene) != RunStatus::kDone) todo.push_back(i);
+  }
+  std::fprintf(stderr, "taskff sweep: %zu cells, %zu done before, running %zu, %d at a time\n", plan.cells.size(),
+               plan.cells.size() - todo.size(), todo.size(), jobs);
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::vector<std::string> failed;
+  std::size_t finished = 0;
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < todo.size();) {
+      const SweepCell& cell = plan.cells[todo[k]];
+      const int rc = std::system(lines[todo[k]].c_str());
+      std::lock_guard<std::mutex> lock(mutex);
+      if (rc != 0) failed.push_back(cell.name);
+      std::fprintf(stderr, "taskff sweep: %zu/%zu cells run (%s: %s)\n", ++finished, todo.size(), cell.name.c_str(),
+                   rc == 0 ? "done" : ("failed, see cells/" + cell.name + ".log").c_str());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, jobs); ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  return failed;
+}
+
+namespace {
+
+struct CellResult {
+  const SweepCell* cell;
+  Json summary;
+  double total_s;
+};
+
+double Median(std::vector<double> x) {
+  std::sort(x.begin(), x.end());
+  const std::size_t n = x.size();
+  return n == 0 ? NAN : n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
+
+std::string CsvField(const std::string& s) {
+  return s.find_first_of(",\"") == std::string::npos ? s : "\"" + s + "\"";  // values hold no quotes
+}
+
+CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const SweepCell& cell, Json* summary) {
+  const std::string out = CellDir(dir, cell);
+  const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, cell)).json;
+  if (fs::exists(out) && StatusOfRun(out, scene) == RunStatus::kDone) {
+    *summary = Json::parse(ReadText(out + "/summary.json"));
+    return CellStatus::kDone;
+  }
+  std::string line;
+  if (LogEndsInError(out + ".log", &line)) return CellStatus::kFailed;
+  return fs::exists(out) || fs::exists(out + ".log") ? CellStatus::kUnfinished : CellStatus::kMissing;
+}
+
+std::vector<int> CheckpointsOf(const std::vector<CellResult>& done) {
+  std::set<int> at;
+  for (const CellResult& r : done) {
+    for (const auto& kv : r.summary["reduction_at"].items()) at.insert(std::stoi(kv.key()));
+  }
+  return {at.begin(), at.end()};
+}
+
+void WriteSweepCsv(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done) {
+  const std::vector<int> at = CheckpointsOf(done);
+  std::ostringstream s;
+  s << "cell";
+  for (const GridField& g : plan.grid) s << "," << g.field;
+  s << ",learner,seed";
+  for (int t : at) s << ",R_at_" << t;
+  s << ",R_final,online_mean_norm_y_first10,online_mean_norm_y_last50,total_s\n";
+  for (const CellResult& r : done) {
+    s << r.cell->name;
+    for (const std::string& v : r.cell->values) s << "," << CsvField(v);
+    s << "," << CsvField(r.cell->learner) << "," << r.cell->seed;
+    const Json& red = r.summary["reduction_at"];
+    for (int t : at) s << "," << (red.contains(std::to_string(t)) ? FormatDouble(red[std::to_string(t)]) : "");
+    const Json& on = r.summary["online"];
+    s << "," << FormatDouble(r.summary["reduction"]) << "," << FormatDouble(on["mean_norm_y_first10"]) << ","
+      << FormatDouble(on["mean_norm_y_last50"]) << "," << FormatDouble(r.total_s) << "\n";
+  }
+  WriteFileDurably(dir + "/sweep.csv", s.str());
+}
+
+std::string Fixed(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", x);
+  return b;
+}
+
+// Groups the finished cells by key (in plan order); each group's final R.
+template <class Key>
+std::vector<std::pair<Key, std::vector<const CellResult*>>> GroupBy(const std::vector<CellResult>& done,
+                                                                    Key (*key)(const CellResult&)) {
+  std::vector<std::pair<Key, std::vector<const CellResult*>>> groups;
+  for (const CellResult& r : done) {
+    const Key k = key(r);
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == k; });
+    if (it == groups.end()) it = groups.insert(groups.end(), {k, {}});
+    it->second.push_back(&r);
+  }
+  return groups;
+}
+
+std::vector<std::string> SettingKey(const CellResult& r) {
+  std::vector<std::string> k = r.cell->values;
+  k.push_back(r.cell->learner);
+  return k;
+}
+
+std::vector<double> FinalR(const std::vector<const CellResult*>& cells, int at = -1) {
+  std::vector<double> r;
+  for (const CellResult* c : cells) {
+    const Json& red = c->summary["reduction_at"];
+    if (at < 0) r.push_back(c->summary["reduction"]);
+    else if (red.contains(std::to_string(at))) r.push_back(red[std::to_string(at)]);
+  }
+  return r;
+}
+
+void WriteSweepMd(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done,
+                  const CollectReport& report) {
+  const std::vector<int> at = CheckpointsOf(done);
+  std::string table = "|";
+  for (const GridField& g : plan.grid) table += " " + g.field + " |";
+  table += " learner | seeds | R final, median (min–max) |";
+  for (int t : at) table += " R at " + std::to_string(t) + " (median) |";
+  table += "\n|";
+  for (std::size_t i = 0; i < plan.grid.size() + 3 + at.size(); ++i) table += "---|";
+  table += "\n";
+  for (const auto& g : GroupBy(done, &SettingKey)) {
+    std::vector<double> r = FinalR(g.second);
+    std::ostringstream row;
+    row << "|";
+    for (std::size_t f = 0; f < plan.grid.size(); ++f) row << " " << g.first[f] << " |";
+    row << " " << g.first.back() << " | " << r.size() << " | " << Fixed(Median(r)) << " ("
+        << Fixed(*std::min_element(r.begin(), r.end())) << "–" << Fixed(*std::max_element(r.begin(), r.end()))
+        << ") |";
+    for (int t : at) row << " " << Fixed(Median(FinalR(g.second, t))) << " |";
+    table += row.str() + "\n";
+  }
+  table += "\n" + std::to_string(report.done) + " of " + std::to_string(plan.cells.size()) + " cells done.";
+  if (!report.left_out.empty()) {
+    table += " Left out (not counted):\n";
+    for (const auto& l : report.left_out) table += "- " + l.first + ": " + ToString(l.second) + "\n";
+  } else {
+    table += "\n";
+  }
+  WriteFileDurably(dir + "/sweep.md", table);
+}
+
+bool IsNumber(const std::string& s) {
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size();
+}
+
+// sweep_<field>.csv/.gp/.png: median final R and its min–max band against the field's
+// value, one line per learner, over every other field and seed.
+void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done, std::size_t f) {
+  const GridField& g = plan.grid[f];
+  const bool numeric = std::all_of(g.values.begin(), g.values.end(), IsNumber);
+  const std::string name = "sweep_" + Sanitize(g.field);
+  std::ostringstream data, script;
+  script << "set title '" << g.field << "' noenhanced\nset xlabel '" << g.field << "' noenhanced\n"
+         << "set ylabel 'held-out R (median, min–max over seeds)'\nset key top left noenhanced\n"
+         << "set style fill transparent solid 0.2 noborder\nset offsets graph 0.05, graph 0.05, 0, 0\n";
+  if (numeric && std::all_of(g.values.begin(), g.values.end(), [](const std::string& v) { return std::stod(v) > 0; })) {
+    script << "set logscale x\nset format x '%g'\n";
+  }
+  if (!numeric) {
+    script << "set xtics (";
+    for (std::size_t i = 0; i < g.values.size(); ++i) script << (i ? ", " : "") << "'" << g.values[i] << "' " << i;
+    script << ")\nset xrange [-0.5:" << g.values.size() - 0.5 << "]\n";
+  }
+  script << "plot ";
+  for (std::size_t l = 0; l < plan.learners.size(); ++l) {
+    data << "# " << plan.learners[l] << "\n";
+    for (std::size_t i = 0; i < g.values.size(); ++i) {
+      std::vector<const CellResult*> cells;
+      for (const CellResult& r : done) {
+        if (r.cell->values[f] == g.values[i] && r.cell->learner == plan.learners[l]) cells.push_back(&r);
+      }
+      const std::vector<double> r = FinalR(cells);
+      if (r.empty()) continue;
+      data << (numeric ? g.values[i] : std::to_string(i)) << "," << FormatDouble(Median(r)) << ","
+           << FormatDouble(*std::min_element(r.begin(), r.end())) << ","
+           << FormatDouble(*std::max_element(r.begin(), r.end())) << "\n";
+    }
+    data << "\n\n";
+    script << (l ? ", " : "") << "'" << name << ".dat' index " << l << " using 1:3:4 with filledcurves lc " << l + 1
+           << " notitle, '' index " << l << " using 1:2 with linespoints lw 2 lc " << l + 1 << " title '"
+           << plan.learners[l] << "'";
+  }
+  WriteFileDurably(dir + "/" + name + ".dat", data.str());
+  Plot(dir, name, script.str() + "\n");
+}
+
+}  // namespace
+
+CollectReport CollectSweep(const std::string& dir) {
+  const SweepPlan plan = SweepPlan::FromJson(Json::parse(ReadText(dir + "/sweep.json")), dir + "/sweep.json");
+  CollectReport report;
+  std::vector<CellResult> done;
+  for (const SweepCell& cell : plan.cells) {
+    Json summary;
+    const CellStatus status = StatusOfCell(dir, plan, cell, &summary);
+    if (status != CellStatus::kDone) {
+      report.left_out.emplace_back(cell.name, status);
+      continue;
+    }
+    const Json timing = Json::parse(ReadText(CellDir(dir, cell) + "/timing.json"));
+    done.push_back({&cell, summary, timing.value("total_s", 0.0)});
+  }
+  report.done = static_cast<int>(done.size());
+  WriteSweepCsv(dir, plan, done);
+  WriteSweepMd(dir, plan, done, report);
+  if (!done.empty()) {
+    for (std::size_t f = 0; f < plan.grid.size(); ++f) PlotField(dir, plan, done, f);
+  }
+  return report;
+}
+
+}  // namespace taskff

@@ -1,0 +1,176 @@
+// taskff sweep and collect, end to end through the program: the same small sweep run
+// three ways gives the same table; two sweeps at once on one folder and one cache; the
+// Slurm script runs its array task's line; a bad --grid is refused before any cell runs.
+#include "src/sweep.h"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "tests/test_util.h"
+
+namespace taskff {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_util::RunShell;
+using testing_util::RunTaskffTool;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string Dir(const std::string& name) {
+  const std::string d = ::testing::TempDir() + "taskff_sweep_" + name;
+  fs::remove_all(d);
+  return d;
+}
+
+// 2 values × 2 seeds of a few tasks of the arm.
+std::string SmallSweep(const std::string& out, const std::string& cache) {
+  return std::string(TASKFF_SOURCE_DIR) +
+         "/scenes/fig5_ls.json --grid learner.options.rho=1e-7,1e-6 --seeds 1-2 --set tasks.count=10 "
+         "--set heldout.count=5 --set heldout.at=[5] --out " + out + " --cache " + cache;
+}
+
+// sweep.csv without its time column (the last).
+std::string WithoutTime(const std::string& csv) {
+  std::stringstream in(csv), out;
+  for (std::string line; std::getline(in, line);) out << line.substr(0, line.rfind(',')) << "\n";
+  return out.str();
+}
+
+bool HaveParallel() { return RunShell("parallel --version").first == 0; }
+
+TEST(Sweep, ThreeWaysGiveTheSameTable) {
+  if (!HaveParallel()) GTEST_SKIP() << "GNU parallel is not installed (tools/setup.sh installs it)";
+  const std::string cache = Dir("cache3"), a = Dir("jobs"), b = Dir("parallel"), c = Dir("halves");
+  // 1: taskff runs the cells itself.
+  auto [rc, out] = RunTaskffTool("sweep " + SmallSweep(a, cache) + " --jobs 2");
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("4 of 4 cells done"), std::string::npos) << out;
+  // 2: plan, GNU parallel, collect.
+  ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(b, cache) + " --plan").first, 0);
+  EXPECT_FALSE(fs::exists(b + "/sweep.csv"));
+  ASSERT_EQ(RunShell("parallel -j 2 < " + b + "/jobs.txt").first, 0);
+  ASSERT_EQ(RunTaskffTool("collect " + b).first, 0);
+  // 3: plan, half the lines, collect (names the missing cells), the rest, collect.
+  ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(c, cache) + " --plan").first, 0);
+  ASSERT_EQ(RunShell("head -n 2 " + c + "/jobs.txt | bash").first, 0);
+  std::tie(rc, out) = RunTaskffTool("collect " + c);
+  EXPECT_EQ(rc, 3) << out;
+  EXPECT_NE(out.find("2 of 4 cells done"), std::string::npos) << out;
+  EXPECT_NE(out.find("rho=1e-6_seed=1: missing"), std::string::npos) << out;
+  EXPECT_NE(out.find("rho=1e-6_seed=2: missing"), std::string::npos) << out;
+  const std::string half = Read(c + "/sweep.csv");
+  EXPECT_EQ(std::count(half.begin(), half.end(), '\n'), 3);  // header + 2 cells
+  ASSERT_EQ(RunShell("tail -n 2 " + c + "/jobs.txt | bash").first, 0);
+  ASSERT_EQ(RunTaskffTool("collect " + c).first, 0);
+
+  const std::string table = WithoutTime(Read(a + "/sweep.csv"));
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);  // header + 4 cells
+  EXPECT_EQ(WithoutTime(Read(b + "/sweep.csv")), table);
+  EXPECT_EQ(WithoutTime(Read(c + "/sweep.csv")), table);
+  EXPECT_TRUE(fs::exists(a + "/sweep_learner.options.rho.png") || !fs::exists("/usr/bin/gnuplot"));
+  // Run again: every cell is skipped, the table is the same.
+  std::tie(rc, out) = RunTaskffTool("sweep " + SmallSweep(a, cache) + " --jobs 2");
+  EXPECT_NE(out.find("4 done before, running 0"), std::string::npos) << out;
+  EXPECT_EQ(WithoutTime(Read(a + "/sweep.csv")), table);
+}
+
+TEST(Sweep, AKilledCellResumesFromItsCheckpoint) {
+  const std::string cache = Dir("cache_kill"), a = Dir("kill_ref"), b = Dir("kill");
+  const std::string sweep = " --set output.checkpoint_every=3 --set tasks.count=12";
+  ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(a, cache) + sweep + " --jobs 2").first, 0);
+  ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(b, cache) + sweep + " --plan").first, 0);
+  // The first line, killed once it has a checkpoint; then the whole sweep.
+  const std::string jobs = Read(b + "/jobs.txt");
+  const std::string line = jobs.substr(0, jobs.find('\n'));
+  const std::string cell = b + "/cells/rho=1e-7_seed=1";
+  RunShell("(bash -c \"" + std::string("exec ") + line.substr(0, line.find(" > ")) + "\" & pid=$!; "
+           "while [ ! -f '" + cell + "/checkpoint.json' ]; do sleep 0.01; done; kill -9 $pid; wait $pid) > /dev/null");
+  ASSERT_TRUE(fs::exists(cell + "/checkpoint.json"));
+  auto [rc, out] = RunTaskffTool("collect " + b);
+  EXPECT_NE(out.find("rho=1e-7_seed=1: unfinished"), std::string::npos) << out;
+  ASSERT_EQ(RunTaskffTool("sweep --resume " + b + " --jobs 2").first, 0);
+  EXPECT_NE(Read(cell + "/timing.json").find("\"resumed\": true"), std::string::npos);
+  EXPECT_EQ(WithoutTime(Read(b + "/sweep.csv")), WithoutTime(Read(a + "/sweep.csv")));
+}
+
+TEST(Sweep, TwoSweepsAtOnceOnOneFolderAndOneCache) {
+  // best_fit computes an offline cache entry per ρ: both sweeps want the same two.
+  const std::string cache = Dir("cache2"), d = Dir("twice");
+  auto sweep_into = [&](const std::string& out) {
+    return std::string(TASKFF_TOOL) + " sweep " + SmallSweep(out, cache) +
+           " --set 'learner={\"name\":\"best_fit\",\"options\":{\"nodes\":[2,2,2],\"width\":2.0,"
+           "\"training\":6,\"max_iterations\":2}}' --jobs 2";
+  };
+  const std::string sweep = sweep_into(d);
+  const auto [rc, out] = RunShell("(" + sweep + " > " + d + ".1 2>&1 & " + sweep + " > " + d +
+                                  ".2 2>&1 & wait %1; a=$?; wait %2; b=$?; echo \"exit $a $b\")");
+  EXPECT_NE(out.find("exit 0 0"), std::string::npos) << out << Read(d + ".1") << Read(d + ".2");
+  const auto [rc2, collected] = RunTaskffTool("collect " + d);
+  EXPECT_EQ(rc2, 0) << collected;
+  EXPECT_NE(collected.find("4 of 4 cells done"), std::string::npos) << collected;
+  int entries = 0;
+  for (const fs::directory_entry& f : fs::directory_iterator(cache)) {
+    EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
+    const Json j = Json::parse(Read(f.path().string()));  // whole and parseable
+    EXPECT_TRUE(j.contains("key")) << f.path();
+    ++entries;
+  }
+  EXPECT_EQ(entries, 2);
+  // Every cell's files are complete and the cache reads back: the same cells again, in
+  // a new folder, take their K from it (no offline work) and give the same table.
+  const std::string again = Dir("twice_again");
+  ASSERT_EQ(RunShell(sweep_into(again)).first, 0);
+  EXPECT_EQ(WithoutTime(Read(again + "/sweep.csv")), WithoutTime(Read(d + "/sweep.csv")));
+  for (const char* cell : {"rho=1e-7_seed=1", "rho=1e-6_seed=2"}) {
+    const Json timing = Json::parse(Read(again + "/cells/" + cell + "/timing.json"));
+    EXPECT_LT(timing["offline_s"].get<double>(), 0.5) << cell;
+  }
+}
+
+TEST(Sweep, SlurmScriptRunsTheLineOfItsArrayTask) {
+  const std::string d = Dir("sbatch");
+  ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(d, Dir("cache_sbatch")) + " --plan").first, 0);
+  const auto [syntax, message] = RunShell("bash -n " + d + "/slurm.sbatch");
+  EXPECT_EQ(syntax, 0) << message;
+  EXPECT_NE(Read(d + "/slurm.sbatch").find("#SBATCH --array=1-4"), std::string::npos);
+  ASSERT_EQ(RunShell("SLURM_ARRAY_TASK_ID=3 bash " + d + "/slurm.sbatch").first, 0);
+  const auto [rc, out] = RunTaskffTool("collect " + d);
+  EXPECT_NE(out.find("1 of 4 cells done"), std::string::npos) << out;
+  // The third line is ρ = 1e-6, seed 1: the one cell done.
+  const Json plan = Json::parse(Read(d + "/sweep.json"));
+  const std::string third = plan["cells"][2]["name"];
+  EXPECT_EQ(third, "rho=1e-6_seed=1");
+  EXPECT_TRUE(fs::exists(d + "/cells/" + third + "/summary.json"));
+  for (int i : {0, 1, 3}) EXPECT_NE(out.find(plan["cells"][i]["name"].get<std::string>() + ": missing"), std::string::npos) << out;
+}
+
+TEST(Sweep, BadGridIsRefusedBeforeAnyCellRuns) {
+  const std::string scene = std::string(TASKFF_SOURCE_DIR) + "/scenes/fig5_ls.json";
+  struct Case {
+    std::string grid, expect;
+  };
+  for (const Case& c : {Case{"learner.options.rhoo=1,2", "rhoo"}, Case{"learner.options.rho=1e-7,-1", "= -1"},
+                        Case{"learner.options.rho=", "empty list"}, Case{"learner.options.rho=1,,2", "an empty value"},
+                        Case{"tasks.generator=chained,spiral", "spiral"}, Case{"=1,2", "expected FIELD=v1,v2"}}) {
+    const std::string d = Dir("bad");
+    const auto [rc, out] = RunTaskffTool("sweep " + scene + " --grid '" + c.grid + "' --out " + d);
+    EXPECT_EQ(rc, 2) << c.grid << ": " << out;
+    EXPECT_NE(out.find(c.expect), std::string::npos) << c.grid << ": " << out;
+    EXPECT_FALSE(fs::exists(d)) << c.grid;
+  }
+  const auto [rc, out] = RunTaskffTool("sweep " + scene + " --seeds 5-1 --out " + Dir("bad"));
+  EXPECT_EQ(rc, 2);
+  EXPECT_NE(out.find("--seeds '5-1'"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace taskff
