@@ -167,6 +167,10 @@ if(TASKFF_BUILD_TESTS)
   add_dependencies(reliability_test taskff)
   taskff_add_test(sweep_test unit tests/sweep_test.cc)
   add_dependencies(sweep_test taskff)
+  # A one-node Slurm runs a sweep's job array (root, slurm-wlm, munge); 77: skipped, with why.
+  add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_test.sh $<TARGET_FILE:taskff>
+                                    ${CMAKE_CURRENT_SOURCE_DIR})
+  set_tests_properties(slurm_sweep PROPERTIES LABELS slurm SKIP_RETURN_CODE 77)
   if(TASKFF_BUILD_RENDER)
     taskff_add_test(renderer_test render tests/renderer_test.cc)
     target_link_libraries(renderer_test PRIVATE taskff_render)

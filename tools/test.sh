@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds taskff and runs the whole test suite four ways:
-#   1. the default build (RelWithDebInfo, OSMesa rendering): every test;
+#   1. the default build (RelWithDebInfo, OSMesa rendering): every test, then the Slurm
+#      test (ctest -L slurm: a one-node Slurm on this machine runs a sweep's job array);
 #   2. the EGL build (Mesa's surfaceless platform): the render tests (ctest -L render),
 #      and the same frames from OSMesa, EGL surfaceless and EGL device, byte for byte;
 #   3. the sanitizer build (AddressSanitizer + UndefinedBehaviorSanitizer): every test;
@@ -14,6 +15,8 @@ cmake --preset default
 cmake --build --preset default -j "$(nproc)"
 ctest --preset default
 if [ "${TASKFF_QUICK:-0}" = 1 ]; then exit 0; fi
+echo "== a sweep on a one-node Slurm =="
+ctest --preset slurm
 echo "== rendering under EGL (EGL_PLATFORM=surfaceless) =="
 cmake --preset egl
 cmake --build --preset egl -j "$(nproc)" --target renderer_test taskff
