@@ -63,6 +63,12 @@ void WriteJsonCache(const std::string& file, const Json& key, Json payload, cons
   }
 }
 
+std::string SafeName(const std::string& s) {
+  std::string out;
+  for (char ch : s) out += std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("._=+-", ch) ? ch : '-';
+  return out;
+}
+
 void WriteFileDurably(const std::string& path, const std::string& text) {
   // A temporary of this machine, process and thread: several runs, threads and machines
   // sharing a folder may write one file (the last rename wins; no file is ever torn).

@@ -18,6 +18,9 @@ namespace taskff {
 /// nan, inf, -inf.
 std::string FormatDouble(double x);
 
+/// A name safe in a file name: letters, digits and . _ = + - kept, anything else '-'.
+std::string SafeName(const std::string& s);
+
 /// Creates the folder (and parents) and checks that a file can be written in it.
 /// Throws std::runtime_error naming the folder.
 void EnsureWritableDir(const std::string& dir);

@@ -945,7 +945,7 @@ void CheckComparison(const Scene& scene, const Plant& plant) {
 }
 
 // The learners' offline work, once and on every core, before the runs share the cache.
-void PrecomputeOffline(const Scene& scene, const Plant& plant, int jobs, const std::string& cache_dir) {
+void PrecomputeOfflineOn(const Scene& scene, const Plant& plant, int jobs, const std::string& cache_dir) {
   RunOptions o;
   o.cache_dir = cache_dir;
   o.threads = Threads(jobs);
@@ -957,7 +957,7 @@ void PrecomputeOffline(const Scene& scene, const Plant& plant, int jobs, const s
   }
 }
 
-// Every learner × seed, `jobs` runs at a time, each a RunScene into runs/<label>/seed_<s>.
+// Every learner × seed, `jobs` runs at a time, each a RunScene into cells/<label>_seed=<s>.
 std::vector<CompareJob> RunCompareJobs(const Scene& scene, const std::vector<std::uint64_t>& seeds,
                                        const std::string& out_dir, int jobs, const std::string& cache_dir) {
   std::vector<CompareJob> all;
@@ -972,7 +972,7 @@ std::vector<CompareJob> RunCompareJobs(const Scene& scene, const std::vector<std
       CompareJob& job = all[i];
       const std::string& label = scene.compare_learners[job.learner].label;
       RunOptions o;
-      o.out_dir = out_dir + "/runs/" + label + "/seed_" + std::to_string(job.seed);
+      o.out_dir = out_dir + "/cells/" + CompareRunName(label, job.seed);
       o.cache_dir = cache_dir;
       o.threads = 1;
       o.progress = false;
@@ -1110,13 +1110,69 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, con
   const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
   CheckComparison(scene, *plant);
   EnsureWritableDir(out_dir);
-  PrecomputeOffline(scene, *plant, jobs, cache_dir);
+  PrecomputeOfflineOn(scene, *plant, jobs, cache_dir);
   const std::vector<std::uint64_t> seeds = scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5}
                                                                       : scene.compare_seeds;
   const std::vector<CompareJob> all = RunCompareJobs(scene, seeds, out_dir, jobs, cache_dir);
   WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all));
   Json table = WriteComparisonTable(out_dir, scene, all);
   WriteComparisonCurves(out_dir, scene, all, seeds.size());
+  return table;
+}
+
+std::string CompareRunName(const std::string& label, std::uint64_t seed) {
+  return SafeName(label) + "_seed=" + std::to_string(seed);
+}
+
+void PrecomputeOffline(const Scene& scene, int jobs, const std::string& cache_dir) {
+  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
+  CheckComparison(scene, *plant);
+  PrecomputeOfflineOn(scene, *plant, jobs, cache_dir);
+}
+
+RunResult LoadRunResult(const std::string& dir) {
+  auto read = [&](const std::string& name) {
+    std::ifstream in(dir + "/" + name);
+    if (!in) throw std::runtime_error("run folder '" + dir + "': no " + name);
+    std::stringstream s;
+    s << in.rdbuf();
+    return Json::parse(s.str());
+  };
+  RunResult r;
+  r.summary = read("summary.json");
+  r.timing = read("timing.json");
+  for (const Json& c : r.summary.at("heldout").at("checkpoints")) {
+    const std::vector<double> v = NormsFromJson(Json::array({c.at("mean_norm_y0"), c.at("mean_norm_y"), c.at("reduction")}));
+    r.checkpoints.push_back(Checkpoint{c.at("tasks").get<int>(), v[0], v[1], v[2], c.at("diverged").get<int>()});
+  }
+  std::ifstream curve(dir + "/curve.csv");  // k, p…, norm_y, norm_u, outcome
+  std::string line;
+  std::getline(curve, line);
+  const std::string::difference_type col = std::count(line.begin(), line.begin() + line.find("norm_y,"), ',');
+  while (std::getline(curve, line)) {
+    std::size_t at = 0;
+    for (std::string::difference_type c = 0; c < col; ++c) at = line.find(',', at) + 1;
+    r.online_norm_y.push_back(std::strtod(line.c_str() + at, nullptr));  // "inf" for a diverged task
+  }
+  if (r.online_norm_y.size() != static_cast<std::size_t>(r.summary.at("online").at("tasks").get<int>())) {
+    throw std::runtime_error("run folder '" + dir + "': curve.csv does not hold every task");
+  }
+  return r;
+}
+
+Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,
+                           const std::vector<std::vector<std::string>>& dirs) {
+  std::vector<CompareJob> all;
+  for (std::size_t l = 0; l < dirs.size(); ++l) {
+    for (std::size_t s = 0; s < dirs[l].size(); ++s) {
+      CompareJob job{l, s, LoadRunResult(dirs[l][s]), 0, ""};
+      job.seconds = job.result.timing.value("total_s", 0.0);
+      all.push_back(std::move(job));
+    }
+  }
+  WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all));
+  Json table = WriteComparisonTable(out_dir, scene, all);
+  WriteComparisonCurves(out_dir, scene, all, dirs.front().size());
   return table;
 }
 

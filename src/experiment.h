@@ -52,6 +52,25 @@ LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, c
 std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec& spec,
                                           const LearnerContext& context);
 
+/// The folder name of a comparison's run under cells/: "<label>_seed=<seed>" (SafeName).
+std::string CompareRunName(const std::string& label, std::uint64_t seed);
+
+/// A finished run's results read back from its folder (summary.json, curve.csv,
+/// timing.json): checkpoints, online ‖Y‖, summary and timing. Throws std::runtime_error
+/// naming the folder if a file is missing or malformed.
+RunResult LoadRunResult(const std::string& dir);
+
+/// The learners' offline work (compare.learners with offline work, e.g. best_fit) done
+/// once, on `jobs` threads, into the cache, before the runs that share it start.
+void PrecomputeOffline(const Scene& scene, int jobs, const std::string& cache_dir);
+
+/// The comparison files of finished runs, as `taskff compare` writes them:
+/// comparison.md/.csv, comparison_heldout.csv and comparison_curves.csv with their
+/// plots. dirs[l][s]: the folder of compare.learners[l] on seed s (every learner the
+/// same seeds). Returns the table as JSON.
+Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,
+                           const std::vector<std::vector<std::string>>& dirs);
+
 /// Checks what loading a scene does not: its learner's options against its plant.
 /// Throws std::invalid_argument naming the scene and the field (as RunScene would).
 void CheckSceneRunnable(const Scene& scene);
@@ -64,9 +83,11 @@ void CheckSceneRunnable(const Scene& scene);
 /// written (before any work is done).
 RunResult RunScene(const Scene& scene, const RunOptions& options);
 
-/// `taskff compare`: every learner of scene.compare × every seed, `jobs` at a time,
-/// on the same task sequences; writes runs/<label>/seed_<s>/…, comparison.csv,
-/// comparison.md and the learning-curve plot. Returns the table as JSON.
+/// A comparison in this process: every learner of scene.compare × every seed, `jobs` at
+/// a time, on the same task sequences; writes cells/<label>_seed=<s>/…, comparison.csv,
+/// comparison.md and the learning-curve plot. Returns the table as JSON. (`taskff
+/// compare` runs the same cells as a sweep, src/sweep.h, so that it can be planned for a
+/// cluster and collected; its files are the same.)
 Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
                    const std::string& cache_dir);
 

@@ -56,13 +56,6 @@ std::string ShellQuote(const std::string& s) {
   return q + "'";
 }
 
-// A folder-name piece: letters, digits and . _ = + - kept, anything else '-'.
-std::string Sanitize(const std::string& s) {
-  std::string out;
-  for (char ch : s) out += std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("._=+-", ch) ? ch : '-';
-  return out;
-}
-
 std::string ShortName(const std::string& field) {
   const std::size_t dot = field.rfind('.');
   return dot == std::string::npos ? field : field.substr(dot + 1);
@@ -108,14 +101,13 @@ SweepCell MakeCell(const std::vector<GridField>& grid, const std::vector<std::si
     const std::string& v = grid[f].values[index[f]];
     cell.settings.push_back(grid[f].field + "=" + v);
     cell.values.push_back(v);
-    name += Sanitize(field_names[f] + "=" + v) + "_";
+    name += SafeName(field_names[f] + "=" + v) + "_";
   }
   if (!learner.second.empty()) cell.settings.push_back(learner.second);
-  if (several_learners) name += Sanitize(learner.first) + "_";
   cell.settings.push_back("seed=" + std::to_string(seed));
   cell.learner = learner.first;
   cell.seed = seed;
-  cell.name = name + "seed=" + std::to_string(seed);
+  cell.name = name + (several_learners ? CompareRunName(learner.first, seed) : "seed=" + std::to_string(seed));
   return cell;
 }
 
@@ -497,7 +489,7 @@ bool IsNumber(const std::string& s) {
 void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done, std::size_t f) {
   const GridField& g = plan.grid[f];
   const bool numeric = std::all_of(g.values.begin(), g.values.end(), IsNumber);
-  const std::string name = "sweep_" + Sanitize(g.field);
+  const std::string name = "sweep_" + SafeName(g.field);
   std::ostringstream data, script;
   script << "set title '" << g.field << "' noenhanced\nset xlabel '" << g.field << "' noenhanced\n"
          << "set ylabel 'held-out R (median, min–max over seeds)'\nset key top left noenhanced\n"
@@ -533,6 +525,16 @@ void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<
   Plot(dir, name, script.str() + "\n");
 }
 
+// A sweep over learners × seeds alone is a comparison: once every cell is done, the
+// comparison files of `taskff compare` too.
+void WriteComparisonIfComplete(const std::string& dir, const SweepPlan& plan, const CollectReport& report) {
+  const Scene scene = LoadScene(plan.scene_file, plan.base_settings);
+  if (!plan.grid.empty() || scene.compare_learners.empty() || !report.left_out.empty()) return;
+  std::vector<std::vector<std::string>> dirs(plan.learners.size());
+  for (std::size_t i = 0; i < plan.cells.size(); ++i) dirs[i / plan.seeds.size()].push_back(CellDir(dir, plan.cells[i]));
+  WriteComparisonOfRuns(scene, dir, dirs);
+}
+
 }  // namespace
 
 CollectReport CollectSweep(const std::string& dir) {
@@ -555,6 +557,7 @@ CollectReport CollectSweep(const std::string& dir) {
   if (!done.empty()) {
     for (std::size_t f = 0; f < plan.grid.size(); ++f) PlotField(dir, plan, done, f);
   }
+  WriteComparisonIfComplete(dir, plan, report);
   return report;
 }
 

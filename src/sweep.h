@@ -99,6 +99,8 @@ struct CollectReport {
 /// checkpoint, online figures, time), sweep.md (median, min and max over seeds per
 /// setting) and sweep_<field>.png per grid field (median final R, min–max band, against
 /// the value). Cells not done are listed in the report and in sweep.md, never counted.
+/// A sweep of learners × seeds alone (no grid) is a comparison: when every cell is done,
+/// also the comparison files of `taskff compare` (WriteComparisonOfRuns).
 CollectReport CollectSweep(const std::string& dir);
 
 }  // namespace taskff

@@ -161,14 +161,14 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_heldout.png"));
   // Labels are printed literally: gnuplot's enhanced text would lower what follows "_".
   EXPECT_NE(Read(out + "/comparison_heldout.gp").find("set terminal pngcairo noenhanced"), std::string::npos);
-  EXPECT_TRUE(std::filesystem::exists(out + "/runs/adaptive/seed_2/curve.csv"));
+  EXPECT_TRUE(std::filesystem::exists(out + "/cells/adaptive_seed=2/curve.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_curves.png"));
   // The same comparison with one job at a time: identical results.
   const std::string serial = ::testing::TempDir() + "taskff_compare_serial";
   std::filesystem::remove_all(serial);
   RunComparison(scene, serial, 1, "");
-  for (const char* f : {"comparison.csv", "comparison_curves.csv", "comparison_heldout.csv", "runs/adaptive/seed_2/curve.csv",
-                        "runs/adaptive/seed_2/summary.json", "runs/adaptive/seed_1/learner_state.json"}) {
+  for (const char* f : {"comparison.csv", "comparison_curves.csv", "comparison_heldout.csv", "cells/adaptive_seed=2/curve.csv",
+                        "cells/adaptive_seed=2/summary.json", "cells/adaptive_seed=1/learner_state.json"}) {
     EXPECT_TRUE(Read(out + "/" + f) == Read(serial + "/" + f)) << f;
   }
 }

@@ -166,7 +166,7 @@ TEST(Registry, RegisteredLearnerTakesPartInAComparison) {
   ASSERT_EQ(table.size(), 2u);
   EXPECT_DOUBLE_EQ(table[0]["reduction_median"].get<double>(), 1.0);  // U = 0
   EXPECT_GT(table[1]["reduction_median"].get<double>(), 1.0);  // U = 0.25 helps on p1 ∈ [0, 1]
-  EXPECT_TRUE(std::filesystem::exists(dir + "/runs/quarter/seed_2/summary.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/cells/quarter_seed=2/summary.json"));
 }
 
 }  // namespace

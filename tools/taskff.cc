@@ -251,6 +251,7 @@ struct CompareArgs {
   std::vector<std::string> set;
   std::string cache = DefaultCacheDir();
   int jobs = 0;
+  bool plan = false;
 };
 
 void AddCompare(CLI::App& app, CompareArgs* a) {
@@ -260,6 +261,7 @@ void AddCompare(CLI::App& app, CompareArgs* a) {
   c->add_option("--jobs", a->jobs, "Runs at once (0: all cores)")->capture_default_str();
   c->add_option("--set", a->set, "Override a scene field: key.path=value");
   c->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
+  c->add_flag("--plan", a->plan, "Only write the sweep's jobs.txt, slurm.sbatch and README.txt; run nothing");
 }
 
 struct SweepArgs {
@@ -297,11 +299,31 @@ void AddSweep(CLI::App& app, SweepArgs* a) {
 
 int Jobs(int jobs) { return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
 
+// Prints the table (comparison.md when the sweep is a comparison, else sweep.md).
 int RunCollect(const std::string& dir) {
   const taskff::CollectReport r = taskff::CollectSweep(dir);
-  std::ifstream md(dir + "/sweep.md");
-  std::cout << md.rdbuf() << "results in " << dir << "/sweep.csv, sweep.md\n";
+  const bool comparison = std::filesystem::exists(dir + "/comparison.md") && r.left_out.empty();
+  std::ifstream md(dir + (comparison ? "/comparison.md" : "/sweep.md"));
+  std::cout << md.rdbuf() << "results in " << dir << "/sweep.csv, sweep.md" << (comparison ? ", comparison.md" : "")
+            << "\n";
   return r.left_out.empty() ? kExitOk : kExitTaskFailed;
+}
+
+// Writes a sweep's plan files into dir (absolute paths in its lines).
+void WritePlan(const taskff::SweepPlan& plan, const std::string& dir, const std::string& cache, bool plots) {
+  taskff::WriteSweepPlan(plan, {std::filesystem::absolute(dir).lexically_normal().string(),
+                                std::filesystem::read_symlink("/proc/self/exe").string(),
+                                std::filesystem::absolute(cache).lexically_normal().string(), plots});
+  std::printf("%zu cells planned in %s (jobs.txt, slurm.sbatch, README.txt)\n", plan.cells.size(), dir.c_str());
+  std::fflush(stdout);
+}
+
+// Runs the cells not done, then collects.
+int RunCellsAndCollect(const std::string& dir, int jobs) {
+  for (const std::string& f : taskff::RunSweepJobs(dir, jobs)) {
+    std::fprintf(stderr, "taskff sweep: cell %s failed (cells/%s.log)\n", f.c_str(), f.c_str());
+  }
+  return RunCollect(dir);
 }
 
 int RunSweep(const SweepArgs& a) {
@@ -315,25 +337,24 @@ int RunSweep(const SweepArgs& a) {
     const taskff::SweepPlan plan =
         taskff::MakeSweepPlan(a.scene, base, grid, a.seeds.empty() ? std::vector<std::uint64_t>{} : taskff::ParseSeeds(a.seeds));
     dir = a.out.empty() ? "out/sweep_" + taskff::LoadScene(a.scene).name : a.out;
-    const std::filesystem::path abs = std::filesystem::absolute(dir).lexically_normal();
-    taskff::WriteSweepPlan(plan, {abs.string(), std::filesystem::read_symlink("/proc/self/exe").string(),
-                                  std::filesystem::absolute(a.cache).lexically_normal().string(), a.plots});
-    std::printf("%zu cells planned in %s (jobs.txt, slurm.sbatch, README.txt)\n", plan.cells.size(), dir.c_str());
+    WritePlan(plan, dir, a.cache, a.plots);
     if (a.plan) return kExitOk;
   }
-  const std::vector<std::string> failed = taskff::RunSweepJobs(dir, Jobs(a.jobs));
-  for (const std::string& f : failed) std::fprintf(stderr, "taskff sweep: cell %s failed (cells/%s.log)\n", f.c_str(), f.c_str());
-  return RunCollect(dir);
+  return RunCellsAndCollect(dir, Jobs(a.jobs));
 }
 
 int RunCompare(const CompareArgs& a) {
   const taskff::Scene scene = LoadWith(a.scene, a.set, std::nullopt);
+  if (scene.compare_learners.empty()) {
+    throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
+  }
   const std::string out = a.out.empty() ? "out/" + scene.name : a.out;
-  const int jobs = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  taskff::RunComparison(scene, out, jobs, a.cache);
-  std::ifstream md(out + "/comparison.md");
-  std::cout << md.rdbuf() << "results in " << out << "\n";
-  return kExitOk;
+  std::vector<std::uint64_t> seeds = scene.compare_seeds;
+  if (seeds.empty()) seeds = {1, 2, 3, 4, 5};
+  WritePlan(taskff::MakeSweepPlan(a.scene, a.set, {}, seeds), out, a.cache, false);
+  if (a.plan) return kExitOk;
+  taskff::PrecomputeOffline(scene, Jobs(a.jobs), a.cache);  // once, on every core
+  return RunCellsAndCollect(out, Jobs(a.jobs));
 }
 
 struct EvalArgs {
