@@ -63,6 +63,14 @@ void WriteJsonCache(const std::string& file, const Json& key, Json payload, cons
   }
 }
 
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read '" + path + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
 std::string SafeName(const std::string& s) {
   std::string out;
   for (char ch : s) out += std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("._=+-", ch) ? ch : '-';

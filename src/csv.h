@@ -18,6 +18,9 @@ namespace taskff {
 /// nan, inf, -inf.
 std::string FormatDouble(double x);
 
+/// The whole text of a file. Throws std::runtime_error naming it if it cannot be read.
+std::string ReadTextFile(const std::string& path);
+
 /// A name safe in a file name: letters, digits and . _ = + - kept, anything else '-'.
 std::string SafeName(const std::string& s);
 

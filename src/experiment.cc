@@ -491,13 +491,7 @@ void SceneRun::Open() {
 }
 
 void SceneRun::Resume() {
-  const std::string path = dir_ + "/checkpoint.json";
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir_ + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  const CheckpointState cp = CheckpointState::FromJson(
-      OpenSealedJson(text.str(), kCheckpointFormat, kCheckpointVersion, "checkpoint '" + path + "'"));
+  const CheckpointState cp = CheckpointState::FromJson(OpenCheckpoint(dir_));
   if (cp.scene != scene_.json) {
     throw std::invalid_argument("cannot resume: the checkpoint in '" + dir_ +
                                 "' is of another scene or seed (run it with that scene, or use another --out)");
@@ -851,19 +845,6 @@ std::string LearnerColor(std::size_t l) {
   return std::string("rgb '") + kColors[l % 12] + "'";
 }
 
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-// Writes the median, min and max of v into out[0..2] (a learner's three CSV columns).
-void MedianAndRange(std::vector<double> v, double* out) {
-  out[1] = *std::min_element(v.begin(), v.end());
-  out[2] = *std::max_element(v.begin(), v.end());
-  out[0] = Median(std::move(v));
-}
-
 // The plot clause of a comparison: per learner, its min–max band and its median as a
 // line (`with` is "lines" or "linespoints"), from a CSV whose columns 2, 3, 4 (and so on,
 // three per learner) hold median, min and max.
@@ -1124,6 +1105,28 @@ std::string CompareRunName(const std::string& label, std::uint64_t seed) {
   return SafeName(label) + "_seed=" + std::to_string(seed);
 }
 
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void MedianAndRange(std::vector<double> v, double* out) {
+  out[1] = v.empty() ? NAN : *std::min_element(v.begin(), v.end());
+  out[2] = v.empty() ? NAN : *std::max_element(v.begin(), v.end());
+  out[0] = Median(std::move(v));
+}
+
+Json OpenCheckpoint(const std::string& dir) {
+  const std::string path = dir + "/checkpoint.json";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  return OpenSealedJson(text.str(), kCheckpointFormat, kCheckpointVersion, "checkpoint '" + path + "'");
+}
+
 void PrecomputeOffline(const Scene& scene, int jobs, const std::string& cache_dir) {
   const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
   CheckComparison(scene, *plant);
@@ -1131,13 +1134,7 @@ void PrecomputeOffline(const Scene& scene, int jobs, const std::string& cache_di
 }
 
 RunResult LoadRunResult(const std::string& dir) {
-  auto read = [&](const std::string& name) {
-    std::ifstream in(dir + "/" + name);
-    if (!in) throw std::runtime_error("run folder '" + dir + "': no " + name);
-    std::stringstream s;
-    s << in.rdbuf();
-    return Json::parse(s.str());
-  };
+  auto read = [&](const std::string& name) { return Json::parse(ReadTextFile(dir + "/" + name)); };
   RunResult r;
   r.summary = read("summary.json");
   r.timing = read("timing.json");

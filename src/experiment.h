@@ -55,6 +55,15 @@ std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec&
 /// The folder name of a comparison's run under cells/: "<label>_seed=<seed>" (SafeName).
 std::string CompareRunName(const std::string& label, std::uint64_t seed);
 
+/// The median of v, and MedianAndRange: out[0..2] = median, min, max. NaN for an empty v.
+double Median(std::vector<double> v);
+void MedianAndRange(std::vector<double> v, double* out);
+
+/// The sealed payload of dir/checkpoint.json (scene, scene_file, progress, learner …).
+/// Throws std::runtime_error "cannot resume: no checkpoint in 'dir'" if there is none,
+/// std::invalid_argument if it is not a whole checkpoint.
+Json OpenCheckpoint(const std::string& dir);
+
 /// A finished run's results read back from its folder (summary.json, curve.csv,
 /// timing.json): checkpoints, online ‖Y‖, summary and timing. Throws std::runtime_error
 /// naming the folder if a file is missing or malformed.

@@ -24,14 +24,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot read '" + path + "'");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Splits at commas outside [] and {} (and outside "strings").
 std::vector<std::string> SplitTopLevel(const std::string& text) {
   std::vector<std::string> parts(1);
@@ -165,15 +157,14 @@ std::string ReadmeText(const SweepPlan& plan, const SweepPaths& paths) {
   return s.str();
 }
 
-bool LogEndsInError(const std::string& log, std::string* line) {
+// True if the last non-empty line of the log is taskff's error line.
+bool LogEndsInError(const std::string& log) {
   std::ifstream in(log);
-  std::string last, l;
-  while (std::getline(in, l)) {
+  std::string last;
+  for (std::string l; std::getline(in, l);) {
     if (!l.empty()) last = l;
   }
-  if (last.rfind("taskff: ", 0) != 0) return false;
-  *line = last;
-  return true;
+  return last.rfind("taskff: ", 0) == 0;
 }
 
 }  // namespace
@@ -293,12 +284,11 @@ void WriteSweepPlan(const SweepPlan& plan, const SweepPaths& paths) {
 RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json) {
   const std::string summary = out_dir + "/summary.json", checkpoint = out_dir + "/checkpoint.json";
   if (fs::exists(summary) && fs::exists(out_dir + "/timing.json")) {
-    const Json s = Json::parse(ReadText(summary), nullptr, /*allow_exceptions=*/false);
+    const Json s = Json::parse(ReadTextFile(summary), nullptr, /*allow_exceptions=*/false);
     if (s.is_object() && s.contains("scene") && s["scene"] == scene_json) return RunStatus::kDone;
   }
   if (fs::exists(checkpoint)) {
-    const Json cp = OpenSealedJson(ReadText(checkpoint), "taskff-checkpoint", 1, "checkpoint in '" + out_dir + "'");
-    if (cp.at("scene") == scene_json) return RunStatus::kResumable;
+    if (OpenCheckpoint(out_dir).at("scene") == scene_json) return RunStatus::kResumable;
     throw std::runtime_error("folder '" + out_dir +
                              "' holds a run of another scene (its checkpoint.json): use another --out");
   }
@@ -320,9 +310,9 @@ const char* ToString(CellStatus status) {
 }
 
 std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs) {
-  const SweepPlan plan = SweepPlan::FromJson(Json::parse(ReadText(dir + "/sweep.json")), dir + "/sweep.json");
+  const SweepPlan plan = SweepPlan::FromJson(Json::parse(ReadTextFile(dir + "/sweep.json")), dir + "/sweep.json");
   std::vector<std::string> lines;
-  std::istringstream text(ReadText(dir + "/jobs.txt"));
+  std::istringstream text(ReadTextFile(dir + "/jobs.txt"));
   for (std::string line; std::getline(text, line);) lines.push_back(line);
   if (lines.size() != plan.cells.size()) throw std::runtime_error(dir + "/jobs.txt does not match sweep.json");
   std::vector<std::size_t> todo;
@@ -360,12 +350,6 @@ struct CellResult {
   double total_s;
 };
 
-double Median(std::vector<double> x) {
-  std::sort(x.begin(), x.end());
-  const std::size_t n = x.size();
-  return n == 0 ? NAN : n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
-
 std::string CsvField(const std::string& s) {
   return s.find_first_of(",\"") == std::string::npos ? s : "\"" + s + "\"";  // values hold no quotes
 }
@@ -374,11 +358,10 @@ CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const Swe
   const std::string out = CellDir(dir, cell);
   const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, cell)).json;
   if (fs::exists(out) && StatusOfRun(out, scene) == RunStatus::kDone) {
-    *summary = Json::parse(ReadText(out + "/summary.json"));
+    *summary = Json::parse(ReadTextFile(out + "/summary.json"));
     return CellStatus::kDone;
   }
-  std::string line;
-  if (LogEndsInError(out + ".log", &line)) return CellStatus::kFailed;
+  if (LogEndsInError(out + ".log")) return CellStatus::kFailed;
   return fs::exists(out) || fs::exists(out + ".log") ? CellStatus::kUnfinished : CellStatus::kMissing;
 }
 
@@ -458,13 +441,13 @@ void WriteSweepMd(const std::string& dir, const SweepPlan& plan, const std::vect
   for (std::size_t i = 0; i < plan.grid.size() + 3 + at.size(); ++i) table += "---|";
   table += "\n";
   for (const auto& g : GroupBy(done, &SettingKey)) {
-    std::vector<double> r = FinalR(g.second);
+    double r[3];
+    MedianAndRange(FinalR(g.second), r);
     std::ostringstream row;
     row << "|";
     for (std::size_t f = 0; f < plan.grid.size(); ++f) row << " " << g.first[f] << " |";
-    row << " " << g.first.back() << " | " << r.size() << " | " << Fixed(Median(r)) << " ("
-        << Fixed(*std::min_element(r.begin(), r.end())) << "–" << Fixed(*std::max_element(r.begin(), r.end()))
-        << ") |";
+    row << " " << g.first.back() << " | " << g.second.size() << " | " << Fixed(r[0]) << " (" << Fixed(r[1]) << "–"
+        << Fixed(r[2]) << ") |";
     for (int t : at) row << " " << Fixed(Median(FinalR(g.second, t))) << " |";
     table += row.str() + "\n";
   }
@@ -510,11 +493,11 @@ void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<
       for (const CellResult& r : done) {
         if (r.cell->values[f] == g.values[i] && r.cell->learner == plan.learners[l]) cells.push_back(&r);
       }
-      const std::vector<double> r = FinalR(cells);
-      if (r.empty()) continue;
-      data << (numeric ? g.values[i] : std::to_string(i)) << "," << FormatDouble(Median(r)) << ","
-           << FormatDouble(*std::min_element(r.begin(), r.end())) << ","
-           << FormatDouble(*std::max_element(r.begin(), r.end())) << "\n";
+      if (cells.empty()) continue;
+      double r[3];
+      MedianAndRange(FinalR(cells), r);
+      data << (numeric ? g.values[i] : std::to_string(i)) << "," << FormatDouble(r[0]) << "," << FormatDouble(r[1])
+           << "," << FormatDouble(r[2]) << "\n";
     }
     data << "\n\n";
     script << (l ? ", " : "") << "'" << name << ".dat' index " << l << " using 1:3:4 with filledcurves lc " << l + 1
@@ -538,7 +521,7 @@ void WriteComparisonIfComplete(const std::string& dir, const SweepPlan& plan, co
 }  // namespace
 
 CollectReport CollectSweep(const std::string& dir) {
-  const SweepPlan plan = SweepPlan::FromJson(Json::parse(ReadText(dir + "/sweep.json")), dir + "/sweep.json");
+  const SweepPlan plan = SweepPlan::FromJson(Json::parse(ReadTextFile(dir + "/sweep.json")), dir + "/sweep.json");
   CollectReport report;
   std::vector<CellResult> done;
   for (const SweepCell& cell : plan.cells) {
@@ -548,7 +531,7 @@ CollectReport CollectSweep(const std::string& dir) {
       report.left_out.emplace_back(cell.name, status);
       continue;
     }
-    const Json timing = Json::parse(ReadText(CellDir(dir, cell) + "/timing.json"));
+    const Json timing = Json::parse(ReadTextFile(CellDir(dir, cell) + "/timing.json"));
     done.push_back({&cell, summary, timing.value("total_s", 0.0)});
   }
   report.done = static_cast<int>(done.size());

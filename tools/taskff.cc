@@ -167,11 +167,7 @@ taskff::Scene LoadWith(const std::string& path, const std::vector<std::string>& 
 
 // The scene of an interrupted run, from its checkpoint (checked again on resume).
 taskff::Scene SceneOfCheckpoint(const std::string& dir) {
-  std::ifstream in(dir + "/checkpoint.json");
-  if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  const taskff::Json cp = taskff::OpenSealedJson(text.str(), "taskff-checkpoint", 1, "checkpoint in '" + dir + "'");
+  const taskff::Json cp = taskff::OpenCheckpoint(dir);
   return taskff::ParseScene(cp.at("scene"), cp.value("scene_file", dir + "/checkpoint.json"));
 }
 
