@@ -68,6 +68,7 @@ target_compile_definitions(taskff_core PRIVATE
 add_library(taskff_learners
   learners/adaptive_affine.cc
   learners/best_fit.cc
+  learners/ceiling.cc
   learners/fixed_interpolation.cc
   learners/learner.cc
   learners/sensitivity.cc
@@ -159,6 +160,7 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_test(change_detector_test unit tests/change_detector_test.cc)
   taskff_add_test(adaptive_affine_test unit tests/adaptive_affine_test.cc)
   taskff_add_test(best_fit_test unit tests/best_fit_test.cc)
+  taskff_add_test(ceiling_test unit tests/ceiling_test.cc)
   taskff_add_test(tasks_test unit tests/tasks_test.cc)
   taskff_add_test(scene_test unit tests/scene_test.cc)
   taskff_add_test(experiment_test unit tests/experiment_test.cc)

@@ -1,35 +1,56 @@
 #include "learners/best_fit.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 
-#include "src/certainty_equivalent.h"
 #include "src/csv.h"
-#include "src/lm.h"
 #include "src/random.h"
 
 namespace taskff {
 
+// Bumped when the solver changes what it computes for the same options, so that a cache
+// written by an older solver is not read back as this one's result.
+constexpr int kSolverVersion = 2;
+
 struct BestFit::Config {
   Json options;
   RbfNetwork net;
-  double rho, mu, ridge, tolerance, fd_step;
-  int training, training_seed, max_iterations;
+  double rho = 0, damping = 0, ridge = 0, tolerance = 0, gradient_tolerance = 0, step_tolerance = 0,
+         fd_step = 0;
+  int training = 0, training_seed = 0, max_iterations = 0;
+  std::string start_state{};
+  double start_perturbation = 0;
 
   static Config Parse(const Json& options, const LearnerContext& c) {
     OptionReader r(options, "learner 'best_fit'");
+    if (options.is_object() && options.contains("mu")) {
+      r.Fail("mu", options["mu"],
+             "replaced by 'damping', the initial damping relative to the largest curvature");
+    }
     RbfNetwork net = ReadRbfOptions(&r, c);
-    const double rho = r.Number("rho", 1e-6, "≥ 0", NonNegative);
-    const int training = r.Integer("training", 400, 1);
-    const int training_seed = r.Integer("training_seed", 4242, 0);
-    const double mu = r.Number("mu", 1e-6, "positive", Positive);
-    const double ridge = r.Number("ridge", 1e-9, "positive", Positive);
-    const int max_iterations = r.Integer("max_iterations", 30, 1);
-    const double tolerance = r.Number("tolerance", 1e-3, "≥ 0", NonNegative);
-    const double fd_step = r.Number("fd_step", 1e-3, "positive", Positive);
-    return Config{r.Finish(), std::move(net), rho,           mu, ridge, tolerance, fd_step,
-                  training,   training_seed,  max_iterations};
+    Config f{Json(), std::move(net)};
+    f.rho = r.Number("rho", 1e-6, "≥ 0", NonNegative);
+    f.training = r.Integer("training", 400, 1);
+    f.training_seed = r.Integer("training_seed", 4242, 0);
+    f.damping = r.Number("damping", 1e-6, "positive", Positive);
+    f.ridge = r.Number("ridge", 1e-9, "positive", Positive);
+    f.max_iterations = r.Integer("max_iterations", 30, 1);
+    f.tolerance = r.Number("tolerance", 1e-4, "≥ 0", NonNegative);
+    f.gradient_tolerance = r.Number("gradient_tolerance", 1e-6, "≥ 0", NonNegative);
+    f.step_tolerance = r.Number("step_tolerance", 1e-8, "≥ 0", NonNegative);
+    f.fd_step = r.Number("fd_step", 1e-3, "positive", Positive);
+    const Json* start = r.Raw("start_state");
+    if (start != nullptr && (!start->is_string() || start->get<std::string>().empty()))
+      r.Fail("start_state", *start, "must be the path of a best_fit learner_state.json");
+    if (start != nullptr) f.start_state = start->get<std::string>();
+    if (start != nullptr)
+      f.start_perturbation = r.Number("start_perturbation", 0.0, "≥ 0", NonNegative);
+    else if (options.is_object() && options.contains("start_perturbation"))
+      r.Fail("start_perturbation", options["start_perturbation"], "applies only with start_state");
+    f.options = r.Finish();
+    return f;
   }
 };
 
@@ -57,11 +78,27 @@ double Evaluate(const LearnerContext& c, const RbfNetwork& net, const Eigen::Mat
 
 double MeanNorm(const Eigen::MatrixXd& y) { return y.colwise().norm().mean(); }
 
+// max_i max diag(G_iᵀG_i): the largest curvature of the task costs, μ's scale.
+double CurvatureScale(const std::vector<Eigen::MatrixXd>& g) {
+  double scale = 0;
+  for (const Eigen::MatrixXd& gi : g) scale = std::max(scale, gi.colwise().squaredNorm().maxCoeff());
+  return scale;
+}
+
 Json ReportToJson(const BestFitReport& r) {
-  return Json{{"cost", r.cost},
-              {"mean_norm_y", r.mean_norm_y},
-              {"iterations", r.iterations},
-              {"converged", r.converged}};
+  return Json{{"cost", r.cost},         {"mean_norm_y", r.mean_norm_y}, {"mu", r.mu},
+              {"gradient", r.gradient}, {"iterations", r.iterations},   {"converged", r.converged},
+              {"stopped_by", r.stopped_by}};
+}
+
+BestFitReport ReportFromJson(const Json& r) {
+  return BestFitReport{r.at("cost").get<std::vector<double>>(),
+                       r.at("mean_norm_y").get<std::vector<double>>(),
+                       r.at("mu").get<std::vector<double>>(),
+                       r.at("gradient").get<std::vector<double>>(),
+                       r.at("iterations").get<int>(),
+                       r.at("converged").get<bool>(),
+                       r.at("stopped_by").get<std::string>()};
 }
 
 }  // namespace
@@ -83,68 +120,149 @@ BestFit::BestFit(Config config, const LearnerContext& context, std::in_place_t)
     for (int a = 0; a < np(); ++a)
       training_(a, i) = rng.Uniform(context.box_lower[a], context.box_upper[a]);
   }
+  if (context.restoring) return;  // K and the report come with the state
   const Json key{{"model", context.model_id},
                  {"centers", MatrixToJson(net_.centers(), "centers")},
-                 {"options", options_}};
+                 {"options", options_},
+                 {"solver", kSolverVersion}};
   const std::string cache = context.cache_dir.empty() ? ""
                                                       : context.cache_dir + "/best_fit_" +
                                                             Fnv1a64Hex(key.dump()) + ".json";
   if (!cache.empty() && LoadCache(cache, key)) return;
+  Start(config);
   Fit(config);
   if (!cache.empty()) WriteCache(cache, key);
+}
+
+// K = 0, or the K of start_state perturbed by start_perturbation × its rms entry.
+void BestFit::Start(const Config& o) {
+  if (o.start_state.empty()) return;
+  const std::string what = "learner 'best_fit': option 'start_state' = \"" + o.start_state + "\"";
+  const Json payload = OpenSealedJson(ReadTextFile(o.start_state), kLearnerStateFormat,
+                                      kLearnerStateVersion, what);
+  const Json& saved = payload.at("learner");
+  if (saved.value("learner", "") != "best_fit")
+    throw std::invalid_argument(what + ": not a best_fit state");
+  k_ = MatrixFromJson(saved.at("state").at("K"), what + " K", nu(), net_.size());
+  const double rms = k_.norm() / std::sqrt(static_cast<double>(k_.size()));
+  Rng rng(DeriveSeed(static_cast<std::uint64_t>(o.training_seed), "best_fit start perturbation"));
+  for (Eigen::Index i = 0; i < k_.size(); ++i) k_.data()[i] += o.start_perturbation * rms * rng.Normal();
 }
 
 void BestFit::Fit(const Config& o) {
   const LearnerContext& c = context();
   Eigen::MatrixXd y;
   std::vector<Eigen::MatrixXd> g;
-  double cost = Evaluate(c, net_, training_, k_, o.rho, o.fd_step, &y, &g, "");
-  report_ = BestFitReport{{cost}, {MeanNorm(y)}, 0, false};
-  double mu = o.mu;
+  double cost = Evaluate(c, net_, training_, k_, o.rho, o.fd_step, &y, &g, "best_fit Jacobians, iteration 1");
+  report_ = BestFitReport{{cost}, {MeanNorm(y)}, {}, {}, 0, false, "max_iterations"};
+  const double scale = CurvatureScale(g);
+  LmDamping damping(o.damping * scale, 1e-16 * scale);
   CertaintyEquivalentSolver solver(nu(), net_.size(), o.training);
-  for (report_.iterations = 1; report_.iterations <= o.max_iterations; ++report_.iterations) {
+  for (report_.iterations = 1;; ++report_.iterations) {
+    if (report_.iterations > o.max_iterations) {
+      report_.stopped_by = "max_iterations";
+      break;
+    }
     if (report_.iterations > 1) {
-      const std::string label =
-          "best_fit Jacobians, iteration " + std::to_string(report_.iterations);
+      const std::string label = "best_fit Jacobians, iteration " + std::to_string(report_.iterations);
       Evaluate(c, net_, training_, k_, o.rho, o.fd_step, &y, &g, label);
     }
-    solver.Clear();
-    for (int i = 0; i < o.training; ++i) {
-      const Eigen::VectorXd u = k_ * net_.Regressor(training_.col(i));
-      solver.Add(net_.Regressor(training_.col(i)), g[i], y.col(i) - g[i] * u);
+    report_.gradient.push_back(Linearize(o, y, g, &solver));
+    if (report_.gradient.back() <= o.gradient_tolerance * report_.gradient.front()) {
+      report_.stopped_by = "gradient";
+      break;
     }
-    bool accepted = false;
-    for (int attempt = 0; attempt < 12 && !accepted; ++attempt, mu *= 4) {
-      Eigen::MatrixXd k_new;
-      if (!solver.Solve(CertaintyEquivalentOptions{o.rho, mu, o.ridge}, k_, &k_new)) continue;
-      Eigen::MatrixXd y_new;
-      const double cost_new =
-          Evaluate(c, net_, training_, k_new, o.rho, o.fd_step, &y_new, nullptr, "");
-      if (!(cost_new < cost)) continue;
-      accepted = true;
-      report_.converged = cost - cost_new <= o.tolerance * cost_new;
-      k_ = k_new;
-      cost = cost_new;
-      report_.cost.push_back(cost);
-      report_.mean_norm_y.push_back(MeanNorm(y_new));
-      mu = std::max(mu / 3, 1e-300);
+    const double cost_before = cost;
+    const Eigen::MatrixXd k_before = k_;
+    if (!Step(o, &solver, &damping, &cost, &y)) {
+      report_.stopped_by = "no_descent";
+      break;
     }
-    std::fprintf(stderr, "best_fit: iteration %d, mean |Y| %.5g, cost %.5g, mu %.3g%s\n",
-                 report_.iterations, report_.mean_norm_y.back(), cost, mu,
-                 accepted ? "" : " (no descent)");
-    if (!accepted) report_.converged = true;  // no descent left at this scale
-    if (report_.converged) break;
+    if (cost_before - cost <= o.tolerance * cost) {
+      report_.stopped_by = "cost";
+      break;
+    }
+    if ((k_ - k_before).norm() <= o.step_tolerance * (k_.norm() + o.step_tolerance)) {
+      report_.stopped_by = "step";
+      break;
+    }
   }
   report_.iterations = std::min(report_.iterations, o.max_iterations);
+  report_.converged = report_.stopped_by != "max_iterations";
+  std::fprintf(stderr, "best_fit: %s (stopped by %s) after %d Jacobian evaluations, mean |Y| %.5g\n",
+               report_.converged ? "converged" : "NOT converged", report_.stopped_by.c_str(),
+               report_.iterations, report_.mean_norm_y.back());
+}
+
+// The linear model of every training task at K = k_ into the solver, Ẑ_i = Y_i − G_i U_i;
+// returns the gradient's size ‖Σ_i (G_iᵀY_i + ρU_i)Φ_iᵀ‖_F / M (half the mean cost's).
+double BestFit::Linearize(const Config& o, const Eigen::MatrixXd& y, const std::vector<Eigen::MatrixXd>& g,
+                          CertaintyEquivalentSolver* solver) const {
+  solver->Clear();
+  Eigen::MatrixXd gradient = Eigen::MatrixXd::Zero(nu(), net_.size());
+  for (int i = 0; i < o.training; ++i) {
+    const Eigen::VectorXd phi = net_.Regressor(training_.col(i));
+    const Eigen::VectorXd u = k_ * phi;
+    solver->Add(phi, g[i], y.col(i) - g[i] * u);
+    gradient.noalias() += (g[i].transpose() * y.col(i) + o.rho * u) * phi.transpose();
+  }
+  return gradient.norm() / o.training;
+}
+
+// One damped Gauss–Newton step from k_: the solve at the current μ, retried with a larger
+// μ until the true cost falls (at most 12 attempts). On success k_, *cost and *y are the
+// new point's and the step is recorded.
+bool BestFit::Step(const Config& o, CertaintyEquivalentSolver* solver, LmDamping* damping, double* cost,
+                   Eigen::MatrixXd* y) {
+  const LearnerContext& c = context();
+  const double m = o.training;
+  const double model_before = solver->ModelCost(k_, o.rho);
+  for (int attempt = 0; attempt < 12; ++attempt) {
+    const double mu = damping->mu();
+    Eigen::MatrixXd k_new;
+    if (!solver->Solve(CertaintyEquivalentOptions{o.rho, mu, o.ridge}, k_, &k_new)) {
+      damping->Reject();
+      continue;
+    }
+    Eigen::MatrixXd y_new;
+    const double cost_new = Evaluate(c, net_, training_, k_new, o.rho, o.fd_step, &y_new, nullptr, "");
+    const double predicted = model_before - solver->ModelCost(k_new, o.rho);
+    std::fprintf(stderr, "best_fit: iteration %d, mu %.3g: mean |Y| %.6g, cost %.6g → %.6g%s\n",
+                 report_.iterations, mu, MeanNorm(y_new), *cost, cost_new,
+                 cost_new < *cost ? "" : " (rejected)");
+    if (!(cost_new < *cost)) {
+      damping->Reject();
+      continue;
+    }
+    damping->Accept(m * (*cost - cost_new) / predicted);
+    k_ = k_new;
+    *cost = cost_new;
+    *y = y_new;
+    report_.cost.push_back(cost_new);
+    report_.mean_norm_y.push_back(MeanNorm(y_new));
+    report_.mu.push_back(mu);
+    return true;
+  }
+  return false;
+}
+
+Json BestFit::Report() const { return ReportToJson(report_); }
+
+Json BestFit::State() const {
+  Json state = FixedWeightsLearner::State();
+  state["report"] = ReportToJson(report_);
+  return state;
+}
+
+void BestFit::SetState(const Json& state) {
+  FixedWeightsLearner::SetState(state);
+  report_ = ReportFromJson(state.at("report"));
 }
 
 bool BestFit::LoadCache(const std::string& file, const Json& key) {
   return ReadJsonCache(file, key, "best_fit", [&](const Json& j) {
     const Eigen::MatrixXd k = MatrixFromJson(j.at("K"), "best_fit cache K", nu(), net_.size());
-    const Json& r = j.at("report");
-    report_ = BestFitReport{r.at("cost").get<std::vector<double>>(),
-                            r.at("mean_norm_y").get<std::vector<double>>(),
-                            r.at("iterations").get<int>(), r.at("converged").get<bool>()};
+    report_ = ReportFromJson(j.at("report"));
     k_ = k;
   });
 }

@@ -5,6 +5,7 @@
 
 #include "learners/adaptive_affine.h"
 #include "learners/best_fit.h"
+#include "learners/ceiling.h"
 #include "learners/fixed_interpolation.h"
 #include "learners/sensitivity.h"
 #include "learners/single_task.h"
@@ -156,6 +157,7 @@ std::map<std::string, LearnerRegistration>& Registry() {
       {"sensitivity", CheckedEntry<SensitivityLearner>({Model::kScene, false, true})},
       {"adaptive_affine", Entry<AdaptiveAffine>({Model::kNone, true, false})},
       {"best_fit", CheckedEntry<BestFit>({Model::kPlant, false, true})},
+      {"ceiling", Entry<Ceiling>({Model::kPlant, false, false})},
   };
   return registry;
 }

@@ -36,6 +36,10 @@ enum class Outcome {
 };
 const char* ToString(Outcome outcome);
 
+/// The envelope of learner_state.json (SealJson): its format name and version.
+inline constexpr char kLearnerStateFormat[] = "taskff-learner-state";
+inline constexpr int kLearnerStateVersion = 2;
+
 struct LearnerContext {
   int np = 0;
   int nu = 0;
@@ -50,6 +54,9 @@ struct LearnerContext {
   std::string cache_dir;
   /// Threads for offline computations.
   int threads = 1;
+  /// The caller restores a saved state right after construction (taskff eval, render):
+  /// offline work whose result the state holds may be skipped.
+  bool restoring = false;
 
   /// Sizes and box from a plant (the model stays null).
   static LearnerContext ForPlant(const Plant& plant);
@@ -74,6 +81,10 @@ class Learner {
   /// Learns from the task just run with input u.
   virtual Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
                           const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) = 0;
+
+  /// What the learner reports of its own work, e.g. an offline fit's convergence; echoed
+  /// in summary.json as "learner_report" unless null (the default).
+  virtual Json Report() const { return nullptr; }
 
   /// The complete state: {"learner": name, "options": …, "state": …}.
   Json SaveState() const;

@@ -191,7 +191,6 @@ Rng::State RngStateFromJson(const Json& j) {
 
 constexpr const char* kCheckpointFormat = "taskff-checkpoint";
 constexpr int kCheckpointVersion = 1;
-constexpr int kStateVersion = 2;
 
 std::string PColumns(int np) {
   std::string s;
@@ -633,8 +632,9 @@ RunResult SceneRun::Finish() {
   // State and summary: deterministic (times go to timing.json).
   const Json state{{"scene", scene_.json}, {"scene_file", scene_.file}, {"seed", scene_.seed},
                    {"tasks", scene_.task_count}, {"learner", learner_->SaveState()}};
-  WriteFileDurably(dir_ + "/learner_state.json", SealJson("taskff-learner-state", kStateVersion, state));
+  WriteFileDurably(dir_ + "/learner_state.json", SealJson(kLearnerStateFormat, kLearnerStateVersion, state));
   result.summary = Summary(result);
+  if (const Json report = learner_->Report(); !report.is_null()) result.summary["learner_report"] = report;
   for (std::size_t e = 0; e < scene_.events.size(); ++e) result.summary["events"].push_back(EventRecovery(e, result));
   WriteFileDurably(dir_ + "/summary.json", result.summary.dump(2) + "\n");
   result.timing = Timing(heldout_tail_s);
@@ -812,7 +812,7 @@ SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_
   std::stringstream text;
   text << in.rdbuf();
   const std::string what = "state file '" + path + "'";
-  return SavedLearnerFromPayload(OpenSealedJson(text.str(), "taskff-learner-state", kStateVersion, what), what,
+  return SavedLearnerFromPayload(OpenSealedJson(text.str(), kLearnerStateFormat, kLearnerStateVersion, what), what,
                                  cache_dir);
 }
 
@@ -825,8 +825,9 @@ SavedLearner SavedLearnerFromPayload(const Json& state, const std::string& what,
   saved.plant = MakePlant(saved.scene.plant, 0);
   RunOptions options;
   options.cache_dir = cache_dir;
-  saved.learner = MakeSceneLearner(saved.scene, saved.scene.learner,
-                                   MakeLearnerContext(saved.scene, saved.scene.learner, *saved.plant, options));
+  LearnerContext context = MakeLearnerContext(saved.scene, saved.scene.learner, *saved.plant, options);
+  context.restoring = true;
+  saved.learner = MakeSceneLearner(saved.scene, saved.scene.learner, context);
   try {
     saved.learner->LoadState(state.at("learner"));
   } catch (const Json::exception& e) {  // a wrong type or a missing key inside the state

@@ -1,5 +1,6 @@
 #include "src/lm.h"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -31,14 +32,33 @@ Json LmOptions::ToJson() const {
               {"fd_step", fd_step}, {"tolerance", tolerance}};
 }
 
-LmOptions LmOptions::FromReader(OptionReader* r) {
-  LmOptions o;
+LmOptions LmOptions::FromReader(OptionReader* r) { return FromReader(r, LmOptions()); }
+
+LmOptions LmOptions::FromReader(OptionReader* r, const LmOptions& defaults) {
+  LmOptions o = defaults;
   o.rho = r->Number("rho", o.rho, "≥ 0", NonNegative);
   o.mu = r->Number("mu", o.mu, "positive", Positive);
   o.max_iterations = r->Integer("max_iterations", o.max_iterations, 1);
   o.fd_step = r->Number("fd_step", o.fd_step, "positive", Positive);
   o.tolerance = r->Number("tolerance", o.tolerance, "≥ 0", NonNegative);
   return o;
+}
+
+LmDamping::LmDamping(double initial, double floor) : mu_(std::max(initial, floor)), floor_(floor) {
+  if (!(floor > 0) || !std::isfinite(initial)) {
+    throw std::invalid_argument("LM damping: the floor must be positive and the start finite");
+  }
+}
+
+void LmDamping::Accept(double gain_ratio) {
+  const double r = std::isfinite(gain_ratio) ? std::clamp(gain_ratio, 0.0, 1.0) : 0.0;
+  mu_ = std::max(floor_, mu_ * std::max(1.0 / 3, 1 - std::pow(2 * r - 1, 3)));
+  growth_ = 2;
+}
+
+void LmDamping::Reject() {
+  mu_ = std::min(mu_ * growth_, 1e300);
+  growth_ = std::min(2 * growth_, 1e30);
 }
 
 const char* ToString(LmStatus status) {
@@ -98,6 +118,7 @@ LmResult MinimizeTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
     ++res.iterations;
     const Eigen::MatrixXd gtg = g.transpose() * g;
     const Eigen::VectorXd grad = g.transpose() * res.y + o.rho * res.u;
+    if (res.iterations == 1) res.gradient_start = grad.norm();
     bool accepted = false;
     for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
       Eigen::MatrixXd a = gtg;
@@ -123,6 +144,7 @@ LmResult MinimizeTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
   }
   res.jacobian = FiniteDifferenceJacobian(plant, p, res.u, o.fd_step);
   res.evaluations += 2 * nu;
+  res.gradient_end = (res.jacobian.transpose() * res.y + o.rho * res.u).norm();
   return res;
 }
 

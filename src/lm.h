@@ -25,8 +25,29 @@ struct LmOptions {
   double tolerance = 1e-12;   // stop when J decreases by less than tolerance·J
   bool IsValid(std::string* why) const;
   Json ToJson() const;
-  /// Reads the keys rho, mu, max_iterations, fd_step, tolerance.
+  /// Reads the keys rho, mu, max_iterations, fd_step, tolerance; absent keys take the
+  /// values of `defaults` (those above, by the overload without it).
+  static LmOptions FromReader(OptionReader* reader, const LmOptions& defaults);
   static LmOptions FromReader(OptionReader* reader);
+};
+
+/// The damping μ of a Levenberg–Marquardt step (A + μI)⁻¹g for a many-parameter
+/// Gauss–Newton fit (learners/best_fit.h), after Nielsen (1999), the rule of most LM
+/// codes (ceres' trust region too): on an accepted step μ ← μ·max(1/3, 1 − (2r − 1)³),
+/// r the ratio of the actual to the model's predicted decrease, and ν ← 2; on a rejected
+/// one μ ← μν, ν ← 2ν, so that a run of rejections climbs fast from a tiny μ. μ never
+/// falls below `floor`, which the caller sets far below every curvature of its problem
+/// (the damping may fall "to nothing": an undamped Gauss–Newton step).
+/// (MinimizeTask keeps its own ÷3 / ×4 rule, with which the node optima were computed.)
+class LmDamping {
+ public:
+  LmDamping(double initial, double floor);
+  double mu() const { return mu_; }
+  void Accept(double gain_ratio);
+  void Reject();
+
+ private:
+  double mu_, floor_, growth_ = 2;
 };
 
 enum class LmStatus { kConverged, kMaxIterations, kFailed };
@@ -37,6 +58,8 @@ struct LmResult {
   Eigen::VectorXd y;         // Y(U*)
   Eigen::MatrixXd jacobian;  // ∂Y/∂U at U*, NY × NU
   double cost = 0;           // J(U*)
+  double gradient_start = 0; // ‖GᵀY + ρU‖ at u0 (∇J / 2)
+  double gradient_end = 0;   // the same at U*, with the Jacobian at U*
   int iterations = 0;
   int evaluations = 0;       // plant runs
   LmStatus status = LmStatus::kFailed;

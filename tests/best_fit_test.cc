@@ -3,8 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cstdio>
 #include <filesystem>
+#include <unistd.h>
 
+#include "src/arm_plant.h"
+#include "src/csv.h"
 #include "tests/affine_plant.h"
 
 namespace taskff {
@@ -45,7 +49,7 @@ Eigen::MatrixXd LeastSquaresK(const AffinePlant& plant, const RbfNetwork& net,
 
 Json Options() {
   return Json{{"nodes", {3, 3}}, {"width", 0.5},   {"rho", 1e-3},       {"training", 60},
-              {"mu", 1e-12},     {"ridge", 1e-14}, {"tolerance", 1e-12}};
+              {"damping", 1e-9}, {"ridge", 1e-14}, {"tolerance", 1e-12}};
 }
 
 TEST(BestFit, ReturnsTheLeastSquaresKOfItsTrainingTasksOnAnAffinePlant) {
@@ -64,6 +68,41 @@ TEST(BestFit, ReturnsTheLeastSquaresKOfItsTrainingTasksOnAnAffinePlant) {
   EXPECT_TRUE(fit.report().converged);
   EXPECT_GT(fit.report().mean_norm_y.back(), 1e-3);  // a floor, not an exact fit
   EXPECT_LT(fit.report().mean_norm_y.back(), fit.report().mean_norm_y.front());
+}
+
+// The damping must fall after every good step: held up (it grew by 4/3 per iteration
+// before, the loop's ×4 running after an accepted step's ÷3), it stalls the fit. From a
+// damping 100 times the largest curvature, each undamped-enough step must come.
+TEST(BestFit, FromAHeavilyDampedStartTheDampingFallsAndTheFitConverges) {
+  AffinePlant plant(2, 5, 17);
+  Json o = Options();
+  o["damping"] = 100.0;
+  o["max_iterations"] = 40;
+  o["gradient_tolerance"] = 1e-12;
+  o["tolerance"] = 0.0;  // stop on the gradient only
+  const BestFit fit(o, WithModel(plant));
+  const std::vector<double>& mu = fit.report().mu;
+  ASSERT_GE(mu.size(), 3u);
+  for (std::size_t i = 1; i < mu.size(); ++i) EXPECT_LT(mu[i], mu[i - 1]) << "step " << i;
+  const Eigen::MatrixXd expected = LeastSquaresK(plant, fit.network(), fit.training(), 1e-3);
+  EXPECT_TRUE(fit.report().converged) << fit.report().stopped_by;
+  EXPECT_LT((fit.weights() - expected).norm(), 1e-8 * expected.norm());
+  EXPECT_LT(fit.report().iterations, 40);
+}
+
+// Restoring a saved state (taskff eval, render) takes K and the report from it: no fit.
+TEST(BestFit, RestoringASavedStateDoesNoOfflineWork) {
+  AffinePlant plant(2, 5, 17);
+  const BestFit fit(Options(), WithModel(plant));
+  LearnerContext c = WithModel(plant);
+  c.restoring = true;
+  BestFit restored(Options(), c);
+  EXPECT_EQ(restored.report().iterations, 0);  // nothing was computed
+  EXPECT_EQ(restored.weights(), Eigen::MatrixXd::Zero(2, 9));
+  restored.LoadState(fit.SaveState());
+  EXPECT_EQ(restored.weights(), fit.weights());
+  EXPECT_EQ(restored.report().cost, fit.report().cost);
+  EXPECT_EQ(restored.Report(), fit.Report());
 }
 
 TEST(BestFit, TrainingTasksComeFromTheirOwnSeedInsideTheBox) {
@@ -95,6 +134,36 @@ TEST(BestFit, CachedResultIsReadBackIdentically) {
   std::filesystem::remove_all(dir);
 }
 
+// On the arm (nonlinear in U): from K = 0 and from the converged K perturbed by 50 %
+// (start_state), Gauss–Newton ends at one cost: the floor is a minimum, not where a
+// crawl stopped.
+TEST(BestFit, OnTheArmTwoStartsEndAtOneCost) {
+  const ArmPlant arm;
+  LearnerContext c = LearnerContext::ForPlant(arm);
+  c.model = std::make_shared<ArmPlant>(arm);
+  c.model_id = "arm";
+  c.threads = 2;
+  const Json o{{"nodes", {1, 1, 2}}, {"width", 3.0}, {"training", 4}, {"rho", 1e-7}, {"tolerance", 1e-8}};
+  const BestFit zero_start(o, c);
+  const std::string state = ::testing::TempDir() + "/best_fit_start_" + std::to_string(::getpid()) + ".json";
+  WriteFileDurably(state, SealJson(kLearnerStateFormat, kLearnerStateVersion,
+                                   Json{{"learner", zero_start.SaveState()}}));
+  Json perturbed = o;
+  perturbed["start_state"] = state;
+  perturbed["start_perturbation"] = 0.5;
+  const BestFit other_start(perturbed, c);
+  const BestFitReport& a = zero_start.report();
+  const BestFitReport& b = other_start.report();
+  std::printf("cost from K = 0: %.6g → %.10g (%d Jacobians, %s); from the perturbed K: %.6g → %.10g (%d, %s)\n",
+              a.cost.front(), a.cost.back(), a.iterations, a.stopped_by.c_str(), b.cost.front(), b.cost.back(),
+              b.iterations, b.stopped_by.c_str());
+  EXPECT_TRUE(a.converged);
+  EXPECT_TRUE(b.converged);
+  EXPECT_GT(b.cost.front(), 2 * a.cost.back());  // the perturbation moved it well away
+  EXPECT_NEAR(b.cost.back(), a.cost.back(), 1e-5 * a.cost.back());
+  std::remove(state.c_str());
+}
+
 TEST(BestFit, NeedsAModelAndNamesBadOptions) {
   AffinePlant plant(2, 5, 17);
   EXPECT_EQ(ErrorOf([&] { BestFit(Options(), LearnerContext::ForPlant(plant)); }),
@@ -106,7 +175,12 @@ TEST(BestFit, NeedsAModelAndNamesBadOptions) {
   };
   EXPECT_EQ(error("training", 0), "learner 'best_fit': option 'training' = 0: must be ≥ 1");
   EXPECT_EQ(error("rho", -1), "learner 'best_fit': option 'rho' = -1.0: must be ≥ 0");
-  EXPECT_EQ(error("mu", 0), "learner 'best_fit': option 'mu' = 0.0: must be positive");
+  EXPECT_EQ(error("damping", 0), "learner 'best_fit': option 'damping' = 0.0: must be positive");
+  EXPECT_EQ(error("mu", 1e-6),
+            "learner 'best_fit': option 'mu' = 1e-06: replaced by 'damping', the initial damping relative "
+            "to the largest curvature");
+  EXPECT_EQ(error("start_perturbation", 0.1),
+            "learner 'best_fit': option 'start_perturbation' = 0.1: applies only with start_state");
   EXPECT_EQ(error("max_iterations", 0),
             "learner 'best_fit': option 'max_iterations' = 0: must be ≥ 1");
   EXPECT_EQ(error("fd_step", -1e-3),

@@ -15,7 +15,7 @@ TEST(Registry, BuildsEveryLearnerByName) {
   LearnerContext c = LearnerContext::ForPlant(plant);
   c.model = std::make_shared<testing_util::AffinePlant>(plant);
   const std::vector<std::string> names = LearnerNames();
-  EXPECT_EQ(names.size(), 6u);
+  EXPECT_EQ(names.size(), 7u);
   for (const std::string& name : names) {
     Json options = Json::object();
     if (name == "fixed_interpolation" || name == "sensitivity") options["nodes"] = {2, 2};
@@ -25,7 +25,7 @@ TEST(Registry, BuildsEveryLearnerByName) {
     EXPECT_EQ(learner->nu(), 2);
   }
   EXPECT_EQ(ErrorOf([&] { MakeLearner("newton", Json::object(), c); }),
-            "unknown learner 'newton' (known: adaptive_affine, best_fit, fixed_interpolation, sensitivity, "
+            "unknown learner 'newton' (known: adaptive_affine, best_fit, ceiling, fixed_interpolation, sensitivity, "
             "single_task, zero)");
 }
 

@@ -29,5 +29,24 @@ TEST(MinimizeTask, BadOptions) {
                std::invalid_argument);
 }
 
+TEST(LmDamping, FallsByAThirdOnAGoodStepAndClimbsEverFasterOnRejections) {
+  LmDamping d(1.0, 1e-6);
+  d.Accept(1.0);  // the model predicted the decrease exactly
+  EXPECT_DOUBLE_EQ(d.mu(), 1.0 / 3);
+  d.Reject();
+  EXPECT_DOUBLE_EQ(d.mu(), 2.0 / 3);
+  d.Reject();
+  EXPECT_DOUBLE_EQ(d.mu(), 8.0 / 3);
+  d.Reject();
+  EXPECT_DOUBLE_EQ(d.mu(), 64.0 / 3);
+  d.Accept(0.5);  // a poor model: μ kept, the growth reset
+  EXPECT_DOUBLE_EQ(d.mu(), 64.0 / 3);
+  d.Reject();
+  EXPECT_DOUBLE_EQ(d.mu(), 128.0 / 3);
+  for (int i = 0; i < 40; ++i) d.Accept(1.0);
+  EXPECT_DOUBLE_EQ(d.mu(), 1e-6);  // down to the floor, not below
+  EXPECT_NE(testing_util::ErrorOf([] { LmDamping(1.0, 0.0); }), "(no error)");
+}
+
 }  // namespace
 }  // namespace taskff

@@ -1,0 +1,141 @@
+#include "learners/ceiling.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "src/csv.h"
+
+namespace taskff {
+
+namespace {
+
+std::vector<double> Key(const Eigen::Ref<const Eigen::VectorXd>& p) {
+  return std::vector<double>(p.data(), p.data() + p.size());
+}
+
+Json OptimumToJson(const std::vector<double>& p, const TaskOptimum& o) {
+  return Json{{"p", p},
+              {"u", std::vector<double>(o.u.data(), o.u.data() + o.u.size())},
+              {"cost", o.cost},
+              {"cost_zero", o.cost_zero},
+              {"gradient_ratio", o.gradient_ratio},
+              {"iterations", o.iterations},
+              {"converged", o.converged}};
+}
+
+TaskOptimum OptimumFromJson(const Json& j, int nu, const std::string& what) {
+  TaskOptimum o;
+  o.u = MatrixFromJson(Json{{"rows", nu}, {"cols", 1}, {"data", j.at("u")}}, what + " u", nu, 1);
+  o.cost = j.at("cost").get<double>();
+  o.cost_zero = j.at("cost_zero").get<double>();
+  o.gradient_ratio = j.at("gradient_ratio").get<double>();
+  o.iterations = j.at("iterations").get<int>();
+  o.converged = j.at("converged").get<bool>();
+  return o;
+}
+
+}  // namespace
+
+Ceiling::Ceiling(const Json& options, const LearnerContext& context)
+    : Learner(context), memory_(std::make_shared<Memory>()) {
+  OptionReader r(options, "learner 'ceiling'");
+  LmOptions defaults;
+  defaults.rho = 1e-7;
+  defaults.mu = 1e-6;
+  defaults.max_iterations = 30;
+  defaults.tolerance = 1e-6;
+  lm_ = LmOptions::FromReader(&r, defaults);
+  online_ = r.Bool("online", false);
+  options_ = r.Finish();
+  if (!context.model) throw std::invalid_argument("learner 'ceiling' needs the plant as its offline model");
+}
+
+TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
+  const Json key{{"model", context().model_id}, {"lm", lm_.ToJson()}, {"p", Key(p)}};
+  const std::string file =
+      context().cache_dir.empty() ? "" : context().cache_dir + "/ceiling_" + Fnv1a64Hex(key.dump()) + ".json";
+  TaskOptimum o;
+  if (!file.empty() &&
+      ReadJsonCache(file, key, "ceiling", [&](const Json& j) { o = OptimumFromJson(j, nu(), "ceiling cache"); }))
+    return o;
+  const std::unique_ptr<Plant> plant = context().model->Clone();
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nu());
+  const LmResult r = MinimizeTask(plant.get(), p, zero, lm_);
+  if (r.status == LmStatus::kFailed) throw std::runtime_error("learner 'ceiling': " + r.message);
+  o.u = r.u;
+  o.cost = r.cost;
+  o.cost_zero = plant->Run(p, zero).y.squaredNorm();
+  o.gradient_ratio = r.gradient_start > 0 ? r.gradient_end / r.gradient_start : 0;
+  o.iterations = r.iterations;
+  o.converged = r.status == LmStatus::kConverged;
+  if (!file.empty()) WriteJsonCache(file, key, OptimumToJson(Key(p), o), "ceiling");
+  return o;
+}
+
+TaskOptimum Ceiling::Optimum(const Eigen::Ref<const Eigen::VectorXd>& p) const {
+  const std::vector<double> key = Key(p);
+  {
+    std::lock_guard<std::mutex> lock(memory_->mutex);
+    const auto it = memory_->optima.find(key);
+    if (it != memory_->optima.end()) return it->second;
+  }
+  // Solved outside the lock: the held-out workers solve their tasks side by side (two
+  // asking for the same p both solve it, to the same result).
+  const TaskOptimum o = Solve(p);
+  std::lock_guard<std::mutex> lock(memory_->mutex);
+  return memory_->optima.emplace(key, o).first->second;
+}
+
+void Ceiling::Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const {
+  u = Optimum(p).u;
+}
+
+void Ceiling::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
+  if (online_) Predict(p, u);
+  else u.setZero();
+}
+
+Outcome Ceiling::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
+                         const Eigen::Ref<const Eigen::VectorXd>& /*u*/, const TaskResult& result) {
+  return result.ok() ? Outcome::kNoUpdate : Outcome::kDivergedTask;
+}
+
+Json Ceiling::Report() const {
+  std::vector<double> ratios;
+  int converged = 0, iterations = 0;
+  {
+    std::lock_guard<std::mutex> lock(memory_->mutex);
+    for (const auto& [p, o] : memory_->optima) {
+      ratios.push_back(o.gradient_ratio);
+      converged += o.converged ? 1 : 0;
+      iterations = std::max(iterations, o.iterations);
+    }
+  }
+  if (ratios.empty()) return Json{{"tasks", 0}};
+  std::sort(ratios.begin(), ratios.end());
+  return Json{{"tasks", ratios.size()},
+              {"converged", converged},
+              {"gradient_ratio_max", ratios.back()},
+              {"gradient_ratio_median", ratios[ratios.size() / 2]},
+              {"iterations_max", iterations}};
+}
+
+Json Ceiling::State() const {
+  Json optima = Json::array();
+  std::lock_guard<std::mutex> lock(memory_->mutex);
+  for (const auto& [p, o] : memory_->optima) optima.push_back(OptimumToJson(p, o));
+  return Json{{"optima", optima}};
+}
+
+void Ceiling::SetState(const Json& state) {
+  std::map<std::vector<double>, TaskOptimum> optima;
+  for (const Json& j : state.at("optima")) {
+    const std::vector<double> p = j.at("p").get<std::vector<double>>();
+    if (static_cast<int>(p.size()) != np()) throw std::invalid_argument("ceiling state: a task of the wrong size");
+    optima.emplace(p, OptimumFromJson(j, nu(), "ceiling state"));
+  }
+  std::lock_guard<std::mutex> lock(memory_->mutex);
+  memory_->optima = std::move(optima);
+}
+
+}  // namespace taskff

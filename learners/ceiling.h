@@ -1,0 +1,81 @@
+// The per-task ceiling R_ceiling(ρ) (SPEC §8): every task solved on its own on the true
+// plant,
+//   U*(p) = argmin_U ‖S(U, p)‖² + ρ‖U‖²,
+// by Levenberg–Marquardt with fresh central-difference Jacobians from U = 0 (src/lm.h,
+// MinimizeTask: the step (GᵀG + (ρ+μ)I)⁻¹(GᵀY + ρU), μ ÷ 3 on an accepted step, × 4 on a
+// rejected one). No map p ↦ U, and so no learner, beats it at that ρ: it is the line every
+// learner and every floor (learners/best_fit.h) is drawn against. It is an oracle, not a
+// learner: it runs the plant itself for every task it is asked about.
+//
+// Predict(p) is U*(p). Each optimum is computed once: held in memory (shared by the
+// clones, which the held-out snapshots are, so a later checkpoint costs nothing) and
+// cached on disk per task like the node optima (key: model, LM options, p), so the
+// held-out set of a comparison is solved once for all its runs. Online, by default, the
+// tasks run with U = 0 and no update ("online": false), so that the ceiling can stand in
+// a comparison of 500-task runs at the cost of 500 plant runs; with "online": true every
+// online task is solved too. The state holds every optimum computed, and Report() how
+// well they converged: the LM status, and ‖GᵀY + ρU‖ at U* against its value at U = 0.
+//
+// Options: rho (ρ), mu (initial damping), max_iterations, tolerance (stop when J falls
+// by less than this fraction), fd_step; online.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "learners/learner.h"
+#include "src/lm.h"
+
+namespace taskff {
+
+/// One task's optimum.
+struct TaskOptimum {
+  Eigen::VectorXd u;            // U*, NU
+  double cost = 0;              // J(U*)
+  double cost_zero = 0;         // J(0) = ‖Y(0)‖²
+  double gradient_ratio = 0;    // ‖GᵀY + ρU‖ at U* over its value at U = 0
+  int iterations = 0;           // Jacobian evaluations
+  bool converged = false;       // the LM status
+};
+
+class Ceiling final : public Learner {
+ public:
+  Ceiling(const Json& options, const LearnerContext& context);
+
+  using Learner::Predict;  // the allocating conveniences
+  using Learner::Propose;
+
+  std::string name() const override { return "ceiling"; }
+  std::unique_ptr<Learner> Clone() const override { return std::make_unique<Ceiling>(*this); }
+  Json options() const override { return options_; }
+  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
+                  const TaskResult& result) override;
+  /// {"tasks", "converged", "gradient_ratio_max", "gradient_ratio_median", "iterations_max"}
+  /// over the optima computed.
+  Json Report() const override;
+
+  /// U*(p) and how it was found (computed, or from memory or the disk cache).
+  TaskOptimum Optimum(const Eigen::Ref<const Eigen::VectorXd>& p) const;
+
+ protected:
+  Json State() const override;
+  void SetState(const Json& state) override;
+
+ private:
+  struct Memory {  // the optima computed so far, by p; shared by the clones
+    std::mutex mutex;
+    std::map<std::vector<double>, TaskOptimum> optima;
+  };
+  TaskOptimum Solve(const Eigen::VectorXd& p) const;
+
+  Json options_;
+  LmOptions lm_;
+  bool online_;
+  std::shared_ptr<Memory> memory_;
+};
+
+}  // namespace taskff
