@@ -36,17 +36,36 @@ TaskOptimum OptimumFromJson(const Json& j, int nu, const std::string& what) {
 
 }  // namespace
 
-Ceiling::Ceiling(const Json& options, const LearnerContext& context)
-    : Learner(context), memory_(std::make_shared<Memory>()) {
+namespace {
+
+struct Config {
+  Json options;
+  LmOptions lm;
+  bool online;
+};
+
+Config Parse(const Json& options) {
   OptionReader r(options, "learner 'ceiling'");
   LmOptions defaults;
   defaults.rho = 1e-7;
   defaults.mu = 1e-6;
   defaults.max_iterations = 30;
   defaults.tolerance = 1e-6;
-  lm_ = LmOptions::FromReader(&r, defaults);
-  online_ = r.Bool("online", false);
-  options_ = r.Finish();
+  const LmOptions lm = LmOptions::FromReader(&r, defaults);
+  const bool online = r.Bool("online", false);
+  return Config{r.Finish(), lm, online};
+}
+
+}  // namespace
+
+void Ceiling::CheckOptions(const Json& options, const LearnerContext& /*context*/) { Parse(options); }
+
+Ceiling::Ceiling(const Json& options, const LearnerContext& context)
+    : Learner(context), memory_(std::make_shared<Memory>()) {
+  Config config = Parse(options);
+  options_ = std::move(config.options);
+  lm_ = config.lm;
+  online_ = config.online;
   if (!context.model) throw std::invalid_argument("learner 'ceiling' needs the plant as its offline model");
 }
 

@@ -43,6 +43,8 @@ struct TaskOptimum {
 class Ceiling final : public Learner {
  public:
   Ceiling(const Json& options, const LearnerContext& context);
+  /// Validates the options only.
+  static void CheckOptions(const Json& options, const LearnerContext& context);
 
   using Learner::Predict;  // the allocating conveniences
   using Learner::Propose;

@@ -1,5 +1,6 @@
 #include "learners/learner.h"
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -106,9 +107,15 @@ RbfNetwork ReadRbfOptions(OptionReader* r, const LearnerContext& c) {
   std::vector<int> nodes(c.np, 3);
   if (c.np == 3) nodes = {3, 3, 5};
   if (c.np == 2) nodes = {6, 6};
-  nodes = r->IntVector("nodes", nodes, 1);
+  nodes = r->IntVector("nodes", nodes, 1, /*allow_empty=*/false, kMaxNodesPerAxis);
   if (static_cast<int>(nodes.size()) != c.np) {
     r->Fail("nodes", nodes, "needs one entry per task parameter (" + std::to_string(c.np) + ")");
+  }
+  long long total = 1;
+  for (int n : nodes) total = std::min<long long>(total * n, kMaxNodes + 1LL);  // saturates: no overflow
+  if (total > kMaxNodes) {
+    r->Fail("nodes", nodes, "at most " + std::to_string(kMaxNodes) +
+                                " nodes in all (the learners' matrices grow with the square of the count)");
   }
   double spacing = 0;
   for (int a = 0; a < c.np && spacing == 0; ++a) {
@@ -157,7 +164,7 @@ std::map<std::string, LearnerRegistration>& Registry() {
       {"sensitivity", CheckedEntry<SensitivityLearner>({Model::kScene, false, true})},
       {"adaptive_affine", Entry<AdaptiveAffine>({Model::kNone, true, false})},
       {"best_fit", CheckedEntry<BestFit>({Model::kPlant, false, true})},
-      {"ceiling", Entry<Ceiling>({Model::kPlant, false, false})},
+      {"ceiling", CheckedEntry<Ceiling>({Model::kPlant, false, false})},
   };
   return registry;
 }

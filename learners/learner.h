@@ -136,6 +136,11 @@ class FixedWeightsLearner : public Learner {
   Eigen::MatrixXd k_;  // NU × Na
 };
 
+/// Limits of "nodes": the least-squares learners hold matrices of (13·Na)² doubles, 1.4 GB
+/// at Na = 1000.
+inline constexpr int kMaxNodesPerAxis = 64;
+inline constexpr int kMaxNodes = 1000;
+
 /// Reads the RBF network options "kernel", "nodes" (per axis) and "width". Defaults:
 /// Gaussian; 3 × 3 × 5 nodes for a 3-parameter task box (the arm, [T VI-B]), 6 per
 /// axis for 2 parameters ([T V-B]), else 3; width 1.5 grid spacings of the first axis.

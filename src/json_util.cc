@@ -140,16 +140,40 @@ double OptionReader::Number(const std::string& key, double fallback, const char*
   return x;
 }
 
-int OptionReader::Integer(const std::string& key, int fallback, int min_value) {
+bool IntegerInRange(const Json& j, long long lo, long long hi, long long* out) {
+  if (j.is_number_unsigned()) {
+    const unsigned long long u = j.get<unsigned long long>();
+    if (hi < 0 || u > static_cast<unsigned long long>(hi) || (lo > 0 && u < static_cast<unsigned long long>(lo)))
+      return false;
+    *out = static_cast<long long>(u);
+    return true;
+  }
+  if (!j.is_number_integer()) return false;
+  const long long s = j.get<long long>();
+  if (s < lo || s > hi) return false;
+  *out = s;
+  return true;
+}
+
+std::string IntegerRule(long long lo, long long hi, long long type_max) {
+  if (hi >= type_max) return "must be an integer ≥ " + std::to_string(lo);
+  return "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
+
+int OptionReader::Integer(const std::string& key, int fallback, int min_value, int max_value) {
   const Json* v = Find(key);
-  int x = fallback;
+  long long x = fallback;
   if (v != nullptr) {
     if (!v->is_number_integer()) Fail(key, *v, "must be an integer");
-    x = v->get<int>();
+    if (!IntegerInRange(*v, min_value, max_value, &x)) {
+      const bool low = v->is_number_unsigned()
+                           ? min_value > 0 && v->get<unsigned long long>() < static_cast<unsigned long long>(min_value)
+                           : v->get<long long>() < min_value;
+      Fail(key, *v, low ? "must be ≥ " + std::to_string(min_value) : "must be ≤ " + std::to_string(max_value));
+    }
   }
-  if (x < min_value) Fail(key, x, "must be ≥ " + std::to_string(min_value));
   resolved_[key] = x;
-  return x;
+  return static_cast<int>(x);
 }
 
 bool OptionReader::Bool(const std::string& key, bool fallback) {
@@ -175,7 +199,7 @@ std::string OptionReader::String(const std::string& key, const std::string& fall
 }
 
 std::vector<int> OptionReader::IntVector(const std::string& key, const std::vector<int>& fallback,
-                                         int min_value, bool allow_empty) {
+                                         int min_value, bool allow_empty, int max_value) {
   const Json* v = Find(key);
   std::vector<int> x = fallback;
   if (v != nullptr) {
@@ -184,10 +208,11 @@ std::vector<int> OptionReader::IntVector(const std::string& key, const std::vect
     }
     x.clear();
     for (const Json& e : *v) {
-      if (!e.is_number_integer() || e.get<int>() < min_value) {
-        Fail(key, *v, "every entry must be an integer ≥ " + std::to_string(min_value));
+      long long entry = 0;
+      if (!IntegerInRange(e, min_value, max_value, &entry)) {
+        Fail(key, *v, "every entry " + IntegerRule(min_value, max_value, kMaxInt));
       }
-      x.push_back(e.get<int>());
+      x.push_back(static_cast<int>(entry));
     }
   }
   resolved_[key] = x;

@@ -35,6 +35,8 @@ Json OpenSealedJson(const std::string& text, const std::string& format, int vers
 /// "<context>: <kind> '<prefix><key>' = <value>: <why>".
 class OptionReader {
  public:
+  static constexpr int kMaxInt = 2147483647;
+
   /// kind: the word for a key in messages ("option", or "field" for scenes); prefix:
   /// prepended to keys in messages ("tasks." gives 'tasks.count').
   OptionReader(const Json& options, std::string context, std::string kind = "option",
@@ -42,11 +44,15 @@ class OptionReader {
 
   double Number(const std::string& key, double fallback, const char* condition = nullptr,
                 bool (*ok)(double) = nullptr);
-  int Integer(const std::string& key, int fallback, int min_value);
+  /// An integer in [min_value, max_value]. Anything else is refused with the value as
+  /// written: a non-integer, one below or above the range, and one that does not fit an
+  /// int (4294967297 is not read as 1).
+  int Integer(const std::string& key, int fallback, int min_value, int max_value = kMaxInt);
   bool Bool(const std::string& key, bool fallback);
   std::string String(const std::string& key, const std::string& fallback);
+  /// Every entry as Integer reads one.
   std::vector<int> IntVector(const std::string& key, const std::vector<int>& fallback, int min_value,
-                             bool allow_empty = false);
+                             bool allow_empty = false, int max_value = kMaxInt);
   std::vector<double> NumberVector(const std::string& key, const std::vector<double>& fallback);
   /// A number (the same for all n entries) or an array of n numbers, recorded as written;
   /// absent, the fallback (n entries, or 1 for all), recorded as given. shape names the
@@ -76,5 +82,12 @@ class OptionReader {
 
 bool Positive(double x);
 bool NonNegative(double x);
+
+/// *out = j if j is a JSON integer in [lo, hi] (compared exactly, signed or unsigned);
+/// false otherwise, *out untouched. The one place a user's integer is narrowed.
+bool IntegerInRange(const Json& j, long long lo, long long hi, long long* out);
+/// "must be an integer in [lo, hi]", or "… ≥ lo" when hi is the type's limit: the rule
+/// IntegerInRange checks, for messages.
+std::string IntegerRule(long long lo, long long hi, long long type_max);
 
 }  // namespace taskff

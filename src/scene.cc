@@ -122,7 +122,7 @@ void ParseTasks(OptionReader* top, const std::string& context, Scene* s) {
   } catch (const std::invalid_argument&) {
     t.Fail("generator", generator, "must be chained, uniform or list");
   }
-  s->task_count = t.Integer("count", 500, 1);
+  s->task_count = t.Integer("count", 500, 1, kMaxTaskCount);
   if (const Json* list = t.Raw("list")) {
     if (!list->is_array() || list->empty()) t.Fail("list", *list, "must be a non-empty array of tasks");
     for (const Json& p : *list) {
@@ -146,9 +146,9 @@ void ParseHeldout(OptionReader* top, const std::string& context, Scene* s) {
   const Json* heldout = top->Object("heldout");
   OptionReader h(heldout ? *heldout : Json::object(), context, "field", "heldout.");
   h.String("comment", "");
-  s->heldout_count = h.Integer("count", 200, 1);
+  s->heldout_count = h.Integer("count", 200, 1, kMaxHeldoutCount);
   s->heldout_seed = ReadSeed(&h, "seed", 777);
-  s->heldout_at = h.IntVector("at", {}, 0, /*allow_empty=*/true);
+  s->heldout_at = h.IntVector("at", {}, 0, /*allow_empty=*/true, kMaxTaskCount);
   for (int at : s->heldout_at) {
     if (at > s->task_count) h.Fail("at", s->heldout_at, "every entry must be ≤ tasks.count = " + std::to_string(s->task_count));
   }
@@ -184,7 +184,7 @@ void ParseCompare(OptionReader* top, const std::string& context, Scene* s) {
     }
     s->compare_seeds.push_back(static_cast<std::uint64_t>(seed));
   }
-  s->compare_table_at = c.IntVector("table_at", {}, 0, /*allow_empty=*/true);
+  s->compare_table_at = c.IntVector("table_at", {}, 0, /*allow_empty=*/true, kMaxTaskCount);
   for (int at : s->compare_table_at) {
     if (at != s->task_count && std::find(s->heldout_at.begin(), s->heldout_at.end(), at) == s->heldout_at.end()) {
       c.Fail("table_at", s->compare_table_at, "every entry must be a held-out checkpoint (heldout.at or tasks.count)");

@@ -65,6 +65,10 @@ struct SceneEvent {
   PlantSpec plant;  // the plant from task `at` on
 };
 
+/// Limits on counts whose memory or time grows with them (README: what taskff refuses).
+inline constexpr int kMaxTaskCount = 1000000;    // tasks.count: about 1.5 h of arm physics
+inline constexpr int kMaxHeldoutCount = 100000;  // heldout.count: run at every checkpoint
+
 struct Scene {
   std::string file;
   std::string name;

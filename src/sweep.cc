@@ -89,13 +89,15 @@ SweepCell MakeCell(const std::vector<GridField>& grid, const std::vector<std::si
                    bool several_learners, std::uint64_t seed) {
   SweepCell cell;
   std::string name;
+  // The learner first, so that a grid value is applied on top of a compare learner's own
+  // options (the grid wins; a field the learner does not take is refused by CheckCells).
+  if (!learner.second.empty()) cell.settings.push_back(learner.second);
   for (std::size_t f = 0; f < grid.size(); ++f) {
     const std::string& v = grid[f].values[index[f]];
     cell.settings.push_back(grid[f].field + "=" + v);
     cell.values.push_back(v);
     name += SafeName(field_names[f] + "=" + v) + "_";
   }
-  if (!learner.second.empty()) cell.settings.push_back(learner.second);
   cell.settings.push_back("seed=" + std::to_string(seed));
   cell.learner = learner.first;
   cell.seed = seed;
