@@ -41,11 +41,7 @@ struct AdaptiveAffine::Config {
   ControlUpdate control_update = ControlUpdate::kProjection;
   int ce_every = 1;
   double ce_ridge = 0;
-  double rho_start = 0;
-  long rho_tasks = 0;
-  bool anchor_measured = false;
   bool step_between = true;
-  long ce_window = 0;
 
   static Config Parse(const Json& options, const LearnerContext& ctx) {
     OptionReader r(options, "learner 'adaptive_affine'");
@@ -60,27 +56,8 @@ struct AdaptiveAffine::Config {
     if (decay != "inverse_k" && decay != "none") r.Fail("excitation_decay", decay, "must be inverse_k or none");
     const int seed = r.Integer("seed", 0, 0);
     if (rho + mu <= 0) r.Fail("mu", mu, "rho + mu must be positive (the LM matrix must be invertible)");
-    // A ρ that falls from rho_start at the first task to rho at task rho_tasks, geometrically
-    // (echoed only when given, so that older states still load).
-    double rho_start = rho;
-    long rho_tasks = 0;
-    if (const Json* start = r.Raw("rho_start"); start != nullptr) {
-      if (!start->is_number() || !(start->get<double>() > 0) || !std::isfinite(start->get<double>()))
-        r.Fail("rho_start", *start, "must be a positive number");
-      if (!(rho > 0)) r.Fail("rho_start", *start, "needs rho > 0 (the schedule is geometric)");
-      rho_start = start->get<double>();
-      const Json* tasks = r.Raw("rho_tasks");
-      long long n = 0;
-      if (tasks == nullptr || !IntegerInRange(*tasks, 1, 100000000, &n))
-        r.Fail("rho_tasks", tasks ? *tasks : Json(), "must be an integer in [1, 100000000] (the task where ρ reaches rho)");
-      rho_tasks = static_cast<long>(n);
-    } else if (options.is_object() && options.contains("rho_tasks")) {
-      r.Fail("rho_tasks", options["rho_tasks"], "applies only with rho_start");
-    }
     Config cfg{Json(), std::move(net), rho, mu, c, deadzone, excitation, static_cast<std::uint64_t>(seed),
                decay == "inverse_k", std::nullopt, std::nullopt, std::nullopt};
-    cfg.rho_start = rho_start;
-    cfg.rho_tasks = rho_tasks;
     cfg.ParseUpdates(&r, options);
     cfg.options = r.Finish();
     return cfg;
@@ -99,31 +76,22 @@ struct AdaptiveAffine::Config {
     }
     RefuseUnless(r, given, control == "rls", {"control_forgetting", "control_delta"}, "control_update = rls");
     RefuseUnless(r, given, control == "certainty_equivalent",
-                 {"ce_every", "ce_ridge", "ce_anchor", "ce_window", "ce_between"},
+                 {"ce_every", "ce_ridge", "ce_between"},
                  "control_update = certainty_equivalent");
     if (control == "rls") control_rls = ReadRls(r, "control_forgetting", "control_delta", 0.0);
     if (control == "certainty_equivalent") {
       ce_every = r->Integer("ce_every", 10, 1);
       ce_ridge = r->Number("ce_ridge", 1e-9, "positive", Positive);
-      ParseAnchor(r);
+      ParseBetween(r);
     }
     ParseDetector(r, given, model == "rls");
   }
 
-  // ce_anchor, ce_between and ce_window, echoed in options() only when given (older states still load).
-  void ParseAnchor(OptionReader* r) {
-    if (const Json* anchor = r->Raw("ce_anchor"); anchor != nullptr) {
-      if (*anchor != "model" && *anchor != "measured") r->Fail("ce_anchor", *anchor, "must be model or measured");
-      anchor_measured = *anchor == "measured";
-    }
+  // ce_between, echoed in options() only when given (older states still load).
+  void ParseBetween(OptionReader* r) {
     if (const Json* between = r->Raw("ce_between"); between != nullptr) {
       if (*between != "projection" && *between != "none") r->Fail("ce_between", *between, "must be projection or none");
       step_between = *between == "projection";
-    }
-    if (const Json* window = r->Raw("ce_window"); window != nullptr) {
-      if (!window->is_number_integer() || window->get<long long>() < 0 || window->get<long long>() > 1000000)
-        r->Fail("ce_window", *window, "must be an integer in [0, 1000000] (0: every task seen)");
-      ce_window = window->get<long>();
     }
   }
 
@@ -159,8 +127,6 @@ AdaptiveAffine::AdaptiveAffine(Config cfg, const LearnerContext& context, std::i
       options_(std::move(cfg.options)),
       net_(std::move(cfg.net)),
       rho_(cfg.rho),
-      rho_start_(cfg.rho_start),
-      rho_tasks_(cfg.rho_tasks),
       mu_(cfg.mu),
       c_(cfg.c),
       deadzone_(cfg.deadzone),
@@ -169,9 +135,7 @@ AdaptiveAffine::AdaptiveAffine(Config cfg, const LearnerContext& context, std::i
       decay_(cfg.decay),
       control_update_(cfg.control_update),
       ce_every_(cfg.ce_every),
-      anchor_measured_(cfg.anchor_measured),
-      step_between_(cfg.step_between),
-      ce_window_(cfg.ce_window) {
+      step_between_(cfg.step_between) {
   const int na = net_.size(), nu = context.nu, ny = context.ny;
   k_ = Eigen::MatrixXd::Zero(nu, na);
   theta_ = Eigen::MatrixXd::Zero(ny, na * (nu + 1));
@@ -184,10 +148,6 @@ AdaptiveAffine::AdaptiveAffine(Config cfg, const LearnerContext& context, std::i
     ce_ = CertaintyEquivalentOptions{rho_, mu_, cfg.ce_ridge};
     ce_solver_.emplace(nu, na);
     seen_.resize(context.np, 64);
-    if (anchor_measured_) {
-      seen_u_.resize(nu, 64);
-      seen_y_.resize(ny, 64);
-    }
   }
   phi_.resize(na);
   phibar_.resize(na * (nu + 1));
@@ -228,10 +188,9 @@ void AdaptiveAffine::LmStep() {
   yhat_ = z_;
   yhat_.noalias() += g_ * u0_;
   a_.noalias() = g_.transpose() * g_;
-  const double rho = RhoNow();
-  a_.diagonal().array() += rho + mu_;
+  a_.diagonal().array() += rho_ + mu_;
   s_.noalias() = g_.transpose() * yhat_;
-  s_ += rho * u0_;
+  s_ += rho_ * u0_;
   llt_.compute(a_);
   llt_.solveInPlace(s_);  // s = −s_; the sign is applied by the caller
 }
@@ -256,23 +215,12 @@ void AdaptiveAffine::UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p) {
   k_.noalias() += s_ * phi_.transpose();
 }
 
-double AdaptiveAffine::RhoNow() const {
-  if (rho_tasks_ <= 0 || tasks_ >= rho_tasks_) return rho_;
-  return rho_ * std::pow(rho_start_ / rho_, 1.0 - static_cast<double>(tasks_) / static_cast<double>(rho_tasks_));
-}
-
 bool AdaptiveAffine::SolveCertaintyEquivalent(const Eigen::Ref<const Eigen::VectorXd>& p) {
-  ce_.rho = RhoNow();
   ce_solver_->Clear();
-  const long first = ce_window_ > 0 ? std::max(0L, seen_count_ - ce_window_) : 0;
-  for (long i = first; i <= seen_count_; ++i) {
+  for (long i = 0; i <= seen_count_; ++i) {
     if (i < seen_count_) net_.Regressor(seen_.col(i), phi_);
     else net_.Regressor(p, phi_);
     ModelAtPhi();
-    if (anchor_measured_ && i < seen_count_) {  // the model's slope through the measured point
-      z_ = seen_y_.col(i);
-      z_.noalias() -= g_ * seen_u_.col(i);
-    }
     ce_solver_->Add(phi_, g_, z_);
   }
   return ce_solver_->Solve(ce_, k_, &k_);
@@ -344,23 +292,11 @@ Outcome AdaptiveAffine::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
     change = DetectChange(result.y);
   }
   if (ce_solver_) {
-    if (seen_count_ == seen_.cols()) GrowSeen(2 * seen_.cols());
-    seen_.col(seen_count_) = p;
-    if (anchor_measured_) {
-      seen_u_.col(seen_count_) = u;
-      seen_y_.col(seen_count_) = result.y;
-    }
-    ++seen_count_;
+    if (seen_count_ == seen_.cols()) seen_.conservativeResize(Eigen::NoChange, 2 * seen_.cols());
+    seen_.col(seen_count_++) = p;
   }
   const bool updated = UpdateModel(u, result.y);
   return change ? Outcome::kChangeDetected : updated ? Outcome::kUpdated : Outcome::kInsideDeadzone;
-}
-
-void AdaptiveAffine::GrowSeen(Eigen::Index capacity) {
-  seen_.conservativeResize(Eigen::NoChange, capacity);
-  if (!anchor_measured_) return;
-  seen_u_.conservativeResize(Eigen::NoChange, capacity);
-  seen_y_.conservativeResize(Eigen::NoChange, capacity);
 }
 
 Json AdaptiveAffine::State() const {
@@ -368,10 +304,6 @@ Json AdaptiveAffine::State() const {
   if (model_rls_) state["P_Theta"] = MatrixToJson(model_rls_->Covariance(), "P_Theta");
   if (control_rls_) state["P_K"] = MatrixToJson(control_rls_->Covariance(), "P_K");
   if (ce_solver_) state["seen"] = MatrixToJson(seen_.leftCols(seen_count_), "seen");
-  if (anchor_measured_) {
-    state["seen_u"] = MatrixToJson(seen_u_.leftCols(seen_count_), "seen_u");
-    state["seen_y"] = MatrixToJson(seen_y_.leftCols(seen_count_), "seen_y");
-  }
   if (detector_) state["detector"] = detector_->State();
   return state;
 }
@@ -387,13 +319,8 @@ void AdaptiveAffine::SetState(const Json& state) {
   if (ce_solver_) {
     const Eigen::MatrixXd seen = MatrixFromJson(state.at("seen"), what + "seen", np(), -1);
     seen_count_ = seen.cols();
-    seen_.resize(np(), 0);
-    GrowSeen(std::max<Eigen::Index>(64, 2 * seen_count_));
+    seen_.resize(np(), std::max<Eigen::Index>(64, 2 * seen_count_));
     seen_.leftCols(seen_count_) = seen;
-    if (anchor_measured_) {
-      seen_u_.leftCols(seen_count_) = MatrixFromJson(state.at("seen_u"), what + "seen_u", nu(), seen_count_);
-      seen_y_.leftCols(seen_count_) = MatrixFromJson(state.at("seen_y"), what + "seen_y", ny(), seen_count_);
-    }
   }
 }
 

@@ -20,12 +20,7 @@
 //     (src/certainty_equivalent.h: ρ, step bound μ, ridge ε); the projection step
 //     [T 52] on the tasks in between (ce_between = projection; none keeps K as the last
 //     solve left it: with a small μ the step's weak directions swing K, and the held-out
-//     R with it, by up to 4× between solves). With ce_anchor = measured, each task seen enters
-//     the solve through its own measurement, Ẑ_k = Y_k − Ĝ(p_k)U_k, a model local in U
-//     (the model gives the slope only, the arm gives the point), instead of the model's
-//     Ẑ(p_k), which is an average over every U seen; the solve is then a Gauss–Newton
-//     step of the floor's fit (learners/best_fit.h) over those tasks, with Ĝ for ∂S/∂U.
-//     ce_window = W keeps the last W tasks (0: all), whose U lie near the current KΦ.
+//     R with it, by up to 4× between solves).
 //   detector = cusum (with model_update = rls): a CUSUM on the model's prediction error
 //     ‖Y − ΘΦ̄‖ before each update (src/change_detector.h). On an alarm the plant is
 //     taken to have changed: P_Θ (and P_K) restart from I/δ, or are multiplied by
@@ -37,8 +32,7 @@
 // excitation_decay (inverse_k: |ξ| ≤ a/k as in the papers; none: |ξ| ≤ a), seed (of ξ);
 // model_update (projection | rls), forgetting (λ), delta (δ); control_update
 // (projection | rls | certainty_equivalent), control_forgetting (λ_K), control_delta
-// (δ_K), ce_every (N), ce_ridge (ε), ce_anchor (model | measured), ce_window (W),
-// ce_between (projection | none); detector (none | cusum), detector_threshold (h),
+// (δ_K), ce_every (N), ce_ridge (ε), ce_between (projection | none); detector (none | cusum), detector_threshold (h),
 // detector_drift, detector_memory, detector_warmup, detector_restart_ce, detector_inflate.
 #pragma once
 
@@ -93,24 +87,18 @@ class AdaptiveAffine final : public Learner {
   struct Config;
   AdaptiveAffine(Config config, const LearnerContext& context, std::in_place_t);
   void ModelAtPhi();  // g_, z_ from phi_
-  double RhoNow() const;  // ρ for the next task: the schedule of rho_start, or rho
   void LmStep();      // s_ from phi_, g_, z_ [T 52]
   void FillPhiBar(const Eigen::Ref<const Eigen::VectorXd>& u);  // phibar_ from phi_ and u
   bool DetectChange(const Eigen::Ref<const Eigen::VectorXd>& y);  // a detector step on phibar_; restarts on an alarm
-  void GrowSeen(Eigen::Index capacity);
 
   Json options_;
   RbfNetwork net_;
-  double rho_, rho_start_;  // ρ at task rho_tasks_ and later; at the first task (rho_start)
-  long rho_tasks_;          // 0: ρ constant
-  double mu_, c_, deadzone_, excitation_;
+  double rho_, mu_, c_, deadzone_, excitation_;
   std::uint64_t seed_;
   bool decay_;  // |ξ(k)| ≤ a/k (the papers') or ≤ a
   enum class ControlUpdate { kProjection, kRls, kCertaintyEquivalent } control_update_;
   int ce_every_;
-  bool anchor_measured_;  // Ẑ_k = Y_k − Ĝ_k U_k from task k's measurement, not the model's Ẑ
-  bool step_between_;     // the projection step [T 52] on the tasks between solves (ce_between)
-  long ce_window_;        // the solve's tasks: the last ce_window_ seen (0: all)
+  bool step_between_;  // the projection step [T 52] on the tasks between solves (ce_between)
   CertaintyEquivalentOptions ce_;
   // State.
   Eigen::MatrixXd k_;      // NU × Na
@@ -121,9 +109,7 @@ class AdaptiveAffine final : public Learner {
   std::optional<CusumDetector> detector_;             // if detector = cusum
   bool restart_ce_ = false;                           // an alarm also restarts the CE set
   double inflate_ = 0;                                // on an alarm P *= inflate_ (0: P = I/δ)
-  Eigen::MatrixXd seen_;    // Np × capacity: the tasks seen (certainty_equivalent)
-  Eigen::MatrixXd seen_u_;  // NU × capacity: their applied U (ce_anchor = measured)
-  Eigen::MatrixXd seen_y_;  // NY × capacity: their measured Y (ce_anchor = measured)
+  Eigen::MatrixXd seen_;  // Np × capacity: the tasks seen (certainty_equivalent)
   long seen_count_ = 0;
   // Workspace, sized once (the certainty-equivalent solver grows with the tasks seen).
   std::optional<CertaintyEquivalentSolver> ce_solver_;

@@ -1,5 +1,6 @@
 #include "src/csv.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -13,6 +14,39 @@
 #include <thread>
 
 namespace taskff {
+
+bool ParseDouble(const std::string& text, double* out) {
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(x)) return false;
+  *out = x;
+  return true;
+}
+
+std::vector<std::string> SplitAt(const std::string& text, char sep) {
+  std::vector<std::string> pieces;
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find(sep, start)) != std::string::npos; start = end + 1)
+    pieces.push_back(text.substr(start, end - start));
+  pieces.push_back(text.substr(start));
+  return pieces;
+}
+
+std::vector<double> ParseNumberList(const std::string& text, char sep, const std::string& what) {
+  if (text.empty()) throw std::invalid_argument(what + " is empty");
+  std::vector<double> values;
+  for (const std::string& item : SplitAt(text, sep)) {
+    double x = 0;
+    if (!ParseDouble(item, &x)) {
+      throw std::invalid_argument(what + ": entry " + std::to_string(values.size() + 1) + " '" + item +
+                                  "' is not a finite number");
+    }
+    values.push_back(x);
+  }
+  return values;
+}
 
 std::string FormatDouble(double x) {
   if (std::isnan(x)) return "nan";

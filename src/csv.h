@@ -18,6 +18,17 @@ namespace taskff {
 /// nan, inf, -inf.
 std::string FormatDouble(double x);
 
+/// A finite number written whole, as strtod reads it ("0.5x", "", " 1", "1e400" and "nan"
+/// are refused). Returns false, *out untouched, if not.
+bool ParseDouble(const std::string& text, double* out);
+/// The pieces of text between the separators (one piece for a text without any; an
+/// empty text gives one empty piece).
+std::vector<std::string> SplitAt(const std::string& text, char sep);
+/// Numbers separated by `sep`, each parsed whole by ParseDouble. Throws
+/// std::invalid_argument naming `what`, the entry (1-based) and its text; an empty text
+/// is refused too.
+std::vector<double> ParseNumberList(const std::string& text, char sep, const std::string& what);
+
 /// The whole text of a file. Throws std::runtime_error naming it if it cannot be read.
 std::string ReadTextFile(const std::string& path);
 

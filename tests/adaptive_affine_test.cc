@@ -239,33 +239,6 @@ TEST(AdaptiveAffineLs, OneCertaintyEquivalentSolveWithTheExactModelGivesTheOptim
   }
 }
 
-// The ρ schedule: with the exact model, one solve at task t gives U* of ρ(t), which falls
-// geometrically from rho_start at t = 0 to rho at t = rho_tasks and stays there.
-TEST(AdaptiveAffineLs, TheSolveTargetsTheScheduledRho) {
-  AffinePlant plant(2, 3, 11);
-  Json o = LsOptions("projection", "certainty_equivalent");
-  o["mu"] = 0.0;
-  o["ce_ridge"] = 1e-12;
-  o["rho"] = 1e-3;
-  o["rho_start"] = 1e-1;
-  o["rho_tasks"] = 100;
-  AdaptiveAffine learner(o, LearnerContext::ForPlant(plant));
-  const Eigen::MatrixXd points = FourTasks();
-  for (const auto& [tasks, rho] : {std::pair<int, double>{0, 1e-1}, {50, 1e-2}, {100, 1e-3}, {400, 1e-3}}) {
-    Json saved = learner.SaveState();
-    saved["state"]["Theta"] = MatrixToJson(ExactTheta(plant, learner.network(), 1.0), "Theta");
-    saved["state"]["seen"] = MatrixToJson(points.leftCols(3), "seen");
-    saved["state"]["tasks"] = tasks;
-    saved["state"]["K"] = MatrixToJson(Eigen::MatrixXd::Zero(2, 9), "K");
-    learner.LoadState(saved);
-    ASSERT_TRUE(learner.SolveCertaintyEquivalent(points.col(3)));
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::VectorXd u_star = plant.Optimum(points.col(i), rho);
-      EXPECT_LT((learner.Predict(points.col(i)) - u_star).norm(), 1e-7 * u_star.norm()) << tasks << " tasks, task " << i;
-    }
-  }
-}
-
 // ce_between = none: K is what the last solve left, on every task until the next solve.
 TEST(AdaptiveAffineLs, BetweenSolvesKStaysAsTheSolveLeftIt) {
   AffinePlant plant(2, 3, 11);
@@ -355,10 +328,7 @@ TEST(AdaptiveAffineLs, BadOptions) {
             who + "'ce_between' = \"none\": applies only with control_update = certainty_equivalent");
   EXPECT_EQ(error({{"control_update", "certainty_equivalent"}, {"ce_between", "lm"}}),
             who + "'ce_between' = \"lm\": must be projection or none");
-  EXPECT_EQ(error({{"rho_tasks", 10}}), who + "'rho_tasks' = 10: applies only with rho_start");
-  EXPECT_EQ(error({{"rho_start", 1e-2}}),
-            who + "'rho_tasks' = null: must be an integer in [1, 100000000] (the task where ρ reaches rho)");
-  EXPECT_EQ(error({{"rho_start", -1}, {"rho_tasks", 10}}), who + "'rho_start' = -1: must be a positive number");
+
   EXPECT_EQ(error({{"detector", "cusum"}}), who + "'detector' = \"cusum\": applies only with model_update = rls");
   EXPECT_EQ(error({{"detector", "page"}}), who + "'detector' = \"page\": must be none or cusum");
   EXPECT_EQ(error({{"model_update", "rls"}, {"detector_threshold", 3}}),

@@ -30,7 +30,7 @@ constexpr double kRho = 1e-2;
 TEST(Ceiling, IsTheClosedFormOptimumOfEveryTaskOnAnAffinePlant) {
   AffinePlant plant(3, 5, 7);
   const Ceiling ceiling(Json{{"rho", kRho}, {"tolerance", 1e-14}}, WithModel(plant, std::make_shared<AffinePlant>(plant)));
-  for (const Eigen::Vector2d p : {Eigen::Vector2d(0.3, 0.7), Eigen::Vector2d(0.9, 0.1), Eigen::Vector2d(0.5, 0.5)}) {
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.3, 0.7), Eigen::Vector2d(0.9, 0.1), Eigen::Vector2d(0.5, 0.5)}) {
     const Eigen::VectorXd u_star = plant.Optimum(p, kRho);
     ASSERT_GT(u_star.norm(), 0.1);  // away from the start U = 0
     EXPECT_LT((ceiling.Predict(p) - u_star).norm(), 1e-8 * u_star.norm());

@@ -355,15 +355,16 @@ int RunCompare(const CompareArgs& a) {
 
 struct EvalArgs {
   std::string state;
-  std::string tasks;
-  int heldout = 0;
+  std::optional<std::string> tasks;
+  std::optional<int> heldout;
 };
 
 void AddEval(CLI::App& app, EvalArgs* a) {
   CLI::App* e = app.add_subcommand("eval", "Evaluate a saved learner state (learner_state.json) on tasks.");
   e->add_option("state", a->state, "learner_state.json written by taskff run")->required();
   e->add_option("--tasks", a->tasks, "Tasks 'p1,p2,p3;p1,p2,p3;...' (default: the scene's held-out set)");
-  e->add_option("--heldout", a->heldout, "Evaluate on a fresh uniform set of this many tasks instead");
+  e->add_option("--heldout", a->heldout, "Evaluate on a fresh uniform set of this many tasks instead")
+      ->check(CLI::Range(1, taskff::kMaxHeldoutCount));
 }
 
 int RunEval(const EvalArgs& a) {
@@ -372,16 +373,21 @@ int RunEval(const EvalArgs& a) {
   taskff::Plant* plant = saved.plant.get();
   taskff::Learner* learner = saved.learner.get();
   std::vector<Eigen::VectorXd> tasks;
-  if (!a.tasks.empty()) {
-    std::stringstream ss(a.tasks);
-    for (std::string item; std::getline(ss, item, ';');) {
-      std::vector<double> v;
-      std::stringstream is(item);
-      for (std::string x; std::getline(is, x, ',');) v.push_back(std::stod(x));
+  if (a.tasks && a.heldout) throw std::invalid_argument("--tasks and --heldout exclude each other");
+  if (a.tasks) {
+    if (a.tasks->empty()) throw std::invalid_argument("--tasks is empty: give tasks as 'p1,p2,p3;p1,p2,p3'");
+    const std::vector<std::string> items = taskff::SplitAt(*a.tasks, ';');
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      const std::string what = "--tasks: task " + std::to_string(i + 1);
+      const std::vector<double> v = taskff::ParseNumberList(items[i], ',', what);
+      if (static_cast<int>(v.size()) != learner->np()) {
+        throw std::invalid_argument(what + " '" + items[i] + "' has " + std::to_string(v.size()) +
+                                    " values, the learner expects " + std::to_string(learner->np()));
+      }
       tasks.push_back(ToVector(v));
     }
-  } else if (a.heldout > 0) {
-    tasks = taskff::MakeTasks(taskff::TaskGenerator::kUniform, plant->task_box(), a.heldout, 4242);
+  } else if (a.heldout) {
+    tasks = taskff::MakeTasks(taskff::TaskGenerator::kUniform, plant->task_box(), *a.heldout, 4242);
   } else {
     tasks = taskff::HeldoutTasks(scene, plant->task_box());
   }
