@@ -105,6 +105,17 @@ std::string ReadTextFile(const std::string& path) {
   return text.str();
 }
 
+std::string ShellQuote(const std::string& s, const std::string& what) {
+  std::string q = "'";
+  for (const char ch : s) {
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      throw std::invalid_argument(what + " '" + s + "' holds a control character (a newline, a tab, …)");
+    }
+    q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  }
+  return q + "'";
+}
+
 std::string SafeName(const std::string& s) {
   std::string out;
   for (char ch : s) out += std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("._=+-", ch) ? ch : '-';

@@ -32,6 +32,11 @@ std::vector<double> ParseNumberList(const std::string& text, char sep, const std
 /// The whole text of a file. Throws std::runtime_error naming it if it cannot be read.
 std::string ReadTextFile(const std::string& path);
 
+/// `s` as one shell word: single-quoted, each ' as '\''. Refuses (std::invalid_argument,
+/// naming `what`) a text with a control character: a newline would end a line of a job
+/// list, and the rest of it would run as a command of its own.
+std::string ShellQuote(const std::string& s, const std::string& what = "a shell word");
+
 /// A name safe in a file name: letters, digits and . _ = + - kept, anything else '-'.
 std::string SafeName(const std::string& s);
 

@@ -855,7 +855,7 @@ std::string BandPlot(const std::string& csv, const std::vector<LearnerSpec>& lea
     const int c = 2 + 3 * static_cast<int>(l);
     gp << (l ? ", " : "") << "'" << csv << "' every ::1 using 1:" << c + 1 << ":" << c + 2
        << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c << " with "
-       << with << " lw 2 lc " << LearnerColor(l) << " title '" << learners[l].label << "'";
+       << with << " lw 2 lc " << LearnerColor(l) << " title " << GnuplotQuote(learners[l].label);
   }
   return gp.str();
 }
@@ -892,8 +892,9 @@ void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
   }
   csv.Close();
   std::ostringstream gp;
-  gp << "set title \"" << scene.name << ": held-out R, median and range over " << by_learner.front().size()
-     << " seeds\"\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key outside right top\n"
+  gp << "set title " << GnuplotQuote(scene.name + ": held-out R, median and range over " +
+                                     std::to_string(by_learner.front().size()) + " seeds")
+     << "\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key outside right top\n"
      << "set style fill transparent solid 0.15 noborder\nplot "
      << BandPlot("comparison_heldout.csv", scene.compare_learners, "linespoints");
   Plot(out_dir, "comparison_heldout", gp.str());
@@ -1079,8 +1080,9 @@ void WriteComparisonCurves(const std::string& out_dir, const Scene& scene, const
   }
   curves.Close();
   std::ostringstream gp;
-  gp << "set title \"" << scene.name << ": online ‖Y‖ (10-task mean), median and range over " << seeds
-     << " seeds\"\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key outside right top\n"
+  gp << "set title " << GnuplotQuote(scene.name + ": online ‖Y‖ (10-task mean), median and range over " +
+                                     std::to_string(seeds) + " seeds")
+     << "\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key outside right top\n"
      << "set style fill transparent solid 0.2 noborder\nplot "
      << BandPlot("comparison_curves.csv", scene.compare_learners, "lines");
   Plot(out_dir, "comparison_curves", gp.str());

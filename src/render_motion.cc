@@ -126,12 +126,11 @@ std::string MakeMp4(const std::string& out_dir, double fps) {
     std::fprintf(stderr, "taskff render: ffmpeg not found, no MP4 (the PNG frames are written)\n");
     return "";
   }
-  char cmd[1024];
-  std::snprintf(cmd, sizeof cmd,
-                "ffmpeg -y -loglevel error -framerate %g -i '%s/frame_%%05d.png' -pix_fmt yuv420p "
-                "-vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '%s/motion.mp4'",
-                fps, out_dir.c_str(), out_dir.c_str());
-  if (std::system(cmd) == 0) return out_dir + "/motion.mp4";
+  const std::string cmd = "ffmpeg -y -loglevel error -framerate " + FormatDouble(fps) + " -i " +
+                          ShellQuote(out_dir + "/frame_%05d.png", "--out") +
+                          " -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' " +
+                          ShellQuote(out_dir + "/motion.mp4", "--out");
+  if (std::system(cmd.c_str()) == 0) return out_dir + "/motion.mp4";
   std::fprintf(stderr, "taskff render: ffmpeg failed, no MP4\n");
   return "";
 }

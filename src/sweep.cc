@@ -42,12 +42,6 @@ std::vector<std::string> SplitTopLevel(const std::string& text) {
   return parts;
 }
 
-std::string ShellQuote(const std::string& s) {
-  std::string q = "'";
-  for (char ch : s) q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
-  return q + "'";
-}
-
 std::string ShortName(const std::string& field) {
   const std::size_t dot = field.rfind('.');
   return dot == std::string::npos ? field : field.substr(dot + 1);
@@ -263,7 +257,7 @@ SweepPlan MakeSweepPlan(const std::string& scene_file, const std::vector<std::st
 std::string CellCommand(const SweepPlan& plan, const SweepCell& cell, const SweepPaths& paths) {
   std::ostringstream s;
   s << ShellQuote(paths.taskff) << " run " << ShellQuote(plan.scene_file);
-  for (const std::string& setting : SettingsOf(plan, cell)) s << " --set " << ShellQuote(setting);
+  for (const std::string& setting : SettingsOf(plan, cell)) s << " --set " << ShellQuote(setting, "setting");
   s << " --out " << ShellQuote(CellDir(paths.dir, cell)) << " --cache " << ShellQuote(paths.cache)
     << " --threads 1" << (paths.plots ? "" : " --no-plots") << " --continue > "
     << ShellQuote(CellDir(paths.dir, cell) + ".log") << " 2>&1";
@@ -476,7 +470,7 @@ void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<
   const bool numeric = std::all_of(g.values.begin(), g.values.end(), IsNumber);
   const std::string name = "sweep_" + SafeName(g.field);
   std::ostringstream data, script;
-  script << "set title '" << g.field << "' noenhanced\nset xlabel '" << g.field << "' noenhanced\n"
+  script << "set title " << GnuplotQuote(g.field) << " noenhanced\nset xlabel " << GnuplotQuote(g.field) << " noenhanced\n"
          << "set ylabel 'held-out R (median, min–max over seeds)'\nset key top left noenhanced\n"
          << "set style fill transparent solid 0.2 noborder\nset offsets graph 0.05, graph 0.05, 0, 0\n";
   if (numeric && std::all_of(g.values.begin(), g.values.end(), [](const std::string& v) { return std::stod(v) > 0; })) {
@@ -484,12 +478,12 @@ void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<
   }
   if (!numeric) {
     script << "set xtics (";
-    for (std::size_t i = 0; i < g.values.size(); ++i) script << (i ? ", " : "") << "'" << g.values[i] << "' " << i;
+    for (std::size_t i = 0; i < g.values.size(); ++i) script << (i ? ", " : "") << GnuplotQuote(g.values[i]) << " " << i;
     script << ")\nset xrange [-0.5:" << g.values.size() - 0.5 << "]\n";
   }
   script << "plot ";
   for (std::size_t l = 0; l < plan.learners.size(); ++l) {
-    data << "# " << plan.learners[l] << "\n";
+    data << "# learner " << l + 1 << "\n";  // a comment line: a label with a newline must not end it
     for (std::size_t i = 0; i < g.values.size(); ++i) {
       std::vector<const CellResult*> cells;
       for (const CellResult& r : done) {
@@ -502,9 +496,9 @@ void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<
            << "," << FormatDouble(r[2]) << "\n";
     }
     data << "\n\n";
-    script << (l ? ", " : "") << "'" << name << ".dat' index " << l << " using 1:3:4 with filledcurves lc " << l + 1
-           << " notitle, '' index " << l << " using 1:2 with linespoints lw 2 lc " << l + 1 << " title '"
-           << plan.learners[l] << "'";
+    script << (l ? ", " : "") << GnuplotQuote(name + ".dat") << " index " << l << " using 1:3:4 with filledcurves lc " << l + 1
+           << " notitle, '' index " << l << " using 1:2 with linespoints lw 2 lc " << l + 1 << " title "
+           << GnuplotQuote(plan.learners[l]);
   }
   WriteFileDurably(dir + "/" + name + ".dat", data.str());
   Plot(dir, name, script.str() + "\n");
