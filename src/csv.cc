@@ -116,6 +116,11 @@ std::string ShellQuote(const std::string& s, const std::string& what) {
   return q + "'";
 }
 
+std::string FolderName(const std::string& s) {
+  const std::string safe = SafeName(s);
+  return safe.find_first_not_of('.') == std::string::npos ? "_" + safe : safe;
+}
+
 std::string SafeName(const std::string& s) {
   std::string out;
   for (char ch : s) out += std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("._=+-", ch) ? ch : '-';

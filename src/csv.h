@@ -40,6 +40,10 @@ std::string ShellQuote(const std::string& s, const std::string& what = "a shell 
 /// A name safe in a file name: letters, digits and . _ = + - kept, anything else '-'.
 std::string SafeName(const std::string& s);
 
+/// SafeName as one folder name inside a parent: never empty, "." or ".." (a leading '_'
+/// is added), so that out/<name> stays under out/.
+std::string FolderName(const std::string& s);
+
 /// Creates the folder (and parents) and checks that a file can be written in it.
 /// Throws std::runtime_error naming the folder.
 void EnsureWritableDir(const std::string& dir);

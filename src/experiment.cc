@@ -211,7 +211,7 @@ std::string EventLines(const Scene& scene) {
 
 void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np, bool arm) {
   std::ostringstream fig5;
-  fig5 << "set title \"" << scene.name << ": learning curve (online ‖Y‖ per task)\"\n"
+  fig5 << "set title " << GnuplotQuote(scene.name + ": learning curve (online ‖Y‖ per task)") << "\n"
        << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key top right\n"
        << EventLines(scene) << "plot 'curve.csv' every ::1 using 1:" << (2 + np)
        << " with linespoints pt 7 ps 0.4 lw 1 title 'online ‖Y(k)‖'";
@@ -377,6 +377,16 @@ struct CheckpointState {
   }
 };
 
+// Every file a run writes into its folder, the plots' scripts and logs and the motion
+// strip (tools/taskff.cc) included: what a new run clears, and whose temporaries it removes.
+const char* const kRunFiles[] = {
+    "curve.csv", "timing.csv", "heldout.csv", "heldout_curve.csv", "summary.json", "timing.json",
+    "learner_state.json", "checkpoint.json", "test_motion_learned.csv", "test_motion_zero.csv",
+    "fig5_learning_curve.png", "fig5_learning_curve.gp", "fig5_learning_curve.gp.log", "fig6_feedforward.png",
+    "fig6_feedforward.gp", "fig6_feedforward.gp.log", "fig7_deformation_learned.png", "fig7_deformation_learned.gp",
+    "fig7_deformation_learned.gp.log", "fig8_deformation_zero.png", "fig8_deformation_zero.gp",
+    "fig8_deformation_zero.gp.log", "motion_strip.png"};
+
 // The plant epoch of a held-out checkpoint after `tasks` tasks: the number of events
 // applied by then (a snapshot is measured on the plant of the task just run).
 std::size_t EpochAt(const Scene& scene, int tasks) {
@@ -425,6 +435,9 @@ class SceneRun {
   void ApplyEventsDue();
   std::size_t events_applied() const { return heldout_plants_.size() - 1; }
   CheckpointState Snapshot();
+  void CheckCurve(const std::string& kept) const;
+  void RemoveTemporaries() const;
+  void ClearEarlierRun() const;
   void WriteCheckpoint() {
     WriteFileDurably(dir_ + "/checkpoint.json", SealJson(kCheckpointFormat, kCheckpointVersion, Snapshot().ToJson()));
   }
@@ -484,6 +497,7 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
 }
 
 void SceneRun::Open() {
+  ClearEarlierRun();
   WriteFileDurably(dir_ + "/curve.csv", "k" + PColumns(plant_->np()) + ",norm_y,norm_u,outcome\n");
   WriteFileDurably(dir_ + "/timing.csv", "k,propose_us,plant_ms,observe_us\n");
   zero_slots_.push_back(pool_->Submit(nullptr, heldout_plants_[0]));
@@ -507,9 +521,58 @@ void SceneRun::Resume() {
   for (const auto& snapshot : cp.snapshots) {
     slots_.push_back(pool_->AddCompleted(snapshot.second.norms, snapshot.second.diverged));
   }
-  // The rows after the checkpoint are recomputed.
-  WriteFileDurably(dir_ + "/curve.csv", KeepRows(dir_ + "/curve.csv", progress_.tasks_done));
+  RemoveTemporaries();  // of a write the kill interrupted
+  // The rows after the checkpoint are recomputed; those before must be this run's.
+  const std::string curve = KeepRows(dir_ + "/curve.csv", progress_.tasks_done);
+  CheckCurve(curve);
+  WriteFileDurably(dir_ + "/curve.csv", curve);
   WriteFileDurably(dir_ + "/timing.csv", KeepRows(dir_ + "/timing.csv", progress_.tasks_done));
+}
+
+// The rows of curve.csv kept on resume must be the checkpoint's: its header, and per task
+// the scene's task and the ‖Y‖ the checkpoint recorded. A curve.csv of another run (a
+// checkpoint copied or resumed in another run's folder) is refused, never mixed in.
+void SceneRun::CheckCurve(const std::string& kept) const {
+  const std::vector<std::string> lines = SplitAt(kept, '\n');
+  auto refuse = [&](const std::string& why) {
+    throw std::invalid_argument("cannot resume: '" + dir_ + "/curve.csv' is not the run of its checkpoint (" + why + ")");
+  };
+  const std::string header = "k" + PColumns(plant_->np()) + ",norm_y,norm_u,outcome";
+  if (lines.empty() || lines[0] != header) refuse("its header is not " + header);
+  for (int k = 1; k <= progress_.tasks_done; ++k) {
+    const std::vector<std::string> f = SplitAt(lines[k], ',');
+    const int np = plant_->np();
+    bool same = static_cast<int>(f.size()) == np + 4 && f[0] == std::to_string(k) &&
+                f[1 + np] == FormatDouble(progress_.online_norm_y[k - 1]);
+    for (int j = 0; same && j < np; ++j) same = f[1 + j] == FormatDouble(tasks_[k - 1][j]);
+    if (!same) refuse("task " + std::to_string(k) + " differs");
+  }
+}
+
+// Removes the temporaries (NAME.tmp…) of the run's own files that a killed write left.
+void SceneRun::RemoveTemporaries() const {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir_, ec)) {
+    const std::string name = e.path().filename().string();
+    for (const char* own : kRunFiles) {
+      if (name.rfind(std::string(own) + ".tmp", 0) == 0) fs::remove(e.path(), ec);
+    }
+  }
+}
+
+// A new run in a folder that holds an earlier run's results clears the files a run
+// writes (and only those), and says so: nothing of the earlier run stays beside the new.
+void SceneRun::ClearEarlierRun() const {
+  namespace fs = std::filesystem;
+  int removed = 0;
+  std::error_code ec;
+  for (const char* own : kRunFiles) removed += fs::remove(fs::path(dir_) / own, ec) ? 1 : 0;
+  RemoveTemporaries();
+  if (removed > 0 && options_.progress) {
+    std::fprintf(stderr, "taskff run: '%s' held an earlier run's results: removed its %d files first\n", dir_.c_str(),
+                 removed);
+  }
 }
 
 void SceneRun::OpenLogs() {
@@ -1136,8 +1199,10 @@ void PrecomputeOffline(const Scene& scene, int jobs, const std::string& cache_di
   PrecomputeOfflineOn(scene, *plant, jobs, cache_dir);
 }
 
-RunResult LoadRunResult(const std::string& dir) {
-  auto read = [&](const std::string& name) { return Json::parse(ReadTextFile(dir + "/" + name)); };
+namespace {
+
+RunResult ReadRunFolder(const std::string& dir) {
+  auto read = [&](const std::string& name) { return Json::parse(ReadTextFile(dir + "/" + name)); };  // throws Json::exception
   RunResult r;
   r.summary = read("summary.json");
   r.timing = read("timing.json");
@@ -1158,6 +1223,16 @@ RunResult LoadRunResult(const std::string& dir) {
     throw std::runtime_error("run folder '" + dir + "': curve.csv does not hold every task");
   }
   return r;
+}
+
+}  // namespace
+
+RunResult LoadRunResult(const std::string& dir) {
+  try {
+    return ReadRunFolder(dir);
+  } catch (const Json::exception& e) {  // a file of the wrong shape: bad input, named
+    throw std::invalid_argument("run folder '" + dir + "': summary.json or timing.json is damaged (" + e.what() + ")");
+  }
 }
 
 Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,

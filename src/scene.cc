@@ -1,10 +1,12 @@
 #include "src/scene.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
+#include "src/csv.h"
 #include "src/plant_registry.h"
 #include "src/random.h"
 
@@ -39,8 +41,8 @@ std::unique_ptr<Plant> ReadAndBuildPlant(const Json& j, const std::string& conte
 
 std::uint64_t ReadSeed(OptionReader* r, const std::string& key, std::uint64_t fallback) {
   const double x = r->Number(key, static_cast<double>(fallback));
-  if (x < 0 || x != static_cast<double>(static_cast<std::uint64_t>(x)) || x > 9.0e15) {
-    r->Fail(key, x, "must be an integer ≥ 0");
+  if (!(x >= 0 && x <= static_cast<double>(kMaxSeed)) || x != std::floor(x)) {
+    r->Fail(key, x, "must be an integer in [0, " + std::to_string(kMaxSeed) + "]");
   }
   return static_cast<std::uint64_t>(x);
 }
@@ -174,13 +176,24 @@ void ParseCompare(OptionReader* top, const std::string& context, Scene* s) {
   if (const Json* list = c.Raw("learners")) {
     if (!list->is_array() || list->empty()) c.Fail("learners", *list, "must be a non-empty array");
     for (std::size_t i = 0; i < list->size(); ++i) {
-      s->compare_learners.push_back(
-          ParseLearner(list->at(i), context, "compare.learners[" + std::to_string(i) + "]."));
+      const std::string prefix = "compare.learners[" + std::to_string(i) + "].";
+      s->compare_learners.push_back(ParseLearner(list->at(i), context, prefix));
+      for (std::size_t j = 0; j < i; ++j) {  // a label names the runs' folders: two must differ there too
+        if (SafeName(s->compare_learners[j].label) == SafeName(s->compare_learners.back().label)) {
+          throw std::invalid_argument(context + ": field '" + prefix + "label' = \"" + s->compare_learners.back().label +
+                                      "\": the runs of compare.learners[" + std::to_string(j) + "] (\"" +
+                                      s->compare_learners[j].label + "\") have that folder name; labels must differ");
+        }
+      }
     }
   }
   for (double seed : c.NumberVector("seeds", {1, 2, 3, 4, 5})) {
-    if (seed < 0 || seed != static_cast<double>(static_cast<std::uint64_t>(seed))) {
-      c.Fail("seeds", compare->at("seeds"), "every entry must be an integer ≥ 0");
+    if (!(seed >= 0 && seed <= static_cast<double>(kMaxSeed)) || seed != std::floor(seed)) {
+      c.Fail("seeds", compare->at("seeds"), "every entry must be an integer in [0, " + std::to_string(kMaxSeed) + "]");
+    }
+    if (std::find(s->compare_seeds.begin(), s->compare_seeds.end(), static_cast<std::uint64_t>(seed)) !=
+        s->compare_seeds.end()) {
+      c.Fail("seeds", compare->at("seeds"), "the seed " + FormatDouble(seed) + " is given twice");
     }
     s->compare_seeds.push_back(static_cast<std::uint64_t>(seed));
   }
@@ -236,7 +249,7 @@ void ParseEvents(OptionReader* top, const std::string& context, const Plant& fir
                                              std::to_string(s->events.back().at) + ")");
     }
     const std::unique_ptr<Plant> changed = ReadAndBuildPlant(plant, context, prefix + "set.plant.", &event.plant);
-    if (changed->nu() != first.nu() || changed->ny() != first.ny() ||
+    if (changed->np() != first.np() || changed->nu() != first.nu() || changed->ny() != first.ny() ||
         changed->task_box().lower() != first.task_box().lower() ||
         changed->task_box().upper() != first.task_box().upper()) {
       throw std::invalid_argument(context + ": field '" + prefix + "set': the changed plant must keep the sizes of U "

@@ -1,6 +1,7 @@
 #include "src/sweep.h"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -99,6 +100,28 @@ SweepCell MakeCell(const std::vector<GridField>& grid, const std::vector<std::si
   return cell;
 }
 
+// Each cell has a folder of its own: a field swept twice, or values (or labels) whose
+// folder names collide ("a/b" and "a b" are both "a-b"), are refused before any cell runs.
+void CheckNames(const SweepPlan& plan) {
+  std::set<std::string> fields;
+  for (const GridField& g : plan.grid) {
+    if (!fields.insert(g.field).second) throw std::invalid_argument("--grid " + g.field + ": the field is swept twice");
+  }
+  std::map<std::string, const SweepCell*> names;
+  for (const SweepCell& cell : plan.cells) {
+    const auto [it, fresh] = names.emplace(cell.name, &cell);
+    if (fresh) continue;
+    std::string a, b;
+    for (std::size_t f = 0; f < plan.grid.size(); ++f) {
+      a += " " + plan.grid[f].field + "=" + it->second->values[f];
+      b += " " + plan.grid[f].field + "=" + cell.values[f];
+    }
+    throw std::invalid_argument("sweep: the cells" + a + " (" + it->second->learner + ") and" + b + " (" +
+                                cell.learner + ") would share the folder cells/" + cell.name +
+                                ": values and labels must differ in letters, digits and . _ = + -");
+  }
+}
+
 // Loads every distinct setting once: a bad grid value fails here, before any cell runs.
 void CheckCells(const SweepPlan& plan) {
   std::set<std::vector<std::string>> checked;
@@ -171,28 +194,39 @@ GridField ParseGrid(const std::string& text) {
     throw std::invalid_argument("--grid '" + text + "': expected FIELD=v1,v2,..., e.g. learner.options.rho=1e-7,1e-6");
   }
   GridField g{text.substr(0, eq), SplitTopLevel(text.substr(eq + 1))};
+  if (g.field == "seed") throw std::invalid_argument("--grid '" + text + "': the seeds are swept with --seeds, not --grid");
   if (text.size() == eq + 1) throw std::invalid_argument("--grid '" + text + "': empty list of values");
+  std::set<std::string> seen;
   for (const std::string& v : g.values) {
     if (v.empty()) throw std::invalid_argument("--grid '" + text + "': an empty value");
+    if (!seen.insert(v).second) throw std::invalid_argument("--grid '" + text + "': the value '" + v + "' is given twice");
   }
   return g;
 }
 
 std::vector<std::uint64_t> ParseSeeds(const std::string& text) {
   std::vector<std::uint64_t> seeds;
-  auto bad = [&] { return std::invalid_argument("--seeds '" + text + "': expected e.g. 1-5 or 1,2,7"); };
+  std::set<std::uint64_t> seen;
+  const std::string what = "--seeds '" + text + "'";
+  auto number = [&](const std::string& s) {
+    long long x = 0;
+    if (s.empty() || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }) || s.size() > 16 ||
+        !IntegerInRange(Json::parse(s), 0, kMaxSeed, &x)) {
+      throw std::invalid_argument(what + ": '" + s + "' is not a seed (an integer in [0, " + std::to_string(kMaxSeed) +
+                                  "]); expected e.g. 1-5 or 1,2,7");
+    }
+    return static_cast<std::uint64_t>(x);
+  };
   for (const std::string& part : SplitTopLevel(text)) {
     const std::size_t dash = part.find('-');
-    try {
-      std::size_t used = 0;
-      const unsigned long long a = std::stoull(part.substr(0, dash), &used);
-      if (used != (dash == std::string::npos ? part.size() : dash)) throw bad();
-      const unsigned long long b = dash == std::string::npos ? a : std::stoull(part.substr(dash + 1), &used);
-      if (dash != std::string::npos && used != part.size() - dash - 1) throw bad();
-      if (b < a || b - a > 100000) throw bad();
-      for (unsigned long long s = a; s <= b; ++s) seeds.push_back(s);
-    } catch (const std::logic_error&) {
-      throw bad();
+    const std::uint64_t a = number(part.substr(0, dash));
+    const std::uint64_t b = dash == std::string::npos ? a : number(part.substr(dash + 1));
+    if (b < a) throw std::invalid_argument(what + ": the range '" + part + "' runs backwards");
+    if (b - a >= kMaxSeeds || seeds.size() + (b - a) >= kMaxSeeds)
+      throw std::invalid_argument(what + ": more than " + std::to_string(kMaxSeeds) + " seeds");
+    for (std::uint64_t s = a; s <= b; ++s) {
+      if (!seen.insert(s).second) throw std::invalid_argument(what + ": the seed " + std::to_string(s) + " is given twice");
+      seeds.push_back(s);
     }
   }
   return seeds;
@@ -222,9 +256,22 @@ SweepPlan SweepPlan::FromJson(const Json& j, const std::string& what) {
     }
     return p;
   } catch (const Json::exception& e) {
-    throw std::runtime_error(what + ": not a sweep plan (" + e.what() + ")");
+    throw std::invalid_argument(what + ": not a sweep plan (" + e.what() + ")");
   }
 }
+
+namespace {
+
+// DIR/sweep.json, refused by name if it is missing, truncated or of another shape.
+SweepPlan ReadSweepPlan(const std::string& dir) {
+  const std::string file = dir + "/sweep.json";
+  if (!fs::exists(file)) throw std::invalid_argument("'" + dir + "' is not a sweep folder: no sweep.json");
+  const Json j = Json::parse(ReadTextFile(file), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw std::invalid_argument("sweep plan '" + file + "' is damaged: it does not parse (truncated?)");
+  return SweepPlan::FromJson(j, "sweep plan '" + file + "'");
+}
+
+}  // namespace
 
 SweepPlan MakeSweepPlan(const std::string& scene_file, const std::vector<std::string>& base_settings,
                         const std::vector<GridField>& grid, std::vector<std::uint64_t> seeds) {
@@ -250,6 +297,7 @@ SweepPlan MakeSweepPlan(const std::string& scene_file, const std::vector<std::st
       else index[f] = 0;
     }
   }
+  CheckNames(plan);
   CheckCells(plan);
   return plan;
 }
@@ -306,11 +354,11 @@ const char* ToString(CellStatus status) {
 }
 
 std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs) {
-  const SweepPlan plan = SweepPlan::FromJson(Json::parse(ReadTextFile(dir + "/sweep.json")), dir + "/sweep.json");
+  const SweepPlan plan = ReadSweepPlan(dir);
   std::vector<std::string> lines;
   std::istringstream text(ReadTextFile(dir + "/jobs.txt"));
   for (std::string line; std::getline(text, line);) lines.push_back(line);
-  if (lines.size() != plan.cells.size()) throw std::runtime_error(dir + "/jobs.txt does not match sweep.json");
+  if (lines.size() != plan.cells.size()) throw std::invalid_argument(dir + "/jobs.txt does not match sweep.json");
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < plan.cells.size(); ++i) {
     const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, plan.cells[i])).json;
@@ -340,21 +388,61 @@ std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs) {
 
 namespace {
 
+// What collect reads of a finished cell, checked once.
 struct CellResult {
   const SweepCell* cell;
-  Json summary;
+  std::map<int, double> reduction_at;  // held-out R by checkpoint
+  double reduction, first10, last50;   // the final R, the online mean ‖Y‖ of the first 10 and last 50 tasks
   double total_s;
 };
 
+// A figure of summary.json: a number, or "nan", "inf", "-inf" as the run writes them.
+double Figure(const Json& j) {
+  if (j.is_number()) return j.get<double>();
+  if (j == "nan") return NAN;
+  if (j == "inf") return INFINITY;
+  if (j == "-inf") return -INFINITY;
+  throw std::invalid_argument("not a number: " + j.dump());
+}
+
+// The figures of a done cell; a damaged summary.json or timing.json is an input error
+// naming the cell, not an internal one.
+CellResult ReadCell(const std::string& dir, const SweepCell& cell, const Json& summary) {
+  const std::string what = "sweep cell '" + cell.name + "'";
+  try {
+    CellResult r{&cell, {}, Figure(summary.at("reduction")), 0, 0, 0};
+    for (const auto& kv : summary.at("reduction_at").items()) {
+      double at = 0;
+      if (!ParseDouble(kv.key(), &at) || at < 0 || at != std::floor(at) || at > 1e9)
+        throw std::invalid_argument("a checkpoint named " + kv.key());
+      r.reduction_at[static_cast<int>(at)] = Figure(kv.value());
+    }
+    const Json& on = summary.at("online");
+    r.first10 = Figure(on.at("mean_norm_y_first10"));
+    r.last50 = Figure(on.at("mean_norm_y_last50"));
+    const Json timing = Json::parse(ReadTextFile(CellDir(dir, cell) + "/timing.json"));
+    r.total_s = Figure(timing.at("total_s"));
+    return r;
+  } catch (const Json::exception& e) {
+    throw std::invalid_argument(what + ": summary.json or timing.json is damaged (" + e.what() + ")");
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(what + ": summary.json or timing.json is damaged (" + e.what() + ")");
+  }
+}
+
+// A CSV field: quoted, its quotes doubled, when it holds a comma, a quote or a line break.
 std::string CsvField(const std::string& s) {
-  return s.find_first_of(",\"") == std::string::npos ? s : "\"" + s + "\"";  // values hold no quotes
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
 }
 
 CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const SweepCell& cell, Json* summary) {
   const std::string out = CellDir(dir, cell);
   const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, cell)).json;
   if (fs::exists(out) && StatusOfRun(out, scene) == RunStatus::kDone) {
-    *summary = Json::parse(ReadTextFile(out + "/summary.json"));
+    *summary = Json::parse(ReadTextFile(out + "/summary.json"));  // parsed by StatusOfRun already
     return CellStatus::kDone;
   }
   if (LogEndsInError(out + ".log")) return CellStatus::kFailed;
@@ -364,7 +452,7 @@ CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const Swe
 std::vector<int> CheckpointsOf(const std::vector<CellResult>& done) {
   std::set<int> at;
   for (const CellResult& r : done) {
-    for (const auto& kv : r.summary["reduction_at"].items()) at.insert(std::stoi(kv.key()));
+    for (const auto& kv : r.reduction_at) at.insert(kv.first);
   }
   return {at.begin(), at.end()};
 }
@@ -381,11 +469,9 @@ void WriteSweepCsv(const std::string& dir, const SweepPlan& plan, const std::vec
     s << r.cell->name;
     for (const std::string& v : r.cell->values) s << "," << CsvField(v);
     s << "," << CsvField(r.cell->learner) << "," << r.cell->seed;
-    const Json& red = r.summary["reduction_at"];
-    for (int t : at) s << "," << (red.contains(std::to_string(t)) ? FormatDouble(red[std::to_string(t)]) : "");
-    const Json& on = r.summary["online"];
-    s << "," << FormatDouble(r.summary["reduction"]) << "," << FormatDouble(on["mean_norm_y_first10"]) << ","
-      << FormatDouble(on["mean_norm_y_last50"]) << "," << FormatDouble(r.total_s) << "\n";
+    for (int t : at) s << "," << (r.reduction_at.count(t) ? FormatDouble(r.reduction_at.at(t)) : "");
+    s << "," << FormatDouble(r.reduction) << "," << FormatDouble(r.first10) << "," << FormatDouble(r.last50) << ","
+      << FormatDouble(r.total_s) << "\n";
   }
   WriteFileDurably(dir + "/sweep.csv", s.str());
 }
@@ -419,9 +505,8 @@ std::vector<std::string> SettingKey(const CellResult& r) {
 std::vector<double> FinalR(const std::vector<const CellResult*>& cells, int at = -1) {
   std::vector<double> r;
   for (const CellResult* c : cells) {
-    const Json& red = c->summary["reduction_at"];
-    if (at < 0) r.push_back(c->summary["reduction"]);
-    else if (red.contains(std::to_string(at))) r.push_back(red[std::to_string(at)]);
+    if (at < 0) r.push_back(c->reduction);
+    else if (c->reduction_at.count(at)) r.push_back(c->reduction_at.at(at));
   }
   return r;
 }
@@ -517,7 +602,7 @@ void WriteComparisonIfComplete(const std::string& dir, const SweepPlan& plan, co
 }  // namespace
 
 CollectReport CollectSweep(const std::string& dir) {
-  const SweepPlan plan = SweepPlan::FromJson(Json::parse(ReadTextFile(dir + "/sweep.json")), dir + "/sweep.json");
+  const SweepPlan plan = ReadSweepPlan(dir);
   CollectReport report;
   std::vector<CellResult> done;
   for (const SweepCell& cell : plan.cells) {
@@ -527,8 +612,7 @@ CollectReport CollectSweep(const std::string& dir) {
       report.left_out.emplace_back(cell.name, status);
       continue;
     }
-    const Json timing = Json::parse(ReadTextFile(CellDir(dir, cell) + "/timing.json"));
-    done.push_back({&cell, summary, timing.value("total_s", 0.0)});
+    done.push_back(ReadCell(dir, cell, summary));
   }
   report.done = static_cast<int>(done.size());
   WriteSweepCsv(dir, plan, done);

@@ -32,7 +32,9 @@ struct GridField {
 /// Throws std::invalid_argument naming the text (no '=', empty field, empty list or value).
 GridField ParseGrid(const std::string& text);
 /// "1-5", "1,2,7" or a mix ("1-3,9"). Throws std::invalid_argument naming the text.
+/// At most kMaxSeeds seeds, each in [0, kMaxSeed], none twice.
 std::vector<std::uint64_t> ParseSeeds(const std::string& text);
+inline constexpr std::uint64_t kMaxSeeds = 10000;
 
 struct SweepCell {
   std::string name;                   // its folder under cells/

@@ -96,7 +96,7 @@ INSTANTIATE_TEST_SUITE_P(
     Fields, SceneBad,
     ::testing::Values(
         BadCase{R"({"sede": 1})", "field 'sede' = 1: unknown field"},
-        BadCase{R"({"seed": -1})", "field 'seed' = -1.0: must be an integer ≥ 0"},
+        BadCase{R"({"seed": -1})", "field 'seed' = -1.0: must be an integer in [0, 9000000000000000]"},
         BadCase{R"({"seed": "one"})", "field 'seed' = \"one\": must be a number"},
         BadCase{R"({"plant": {"type": "crane"}})", "field 'plant.type' = \"crane\": must be arm or analytic"},
         BadCase{R"({"plant": {"stiffnes": 1}})", "field 'plant.stiffnes' = 1: unknown field"},
@@ -118,7 +118,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{R"({"heldout": {"count": 0}})", "field 'heldout.count' = 0: must be ≥ 1"},
         BadCase{R"({"heldout": {"at": [600]}})", "field 'heldout.at' = [600]: every entry must be ≤ tasks.count = 500"},
         BadCase{R"({"output": {"plot": true}})", "field 'output.plot' = true: unknown field"},
-        BadCase{R"({"compare": {"seeds": [1.5]}})", "field 'compare.seeds' = [1.5]: every entry must be an integer ≥ 0"},
+        BadCase{R"({"compare": {"seeds": [1.5]}})", "field 'compare.seeds' = [1.5]: every entry must be an integer in [0, 9000000000000000]"},
         BadCase{R"({"compare": {"learners": [{"label": "x"}]}})",
                 "field 'compare.learners[0].name' = null: is required"}),
     // Stable names (the default would print the struct's pointers).

@@ -16,6 +16,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -151,7 +152,9 @@ void AddRun(CLI::App& app, RunArgs* a) {
   run->add_option("--seed", a->seed, "Override the scene's seed");
   run->add_option("--set", a->set, "Override a scene field: key.path=value (JSON value)");
   run->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
-  run->add_option("--threads", a->threads, "Worker threads (0: all cores)")->capture_default_str();
+  run->add_option("--threads", a->threads, "Worker threads (0: all cores; at most 256)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   run->add_flag("--no-plots", a->no_plots, "Do not draw PNG plots");
   run->add_flag("--continue", a->keep_going,
                 "A sweep cell: skip if --out holds this scene's finished results, resume from its checkpoint "
@@ -161,6 +164,10 @@ void AddRun(CLI::App& app, RunArgs* a) {
 taskff::Scene LoadWith(const std::string& path, const std::vector<std::string>& set,
                        const std::optional<unsigned long long>& seed) {
   std::vector<std::string> settings = set;
+  if (seed && *seed > static_cast<unsigned long long>(taskff::kMaxSeed)) {
+    throw std::invalid_argument("--seed " + std::to_string(*seed) + ": must be an integer in [0, " +
+                                std::to_string(taskff::kMaxSeed) + "]");
+  }
   if (seed) settings.push_back("seed=" + std::to_string(*seed));
   return taskff::LoadScene(path, settings);
 }
@@ -204,13 +211,17 @@ void LockFolder(const std::string& dir) {
 
 int RunRun(const RunArgs& a) {
   if (a.resume.empty() && a.scene.empty()) throw std::invalid_argument("taskff run: a scene file or --resume DIR is required");
+  if (!a.resume.empty() && !a.scene.empty()) {
+    throw std::invalid_argument("--resume continues the run of its checkpoint, with its scene: give no scene file (got '" +
+                                a.scene + "')");
+  }
   if (!a.resume.empty() && (!a.set.empty() || a.seed || !a.out.empty())) {
     throw std::invalid_argument("--resume continues a run as it was: no --set, --seed or --out with it");
   }
   if (!a.resume.empty() && a.keep_going) throw std::invalid_argument("--continue is for a scene and --out, not --resume");
   const taskff::Scene scene = a.resume.empty() ? LoadWith(a.scene, a.set, a.seed) : SceneOfCheckpoint(a.resume);
   taskff::RunOptions options;
-  options.out_dir = !a.resume.empty() ? a.resume : a.out.empty() ? "out/" + scene.name : a.out;
+  options.out_dir = !a.resume.empty() ? a.resume : a.out.empty() ? "out/" + taskff::FolderName(scene.name) : a.out;
   options.resume = !a.resume.empty();
   if (a.keep_going) {
     LockFolder(options.out_dir);
@@ -238,6 +249,13 @@ int RunRun(const RunArgs& a) {
               t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
               t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());
   std::printf("  results in %s\n", options.out_dir.c_str());
+  const taskff::Checkpoint& last = r.checkpoints.back();
+  if (!std::isfinite(last.reduction)) {
+    std::fprintf(stderr, "taskff: the run's held-out R is %s (%d of %zu held-out tasks diverged): not a result\n",
+                 taskff::FormatDouble(last.reduction).c_str(), last.diverged,
+                 static_cast<std::size_t>(scene.heldout_count));
+    return kExitTaskFailed;
+  }
   return kExitOk;
 }
 
@@ -254,7 +272,9 @@ void AddCompare(CLI::App& app, CompareArgs* a) {
   CLI::App* c = app.add_subcommand("compare", "Run every learner × seed of a scene's compare section.");
   c->add_option("scene", a->scene, "Scene file (JSON) with a compare section")->required();
   c->add_option("--out", a->out, "Output folder (default: out/<scene name>)");
-  c->add_option("--jobs", a->jobs, "Runs at once (0: all cores)")->capture_default_str();
+  c->add_option("--jobs", a->jobs, "Runs at once (0: all cores; at most 256)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   c->add_option("--set", a->set, "Override a scene field: key.path=value");
   c->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
   c->add_flag("--plan", a->plan, "Only write the sweep's jobs.txt, slurm.sbatch and README.txt; run nothing");
@@ -285,7 +305,9 @@ void AddSweep(CLI::App& app, SweepArgs* a) {
               "Measure on the validation held-out set (seed 9001, 100 tasks), for choosing hyperparameters");
   s->add_option("--out", a->out, "Sweep folder (default: out/sweep_<scene name>)");
   s->add_option("--cache", a->cache, "Offline cache shared by every cell")->capture_default_str();
-  s->add_option("--jobs", a->jobs, "Cells at once (0: all cores)")->capture_default_str();
+  s->add_option("--jobs", a->jobs, "Cells at once (0: all cores; at most 256)")
+      ->check(CLI::Range(0, 256))
+      ->capture_default_str();
   s->add_flag("--plan", a->plan, "Only write jobs.txt, slurm.sbatch and README.txt; run nothing");
   s->add_flag("--plots", a->plots, "Cells draw their own plots too");
   app.add_subcommand("collect", "Merge a sweep folder's finished cells: sweep.csv, sweep.md, plots.")
@@ -332,7 +354,7 @@ int RunSweep(const SweepArgs& a) {
     if (a.validation) base.insert(base.end(), {"heldout.seed=9001", "heldout.count=100"});
     const taskff::SweepPlan plan =
         taskff::MakeSweepPlan(a.scene, base, grid, a.seeds.empty() ? std::vector<std::uint64_t>{} : taskff::ParseSeeds(a.seeds));
-    dir = a.out.empty() ? "out/sweep_" + taskff::LoadScene(a.scene).name : a.out;
+    dir = a.out.empty() ? "out/sweep_" + taskff::FolderName(taskff::LoadScene(a.scene).name) : a.out;
     WritePlan(plan, dir, a.cache, a.plots);
     if (a.plan) return kExitOk;
   }
@@ -344,7 +366,7 @@ int RunCompare(const CompareArgs& a) {
   if (scene.compare_learners.empty()) {
     throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
   }
-  const std::string out = a.out.empty() ? "out/" + scene.name : a.out;
+  const std::string out = a.out.empty() ? "out/" + taskff::FolderName(scene.name) : a.out;
   std::vector<std::uint64_t> seeds = scene.compare_seeds;
   if (seeds.empty()) seeds = {1, 2, 3, 4, 5};
   WritePlan(taskff::MakeSweepPlan(a.scene, a.set, {}, seeds), out, a.cache, false);
