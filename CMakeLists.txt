@@ -117,9 +117,9 @@ if(TASKFF_BUILD_BENCHMARKS)
   target_compile_options(bench_learners PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
 endif()
 
-# --- fuzz targets (libFuzzer): the scene parser and the state loader ----------------------
+# --- fuzz targets (libFuzzer): the scene parser, the state loader, the CLI lists ------------
 if(TASKFF_FUZZ)
-  foreach(target fuzz_scene fuzz_state)
+  foreach(target fuzz_scene fuzz_state fuzz_cli)
     add_executable(${target} tests/${target}.cc)
     target_link_libraries(${target} PRIVATE taskff_experiments)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)

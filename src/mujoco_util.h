@@ -33,8 +33,11 @@ void InstallMujocoHandlers();
 std::string TakeMujocoWarning();
 
 /// Loads and compiles an MJCF (or .mjb) file. Throws std::runtime_error with the
-/// file name and MuJoCo's own message on failure.
+/// file name and MuJoCo's own message on failure. A file of the same path and content
+/// is compiled once per process (the last 8 kept): later loads are copies of it.
 MjModelPtr LoadMujocoModel(const std::string& path);
+/// The same, always compiled afresh.
+MjModelPtr CompileMujocoModel(const std::string& path);
 
 /// A deep copy of a model.
 MjModelPtr CopyMujocoModel(const mjModel& model);

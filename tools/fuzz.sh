@@ -1,22 +1,28 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (preset "fuzz", clang) and runs each for a bounded time
-# (FUZZ_SECONDS, default 20) on a corpus seeded with the shipped scenes and a saved
-# learner state. Exits non-zero on any crash; the crashing input is kept in build-fuzz/.
+# (FUZZ_SECONDS, default 20) on a corpus seeded with the shipped scenes, a saved learner
+# state and the command-line lists (--grid, --seeds, --u, --tasks). Exits non-zero on any crash; the crashing input is kept in build-fuzz/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-20}
 cmake --preset fuzz > /dev/null
-cmake --build --preset fuzz -j "$(nproc)" --target fuzz_scene fuzz_state taskff > /dev/null
+cmake --build --preset fuzz -j "$(nproc)" --target fuzz_scene fuzz_state fuzz_cli taskff > /dev/null
 corpus=build-fuzz/corpus
-rm -rf "$corpus" && mkdir -p "$corpus/scene" "$corpus/state"
+rm -rf "$corpus" && mkdir -p "$corpus/scene" "$corpus/state" "$corpus/cli"
 cp scenes/*.json "$corpus/scene/"
 # A real state: a short run, then the payload (first byte 0) and the sealed file (1).
 ./build-fuzz/taskff run scenes/fig5.json --out build-fuzz/state_run --no-plots \
   --set tasks.count=3 --set 'heldout.at=[]' --set heldout.count=2 > /dev/null 2>&1
 { printf '\001'; cat build-fuzz/state_run/learner_state.json; } > "$corpus/state/sealed"
 { printf '\000'; sed -e 's/^.*"payload"://' -e 's/}$//' build-fuzz/state_run/learner_state.json; } > "$corpus/state/payload"
+# The CLI lists: the first byte picks the parser (grid, seeds, numbers, tasks).
+printf '\000learner.options.rho=1e-7,1e-6' > "$corpus/cli/grid"
+printf '\000plant.stiffness=[160,200],180' > "$corpus/cli/grid_array"
+printf '\0011-5,9' > "$corpus/cli/seeds"
+printf '\0021,2,3,4,5,6,7,8,9,10,11,12' > "$corpus/cli/numbers"
+printf '\0031.5,1.8,0.3;1.2,2.0,-0.4' > "$corpus/cli/tasks"
 status=0
-for target in scene state; do
+for target in scene state cli; do
   log=build-fuzz/fuzz_$target.log
   if (cd build-fuzz && ./fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
         -print_final_stats=1 "corpus/$target" > "fuzz_$target.log" 2>&1); then
