@@ -169,6 +169,8 @@ if(TASKFF_BUILD_TESTS)
   add_dependencies(reliability_test taskff)
   taskff_add_test(sweep_test unit tests/sweep_test.cc)
   add_dependencies(sweep_test taskff)
+  taskff_add_test(refusal_test unit tests/refusal_test.cc)
+  add_dependencies(refusal_test taskff)
   # A one-node Slurm runs a sweep's job array (root, slurm-wlm, munge); 77: skipped, with why.
   add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_test.sh $<TARGET_FILE:taskff>
                                     ${CMAKE_CURRENT_SOURCE_DIR})

@@ -134,8 +134,12 @@ bool ArmOptions::IsValid(std::string* why) const {
     os << "spline_degree must be 0, 1, 2 or 3, got " << spline_degree;
   else if (spline_intervals < 2)
     os << "spline_intervals must be ≥ 2, got " << spline_intervals;
-  else if (!std::isfinite(max_timestep) || !(max_timestep > 0) || max_timestep > motion_time)
-    os << "max_timestep must be in (0, motion_time], got " << max_timestep;
+  else if (!std::isfinite(max_timestep) || !(max_timestep >= kMinTimestep) ||
+           max_timestep > std::min(motion_time / spline_intervals, samples > 1 ? observe_time / (samples - 1) : motion_time))
+    os << "max_timestep must be in [" << kMinTimestep << ", "
+       << std::min(motion_time / spline_intervals, samples > 1 ? observe_time / (samples - 1) : motion_time)
+       << "] s (from a step that keeps a task under 2 million steps to the spacing of the knots and the samples), got "
+       << max_timestep;
   else if (integrator != "RK4" && integrator != "Euler" && integrator != "implicit")
     os << "integrator must be RK4, Euler or implicit, got '" << integrator << "'";
   if (why != nullptr) *why = os.str();

@@ -33,6 +33,9 @@ namespace taskff {
 /// Path of models/flexible_arm.xml in the source tree.
 std::string DefaultArmModelPath();
 
+/// The smallest max_timestep: a task of Tf = 2 s then takes 2 million steps (about 15 s).
+inline constexpr double kMinTimestep = 1e-6;
+
 struct ArmOptions {
   std::string model_path = DefaultArmModelPath();
   Eigen::Vector2d stiffness{200, 200};    // K: joint springs on q − γ
@@ -48,7 +51,8 @@ struct ArmOptions {
   int samples = 14;                       // L: output samples t_1 = T … t_L = Tf
   int spline_intervals = 7;               // n: equal subintervals of [0, T]
   int spline_degree = 1;                  // 0, 1 (the papers') or 3
-  double max_timestep = 1.0 / 364;        // h ≤ this, the largest that lands on the grids
+  double max_timestep = 1.0 / 364;        // h ≤ this, the largest that lands on the grids;
+                                          // in [kMinTimestep, the knot and sample spacings]
   std::string integrator = "RK4";         // RK4 | Euler | implicit (MuJoCo's)
 
   /// False, with the offending option and value in *why, if an option is invalid.

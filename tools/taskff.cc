@@ -16,6 +16,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -549,6 +550,16 @@ int main(int argc, char** argv) {
   RenderArgs render;
   AddRender(app, &render);
 #endif
+  if (argc >= 2 && argv[1][0] != '-') {  // CLI11 would only say that a subcommand is required
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      std::cerr << "taskff: unknown subcommand '" << argv[1] << "' (known: " << known << ")\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
