@@ -2,8 +2,9 @@ cmake_minimum_required(VERSION 3.22)
 project(taskff VERSION 0.1.0 LANGUAGES C CXX)
 
 # taskff: a MuJoCo testbed for learning task-dependent feedforward control.
-# Targets: taskff_core (src/), taskff_learners (learners/), the taskff program and
-# benchmarks (tools/), GoogleTest suites (tests/). Dependencies: Debian 12 packages only.
+# Targets: a library per layer of src/ (taskff_io, _numerics, _plants, _experiments,
+# _render), taskff_learners (learners/), the taskff program and benchmarks (tools/),
+# GoogleTest suites (tests/), each linked to the layer it tests. Dependencies: Debian 12 packages only.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
@@ -35,34 +36,41 @@ add_library(taskff_warnings INTERFACE)
 target_compile_options(taskff_warnings INTERFACE
   $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
 
-# --- core library --------------------------------------------------------------------
-add_library(taskff_core
-  src/analytic_plant.cc
-  src/arm_plant.cc
-  src/bspline.cc
-  src/csv.cc
-  src/json_util.cc
-  src/lm.cc
-  src/mujoco_util.cc
-  src/plant.cc
-  src/plant_registry.cc
-  src/random.cc
-  src/rbf.cc
-  src/rls.cc
-  src/certainty_equivalent.cc
-  src/change_detector.cc
-  src/scene.cc
-  src/task_box.cc
-  src/tasks.cc
-  src/trajectory.cc
+# --- the layers: one library per folder of src/, each linked only to the layers below --
+# io (JSON, CSV, durable files, plots) < numerics (RBF, least squares, the solves, random
+# streams) < plants (the plant interface, the arm and the analytic plant, MuJoCo, offline
+# LM on a plant) < learners/ < experiments (scenes, the run, held-out, checkpoints,
+# results, comparisons, sweeps); rendering sits on plants. An include that runs upward
+# is a link error.
+add_library(taskff_io src/io/csv.cc src/io/json_util.cc src/io/plot.cc)
+target_include_directories(taskff_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_features(taskff_io PUBLIC cxx_std_17)
+target_link_libraries(taskff_io PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
+                                PRIVATE taskff_warnings)
+
+add_library(taskff_numerics
+  src/numerics/bspline.cc
+  src/numerics/certainty_equivalent.cc
+  src/numerics/change_detector.cc
+  src/numerics/random.cc
+  src/numerics/rbf.cc
+  src/numerics/rls.cc
+  src/numerics/task_box.cc
 )
-target_include_directories(taskff_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_features(taskff_core PUBLIC cxx_std_17)
-target_link_libraries(taskff_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json taskff_mujoco Threads::Threads
-                                  PRIVATE taskff_warnings)
-target_compile_definitions(taskff_core PRIVATE
-  TASKFF_DEFAULT_MODEL="${CMAKE_CURRENT_SOURCE_DIR}/models/flexible_arm.xml"
-  TASKFF_VERSION="${PROJECT_VERSION}")
+target_link_libraries(taskff_numerics PUBLIC taskff_io PRIVATE taskff_warnings)
+
+add_library(taskff_plants
+  src/plants/analytic_plant.cc
+  src/plants/arm_plant.cc
+  src/plants/lm.cc
+  src/plants/mujoco_util.cc
+  src/plants/plant.cc
+  src/plants/plant_registry.cc
+  src/plants/trajectory.cc
+)
+target_link_libraries(taskff_plants PUBLIC taskff_numerics taskff_mujoco PRIVATE taskff_warnings)
+target_compile_definitions(taskff_plants PRIVATE
+  TASKFF_DEFAULT_MODEL="${CMAKE_CURRENT_SOURCE_DIR}/models/flexible_arm.xml")
 
 # --- learners ---------------------------------------------------------------------------
 add_library(taskff_learners
@@ -75,22 +83,27 @@ add_library(taskff_learners
   learners/single_task.cc
   learners/zero.cc
 )
-target_compile_features(taskff_learners PUBLIC cxx_std_17)
-target_link_libraries(taskff_learners PUBLIC taskff_core PRIVATE taskff_warnings)
+target_link_libraries(taskff_learners PUBLIC taskff_plants PRIVATE taskff_warnings)
 
-# --- experiments (the loop, held-out evaluation, result files, plots) ---------------------
-add_library(taskff_experiments src/experiment.cc src/plot.cc src/sweep.cc)
+# --- experiments (scenes, the loop, held-out evaluation, result files, comparisons, sweeps)
+add_library(taskff_experiments
+  src/experiments/experiment.cc
+  src/experiments/scene.cc
+  src/experiments/sweep.cc
+  src/experiments/tasks.cc
+)
 target_link_libraries(taskff_experiments PUBLIC taskff_learners PRIVATE taskff_warnings)
 target_compile_definitions(taskff_experiments PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
 
-# --- rendering (its own target: core and learners build and test without it) ------------
+# --- rendering (its own target: the rest builds and tests without it) --------------------
 if(TASKFF_BUILD_RENDER)
   find_package(PNG REQUIRED)
   if(NOT TASKFF_GL_BACKEND MATCHES "^(OSMESA|EGL)$")
     message(FATAL_ERROR "TASKFF_GL_BACKEND must be OSMESA or EGL, got '${TASKFF_GL_BACKEND}'")
   endif()
-  add_library(taskff_render src/gl_context.cc src/png_writer.cc src/renderer.cc src/render_motion.cc)
-  target_link_libraries(taskff_render PUBLIC taskff_core PNG::PNG ${CMAKE_DL_LIBS} PRIVATE taskff_warnings)
+  add_library(taskff_render src/rendering/gl_context.cc src/rendering/png_writer.cc src/rendering/renderer.cc
+                            src/rendering/render_motion.cc)
+  target_link_libraries(taskff_render PUBLIC taskff_plants PNG::PNG ${CMAKE_DL_LIBS} PRIVATE taskff_warnings)
   target_compile_definitions(taskff_render PRIVATE TASKFF_GL_EGL=$<STREQUAL:${TASKFF_GL_BACKEND},EGL>)
 endif()
 
@@ -106,7 +119,7 @@ endif()
 if(TASKFF_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(bench_plant tools/bench_plant.cc)
-  target_link_libraries(bench_plant PRIVATE taskff_core benchmark::benchmark taskff_warnings)
+  target_link_libraries(bench_plant PRIVATE taskff_plants benchmark::benchmark taskff_warnings)
   if(TASKFF_BUILD_RENDER)
     add_executable(bench_render tools/bench_render.cc)
     target_link_libraries(bench_render PRIVATE taskff_render taskff_warnings)
@@ -131,55 +144,41 @@ if(TASKFF_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  # taskff_add_test(NAME LABEL sources...): one test file per unit, labelled for ctest -L.
-  macro(taskff_add_test name label)
+  # taskff_add_test(NAME LABEL LAYER sources...): one test file per unit, labelled for
+  # ctest -L, linked to the layer it tests (and so to the layers below it only).
+  macro(taskff_add_test name label layer)
     add_executable(${name} ${ARGN})
-    target_link_libraries(${name} PRIVATE taskff_experiments GTest::gtest GTest::gtest_main
-                                          taskff_warnings)
+    target_link_libraries(${name} PRIVATE ${layer} GTest::gtest GTest::gtest_main taskff_warnings)
     target_compile_definitions(${name} PRIVATE
       TASKFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       TASKFF_TOOL="$<TARGET_FILE:taskff>")
     gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   endmacro()
 
-  taskff_add_test(bspline_test unit tests/bspline_test.cc)
-  taskff_add_test(task_box_test unit tests/task_box_test.cc)
-  taskff_add_test(random_test unit tests/random_test.cc)
-  taskff_add_test(analytic_plant_test unit tests/analytic_plant_test.cc)
-  taskff_add_test(arm_plant_test unit tests/arm_plant_test.cc)
-  taskff_add_test(taskff_cli_test unit tests/taskff_cli_test.cc)
-  taskff_add_test(rbf_test unit tests/rbf_test.cc)
-  taskff_add_test(lm_test unit tests/lm_test.cc)
-  taskff_add_test(learner_test unit tests/learner_test.cc)
-  taskff_add_test(zero_test unit tests/zero_test.cc)
-  taskff_add_test(fixed_interpolation_test unit tests/fixed_interpolation_test.cc)
-  taskff_add_test(single_task_test unit tests/single_task_test.cc)
-  taskff_add_test(sensitivity_test unit tests/sensitivity_test.cc)
-  taskff_add_test(rls_test unit tests/rls_test.cc)
-  taskff_add_test(certainty_equivalent_test unit tests/certainty_equivalent_test.cc)
-  taskff_add_test(change_detector_test unit tests/change_detector_test.cc)
-  taskff_add_test(adaptive_affine_test unit tests/adaptive_affine_test.cc)
-  taskff_add_test(best_fit_test unit tests/best_fit_test.cc)
-  taskff_add_test(ceiling_test unit tests/ceiling_test.cc)
-  taskff_add_test(tasks_test unit tests/tasks_test.cc)
-  taskff_add_test(scene_test unit tests/scene_test.cc)
-  taskff_add_test(experiment_test unit tests/experiment_test.cc)
-  taskff_add_test(registry_test unit tests/registry_test.cc)
-  taskff_add_test(reliability_test unit tests/reliability_test.cc)
-  add_dependencies(reliability_test taskff)
-  taskff_add_test(sweep_test unit tests/sweep_test.cc)
-  add_dependencies(sweep_test taskff)
-  taskff_add_test(refusal_test unit tests/refusal_test.cc)
-  add_dependencies(refusal_test taskff)
+  foreach(t bspline task_box random rbf rls change_detector)
+    taskff_add_test(${t}_test unit taskff_numerics tests/${t}_test.cc)
+  endforeach()
+  foreach(t certainty_equivalent analytic_plant arm_plant lm)  # (the affine test plant is a plant)
+    taskff_add_test(${t}_test unit taskff_plants tests/${t}_test.cc)
+  endforeach()
+  foreach(t learner zero fixed_interpolation single_task sensitivity adaptive_affine best_fit ceiling)
+    taskff_add_test(${t}_test unit taskff_learners tests/${t}_test.cc)
+  endforeach()
+  foreach(t tasks scene experiment registry)
+    taskff_add_test(${t}_test unit taskff_experiments tests/${t}_test.cc)
+  endforeach()
+  # The program's own tests run taskff itself.
+  foreach(t taskff_cli reliability sweep refusal)
+    taskff_add_test(${t}_test unit taskff_experiments tests/${t}_test.cc)
+    add_dependencies(${t}_test taskff)
+  endforeach()
   # A one-node Slurm runs a sweep's job array (root, slurm-wlm, munge); 77: skipped, with why.
   add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_test.sh $<TARGET_FILE:taskff>
                                     ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(slurm_sweep PROPERTIES LABELS slurm SKIP_RETURN_CODE 77)
   if(TASKFF_BUILD_RENDER)
-    taskff_add_test(renderer_test render tests/renderer_test.cc)
-    target_link_libraries(renderer_test PRIVATE taskff_render)
+    taskff_add_test(renderer_test render taskff_render tests/renderer_test.cc)
     string(TOLOWER "${TASKFF_GL_BACKEND}" backend)  # the tests check they ran on it
     target_compile_definitions(renderer_test PRIVATE TASKFF_GL_BACKEND_NAME="${backend}")
   endif()
-  add_dependencies(taskff_cli_test taskff)
 endif()

@@ -42,10 +42,10 @@
 #include <utility>
 
 #include "learners/learner.h"
-#include "src/certainty_equivalent.h"
-#include "src/change_detector.h"
-#include "src/rbf.h"
-#include "src/rls.h"
+#include "src/numerics/certainty_equivalent.h"
+#include "src/numerics/change_detector.h"
+#include "src/numerics/rbf.h"
+#include "src/numerics/rls.h"
 
 namespace taskff {
 

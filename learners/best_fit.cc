@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "src/csv.h"
-#include "src/random.h"
+#include "src/io/csv.h"
+#include "src/numerics/random.h"
 
 namespace taskff {
 

@@ -36,9 +36,9 @@
 #include <vector>
 
 #include "learners/learner.h"
-#include "src/certainty_equivalent.h"
-#include "src/lm.h"
-#include "src/rbf.h"
+#include "src/numerics/certainty_equivalent.h"
+#include "src/plants/lm.h"
+#include "src/numerics/rbf.h"
 
 namespace taskff {
 

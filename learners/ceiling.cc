@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <stdexcept>
 
-#include "src/csv.h"
+#include "src/io/csv.h"
 
 namespace taskff {
 

@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "learners/learner.h"
-#include "src/lm.h"
+#include "src/plants/lm.h"
 
 namespace taskff {
 

@@ -20,9 +20,9 @@
 
 #include <Eigen/Core>
 
-#include "src/json_util.h"
-#include "src/plant.h"
-#include "src/rbf.h"
+#include "src/io/json_util.h"
+#include "src/plants/plant.h"
+#include "src/numerics/rbf.h"
 
 namespace taskff {
 

@@ -15,8 +15,8 @@
 #include <utility>
 
 #include "learners/learner.h"
-#include "src/lm.h"
-#include "src/rbf.h"
+#include "src/plants/lm.h"
+#include "src/numerics/rbf.h"
 
 namespace taskff {
 

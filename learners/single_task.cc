@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include "src/lm.h"
-#include "src/rbf.h"
+#include "src/plants/lm.h"
+#include "src/numerics/rbf.h"
 
 namespace taskff {
 

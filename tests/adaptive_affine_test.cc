@@ -5,8 +5,9 @@
 
 #include <gtest/gtest.h>
 
-#include "src/analytic_plant.h"
+#include "src/plants/analytic_plant.h"
 #include "tests/affine_plant.h"
+#include "tests/learn_util.h"
 
 namespace taskff {
 namespace {

@@ -7,10 +7,9 @@
 
 #include <Eigen/Dense>
 
-#include "learners/learner.h"
-#include "src/plant.h"
-#include "src/random.h"
-#include "src/rbf.h"
+#include "src/plants/plant.h"
+#include "src/numerics/random.h"
+#include "src/numerics/rbf.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -77,21 +76,6 @@ class AffinePlant final : public Plant {
   std::vector<Eigen::MatrixXd> gj_;
   std::vector<Eigen::VectorXd> zj_;
 };
-
-/// Runs `tasks` tasks of a learner on a plant, drawing p from `points` (columns) at
-/// random with a seeded stream. Returns the outcomes.
-inline std::vector<Outcome> Learn(Learner* learner, Plant* plant, const Eigen::MatrixXd& points,
-                                  int tasks, std::uint64_t seed) {
-  Rng rng(seed);
-  std::vector<Outcome> outcomes;
-  for (int k = 0; k < tasks; ++k) {
-    const int i = static_cast<int>(rng.Uniform() * points.cols());
-    const Eigen::VectorXd p = points.col(i);
-    const Eigen::VectorXd u = learner->Propose(p);
-    outcomes.push_back(learner->Observe(p, u, plant->Run(p, u)));
-  }
-  return outcomes;
-}
 
 }  // namespace testing_util
 }  // namespace taskff

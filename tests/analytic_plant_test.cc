@@ -1,4 +1,4 @@
-#include "src/analytic_plant.h"
+#include "src/plants/analytic_plant.h"
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
 // Tests of the MuJoCo arm plant (src/arm_plant.h) against an independent integration of
 // the equations of SPEC §1, written here without MuJoCo.
-#include "src/arm_plant.h"
+#include "src/plants/arm_plant.h"
 
 #include <cmath>
 #include <cstdio>

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <unistd.h>
 
-#include "src/arm_plant.h"
-#include "src/csv.h"
+#include "src/plants/arm_plant.h"
+#include "src/io/csv.h"
 #include "tests/affine_plant.h"
 
 namespace taskff {

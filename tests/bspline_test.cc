@@ -1,4 +1,4 @@
-#include "src/bspline.h"
+#include "src/numerics/bspline.h"
 
 #include <cmath>
 

@@ -7,7 +7,7 @@
 
 #include "learners/best_fit.h"
 #include "learners/single_task.h"
-#include "src/arm_plant.h"
+#include "src/plants/arm_plant.h"
 #include "tests/affine_plant.h"
 
 namespace taskff {

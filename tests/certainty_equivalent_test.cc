@@ -1,10 +1,10 @@
-#include "src/certainty_equivalent.h"
+#include "src/numerics/certainty_equivalent.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 
-#include "src/random.h"
+#include "src/numerics/random.h"
 #include "tests/affine_plant.h"
 
 namespace taskff {

@@ -1,12 +1,12 @@
 // The CUSUM change detector: quiet on a stationary error, an alarm soon after the error's
 // level rises, and a saved state that continues identically.
-#include "src/change_detector.h"
+#include "src/numerics/change_detector.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "src/random.h"
+#include "src/numerics/random.h"
 
 namespace taskff {
 namespace {

@@ -1,6 +1,6 @@
 // End-to-end runs of each kind of scene on few tasks: the files, their columns, and
 // that the same scene and seed give identical results.
-#include "src/experiment.h"
+#include "src/experiments/experiment.h"
 
 #include <filesystem>
 #include <fstream>
@@ -8,9 +8,9 @@
 
 #include <gtest/gtest.h>
 
-#include "src/arm_plant.h"
-#include "src/plot.h"
-#include "src/trajectory.h"
+#include "src/plants/arm_plant.h"
+#include "src/io/plot.h"
+#include "src/plants/trajectory.h"
 
 namespace taskff {
 namespace {

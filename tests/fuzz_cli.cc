@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "src/csv.h"
-#include "src/sweep.h"
+#include "src/io/csv.h"
+#include "src/experiments/sweep.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

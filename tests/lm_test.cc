@@ -1,4 +1,4 @@
-#include "src/lm.h"
+#include "src/plants/lm.h"
 
 #include <gtest/gtest.h>
 

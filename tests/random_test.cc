@@ -1,4 +1,4 @@
-#include "src/random.h"
+#include "src/numerics/random.h"
 
 #include <cmath>
 

@@ -1,4 +1,4 @@
-#include "src/rbf.h"
+#include "src/numerics/rbf.h"
 
 #include <cmath>
 

@@ -10,8 +10,8 @@
 #include <sstream>
 
 #include "learners/learner.h"
-#include "src/experiment.h"
-#include "src/plant_registry.h"
+#include "src/experiments/experiment.h"
+#include "src/plants/plant_registry.h"
 #include "test_util.h"
 
 namespace taskff {

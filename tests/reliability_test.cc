@@ -19,7 +19,7 @@
 
 #include "tests/test_util.h"
 
-#include "src/experiment.h"
+#include "src/experiments/experiment.h"
 
 extern char** environ;
 

@@ -1,6 +1,6 @@
 // Rendering tests (CTest label "render"): pixels where the links must be, the frame
 // sequence, determinism, rows the right way up, and bad input.
-#include "src/renderer.h"
+#include "src/rendering/renderer.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -11,7 +11,7 @@
 
 #include "tests/test_util.h"
 
-#include "src/render_motion.h"
+#include "src/rendering/render_motion.h"
 
 namespace taskff {
 namespace {

@@ -1,11 +1,11 @@
-#include "src/rls.h"
+#include "src/numerics/rls.h"
 
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
 #include <cmath>
 
-#include "src/random.h"
+#include "src/numerics/random.h"
 #include "tests/test_util.h"
 
 namespace taskff {

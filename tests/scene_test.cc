@@ -1,5 +1,5 @@
-#include "src/arm_plant.h"
-#include "src/scene.h"
+#include "src/plants/arm_plant.h"
+#include "src/experiments/scene.h"
 
 #include <fstream>
 

@@ -6,6 +6,7 @@
 
 #include "learners/fixed_interpolation.h"
 #include "tests/affine_plant.h"
+#include "tests/learn_util.h"
 
 namespace taskff {
 namespace {

@@ -1,7 +1,7 @@
 // taskff sweep and collect, end to end through the program: the same small sweep run
 // three ways gives the same table; two sweeps at once on one folder and one cache; the
 // Slurm script runs its array task's line; a bad --grid is refused before any cell runs.
-#include "src/sweep.h"
+#include "src/experiments/sweep.h"
 
 #include <filesystem>
 #include <fstream>

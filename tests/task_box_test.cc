@@ -1,4 +1,4 @@
-#include "src/task_box.h"
+#include "src/numerics/task_box.h"
 
 #include <cmath>
 

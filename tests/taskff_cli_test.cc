@@ -7,7 +7,7 @@
 
 #include <gtest/gtest.h>
 
-#include "src/arm_plant.h"
+#include "src/plants/arm_plant.h"
 
 namespace {
 

@@ -1,4 +1,4 @@
-#include "src/tasks.h"
+#include "src/experiments/tasks.h"
 
 #include <gtest/gtest.h>
 

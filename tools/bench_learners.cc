@@ -17,8 +17,8 @@
 #include <benchmark/benchmark.h>
 
 #include "learners/adaptive_affine.h"
-#include "src/arm_plant.h"
-#include "src/random.h"
+#include "src/plants/arm_plant.h"
+#include "src/numerics/random.h"
 #include "tools/bench_ratio.h"
 
 namespace {

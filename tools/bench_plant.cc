@@ -5,7 +5,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "src/arm_plant.h"
+#include "src/plants/arm_plant.h"
 #include "tools/bench_ratio.h"
 
 namespace {

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <string>
 
-#include "src/render_motion.h"
+#include "src/rendering/render_motion.h"
 
 int main(int argc, char** argv) {
   int fps = 150;  // 301 frames over Tf = 2 s

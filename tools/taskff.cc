@@ -32,15 +32,15 @@
 
 #include <CLI/CLI.hpp>
 
-#include "src/arm_plant.h"
-#include "src/experiment.h"
-#include "src/scene.h"
-#include "src/sweep.h"
+#include "src/plants/arm_plant.h"
+#include "src/experiments/experiment.h"
+#include "src/experiments/scene.h"
+#include "src/experiments/sweep.h"
 #ifdef TASKFF_WITH_RENDER
-#include "src/render_motion.h"
+#include "src/rendering/render_motion.h"
 #endif
-#include "src/csv.h"
-#include "src/trajectory.h"
+#include "src/io/csv.h"
+#include "src/plants/trajectory.h"
 
 namespace {
 

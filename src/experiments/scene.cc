@@ -1,0 +1,318 @@
+#include "src/experiments/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "src/io/csv.h"
+#include "src/plants/plant_registry.h"
+#include "src/numerics/random.h"
+
+namespace taskff {
+namespace {
+
+// One word list for messages: "a", "a or b", "a, b or c".
+std::string OneOf(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return s;
+}
+
+// Reads a plant object (the keys every plant has, then the type's own through the plant
+// registry) and builds the plant; *spec receives what was read.
+std::unique_ptr<Plant> ReadAndBuildPlant(const Json& j, const std::string& context, const std::string& prefix,
+                                         PlantSpec* spec) {
+  OptionReader r(j, context, "field", prefix);
+  r.String("comment", "");
+  spec->type = r.String("type", "arm");
+  const PlantRegistration* registration = FindPlant(spec->type);
+  if (registration == nullptr) r.Fail("type", spec->type, "must be " + OneOf(PlantTypes()));
+  spec->noise = r.Number("noise", 0.0, "≥ 0", NonNegative);
+  spec->allow_extrapolation = r.Bool("allow_extrapolation", false);
+  std::unique_ptr<Plant> plant = registration->build(&r, j);
+  spec->options = j;
+  spec->json = r.Finish();
+  for (const std::string& key : registration->not_identity) spec->json.erase(key);
+  plant->set_allow_extrapolation(spec->allow_extrapolation);
+  return plant;
+}
+
+std::uint64_t ReadSeed(OptionReader* r, const std::string& key, std::uint64_t fallback) {
+  const double x = r->Number(key, static_cast<double>(fallback));
+  if (!(x >= 0 && x <= static_cast<double>(kMaxSeed)) || x != std::floor(x)) {
+    r->Fail(key, x, "must be an integer in [0, " + std::to_string(kMaxSeed) + "]");
+  }
+  return static_cast<std::uint64_t>(x);
+}
+
+LearnerSpec ParseLearner(const Json& j, const std::string& context, const std::string& prefix) {
+  OptionReader r(j, context, "field", prefix);
+  r.String("comment", "");
+  LearnerSpec spec;
+  spec.name = r.String("name", "");
+  if (spec.name.empty()) r.Fail("name", j.value("name", Json()), "is required");
+  spec.label = r.String("label", spec.name);
+  const Json* options = r.Object("options");
+  spec.options = options != nullptr ? *options : Json::object();
+  const std::string model = r.String("model", "scene");
+  if (model != "scene" && model != "plant") r.Fail("model", model, "must be scene or plant");
+  spec.true_model = model == "plant";
+  r.Finish();
+  return spec;
+}
+
+}  // namespace
+
+void ApplySetting(Json* scene, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw std::invalid_argument("--set '" + assignment + "': expected key=value, e.g. learner.options.rho=1e-6");
+  }
+  const std::string path = assignment.substr(0, eq);
+  const std::string text = assignment.substr(eq + 1);
+  Json value;
+  try {
+    value = Json::parse(text);
+  } catch (const Json::exception&) {  // parse errors, and numbers out of range (1e777)
+    value = text;  // a bare word is a string
+  }
+  Json* node = scene;
+  std::size_t start = 0;
+  while (true) {
+    const std::size_t dot = path.find('.', start);
+    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty()) throw std::invalid_argument("--set '" + assignment + "': empty key in the path");
+    if (!node->is_object()) {
+      throw std::invalid_argument("--set '" + assignment + "': '" + path.substr(0, start - 1) +
+                                  "' is not an object");
+    }
+    if (dot == std::string::npos) {
+      (*node)[key] = value;
+      return;
+    }
+    node = &(*node)[key];
+    if (node->is_null()) *node = Json::object();
+    start = dot + 1;
+  }
+}
+
+Scene LoadScene(const std::string& path, const std::vector<std::string>& settings) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("scene '" + path + "' cannot be opened");
+  std::stringstream text;
+  text << in.rdbuf();
+  Json json;
+  try {
+    json = Json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
+  } catch (const Json::exception& e) {  // parse errors, and numbers out of range (1e777)
+    throw std::invalid_argument("scene '" + path + "' is not valid JSON: " + e.what());
+  }
+  for (const std::string& s : settings) ApplySetting(&json, s);
+  return ParseScene(json, path);
+}
+
+// "tasks": the generator, the count and a listed sequence.
+void ParseTasks(OptionReader* top, const std::string& context, Scene* s) {
+  const Json* tasks = top->Object("tasks");
+  OptionReader t(tasks ? *tasks : Json::object(), context, "field", "tasks.");
+  t.String("comment", "");
+  const std::string generator = t.String("generator", "chained");
+  try {
+    s->generator = ParseTaskGenerator(generator);
+  } catch (const std::invalid_argument&) {
+    t.Fail("generator", generator, "must be chained, uniform or list");
+  }
+  s->task_count = t.Integer("count", 500, 1, kMaxTaskCount);
+  if (const Json* list = t.Raw("list")) {
+    if (!list->is_array() || list->empty()) t.Fail("list", *list, "must be a non-empty array of tasks");
+    for (const Json& p : *list) {
+      if (!p.is_array() || p.empty()) t.Fail("list", p, "every task must be an array of numbers");
+      Eigen::VectorXd v(static_cast<Eigen::Index>(p.size()));
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!p[i].is_number()) t.Fail("list", p, "every task must be an array of numbers");
+        v[static_cast<Eigen::Index>(i)] = p[i].get<double>();
+      }
+      s->task_list.push_back(v);
+    }
+  }
+  if (s->generator == TaskGenerator::kList && s->task_list.empty()) {
+    t.Fail("list", Json(), "is required by the list generator");
+  }
+  t.Finish();
+}
+
+// "heldout": the set's size, seed and checkpoints.
+void ParseHeldout(OptionReader* top, const std::string& context, Scene* s) {
+  const Json* heldout = top->Object("heldout");
+  OptionReader h(heldout ? *heldout : Json::object(), context, "field", "heldout.");
+  h.String("comment", "");
+  s->heldout_count = h.Integer("count", 200, 1, kMaxHeldoutCount);
+  s->heldout_seed = ReadSeed(&h, "seed", 777);
+  s->heldout_at = h.IntVector("at", {}, 0, /*allow_empty=*/true, kMaxTaskCount);
+  for (int at : s->heldout_at) {
+    if (at > s->task_count) h.Fail("at", s->heldout_at, "every entry must be ≤ tasks.count = " + std::to_string(s->task_count));
+  }
+  h.Finish();
+}
+
+// "output": plots and checkpoints.
+void ParseOutput(OptionReader* top, const std::string& context, Scene* s) {
+  const Json* output = top->Object("output");
+  OptionReader o(output ? *output : Json::object(), context, "field", "output.");
+  o.String("comment", "");
+  s->plots = o.Bool("plots", true);
+  s->checkpoint_every = o.Integer("checkpoint_every", 50, 0);
+  o.Finish();
+}
+
+// "compare": the learners, seeds and table columns of taskff compare.
+void ParseCompare(OptionReader* top, const std::string& context, Scene* s) {
+  const Json* compare = top->Object("compare");
+  if (compare == nullptr) return;
+  OptionReader c(*compare, context, "field", "compare.");
+  c.String("comment", "");
+  if (const Json* list = c.Raw("learners")) {
+    if (!list->is_array() || list->empty()) c.Fail("learners", *list, "must be a non-empty array");
+    for (std::size_t i = 0; i < list->size(); ++i) {
+      const std::string prefix = "compare.learners[" + std::to_string(i) + "].";
+      s->compare_learners.push_back(ParseLearner(list->at(i), context, prefix));
+      for (std::size_t j = 0; j < i; ++j) {  // a label names the runs' folders: two must differ there too
+        if (SafeName(s->compare_learners[j].label) == SafeName(s->compare_learners.back().label)) {
+          throw std::invalid_argument(context + ": field '" + prefix + "label' = \"" + s->compare_learners.back().label +
+                                      "\": the runs of compare.learners[" + std::to_string(j) + "] (\"" +
+                                      s->compare_learners[j].label + "\") have that folder name; labels must differ");
+        }
+      }
+    }
+  }
+  for (double seed : c.NumberVector("seeds", {1, 2, 3, 4, 5})) {
+    if (!(seed >= 0 && seed <= static_cast<double>(kMaxSeed)) || seed != std::floor(seed)) {
+      c.Fail("seeds", compare->at("seeds"), "every entry must be an integer in [0, " + std::to_string(kMaxSeed) + "]");
+    }
+    if (std::find(s->compare_seeds.begin(), s->compare_seeds.end(), static_cast<std::uint64_t>(seed)) !=
+        s->compare_seeds.end()) {
+      c.Fail("seeds", compare->at("seeds"), "the seed " + FormatDouble(seed) + " is given twice");
+    }
+    s->compare_seeds.push_back(static_cast<std::uint64_t>(seed));
+  }
+  s->compare_table_at = c.IntVector("table_at", {}, 0, /*allow_empty=*/true, kMaxTaskCount);
+  for (int at : s->compare_table_at) {
+    if (at != s->task_count && std::find(s->heldout_at.begin(), s->heldout_at.end(), at) == s->heldout_at.end()) {
+      c.Fail("table_at", s->compare_table_at, "every entry must be a held-out checkpoint (heldout.at or tasks.count)");
+    }
+  }
+  c.Finish();
+}
+
+// One event: its task and its settings, applied to *plant (the plant object so far).
+SceneEvent ParseEvent(const Json& j, const std::string& context, const std::string& prefix, Json* plant) {
+  OptionReader e(j, context, "field", prefix);
+  e.String("comment", "");
+  SceneEvent event;
+  if (!j.is_object() || !j.contains("at")) e.Fail("at", Json(), "is required");
+  event.at = e.Integer("at", 1, 1);
+  const Json* set = e.Object("set");
+  if (set == nullptr || set->empty()) e.Fail("set", set ? *set : Json(), "must be a non-empty object of plant options");
+  event.set = *set;
+  e.Finish();
+  for (const auto& [key, value] : set->items()) {
+    const std::string option = key.rfind("plant.", 0) == 0 ? key.substr(6) : "";
+    if (option.empty() || option.find('.') != std::string::npos || option == "type") {
+      throw std::invalid_argument(context + ": field '" + prefix + "set." + key +
+                                  "': an event sets a plant option, as plant.<option> (not the type)");
+    }
+    (*plant)[option] = value;
+  }
+  return event;
+}
+
+// "events": each builds the plant it leaves (named by its own field in errors), which must
+// have the sizes and the task box of the scene's plant.
+void ParseEvents(OptionReader* top, const std::string& context, const Plant& first, Scene* s) {
+  const Json* list = top->Raw("events");
+  if (list == nullptr) return;
+  if (!list->is_array()) top->Fail("events", *list, "must be an array of {\"at\": task, \"set\": {…}}");
+  Json plant = s->plant.options;
+  for (std::size_t i = 0; i < list->size(); ++i) {
+    const std::string prefix = "events[" + std::to_string(i) + "].";
+    if (!list->at(i).is_object()) {
+      top->Fail(prefix.substr(0, prefix.size() - 1), list->at(i), "must be an object {\"at\": task, \"set\": {…}}");
+    }
+    SceneEvent event = ParseEvent(list->at(i), context, prefix, &plant);
+    if (event.at > s->task_count) {
+      top->Fail(prefix + "at", event.at, "must be ≤ tasks.count = " + std::to_string(s->task_count));
+    }
+    if (!s->events.empty() && event.at <= s->events.back().at) {
+      top->Fail(prefix + "at", event.at, "events must be in task order, one per task (the previous is at " +
+                                             std::to_string(s->events.back().at) + ")");
+    }
+    const std::unique_ptr<Plant> changed = ReadAndBuildPlant(plant, context, prefix + "set.plant.", &event.plant);
+    if (changed->np() != first.np() || changed->nu() != first.nu() || changed->ny() != first.ny() ||
+        changed->task_box().lower() != first.task_box().lower() ||
+        changed->task_box().upper() != first.task_box().upper()) {
+      throw std::invalid_argument(context + ": field '" + prefix + "set': the changed plant must keep the sizes of U "
+                                  "and Y and the task box (" + std::to_string(first.nu()) + ", " +
+                                  std::to_string(first.ny()) + ", " + std::to_string(first.np()) + " parameters)");
+    }
+    s->events.push_back(std::move(event));
+  }
+}
+
+Scene ParseScene(const Json& json, const std::string& file) {
+  const std::string context = "scene '" + file + "'";
+  OptionReader r(json, context, "field");
+  Scene s;
+  s.file = file;
+  s.json = json;
+  r.String("comment", "");
+  std::string stem = file.substr(file.find_last_of('/') + 1);
+  stem = stem.substr(0, stem.find('.'));
+  s.name = r.String("name", stem);
+  s.description = r.String("description", "");
+  s.seed = ReadSeed(&r, "seed", 1);
+
+  const Json* plant = r.Object("plant");
+  const std::unique_ptr<Plant> plant_for_box =
+      ReadAndBuildPlant(plant ? *plant : Json::object(), context, "plant.", &s.plant);
+  if (const Json* model = r.Object("model")) ReadAndBuildPlant(*model, context, "model.", &s.model.emplace());
+
+  ParseTasks(&r, context, &s);
+  ParseEvents(&r, context, *plant_for_box, &s);
+  if (const Json* learner = r.Object("learner")) {
+    s.learner = ParseLearner(*learner, context, "learner.");
+  } else {
+    s.learner.name = s.learner.label = "zero";
+  }
+
+  ParseHeldout(&r, context, &s);
+  ParseOutput(&r, context, &s);
+  ParseCompare(&r, context, &s);
+  r.Finish();
+  // The task box decides whether listed tasks fit.
+  for (std::size_t i = 0; i < s.task_list.size(); ++i) {
+    const std::string why = plant_for_box->task_box().Violation(s.task_list[i]);
+    if (!why.empty() && !s.plant.allow_extrapolation) {
+      throw std::invalid_argument(context + ": field 'tasks.list[" + std::to_string(i) + "]': " + why);
+    }
+  }
+  return s;
+}
+
+std::unique_ptr<Plant> MakePlant(const PlantSpec& spec, std::uint64_t noise_seed) {
+  PlantSpec read;
+  std::unique_ptr<Plant> plant = ReadAndBuildPlant(spec.options, "plant", "", &read);
+  plant->SetMeasurementNoise(spec.noise, noise_seed);
+  return plant;
+}
+
+std::vector<Eigen::VectorXd> SceneTasks(const Scene& scene, const TaskBox& box) {
+  return MakeTasks(scene.generator, box, scene.task_count, DeriveSeed(scene.seed, "tasks"), scene.task_list);
+}
+
+std::vector<Eigen::VectorXd> HeldoutTasks(const Scene& scene, const TaskBox& box) {
+  return MakeTasks(TaskGenerator::kUniform, box, scene.heldout_count, DeriveSeed(scene.heldout_seed, "heldout"));
+}
+
+}  // namespace taskff

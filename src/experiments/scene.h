@@ -1,0 +1,114 @@
+// Scenes: one experiment described in a JSON file (comments allowed: // and /* */).
+//
+// {
+//   "name": "fig5", "description": "...", "seed": 1,
+//   "plant":   {"type": "arm" | "analytic", "noise": 0, "allow_extrapolation": false,
+//               arm options: "stiffness", "rotor_inertia", "drive_damping", "kp", "kd"
+//               (a number or [joint1, joint2]), "payload", "payload_is_task_parameter",
+//               "payload_max", "spline_degree", "max_timestep", "integrator", "model_path"},
+//   "model":   {like "plant"}            the offline model of model-based learners
+//                                        (default: the plant itself, the true model)
+//   "tasks":   {"generator": "chained" | "uniform" | "list", "count": 500, "list": [[p…], …]},
+//   "learner": {"name": "adaptive_affine", "options": {…},
+//               "model": "scene" | "plant"}   offline model: the scene's model, or the plant
+//   "heldout": {"count": 200, "seed": 777, "at": [100, 200, 500]},
+//   "output":  {"plots": true, "checkpoint_every": 50},
+//   "events":  [{"at": 300, "set": {"plant.stiffness": [160, 200]}}, …]   the plant changes
+//              from task `at` on (any option of the plant but its type; the sizes of U, Y
+//              and the task box must stay); in task order, one event per task
+//   "compare": {"learners": [{"label": …, "name": …, "options": {…}}], "seeds": [1, 2, 3],
+//               "table_at": [100, 250]}   checkpoints whose R the table shows (besides the last)
+// }
+// Every object may hold a "comment" string. Every field is checked on load: an
+// unknown or malformed field is an error naming the file, the field and the value.
+//
+// Seeds: the scene's seed gives each random stream its own seed (DeriveSeed): tasks,
+// measurement noise, the learner's self-excitation. The held-out set has its own
+// seed, independent of the scene's, so that every run and learner is measured on the
+// same tasks.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/io/json_util.h"
+#include "src/plants/plant.h"
+#include "src/experiments/tasks.h"
+
+namespace taskff {
+
+struct PlantSpec {
+  std::string type = "arm";  // a registered plant type (src/plant_registry.h): arm | analytic
+  double noise = 0.0;        // stddev of the measurement noise on Y
+  bool allow_extrapolation = false;
+  Json options = Json::object();  // the plant object as written (what MakePlant builds from)
+  Json json;                 // with defaults filled, less what is not its identity (a path)
+};
+
+struct LearnerSpec {
+  std::string label;  // for comparisons; default: the name
+  std::string name;
+  Json options = Json::object();
+  bool true_model = false;  // "model": "plant" — the offline model is the plant itself
+};
+
+/// A change of the plant during a run (the learner is not told): from task `at` on, the
+/// plant is built with the options of `set` applied on top of every earlier event's.
+struct SceneEvent {
+  int at = 1;       // the first task on the changed plant, 1 … tasks.count
+  Json set;         // {"plant.stiffness": [160, 200], …} as written
+  PlantSpec plant;  // the plant from task `at` on
+};
+
+/// Limits on counts whose memory or time grows with them (README: what taskff refuses).
+inline constexpr int kMaxTaskCount = 1000000;    // tasks.count: about 1.5 h of arm physics
+inline constexpr int kMaxHeldoutCount = 100000;  // heldout.count: run at every checkpoint
+inline constexpr long long kMaxSeed = 9000000000000000;  // seeds: exact as JSON numbers (doubles)
+
+struct Scene {
+  std::string file;
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 1;
+  PlantSpec plant;
+  std::optional<PlantSpec> model;
+  TaskGenerator generator = TaskGenerator::kChained;
+  int task_count = 500;
+  std::vector<Eigen::VectorXd> task_list;
+  LearnerSpec learner;
+  int heldout_count = 200;
+  std::uint64_t heldout_seed = 777;
+  std::vector<int> heldout_at;  // task counts (0 = before learning) of held-out evaluations
+  bool plots = true;
+  int checkpoint_every = 50;  // tasks between checkpoints (0: only at the end)
+  std::vector<LearnerSpec> compare_learners;
+  std::vector<std::uint64_t> compare_seeds;
+  std::vector<int> compare_table_at;  // task counts whose R the comparison table shows
+  std::vector<SceneEvent> events;     // in task order
+  Json json;  // the scene as loaded (after --set), echoed in summaries
+
+  const PlantSpec& model_spec() const { return model ? *model : plant; }
+};
+
+/// Applies "a.b.c=value" (value as JSON, else as a string) to a scene's JSON.
+/// Throws std::invalid_argument naming the assignment if malformed.
+void ApplySetting(Json* scene, const std::string& assignment);
+
+/// Reads and checks a scene. Throws std::invalid_argument with the file, field and
+/// value for a bad scene; std::runtime_error if the file cannot be read.
+Scene LoadScene(const std::string& path, const std::vector<std::string>& settings = {});
+Scene ParseScene(const Json& json, const std::string& file);
+
+/// A plant from a spec; noise_seed seeds its measurement noise.
+std::unique_ptr<Plant> MakePlant(const PlantSpec& spec, std::uint64_t noise_seed);
+
+/// The tasks of the learning sequence and the held-out set.
+std::vector<Eigen::VectorXd> SceneTasks(const Scene& scene, const TaskBox& box);
+std::vector<Eigen::VectorXd> HeldoutTasks(const Scene& scene, const TaskBox& box);
+
+}  // namespace taskff

@@ -1,0 +1,627 @@
+#include "src/experiments/sweep.h"
+
+#include <algorithm>
+#include <cmath>
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "src/io/csv.h"
+#include "src/experiments/experiment.h"
+#include "src/io/plot.h"
+#include "src/experiments/scene.h"
+
+namespace taskff {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// Splits at commas outside [] and {} (and outside "strings").
+std::vector<std::string> SplitTopLevel(const std::string& text) {
+  std::vector<std::string> parts(1);
+  int depth = 0;
+  bool quoted = false;
+  for (char ch : text) {
+    if (ch == '"') quoted = !quoted;
+    if (!quoted && (ch == '[' || ch == '{')) ++depth;
+    if (!quoted && (ch == ']' || ch == '}')) --depth;
+    if (ch == ',' && depth == 0 && !quoted) {
+      parts.emplace_back();
+    } else {
+      parts.back() += ch;
+    }
+  }
+  return parts;
+}
+
+std::string ShortName(const std::string& field) {
+  const std::size_t dot = field.rfind('.');
+  return dot == std::string::npos ? field : field.substr(dot + 1);
+}
+
+// Names of the grid fields in cell names: the last path component, or the whole path
+// where two fields would share it.
+std::vector<std::string> FieldNames(const std::vector<GridField>& grid) {
+  std::map<std::string, int> count;
+  for (const GridField& g : grid) ++count[ShortName(g.field)];
+  std::vector<std::string> names;
+  for (const GridField& g : grid) names.push_back(count[ShortName(g.field)] > 1 ? g.field : ShortName(g.field));
+  return names;
+}
+
+std::vector<std::string> SettingsOf(const SweepPlan& plan, const SweepCell& cell) {
+  std::vector<std::string> s = plan.base_settings;
+  s.insert(s.end(), cell.settings.begin(), cell.settings.end());
+  return s;
+}
+
+std::string CellDir(const std::string& dir, const SweepCell& cell) { return dir + "/cells/" + cell.name; }
+
+// The learners of a scene: (label, --set assignment), the compare section's or its own.
+std::vector<std::pair<std::string, std::string>> SweptLearners(const Scene& scene) {
+  std::vector<std::pair<std::string, std::string>> learners;
+  const Json& json = scene.json;
+  if (json.contains("compare") && json["compare"].contains("learners")) {
+    for (std::size_t i = 0; i < scene.compare_learners.size(); ++i) {
+      learners.emplace_back(scene.compare_learners[i].label, "learner=" + json["compare"]["learners"][i].dump());
+    }
+  }
+  if (learners.empty()) learners.emplace_back(scene.learner.label, "");
+  return learners;
+}
+
+SweepCell MakeCell(const std::vector<GridField>& grid, const std::vector<std::size_t>& index,
+                   const std::vector<std::string>& field_names, const std::pair<std::string, std::string>& learner,
+                   bool several_learners, std::uint64_t seed) {
+  SweepCell cell;
+  std::string name;
+  // The learner first, so that a grid value is applied on top of a compare learner's own
+  // options (the grid wins; a field the learner does not take is refused by CheckCells).
+  if (!learner.second.empty()) cell.settings.push_back(learner.second);
+  for (std::size_t f = 0; f < grid.size(); ++f) {
+    const std::string& v = grid[f].values[index[f]];
+    cell.settings.push_back(grid[f].field + "=" + v);
+    cell.values.push_back(v);
+    name += SafeName(field_names[f] + "=" + v) + "_";
+  }
+  cell.settings.push_back("seed=" + std::to_string(seed));
+  cell.learner = learner.first;
+  cell.seed = seed;
+  cell.name = name + (several_learners ? CompareRunName(learner.first, seed) : "seed=" + std::to_string(seed));
+  return cell;
+}
+
+// Each cell has a folder of its own: a field swept twice, or values (or labels) whose
+// folder names collide ("a/b" and "a b" are both "a-b"), are refused before any cell runs.
+void CheckNames(const SweepPlan& plan) {
+  std::set<std::string> fields;
+  for (const GridField& g : plan.grid) {
+    if (!fields.insert(g.field).second) throw std::invalid_argument("--grid " + g.field + ": the field is swept twice");
+  }
+  std::map<std::string, const SweepCell*> names;
+  for (const SweepCell& cell : plan.cells) {
+    const auto [it, fresh] = names.emplace(cell.name, &cell);
+    if (fresh) continue;
+    std::string a, b;
+    for (std::size_t f = 0; f < plan.grid.size(); ++f) {
+      a += " " + plan.grid[f].field + "=" + it->second->values[f];
+      b += " " + plan.grid[f].field + "=" + cell.values[f];
+    }
+    throw std::invalid_argument("sweep: the cells" + a + " (" + it->second->learner + ") and" + b + " (" +
+                                cell.learner + ") would share the folder cells/" + cell.name +
+                                ": values and labels must differ in letters, digits and . _ = + -");
+  }
+}
+
+// Loads every distinct setting once: a bad grid value fails here, before any cell runs.
+void CheckCells(const SweepPlan& plan) {
+  std::set<std::vector<std::string>> checked;
+  for (const SweepCell& cell : plan.cells) {
+    std::vector<std::string> s(cell.settings.begin(), cell.settings.end() - 1);  // all but the seed
+    if (!checked.insert(s).second) continue;
+    try {
+      CheckSceneRunnable(LoadScene(plan.scene_file, SettingsOf(plan, cell)));
+    } catch (const std::invalid_argument& e) {
+      std::string grid;
+      for (std::size_t f = 0; f < plan.grid.size(); ++f) grid += " --grid " + plan.grid[f].field + "=" + cell.values[f];
+      throw std::invalid_argument("sweep cell" + grid + ": " + e.what());
+    }
+  }
+}
+
+std::string SbatchScript(const SweepPlan& plan, const SweepPaths& paths) {
+  std::ostringstream s;
+  s << "#!/bin/bash\n"
+    << "# A Slurm job array over jobs.txt: array task i runs line i. Submit: sbatch slurm.sbatch\n"
+    << "#SBATCH --job-name=taskff-sweep\n"
+    << "#SBATCH --array=1-" << plan.cells.size() << "\n"
+    << "#SBATCH --output=" << paths.dir << "/slurm-%A_%a.out\n"
+    << "# --- edit for your cluster: one cell is one single-threaded taskff run ---\n"
+    << "#SBATCH --cpus-per-task=1   # EDIT\n"
+    << "#SBATCH --mem=2G            # EDIT\n"
+    << "#SBATCH --time=02:00:00     # EDIT\n"
+    << "##SBATCH --partition=...    # EDIT (remove one #)\n"
+    << "# ---\n"
+    << "set -euo pipefail\n"
+    << "line=$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" " << ShellQuote(paths.dir + "/jobs.txt") << ")\n"
+    << "[ -n \"$line\" ] || { echo \"no line ${SLURM_ARRAY_TASK_ID} in jobs.txt\" >&2; exit 2; }\n"
+    << "bash -c \"$line\"\n";
+  return s.str();
+}
+
+std::string ReadmeText(const SweepPlan& plan, const SweepPaths& paths) {
+  std::ostringstream s;
+  s << "A taskff sweep of " << plan.scene_file << ": " << plan.cells.size() << " cells, one line of jobs.txt each.\n"
+    << "Each line is self-contained and safe to run again: a finished cell is skipped, a killed\n"
+    << "one resumes from its checkpoint, and a cell runs only once at a time (a lock).\n\n"
+    << "Run the cells on this machine, N at a time:\n"
+    << "  parallel -j N < " << paths.dir << "/jobs.txt\n"
+    << "or over SSH on machines that share this folder (and have taskff at the same path):\n"
+    << "  parallel --sshlogin 8/node1,8/node2 < " << paths.dir << "/jobs.txt\n"
+    << "or as a Slurm job array (edit the lines marked EDIT first):\n"
+    << "  sbatch " << paths.dir << "/slurm.sbatch\n"
+    << "or let taskff run them:\n"
+    << "  " << paths.taskff << " sweep --resume " << paths.dir << " --jobs N\n"
+    << "Then merge what has finished (sweep.csv, sweep.md, one plot per grid field):\n"
+    << "  " << paths.taskff << " collect " << paths.dir << "\n";
+  return s.str();
+}
+
+// True if the last non-empty line of the log is taskff's error line.
+bool LogEndsInError(const std::string& log) {
+  std::ifstream in(log);
+  std::string last;
+  for (std::string l; std::getline(in, l);) {
+    if (!l.empty()) last = l;
+  }
+  return last.rfind("taskff: ", 0) == 0;
+}
+
+}  // namespace
+
+GridField ParseGrid(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw std::invalid_argument("--grid '" + text + "': expected FIELD=v1,v2,..., e.g. learner.options.rho=1e-7,1e-6");
+  }
+  GridField g{text.substr(0, eq), SplitTopLevel(text.substr(eq + 1))};
+  if (g.field == "seed") throw std::invalid_argument("--grid '" + text + "': the seeds are swept with --seeds, not --grid");
+  if (text.size() == eq + 1) throw std::invalid_argument("--grid '" + text + "': empty list of values");
+  std::set<std::string> seen;
+  for (const std::string& v : g.values) {
+    if (v.empty()) throw std::invalid_argument("--grid '" + text + "': an empty value");
+    if (!seen.insert(v).second) throw std::invalid_argument("--grid '" + text + "': the value '" + v + "' is given twice");
+  }
+  return g;
+}
+
+std::vector<std::uint64_t> ParseSeeds(const std::string& text) {
+  std::vector<std::uint64_t> seeds;
+  std::set<std::uint64_t> seen;
+  const std::string what = "--seeds '" + text + "'";
+  auto number = [&](const std::string& s) {
+    long long x = 0;
+    if (s.empty() || !std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; }) || s.size() > 16 ||
+        !IntegerInRange(Json::parse(s), 0, kMaxSeed, &x)) {
+      throw std::invalid_argument(what + ": '" + s + "' is not a seed (an integer in [0, " + std::to_string(kMaxSeed) +
+                                  "]); expected e.g. 1-5 or 1,2,7");
+    }
+    return static_cast<std::uint64_t>(x);
+  };
+  for (const std::string& part : SplitTopLevel(text)) {
+    const std::size_t dash = part.find('-');
+    const std::uint64_t a = number(part.substr(0, dash));
+    const std::uint64_t b = dash == std::string::npos ? a : number(part.substr(dash + 1));
+    if (b < a) throw std::invalid_argument(what + ": the range '" + part + "' runs backwards");
+    if (b - a >= kMaxSeeds || seeds.size() + (b - a) >= kMaxSeeds)
+      throw std::invalid_argument(what + ": more than " + std::to_string(kMaxSeeds) + " seeds");
+    for (std::uint64_t s = a; s <= b; ++s) {
+      if (!seen.insert(s).second) throw std::invalid_argument(what + ": the seed " + std::to_string(s) + " is given twice");
+      seeds.push_back(s);
+    }
+  }
+  return seeds;
+}
+
+Json SweepPlan::ToJson() const {
+  Json grid_json = Json::array(), cells_json = Json::array();
+  for (const GridField& g : grid) grid_json.push_back({{"field", g.field}, {"values", g.values}});
+  for (const SweepCell& c : cells) {
+    cells_json.push_back(
+        {{"name", c.name}, {"settings", c.settings}, {"values", c.values}, {"learner", c.learner}, {"seed", c.seed}});
+  }
+  return Json{{"scene_file", scene_file}, {"base_settings", base_settings}, {"grid", grid_json},
+              {"learners", learners},     {"seeds", seeds},                 {"cells", cells_json}};
+}
+
+SweepPlan SweepPlan::FromJson(const Json& j, const std::string& what) {
+  try {
+    SweepPlan p;
+    p.scene_file = j.at("scene_file").get<std::string>();
+    p.base_settings = j.at("base_settings").get<std::vector<std::string>>();
+    for (const Json& g : j.at("grid")) p.grid.push_back({g.at("field"), g.at("values")});
+    p.learners = j.at("learners").get<std::vector<std::string>>();
+    p.seeds = j.at("seeds").get<std::vector<std::uint64_t>>();
+    for (const Json& c : j.at("cells")) {
+      p.cells.push_back({c.at("name"), c.at("settings"), c.at("values"), c.at("learner"), c.at("seed")});
+    }
+    return p;
+  } catch (const Json::exception& e) {
+    throw std::invalid_argument(what + ": not a sweep plan (" + e.what() + ")");
+  }
+}
+
+namespace {
+
+// DIR/sweep.json, refused by name if it is missing, truncated or of another shape.
+SweepPlan ReadSweepPlan(const std::string& dir) {
+  const std::string file = dir + "/sweep.json";
+  if (!fs::exists(file)) throw std::invalid_argument("'" + dir + "' is not a sweep folder: no sweep.json");
+  const Json j = Json::parse(ReadTextFile(file), nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw std::invalid_argument("sweep plan '" + file + "' is damaged: it does not parse (truncated?)");
+  return SweepPlan::FromJson(j, "sweep plan '" + file + "'");
+}
+
+}  // namespace
+
+SweepPlan MakeSweepPlan(const std::string& scene_file, const std::vector<std::string>& base_settings,
+                        const std::vector<GridField>& grid, std::vector<std::uint64_t> seeds) {
+  SweepPlan plan;
+  plan.scene_file = fs::absolute(scene_file).lexically_normal().string();
+  plan.base_settings = base_settings;
+  plan.grid = grid;
+  const Scene scene = LoadScene(plan.scene_file, base_settings);
+  if (seeds.empty()) seeds = scene.compare_seeds;
+  if (seeds.empty()) seeds = {scene.seed};
+  plan.seeds = seeds;
+  const auto learners = SweptLearners(scene);
+  for (const auto& l : learners) plan.learners.push_back(l.first);
+  const std::vector<std::string> names = FieldNames(grid);
+  std::vector<std::size_t> index(grid.size(), 0);
+  for (bool more = true; more;) {
+    for (const auto& learner : learners) {
+      for (std::uint64_t seed : seeds) plan.cells.push_back(MakeCell(grid, index, names, learner, learners.size() > 1, seed));
+    }
+    more = false;  // the odometer, last field fastest
+    for (std::size_t f = grid.size(); f-- > 0 && !more;) {
+      if (++index[f] < grid[f].values.size()) more = true;
+      else index[f] = 0;
+    }
+  }
+  CheckNames(plan);
+  CheckCells(plan);
+  return plan;
+}
+
+std::string CellCommand(const SweepPlan& plan, const SweepCell& cell, const SweepPaths& paths) {
+  std::ostringstream s;
+  s << ShellQuote(paths.taskff) << " run " << ShellQuote(plan.scene_file);
+  for (const std::string& setting : SettingsOf(plan, cell)) s << " --set " << ShellQuote(setting, "setting");
+  s << " --out " << ShellQuote(CellDir(paths.dir, cell)) << " --cache " << ShellQuote(paths.cache)
+    << " --threads 1" << (paths.plots ? "" : " --no-plots") << " --continue > "
+    << ShellQuote(CellDir(paths.dir, cell) + ".log") << " 2>&1";
+  return s.str();
+}
+
+void WriteSweepPlan(const SweepPlan& plan, const SweepPaths& paths) {
+  EnsureWritableDir(paths.dir + "/cells");
+  std::string jobs;
+  for (const SweepCell& cell : plan.cells) jobs += CellCommand(plan, cell, paths) + "\n";
+  Json j = plan.ToJson();
+  j["taskff"] = paths.taskff;
+  j["cache"] = paths.cache;
+  WriteFileDurably(paths.dir + "/sweep.json", j.dump(2) + "\n");
+  WriteFileDurably(paths.dir + "/jobs.txt", jobs);
+  WriteFileDurably(paths.dir + "/slurm.sbatch", SbatchScript(plan, paths));
+  WriteFileDurably(paths.dir + "/README.txt", ReadmeText(plan, paths));
+}
+
+RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json) {
+  const std::string summary = out_dir + "/summary.json", checkpoint = out_dir + "/checkpoint.json";
+  if (fs::exists(summary) && fs::exists(out_dir + "/timing.json")) {
+    const Json s = Json::parse(ReadTextFile(summary), nullptr, /*allow_exceptions=*/false);
+    if (s.is_object() && s.contains("scene") && s["scene"] == scene_json) return RunStatus::kDone;
+  }
+  if (fs::exists(checkpoint)) {
+    if (OpenCheckpoint(out_dir).at("scene") == scene_json) return RunStatus::kResumable;
+    throw std::runtime_error("folder '" + out_dir +
+                             "' holds a run of another scene (its checkpoint.json): use another --out");
+  }
+  return RunStatus::kFresh;
+}
+
+const char* ToString(CellStatus status) {
+  switch (status) {
+    case CellStatus::kDone:
+      return "done";
+    case CellStatus::kMissing:
+      return "missing";
+    case CellStatus::kFailed:
+      return "failed";
+    case CellStatus::kUnfinished:
+      return "unfinished";
+  }
+  return "?";
+}
+
+std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs) {
+  const SweepPlan plan = ReadSweepPlan(dir);
+  std::vector<std::string> lines;
+  std::istringstream text(ReadTextFile(dir + "/jobs.txt"));
+  for (std::string line; std::getline(text, line);) lines.push_back(line);
+  if (lines.size() != plan.cells.size()) throw std::invalid_argument(dir + "/jobs.txt does not match sweep.json");
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.cells.size(); ++i) {
+    const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, plan.cells[i])).json;
+    if (StatusOfRun(CellDir(dir, plan.cells[i]), scene) != RunStatus::kDone) todo.push_back(i);
+  }
+  std::fprintf(stderr, "taskff sweep: %zu cells, %zu done before, running %zu, %d at a time\n", plan.cells.size(),
+               plan.cells.size() - todo.size(), todo.size(), jobs);
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::vector<std::string> failed;
+  std::size_t finished = 0;
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < todo.size();) {
+      const SweepCell& cell = plan.cells[todo[k]];
+      const int rc = std::system(lines[todo[k]].c_str());
+      std::lock_guard<std::mutex> lock(mutex);
+      if (rc != 0) failed.push_back(cell.name);
+      std::fprintf(stderr, "taskff sweep: %zu/%zu cells run (%s: %s)\n", ++finished, todo.size(), cell.name.c_str(),
+                   rc == 0 ? "done" : ("failed, see cells/" + cell.name + ".log").c_str());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, jobs); ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  return failed;
+}
+
+namespace {
+
+// What collect reads of a finished cell, checked once.
+struct CellResult {
+  const SweepCell* cell;
+  std::map<int, double> reduction_at;  // held-out R by checkpoint
+  double reduction, first10, last50;   // the final R, the online mean ‖Y‖ of the first 10 and last 50 tasks
+  double total_s;
+};
+
+// A figure of summary.json: a number, or "nan", "inf", "-inf" as the run writes them.
+double Figure(const Json& j) {
+  if (j.is_number()) return j.get<double>();
+  if (j == "nan") return NAN;
+  if (j == "inf") return INFINITY;
+  if (j == "-inf") return -INFINITY;
+  throw std::invalid_argument("not a number: " + j.dump());
+}
+
+// The figures of a done cell; a damaged summary.json or timing.json is an input error
+// naming the cell, not an internal one.
+CellResult ReadCell(const std::string& dir, const SweepCell& cell, const Json& summary) {
+  const std::string what = "sweep cell '" + cell.name + "'";
+  try {
+    CellResult r{&cell, {}, Figure(summary.at("reduction")), 0, 0, 0};
+    for (const auto& kv : summary.at("reduction_at").items()) {
+      double at = 0;
+      if (!ParseDouble(kv.key(), &at) || at < 0 || at != std::floor(at) || at > 1e9)
+        throw std::invalid_argument("a checkpoint named " + kv.key());
+      r.reduction_at[static_cast<int>(at)] = Figure(kv.value());
+    }
+    const Json& on = summary.at("online");
+    r.first10 = Figure(on.at("mean_norm_y_first10"));
+    r.last50 = Figure(on.at("mean_norm_y_last50"));
+    const Json timing = Json::parse(ReadTextFile(CellDir(dir, cell) + "/timing.json"));
+    r.total_s = Figure(timing.at("total_s"));
+    return r;
+  } catch (const Json::exception& e) {
+    throw std::invalid_argument(what + ": summary.json or timing.json is damaged (" + e.what() + ")");
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(what + ": summary.json or timing.json is damaged (" + e.what() + ")");
+  }
+}
+
+// A CSV field: quoted, its quotes doubled, when it holds a comma, a quote or a line break.
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\r\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (const char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const SweepCell& cell, Json* summary) {
+  const std::string out = CellDir(dir, cell);
+  const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, cell)).json;
+  if (fs::exists(out) && StatusOfRun(out, scene) == RunStatus::kDone) {
+    *summary = Json::parse(ReadTextFile(out + "/summary.json"));  // parsed by StatusOfRun already
+    return CellStatus::kDone;
+  }
+  if (LogEndsInError(out + ".log")) return CellStatus::kFailed;
+  return fs::exists(out) || fs::exists(out + ".log") ? CellStatus::kUnfinished : CellStatus::kMissing;
+}
+
+std::vector<int> CheckpointsOf(const std::vector<CellResult>& done) {
+  std::set<int> at;
+  for (const CellResult& r : done) {
+    for (const auto& kv : r.reduction_at) at.insert(kv.first);
+  }
+  return {at.begin(), at.end()};
+}
+
+void WriteSweepCsv(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done) {
+  const std::vector<int> at = CheckpointsOf(done);
+  std::ostringstream s;
+  s << "cell";
+  for (const GridField& g : plan.grid) s << "," << g.field;
+  s << ",learner,seed";
+  for (int t : at) s << ",R_at_" << t;
+  s << ",R_final,online_mean_norm_y_first10,online_mean_norm_y_last50,total_s\n";
+  for (const CellResult& r : done) {
+    s << r.cell->name;
+    for (const std::string& v : r.cell->values) s << "," << CsvField(v);
+    s << "," << CsvField(r.cell->learner) << "," << r.cell->seed;
+    for (int t : at) s << "," << (r.reduction_at.count(t) ? FormatDouble(r.reduction_at.at(t)) : "");
+    s << "," << FormatDouble(r.reduction) << "," << FormatDouble(r.first10) << "," << FormatDouble(r.last50) << ","
+      << FormatDouble(r.total_s) << "\n";
+  }
+  WriteFileDurably(dir + "/sweep.csv", s.str());
+}
+
+std::string Fixed(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", x);
+  return b;
+}
+
+// Groups the finished cells by key (in plan order); each group's final R.
+template <class Key>
+std::vector<std::pair<Key, std::vector<const CellResult*>>> GroupBy(const std::vector<CellResult>& done,
+                                                                    Key (*key)(const CellResult&)) {
+  std::vector<std::pair<Key, std::vector<const CellResult*>>> groups;
+  for (const CellResult& r : done) {
+    const Key k = key(r);
+    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == k; });
+    if (it == groups.end()) it = groups.insert(groups.end(), {k, {}});
+    it->second.push_back(&r);
+  }
+  return groups;
+}
+
+std::vector<std::string> SettingKey(const CellResult& r) {
+  std::vector<std::string> k = r.cell->values;
+  k.push_back(r.cell->learner);
+  return k;
+}
+
+std::vector<double> FinalR(const std::vector<const CellResult*>& cells, int at = -1) {
+  std::vector<double> r;
+  for (const CellResult* c : cells) {
+    if (at < 0) r.push_back(c->reduction);
+    else if (c->reduction_at.count(at)) r.push_back(c->reduction_at.at(at));
+  }
+  return r;
+}
+
+void WriteSweepMd(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done,
+                  const CollectReport& report) {
+  const std::vector<int> at = CheckpointsOf(done);
+  std::string table = "|";
+  for (const GridField& g : plan.grid) table += " " + g.field + " |";
+  table += " learner | seeds | R final, median (min–max) |";
+  for (int t : at) table += " R at " + std::to_string(t) + " (median) |";
+  table += "\n|";
+  for (std::size_t i = 0; i < plan.grid.size() + 3 + at.size(); ++i) table += "---|";
+  table += "\n";
+  for (const auto& g : GroupBy(done, &SettingKey)) {
+    double r[3];
+    MedianAndRange(FinalR(g.second), r);
+    std::ostringstream row;
+    row << "|";
+    for (std::size_t f = 0; f < plan.grid.size(); ++f) row << " " << g.first[f] << " |";
+    row << " " << g.first.back() << " | " << g.second.size() << " | " << Fixed(r[0]) << " (" << Fixed(r[1]) << "–"
+        << Fixed(r[2]) << ") |";
+    for (int t : at) row << " " << Fixed(Median(FinalR(g.second, t))) << " |";
+    table += row.str() + "\n";
+  }
+  table += "\n" + std::to_string(report.done) + " of " + std::to_string(plan.cells.size()) + " cells done.";
+  if (!report.left_out.empty()) {
+    table += " Left out (not counted):\n";
+    for (const auto& l : report.left_out) table += "- " + l.first + ": " + ToString(l.second) + "\n";
+  } else {
+    table += "\n";
+  }
+  WriteFileDurably(dir + "/sweep.md", table);
+}
+
+bool IsNumber(const std::string& s) {
+  char* end = nullptr;
+  std::strtod(s.c_str(), &end);
+  return !s.empty() && end == s.c_str() + s.size();
+}
+
+// sweep_<field>.csv/.gp/.png: median final R and its min–max band against the field's
+// value, one line per learner, over every other field and seed.
+void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done, std::size_t f) {
+  const GridField& g = plan.grid[f];
+  const bool numeric = std::all_of(g.values.begin(), g.values.end(), IsNumber);
+  const std::string name = "sweep_" + SafeName(g.field);
+  std::ostringstream data, script;
+  script << "set title " << GnuplotQuote(g.field) << " noenhanced\nset xlabel " << GnuplotQuote(g.field) << " noenhanced\n"
+         << "set ylabel 'held-out R (median, min–max over seeds)'\nset key top left noenhanced\n"
+         << "set style fill transparent solid 0.2 noborder\nset offsets graph 0.05, graph 0.05, 0, 0\n";
+  if (numeric && std::all_of(g.values.begin(), g.values.end(), [](const std::string& v) { return std::stod(v) > 0; })) {
+    script << "set logscale x\nset format x '%g'\n";
+  }
+  if (!numeric) {
+    script << "set xtics (";
+    for (std::size_t i = 0; i < g.values.size(); ++i) script << (i ? ", " : "") << GnuplotQuote(g.values[i]) << " " << i;
+    script << ")\nset xrange [-0.5:" << g.values.size() - 0.5 << "]\n";
+  }
+  script << "plot ";
+  for (std::size_t l = 0; l < plan.learners.size(); ++l) {
+    data << "# learner " << l + 1 << "\n";  // a comment line: a label with a newline must not end it
+    for (std::size_t i = 0; i < g.values.size(); ++i) {
+      std::vector<const CellResult*> cells;
+      for (const CellResult& r : done) {
+        if (r.cell->values[f] == g.values[i] && r.cell->learner == plan.learners[l]) cells.push_back(&r);
+      }
+      if (cells.empty()) continue;
+      double r[3];
+      MedianAndRange(FinalR(cells), r);
+      data << (numeric ? g.values[i] : std::to_string(i)) << "," << FormatDouble(r[0]) << "," << FormatDouble(r[1])
+           << "," << FormatDouble(r[2]) << "\n";
+    }
+    data << "\n\n";
+    script << (l ? ", " : "") << GnuplotQuote(name + ".dat") << " index " << l << " using 1:3:4 with filledcurves lc " << l + 1
+           << " notitle, '' index " << l << " using 1:2 with linespoints lw 2 lc " << l + 1 << " title "
+           << GnuplotQuote(plan.learners[l]);
+  }
+  WriteFileDurably(dir + "/" + name + ".dat", data.str());
+  Plot(dir, name, script.str() + "\n");
+}
+
+// A sweep over learners × seeds alone is a comparison: once every cell is done, the
+// comparison files of `taskff compare` too.
+void WriteComparisonIfComplete(const std::string& dir, const SweepPlan& plan, const CollectReport& report) {
+  const Scene scene = LoadScene(plan.scene_file, plan.base_settings);
+  if (!plan.grid.empty() || scene.compare_learners.empty() || !report.left_out.empty()) return;
+  std::vector<std::vector<std::string>> dirs(plan.learners.size());
+  for (std::size_t i = 0; i < plan.cells.size(); ++i) dirs[i / plan.seeds.size()].push_back(CellDir(dir, plan.cells[i]));
+  WriteComparisonOfRuns(scene, dir, dirs);
+}
+
+}  // namespace
+
+CollectReport CollectSweep(const std::string& dir) {
+  const SweepPlan plan = ReadSweepPlan(dir);
+  CollectReport report;
+  std::vector<CellResult> done;
+  for (const SweepCell& cell : plan.cells) {
+    Json summary;
+    const CellStatus status = StatusOfCell(dir, plan, cell, &summary);
+    if (status != CellStatus::kDone) {
+      report.left_out.emplace_back(cell.name, status);
+      continue;
+    }
+    done.push_back(ReadCell(dir, cell, summary));
+  }
+  report.done = static_cast<int>(done.size());
+  WriteSweepCsv(dir, plan, done);
+  WriteSweepMd(dir, plan, done, report);
+  if (!done.empty()) {
+    for (std::size_t f = 0; f < plan.grid.size(); ++f) PlotField(dir, plan, done, f);
+  }
+  WriteComparisonIfComplete(dir, plan, report);
+  return report;
+}
+
+}  // namespace taskff

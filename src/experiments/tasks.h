@@ -1,0 +1,32 @@
+// Task sequences ([T VI-B], SPEC §1, §6).
+//
+// - chained: each task starts where the previous one ended — component 0 of task k+1
+//   (elbow start) is component 1 of task k (elbow goal); every other component is
+//   uniform in the box. The first task is uniform.
+// - uniform: every component uniform in the box, independently per task.
+// - list: the given tasks, in order, repeated to the count.
+// All from a seeded portable stream (src/random.h): the same seed gives the same
+// sequence on every machine.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/numerics/task_box.h"
+
+namespace taskff {
+
+enum class TaskGenerator { kChained, kUniform, kList };
+const char* ToString(TaskGenerator generator);
+/// Throws std::invalid_argument naming the value.
+TaskGenerator ParseTaskGenerator(const std::string& name);
+
+/// `count` tasks. `list` is used by kList (and must not be empty then).
+std::vector<Eigen::VectorXd> MakeTasks(TaskGenerator generator, const TaskBox& box, int count,
+                                       std::uint64_t seed,
+                                       const std::vector<Eigen::VectorXd>& list = {});
+
+}  // namespace taskff

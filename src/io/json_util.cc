@@ -1,0 +1,285 @@
+#include "src/io/json_util.h"
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <sstream>
+#include <stdexcept>
+
+namespace taskff {
+
+std::string Fnv1a64Hex(const std::string& text) {
+  std::uint64_t h = 0xCBF29CE484222325ULL;
+  for (char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001B3ULL;
+  }
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+std::string SealJson(const std::string& format, int version, const Json& payload) {
+  const std::string text = payload.dump();
+  // The payload is written as the exact text that was checksummed.
+  return "{\"format\":" + Json(format).dump() + ",\"version\":" + std::to_string(version) +
+         ",\"checksum\":\"" + Fnv1a64Hex(text) + "\",\"payload\":" + text + "}\n";
+}
+
+Json OpenSealedJson(const std::string& text, const std::string& format, int version, const std::string& what) {
+  Json j;
+  try {
+    j = Json::parse(text);
+  } catch (const Json::exception&) {  // parse errors, and numbers out of range (1e777)
+    throw std::invalid_argument(what + " is truncated or corrupt (not valid JSON)");
+  }
+  if (!j.is_object() || !j.contains("format") || j["format"] != format) {
+    throw std::invalid_argument(what + " is not a " + format + " file");
+  }
+  if (!j.contains("version") || j["version"] != version) {
+    throw std::invalid_argument(what + " has format version " + j.value("version", Json()).dump() +
+                                "; this taskff reads version " + std::to_string(version));
+  }
+  if (!j.contains("payload") || !j.contains("checksum") || !j["checksum"].is_string()) {
+    throw std::invalid_argument(what + " is truncated or corrupt (no payload or checksum)");
+  }
+  // The payload's text in the file, exactly as written.
+  const std::size_t start = text.find("\"payload\":");
+  const std::size_t end = text.find_last_of('}');
+  const std::string payload = start == std::string::npos || end == std::string::npos || end <= start + 10
+                                  ? std::string()
+                                  : text.substr(start + 10, end - start - 10);
+  if (Fnv1a64Hex(payload) != j["checksum"].get<std::string>()) {
+    throw std::invalid_argument(what + " is corrupt: its checksum does not match its contents");
+  }
+  return j["payload"];
+}
+
+bool Positive(double x) { return x > 0 && std::isfinite(x); }
+bool NonNegative(double x) { return x >= 0 && std::isfinite(x); }
+
+Json MatrixToJson(const Eigen::Ref<const Eigen::MatrixXd>& m, const std::string& what) {
+  Json data = Json::array();
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      if (!std::isfinite(m(r, c))) {
+        std::ostringstream os;
+        os << what << "(" << r << ", " << c << ") = " << m(r, c) << " is not finite";
+        throw std::invalid_argument(os.str());
+      }
+      data.push_back(m(r, c));
+    }
+  }
+  return Json{{"rows", m.rows()}, {"cols", m.cols()}, {"data", std::move(data)}};
+}
+
+Eigen::MatrixXd MatrixFromJson(const Json& j, const std::string& what, Eigen::Index rows,
+                               Eigen::Index cols) {
+  auto fail = [&](const std::string& why) { throw std::invalid_argument(what + ": " + why); };
+  if (!j.is_object() || !j.contains("rows") || !j.contains("cols") || !j.contains("data") ||
+      !j["rows"].is_number_integer() || !j["cols"].is_number_integer() || !j["data"].is_array()) {
+    fail("expected {\"rows\", \"cols\", \"data\"}");
+  }
+  const Eigen::Index r = j["rows"].get<Eigen::Index>(), c = j["cols"].get<Eigen::Index>();
+  if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols)) {
+    std::ostringstream os;
+    os << "expected shape " << rows << " × " << cols << ", got " << r << " × " << c;
+    fail(os.str());
+  }
+  if (r < 0 || c < 0 || static_cast<Eigen::Index>(j["data"].size()) != r * c) {
+    fail("data has " + std::to_string(j["data"].size()) + " values, expected rows × cols");
+  }
+  Eigen::MatrixXd m(r, c);
+  Eigen::Index k = 0;
+  for (const Json& v : j["data"]) {
+    if (!v.is_number()) fail("data[" + std::to_string(k) + "] is not a number");
+    m(k / c, k % c) = v.get<double>();
+    ++k;
+  }
+  return m;
+}
+
+OptionReader::OptionReader(const Json& options, std::string context, std::string kind,
+                           std::string prefix)
+    : options_(options.is_null() ? Json::object() : options),
+      context_(std::move(context)),
+      kind_(std::move(kind)),
+      prefix_(std::move(prefix)) {
+  if (!options_.is_object()) {
+    const std::string where = prefix_.empty() ? kind_ + "s" : kind_ + " '" + prefix_.substr(0, prefix_.size() - 1) + "'";
+    throw std::invalid_argument(context_ + ": " + where + " must be an object, got " + options_.dump());
+  }
+}
+
+void OptionReader::Fail(const std::string& key, const Json& value, const std::string& why) const {
+  throw std::invalid_argument(context_ + ": " + kind_ + " '" + prefix_ + key + "' = " + value.dump() +
+                              ": " + why);
+}
+
+void OptionReader::FailAll(const std::string& why) const {
+  const std::string name = !prefix_.empty() && prefix_.back() == '.' ? prefix_.substr(0, prefix_.size() - 1) : prefix_;
+  throw std::invalid_argument(context_ + ": " + kind_ + " '" + name + "': " + why);
+}
+
+const Json* OptionReader::Find(const std::string& key) {
+  read_.insert(key);
+  auto it = options_.find(key);
+  return it == options_.end() ? nullptr : &*it;
+}
+
+double OptionReader::Number(const std::string& key, double fallback, const char* condition,
+                            bool (*ok)(double)) {
+  const Json* v = Find(key);
+  double x = fallback;
+  if (v != nullptr) {
+    if (!v->is_number()) Fail(key, *v, "must be a number");
+    x = v->get<double>();
+  }
+  if (ok != nullptr && !ok(x)) Fail(key, x, std::string("must be ") + condition);
+  resolved_[key] = x;
+  return x;
+}
+
+bool IntegerInRange(const Json& j, long long lo, long long hi, long long* out) {
+  if (j.is_number_unsigned()) {
+    const unsigned long long u = j.get<unsigned long long>();
+    if (hi < 0 || u > static_cast<unsigned long long>(hi) || (lo > 0 && u < static_cast<unsigned long long>(lo)))
+      return false;
+    *out = static_cast<long long>(u);
+    return true;
+  }
+  if (!j.is_number_integer()) return false;
+  const long long s = j.get<long long>();
+  if (s < lo || s > hi) return false;
+  *out = s;
+  return true;
+}
+
+std::string IntegerRule(long long lo, long long hi, long long type_max) {
+  if (hi >= type_max) return "must be an integer ≥ " + std::to_string(lo);
+  return "must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+}
+
+int OptionReader::Integer(const std::string& key, int fallback, int min_value, int max_value) {
+  const Json* v = Find(key);
+  long long x = fallback;
+  if (v != nullptr) {
+    if (!v->is_number_integer()) Fail(key, *v, "must be an integer");
+    if (!IntegerInRange(*v, min_value, max_value, &x)) {
+      const bool low = v->is_number_unsigned()
+                           ? min_value > 0 && v->get<unsigned long long>() < static_cast<unsigned long long>(min_value)
+                           : v->get<long long>() < min_value;
+      Fail(key, *v, low ? "must be ≥ " + std::to_string(min_value) : "must be ≤ " + std::to_string(max_value));
+    }
+  }
+  resolved_[key] = x;
+  return static_cast<int>(x);
+}
+
+bool OptionReader::Bool(const std::string& key, bool fallback) {
+  const Json* v = Find(key);
+  bool x = fallback;
+  if (v != nullptr) {
+    if (!v->is_boolean()) Fail(key, *v, "must be true or false");
+    x = v->get<bool>();
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+std::string OptionReader::String(const std::string& key, const std::string& fallback) {
+  const Json* v = Find(key);
+  std::string x = fallback;
+  if (v != nullptr) {
+    if (!v->is_string()) Fail(key, *v, "must be a string");
+    x = v->get<std::string>();
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+std::vector<int> OptionReader::IntVector(const std::string& key, const std::vector<int>& fallback,
+                                         int min_value, bool allow_empty, int max_value) {
+  const Json* v = Find(key);
+  std::vector<int> x = fallback;
+  if (v != nullptr) {
+    if (!v->is_array() || (v->empty() && !allow_empty)) {
+      Fail(key, *v, allow_empty ? "must be an array of integers" : "must be a non-empty array of integers");
+    }
+    x.clear();
+    for (const Json& e : *v) {
+      long long entry = 0;
+      if (!IntegerInRange(e, min_value, max_value, &entry)) {
+        Fail(key, *v, "every entry " + IntegerRule(min_value, max_value, kMaxInt));
+      }
+      x.push_back(static_cast<int>(entry));
+    }
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+std::vector<double> OptionReader::NumberVector(const std::string& key,
+                                               const std::vector<double>& fallback) {
+  const Json* v = Find(key);
+  std::vector<double> x = fallback;
+  if (v != nullptr) {
+    if (!v->is_array()) Fail(key, *v, "must be an array of numbers");
+    x.clear();
+    for (const Json& e : *v) {
+      if (!e.is_number() || !std::isfinite(e.get<double>())) {
+        Fail(key, *v, "every entry must be a finite number");
+      }
+      x.push_back(e.get<double>());
+    }
+  }
+  resolved_[key] = x;
+  return x;
+}
+
+std::vector<double> OptionReader::NumberOrVector(const std::string& key, const std::vector<double>& fallback,
+                                                 std::size_t n, const std::string& shape, const char* condition,
+                                                 bool (*ok)(double)) {
+  const Json* v = Find(key);
+  std::vector<double> x = fallback;
+  Json written = fallback.size() == 1 ? Json(fallback[0]) : Json(fallback);
+  if (v != nullptr) {
+    if (v->is_number()) {
+      x = {v->get<double>()};
+    } else {
+      x = NumberVector(key, {});
+      if (x.size() != n) Fail(key, *v, "must be a number or " + shape);
+    }
+    written = x.size() == 1 ? Json(x[0]) : Json(x);
+  }
+  const bool one = x.size() == 1;
+  if (one) x.assign(n, x[0]);
+  for (double e : x) {
+    if (!std::isfinite(e) || (ok != nullptr && !ok(e))) {
+      Fail(key, written, std::string(one ? "must be " : "every entry must be ") + (condition ? condition : "finite"));
+    }
+  }
+  resolved_[key] = written;
+  return x;
+}
+
+const Json* OptionReader::Object(const std::string& key) {
+  const Json* v = Find(key);
+  if (v != nullptr && !v->is_object()) Fail(key, *v, "must be an object");
+  return v;
+}
+
+const Json* OptionReader::Raw(const std::string& key) {
+  const Json* v = Find(key);
+  if (v != nullptr) resolved_[key] = *v;
+  return v;
+}
+
+Json OptionReader::Finish() {
+  for (auto it = options_.begin(); it != options_.end(); ++it) {
+    if (read_.count(it.key()) == 0) Fail(it.key(), it.value(), "unknown " + kind_);
+  }
+  return resolved_;
+}
+
+}  // namespace taskff

@@ -1,0 +1,88 @@
+#include "src/io/plot.h"
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace taskff {
+
+bool GnuplotAvailable() {
+  static const bool available = std::system("gnuplot --version > /dev/null 2>&1") == 0;
+  return available;
+}
+
+std::string GnuplotQuote(const std::string& text) {
+  std::string q = "'";
+  for (const char c : text) {
+    if (c == '\'') q += "''";
+    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) q += ' ';  // a newline would end the command
+    else q += c;
+  }
+  return q + "'";
+}
+
+namespace {
+
+// Runs `gnuplot script` in dir, its stderr into log; no shell is involved, so no name
+// reaches one. Returns gnuplot's exit status (−1 if it could not be started).
+int RunGnuplot(const std::string& dir, const std::string& script, const std::string& log) {
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd >= 0) dup2(fd, STDERR_FILENO);
+    execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) return -1;
+  }
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+bool Plot(const std::string& dir, const std::string& name, const std::string& script, int width,
+          int height) {
+  if (!GnuplotAvailable()) {
+    std::fprintf(stderr, "taskff: gnuplot not found: %s.png not drawn (install gnuplot-nox)\n", name.c_str());
+    return false;
+  }
+  const std::string gp = dir + "/" + name + ".gp";
+  {
+    std::ofstream out(gp);
+    // noenhanced: names such as best_fit are printed as they are, not with subscripts.
+    out << "set terminal pngcairo noenhanced size " << width << "," << height << " font 'Sans,11'\n"
+        << "set output " << GnuplotQuote(name + ".png.tmp") << "\n"
+        << "set datafile separator ','\n"
+        << script << "\nunset output\n";
+    if (!out) {
+      std::fprintf(stderr, "taskff: cannot write %s\n", gp.c_str());
+      return false;
+    }
+  }
+  namespace fs = std::filesystem;
+  const fs::path folder(dir);
+  std::error_code ec;
+  if (RunGnuplot(dir, name + ".gp", name + ".gp.log") != 0) {
+    std::fprintf(stderr, "taskff: gnuplot failed on %s (see %s.gp.log)\n", gp.c_str(), name.c_str());
+    return false;
+  }
+  fs::rename(folder / (name + ".png.tmp"), folder / (name + ".png"), ec);
+  if (ec) {
+    std::fprintf(stderr, "taskff: %s.png not written: %s\n", name.c_str(), ec.message().c_str());
+    return false;
+  }
+  fs::remove(folder / (name + ".gp.log"), ec);
+  return true;
+}
+
+}  // namespace taskff

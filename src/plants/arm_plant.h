@@ -1,0 +1,132 @@
+// The two-link flexible-joint arm in MuJoCo (SPEC §1; [S 2.2, 6.4], [T VI-B]).
+//
+// Plant equations [S 8, 9]:  M(q) q'' + C(q, q') + K (q − γ) = 0,
+//                            J γ'' + B γ' + K (γ − q) = τ,
+// servo [S 10], [T 92]:      τ = K* (q_d − γ) + B* (q_d' − γ') + u(t),
+// reference [S 12]:          q_d = λ (1 − s) + ν s, s = 3(t/T)² − 2(t/T)³ (t ≤ T), 1 after,
+// feedforward [T 88]:        u(t) from B-spline weights U (src/bspline.h), 0 for t ≥ T,
+// output [T 89]:             Y = stack over t_1 = T … t_L = Tf of [q − ν; q − γ].
+// Task parameters [T 94, 95]: p = [q2(0), q2(T), q1(T) − q1(0)] (q1(0) = 0), optionally
+// a 4th component, the tip payload μ.
+//
+// Integration: the servo is evaluated at every integrator stage (mjcb_control) from
+// that stage's time and state, and the fixed step divides both the knot spacing T/n
+// and the sample spacing (Tf − T)/(L − 1), so steps land on every knot and sample
+// instant. The control callback is one global pointer; the per-instance servo travels
+// in a thread-local context set for the duration of a Run(), so instances on
+// different threads never share state.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/numerics/bspline.h"
+#include "src/plants/mujoco_util.h"
+#include "src/io/json_util.h"
+#include "src/plants/plant.h"
+
+namespace taskff {
+
+/// Path of models/flexible_arm.xml in the source tree.
+std::string DefaultArmModelPath();
+
+/// The smallest max_timestep: a task of Tf = 2 s then takes 2 million steps (about 15 s).
+inline constexpr double kMinTimestep = 1e-6;
+
+struct ArmOptions {
+  std::string model_path = DefaultArmModelPath();
+  Eigen::Vector2d stiffness{200, 200};    // K: joint springs on q − γ
+  Eigen::Vector2d rotor_inertia{2, 2};    // J: rotor inertia (joint armature)
+  Eigen::Vector2d drive_damping{0, 0};    // B: viscous drive damping on γ'
+  Eigen::Vector2d kp{100, 100};           // K*: servo gain on q_d − γ
+  Eigen::Vector2d kd{40, 40};             // B*: servo gain on q_d' − γ'
+  double payload = 0.0;                   // μ: tip point mass, when not a task parameter
+  bool payload_is_task_parameter = false; // p = [p1, p2, p3, μ], μ ∈ [0, payload_max]
+  double payload_max = 1.0;
+  double motion_time = 1.5;               // T: reference and feedforward duration
+  double observe_time = 0.5;              // Tf − T: the output window after T
+  int samples = 14;                       // L: output samples t_1 = T … t_L = Tf
+  int spline_intervals = 7;               // n: equal subintervals of [0, T]
+  int spline_degree = 1;                  // 0, 1 (the papers') or 3
+  double max_timestep = 1.0 / 364;        // h ≤ this, the largest that lands on the grids;
+                                          // in [kMinTimestep, the knot and sample spacings]
+  std::string integrator = "RK4";         // RK4 | Euler | implicit (MuJoCo's)
+
+  /// False, with the offending option and value in *why, if an option is invalid.
+  bool IsValid(std::string* why) const;
+};
+
+class ArmPlant final : public Plant {
+ public:
+  /// Loads the model and applies the options. Throws std::invalid_argument for bad
+  /// options and std::runtime_error for a missing or broken model file.
+  explicit ArmPlant(const ArmOptions& options = ArmOptions());
+  /// The plant registry's builder: reads the ArmOptions keys of a scene's plant object
+  /// (a pair option is a number for both joints or [joint1, joint2]) and builds the arm;
+  /// a model file that does not load fails as option "model_path".
+  static std::unique_ptr<Plant> FromOptions(OptionReader* reader, const Json& object);
+  ArmPlant(const ArmPlant& other);
+  ArmPlant& operator=(const ArmPlant&) = delete;
+
+  std::string name() const override { return "arm"; }
+  int nu() const override { return basis_.size(); }
+  int ny() const override { return 4 * options_.samples; }
+  const TaskBox& task_box() const override { return box_; }
+  std::unique_ptr<Plant> Clone() const override;
+
+  const ArmOptions& options() const { return options_; }
+  const FeedforwardBasis& basis() const { return basis_; }
+  const mjModel& model() const { return *model_; }
+  double timestep() const { return timestep_; }
+  int steps() const { return steps_; }
+  /// Integrator steps at which Y is sampled (1-based step counts).
+  const std::vector<int>& sample_steps() const { return sample_steps_; }
+
+  /// The papers' test motion: λ = [0°, 60°], ν = [70°, 105°] → p = [60°, 105°, 70°]
+  /// (with the payload appended when it is a task parameter).
+  Eigen::VectorXd TestMotion() const;
+
+  /// Periods of the undamped linearization at rest with elbow angle q2 (drives held
+  /// by K*), from MuJoCo's mass matrix and finite differences of its forces; sorted
+  /// from the longest (the lowest mode).
+  std::vector<double> ModalPeriods(double elbow) const;
+
+  /// The "bare stepping" baseline of the speed targets: seconds for a plain mj_step
+  /// loop of steps() steps on a copy of this model, with no servo active, from the
+  /// test motion's start and constant drive torques (so the trigonometry sees real
+  /// angles; libm has fast paths for exactly zero). The copy is made outside the timing.
+  double TimeBareStepping() const;
+
+
+ private:
+  struct Servo;  // the per-run servo context read by the control callback
+  void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
+                const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
+                TaskResult* result) override;
+  void BindModel();
+  void ApplyParameters();
+  void SetInitialState(double q1, double q2);
+  std::string CheckDiverged() const;
+
+  ArmOptions options_;
+  FeedforwardBasis basis_;
+  TaskBox box_;
+  MjModelPtr model_;
+  MjDataPtr data_;
+  double timestep_ = 0;
+  int steps_ = 0;
+  std::vector<int> sample_steps_;
+  // Addresses in the model, from the element names.
+  int qadr_[2] = {0, 0};      // qpos of q1, q2
+  int gadr_[2] = {0, 0};      // qpos of γ1, γ2
+  int qdof_[2] = {0, 0};      // dof of q1, q2
+  int gdof_[2] = {0, 0};      // dof of γ1, γ2
+  int actuator_[2] = {0, 0};  // drive1, drive2
+  int tendon_[2] = {0, 0};    // spring1, spring2
+  int payload_body_ = 0;
+};
+
+}  // namespace taskff

@@ -1,0 +1,241 @@
+#include "src/plants/lm.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <unistd.h>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <Eigen/Cholesky>
+
+#include "src/io/csv.h"
+
+namespace taskff {
+
+bool LmOptions::IsValid(std::string* why) const {
+  std::ostringstream os;
+  if (!NonNegative(rho)) os << "rho must be ≥ 0, got " << rho;
+  else if (!Positive(mu)) os << "mu must be positive, got " << mu;
+  else if (max_iterations < 1) os << "max_iterations must be ≥ 1, got " << max_iterations;
+  else if (!Positive(fd_step)) os << "fd_step must be positive, got " << fd_step;
+  else if (!NonNegative(tolerance)) os << "tolerance must be ≥ 0, got " << tolerance;
+  if (why != nullptr) *why = os.str();
+  return os.str().empty();
+}
+
+Json LmOptions::ToJson() const {
+  return Json{{"rho", rho}, {"mu", mu}, {"max_iterations", max_iterations},
+              {"fd_step", fd_step}, {"tolerance", tolerance}};
+}
+
+LmOptions LmOptions::FromReader(OptionReader* r) { return FromReader(r, LmOptions()); }
+
+LmOptions LmOptions::FromReader(OptionReader* r, const LmOptions& defaults) {
+  LmOptions o = defaults;
+  o.rho = r->Number("rho", o.rho, "≥ 0", NonNegative);
+  o.mu = r->Number("mu", o.mu, "positive", Positive);
+  o.max_iterations = r->Integer("max_iterations", o.max_iterations, 1);
+  o.fd_step = r->Number("fd_step", o.fd_step, "positive", Positive);
+  o.tolerance = r->Number("tolerance", o.tolerance, "≥ 0", NonNegative);
+  return o;
+}
+
+LmDamping::LmDamping(double initial, double floor) : mu_(std::max(initial, floor)), floor_(floor) {
+  if (!(floor > 0) || !std::isfinite(initial)) {
+    throw std::invalid_argument("LM damping: the floor must be positive and the start finite");
+  }
+}
+
+void LmDamping::Accept(double gain_ratio) {
+  const double r = std::isfinite(gain_ratio) ? std::clamp(gain_ratio, 0.0, 1.0) : 0.0;
+  mu_ = std::max(floor_, mu_ * std::max(1.0 / 3, 1 - std::pow(2 * r - 1, 3)));
+  growth_ = 2;
+}
+
+void LmDamping::Reject() {
+  mu_ = std::min(mu_ * growth_, 1e300);
+  growth_ = std::min(2 * growth_, 1e30);
+}
+
+const char* ToString(LmStatus status) {
+  switch (status) {
+    case LmStatus::kConverged:
+      return "converged";
+    case LmStatus::kMaxIterations:
+      return "max_iterations";
+    case LmStatus::kFailed:
+      return "failed";
+  }
+  return "unknown";
+}
+
+Eigen::MatrixXd FiniteDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                                         const Eigen::Ref<const Eigen::VectorXd>& u, double step) {
+  Eigen::MatrixXd g(plant->ny(), plant->nu());
+  Eigen::VectorXd up = u, um = u;
+  for (int j = 0; j < plant->nu(); ++j) {
+    up[j] = u[j] + step;
+    um[j] = u[j] - step;
+    const TaskResult rp = plant->Run(p, up);
+    const TaskResult rm = plant->Run(p, um);
+    if (!rp.ok() || !rm.ok()) {
+      throw std::runtime_error("finite-difference Jacobian: task diverged: " +
+                               (rp.ok() ? rm.message : rp.message));
+    }
+    g.col(j) = (rp.y - rm.y) / (2 * step);
+    up[j] = um[j] = u[j];
+  }
+  return g;
+}
+
+LmResult MinimizeTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                      const Eigen::Ref<const Eigen::VectorXd>& u0, const LmOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument("LM options: " + why);
+  LmResult res;
+  res.u = u0;
+  TaskResult r = plant->Run(p, res.u);
+  ++res.evaluations;
+  if (!r.ok()) {
+    res.message = "initial task diverged: " + r.message;
+    return res;
+  }
+  res.y = r.y;
+  auto cost = [&](const Eigen::VectorXd& y, const Eigen::VectorXd& u) {
+    return y.squaredNorm() + o.rho * u.squaredNorm();
+  };
+  res.cost = cost(res.y, res.u);
+  double mu = o.mu;
+  const int nu = plant->nu();
+  res.status = LmStatus::kMaxIterations;
+  for (res.iterations = 0; res.iterations < o.max_iterations;) {
+    const Eigen::MatrixXd g = FiniteDifferenceJacobian(plant, p, res.u, o.fd_step);
+    res.evaluations += 2 * nu;
+    ++res.iterations;
+    const Eigen::MatrixXd gtg = g.transpose() * g;
+    const Eigen::VectorXd grad = g.transpose() * res.y + o.rho * res.u;
+    if (res.iterations == 1) res.gradient_start = grad.norm();
+    bool accepted = false;
+    for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
+      Eigen::MatrixXd a = gtg;
+      a.diagonal().array() += o.rho + mu;
+      const Eigen::VectorXd u_new = res.u - a.ldlt().solve(grad);
+      r = plant->Run(p, u_new);
+      ++res.evaluations;
+      const double c = r.ok() ? cost(r.y, u_new) : INFINITY;
+      if (c < res.cost) {
+        const double decrease = res.cost - c;
+        res.u = u_new;
+        res.y = r.y;
+        res.cost = c;
+        mu = std::max(mu / 3, 1e-300);
+        accepted = true;
+        if (decrease <= o.tolerance * c) res.status = LmStatus::kConverged;
+      } else {
+        mu *= 4;
+      }
+    }
+    if (!accepted) res.status = LmStatus::kConverged;  // no descent left at this scale
+    if (res.status == LmStatus::kConverged) break;
+  }
+  res.jacobian = FiniteDifferenceJacobian(plant, p, res.u, o.fd_step);
+  res.evaluations += 2 * nu;
+  res.gradient_end = (res.jacobian.transpose() * res.y + o.rho * res.u).norm();
+  return res;
+}
+
+namespace {
+
+Json CacheKey(const std::string& model_id, const Eigen::Ref<const Eigen::MatrixXd>& centers,
+              const LmOptions& options) {
+  return Json{{"model", model_id},
+              {"centers", MatrixToJson(centers, "centers")},
+              {"lm", options.ToJson()}};
+}
+
+bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny, NodeOptima* out) {
+  return ReadJsonCache(file, key, "node optima", [&](const Json& j) {
+    out->u = MatrixFromJson(j.at("u"), "cache u", nu, na);
+    out->cost = MatrixFromJson(j.at("cost"), "cache cost", na, 1);
+    out->cost_zero = MatrixFromJson(j.at("cost_zero"), "cache cost_zero", na, 1);
+    out->jacobian.clear();
+    for (int i = 0; i < na; ++i) {
+      out->jacobian.push_back(MatrixFromJson(j.at("jacobian").at(i), "cache jacobian", ny, nu));
+    }
+  });
+}
+
+void WriteCache(const std::string& file, const Json& key, const NodeOptima& n) {
+  Json j{{"u", MatrixToJson(n.u, "u")},
+         {"cost", MatrixToJson(n.cost, "cost")},
+         {"cost_zero", MatrixToJson(n.cost_zero, "cost_zero")},
+         {"jacobian", Json::array()}};
+  for (const Eigen::MatrixXd& g : n.jacobian) j["jacobian"].push_back(MatrixToJson(g, "jacobian"));
+  WriteJsonCache(file, key, std::move(j), "node optima");
+}
+
+}  // namespace
+
+void ForEachTaskParallel(const Plant& model, int count, int threads, const std::string& label,
+                         const std::function<void(Plant*, int)>& fn) {
+  std::atomic<int> next{0};
+  std::atomic<int> done{0};
+  const bool tty = isatty(fileno(stderr)) != 0;
+  std::mutex mutex;
+  std::string failure;
+  auto worker = [&] {
+    std::unique_ptr<Plant> plant = model.Clone();
+    for (int i = next++; i < count; i = next++) {
+      try {
+        fn(plant.get(), i);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (failure.empty()) failure = std::to_string(i + 1) + ": " + e.what();
+      }
+      const int finished = ++done;
+      if (label.empty()) continue;
+      std::lock_guard<std::mutex> lock(mutex);
+      if (tty) std::fprintf(stderr, "\r%s: %d/%d", label.c_str(), finished, count);
+      else if (finished % std::max(1, count / 5) == 0 || finished == count)
+        std::fprintf(stderr, "%s: %d/%d\n", label.c_str(), finished, count);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  if (tty && !label.empty()) std::fprintf(stderr, "\n");
+  if (!failure.empty()) throw std::runtime_error(label + " failed at task " + failure);
+}
+
+NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
+                             const Eigen::Ref<const Eigen::MatrixXd>& centers,
+                             const LmOptions& options, int threads, const std::string& cache_file) {
+  const int na = static_cast<int>(centers.rows());
+  NodeOptima out;
+  const Json key = CacheKey(model_id, centers, options);
+  if (!cache_file.empty() && LoadCache(cache_file, key, na, model.nu(), model.ny(), &out)) {
+    return out;
+  }
+  out.u.resize(model.nu(), na);
+  out.cost.resize(na);
+  out.cost_zero.resize(na);
+  out.jacobian.assign(na, Eigen::MatrixXd());
+  ForEachTaskParallel(model, na, threads, "offline LM at the RBF nodes", [&](Plant* plant, int j) {
+    const Eigen::VectorXd q = centers.row(j).transpose();
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(plant->nu());
+    const LmResult r = MinimizeTask(plant, q, zero, options);
+    if (r.status == LmStatus::kFailed) throw std::runtime_error(r.message);
+    out.u.col(j) = r.u;  // each j is written by one thread only
+    out.jacobian[j] = r.jacobian;
+    out.cost[j] = r.cost;
+    out.cost_zero[j] = plant->Run(q, zero).y.squaredNorm();
+  });
+  if (!cache_file.empty()) WriteCache(cache_file, key, out);
+  return out;
+}
+
+}  // namespace taskff

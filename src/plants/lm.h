@@ -1,0 +1,99 @@
+// Offline Levenberg–Marquardt on a plant model, for the node optima U*(Q_j) of the
+// fixed-interpolation and sensitivity learners ([S 3.4], [S 44], [S 54, 57]).
+//
+// Minimizes J(U) = ‖Y(U)‖² + ρ‖U‖² for a fixed task p, with the Jacobian by central
+// finite differences; the damping μ adapts (÷3 on an accepted step, ×4 on a rejected
+// one), as commercial LM codes do — offline, evaluations are cheap.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/io/json_util.h"
+#include "src/plants/plant.h"
+
+namespace taskff {
+
+struct LmOptions {
+  double rho = 1e-6;          // J = ‖Y‖² + ρ‖U‖²
+  double mu = 1e-4;           // initial damping: step (GᵀG + (ρ+μ)I)⁻¹
+  int max_iterations = 40;    // Jacobian evaluations
+  double fd_step = 1e-3;      // central-difference step in each U component
+  double tolerance = 1e-12;   // stop when J decreases by less than tolerance·J
+  bool IsValid(std::string* why) const;
+  Json ToJson() const;
+  /// Reads the keys rho, mu, max_iterations, fd_step, tolerance; absent keys take the
+  /// values of `defaults` (those above, by the overload without it).
+  static LmOptions FromReader(OptionReader* reader, const LmOptions& defaults);
+  static LmOptions FromReader(OptionReader* reader);
+};
+
+/// The damping μ of a Levenberg–Marquardt step (A + μI)⁻¹g for a many-parameter
+/// Gauss–Newton fit (learners/best_fit.h), after Nielsen (1999), the rule of most LM
+/// codes (ceres' trust region too): on an accepted step μ ← μ·max(1/3, 1 − (2r − 1)³),
+/// r the ratio of the actual to the model's predicted decrease, and ν ← 2; on a rejected
+/// one μ ← μν, ν ← 2ν, so that a run of rejections climbs fast from a tiny μ. μ never
+/// falls below `floor`, which the caller sets far below every curvature of its problem
+/// (the damping may fall "to nothing": an undamped Gauss–Newton step).
+/// (MinimizeTask keeps its own ÷3 / ×4 rule, with which the node optima were computed.)
+class LmDamping {
+ public:
+  LmDamping(double initial, double floor);
+  double mu() const { return mu_; }
+  void Accept(double gain_ratio);
+  void Reject();
+
+ private:
+  double mu_, floor_, growth_ = 2;
+};
+
+enum class LmStatus { kConverged, kMaxIterations, kFailed };
+const char* ToString(LmStatus status);
+
+struct LmResult {
+  Eigen::VectorXd u;         // U*
+  Eigen::VectorXd y;         // Y(U*)
+  Eigen::MatrixXd jacobian;  // ∂Y/∂U at U*, NY × NU
+  double cost = 0;           // J(U*)
+  double gradient_start = 0; // ‖GᵀY + ρU‖ at u0 (∇J / 2)
+  double gradient_end = 0;   // the same at U*, with the Jacobian at U*
+  int iterations = 0;
+  int evaluations = 0;       // plant runs
+  LmStatus status = LmStatus::kFailed;
+  std::string message;
+};
+
+/// ∂Y/∂U at u by central differences (2·NU runs). Throws std::runtime_error if a
+/// perturbed task diverges.
+Eigen::MatrixXd FiniteDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                                         const Eigen::Ref<const Eigen::VectorXd>& u, double step);
+
+LmResult MinimizeTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                      const Eigen::Ref<const Eigen::VectorXd>& u0, const LmOptions& options);
+
+/// Runs fn(plant, i) for every i in [0, count) on `threads` clones of the model, each
+/// i once. A progress line "label: i/count" goes to stderr (none if label is empty).
+/// If fn throws, the others still run; then std::runtime_error names the first failed i.
+void ForEachTaskParallel(const Plant& model, int count, int threads, const std::string& label,
+                         const std::function<void(Plant*, int)>& fn);
+
+/// Optima and Jacobians at the RBF nodes of a model.
+struct NodeOptima {
+  Eigen::MatrixXd u;                      // NU × Na, column j = U*(Q_j)
+  std::vector<Eigen::MatrixXd> jacobian;  // Na matrices NY × NU, at U*(Q_j)
+  Eigen::VectorXd cost;                   // Na
+  Eigen::VectorXd cost_zero;              // Na, J at U = 0
+};
+
+/// Runs MinimizeTask at every row of `centers` (Na × Np), on `threads` clones of the
+/// model. If cache_file is not empty: loads it when its key (model_id, centers, LM
+/// options) matches, else computes and writes it (atomically). A progress line goes
+/// to stderr. Throws std::runtime_error if a node fails.
+NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
+                             const Eigen::Ref<const Eigen::MatrixXd>& centers,
+                             const LmOptions& options, int threads, const std::string& cache_file);
+
+}  // namespace taskff

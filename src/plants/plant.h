@@ -1,0 +1,93 @@
+// The plant interface: "given U and p, run the task, return Y" ([S 1], [T 1–3]).
+//
+// A plant maps task parameters p ∈ R^Np (inside its task box) and a feedforward
+// program U ∈ R^NU to the measured motion error Y ∈ R^NY. Learners see only this
+// map. Run() validates its input once for every plant; a concrete plant implements
+// Simulate(). Plants are cheap to Clone(), so that each worker thread owns one.
+//
+// Three tiers of failure:
+// - bad input (wrong sizes, non-finite U, p outside the box): std::invalid_argument
+//   with the offending value in the message;
+// - a task that fails (the simulation diverged): TaskResult::status == kDiverged,
+//   with the reason; Y is then all NaN, never a plausible number;
+// - a broken invariant inside taskff: std::logic_error.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "src/numerics/random.h"
+#include "src/numerics/task_box.h"
+#include "src/plants/trajectory.h"
+
+namespace taskff {
+
+enum class TaskStatus {
+  kOk,        // Y measured
+  kDiverged,  // simulation failed (MuJoCo warning or non-finite state); Y is NaN
+};
+const char* ToString(TaskStatus status);
+
+struct TaskResult {
+  TaskStatus status = TaskStatus::kOk;
+  Eigen::VectorXd y;    // NY, the motion error; NaN when diverged
+  std::string message;  // why the task failed, empty when ok
+  bool ok() const { return status == TaskStatus::kOk; }
+};
+
+class Plant {
+ public:
+  virtual ~Plant() = default;
+
+  virtual std::string name() const = 0;
+  virtual int nu() const = 0;
+  virtual int ny() const = 0;
+  int np() const { return task_box().dim(); }
+  virtual const TaskBox& task_box() const = 0;
+
+  /// Runs the task p with feedforward U and returns the measured Y (with measurement
+  /// noise if enabled). record: if not null, receives the trajectory.
+  /// Throws std::invalid_argument on bad input (see the header comment).
+  TaskResult Run(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record = nullptr);
+
+  /// A deep copy, including the noise stream's state.
+  virtual std::unique_ptr<Plant> Clone() const = 0;
+
+  /// Tasks outside the box are an error unless extrapolation is allowed.
+  void set_allow_extrapolation(bool allow) { allow_extrapolation_ = allow; }
+  bool allow_extrapolation() const { return allow_extrapolation_; }
+
+  /// Adds N(0, stddev²) to every component of Y, from a stream seeded with `seed`.
+  /// stddev = 0 disables the noise.
+  void SetMeasurementNoise(double stddev, std::uint64_t seed);
+  double noise_stddev() const { return noise_stddev_; }
+  /// The noise stream's state, so that an interrupted run resumes with the same noise.
+  Rng::State noise_state() const { return noise_rng_.state(); }
+  void set_noise_state(const Rng::State& state) { noise_rng_.set_state(state); }
+
+ protected:
+  Plant() = default;
+  Plant(const Plant&) = default;
+  Plant& operator=(const Plant&) = default;
+
+  /// The noise-free simulation; p and U are already validated. Must fill result->y
+  /// (NY) or set status kDiverged.
+  virtual void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
+                        const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
+                        TaskResult* result) = 0;
+
+ private:
+  bool allow_extrapolation_ = false;
+  double noise_stddev_ = 0.0;
+  Rng noise_rng_{0};
+};
+
+/// Checks a vector's size and finiteness; throws std::invalid_argument naming `what`.
+void CheckVector(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index expected,
+                 const std::string& what);
+
+}  // namespace taskff

@@ -1,0 +1,38 @@
+// Plants by type name: the one place that knows which plants exist.
+//
+// Each registered plant reads its own options from a scene's plant object through an
+// OptionReader (every key it accepts, so that an unknown key is an error naming it),
+// checks them, and builds itself. A new plant is a file pair in src/ and one line in
+// plant_registry.cc (or one RegisterPlant call).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "src/io/json_util.h"
+#include "src/plants/plant.h"
+
+namespace taskff {
+
+/// Reads the plant's own options from `object` through `reader` and builds the plant.
+/// Throws std::invalid_argument (through reader->Fail) naming the option and value.
+using PlantBuilder =
+    std::function<std::unique_ptr<Plant>(OptionReader* reader, const Json& object)>;
+
+struct PlantRegistration {
+  PlantBuilder build;
+  /// Options that do not change the plant's behaviour (a model file's path), left out of
+  /// its identity in caches and checkpoints.
+  std::vector<std::string> not_identity;
+};
+
+/// Adds a plant type. Throws std::logic_error if the name is taken; returns true.
+bool RegisterPlant(const std::string& type, PlantRegistration registration);
+/// The registration of a plant type, or null.
+const PlantRegistration* FindPlant(const std::string& type);
+/// The registered types, in registration order ("arm" first: the default).
+std::vector<std::string> PlantTypes();
+
+}  // namespace taskff

@@ -1,0 +1,250 @@
+#include "src/rendering/render_motion.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "src/io/csv.h"
+
+namespace taskff {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+// Frames handed from the renderer to the encoder thread; a small pool of buffers is
+// recycled so no frame allocates after the first few.
+class EncoderQueue {
+ public:
+  EncoderQueue(std::string dir, int width, int height, PngOptions png)
+      : dir_(std::move(dir)), width_(width), height_(height), png_(png), thread_([this] { Run(); }) {}
+  ~EncoderQueue() { Finish(); }
+
+  std::vector<unsigned char> Buffer() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    cv_.wait(lock, [this] { return !free_.empty() || allocated_ < 3; });
+    if (free_.empty()) {
+      ++allocated_;
+      return std::vector<unsigned char>(static_cast<std::size_t>(width_) * height_ * 3);
+    }
+    std::vector<unsigned char> b = std::move(free_.back());
+    free_.pop_back();
+    return b;
+  }
+  void Push(int index, std::vector<unsigned char> frame) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      jobs_.push_back({index, std::move(frame)});
+    }
+    cv_.notify_all();
+  }
+  // Waits for every frame; rethrows the encoder's error.
+  void Finish() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      done_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+    if (!error_.empty()) {
+      const std::string e = error_;
+      error_.clear();
+      throw std::runtime_error(e);
+    }
+  }
+  double encode_s() const { return encode_s_; }
+
+ private:
+  void Run() {
+    while (true) {
+      std::pair<int, std::vector<unsigned char>> job;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait(lock, [this] { return done_ || !jobs_.empty(); });
+        if (jobs_.empty()) return;
+        job = std::move(jobs_.front());
+        jobs_.pop_front();
+      }
+      const Clock::time_point t0 = Clock::now();
+      char name[64];
+      std::snprintf(name, sizeof name, "/frame_%05d.png", job.first);
+      try {
+        if (error_.empty()) WritePngBottomUp(dir_ + name, job.second.data(), width_, height_, png_);
+      } catch (const std::exception& e) {
+        error_ = e.what();
+      }
+      encode_s_ += Seconds(t0, Clock::now());
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        free_.push_back(std::move(job.second));
+      }
+      cv_.notify_all();
+    }
+  }
+
+  std::string dir_;
+  int width_, height_;
+  PngOptions png_;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::deque<std::pair<int, std::vector<unsigned char>>> jobs_;
+  std::vector<std::vector<unsigned char>> free_;
+  int allocated_ = 0;
+  bool done_ = false;
+  std::string error_;
+  double encode_s_ = 0;
+  std::thread thread_;  // last: starts after the members it uses
+};
+
+// The goal pose of task p, at rest: q(T) = γ(T) = [p3, p2] (the shoulder turns by p3 from 0).
+ArmPose GoalPose(const Eigen::VectorXd& p) {
+  ArmPose goal;
+  goal.q[0] = goal.gamma[0] = p[2];
+  goal.q[1] = goal.gamma[1] = p[1];
+  return goal;
+}
+
+std::string TaskText(const Eigen::VectorXd& p) {
+  char b[160];
+  const double deg = 180 / M_PI;
+  std::snprintf(b, sizeof b, "start [0, %.0f] deg -> goal [%.0f, %.0f] deg", p[0] * deg, p[2] * deg, p[1] * deg);
+  return b;
+}
+
+// motion.mp4 from the frames with ffmpeg, where it is installed; its path, or "" (with a
+// one-line notice) if it is not made. The PNG frames stay the primary output.
+std::string MakeMp4(const std::string& out_dir, double fps) {
+  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) {
+    std::fprintf(stderr, "taskff render: ffmpeg not found, no MP4 (the PNG frames are written)\n");
+    return "";
+  }
+  const std::string cmd = "ffmpeg -y -loglevel error -framerate " + FormatDouble(fps) + " -i " +
+                          ShellQuote(out_dir + "/frame_%05d.png", "--out") +
+                          " -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' " +
+                          ShellQuote(out_dir + "/motion.mp4", "--out");
+  if (std::system(cmd.c_str()) == 0) return out_dir + "/motion.mp4";
+  std::fprintf(stderr, "taskff render: ffmpeg failed, no MP4\n");
+  return "";
+}
+
+}  // namespace
+
+ArmPose PoseAt(const Trajectory& trajectory, double t) {
+  const std::size_t rows = trajectory.rows();
+  const std::size_t ct = trajectory.column("t"), q1 = trajectory.column("q1"), q2 = trajectory.column("q2"),
+                    g1 = trajectory.column("gamma1"), g2 = trajectory.column("gamma2");
+  const double h = trajectory.at(1, ct) - trajectory.at(0, ct);
+  double x = t / h;
+  if (x < 0) x = 0;
+  if (x > rows - 1) x = static_cast<double>(rows - 1);
+  const std::size_t i = std::min(rows - 2, static_cast<std::size_t>(x));
+  const double w = x - i;
+  auto lerp = [&](std::size_t c) { return (1 - w) * trajectory.at(i, c) + w * trajectory.at(i + 1, c); };
+  ArmPose pose;
+  pose.q[0] = lerp(q1);
+  pose.q[1] = lerp(q2);
+  pose.gamma[0] = lerp(g1);
+  pose.gamma[1] = lerp(g2);
+  return pose;
+}
+
+MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
+                         const std::string& out_dir, const MotionOptions& options) {
+  if (!(options.fps > 0) || !std::isfinite(options.fps) || options.fps > 10000) {
+    std::ostringstream os;
+    os << "fps must be in (0, 10000], got " << options.fps;
+    throw std::invalid_argument(os.str());
+  }
+  options.render.Check();
+  if (options.side_by_side && options.render.width < 2) throw std::invalid_argument("side by side needs a width ≥ 2");
+  const Clock::time_point start = Clock::now();
+  EnsureWritableDir(out_dir);
+  MotionStats stats;
+
+  std::unique_ptr<Plant> sim = plant.Clone();
+  sim->SetMeasurementNoise(0.0, 0);
+  Trajectory learned, zero;
+  const TaskResult r = sim->Run(p, u, &learned);
+  if (!r.ok()) throw std::invalid_argument("the task diverged, nothing to render: " + r.message);
+  if (options.side_by_side) sim->Run(p, Eigen::VectorXd::Zero(plant.nu()), &zero);
+  stats.simulate_s = Seconds(start, Clock::now());
+
+  ArmRenderer renderer(plant, options.render);
+  stats.backend = renderer.backend();
+  const ArmPose goal = GoalPose(p);
+  const double tf = plant.options().motion_time + plant.options().observe_time;
+  stats.frames = static_cast<int>(std::floor(tf * options.fps + 1e-9)) + 1;
+  const std::string task = TaskText(p);
+  EncoderQueue encoder(out_dir, options.render.width, options.render.height, options.png);
+  const int w = options.render.width;
+  for (int f = 0; f < stats.frames; ++f) {
+    const double t = f / options.fps;
+    std::vector<unsigned char> frame = encoder.Buffer();
+    const Clock::time_point t0 = Clock::now();
+    char text[256];
+    std::snprintf(text, sizeof text, "t = %.2f s%s\n%s", t, t >= plant.options().motion_time ? "  (after T)" : "",
+                  task.c_str());
+    const std::string overlay = options.overlay ? text : "";
+    if (options.side_by_side) {  // half-width panels: the task goes under the right one
+      char left[160];
+      std::snprintf(left, sizeof left, "%s\nt = %.2f s", options.label.c_str(), t);
+      renderer.Draw(PoseAt(learned, t), options.ghost ? &goal : nullptr, options.overlay ? left : "", 0, w / 2);
+      renderer.Draw(PoseAt(zero, t), options.ghost ? &goal : nullptr,
+                    options.overlay ? "zero feedforward\n" + task : "", w / 2, w - w / 2);
+    } else {
+      renderer.Draw(PoseAt(learned, t), options.ghost ? &goal : nullptr, overlay, 0, w);
+    }
+    renderer.Finish();
+    const Clock::time_point t1 = Clock::now();
+    renderer.Read(&frame);
+    const Clock::time_point t2 = Clock::now();
+    stats.render_s += Seconds(t0, t1);
+    stats.read_s += Seconds(t1, t2);
+    encoder.Push(f, std::move(frame));
+  }
+  encoder.Finish();
+  stats.encode_s = encoder.encode_s();
+  if (options.mp4) stats.mp4 = MakeMp4(out_dir, options.fps);
+  stats.total_s = Seconds(start, Clock::now());
+  return stats;
+}
+
+int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Trajectory& learned,
+                      const Trajectory& zero, const std::string& path, const StripOptions& options) {
+  options.render.Check();
+  if (!(options.every > 0) || !std::isfinite(options.every)) {
+    throw std::invalid_argument("strip: the time between frames must be positive");
+  }
+  const Trajectory* rows[2] = {&learned, &zero};
+  const double tf = plant.options().motion_time + plant.options().observe_time;
+  const int columns = static_cast<int>(std::floor(tf / options.every + 1e-9)) + 1;
+  const int w = options.render.width, h = options.render.height;
+  ArmRenderer renderer(plant, options.render);
+  const ArmPose goal = GoalPose(p);
+  std::vector<unsigned char> sheet(static_cast<std::size_t>(columns) * w * 2 * h * 3), cell;
+  for (int row = 0; row < 2; ++row) {
+    for (int c = 0; c < columns; ++c) {
+      const double t = c * options.every;
+      char text[64];
+      std::snprintf(text, sizeof text, "%st = %.2f s", c > 0 ? "" : row == 0 ? "learned\n" : "zero feedforward\n", t);
+      renderer.Render(PoseAt(*rows[row], t), &goal, text, &cell);
+      const int y0 = (1 - row) * h;  // bottom-up: the first row is on top
+      for (int y = 0; y < h; ++y) {
+        std::copy_n(&cell[static_cast<std::size_t>(y) * w * 3], w * 3,
+                    &sheet[(static_cast<std::size_t>(y0 + y) * columns * w + static_cast<std::size_t>(c) * w) * 3]);
+      }
+    }
+  }
+  WritePngBottomUp(path, sheet.data(), columns * w, 2 * h, options.png);
+  return columns;
+}
+
+}  // namespace taskff

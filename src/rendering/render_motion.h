@@ -1,0 +1,64 @@
+// A task's motion rendered to a numbered PNG sequence (frame_00000.png, …) over
+// [0, Tf] at a given frame rate: simulate with the feedforward, sample the recorded
+// trajectory at the frame times (linear interpolation between integrator steps),
+// render, read back, and encode on a second thread while the next frame renders.
+// Options: learned and zero feedforward side by side, a text overlay (time, task),
+// the goal pose as a translucent ghost, and an MP4 from the frames where ffmpeg is
+// installed (the PNGs stay the primary output).
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "src/plants/arm_plant.h"
+#include "src/rendering/png_writer.h"
+#include "src/rendering/renderer.h"
+
+namespace taskff {
+
+struct MotionOptions {
+  RenderOptions render;
+  double fps = 30;
+  bool side_by_side = false;  // left: U, right: zero feedforward
+  std::string label = "learned feedforward";  // what U is, on the left panel
+  bool overlay = true;
+  bool ghost = true;
+  bool mp4 = false;
+  PngOptions png;
+};
+
+struct MotionStats {
+  int frames = 0;
+  double simulate_s = 0;
+  double render_s = 0;   // scene update and mjr_render
+  double read_s = 0;     // mjr_readPixels
+  double encode_s = 0;   // libpng, on the encoder thread
+  double total_s = 0;
+  std::string mp4;       // path of the MP4, if one was made
+  std::string backend;   // the GL backend that rendered ("osmesa", "egl")
+};
+
+/// Renders task p with feedforward u into out_dir. Throws std::invalid_argument for
+/// bad options (fps ≤ 0, size) or a diverged task, std::runtime_error for an
+/// unwritable folder or a rendering failure.
+MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
+                         const std::string& out_dir, const MotionOptions& options);
+
+struct StripOptions {
+  RenderOptions render{320, 240};  // one cell of the sheet
+  double every = 0.25;             // seconds between columns
+  PngOptions png;
+};
+
+/// A contact sheet of task p, written to the PNG `path`: a row of frames at t = 0, every,
+/// 2·every, … ≤ Tf of the recorded motion `learned`, above the same row of `zero` (the
+/// zero feedforward); each cell is labelled with its time, the first of each row with
+/// its feedforward. Returns the number of columns. Throws like RenderMotion.
+int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Trajectory& learned,
+                      const Trajectory& zero, const std::string& path, const StripOptions& options = StripOptions());
+
+/// The pose at time t of a recorded arm trajectory (linear interpolation).
+ArmPose PoseAt(const Trajectory& trajectory, double t);
+
+}  // namespace taskff

@@ -1,0 +1,199 @@
+#include "src/rendering/renderer.h"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace taskff {
+
+void RenderOptions::Check() const {
+  std::ostringstream os;
+  if (width < 1 || height < 1) os << "frame size must be positive, got " << width << "x" << height;
+  else if (width > 8192 || height > 8192) os << "frame size at most 8192x8192, got " << width << "x" << height;
+  else if (camera != "oblique" && camera != "top") os << "camera must be oblique or top, got '" << camera << "'";
+  if (!os.str().empty()) throw std::invalid_argument(os.str());
+}
+
+ArmRenderer::ArmRenderer(const ArmPlant& plant, const RenderOptions& options) : options_(options) {
+  options_.Check();
+  gl_ = GlContext::Create(options_.width, options_.height);
+  model_ = CopyMujocoModel(plant.model());
+  mjModel* m = model_.get();
+  // The off-screen buffer must hold the frame: raise it if the model's is smaller.
+  m->vis.global.offwidth = std::max(m->vis.global.offwidth, options_.width);
+  m->vis.global.offheight = std::max(m->vis.global.offheight, options_.height);
+  m->vis.quality.offsamples = options_.high_quality ? 4 : 0;
+  m->vis.quality.shadowsize = options_.high_quality ? 1024 : 512;
+  if (!options_.high_quality) {  // coarser tessellation of the cylinders and spheres
+    m->vis.quality.numslices = 12;
+    m->vis.quality.numstacks = 6;
+    m->vis.quality.numquads = 1;
+  }
+  data_.reset(mj_makeData(m));
+  ghost_.reset(mj_makeData(m));
+  camera_id_ = mj_name2id(m, mjOBJ_CAMERA, options_.camera.c_str());
+  if (camera_id_ < 0) throw std::runtime_error("model has no camera '" + options_.camera + "'");
+  const char* q[2] = {"q1", "q2"};
+  const char* g[2] = {"gamma1", "gamma2"};
+  for (int i = 0; i < 2; ++i) {
+    qadr_[i] = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, q[i])];
+    gadr_[i] = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, g[i])];
+  }
+  elbow_body_ = mj_name2id(m, mjOBJ_BODY, "link2");
+  tip_body_ = mj_name2id(m, mjOBJ_BODY, "payload");
+
+  mjv_defaultCamera(&camera_);
+  camera_.type = mjCAMERA_FIXED;
+  camera_.fixedcamid = camera_id_;
+  mjv_defaultOption(&vopt_);
+  mjv_defaultScene(&scene_);
+  mjv_makeScene(m, &scene_, 1000);
+  scene_made_ = true;
+  // Shadows, the floor's reflection and the skybox each cost another pass in software
+  // GL: fast has none; high has shadows (and 4× multisampling) but no reflection (it
+  // alone halves the frame rate) and no skybox (−15 %).
+  scene_.flags[mjRND_SHADOW] = options_.high_quality ? 1 : 0;
+  scene_.flags[mjRND_REFLECTION] = 0;
+  scene_.flags[mjRND_SKYBOX] = 0;
+  finish_ = reinterpret_cast<void (*)()>(gl_->GetProcAddress("glFinish"));
+  if (finish_ == nullptr) throw std::runtime_error("the OpenGL context has no glFinish");
+  mjr_defaultContext(&context_);
+  mjr_makeContext(m, &context_, mjFONTSCALE_150);
+  context_made_ = true;
+  mjr_setBuffer(mjFB_OFFSCREEN, &context_);
+  if (context_.currentBuffer != mjFB_OFFSCREEN) {
+    throw std::runtime_error("MuJoCo's off-screen buffer is not available in this OpenGL context");
+  }
+  if (context_.offWidth < options_.width || context_.offHeight < options_.height) {
+    std::ostringstream os;
+    os << "off-screen buffer is " << context_.offWidth << "x" << context_.offHeight << ", smaller than the frame "
+       << options_.width << "x" << options_.height;
+    throw std::runtime_error(os.str());
+  }
+}
+
+ArmRenderer::~ArmRenderer() {
+  if (context_made_) mjr_freeContext(&context_);
+  if (scene_made_) mjv_freeScene(&scene_);
+  ghost_.reset();
+  data_.reset();
+  model_.reset();
+  gl_.reset();
+}
+
+void ArmRenderer::SetPose(mjData* d, const ArmPose& pose) const {
+  for (int i = 0; i < 2; ++i) {
+    d->qpos[qadr_[i]] = pose.q[i];
+    d->qpos[gadr_[i]] = pose.gamma[i];
+  }
+  mj_kinematics(model_.get(), d);
+  mj_camlight(model_.get(), d);
+}
+
+void ArmRenderer::Draw(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay, int x, int w) {
+  mjModel* m = model_.get();
+  SetPose(data_.get(), pose);
+  mjv_updateScene(m, data_.get(), &vopt_, nullptr, &camera_, mjCAT_ALL, &scene_);
+  if (ghost != nullptr) {
+    SetPose(ghost_.get(), *ghost);
+    const int first = scene_.ngeom;
+    mjv_addGeoms(m, ghost_.get(), &vopt_, nullptr, mjCAT_DYNAMIC, &scene_);
+    for (int i = first; i < scene_.ngeom; ++i) {
+      scene_.geoms[i].rgba[3] = 0.25f;
+      scene_.geoms[i].transparent = 1;
+    }
+  }
+  const mjrRect viewport = {x, 0, w, options_.height};
+  mjr_render(viewport, &scene_, &context_);
+  if (!overlay.empty()) {
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, FitText(overlay, w).c_str(), nullptr, &context_);
+  }
+}
+
+namespace {
+
+// The words of a line of text, split at spaces outside brackets: "goal [70, 105] deg" is
+// "goal", "[70, 105]", "deg", so that a wrapped line never splits a vector.
+std::vector<std::string> Words(const std::string& line) {
+  std::vector<std::string> words(1);
+  int depth = 0;
+  for (char c : line) {
+    depth += (c == '[') - (c == ']');
+    if (c == ' ' && depth <= 0) {
+      if (!words.back().empty()) words.emplace_back();
+    } else {
+      words.back() += c;
+    }
+  }
+  if (words.back().empty()) words.pop_back();
+  return words;
+}
+
+}  // namespace
+
+int ArmRenderer::TextWidth(const std::string& line) const {
+  int width = 0;
+  for (unsigned char c : line) width += c < 127 ? context_.charWidth[c] : context_.charWidth[static_cast<int>('m')];
+  return width;
+}
+
+std::string ArmRenderer::FitText(const std::string& text, int w) const {
+  const int room = w - 2 * context_.charHeight / 3;  // mjr_overlay's margin, on both sides
+  std::string out, line;
+  auto flush = [&] {
+    out += (out.empty() ? "" : "\n") + line;
+    line.clear();
+  };
+  std::stringstream lines(text);
+  for (std::string input; std::getline(lines, input);) {
+    if (TextWidth(input) <= room) {  // as written, spaces and all
+      line = input;
+      flush();
+      continue;
+    }
+    for (const std::string& word : Words(input)) {
+      if (!line.empty() && TextWidth(line + " " + word) > room) flush();
+      line += (line.empty() ? "" : " ") + word;
+    }
+    flush();
+  }
+  return out;
+}
+
+void ArmRenderer::Read(std::vector<unsigned char>* rgb) {
+  rgb->resize(static_cast<std::size_t>(options_.width) * options_.height * 3);
+  const mjrRect viewport = {0, 0, options_.width, options_.height};
+  mjr_readPixels(rgb->data(), nullptr, viewport, &context_);
+}
+
+void ArmRenderer::Finish() { finish_(); }
+
+void ArmRenderer::Render(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay,
+                         std::vector<unsigned char>* rgb) {
+  Draw(pose, ghost, overlay, 0, options_.width);
+  Read(rgb);
+}
+
+std::vector<Eigen::Vector3d> ArmRenderer::LinkPoints(const ArmPose& pose) {
+  SetPose(data_.get(), pose);
+  std::vector<Eigen::Vector3d> points;
+  for (int body : {mj_name2id(model_.get(), mjOBJ_BODY, "link1"), elbow_body_, tip_body_}) {
+    points.emplace_back(data_->xpos[3 * body], data_->xpos[3 * body + 1], data_->xpos[3 * body + 2]);
+  }
+  return points;
+}
+
+Eigen::Vector2d ArmRenderer::Project(const ArmPose& pose, const Eigen::Vector3d& world) {
+  SetPose(data_.get(), pose);
+  const Eigen::Vector3d c(data_->cam_xpos + 3 * camera_id_);
+  // cam_xmat is row-major; its columns are the camera's x (right), y (up), z (back).
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> r(data_->cam_xmat + 9 * camera_id_);
+  const Eigen::Vector3d v = r.transpose() * (world - c);
+  const double t = std::tan(model_->cam_fovy[camera_id_] * M_PI / 360.0);
+  const double aspect = static_cast<double>(options_.width) / options_.height;
+  const double xn = v.x() / (-v.z() * t * aspect);
+  const double yn = v.y() / (-v.z() * t);
+  return Eigen::Vector2d((xn + 1) / 2 * options_.width, (1 - yn) / 2 * options_.height);
+}
+
+}  // namespace taskff

@@ -1,0 +1,96 @@
+// Off-screen rendering of the flexible arm with MuJoCo's renderer (SPEC §1).
+//
+// Lifetimes are paired and freed in reverse order: GL context → model copy → mjData →
+// mjvScene → mjrContext. The model's off-screen buffer is raised to the requested size
+// if it is smaller; the buffer in use is checked after mjr_setBuffer, not assumed.
+// Quality: "fast" — no multisampling, a 512 shadow map; "high" — 4× multisampling and
+// a 1024 shadow map, no floor reflection. Frames come back as RGB8 rows bottom-up, as OpenGL reads them.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <mujoco/mujoco.h>
+
+#include "src/plants/arm_plant.h"
+#include "src/rendering/gl_context.h"
+#include "src/plants/mujoco_util.h"
+
+namespace taskff {
+
+struct RenderOptions {
+  int width = 640;
+  int height = 480;
+  bool high_quality = false;
+  std::string camera = "oblique";  // a camera of the model: "oblique" or "top"
+  /// Throws std::invalid_argument naming the option and value.
+  void Check() const;
+};
+
+/// Arm pose: joint angles q1, q2 and rotor angles γ1, γ2.
+struct ArmPose {
+  double q[2] = {0, 0};
+  double gamma[2] = {0, 0};
+};
+
+class ArmRenderer {
+ public:
+  ArmRenderer(const ArmPlant& plant, const RenderOptions& options);
+  ~ArmRenderer();
+  ArmRenderer(const ArmRenderer&) = delete;
+  ArmRenderer& operator=(const ArmRenderer&) = delete;
+
+  int width() const { return options_.width; }
+  int height() const { return options_.height; }
+  const char* backend() const { return gl_->backend(); }
+
+  /// Draws `pose` into the viewport [x, x + w) × [0, height) of the frame; `ghost`
+  /// (optional) is the goal pose, drawn translucent; `overlay` (optional) is text in
+  /// the top-left corner, wrapped to fit the viewport (FitText).
+  void Draw(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay, int x, int w);
+  /// Overlay text fitted to a viewport w pixels wide: each line wrapped at spaces so
+  /// that it fits (a single word wider than the viewport stays whole on its own line).
+  /// Draw applies it to every overlay.
+  std::string FitText(const std::string& text, int w) const;
+  /// Width in pixels of one line of overlay text.
+  int TextWidth(const std::string& line) const;
+  /// Renders one full-frame pose and reads it back (rgb: width·height·3, bottom-up).
+  void Render(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay,
+              std::vector<unsigned char>* rgb);
+  /// Reads the current frame back.
+  void Read(std::vector<unsigned char>* rgb);
+  /// Waits until OpenGL has drawn everything (software GL defers the rasterization
+  /// to the read-back otherwise; this separates the two in timings).
+  void Finish();
+
+  /// Pixel (column, row from the top) of a world point, for the camera and a
+  /// full-frame viewport, given the pose that was drawn.
+  Eigen::Vector2d Project(const ArmPose& pose, const Eigen::Vector3d& world);
+  /// World positions of the shoulder, the elbow and the tip for a pose.
+  std::vector<Eigen::Vector3d> LinkPoints(const ArmPose& pose);
+
+ private:
+  void SetPose(mjData* d, const ArmPose& pose) const;
+
+  RenderOptions options_;
+  std::unique_ptr<GlContext> gl_;
+  MjModelPtr model_;
+  MjDataPtr data_;
+  MjDataPtr ghost_;
+  int camera_id_ = -1;
+  int qadr_[2] = {0, 0};
+  int gadr_[2] = {0, 0};
+  int elbow_body_ = 0;
+  int tip_body_ = 0;
+  mjvCamera camera_;
+  mjvOption vopt_;
+  mjvScene scene_;
+  mjrContext context_;
+  bool scene_made_ = false;
+  bool context_made_ = false;
+  void (*finish_)() = nullptr;
+};
+
+}  // namespace taskff
