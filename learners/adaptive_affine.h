@@ -11,18 +11,18 @@
 //
 // The least-squares counterparts of both updates (SPEC §8) are options; the papers'
 // algorithm above is the default:
-//   model_update = rls: Θ by recursive least squares over all tasks (src/rls.h), with
+//   model_update = rls: Θ by recursive least squares over all tasks (src/numerics/rls.h), with
 //     forgetting λ and prior P0 = I/δ, the same deadzone, instead of [T 54];
 //   control_update = rls: the same step s, then K by recursive least squares on the
 //     pairs (Φ(p), U0 + s): K += s gᵀ, g = P_KΦ/(λ_K + ΦᵀP_KΦ), instead of sΦᵀ/‖Φ‖²;
 //   control_update = certainty_equivalent: every N tasks, K minimizes the current
 //     model's cost over the tasks seen so far and the task about to run
-//     (src/certainty_equivalent.h: ρ, step bound μ, ridge ε); the projection step
+//     (src/numerics/certainty_equivalent.h: ρ, step bound μ, ridge ε); the projection step
 //     [T 52] on the tasks in between (ce_between = projection; none keeps K as the last
 //     solve left it: with a small μ the step's weak directions swing K, and the held-out
 //     R with it, by up to 4× between solves).
 //   detector = cusum (with model_update = rls): a CUSUM on the model's prediction error
-//     ‖Y − ΘΦ̄‖ before each update (src/change_detector.h). On an alarm the plant is
+//     ‖Y − ΘΦ̄‖ before each update (src/numerics/change_detector.h). On an alarm the plant is
 //     taken to have changed: P_Θ (and P_K) restart from I/δ, or are multiplied by
 //     detector_inflate, so that the new tasks outweigh the old; Θ and K are kept. The certainty-equivalent
 //     set holds task parameters only (its cost is the current model's), so it is kept,

@@ -7,8 +7,8 @@
 //   the box, from their own seed (never the held-out set's),
 // by Gauss–Newton with Levenberg–Marquardt damping, from K = 0. One iteration:
 //   Y_i = S(KΦ_i, p_i), G_i = ∂S/∂U at KΦ_i (central differences, 2·NU runs a task);
-//   Z_i = Y_i − G_i KΦ_i; K_new = the certainty-equivalent solve (src/certainty_equivalent.h)
-//   with Ĝ_i = G_i, Ẑ_i = Z_i and step weight μ (the LM damping, src/lm.h's LmDamping);
+//   Z_i = Y_i − G_i KΦ_i; K_new = the certainty-equivalent solve (src/numerics/certainty_equivalent.h)
+//   with Ĝ_i = G_i, Ẑ_i = Z_i and step weight μ (the LM damping, src/plants/lm.h's LmDamping);
 //   accepted if the true cost falls, else μ grows and the step is solved again.
 // μ starts at `damping` × the largest curvature max_i max diag(G_iᵀG_i) at K = 0 and may
 // fall to 1e-16 of it: the weak directions of ∂S/∂U (σ₈ ≈ 1e-5 on the arm, σ² ≈ 1e-10

@@ -1,7 +1,7 @@
 // The per-task ceiling R_ceiling(ρ) (SPEC §8): every task solved on its own on the true
 // plant,
 //   U*(p) = argmin_U ‖S(U, p)‖² + ρ‖U‖²,
-// by Levenberg–Marquardt with fresh central-difference Jacobians from U = 0 (src/lm.h,
+// by Levenberg–Marquardt with fresh central-difference Jacobians from U = 0 (src/plants/lm.h,
 // MinimizeTask: the step (GᵀG + (ρ+μ)I)⁻¹(GᵀY + ρU), μ ÷ 3 on an accepted step, × 4 on a
 // rejected one). No map p ↦ U, and so no learner, beats it at that ρ: it is the line every
 // learner and every floor (learners/best_fit.h) is drawn against. It is an oracle, not a

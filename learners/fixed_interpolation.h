@@ -1,7 +1,7 @@
 // Fixed RBF interpolation of offline optima [S 3.4] (Problem 1).
 //
 // Offline: U*(Q_j) at every RBF node by Levenberg–Marquardt on the context's model
-// plant (src/lm.h; nodes in parallel; cached in the context's cache folder), then
+// plant (src/plants/lm.h; nodes in parallel; cached in the context's cache folder), then
 // K = [U*_1 … U*_Na] H⁻¹ [S 41]. Online: U = K Φ(p), no update. With the true model,
 // its error is the approximation floor δU of the network [S 43].
 //

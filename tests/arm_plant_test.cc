@@ -1,4 +1,4 @@
-// Tests of the MuJoCo arm plant (src/arm_plant.h) against an independent integration of
+// Tests of the MuJoCo arm plant (src/plants/arm_plant.h) against an independent integration of
 // the equations of SPEC §1, written here without MuJoCo.
 #include "src/plants/arm_plant.h"
 

@@ -95,7 +95,7 @@ RunResult RunScene(const Scene& scene, const RunOptions& options);
 /// A comparison in this process: every learner of scene.compare × every seed, `jobs` at
 /// a time, on the same task sequences; writes cells/<label>_seed=<s>/…, comparison.csv,
 /// comparison.md and the learning-curve plot. Returns the table as JSON. (`taskff
-/// compare` runs the same cells as a sweep, src/sweep.h, so that it can be planned for a
+/// compare` runs the same cells as a sweep, src/experiments/sweep.h, so that it can be planned for a
 /// cluster and collected; its files are the same.)
 Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
                    const std::string& cache_dir);

@@ -43,7 +43,7 @@
 namespace taskff {
 
 struct PlantSpec {
-  std::string type = "arm";  // a registered plant type (src/plant_registry.h): arm | analytic
+  std::string type = "arm";  // a registered plant type (src/plants/plant_registry.h): arm | analytic
   double noise = 0.0;        // stddev of the measurement noise on Y
   bool allow_extrapolation = false;
   Json options = Json::object();  // the plant object as written (what MakePlant builds from)

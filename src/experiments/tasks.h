@@ -5,7 +5,7 @@
 //   uniform in the box. The first task is uniform.
 // - uniform: every component uniform in the box, independently per task.
 // - list: the given tasks, in order, repeated to the count.
-// All from a seeded portable stream (src/random.h): the same seed gives the same
+// All from a seeded portable stream (src/numerics/random.h): the same seed gives the same
 // sequence on every machine.
 #pragma once
 

@@ -4,7 +4,7 @@
 //                            J γ'' + B γ' + K (γ − q) = τ,
 // servo [S 10], [T 92]:      τ = K* (q_d − γ) + B* (q_d' − γ') + u(t),
 // reference [S 12]:          q_d = λ (1 − s) + ν s, s = 3(t/T)² − 2(t/T)³ (t ≤ T), 1 after,
-// feedforward [T 88]:        u(t) from B-spline weights U (src/bspline.h), 0 for t ≥ T,
+// feedforward [T 88]:        u(t) from B-spline weights U (src/numerics/bspline.h), 0 for t ≥ T,
 // output [T 89]:             Y = stack over t_1 = T … t_L = Tf of [q − ν; q − γ].
 // Task parameters [T 94, 95]: p = [q2(0), q2(T), q1(T) − q1(0)] (q1(0) = 0), optionally
 // a 4th component, the tip payload μ.
