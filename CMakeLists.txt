@@ -17,6 +17,16 @@ option(TASKFF_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OF
 set(TASKFF_GL_BACKEND "OSMESA" CACHE STRING "Off-screen OpenGL backend: OSMESA or EGL")
 set_property(CACHE TASKFF_GL_BACKEND PROPERTY STRINGS OSMESA EGL)
 
+# ccache when installed (Debian's ccache): a rebuild, another preset or a fresh clone
+# recompiles only what changed. TASKFF_CCACHE=OFF builds without it.
+option(TASKFF_CCACHE "Compile through ccache when it is installed" ON)
+find_program(TASKFF_CCACHE_PROGRAM ccache)
+if(TASKFF_CCACHE AND TASKFF_CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_CURRENT_SOURCE_DIR}
+      CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${TASKFF_CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_C_COMPILER_LAUNCHER})
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(CLI11 REQUIRED)
@@ -87,9 +97,15 @@ target_link_libraries(taskff_learners PUBLIC taskff_plants PRIVATE taskff_warnin
 
 # --- experiments (scenes, the loop, held-out evaluation, result files, comparisons, sweeps)
 add_library(taskff_experiments
-  src/experiments/experiment.cc
+  src/experiments/checkpoint.cc
+  src/experiments/comparison.cc
+  src/experiments/heldout_pool.cc
+  src/experiments/results.cc
+  src/experiments/run.cc
+  src/experiments/saved_learner.cc
   src/experiments/scene.cc
   src/experiments/sweep.cc
+  src/experiments/sweep_collect.cc
   src/experiments/tasks.cc
 )
 target_link_libraries(taskff_experiments PUBLIC taskff_learners PRIVATE taskff_warnings)

@@ -77,6 +77,9 @@ TEST(Refusal, CommandLineListsAreParsedWhole) {
                 "'18446744073709551615' is not a seed");
   ExpectRefused("sweep " + kScenes + "fig5.json --seeds 0-20000 --plan --out " + d + "_s", 2, "more than 10000 seeds");
   ExpectRefused("sweep " + kScenes + "fig5.json --seeds 1,2,1 --plan --out " + d + "_s", 2, "the seed 1 is given twice");
+  // A leading zero reached a JSON parser, whose exception aborted the program (fuzz_cli).
+  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 01,1 --plan --out " + d + "_s", 2, "the seed 1 is given twice");
+  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 1-0x5 --plan --out " + d + "_s", 2, "'0x5' is not a seed");
   EXPECT_FALSE(fs::exists(d + "_s"));
   ExpectRefused("frobnicate", 2, "unknown subcommand 'frobnicate' (known: simulate, run,");
 }
@@ -100,7 +103,9 @@ TEST(Refusal, NoStringFromASceneRunsAsAPlotCommand) {
   const auto [rc, out] = RunTaskffTool("compare " + scene + " --out " + d + " --jobs 1");
   ASSERT_EQ(rc, 0) << out;
   EXPECT_FALSE(fs::exists(marker)) << "a command ran from the scene";
-  if (RunShell("gnuplot --version").first == 0) EXPECT_TRUE(fs::exists(d + "/comparison_heldout.png"));
+  if (RunShell("gnuplot --version").first == 0) {
+    EXPECT_TRUE(fs::exists(d + "/comparison_heldout.png"));
+  }
   const auto [rc2, out2] =
       RunTaskffTool("sweep " + scene + " --grid \"name=a'b,c\" --seeds 1 --out " + d + "_sweep --jobs 1");
   EXPECT_EQ(rc2, 0) << out2;

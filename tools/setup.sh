@@ -14,6 +14,7 @@ packages=(
   clang libclang-rt-14-dev           # libFuzzer targets (tools/fuzz.sh)
   parallel                           # GNU parallel: running a sweep's jobs.txt
   slurm-wlm munge                    # a one-node Slurm for the sweep test (label slurm)
+  ccache                             # compiler cache: a rebuild recompiles only what changed
 )
 
 missing=()

@@ -186,9 +186,10 @@ void WriteMotionStrip(const taskff::Scene& scene, const std::string& dir) {
 #ifdef TASKFF_WITH_RENDER
   try {
     const std::unique_ptr<taskff::Plant> plant = taskff::MakePlant(scene.plant, 0);
-    const auto* arm = dynamic_cast<const taskff::ArmPlant*>(plant.get());
-    if (arm == nullptr) return;  // the test motion is the arm's
-    taskff::RenderMotionStrip(*arm, arm->TestMotion(), taskff::ReadTrajectoryCsv(dir + "/test_motion_learned.csv"),
+    const std::optional<Eigen::VectorXd> test = plant->test_motion();
+    const taskff::ArmPlant* arm = taskff::RenderableArm(*plant);
+    if (!test || arm == nullptr) return;  // nothing recorded, or nothing to draw it with
+    taskff::RenderMotionStrip(*arm, *test, taskff::ReadTrajectoryCsv(dir + "/test_motion_learned.csv"),
                               taskff::ReadTrajectoryCsv(dir + "/test_motion_zero.csv"), dir + "/motion_strip.png");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "taskff run: no motion_strip.png: %s\n", e.what());
@@ -498,7 +499,7 @@ int RunRender(const RenderArgs& a) {
   std::unique_ptr<taskff::Learner> learner;
   if (!a.state.empty()) {
     taskff::SavedLearner saved = taskff::LoadSavedLearner(a.state, DefaultCacheDir());
-    auto* plant = dynamic_cast<taskff::ArmPlant*>(saved.plant.get());
+    const taskff::ArmPlant* plant = taskff::RenderableArm(*saved.plant);
     if (plant == nullptr) {
       throw std::invalid_argument("state file '" + a.state + "' is of a '" + saved.plant->name() +
                                   "' plant, not the arm: nothing to render");

@@ -80,6 +80,17 @@ void WriteSweepPlan(const SweepPlan& plan, const SweepPaths& paths);
 /// line of jobs.txt through /bin/sh, with a progress line. Returns the cells that failed.
 std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs);
 
+// The sweep folder, as the runner (sweep.cc) and collect (sweep_collect.cc) read it.
+/// DIR/sweep.json; std::invalid_argument naming it if it is missing, truncated or of
+/// another shape.
+SweepPlan ReadSweepPlan(const std::string& dir);
+/// DIR/cells/NAME, the cell's run folder (its log is that path + ".log").
+std::string CellDir(const std::string& dir, const SweepCell& cell);
+/// The --set assignments of a cell's run: the plan's own, then the cell's.
+std::vector<std::string> SettingsOf(const SweepPlan& plan, const SweepCell& cell);
+/// True if the last non-empty line of a cell's log is taskff's error line.
+bool LogEndsInError(const std::string& log);
+
 /// An output folder against the scene it should hold (`taskff run --continue`): done
 /// (summary.json and timing.json of this scene), resumable (a checkpoint of this scene),
 /// or fresh (nothing of a run). A folder with another scene's results is

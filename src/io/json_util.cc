@@ -275,6 +275,24 @@ const Json* OptionReader::Raw(const std::string& key) {
   return v;
 }
 
+Json JsonNumber(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  return x;
+}
+
+Json NumbersToJson(const std::vector<double>& v) {
+  Json a = Json::array();
+  for (double x : v) a.push_back(JsonNumber(x));
+  return a;
+}
+
+std::vector<double> NormsFromJson(const Json& j) {
+  std::vector<double> v;
+  for (const Json& x : j) v.push_back(x.is_number() ? x.get<double>() : INFINITY);
+  return v;
+}
+
 Json OptionReader::Finish() {
   for (auto it = options_.begin(); it != options_.end(); ++it) {
     if (read_.count(it.key()) == 0) Fail(it.key(), it.value(), "unknown " + kind_);

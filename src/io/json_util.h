@@ -3,6 +3,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <nlohmann/json.hpp>
@@ -79,6 +80,13 @@ class OptionReader {
   std::set<std::string> read_;
   Json resolved_ = Json::object();
 };
+
+/// A finite number as a JSON number; NaN and ±∞ as the strings "nan", "inf", "-inf".
+Json JsonNumber(double x);
+/// Numbers as a JSON array, each as JsonNumber writes it.
+Json NumbersToJson(const std::vector<double>& v);
+/// The inverse of NumbersToJson for norms: "inf" and "nan" read back as ∞ (a diverged task).
+std::vector<double> NormsFromJson(const Json& j);
 
 bool Positive(double x);
 bool NonNegative(double x);

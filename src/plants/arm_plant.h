@@ -100,6 +100,9 @@ class ArmPlant final : public Plant {
   /// angles; libm has fast paths for exactly zero). The copy is made outside the timing.
   double TimeBareStepping() const;
 
+  std::optional<Eigen::VectorXd> test_motion() const override { return TestMotion(); }
+  std::optional<double> TimeBareSteppingTask() const override { return TimeBareStepping(); }
+
 
  private:
   struct Servo;  // the per-run servo context read by the control callback

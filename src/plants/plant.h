@@ -15,6 +15,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -56,6 +57,13 @@ class Plant {
 
   /// A deep copy, including the noise stream's state.
   virtual std::unique_ptr<Plant> Clone() const = 0;
+
+  // Capabilities a plant may offer: the experiment and the program ask, never cast.
+  /// A test motion to record and draw (the arm's is the papers' Figs. 6–8), if any.
+  virtual std::optional<Eigen::VectorXd> test_motion() const { return std::nullopt; }
+  /// Seconds of one task's bare stepping (the simulation alone, no servo, no learner),
+  /// the unit of the speed targets, if the plant can measure it.
+  virtual std::optional<double> TimeBareSteppingTask() const { return std::nullopt; }
 
   /// Tasks outside the box are an error unless extrapolation is allowed.
   void set_allow_extrapolation(bool allow) { allow_extrapolation_ = allow; }

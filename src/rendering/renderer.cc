@@ -6,6 +6,8 @@
 
 namespace taskff {
 
+const ArmPlant* RenderableArm(const Plant& plant) { return dynamic_cast<const ArmPlant*>(&plant); }
+
 void RenderOptions::Check() const {
   std::ostringstream os;
   if (width < 1 || height < 1) os << "frame size must be positive, got " << width << "x" << height;

@@ -35,6 +35,11 @@ struct ArmPose {
   double gamma[2] = {0, 0};
 };
 
+/// What a plant renders as: the renderer draws the MuJoCo arm (its joints q1, q2 and
+/// rotors γ1, γ2), so a plant that is the arm renders as itself; any other plant has
+/// nothing to draw (nullptr). The one place that asks a plant what it is.
+const ArmPlant* RenderableArm(const Plant& plant);
+
 class ArmRenderer {
  public:
   ArmRenderer(const ArmPlant& plant, const RenderOptions& options);

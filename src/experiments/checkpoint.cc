@@ -1,0 +1,93 @@
+#include "src/experiments/checkpoint.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace taskff {
+
+namespace {
+
+Json RngStateToJson(const Rng::State& st) {
+  return Json{{"s", {st.s[0], st.s[1], st.s[2], st.s[3]}}, {"spare_normal", st.spare_normal},
+              {"has_spare", st.has_spare}};
+}
+
+Rng::State RngStateFromJson(const Json& j) {
+  Rng::State st{};
+  for (int i = 0; i < 4; ++i) st.s[i] = j.at("s").at(i).get<std::uint64_t>();
+  st.spare_normal = j.at("spare_normal").get<double>();
+  st.has_spare = j.at("has_spare").get<bool>();
+  return st;
+}
+
+}  // namespace
+
+Json CheckpointState::ToJson() const {
+  Json snaps = Json::array();
+  for (const auto& [tasks, h] : snapshots) {
+    Json s = HeldoutToJson(h);
+    s["tasks"] = tasks;
+    snaps.push_back(s);
+  }
+  Json j{{"scene", scene},
+          {"scene_file", scene_file},
+          {"tasks_done", progress.tasks_done},
+          {"learner", learner},
+          {"noise", RngStateToJson(noise)},
+          {"online_norm_y", NumbersToJson(progress.online_norm_y)},
+          {"outcomes", progress.outcomes},
+          {"physics_s", progress.physics_s},
+          {"learner_s", progress.learner_s},
+          {"zero", HeldoutToJson(zero)},
+          {"snapshots", snaps}};
+  for (const HeldoutNorms& h : event_zero) j["event_zero"].push_back(HeldoutToJson(h));  // only with events
+  return j;
+}
+
+CheckpointState CheckpointState::FromJson(const Json& j) {
+  CheckpointState c;
+  c.scene = j.at("scene");
+  c.scene_file = j.at("scene_file").get<std::string>();
+  c.progress.tasks_done = j.at("tasks_done").get<int>();
+  c.learner = j.at("learner");
+  c.noise = RngStateFromJson(j.at("noise"));
+  c.progress.online_norm_y = NormsFromJson(j.at("online_norm_y"));
+  c.progress.outcomes = j.at("outcomes").get<std::map<std::string, int>>();
+  c.progress.physics_s = j.at("physics_s").get<double>();
+  c.progress.learner_s = j.at("learner_s").get<double>();
+  c.zero = HeldoutFromJson(j.at("zero"));
+  for (const Json& e : j.value("event_zero", Json::array())) c.event_zero.push_back(HeldoutFromJson(e));
+  for (const Json& s : j.at("snapshots")) c.snapshots.emplace_back(s.at("tasks").get<int>(), HeldoutFromJson(s));
+  return c;
+}
+
+std::string KeepRows(const std::string& path, int rows) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot resume: '" + path + "' is missing");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  std::size_t end = 0;
+  for (int line = 0; line <= rows; ++line) {  // the header and `rows` complete lines
+    const std::size_t nl = text.find('\n', end);
+    if (nl == std::string::npos) {
+      throw std::runtime_error("cannot resume: '" + path + "' has fewer rows than the checkpoint (" +
+                               std::to_string(rows) + ")");
+    }
+    end = nl + 1;
+  }
+  return text.substr(0, end);
+}
+
+Json OpenCheckpoint(const std::string& dir) {
+  const std::string path = dir + "/checkpoint.json";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir + "'");
+  std::stringstream text;
+  text << in.rdbuf();
+  return OpenSealedJson(text.str(), kCheckpointFormat, kCheckpointVersion, "checkpoint '" + path + "'");
+}
+
+}  // namespace taskff

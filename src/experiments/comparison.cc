@@ -1,0 +1,326 @@
+#include "src/experiments/comparison.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <mutex>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include "src/experiments/run.h"
+#include "src/io/csv.h"
+#include "src/io/plot.h"
+
+namespace taskff {
+
+namespace {
+
+// The colour of the l-th learner of a comparison plot: twelve distinct colours (gnuplot's
+// default cycle repeats after eight, and a ninth learner took the first one's colour).
+std::string LearnerColor(std::size_t l) {
+  static const char* const kColors[] = {"#7f7f7f", "#1b9e77", "#1f78b4", "#e6ab02", "#a6761d", "#e7298a",
+                                        "#66a61e", "#d95f02", "#7570b3", "#e31a1c", "#000000", "#17becf"};
+  return std::string("rgb '") + kColors[l % 12] + "'";
+}
+
+// The plot clause of a comparison: per learner, its min–max band and its median as a
+// line (`with` is "lines" or "linespoints"), from a CSV whose columns 2, 3, 4 (and so on,
+// three per learner) hold median, min and max.
+std::string BandPlot(const std::string& csv, const std::vector<LearnerSpec>& learners, const char* with) {
+  std::ostringstream gp;
+  for (std::size_t l = 0; l < learners.size(); ++l) {
+    const int c = 2 + 3 * static_cast<int>(l);
+    gp << (l ? ", " : "") << "'" << csv << "' every ::1 using 1:" << c + 1 << ":" << c + 2
+       << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c << " with "
+       << with << " lw 2 lc " << LearnerColor(l) << " title " << GnuplotQuote(learners[l].label);
+  }
+  return gp.str();
+}
+
+// R of each run at the checkpoint after `tasks` tasks (NaN where a run has none).
+std::vector<double> ReductionsAt(const std::vector<const RunResult*>& runs, int tasks) {
+  std::vector<double> r;
+  for (const RunResult* run : runs) {
+    double value = NAN;
+    for (const Checkpoint& cp : run->checkpoints) {
+      if (cp.tasks == tasks) value = cp.reduction;
+    }
+    r.push_back(value);
+  }
+  return r;
+}
+
+// comparison_heldout.csv and its plot: median, min and max over seeds of the held-out R
+// at every checkpoint, per learner (every run of a comparison has the same checkpoints).
+void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
+                            const std::vector<std::vector<const RunResult*>>& by_learner) {
+  std::vector<std::string> header = {"tasks"};
+  for (const LearnerSpec& spec : scene.compare_learners) {
+    for (const char* s : {"_r_median", "_r_min", "_r_max"}) header.push_back(spec.label + s);
+  }
+  CsvWriter csv(out_dir + "/comparison_heldout.csv", header);
+  std::vector<double> row(header.size());
+  for (const Checkpoint& cp : by_learner.front().front()->checkpoints) {
+    row[0] = cp.tasks;
+    for (std::size_t l = 0; l < by_learner.size(); ++l) {
+      MedianAndRange(ReductionsAt(by_learner[l], cp.tasks), &row[1 + 3 * l]);
+    }
+    csv.Row(row.data());
+  }
+  csv.Close();
+  std::ostringstream gp;
+  gp << "set title " << GnuplotQuote(scene.name + ": held-out R, median and range over " +
+                                     std::to_string(by_learner.front().size()) + " seeds")
+     << "\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key outside right top\n"
+     << "set style fill transparent solid 0.15 noborder\nplot "
+     << BandPlot("comparison_heldout.csv", scene.compare_learners, "linespoints");
+  Plot(out_dir, "comparison_heldout", gp.str());
+}
+
+// One run of a comparison: a learner of scene.compare on one seed.
+struct CompareJob {
+  std::size_t learner;  // index into scene.compare_learners
+  std::uint64_t seed;
+  RunResult result;
+  double seconds = 0;
+  std::string error;
+};
+
+// The scene of one comparison run: the scene with the job's learner and seed.
+Scene JobScene(const Scene& scene, const CompareJob& job) {
+  Scene s = scene;
+  s.learner = scene.compare_learners[job.learner];
+  s.seed = job.seed;
+  return s;
+}
+
+// Every learner of the comparison is checked before any work or any file.
+void CheckComparison(const Scene& scene, const Plant& plant) {
+  if (scene.compare_learners.empty()) {
+    throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
+  }
+  for (std::size_t i = 0; i < scene.compare_learners.size(); ++i) {
+    CheckSceneLearner(scene, scene.compare_learners[i], "compare.learners[" + std::to_string(i) + "]", plant);
+  }
+}
+
+// The learners' offline work, once and on every core, before the runs share the cache.
+void PrecomputeOfflineOn(const Scene& scene, const Plant& plant, int jobs, const std::string& cache_dir) {
+  RunOptions o;
+  o.cache_dir = cache_dir;
+  o.threads = WorkerThreads(jobs);
+  for (const LearnerSpec& spec : scene.compare_learners) {
+    if (!TraitsOfLearner(spec.name).offline_work) continue;
+    Scene s = scene;
+    s.learner = spec;
+    MakeSceneLearner(s, spec, MakeLearnerContext(s, spec, plant, o));
+  }
+}
+
+// Every learner × seed, `jobs` runs at a time, each a RunScene into cells/<label>_seed=<s>.
+std::vector<CompareJob> RunCompareJobs(const Scene& scene, const std::vector<std::uint64_t>& seeds,
+                                       const std::string& out_dir, int jobs, const std::string& cache_dir) {
+  std::vector<CompareJob> all;
+  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
+    for (std::uint64_t seed : seeds) all.push_back(CompareJob{l, seed, {}, 0, ""});
+  }
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex print;
+  auto worker = [&] {
+    for (std::size_t i = next++; i < all.size(); i = next++) {
+      CompareJob& job = all[i];
+      const std::string& label = scene.compare_learners[job.learner].label;
+      RunOptions o;
+      o.out_dir = out_dir + "/cells/" + CompareRunName(label, job.seed);
+      o.cache_dir = cache_dir;
+      o.threads = 1;
+      o.progress = false;
+      o.plots = false;
+      const Clock::time_point t0 = Clock::now();
+      try {
+        job.result = RunScene(JobScene(scene, job), o);
+      } catch (const std::exception& e) {
+        job.error = e.what();
+      }
+      job.seconds = Seconds(t0, Clock::now());
+      std::lock_guard<std::mutex> lock(print);
+      std::fprintf(stderr, "taskff compare %s: %d/%zu runs done (%s, seed %llu%s)\n", scene.name.c_str(), ++done,
+                   all.size(), label.c_str(), static_cast<unsigned long long>(job.seed),
+                   job.error.empty() ? "" : (": " + job.error).c_str());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, jobs); ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  for (const CompareJob& job : all) {
+    if (!job.error.empty()) {
+      throw std::runtime_error("compare run " + scene.compare_learners[job.learner].label + " failed: " + job.error);
+    }
+  }
+  return all;
+}
+
+// The runs of each learner, in seed order.
+std::vector<std::vector<const RunResult*>> ByLearner(const Scene& scene, const std::vector<CompareJob>& all) {
+  std::vector<std::vector<const RunResult*>> by_learner(scene.compare_learners.size());
+  for (const CompareJob& job : all) by_learner[job.learner].push_back(&job.result);
+  return by_learner;
+}
+
+double FirstReaching(const RunResult& r, double target) {
+  for (const Checkpoint& cp : r.checkpoints) {
+    if (cp.reduction >= target) return static_cast<double>(cp.tasks);
+  }
+  return static_cast<double>(INFINITY);
+}
+
+std::string TableCell(double x) {
+  if (std::isinf(x)) return "not reached";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", x);
+  return b;
+}
+
+// One learner's row of the comparison table: seeds, R median, min, max, median tasks to
+// R = 10 and 20, median seconds per run.
+std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_t l) {
+  std::vector<double> r, t10, t20, secs;
+  for (const CompareJob& job : all) {
+    if (job.learner != l) continue;
+    r.push_back(job.result.checkpoints.back().reduction);
+    t10.push_back(FirstReaching(job.result, 10));
+    t20.push_back(FirstReaching(job.result, 20));
+    secs.push_back(job.seconds);
+  }
+  return {static_cast<double>(r.size()), Median(r), *std::min_element(r.begin(), r.end()),
+          *std::max_element(r.begin(), r.end()), Median(t10), Median(t20), Median(secs)};
+}
+
+// comparison.csv (deterministic: the same for any --jobs), comparison.md (with the
+// wall-clock seconds) and the table as JSON.
+Json WriteComparisonTable(const std::string& out_dir, const Scene& scene, const std::vector<CompareJob>& all) {
+  const std::vector<std::vector<const RunResult*>> by_learner = ByLearner(scene, all);
+  std::ofstream md(out_dir + "/comparison.md");
+  md << "| learner |";
+  for (int at : scene.compare_table_at) md << " R at " << at << " (median, min–max) |";
+  md << " R median | R min | R max | tasks to R=10 (median) | tasks to R=20 (median) | time per run (s) |\n|---|";
+  for (std::size_t i = 0; i < scene.compare_table_at.size() + 6; ++i) md << "---|";
+  md << "\n";
+  CsvWriter csv(out_dir + "/comparison.csv",
+                {"learner_index", "seeds", "r_median", "r_min", "r_max", "tasks_to_r10", "tasks_to_r20"});
+  Json table = Json::array();
+  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
+    const LearnerSpec& spec = scene.compare_learners[l];
+    std::vector<double> row = ComparisonRow(all, l);
+    row.insert(row.begin(), static_cast<double>(l));
+    csv.Row(row.data());  // the first seven columns
+    md << "| " << spec.label << " | ";
+    for (int at : scene.compare_table_at) {
+      double range[3];
+      MedianAndRange(ReductionsAt(by_learner[l], at), range);
+      md << TableCell(range[0]) << " (" << TableCell(range[1]) << "–" << TableCell(range[2]) << ") | ";
+    }
+    for (int c = 2; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
+    table.push_back({{"label", spec.label}, {"name", spec.name}, {"reduction_median", JsonNumber(row[2])},
+                     {"reduction_min", JsonNumber(row[3])}, {"reduction_max", JsonNumber(row[4])},
+                     {"tasks_to_r10", JsonNumber(row[5])}, {"tasks_to_r20", JsonNumber(row[6])},
+                     {"seconds", row[7]}});
+  }
+  csv.Close();
+  return table;
+}
+
+// comparison_curves.csv and its plot: median and range over seeds of ‖Y(k)‖, smoothed
+// over 10 tasks.
+void WriteComparisonCurves(const std::string& out_dir, const Scene& scene, const std::vector<CompareJob>& all,
+                           std::size_t seeds) {
+  std::vector<std::string> header = {"k"};
+  for (const LearnerSpec& spec : scene.compare_learners) {
+    for (const char* s : {"_median", "_min", "_max"}) header.push_back(spec.label + s);
+  }
+  CsvWriter curves(out_dir + "/comparison_curves.csv", header);
+  std::vector<double> row(header.size());
+  for (int k = 0; k < scene.task_count; ++k) {
+    row[0] = k + 1;
+    const int lo = std::max(0, k - 9);
+    for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
+      std::vector<double> v;
+      for (const CompareJob& job : all) {
+        if (job.learner != l) continue;
+        const std::vector<double>& y = job.result.online_norm_y;
+        v.push_back(std::accumulate(y.begin() + lo, y.begin() + k + 1, 0.0) / (k - lo + 1));
+      }
+      MedianAndRange(std::move(v), &row[1 + 3 * l]);
+    }
+    curves.Row(row.data());
+  }
+  curves.Close();
+  std::ostringstream gp;
+  gp << "set title " << GnuplotQuote(scene.name + ": online ‖Y‖ (10-task mean), median and range over " +
+                                     std::to_string(seeds) + " seeds")
+     << "\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key outside right top\n"
+     << "set style fill transparent solid 0.2 noborder\nplot "
+     << BandPlot("comparison_curves.csv", scene.compare_learners, "lines");
+  Plot(out_dir, "comparison_curves", gp.str());
+}
+
+}  // namespace
+
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir) {
+  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
+  CheckComparison(scene, *plant);
+  EnsureWritableDir(out_dir);
+  PrecomputeOfflineOn(scene, *plant, jobs, cache_dir);
+  const std::vector<std::uint64_t> seeds = scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5}
+                                                                      : scene.compare_seeds;
+  const std::vector<CompareJob> all = RunCompareJobs(scene, seeds, out_dir, jobs, cache_dir);
+  WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all));
+  Json table = WriteComparisonTable(out_dir, scene, all);
+  WriteComparisonCurves(out_dir, scene, all, seeds.size());
+  return table;
+}
+
+std::string CompareRunName(const std::string& label, std::uint64_t seed) {
+  return SafeName(label) + "_seed=" + std::to_string(seed);
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void MedianAndRange(std::vector<double> v, double* out) {
+  out[1] = v.empty() ? NAN : *std::min_element(v.begin(), v.end());
+  out[2] = v.empty() ? NAN : *std::max_element(v.begin(), v.end());
+  out[0] = Median(std::move(v));
+}
+
+void PrecomputeOffline(const Scene& scene, int jobs, const std::string& cache_dir) {
+  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
+  CheckComparison(scene, *plant);
+  PrecomputeOfflineOn(scene, *plant, jobs, cache_dir);
+}
+
+Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,
+                           const std::vector<std::vector<std::string>>& dirs) {
+  std::vector<CompareJob> all;
+  for (std::size_t l = 0; l < dirs.size(); ++l) {
+    for (std::size_t s = 0; s < dirs[l].size(); ++s) {
+      CompareJob job{l, s, LoadRunResult(dirs[l][s]), 0, ""};
+      job.seconds = job.result.timing.value("total_s", 0.0);
+      all.push_back(std::move(job));
+    }
+  }
+  WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all));
+  Json table = WriteComparisonTable(out_dir, scene, all);
+  WriteComparisonCurves(out_dir, scene, all, dirs.front().size());
+  return table;
+}
+
+}  // namespace taskff

@@ -1,0 +1,40 @@
+// Comparisons: every learner of a scene's compare section × seeds on the same task
+// sequences and held-out set; the table (median, min and max over seeds of R at the
+// checkpoints, tasks to R = 10 and 20), the held-out and online bands and their plots.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "src/experiments/results.h"
+#include "src/experiments/scene.h"
+
+namespace taskff {
+
+/// The folder name of a comparison's run under cells/: "<label>_seed=<seed>" (SafeName).
+std::string CompareRunName(const std::string& label, std::uint64_t seed);
+
+/// The median of v, and MedianAndRange: out[0..2] = median, min, max. NaN for an empty v.
+double Median(std::vector<double> v);
+void MedianAndRange(std::vector<double> v, double* out);
+
+/// The learners' offline work (compare.learners with offline work, e.g. best_fit) done
+/// once, on `jobs` threads, into the cache, before the runs that share it start.
+void PrecomputeOffline(const Scene& scene, int jobs, const std::string& cache_dir);
+
+/// The comparison files of finished runs, as `taskff compare` writes them:
+/// comparison.md/.csv, comparison_heldout.csv and comparison_curves.csv with their
+/// plots. dirs[l][s]: the folder of compare.learners[l] on seed s (every learner the
+/// same seeds). Returns the table as JSON.
+Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,
+                           const std::vector<std::vector<std::string>>& dirs);
+
+/// A comparison in this process: every learner of scene.compare × every seed, `jobs` at
+/// a time, on the same task sequences; writes cells/<label>_seed=<s>/…, comparison.csv,
+/// comparison.md and the learning-curve plot. Returns the table as JSON. (`taskff
+/// compare` runs the same cells as a sweep, src/experiments/sweep.h, so that it can be
+/// planned for a cluster and collected; its files are the same.)
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir);
+
+}  // namespace taskff

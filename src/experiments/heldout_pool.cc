@@ -1,0 +1,45 @@
+#include "src/experiments/heldout_pool.h"
+
+#include <cmath>
+
+namespace taskff {
+
+void HeldoutPool::Work(bool until_empty) {
+  std::map<const Plant*, std::unique_ptr<Plant>> mine;  // a copy per prototype
+  Eigen::VectorXd u;
+  while (true) {
+    std::pair<int, int> job;
+    std::shared_ptr<const Learner> learner;
+    std::shared_ptr<const Plant> prototype;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      if (until_empty) {
+        if (queue_.empty()) return;
+      } else {
+        cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
+        if (queue_.empty()) return;  // stopping
+      }
+      job = queue_.front();
+      queue_.pop();
+      ++in_flight_;
+      learner = slots_[job.first].learner;
+      prototype = slots_[job.first].plant;
+    }
+    std::unique_ptr<Plant>& plant = mine[prototype.get()];
+    if (!plant) plant = prototype->Clone();
+    u.resize(plant->nu());
+    const Eigen::VectorXd& p = tasks_[job.second];
+    if (learner) learner->Predict(p, u);
+    else u.setZero();
+    const TaskResult r = plant->Run(p, u);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      slots_[job.first].norms[job.second] = r.ok() ? r.y.norm() : INFINITY;
+      if (!r.ok()) ++slots_[job.first].diverged;
+      --in_flight_;
+    }
+    done_cv_.notify_all();
+  }
+}
+
+}  // namespace taskff

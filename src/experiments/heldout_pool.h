@@ -1,0 +1,96 @@
+// The held-out evaluation (SPEC §6): frozen learners measured on a fixed set of tasks,
+// each job (snapshot, task) on a background worker while learning goes on.
+#pragma once
+
+#include <condition_variable>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <queue>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "learners/learner.h"
+#include "src/plants/plant.h"
+
+namespace taskff {
+
+// Evaluates frozen learners on the held-out set: jobs are (slot, task), done by
+// background workers, each with its own copy of the slot's plant (the plant as it was
+// when the snapshot was taken: scene events change it); Wait() lets the caller help.
+class HeldoutPool {
+ public:
+  HeldoutPool(std::vector<Eigen::VectorXd> tasks, int background) : tasks_(std::move(tasks)) {
+    for (int i = 0; i < background; ++i) workers_.emplace_back([this] { Work(false); });
+  }
+
+  // The held-out measure is noise-free: a noise-free copy of `plant`, for Submit.
+  static std::shared_ptr<const Plant> Prototype(const Plant& plant) {
+    std::shared_ptr<Plant> p = plant.Clone();
+    p->SetMeasurementNoise(0.0, 0);
+    return p;
+  }
+  ~HeldoutPool() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    for (std::thread& t : workers_) t.join();
+  }
+
+  // A slot whose results are already known (restored from a checkpoint).
+  int AddCompleted(std::vector<double> norms, int diverged) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    slots_.push_back(Slot{nullptr, nullptr, std::move(norms), diverged});
+    return static_cast<int>(slots_.size()) - 1;
+  }
+
+  // The held-out tasks with the learner's Predict on `plant` (a Prototype); a null learner
+  // means U = 0.
+  int Submit(std::shared_ptr<const Learner> learner, std::shared_ptr<const Plant> plant) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const int slot = static_cast<int>(slots_.size());
+    slots_.push_back(Slot{std::move(learner), std::move(plant), std::vector<double>(tasks_.size(), 0.0), 0});
+    for (std::size_t i = 0; i < tasks_.size(); ++i) queue_.push({slot, static_cast<int>(i)});
+    cv_.notify_all();
+    return slot;
+  }
+
+  // Works on the queue until it and every job in flight are done.
+  void Wait() {
+    Work(true);
+    std::unique_lock<std::mutex> lock(mutex_);
+    done_cv_.wait(lock, [this] { return queue_.empty() && in_flight_ == 0; });
+  }
+
+  const std::vector<double>& norms(int slot) const { return slots_[slot].norms; }
+  int diverged(int slot) const { return slots_[slot].diverged; }
+  const std::vector<Eigen::VectorXd>& tasks() const { return tasks_; }
+
+ private:
+  struct Slot {
+    std::shared_ptr<const Learner> learner;
+    std::shared_ptr<const Plant> plant;
+    std::vector<double> norms;
+    int diverged;
+  };
+
+  void Work(bool until_empty);
+
+  std::vector<Eigen::VectorXd> tasks_;
+  std::vector<Slot> slots_;
+  std::queue<std::pair<int, int>> queue_;
+  int in_flight_ = 0;
+  bool stop_ = false;
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  std::condition_variable done_cv_;
+  std::vector<std::thread> workers_;
+};
+
+
+}  // namespace taskff

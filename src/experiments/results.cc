@@ -1,0 +1,256 @@
+#include "src/experiments/results.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <numeric>
+#include <sstream>
+#include <stdexcept>
+
+#include "src/io/csv.h"
+#include "src/io/plot.h"
+#include "src/plants/mujoco_util.h"
+
+#ifndef TASKFF_VERSION
+#define TASKFF_VERSION "unknown"
+#endif
+
+namespace taskff {
+
+const char* const kRunFiles[23] = {
+    "curve.csv", "timing.csv", "heldout.csv", "heldout_curve.csv", "summary.json", "timing.json",
+    "learner_state.json", "checkpoint.json", "test_motion_learned.csv", "test_motion_zero.csv",
+    "fig5_learning_curve.png", "fig5_learning_curve.gp", "fig5_learning_curve.gp.log", "fig6_feedforward.png",
+    "fig6_feedforward.gp", "fig6_feedforward.gp.log", "fig7_deformation_learned.png", "fig7_deformation_learned.gp",
+    "fig7_deformation_learned.gp.log", "fig8_deformation_zero.png", "fig8_deformation_zero.gp",
+    "fig8_deformation_zero.gp.log", "motion_strip.png"};
+
+
+int ClearRunFiles(const std::string& dir) {
+  namespace fs = std::filesystem;
+  int removed = 0;
+  std::error_code ec;
+  for (const char* own : kRunFiles) removed += fs::remove(fs::path(dir) / own, ec) ? 1 : 0;
+  RemoveRunTemporaries(dir);
+  return removed;
+}
+
+void RemoveRunTemporaries(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
+    const std::string name = e.path().filename().string();
+    for (const char* own : kRunFiles) {
+      if (name.rfind(std::string(own) + ".tmp", 0) == 0) fs::remove(e.path(), ec);
+    }
+  }
+}
+
+void CheckCurveRows(const std::string& dir, const std::string& kept, int np, const std::vector<Eigen::VectorXd>& tasks,
+                    const std::vector<double>& norm_y) {
+  const std::vector<std::string> lines = SplitAt(kept, '\n');
+  auto refuse = [&](const std::string& why) {
+    throw std::invalid_argument("cannot resume: '" + dir + "/curve.csv' is not the run of its checkpoint (" + why + ")");
+  };
+  const std::string header = "k" + PColumns(np) + ",norm_y,norm_u,outcome";
+  if (lines.empty() || lines[0] != header) refuse("its header is not " + header);
+  if (lines.size() < tasks.size() + 1 || norm_y.size() < tasks.size()) refuse("it has fewer rows than tasks");
+  for (std::size_t k = 1; k <= tasks.size(); ++k) {
+    const std::vector<std::string> f = SplitAt(lines[k], ',');
+    bool same = static_cast<int>(f.size()) == np + 4 && f[0] == std::to_string(k) &&
+                f[1 + np] == FormatDouble(norm_y[k - 1]);
+    for (int j = 0; same && j < np; ++j) same = f[1 + j] == FormatDouble(tasks[k - 1][j]);
+    if (!same) refuse("task " + std::to_string(k) + " differs");
+  }
+}
+
+std::string PColumns(int np) {
+  std::string s;
+  for (int i = 0; i < np; ++i) s += ",p" + std::to_string(i + 1);
+  return s;
+}
+
+double Mean(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+}
+
+// heldout.csv (‖Y‖ per held-out task and checkpoint) and heldout_curve.csv (the means).
+void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd>& tasks,
+                       const std::vector<std::vector<double>>& zero, const std::vector<int>& at,
+                       const std::vector<std::vector<double>>& snapshots, const std::vector<Checkpoint>& checkpoints) {
+  const int np = tasks.empty() ? 0 : static_cast<int>(tasks.front().size());
+  std::vector<std::string> header = {"i"};
+  for (int i = 0; i < np; ++i) header.push_back("p" + std::to_string(i + 1));
+  header.push_back("norm_y0");
+  for (std::size_t e = 1; e < zero.size(); ++e) header.push_back("norm_y0_event" + std::to_string(e));
+  for (int a : at) header.push_back("norm_y_k" + std::to_string(a));
+  CsvWriter csv(dir + "/heldout.csv", header);
+  std::vector<double> row(header.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    row[0] = static_cast<double>(i + 1);
+    for (int j = 0; j < np; ++j) row[1 + j] = tasks[i][j];
+    const std::size_t z = zero.size();
+    for (std::size_t e = 0; e < z; ++e) row[1 + np + e] = zero[e][i];
+    for (std::size_t c = 0; c < snapshots.size(); ++c) row[1 + np + z + c] = snapshots[c][i];
+    csv.Row(row.data());
+  }
+  csv.Close();
+  CsvWriter hc(dir + "/heldout_curve.csv", {"tasks", "mean_norm_y0", "mean_norm_y", "reduction", "diverged"});
+  for (const Checkpoint& cp : checkpoints) {
+    const double r[] = {static_cast<double>(cp.tasks), cp.mean_y0, cp.mean_y, cp.reduction,
+                        static_cast<double>(cp.diverged)};
+    hc.Row(r);
+  }
+  hc.Close();
+}
+
+Json RunSummary(const Scene& scene, const RunResult& result, const std::map<std::string, int>& outcomes) {
+  Json checkpoints = Json::array();
+  Json reduction_at = Json::object();
+  for (const Checkpoint& cp : result.checkpoints) {
+    checkpoints.push_back({{"tasks", cp.tasks}, {"mean_norm_y0", JsonNumber(cp.mean_y0)},
+                           {"mean_norm_y", JsonNumber(cp.mean_y)}, {"reduction", JsonNumber(cp.reduction)},
+                           {"diverged", cp.diverged}});
+    reduction_at[std::to_string(cp.tasks)] = JsonNumber(cp.reduction);
+  }
+  const std::vector<double>& on = result.online_norm_y;
+  const int head = std::min<int>(10, static_cast<int>(on.size()));
+  const int tail = std::min<int>(50, static_cast<int>(on.size()));
+  return Json{
+      {"program", "taskff"},
+      {"version", TASKFF_VERSION},
+      {"mujoco", MujocoVersion()},
+      {"scene_file", scene.file},
+      {"name", scene.name},
+      {"seed", scene.seed},
+      {"learner", scene.learner.name},
+      {"reduction", JsonNumber(result.checkpoints.back().reduction)},
+      {"reduction_at", reduction_at},
+      {"heldout", {{"count", scene.heldout_count}, {"seed", scene.heldout_seed}, {"checkpoints", checkpoints}}},
+      {"online",
+       {{"tasks", scene.task_count},
+        {"mean_norm_y_first10", JsonNumber(Mean(std::vector<double>(on.begin(), on.begin() + head)))},
+        {"mean_norm_y_last50", JsonNumber(Mean(std::vector<double>(on.end() - tail, on.end())))},
+        {"outcomes", outcomes}}},
+      {"scene", scene.json}};
+}
+
+// What an event did and how the learner recovered: the online mean ‖Y‖ over the 10 tasks
+// before and after it; held-out R at the last checkpoint before it (on the old plant),
+// the worst R on the new plant, and the tasks learned on the new plant until R is back
+// to 90 % of its value before, with the checkpoint spacing that bounds that number.
+Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result) {
+  const SceneEvent& event = scene.events[e];
+  const int a = event.at;
+  const int end = e + 1 < scene.events.size() ? scene.events[e + 1].at - 1 : scene.task_count;
+  const std::vector<double>& on = result.online_norm_y;
+  auto mean = [&](int first, int last) {  // tasks first … last, 1-based, clipped
+    first = std::max(first, 1);
+    last = std::min(last, static_cast<int>(on.size()));
+    return last < first ? NAN : Mean(std::vector<double>(on.begin() + first - 1, on.begin() + last));
+  };
+  double before = NAN, worst = INFINITY, recovered = NAN, resolution = NAN;
+  int previous = -1;
+  for (const Checkpoint& cp : result.checkpoints) {
+    if (cp.tasks < a) before = cp.reduction;
+    if (cp.tasks >= a && cp.tasks <= end) {
+      worst = std::min(worst, cp.reduction);
+      if (std::isnan(recovered) && cp.reduction >= 0.9 * before) {
+        recovered = cp.tasks - (a - 1);
+        resolution = previous < 0 ? NAN : cp.tasks - std::max(previous, a - 1);
+      }
+    }
+    previous = cp.tasks;
+  }
+  return Json{{"at", a},
+              {"set", event.set},
+              {"online_mean_norm_y_before10", JsonNumber(mean(a - 10, a - 1))},
+              {"online_mean_norm_y_after10", JsonNumber(mean(a, a + 9))},
+              {"reduction_before", JsonNumber(before)},
+              {"reduction_worst_after", JsonNumber(std::isinf(worst) ? NAN : worst)},
+              {"tasks_to_90pct", std::isnan(recovered) ? Json("not reached") : Json(static_cast<int>(recovered))},
+              {"tasks_to_90pct_resolution", JsonNumber(resolution)}};
+}
+
+namespace {
+
+// The scene's events as labelled vertical lines of a plot over tasks (none without events).
+std::string EventLines(const Scene& scene) {
+  std::ostringstream gp;
+  for (std::size_t e = 0; e < scene.events.size(); ++e) {
+    const int a = scene.events[e].at;
+    gp << "set arrow from " << a << ", graph 0 to " << a << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#d62728'\n"
+       << "set label 'event " << e + 1 << "' at " << a << ", graph 0.97 offset 0.5, 0 tc rgb '#d62728'\n";
+  }
+  return gp.str();
+}
+
+}  // namespace
+
+void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np, bool test_motion) {
+  std::ostringstream fig5;
+  fig5 << "set title " << GnuplotQuote(scene.name + ": learning curve (online ‖Y‖ per task)") << "\n"
+       << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key top right\n"
+       << EventLines(scene) << "plot 'curve.csv' every ::1 using 1:" << (2 + np)
+       << " with linespoints pt 7 ps 0.4 lw 1 title 'online ‖Y(k)‖'";
+  if (!result.checkpoints.empty()) {
+    fig5 << ", 'heldout_curve.csv' every ::1 using 1:3 with linespoints lw 2 pt 5 title 'held-out mean ‖Y‖',"
+         << " 'heldout_curve.csv' every ::1 using 1:2 with lines dt 2 lw 2 title 'held-out mean ‖Y‖, U = 0'";
+  }
+  Plot(dir, "fig5_learning_curve", fig5.str());
+  if (!test_motion) return;
+  Plot(dir, "fig6_feedforward",
+       "set title 'learned feedforward u(t), test motion'\nset xlabel 't'\nset ylabel 'u'\nset grid\n"
+       "plot 'test_motion_learned.csv' every ::1 using 1:8 with lines lw 2 title 'shoulder u1',"
+       " '' every ::1 using 1:9 with lines lw 2 dt 2 title 'elbow u2'");
+  const char* deformation =
+      "set xlabel 't'\nset ylabel 'q − γ'\nset grid\nset arrow from 1.5, graph 0 to 1.5, graph 1 nohead dt 3\n"
+      "plot '%s' every ::1 using 1:($2-$4) with lines lw 2 title 'shoulder q1 − γ1',"
+      " '' every ::1 using 1:($3-$5) with lines lw 2 dt 2 title 'elbow q2 − γ2'";
+  char buffer[1024];
+  std::snprintf(buffer, sizeof buffer, deformation, "test_motion_learned.csv");
+  Plot(dir, "fig7_deformation_learned", std::string("set title 'joint deformation, learned feedforward'\n") + buffer);
+  std::snprintf(buffer, sizeof buffer, deformation, "test_motion_zero.csv");
+  Plot(dir, "fig8_deformation_zero", std::string("set title 'joint deformation, zero feedforward'\n") + buffer);
+}
+
+
+namespace {
+
+RunResult ReadRunFolder(const std::string& dir) {
+  auto read = [&](const std::string& name) { return Json::parse(ReadTextFile(dir + "/" + name)); };  // throws Json::exception
+  RunResult r;
+  r.summary = read("summary.json");
+  r.timing = read("timing.json");
+  for (const Json& c : r.summary.at("heldout").at("checkpoints")) {
+    const std::vector<double> v = NormsFromJson(Json::array({c.at("mean_norm_y0"), c.at("mean_norm_y"), c.at("reduction")}));
+    r.checkpoints.push_back(Checkpoint{c.at("tasks").get<int>(), v[0], v[1], v[2], c.at("diverged").get<int>()});
+  }
+  std::ifstream curve(dir + "/curve.csv");  // k, p…, norm_y, norm_u, outcome
+  std::string line;
+  std::getline(curve, line);
+  const std::string::difference_type col = std::count(line.begin(), line.begin() + line.find("norm_y,"), ',');
+  while (std::getline(curve, line)) {
+    std::size_t at = 0;
+    for (std::string::difference_type c = 0; c < col; ++c) at = line.find(',', at) + 1;
+    r.online_norm_y.push_back(std::strtod(line.c_str() + at, nullptr));  // "inf" for a diverged task
+  }
+  if (r.online_norm_y.size() != static_cast<std::size_t>(r.summary.at("online").at("tasks").get<int>())) {
+    throw std::runtime_error("run folder '" + dir + "': curve.csv does not hold every task");
+  }
+  return r;
+}
+
+}  // namespace
+
+RunResult LoadRunResult(const std::string& dir) {
+  try {
+    return ReadRunFolder(dir);
+  } catch (const Json::exception& e) {  // a file of the wrong shape: bad input, named
+    throw std::invalid_argument("run folder '" + dir + "': summary.json or timing.json is damaged (" + e.what() + ")");
+  }
+}
+
+}  // namespace taskff

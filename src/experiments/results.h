@@ -1,0 +1,74 @@
+// The result files of a run and their plots: curve.csv's columns, heldout.csv and
+// heldout_curve.csv, summary.json (with the events' recovery figures), the learning
+// curve and the test-motion figures (Figs. 5–8); and a finished run read back from its
+// folder (for comparisons and sweeps).
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "src/experiments/scene.h"
+#include "src/io/json_util.h"
+
+namespace taskff {
+
+struct Checkpoint {
+  int tasks = 0;            // learned tasks at the snapshot
+  double mean_y0 = 0;       // mean ‖Y(U=0)‖ over the held-out set
+  double mean_y = 0;        // mean ‖Y(U=Predict)‖
+  double reduction = 0;     // R = mean_y0 / mean_y
+  int diverged = 0;         // held-out tasks that diverged (counted as ‖Y‖ = ∞)
+};
+
+struct RunResult {
+  std::vector<Checkpoint> checkpoints;  // in task order; the last is the final one
+  std::vector<double> online_norm_y;    // ‖Y(k)‖ of the learning sequence
+  Json summary;                         // what summary.json holds (deterministic)
+  Json timing;                          // what timing.json holds (wall-clock times)
+};
+
+/// Every file a run writes into its folder, the plots' scripts and logs and the motion
+/// strip (tools/taskff.cc) included: what a new run clears, and whose temporaries it removes.
+extern const char* const kRunFiles[23];
+
+/// A new run in a folder that holds an earlier run's results removes the files a run
+/// writes (kRunFiles, and only those) and their temporaries: nothing of the earlier run
+/// stays beside the new. Returns how many files it removed.
+int ClearRunFiles(const std::string& dir);
+/// Removes the temporaries (NAME.tmp…) of the run's own files that a killed write left.
+void RemoveRunTemporaries(const std::string& dir);
+/// The rows of DIR/curve.csv a resume keeps (`kept`: the header and one row per task)
+/// must be the checkpoint's: the header of np task parameters, per task k ≤ tasks.size()
+/// its task tasks[k-1] and its ‖Y‖ norm_y[k-1]. A curve.csv of another run is
+/// std::invalid_argument, never mixed in.
+void CheckCurveRows(const std::string& dir, const std::string& kept, int np, const std::vector<Eigen::VectorXd>& tasks,
+                    const std::vector<double>& norm_y);
+
+/// ",p1,p2,…,p<np>": the task columns of curve.csv and heldout.csv.
+std::string PColumns(int np);
+/// The mean of v (0 for none).
+double Mean(const std::vector<double>& v);
+
+/// heldout.csv (‖Y‖ per held-out task: at U = 0 on the plant of each epoch, then at each
+/// checkpoint `at`) and heldout_curve.csv (the means per checkpoint).
+void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd>& tasks,
+                       const std::vector<std::vector<double>>& zero, const std::vector<int>& at,
+                       const std::vector<std::vector<double>>& snapshots, const std::vector<Checkpoint>& checkpoints);
+
+/// What summary.json holds, less the learner's report and the events (deterministic).
+Json RunSummary(const Scene& scene, const RunResult& result, const std::map<std::string, int>& outcomes);
+/// The recovery figures of event e (README: scene events).
+Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result);
+
+/// fig5_learning_curve.png and, when the plant has a test motion, Figs. 6–8.
+void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np, bool test_motion);
+
+/// A finished run's results read back from its folder (summary.json, curve.csv,
+/// timing.json): checkpoints, online ‖Y‖, summary and timing. Throws std::runtime_error
+/// naming the folder if a file is missing, std::invalid_argument if one is malformed.
+RunResult LoadRunResult(const std::string& dir);
+
+}  // namespace taskff

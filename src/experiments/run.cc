@@ -1,0 +1,412 @@
+#include "src/experiments/run.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <thread>
+#include <unistd.h>
+
+#include "src/experiments/checkpoint.h"
+#include "src/experiments/heldout_pool.h"
+#include "src/io/csv.h"
+#include "src/numerics/random.h"
+
+namespace taskff {
+
+int WorkerThreads(int requested) {
+  if (requested > 0) return requested;
+  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, const Plant& plant,
+                                  const RunOptions& options) {
+  LearnerContext c = LearnerContext::ForPlant(plant);
+  const LearnerTraits::Model wants = TraitsOfLearner(spec.name).model;
+  if (wants != LearnerTraits::Model::kNone) {
+    const bool plant_itself = spec.true_model || wants == LearnerTraits::Model::kPlant;
+    const PlantSpec& model = plant_itself ? scene.plant : scene.model_spec();
+    std::unique_ptr<Plant> m = MakePlant(model, 0);
+    m->SetMeasurementNoise(0.0, 0);  // offline: exact evaluations
+    c.model = std::move(m);
+    c.model_id = model.json.dump();
+  }
+  c.cache_dir = options.cache_dir;
+  c.threads = WorkerThreads(options.threads);
+  return c;
+}
+
+std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec& spec,
+                                          const LearnerContext& context) {
+  Json options = spec.options;
+  if (TraitsOfLearner(spec.name).seeded && !options.contains("seed")) {
+    options["seed"] = static_cast<int>(DeriveSeed(scene.seed, "self-excitation") & 0x7fffffff);
+  }
+  return MakeLearner(spec.name, options, context);
+}
+
+void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field, const Plant& plant) {
+  try {
+    CheckLearnerOptions(spec.name, spec.options, LearnerContext::ForPlant(plant));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("scene '" + scene.file + "': field '" + field + "': " + e.what());
+  }
+}
+
+void CheckSceneRunnable(const Scene& scene) {
+  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
+  CheckSceneLearner(scene, scene.learner, "learner", *plant);
+}
+
+namespace {
+
+// The plant epoch of a held-out checkpoint after `tasks` tasks: the number of events
+// applied by then (a snapshot is measured on the plant of the task just run).
+std::size_t EpochAt(const Scene& scene, int tasks) {
+  std::size_t e = 0;
+  while (e < scene.events.size() && scene.events[e].at <= tasks) ++e;
+  return e;
+}
+
+// The held-out checkpoints of a scene: heldout.at and the last task, sorted, unique.
+std::vector<int> HeldoutCheckpoints(const Scene& scene) {
+  std::vector<int> at = scene.heldout_at;
+  at.push_back(scene.task_count);
+  std::sort(at.begin(), at.end());
+  at.erase(std::unique(at.begin(), at.end()), at.end());
+  return at;
+}
+
+// One run of a scene. Its public steps are the data path:
+//   SceneRun run(scene, options);          open the folder, or resume from its checkpoint
+//   while (!run.finished()) {
+//     run.LearnTask();                     propose → run → observe → record
+//     run.BetweenTasks();                  snapshots due, checkpoint, progress line
+//   }
+//   run.Finish();                          held-out results, result files, plots
+class SceneRun {
+ public:
+  SceneRun(const Scene& scene, const RunOptions& options);
+  ~SceneRun() { CloseLogs(); }
+  SceneRun(const SceneRun&) = delete;
+  SceneRun& operator=(const SceneRun&) = delete;
+
+  bool finished() const { return progress_.tasks_done >= scene_.task_count; }
+  void LearnTask();
+  // Between tasks: the only point at which the run's state is whole (every file and the
+  // learner agree on tasks_done). Scene events act here, before the next task.
+  void BetweenTasks();
+  RunResult Finish();
+
+ private:
+  void Open();
+  void Resume();
+  void OpenLogs();
+  void CloseLogs();
+  void SubmitSnapshotsDue();
+  void SwitchPlant(const SceneEvent& event);
+  void ApplyEventsDue();
+  std::size_t events_applied() const { return heldout_plants_.size() - 1; }
+  CheckpointState Snapshot();
+  void WriteCheckpoint() {
+    WriteFileDurably(dir_ + "/checkpoint.json", SealJson(kCheckpointFormat, kCheckpointVersion, Snapshot().ToJson()));
+  }
+  void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[3]);
+  void PrintProgress(double norm_y) const;
+  std::vector<Checkpoint> HeldoutResults() const;
+  void WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) const;
+  void WriteTestMotion();
+  Json Timing(double heldout_tail_s) const;
+
+  const Scene& scene_;
+  const RunOptions& options_;
+  const std::string dir_;
+  const Clock::time_point start_ = Clock::now();
+  const int threads_;
+  std::unique_ptr<Plant> plant_;
+  std::unique_ptr<Learner> learner_;
+  double offline_s_ = 0;
+  std::vector<Eigen::VectorXd> tasks_;
+  const std::vector<int> at_;  // held-out checkpoints
+  std::unique_ptr<HeldoutPool> pool_;
+  LearningProgress progress_;
+  // The plant of each epoch, noise-free, for the held-out set: the scene's, then each
+  // event's as it is applied; and the U = 0 slot of each.
+  std::vector<std::shared_ptr<const Plant>> heldout_plants_;
+  std::vector<int> zero_slots_;
+  std::vector<int> slots_;  // one per entry of at_ reached
+  std::FILE* curve_ = nullptr;
+  std::FILE* timing_ = nullptr;
+  Eigen::VectorXd u_;
+  const bool tty_ = isatty(fileno(stderr)) != 0;
+};
+
+SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
+    : scene_(scene), options_(options), dir_(options.out_dir), threads_(WorkerThreads(options.threads)),
+      at_(HeldoutCheckpoints(scene)) {
+  plant_ = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
+  CheckSceneLearner(scene, scene.learner, "learner", *plant_);
+  EnsureWritableDir(dir_);
+  const LearnerContext context = MakeLearnerContext(scene, scene.learner, *plant_, options);
+  const Clock::time_point offline_start = Clock::now();
+  learner_ = MakeSceneLearner(scene, scene.learner, context);
+  offline_s_ = Seconds(offline_start, Clock::now());
+  tasks_ = SceneTasks(scene, plant_->task_box());
+  pool_ = std::make_unique<HeldoutPool>(HeldoutTasks(scene, plant_->task_box()), std::max(0, threads_ - 1));
+  heldout_plants_.push_back(HeldoutPool::Prototype(*plant_));
+  u_.resize(plant_->nu());
+  if (options.resume) Resume();
+  else Open();
+  OpenLogs();
+  SubmitSnapshotsDue();  // the learner before any task (at = 0)
+  ApplyEventsDue();      // an event at task 1
+}
+
+void SceneRun::Open() {
+  const int removed = ClearRunFiles(dir_);
+  if (removed > 0 && options_.progress) {
+    std::fprintf(stderr, "taskff run: '%s' held an earlier run's results: removed its %d files first\n", dir_.c_str(),
+                 removed);
+  }
+  WriteFileDurably(dir_ + "/curve.csv", "k" + PColumns(plant_->np()) + ",norm_y,norm_u,outcome\n");
+  WriteFileDurably(dir_ + "/timing.csv", "k,propose_us,plant_ms,observe_us\n");
+  zero_slots_.push_back(pool_->Submit(nullptr, heldout_plants_[0]));
+}
+
+void SceneRun::Resume() {
+  const CheckpointState cp = CheckpointState::FromJson(OpenCheckpoint(dir_));
+  if (cp.scene != scene_.json) {
+    throw std::invalid_argument("cannot resume: the checkpoint in '" + dir_ +
+                                "' is of another scene or seed (run it with that scene, or use another --out)");
+  }
+  progress_ = cp.progress;
+  learner_->LoadState(cp.learner);
+  zero_slots_.push_back(pool_->AddCompleted(cp.zero.norms, cp.zero.diverged));
+  if (cp.event_zero.size() > scene_.events.size()) throw std::invalid_argument("cannot resume: the checkpoint has more events than the scene");
+  for (std::size_t e = 0; e < cp.event_zero.size(); ++e) {  // the plant as it was at the checkpoint
+    SwitchPlant(scene_.events[e]);
+    zero_slots_.push_back(pool_->AddCompleted(cp.event_zero[e].norms, cp.event_zero[e].diverged));
+  }
+  plant_->set_noise_state(cp.noise);
+  for (const auto& snapshot : cp.snapshots) {
+    slots_.push_back(pool_->AddCompleted(snapshot.second.norms, snapshot.second.diverged));
+  }
+  RemoveRunTemporaries(dir_);  // of a write the kill interrupted
+  // The rows after the checkpoint are recomputed; those before must be this run's.
+  const std::string curve = KeepRows(dir_ + "/curve.csv", progress_.tasks_done);
+  CheckCurveRows(dir_, curve, plant_->np(), std::vector<Eigen::VectorXd>(tasks_.begin(), tasks_.begin() + progress_.tasks_done),
+                 progress_.online_norm_y);
+  WriteFileDurably(dir_ + "/curve.csv", curve);
+  WriteFileDurably(dir_ + "/timing.csv", KeepRows(dir_ + "/timing.csv", progress_.tasks_done));
+}
+
+void SceneRun::OpenLogs() {
+  curve_ = std::fopen((dir_ + "/curve.csv").c_str(), "a");
+  timing_ = std::fopen((dir_ + "/timing.csv").c_str(), "a");
+  if (curve_ == nullptr || timing_ == nullptr) throw std::runtime_error("cannot write '" + dir_ + "/curve.csv'");
+}
+
+void SceneRun::CloseLogs() {
+  if (curve_ != nullptr) std::fclose(curve_);
+  if (timing_ != nullptr) std::fclose(timing_);
+  curve_ = timing_ = nullptr;
+}
+
+// Frozen copies of the learner for the held-out checkpoints reached, measured on the
+// plant of the task just run.
+void SceneRun::SubmitSnapshotsDue() {
+  while (slots_.size() < at_.size() && at_[slots_.size()] <= progress_.tasks_done) {
+    slots_.push_back(pool_->Submit(std::shared_ptr<const Learner>(learner_->Clone()), heldout_plants_.back()));
+  }
+}
+
+// The plant changes under the learner, which is not told; the noise stream goes on.
+void SceneRun::SwitchPlant(const SceneEvent& event) {
+  std::unique_ptr<Plant> next = MakePlant(event.plant, DeriveSeed(scene_.seed, "noise"));
+  next->set_noise_state(plant_->noise_state());
+  plant_ = std::move(next);
+  heldout_plants_.push_back(HeldoutPool::Prototype(*plant_));
+}
+
+// The events whose task is the next one: the plant for it, and U = 0 measured on it.
+void SceneRun::ApplyEventsDue() {
+  while (events_applied() < scene_.events.size() &&
+         scene_.events[events_applied()].at <= progress_.tasks_done + 1) {
+    SwitchPlant(scene_.events[events_applied()]);
+    zero_slots_.push_back(pool_->Submit(nullptr, heldout_plants_.back()));
+  }
+}
+
+// Pending held-out snapshots are finished first, so the checkpoint holds results, not
+// learner copies.
+CheckpointState SceneRun::Snapshot() {
+  pool_->Wait();
+  CheckpointState cp;
+  cp.scene = scene_.json;
+  cp.scene_file = scene_.file;
+  cp.progress = progress_;
+  cp.learner = learner_->SaveState();
+  cp.noise = plant_->noise_state();
+  cp.zero = {pool_->norms(zero_slots_[0]), pool_->diverged(zero_slots_[0])};
+  for (std::size_t e = 1; e < zero_slots_.size(); ++e) {
+    cp.event_zero.push_back({pool_->norms(zero_slots_[e]), pool_->diverged(zero_slots_[e])});
+  }
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    cp.snapshots.emplace_back(at_[c], HeldoutNorms{pool_->norms(slots_[c]), pool_->diverged(slots_[c])});
+  }
+  return cp;
+}
+
+void SceneRun::LearnTask() {
+  const Eigen::VectorXd& p = tasks_[progress_.tasks_done];
+  const Clock::time_point t0 = Clock::now();
+  learner_->Propose(p, u_);
+  const Clock::time_point t1 = Clock::now();
+  const TaskResult r = plant_->Run(p, u_);
+  const Clock::time_point t2 = Clock::now();
+  const Outcome outcome = learner_->Observe(p, u_, r);
+  const Clock::time_point t3 = Clock::now();
+  const double seconds[3] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3)};
+  Record(p, r.ok() ? r.y.norm() : INFINITY, outcome, seconds);
+}
+
+// seconds: propose, plant, observe.
+void SceneRun::Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[3]) {
+  const int k = ++progress_.tasks_done;
+  progress_.physics_s += seconds[1];
+  progress_.learner_s += seconds[0] + seconds[2];
+  ++progress_.outcomes[ToString(outcome)];
+  progress_.online_norm_y.push_back(norm_y);
+  std::fprintf(curve_, "%d", k);
+  for (Eigen::Index i = 0; i < p.size(); ++i) std::fprintf(curve_, ",%s", FormatDouble(p[i]).c_str());
+  std::fprintf(curve_, ",%s,%s,%s\n", FormatDouble(norm_y).c_str(), FormatDouble(u_.norm()).c_str(), ToString(outcome));
+  std::fflush(curve_);  // a killed run leaves a readable curve up to its last task
+  std::fprintf(timing_, "%d,%.3f,%.4f,%.3f\n", k, seconds[0] * 1e6, seconds[1] * 1e3, seconds[2] * 1e6);
+  std::fflush(timing_);
+}
+
+void SceneRun::BetweenTasks() {
+  const int k = progress_.tasks_done;
+  SubmitSnapshotsDue();
+  if (scene_.checkpoint_every > 0 && k % scene_.checkpoint_every == 0 && k < scene_.task_count) WriteCheckpoint();
+  ApplyEventsDue();
+  const int every = std::max(1, scene_.task_count / (tty_ ? 200 : 10));
+  if (options_.progress && (k % every == 0 || k == scene_.task_count)) PrintProgress(progress_.online_norm_y.back());
+}
+
+void SceneRun::PrintProgress(double norm_y) const {
+  const std::vector<double>& on = progress_.online_norm_y;
+  const int k = progress_.tasks_done;
+  const int window = std::min(k, 20);
+  const double recent = std::accumulate(on.end() - window, on.end(), 0.0) / window;
+  std::fprintf(stderr, "%staskff run %s: task %d/%d  ‖Y‖ %.4g  mean of last %d %.4g  %.1f s%s", tty_ ? "\r" : "",
+               scene_.name.c_str(), k, scene_.task_count, norm_y, window, recent, Seconds(start_, Clock::now()),
+               tty_ ? "" : "\n");
+}
+
+RunResult SceneRun::Finish() {
+  if (options_.progress && tty_) std::fprintf(stderr, "\n");
+  CloseLogs();
+  const Clock::time_point heldout_wait = Clock::now();
+  pool_->Wait();
+  const double heldout_tail_s = Seconds(heldout_wait, Clock::now());
+  WriteCheckpoint();  // at the end too: a resumed finished run rewrites the same results
+  RunResult result;
+  result.checkpoints = HeldoutResults();
+  result.online_norm_y = progress_.online_norm_y;
+  WriteHeldoutFiles(result.checkpoints);
+  WriteTestMotion();
+  // State and summary: deterministic (times go to timing.json).
+  const Json state{{"scene", scene_.json}, {"scene_file", scene_.file}, {"seed", scene_.seed},
+                   {"tasks", scene_.task_count}, {"learner", learner_->SaveState()}};
+  WriteFileDurably(dir_ + "/learner_state.json", SealJson(kLearnerStateFormat, kLearnerStateVersion, state));
+  result.summary = RunSummary(scene_, result, progress_.outcomes);
+  if (const Json report = learner_->Report(); !report.is_null()) result.summary["learner_report"] = report;
+  for (std::size_t e = 0; e < scene_.events.size(); ++e) result.summary["events"].push_back(EventRecovery(scene_, e, result));
+  WriteFileDurably(dir_ + "/summary.json", result.summary.dump(2) + "\n");
+  result.timing = Timing(heldout_tail_s);
+  WriteFileDurably(dir_ + "/timing.json", result.timing.dump(2) + "\n");
+  if (options_.plots && scene_.plots) DrawRunPlots(dir_, scene_, result, plant_->np(), plant_->test_motion().has_value());
+  return result;
+}
+
+std::vector<Checkpoint> SceneRun::HeldoutResults() const {
+  std::vector<Checkpoint> checkpoints;
+  for (std::size_t c = 0; c < slots_.size(); ++c) {
+    Checkpoint cp;
+    cp.tasks = at_[c];
+    cp.mean_y0 = Mean(pool_->norms(zero_slots_[EpochAt(scene_, cp.tasks)]));  // the plant it was measured on
+    cp.mean_y = Mean(pool_->norms(slots_[c]));
+    cp.reduction = cp.mean_y0 / cp.mean_y;
+    cp.diverged = pool_->diverged(slots_[c]);
+    checkpoints.push_back(cp);
+  }
+  return checkpoints;
+}
+
+// heldout.csv and heldout_curve.csv, from the pool's results.
+void SceneRun::WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) const {
+  std::vector<std::vector<double>> zero, snapshots;
+  for (const int slot : zero_slots_) zero.push_back(pool_->norms(slot));
+  for (const int slot : slots_) snapshots.push_back(pool_->norms(slot));
+  taskff::WriteHeldoutFiles(dir_, pool_->tasks(), zero, at_, snapshots, checkpoints);
+}
+
+// The papers' test motion, learned and zero feedforward (Figs. 6–8), noise-free.
+void SceneRun::WriteTestMotion() {
+  const std::optional<Eigen::VectorXd> test = plant_->test_motion();
+  if (!test) return;
+  std::unique_ptr<Plant> clean = heldout_plants_.back()->Clone();  // the plant as it is now, noise-free
+  const Eigen::VectorXd& p = *test;
+  Trajectory learned, zero;
+  learner_->Predict(p, u_);
+  clean->Run(p, u_, &learned);
+  clean->Run(p, Eigen::VectorXd::Zero(plant_->nu()), &zero);
+  WriteTrajectoryCsv(learned, dir_ + "/test_motion_learned.csv");
+  WriteTrajectoryCsv(zero, dir_ + "/test_motion_zero.csv");
+}
+
+// The speed target's unit: one task at the bare-stepping cost (where the plant can
+// measure it: the arm), else the measured cost of a task.
+Json SceneRun::Timing(double heldout_tail_s) const {
+  const double total_s = Seconds(start_, Clock::now());
+  const double physics_s = progress_.physics_s;
+  double bare_task = physics_s / scene_.task_count;
+  std::vector<double> t;  // the median of five, where the plant can measure it
+  for (int i = 0; i < 5; ++i) {
+    if (const std::optional<double> s = plant_->TimeBareSteppingTask()) t.push_back(*s);
+  }
+  if (t.size() == 5) {
+    std::sort(t.begin(), t.end());
+    bare_task = t[2];
+  }
+  const double heldout_tasks = static_cast<double>(pool_->tasks().size()) * (zero_slots_.size() + slots_.size());
+  const double budget = bare_task * (scene_.task_count + heldout_tasks / threads_);
+  return Json{{"total_s", total_s},
+              {"offline_s", offline_s_},
+              {"physics_s", physics_s},
+              {"learner_s", progress_.learner_s},
+              {"heldout_tail_s", heldout_tail_s},
+              {"task_cost_ms", physics_s / scene_.task_count * 1e3},
+              {"bare_stepping_task_ms", bare_task * 1e3},
+              {"heldout_tasks", heldout_tasks},
+              {"threads", threads_},
+              {"physics_budget_s", budget},
+              {"ratio_to_physics", (total_s - offline_s_) / budget},
+              {"resumed", options_.resume}};
+}
+
+}  // namespace
+
+RunResult RunScene(const Scene& scene, const RunOptions& options) {
+  SceneRun run(scene, options);
+  while (!run.finished()) {
+    run.LearnTask();
+    run.BetweenTasks();
+  }
+  return run.Finish();
+}
+
+}  // namespace taskff
