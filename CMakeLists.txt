@@ -22,7 +22,9 @@ set_property(CACHE TASKFF_GL_BACKEND PROPERTY STRINGS OSMESA EGL)
 option(TASKFF_CCACHE "Compile through ccache when it is installed" ON)
 find_program(TASKFF_CCACHE_PROGRAM ccache)
 if(TASKFF_CCACHE AND TASKFF_CCACHE_PROGRAM)
-  set(CMAKE_C_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_CURRENT_SOURCE_DIR}
+  # Paths relative to the source (BASEDIR) and the build folder left out of the hash
+  # (NOHASHDIR): the egl and default presets share every object they compile alike.
+  set(CMAKE_C_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_CURRENT_SOURCE_DIR} CCACHE_NOHASHDIR=1
       CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${TASKFF_CCACHE_PROGRAM})
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_C_COMPILER_LAUNCHER})
 endif()
@@ -89,6 +91,7 @@ add_library(taskff_learners
   learners/ceiling.cc
   learners/fixed_interpolation.cc
   learners/learner.cc
+  learners/registry.cc
   learners/sensitivity.cc
   learners/single_task.cc
   learners/zero.cc
@@ -123,9 +126,37 @@ if(TASKFF_BUILD_RENDER)
   target_compile_definitions(taskff_render PRIVATE TASKFF_GL_EGL=$<STREQUAL:${TASKFF_GL_BACKEND},EGL>)
 endif()
 
+# --- precompiled headers: Eigen, nlohmann/json and the standard library parsed once per
+# build for the libraries and once for the tests (with GoogleTest), not once per file.
+option(TASKFF_PCH "Precompile the heavy headers once per build" ON)
+set(TASKFF_PCH_HEADERS <Eigen/Dense> <nlohmann/json.hpp> <algorithm> <cmath> <cstdio> <filesystem> <fstream>
+    <map> <memory> <sstream> <stdexcept> <string> <vector>)
+macro(taskff_reuse_pch owner)
+  if(TASKFF_PCH)
+    foreach(t ${ARGN})
+      target_precompile_headers(${t} REUSE_FROM ${owner})
+    endforeach()
+  endif()
+endmacro()
+# Unity builds: each library compiled as a few large files, so that the Eigen and JSON
+# templates its files share are instantiated once (TASKFF_UNITY=OFF for one file each).
+option(TASKFF_UNITY "Compile each library as unity batches" ON)
+if(TASKFF_UNITY)
+  set_target_properties(taskff_io taskff_numerics taskff_plants taskff_learners taskff_experiments
+                        PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+endif()
+if(TASKFF_PCH)
+  target_precompile_headers(taskff_io PRIVATE ${TASKFF_PCH_HEADERS})
+  taskff_reuse_pch(taskff_io taskff_numerics taskff_plants taskff_learners taskff_experiments)
+  if(TASKFF_BUILD_RENDER)
+    taskff_reuse_pch(taskff_io taskff_render)
+  endif()
+endif()
+
 # --- programs --------------------------------------------------------------------------
 add_executable(taskff tools/taskff.cc)
 target_link_libraries(taskff PRIVATE taskff_experiments CLI11::CLI11 taskff_warnings)
+taskff_reuse_pch(taskff_io taskff)
 target_compile_definitions(taskff PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
 if(TASKFF_BUILD_RENDER)
   target_link_libraries(taskff PRIVATE taskff_render)
@@ -165,6 +196,12 @@ if(TASKFF_BUILD_TESTS)
   macro(taskff_add_test name label layer)
     add_executable(${name} ${ARGN})
     target_link_libraries(${name} PRIVATE ${layer} GTest::gtest GTest::gtest_main taskff_warnings)
+    # -O1: the tests run the libraries' -O2 code; their own code is assertions and set-up,
+    # and compiles in two thirds of the time.
+    target_compile_options(${name} PRIVATE $<$<CONFIG:RelWithDebInfo>:-O1>)
+    if(NOT "${name}" STREQUAL "bspline_test")
+      taskff_reuse_pch(bspline_test ${name})
+    endif()
     target_compile_definitions(${name} PRIVATE
       TASKFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       TASKFF_TOOL="$<TARGET_FILE:taskff>")
@@ -174,6 +211,9 @@ if(TASKFF_BUILD_TESTS)
   foreach(t bspline task_box random rbf rls change_detector)
     taskff_add_test(${t}_test unit taskff_numerics tests/${t}_test.cc)
   endforeach()
+  if(TASKFF_PCH)  # the tests' headers, GoogleTest with them, parsed once for every test
+    target_precompile_headers(bspline_test PRIVATE ${TASKFF_PCH_HEADERS} <gtest/gtest.h>)
+  endif()
   foreach(t certainty_equivalent analytic_plant arm_plant lm)  # (the affine test plant is a plant)
     taskff_add_test(${t}_test unit taskff_plants tests/${t}_test.cc)
   endforeach()

@@ -1,16 +1,8 @@
 #include "learners/learner.h"
 
 #include <algorithm>
-#include <map>
 #include <stdexcept>
 
-#include "learners/adaptive_affine.h"
-#include "learners/best_fit.h"
-#include "learners/ceiling.h"
-#include "learners/fixed_interpolation.h"
-#include "learners/sensitivity.h"
-#include "learners/single_task.h"
-#include "learners/zero.h"
 
 namespace taskff {
 
@@ -133,84 +125,6 @@ void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eig
   Rng rng(DeriveSeed(seed + static_cast<std::uint64_t>(k), "self-excitation"));
   const double bound = amplitude / static_cast<double>(std::max(1L, k));
   for (Eigen::Index i = 0; i < xi.size(); ++i) xi[i] = bound * (2 * rng.Uniform() - 1);
-}
-
-namespace {
-
-using Model = LearnerTraits::Model;
-
-template <class L>
-LearnerRegistration Entry(LearnerTraits traits) {
-  LearnerRegistration r;
-  r.make = [](const Json& o, const LearnerContext& c) { return std::make_unique<L>(o, c); };
-  r.traits = traits;
-  return r;
-}
-
-// For learners with offline work: their CheckOptions reads the options without doing it.
-template <class L>
-LearnerRegistration CheckedEntry(LearnerTraits traits) {
-  LearnerRegistration r = Entry<L>(traits);
-  r.check = &L::CheckOptions;
-  return r;
-}
-
-std::map<std::string, LearnerRegistration>& Registry() {
-  static std::map<std::string, LearnerRegistration> registry = {
-      //                                            offline model   seeded  offline work
-      {"zero", Entry<ZeroLearner>({Model::kNone, false, false})},
-      {"fixed_interpolation", CheckedEntry<FixedInterpolation>({Model::kScene, false, true})},
-      {"single_task", Entry<SingleTaskLearner>({Model::kScene, true, false})},
-      {"sensitivity", CheckedEntry<SensitivityLearner>({Model::kScene, false, true})},
-      {"adaptive_affine", Entry<AdaptiveAffine>({Model::kNone, true, false})},
-      {"best_fit", CheckedEntry<BestFit>({Model::kPlant, false, true})},
-      {"ceiling", CheckedEntry<Ceiling>({Model::kPlant, false, false})},
-  };
-  return registry;
-}
-
-const LearnerRegistration& Find(const std::string& name) {
-  const auto it = Registry().find(name);
-  if (it == Registry().end()) {
-    std::string known;
-    for (const std::string& n : LearnerNames()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown learner '" + name + "' (known: " + known + ")");
-  }
-  return it->second;
-}
-
-}  // namespace
-
-bool RegisterLearner(const std::string& name, LearnerRegistration registration) {
-  if (name.empty() || !registration.make) throw std::logic_error("RegisterLearner: a name and a factory are needed");
-  if (!Registry().emplace(name, std::move(registration)).second) {
-    throw std::logic_error("RegisterLearner: a learner named '" + name + "' is already registered");
-  }
-  return true;
-}
-
-void CheckLearnerOptions(const std::string& name, const Json& options, const LearnerContext& context) {
-  const LearnerRegistration& r = Find(name);
-  if (r.check) {
-    r.check(options, context);
-    return;
-  }
-  LearnerContext no_model = context;  // the others are cheap to build
-  no_model.model = nullptr;
-  r.make(options, no_model);
-}
-
-const LearnerTraits& TraitsOfLearner(const std::string& name) { return Find(name).traits; }
-
-std::vector<std::string> LearnerNames() {
-  std::vector<std::string> names;
-  for (const auto& entry : Registry()) names.push_back(entry.first);
-  return names;
-}
-
-std::unique_ptr<Learner> MakeLearner(const std::string& name, const Json& options,
-                                     const LearnerContext& context) {
-  return Find(name).make(options, context);
 }
 
 }  // namespace taskff

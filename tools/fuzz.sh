@@ -6,12 +6,17 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-20}
 cmake --preset fuzz > /dev/null
-cmake --build --preset fuzz -j "$(nproc)" --target fuzz_scene fuzz_state fuzz_cli taskff > /dev/null
+# The corpus' state comes from the default build's taskff when there is one (the state
+# format is the build's, not the compiler's); else the fuzz build makes its own.
+taskff=build/taskff targets=(fuzz_scene fuzz_state fuzz_cli)
+if [ ! -x "$taskff" ]; then taskff=build-fuzz/taskff targets+=(taskff); fi
+cmake --build --preset fuzz -j "$(nproc)" --target "${targets[@]}" > /dev/null
 corpus=build-fuzz/corpus
 rm -rf "$corpus" && mkdir -p "$corpus/scene" "$corpus/state" "$corpus/cli"
 cp scenes/*.json "$corpus/scene/"
 # A real state: a short run, then the payload (first byte 0) and the sealed file (1).
-./build-fuzz/taskff run scenes/fig5.json --out build-fuzz/state_run --no-plots \
+rm -rf build-fuzz/state_run
+"$taskff" run scenes/fig5.json --out build-fuzz/state_run --no-plots \
   --set tasks.count=3 --set 'heldout.at=[]' --set heldout.count=2 > /dev/null 2>&1
 { printf '\001'; cat build-fuzz/state_run/learner_state.json; } > "$corpus/state/sealed"
 { printf '\000'; sed -e 's/^.*"payload"://' -e 's/}$//' build-fuzz/state_run/learner_state.json; } > "$corpus/state/payload"
@@ -19,6 +24,7 @@ cp scenes/*.json "$corpus/scene/"
 printf '\000learner.options.rho=1e-7,1e-6' > "$corpus/cli/grid"
 printf '\000plant.stiffness=[160,200],180' > "$corpus/cli/grid_array"
 printf '\0011-5,9' > "$corpus/cli/seeds"
+printf '\00101,1' > "$corpus/cli/seeds_leading_zero"  # once aborted: a JSON parser's exception
 printf '\0021,2,3,4,5,6,7,8,9,10,11,12' > "$corpus/cli/numbers"
 printf '\0031.5,1.8,0.3;1.2,2.0,-0.4' > "$corpus/cli/tasks"
 status=0

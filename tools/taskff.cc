@@ -82,7 +82,7 @@ void AddSimulate(CLI::App& app, SimulateArgs* a) {
   sim->add_option("--model", a->model, "MJCF model file")->capture_default_str();
   sim->add_flag("--allow-extrapolation", a->allow_extrapolation,
                 "Run tasks outside the task box");
-  sim->add_option("--degree", a->degree, "B-spline degree of the feedforward: 0, 1 or 3")
+  sim->add_option("--degree", a->degree, "B-spline degree of the feedforward: 0, 1, 2 or 3")
       ->capture_default_str();
   sim->add_option("--noise", a->noise, "Measurement noise stddev on Y")->capture_default_str();
   sim->add_option("--seed", a->seed, "Seed of the measurement noise")->capture_default_str();

@@ -1,3 +1,6 @@
+// The io layer (src/io/, library taskff_io), the bottom one: CSV, JSON, durable files,
+// caches and plots; it includes nothing else of taskff's.
+//
 // CSV output with full precision and explicit non-finite values ("nan", "inf", "-inf");
 // durable whole-file writes and the JSON caches of offline results.
 //

@@ -1,3 +1,7 @@
+// The numerics layer (src/numerics/, taskff_numerics): RBF networks, B-splines, least
+// squares (RLS, the certainty-equivalent solve), the change detector, task boxes and
+// random streams; plain mathematics on Eigen, above io only.
+//
 // Radial basis function networks on a uniform grid over a task box ([S 3], [T V]).
 //
 // Kernels [S 25] of r = ‖p − Q_j‖ and width d: Gaussian exp(−r²/d²), Hardy

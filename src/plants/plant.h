@@ -1,3 +1,7 @@
+// The plants layer (src/plants/, taskff_plants): this interface, the MuJoCo arm and the
+// analytic plant, their registry, trajectories, and offline Levenberg–Marquardt on a
+// plant; above numerics and io.
+//
 // The plant interface: "given U and p, run the task, return Y" ([S 1], [T 1–3]).
 //
 // A plant maps task parameters p ∈ R^Np (inside its task box) and a feedforward

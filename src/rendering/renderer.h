@@ -1,3 +1,7 @@
+// The rendering layer (src/rendering/, taskff_render): OpenGL contexts (OSMesa, EGL),
+// the arm's renderer, PNG frames, motions and strips; above plants, below nothing but
+// the program.
+//
 // Off-screen rendering of the flexible arm with MuJoCo's renderer (SPEC §1).
 //
 // Lifetimes are paired and freed in reverse order: GL context → model copy → mjData →
