@@ -234,7 +234,9 @@ int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Tra
     for (int c = 0; c < columns; ++c) {
       const double t = c * options.every;
       char text[64];
-      std::snprintf(text, sizeof text, "%st = %.2f s", c > 0 ? "" : row == 0 ? "learned\n" : "zero feedforward\n", t);
+      // The row's label and the time on one line in the first cell (two lines drew the
+      // time's box over the arm), the time alone in the others.
+      std::snprintf(text, sizeof text, "%st = %.2f s", c > 0 ? "" : row == 0 ? "learned   " : "zero feedforward   ", t);
       renderer.Render(PoseAt(*rows[row], t), &goal, text, &cell);
       const int y0 = (1 - row) * h;  // bottom-up: the first row is on top
       for (int y = 0; y < h; ++y) {
