@@ -46,7 +46,7 @@ target_link_libraries(taskff_mujoco INTERFACE ${MUJOCO_LIBRARY})
 # Warnings per target, not globally.
 add_library(taskff_warnings INTERFACE)
 target_compile_options(taskff_warnings INTERFACE
-  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor>)
+  $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wmissing-declarations>)
 
 # --- the layers: one library per folder of src/, each linked only to the layers below --
 # io (JSON, CSV, durable files, plots) < numerics (RBF, least squares, the solves, random

@@ -164,24 +164,30 @@ AdaptiveAffine::AdaptiveAffine(Config cfg, const LearnerContext& context, std::i
   llt_.compute(Eigen::MatrixXd::Identity(nu, nu));
 }
 
-void AdaptiveAffine::ModelAtPhi() {
-  const int nu = this->nu();
-  g_.setZero();
-  z_.setZero();
-  for (int j = 0; j < net_.size(); ++j) {
-    const Eigen::Index col = static_cast<Eigen::Index>(j) * (nu + 1);
-    z_ += (c_ * phi_[j]) * theta_.col(col);
-    g_ += phi_[j] * theta_.middleCols(col + 1, nu);
+namespace {
+
+// Ĝ(p) = Σ_j φ_j Θ_G,j and Ẑ(p) = c Σ_j φ_j Θ_z,j [T 40], Θ's columns per node j being
+// [θ_z,j, Θ_G,j] (1 + NU of them), for the regressor φ = Φ(p).
+void AffineModel(const Eigen::MatrixXd& theta, double c, const Eigen::VectorXd& phi, int nu, Eigen::MatrixXd* g,
+                 Eigen::VectorXd* z) {
+  g->setZero();
+  z->setZero();
+  for (Eigen::Index j = 0; j < phi.size(); ++j) {
+    const Eigen::Index col = j * (nu + 1);
+    *z += (c * phi[j]) * theta.col(col);
+    *g += phi[j] * theta.middleCols(col + 1, nu);
   }
 }
 
+}  // namespace
+
+void AdaptiveAffine::ModelAtPhi() { AffineModel(theta_, c_, phi_, nu(), &g_, &z_); }
+
 void AdaptiveAffine::ModelAt(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::MatrixXd* g,
                              Eigen::VectorXd* z) const {
-  AdaptiveAffine copy = *this;  // keeps this const; only for inspection
-  copy.net_.Regressor(p, copy.phi_);
-  copy.ModelAtPhi();
-  *g = copy.g_;
-  *z = copy.z_;
+  g->resize(g_.rows(), g_.cols());
+  z->resize(z_.size());
+  AffineModel(theta_, c_, net_.Regressor(p), nu(), g, z);
 }
 
 void AdaptiveAffine::LmStep() {

@@ -3,6 +3,7 @@
 #include "src/rendering/renderer.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -201,14 +202,17 @@ TEST(Renderer, CommandRefusesAStateOfAnotherPlant) {
 namespace taskff {
 namespace {
 
-// The tests run on the backend this build was configured with (under EGL in the egl preset).
+// The tests run on the backend this build was configured with, or the one
+// TASKFF_GL_BACKEND names (tools/test.sh runs them again under EGL that way).
 TEST(Renderer, RendersWithTheConfiguredBackend) {
+  const char* env = std::getenv("TASKFF_GL_BACKEND");
+  const std::string expected = env != nullptr && *env != '\0' ? env : TASKFF_GL_BACKEND_NAME;
   const ArmPlant plant;
   RenderOptions o;
   o.width = 32;
   o.height = 24;
   ArmRenderer renderer(plant, o);
-  EXPECT_STREQ(renderer.backend(), TASKFF_GL_BACKEND_NAME);
+  EXPECT_EQ(renderer.backend(), expected);
 }
 
 // The overlay is fitted to its viewport: at 640 × 480 side by side, the task line of the

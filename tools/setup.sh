@@ -12,6 +12,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev
   gnuplot-nox                        # plots
   clang libclang-rt-14-dev           # libFuzzer targets (tools/fuzz.sh)
+  clang-format                       # the formatting CI checks (.clang-format)
   parallel                           # GNU parallel: running a sweep's jobs.txt
   slurm-wlm munge                    # a one-node Slurm for the sweep test (label slurm)
   ccache                             # compiler cache: a rebuild recompiles only what changed

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -112,6 +114,8 @@ Scene LoadScene(const std::string& path, const std::vector<std::string>& setting
   for (const std::string& s : settings) ApplySetting(&json, s);
   return ParseScene(json, path);
 }
+
+namespace {
 
 // "tasks": the generator, the count and a listed sequence.
 void ParseTasks(OptionReader* top, const std::string& context, Scene* s) {
@@ -228,9 +232,41 @@ SceneEvent ParseEvent(const Json& j, const std::string& context, const std::stri
   return event;
 }
 
+// What a scene's checks need of a plant: its sizes and task box.
+struct PlantShape {
+  int nu, ny;
+  TaskBox box;
+  int np() const { return box.dim(); }
+};
+
+// The shape of the plant a plant object builds, the plant built once per distinct object
+// in a process (a sweep's planning loads one scene per cell, the fuzzer thousands): the
+// arm's build compiles constants of its MuJoCo model. Only successes are kept, so every
+// error is raised as before. (The run builds its plant afresh, MakePlant, so a model file
+// changed during the process is seen there.)
+PlantShape ReadPlantShape(const Json& j, const std::string& context, const std::string& prefix, PlantSpec* spec) {
+  static std::mutex mutex;
+  static std::map<std::string, std::pair<PlantShape, PlantSpec>> memo;
+  const std::string key = j.dump();
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = memo.find(key);
+    if (it != memo.end()) {
+      *spec = it->second.second;
+      return it->second.first;
+    }
+  }
+  const std::unique_ptr<Plant> plant = ReadAndBuildPlant(j, context, prefix, spec);
+  PlantShape shape{plant->nu(), plant->ny(), plant->task_box()};
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (memo.size() >= 64) memo.clear();  // bounded: a fuzzer's objects are mostly distinct
+  memo.emplace(key, std::make_pair(shape, *spec));
+  return shape;
+}
+
 // "events": each builds the plant it leaves (named by its own field in errors), which must
 // have the sizes and the task box of the scene's plant.
-void ParseEvents(OptionReader* top, const std::string& context, const Plant& first, Scene* s) {
+void ParseEvents(OptionReader* top, const std::string& context, const PlantShape& first, Scene* s) {
   const Json* list = top->Raw("events");
   if (list == nullptr) return;
   if (!list->is_array()) top->Fail("events", *list, "must be an array of {\"at\": task, \"set\": {…}}");
@@ -248,17 +284,18 @@ void ParseEvents(OptionReader* top, const std::string& context, const Plant& fir
       top->Fail(prefix + "at", event.at, "events must be in task order, one per task (the previous is at " +
                                              std::to_string(s->events.back().at) + ")");
     }
-    const std::unique_ptr<Plant> changed = ReadAndBuildPlant(plant, context, prefix + "set.plant.", &event.plant);
-    if (changed->np() != first.np() || changed->nu() != first.nu() || changed->ny() != first.ny() ||
-        changed->task_box().lower() != first.task_box().lower() ||
-        changed->task_box().upper() != first.task_box().upper()) {
+    const PlantShape changed = ReadPlantShape(plant, context, prefix + "set.plant.", &event.plant);
+    if (changed.np() != first.np() || changed.nu != first.nu || changed.ny != first.ny ||
+        changed.box.lower() != first.box.lower() || changed.box.upper() != first.box.upper()) {
       throw std::invalid_argument(context + ": field '" + prefix + "set': the changed plant must keep the sizes of U "
-                                  "and Y and the task box (" + std::to_string(first.nu()) + ", " +
-                                  std::to_string(first.ny()) + ", " + std::to_string(first.np()) + " parameters)");
+                                  "and Y and the task box (" + std::to_string(first.nu) + ", " +
+                                  std::to_string(first.ny) + ", " + std::to_string(first.np()) + " parameters)");
     }
     s->events.push_back(std::move(event));
   }
 }
+
+}  // namespace
 
 Scene ParseScene(const Json& json, const std::string& file) {
   const std::string context = "scene '" + file + "'";
@@ -274,12 +311,11 @@ Scene ParseScene(const Json& json, const std::string& file) {
   s.seed = ReadSeed(&r, "seed", 1);
 
   const Json* plant = r.Object("plant");
-  const std::unique_ptr<Plant> plant_for_box =
-      ReadAndBuildPlant(plant ? *plant : Json::object(), context, "plant.", &s.plant);
-  if (const Json* model = r.Object("model")) ReadAndBuildPlant(*model, context, "model.", &s.model.emplace());
+  const PlantShape plant_for_box = ReadPlantShape(plant ? *plant : Json::object(), context, "plant.", &s.plant);
+  if (const Json* model = r.Object("model")) ReadPlantShape(*model, context, "model.", &s.model.emplace());
 
   ParseTasks(&r, context, &s);
-  ParseEvents(&r, context, *plant_for_box, &s);
+  ParseEvents(&r, context, plant_for_box, &s);
   if (const Json* learner = r.Object("learner")) {
     s.learner = ParseLearner(*learner, context, "learner.");
   } else {
@@ -292,7 +328,7 @@ Scene ParseScene(const Json& json, const std::string& file) {
   r.Finish();
   // The task box decides whether listed tasks fit.
   for (std::size_t i = 0; i < s.task_list.size(); ++i) {
-    const std::string why = plant_for_box->task_box().Violation(s.task_list[i]);
+    const std::string why = plant_for_box.box.Violation(s.task_list[i]);
     if (!why.empty() && !s.plant.allow_extrapolation) {
       throw std::invalid_argument(context + ": field 'tasks.list[" + std::to_string(i) + "]': " + why);
     }

@@ -10,7 +10,6 @@
 namespace taskff {
 namespace {
 
-#if TASKFF_GL_EGL
 // --- EGL, surfaceless (EGL_MESA_platform_surfaceless) ------------------------------
 using EGLDisplay = void*;
 using EGLContext = void*;
@@ -112,7 +111,7 @@ class EglContext final : public GlContext {
   unsigned (*destroy_)(EGLDisplay, EGLContext) = nullptr;
   unsigned (*terminate_)(EGLDisplay) = nullptr;
 };
-#else
+
 // --- OSMesa ------------------------------------------------------------------------
 constexpr unsigned kOsmesaRgba = 0x1908;       // GL_RGBA
 constexpr unsigned kGlUnsignedByte = 0x1401;   // GL_UNSIGNED_BYTE
@@ -156,18 +155,17 @@ class OsMesaContext final : public GlContext {
   void (*destroy_)(void*) = nullptr;
   std::vector<unsigned char> buffer_;
 };
-#endif
 
 }  // namespace
 
+const char* GlContext::DefaultBackend() { return TASKFF_GL_EGL ? "egl" : "osmesa"; }
+
 std::unique_ptr<GlContext> GlContext::Create(int width, int height) {
-#if TASKFF_GL_EGL
-  (void)width;
-  (void)height;
-  return std::make_unique<EglContext>();
-#else
-  return std::make_unique<OsMesaContext>(width, height);
-#endif
+  const char* env = std::getenv("TASKFF_GL_BACKEND");
+  const std::string backend = env != nullptr && *env != '\0' ? env : DefaultBackend();
+  if (backend == "egl") return std::make_unique<EglContext>();
+  if (backend == "osmesa") return std::make_unique<OsMesaContext>(width, height);
+  throw std::invalid_argument("TASKFF_GL_BACKEND='" + backend + "': must be osmesa or egl");
 }
 
 }  // namespace taskff
