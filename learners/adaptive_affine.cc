@@ -10,15 +10,17 @@ namespace taskff {
 namespace {
 
 // Options that apply only with one choice of an update: absent otherwise, refused if set.
-void RefuseUnless(OptionReader* r, const Json& options, bool applies, const std::vector<const char*>& keys,
-                  const std::string& condition) {
+void RefuseUnless(OptionReader* r, const Json& options, bool applies,
+                  const std::vector<const char*>& keys, const std::string& condition) {
   if (applies) return;
   for (const char* key : keys) {
-    if (options.is_object() && options.contains(key)) r->Fail(key, options[key], "applies only with " + condition);
+    if (options.is_object() && options.contains(key))
+      r->Fail(key, options[key], "applies only with " + condition);
   }
 }
 
-RlsOptions ReadRls(OptionReader* r, const std::string& forgetting, const std::string& delta, double deadzone) {
+RlsOptions ReadRls(OptionReader* r, const std::string& forgetting, const std::string& delta,
+                   double deadzone) {
   RlsOptions o;
   o.forgetting = r->Number(forgetting, 1.0, "in (0, 1]", [](double x) { return x > 0 && x <= 1; });
   o.delta = r->Number(delta, o.delta, "positive", Positive);
@@ -53,11 +55,23 @@ struct AdaptiveAffine::Config {
     const double deadzone = r.Number("deadzone", 0.002, "≥ 0", NonNegative);
     const double excitation = r.Number("excitation", 1.0, "≥ 0", NonNegative);
     const std::string decay = r.String("excitation_decay", "inverse_k");
-    if (decay != "inverse_k" && decay != "none") r.Fail("excitation_decay", decay, "must be inverse_k or none");
+    if (decay != "inverse_k" && decay != "none")
+      r.Fail("excitation_decay", decay, "must be inverse_k or none");
     const int seed = r.Integer("seed", 0, 0);
-    if (rho + mu <= 0) r.Fail("mu", mu, "rho + mu must be positive (the LM matrix must be invertible)");
-    Config cfg{Json(), std::move(net), rho, mu, c, deadzone, excitation, static_cast<std::uint64_t>(seed),
-               decay == "inverse_k", std::nullopt, std::nullopt, std::nullopt};
+    if (rho + mu <= 0)
+      r.Fail("mu", mu, "rho + mu must be positive (the LM matrix must be invertible)");
+    Config cfg{Json(),
+               std::move(net),
+               rho,
+               mu,
+               c,
+               deadzone,
+               excitation,
+               static_cast<std::uint64_t>(seed),
+               decay == "inverse_k",
+               std::nullopt,
+               std::nullopt,
+               std::nullopt};
     cfg.ParseUpdates(&r, options);
     cfg.options = r.Finish();
     return cfg;
@@ -65,19 +79,22 @@ struct AdaptiveAffine::Config {
 
   void ParseUpdates(OptionReader* r, const Json& given) {
     const std::string model = r->String("model_update", "projection");
-    if (model != "projection" && model != "rls") r->Fail("model_update", model, "must be projection or rls");
+    if (model != "projection" && model != "rls")
+      r->Fail("model_update", model, "must be projection or rls");
     RefuseUnless(r, given, model == "rls", {"forgetting", "delta"}, "model_update = rls");
     if (model == "rls") model_rls = ReadRls(r, "forgetting", "delta", deadzone);
     const std::string control = r->String("control_update", "projection");
-    if (control == "rls") control_update = ControlUpdate::kRls;
-    else if (control == "certainty_equivalent") control_update = ControlUpdate::kCertaintyEquivalent;
+    if (control == "rls")
+      control_update = ControlUpdate::kRls;
+    else if (control == "certainty_equivalent")
+      control_update = ControlUpdate::kCertaintyEquivalent;
     else if (control != "projection") {
       r->Fail("control_update", control, "must be projection, rls or certainty_equivalent");
     }
-    RefuseUnless(r, given, control == "rls", {"control_forgetting", "control_delta"}, "control_update = rls");
+    RefuseUnless(r, given, control == "rls", {"control_forgetting", "control_delta"},
+                 "control_update = rls");
     RefuseUnless(r, given, control == "certainty_equivalent",
-                 {"ce_every", "ce_ridge", "ce_between"},
-                 "control_update = certainty_equivalent");
+                 {"ce_every", "ce_ridge", "ce_between"}, "control_update = certainty_equivalent");
     if (control == "rls") control_rls = ReadRls(r, "control_forgetting", "control_delta", 0.0);
     if (control == "certainty_equivalent") {
       ce_every = r->Integer("ce_every", 10, 1);
@@ -90,7 +107,8 @@ struct AdaptiveAffine::Config {
   // ce_between, echoed in options() only when given (older states still load).
   void ParseBetween(OptionReader* r) {
     if (const Json* between = r->Raw("ce_between"); between != nullptr) {
-      if (*between != "projection" && *between != "none") r->Fail("ce_between", *between, "must be projection or none");
+      if (*between != "projection" && *between != "none")
+        r->Fail("ce_between", *between, "must be projection or none");
       step_between = *between == "projection";
     }
   }
@@ -99,13 +117,14 @@ struct AdaptiveAffine::Config {
     // Echoed in options() only when given, so that states saved before the option existed
     // still load (their options must equal the learner's).
     const Json* given_name = r->Raw("detector");
-    if (given_name != nullptr && !given_name->is_string()) r->Fail("detector", *given_name, "must be none or cusum");
+    if (given_name != nullptr && !given_name->is_string())
+      r->Fail("detector", *given_name, "must be none or cusum");
     const std::string name = given_name != nullptr ? given_name->get<std::string>() : "none";
     if (name != "none" && name != "cusum") r->Fail("detector", name, "must be none or cusum");
     if (name == "cusum" && !rls) r->Fail("detector", name, "applies only with model_update = rls");
     RefuseUnless(r, given, name == "cusum",
-                 {"detector_threshold", "detector_drift", "detector_memory", "detector_warmup", "detector_restart_ce",
-                  "detector_inflate"},
+                 {"detector_threshold", "detector_drift", "detector_memory", "detector_warmup",
+                  "detector_restart_ce", "detector_inflate"},
                  "detector = cusum");
     if (name != "cusum") return;
     CusumOptions o;
@@ -114,7 +133,8 @@ struct AdaptiveAffine::Config {
     o.memory = r->Number("detector_memory", o.memory, "≥ 1", [](double x) { return x >= 1; });
     o.warmup = r->Integer("detector_warmup", o.warmup, 1);
     restart_ce = r->Bool("detector_restart_ce", false);
-    inflate = r->Number("detector_inflate", 0.0, "0 (reset) or > 1", [](double x) { return x == 0 || x > 1; });
+    inflate = r->Number("detector_inflate", 0.0, "0 (reset) or > 1",
+                        [](double x) { return x == 0 || x > 1; });
     detector = o;
   }
 };
@@ -168,8 +188,8 @@ namespace {
 
 // Ĝ(p) = Σ_j φ_j Θ_G,j and Ẑ(p) = c Σ_j φ_j Θ_z,j [T 40], Θ's columns per node j being
 // [θ_z,j, Θ_G,j] (1 + NU of them), for the regressor φ = Φ(p).
-void AffineModel(const Eigen::MatrixXd& theta, double c, const Eigen::VectorXd& phi, int nu, Eigen::MatrixXd* g,
-                 Eigen::VectorXd* z) {
+void AffineModel(const Eigen::MatrixXd& theta, double c, const Eigen::VectorXd& phi, int nu,
+                 Eigen::MatrixXd* g, Eigen::VectorXd* z) {
   g->setZero();
   z->setZero();
   for (Eigen::Index j = 0; j < phi.size(); ++j) {
@@ -208,7 +228,8 @@ void AdaptiveAffine::UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p) {
     return;
   }
   net_.Regressor(p, phi_);
-  if (control_update_ == ControlUpdate::kCertaintyEquivalent && !step_between_) return;  // K as the solve left it
+  if (control_update_ == ControlUpdate::kCertaintyEquivalent && !step_between_)
+    return;  // K as the solve left it
   u0_.noalias() = k_ * phi_;
   ModelAtPhi();
   LmStep();
@@ -224,8 +245,10 @@ void AdaptiveAffine::UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p) {
 bool AdaptiveAffine::SolveCertaintyEquivalent(const Eigen::Ref<const Eigen::VectorXd>& p) {
   ce_solver_->Clear();
   for (long i = 0; i <= seen_count_; ++i) {
-    if (i < seen_count_) net_.Regressor(seen_.col(i), phi_);
-    else net_.Regressor(p, phi_);
+    if (i < seen_count_)
+      net_.Regressor(seen_.col(i), phi_);
+    else
+      net_.Regressor(p, phi_);
     ModelAtPhi();
     ce_solver_->Add(phi_, g_, z_);
   }
@@ -278,7 +301,8 @@ bool AdaptiveAffine::UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u,
   return true;
 }
 
-void AdaptiveAffine::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
+void AdaptiveAffine::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                             Eigen::Ref<Eigen::VectorXd> u) {
   UpdateControl(p);
   Control(u);
 }
@@ -289,7 +313,8 @@ void AdaptiveAffine::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
 }
 
 Outcome AdaptiveAffine::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) {
+                                const Eigen::Ref<const Eigen::VectorXd>& u,
+                                const TaskResult& result) {
   if (!result.ok()) return Outcome::kDivergedTask;
   net_.Regressor(p, phi_);
   bool change = false;
@@ -306,7 +331,8 @@ Outcome AdaptiveAffine::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
 }
 
 Json AdaptiveAffine::State() const {
-  Json state{{"K", MatrixToJson(k_, "K")}, {"Theta", MatrixToJson(theta_, "Theta")}, {"tasks", tasks_}};
+  Json state{
+      {"K", MatrixToJson(k_, "K")}, {"Theta", MatrixToJson(theta_, "Theta")}, {"tasks", tasks_}};
   if (model_rls_) state["P_Theta"] = MatrixToJson(model_rls_->Covariance(), "P_Theta");
   if (control_rls_) state["P_K"] = MatrixToJson(control_rls_->Covariance(), "P_K");
   if (ce_solver_) state["seen"] = MatrixToJson(seen_.leftCols(seen_count_), "seen");
@@ -319,8 +345,11 @@ void AdaptiveAffine::SetState(const Json& state) {
   k_ = MatrixFromJson(state.at("K"), what + "K", k_.rows(), k_.cols());
   theta_ = MatrixFromJson(state.at("Theta"), what + "Theta", theta_.rows(), theta_.cols());
   tasks_ = state.at("tasks").get<long>();
-  if (model_rls_) model_rls_->SetCovariance(MatrixFromJson(state.at("P_Theta"), what + "P_Theta"), what + "P_Theta");
-  if (control_rls_) control_rls_->SetCovariance(MatrixFromJson(state.at("P_K"), what + "P_K"), what + "P_K");
+  if (model_rls_)
+    model_rls_->SetCovariance(MatrixFromJson(state.at("P_Theta"), what + "P_Theta"),
+                              what + "P_Theta");
+  if (control_rls_)
+    control_rls_->SetCovariance(MatrixFromJson(state.at("P_K"), what + "P_K"), what + "P_K");
   if (detector_) detector_->SetState(state.at("detector"), what + "detector");
   if (ce_solver_) {
     const Eigen::MatrixXd seen = MatrixFromJson(state.at("seen"), what + "seen", np(), -1);

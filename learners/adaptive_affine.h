@@ -24,20 +24,20 @@
 //   detector = cusum (with model_update = rls): a CUSUM on the model's prediction error
 //     ‖Y − ΘΦ̄‖ before each update (src/numerics/change_detector.h). On an alarm the plant is
 //     taken to have changed: P_Θ (and P_K) restart from I/δ, or are multiplied by
-//     detector_inflate, so that the new tasks outweigh the old; Θ and K are kept. The certainty-equivalent
-//     set holds task parameters only (its cost is the current model's), so it is kept,
-//     unless detector_restart_ce. The task's outcome is "change".
+//     detector_inflate, so that the new tasks outweigh the old; Θ and K are kept. The
+//     certainty-equivalent set holds task parameters only (its cost is the current model's), so it
+//     is kept, unless detector_restart_ce. The task's outcome is "change".
 //
 // Options: kernel, nodes, width; rho (ρ), mu (μ), c, deadzone (Δ), excitation (a),
 // excitation_decay (inverse_k: |ξ| ≤ a/k as in the papers; none: |ξ| ≤ a), seed (of ξ);
 // model_update (projection | rls), forgetting (λ), delta (δ); control_update
 // (projection | rls | certainty_equivalent), control_forgetting (λ_K), control_delta
-// (δ_K), ce_every (N), ce_ridge (ε), ce_between (projection | none); detector (none | cusum), detector_threshold (h),
-// detector_drift, detector_memory, detector_warmup, detector_restart_ce, detector_inflate.
+// (δ_K), ce_every (N), ce_ridge (ε), ce_between (projection | none); detector (none | cusum),
+// detector_threshold (h), detector_drift, detector_memory, detector_warmup, detector_restart_ce,
+// detector_inflate.
 #pragma once
 
 #include <Eigen/Cholesky>
-
 #include <optional>
 #include <utility>
 
@@ -57,24 +57,29 @@ class AdaptiveAffine final : public Learner {
   using Learner::Propose;
 
   std::string name() const override { return "adaptive_affine"; }
-  std::unique_ptr<Learner> Clone() const override { return std::make_unique<AdaptiveAffine>(*this); }
+  std::unique_ptr<Learner> Clone() const override {
+    return std::make_unique<AdaptiveAffine>(*this);
+  }
   Json options() const override { return options_; }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-                  const TaskResult& result) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+               Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
 
   const RbfNetwork& network() const { return net_; }
-  const Eigen::MatrixXd& weights() const { return k_; }  // K, NU × Na
+  const Eigen::MatrixXd& weights() const { return k_; }    // K, NU × Na
   const Eigen::MatrixXd& model() const { return theta_; }  // Θ, NY × Na(NU+1)
   long tasks() const { return tasks_; }
   /// Ĝ(p), Ẑ(p) of the current model.
-  void ModelAt(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::MatrixXd* g, Eigen::VectorXd* z) const;
+  void ModelAt(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::MatrixXd* g,
+               Eigen::VectorXd* z) const;
 
   // The three steps separately, for the benchmark (Propose = UpdateControl + Control).
-  void UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p);             // [T 52] or its LS forms
-  void Control(Eigen::Ref<Eigen::VectorXd> u);                                // [T 53]
-  bool UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u, const Eigen::Ref<const Eigen::VectorXd>& y);  // [T 54] or RLS
+  void UpdateControl(const Eigen::Ref<const Eigen::VectorXd>& p);  // [T 52] or its LS forms
+  void Control(Eigen::Ref<Eigen::VectorXd> u);                     // [T 53]
+  bool UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u,
+                   const Eigen::Ref<const Eigen::VectorXd>& y);  // [T 54] or RLS
   /// The certainty-equivalent solve over the tasks seen and p (whatever ce_every says).
   /// Returns false if the solve failed (K unchanged).
   bool SolveCertaintyEquivalent(const Eigen::Ref<const Eigen::VectorXd>& p);
@@ -86,10 +91,11 @@ class AdaptiveAffine final : public Learner {
  private:
   struct Config;
   AdaptiveAffine(Config config, const LearnerContext& context, std::in_place_t);
-  void ModelAtPhi();  // g_, z_ from phi_
-  void LmStep();      // s_ from phi_, g_, z_ [T 52]
+  void ModelAtPhi();                                            // g_, z_ from phi_
+  void LmStep();                                                // s_ from phi_, g_, z_ [T 52]
   void FillPhiBar(const Eigen::Ref<const Eigen::VectorXd>& u);  // phibar_ from phi_ and u
-  bool DetectChange(const Eigen::Ref<const Eigen::VectorXd>& y);  // a detector step on phibar_; restarts on an alarm
+  bool DetectChange(const Eigen::Ref<const Eigen::VectorXd>&
+                        y);  // a detector step on phibar_; restarts on an alarm
 
   Json options_;
   RbfNetwork net_;

@@ -81,24 +81,27 @@ double MeanNorm(const Eigen::MatrixXd& y) { return y.colwise().norm().mean(); }
 // max_i max diag(G_iᵀG_i): the largest curvature of the task costs, μ's scale.
 double CurvatureScale(const std::vector<Eigen::MatrixXd>& g) {
   double scale = 0;
-  for (const Eigen::MatrixXd& gi : g) scale = std::max(scale, gi.colwise().squaredNorm().maxCoeff());
+  for (const Eigen::MatrixXd& gi : g)
+    scale = std::max(scale, gi.colwise().squaredNorm().maxCoeff());
   return scale;
 }
 
 Json ReportToJson(const BestFitReport& r) {
-  return Json{{"cost", r.cost},         {"mean_norm_y", r.mean_norm_y}, {"mu", r.mu},
-              {"gradient", r.gradient}, {"iterations", r.iterations},   {"converged", r.converged},
+  return Json{{"cost", r.cost},
+              {"mean_norm_y", r.mean_norm_y},
+              {"mu", r.mu},
+              {"gradient", r.gradient},
+              {"iterations", r.iterations},
+              {"converged", r.converged},
               {"stopped_by", r.stopped_by}};
 }
 
 BestFitReport ReportFromJson(const Json& r) {
-  return BestFitReport{r.at("cost").get<std::vector<double>>(),
-                       r.at("mean_norm_y").get<std::vector<double>>(),
-                       r.at("mu").get<std::vector<double>>(),
-                       r.at("gradient").get<std::vector<double>>(),
-                       r.at("iterations").get<int>(),
-                       r.at("converged").get<bool>(),
-                       r.at("stopped_by").get<std::string>()};
+  return BestFitReport{
+      r.at("cost").get<std::vector<double>>(), r.at("mean_norm_y").get<std::vector<double>>(),
+      r.at("mu").get<std::vector<double>>(),   r.at("gradient").get<std::vector<double>>(),
+      r.at("iterations").get<int>(),           r.at("converged").get<bool>(),
+      r.at("stopped_by").get<std::string>()};
 }
 
 }  // namespace
@@ -138,22 +141,24 @@ BestFit::BestFit(Config config, const LearnerContext& context, std::in_place_t)
 void BestFit::Start(const Config& o) {
   if (o.start_state.empty()) return;
   const std::string what = "learner 'best_fit': option 'start_state' = \"" + o.start_state + "\"";
-  const Json payload = OpenSealedJson(ReadTextFile(o.start_state), kLearnerStateFormat,
-                                      kLearnerStateVersion, what);
+  const Json payload =
+      OpenSealedJson(ReadTextFile(o.start_state), kLearnerStateFormat, kLearnerStateVersion, what);
   const Json& saved = payload.at("learner");
   if (saved.value("learner", "") != "best_fit")
     throw std::invalid_argument(what + ": not a best_fit state");
   k_ = MatrixFromJson(saved.at("state").at("K"), what + " K", nu(), net_.size());
   const double rms = k_.norm() / std::sqrt(static_cast<double>(k_.size()));
   Rng rng(DeriveSeed(static_cast<std::uint64_t>(o.training_seed), "best_fit start perturbation"));
-  for (Eigen::Index i = 0; i < k_.size(); ++i) k_.data()[i] += o.start_perturbation * rms * rng.Normal();
+  for (Eigen::Index i = 0; i < k_.size(); ++i)
+    k_.data()[i] += o.start_perturbation * rms * rng.Normal();
 }
 
 void BestFit::Fit(const Config& o) {
   const LearnerContext& c = context();
   Eigen::MatrixXd y;
   std::vector<Eigen::MatrixXd> g;
-  double cost = Evaluate(c, net_, training_, k_, o.rho, o.fd_step, &y, &g, "best_fit Jacobians, iteration 1");
+  double cost =
+      Evaluate(c, net_, training_, k_, o.rho, o.fd_step, &y, &g, "best_fit Jacobians, iteration 1");
   report_ = BestFitReport{{cost}, {MeanNorm(y)}, {}, {}, 0, false, "max_iterations"};
   const double scale = CurvatureScale(g);
   LmDamping damping(o.damping * scale, 1e-16 * scale);
@@ -164,7 +169,8 @@ void BestFit::Fit(const Config& o) {
       break;
     }
     if (report_.iterations > 1) {
-      const std::string label = "best_fit Jacobians, iteration " + std::to_string(report_.iterations);
+      const std::string label =
+          "best_fit Jacobians, iteration " + std::to_string(report_.iterations);
       Evaluate(c, net_, training_, k_, o.rho, o.fd_step, &y, &g, label);
     }
     report_.gradient.push_back(Linearize(o, y, g, &solver));
@@ -189,14 +195,16 @@ void BestFit::Fit(const Config& o) {
   }
   report_.iterations = std::min(report_.iterations, o.max_iterations);
   report_.converged = report_.stopped_by != "max_iterations";
-  std::fprintf(stderr, "best_fit: %s (stopped by %s) after %d Jacobian evaluations, mean |Y| %.5g\n",
+  std::fprintf(stderr,
+               "best_fit: %s (stopped by %s) after %d Jacobian evaluations, mean |Y| %.5g\n",
                report_.converged ? "converged" : "NOT converged", report_.stopped_by.c_str(),
                report_.iterations, report_.mean_norm_y.back());
 }
 
 // The linear model of every training task at K = k_ into the solver, Ẑ_i = Y_i − G_i U_i;
 // returns the gradient's size ‖Σ_i (G_iᵀY_i + ρU_i)Φ_iᵀ‖_F / M (half the mean cost's).
-double BestFit::Linearize(const Config& o, const Eigen::MatrixXd& y, const std::vector<Eigen::MatrixXd>& g,
+double BestFit::Linearize(const Config& o, const Eigen::MatrixXd& y,
+                          const std::vector<Eigen::MatrixXd>& g,
                           CertaintyEquivalentSolver* solver) const {
   solver->Clear();
   Eigen::MatrixXd gradient = Eigen::MatrixXd::Zero(nu(), net_.size());
@@ -212,8 +220,8 @@ double BestFit::Linearize(const Config& o, const Eigen::MatrixXd& y, const std::
 // One damped Gauss–Newton step from k_: the solve at the current μ, retried with a larger
 // μ until the true cost falls (at most 12 attempts). On success k_, *cost and *y are the
 // new point's and the step is recorded.
-bool BestFit::Step(const Config& o, CertaintyEquivalentSolver* solver, LmDamping* damping, double* cost,
-                   Eigen::MatrixXd* y) {
+bool BestFit::Step(const Config& o, CertaintyEquivalentSolver* solver, LmDamping* damping,
+                   double* cost, Eigen::MatrixXd* y) {
   const LearnerContext& c = context();
   const double m = o.training;
   const double model_before = solver->ModelCost(k_, o.rho);
@@ -225,7 +233,8 @@ bool BestFit::Step(const Config& o, CertaintyEquivalentSolver* solver, LmDamping
       continue;
     }
     Eigen::MatrixXd y_new;
-    const double cost_new = Evaluate(c, net_, training_, k_new, o.rho, o.fd_step, &y_new, nullptr, "");
+    const double cost_new =
+        Evaluate(c, net_, training_, k_new, o.rho, o.fd_step, &y_new, nullptr, "");
     const double predicted = model_before - solver->ModelCost(k_new, o.rho);
     std::fprintf(stderr, "best_fit: iteration %d, mu %.3g: mean |Y| %.6g, cost %.6g → %.6g%s\n",
                  report_.iterations, mu, MeanNorm(y_new), *cost, cost_new,

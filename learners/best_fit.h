@@ -7,9 +7,10 @@
 //   the box, from their own seed (never the held-out set's),
 // by Gauss–Newton with Levenberg–Marquardt damping, from K = 0. One iteration:
 //   Y_i = S(KΦ_i, p_i), G_i = ∂S/∂U at KΦ_i (central differences, 2·NU runs a task);
-//   Z_i = Y_i − G_i KΦ_i; K_new = the certainty-equivalent solve (src/numerics/certainty_equivalent.h)
-//   with Ĝ_i = G_i, Ẑ_i = Z_i and step weight μ (the LM damping, src/plants/lm.h's LmDamping);
-//   accepted if the true cost falls, else μ grows and the step is solved again.
+//   Z_i = Y_i − G_i KΦ_i; K_new = the certainty-equivalent solve
+//   (src/numerics/certainty_equivalent.h) with Ĝ_i = G_i, Ẑ_i = Z_i and step weight μ (the LM
+//   damping, src/plants/lm.h's LmDamping); accepted if the true cost falls, else μ grows and the
+//   step is solved again.
 // μ starts at `damping` × the largest curvature max_i max diag(G_iᵀG_i) at K = 0 and may
 // fall to 1e-16 of it: the weak directions of ∂S/∂U (σ₈ ≈ 1e-5 on the arm, σ² ≈ 1e-10
 // against a largest σ² ≈ 2e-4) are reached only by a nearly undamped step. (Held near
@@ -37,8 +38,8 @@
 
 #include "learners/learner.h"
 #include "src/numerics/certainty_equivalent.h"
-#include "src/plants/lm.h"
 #include "src/numerics/rbf.h"
+#include "src/plants/lm.h"
 
 namespace taskff {
 
@@ -47,10 +48,10 @@ struct BestFitReport {
       cost;  // the mean cost Σ_i (‖Y_i‖² + ρ‖U_i‖²) / M after each accepted step; [0] at the start
   std::vector<double> mean_norm_y;  // mean ‖Y_i‖ over the training tasks, the same instants
   std::vector<double> mu;           // the damping of each accepted step
-  std::vector<double> gradient;     // ‖∇_K‖_F / M at each Jacobian evaluation; [0] at the start
-  int iterations = 0;               // Jacobian evaluations
-  bool converged = false;           // stopped by a tolerance or no descent, not by max_iterations
-  std::string stopped_by;           // cost | gradient | step | no_descent | max_iterations
+  std::vector<double> gradient;  // ‖∇_K‖_F / M at each Jacobian evaluation; [0] at the start
+  int iterations = 0;            // Jacobian evaluations
+  bool converged = false;        // stopped by a tolerance or no descent, not by max_iterations
+  std::string stopped_by;        // cost | gradient | step | no_descent | max_iterations
 };
 
 class BestFit final : public FixedWeightsLearner {
@@ -76,10 +77,10 @@ class BestFit final : public FixedWeightsLearner {
   struct Config;
   BestFit(Config config, const LearnerContext& context, std::in_place_t);
   void Fit(const Config& config);
-  double Linearize(const Config& config, const Eigen::MatrixXd& y, const std::vector<Eigen::MatrixXd>& g,
-                   CertaintyEquivalentSolver* solver) const;
-  bool Step(const Config& config, CertaintyEquivalentSolver* solver, LmDamping* damping, double* cost,
-            Eigen::MatrixXd* y);
+  double Linearize(const Config& config, const Eigen::MatrixXd& y,
+                   const std::vector<Eigen::MatrixXd>& g, CertaintyEquivalentSolver* solver) const;
+  bool Step(const Config& config, CertaintyEquivalentSolver* solver, LmDamping* damping,
+            double* cost, Eigen::MatrixXd* y);
   void Start(const Config& config);
   bool LoadCache(const std::string& file, const Json& key);
   void WriteCache(const std::string& file, const Json& key) const;

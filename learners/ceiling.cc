@@ -58,7 +58,9 @@ Config Parse(const Json& options) {
 
 }  // namespace
 
-void Ceiling::CheckOptions(const Json& options, const LearnerContext& /*context*/) { Parse(options); }
+void Ceiling::CheckOptions(const Json& options, const LearnerContext& /*context*/) {
+  Parse(options);
+}
 
 Ceiling::Ceiling(const Json& options, const LearnerContext& context)
     : Learner(context), memory_(std::make_shared<Memory>()) {
@@ -66,16 +68,19 @@ Ceiling::Ceiling(const Json& options, const LearnerContext& context)
   options_ = std::move(config.options);
   lm_ = config.lm;
   online_ = config.online;
-  if (!context.model) throw std::invalid_argument("learner 'ceiling' needs the plant as its offline model");
+  if (!context.model)
+    throw std::invalid_argument("learner 'ceiling' needs the plant as its offline model");
 }
 
 TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
   const Json key{{"model", context().model_id}, {"lm", lm_.ToJson()}, {"p", Key(p)}};
-  const std::string file =
-      context().cache_dir.empty() ? "" : context().cache_dir + "/ceiling_" + Fnv1a64Hex(key.dump()) + ".json";
+  const std::string file = context().cache_dir.empty() ? ""
+                                                       : context().cache_dir + "/ceiling_" +
+                                                             Fnv1a64Hex(key.dump()) + ".json";
   TaskOptimum o;
-  if (!file.empty() &&
-      ReadJsonCache(file, key, "ceiling", [&](const Json& j) { o = OptimumFromJson(j, nu(), "ceiling cache"); }))
+  if (!file.empty() && ReadJsonCache(file, key, "ceiling", [&](const Json& j) {
+        o = OptimumFromJson(j, nu(), "ceiling cache");
+      }))
     return o;
   const std::unique_ptr<Plant> plant = context().model->Clone();
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nu());
@@ -105,13 +110,16 @@ TaskOptimum Ceiling::Optimum(const Eigen::Ref<const Eigen::VectorXd>& p) const {
   return memory_->optima.emplace(key, o).first->second;
 }
 
-void Ceiling::Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const {
+void Ceiling::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                      Eigen::Ref<Eigen::VectorXd> u) const {
   u = Optimum(p).u;
 }
 
 void Ceiling::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
-  if (online_) Predict(p, u);
-  else u.setZero();
+  if (online_)
+    Predict(p, u);
+  else
+    u.setZero();
 }
 
 Outcome Ceiling::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
@@ -150,7 +158,8 @@ void Ceiling::SetState(const Json& state) {
   std::map<std::vector<double>, TaskOptimum> optima;
   for (const Json& j : state.at("optima")) {
     const std::vector<double> p = j.at("p").get<std::vector<double>>();
-    if (static_cast<int>(p.size()) != np()) throw std::invalid_argument("ceiling state: a task of the wrong size");
+    if (static_cast<int>(p.size()) != np())
+      throw std::invalid_argument("ceiling state: a task of the wrong size");
     optima.emplace(p, OptimumFromJson(j, nu(), "ceiling state"));
   }
   std::lock_guard<std::mutex> lock(memory_->mutex);

@@ -32,12 +32,12 @@ namespace taskff {
 
 /// One task's optimum.
 struct TaskOptimum {
-  Eigen::VectorXd u;            // U*, NU
-  double cost = 0;              // J(U*)
-  double cost_zero = 0;         // J(0) = ‖Y(0)‖²
-  double gradient_ratio = 0;    // ‖GᵀY + ρU‖ at U* over its value at U = 0
-  int iterations = 0;           // Jacobian evaluations
-  bool converged = false;       // the LM status
+  Eigen::VectorXd u;          // U*, NU
+  double cost = 0;            // J(U*)
+  double cost_zero = 0;       // J(0) = ‖Y(0)‖²
+  double gradient_ratio = 0;  // ‖GᵀY + ρU‖ at U* over its value at U = 0
+  int iterations = 0;         // Jacobian evaluations
+  bool converged = false;     // the LM status
 };
 
 class Ceiling final : public Learner {
@@ -53,9 +53,10 @@ class Ceiling final : public Learner {
   std::unique_ptr<Learner> Clone() const override { return std::make_unique<Ceiling>(*this); }
   Json options() const override { return options_; }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-                  const TaskResult& result) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+               Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
   /// {"tasks", "converged", "gradient_ratio_max", "gradient_ratio_median", "iterations_max"}
   /// over the optima computed.
   Json Report() const override;

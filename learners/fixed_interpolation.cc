@@ -39,7 +39,8 @@ void FixedInterpolation::CheckOptions(const Json& options, const LearnerContext&
 FixedInterpolation::FixedInterpolation(const Json& options, const LearnerContext& context)
     : FixedInterpolation(Config::Parse(options, context), context, std::in_place) {}
 
-FixedInterpolation::FixedInterpolation(Config config, const LearnerContext& context, std::in_place_t)
+FixedInterpolation::FixedInterpolation(Config config, const LearnerContext& context,
+                                       std::in_place_t)
     : FixedWeightsLearner(context, std::move(config.net)), options_(std::move(config.options)) {
   nodes_ = OfflineNodeOptima(context, net_, config.lm, name());
   SolveReport report;

@@ -12,8 +12,8 @@
 #include <utility>
 
 #include "learners/learner.h"
-#include "src/plants/lm.h"
 #include "src/numerics/rbf.h"
+#include "src/plants/lm.h"
 
 namespace taskff {
 
@@ -29,7 +29,9 @@ class FixedInterpolation final : public FixedWeightsLearner {
   static void CheckOptions(const Json& options, const LearnerContext& context);
 
   std::string name() const override { return "fixed_interpolation"; }
-  std::unique_ptr<Learner> Clone() const override { return std::make_unique<FixedInterpolation>(*this); }
+  std::unique_ptr<Learner> Clone() const override {
+    return std::make_unique<FixedInterpolation>(*this);
+  }
   Json options() const override { return options_; }
 
   const NodeOptima& node_optima() const { return nodes_; }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <stdexcept>
 
-
 namespace taskff {
 
 const char* ToString(Outcome outcome) {
@@ -73,9 +72,12 @@ Eigen::VectorXd Learner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p) con
 }
 
 FixedWeightsLearner::FixedWeightsLearner(LearnerContext context, RbfNetwork net)
-    : Learner(std::move(context)), net_(std::move(net)), k_(Eigen::MatrixXd::Zero(nu(), net_.size())) {}
+    : Learner(std::move(context)),
+      net_(std::move(net)),
+      k_(Eigen::MatrixXd::Zero(nu(), net_.size())) {}
 
-void FixedWeightsLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
+void FixedWeightsLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                  Eigen::Ref<Eigen::VectorXd> u) {
   Predict(p, u);
 }
 
@@ -85,7 +87,8 @@ void FixedWeightsLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
 }
 
 Outcome FixedWeightsLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-                                     const Eigen::Ref<const Eigen::VectorXd>& /*u*/, const TaskResult& result) {
+                                     const Eigen::Ref<const Eigen::VectorXd>& /*u*/,
+                                     const TaskResult& result) {
   return result.ok() ? Outcome::kNoUpdate : Outcome::kDivergedTask;
 }
 
@@ -104,19 +107,22 @@ RbfNetwork ReadRbfOptions(OptionReader* r, const LearnerContext& c) {
     r->Fail("nodes", nodes, "needs one entry per task parameter (" + std::to_string(c.np) + ")");
   }
   long long total = 1;
-  for (int n : nodes) total = std::min<long long>(total * n, kMaxNodes + 1LL);  // saturates: no overflow
+  for (int n : nodes)
+    total = std::min<long long>(total * n, kMaxNodes + 1LL);  // saturates: no overflow
   if (total > kMaxNodes) {
-    r->Fail("nodes", nodes, "at most " + std::to_string(kMaxNodes) +
-                                " nodes in all (the learners' matrices grow with the square of the count)");
+    r->Fail("nodes", nodes,
+            "at most " + std::to_string(kMaxNodes) +
+                " nodes in all (the learners' matrices grow with the square of the count)");
   }
   double spacing = 0;
   for (int a = 0; a < c.np && spacing == 0; ++a) {
     if (nodes[a] > 1) spacing = (c.box_upper[a] - c.box_lower[a]) / (nodes[a] - 1);
   }
   if (spacing == 0) spacing = 1;
-  const std::vector<double> widths = r->NumberOrVector(
-      "width", {1.5 * spacing}, c.np, "an array of one width per task parameter (" + std::to_string(c.np) + ")",
-      "positive", Positive);
+  const std::vector<double> widths =
+      r->NumberOrVector("width", {1.5 * spacing}, c.np,
+                        "an array of one width per task parameter (" + std::to_string(c.np) + ")",
+                        "positive", Positive);
   const RbfKernel kernel = ParseRbfKernel(r->String("kernel", "gaussian"));
   return RbfNetwork(c.box(), nodes, widths, kernel);
 }

@@ -13,16 +13,15 @@
 // what the held-out evaluation applies with the learner frozen.
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
 #include "src/io/json_util.h"
-#include "src/plants/plant.h"
 #include "src/numerics/rbf.h"
+#include "src/plants/plant.h"
 
 namespace taskff {
 
@@ -32,7 +31,8 @@ enum class Outcome {
   kStepRejected,    // the update was computed and refused (see the learner)
   kDivergedTask,    // the task failed; the learner took no update
   kNoUpdate,        // the learner does not learn online
-  kChangeDetected,  // the learner detected a change of the plant, restarted its estimates and updated
+  kChangeDetected,  // the learner detected a change of the plant, restarted its estimates and
+                    // updated
 };
 const char* ToString(Outcome outcome);
 
@@ -75,9 +75,11 @@ class Learner {
   virtual std::unique_ptr<Learner> Clone() const = 0;
 
   /// The input to apply for task parameters p (NU, into *u). May change the state.
-  virtual void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) = 0;
+  virtual void Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                       Eigen::Ref<Eigen::VectorXd> u) = 0;
   /// The learned feedforward for p without excitation. Changes nothing.
-  virtual void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const = 0;
+  virtual void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                       Eigen::Ref<Eigen::VectorXd> u) const = 0;
   /// Learns from the task just run with input u.
   virtual Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
                           const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) = 0;
@@ -119,9 +121,10 @@ class FixedWeightsLearner : public Learner {
   using Learner::Propose;
 
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-                  const TaskResult& result) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+               Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
 
   const RbfNetwork& network() const { return net_; }
   const Eigen::MatrixXd& weights() const { return k_; }  // K, NU × Na
@@ -155,7 +158,8 @@ void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eig
 // A new learner is a file pair in learners/ and one line in learner.cc's table (or one
 // RegisterLearner call, e.g. from a test file).
 
-using LearnerFactory = std::function<std::unique_ptr<Learner>(const Json& options, const LearnerContext&)>;
+using LearnerFactory =
+    std::function<std::unique_ptr<Learner>(const Json& options, const LearnerContext&)>;
 /// Checks options as the factory would, without the offline work; throws std::invalid_argument.
 using LearnerCheck = std::function<void(const Json& options, const LearnerContext&)>;
 
@@ -186,7 +190,8 @@ std::unique_ptr<Learner> MakeLearner(const std::string& name, const Json& option
                                      const LearnerContext& context);
 /// Checks a learner's options as MakeLearner would, without its offline work. Throws
 /// std::invalid_argument like MakeLearner.
-void CheckLearnerOptions(const std::string& name, const Json& options, const LearnerContext& context);
+void CheckLearnerOptions(const std::string& name, const Json& options,
+                         const LearnerContext& context);
 /// The registered traits of a learner; throws std::invalid_argument for an unknown name.
 const LearnerTraits& TraitsOfLearner(const std::string& name);
 

@@ -62,14 +62,16 @@ const LearnerRegistration& Find(const std::string& name) {
 }  // namespace
 
 bool RegisterLearner(const std::string& name, LearnerRegistration registration) {
-  if (name.empty() || !registration.make) throw std::logic_error("RegisterLearner: a name and a factory are needed");
+  if (name.empty() || !registration.make)
+    throw std::logic_error("RegisterLearner: a name and a factory are needed");
   if (!Registry().emplace(name, std::move(registration)).second) {
     throw std::logic_error("RegisterLearner: a learner named '" + name + "' is already registered");
   }
   return true;
 }
 
-void CheckLearnerOptions(const std::string& name, const Json& options, const LearnerContext& context) {
+void CheckLearnerOptions(const std::string& name, const Json& options,
+                         const LearnerContext& context) {
   const LearnerRegistration& r = Find(name);
   if (r.check) {
     r.check(options, context);

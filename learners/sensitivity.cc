@@ -75,7 +75,8 @@ void SensitivityLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
 }
 
 Outcome SensitivityLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                    const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) {
+                                    const Eigen::Ref<const Eigen::VectorXd>& u,
+                                    const TaskResult& result) {
   if (!result.ok()) return Outcome::kDivergedTask;
   net_.Regressor(p, phi_);
   gvec_.noalias() = gamma_ * phi_;

@@ -11,12 +11,11 @@
 #pragma once
 
 #include <Eigen/Cholesky>
-
 #include <utility>
 
 #include "learners/learner.h"
-#include "src/plants/lm.h"
 #include "src/numerics/rbf.h"
+#include "src/plants/lm.h"
 
 namespace taskff {
 
@@ -30,12 +29,15 @@ class SensitivityLearner final : public Learner {
   using Learner::Propose;
 
   std::string name() const override { return "sensitivity"; }
-  std::unique_ptr<Learner> Clone() const override { return std::make_unique<SensitivityLearner>(*this); }
+  std::unique_ptr<Learner> Clone() const override {
+    return std::make_unique<SensitivityLearner>(*this);
+  }
   Json options() const override { return options_; }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-                  const TaskResult& result) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+               Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
 
   const Eigen::MatrixXd& weights() const { return k_; }
   /// Ĝ(p), NY × NU.

@@ -2,8 +2,8 @@
 
 #include <stdexcept>
 
-#include "src/plants/lm.h"
 #include "src/numerics/rbf.h"
+#include "src/plants/lm.h"
 
 namespace taskff {
 
@@ -12,18 +12,24 @@ SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& 
   OptionReader r(options, "learner 'single_task'");
   const std::vector<double> task = r.NumberVector("task", {});
   const std::string jacobian = r.String("jacobian", "projection");
-  if (jacobian == "given") variant_ = Jacobian::kGiven;
-  else if (jacobian == "broyden") variant_ = Jacobian::kBroyden;
-  else if (jacobian == "projection") variant_ = Jacobian::kProjection;
-  else r.Fail("jacobian", jacobian, "must be given, broyden or projection");
+  if (jacobian == "given")
+    variant_ = Jacobian::kGiven;
+  else if (jacobian == "broyden")
+    variant_ = Jacobian::kBroyden;
+  else if (jacobian == "projection")
+    variant_ = Jacobian::kProjection;
+  else
+    r.Fail("jacobian", jacobian, "must be given, broyden or projection");
   rho_ = r.Number("rho", 1e-6, "≥ 0", NonNegative);
   mu_ = r.Number("mu", 1e-5, "≥ 0", NonNegative);
   if (rho_ + mu_ <= 0) r.Fail("mu", mu_, "rho + mu must be positive");
   c_ = r.Number("c", 1.0, "positive", Positive);
   deadzone_ = r.Number("deadzone", 0.0, "≥ 0", NonNegative);
-  excitation_ = r.Number("excitation", variant_ == Jacobian::kProjection ? 1.0 : 0.0, "≥ 0", NonNegative);
+  excitation_ =
+      r.Number("excitation", variant_ == Jacobian::kProjection ? 1.0 : 0.0, "≥ 0", NonNegative);
   const std::string decay = r.String("excitation_decay", "inverse_k");
-  if (decay != "inverse_k" && decay != "none") r.Fail("excitation_decay", decay, "must be inverse_k or none");
+  if (decay != "inverse_k" && decay != "none")
+    r.Fail("excitation_decay", decay, "must be inverse_k or none");
   decay_ = decay == "inverse_k";
   seed_ = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
   fd_step_ = r.Number("fd_step", 1e-3, "positive", Positive);
@@ -81,7 +87,8 @@ void SingleTaskLearner::LmStep(const Eigen::Ref<const Eigen::VectorXd>& base,
   u_ = base - s_;
 }
 
-void SingleTaskLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
+void SingleTaskLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                Eigen::Ref<Eigen::VectorXd> u) {
   CheckTask(p);
   if (variant_ == Jacobian::kProjection) {
     // The step [T 11] on the current affine model, before the task is run.
@@ -105,7 +112,8 @@ void SingleTaskLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
 }
 
 Outcome SingleTaskLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                   const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) {
+                                   const Eigen::Ref<const Eigen::VectorXd>& u,
+                                   const TaskResult& result) {
   CheckTask(p);
   if (!result.ok()) return Outcome::kDivergedTask;
   switch (variant_) {
@@ -113,7 +121,7 @@ Outcome SingleTaskLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
       w_[0] = c_;
       w_.tail(nu()) = u;
       return ProjectionUpdate(theta_, w_, result.y, deadzone_, 0.0, e_) ? Outcome::kUpdated
-                                                                         : Outcome::kInsideDeadzone;
+                                                                        : Outcome::kInsideDeadzone;
     }
     case Jacobian::kBroyden:
       if (has_previous_) {
@@ -136,10 +144,14 @@ Outcome SingleTaskLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
 }
 
 Json SingleTaskLearner::State() const {
-  Json j{{"u", MatrixToJson(u_, "u")},        {"G", MatrixToJson(g_, "G")},
-         {"theta", MatrixToJson(theta_, "theta")}, {"u_prev", MatrixToJson(u_prev_, "u_prev")},
-         {"y_prev", MatrixToJson(y_prev_, "y_prev")}, {"has_previous", has_previous_},
-         {"tasks", tasks_},                      {"has_task", has_task_}};
+  Json j{{"u", MatrixToJson(u_, "u")},
+         {"G", MatrixToJson(g_, "G")},
+         {"theta", MatrixToJson(theta_, "theta")},
+         {"u_prev", MatrixToJson(u_prev_, "u_prev")},
+         {"y_prev", MatrixToJson(y_prev_, "y_prev")},
+         {"has_previous", has_previous_},
+         {"tasks", tasks_},
+         {"has_task", has_task_}};
   if (has_task_) j["task"] = MatrixToJson(task_, "task");
   return j;
 }

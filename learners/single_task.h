@@ -16,7 +16,8 @@
 // "projection" to identify Ĝ).
 //
 // Options: task (the fixed p; default: the first one proposed for), jacobian, rho, mu,
-// c, deadzone, excitation, excitation_decay (inverse_k | none), seed, fd_step (for "given"/"broyden").
+// c, deadzone, excitation, excitation_decay (inverse_k | none), seed, fd_step (for
+// "given"/"broyden").
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -35,12 +36,15 @@ class SingleTaskLearner final : public Learner {
   using Learner::Propose;
 
   std::string name() const override { return "single_task"; }
-  std::unique_ptr<Learner> Clone() const override { return std::make_unique<SingleTaskLearner>(*this); }
+  std::unique_ptr<Learner> Clone() const override {
+    return std::make_unique<SingleTaskLearner>(*this);
+  }
   Json options() const override { return options_; }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-                  const TaskResult& result) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+               Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
 
   /// Replaces Ĝ (the "given" and "broyden" variants), e.g. with a known Jacobian.
   void SetJacobian(const Eigen::Ref<const Eigen::MatrixXd>& g);
@@ -53,7 +57,8 @@ class SingleTaskLearner final : public Learner {
 
  private:
   void CheckTask(const Eigen::Ref<const Eigen::VectorXd>& p);
-  void LmStep(const Eigen::Ref<const Eigen::VectorXd>& base, const Eigen::Ref<const Eigen::VectorXd>& y);
+  void LmStep(const Eigen::Ref<const Eigen::VectorXd>& base,
+              const Eigen::Ref<const Eigen::VectorXd>& y);
 
   Json options_;
   Jacobian variant_;
@@ -62,10 +67,10 @@ class SingleTaskLearner final : public Learner {
   bool decay_ = true;  // |ξ(k)| ≤ a/k, or ≤ a
   // State.
   bool has_task_ = false;
-  Eigen::VectorXd task_;    // np
-  Eigen::VectorXd u_;       // NU: the learned U
-  Eigen::MatrixXd g_;       // NY × NU: Ĝ
-  Eigen::MatrixXd theta_;   // NY × (NU+1): [Ẑ/c, Ĝ] ("projection")
+  Eigen::VectorXd task_;   // np
+  Eigen::VectorXd u_;      // NU: the learned U
+  Eigen::MatrixXd g_;      // NY × NU: Ĝ
+  Eigen::MatrixXd theta_;  // NY × (NU+1): [Ẑ/c, Ĝ] ("projection")
   bool has_previous_ = false;
   Eigen::VectorXd u_prev_;  // NU ("broyden")
   Eigen::VectorXd y_prev_;  // NY

@@ -6,7 +6,8 @@ ZeroLearner::ZeroLearner(const Json& options, const LearnerContext& context) : L
   OptionReader(options, "learner 'zero'").Finish();
 }
 
-void ZeroLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
+void ZeroLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                          Eigen::Ref<Eigen::VectorXd> u) {
   Predict(p, u);
 }
 
@@ -16,7 +17,8 @@ void ZeroLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
 }
 
 Outcome ZeroLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-                             const Eigen::Ref<const Eigen::VectorXd>& /*u*/, const TaskResult& result) {
+                             const Eigen::Ref<const Eigen::VectorXd>& /*u*/,
+                             const TaskResult& result) {
   return result.ok() ? Outcome::kNoUpdate : Outcome::kDivergedTask;
 }
 

@@ -18,9 +18,10 @@ class ZeroLearner final : public Learner {
   std::unique_ptr<Learner> Clone() const override { return std::make_unique<ZeroLearner>(*this); }
   Json options() const override { return Json::object(); }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-                  const TaskResult& result) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+               Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
 
  protected:
   Json State() const override { return Json::object(); }

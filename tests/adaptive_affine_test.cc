@@ -1,9 +1,9 @@
 #include "learners/adaptive_affine.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 
 #include "src/plants/analytic_plant.h"
 #include "tests/affine_plant.h"
@@ -17,8 +17,14 @@ using testing_util::ErrorOf;
 using testing_util::Learn;
 
 Json AffineOptions() {
-  return Json{{"nodes", {3, 3}}, {"width", 0.75}, {"rho", 1e-3}, {"mu", 1e-2},
-              {"deadzone", 1e-12}, {"excitation", 0.3}, {"excitation_decay", "none"}, {"seed", 5}};
+  return Json{{"nodes", {3, 3}},
+              {"width", 0.75},
+              {"rho", 1e-3},
+              {"mu", 1e-2},
+              {"deadzone", 1e-12},
+              {"excitation", 0.3},
+              {"excitation_decay", "none"},
+              {"seed", 5}};
 }
 
 Eigen::MatrixXd FourTasks() {
@@ -66,8 +72,13 @@ TEST(AdaptiveAffine, IllustrativeExampleOfThePaper) {
   // p uniform in the unit square. After 200 tasks the largest |Y| over a fine grid
   // must be at least 40 times smaller than with U = 0 (the paper's figure).
   AnalyticPlant plant;
-  AdaptiveAffine learner(Json{{"nodes", {6, 6}}, {"width", 0.3}, {"rho", 4e-4}, {"mu", 2e-3},
-                              {"deadzone", 0.002}, {"excitation", 1.0}, {"seed", 1}},
+  AdaptiveAffine learner(Json{{"nodes", {6, 6}},
+                              {"width", 0.3},
+                              {"rho", 4e-4},
+                              {"mu", 2e-3},
+                              {"deadzone", 0.002},
+                              {"excitation", 1.0},
+                              {"seed", 1}},
                          LearnerContext::ForPlant(plant));
   LearnIllustrative(&learner, &plant);
   double max_zero = 0, max_learned = 0, sum_zero = 0, sum_learned = 0;
@@ -82,8 +93,10 @@ TEST(AdaptiveAffine, IllustrativeExampleOfThePaper) {
       sum_learned += y;
     }
   }
-  std::printf("illustrative: max|Y| with U = 0: %.4f, learned: %.5f, factor %.1f; mean|Y| "
-              "factor %.1f\n", max_zero, max_learned, max_zero / max_learned, sum_zero / sum_learned);
+  std::printf(
+      "illustrative: max|Y| with U = 0: %.4f, learned: %.5f, factor %.1f; mean|Y| "
+      "factor %.1f\n",
+      max_zero, max_learned, max_zero / max_learned, sum_zero / sum_learned);
   // The paper's factor 40 on the maximum is NOT reached: the largest errors sit at the
   // corners (1, 1) and (1, 0), where 200 uniform tasks leave the Gaussians little data;
   // the factor is 2.0 on the maximum and about 13 on the mean over the square. These
@@ -136,29 +149,36 @@ void ExpectIdenticalProposalsAfterReload(const Json& options) {
   }
 }
 
-TEST(AdaptiveAffine, SaveThenRestoreGivesBitIdenticalProposals) { ExpectIdenticalProposalsAfterReload(AffineOptions()); }
+TEST(AdaptiveAffine, SaveThenRestoreGivesBitIdenticalProposals) {
+  ExpectIdenticalProposalsAfterReload(AffineOptions());
+}
 
 TEST(AdaptiveAffine, BadOptions) {
   AffinePlant plant(2, 3, 11);
   const LearnerContext c = LearnerContext::ForPlant(plant);
   auto error = [&](Json o) { return ErrorOf([&] { AdaptiveAffine learner(o, c); }); };
   EXPECT_EQ(error({{"rho", -1}}), "learner 'adaptive_affine': option 'rho' = -1.0: must be ≥ 0");
-  EXPECT_EQ(error({{"width", 0}}), "learner 'adaptive_affine': option 'width' = 0.0: must be positive");
+  EXPECT_EQ(error({{"width", 0}}),
+            "learner 'adaptive_affine': option 'width' = 0.0: must be positive");
   EXPECT_EQ(error({{"width", {1, 0}}}),
             "learner 'adaptive_affine': option 'width' = [1.0,0.0]: every entry must be positive");
   EXPECT_EQ(error({{"width", {1, 1, 1}}}),
-            "learner 'adaptive_affine': option 'width' = [1,1,1]: must be a number or an array of one width per "
+            "learner 'adaptive_affine': option 'width' = [1,1,1]: must be a number or an array of "
+            "one width per "
             "task parameter (2)");
-  EXPECT_EQ(error({{"nodes", Json::array()}}),
-            "learner 'adaptive_affine': option 'nodes' = []: must be a non-empty array of integers");
+  EXPECT_EQ(
+      error({{"nodes", Json::array()}}),
+      "learner 'adaptive_affine': option 'nodes' = []: must be a non-empty array of integers");
   EXPECT_EQ(error({{"nodes", {3, 3, 3}}}),
-            "learner 'adaptive_affine': option 'nodes' = [3,3,3]: needs one entry per task parameter (2)");
+            "learner 'adaptive_affine': option 'nodes' = [3,3,3]: needs one entry per task "
+            "parameter (2)");
   EXPECT_EQ(error({{"rh0", 1}}), "learner 'adaptive_affine': option 'rh0' = 1: unknown option");
   EXPECT_EQ(error({{"kernel", "cubic"}}),
             "kernel must be gaussian, multiquadric or inverse_multiquadric, got 'cubic'");
-  EXPECT_EQ(error({{"rho", 0}, {"mu", 0}}),
-            "learner 'adaptive_affine': option 'mu' = 0.0: rho + mu must be positive (the LM matrix "
-            "must be invertible)");
+  EXPECT_EQ(
+      error({{"rho", 0}, {"mu", 0}}),
+      "learner 'adaptive_affine': option 'mu' = 0.0: rho + mu must be positive (the LM matrix "
+      "must be invertible)");
 }
 
 // --- the least-squares forms (SPEC §8) ---------------------------------------------------
@@ -184,7 +204,8 @@ Eigen::MatrixXd ExactTheta(const AffinePlant& plant, const RbfNetwork& net, doub
   const Eigen::MatrixXd w = InterpolateAtNodes(net, values);
   Eigen::MatrixXd theta(ny, na * (nu + 1));
   for (int j = 0; j < na; ++j) {
-    theta.middleCols(j * (nu + 1), nu + 1) = Eigen::Map<const Eigen::MatrixXd>(w.col(j).data(), ny, nu + 1);
+    theta.middleCols(j * (nu + 1), nu + 1) =
+        Eigen::Map<const Eigen::MatrixXd>(w.col(j).data(), ny, nu + 1);
   }
   return theta;
 }
@@ -199,7 +220,8 @@ TEST(AdaptiveAffineLs, RlsModelEqualsTheBatchRidgeSolutionOnTheSameData) {
   o["c"] = 2.0;
   AdaptiveAffine learner(o, LearnerContext::ForPlant(plant));
   const int n = learner.network().size() * 3;
-  Eigen::MatrixXd gram = 1e-2 * Eigen::MatrixXd::Identity(n, n), cross = Eigen::MatrixXd::Zero(3, n);
+  Eigen::MatrixXd gram = 1e-2 * Eigen::MatrixXd::Identity(n, n),
+                  cross = Eigen::MatrixXd::Zero(3, n);
   Rng rng(4);
   for (int k = 0; k < 60; ++k) {
     const Eigen::Vector2d p(rng.Uniform(), rng.Uniform());
@@ -292,8 +314,8 @@ TEST(AdaptiveAffineLs, LeastSquaresFormsConvergeToTheOptimumFromNothing) {
       const Eigen::VectorXd u_star = plant.Optimum(points.col(i), 1e-3);
       worst = std::max(worst, (learner.Predict(points.col(i)) - u_star).norm() / u_star.norm());
     }
-    std::printf("model %s, control %s, %d tasks: worst |U − U*|/|U*| = %.2e\n", c.model, c.control, c.tasks,
-                worst);
+    std::printf("model %s, control %s, %d tasks: worst |U − U*|/|U*| = %.2e\n", c.model, c.control,
+                c.tasks, worst);
     EXPECT_LT(worst, 1e-7) << c.model << " / " << c.control;
   }
 }
@@ -309,28 +331,38 @@ TEST(AdaptiveAffineLs, BadOptions) {
   const LearnerContext c = LearnerContext::ForPlant(plant);
   auto error = [&](Json o) { return ErrorOf([&] { AdaptiveAffine learner(o, c); }); };
   const std::string who = "learner 'adaptive_affine': option ";
-  EXPECT_EQ(error({{"model_update", "lms"}}), who + "'model_update' = \"lms\": must be projection or rls");
+  EXPECT_EQ(error({{"model_update", "lms"}}),
+            who + "'model_update' = \"lms\": must be projection or rls");
   EXPECT_EQ(error({{"control_update", "ce"}}),
             who + "'control_update' = \"ce\": must be projection, rls or certainty_equivalent");
-  EXPECT_EQ(error({{"model_update", "rls"}, {"forgetting", 0}}), who + "'forgetting' = 0.0: must be in (0, 1]");
-  EXPECT_EQ(error({{"model_update", "rls"}, {"forgetting", 1.01}}), who + "'forgetting' = 1.01: must be in (0, 1]");
-  EXPECT_EQ(error({{"model_update", "rls"}, {"delta", -1}}), who + "'delta' = -1.0: must be positive");
-  EXPECT_EQ(error({{"forgetting", 0.9}}), who + "'forgetting' = 0.9: applies only with model_update = rls");
+  EXPECT_EQ(error({{"model_update", "rls"}, {"forgetting", 0}}),
+            who + "'forgetting' = 0.0: must be in (0, 1]");
+  EXPECT_EQ(error({{"model_update", "rls"}, {"forgetting", 1.01}}),
+            who + "'forgetting' = 1.01: must be in (0, 1]");
+  EXPECT_EQ(error({{"model_update", "rls"}, {"delta", -1}}),
+            who + "'delta' = -1.0: must be positive");
+  EXPECT_EQ(error({{"forgetting", 0.9}}),
+            who + "'forgetting' = 0.9: applies only with model_update = rls");
   EXPECT_EQ(error({{"control_update", "rls"}, {"control_forgetting", 2}}),
             who + "'control_forgetting' = 2.0: must be in (0, 1]");
-  EXPECT_EQ(error({{"control_update", "rls"}, {"control_delta", 0}}), who + "'control_delta' = 0.0: must be positive");
-  EXPECT_EQ(error({{"control_delta", 1}}), who + "'control_delta' = 1: applies only with control_update = rls");
+  EXPECT_EQ(error({{"control_update", "rls"}, {"control_delta", 0}}),
+            who + "'control_delta' = 0.0: must be positive");
+  EXPECT_EQ(error({{"control_delta", 1}}),
+            who + "'control_delta' = 1: applies only with control_update = rls");
   EXPECT_EQ(error({{"control_update", "certainty_equivalent"}, {"ce_every", 0}}),
             who + "'ce_every' = 0: must be ≥ 1");
   EXPECT_EQ(error({{"control_update", "certainty_equivalent"}, {"ce_ridge", 0}}),
             who + "'ce_ridge' = 0.0: must be positive");
-  EXPECT_EQ(error({{"ce_every", 5}}), who + "'ce_every' = 5: applies only with control_update = certainty_equivalent");
-  EXPECT_EQ(error({{"ce_between", "none"}}),
-            who + "'ce_between' = \"none\": applies only with control_update = certainty_equivalent");
+  EXPECT_EQ(error({{"ce_every", 5}}),
+            who + "'ce_every' = 5: applies only with control_update = certainty_equivalent");
+  EXPECT_EQ(
+      error({{"ce_between", "none"}}),
+      who + "'ce_between' = \"none\": applies only with control_update = certainty_equivalent");
   EXPECT_EQ(error({{"control_update", "certainty_equivalent"}, {"ce_between", "lm"}}),
             who + "'ce_between' = \"lm\": must be projection or none");
 
-  EXPECT_EQ(error({{"detector", "cusum"}}), who + "'detector' = \"cusum\": applies only with model_update = rls");
+  EXPECT_EQ(error({{"detector", "cusum"}}),
+            who + "'detector' = \"cusum\": applies only with model_update = rls");
   EXPECT_EQ(error({{"detector", "page"}}), who + "'detector' = \"page\": must be none or cusum");
   EXPECT_EQ(error({{"model_update", "rls"}, {"detector_threshold", 3}}),
             who + "'detector_threshold' = 3: applies only with detector = cusum");
@@ -384,9 +416,16 @@ TEST(AdaptiveAffineLs, IllustrativeExampleAndTheNetworksMinimaxBoundOnTheMaximum
   // factor 40 on the largest |Y| over the square is out of reach of this network for ANY
   // K: no K has max|Y| below the minimax bound over the grid, a factor of 26.4 (README).
   AnalyticPlant plant;
-  AdaptiveAffine learner(Json{{"nodes", {6, 6}}, {"width", 0.3}, {"rho", 4e-4}, {"mu", 2e-3}, {"deadzone", 0.002},
-                              {"excitation", 1.0}, {"seed", 1}, {"model_update", "rls"},
-                              {"control_update", "certainty_equivalent"}, {"ce_every", 1}},
+  AdaptiveAffine learner(Json{{"nodes", {6, 6}},
+                              {"width", 0.3},
+                              {"rho", 4e-4},
+                              {"mu", 2e-3},
+                              {"deadzone", 0.002},
+                              {"excitation", 1.0},
+                              {"seed", 1},
+                              {"model_update", "rls"},
+                              {"control_update", "certainty_equivalent"},
+                              {"ce_every", 1}},
                          LearnerContext::ForPlant(plant));
   LearnIllustrative(&learner, &plant);
   const IllustrativeGrid grid(&plant);
@@ -399,13 +438,15 @@ TEST(AdaptiveAffineLs, IllustrativeExampleAndTheNetworksMinimaxBoundOnTheMaximum
   double achieved = 0;
   const double bound = MinimaxLowerBound(grid, learner.network(), &achieved);
   const double max_zero = grid.y0.cwiseAbs().maxCoeff();
-  std::printf("illustrative, least squares: max|Y| %.4f → %.4f (factor %.1f), mean |Y| factor %.1f; minimax of the "
-              "network: ≥ %.5f (achieved %.5f): factor at most %.1f\n",
-              max_zero, max_learned, max_zero / max_learned, grid.y0.cwiseAbs().sum() / sum_learned, bound, achieved,
-              max_zero / bound);
-  EXPECT_LT(achieved, 1.001 * bound);        // the bound is tight: Lawson converged
-  EXPECT_LT(max_zero / bound, 40.0);         // the papers' 40 is beyond the network
-  EXPECT_GE(max_learned, bound);             // no K beats the bound (a check of the bound)
+  std::printf(
+      "illustrative, least squares: max|Y| %.4f → %.4f (factor %.1f), mean |Y| factor %.1f; "
+      "minimax of the "
+      "network: ≥ %.5f (achieved %.5f): factor at most %.1f\n",
+      max_zero, max_learned, max_zero / max_learned, grid.y0.cwiseAbs().sum() / sum_learned, bound,
+      achieved, max_zero / bound);
+  EXPECT_LT(achieved, 1.001 * bound);  // the bound is tight: Lawson converged
+  EXPECT_LT(max_zero / bound, 40.0);   // the papers' 40 is beyond the network
+  EXPECT_GE(max_learned, bound);       // no K beats the bound (a check of the bound)
   // The least-squares learner fits the mean: 43.6 on the mean |Y| (the projection: 11);
   // its largest |Y| stays at the corners, which 200 uniform tasks barely visit (factor
   // 2.1, as the projection's 2.0). These bounds guard what is reached.

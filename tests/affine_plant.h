@@ -3,13 +3,12 @@
 // known in closed form: U*(p) = −(ρI + GᵀG)⁻¹ GᵀZ.
 #pragma once
 
+#include <Eigen/Dense>
 #include <vector>
 
-#include <Eigen/Dense>
-
-#include "src/plants/plant.h"
 #include "src/numerics/random.h"
 #include "src/numerics/rbf.h"
+#include "src/plants/plant.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -17,8 +16,11 @@ namespace testing_util {
 
 class AffinePlant final : public Plant {
  public:
-  AffinePlant(int nu, int ny, std::uint64_t seed, std::vector<int> nodes = {3, 3}, double width = 0.75)
-      : nu_(nu), ny_(ny), box_(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), {"p1", "p2"}),
+  AffinePlant(int nu, int ny, std::uint64_t seed, std::vector<int> nodes = {3, 3},
+              double width = 0.75)
+      : nu_(nu),
+        ny_(ny),
+        box_(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), {"p1", "p2"}),
         net_(box_, nodes, width) {
     Rng rng(seed);
     for (int j = 0; j < net_.size(); ++j) {
@@ -65,8 +67,9 @@ class AffinePlant final : public Plant {
   }
 
  private:
-  void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-                Trajectory*, TaskResult* result) override {
+  void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
+                const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory*,
+                TaskResult* result) override {
     result->y = G(p) * u + Z(p);
   }
 

@@ -1,8 +1,8 @@
 #include "src/plants/analytic_plant.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace taskff {
 namespace {

@@ -2,14 +2,14 @@
 // the equations of SPEC §1, written here without MuJoCo.
 #include "src/plants/arm_plant.h"
 
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <Eigen/SVD>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <thread>
-
-#include <Eigen/Dense>
-#include <Eigen/SVD>
-#include <gtest/gtest.h>
 
 #include "tests/test_util.h"
 
@@ -83,7 +83,8 @@ struct ReferenceArm {
 
   // Y for task p with `steps_per_unit` RK4 steps per 1/182 s (so steps land on the
   // knots T/7 and the samples 0.5/13).
-  Eigen::VectorXd Run(const Eigen::VectorXd& p, const Eigen::VectorXd& U, int steps_per_unit) const {
+  Eigen::VectorXd Run(const Eigen::VectorXd& p, const Eigen::VectorXd& U,
+                      int steps_per_unit) const {
     const double lambda[2] = {0.0, p[0]};
     const double nu[2] = {p[2], p[1]};
     const double h = 1.0 / 182 / steps_per_unit;
@@ -124,7 +125,9 @@ Eigen::VectorXd Vec(std::initializer_list<double> v) {
 }
 
 // A feedforward of realistic size (torques of a few N m).
-Eigen::VectorXd SomeU() { return Vec({3.0, -1.5, 5.0, 2.0, -2.5, 4.0, -6.0, 1.0, 2.0, -3.0, 1.5, 0.5}); }
+Eigen::VectorXd SomeU() {
+  return Vec({3.0, -1.5, 5.0, 2.0, -2.5, 4.0, -6.0, 1.0, 2.0, -3.0, 1.5, 0.5});
+}
 
 constexpr double kDeg = M_PI / 180;
 
@@ -134,7 +137,6 @@ double RelativeError(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 // Tolerance of SPEC §7: no learner result may depend on the difference.
 constexpr double kPlantTolerance = 1e-4;
-
 
 TEST(ArmPlant, ReferenceIntegrationIsConverged) {
   // The reference itself: halving its step changes Y by far less than the tolerance.
@@ -155,7 +157,8 @@ TEST(ArmPlant, TestMotionMatchesReferenceWithZeroAndNonzeroU) {
     ASSERT_TRUE(r.ok()) << r.message;
     const Eigen::VectorXd y_ref = ref.Run(p, u, 16);
     const double err = RelativeError(r.y, y_ref);
-    std::printf("test motion, |U| = %g: |Y| = %.6f, |dY|/|Y| = %.3g\n", u.norm(), y_ref.norm(), err);
+    std::printf("test motion, |U| = %g: |Y| = %.6f, |dY|/|Y| = %.3g\n", u.norm(), y_ref.norm(),
+                err);
     EXPECT_LT(err, kPlantTolerance);
   }
 }
@@ -163,8 +166,7 @@ TEST(ArmPlant, TestMotionMatchesReferenceWithZeroAndNonzeroU) {
 TEST(ArmPlant, OtherTasksMatchReference) {
   ArmPlant plant;
   ReferenceArm ref;
-  const Eigen::VectorXd tasks[] = {Vec({M_PI / 4, 3 * M_PI / 4, -M_PI / 2}),
-                                   Vec({2.2, 0.9, 1.3})};
+  const Eigen::VectorXd tasks[] = {Vec({M_PI / 4, 3 * M_PI / 4, -M_PI / 2}), Vec({2.2, 0.9, 1.3})};
   for (const Eigen::VectorXd& p : tasks) {
     const TaskResult r = plant.Run(p, SomeU());
     ASSERT_TRUE(r.ok()) << r.message;
@@ -223,7 +225,7 @@ TEST(ArmPlant, IntegratorAccuracyTable) {
     const char* integrator;
     double max_timestep;
     double error = 0;
-  } cases[] = {{"RK4", 1.0 / 182}, {"RK4", 1.0 / 364}, {"RK4", 1.0 / 728},
+  } cases[] = {{"RK4", 1.0 / 182},   {"RK4", 1.0 / 364},    {"RK4", 1.0 / 728},
                {"Euler", 1.0 / 364}, {"Euler", 1.0 / 2912}, {"implicit", 1.0 / 364}};
   for (Case& c : cases) {
     ArmOptions options;
@@ -233,8 +235,8 @@ TEST(ArmPlant, IntegratorAccuracyTable) {
     c.error = RelativeError(plant.Run(p, SomeU()).y, y_ref);
     std::printf("%-8s h = 1/%-5.0f |dY|/|Y| = %.2e\n", c.integrator, 1 / plant.timestep(), c.error);
   }
-  EXPECT_LT(cases[1].error, 1e-6);               // the default: two orders below SPEC §7
-  EXPECT_LT(cases[2].error, cases[1].error / 8);  // fourth order: halving h gains ~16×
+  EXPECT_LT(cases[1].error, 1e-6);                  // the default: two orders below SPEC §7
+  EXPECT_LT(cases[2].error, cases[1].error / 8);    // fourth order: halving h gains ~16×
   EXPECT_GT(cases[3].error, 100 * cases[1].error);  // Euler at the same step: far worse
 }
 
@@ -359,7 +361,6 @@ TEST(ArmPlant, MeasurementNoiseIsSeededAndOfTheRightSize) {
   EXPECT_NEAR(rms, 1e-3, 1e-4);  // 2240 samples: the rms is within 3 % with certainty
 }
 
-
 // ---- Bad input -------------------------------------------------------------------
 
 using testing_util::ErrorOf;
@@ -369,7 +370,9 @@ TEST(ArmPlantBadInput, WrongSizesAndNonFiniteValues) {
   const Eigen::VectorXd p = plant.TestMotion();
   EXPECT_EQ(ErrorOf([&] { plant.Run(p, Eigen::VectorXd::Zero(11)); }),
             "arm: feedforward U: expected 12 values, got 11");
-  EXPECT_EQ(ErrorOf([&] { plant.Run(Vec({1, 2}), SomeU()); }),
+  EXPECT_EQ(ErrorOf([&] {
+              plant.Run(Vec({1, 2}), SomeU());
+            }),
             "arm: task parameters p: expected 3 values, got 2");
   Eigen::VectorXd u = SomeU();
   u[4] = NAN;

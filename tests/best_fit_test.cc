@@ -1,14 +1,14 @@
 #include "learners/best_fit.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <Eigen/Dense>
 #include <cstdio>
 #include <filesystem>
-#include <unistd.h>
 
-#include "src/plants/arm_plant.h"
 #include "src/io/csv.h"
+#include "src/plants/arm_plant.h"
 #include "tests/affine_plant.h"
 
 namespace taskff {
@@ -143,9 +143,11 @@ TEST(BestFit, OnTheArmTwoStartsEndAtOneCost) {
   c.model = std::make_shared<ArmPlant>(arm);
   c.model_id = "arm";
   c.threads = 2;
-  const Json o{{"nodes", {1, 1, 2}}, {"width", 3.0}, {"training", 4}, {"rho", 1e-7}, {"tolerance", 1e-8}};
+  const Json o{
+      {"nodes", {1, 1, 2}}, {"width", 3.0}, {"training", 4}, {"rho", 1e-7}, {"tolerance", 1e-8}};
   const BestFit zero_start(o, c);
-  const std::string state = ::testing::TempDir() + "/best_fit_start_" + std::to_string(::getpid()) + ".json";
+  const std::string state =
+      ::testing::TempDir() + "/best_fit_start_" + std::to_string(::getpid()) + ".json";
   WriteFileDurably(state, SealJson(kLearnerStateFormat, kLearnerStateVersion,
                                    Json{{"learner", zero_start.SaveState()}}));
   Json perturbed = o;
@@ -154,9 +156,11 @@ TEST(BestFit, OnTheArmTwoStartsEndAtOneCost) {
   const BestFit other_start(perturbed, c);
   const BestFitReport& a = zero_start.report();
   const BestFitReport& b = other_start.report();
-  std::printf("cost from K = 0: %.6g → %.10g (%d Jacobians, %s); from the perturbed K: %.6g → %.10g (%d, %s)\n",
-              a.cost.front(), a.cost.back(), a.iterations, a.stopped_by.c_str(), b.cost.front(), b.cost.back(),
-              b.iterations, b.stopped_by.c_str());
+  std::printf(
+      "cost from K = 0: %.6g → %.10g (%d Jacobians, %s); from the perturbed K: %.6g → %.10g (%d, "
+      "%s)\n",
+      a.cost.front(), a.cost.back(), a.iterations, a.stopped_by.c_str(), b.cost.front(),
+      b.cost.back(), b.iterations, b.stopped_by.c_str());
   EXPECT_TRUE(a.converged);
   EXPECT_TRUE(b.converged);
   EXPECT_GT(b.cost.front(), 2 * a.cost.back());  // the perturbation moved it well away
@@ -177,7 +181,8 @@ TEST(BestFit, NeedsAModelAndNamesBadOptions) {
   EXPECT_EQ(error("rho", -1), "learner 'best_fit': option 'rho' = -1.0: must be ≥ 0");
   EXPECT_EQ(error("damping", 0), "learner 'best_fit': option 'damping' = 0.0: must be positive");
   EXPECT_EQ(error("mu", 1e-6),
-            "learner 'best_fit': option 'mu' = 1e-06: replaced by 'damping', the initial damping relative "
+            "learner 'best_fit': option 'mu' = 1e-06: replaced by 'damping', the initial damping "
+            "relative "
             "to the largest curvature");
   EXPECT_EQ(error("start_perturbation", 0.1),
             "learner 'best_fit': option 'start_perturbation' = 0.1: applies only with start_state");

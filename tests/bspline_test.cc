@@ -1,8 +1,8 @@
 #include "src/numerics/bspline.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace taskff {
 namespace {

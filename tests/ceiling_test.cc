@@ -1,9 +1,9 @@
 #include "learners/ceiling.h"
 
-#include <filesystem>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <gtest/gtest.h>
+#include <filesystem>
 
 #include "learners/best_fit.h"
 #include "learners/single_task.h"
@@ -16,7 +16,8 @@ namespace {
 using testing_util::AffinePlant;
 using testing_util::ErrorOf;
 
-LearnerContext WithModel(const Plant& plant, std::shared_ptr<const Plant> model, const std::string& cache = "") {
+LearnerContext WithModel(const Plant& plant, std::shared_ptr<const Plant> model,
+                         const std::string& cache = "") {
   LearnerContext c = LearnerContext::ForPlant(plant);
   c.model = std::move(model);
   c.model_id = "test model";
@@ -29,8 +30,10 @@ constexpr double kRho = 1e-2;
 
 TEST(Ceiling, IsTheClosedFormOptimumOfEveryTaskOnAnAffinePlant) {
   AffinePlant plant(3, 5, 7);
-  const Ceiling ceiling(Json{{"rho", kRho}, {"tolerance", 1e-14}}, WithModel(plant, std::make_shared<AffinePlant>(plant)));
-  for (const Eigen::Vector2d& p : {Eigen::Vector2d(0.3, 0.7), Eigen::Vector2d(0.9, 0.1), Eigen::Vector2d(0.5, 0.5)}) {
+  const Ceiling ceiling(Json{{"rho", kRho}, {"tolerance", 1e-14}},
+                        WithModel(plant, std::make_shared<AffinePlant>(plant)));
+  for (const Eigen::Vector2d& p :
+       {Eigen::Vector2d(0.3, 0.7), Eigen::Vector2d(0.9, 0.1), Eigen::Vector2d(0.5, 0.5)}) {
     const Eigen::VectorXd u_star = plant.Optimum(p, kRho);
     ASSERT_GT(u_star.norm(), 0.1);  // away from the start U = 0
     EXPECT_LT((ceiling.Predict(p) - u_star).norm(), 1e-8 * u_star.norm());
@@ -45,8 +48,9 @@ TEST(Ceiling, AgreesWithTheSingleTaskLearnerConvergedOnOneTask) {
   AffinePlant plant(3, 5, 7);
   const auto model = std::make_shared<AffinePlant>(plant);
   const Eigen::Vector2d p(0.3, 0.7);
-  SingleTaskLearner single(Json{{"jacobian", "given"}, {"rho", kRho}, {"mu", 1e-2}, {"excitation", 0.0}},
-                           WithModel(plant, model));
+  SingleTaskLearner single(
+      Json{{"jacobian", "given"}, {"rho", kRho}, {"mu", 1e-2}, {"excitation", 0.0}},
+      WithModel(plant, model));
   for (int k = 0; k < 80; ++k) {
     const Eigen::VectorXd u = single.Propose(p);
     single.Observe(p, u, plant.Run(p, u));
@@ -62,16 +66,20 @@ TEST(Ceiling, OnTheArmIsBestFitWithOneNodeOnOneTask) {
   const ArmPlant arm;
   const auto model = std::make_shared<ArmPlant>(arm);
   const double rho = 1e-7;
-  const BestFit fit(Json{{"nodes", {1, 1, 1}}, {"training", 1}, {"rho", rho}, {"tolerance", 1e-9},
+  const BestFit fit(Json{{"nodes", {1, 1, 1}},
+                         {"training", 1},
+                         {"rho", rho},
+                         {"tolerance", 1e-9},
                          {"max_iterations", 40}},
                     WithModel(arm, model));
   ASSERT_TRUE(fit.report().converged) << fit.report().stopped_by;
   const Eigen::VectorXd p = fit.training().col(0);
-  const Ceiling ceiling(Json{{"rho", rho}, {"tolerance", 1e-9}, {"max_iterations", 40}}, WithModel(arm, model));
+  const Ceiling ceiling(Json{{"rho", rho}, {"tolerance", 1e-9}, {"max_iterations", 40}},
+                        WithModel(arm, model));
   const TaskOptimum o = ceiling.Optimum(p);
   const Eigen::VectorXd u_fit = fit.Predict(p);
-  std::printf("arm task: J(0) %.6g, best_fit J %.8g, ceiling J %.8g; |U*| %.4g, |ΔU| %.3g\n", o.cost_zero,
-              fit.report().cost.back(), o.cost, o.u.norm(), (u_fit - o.u).norm());
+  std::printf("arm task: J(0) %.6g, best_fit J %.8g, ceiling J %.8g; |U*| %.4g, |ΔU| %.3g\n",
+              o.cost_zero, fit.report().cost.back(), o.cost, o.u.norm(), (u_fit - o.u).norm());
   EXPECT_TRUE(o.converged);
   EXPECT_LT(o.cost, 0.05 * o.cost_zero);  // a real optimum, far below U = 0
   EXPECT_NEAR(fit.report().cost.back(), o.cost, 1e-6 * o.cost);
@@ -83,14 +91,18 @@ TEST(Ceiling, OptimaAreCachedPerTaskAndRestoredFromTheState) {
   const std::string dir = ::testing::TempDir() + "/ceiling_cache_" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);
   const Eigen::Vector2d p(0.3, 0.7), q(0.6, 0.2);
-  const Ceiling first(Json{{"rho", kRho}}, WithModel(plant, std::make_shared<AffinePlant>(plant), dir));
+  const Ceiling first(Json{{"rho", kRho}},
+                      WithModel(plant, std::make_shared<AffinePlant>(plant), dir));
   const Eigen::VectorXd u = first.Predict(p);
   first.Predict(q);
   first.Predict(p);  // from memory
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), std::filesystem::directory_iterator()), 2);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            2);
   AffinePlant changed = plant;
   changed.PerturbJacobian(0.5, 3);  // same model_id: the cache must be what answers
-  const Ceiling second(Json{{"rho", kRho}}, WithModel(plant, std::make_shared<AffinePlant>(changed), dir));
+  const Ceiling second(Json{{"rho", kRho}},
+                       WithModel(plant, std::make_shared<AffinePlant>(changed), dir));
   EXPECT_EQ(second.Predict(p), u);
   // The state carries the optima: restored without a cache or a model run.
   Ceiling third(Json{{"rho", kRho}}, WithModel(plant, std::make_shared<AffinePlant>(changed)));
@@ -106,12 +118,17 @@ TEST(Ceiling, OnlineItAppliesZeroUnlessAsked) {
   const Eigen::Vector2d p(0.3, 0.7);
   Ceiling off(Json{{"rho", kRho}}, WithModel(plant, model));
   EXPECT_EQ(off.Propose(p), Eigen::VectorXd::Zero(3));
-  EXPECT_EQ(off.Observe(p, Eigen::VectorXd::Zero(3), plant.Run(p, Eigen::VectorXd::Zero(3))), Outcome::kNoUpdate);
+  EXPECT_EQ(off.Observe(p, Eigen::VectorXd::Zero(3), plant.Run(p, Eigen::VectorXd::Zero(3))),
+            Outcome::kNoUpdate);
   Ceiling on(Json{{"rho", kRho}, {"online", true}}, WithModel(plant, model));
   EXPECT_EQ(on.Propose(p), on.Predict(p));
-  EXPECT_EQ(ErrorOf([&] { Ceiling(Json{{"rho", kRho}}, LearnerContext::ForPlant(plant)); }),
+  EXPECT_EQ(ErrorOf([&] {
+              Ceiling(Json{{"rho", kRho}}, LearnerContext::ForPlant(plant));
+            }),
             "learner 'ceiling' needs the plant as its offline model");
-  EXPECT_EQ(ErrorOf([&] { Ceiling(Json{{"rh", kRho}}, WithModel(plant, model)); }),
+  EXPECT_EQ(ErrorOf([&] {
+              Ceiling(Json{{"rh", kRho}}, WithModel(plant, model));
+            }),
             "learner 'ceiling': option 'rh' = 0.01: unknown option");
 }
 

@@ -2,14 +2,14 @@
 // that the same scene and seed give identical results.
 #include "src/experiments/experiment.h"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include <gtest/gtest.h>
-
-#include "src/plants/arm_plant.h"
 #include "src/io/plot.h"
+#include "src/plants/arm_plant.h"
 #include "src/plants/trajectory.h"
 
 namespace taskff {
@@ -30,7 +30,8 @@ std::vector<std::string> Lines(const std::string& text) {
 }
 
 // The result files that must be identical for the same scene and seed.
-const char* const kResultFiles[] = {"curve.csv", "heldout.csv", "heldout_curve.csv", "summary.json",
+const char* const kResultFiles[] = {"curve.csv",          "heldout.csv",
+                                    "heldout_curve.csv",  "summary.json",
                                     "learner_state.json", "test_motion_learned.csv"};
 
 Scene Shipped(const std::string& name, const std::vector<std::string>& settings) {
@@ -47,16 +48,19 @@ RunOptions Options(const std::string& name) {
   return o;
 }
 
-const std::vector<std::string> kSmallOffline = {
-    "learner.options.nodes=[2,2,2]", "learner.options.width=2.0", "learner.options.max_iterations=2"};
+const std::vector<std::string> kSmallOffline = {"learner.options.nodes=[2,2,2]",
+                                                "learner.options.width=2.0",
+                                                "learner.options.max_iterations=2"};
 
 TEST(Experiment, AdaptiveArmRunWritesEveryFileWithItsColumns) {
   const Scene scene = Shipped("fig5", {"tasks.count=12", "heldout.count=6", "heldout.at=[4,8]"});
   const RunOptions o = Options("fig5");
   const RunResult r = RunScene(scene, o);
-  for (const char* f : {"curve.csv", "timing.csv", "timing.json", "checkpoint.json", "heldout.csv", "heldout_curve.csv", "summary.json", "learner_state.json",
-                        "test_motion_learned.csv", "test_motion_zero.csv", "fig5_learning_curve.png",
-                        "fig6_feedforward.png", "fig7_deformation_learned.png", "fig8_deformation_zero.png"}) {
+  for (const char* f :
+       {"curve.csv", "timing.csv", "timing.json", "checkpoint.json", "heldout.csv",
+        "heldout_curve.csv", "summary.json", "learner_state.json", "test_motion_learned.csv",
+        "test_motion_zero.csv", "fig5_learning_curve.png", "fig6_feedforward.png",
+        "fig7_deformation_learned.png", "fig8_deformation_zero.png"}) {
     EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/" + f)) << f;
   }
   const auto curve = Lines(Read(o.out_dir + "/curve.csv"));
@@ -85,14 +89,15 @@ TEST(Experiment, AdaptiveArmRunWritesEveryFileWithItsColumns) {
 }
 
 TEST(Experiment, SameSceneAndSeedGiveIdenticalFiles) {
-  const Scene scene = Shipped("fig5", {"tasks.count=8", "heldout.count=4", "heldout.at=[3]",
-                                       "plant.noise=1e-4"});
+  const Scene scene =
+      Shipped("fig5", {"tasks.count=8", "heldout.count=4", "heldout.at=[3]", "plant.noise=1e-4"});
   RunOptions a = Options("same_a"), b = Options("same_b");
   a.plots = b.plots = false;
   b.threads = 1;  // the number of held-out workers must not matter
   RunScene(scene, a);
   RunScene(scene, b);
-  for (const char* f : kResultFiles) EXPECT_EQ(Read(a.out_dir + "/" + f), Read(b.out_dir + "/" + f)) << f;
+  for (const char* f : kResultFiles)
+    EXPECT_EQ(Read(a.out_dir + "/" + f), Read(b.out_dir + "/" + f)) << f;
   // A different seed gives different tasks.
   RunOptions c = Options("same_c");
   c.plots = false;
@@ -140,9 +145,11 @@ TEST(Experiment, SingleTaskScene) {
 }
 
 TEST(Experiment, CompareWritesTheTable) {
-  const Scene scene = Shipped("compare", {"tasks.count=6", "heldout.count=3", "heldout.at=[3]",
-                                          "compare.seeds=[1,2]", "compare.table_at=[3]",
-                                          R"(compare.learners=[{"name":"zero"},{"label":"adaptive","name":"adaptive_affine","options":{"c":10}}])"});
+  const Scene scene = Shipped(
+      "compare",
+      {"tasks.count=6", "heldout.count=3", "heldout.at=[3]", "compare.seeds=[1,2]",
+       "compare.table_at=[3]",
+       R"(compare.learners=[{"name":"zero"},{"label":"adaptive","name":"adaptive_affine","options":{"c":10}}])"});
   const std::string out = ::testing::TempDir() + "taskff_compare";
   std::filesystem::remove_all(out);
   const Json table = RunComparison(scene, out, 2, "");
@@ -156,19 +163,23 @@ TEST(Experiment, CompareWritesTheTable) {
   // The held-out R at every checkpoint (0 is not one here; 3 and the last, 6), per learner.
   const auto heldout = Lines(Read(out + "/comparison_heldout.csv"));
   ASSERT_EQ(heldout.size(), 3u);
-  EXPECT_EQ(heldout[0], "tasks,zero_r_median,zero_r_min,zero_r_max,adaptive_r_median,adaptive_r_min,adaptive_r_max");
+  EXPECT_EQ(
+      heldout[0],
+      "tasks,zero_r_median,zero_r_min,zero_r_max,adaptive_r_median,adaptive_r_min,adaptive_r_max");
   EXPECT_EQ(heldout[1].rfind("3,1,1,1,", 0), 0u) << heldout[1];
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_heldout.png"));
   // Labels are printed literally: gnuplot's enhanced text would lower what follows "_".
-  EXPECT_NE(Read(out + "/comparison_heldout.gp").find("set terminal pngcairo noenhanced"), std::string::npos);
+  EXPECT_NE(Read(out + "/comparison_heldout.gp").find("set terminal pngcairo noenhanced"),
+            std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out + "/cells/adaptive_seed=2/curve.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_curves.png"));
   // The same comparison with one job at a time: identical results.
   const std::string serial = ::testing::TempDir() + "taskff_compare_serial";
   std::filesystem::remove_all(serial);
   RunComparison(scene, serial, 1, "");
-  for (const char* f : {"comparison.csv", "comparison_curves.csv", "comparison_heldout.csv", "cells/adaptive_seed=2/curve.csv",
-                        "cells/adaptive_seed=2/summary.json", "cells/adaptive_seed=1/learner_state.json"}) {
+  for (const char* f : {"comparison.csv", "comparison_curves.csv", "comparison_heldout.csv",
+                        "cells/adaptive_seed=2/curve.csv", "cells/adaptive_seed=2/summary.json",
+                        "cells/adaptive_seed=1/learner_state.json"}) {
     EXPECT_TRUE(Read(out + "/" + f) == Read(serial + "/" + f)) << f;
   }
 }
@@ -181,7 +192,8 @@ TEST(Experiment, UnwritableOutputFolderFailsBeforeAnyWork) {
     RunScene(scene, o);
     FAIL() << "no error";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("output folder '/proc/taskff_cannot_write_here' cannot be written"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "output folder '/proc/taskff_cannot_write_here' cannot be written"),
               std::string::npos)
         << e.what();
   }
@@ -234,20 +246,23 @@ namespace {
 // plant built with the new option, the Y before it that of the scene's plant; the
 // held-out baseline follows the plant, and the learning curve marks the event.
 TEST(SceneEvents, ThePlantChangesExactlyAtTheEventsTask) {
-  const Scene scene = LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/fig5.json",
-                                {"learner.name=zero", "learner.options={}", "tasks.count=8", "heldout.count=4",
-                                 "heldout.at=[0,4,5]",
-                                 "events=[{\"at\":5,\"set\":{\"plant.stiffness\":[160,200],\"plant.drive_damping\":0.5}}]"});
+  const Scene scene = LoadScene(
+      std::string(TASKFF_SOURCE_DIR) + "/scenes/fig5.json",
+      {"learner.name=zero", "learner.options={}", "tasks.count=8", "heldout.count=4",
+       "heldout.at=[0,4,5]",
+       "events=[{\"at\":5,\"set\":{\"plant.stiffness\":[160,200],\"plant.drive_damping\":0.5}}]"});
   ASSERT_EQ(scene.events.size(), 1u);
   RunOptions o = Options("events");
   const RunResult r = RunScene(scene, o);
-  const std::unique_ptr<Plant> before = MakePlant(scene.plant, 0), after = MakePlant(scene.events[0].plant, 0);
+  const std::unique_ptr<Plant> before = MakePlant(scene.plant, 0),
+                               after = MakePlant(scene.events[0].plant, 0);
   EXPECT_EQ(dynamic_cast<const ArmPlant&>(*after).options().stiffness, Eigen::Vector2d(160, 200));
   const std::vector<Eigen::VectorXd> tasks = SceneTasks(scene, before->task_box());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(before->nu());
   ASSERT_EQ(r.online_norm_y.size(), 8u);
   for (int k = 1; k <= 8; ++k) {
-    const double y_before = before->Run(tasks[k - 1], zero).y.norm(), y_after = after->Run(tasks[k - 1], zero).y.norm();
+    const double y_before = before->Run(tasks[k - 1], zero).y.norm(),
+                 y_after = after->Run(tasks[k - 1], zero).y.norm();
     EXPECT_NE(y_before, y_after);
     EXPECT_EQ(r.online_norm_y[k - 1], k < 5 ? y_before : y_after) << "task " << k;
   }
@@ -265,15 +280,18 @@ TEST(SceneEvents, ThePlantChangesExactlyAtTheEventsTask) {
   ASSERT_TRUE(r.summary.contains("events"));
   EXPECT_EQ(r.summary["events"][0]["at"], 5);
   EXPECT_EQ(r.summary["events"][0]["set"]["plant.drive_damping"], 0.5);
-  EXPECT_NE(Read(o.out_dir + "/fig5_learning_curve.gp").find("set arrow from 5, graph 0 to 5, graph 1"),
+  EXPECT_NE(
+      Read(o.out_dir + "/fig5_learning_curve.gp").find("set arrow from 5, graph 0 to 5, graph 1"),
+      std::string::npos);
+  EXPECT_NE(Lines(Read(o.out_dir + "/heldout.csv"))[0].find("norm_y0,norm_y0_event1,norm_y_k0"),
             std::string::npos);
-  EXPECT_NE(Lines(Read(o.out_dir + "/heldout.csv"))[0].find("norm_y0,norm_y0_event1,norm_y_k0"), std::string::npos);
 }
 
 TEST(PayloadScene, TheFourParameterBoxAndGridRoundTripThroughTheSavedState) {
   // The shipped scene with a per-axis width (narrow on μ), on few tasks.
-  const Scene scene = Shipped("payload", {"tasks.count=8", "heldout.count=6", "heldout.at=[4]",
-                                          "learner.options.width=[3.14,3.14,3.14,0.25]", "compare.table_at=[]"});
+  const Scene scene =
+      Shipped("payload", {"tasks.count=8", "heldout.count=6", "heldout.at=[4]",
+                          "learner.options.width=[3.14,3.14,3.14,0.25]", "compare.table_at=[]"});
   RunOptions o = Options("payload");
   const RunResult r = RunScene(scene, o);
   const SavedLearner saved = LoadSavedLearner(o.out_dir + "/learner_state.json", o.cache_dir);
@@ -284,7 +302,8 @@ TEST(PayloadScene, TheFourParameterBoxAndGridRoundTripThroughTheSavedState) {
   EXPECT_EQ(saved.learner->options()["nodes"], Json({3, 3, 5, 2}));
   EXPECT_EQ(saved.learner->options()["width"], Json({3.14, 3.14, 3.14, 0.25}));
   // μ is drawn per task, in the box, for the learning sequence and the held-out set.
-  const std::vector<Eigen::VectorXd> tasks = SceneTasks(scene, box), heldout = HeldoutTasks(scene, box);
+  const std::vector<Eigen::VectorXd> tasks = SceneTasks(scene, box),
+                                     heldout = HeldoutTasks(scene, box);
   for (const std::vector<Eigen::VectorXd>* set : {&tasks, &heldout}) {
     double lo = 1, hi = 0;
     for (const Eigen::VectorXd& p : *set) {
@@ -303,7 +322,8 @@ TEST(PayloadScene, TheFourParameterBoxAndGridRoundTripThroughTheSavedState) {
   }
   ASSERT_EQ(r.checkpoints.back().tasks, 8);
   EXPECT_DOUBLE_EQ(mean_y, r.checkpoints.back().mean_y);
-  EXPECT_NE(mean_y, r.checkpoints.back().mean_y0);  // K is no longer 0 (after 8 tasks, not better yet)
+  EXPECT_NE(mean_y,
+            r.checkpoints.back().mean_y0);  // K is no longer 0 (after 8 tasks, not better yet)
 }
 
 }  // namespace

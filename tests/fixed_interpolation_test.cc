@@ -1,9 +1,9 @@
 #include "learners/fixed_interpolation.h"
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <filesystem>
-
-#include <gtest/gtest.h>
 
 #include "tests/affine_plant.h"
 
@@ -68,7 +68,9 @@ TEST(FixedInterpolation, SingularInterpolationAndBadOptions) {
                                    WithModel(plant));
             }).find("is singular (condition number"),
             std::string::npos);
-  EXPECT_EQ(ErrorOf([&] { FixedInterpolation l(Json{{"max_iterations", 0}}, WithModel(plant)); }),
+  EXPECT_EQ(ErrorOf([&] {
+              FixedInterpolation l(Json{{"max_iterations", 0}}, WithModel(plant));
+            }),
             "learner 'fixed_interpolation': option 'max_iterations' = 0: must be ≥ 1");
   EXPECT_EQ(ErrorOf([&] { FixedInterpolation l(Json::object(), LearnerContext::ForPlant(plant)); }),
             "learner 'fixed_interpolation' needs an offline model plant");

@@ -8,8 +8,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "src/io/csv.h"
 #include "src/experiments/sweep.h"
+#include "src/io/csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;
@@ -26,7 +26,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         taskff::ParseNumberList(text, ',', "--u");
         break;
       default:
-        for (const std::string& task : taskff::SplitAt(text, ';')) taskff::ParseNumberList(task, ',', "--tasks");
+        for (const std::string& task : taskff::SplitAt(text, ';'))
+          taskff::ParseNumberList(task, ',', "--tasks");
         break;
     }
   } catch (const std::invalid_argument&) {

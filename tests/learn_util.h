@@ -1,9 +1,8 @@
 // Test helper: a learner run on a plant over tasks drawn from a few points.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "learners/learner.h"
 #include "src/numerics/random.h"

@@ -19,13 +19,15 @@ TEST(Registry, BuildsEveryLearnerByName) {
   for (const std::string& name : names) {
     Json options = Json::object();
     if (name == "fixed_interpolation" || name == "sensitivity") options["nodes"] = {2, 2};
-    if (name == "best_fit") options = Json{{"nodes", {2, 2}}, {"training", 8}, {"max_iterations", 2}};
+    if (name == "best_fit")
+      options = Json{{"nodes", {2, 2}}, {"training", 8}, {"max_iterations", 2}};
     const std::unique_ptr<Learner> learner = MakeLearner(name, options, c);
     EXPECT_EQ(learner->name(), name);
     EXPECT_EQ(learner->nu(), 2);
   }
   EXPECT_EQ(ErrorOf([&] { MakeLearner("newton", Json::object(), c); }),
-            "unknown learner 'newton' (known: adaptive_affine, best_fit, ceiling, fixed_interpolation, sensitivity, "
+            "unknown learner 'newton' (known: adaptive_affine, best_fit, ceiling, "
+            "fixed_interpolation, sensitivity, "
             "single_task, zero)");
 }
 

@@ -1,8 +1,8 @@
 #include "src/numerics/rbf.h"
 
-#include <cmath>
-
 #include <gtest/gtest.h>
+
+#include <cmath>
 
 namespace taskff {
 namespace {
@@ -27,13 +27,14 @@ TEST(RbfNetwork, Kernels) {
   const double r2 = 0.09, d = 0.3;
   EXPECT_NEAR(RbfNetwork(box, {1}, d, RbfKernel::kGaussian).Kernel(r2), std::exp(-1.0), 1e-15);
   EXPECT_NEAR(RbfNetwork(box, {1}, d, RbfKernel::kMultiquadric).Kernel(r2), std::sqrt(2.0), 1e-15);
-  EXPECT_NEAR(RbfNetwork(box, {1}, d, RbfKernel::kInverseMultiquadric).Kernel(r2), 1 / std::sqrt(2.0),
-              1e-15);
+  EXPECT_NEAR(RbfNetwork(box, {1}, d, RbfKernel::kInverseMultiquadric).Kernel(r2),
+              1 / std::sqrt(2.0), 1e-15);
 }
 
 TEST(RbfNetwork, ExactInterpolationForEveryKernel) {
   const TaskBox box(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), {"a", "b"});
-  for (RbfKernel k : {RbfKernel::kGaussian, RbfKernel::kMultiquadric, RbfKernel::kInverseMultiquadric}) {
+  for (RbfKernel k :
+       {RbfKernel::kGaussian, RbfKernel::kMultiquadric, RbfKernel::kInverseMultiquadric}) {
     RbfNetwork net(box, {4, 3}, 0.4, k);
     Eigen::MatrixXd values(2, net.size());
     for (int j = 0; j < net.size(); ++j) {
@@ -101,13 +102,15 @@ TEST(RbfNetwork, PerAxisWidthIsTheIsotropicNetworkOnARescaledAxis) {
   // One node's value by hand: exp(−(Δ1²/d1² + Δ2²/d2²)).
   const Eigen::Vector2d p(1.0, 0.2);
   const Eigen::RowVector2d q = axes.centers().row(5);
-  const double expect = std::exp(-(std::pow((p[0] - q[0]) / 2.0, 2) + std::pow((p[1] - q[1]) / 0.25, 2)));
+  const double expect =
+      std::exp(-(std::pow((p[0] - q[0]) / 2.0, 2) + std::pow((p[1] - q[1]) / 0.25, 2)));
   EXPECT_NEAR(axes.Regressor(p)[5], expect, 1e-15);
 }
 
 TEST(RbfNetwork, BadArguments) {
   EXPECT_THROW(RbfNetwork(Arm(), {3, 3, 5}, std::vector<double>{1.0, 1.0}), std::invalid_argument);
-  EXPECT_THROW(RbfNetwork(Arm(), {3, 3, 5}, std::vector<double>{1.0, -1.0, 1.0}), std::invalid_argument);
+  EXPECT_THROW(RbfNetwork(Arm(), {3, 3, 5}, std::vector<double>{1.0, -1.0, 1.0}),
+               std::invalid_argument);
   EXPECT_THROW(RbfNetwork(Arm(), {3, 3}, 1.0), std::invalid_argument);
   EXPECT_THROW(RbfNetwork(Arm(), {3, 0, 5}, 1.0), std::invalid_argument);
   EXPECT_THROW(RbfNetwork(Arm(), {3, 3, 5}, 0.0), std::invalid_argument);

@@ -2,12 +2,12 @@
 // result, a crash, a hang or a command run from a scene now gets exit 2 (or 3 for a run
 // that is not a result) and a message that names the field or the argument, and writes
 // nothing under a final name.
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "tests/test_util.h"
 
@@ -19,7 +19,8 @@ using testing_util::RunShell;
 using testing_util::RunTaskffTool;
 
 const std::string kScenes = std::string(TASKFF_SOURCE_DIR) + "/scenes/";
-const std::string kSmall = " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]' --no-plots";
+const std::string kSmall =
+    " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]' --no-plots";
 
 std::string Dir(const std::string& name) {
   const std::string d = ::testing::TempDir() + "taskff_refusal_" + name;
@@ -34,7 +35,9 @@ std::string Read(const std::string& path) {
   return s.str();
 }
 
-void Write(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+void Write(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
 
 // Runs taskff; expects the exit code and a message holding `says`.
 void ExpectRefused(const std::string& args, int code, const std::string& says) {
@@ -47,11 +50,14 @@ TEST(Refusal, IntegersThatWouldWrapAroundAreNamed) {
   const std::string d = Dir("wrap");
   const std::string run = "run " + kScenes + "fig5.json --out " + d + " --no-plots --set ";
   ExpectRefused(run + "tasks.count=4294967297", 2, "'tasks.count' = 4294967297: must be ≤ 1000000");
-  ExpectRefused(run + "heldout.count=4294967297", 2, "'heldout.count' = 4294967297: must be ≤ 100000");
-  ExpectRefused(run + "'heldout.at=[4294967297]'", 2, "'heldout.at' = [4294967297]: every entry must be an integer in");
+  ExpectRefused(run + "heldout.count=4294967297", 2,
+                "'heldout.count' = 4294967297: must be ≤ 100000");
+  ExpectRefused(run + "'heldout.at=[4294967297]'", 2,
+                "'heldout.at' = [4294967297]: every entry must be an integer in");
   ExpectRefused(run + "'events=[{\"at\": 4294967297, \"set\": {\"plant.payload\": 0.1}}]'", 2,
                 "'events[0].at' = 4294967297: must be ≤");
-  ExpectRefused(run + "'learner.options.nodes=[3,3,4294967301]'", 2, "'nodes' = [3,3,4294967301]: every entry");
+  ExpectRefused(run + "'learner.options.nodes=[3,3,4294967301]'", 2,
+                "'nodes' = [3,3,4294967301]: every entry");
   ExpectRefused(run + "'learner.options.nodes=[30,30,30]'", 2, "at most 1000 nodes in all");
   ExpectRefused(run + "tasks.count=1e9", 2, "'tasks.count' = 1000000000.0: must be an integer");
   ExpectRefused(run + "heldout.count=1e9", 2, "'heldout.count' = 1000000000.0: must be an integer");
@@ -66,20 +72,27 @@ TEST(Refusal, CommandLineListsAreParsedWhole) {
   const std::string d = Dir("lists");
   ASSERT_EQ(RunTaskffTool("run " + kScenes + "fig5.json --out " + d + kSmall).first, 0);
   const std::string eval = "eval " + d + "/learner_state.json";
-  ExpectRefused(eval + " --tasks '1,2,0.5x'", 2, "--tasks: task 1: entry 3 '0.5x' is not a finite number");
+  ExpectRefused(eval + " --tasks '1,2,0.5x'", 2,
+                "--tasks: task 1: entry 3 '0.5x' is not a finite number");
   ExpectRefused(eval + " --tasks ''", 2, "--tasks is empty");
   ExpectRefused(eval + " --tasks ';'", 2, "--tasks: task 1 is empty");
   ExpectRefused(eval + " --tasks '1,2,1e400'", 2, "entry 3 '1e400' is not a finite number");
-  ExpectRefused(eval + " --tasks '1.5,1.8'", 2, "task 1 '1.5,1.8' has 2 values, the learner expects 3");
+  ExpectRefused(eval + " --tasks '1.5,1.8'", 2,
+                "task 1 '1.5,1.8' has 2 values, the learner expects 3");
   ExpectRefused(eval + " --heldout 0", 2, "--heldout");
   ExpectRefused("simulate --u 1,2,x", 2, "--u");
-  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 18446744073709551615 --plan --out " + d + "_s", 2,
-                "'18446744073709551615' is not a seed");
-  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 0-20000 --plan --out " + d + "_s", 2, "more than 10000 seeds");
-  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 1,2,1 --plan --out " + d + "_s", 2, "the seed 1 is given twice");
+  ExpectRefused(
+      "sweep " + kScenes + "fig5.json --seeds 18446744073709551615 --plan --out " + d + "_s", 2,
+      "'18446744073709551615' is not a seed");
+  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 0-20000 --plan --out " + d + "_s", 2,
+                "more than 10000 seeds");
+  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 1,2,1 --plan --out " + d + "_s", 2,
+                "the seed 1 is given twice");
   // A leading zero reached a JSON parser, whose exception aborted the program (fuzz_cli).
-  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 01,1 --plan --out " + d + "_s", 2, "the seed 1 is given twice");
-  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 1-0x5 --plan --out " + d + "_s", 2, "'0x5' is not a seed");
+  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 01,1 --plan --out " + d + "_s", 2,
+                "the seed 1 is given twice");
+  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 1-0x5 --plan --out " + d + "_s", 2,
+                "'0x5' is not a seed");
   EXPECT_FALSE(fs::exists(d + "_s"));
   ExpectRefused("frobnicate", 2, "unknown subcommand 'frobnicate' (known: simulate, run,");
 }
@@ -97,17 +110,19 @@ TEST(Refusal, NoStringFromASceneRunsAsAPlotCommand) {
   const std::string d = Dir("inject"), marker = d + "_pwned";
   const std::string evil = "x' . system('touch " + marker + "') . '";
   const std::string scene = d + "_scene.json";
-  Write(scene, "{\"name\": \"inject`touch " + marker + "`\", \"plant\": {\"type\": \"analytic\"},"
-               " \"tasks\": {\"count\": 4}, \"heldout\": {\"count\": 3},"
-               " \"compare\": {\"learners\": [{\"label\": \"" + evil + "\", \"name\": \"zero\"}], \"seeds\": [1]}}");
+  Write(scene, "{\"name\": \"inject`touch " + marker +
+                   "`\", \"plant\": {\"type\": \"analytic\"},"
+                   " \"tasks\": {\"count\": 4}, \"heldout\": {\"count\": 3},"
+                   " \"compare\": {\"learners\": [{\"label\": \"" +
+                   evil + "\", \"name\": \"zero\"}], \"seeds\": [1]}}");
   const auto [rc, out] = RunTaskffTool("compare " + scene + " --out " + d + " --jobs 1");
   ASSERT_EQ(rc, 0) << out;
   EXPECT_FALSE(fs::exists(marker)) << "a command ran from the scene";
   if (RunShell("gnuplot --version").first == 0) {
     EXPECT_TRUE(fs::exists(d + "/comparison_heldout.png"));
   }
-  const auto [rc2, out2] =
-      RunTaskffTool("sweep " + scene + " --grid \"name=a'b,c\" --seeds 1 --out " + d + "_sweep --jobs 1");
+  const auto [rc2, out2] = RunTaskffTool(
+      "sweep " + scene + " --grid \"name=a'b,c\" --seeds 1 --out " + d + "_sweep --jobs 1");
   EXPECT_EQ(rc2, 0) << out2;
   EXPECT_FALSE(fs::exists(marker));
   fs::remove(scene);
@@ -117,21 +132,30 @@ TEST(Refusal, SweepsMeanWhatTheySay) {
   const std::string d = Dir("sweep");
   // The grid wins over a compare learner's own options: c = 3 and c = 7 run as asked.
   const std::string scene = d + "_scene.json";
-  Write(scene, "{\"plant\": {\"type\": \"analytic\"}, \"tasks\": {\"count\": 4}, \"heldout\": {\"count\": 3},"
-               " \"compare\": {\"learners\": [{\"label\": \"a\", \"name\": \"adaptive_affine\", \"options\": {\"c\": 1}}],"
-               " \"seeds\": [1]}}");
-  const auto [rc, out] = RunTaskffTool("sweep " + scene + " --grid learner.options.c=3,7 --out " + d + " --jobs 1");
+  Write(scene,
+        "{\"plant\": {\"type\": \"analytic\"}, \"tasks\": {\"count\": 4}, \"heldout\": {\"count\": "
+        "3},"
+        " \"compare\": {\"learners\": [{\"label\": \"a\", \"name\": \"adaptive_affine\", "
+        "\"options\": {\"c\": 1}}],"
+        " \"seeds\": [1]}}");
+  const auto [rc, out] =
+      RunTaskffTool("sweep " + scene + " --grid learner.options.c=3,7 --out " + d + " --jobs 1");
   ASSERT_EQ(rc, 0) << out;
   for (const char* c : {"3", "7"}) {
     const std::string summary = Read(d + "/cells/c=" + std::string(c) + "_seed=1/summary.json");
     EXPECT_NE(summary.find("\"c\": " + std::string(c)), std::string::npos) << c << "\n" << summary;
   }
-  ExpectRefused("sweep " + scene + " --grid seed=1,2 --out " + d + "_2", 2, "swept with --seeds, not --grid");
-  ExpectRefused("sweep " + scene + " --grid learner.options.c=3,3 --out " + d + "_2", 2, "the value '3' is given twice");
-  ExpectRefused("sweep " + scene + " --grid 'name=a/b,a b' --out " + d + "_2", 2, "would share the folder");
+  ExpectRefused("sweep " + scene + " --grid seed=1,2 --out " + d + "_2", 2,
+                "swept with --seeds, not --grid");
+  ExpectRefused("sweep " + scene + " --grid learner.options.c=3,3 --out " + d + "_2", 2,
+                "the value '3' is given twice");
+  ExpectRefused("sweep " + scene + " --grid 'name=a/b,a b' --out " + d + "_2", 2,
+                "would share the folder");
   const std::string labels = d + "_labels.json";
-  Write(labels, "{\"plant\": {\"type\": \"analytic\"}, \"compare\": {\"learners\": [{\"label\": \"a/b\", \"name\": \"zero\"},"
-                " {\"label\": \"a b\", \"name\": \"zero\"}]}}");
+  Write(labels,
+        "{\"plant\": {\"type\": \"analytic\"}, \"compare\": {\"learners\": [{\"label\": \"a/b\", "
+        "\"name\": \"zero\"},"
+        " {\"label\": \"a b\", \"name\": \"zero\"}]}}");
   ExpectRefused("compare " + labels + " --out " + d + "_2", 2, "labels must differ");
   fs::remove(labels);
   EXPECT_FALSE(fs::exists(d + "_2"));
@@ -147,9 +171,11 @@ TEST(Refusal, SweepsMeanWhatTheySay) {
   ExpectRefused("collect " + d, 2, "sweep cell 'c=3_seed=1'");
   Write(cell + "/timing.json", timing);
   std::string summary = Read(cell + "/summary.json");
-  summary.replace(summary.find("\"online\": {"), 11, "\"online\": 5, \"was_online\": {");  // a wrong shape
+  summary.replace(summary.find("\"online\": {"), 11,
+                  "\"online\": 5, \"was_online\": {");  // a wrong shape
   Write(cell + "/summary.json", summary);
-  ExpectRefused("collect " + d, 2, "sweep cell 'c=3_seed=1': summary.json or timing.json is damaged");
+  ExpectRefused("collect " + d, 2,
+                "sweep cell 'c=3_seed=1': summary.json or timing.json is damaged");
   fs::remove(scene);
 }
 
@@ -160,7 +186,8 @@ TEST(Refusal, RunsDoNotMix) {
   // A checkpoint resumed in another run's folder: refused, that folder's curve untouched.
   ASSERT_EQ(RunTaskffTool("run " + kScenes + "illustrative.json --out " + b + kSmall).first, 0);
   const std::string curve = Read(b + "/curve.csv");
-  fs::copy_file(a + "/checkpoint.json", b + "/checkpoint.json", fs::copy_options::overwrite_existing);
+  fs::copy_file(a + "/checkpoint.json", b + "/checkpoint.json",
+                fs::copy_options::overwrite_existing);
   ExpectRefused("run --resume " + b, 2, "is not the run of its checkpoint");
   EXPECT_EQ(Read(b + "/curve.csv"), curve);
   // A new run into an old folder: nothing of the old run is left beside the new results.
@@ -174,8 +201,8 @@ TEST(Refusal, RunsDoNotMix) {
   // The folder of a scene's name stays under out/.
   const std::string cwd = Dir("cwd");
   fs::create_directories(cwd);
-  const auto [rc2, out2] = RunShell("cd " + cwd + " && " + std::string(TASKFF_TOOL) + " run " + kScenes +
-                                    "fig5.json --set 'name=\"../../escaped\"'" + kSmall);
+  const auto [rc2, out2] = RunShell("cd " + cwd + " && " + std::string(TASKFF_TOOL) + " run " +
+                                    kScenes + "fig5.json --set 'name=\"../../escaped\"'" + kSmall);
   ASSERT_EQ(rc2, 0) << out2;
   EXPECT_TRUE(fs::exists(cwd + "/out/..-..-escaped/summary.json"));
 }
@@ -183,12 +210,17 @@ TEST(Refusal, RunsDoNotMix) {
 TEST(Refusal, PhysicsLimitsAreInputErrorsOrDivergedTasks) {
   const std::string d = Dir("physics");
   // An event that would change the task parameters fails on load, before any file.
-  ExpectRefused("run " + kScenes + "fig5.json --out " + d +
-                    " --set 'events=[{\"at\": 2, \"set\": {\"plant.payload_is_task_parameter\": true}}]'" + kSmall,
-                2, "'events[0].set': the changed plant must keep the sizes");
+  ExpectRefused(
+      "run " + kScenes + "fig5.json --out " + d +
+          " --set 'events=[{\"at\": 2, \"set\": {\"plant.payload_is_task_parameter\": true}}]'" +
+          kSmall,
+      2, "'events[0].set': the changed plant must keep the sizes");
   EXPECT_FALSE(fs::exists(d));
   // A noise so large that ‖Y‖ overflows: the tasks diverge, the learner takes no update.
-  ASSERT_EQ(RunTaskffTool("run " + kScenes + "fig5.json --out " + d + " --set plant.noise=1e200" + kSmall).first, 0);
+  ASSERT_EQ(
+      RunTaskffTool("run " + kScenes + "fig5.json --out " + d + " --set plant.noise=1e200" + kSmall)
+          .first,
+      0);
   const std::string curve = Read(d + "/curve.csv");
   EXPECT_EQ(curve.find("updated"), std::string::npos) << curve;
   EXPECT_NE(curve.find("diverged"), std::string::npos) << curve;

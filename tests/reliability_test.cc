@@ -2,6 +2,7 @@
 // uninterrupted run; corrupted and truncated state files are refused; a diverging task
 // is recorded and the run goes on.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -15,11 +16,8 @@
 #include <sstream>
 #include <thread>
 
-#include <gtest/gtest.h>
-
-#include "tests/test_util.h"
-
 #include "src/experiments/experiment.h"
+#include "tests/test_util.h"
 
 extern char** environ;
 
@@ -38,7 +36,9 @@ int CountLines(const std::string& path) {
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
-std::pair<int, std::string> Taskff(const std::string& args) { return testing_util::RunTaskffTool(args); }
+std::pair<int, std::string> Taskff(const std::string& args) {
+  return testing_util::RunTaskffTool(args);
+}
 
 std::string Dir(const std::string& name) {
   const std::string d = ::testing::TempDir() + "taskff_reliability_" + name;
@@ -46,12 +46,15 @@ std::string Dir(const std::string& name) {
   return d;
 }
 
-const std::vector<std::string> kSets = {"tasks.count=80", "heldout.count=8", "heldout.at=[0,20,40,60]",
-                                        "output.checkpoint_every=10", "plant.noise=1e-4"};
+const std::vector<std::string> kSets = {"tasks.count=80", "heldout.count=8",
+                                        "heldout.at=[0,20,40,60]", "output.checkpoint_every=10",
+                                        "plant.noise=1e-4"};
 
-std::vector<std::string> RunArgs(const std::string& out, const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {TASKFF_TOOL, "run", TASKFF_SOURCE_DIR "/scenes/fig5.json", "--out", out,
-                                   "--no-plots", "--threads", "2"};
+std::vector<std::string> RunArgs(const std::string& out,
+                                 const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {TASKFF_TOOL, "run", TASKFF_SOURCE_DIR "/scenes/fig5.json",
+                                   "--out",     out,   "--no-plots",
+                                   "--threads", "2"};
   std::vector<std::string> sets = kSets;
   sets.insert(sets.end(), extra.begin(), extra.end());
   for (const std::string& s : sets) {
@@ -88,7 +91,8 @@ void KillAndResume(const std::string& name, const std::vector<std::string>& extr
   ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline &&
-         (!std::filesystem::exists(killed + "/curve.csv") || CountLines(killed + "/curve.csv") < kill_at + 1)) {
+         (!std::filesystem::exists(killed + "/curve.csv") ||
+          CountLines(killed + "/curve.csv") < kill_at + 1)) {
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   kill(pid, SIGKILL);
@@ -104,9 +108,10 @@ void KillAndResume(const std::string& name, const std::vector<std::string>& extr
   r = Taskff("run --resume '" + killed + "' --no-plots");
   ASSERT_EQ(r.first, 0) << r.second;
   // Every result file (timing.* and checkpoint.json hold wall-clock times).
-  for (const char* f : {"curve.csv", "heldout.csv", "heldout_curve.csv", "summary.json", "learner_state.json",
-                        "test_motion_learned.csv", "test_motion_zero.csv"}) {
-    EXPECT_TRUE(Read(ref + "/" + f) == Read(killed + "/" + f)) << f << " differs after resuming at task " << rows;
+  for (const char* f : {"curve.csv", "heldout.csv", "heldout_curve.csv", "summary.json",
+                        "learner_state.json", "test_motion_learned.csv", "test_motion_zero.csv"}) {
+    EXPECT_TRUE(Read(ref + "/" + f) == Read(killed + "/" + f))
+        << f << " differs after resuming at task " << rows;
   }
   // Resuming a finished run rewrites the same results.
   r = Taskff("run --resume '" + killed + "' --no-plots");
@@ -118,17 +123,20 @@ TEST(Resume, RunKilledWithSigkillResumesToIdenticalFiles) { KillAndResume("paper
 
 TEST(Resume, LeastSquaresLearnersResumeToIdenticalFilesToo) {
   // The RLS covariances and the certainty-equivalent set of tasks seen are in the state.
-  KillAndResume("rls_ce", {"learner.options.model_update=\"rls\"", "learner.options.control_update=\"certainty_equivalent\"",
+  KillAndResume("rls_ce", {"learner.options.model_update=\"rls\"",
+                           "learner.options.control_update=\"certainty_equivalent\"",
                            "learner.options.ce_every=7"});
-  KillAndResume("rls_rls", {"learner.options.model_update=\"rls\"", "learner.options.forgetting=0.99",
-                            "learner.options.control_update=\"rls\""});
+  KillAndResume("rls_rls",
+                {"learner.options.model_update=\"rls\"", "learner.options.forgetting=0.99",
+                 "learner.options.control_update=\"rls\""});
 }
 
 TEST(Resume, RunsWithSceneEventsResumeToIdenticalFiles) {
   // The plant changes at 25 (stiffness), 31 (noise) and 51 (payload, the task after a
   // checkpoint): a run resumed after an event has the changed plant and its noise stream.
   const std::string events =
-      "events=[{\"at\":25,\"set\":{\"plant.stiffness\":[160,200]}},{\"at\":31,\"set\":{\"plant.noise\":3e-4}},"
+      "events=[{\"at\":25,\"set\":{\"plant.stiffness\":[160,200]}},{\"at\":31,\"set\":{\"plant."
+      "noise\":3e-4}},"
       "{\"at\":51,\"set\":{\"plant.payload\":0.3}}]";
   KillAndResume("events_a", {events});
   KillAndResume("events_b", {events});  // another random task
@@ -138,7 +146,8 @@ TEST(Resume, RefusesAnotherSceneAndAMissingCheckpoint) {
   const std::string dir = Dir("other");
   auto r = Taskff(Join(RunArgs(dir)) + " --set tasks.count=20 --set 'heldout.at=[10]'");
   ASSERT_EQ(r.first, 0) << r.second;
-  const Scene other = LoadScene(TASKFF_SOURCE_DIR "/scenes/fig5.json", {"tasks.count=20", "heldout.at=[10]"});
+  const Scene other =
+      LoadScene(TASKFF_SOURCE_DIR "/scenes/fig5.json", {"tasks.count=20", "heldout.at=[10]"});
   RunOptions o;
   o.out_dir = dir;
   o.resume = true;
@@ -147,7 +156,8 @@ TEST(Resume, RefusesAnotherSceneAndAMissingCheckpoint) {
     RunScene(other, o);
     FAIL() << "no error";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("is of another scene or seed"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is of another scene or seed"), std::string::npos)
+        << e.what();
   }
   r = Taskff("run --resume '" + Dir("empty") + "'");
   EXPECT_EQ(r.first, 2);
@@ -255,12 +265,16 @@ const FieldCase kFieldCases[] = {
     {"learner.options.control_update=\"ce\"", "control_update", "ce"},
     {"learner.options.ce_every=0", "ce_every", "0"},
     {"learner.options.control_delta=1", "control_delta", "1"},
-    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"model_update\":\"rls\",\"delta\":0}}", "delta", "0"},
-    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"model_update\":\"rls\",\"forgetting\":1.5}}",
+    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"model_update\":\"rls\",\"delta\":0}}",
+     "delta", "0"},
+    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"model_update\":\"rls\",\"forgetting\":1."
+     "5}}",
      "forgetting", "1.5"},
-    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"control_update\":\"rls\",\"control_forgetting\":0}}",
+    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"control_update\":\"rls\",\"control_"
+     "forgetting\":0}}",
      "control_forgetting", "0"},
-    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"control_update\":\"certainty_equivalent\",\"ce_ridge\":-1}}",
+    {"learner={\"name\":\"adaptive_affine\",\"options\":{\"control_update\":\"certainty_"
+     "equivalent\",\"ce_ridge\":-1}}",
      "ce_ridge", "-1"},
     {"learner={\"name\":\"best_fit\",\"options\":{\"training\":0}}", "training", "0"},
     {"learner={\"name\":\"best_fit\",\"options\":{\"max_iterations\":0}}", "max_iterations", "0"},
@@ -291,13 +305,18 @@ const FieldCase kFieldCases[] = {
     {"events=[{\"at\":10}]", "events[0].set", "null"},
     {"events=[{\"at\":10,\"set\":{}}]", "events[0].set", "{}"},
     {"events=[{\"at\":10,\"set\":{\"plant.payload\":0.1},\"when\":1}]", "events[0].when", "1"},
-    {"events=[{\"at\":10,\"set\":{\"plant.stiffnes\":100}}]", "events[0].set.plant.stiffnes", "100"},
+    {"events=[{\"at\":10,\"set\":{\"plant.stiffnes\":100}}]", "events[0].set.plant.stiffnes",
+     "100"},
     {"events=[{\"at\":10,\"set\":{\"plant.payload\":-1}}]", "events[0].set.plant.payload", "-1"},
-    {"events=[{\"at\":10,\"set\":{\"plant.stiffness\":\"soft\"}}]", "events[0].set.plant.stiffness", "soft"},
-    {"events=[{\"at\":10,\"set\":{\"plant.type\":\"analytic\"}}]", "events[0].set.plant.type", "plant.<option>"},
-    {"events=[{\"at\":10,\"set\":{\"learner.rho\":1}}]", "events[0].set.learner.rho", "plant.<option>"},
+    {"events=[{\"at\":10,\"set\":{\"plant.stiffness\":\"soft\"}}]", "events[0].set.plant.stiffness",
+     "soft"},
+    {"events=[{\"at\":10,\"set\":{\"plant.type\":\"analytic\"}}]", "events[0].set.plant.type",
+     "plant.<option>"},
+    {"events=[{\"at\":10,\"set\":{\"learner.rho\":1}}]", "events[0].set.learner.rho",
+     "plant.<option>"},
     {"events=[{\"at\":10,\"set\":{\"plant.spline_degree\":3}}]", "events[0].set", "sizes of U"},
-    {"events=[{\"at\":10,\"set\":{\"plant.payload\":0.1}},{\"at\":10,\"set\":{\"plant.payload\":0.2}}]",
+    {"events=[{\"at\":10,\"set\":{\"plant.payload\":0.1}},{\"at\":10,\"set\":{\"plant.payload\":0."
+     "2}}]",
      "events[1].at", "10"},
 };
 
@@ -313,13 +332,15 @@ TEST(BadScenes, EveryFieldMalformedExitsTwoNamesItAndWritesNothing) {
     } else {
       ApplySetting(&scene, set);
     }
-    const std::string file = ::testing::TempDir() + "bad_field_" + std::to_string(index++) + ".json";
+    const std::string file =
+        ::testing::TempDir() + "bad_field_" + std::to_string(index++) + ".json";
     std::ofstream(file) << scene.dump();
     const std::string out = Dir("bad_field_out");
     const auto r = Taskff("run '" + file + "' --out '" + out + "' --no-plots");
     EXPECT_EQ(r.first, 2) << set << ": " << r.second;
     EXPECT_NE(r.second.find(file), std::string::npos) << set << ": no file in: " << r.second;
-    EXPECT_NE(r.second.find("'" + std::string(c.field)), std::string::npos) << set << ": no field in: " << r.second;
+    EXPECT_NE(r.second.find("'" + std::string(c.field)), std::string::npos)
+        << set << ": no field in: " << r.second;
     EXPECT_NE(r.second.find(c.value), std::string::npos) << set << ": no value in: " << r.second;
     EXPECT_FALSE(std::filesystem::exists(out)) << set << ": the output folder was written";
   }
@@ -344,8 +365,9 @@ TEST(Divergence, ADivergingTaskIsRecordedAndTheRunGoesOn) {
   const std::string state = Read(dir + "/learner_state.json");
   EXPECT_EQ(state.find("nan"), std::string::npos);
   EXPECT_EQ(state.find("inf"), std::string::npos);
-  EXPECT_NE(state.find("\"u\":{\"cols\":1,\"data\":[0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0]"),
-            std::string::npos);
+  EXPECT_NE(
+      state.find("\"u\":{\"cols\":1,\"data\":[0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0,0.0]"),
+      std::string::npos);
 }
 
 }  // namespace

@@ -2,17 +2,16 @@
 // sequence, determinism, rows the right way up, and bad input.
 #include "src/rendering/renderer.h"
 
+#include <gtest/gtest.h>
+
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
-#include <gtest/gtest.h>
-
-#include "tests/test_util.h"
-
 #include "src/rendering/render_motion.h"
+#include "tests/test_util.h"
 
 namespace taskff {
 namespace {
@@ -148,21 +147,27 @@ TEST(Renderer, BadInput) {
   const Eigen::VectorXd p = plant.TestMotion(), u = Eigen::VectorXd::Zero(12);
   MotionOptions o;
   o.fps = 0;
-  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }), "fps must be in (0, 10000], got 0");
+  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }),
+            "fps must be in (0, 10000], got 0");
   o.fps = -5;
-  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }), "fps must be in (0, 10000], got -5");
+  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }),
+            "fps must be in (0, 10000], got -5");
   o.fps = 30;
   o.render.width = 0;
-  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }), "frame size must be positive, got 0x480");
+  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }),
+            "frame size must be positive, got 0x480");
   o.render.width = 640;
   o.render.height = -3;
-  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }), "frame size must be positive, got 640x-3");
+  EXPECT_EQ(ErrorOf([&] { RenderMotion(plant, p, u, Dir("bad"), o); }),
+            "frame size must be positive, got 640x-3");
   o.render.height = 480;
-  EXPECT_NE(ErrorOf([&] { RenderMotion(plant, p, u, "/proc/taskff_frames", o); })
-                .find("output folder '/proc/taskff_frames' cannot be written"),
+  EXPECT_NE(ErrorOf([&] {
+              RenderMotion(plant, p, u, "/proc/taskff_frames", o);
+            }).find("output folder '/proc/taskff_frames' cannot be written"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { RenderMotion(plant, p, Eigen::VectorXd::Constant(12, 1e300), Dir("bad"), o); })
-                .find("the task diverged, nothing to render"),
+  EXPECT_NE(ErrorOf([&] {
+              RenderMotion(plant, p, Eigen::VectorXd::Constant(12, 1e300), Dir("bad"), o);
+            }).find("the task diverged, nothing to render"),
             std::string::npos);
 }
 
@@ -223,7 +228,8 @@ TEST(Renderer, OverlayTextIsWrappedToTheViewportWidth) {
   ArmRenderer renderer(plant, o);
   const std::string task = "zero feedforward\nstart [0, 60] deg -> goal [70, 105] deg";
   const int margin = 2 * 10;  // what mjr_overlay's margin could be at most, both sides
-  ASSERT_GT(renderer.TextWidth("start [0, 60] deg -> goal [70, 105] deg"), 320 - margin);  // the case at hand
+  ASSERT_GT(renderer.TextWidth("start [0, 60] deg -> goal [70, 105] deg"),
+            320 - margin);  // the case at hand
   for (int width : {640, 320, 160}) {
     const std::string fitted = renderer.FitText(task, width);
     std::stringstream lines(fitted), words_in(task), words_out(fitted);
@@ -238,7 +244,8 @@ TEST(Renderer, OverlayTextIsWrappedToTheViewportWidth) {
     }
     EXPECT_FALSE(static_cast<bool>(words_out >> b)) << width;
   }
-  EXPECT_EQ(renderer.FitText("t = 1.50 s  (after T)", 640), "t = 1.50 s  (after T)");  // fits: as written
+  EXPECT_EQ(renderer.FitText("t = 1.50 s  (after T)", 640),
+            "t = 1.50 s  (after T)");  // fits: as written
 }
 
 // The contact sheet: 2 rows × 9 columns (every 0.25 s over Tf = 2 s); a cell is exactly the
@@ -269,7 +276,8 @@ TEST(Renderer, MotionStripHasTheFramesOfBothMotionsInPlace) {
     for (int y = 0; y < 48; ++y) {  // rgb is bottom-up, the sheet top-down
       for (int x = 0; x < 64; ++x) {
         const unsigned char* a = &rgb[(static_cast<std::size_t>(47 - y) * 64 + x) * 3];
-        const unsigned char* b = &sheet[(static_cast<std::size_t>(row * 48 + y) * width + col * 64 + x) * 3];
+        const unsigned char* b =
+            &sheet[(static_cast<std::size_t>(row * 48 + y) * width + col * 64 + x) * 3];
         mismatched += a[0] != b[0] || a[1] != b[1] || a[2] != b[2];
       }
     }
@@ -290,8 +298,10 @@ TEST(Renderer, SideBySideNeedsAFeedforwardToCompare) {
 TEST(Renderer, RunWritesTheMotionStrip) {
   for (const bool plots : {true, false}) {
     const std::string out = Dir(plots ? "run_strip" : "run_nostrip");
-    const auto r = testing_util::RunTaskffTool("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
-                           " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]'" + (plots ? "" : " --no-plots"));
+    const auto r = testing_util::RunTaskffTool(
+        "run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
+        " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]'" +
+        (plots ? "" : " --no-plots"));
     ASSERT_EQ(r.first, 0) << r.second;
     EXPECT_EQ(std::filesystem::exists(out + "/motion_strip.png"), plots) << out;
   }

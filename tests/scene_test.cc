@@ -1,9 +1,10 @@
-#include "src/plants/arm_plant.h"
 #include "src/experiments/scene.h"
+
+#include <gtest/gtest.h>
 
 #include <fstream>
 
-#include <gtest/gtest.h>
+#include "src/plants/arm_plant.h"
 
 namespace taskff {
 namespace {
@@ -96,33 +97,44 @@ INSTANTIATE_TEST_SUITE_P(
     Fields, SceneBad,
     ::testing::Values(
         BadCase{R"({"sede": 1})", "field 'sede' = 1: unknown field"},
-        BadCase{R"({"seed": -1})", "field 'seed' = -1.0: must be an integer in [0, 9000000000000000]"},
+        BadCase{R"({"seed": -1})",
+                "field 'seed' = -1.0: must be an integer in [0, 9000000000000000]"},
         BadCase{R"({"seed": "one"})", "field 'seed' = \"one\": must be a number"},
-        BadCase{R"({"plant": {"type": "crane"}})", "field 'plant.type' = \"crane\": must be arm or analytic"},
+        BadCase{R"({"plant": {"type": "crane"}})",
+                "field 'plant.type' = \"crane\": must be arm or analytic"},
         BadCase{R"({"plant": {"stiffnes": 1}})", "field 'plant.stiffnes' = 1: unknown field"},
         BadCase{R"({"plant": {"stiffness": [1, 2, 3]}})",
                 "field 'plant.stiffness' = [1,2,3]: must be a number or [joint1, joint2]"},
-        BadCase{R"({"plant": {"stiffness": -5}})", "field 'plant': stiffness must be positive, got [-5, -5]"},
+        BadCase{R"({"plant": {"stiffness": -5}})",
+                "field 'plant': stiffness must be positive, got [-5, -5]"},
         BadCase{R"({"plant": {"noise": -1}})", "field 'plant.noise' = -1.0: must be ≥ 0"},
         BadCase{R"({"plant": 3})", "field 'plant' = 3: must be an object"},
         BadCase{R"({"tasks": {"count": 0}})", "field 'tasks.count' = 0: must be ≥ 1"},
         BadCase{R"({"tasks": {"count": 2.5}})", "field 'tasks.count' = 2.5: must be an integer"},
         BadCase{R"({"tasks": {"generator": "random"}})",
                 "field 'tasks.generator' = \"random\": must be chained, uniform or list"},
-        BadCase{R"({"tasks": {"generator": "list"}})", "field 'tasks.list' = null: is required by the list generator"},
-        BadCase{R"({"tasks": {"generator": "list", "list": [[1, 2, 3]]}})",
-                "field 'tasks.list[0]': task parameter p3 (shoulder increment) = 3 is outside the task "
-                "box [-1.5707963267948966, 1.5707963267948966]"},
+        BadCase{R"({"tasks": {"generator": "list"}})",
+                "field 'tasks.list' = null: is required by the list generator"},
+        BadCase{
+            R"({"tasks": {"generator": "list", "list": [[1, 2, 3]]}})",
+            "field 'tasks.list[0]': task parameter p3 (shoulder increment) = 3 is outside the task "
+            "box [-1.5707963267948966, 1.5707963267948966]"},
         BadCase{R"({"learner": {"options": {}}})", "field 'learner.name' = null: is required"},
-        BadCase{R"({"learner": {"name": "zero", "option": {}}})", "field 'learner.option' = {}: unknown field"},
+        BadCase{R"({"learner": {"name": "zero", "option": {}}})",
+                "field 'learner.option' = {}: unknown field"},
         BadCase{R"({"heldout": {"count": 0}})", "field 'heldout.count' = 0: must be ≥ 1"},
-        BadCase{R"({"heldout": {"at": [600]}})", "field 'heldout.at' = [600]: every entry must be ≤ tasks.count = 500"},
+        BadCase{R"({"heldout": {"at": [600]}})",
+                "field 'heldout.at' = [600]: every entry must be ≤ tasks.count = 500"},
         BadCase{R"({"output": {"plot": true}})", "field 'output.plot' = true: unknown field"},
-        BadCase{R"({"compare": {"seeds": [1.5]}})", "field 'compare.seeds' = [1.5]: every entry must be an integer in [0, 9000000000000000]"},
+        BadCase{R"({"compare": {"seeds": [1.5]}})",
+                "field 'compare.seeds' = [1.5]: every entry must be an integer in [0, "
+                "9000000000000000]"},
         BadCase{R"({"compare": {"learners": [{"label": "x"}]}})",
                 "field 'compare.learners[0].name' = null: is required"}),
     // Stable names (the default would print the struct's pointers).
-    [](const ::testing::TestParamInfo<BadCase>& param) { return "case" + std::to_string(param.index); });
+    [](const ::testing::TestParamInfo<BadCase>& param) {
+      return "case" + std::to_string(param.index);
+    });
 
 TEST(Scene, MalformedJsonAndMissingFile) {
   EXPECT_NE(ErrorOf("{\"seed\": 1,").find("is not valid JSON"), std::string::npos);

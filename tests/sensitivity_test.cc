@@ -1,8 +1,8 @@
 #include "learners/sensitivity.h"
 
-#include <cstdio>
-
 #include <gtest/gtest.h>
+
+#include <cstdio>
 
 #include "learners/fixed_interpolation.h"
 #include "tests/affine_plant.h"
@@ -29,7 +29,10 @@ LearnerContext WithModel(const Plant& plant, std::shared_ptr<const Plant> model)
   return c;
 }
 
-const Json kOptions{{"nodes", {3, 3}}, {"width", 0.75}, {"rho", 1e-3}, {"mu", 1e-3},
+const Json kOptions{{"nodes", {3, 3}},
+                    {"width", 0.75},
+                    {"rho", 1e-3},
+                    {"mu", 1e-3},
                     {"offline", {{"max_iterations", 20}, {"fd_step", 1e-2}}}};
 
 TEST(Sensitivity, TrueJacobianInterpolatedExactlyAndConverges) {

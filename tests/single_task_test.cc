@@ -1,9 +1,9 @@
 #include "learners/single_task.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <cstdio>
-
-#include <gtest/gtest.h>
 
 #include "tests/affine_plant.h"
 
@@ -50,8 +50,9 @@ TEST(SingleTask, GivenJacobianWithAnErrorInsideTheBoundStillConverges) {
   Eigen::MatrixXd error = Eigen::MatrixXd::Zero(5, 3);
   error(0, 0) = 0.8 * bound;
   error(2, 1) = -0.8 * bound;
-  SingleTaskLearner learner(Json{{"jacobian", "given"}, {"rho", kRho}, {"mu", mu}, {"task", {0.3, 0.7}}},
-                            LearnerContext::ForPlant(plant));
+  SingleTaskLearner learner(
+      Json{{"jacobian", "given"}, {"rho", kRho}, {"mu", mu}, {"task", {0.3, 0.7}}},
+      LearnerContext::ForPlant(plant));
   learner.SetJacobian(plant.G(kTask) + error);
   Repeat(&learner, &plant, 3000);
   // It converges — to the fixed point ρU + ĜᵀY(U) = 0 of the wrong Ĝ, which is near U*.
@@ -67,9 +68,9 @@ TEST(SingleTask, BroydenConvergesToTheClosedForm) {
   AffinePlant plant(3, 5, 7);
   AffinePlant wrong = plant;
   wrong.PerturbJacobian(0.05, 99);  // the model's Jacobian is 5 % off
-  SingleTaskLearner learner(Json{{"jacobian", "broyden"}, {"rho", kRho}, {"mu", 1e-2}, {"c", 1e-3},
-                                 {"excitation", 0.2}},
-                            WithModel(plant, std::make_shared<AffinePlant>(wrong)));
+  SingleTaskLearner learner(
+      Json{{"jacobian", "broyden"}, {"rho", kRho}, {"mu", 1e-2}, {"c", 1e-3}, {"excitation", 0.2}},
+      WithModel(plant, std::make_shared<AffinePlant>(wrong)));
   Repeat(&learner, &plant, 200);
   const Eigen::VectorXd u_star = plant.Optimum(kTask, kRho);
   const double err = (learner.Predict(kTask) - u_star).norm() / u_star.norm();
@@ -79,8 +80,11 @@ TEST(SingleTask, BroydenConvergesToTheClosedForm) {
 
 TEST(SingleTask, ProjectionEstimateFromNothingConvergesToTheClosedForm) {
   AffinePlant plant(3, 5, 7);
-  SingleTaskLearner learner(Json{{"jacobian", "projection"}, {"rho", kRho}, {"mu", 1e-2},
-                                 {"deadzone", 1e-12}, {"excitation", 0.5},
+  SingleTaskLearner learner(Json{{"jacobian", "projection"},
+                                 {"rho", kRho},
+                                 {"mu", 1e-2},
+                                 {"deadzone", 1e-12},
+                                 {"excitation", 0.5},
                                  {"excitation_decay", "none"}},
                             LearnerContext::ForPlant(plant));
   // The excitation does not decay here, so the model is identified in every direction
@@ -112,11 +116,18 @@ TEST(SingleTask, SaveRestoreAndBadInput) {
   EXPECT_NE(ErrorOf([&] { a.Propose(Eigen::Vector2d(0.1, 0.1)); }).find("learns one task"),
             std::string::npos);
   const LearnerContext c = LearnerContext::ForPlant(plant);
-  EXPECT_EQ(ErrorOf([&] { SingleTaskLearner l(Json{{"jacobian", "newton"}}, c); }),
-            "learner 'single_task': option 'jacobian' = \"newton\": must be given, broyden or projection");
-  EXPECT_EQ(ErrorOf([&] { SingleTaskLearner l(Json{{"rho", -0.5}}, c); }),
+  EXPECT_EQ(ErrorOf([&] {
+              SingleTaskLearner l(Json{{"jacobian", "newton"}}, c);
+            }),
+            "learner 'single_task': option 'jacobian' = \"newton\": must be given, broyden or "
+            "projection");
+  EXPECT_EQ(ErrorOf([&] {
+              SingleTaskLearner l(Json{{"rho", -0.5}}, c);
+            }),
             "learner 'single_task': option 'rho' = -0.5: must be ≥ 0");
-  EXPECT_EQ(ErrorOf([&] { SingleTaskLearner l(Json{{"task", {0.5}}}, c); }),
+  EXPECT_EQ(ErrorOf([&] {
+              SingleTaskLearner l(Json{{"task", {0.5}}}, c);
+            }),
             "learner 'single_task': option 'task' = [0.5]: needs 2 values");
 }
 

@@ -3,11 +3,11 @@
 // Slurm script runs its array task's line; a bad --grid is refused before any cell runs.
 #include "src/experiments/sweep.h"
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "tests/test_util.h"
 
@@ -34,8 +34,10 @@ std::string Dir(const std::string& name) {
 // 2 values × 2 seeds of a few tasks of the arm.
 std::string SmallSweep(const std::string& out, const std::string& cache) {
   return std::string(TASKFF_SOURCE_DIR) +
-         "/scenes/fig5_ls.json --grid learner.options.rho=1e-7,1e-6 --seeds 1-2 --set tasks.count=10 "
-         "--set heldout.count=5 --set heldout.at=[5] --out " + out + " --cache " + cache;
+         "/scenes/fig5_ls.json --grid learner.options.rho=1e-7,1e-6 --seeds 1-2 --set "
+         "tasks.count=10 "
+         "--set heldout.count=5 --set heldout.at=[5] --out " +
+         out + " --cache " + cache;
 }
 
 // sweep.csv without its time column (the last).
@@ -92,8 +94,10 @@ TEST(Sweep, AKilledCellResumesFromItsCheckpoint) {
   const std::string jobs = Read(b + "/jobs.txt");
   const std::string line = jobs.substr(0, jobs.find('\n'));
   const std::string cell = b + "/cells/rho=1e-7_seed=1";
-  RunShell("(bash -c \"" + std::string("exec ") + line.substr(0, line.find(" > ")) + "\" & pid=$!; "
-           "while [ ! -f '" + cell + "/checkpoint.json' ]; do sleep 0.01; done; kill -9 $pid; wait $pid) > /dev/null");
+  RunShell("(bash -c \"" + std::string("exec ") + line.substr(0, line.find(" > ")) +
+           "\" & pid=$!; "
+           "while [ ! -f '" +
+           cell + "/checkpoint.json' ]; do sleep 0.01; done; kill -9 $pid; wait $pid) > /dev/null");
   ASSERT_TRUE(fs::exists(cell + "/checkpoint.json"));
   auto [rc, out] = RunTaskffTool("collect " + b);
   EXPECT_NE(out.find("rho=1e-7_seed=1: unfinished"), std::string::npos) << out;
@@ -150,7 +154,10 @@ TEST(Sweep, SlurmScriptRunsTheLineOfItsArrayTask) {
   const std::string third = plan["cells"][2]["name"];
   EXPECT_EQ(third, "rho=1e-6_seed=1");
   EXPECT_TRUE(fs::exists(d + "/cells/" + third + "/summary.json"));
-  for (int i : {0, 1, 3}) EXPECT_NE(out.find(plan["cells"][i]["name"].get<std::string>() + ": missing"), std::string::npos) << out;
+  for (int i : {0, 1, 3})
+    EXPECT_NE(out.find(plan["cells"][i]["name"].get<std::string>() + ": missing"),
+              std::string::npos)
+        << out;
 }
 
 TEST(Sweep, BadGridIsRefusedBeforeAnyCellRuns) {
@@ -158,9 +165,11 @@ TEST(Sweep, BadGridIsRefusedBeforeAnyCellRuns) {
   struct Case {
     std::string grid, expect;
   };
-  for (const Case& c : {Case{"learner.options.rhoo=1,2", "rhoo"}, Case{"learner.options.rho=1e-7,-1", "= -1"},
-                        Case{"learner.options.rho=", "empty list"}, Case{"learner.options.rho=1,,2", "an empty value"},
-                        Case{"tasks.generator=chained,spiral", "spiral"}, Case{"=1,2", "expected FIELD=v1,v2"}}) {
+  for (const Case& c :
+       {Case{"learner.options.rhoo=1,2", "rhoo"}, Case{"learner.options.rho=1e-7,-1", "= -1"},
+        Case{"learner.options.rho=", "empty list"},
+        Case{"learner.options.rho=1,,2", "an empty value"},
+        Case{"tasks.generator=chained,spiral", "spiral"}, Case{"=1,2", "expected FIELD=v1,v2"}}) {
     const std::string d = Dir("bad");
     const auto [rc, out] = RunTaskffTool("sweep " + scene + " --grid '" + c.grid + "' --out " + d);
     EXPECT_EQ(rc, 2) << c.grid << ": " << out;

@@ -1,11 +1,11 @@
 // The taskff program from outside: what a script sees (stdout, exit codes, files).
+#include <gtest/gtest.h>
+
 #include <array>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
-
-#include <gtest/gtest.h>
 
 #include "src/plants/arm_plant.h"
 
@@ -27,7 +27,8 @@ Output RunTaskff(const std::string& args) {
 }
 
 TEST(TaskffSimulate, PrintsYAtFullPrecision) {
-  const Output o = RunTaskff("simulate --task 1.0471975511965976,1.8325957145940461,1.2217304763960306");
+  const Output o =
+      RunTaskff("simulate --task 1.0471975511965976,1.8325957145940461,1.2217304763960306");
   ASSERT_EQ(o.code, 0) << o.out;
   std::istringstream in(o.out);
   std::string label;
@@ -47,7 +48,8 @@ TEST(TaskffSimulate, PrintsYAtFullPrecision) {
 TEST(TaskffSimulate, WritesTheTrajectory) {
   const std::string file = ::testing::TempDir() + "traj.csv";
   std::remove(file.c_str());
-  const Output o = RunTaskff("simulate --u 1,2,3,4,5,6,7,8,9,10,11,12 --payload 0.2 --trajectory " + file);
+  const Output o =
+      RunTaskff("simulate --u 1,2,3,4,5,6,7,8,9,10,11,12 --payload 0.2 --trajectory " + file);
   ASSERT_EQ(o.code, 0) << o.out;
   std::ifstream in(file);
   std::string header;
@@ -73,7 +75,8 @@ TEST(TaskffSimulate, BadInputExitCodes) {
   o = RunTaskff("simulate --trajectory /nonexistent/dir/t.csv");
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("cannot write '/nonexistent/dir/t.csv'"), std::string::npos) << o.out;
-  o = RunTaskff("simulate --u 1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300");
+  o = RunTaskff(
+      "simulate --u 1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300,1e300");
   EXPECT_EQ(o.code, 3);
   EXPECT_NE(o.out.find("task failed"), std::string::npos) << o.out;
   o = RunTaskff("frobnicate");
@@ -84,11 +87,13 @@ TEST(TaskffSimulate, BadInputExitCodes) {
 
 TEST(TaskffRun, RunThenEvalTheSavedState) {
   const std::string out = ::testing::TempDir() + "cli_run";
-  const Output o = RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
-                             " --no-plots --set tasks.count=5 --set heldout.count=3 --set 'heldout.at=[2]'");
+  const Output o =
+      RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
+                " --no-plots --set tasks.count=5 --set heldout.count=3 --set 'heldout.at=[2]'");
   ASSERT_EQ(o.code, 0) << o.out;
   EXPECT_NE(o.out.find("after    5 tasks: held-out mean |Y|"), std::string::npos) << o.out;
-  const Output e = RunTaskff("eval " + out + "/learner_state.json --tasks '1.0,2.0,0.5;1.5,1.5,-1'");
+  const Output e =
+      RunTaskff("eval " + out + "/learner_state.json --tasks '1.0,2.0,0.5;1.5,1.5,-1'");
   ASSERT_EQ(e.code, 0) << e.out;
   EXPECT_NE(e.out.find("R = mean|Y(U=0)| / mean|Y| = "), std::string::npos) << e.out;
   EXPECT_NE(e.out.find("over 2 tasks"), std::string::npos) << e.out;
@@ -97,13 +102,16 @@ TEST(TaskffRun, RunThenEvalTheSavedState) {
 TEST(TaskffRun, BadSceneAndBadStateExitWithTwo) {
   Output o = RunTaskff("run /nonexistent/scene.json");
   EXPECT_EQ(o.code, 2);
-  EXPECT_NE(o.out.find("scene '/nonexistent/scene.json' cannot be opened"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("scene '/nonexistent/scene.json' cannot be opened"), std::string::npos)
+      << o.out;
   o = RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --set tasks.count=-3");
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("field 'tasks.count' = -3: must be ≥ 1"), std::string::npos) << o.out;
-  o = RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out /proc/cannot --set tasks.count=2 --set 'heldout.at=[]'");
+  o = RunTaskff("run " TASKFF_SOURCE_DIR
+                "/scenes/fig5.json --out /proc/cannot --set tasks.count=2 --set 'heldout.at=[]'");
   EXPECT_EQ(o.code, 2);
-  EXPECT_NE(o.out.find("output folder '/proc/cannot' cannot be written"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("output folder '/proc/cannot' cannot be written"), std::string::npos)
+      << o.out;
   o = RunTaskff("eval " TASKFF_SOURCE_DIR "/scenes/fig5.json");  // a scene, with comments
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.out.find("is truncated or corrupt (not valid JSON)"), std::string::npos) << o.out;

@@ -14,7 +14,8 @@ TEST(ZeroLearner, AlwaysZeroAndNeverUpdates) {
   const Eigen::VectorXd u = learner.Propose(p);
   EXPECT_EQ(u, Eigen::VectorXd::Zero(2));
   EXPECT_EQ(learner.Observe(p, u, plant.Run(p, u)), Outcome::kNoUpdate);
-  EXPECT_THROW(ZeroLearner(Json{{"rho", 1}}, LearnerContext::ForPlant(plant)), std::invalid_argument);
+  EXPECT_THROW(ZeroLearner(Json{{"rho", 1}}, LearnerContext::ForPlant(plant)),
+               std::invalid_argument);
 }
 
 }  // namespace

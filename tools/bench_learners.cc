@@ -7,18 +7,18 @@
 // The least-squares forms (SPEC §8): the RLS model update, the control RLS update, and
 // the certainty-equivalent solve over 250 and 500 tasks seen, against one arm task
 // (ArmPlant::Run) in the same run. Target: the learner's work per task, amortized over
-// ce_every = 5 tasks (the fig5_ls setting), at most the plant's task time (ratio ≤ 1.0); no heap allocation
-// in the per-task RLS updates.
+// ce_every = 5 tasks (the fig5_ls setting), at most the plant's task time (ratio ≤ 1.0); no heap
+// allocation in the per-task RLS updates.
+#include <benchmark/benchmark.h>
+
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <new>
 
-#include <benchmark/benchmark.h>
-
 #include "learners/adaptive_affine.h"
-#include "src/plants/arm_plant.h"
 #include "src/numerics/random.h"
+#include "src/plants/arm_plant.h"
 #include "tools/bench_ratio.h"
 
 namespace {
@@ -136,9 +136,11 @@ int main(int argc, char** argv) {
   // Allocation checks, outside the timing: 100 tasks of each set of per-task updates.
   std::printf("heap allocations in 100 tasks of [T 52] + [T 53] + [T 54]: %ld\n",
               AllocationsIn100Tasks(taskff::Json::object()));
-  std::printf("heap allocations in 100 tasks with the RLS model: %ld\n", AllocationsIn100Tasks(kRlsModel));
-  std::printf("heap allocations in 100 tasks with the RLS model and control: %ld\n",
-              AllocationsIn100Tasks(taskff::Json{{"model_update", "rls"}, {"control_update", "rls"}}));
+  std::printf("heap allocations in 100 tasks with the RLS model: %ld\n",
+              AllocationsIn100Tasks(kRlsModel));
+  std::printf(
+      "heap allocations in 100 tasks with the RLS model and control: %ld\n",
+      AllocationsIn100Tasks(taskff::Json{{"model_update", "rls"}, {"control_update", "rls"}}));
   benchmark::Initialize(&argc, argv);
   taskff::RatioReporter reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
@@ -151,12 +153,14 @@ int main(int argc, char** argv) {
   if (plant > 0) {
     const int every = 5;  // scenes/fig5_ls.json
     const double ce = model + ((every - 1) * projection + solve500) / every;
-    std::printf("\nper task, against one arm task (%.3f ms) measured in the same run:\n", plant / ms);
+    std::printf("\nper task, against one arm task (%.3f ms) measured in the same run:\n",
+                plant / ms);
     std::printf("  RLS model + RLS control:                        %.4f ms, ratio %.3f\n",
                 (model + control_rls) / ms, (model + control_rls) / plant);
-    std::printf("  RLS model + certainty equivalent every %d tasks\n"
-                "  over 500 tasks seen (amortized):                %.4f ms, ratio %.3f (target <= 1.0)\n",
-                every, ce / ms, ce / plant);
+    std::printf(
+        "  RLS model + certainty equivalent every %d tasks\n"
+        "  over 500 tasks seen (amortized):                %.4f ms, ratio %.3f (target <= 1.0)\n",
+        every, ce / ms, ce / plant);
   }
   benchmark::Shutdown();
   return 0;

@@ -1,9 +1,9 @@
 // Benchmark: cost of one arm task (ArmPlant::Run) against a bare mj_step loop over the
 // same number of steps on the same model, in the same run. Target: the plant adds at
 // most 10 % over bare stepping. Prints the ratio after the table.
-#include <cstdio>
-
 #include <benchmark/benchmark.h>
+
+#include <cstdio>
 
 #include "src/plants/arm_plant.h"
 #include "tools/bench_ratio.h"

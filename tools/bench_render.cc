@@ -22,8 +22,8 @@ int main(int argc, char** argv) {
   taskff::ArmPlant plant;
   const Eigen::VectorXd p = plant.TestMotion();
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(plant.nu(), 2.0);
-  std::printf("%-5s %8s %10s %9s %10s %9s %12s %8s\n", "", "frames", "frames/s", "render", "read-back", "encode",
-              "render-only", "ratio");
+  std::printf("%-5s %8s %10s %9s %10s %9s %12s %8s\n", "", "frames", "frames/s", "render",
+              "read-back", "encode", "render-only", "ratio");
   std::string backend;
   for (bool high : {false, true}) {
     taskff::MotionOptions o;
@@ -43,13 +43,16 @@ int main(int argc, char** argv) {
       renderer.Draw(pose, nullptr, "", 0, o.render.width);
       renderer.Finish();
     }
-    const double alone = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double alone =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double end_to_end = s.frames / s.total_s;
-    std::printf("%-5s %8d %10.1f %7.2fms %8.2fms %7.2fms %10.1f/s %8.2f\n", high ? "high" : "fast", s.frames,
-                end_to_end, 1e3 * s.render_s / s.frames, 1e3 * s.read_s / s.frames, 1e3 * s.encode_s / s.frames,
-                s.frames / alone, end_to_end / (s.frames / alone));
+    std::printf("%-5s %8d %10.1f %7.2fms %8.2fms %7.2fms %10.1f/s %8.2f\n", high ? "high" : "fast",
+                s.frames, end_to_end, 1e3 * s.render_s / s.frames, 1e3 * s.read_s / s.frames,
+                1e3 * s.encode_s / s.frames, s.frames / alone, end_to_end / (s.frames / alone));
   }
-  std::printf("(render and read-back on the main thread; encode on a second thread, overlapped; backend %s)\n",
-              backend.c_str());
+  std::printf(
+      "(render and read-back on the main thread; encode on a second thread, overlapped; backend "
+      "%s)\n",
+      backend.c_str());
   return 0;
 }

@@ -16,26 +16,25 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
-#include <thread>
-#include <exception>
 #include <iostream>
 #include <optional>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
-#include "src/plants/arm_plant.h"
 #include "src/experiments/experiment.h"
 #include "src/experiments/scene.h"
 #include "src/experiments/sweep.h"
+#include "src/plants/arm_plant.h"
 #ifdef TASKFF_WITH_RENDER
 #include "src/rendering/render_motion.h"
 #endif
@@ -80,8 +79,7 @@ void AddSimulate(CLI::App& app, SimulateArgs* a) {
   sim->add_option("--trajectory", a->trajectory,
                   "Write the trajectory (t, q, gamma, q_d, u, tau) to this CSV file");
   sim->add_option("--model", a->model, "MJCF model file")->capture_default_str();
-  sim->add_flag("--allow-extrapolation", a->allow_extrapolation,
-                "Run tasks outside the task box");
+  sim->add_flag("--allow-extrapolation", a->allow_extrapolation, "Run tasks outside the task box");
   sim->add_option("--degree", a->degree, "B-spline degree of the feedforward: 0, 1, 2 or 3")
       ->capture_default_str();
   sim->add_option("--noise", a->noise, "Measurement noise stddev on Y")->capture_default_str();
@@ -89,8 +87,7 @@ void AddSimulate(CLI::App& app, SimulateArgs* a) {
   sim->add_option("--stiffness", a->stiffness, "Joint stiffness K (one value, or K1,K2)")
       ->delimiter(',');
   sim->add_option("--max-timestep", a->max_timestep, "Largest integrator step");
-  sim->add_option("--integrator", a->integrator, "RK4, Euler or implicit")
-      ->capture_default_str();
+  sim->add_option("--integrator", a->integrator, "RK4, Euler or implicit")->capture_default_str();
 }
 
 int RunSimulate(const SimulateArgs& a) {
@@ -100,8 +97,10 @@ int RunSimulate(const SimulateArgs& a) {
   options.integrator = a.integrator;
   if (a.payload) options.payload = *a.payload;
   if (a.max_timestep) options.max_timestep = *a.max_timestep;
-  if (a.stiffness.size() == 1) options.stiffness.setConstant(a.stiffness[0]);
-  else if (a.stiffness.size() == 2) options.stiffness << a.stiffness[0], a.stiffness[1];
+  if (a.stiffness.size() == 1)
+    options.stiffness.setConstant(a.stiffness[0]);
+  else if (a.stiffness.size() == 2)
+    options.stiffness << a.stiffness[0], a.stiffness[1];
   else if (!a.stiffness.empty())
     throw std::invalid_argument("--stiffness: expected 1 or 2 values, got " +
                                 std::to_string(a.stiffness.size()));
@@ -112,8 +111,7 @@ int RunSimulate(const SimulateArgs& a) {
   const Eigen::VectorXd p = a.task.empty() ? plant.TestMotion() : ToVector(a.task);
   const Eigen::VectorXd u = a.u.empty() ? Eigen::VectorXd::Zero(plant.nu()) : ToVector(a.u);
   taskff::Trajectory trajectory;
-  const taskff::TaskResult result =
-      plant.Run(p, u, a.trajectory.empty() ? nullptr : &trajectory);
+  const taskff::TaskResult result = plant.Run(p, u, a.trajectory.empty() ? nullptr : &trajectory);
   if (!result.ok()) {
     std::cerr << "taskff simulate: task failed: " << result.message << "\n";
     return kExitTaskFailed;
@@ -149,7 +147,8 @@ void AddRun(CLI::App& app, RunArgs* a) {
   CLI::App* run = app.add_subcommand("run", "Run the experiment of a scene file.");
   run->add_option("scene", a->scene, "Scene file (JSON); not needed with --resume");
   run->add_option("--out", a->out, "Output folder (default: out/<scene name>)");
-  run->add_option("--resume", a->resume, "Continue the interrupted run in this folder (its checkpoint.json)");
+  run->add_option("--resume", a->resume,
+                  "Continue the interrupted run in this folder (its checkpoint.json)");
   run->add_option("--seed", a->seed, "Override the scene's seed");
   run->add_option("--set", a->set, "Override a scene field: key.path=value (JSON value)");
   run->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
@@ -157,9 +156,10 @@ void AddRun(CLI::App& app, RunArgs* a) {
       ->check(CLI::Range(0, 256))
       ->capture_default_str();
   run->add_flag("--no-plots", a->no_plots, "Do not draw PNG plots");
-  run->add_flag("--continue", a->keep_going,
-                "A sweep cell: skip if --out holds this scene's finished results, resume from its checkpoint "
-                "if it has one, else start; one process at a time per folder (a lock)");
+  run->add_flag(
+      "--continue", a->keep_going,
+      "A sweep cell: skip if --out holds this scene's finished results, resume from its checkpoint "
+      "if it has one, else start; one process at a time per folder (a lock)");
 }
 
 taskff::Scene LoadWith(const std::string& path, const std::vector<std::string>& set,
@@ -189,15 +189,18 @@ void WriteMotionStrip(const taskff::Scene& scene, const std::string& dir) {
     const std::optional<Eigen::VectorXd> test = plant->test_motion();
     const taskff::ArmPlant* arm = taskff::RenderableArm(*plant);
     if (!test || arm == nullptr) return;  // nothing recorded, or nothing to draw it with
-    taskff::RenderMotionStrip(*arm, *test, taskff::ReadTrajectoryCsv(dir + "/test_motion_learned.csv"),
-                              taskff::ReadTrajectoryCsv(dir + "/test_motion_zero.csv"), dir + "/motion_strip.png");
+    taskff::RenderMotionStrip(
+        *arm, *test, taskff::ReadTrajectoryCsv(dir + "/test_motion_learned.csv"),
+        taskff::ReadTrajectoryCsv(dir + "/test_motion_zero.csv"), dir + "/motion_strip.png");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "taskff run: no motion_strip.png: %s\n", e.what());
   }
 #else
   (void)scene;
   (void)dir;
-  std::fprintf(stderr, "taskff run: built without the render library (TASKFF_BUILD_RENDER=OFF): no motion_strip.png\n");
+  std::fprintf(stderr,
+               "taskff run: built without the render library (TASKFF_BUILD_RENDER=OFF): no "
+               "motion_strip.png\n");
 #endif
 }
 
@@ -212,24 +215,32 @@ void LockFolder(const std::string& dir) {
 }
 
 int RunRun(const RunArgs& a) {
-  if (a.resume.empty() && a.scene.empty()) throw std::invalid_argument("taskff run: a scene file or --resume DIR is required");
+  if (a.resume.empty() && a.scene.empty())
+    throw std::invalid_argument("taskff run: a scene file or --resume DIR is required");
   if (!a.resume.empty() && !a.scene.empty()) {
-    throw std::invalid_argument("--resume continues the run of its checkpoint, with its scene: give no scene file (got '" +
-                                a.scene + "')");
+    throw std::invalid_argument(
+        "--resume continues the run of its checkpoint, with its scene: give no scene file (got '" +
+        a.scene + "')");
   }
   if (!a.resume.empty() && (!a.set.empty() || a.seed || !a.out.empty())) {
-    throw std::invalid_argument("--resume continues a run as it was: no --set, --seed or --out with it");
+    throw std::invalid_argument(
+        "--resume continues a run as it was: no --set, --seed or --out with it");
   }
-  if (!a.resume.empty() && a.keep_going) throw std::invalid_argument("--continue is for a scene and --out, not --resume");
-  const taskff::Scene scene = a.resume.empty() ? LoadWith(a.scene, a.set, a.seed) : SceneOfCheckpoint(a.resume);
+  if (!a.resume.empty() && a.keep_going)
+    throw std::invalid_argument("--continue is for a scene and --out, not --resume");
+  const taskff::Scene scene =
+      a.resume.empty() ? LoadWith(a.scene, a.set, a.seed) : SceneOfCheckpoint(a.resume);
   taskff::RunOptions options;
-  options.out_dir = !a.resume.empty() ? a.resume : a.out.empty() ? "out/" + taskff::FolderName(scene.name) : a.out;
+  options.out_dir = !a.resume.empty() ? a.resume
+                    : a.out.empty()   ? "out/" + taskff::FolderName(scene.name)
+                                      : a.out;
   options.resume = !a.resume.empty();
   if (a.keep_going) {
     LockFolder(options.out_dir);
     const taskff::RunStatus status = taskff::StatusOfRun(options.out_dir, scene.json);
     if (status == taskff::RunStatus::kDone) {
-      std::printf("scene %s: finished before, results in %s\n", scene.name.c_str(), options.out_dir.c_str());
+      std::printf("scene %s: finished before, results in %s\n", scene.name.c_str(),
+                  options.out_dir.c_str());
       return kExitOk;
     }
     options.resume = status == taskff::RunStatus::kResumable;
@@ -240,22 +251,26 @@ int RunRun(const RunArgs& a) {
   const taskff::RunResult r = taskff::RunScene(scene, options);
   if (options.plots && scene.plots) WriteMotionStrip(scene, options.out_dir);
   std::printf("scene %s, seed %llu, %d tasks of learner %s\n", scene.name.c_str(),
-              static_cast<unsigned long long>(scene.seed), scene.task_count, scene.learner.name.c_str());
+              static_cast<unsigned long long>(scene.seed), scene.task_count,
+              scene.learner.name.c_str());
   for (const taskff::Checkpoint& cp : r.checkpoints) {
-    std::printf("  after %4d tasks: held-out mean |Y| %.5f (U = 0: %.5f), R = %.2f%s\n", cp.tasks, cp.mean_y,
-                cp.mean_y0, cp.reduction,
+    std::printf("  after %4d tasks: held-out mean |Y| %.5f (U = 0: %.5f), R = %.2f%s\n", cp.tasks,
+                cp.mean_y, cp.mean_y0, cp.reduction,
                 cp.diverged ? (" (" + std::to_string(cp.diverged) + " diverged)").c_str() : "");
   }
   const taskff::Json& t = r.timing;
-  std::printf("  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",
-              t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
-              t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());
+  std::printf(
+      "  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",
+      t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
+      t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());
   std::printf("  results in %s\n", options.out_dir.c_str());
   const taskff::Checkpoint& last = r.checkpoints.back();
   if (!std::isfinite(last.reduction)) {
-    std::fprintf(stderr, "taskff: the run's held-out R is %s (%d of %zu held-out tasks diverged): not a result\n",
-                 taskff::FormatDouble(last.reduction).c_str(), last.diverged,
-                 static_cast<std::size_t>(scene.heldout_count));
+    std::fprintf(
+        stderr,
+        "taskff: the run's held-out R is %s (%d of %zu held-out tasks diverged): not a result\n",
+        taskff::FormatDouble(last.reduction).c_str(), last.diverged,
+        static_cast<std::size_t>(scene.heldout_count));
     return kExitTaskFailed;
   }
   return kExitOk;
@@ -271,7 +286,8 @@ struct CompareArgs {
 };
 
 void AddCompare(CLI::App& app, CompareArgs* a) {
-  CLI::App* c = app.add_subcommand("compare", "Run every learner × seed of a scene's compare section.");
+  CLI::App* c =
+      app.add_subcommand("compare", "Run every learner × seed of a scene's compare section.");
   c->add_option("scene", a->scene, "Scene file (JSON) with a compare section")->required();
   c->add_option("--out", a->out, "Output folder (default: out/<scene name>)");
   c->add_option("--jobs", a->jobs, "Runs at once (0: all cores; at most 256)")
@@ -279,7 +295,8 @@ void AddCompare(CLI::App& app, CompareArgs* a) {
       ->capture_default_str();
   c->add_option("--set", a->set, "Override a scene field: key.path=value");
   c->add_option("--cache", a->cache, "Folder for offline node optima")->capture_default_str();
-  c->add_flag("--plan", a->plan, "Only write the sweep's jobs.txt, slurm.sbatch and README.txt; run nothing");
+  c->add_flag("--plan", a->plan,
+              "Only write the sweep's jobs.txt, slurm.sbatch and README.txt; run nothing");
 }
 
 struct SweepArgs {
@@ -297,14 +314,19 @@ struct SweepArgs {
 };
 
 void AddSweep(CLI::App& app, SweepArgs* a) {
-  CLI::App* s = app.add_subcommand("sweep", "Run a grid of scene fields × learners × seeds, or write its job list.");
-  s->add_option("scene", a->scene, "Scene file (JSON); its compare section's learners are swept too");
+  CLI::App* s = app.add_subcommand(
+      "sweep", "Run a grid of scene fields × learners × seeds, or write its job list.");
+  s->add_option("scene", a->scene,
+                "Scene file (JSON); its compare section's learners are swept too");
   s->add_option("--resume", a->resume, "Run the cells of this sweep folder that are not done");
-  s->add_option("--grid", a->grid, "FIELD=v1,v2,... (any scene field, as --set takes it); several allowed");
-  s->add_option("--seeds", a->seeds, "Seeds: 1-5 or 1,2,7 (default: the compare section's, else the scene's)");
+  s->add_option("--grid", a->grid,
+                "FIELD=v1,v2,... (any scene field, as --set takes it); several allowed");
+  s->add_option("--seeds", a->seeds,
+                "Seeds: 1-5 or 1,2,7 (default: the compare section's, else the scene's)");
   s->add_option("--set", a->set, "Override a scene field in every cell: key.path=value");
   s->add_flag("--validation", a->validation,
-              "Measure on the validation held-out set (seed 9001, 100 tasks), for choosing hyperparameters");
+              "Measure on the validation held-out set (seed 9001, 100 tasks), for choosing "
+              "hyperparameters");
   s->add_option("--out", a->out, "Sweep folder (default: out/sweep_<scene name>)");
   s->add_option("--cache", a->cache, "Offline cache shared by every cell")->capture_default_str();
   s->add_option("--jobs", a->jobs, "Cells at once (0: all cores; at most 256)")
@@ -312,29 +334,35 @@ void AddSweep(CLI::App& app, SweepArgs* a) {
       ->capture_default_str();
   s->add_flag("--plan", a->plan, "Only write jobs.txt, slurm.sbatch and README.txt; run nothing");
   s->add_flag("--plots", a->plots, "Cells draw their own plots too");
-  app.add_subcommand("collect", "Merge a sweep folder's finished cells: sweep.csv, sweep.md, plots.")
+  app.add_subcommand("collect",
+                     "Merge a sweep folder's finished cells: sweep.csv, sweep.md, plots.")
       ->add_option("dir", a->out, "Sweep folder")
       ->required();
 }
 
-int Jobs(int jobs) { return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
+int Jobs(int jobs) {
+  return jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
 
 // Prints the table (comparison.md when the sweep is a comparison, else sweep.md).
 int RunCollect(const std::string& dir) {
   const taskff::CollectReport r = taskff::CollectSweep(dir);
   const bool comparison = std::filesystem::exists(dir + "/comparison.md") && r.left_out.empty();
   std::ifstream md(dir + (comparison ? "/comparison.md" : "/sweep.md"));
-  std::cout << md.rdbuf() << "results in " << dir << "/sweep.csv, sweep.md" << (comparison ? ", comparison.md" : "")
-            << "\n";
+  std::cout << md.rdbuf() << "results in " << dir << "/sweep.csv, sweep.md"
+            << (comparison ? ", comparison.md" : "") << "\n";
   return r.left_out.empty() ? kExitOk : kExitTaskFailed;
 }
 
 // Writes a sweep's plan files into dir (absolute paths in its lines).
-void WritePlan(const taskff::SweepPlan& plan, const std::string& dir, const std::string& cache, bool plots) {
-  taskff::WriteSweepPlan(plan, {std::filesystem::absolute(dir).lexically_normal().string(),
-                                std::filesystem::read_symlink("/proc/self/exe").string(),
-                                std::filesystem::absolute(cache).lexically_normal().string(), plots});
-  std::printf("%zu cells planned in %s (jobs.txt, slurm.sbatch, README.txt)\n", plan.cells.size(), dir.c_str());
+void WritePlan(const taskff::SweepPlan& plan, const std::string& dir, const std::string& cache,
+               bool plots) {
+  taskff::WriteSweepPlan(plan,
+                         {std::filesystem::absolute(dir).lexically_normal().string(),
+                          std::filesystem::read_symlink("/proc/self/exe").string(),
+                          std::filesystem::absolute(cache).lexically_normal().string(), plots});
+  std::printf("%zu cells planned in %s (jobs.txt, slurm.sbatch, README.txt)\n", plan.cells.size(),
+              dir.c_str());
   std::fflush(stdout);
 }
 
@@ -347,16 +375,19 @@ int RunCellsAndCollect(const std::string& dir, int jobs) {
 }
 
 int RunSweep(const SweepArgs& a) {
-  if (a.resume.empty() == a.scene.empty()) throw std::invalid_argument("taskff sweep: give a scene file or --resume DIR");
+  if (a.resume.empty() == a.scene.empty())
+    throw std::invalid_argument("taskff sweep: give a scene file or --resume DIR");
   std::string dir = a.resume;
   if (dir.empty()) {
     std::vector<taskff::GridField> grid;
     for (const std::string& g : a.grid) grid.push_back(taskff::ParseGrid(g));
     std::vector<std::string> base = a.set;
     if (a.validation) base.insert(base.end(), {"heldout.seed=9001", "heldout.count=100"});
-    const taskff::SweepPlan plan =
-        taskff::MakeSweepPlan(a.scene, base, grid, a.seeds.empty() ? std::vector<std::uint64_t>{} : taskff::ParseSeeds(a.seeds));
-    dir = a.out.empty() ? "out/sweep_" + taskff::FolderName(taskff::LoadScene(a.scene).name) : a.out;
+    const taskff::SweepPlan plan = taskff::MakeSweepPlan(
+        a.scene, base, grid,
+        a.seeds.empty() ? std::vector<std::uint64_t>{} : taskff::ParseSeeds(a.seeds));
+    dir =
+        a.out.empty() ? "out/sweep_" + taskff::FolderName(taskff::LoadScene(a.scene).name) : a.out;
     WritePlan(plan, dir, a.cache, a.plots);
     if (a.plan) return kExitOk;
   }
@@ -366,7 +397,8 @@ int RunSweep(const SweepArgs& a) {
 int RunCompare(const CompareArgs& a) {
   const taskff::Scene scene = LoadWith(a.scene, a.set, std::nullopt);
   if (scene.compare_learners.empty()) {
-    throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
+    throw std::invalid_argument("scene '" + scene.file +
+                                "': field 'compare.learners' is required by taskff compare");
   }
   const std::string out = a.out.empty() ? "out/" + taskff::FolderName(scene.name) : a.out;
   std::vector<std::uint64_t> seeds = scene.compare_seeds;
@@ -384,10 +416,13 @@ struct EvalArgs {
 };
 
 void AddEval(CLI::App& app, EvalArgs* a) {
-  CLI::App* e = app.add_subcommand("eval", "Evaluate a saved learner state (learner_state.json) on tasks.");
+  CLI::App* e =
+      app.add_subcommand("eval", "Evaluate a saved learner state (learner_state.json) on tasks.");
   e->add_option("state", a->state, "learner_state.json written by taskff run")->required();
-  e->add_option("--tasks", a->tasks, "Tasks 'p1,p2,p3;p1,p2,p3;...' (default: the scene's held-out set)");
-  e->add_option("--heldout", a->heldout, "Evaluate on a fresh uniform set of this many tasks instead")
+  e->add_option("--tasks", a->tasks,
+                "Tasks 'p1,p2,p3;p1,p2,p3;...' (default: the scene's held-out set)");
+  e->add_option("--heldout", a->heldout,
+                "Evaluate on a fresh uniform set of this many tasks instead")
       ->check(CLI::Range(1, taskff::kMaxHeldoutCount));
 }
 
@@ -399,14 +434,16 @@ int RunEval(const EvalArgs& a) {
   std::vector<Eigen::VectorXd> tasks;
   if (a.tasks && a.heldout) throw std::invalid_argument("--tasks and --heldout exclude each other");
   if (a.tasks) {
-    if (a.tasks->empty()) throw std::invalid_argument("--tasks is empty: give tasks as 'p1,p2,p3;p1,p2,p3'");
+    if (a.tasks->empty())
+      throw std::invalid_argument("--tasks is empty: give tasks as 'p1,p2,p3;p1,p2,p3'");
     const std::vector<std::string> items = taskff::SplitAt(*a.tasks, ';');
     for (std::size_t i = 0; i < items.size(); ++i) {
       const std::string what = "--tasks: task " + std::to_string(i + 1);
       const std::vector<double> v = taskff::ParseNumberList(items[i], ',', what);
       if (static_cast<int>(v.size()) != learner->np()) {
         throw std::invalid_argument(what + " '" + items[i] + "' has " + std::to_string(v.size()) +
-                                    " values, the learner expects " + std::to_string(learner->np()));
+                                    " values, the learner expects " +
+                                    std::to_string(learner->np()));
       }
       tasks.push_back(ToVector(v));
     }
@@ -425,11 +462,12 @@ int RunEval(const EvalArgs& a) {
     sum0 += n0;
     sum += n;
     std::printf("%zu  [", i + 1);
-    for (Eigen::Index j = 0; j < tasks[i].size(); ++j) std::printf("%s%.4f", j ? ", " : "", tasks[i][j]);
+    for (Eigen::Index j = 0; j < tasks[i].size(); ++j)
+      std::printf("%s%.4f", j ? ", " : "", tasks[i][j]);
     std::printf("]  %s  %s\n", taskff::FormatDouble(n0).c_str(), taskff::FormatDouble(n).c_str());
   }
-  std::printf("R = mean|Y(U=0)| / mean|Y| = %s over %zu tasks\n", taskff::FormatDouble(sum0 / sum).c_str(),
-              tasks.size());
+  std::printf("R = mean|Y(U=0)| / mean|Y| = %s over %zu tasks\n",
+              taskff::FormatDouble(sum0 / sum).c_str(), tasks.size());
   return kExitOk;
 }
 
@@ -450,27 +488,33 @@ struct RenderArgs {
 };
 
 void AddRender(CLI::App& app, RenderArgs* a) {
-  CLI::App* r = app.add_subcommand("render", "Render one task's motion to a numbered PNG sequence.");
-  r->add_option("--task", a->task, "Task p1,p2,p3 (default: the papers' test motion)")->delimiter(',');
+  CLI::App* r =
+      app.add_subcommand("render", "Render one task's motion to a numbered PNG sequence.");
+  r->add_option("--task", a->task, "Task p1,p2,p3 (default: the papers' test motion)")
+      ->delimiter(',');
   r->add_option("--state", a->state, "Feedforward from a saved learner (learner_state.json)");
   r->add_option("--u", a->u, "Explicit feedforward weights U")->delimiter(',');
   r->add_option("--out", a->out, "Output folder for frame_00000.png, ...")->required();
   r->add_option("--size", a->size, "Frame size WxH")->capture_default_str();
   r->add_option("--fps", a->fps, "Frames per second")->capture_default_str();
-  r->add_option("--quality", a->quality, "fast (no multisampling, small shadow map) or high (4x MSAA)")
+  r->add_option("--quality", a->quality,
+                "fast (no multisampling, small shadow map) or high (4x MSAA)")
       ->capture_default_str();
   r->add_option("--camera", a->camera, "oblique or top")->capture_default_str();
-  r->add_flag("--side-by-side", a->side_by_side, "Learned (left) and zero feedforward (right) in one frame");
+  r->add_flag("--side-by-side", a->side_by_side,
+              "Learned (left) and zero feedforward (right) in one frame");
   r->add_flag("--no-overlay", a->no_overlay, "No time and task text");
   r->add_flag("--no-ghost", a->no_ghost, "No translucent goal pose");
   r->add_flag("--mp4", a->mp4, "Also assemble motion.mp4 with ffmpeg, if installed");
 }
 
 int RunRender(const RenderArgs& a) {
-  if (!a.state.empty() && !a.u.empty()) throw std::invalid_argument("--state and --u exclude each other");
+  if (!a.state.empty() && !a.u.empty())
+    throw std::invalid_argument("--state and --u exclude each other");
   if (a.side_by_side && a.state.empty() && a.u.empty()) {
     throw std::invalid_argument(
-        "--side-by-side compares a feedforward (left) with zero feedforward (right): give it with --state or --u");
+        "--side-by-side compares a feedforward (left) with zero feedforward (right): give it with "
+        "--state or --u");
   }
   taskff::MotionOptions options;
   const std::size_t x = a.size.find('x');
@@ -513,19 +557,21 @@ int RunRender(const RenderArgs& a) {
   Eigen::VectorXd u = Eigen::VectorXd::Zero(arm->nu());
   if (learner) {
     if (p.size() != learner->np()) {
-      throw std::invalid_argument("--task has " + std::to_string(p.size()) + " values, the learner expects " +
-                                  std::to_string(learner->np()));
+      throw std::invalid_argument("--task has " + std::to_string(p.size()) +
+                                  " values, the learner expects " + std::to_string(learner->np()));
     }
     u = learner->Predict(p);
   }
   if (!a.u.empty()) u = ToVector(a.u);
   const taskff::MotionStats s = taskff::RenderMotion(*arm, p, u, a.out, options);
-  std::printf("%d frames %dx%d at %g fps in %s (%s, %s)\n", s.frames, options.render.width, options.render.height,
-              options.fps, a.out.c_str(), a.quality.c_str(), s.backend.c_str());
-  std::printf("  %.1f frames/s end to end; per frame: render %.2f ms, read-back %.2f ms, encode %.2f ms "
-              "(other thread)\n",
-              s.frames / s.total_s, 1e3 * s.render_s / s.frames, 1e3 * s.read_s / s.frames,
-              1e3 * s.encode_s / s.frames);
+  std::printf("%d frames %dx%d at %g fps in %s (%s, %s)\n", s.frames, options.render.width,
+              options.render.height, options.fps, a.out.c_str(), a.quality.c_str(),
+              s.backend.c_str());
+  std::printf(
+      "  %.1f frames/s end to end; per frame: render %.2f ms, read-back %.2f ms, encode %.2f ms "
+      "(other thread)\n",
+      s.frames / s.total_s, 1e3 * s.render_s / s.frames, 1e3 * s.read_s / s.frames,
+      1e3 * s.encode_s / s.frames);
   if (!s.mp4.empty()) std::printf("  %s\n", s.mp4.c_str());
   return kExitOk;
 }
@@ -553,7 +599,8 @@ int main(int argc, char** argv) {
 #endif
   if (argc >= 2 && argv[1][0] != '-') {  // CLI11 would only say that a subcommand is required
     std::vector<std::string> names;
-    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) names.push_back(sub->get_name());
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      names.push_back(sub->get_name());
     if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
       std::string known;
       for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;

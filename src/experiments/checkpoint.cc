@@ -10,7 +10,8 @@ namespace taskff {
 namespace {
 
 Json RngStateToJson(const Rng::State& st) {
-  return Json{{"s", {st.s[0], st.s[1], st.s[2], st.s[3]}}, {"spare_normal", st.spare_normal},
+  return Json{{"s", {st.s[0], st.s[1], st.s[2], st.s[3]}},
+              {"spare_normal", st.spare_normal},
               {"has_spare", st.has_spare}};
 }
 
@@ -32,17 +33,18 @@ Json CheckpointState::ToJson() const {
     snaps.push_back(s);
   }
   Json j{{"scene", scene},
-          {"scene_file", scene_file},
-          {"tasks_done", progress.tasks_done},
-          {"learner", learner},
-          {"noise", RngStateToJson(noise)},
-          {"online_norm_y", NumbersToJson(progress.online_norm_y)},
-          {"outcomes", progress.outcomes},
-          {"physics_s", progress.physics_s},
-          {"learner_s", progress.learner_s},
-          {"zero", HeldoutToJson(zero)},
-          {"snapshots", snaps}};
-  for (const HeldoutNorms& h : event_zero) j["event_zero"].push_back(HeldoutToJson(h));  // only with events
+         {"scene_file", scene_file},
+         {"tasks_done", progress.tasks_done},
+         {"learner", learner},
+         {"noise", RngStateToJson(noise)},
+         {"online_norm_y", NumbersToJson(progress.online_norm_y)},
+         {"outcomes", progress.outcomes},
+         {"physics_s", progress.physics_s},
+         {"learner_s", progress.learner_s},
+         {"zero", HeldoutToJson(zero)},
+         {"snapshots", snaps}};
+  for (const HeldoutNorms& h : event_zero)
+    j["event_zero"].push_back(HeldoutToJson(h));  // only with events
   return j;
 }
 
@@ -58,8 +60,10 @@ CheckpointState CheckpointState::FromJson(const Json& j) {
   c.progress.physics_s = j.at("physics_s").get<double>();
   c.progress.learner_s = j.at("learner_s").get<double>();
   c.zero = HeldoutFromJson(j.at("zero"));
-  for (const Json& e : j.value("event_zero", Json::array())) c.event_zero.push_back(HeldoutFromJson(e));
-  for (const Json& s : j.at("snapshots")) c.snapshots.emplace_back(s.at("tasks").get<int>(), HeldoutFromJson(s));
+  for (const Json& e : j.value("event_zero", Json::array()))
+    c.event_zero.push_back(HeldoutFromJson(e));
+  for (const Json& s : j.at("snapshots"))
+    c.snapshots.emplace_back(s.at("tasks").get<int>(), HeldoutFromJson(s));
   return c;
 }
 
@@ -73,8 +77,9 @@ std::string KeepRows(const std::string& path, int rows) {
   for (int line = 0; line <= rows; ++line) {  // the header and `rows` complete lines
     const std::size_t nl = text.find('\n', end);
     if (nl == std::string::npos) {
-      throw std::runtime_error("cannot resume: '" + path + "' has fewer rows than the checkpoint (" +
-                               std::to_string(rows) + ")");
+      throw std::runtime_error("cannot resume: '" + path +
+                               "' has fewer rows than the checkpoint (" + std::to_string(rows) +
+                               ")");
     }
     end = nl + 1;
   }
@@ -87,7 +92,8 @@ Json OpenCheckpoint(const std::string& dir) {
   if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir + "'");
   std::stringstream text;
   text << in.rdbuf();
-  return OpenSealedJson(text.str(), kCheckpointFormat, kCheckpointVersion, "checkpoint '" + path + "'");
+  return OpenSealedJson(text.str(), kCheckpointFormat, kCheckpointVersion,
+                        "checkpoint '" + path + "'");
 }
 
 }  // namespace taskff

@@ -16,7 +16,6 @@ namespace taskff {
 inline constexpr char kCheckpointFormat[] = "taskff-checkpoint";
 inline constexpr int kCheckpointVersion = 1;
 
-
 // How far learning has gone: what the task loop accumulates.
 struct LearningProgress {
   int tasks_done = 0;
@@ -37,8 +36,8 @@ struct CheckpointState {
   Json scene;
   std::string scene_file;
   LearningProgress progress;
-  Json learner;      // Learner::SaveState()
-  Rng::State noise;  // the plant's measurement-noise stream
+  Json learner;                                         // Learner::SaveState()
+  Rng::State noise;                                     // the plant's measurement-noise stream
   HeldoutNorms zero;                                    // U = 0
   std::vector<HeldoutNorms> event_zero;                 // U = 0 on the plant of each event applied
   std::vector<std::pair<int, HeldoutNorms>> snapshots;  // (tasks learned, results)
@@ -53,7 +52,6 @@ struct CheckpointState {
   Json ToJson() const;
   static CheckpointState FromJson(const Json& j);
 };
-
 
 /// Keeps the header and the first `rows` lines of a CSV file written by an interrupted
 /// run (the rows after its last checkpoint are recomputed); returns the kept text.

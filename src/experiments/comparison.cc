@@ -21,21 +21,24 @@ namespace {
 // The colour of the l-th learner of a comparison plot: twelve distinct colours (gnuplot's
 // default cycle repeats after eight, and a ninth learner took the first one's colour).
 std::string LearnerColor(std::size_t l) {
-  static const char* const kColors[] = {"#7f7f7f", "#1b9e77", "#1f78b4", "#e6ab02", "#a6761d", "#e7298a",
-                                        "#66a61e", "#d95f02", "#7570b3", "#e31a1c", "#000000", "#17becf"};
+  static const char* const kColors[] = {"#7f7f7f", "#1b9e77", "#1f78b4", "#e6ab02",
+                                        "#a6761d", "#e7298a", "#66a61e", "#d95f02",
+                                        "#7570b3", "#e31a1c", "#000000", "#17becf"};
   return std::string("rgb '") + kColors[l % 12] + "'";
 }
 
 // The plot clause of a comparison: per learner, its min–max band and its median as a
 // line (`with` is "lines" or "linespoints"), from a CSV whose columns 2, 3, 4 (and so on,
 // three per learner) hold median, min and max.
-std::string BandPlot(const std::string& csv, const std::vector<LearnerSpec>& learners, const char* with) {
+std::string BandPlot(const std::string& csv, const std::vector<LearnerSpec>& learners,
+                     const char* with) {
   std::ostringstream gp;
   for (std::size_t l = 0; l < learners.size(); ++l) {
     const int c = 2 + 3 * static_cast<int>(l);
     gp << (l ? ", " : "") << "'" << csv << "' every ::1 using 1:" << c + 1 << ":" << c + 2
-       << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c << " with "
-       << with << " lw 2 lc " << LearnerColor(l) << " title " << GnuplotQuote(learners[l].label);
+       << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c
+       << " with " << with << " lw 2 lc " << LearnerColor(l) << " title "
+       << GnuplotQuote(learners[l].label);
   }
   return gp.str();
 }
@@ -72,9 +75,11 @@ void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
   }
   csv.Close();
   std::ostringstream gp;
-  gp << "set title " << GnuplotQuote(scene.name + ": held-out R, median and range over " +
-                                     std::to_string(by_learner.front().size()) + " seeds")
-     << "\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key outside right top\n"
+  gp << "set title "
+     << GnuplotQuote(scene.name + ": held-out R, median and range over " +
+                     std::to_string(by_learner.front().size()) + " seeds")
+     << "\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key outside "
+        "right top\n"
      << "set style fill transparent solid 0.15 noborder\nplot "
      << BandPlot("comparison_heldout.csv", scene.compare_learners, "linespoints");
   Plot(out_dir, "comparison_heldout", gp.str());
@@ -100,15 +105,18 @@ Scene JobScene(const Scene& scene, const CompareJob& job) {
 // Every learner of the comparison is checked before any work or any file.
 void CheckComparison(const Scene& scene, const Plant& plant) {
   if (scene.compare_learners.empty()) {
-    throw std::invalid_argument("scene '" + scene.file + "': field 'compare.learners' is required by taskff compare");
+    throw std::invalid_argument("scene '" + scene.file +
+                                "': field 'compare.learners' is required by taskff compare");
   }
   for (std::size_t i = 0; i < scene.compare_learners.size(); ++i) {
-    CheckSceneLearner(scene, scene.compare_learners[i], "compare.learners[" + std::to_string(i) + "]", plant);
+    CheckSceneLearner(scene, scene.compare_learners[i],
+                      "compare.learners[" + std::to_string(i) + "]", plant);
   }
 }
 
 // The learners' offline work, once and on every core, before the runs share the cache.
-void PrecomputeOfflineOn(const Scene& scene, const Plant& plant, int jobs, const std::string& cache_dir) {
+void PrecomputeOfflineOn(const Scene& scene, const Plant& plant, int jobs,
+                         const std::string& cache_dir) {
   RunOptions o;
   o.cache_dir = cache_dir;
   o.threads = WorkerThreads(jobs);
@@ -122,7 +130,8 @@ void PrecomputeOfflineOn(const Scene& scene, const Plant& plant, int jobs, const
 
 // Every learner × seed, `jobs` runs at a time, each a RunScene into cells/<label>_seed=<s>.
 std::vector<CompareJob> RunCompareJobs(const Scene& scene, const std::vector<std::uint64_t>& seeds,
-                                       const std::string& out_dir, int jobs, const std::string& cache_dir) {
+                                       const std::string& out_dir, int jobs,
+                                       const std::string& cache_dir) {
   std::vector<CompareJob> all;
   for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
     for (std::uint64_t seed : seeds) all.push_back(CompareJob{l, seed, {}, 0, ""});
@@ -148,8 +157,9 @@ std::vector<CompareJob> RunCompareJobs(const Scene& scene, const std::vector<std
       }
       job.seconds = Seconds(t0, Clock::now());
       std::lock_guard<std::mutex> lock(print);
-      std::fprintf(stderr, "taskff compare %s: %d/%zu runs done (%s, seed %llu%s)\n", scene.name.c_str(), ++done,
-                   all.size(), label.c_str(), static_cast<unsigned long long>(job.seed),
+      std::fprintf(stderr, "taskff compare %s: %d/%zu runs done (%s, seed %llu%s)\n",
+                   scene.name.c_str(), ++done, all.size(), label.c_str(),
+                   static_cast<unsigned long long>(job.seed),
                    job.error.empty() ? "" : (": " + job.error).c_str());
     }
   };
@@ -158,14 +168,16 @@ std::vector<CompareJob> RunCompareJobs(const Scene& scene, const std::vector<std
   for (std::thread& t : pool) t.join();
   for (const CompareJob& job : all) {
     if (!job.error.empty()) {
-      throw std::runtime_error("compare run " + scene.compare_learners[job.learner].label + " failed: " + job.error);
+      throw std::runtime_error("compare run " + scene.compare_learners[job.learner].label +
+                               " failed: " + job.error);
     }
   }
   return all;
 }
 
 // The runs of each learner, in seed order.
-std::vector<std::vector<const RunResult*>> ByLearner(const Scene& scene, const std::vector<CompareJob>& all) {
+std::vector<std::vector<const RunResult*>> ByLearner(const Scene& scene,
+                                                     const std::vector<CompareJob>& all) {
   std::vector<std::vector<const RunResult*>> by_learner(scene.compare_learners.size());
   for (const CompareJob& job : all) by_learner[job.learner].push_back(&job.result);
   return by_learner;
@@ -196,22 +208,29 @@ std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_
     t20.push_back(FirstReaching(job.result, 20));
     secs.push_back(job.seconds);
   }
-  return {static_cast<double>(r.size()), Median(r), *std::min_element(r.begin(), r.end()),
-          *std::max_element(r.begin(), r.end()), Median(t10), Median(t20), Median(secs)};
+  return {static_cast<double>(r.size()),
+          Median(r),
+          *std::min_element(r.begin(), r.end()),
+          *std::max_element(r.begin(), r.end()),
+          Median(t10),
+          Median(t20),
+          Median(secs)};
 }
 
 // comparison.csv (deterministic: the same for any --jobs), comparison.md (with the
 // wall-clock seconds) and the table as JSON.
-Json WriteComparisonTable(const std::string& out_dir, const Scene& scene, const std::vector<CompareJob>& all) {
+Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
+                          const std::vector<CompareJob>& all) {
   const std::vector<std::vector<const RunResult*>> by_learner = ByLearner(scene, all);
   std::ofstream md(out_dir + "/comparison.md");
   md << "| learner |";
   for (int at : scene.compare_table_at) md << " R at " << at << " (median, min–max) |";
-  md << " R median | R min | R max | tasks to R=10 (median) | tasks to R=20 (median) | time per run (s) |\n|---|";
+  md << " R median | R min | R max | tasks to R=10 (median) | tasks to R=20 (median) | time per "
+        "run (s) |\n|---|";
   for (std::size_t i = 0; i < scene.compare_table_at.size() + 6; ++i) md << "---|";
   md << "\n";
-  CsvWriter csv(out_dir + "/comparison.csv",
-                {"learner_index", "seeds", "r_median", "r_min", "r_max", "tasks_to_r10", "tasks_to_r20"});
+  CsvWriter csv(out_dir + "/comparison.csv", {"learner_index", "seeds", "r_median", "r_min",
+                                              "r_max", "tasks_to_r10", "tasks_to_r20"});
   Json table = Json::array();
   for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
     const LearnerSpec& spec = scene.compare_learners[l];
@@ -222,12 +241,17 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene, const 
     for (int at : scene.compare_table_at) {
       double range[3];
       MedianAndRange(ReductionsAt(by_learner[l], at), range);
-      md << TableCell(range[0]) << " (" << TableCell(range[1]) << "–" << TableCell(range[2]) << ") | ";
+      md << TableCell(range[0]) << " (" << TableCell(range[1]) << "–" << TableCell(range[2])
+         << ") | ";
     }
     for (int c = 2; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
-    table.push_back({{"label", spec.label}, {"name", spec.name}, {"reduction_median", JsonNumber(row[2])},
-                     {"reduction_min", JsonNumber(row[3])}, {"reduction_max", JsonNumber(row[4])},
-                     {"tasks_to_r10", JsonNumber(row[5])}, {"tasks_to_r20", JsonNumber(row[6])},
+    table.push_back({{"label", spec.label},
+                     {"name", spec.name},
+                     {"reduction_median", JsonNumber(row[2])},
+                     {"reduction_min", JsonNumber(row[3])},
+                     {"reduction_max", JsonNumber(row[4])},
+                     {"tasks_to_r10", JsonNumber(row[5])},
+                     {"tasks_to_r20", JsonNumber(row[6])},
                      {"seconds", row[7]}});
   }
   csv.Close();
@@ -236,8 +260,8 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene, const 
 
 // comparison_curves.csv and its plot: median and range over seeds of ‖Y(k)‖, smoothed
 // over 10 tasks.
-void WriteComparisonCurves(const std::string& out_dir, const Scene& scene, const std::vector<CompareJob>& all,
-                           std::size_t seeds) {
+void WriteComparisonCurves(const std::string& out_dir, const Scene& scene,
+                           const std::vector<CompareJob>& all, std::size_t seeds) {
   std::vector<std::string> header = {"k"};
   for (const LearnerSpec& spec : scene.compare_learners) {
     for (const char* s : {"_median", "_min", "_max"}) header.push_back(spec.label + s);
@@ -260,9 +284,11 @@ void WriteComparisonCurves(const std::string& out_dir, const Scene& scene, const
   }
   curves.Close();
   std::ostringstream gp;
-  gp << "set title " << GnuplotQuote(scene.name + ": online ‖Y‖ (10-task mean), median and range over " +
-                                     std::to_string(seeds) + " seeds")
-     << "\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key outside right top\n"
+  gp << "set title "
+     << GnuplotQuote(scene.name + ": online ‖Y‖ (10-task mean), median and range over " +
+                     std::to_string(seeds) + " seeds")
+     << "\nset xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key outside right "
+        "top\n"
      << "set style fill transparent solid 0.2 noborder\nplot "
      << BandPlot("comparison_curves.csv", scene.compare_learners, "lines");
   Plot(out_dir, "comparison_curves", gp.str());
@@ -270,13 +296,14 @@ void WriteComparisonCurves(const std::string& out_dir, const Scene& scene, const
 
 }  // namespace
 
-Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir) {
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
+                   const std::string& cache_dir) {
   const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
   CheckComparison(scene, *plant);
   EnsureWritableDir(out_dir);
   PrecomputeOfflineOn(scene, *plant, jobs, cache_dir);
-  const std::vector<std::uint64_t> seeds = scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5}
-                                                                      : scene.compare_seeds;
+  const std::vector<std::uint64_t> seeds =
+      scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5} : scene.compare_seeds;
   const std::vector<CompareJob> all = RunCompareJobs(scene, seeds, out_dir, jobs, cache_dir);
   WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all));
   Json table = WriteComparisonTable(out_dir, scene, all);

@@ -35,6 +35,7 @@ Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,
 /// comparison.md and the learning-curve plot. Returns the table as JSON. (`taskff
 /// compare` runs the same cells as a sweep, src/experiments/sweep.h, so that it can be
 /// planned for a cluster and collected; its files are the same.)
-Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs, const std::string& cache_dir);
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
+                   const std::string& cache_dir);
 
 }  // namespace taskff

@@ -29,8 +29,10 @@ void HeldoutPool::Work(bool until_empty) {
     if (!plant) plant = prototype->Clone();
     u.resize(plant->nu());
     const Eigen::VectorXd& p = tasks_[job.second];
-    if (learner) learner->Predict(p, u);
-    else u.setZero();
+    if (learner)
+      learner->Predict(p, u);
+    else
+      u.setZero();
     const TaskResult r = plant->Run(p, u);
     {
       std::lock_guard<std::mutex> lock(mutex_);

@@ -2,6 +2,7 @@
 // each job (snapshot, task) on a background worker while learning goes on.
 #pragma once
 
+#include <Eigen/Core>
 #include <condition_variable>
 #include <map>
 #include <memory>
@@ -10,8 +11,6 @@
 #include <thread>
 #include <utility>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "learners/learner.h"
 #include "src/plants/plant.h"
@@ -54,7 +53,8 @@ class HeldoutPool {
   int Submit(std::shared_ptr<const Learner> learner, std::shared_ptr<const Plant> plant) {
     std::lock_guard<std::mutex> lock(mutex_);
     const int slot = static_cast<int>(slots_.size());
-    slots_.push_back(Slot{std::move(learner), std::move(plant), std::vector<double>(tasks_.size(), 0.0), 0});
+    slots_.push_back(
+        Slot{std::move(learner), std::move(plant), std::vector<double>(tasks_.size(), 0.0), 0});
     for (std::size_t i = 0; i < tasks_.size(); ++i) queue_.push({slot, static_cast<int>(i)});
     cv_.notify_all();
     return slot;
@@ -91,6 +91,5 @@ class HeldoutPool {
   std::condition_variable done_cv_;
   std::vector<std::thread> workers_;
 };
-
 
 }  // namespace taskff

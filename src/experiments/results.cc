@@ -19,14 +19,29 @@
 
 namespace taskff {
 
-const char* const kRunFiles[23] = {
-    "curve.csv", "timing.csv", "heldout.csv", "heldout_curve.csv", "summary.json", "timing.json",
-    "learner_state.json", "checkpoint.json", "test_motion_learned.csv", "test_motion_zero.csv",
-    "fig5_learning_curve.png", "fig5_learning_curve.gp", "fig5_learning_curve.gp.log", "fig6_feedforward.png",
-    "fig6_feedforward.gp", "fig6_feedforward.gp.log", "fig7_deformation_learned.png", "fig7_deformation_learned.gp",
-    "fig7_deformation_learned.gp.log", "fig8_deformation_zero.png", "fig8_deformation_zero.gp",
-    "fig8_deformation_zero.gp.log", "motion_strip.png"};
-
+const char* const kRunFiles[23] = {"curve.csv",
+                                   "timing.csv",
+                                   "heldout.csv",
+                                   "heldout_curve.csv",
+                                   "summary.json",
+                                   "timing.json",
+                                   "learner_state.json",
+                                   "checkpoint.json",
+                                   "test_motion_learned.csv",
+                                   "test_motion_zero.csv",
+                                   "fig5_learning_curve.png",
+                                   "fig5_learning_curve.gp",
+                                   "fig5_learning_curve.gp.log",
+                                   "fig6_feedforward.png",
+                                   "fig6_feedforward.gp",
+                                   "fig6_feedforward.gp.log",
+                                   "fig7_deformation_learned.png",
+                                   "fig7_deformation_learned.gp",
+                                   "fig7_deformation_learned.gp.log",
+                                   "fig8_deformation_zero.png",
+                                   "fig8_deformation_zero.gp",
+                                   "fig8_deformation_zero.gp.log",
+                                   "motion_strip.png"};
 
 int ClearRunFiles(const std::string& dir) {
   namespace fs = std::filesystem;
@@ -48,15 +63,17 @@ void RemoveRunTemporaries(const std::string& dir) {
   }
 }
 
-void CheckCurveRows(const std::string& dir, const std::string& kept, int np, const std::vector<Eigen::VectorXd>& tasks,
-                    const std::vector<double>& norm_y) {
+void CheckCurveRows(const std::string& dir, const std::string& kept, int np,
+                    const std::vector<Eigen::VectorXd>& tasks, const std::vector<double>& norm_y) {
   const std::vector<std::string> lines = SplitAt(kept, '\n');
   auto refuse = [&](const std::string& why) {
-    throw std::invalid_argument("cannot resume: '" + dir + "/curve.csv' is not the run of its checkpoint (" + why + ")");
+    throw std::invalid_argument("cannot resume: '" + dir +
+                                "/curve.csv' is not the run of its checkpoint (" + why + ")");
   };
   const std::string header = "k" + PColumns(np) + ",norm_y,norm_u,outcome";
   if (lines.empty() || lines[0] != header) refuse("its header is not " + header);
-  if (lines.size() < tasks.size() + 1 || norm_y.size() < tasks.size()) refuse("it has fewer rows than tasks");
+  if (lines.size() < tasks.size() + 1 || norm_y.size() < tasks.size())
+    refuse("it has fewer rows than tasks");
   for (std::size_t k = 1; k <= tasks.size(); ++k) {
     const std::vector<std::string> f = SplitAt(lines[k], ',');
     bool same = static_cast<int>(f.size()) == np + 4 && f[0] == std::to_string(k) &&
@@ -79,12 +96,14 @@ double Mean(const std::vector<double>& v) {
 // heldout.csv (‖Y‖ per held-out task and checkpoint) and heldout_curve.csv (the means).
 void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd>& tasks,
                        const std::vector<std::vector<double>>& zero, const std::vector<int>& at,
-                       const std::vector<std::vector<double>>& snapshots, const std::vector<Checkpoint>& checkpoints) {
+                       const std::vector<std::vector<double>>& snapshots,
+                       const std::vector<Checkpoint>& checkpoints) {
   const int np = tasks.empty() ? 0 : static_cast<int>(tasks.front().size());
   std::vector<std::string> header = {"i"};
   for (int i = 0; i < np; ++i) header.push_back("p" + std::to_string(i + 1));
   header.push_back("norm_y0");
-  for (std::size_t e = 1; e < zero.size(); ++e) header.push_back("norm_y0_event" + std::to_string(e));
+  for (std::size_t e = 1; e < zero.size(); ++e)
+    header.push_back("norm_y0_event" + std::to_string(e));
   for (int a : at) header.push_back("norm_y_k" + std::to_string(a));
   CsvWriter csv(dir + "/heldout.csv", header);
   std::vector<double> row(header.size());
@@ -97,7 +116,8 @@ void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd
     csv.Row(row.data());
   }
   csv.Close();
-  CsvWriter hc(dir + "/heldout_curve.csv", {"tasks", "mean_norm_y0", "mean_norm_y", "reduction", "diverged"});
+  CsvWriter hc(dir + "/heldout_curve.csv",
+               {"tasks", "mean_norm_y0", "mean_norm_y", "reduction", "diverged"});
   for (const Checkpoint& cp : checkpoints) {
     const double r[] = {static_cast<double>(cp.tasks), cp.mean_y0, cp.mean_y, cp.reduction,
                         static_cast<double>(cp.diverged)};
@@ -106,12 +126,15 @@ void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd
   hc.Close();
 }
 
-Json RunSummary(const Scene& scene, const RunResult& result, const std::map<std::string, int>& outcomes) {
+Json RunSummary(const Scene& scene, const RunResult& result,
+                const std::map<std::string, int>& outcomes) {
   Json checkpoints = Json::array();
   Json reduction_at = Json::object();
   for (const Checkpoint& cp : result.checkpoints) {
-    checkpoints.push_back({{"tasks", cp.tasks}, {"mean_norm_y0", JsonNumber(cp.mean_y0)},
-                           {"mean_norm_y", JsonNumber(cp.mean_y)}, {"reduction", JsonNumber(cp.reduction)},
+    checkpoints.push_back({{"tasks", cp.tasks},
+                           {"mean_norm_y0", JsonNumber(cp.mean_y0)},
+                           {"mean_norm_y", JsonNumber(cp.mean_y)},
+                           {"reduction", JsonNumber(cp.reduction)},
                            {"diverged", cp.diverged}});
     reduction_at[std::to_string(cp.tasks)] = JsonNumber(cp.reduction);
   }
@@ -128,10 +151,14 @@ Json RunSummary(const Scene& scene, const RunResult& result, const std::map<std:
       {"learner", scene.learner.name},
       {"reduction", JsonNumber(result.checkpoints.back().reduction)},
       {"reduction_at", reduction_at},
-      {"heldout", {{"count", scene.heldout_count}, {"seed", scene.heldout_seed}, {"checkpoints", checkpoints}}},
+      {"heldout",
+       {{"count", scene.heldout_count},
+        {"seed", scene.heldout_seed},
+        {"checkpoints", checkpoints}}},
       {"online",
        {{"tasks", scene.task_count},
-        {"mean_norm_y_first10", JsonNumber(Mean(std::vector<double>(on.begin(), on.begin() + head)))},
+        {"mean_norm_y_first10",
+         JsonNumber(Mean(std::vector<double>(on.begin(), on.begin() + head)))},
         {"mean_norm_y_last50", JsonNumber(Mean(std::vector<double>(on.end() - tail, on.end())))},
         {"outcomes", outcomes}}},
       {"scene", scene.json}};
@@ -149,7 +176,8 @@ Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result) {
   auto mean = [&](int first, int last) {  // tasks first … last, 1-based, clipped
     first = std::max(first, 1);
     last = std::min(last, static_cast<int>(on.size()));
-    return last < first ? NAN : Mean(std::vector<double>(on.begin() + first - 1, on.begin() + last));
+    return last < first ? NAN
+                        : Mean(std::vector<double>(on.begin() + first - 1, on.begin() + last));
   };
   double before = NAN, worst = INFINITY, recovered = NAN, resolution = NAN;
   int previous = -1;
@@ -170,7 +198,8 @@ Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result) {
               {"online_mean_norm_y_after10", JsonNumber(mean(a, a + 9))},
               {"reduction_before", JsonNumber(before)},
               {"reduction_worst_after", JsonNumber(std::isinf(worst) ? NAN : worst)},
-              {"tasks_to_90pct", std::isnan(recovered) ? Json("not reached") : Json(static_cast<int>(recovered))},
+              {"tasks_to_90pct",
+               std::isnan(recovered) ? Json("not reached") : Json(static_cast<int>(recovered))},
               {"tasks_to_90pct_resolution", JsonNumber(resolution)}};
 }
 
@@ -181,63 +210,79 @@ std::string EventLines(const Scene& scene) {
   std::ostringstream gp;
   for (std::size_t e = 0; e < scene.events.size(); ++e) {
     const int a = scene.events[e].at;
-    gp << "set arrow from " << a << ", graph 0 to " << a << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#d62728'\n"
-       << "set label 'event " << e + 1 << "' at " << a << ", graph 0.97 offset 0.5, 0 tc rgb '#d62728'\n";
+    gp << "set arrow from " << a << ", graph 0 to " << a
+       << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#d62728'\n"
+       << "set label 'event " << e + 1 << "' at " << a
+       << ", graph 0.97 offset 0.5, 0 tc rgb '#d62728'\n";
   }
   return gp.str();
 }
 
 }  // namespace
 
-void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np, bool test_motion) {
+void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np,
+                  bool test_motion) {
   std::ostringstream fig5;
-  fig5 << "set title " << GnuplotQuote(scene.name + ": learning curve (online ‖Y‖ per task)") << "\n"
+  fig5 << "set title " << GnuplotQuote(scene.name + ": learning curve (online ‖Y‖ per task)")
+       << "\n"
        << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key top right\n"
        << EventLines(scene) << "plot 'curve.csv' every ::1 using 1:" << (2 + np)
        << " with linespoints pt 7 ps 0.4 lw 1 title 'online ‖Y(k)‖'";
   if (!result.checkpoints.empty()) {
-    fig5 << ", 'heldout_curve.csv' every ::1 using 1:3 with linespoints lw 2 pt 5 title 'held-out mean ‖Y‖',"
-         << " 'heldout_curve.csv' every ::1 using 1:2 with lines dt 2 lw 2 title 'held-out mean ‖Y‖, U = 0'";
+    fig5 << ", 'heldout_curve.csv' every ::1 using 1:3 with linespoints lw 2 pt 5 title 'held-out "
+            "mean ‖Y‖',"
+         << " 'heldout_curve.csv' every ::1 using 1:2 with lines dt 2 lw 2 title 'held-out mean "
+            "‖Y‖, U = 0'";
   }
   Plot(dir, "fig5_learning_curve", fig5.str());
   if (!test_motion) return;
   Plot(dir, "fig6_feedforward",
-       "set title 'learned feedforward u(t), test motion'\nset xlabel 't'\nset ylabel 'u'\nset grid\n"
+       "set title 'learned feedforward u(t), test motion'\nset xlabel 't'\nset ylabel 'u'\nset "
+       "grid\n"
        "plot 'test_motion_learned.csv' every ::1 using 1:8 with lines lw 2 title 'shoulder u1',"
        " '' every ::1 using 1:9 with lines lw 2 dt 2 title 'elbow u2'");
   const char* deformation =
-      "set xlabel 't'\nset ylabel 'q − γ'\nset grid\nset arrow from 1.5, graph 0 to 1.5, graph 1 nohead dt 3\n"
+      "set xlabel 't'\nset ylabel 'q − γ'\nset grid\nset arrow from 1.5, graph 0 to 1.5, graph 1 "
+      "nohead dt 3\n"
       "plot '%s' every ::1 using 1:($2-$4) with lines lw 2 title 'shoulder q1 − γ1',"
       " '' every ::1 using 1:($3-$5) with lines lw 2 dt 2 title 'elbow q2 − γ2'";
   char buffer[1024];
   std::snprintf(buffer, sizeof buffer, deformation, "test_motion_learned.csv");
-  Plot(dir, "fig7_deformation_learned", std::string("set title 'joint deformation, learned feedforward'\n") + buffer);
+  Plot(dir, "fig7_deformation_learned",
+       std::string("set title 'joint deformation, learned feedforward'\n") + buffer);
   std::snprintf(buffer, sizeof buffer, deformation, "test_motion_zero.csv");
-  Plot(dir, "fig8_deformation_zero", std::string("set title 'joint deformation, zero feedforward'\n") + buffer);
+  Plot(dir, "fig8_deformation_zero",
+       std::string("set title 'joint deformation, zero feedforward'\n") + buffer);
 }
-
 
 namespace {
 
 RunResult ReadRunFolder(const std::string& dir) {
-  auto read = [&](const std::string& name) { return Json::parse(ReadTextFile(dir + "/" + name)); };  // throws Json::exception
+  auto read = [&](const std::string& name) {
+    return Json::parse(ReadTextFile(dir + "/" + name));
+  };  // throws Json::exception
   RunResult r;
   r.summary = read("summary.json");
   r.timing = read("timing.json");
   for (const Json& c : r.summary.at("heldout").at("checkpoints")) {
-    const std::vector<double> v = NormsFromJson(Json::array({c.at("mean_norm_y0"), c.at("mean_norm_y"), c.at("reduction")}));
-    r.checkpoints.push_back(Checkpoint{c.at("tasks").get<int>(), v[0], v[1], v[2], c.at("diverged").get<int>()});
+    const std::vector<double> v =
+        NormsFromJson(Json::array({c.at("mean_norm_y0"), c.at("mean_norm_y"), c.at("reduction")}));
+    r.checkpoints.push_back(
+        Checkpoint{c.at("tasks").get<int>(), v[0], v[1], v[2], c.at("diverged").get<int>()});
   }
   std::ifstream curve(dir + "/curve.csv");  // k, p…, norm_y, norm_u, outcome
   std::string line;
   std::getline(curve, line);
-  const std::string::difference_type col = std::count(line.begin(), line.begin() + line.find("norm_y,"), ',');
+  const std::string::difference_type col =
+      std::count(line.begin(), line.begin() + line.find("norm_y,"), ',');
   while (std::getline(curve, line)) {
     std::size_t at = 0;
     for (std::string::difference_type c = 0; c < col; ++c) at = line.find(',', at) + 1;
-    r.online_norm_y.push_back(std::strtod(line.c_str() + at, nullptr));  // "inf" for a diverged task
+    r.online_norm_y.push_back(
+        std::strtod(line.c_str() + at, nullptr));  // "inf" for a diverged task
   }
-  if (r.online_norm_y.size() != static_cast<std::size_t>(r.summary.at("online").at("tasks").get<int>())) {
+  if (r.online_norm_y.size() !=
+      static_cast<std::size_t>(r.summary.at("online").at("tasks").get<int>())) {
     throw std::runtime_error("run folder '" + dir + "': curve.csv does not hold every task");
   }
   return r;
@@ -249,7 +294,8 @@ RunResult LoadRunResult(const std::string& dir) {
   try {
     return ReadRunFolder(dir);
   } catch (const Json::exception& e) {  // a file of the wrong shape: bad input, named
-    throw std::invalid_argument("run folder '" + dir + "': summary.json or timing.json is damaged (" + e.what() + ")");
+    throw std::invalid_argument("run folder '" + dir +
+                                "': summary.json or timing.json is damaged (" + e.what() + ")");
   }
 }
 

@@ -4,11 +4,10 @@
 // folder (for comparisons and sweeps).
 #pragma once
 
+#include <Eigen/Core>
 #include <map>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "src/experiments/scene.h"
 #include "src/io/json_util.h"
@@ -16,11 +15,11 @@
 namespace taskff {
 
 struct Checkpoint {
-  int tasks = 0;            // learned tasks at the snapshot
-  double mean_y0 = 0;       // mean ‖Y(U=0)‖ over the held-out set
-  double mean_y = 0;        // mean ‖Y(U=Predict)‖
-  double reduction = 0;     // R = mean_y0 / mean_y
-  int diverged = 0;         // held-out tasks that diverged (counted as ‖Y‖ = ∞)
+  int tasks = 0;         // learned tasks at the snapshot
+  double mean_y0 = 0;    // mean ‖Y(U=0)‖ over the held-out set
+  double mean_y = 0;     // mean ‖Y(U=Predict)‖
+  double reduction = 0;  // R = mean_y0 / mean_y
+  int diverged = 0;      // held-out tasks that diverged (counted as ‖Y‖ = ∞)
 };
 
 struct RunResult {
@@ -44,8 +43,8 @@ void RemoveRunTemporaries(const std::string& dir);
 /// must be the checkpoint's: the header of np task parameters, per task k ≤ tasks.size()
 /// its task tasks[k-1] and its ‖Y‖ norm_y[k-1]. A curve.csv of another run is
 /// std::invalid_argument, never mixed in.
-void CheckCurveRows(const std::string& dir, const std::string& kept, int np, const std::vector<Eigen::VectorXd>& tasks,
-                    const std::vector<double>& norm_y);
+void CheckCurveRows(const std::string& dir, const std::string& kept, int np,
+                    const std::vector<Eigen::VectorXd>& tasks, const std::vector<double>& norm_y);
 
 /// ",p1,p2,…,p<np>": the task columns of curve.csv and heldout.csv.
 std::string PColumns(int np);
@@ -56,15 +55,18 @@ double Mean(const std::vector<double>& v);
 /// checkpoint `at`) and heldout_curve.csv (the means per checkpoint).
 void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd>& tasks,
                        const std::vector<std::vector<double>>& zero, const std::vector<int>& at,
-                       const std::vector<std::vector<double>>& snapshots, const std::vector<Checkpoint>& checkpoints);
+                       const std::vector<std::vector<double>>& snapshots,
+                       const std::vector<Checkpoint>& checkpoints);
 
 /// What summary.json holds, less the learner's report and the events (deterministic).
-Json RunSummary(const Scene& scene, const RunResult& result, const std::map<std::string, int>& outcomes);
+Json RunSummary(const Scene& scene, const RunResult& result,
+                const std::map<std::string, int>& outcomes);
 /// The recovery figures of event e (README: scene events).
 Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result);
 
 /// fig5_learning_curve.png and, when the plant has a test motion, Figs. 6–8.
-void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np, bool test_motion);
+void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np,
+                  bool test_motion);
 
 /// A finished run's results read back from its folder (summary.json, curve.csv,
 /// timing.json): checkpoints, online ‖Y‖, summary and timing. Throws std::runtime_error

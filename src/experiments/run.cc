@@ -1,5 +1,7 @@
 #include "src/experiments/run.h"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -7,7 +9,6 @@
 #include <optional>
 #include <stdexcept>
 #include <thread>
-#include <unistd.h>
 
 #include "src/experiments/checkpoint.h"
 #include "src/experiments/heldout_pool.h"
@@ -47,7 +48,8 @@ std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec&
   return MakeLearner(spec.name, options, context);
 }
 
-void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field, const Plant& plant) {
+void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field,
+                       const Plant& plant) {
   try {
     CheckLearnerOptions(spec.name, spec.options, LearnerContext::ForPlant(plant));
   } catch (const std::invalid_argument& e) {
@@ -111,7 +113,8 @@ class SceneRun {
   std::size_t events_applied() const { return heldout_plants_.size() - 1; }
   CheckpointState Snapshot();
   void WriteCheckpoint() {
-    WriteFileDurably(dir_ + "/checkpoint.json", SealJson(kCheckpointFormat, kCheckpointVersion, Snapshot().ToJson()));
+    WriteFileDurably(dir_ + "/checkpoint.json",
+                     SealJson(kCheckpointFormat, kCheckpointVersion, Snapshot().ToJson()));
   }
   void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[3]);
   void PrintProgress(double norm_y) const;
@@ -144,7 +147,10 @@ class SceneRun {
 };
 
 SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
-    : scene_(scene), options_(options), dir_(options.out_dir), threads_(WorkerThreads(options.threads)),
+    : scene_(scene),
+      options_(options),
+      dir_(options.out_dir),
+      threads_(WorkerThreads(options.threads)),
       at_(HeldoutCheckpoints(scene)) {
   plant_ = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
   CheckSceneLearner(scene, scene.learner, "learner", *plant_);
@@ -154,11 +160,14 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
   learner_ = MakeSceneLearner(scene, scene.learner, context);
   offline_s_ = Seconds(offline_start, Clock::now());
   tasks_ = SceneTasks(scene, plant_->task_box());
-  pool_ = std::make_unique<HeldoutPool>(HeldoutTasks(scene, plant_->task_box()), std::max(0, threads_ - 1));
+  pool_ = std::make_unique<HeldoutPool>(HeldoutTasks(scene, plant_->task_box()),
+                                        std::max(0, threads_ - 1));
   heldout_plants_.push_back(HeldoutPool::Prototype(*plant_));
   u_.resize(plant_->nu());
-  if (options.resume) Resume();
-  else Open();
+  if (options.resume)
+    Resume();
+  else
+    Open();
   OpenLogs();
   SubmitSnapshotsDue();  // the learner before any task (at = 0)
   ApplyEventsDue();      // an event at task 1
@@ -167,8 +176,9 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
 void SceneRun::Open() {
   const int removed = ClearRunFiles(dir_);
   if (removed > 0 && options_.progress) {
-    std::fprintf(stderr, "taskff run: '%s' held an earlier run's results: removed its %d files first\n", dir_.c_str(),
-                 removed);
+    std::fprintf(stderr,
+                 "taskff run: '%s' held an earlier run's results: removed its %d files first\n",
+                 dir_.c_str(), removed);
   }
   WriteFileDurably(dir_ + "/curve.csv", "k" + PColumns(plant_->np()) + ",norm_y,norm_u,outcome\n");
   WriteFileDurably(dir_ + "/timing.csv", "k,propose_us,plant_ms,observe_us\n");
@@ -178,13 +188,15 @@ void SceneRun::Open() {
 void SceneRun::Resume() {
   const CheckpointState cp = CheckpointState::FromJson(OpenCheckpoint(dir_));
   if (cp.scene != scene_.json) {
-    throw std::invalid_argument("cannot resume: the checkpoint in '" + dir_ +
-                                "' is of another scene or seed (run it with that scene, or use another --out)");
+    throw std::invalid_argument(
+        "cannot resume: the checkpoint in '" + dir_ +
+        "' is of another scene or seed (run it with that scene, or use another --out)");
   }
   progress_ = cp.progress;
   learner_->LoadState(cp.learner);
   zero_slots_.push_back(pool_->AddCompleted(cp.zero.norms, cp.zero.diverged));
-  if (cp.event_zero.size() > scene_.events.size()) throw std::invalid_argument("cannot resume: the checkpoint has more events than the scene");
+  if (cp.event_zero.size() > scene_.events.size())
+    throw std::invalid_argument("cannot resume: the checkpoint has more events than the scene");
   for (std::size_t e = 0; e < cp.event_zero.size(); ++e) {  // the plant as it was at the checkpoint
     SwitchPlant(scene_.events[e]);
     zero_slots_.push_back(pool_->AddCompleted(cp.event_zero[e].norms, cp.event_zero[e].diverged));
@@ -196,8 +208,10 @@ void SceneRun::Resume() {
   RemoveRunTemporaries(dir_);  // of a write the kill interrupted
   // The rows after the checkpoint are recomputed; those before must be this run's.
   const std::string curve = KeepRows(dir_ + "/curve.csv", progress_.tasks_done);
-  CheckCurveRows(dir_, curve, plant_->np(), std::vector<Eigen::VectorXd>(tasks_.begin(), tasks_.begin() + progress_.tasks_done),
-                 progress_.online_norm_y);
+  CheckCurveRows(
+      dir_, curve, plant_->np(),
+      std::vector<Eigen::VectorXd>(tasks_.begin(), tasks_.begin() + progress_.tasks_done),
+      progress_.online_norm_y);
   WriteFileDurably(dir_ + "/curve.csv", curve);
   WriteFileDurably(dir_ + "/timing.csv", KeepRows(dir_ + "/timing.csv", progress_.tasks_done));
 }
@@ -205,7 +219,8 @@ void SceneRun::Resume() {
 void SceneRun::OpenLogs() {
   curve_ = std::fopen((dir_ + "/curve.csv").c_str(), "a");
   timing_ = std::fopen((dir_ + "/timing.csv").c_str(), "a");
-  if (curve_ == nullptr || timing_ == nullptr) throw std::runtime_error("cannot write '" + dir_ + "/curve.csv'");
+  if (curve_ == nullptr || timing_ == nullptr)
+    throw std::runtime_error("cannot write '" + dir_ + "/curve.csv'");
 }
 
 void SceneRun::CloseLogs() {
@@ -218,7 +233,8 @@ void SceneRun::CloseLogs() {
 // plant of the task just run.
 void SceneRun::SubmitSnapshotsDue() {
   while (slots_.size() < at_.size() && at_[slots_.size()] <= progress_.tasks_done) {
-    slots_.push_back(pool_->Submit(std::shared_ptr<const Learner>(learner_->Clone()), heldout_plants_.back()));
+    slots_.push_back(
+        pool_->Submit(std::shared_ptr<const Learner>(learner_->Clone()), heldout_plants_.back()));
   }
 }
 
@@ -254,7 +270,8 @@ CheckpointState SceneRun::Snapshot() {
     cp.event_zero.push_back({pool_->norms(zero_slots_[e]), pool_->diverged(zero_slots_[e])});
   }
   for (std::size_t c = 0; c < slots_.size(); ++c) {
-    cp.snapshots.emplace_back(at_[c], HeldoutNorms{pool_->norms(slots_[c]), pool_->diverged(slots_[c])});
+    cp.snapshots.emplace_back(at_[c],
+                              HeldoutNorms{pool_->norms(slots_[c]), pool_->diverged(slots_[c])});
   }
   return cp;
 }
@@ -273,27 +290,33 @@ void SceneRun::LearnTask() {
 }
 
 // seconds: propose, plant, observe.
-void SceneRun::Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[3]) {
+void SceneRun::Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome,
+                      const double seconds[3]) {
   const int k = ++progress_.tasks_done;
   progress_.physics_s += seconds[1];
   progress_.learner_s += seconds[0] + seconds[2];
   ++progress_.outcomes[ToString(outcome)];
   progress_.online_norm_y.push_back(norm_y);
   std::fprintf(curve_, "%d", k);
-  for (Eigen::Index i = 0; i < p.size(); ++i) std::fprintf(curve_, ",%s", FormatDouble(p[i]).c_str());
-  std::fprintf(curve_, ",%s,%s,%s\n", FormatDouble(norm_y).c_str(), FormatDouble(u_.norm()).c_str(), ToString(outcome));
+  for (Eigen::Index i = 0; i < p.size(); ++i)
+    std::fprintf(curve_, ",%s", FormatDouble(p[i]).c_str());
+  std::fprintf(curve_, ",%s,%s,%s\n", FormatDouble(norm_y).c_str(), FormatDouble(u_.norm()).c_str(),
+               ToString(outcome));
   std::fflush(curve_);  // a killed run leaves a readable curve up to its last task
-  std::fprintf(timing_, "%d,%.3f,%.4f,%.3f\n", k, seconds[0] * 1e6, seconds[1] * 1e3, seconds[2] * 1e6);
+  std::fprintf(timing_, "%d,%.3f,%.4f,%.3f\n", k, seconds[0] * 1e6, seconds[1] * 1e3,
+               seconds[2] * 1e6);
   std::fflush(timing_);
 }
 
 void SceneRun::BetweenTasks() {
   const int k = progress_.tasks_done;
   SubmitSnapshotsDue();
-  if (scene_.checkpoint_every > 0 && k % scene_.checkpoint_every == 0 && k < scene_.task_count) WriteCheckpoint();
+  if (scene_.checkpoint_every > 0 && k % scene_.checkpoint_every == 0 && k < scene_.task_count)
+    WriteCheckpoint();
   ApplyEventsDue();
   const int every = std::max(1, scene_.task_count / (tty_ ? 200 : 10));
-  if (options_.progress && (k % every == 0 || k == scene_.task_count)) PrintProgress(progress_.online_norm_y.back());
+  if (options_.progress && (k % every == 0 || k == scene_.task_count))
+    PrintProgress(progress_.online_norm_y.back());
 }
 
 void SceneRun::PrintProgress(double norm_y) const {
@@ -301,9 +324,9 @@ void SceneRun::PrintProgress(double norm_y) const {
   const int k = progress_.tasks_done;
   const int window = std::min(k, 20);
   const double recent = std::accumulate(on.end() - window, on.end(), 0.0) / window;
-  std::fprintf(stderr, "%staskff run %s: task %d/%d  ‖Y‖ %.4g  mean of last %d %.4g  %.1f s%s", tty_ ? "\r" : "",
-               scene_.name.c_str(), k, scene_.task_count, norm_y, window, recent, Seconds(start_, Clock::now()),
-               tty_ ? "" : "\n");
+  std::fprintf(stderr, "%staskff run %s: task %d/%d  ‖Y‖ %.4g  mean of last %d %.4g  %.1f s%s",
+               tty_ ? "\r" : "", scene_.name.c_str(), k, scene_.task_count, norm_y, window, recent,
+               Seconds(start_, Clock::now()), tty_ ? "" : "\n");
 }
 
 RunResult SceneRun::Finish() {
@@ -319,16 +342,23 @@ RunResult SceneRun::Finish() {
   WriteHeldoutFiles(result.checkpoints);
   WriteTestMotion();
   // State and summary: deterministic (times go to timing.json).
-  const Json state{{"scene", scene_.json}, {"scene_file", scene_.file}, {"seed", scene_.seed},
-                   {"tasks", scene_.task_count}, {"learner", learner_->SaveState()}};
-  WriteFileDurably(dir_ + "/learner_state.json", SealJson(kLearnerStateFormat, kLearnerStateVersion, state));
+  const Json state{{"scene", scene_.json},
+                   {"scene_file", scene_.file},
+                   {"seed", scene_.seed},
+                   {"tasks", scene_.task_count},
+                   {"learner", learner_->SaveState()}};
+  WriteFileDurably(dir_ + "/learner_state.json",
+                   SealJson(kLearnerStateFormat, kLearnerStateVersion, state));
   result.summary = RunSummary(scene_, result, progress_.outcomes);
-  if (const Json report = learner_->Report(); !report.is_null()) result.summary["learner_report"] = report;
-  for (std::size_t e = 0; e < scene_.events.size(); ++e) result.summary["events"].push_back(EventRecovery(scene_, e, result));
+  if (const Json report = learner_->Report(); !report.is_null())
+    result.summary["learner_report"] = report;
+  for (std::size_t e = 0; e < scene_.events.size(); ++e)
+    result.summary["events"].push_back(EventRecovery(scene_, e, result));
   WriteFileDurably(dir_ + "/summary.json", result.summary.dump(2) + "\n");
   result.timing = Timing(heldout_tail_s);
   WriteFileDurably(dir_ + "/timing.json", result.timing.dump(2) + "\n");
-  if (options_.plots && scene_.plots) DrawRunPlots(dir_, scene_, result, plant_->np(), plant_->test_motion().has_value());
+  if (options_.plots && scene_.plots)
+    DrawRunPlots(dir_, scene_, result, plant_->np(), plant_->test_motion().has_value());
   return result;
 }
 
@@ -337,7 +367,8 @@ std::vector<Checkpoint> SceneRun::HeldoutResults() const {
   for (std::size_t c = 0; c < slots_.size(); ++c) {
     Checkpoint cp;
     cp.tasks = at_[c];
-    cp.mean_y0 = Mean(pool_->norms(zero_slots_[EpochAt(scene_, cp.tasks)]));  // the plant it was measured on
+    cp.mean_y0 =
+        Mean(pool_->norms(zero_slots_[EpochAt(scene_, cp.tasks)]));  // the plant it was measured on
     cp.mean_y = Mean(pool_->norms(slots_[c]));
     cp.reduction = cp.mean_y0 / cp.mean_y;
     cp.diverged = pool_->diverged(slots_[c]);
@@ -358,7 +389,8 @@ void SceneRun::WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) con
 void SceneRun::WriteTestMotion() {
   const std::optional<Eigen::VectorXd> test = plant_->test_motion();
   if (!test) return;
-  std::unique_ptr<Plant> clean = heldout_plants_.back()->Clone();  // the plant as it is now, noise-free
+  std::unique_ptr<Plant> clean =
+      heldout_plants_.back()->Clone();  // the plant as it is now, noise-free
   const Eigen::VectorXd& p = *test;
   Trajectory learned, zero;
   learner_->Predict(p, u_);
@@ -382,7 +414,8 @@ Json SceneRun::Timing(double heldout_tail_s) const {
     std::sort(t.begin(), t.end());
     bare_task = t[2];
   }
-  const double heldout_tasks = static_cast<double>(pool_->tasks().size()) * (zero_slots_.size() + slots_.size());
+  const double heldout_tasks =
+      static_cast<double>(pool_->tasks().size()) * (zero_slots_.size() + slots_.size());
   const double budget = bare_task * (scene_.task_count + heldout_tasks / threads_);
   return Json{{"total_s", total_s},
               {"offline_s", offline_s_},

@@ -29,7 +29,9 @@ struct RunOptions {
 };
 
 using Clock = std::chrono::steady_clock;
-inline double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+inline double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 /// `requested` worker threads, or all cores for 0.
 int WorkerThreads(int requested);
 
@@ -45,7 +47,8 @@ std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec&
 
 /// A learner's options are part of the scene: checked before any work or any file, and
 /// reported with the scene's file and `field`. Throws std::invalid_argument.
-void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field, const Plant& plant);
+void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field,
+                       const Plant& plant);
 
 /// Checks what loading a scene does not: its learner's options against its plant.
 /// Throws std::invalid_argument naming the scene and the field (as RunScene would).

@@ -14,20 +14,24 @@ SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_
   std::stringstream text;
   text << in.rdbuf();
   const std::string what = "state file '" + path + "'";
-  return SavedLearnerFromPayload(OpenSealedJson(text.str(), kLearnerStateFormat, kLearnerStateVersion, what), what,
-                                 cache_dir);
+  return SavedLearnerFromPayload(
+      OpenSealedJson(text.str(), kLearnerStateFormat, kLearnerStateVersion, what), what, cache_dir);
 }
 
-SavedLearner SavedLearnerFromPayload(const Json& state, const std::string& what, const std::string& cache_dir) {
+SavedLearner SavedLearnerFromPayload(const Json& state, const std::string& what,
+                                     const std::string& cache_dir) {
   if (!state.is_object() || !state.contains("scene") || !state.contains("learner")) {
     throw std::invalid_argument(what + " is truncated or corrupt (no scene or learner)");
   }
-  const Json& file = state.contains("scene_file") && state["scene_file"].is_string() ? state["scene_file"] : Json(what);
+  const Json& file = state.contains("scene_file") && state["scene_file"].is_string()
+                         ? state["scene_file"]
+                         : Json(what);
   SavedLearner saved{ParseScene(state.at("scene"), file.get<std::string>()), nullptr, nullptr};
   saved.plant = MakePlant(saved.scene.plant, 0);
   RunOptions options;
   options.cache_dir = cache_dir;
-  LearnerContext context = MakeLearnerContext(saved.scene, saved.scene.learner, *saved.plant, options);
+  LearnerContext context =
+      MakeLearnerContext(saved.scene, saved.scene.learner, *saved.plant, options);
   context.restoring = true;
   saved.learner = MakeSceneLearner(saved.scene, saved.scene.learner, context);
   try {

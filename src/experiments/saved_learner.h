@@ -19,6 +19,7 @@ struct SavedLearner {
 };
 SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_dir);
 /// The same from a state's payload (what names it in messages).
-SavedLearner SavedLearnerFromPayload(const Json& payload, const std::string& what, const std::string& cache_dir);
+SavedLearner SavedLearnerFromPayload(const Json& payload, const std::string& what,
+                                     const std::string& cache_dir);
 
 }  // namespace taskff

@@ -9,8 +9,8 @@
 #include <stdexcept>
 
 #include "src/io/csv.h"
-#include "src/plants/plant_registry.h"
 #include "src/numerics/random.h"
+#include "src/plants/plant_registry.h"
 
 namespace taskff {
 namespace {
@@ -18,14 +18,15 @@ namespace {
 // One word list for messages: "a", "a or b", "a, b or c".
 std::string OneOf(const std::vector<std::string>& names) {
   std::string s;
-  for (std::size_t i = 0; i < names.size(); ++i) s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  for (std::size_t i = 0; i < names.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
   return s;
 }
 
 // Reads a plant object (the keys every plant has, then the type's own through the plant
 // registry) and builds the plant; *spec receives what was read.
-std::unique_ptr<Plant> ReadAndBuildPlant(const Json& j, const std::string& context, const std::string& prefix,
-                                         PlantSpec* spec) {
+std::unique_ptr<Plant> ReadAndBuildPlant(const Json& j, const std::string& context,
+                                         const std::string& prefix, PlantSpec* spec) {
   OptionReader r(j, context, "field", prefix);
   r.String("comment", "");
   spec->type = r.String("type", "arm");
@@ -70,7 +71,8 @@ LearnerSpec ParseLearner(const Json& j, const std::string& context, const std::s
 void ApplySetting(Json* scene, const std::string& assignment) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw std::invalid_argument("--set '" + assignment + "': expected key=value, e.g. learner.options.rho=1e-6");
+    throw std::invalid_argument("--set '" + assignment +
+                                "': expected key=value, e.g. learner.options.rho=1e-6");
   }
   const std::string path = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
@@ -78,14 +80,16 @@ void ApplySetting(Json* scene, const std::string& assignment) {
   try {
     value = Json::parse(text);
   } catch (const Json::exception&) {  // parse errors, and numbers out of range (1e777)
-    value = text;  // a bare word is a string
+    value = text;                     // a bare word is a string
   }
   Json* node = scene;
   std::size_t start = 0;
   while (true) {
     const std::size_t dot = path.find('.', start);
-    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (key.empty()) throw std::invalid_argument("--set '" + assignment + "': empty key in the path");
+    const std::string key =
+        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (key.empty())
+      throw std::invalid_argument("--set '" + assignment + "': empty key in the path");
     if (!node->is_object()) {
       throw std::invalid_argument("--set '" + assignment + "': '" + path.substr(0, start - 1) +
                                   "' is not an object");
@@ -130,7 +134,8 @@ void ParseTasks(OptionReader* top, const std::string& context, Scene* s) {
   }
   s->task_count = t.Integer("count", 500, 1, kMaxTaskCount);
   if (const Json* list = t.Raw("list")) {
-    if (!list->is_array() || list->empty()) t.Fail("list", *list, "must be a non-empty array of tasks");
+    if (!list->is_array() || list->empty())
+      t.Fail("list", *list, "must be a non-empty array of tasks");
     for (const Json& p : *list) {
       if (!p.is_array() || p.empty()) t.Fail("list", p, "every task must be an array of numbers");
       Eigen::VectorXd v(static_cast<Eigen::Index>(p.size()));
@@ -156,7 +161,9 @@ void ParseHeldout(OptionReader* top, const std::string& context, Scene* s) {
   s->heldout_seed = ReadSeed(&h, "seed", 777);
   s->heldout_at = h.IntVector("at", {}, 0, /*allow_empty=*/true, kMaxTaskCount);
   for (int at : s->heldout_at) {
-    if (at > s->task_count) h.Fail("at", s->heldout_at, "every entry must be ≤ tasks.count = " + std::to_string(s->task_count));
+    if (at > s->task_count)
+      h.Fail("at", s->heldout_at,
+             "every entry must be ≤ tasks.count = " + std::to_string(s->task_count));
   }
   h.Finish();
 }
@@ -182,50 +189,58 @@ void ParseCompare(OptionReader* top, const std::string& context, Scene* s) {
     for (std::size_t i = 0; i < list->size(); ++i) {
       const std::string prefix = "compare.learners[" + std::to_string(i) + "].";
       s->compare_learners.push_back(ParseLearner(list->at(i), context, prefix));
-      for (std::size_t j = 0; j < i; ++j) {  // a label names the runs' folders: two must differ there too
+      for (std::size_t j = 0; j < i;
+           ++j) {  // a label names the runs' folders: two must differ there too
         if (SafeName(s->compare_learners[j].label) == SafeName(s->compare_learners.back().label)) {
-          throw std::invalid_argument(context + ": field '" + prefix + "label' = \"" + s->compare_learners.back().label +
-                                      "\": the runs of compare.learners[" + std::to_string(j) + "] (\"" +
-                                      s->compare_learners[j].label + "\") have that folder name; labels must differ");
+          throw std::invalid_argument(
+              context + ": field '" + prefix + "label' = \"" + s->compare_learners.back().label +
+              "\": the runs of compare.learners[" + std::to_string(j) + "] (\"" +
+              s->compare_learners[j].label + "\") have that folder name; labels must differ");
         }
       }
     }
   }
   for (double seed : c.NumberVector("seeds", {1, 2, 3, 4, 5})) {
     if (!(seed >= 0 && seed <= static_cast<double>(kMaxSeed)) || seed != std::floor(seed)) {
-      c.Fail("seeds", compare->at("seeds"), "every entry must be an integer in [0, " + std::to_string(kMaxSeed) + "]");
+      c.Fail("seeds", compare->at("seeds"),
+             "every entry must be an integer in [0, " + std::to_string(kMaxSeed) + "]");
     }
-    if (std::find(s->compare_seeds.begin(), s->compare_seeds.end(), static_cast<std::uint64_t>(seed)) !=
-        s->compare_seeds.end()) {
+    if (std::find(s->compare_seeds.begin(), s->compare_seeds.end(),
+                  static_cast<std::uint64_t>(seed)) != s->compare_seeds.end()) {
       c.Fail("seeds", compare->at("seeds"), "the seed " + FormatDouble(seed) + " is given twice");
     }
     s->compare_seeds.push_back(static_cast<std::uint64_t>(seed));
   }
   s->compare_table_at = c.IntVector("table_at", {}, 0, /*allow_empty=*/true, kMaxTaskCount);
   for (int at : s->compare_table_at) {
-    if (at != s->task_count && std::find(s->heldout_at.begin(), s->heldout_at.end(), at) == s->heldout_at.end()) {
-      c.Fail("table_at", s->compare_table_at, "every entry must be a held-out checkpoint (heldout.at or tasks.count)");
+    if (at != s->task_count &&
+        std::find(s->heldout_at.begin(), s->heldout_at.end(), at) == s->heldout_at.end()) {
+      c.Fail("table_at", s->compare_table_at,
+             "every entry must be a held-out checkpoint (heldout.at or tasks.count)");
     }
   }
   c.Finish();
 }
 
 // One event: its task and its settings, applied to *plant (the plant object so far).
-SceneEvent ParseEvent(const Json& j, const std::string& context, const std::string& prefix, Json* plant) {
+SceneEvent ParseEvent(const Json& j, const std::string& context, const std::string& prefix,
+                      Json* plant) {
   OptionReader e(j, context, "field", prefix);
   e.String("comment", "");
   SceneEvent event;
   if (!j.is_object() || !j.contains("at")) e.Fail("at", Json(), "is required");
   event.at = e.Integer("at", 1, 1);
   const Json* set = e.Object("set");
-  if (set == nullptr || set->empty()) e.Fail("set", set ? *set : Json(), "must be a non-empty object of plant options");
+  if (set == nullptr || set->empty())
+    e.Fail("set", set ? *set : Json(), "must be a non-empty object of plant options");
   event.set = *set;
   e.Finish();
   for (const auto& [key, value] : set->items()) {
     const std::string option = key.rfind("plant.", 0) == 0 ? key.substr(6) : "";
     if (option.empty() || option.find('.') != std::string::npos || option == "type") {
-      throw std::invalid_argument(context + ": field '" + prefix + "set." + key +
-                                  "': an event sets a plant option, as plant.<option> (not the type)");
+      throw std::invalid_argument(
+          context + ": field '" + prefix + "set." + key +
+          "': an event sets a plant option, as plant.<option> (not the type)");
     }
     (*plant)[option] = value;
   }
@@ -244,7 +259,8 @@ struct PlantShape {
 // arm's build compiles constants of its MuJoCo model. Only successes are kept, so every
 // error is raised as before. (The run builds its plant afresh, MakePlant, so a model file
 // changed during the process is seen there.)
-PlantShape ReadPlantShape(const Json& j, const std::string& context, const std::string& prefix, PlantSpec* spec) {
+PlantShape ReadPlantShape(const Json& j, const std::string& context, const std::string& prefix,
+                          PlantSpec* spec) {
   static std::mutex mutex;
   static std::map<std::string, std::pair<PlantShape, PlantSpec>> memo;
   const std::string key = j.dump();
@@ -269,27 +285,33 @@ PlantShape ReadPlantShape(const Json& j, const std::string& context, const std::
 void ParseEvents(OptionReader* top, const std::string& context, const PlantShape& first, Scene* s) {
   const Json* list = top->Raw("events");
   if (list == nullptr) return;
-  if (!list->is_array()) top->Fail("events", *list, "must be an array of {\"at\": task, \"set\": {…}}");
+  if (!list->is_array())
+    top->Fail("events", *list, "must be an array of {\"at\": task, \"set\": {…}}");
   Json plant = s->plant.options;
   for (std::size_t i = 0; i < list->size(); ++i) {
     const std::string prefix = "events[" + std::to_string(i) + "].";
     if (!list->at(i).is_object()) {
-      top->Fail(prefix.substr(0, prefix.size() - 1), list->at(i), "must be an object {\"at\": task, \"set\": {…}}");
+      top->Fail(prefix.substr(0, prefix.size() - 1), list->at(i),
+                "must be an object {\"at\": task, \"set\": {…}}");
     }
     SceneEvent event = ParseEvent(list->at(i), context, prefix, &plant);
     if (event.at > s->task_count) {
-      top->Fail(prefix + "at", event.at, "must be ≤ tasks.count = " + std::to_string(s->task_count));
+      top->Fail(prefix + "at", event.at,
+                "must be ≤ tasks.count = " + std::to_string(s->task_count));
     }
     if (!s->events.empty() && event.at <= s->events.back().at) {
-      top->Fail(prefix + "at", event.at, "events must be in task order, one per task (the previous is at " +
-                                             std::to_string(s->events.back().at) + ")");
+      top->Fail(prefix + "at", event.at,
+                "events must be in task order, one per task (the previous is at " +
+                    std::to_string(s->events.back().at) + ")");
     }
     const PlantShape changed = ReadPlantShape(plant, context, prefix + "set.plant.", &event.plant);
     if (changed.np() != first.np() || changed.nu != first.nu || changed.ny != first.ny ||
         changed.box.lower() != first.box.lower() || changed.box.upper() != first.box.upper()) {
-      throw std::invalid_argument(context + ": field '" + prefix + "set': the changed plant must keep the sizes of U "
-                                  "and Y and the task box (" + std::to_string(first.nu) + ", " +
-                                  std::to_string(first.ny) + ", " + std::to_string(first.np()) + " parameters)");
+      throw std::invalid_argument(context + ": field '" + prefix +
+                                  "set': the changed plant must keep the sizes of U "
+                                  "and Y and the task box (" +
+                                  std::to_string(first.nu) + ", " + std::to_string(first.ny) +
+                                  ", " + std::to_string(first.np()) + " parameters)");
     }
     s->events.push_back(std::move(event));
   }
@@ -311,8 +333,10 @@ Scene ParseScene(const Json& json, const std::string& file) {
   s.seed = ReadSeed(&r, "seed", 1);
 
   const Json* plant = r.Object("plant");
-  const PlantShape plant_for_box = ReadPlantShape(plant ? *plant : Json::object(), context, "plant.", &s.plant);
-  if (const Json* model = r.Object("model")) ReadPlantShape(*model, context, "model.", &s.model.emplace());
+  const PlantShape plant_for_box =
+      ReadPlantShape(plant ? *plant : Json::object(), context, "plant.", &s.plant);
+  if (const Json* model = r.Object("model"))
+    ReadPlantShape(*model, context, "model.", &s.model.emplace());
 
   ParseTasks(&r, context, &s);
   ParseEvents(&r, context, plant_for_box, &s);
@@ -330,7 +354,8 @@ Scene ParseScene(const Json& json, const std::string& file) {
   for (std::size_t i = 0; i < s.task_list.size(); ++i) {
     const std::string why = plant_for_box.box.Violation(s.task_list[i]);
     if (!why.empty() && !s.plant.allow_extrapolation) {
-      throw std::invalid_argument(context + ": field 'tasks.list[" + std::to_string(i) + "]': " + why);
+      throw std::invalid_argument(context + ": field 'tasks.list[" + std::to_string(i) +
+                                  "]': " + why);
     }
   }
   return s;
@@ -344,11 +369,13 @@ std::unique_ptr<Plant> MakePlant(const PlantSpec& spec, std::uint64_t noise_seed
 }
 
 std::vector<Eigen::VectorXd> SceneTasks(const Scene& scene, const TaskBox& box) {
-  return MakeTasks(scene.generator, box, scene.task_count, DeriveSeed(scene.seed, "tasks"), scene.task_list);
+  return MakeTasks(scene.generator, box, scene.task_count, DeriveSeed(scene.seed, "tasks"),
+                   scene.task_list);
 }
 
 std::vector<Eigen::VectorXd> HeldoutTasks(const Scene& scene, const TaskBox& box) {
-  return MakeTasks(TaskGenerator::kUniform, box, scene.heldout_count, DeriveSeed(scene.heldout_seed, "heldout"));
+  return MakeTasks(TaskGenerator::kUniform, box, scene.heldout_count,
+                   DeriveSeed(scene.heldout_seed, "heldout"));
 }
 
 }  // namespace taskff

@@ -28,26 +28,26 @@
 // same tasks.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-
+#include "src/experiments/tasks.h"
 #include "src/io/json_util.h"
 #include "src/plants/plant.h"
-#include "src/experiments/tasks.h"
 
 namespace taskff {
 
 struct PlantSpec {
-  std::string type = "arm";  // a registered plant type (src/plants/plant_registry.h): arm | analytic
-  double noise = 0.0;        // stddev of the measurement noise on Y
+  std::string type =
+      "arm";           // a registered plant type (src/plants/plant_registry.h): arm | analytic
+  double noise = 0.0;  // stddev of the measurement noise on Y
   bool allow_extrapolation = false;
   Json options = Json::object();  // the plant object as written (what MakePlant builds from)
-  Json json;                 // with defaults filled, less what is not its identity (a path)
+  Json json;                      // with defaults filled, less what is not its identity (a path)
 };
 
 struct LearnerSpec {
@@ -66,8 +66,8 @@ struct SceneEvent {
 };
 
 /// Limits on counts whose memory or time grows with them (README: what taskff refuses).
-inline constexpr int kMaxTaskCount = 1000000;    // tasks.count: about 1.5 h of arm physics
-inline constexpr int kMaxHeldoutCount = 100000;  // heldout.count: run at every checkpoint
+inline constexpr int kMaxTaskCount = 1000000;            // tasks.count: about 1.5 h of arm physics
+inline constexpr int kMaxHeldoutCount = 100000;          // heldout.count: run at every checkpoint
 inline constexpr long long kMaxSeed = 9000000000000000;  // seeds: exact as JSON numbers (doubles)
 
 struct Scene {
@@ -90,7 +90,7 @@ struct Scene {
   std::vector<std::uint64_t> compare_seeds;
   std::vector<int> compare_table_at;  // task counts whose R the comparison table shows
   std::vector<SceneEvent> events;     // in task order
-  Json json;  // the scene as loaded (after --set), echoed in summaries
+  Json json;                          // the scene as loaded (after --set), echoed in summaries
 
   const PlantSpec& model_spec() const { return model ? *model : plant; }
 };

@@ -1,8 +1,8 @@
 #include "src/experiments/sweep.h"
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -14,10 +14,10 @@
 #include <stdexcept>
 #include <thread>
 
-#include "src/io/csv.h"
 #include "src/experiments/experiment.h"
-#include "src/io/plot.h"
 #include "src/experiments/scene.h"
+#include "src/io/csv.h"
+#include "src/io/plot.h"
 
 namespace taskff {
 
@@ -54,7 +54,8 @@ std::vector<std::string> FieldNames(const std::vector<GridField>& grid) {
   std::map<std::string, int> count;
   for (const GridField& g : grid) ++count[ShortName(g.field)];
   std::vector<std::string> names;
-  for (const GridField& g : grid) names.push_back(count[ShortName(g.field)] > 1 ? g.field : ShortName(g.field));
+  for (const GridField& g : grid)
+    names.push_back(count[ShortName(g.field)] > 1 ? g.field : ShortName(g.field));
   return names;
 }
 
@@ -64,7 +65,8 @@ std::vector<std::pair<std::string, std::string>> SweptLearners(const Scene& scen
   const Json& json = scene.json;
   if (json.contains("compare") && json["compare"].contains("learners")) {
     for (std::size_t i = 0; i < scene.compare_learners.size(); ++i) {
-      learners.emplace_back(scene.compare_learners[i].label, "learner=" + json["compare"]["learners"][i].dump());
+      learners.emplace_back(scene.compare_learners[i].label,
+                            "learner=" + json["compare"]["learners"][i].dump());
     }
   }
   if (learners.empty()) learners.emplace_back(scene.learner.label, "");
@@ -72,8 +74,9 @@ std::vector<std::pair<std::string, std::string>> SweptLearners(const Scene& scen
 }
 
 SweepCell MakeCell(const std::vector<GridField>& grid, const std::vector<std::size_t>& index,
-                   const std::vector<std::string>& field_names, const std::pair<std::string, std::string>& learner,
-                   bool several_learners, std::uint64_t seed) {
+                   const std::vector<std::string>& field_names,
+                   const std::pair<std::string, std::string>& learner, bool several_learners,
+                   std::uint64_t seed) {
   SweepCell cell;
   std::string name;
   // The learner first, so that a grid value is applied on top of a compare learner's own
@@ -88,7 +91,8 @@ SweepCell MakeCell(const std::vector<GridField>& grid, const std::vector<std::si
   cell.settings.push_back("seed=" + std::to_string(seed));
   cell.learner = learner.first;
   cell.seed = seed;
-  cell.name = name + (several_learners ? CompareRunName(learner.first, seed) : "seed=" + std::to_string(seed));
+  cell.name = name + (several_learners ? CompareRunName(learner.first, seed)
+                                       : "seed=" + std::to_string(seed));
   return cell;
 }
 
@@ -97,7 +101,8 @@ SweepCell MakeCell(const std::vector<GridField>& grid, const std::vector<std::si
 void CheckNames(const SweepPlan& plan) {
   std::set<std::string> fields;
   for (const GridField& g : plan.grid) {
-    if (!fields.insert(g.field).second) throw std::invalid_argument("--grid " + g.field + ": the field is swept twice");
+    if (!fields.insert(g.field).second)
+      throw std::invalid_argument("--grid " + g.field + ": the field is swept twice");
   }
   std::map<std::string, const SweepCell*> names;
   for (const SweepCell& cell : plan.cells) {
@@ -108,8 +113,9 @@ void CheckNames(const SweepPlan& plan) {
       a += " " + plan.grid[f].field + "=" + it->second->values[f];
       b += " " + plan.grid[f].field + "=" + cell.values[f];
     }
-    throw std::invalid_argument("sweep: the cells" + a + " (" + it->second->learner + ") and" + b + " (" +
-                                cell.learner + ") would share the folder cells/" + cell.name +
+    throw std::invalid_argument("sweep: the cells" + a + " (" + it->second->learner + ") and" + b +
+                                " (" + cell.learner + ") would share the folder cells/" +
+                                cell.name +
                                 ": values and labels must differ in letters, digits and . _ = + -");
   }
 }
@@ -124,7 +130,8 @@ void CheckCells(const SweepPlan& plan) {
       CheckSceneRunnable(LoadScene(plan.scene_file, SettingsOf(plan, cell)));
     } catch (const std::invalid_argument& e) {
       std::string grid;
-      for (std::size_t f = 0; f < plan.grid.size(); ++f) grid += " --grid " + plan.grid[f].field + "=" + cell.values[f];
+      for (std::size_t f = 0; f < plan.grid.size(); ++f)
+        grid += " --grid " + plan.grid[f].field + "=" + cell.values[f];
       throw std::invalid_argument("sweep cell" + grid + ": " + e.what());
     }
   }
@@ -152,7 +159,8 @@ std::string SbatchScript(const SweepPlan& plan, const SweepPaths& paths) {
 
 std::string ReadmeText(const SweepPlan& plan, const SweepPaths& paths) {
   std::ostringstream s;
-  s << "A taskff sweep of " << plan.scene_file << ": " << plan.cells.size() << " cells, one line of jobs.txt each.\n"
+  s << "A taskff sweep of " << plan.scene_file << ": " << plan.cells.size()
+    << " cells, one line of jobs.txt each.\n"
     << "Each line is self-contained and safe to run again: a finished cell is skipped, a killed\n"
     << "one resumes from its checkpoint, and a cell runs only once at a time (a lock).\n\n"
     << "Run the cells on this machine, N at a time:\n"
@@ -176,7 +184,9 @@ std::vector<std::string> SettingsOf(const SweepPlan& plan, const SweepCell& cell
   return s;
 }
 
-std::string CellDir(const std::string& dir, const SweepCell& cell) { return dir + "/cells/" + cell.name; }
+std::string CellDir(const std::string& dir, const SweepCell& cell) {
+  return dir + "/cells/" + cell.name;
+}
 
 // True if the last non-empty line of the log is taskff's error line.
 bool LogEndsInError(const std::string& log) {
@@ -191,24 +201,32 @@ bool LogEndsInError(const std::string& log) {
 // DIR/sweep.json, refused by name if it is missing, truncated or of another shape.
 SweepPlan ReadSweepPlan(const std::string& dir) {
   const std::string file = dir + "/sweep.json";
-  if (!fs::exists(file)) throw std::invalid_argument("'" + dir + "' is not a sweep folder: no sweep.json");
+  if (!fs::exists(file))
+    throw std::invalid_argument("'" + dir + "' is not a sweep folder: no sweep.json");
   const Json j = Json::parse(ReadTextFile(file), nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) throw std::invalid_argument("sweep plan '" + file + "' is damaged: it does not parse (truncated?)");
+  if (j.is_discarded())
+    throw std::invalid_argument("sweep plan '" + file +
+                                "' is damaged: it does not parse (truncated?)");
   return SweepPlan::FromJson(j, "sweep plan '" + file + "'");
 }
 
 GridField ParseGrid(const std::string& text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw std::invalid_argument("--grid '" + text + "': expected FIELD=v1,v2,..., e.g. learner.options.rho=1e-7,1e-6");
+    throw std::invalid_argument("--grid '" + text +
+                                "': expected FIELD=v1,v2,..., e.g. learner.options.rho=1e-7,1e-6");
   }
   GridField g{text.substr(0, eq), SplitTopLevel(text.substr(eq + 1))};
-  if (g.field == "seed") throw std::invalid_argument("--grid '" + text + "': the seeds are swept with --seeds, not --grid");
-  if (text.size() == eq + 1) throw std::invalid_argument("--grid '" + text + "': empty list of values");
+  if (g.field == "seed")
+    throw std::invalid_argument("--grid '" + text +
+                                "': the seeds are swept with --seeds, not --grid");
+  if (text.size() == eq + 1)
+    throw std::invalid_argument("--grid '" + text + "': empty list of values");
   std::set<std::string> seen;
   for (const std::string& v : g.values) {
     if (v.empty()) throw std::invalid_argument("--grid '" + text + "': an empty value");
-    if (!seen.insert(v).second) throw std::invalid_argument("--grid '" + text + "': the value '" + v + "' is given twice");
+    if (!seen.insert(v).second)
+      throw std::invalid_argument("--grid '" + text + "': the value '" + v + "' is given twice");
   }
   return g;
 }
@@ -220,12 +238,13 @@ std::vector<std::uint64_t> ParseSeeds(const std::string& text) {
   auto number = [&](const std::string& s) {
     // Digits only (at most 16: no overflow), so "01" is 1 and nothing reaches a parser
     // that could throw anything but this message.
-    const bool digits =
-        !s.empty() && s.size() <= 16 && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+    const bool digits = !s.empty() && s.size() <= 16 && std::all_of(s.begin(), s.end(), [](char c) {
+      return c >= '0' && c <= '9';
+    });
     const unsigned long long x = digits ? std::stoull(s) : 0;
     if (!digits || x > static_cast<unsigned long long>(kMaxSeed)) {
-      throw std::invalid_argument(what + ": '" + s + "' is not a seed (an integer in [0, " + std::to_string(kMaxSeed) +
-                                  "]); expected e.g. 1-5 or 1,2,7");
+      throw std::invalid_argument(what + ": '" + s + "' is not a seed (an integer in [0, " +
+                                  std::to_string(kMaxSeed) + "]); expected e.g. 1-5 or 1,2,7");
     }
     return static_cast<std::uint64_t>(x);
   };
@@ -237,7 +256,8 @@ std::vector<std::uint64_t> ParseSeeds(const std::string& text) {
     if (b - a >= kMaxSeeds || seeds.size() + (b - a) >= kMaxSeeds)
       throw std::invalid_argument(what + ": more than " + std::to_string(kMaxSeeds) + " seeds");
     for (std::uint64_t s = a; s <= b; ++s) {
-      if (!seen.insert(s).second) throw std::invalid_argument(what + ": the seed " + std::to_string(s) + " is given twice");
+      if (!seen.insert(s).second)
+        throw std::invalid_argument(what + ": the seed " + std::to_string(s) + " is given twice");
       seeds.push_back(s);
     }
   }
@@ -248,11 +268,15 @@ Json SweepPlan::ToJson() const {
   Json grid_json = Json::array(), cells_json = Json::array();
   for (const GridField& g : grid) grid_json.push_back({{"field", g.field}, {"values", g.values}});
   for (const SweepCell& c : cells) {
-    cells_json.push_back(
-        {{"name", c.name}, {"settings", c.settings}, {"values", c.values}, {"learner", c.learner}, {"seed", c.seed}});
+    cells_json.push_back({{"name", c.name},
+                          {"settings", c.settings},
+                          {"values", c.values},
+                          {"learner", c.learner},
+                          {"seed", c.seed}});
   }
-  return Json{{"scene_file", scene_file}, {"base_settings", base_settings}, {"grid", grid_json},
-              {"learners", learners},     {"seeds", seeds},                 {"cells", cells_json}};
+  return Json{{"scene_file", scene_file}, {"base_settings", base_settings},
+              {"grid", grid_json},        {"learners", learners},
+              {"seeds", seeds},           {"cells", cells_json}};
 }
 
 SweepPlan SweepPlan::FromJson(const Json& j, const std::string& what) {
@@ -264,7 +288,8 @@ SweepPlan SweepPlan::FromJson(const Json& j, const std::string& what) {
     p.learners = j.at("learners").get<std::vector<std::string>>();
     p.seeds = j.at("seeds").get<std::vector<std::uint64_t>>();
     for (const Json& c : j.at("cells")) {
-      p.cells.push_back({c.at("name"), c.at("settings"), c.at("values"), c.at("learner"), c.at("seed")});
+      p.cells.push_back(
+          {c.at("name"), c.at("settings"), c.at("values"), c.at("learner"), c.at("seed")});
     }
     return p;
   } catch (const Json::exception& e) {
@@ -272,7 +297,8 @@ SweepPlan SweepPlan::FromJson(const Json& j, const std::string& what) {
   }
 }
 
-SweepPlan MakeSweepPlan(const std::string& scene_file, const std::vector<std::string>& base_settings,
+SweepPlan MakeSweepPlan(const std::string& scene_file,
+                        const std::vector<std::string>& base_settings,
                         const std::vector<GridField>& grid, std::vector<std::uint64_t> seeds) {
   SweepPlan plan;
   plan.scene_file = fs::absolute(scene_file).lexically_normal().string();
@@ -288,12 +314,15 @@ SweepPlan MakeSweepPlan(const std::string& scene_file, const std::vector<std::st
   std::vector<std::size_t> index(grid.size(), 0);
   for (bool more = true; more;) {
     for (const auto& learner : learners) {
-      for (std::uint64_t seed : seeds) plan.cells.push_back(MakeCell(grid, index, names, learner, learners.size() > 1, seed));
+      for (std::uint64_t seed : seeds)
+        plan.cells.push_back(MakeCell(grid, index, names, learner, learners.size() > 1, seed));
     }
     more = false;  // the odometer, last field fastest
     for (std::size_t f = grid.size(); f-- > 0 && !more;) {
-      if (++index[f] < grid[f].values.size()) more = true;
-      else index[f] = 0;
+      if (++index[f] < grid[f].values.size())
+        more = true;
+      else
+        index[f] = 0;
     }
   }
   CheckNames(plan);
@@ -304,7 +333,8 @@ SweepPlan MakeSweepPlan(const std::string& scene_file, const std::vector<std::st
 std::string CellCommand(const SweepPlan& plan, const SweepCell& cell, const SweepPaths& paths) {
   std::ostringstream s;
   s << ShellQuote(paths.taskff) << " run " << ShellQuote(plan.scene_file);
-  for (const std::string& setting : SettingsOf(plan, cell)) s << " --set " << ShellQuote(setting, "setting");
+  for (const std::string& setting : SettingsOf(plan, cell))
+    s << " --set " << ShellQuote(setting, "setting");
   s << " --out " << ShellQuote(CellDir(paths.dir, cell)) << " --cache " << ShellQuote(paths.cache)
     << " --threads 1" << (paths.plots ? "" : " --no-plots") << " --continue > "
     << ShellQuote(CellDir(paths.dir, cell) + ".log") << " 2>&1";
@@ -332,8 +362,9 @@ RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json) {
   }
   if (fs::exists(checkpoint)) {
     if (OpenCheckpoint(out_dir).at("scene") == scene_json) return RunStatus::kResumable;
-    throw std::runtime_error("folder '" + out_dir +
-                             "' holds a run of another scene (its checkpoint.json): use another --out");
+    throw std::runtime_error(
+        "folder '" + out_dir +
+        "' holds a run of another scene (its checkpoint.json): use another --out");
   }
   return RunStatus::kFresh;
 }
@@ -357,14 +388,15 @@ std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs) {
   std::vector<std::string> lines;
   std::istringstream text(ReadTextFile(dir + "/jobs.txt"));
   for (std::string line; std::getline(text, line);) lines.push_back(line);
-  if (lines.size() != plan.cells.size()) throw std::invalid_argument(dir + "/jobs.txt does not match sweep.json");
+  if (lines.size() != plan.cells.size())
+    throw std::invalid_argument(dir + "/jobs.txt does not match sweep.json");
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < plan.cells.size(); ++i) {
     const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, plan.cells[i])).json;
     if (StatusOfRun(CellDir(dir, plan.cells[i]), scene) != RunStatus::kDone) todo.push_back(i);
   }
-  std::fprintf(stderr, "taskff sweep: %zu cells, %zu done before, running %zu, %d at a time\n", plan.cells.size(),
-               plan.cells.size() - todo.size(), todo.size(), jobs);
+  std::fprintf(stderr, "taskff sweep: %zu cells, %zu done before, running %zu, %d at a time\n",
+               plan.cells.size(), plan.cells.size() - todo.size(), todo.size(), jobs);
   std::atomic<std::size_t> next{0};
   std::mutex mutex;
   std::vector<std::string> failed;
@@ -375,7 +407,8 @@ std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs) {
       const int rc = std::system(lines[todo[k]].c_str());
       std::lock_guard<std::mutex> lock(mutex);
       if (rc != 0) failed.push_back(cell.name);
-      std::fprintf(stderr, "taskff sweep: %zu/%zu cells run (%s: %s)\n", ++finished, todo.size(), cell.name.c_str(),
+      std::fprintf(stderr, "taskff sweep: %zu/%zu cells run (%s: %s)\n", ++finished, todo.size(),
+                   cell.name.c_str(),
                    rc == 0 ? "done" : ("failed, see cells/" + cell.name + ".log").c_str());
     }
   };

@@ -58,7 +58,8 @@ struct SweepPlan {
 /// Every cell's scene is loaded and checked before anything is written: a bad grid field
 /// or value is std::invalid_argument naming the --grid and the scene's message. seeds
 /// empty: the compare section's seeds, else the scene's seed.
-SweepPlan MakeSweepPlan(const std::string& scene_file, const std::vector<std::string>& base_settings,
+SweepPlan MakeSweepPlan(const std::string& scene_file,
+                        const std::vector<std::string>& base_settings,
                         const std::vector<GridField>& grid, std::vector<std::uint64_t> seeds);
 
 struct SweepPaths {

@@ -1,5 +1,3 @@
-#include "src/experiments/sweep.h"
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +8,7 @@
 
 #include "src/experiments/comparison.h"
 #include "src/experiments/scene.h"
+#include "src/experiments/sweep.h"
 #include "src/io/csv.h"
 #include "src/io/plot.h"
 
@@ -25,7 +24,8 @@ namespace {
 struct CellResult {
   const SweepCell* cell;
   std::map<int, double> reduction_at;  // held-out R by checkpoint
-  double reduction, first10, last50;   // the final R, the online mean ‖Y‖ of the first 10 and last 50 tasks
+  double reduction, first10,
+      last50;  // the final R, the online mean ‖Y‖ of the first 10 and last 50 tasks
   double total_s;
 };
 
@@ -57,9 +57,11 @@ CellResult ReadCell(const std::string& dir, const SweepCell& cell, const Json& s
     r.total_s = Figure(timing.at("total_s"));
     return r;
   } catch (const Json::exception& e) {
-    throw std::invalid_argument(what + ": summary.json or timing.json is damaged (" + e.what() + ")");
+    throw std::invalid_argument(what + ": summary.json or timing.json is damaged (" + e.what() +
+                                ")");
   } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(what + ": summary.json or timing.json is damaged (" + e.what() + ")");
+    throw std::invalid_argument(what + ": summary.json or timing.json is damaged (" + e.what() +
+                                ")");
   }
 }
 
@@ -71,7 +73,8 @@ std::string CsvField(const std::string& s) {
   return q + "\"";
 }
 
-CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const SweepCell& cell, Json* summary) {
+CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const SweepCell& cell,
+                        Json* summary) {
   const std::string out = CellDir(dir, cell);
   const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, cell)).json;
   if (fs::exists(out) && StatusOfRun(out, scene) == RunStatus::kDone) {
@@ -79,7 +82,8 @@ CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const Swe
     return CellStatus::kDone;
   }
   if (LogEndsInError(out + ".log")) return CellStatus::kFailed;
-  return fs::exists(out) || fs::exists(out + ".log") ? CellStatus::kUnfinished : CellStatus::kMissing;
+  return fs::exists(out) || fs::exists(out + ".log") ? CellStatus::kUnfinished
+                                                     : CellStatus::kMissing;
 }
 
 std::vector<int> CheckpointsOf(const std::vector<CellResult>& done) {
@@ -90,7 +94,8 @@ std::vector<int> CheckpointsOf(const std::vector<CellResult>& done) {
   return {at.begin(), at.end()};
 }
 
-void WriteSweepCsv(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done) {
+void WriteSweepCsv(const std::string& dir, const SweepPlan& plan,
+                   const std::vector<CellResult>& done) {
   const std::vector<int> at = CheckpointsOf(done);
   std::ostringstream s;
   s << "cell";
@@ -102,9 +107,10 @@ void WriteSweepCsv(const std::string& dir, const SweepPlan& plan, const std::vec
     s << r.cell->name;
     for (const std::string& v : r.cell->values) s << "," << CsvField(v);
     s << "," << CsvField(r.cell->learner) << "," << r.cell->seed;
-    for (int t : at) s << "," << (r.reduction_at.count(t) ? FormatDouble(r.reduction_at.at(t)) : "");
-    s << "," << FormatDouble(r.reduction) << "," << FormatDouble(r.first10) << "," << FormatDouble(r.last50) << ","
-      << FormatDouble(r.total_s) << "\n";
+    for (int t : at)
+      s << "," << (r.reduction_at.count(t) ? FormatDouble(r.reduction_at.at(t)) : "");
+    s << "," << FormatDouble(r.reduction) << "," << FormatDouble(r.first10) << ","
+      << FormatDouble(r.last50) << "," << FormatDouble(r.total_s) << "\n";
   }
   WriteFileDurably(dir + "/sweep.csv", s.str());
 }
@@ -117,12 +123,13 @@ std::string Fixed(double x) {
 
 // Groups the finished cells by key (in plan order); each group's final R.
 template <class Key>
-std::vector<std::pair<Key, std::vector<const CellResult*>>> GroupBy(const std::vector<CellResult>& done,
-                                                                    Key (*key)(const CellResult&)) {
+std::vector<std::pair<Key, std::vector<const CellResult*>>> GroupBy(
+    const std::vector<CellResult>& done, Key (*key)(const CellResult&)) {
   std::vector<std::pair<Key, std::vector<const CellResult*>>> groups;
   for (const CellResult& r : done) {
     const Key k = key(r);
-    auto it = std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == k; });
+    auto it =
+        std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == k; });
     if (it == groups.end()) it = groups.insert(groups.end(), {k, {}});
     it->second.push_back(&r);
   }
@@ -138,14 +145,16 @@ std::vector<std::string> SettingKey(const CellResult& r) {
 std::vector<double> FinalR(const std::vector<const CellResult*>& cells, int at = -1) {
   std::vector<double> r;
   for (const CellResult* c : cells) {
-    if (at < 0) r.push_back(c->reduction);
-    else if (c->reduction_at.count(at)) r.push_back(c->reduction_at.at(at));
+    if (at < 0)
+      r.push_back(c->reduction);
+    else if (c->reduction_at.count(at))
+      r.push_back(c->reduction_at.at(at));
   }
   return r;
 }
 
-void WriteSweepMd(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done,
-                  const CollectReport& report) {
+void WriteSweepMd(const std::string& dir, const SweepPlan& plan,
+                  const std::vector<CellResult>& done, const CollectReport& report) {
   const std::vector<int> at = CheckpointsOf(done);
   std::string table = "|";
   for (const GridField& g : plan.grid) table += " " + g.field + " |";
@@ -160,15 +169,17 @@ void WriteSweepMd(const std::string& dir, const SweepPlan& plan, const std::vect
     std::ostringstream row;
     row << "|";
     for (std::size_t f = 0; f < plan.grid.size(); ++f) row << " " << g.first[f] << " |";
-    row << " " << g.first.back() << " | " << g.second.size() << " | " << Fixed(r[0]) << " (" << Fixed(r[1]) << "–"
-        << Fixed(r[2]) << ") |";
+    row << " " << g.first.back() << " | " << g.second.size() << " | " << Fixed(r[0]) << " ("
+        << Fixed(r[1]) << "–" << Fixed(r[2]) << ") |";
     for (int t : at) row << " " << Fixed(Median(FinalR(g.second, t))) << " |";
     table += row.str() + "\n";
   }
-  table += "\n" + std::to_string(report.done) + " of " + std::to_string(plan.cells.size()) + " cells done.";
+  table += "\n" + std::to_string(report.done) + " of " + std::to_string(plan.cells.size()) +
+           " cells done.";
   if (!report.left_out.empty()) {
     table += " Left out (not counted):\n";
-    for (const auto& l : report.left_out) table += "- " + l.first + ": " + ToString(l.second) + "\n";
+    for (const auto& l : report.left_out)
+      table += "- " + l.first + ": " + ToString(l.second) + "\n";
   } else {
     table += "\n";
   }
@@ -183,39 +194,47 @@ bool IsNumber(const std::string& s) {
 
 // sweep_<field>.csv/.gp/.png: median final R and its min–max band against the field's
 // value, one line per learner, over every other field and seed.
-void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done, std::size_t f) {
+void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done,
+               std::size_t f) {
   const GridField& g = plan.grid[f];
   const bool numeric = std::all_of(g.values.begin(), g.values.end(), IsNumber);
   const std::string name = "sweep_" + SafeName(g.field);
   std::ostringstream data, script;
-  script << "set title " << GnuplotQuote(g.field) << " noenhanced\nset xlabel " << GnuplotQuote(g.field) << " noenhanced\n"
+  script << "set title " << GnuplotQuote(g.field) << " noenhanced\nset xlabel "
+         << GnuplotQuote(g.field) << " noenhanced\n"
          << "set ylabel 'held-out R (median, min–max over seeds)'\nset key top left noenhanced\n"
-         << "set style fill transparent solid 0.2 noborder\nset offsets graph 0.05, graph 0.05, 0, 0\n";
-  if (numeric && std::all_of(g.values.begin(), g.values.end(), [](const std::string& v) { return std::stod(v) > 0; })) {
+         << "set style fill transparent solid 0.2 noborder\nset offsets graph 0.05, graph 0.05, 0, "
+            "0\n";
+  if (numeric && std::all_of(g.values.begin(), g.values.end(),
+                             [](const std::string& v) { return std::stod(v) > 0; })) {
     script << "set logscale x\nset format x '%g'\n";
   }
   if (!numeric) {
     script << "set xtics (";
-    for (std::size_t i = 0; i < g.values.size(); ++i) script << (i ? ", " : "") << GnuplotQuote(g.values[i]) << " " << i;
+    for (std::size_t i = 0; i < g.values.size(); ++i)
+      script << (i ? ", " : "") << GnuplotQuote(g.values[i]) << " " << i;
     script << ")\nset xrange [-0.5:" << g.values.size() - 0.5 << "]\n";
   }
   script << "plot ";
   for (std::size_t l = 0; l < plan.learners.size(); ++l) {
-    data << "# learner " << l + 1 << "\n";  // a comment line: a label with a newline must not end it
+    data << "# learner " << l + 1
+         << "\n";  // a comment line: a label with a newline must not end it
     for (std::size_t i = 0; i < g.values.size(); ++i) {
       std::vector<const CellResult*> cells;
       for (const CellResult& r : done) {
-        if (r.cell->values[f] == g.values[i] && r.cell->learner == plan.learners[l]) cells.push_back(&r);
+        if (r.cell->values[f] == g.values[i] && r.cell->learner == plan.learners[l])
+          cells.push_back(&r);
       }
       if (cells.empty()) continue;
       double r[3];
       MedianAndRange(FinalR(cells), r);
-      data << (numeric ? g.values[i] : std::to_string(i)) << "," << FormatDouble(r[0]) << "," << FormatDouble(r[1])
-           << "," << FormatDouble(r[2]) << "\n";
+      data << (numeric ? g.values[i] : std::to_string(i)) << "," << FormatDouble(r[0]) << ","
+           << FormatDouble(r[1]) << "," << FormatDouble(r[2]) << "\n";
     }
     data << "\n\n";
-    script << (l ? ", " : "") << GnuplotQuote(name + ".dat") << " index " << l << " using 1:3:4 with filledcurves lc " << l + 1
-           << " notitle, '' index " << l << " using 1:2 with linespoints lw 2 lc " << l + 1 << " title "
+    script << (l ? ", " : "") << GnuplotQuote(name + ".dat") << " index " << l
+           << " using 1:3:4 with filledcurves lc " << l + 1 << " notitle, '' index " << l
+           << " using 1:2 with linespoints lw 2 lc " << l + 1 << " title "
            << GnuplotQuote(plan.learners[l]);
   }
   WriteFileDurably(dir + "/" + name + ".dat", data.str());
@@ -224,11 +243,13 @@ void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<
 
 // A sweep over learners × seeds alone is a comparison: once every cell is done, the
 // comparison files of `taskff compare` too.
-void WriteComparisonIfComplete(const std::string& dir, const SweepPlan& plan, const CollectReport& report) {
+void WriteComparisonIfComplete(const std::string& dir, const SweepPlan& plan,
+                               const CollectReport& report) {
   const Scene scene = LoadScene(plan.scene_file, plan.base_settings);
   if (!plan.grid.empty() || scene.compare_learners.empty() || !report.left_out.empty()) return;
   std::vector<std::vector<std::string>> dirs(plan.learners.size());
-  for (std::size_t i = 0; i < plan.cells.size(); ++i) dirs[i / plan.seeds.size()].push_back(CellDir(dir, plan.cells[i]));
+  for (std::size_t i = 0; i < plan.cells.size(); ++i)
+    dirs[i / plan.seeds.size()].push_back(CellDir(dir, plan.cells[i]));
   WriteComparisonOfRuns(scene, dir, dirs);
 }
 

@@ -22,11 +22,13 @@ TaskGenerator ParseTaskGenerator(const std::string& name) {
   for (TaskGenerator g : {TaskGenerator::kChained, TaskGenerator::kUniform, TaskGenerator::kList}) {
     if (name == ToString(g)) return g;
   }
-  throw std::invalid_argument("task generator must be chained, uniform or list, got '" + name + "'");
+  throw std::invalid_argument("task generator must be chained, uniform or list, got '" + name +
+                              "'");
 }
 
 std::vector<Eigen::VectorXd> MakeTasks(TaskGenerator generator, const TaskBox& box, int count,
-                                       std::uint64_t seed, const std::vector<Eigen::VectorXd>& list) {
+                                       std::uint64_t seed,
+                                       const std::vector<Eigen::VectorXd>& list) {
   std::vector<Eigen::VectorXd> tasks;
   tasks.reserve(count);
   if (generator == TaskGenerator::kList) {

@@ -9,11 +9,10 @@
 // sequence on every machine.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "src/numerics/task_box.h"
 

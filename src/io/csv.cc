@@ -1,12 +1,12 @@
 #include "src/io/csv.h"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -40,8 +40,8 @@ std::vector<double> ParseNumberList(const std::string& text, char sep, const std
   for (const std::string& item : SplitAt(text, sep)) {
     double x = 0;
     if (!ParseDouble(item, &x)) {
-      throw std::invalid_argument(what + ": entry " + std::to_string(values.size() + 1) + " '" + item +
-                                  "' is not a finite number");
+      throw std::invalid_argument(what + ": entry " + std::to_string(values.size() + 1) + " '" +
+                                  item + "' is not a finite number");
     }
     values.push_back(x);
   }
@@ -80,20 +80,23 @@ bool ReadJsonCache(const std::string& file, const Json& key, const std::string& 
     if (j.at("key") != key) return false;
     decode(j);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s cache '%s' is unreadable (%s): recomputing\n", what.c_str(), file.c_str(), e.what());
+    std::fprintf(stderr, "%s cache '%s' is unreadable (%s): recomputing\n", what.c_str(),
+                 file.c_str(), e.what());
     return false;
   }
   return true;
 }
 
-void WriteJsonCache(const std::string& file, const Json& key, Json payload, const std::string& what) {
+void WriteJsonCache(const std::string& file, const Json& key, Json payload,
+                    const std::string& what) {
   try {
     EnsureWritableDir(std::filesystem::path(file).parent_path().string());
     payload["key"] = key;
     WriteFileDurably(file, payload.dump());
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "warning: cannot write the %s cache (%s); the results are kept in memory\n", what.c_str(),
-                 e.what());
+    std::fprintf(stderr,
+                 "warning: cannot write the %s cache (%s); the results are kept in memory\n",
+                 what.c_str(), e.what());
   }
 }
 
@@ -109,7 +112,8 @@ std::string ShellQuote(const std::string& s, const std::string& what) {
   std::string q = "'";
   for (const char ch : s) {
     if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
-      throw std::invalid_argument(what + " '" + s + "' holds a control character (a newline, a tab, …)");
+      throw std::invalid_argument(what + " '" + s +
+                                  "' holds a control character (a newline, a tab, …)");
     }
     q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
   }
@@ -123,7 +127,8 @@ std::string FolderName(const std::string& s) {
 
 std::string SafeName(const std::string& s) {
   std::string out;
-  for (char ch : s) out += std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("._=+-", ch) ? ch : '-';
+  for (char ch : s)
+    out += std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("._=+-", ch) ? ch : '-';
   return out;
 }
 

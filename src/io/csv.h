@@ -64,7 +64,8 @@ bool ReadJsonCache(const std::string& file, const Json& key, const std::string& 
                    const std::function<void(const Json&)>& decode);
 /// Writes payload with "key" added, durably (WriteFileDurably; the folder is created).
 /// A cache that cannot be written costs a warning on stderr, never the results.
-void WriteJsonCache(const std::string& file, const Json& key, Json payload, const std::string& what);
+void WriteJsonCache(const std::string& file, const Json& key, Json payload,
+                    const std::string& what);
 
 class CsvWriter {
  public:

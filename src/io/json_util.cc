@@ -26,7 +26,8 @@ std::string SealJson(const std::string& format, int version, const Json& payload
          ",\"checksum\":\"" + Fnv1a64Hex(text) + "\",\"payload\":" + text + "}\n";
 }
 
-Json OpenSealedJson(const std::string& text, const std::string& format, int version, const std::string& what) {
+Json OpenSealedJson(const std::string& text, const std::string& format, int version,
+                    const std::string& what) {
   Json j;
   try {
     j = Json::parse(text);
@@ -46,9 +47,10 @@ Json OpenSealedJson(const std::string& text, const std::string& format, int vers
   // The payload's text in the file, exactly as written.
   const std::size_t start = text.find("\"payload\":");
   const std::size_t end = text.find_last_of('}');
-  const std::string payload = start == std::string::npos || end == std::string::npos || end <= start + 10
-                                  ? std::string()
-                                  : text.substr(start + 10, end - start - 10);
+  const std::string payload =
+      start == std::string::npos || end == std::string::npos || end <= start + 10
+          ? std::string()
+          : text.substr(start + 10, end - start - 10);
   if (Fnv1a64Hex(payload) != j["checksum"].get<std::string>()) {
     throw std::invalid_argument(what + " is corrupt: its checksum does not match its contents");
   }
@@ -106,18 +108,21 @@ OptionReader::OptionReader(const Json& options, std::string context, std::string
       kind_(std::move(kind)),
       prefix_(std::move(prefix)) {
   if (!options_.is_object()) {
-    const std::string where = prefix_.empty() ? kind_ + "s" : kind_ + " '" + prefix_.substr(0, prefix_.size() - 1) + "'";
-    throw std::invalid_argument(context_ + ": " + where + " must be an object, got " + options_.dump());
+    const std::string where =
+        prefix_.empty() ? kind_ + "s" : kind_ + " '" + prefix_.substr(0, prefix_.size() - 1) + "'";
+    throw std::invalid_argument(context_ + ": " + where + " must be an object, got " +
+                                options_.dump());
   }
 }
 
 void OptionReader::Fail(const std::string& key, const Json& value, const std::string& why) const {
-  throw std::invalid_argument(context_ + ": " + kind_ + " '" + prefix_ + key + "' = " + value.dump() +
-                              ": " + why);
+  throw std::invalid_argument(context_ + ": " + kind_ + " '" + prefix_ + key +
+                              "' = " + value.dump() + ": " + why);
 }
 
 void OptionReader::FailAll(const std::string& why) const {
-  const std::string name = !prefix_.empty() && prefix_.back() == '.' ? prefix_.substr(0, prefix_.size() - 1) : prefix_;
+  const std::string name =
+      !prefix_.empty() && prefix_.back() == '.' ? prefix_.substr(0, prefix_.size() - 1) : prefix_;
   throw std::invalid_argument(context_ + ": " + kind_ + " '" + name + "': " + why);
 }
 
@@ -143,7 +148,8 @@ double OptionReader::Number(const std::string& key, double fallback, const char*
 bool IntegerInRange(const Json& j, long long lo, long long hi, long long* out) {
   if (j.is_number_unsigned()) {
     const unsigned long long u = j.get<unsigned long long>();
-    if (hi < 0 || u > static_cast<unsigned long long>(hi) || (lo > 0 && u < static_cast<unsigned long long>(lo)))
+    if (hi < 0 || u > static_cast<unsigned long long>(hi) ||
+        (lo > 0 && u < static_cast<unsigned long long>(lo)))
       return false;
     *out = static_cast<long long>(u);
     return true;
@@ -167,9 +173,12 @@ int OptionReader::Integer(const std::string& key, int fallback, int min_value, i
     if (!v->is_number_integer()) Fail(key, *v, "must be an integer");
     if (!IntegerInRange(*v, min_value, max_value, &x)) {
       const bool low = v->is_number_unsigned()
-                           ? min_value > 0 && v->get<unsigned long long>() < static_cast<unsigned long long>(min_value)
+                           ? min_value > 0 && v->get<unsigned long long>() <
+                                                  static_cast<unsigned long long>(min_value)
                            : v->get<long long>() < min_value;
-      Fail(key, *v, low ? "must be ≥ " + std::to_string(min_value) : "must be ≤ " + std::to_string(max_value));
+      Fail(key, *v,
+           low ? "must be ≥ " + std::to_string(min_value)
+               : "must be ≤ " + std::to_string(max_value));
     }
   }
   resolved_[key] = x;
@@ -204,7 +213,8 @@ std::vector<int> OptionReader::IntVector(const std::string& key, const std::vect
   std::vector<int> x = fallback;
   if (v != nullptr) {
     if (!v->is_array() || (v->empty() && !allow_empty)) {
-      Fail(key, *v, allow_empty ? "must be an array of integers" : "must be a non-empty array of integers");
+      Fail(key, *v,
+           allow_empty ? "must be an array of integers" : "must be a non-empty array of integers");
     }
     x.clear();
     for (const Json& e : *v) {
@@ -237,8 +247,9 @@ std::vector<double> OptionReader::NumberVector(const std::string& key,
   return x;
 }
 
-std::vector<double> OptionReader::NumberOrVector(const std::string& key, const std::vector<double>& fallback,
-                                                 std::size_t n, const std::string& shape, const char* condition,
+std::vector<double> OptionReader::NumberOrVector(const std::string& key,
+                                                 const std::vector<double>& fallback, std::size_t n,
+                                                 const std::string& shape, const char* condition,
                                                  bool (*ok)(double)) {
   const Json* v = Find(key);
   std::vector<double> x = fallback;
@@ -256,7 +267,9 @@ std::vector<double> OptionReader::NumberOrVector(const std::string& key, const s
   if (one) x.assign(n, x[0]);
   for (double e : x) {
     if (!std::isfinite(e) || (ok != nullptr && !ok(e))) {
-      Fail(key, written, std::string(one ? "must be " : "every entry must be ") + (condition ? condition : "finite"));
+      Fail(key, written,
+           std::string(one ? "must be " : "every entry must be ") +
+               (condition ? condition : "finite"));
     }
   }
   resolved_[key] = written;

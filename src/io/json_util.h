@@ -1,12 +1,11 @@
 // JSON helpers: matrices with their shapes, and a reader that validates options once.
 #pragma once
 
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 namespace taskff {
 
@@ -28,7 +27,8 @@ Eigen::MatrixXd MatrixFromJson(const Json& j, const std::string& what, Eigen::In
 std::string Fnv1a64Hex(const std::string& text);
 
 std::string SealJson(const std::string& format, int version, const Json& payload);
-Json OpenSealedJson(const std::string& text, const std::string& format, int version, const std::string& what);
+Json OpenSealedJson(const std::string& text, const std::string& format, int version,
+                    const std::string& what);
 
 /// Reads options from a JSON object: each Get names its key, checks the type and a
 /// condition, and fills the default when the key is absent; Finish() rejects keys
@@ -52,15 +52,15 @@ class OptionReader {
   bool Bool(const std::string& key, bool fallback);
   std::string String(const std::string& key, const std::string& fallback);
   /// Every entry as Integer reads one.
-  std::vector<int> IntVector(const std::string& key, const std::vector<int>& fallback, int min_value,
-                             bool allow_empty = false, int max_value = kMaxInt);
+  std::vector<int> IntVector(const std::string& key, const std::vector<int>& fallback,
+                             int min_value, bool allow_empty = false, int max_value = kMaxInt);
   std::vector<double> NumberVector(const std::string& key, const std::vector<double>& fallback);
   /// A number (the same for all n entries) or an array of n numbers, recorded as written;
   /// absent, the fallback (n entries, or 1 for all), recorded as given. shape names the
   /// array form in messages ("[joint1, joint2]"); every entry must pass ok.
-  std::vector<double> NumberOrVector(const std::string& key, const std::vector<double>& fallback, std::size_t n,
-                                     const std::string& shape, const char* condition = nullptr,
-                                     bool (*ok)(double) = nullptr);
+  std::vector<double> NumberOrVector(const std::string& key, const std::vector<double>& fallback,
+                                     std::size_t n, const std::string& shape,
+                                     const char* condition = nullptr, bool (*ok)(double) = nullptr);
   const Json* Object(const std::string& key);
   /// Any value (or null if absent), for the caller to check; marks the key as read.
   const Json* Raw(const std::string& key);

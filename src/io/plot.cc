@@ -20,9 +20,12 @@ bool GnuplotAvailable() {
 std::string GnuplotQuote(const std::string& text) {
   std::string q = "'";
   for (const char c : text) {
-    if (c == '\'') q += "''";
-    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) q += ' ';  // a newline would end the command
-    else q += c;
+    if (c == '\'')
+      q += "''";
+    else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      q += ' ';  // a newline would end the command
+    else
+      q += c;
   }
   return q + "'";
 }
@@ -53,7 +56,8 @@ int RunGnuplot(const std::string& dir, const std::string& script, const std::str
 bool Plot(const std::string& dir, const std::string& name, const std::string& script, int width,
           int height) {
   if (!GnuplotAvailable()) {
-    std::fprintf(stderr, "taskff: gnuplot not found: %s.png not drawn (install gnuplot-nox)\n", name.c_str());
+    std::fprintf(stderr, "taskff: gnuplot not found: %s.png not drawn (install gnuplot-nox)\n",
+                 name.c_str());
     return false;
   }
   const std::string gp = dir + "/" + name + ".gp";
@@ -73,7 +77,8 @@ bool Plot(const std::string& dir, const std::string& name, const std::string& sc
   const fs::path folder(dir);
   std::error_code ec;
   if (RunGnuplot(dir, name + ".gp", name + ".gp.log") != 0) {
-    std::fprintf(stderr, "taskff: gnuplot failed on %s (see %s.gp.log)\n", gp.c_str(), name.c_str());
+    std::fprintf(stderr, "taskff: gnuplot failed on %s (see %s.gp.log)\n", gp.c_str(),
+                 name.c_str());
     return false;
   }
   fs::rename(folder / (name + ".png.tmp"), folder / (name + ".png"), ec);

@@ -16,8 +16,8 @@ bool GnuplotAvailable();
 std::string GnuplotQuote(const std::string& text);
 
 /// Writes dir/name.gp (the terminal and output lines are prepended) and runs gnuplot
-/// on it in dir (no shell: the folder's name is not interpreted), producing dir/name.png. Returns false (with a warning on stderr) if
-/// gnuplot is missing or fails; plots never fail a run.
+/// on it in dir (no shell: the folder's name is not interpreted), producing dir/name.png. Returns
+/// false (with a warning on stderr) if gnuplot is missing or fails; plots never fail a run.
 bool Plot(const std::string& dir, const std::string& name, const std::string& script,
           int width = 900, int height = 560);
 

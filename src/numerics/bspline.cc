@@ -9,12 +9,14 @@ namespace taskff {
 FeedforwardBasis::FeedforwardBasis(int degree, int intervals, double duration, int channels)
     : degree_(degree), intervals_(intervals), duration_(duration), channels_(channels) {
   std::ostringstream why;
-  if (degree < 0 || degree > 3) why << "spline degree must be 0, 1, 2 or 3, got " << degree;
+  if (degree < 0 || degree > 3)
+    why << "spline degree must be 0, 1, 2 or 3, got " << degree;
   else if (intervals < (degree == 0 ? 1 : 2))
     why << "spline intervals must be at least " << (degree == 0 ? 1 : 2) << ", got " << intervals;
   else if (!(duration > 0) || !std::isfinite(duration))
     why << "motion time T must be positive and finite, got " << duration;
-  else if (channels < 1) why << "channels must be at least 1, got " << channels;
+  else if (channels < 1)
+    why << "channels must be at least 1, got " << channels;
   if (!why.str().empty()) throw std::invalid_argument("FeedforwardBasis: " + why.str());
 
   weights_per_channel_ = degree == 0 ? intervals : intervals + degree - 2;

@@ -15,9 +15,8 @@
 // so piecewise-smooth inputs are integrated exactly piece by piece.
 #pragma once
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 namespace taskff {
 

@@ -1,12 +1,11 @@
 #include "src/numerics/rbf.h"
 
-#include <cmath>
-#include <sstream>
-#include <stdexcept>
-
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 #include <Eigen/SVD>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
 
 namespace taskff {
 
@@ -23,20 +22,20 @@ const char* ToString(RbfKernel kernel) {
 }
 
 RbfKernel ParseRbfKernel(const std::string& name) {
-  for (RbfKernel k : {RbfKernel::kGaussian, RbfKernel::kMultiquadric,
-                      RbfKernel::kInverseMultiquadric}) {
+  for (RbfKernel k :
+       {RbfKernel::kGaussian, RbfKernel::kMultiquadric, RbfKernel::kInverseMultiquadric}) {
     if (name == ToString(k)) return k;
   }
-  throw std::invalid_argument("kernel must be gaussian, multiquadric or inverse_multiquadric, got '" +
-                              name + "'");
+  throw std::invalid_argument(
+      "kernel must be gaussian, multiquadric or inverse_multiquadric, got '" + name + "'");
 }
 
 RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, double width,
                        RbfKernel kernel)
     : RbfNetwork(box, std::move(nodes_per_axis), std::vector<double>(box.dim(), width), kernel) {}
 
-RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, std::vector<double> widths,
-                       RbfKernel kernel)
+RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis,
+                       std::vector<double> widths, RbfKernel kernel)
     : nodes_(std::move(nodes_per_axis)), widths_(std::move(widths)), kernel_(kernel) {
   std::ostringstream why;
   if (static_cast<int>(nodes_.size()) != box.dim()) {
@@ -45,7 +44,8 @@ RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, std:
   } else if (nodes_.empty()) {
     why << "RBF grid: empty grid";
   } else if (widths_.size() != nodes_.size()) {
-    why << "RBF width: " << widths_.size() << " entries, the task box has " << box.dim() << " dimensions";
+    why << "RBF width: " << widths_.size() << " entries, the task box has " << box.dim()
+        << " dimensions";
   }
   for (std::size_t a = 0; a < widths_.size() && why.str().empty(); ++a) {
     if (!(widths_[a] > 0) || !std::isfinite(widths_[a])) {
@@ -59,7 +59,8 @@ RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, std:
   if (!why.str().empty()) throw std::invalid_argument(why.str());
 
   scale_.resize(box.dim());
-  for (int a = 0; a < box.dim(); ++a) scale_[a] = widths_[a] == widths_[0] ? 1.0 : widths_[0] / widths_[a];
+  for (int a = 0; a < box.dim(); ++a)
+    scale_[a] = widths_[a] == widths_[0] ? 1.0 : widths_[0] / widths_[a];
   int total = 1;
   for (int n : nodes_) total *= n;
   centers_.resize(total, box.dim());
@@ -134,7 +135,8 @@ void CheckCondition(double cond, const char* what) {
 
 }  // namespace
 
-Eigen::MatrixXd InterpolateAtNodes(const RbfNetwork& net, const Eigen::Ref<const Eigen::MatrixXd>& values,
+Eigen::MatrixXd InterpolateAtNodes(const RbfNetwork& net,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& values,
                                    SolveReport* report) {
   if (values.cols() != net.size()) {
     std::ostringstream os;
@@ -150,7 +152,8 @@ Eigen::MatrixXd InterpolateAtNodes(const RbfNetwork& net, const Eigen::Ref<const
   return h.partialPivLu().solve(values.transpose()).transpose();
 }
 
-Eigen::MatrixXd FitRegularized(const RbfNetwork& net, const Eigen::Ref<const Eigen::MatrixXd>& points,
+Eigen::MatrixXd FitRegularized(const RbfNetwork& net,
+                               const Eigen::Ref<const Eigen::MatrixXd>& points,
                                const Eigen::Ref<const Eigen::MatrixXd>& outputs, double alpha,
                                SolveReport* report) {
   if (points.rows() != net.dim() || points.cols() != outputs.cols()) {

@@ -17,10 +17,9 @@
 // solved by factorization, never by an explicit inverse.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "src/numerics/task_box.h"
 
@@ -44,8 +43,8 @@ class RbfNetwork {
 
   int size() const { return static_cast<int>(centers_.rows()); }  // Na
   int dim() const { return static_cast<int>(centers_.cols()); }   // Np
-  double width() const { return widths_[0]; }                  // d_1
-  const std::vector<double>& widths() const { return widths_; }  // d_a, one per axis
+  double width() const { return widths_[0]; }                     // d_1
+  const std::vector<double>& widths() const { return widths_; }   // d_a, one per axis
   RbfKernel kernel() const { return kernel_; }
   const std::vector<int>& nodes_per_axis() const { return nodes_; }
   const Eigen::MatrixXd& centers() const { return centers_; }  // Na × Np, a row per node
@@ -74,12 +73,14 @@ struct SolveReport {
 /// Exact interpolation [S 41]: weights W (n × Na) with W Φ(Q_j) = values.col(j) for
 /// every node. values: n × Na. Throws std::runtime_error if H is singular (condition
 /// above 1e14), with the condition number in the message.
-Eigen::MatrixXd InterpolateAtNodes(const RbfNetwork& net, const Eigen::Ref<const Eigen::MatrixXd>& values,
+Eigen::MatrixXd InterpolateAtNodes(const RbfNetwork& net,
+                                   const Eigen::Ref<const Eigen::MatrixXd>& values,
                                    SolveReport* report = nullptr);
 
 /// Regularized batch fit [S 32]: θ = 𝐘 Φᵀ (α I + Φ Φᵀ)⁻¹ for samples p_i (columns of
 /// points, Np × N) and outputs 𝐘 (n × N). α ≥ 0; throws if the system is singular.
-Eigen::MatrixXd FitRegularized(const RbfNetwork& net, const Eigen::Ref<const Eigen::MatrixXd>& points,
+Eigen::MatrixXd FitRegularized(const RbfNetwork& net,
+                               const Eigen::Ref<const Eigen::MatrixXd>& points,
                                const Eigen::Ref<const Eigen::MatrixXd>& outputs, double alpha,
                                SolveReport* report = nullptr);
 

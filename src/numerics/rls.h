@@ -21,9 +21,8 @@
 // Per-step work is O(n² + mn); a step allocates nothing.
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 namespace taskff {
 

@@ -1,10 +1,9 @@
 // The box of admissible task parameters p: lower ≤ p ≤ upper, componentwise.
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace taskff {
 

@@ -4,7 +4,8 @@
 
 namespace taskff {
 
-std::unique_ptr<Plant> AnalyticPlant::FromOptions(OptionReader* /*reader*/, const Json& /*object*/) {
+std::unique_ptr<Plant> AnalyticPlant::FromOptions(OptionReader* /*reader*/,
+                                                  const Json& /*object*/) {
   return std::make_unique<AnalyticPlant>();
 }
 

@@ -1,13 +1,12 @@
 #include "src/plants/arm_plant.h"
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
-
-#include <Eigen/Eigenvalues>
 
 namespace taskff {
 
@@ -63,7 +62,8 @@ TimeGrid MakeTimeGrid(const ArmOptions& o) {
   const double tf = o.motion_time + o.observe_time;
   grid.steps = static_cast<int>(std::lround(tf / grid.h));
   for (int i = 0; i < o.samples; ++i) {
-    grid.sample_steps.push_back(static_cast<int>(std::lround((o.motion_time + i * sample) / grid.h)));
+    grid.sample_steps.push_back(
+        static_cast<int>(std::lround((o.motion_time + i * sample) / grid.h)));
   }
   return grid;
 }
@@ -74,7 +74,8 @@ namespace {
 
 // Reads a pair option: a number (both joints) or [joint1, joint2].
 Eigen::Vector2d ReadPair(OptionReader* r, const std::string& key, const Eigen::Vector2d& fallback) {
-  const std::vector<double> x = r->NumberOrVector(key, {fallback[0], fallback[1]}, 2, "[joint1, joint2]");
+  const std::vector<double> x =
+      r->NumberOrVector(key, {fallback[0], fallback[1]}, 2, "[joint1, joint2]");
   return Eigen::Vector2d(x[0], x[1]);
 }
 
@@ -135,10 +136,13 @@ bool ArmOptions::IsValid(std::string* why) const {
   else if (spline_intervals < 2)
     os << "spline_intervals must be ≥ 2, got " << spline_intervals;
   else if (!std::isfinite(max_timestep) || !(max_timestep >= kMinTimestep) ||
-           max_timestep > std::min(motion_time / spline_intervals, samples > 1 ? observe_time / (samples - 1) : motion_time))
+           max_timestep > std::min(motion_time / spline_intervals,
+                                   samples > 1 ? observe_time / (samples - 1) : motion_time))
     os << "max_timestep must be in [" << kMinTimestep << ", "
-       << std::min(motion_time / spline_intervals, samples > 1 ? observe_time / (samples - 1) : motion_time)
-       << "] s (from a step that keeps a task under 2 million steps to the spacing of the knots and the samples), got "
+       << std::min(motion_time / spline_intervals,
+                   samples > 1 ? observe_time / (samples - 1) : motion_time)
+       << "] s (from a step that keeps a task under 2 million steps to the spacing of the knots "
+          "and the samples), got "
        << max_timestep;
   else if (integrator != "RK4" && integrator != "Euler" && integrator != "implicit")
     os << "integrator must be RK4, Euler or implicit, got '" << integrator << "'";
@@ -342,8 +346,10 @@ std::string ArmPlant::CheckDiverged() const {
   static const struct {
     int id;
     const char* name;
-  } kWarnings[] = {{mjWARN_BADQPOS, "BADQPOS"}, {mjWARN_BADQVEL, "BADQVEL"},
-                   {mjWARN_BADQACC, "BADQACC"}, {mjWARN_BADCTRL, "BADCTRL"},
+  } kWarnings[] = {{mjWARN_BADQPOS, "BADQPOS"},
+                   {mjWARN_BADQVEL, "BADQVEL"},
+                   {mjWARN_BADQACC, "BADQACC"},
+                   {mjWARN_BADCTRL, "BADCTRL"},
                    {mjWARN_INERTIA, "INERTIA"}};
   for (const auto& w : kWarnings) {
     if (data_->warning[w.id].number > 0) {
@@ -363,8 +369,7 @@ std::string ArmPlant::CheckDiverged() const {
 void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                         const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                         TaskResult* result) {
-  model_->body_mass[payload_body_] =
-      options_.payload_is_task_parameter ? p[3] : options_.payload;
+  model_->body_mass[payload_body_] = options_.payload_is_task_parameter ? p[3] : options_.payload;
   if (model_->body_mass[payload_body_] < 0) {
     throw std::invalid_argument("arm: payload must be ≥ 0");
   }
@@ -381,14 +386,22 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
   double tau[2], uff[2], qd[2];
   auto append_row = [&](double t) {
     servo.Compute(data_.get(), t, tau, uff, qd);
-    const double row[] = {t,      data_->qpos[qadr_[0]], data_->qpos[qadr_[1]],
-                          data_->qpos[gadr_[0]], data_->qpos[gadr_[1]],
-                          qd[0],  qd[1], uff[0], uff[1], tau[0], tau[1]};
+    const double row[] = {t,
+                          data_->qpos[qadr_[0]],
+                          data_->qpos[qadr_[1]],
+                          data_->qpos[gadr_[0]],
+                          data_->qpos[gadr_[1]],
+                          qd[0],
+                          qd[1],
+                          uff[0],
+                          uff[1],
+                          tau[0],
+                          tau[1]};
     record->values.insert(record->values.end(), std::begin(row), std::end(row));
   };
   if (record != nullptr) {
-    record->columns = {"t", "q1", "q2", "gamma1", "gamma2", "qd1", "qd2",
-                       "u1", "u2", "tau1", "tau2"};
+    record->columns = {"t",   "q1", "q2", "gamma1", "gamma2", "qd1",
+                       "qd2", "u1", "u2", "tau1",   "tau2"};
     record->values.clear();
     record->values.reserve(static_cast<std::size_t>(steps_ + 1) * record->columns.size());
     servo.t_mid = 0.5 * timestep_;

@@ -1,16 +1,16 @@
 #include "src/plants/lm.h"
 
+#include <unistd.h>
+
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
-#include <unistd.h>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
-
-#include <Eigen/Cholesky>
 
 #include "src/io/csv.h"
 
@@ -18,18 +18,26 @@ namespace taskff {
 
 bool LmOptions::IsValid(std::string* why) const {
   std::ostringstream os;
-  if (!NonNegative(rho)) os << "rho must be ≥ 0, got " << rho;
-  else if (!Positive(mu)) os << "mu must be positive, got " << mu;
-  else if (max_iterations < 1) os << "max_iterations must be ≥ 1, got " << max_iterations;
-  else if (!Positive(fd_step)) os << "fd_step must be positive, got " << fd_step;
-  else if (!NonNegative(tolerance)) os << "tolerance must be ≥ 0, got " << tolerance;
+  if (!NonNegative(rho))
+    os << "rho must be ≥ 0, got " << rho;
+  else if (!Positive(mu))
+    os << "mu must be positive, got " << mu;
+  else if (max_iterations < 1)
+    os << "max_iterations must be ≥ 1, got " << max_iterations;
+  else if (!Positive(fd_step))
+    os << "fd_step must be positive, got " << fd_step;
+  else if (!NonNegative(tolerance))
+    os << "tolerance must be ≥ 0, got " << tolerance;
   if (why != nullptr) *why = os.str();
   return os.str().empty();
 }
 
 Json LmOptions::ToJson() const {
-  return Json{{"rho", rho}, {"mu", mu}, {"max_iterations", max_iterations},
-              {"fd_step", fd_step}, {"tolerance", tolerance}};
+  return Json{{"rho", rho},
+              {"mu", mu},
+              {"max_iterations", max_iterations},
+              {"fd_step", fd_step},
+              {"tolerance", tolerance}};
 }
 
 LmOptions LmOptions::FromReader(OptionReader* r) { return FromReader(r, LmOptions()); }
@@ -152,9 +160,8 @@ namespace {
 
 Json CacheKey(const std::string& model_id, const Eigen::Ref<const Eigen::MatrixXd>& centers,
               const LmOptions& options) {
-  return Json{{"model", model_id},
-              {"centers", MatrixToJson(centers, "centers")},
-              {"lm", options.ToJson()}};
+  return Json{
+      {"model", model_id}, {"centers", MatrixToJson(centers, "centers")}, {"lm", options.ToJson()}};
 }
 
 bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny, NodeOptima* out) {
@@ -199,7 +206,8 @@ void ForEachTaskParallel(const Plant& model, int count, int threads, const std::
       const int finished = ++done;
       if (label.empty()) continue;
       std::lock_guard<std::mutex> lock(mutex);
-      if (tty) std::fprintf(stderr, "\r%s: %d/%d", label.c_str(), finished, count);
+      if (tty)
+        std::fprintf(stderr, "\r%s: %d/%d", label.c_str(), finished, count);
       else if (finished % std::max(1, count / 5) == 0 || finished == count)
         std::fprintf(stderr, "%s: %d/%d\n", label.c_str(), finished, count);
     }

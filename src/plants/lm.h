@@ -6,11 +6,10 @@
 // one), as commercial LM codes do — offline, evaluations are cheap.
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "src/io/json_util.h"
 #include "src/plants/plant.h"
@@ -18,11 +17,11 @@
 namespace taskff {
 
 struct LmOptions {
-  double rho = 1e-6;          // J = ‖Y‖² + ρ‖U‖²
-  double mu = 1e-4;           // initial damping: step (GᵀG + (ρ+μ)I)⁻¹
-  int max_iterations = 40;    // Jacobian evaluations
-  double fd_step = 1e-3;      // central-difference step in each U component
-  double tolerance = 1e-12;   // stop when J decreases by less than tolerance·J
+  double rho = 1e-6;         // J = ‖Y‖² + ρ‖U‖²
+  double mu = 1e-4;          // initial damping: step (GᵀG + (ρ+μ)I)⁻¹
+  int max_iterations = 40;   // Jacobian evaluations
+  double fd_step = 1e-3;     // central-difference step in each U component
+  double tolerance = 1e-12;  // stop when J decreases by less than tolerance·J
   bool IsValid(std::string* why) const;
   Json ToJson() const;
   /// Reads the keys rho, mu, max_iterations, fd_step, tolerance; absent keys take the
@@ -54,14 +53,14 @@ enum class LmStatus { kConverged, kMaxIterations, kFailed };
 const char* ToString(LmStatus status);
 
 struct LmResult {
-  Eigen::VectorXd u;         // U*
-  Eigen::VectorXd y;         // Y(U*)
-  Eigen::MatrixXd jacobian;  // ∂Y/∂U at U*, NY × NU
-  double cost = 0;           // J(U*)
-  double gradient_start = 0; // ‖GᵀY + ρU‖ at u0 (∇J / 2)
-  double gradient_end = 0;   // the same at U*, with the Jacobian at U*
+  Eigen::VectorXd u;          // U*
+  Eigen::VectorXd y;          // Y(U*)
+  Eigen::MatrixXd jacobian;   // ∂Y/∂U at U*, NY × NU
+  double cost = 0;            // J(U*)
+  double gradient_start = 0;  // ‖GᵀY + ρU‖ at u0 (∇J / 2)
+  double gradient_end = 0;    // the same at U*, with the Jacobian at U*
   int iterations = 0;
-  int evaluations = 0;       // plant runs
+  int evaluations = 0;  // plant runs
   LmStatus status = LmStatus::kFailed;
   std::string message;
 };

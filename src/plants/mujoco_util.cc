@@ -11,7 +11,9 @@ namespace {
 
 thread_local std::string last_warning;
 
-void ErrorHandler(const char* message) { throw MujocoError(std::string("MuJoCo error: ") + message); }
+void ErrorHandler(const char* message) {
+  throw MujocoError(std::string("MuJoCo error: ") + message);
+}
 
 void WarningHandler(const char* message) { last_warning = message; }
 
@@ -38,11 +40,13 @@ namespace {
 // A copy of the compiled model is what a plant gets, as if it had been loaded again.
 struct CompiledModels {
   std::mutex mutex;
-  std::deque<std::pair<std::string, MjModelPtr>> entries;  // (path + '\0' + content, model), newest last
+  std::deque<std::pair<std::string, MjModelPtr>>
+      entries;  // (path + '\0' + content, model), newest last
 };
 
 CompiledModels& Compiled() {
-  static CompiledModels* models = new CompiledModels;  // never destroyed: plants may outlive main's statics
+  static CompiledModels* models =
+      new CompiledModels;  // never destroyed: plants may outlive main's statics
   return *models;
 }
 

@@ -2,11 +2,11 @@
 // and warning handlers (MuJoCo's defaults wait for a key press or write MUJOCO_LOG.TXT).
 #pragma once
 
+#include <mujoco/mujoco.h>
+
 #include <memory>
 #include <stdexcept>
 #include <string>
-
-#include <mujoco/mujoco.h>
 
 namespace taskff {
 

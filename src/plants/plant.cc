@@ -50,8 +50,9 @@ TaskResult Plant::Run(const Eigen::Ref<const Eigen::VectorXd>& p,
   if (!allow_extrapolation_) {
     const std::string violation = task_box().Violation(p);
     if (!violation.empty()) {
-      throw std::invalid_argument(name() + ": " + violation +
-                                  " (outside the task box; the plant option allow_extrapolation runs it anyway)");
+      throw std::invalid_argument(
+          name() + ": " + violation +
+          " (outside the task box; the plant option allow_extrapolation runs it anyway)");
     }
   }
   TaskResult result;
@@ -71,10 +72,12 @@ TaskResult Plant::Run(const Eigen::Ref<const Eigen::VectorXd>& p,
     return result;
   }
   if (noise_stddev_ > 0) {
-    for (Eigen::Index i = 0; i < result.y.size(); ++i) result.y[i] += noise_stddev_ * noise_rng_.Normal();
+    for (Eigen::Index i = 0; i < result.y.size(); ++i)
+      result.y[i] += noise_stddev_ * noise_rng_.Normal();
     if (!std::isfinite(result.y.squaredNorm())) {  // a noise so large that ‖Y‖ overflows
       result.status = TaskStatus::kDiverged;
-      result.message = "the measured Y (with noise of stddev " + std::to_string(noise_stddev_) + ") is not finite";
+      result.message = "the measured Y (with noise of stddev " + std::to_string(noise_stddev_) +
+                       ") is not finite";
       result.y.setConstant(std::numeric_limits<double>::quiet_NaN());
     }
   }

@@ -17,12 +17,11 @@
 // - a broken invariant inside taskff: std::logic_error.
 #pragma once
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "src/numerics/random.h"
 #include "src/numerics/task_box.h"

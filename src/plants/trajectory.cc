@@ -36,7 +36,8 @@ Trajectory ReadTrajectoryCsv(const std::string& path) {
   if (!in) throw std::runtime_error("trajectory '" + path + "' cannot be opened");
   Trajectory t;
   std::string line;
-  if (!std::getline(in, line) || line.empty()) throw std::runtime_error("trajectory '" + path + "' has no header");
+  if (!std::getline(in, line) || line.empty())
+    throw std::runtime_error("trajectory '" + path + "' has no header");
   std::stringstream header(line);
   for (std::string name; std::getline(header, name, ',');) t.columns.push_back(name);
   for (int number = 2; std::getline(in, line); ++number) {
@@ -48,7 +49,8 @@ Trajectory ReadTrajectoryCsv(const std::string& path) {
       if (cell.empty() || *end != '\0') n = t.columns.size() + 1;  // reported below
     }
     if (n != t.columns.size()) {
-      throw std::runtime_error("trajectory '" + path + "': line " + std::to_string(number) + " is malformed");
+      throw std::runtime_error("trajectory '" + path + "': line " + std::to_string(number) +
+                               " is malformed");
     }
   }
   return t;

@@ -28,7 +28,8 @@ class EglContext final : public GlContext {
  public:
   EglContext() {
     lib_ = dlopen("libEGL.so.1", RTLD_NOW | RTLD_GLOBAL);
-    if (lib_ == nullptr) throw std::runtime_error(std::string("EGL library not found: ") + dlerror());
+    if (lib_ == nullptr)
+      throw std::runtime_error(std::string("EGL library not found: ") + dlerror());
     auto sym = [&](const char* name) {
       void* f = dlsym(lib_, name);
       if (f == nullptr) throw std::runtime_error(std::string("EGL: missing ") + name);
@@ -36,26 +37,33 @@ class EglContext final : public GlContext {
     };
     auto get_platform_display = reinterpret_cast<EGLDisplay (*)(unsigned, void*, const EGLint*)>(
         sym("eglGetPlatformDisplay"));
-    auto initialize = reinterpret_cast<unsigned (*)(EGLDisplay, EGLint*, EGLint*)>(sym("eglInitialize"));
-    auto choose = reinterpret_cast<unsigned (*)(EGLDisplay, const EGLint*, EGLConfig*, EGLint, EGLint*)>(
-        sym("eglChooseConfig"));
+    auto initialize =
+        reinterpret_cast<unsigned (*)(EGLDisplay, EGLint*, EGLint*)>(sym("eglInitialize"));
+    auto choose =
+        reinterpret_cast<unsigned (*)(EGLDisplay, const EGLint*, EGLConfig*, EGLint, EGLint*)>(
+            sym("eglChooseConfig"));
     auto bind = reinterpret_cast<unsigned (*)(unsigned)>(sym("eglBindAPI"));
-    auto create = reinterpret_cast<EGLContext (*)(EGLDisplay, EGLConfig, EGLContext, const EGLint*)>(
-        sym("eglCreateContext"));
-    auto make_current = reinterpret_cast<unsigned (*)(EGLDisplay, void*, void*, EGLContext)>(sym("eglMakeCurrent"));
+    auto create =
+        reinterpret_cast<EGLContext (*)(EGLDisplay, EGLConfig, EGLContext, const EGLint*)>(
+            sym("eglCreateContext"));
+    auto make_current =
+        reinterpret_cast<unsigned (*)(EGLDisplay, void*, void*, EGLContext)>(sym("eglMakeCurrent"));
     destroy_ = reinterpret_cast<unsigned (*)(EGLDisplay, EGLContext)>(sym("eglDestroyContext"));
     terminate_ = reinterpret_cast<unsigned (*)(EGLDisplay)>(sym("eglTerminate"));
     const std::string platform = Platform();
     auto get_proc = reinterpret_cast<void* (*)(const char*)>(sym("eglGetProcAddress"));
-    display_ = platform == "device" ? DeviceDisplay(get_platform_display, get_proc)
-                                    : get_platform_display(kEglPlatformSurfaceless, nullptr, nullptr);
+    display_ = platform == "device"
+                   ? DeviceDisplay(get_platform_display, get_proc)
+                   : get_platform_display(kEglPlatformSurfaceless, nullptr, nullptr);
     EGLint major = 0, minor = 0;
     if (display_ == nullptr || !initialize(display_, &major, &minor)) {
-      throw std::runtime_error("EGL: cannot initialize the " + platform +
-                               " display (TASKFF_EGL_PLATFORM selects surfaceless, Mesa's, or device, "
-                               "for NVIDIA's and other vendors' drivers)");
+      throw std::runtime_error(
+          "EGL: cannot initialize the " + platform +
+          " display (TASKFF_EGL_PLATFORM selects surfaceless, Mesa's, or device, "
+          "for NVIDIA's and other vendors' drivers)");
     }
-    const EGLint attributes[] = {kEglRenderableType, kEglOpenGlBit, kEglSurfaceType, kEglPbufferBit, kEglNone};
+    const EGLint attributes[] = {kEglRenderableType, kEglOpenGlBit, kEglSurfaceType, kEglPbufferBit,
+                                 kEglNone};
     EGLConfig config = nullptr;
     EGLint count = 0;
     if (!choose(display_, attributes, &config, 1, &count) || count < 1) {
@@ -79,23 +87,28 @@ class EglContext final : public GlContext {
     const char* env = std::getenv("TASKFF_EGL_PLATFORM");
     const std::string platform = env != nullptr && *env != '\0' ? env : "surfaceless";
     if (platform != "surfaceless" && platform != "device") {
-      throw std::runtime_error("TASKFF_EGL_PLATFORM must be surfaceless or device, got '" + platform + "'");
+      throw std::runtime_error("TASKFF_EGL_PLATFORM must be surfaceless or device, got '" +
+                               platform + "'");
     }
     return platform;
   }
 
   template <typename GetPlatformDisplay, typename GetProc>
   static EGLDisplay DeviceDisplay(GetPlatformDisplay get_platform_display, GetProc get_proc) {
-    auto query = reinterpret_cast<unsigned (*)(EGLint, void**, EGLint*)>(get_proc("eglQueryDevicesEXT"));
-    if (query == nullptr) throw std::runtime_error("EGL: no eglQueryDevicesEXT (EGL_EXT_device_enumeration)");
+    auto query =
+        reinterpret_cast<unsigned (*)(EGLint, void**, EGLint*)>(get_proc("eglQueryDevicesEXT"));
+    if (query == nullptr)
+      throw std::runtime_error("EGL: no eglQueryDevicesEXT (EGL_EXT_device_enumeration)");
     void* devices[16];
     EGLint count = 0;
-    if (!query(16, devices, &count) || count < 1) throw std::runtime_error("EGL: no EGL device found");
+    if (!query(16, devices, &count) || count < 1)
+      throw std::runtime_error("EGL: no EGL device found");
     const char* env = std::getenv("TASKFF_EGL_DEVICE");
     const int index = env != nullptr ? std::atoi(env) : 0;
     if (index < 0 || index >= count) {
       throw std::runtime_error("TASKFF_EGL_DEVICE = " + std::string(env) + " is not one of the " +
-                               std::to_string(count) + " EGL devices (0 … " + std::to_string(count - 1) + ")");
+                               std::to_string(count) + " EGL devices (0 … " +
+                               std::to_string(count - 1) + ")");
     }
     return get_platform_display(kEglPlatformDevice, devices[index], nullptr);
   }
@@ -113,8 +126,8 @@ class EglContext final : public GlContext {
 };
 
 // --- OSMesa ------------------------------------------------------------------------
-constexpr unsigned kOsmesaRgba = 0x1908;       // GL_RGBA
-constexpr unsigned kGlUnsignedByte = 0x1401;   // GL_UNSIGNED_BYTE
+constexpr unsigned kOsmesaRgba = 0x1908;      // GL_RGBA
+constexpr unsigned kGlUnsignedByte = 0x1401;  // GL_UNSIGNED_BYTE
 
 class OsMesaContext final : public GlContext {
  public:
@@ -122,14 +135,17 @@ class OsMesaContext final : public GlContext {
     // RTLD_GLOBAL: MuJoCo's GL loader looks up OSMesaGetProcAddress in the process.
     lib_ = dlopen("libOSMesa.so.8", RTLD_NOW | RTLD_GLOBAL);
     if (lib_ == nullptr) {
-      throw std::runtime_error(std::string("OSMesa library not found (install libosmesa6): ") + dlerror());
+      throw std::runtime_error(std::string("OSMesa library not found (install libosmesa6): ") +
+                               dlerror());
     }
-    auto create = reinterpret_cast<void* (*)(unsigned, int, int, int, void*)>(dlsym(lib_, "OSMesaCreateContextExt"));
+    auto create = reinterpret_cast<void* (*)(unsigned, int, int, int, void*)>(
+        dlsym(lib_, "OSMesaCreateContextExt"));
     auto make_current = reinterpret_cast<unsigned char (*)(void*, void*, unsigned, int, int)>(
         dlsym(lib_, "OSMesaMakeCurrent"));
     destroy_ = reinterpret_cast<void (*)(void*)>(dlsym(lib_, "OSMesaDestroyContext"));
     if (create == nullptr || make_current == nullptr || destroy_ == nullptr) {
-      throw std::runtime_error("OSMesa library lacks OSMesaCreateContextExt/MakeCurrent/DestroyContext");
+      throw std::runtime_error(
+          "OSMesa library lacks OSMesaCreateContextExt/MakeCurrent/DestroyContext");
     }
     context_ = create(kOsmesaRgba, 24, 8, 0, nullptr);
     if (context_ == nullptr) throw std::runtime_error("OSMesaCreateContextExt failed");

@@ -13,7 +13,8 @@ void WritePngBottomUp(const std::string& path, const unsigned char* rgb, int wid
                       const PngOptions& options) {
   const std::string tmp = path + ".tmp";
   std::FILE* file = std::fopen(tmp.c_str(), "wb");
-  if (file == nullptr) throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+  if (file == nullptr)
+    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
   if (png == nullptr || info == nullptr || setjmp(png_jmpbuf(png))) {
@@ -60,7 +61,8 @@ std::vector<unsigned char> ReadPng(const std::string& path, int* width, int* hei
     throw std::runtime_error("'" + path + "' is not an RGB8 PNG");
   }
   std::vector<unsigned char> rgb(static_cast<std::size_t>(*width) * *height * 3);
-  for (int row = 0; row < *height; ++row) png_read_row(png, rgb.data() + static_cast<std::size_t>(row) * *width * 3, nullptr);
+  for (int row = 0; row < *height; ++row)
+    png_read_row(png, rgb.data() + static_cast<std::size_t>(row) * *width * 3, nullptr);
   png_read_end(png, nullptr);
   png_destroy_read_struct(&png, &info, nullptr);
   std::fclose(file);

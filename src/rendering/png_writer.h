@@ -9,8 +9,8 @@
 namespace taskff {
 
 struct PngOptions {
-  int compression = 1;       // zlib level 0–9 (1: fast)
-  bool filter_sub = true;    // the SUB filter only (fast); false: libpng's adaptive choice
+  int compression = 1;     // zlib level 0–9 (1: fast)
+  bool filter_sub = true;  // the SUB filter only (fast); false: libpng's adaptive choice
 };
 
 /// rgb: width·height·3 bytes, row 0 = the bottom of the image. Throws

@@ -18,14 +18,18 @@ namespace taskff {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double Seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 
 // Frames handed from the renderer to the encoder thread; a small pool of buffers is
 // recycled so no frame allocates after the first few.
 class EncoderQueue {
  public:
   EncoderQueue(std::string dir, int width, int height, PngOptions png)
-      : dir_(std::move(dir)), width_(width), height_(height), png_(png), thread_([this] { Run(); }) {}
+      : dir_(std::move(dir)), width_(width), height_(height), png_(png), thread_([this] {
+          Run();
+        }) {}
   ~EncoderQueue() { Finish(); }
 
   std::vector<unsigned char> Buffer() {
@@ -115,7 +119,8 @@ ArmPose GoalPose(const Eigen::VectorXd& p) {
 std::string TaskText(const Eigen::VectorXd& p) {
   char b[160];
   const double deg = 180 / M_PI;
-  std::snprintf(b, sizeof b, "start [0, %.0f] deg -> goal [%.0f, %.0f] deg", p[0] * deg, p[2] * deg, p[1] * deg);
+  std::snprintf(b, sizeof b, "start [0, %.0f] deg -> goal [%.0f, %.0f] deg", p[0] * deg, p[2] * deg,
+                p[1] * deg);
   return b;
 }
 
@@ -139,15 +144,18 @@ std::string MakeMp4(const std::string& out_dir, double fps) {
 
 ArmPose PoseAt(const Trajectory& trajectory, double t) {
   const std::size_t rows = trajectory.rows();
-  const std::size_t ct = trajectory.column("t"), q1 = trajectory.column("q1"), q2 = trajectory.column("q2"),
-                    g1 = trajectory.column("gamma1"), g2 = trajectory.column("gamma2");
+  const std::size_t ct = trajectory.column("t"), q1 = trajectory.column("q1"),
+                    q2 = trajectory.column("q2"), g1 = trajectory.column("gamma1"),
+                    g2 = trajectory.column("gamma2");
   const double h = trajectory.at(1, ct) - trajectory.at(0, ct);
   double x = t / h;
   if (x < 0) x = 0;
   if (x > rows - 1) x = static_cast<double>(rows - 1);
   const std::size_t i = std::min(rows - 2, static_cast<std::size_t>(x));
   const double w = x - i;
-  auto lerp = [&](std::size_t c) { return (1 - w) * trajectory.at(i, c) + w * trajectory.at(i + 1, c); };
+  auto lerp = [&](std::size_t c) {
+    return (1 - w) * trajectory.at(i, c) + w * trajectory.at(i + 1, c);
+  };
   ArmPose pose;
   pose.q[0] = lerp(q1);
   pose.q[1] = lerp(q2);
@@ -164,7 +172,8 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
     throw std::invalid_argument(os.str());
   }
   options.render.Check();
-  if (options.side_by_side && options.render.width < 2) throw std::invalid_argument("side by side needs a width ≥ 2");
+  if (options.side_by_side && options.render.width < 2)
+    throw std::invalid_argument("side by side needs a width ≥ 2");
   const Clock::time_point start = Clock::now();
   EnsureWritableDir(out_dir);
   MotionStats stats;
@@ -190,13 +199,14 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
     std::vector<unsigned char> frame = encoder.Buffer();
     const Clock::time_point t0 = Clock::now();
     char text[256];
-    std::snprintf(text, sizeof text, "t = %.2f s%s\n%s", t, t >= plant.options().motion_time ? "  (after T)" : "",
-                  task.c_str());
+    std::snprintf(text, sizeof text, "t = %.2f s%s\n%s", t,
+                  t >= plant.options().motion_time ? "  (after T)" : "", task.c_str());
     const std::string overlay = options.overlay ? text : "";
     if (options.side_by_side) {  // half-width panels: the task goes under the right one
       char left[160];
       std::snprintf(left, sizeof left, "%s\nt = %.2f s", options.label.c_str(), t);
-      renderer.Draw(PoseAt(learned, t), options.ghost ? &goal : nullptr, options.overlay ? left : "", 0, w / 2);
+      renderer.Draw(PoseAt(learned, t), options.ghost ? &goal : nullptr,
+                    options.overlay ? left : "", 0, w / 2);
       renderer.Draw(PoseAt(zero, t), options.ghost ? &goal : nullptr,
                     options.overlay ? "zero feedforward\n" + task : "", w / 2, w - w / 2);
     } else {
@@ -218,7 +228,8 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
 }
 
 int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Trajectory& learned,
-                      const Trajectory& zero, const std::string& path, const StripOptions& options) {
+                      const Trajectory& zero, const std::string& path,
+                      const StripOptions& options) {
   options.render.Check();
   if (!(options.every > 0) || !std::isfinite(options.every)) {
     throw std::invalid_argument("strip: the time between frames must be positive");
@@ -236,12 +247,18 @@ int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Tra
       char text[64];
       // The row's label and the time on one line in the first cell (two lines drew the
       // time's box over the arm), the time alone in the others.
-      std::snprintf(text, sizeof text, "%st = %.2f s", c > 0 ? "" : row == 0 ? "learned   " : "zero feedforward   ", t);
+      std::snprintf(text, sizeof text, "%st = %.2f s",
+                    c > 0      ? ""
+                    : row == 0 ? "learned   "
+                               : "zero feedforward   ",
+                    t);
       renderer.Render(PoseAt(*rows[row], t), &goal, text, &cell);
       const int y0 = (1 - row) * h;  // bottom-up: the first row is on top
       for (int y = 0; y < h; ++y) {
         std::copy_n(&cell[static_cast<std::size_t>(y) * w * 3], w * 3,
-                    &sheet[(static_cast<std::size_t>(y0 + y) * columns * w + static_cast<std::size_t>(c) * w) * 3]);
+                    &sheet[(static_cast<std::size_t>(y0 + y) * columns * w +
+                            static_cast<std::size_t>(c) * w) *
+                           3]);
       }
     }
   }

@@ -7,9 +7,8 @@
 // installed (the PNGs stay the primary output).
 #pragma once
 
-#include <string>
-
 #include <Eigen/Core>
+#include <string>
 
 #include "src/plants/arm_plant.h"
 #include "src/rendering/png_writer.h"
@@ -20,7 +19,7 @@ namespace taskff {
 struct MotionOptions {
   RenderOptions render;
   double fps = 30;
-  bool side_by_side = false;  // left: U, right: zero feedforward
+  bool side_by_side = false;                  // left: U, right: zero feedforward
   std::string label = "learned feedforward";  // what U is, on the left panel
   bool overlay = true;
   bool ghost = true;
@@ -31,12 +30,12 @@ struct MotionOptions {
 struct MotionStats {
   int frames = 0;
   double simulate_s = 0;
-  double render_s = 0;   // scene update and mjr_render
-  double read_s = 0;     // mjr_readPixels
-  double encode_s = 0;   // libpng, on the encoder thread
+  double render_s = 0;  // scene update and mjr_render
+  double read_s = 0;    // mjr_readPixels
+  double encode_s = 0;  // libpng, on the encoder thread
   double total_s = 0;
-  std::string mp4;       // path of the MP4, if one was made
-  std::string backend;   // the GL backend that rendered ("osmesa", "egl")
+  std::string mp4;      // path of the MP4, if one was made
+  std::string backend;  // the GL backend that rendered ("osmesa", "egl")
 };
 
 /// Renders task p with feedforward u into out_dir. Throws std::invalid_argument for
@@ -56,7 +55,8 @@ struct StripOptions {
 /// zero feedforward); each cell is labelled with its time, the first of each row with
 /// its feedforward. Returns the number of columns. Throws like RenderMotion.
 int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Trajectory& learned,
-                      const Trajectory& zero, const std::string& path, const StripOptions& options = StripOptions());
+                      const Trajectory& zero, const std::string& path,
+                      const StripOptions& options = StripOptions());
 
 /// The pose at time t of a recorded arm trajectory (linear interpolation).
 ArmPose PoseAt(const Trajectory& trajectory, double t);

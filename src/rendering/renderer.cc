@@ -10,9 +10,12 @@ const ArmPlant* RenderableArm(const Plant& plant) { return dynamic_cast<const Ar
 
 void RenderOptions::Check() const {
   std::ostringstream os;
-  if (width < 1 || height < 1) os << "frame size must be positive, got " << width << "x" << height;
-  else if (width > 8192 || height > 8192) os << "frame size at most 8192x8192, got " << width << "x" << height;
-  else if (camera != "oblique" && camera != "top") os << "camera must be oblique or top, got '" << camera << "'";
+  if (width < 1 || height < 1)
+    os << "frame size must be positive, got " << width << "x" << height;
+  else if (width > 8192 || height > 8192)
+    os << "frame size at most 8192x8192, got " << width << "x" << height;
+  else if (camera != "oblique" && camera != "top")
+    os << "camera must be oblique or top, got '" << camera << "'";
   if (!os.str().empty()) throw std::invalid_argument(os.str());
 }
 
@@ -68,8 +71,8 @@ ArmRenderer::ArmRenderer(const ArmPlant& plant, const RenderOptions& options) : 
   }
   if (context_.offWidth < options_.width || context_.offHeight < options_.height) {
     std::ostringstream os;
-    os << "off-screen buffer is " << context_.offWidth << "x" << context_.offHeight << ", smaller than the frame "
-       << options_.width << "x" << options_.height;
+    os << "off-screen buffer is " << context_.offWidth << "x" << context_.offHeight
+       << ", smaller than the frame " << options_.width << "x" << options_.height;
     throw std::runtime_error(os.str());
   }
 }
@@ -92,7 +95,8 @@ void ArmRenderer::SetPose(mjData* d, const ArmPose& pose) const {
   mj_camlight(model_.get(), d);
 }
 
-void ArmRenderer::Draw(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay, int x, int w) {
+void ArmRenderer::Draw(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay, int x,
+                       int w) {
   mjModel* m = model_.get();
   SetPose(data_.get(), pose);
   mjv_updateScene(m, data_.get(), &vopt_, nullptr, &camera_, mjCAT_ALL, &scene_);
@@ -108,7 +112,8 @@ void ArmRenderer::Draw(const ArmPose& pose, const ArmPose* ghost, const std::str
   const mjrRect viewport = {x, 0, w, options_.height};
   mjr_render(viewport, &scene_, &context_);
   if (!overlay.empty()) {
-    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, FitText(overlay, w).c_str(), nullptr, &context_);
+    mjr_overlay(mjFONT_NORMAL, mjGRID_TOPLEFT, viewport, FitText(overlay, w).c_str(), nullptr,
+                &context_);
   }
 }
 
@@ -135,7 +140,8 @@ std::vector<std::string> Words(const std::string& line) {
 
 int ArmRenderer::TextWidth(const std::string& line) const {
   int width = 0;
-  for (unsigned char c : line) width += c < 127 ? context_.charWidth[c] : context_.charWidth[static_cast<int>('m')];
+  for (unsigned char c : line)
+    width += c < 127 ? context_.charWidth[c] : context_.charWidth[static_cast<int>('m')];
   return width;
 }
 
@@ -180,7 +186,8 @@ std::vector<Eigen::Vector3d> ArmRenderer::LinkPoints(const ArmPose& pose) {
   SetPose(data_.get(), pose);
   std::vector<Eigen::Vector3d> points;
   for (int body : {mj_name2id(model_.get(), mjOBJ_BODY, "link1"), elbow_body_, tip_body_}) {
-    points.emplace_back(data_->xpos[3 * body], data_->xpos[3 * body + 1], data_->xpos[3 * body + 2]);
+    points.emplace_back(data_->xpos[3 * body], data_->xpos[3 * body + 1],
+                        data_->xpos[3 * body + 2]);
   }
   return points;
 }
@@ -189,7 +196,8 @@ Eigen::Vector2d ArmRenderer::Project(const ArmPose& pose, const Eigen::Vector3d&
   SetPose(data_.get(), pose);
   const Eigen::Vector3d c(data_->cam_xpos + 3 * camera_id_);
   // cam_xmat is row-major; its columns are the camera's x (right), y (up), z (back).
-  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> r(data_->cam_xmat + 9 * camera_id_);
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> r(data_->cam_xmat +
+                                                                         9 * camera_id_);
   const Eigen::Vector3d v = r.transpose() * (world - c);
   const double t = std::tan(model_->cam_fovy[camera_id_] * M_PI / 360.0);
   const double aspect = static_cast<double>(options_.width) / options_.height;

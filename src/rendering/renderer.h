@@ -8,19 +8,20 @@
 // mjvScene → mjrContext. The model's off-screen buffer is raised to the requested size
 // if it is smaller; the buffer in use is checked after mjr_setBuffer, not assumed.
 // Quality: "fast" — no multisampling, a 512 shadow map; "high" — 4× multisampling and
-// a 1024 shadow map, no floor reflection. Frames come back as RGB8 rows bottom-up, as OpenGL reads them.
+// a 1024 shadow map, no floor reflection. Frames come back as RGB8 rows bottom-up, as OpenGL reads
+// them.
 #pragma once
 
+#include <mujoco/mujoco.h>
+
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <Eigen/Core>
-#include <mujoco/mujoco.h>
-
 #include "src/plants/arm_plant.h"
-#include "src/rendering/gl_context.h"
 #include "src/plants/mujoco_util.h"
+#include "src/rendering/gl_context.h"
 
 namespace taskff {
 
