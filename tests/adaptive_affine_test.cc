@@ -61,7 +61,11 @@ TEST(AdaptiveAffine, ConvergesToTheExactParametricOptimumOnAnAffinePlant) {
 void LearnIllustrative(AdaptiveAffine* learner, AnalyticPlant* plant) {
   Rng rng(2024);
   for (int k = 0; k < 200; ++k) {
-    const Eigen::Vector2d p(rng.Uniform(), rng.Uniform());
+    // Drawn one statement at a time: the order in which a call's arguments are evaluated
+    // is unspecified (GCC and clang differ); p2 first is the order these tests were set on.
+    const double p2 = rng.Uniform();
+    const double p1 = rng.Uniform();
+    const Eigen::Vector2d p(p1, p2);
     const Eigen::VectorXd u = learner->Propose(p);
     learner->Observe(p, u, plant->Run(p, u));
   }
@@ -224,7 +228,11 @@ TEST(AdaptiveAffineLs, RlsModelEqualsTheBatchRidgeSolutionOnTheSameData) {
                   cross = Eigen::MatrixXd::Zero(3, n);
   Rng rng(4);
   for (int k = 0; k < 60; ++k) {
-    const Eigen::Vector2d p(rng.Uniform(), rng.Uniform());
+    // Drawn one statement at a time: the order in which a call's arguments are evaluated
+    // is unspecified (GCC and clang differ); p2 first is the order these tests were set on.
+    const double p2 = rng.Uniform();
+    const double p1 = rng.Uniform();
+    const Eigen::Vector2d p(p1, p2);
     const Eigen::VectorXd u = learner.Propose(p);
     const TaskResult r = plant.Run(p, u);
     ASSERT_EQ(learner.Observe(p, u, r), Outcome::kUpdated);

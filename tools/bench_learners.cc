@@ -55,8 +55,9 @@ struct ArmSized {
     // Warm the model up with random observations at random tasks (these are the tasks
     // seen by the certainty-equivalent solve).
     for (int k = 0; k < warm_up; ++k) {
-      p = Eigen::Vector3d(rng.Uniform(M_PI / 4, 3 * M_PI / 4), rng.Uniform(M_PI / 4, 3 * M_PI / 4),
-                          rng.Uniform(-M_PI / 2, M_PI / 2));
+      p.resize(3);  // one draw per statement: argument order is unspecified
+      for (int i = 0; i < 2; ++i) p[i] = rng.Uniform(M_PI / 4, 3 * M_PI / 4);
+      p[2] = rng.Uniform(-M_PI / 2, M_PI / 2);
       for (int i = 0; i < 12; ++i) u[i] = rng.Uniform(-1, 1);
       for (int i = 0; i < 56; ++i) y[i] = rng.Uniform(-0.1, 0.1);
       learner->Propose(p, u);

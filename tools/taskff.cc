@@ -214,7 +214,8 @@ void LockFolder(const std::string& dir) {
   if (fd < 0 || flock(fd, LOCK_EX) != 0) throw std::runtime_error("cannot lock '" + lock + "'");
 }
 
-int RunRun(const RunArgs& a) {
+// run's arguments that exclude each other.
+void CheckRunArgs(const RunArgs& a) {
   if (a.resume.empty() && a.scene.empty())
     throw std::invalid_argument("taskff run: a scene file or --resume DIR is required");
   if (!a.resume.empty() && !a.scene.empty()) {
@@ -228,6 +229,28 @@ int RunRun(const RunArgs& a) {
   }
   if (!a.resume.empty() && a.keep_going)
     throw std::invalid_argument("--continue is for a scene and --out, not --resume");
+}
+
+// The run's R at every checkpoint, its time split and where its results are.
+void PrintRun(const taskff::Scene& scene, const taskff::RunResult& r, const std::string& dir) {
+  std::printf("scene %s, seed %llu, %d tasks of learner %s\n", scene.name.c_str(),
+              static_cast<unsigned long long>(scene.seed), scene.task_count,
+              scene.learner.name.c_str());
+  for (const taskff::Checkpoint& cp : r.checkpoints) {
+    std::printf("  after %4d tasks: held-out mean |Y| %.5f (U = 0: %.5f), R = %.2f%s\n", cp.tasks,
+                cp.mean_y, cp.mean_y0, cp.reduction,
+                cp.diverged ? (" (" + std::to_string(cp.diverged) + " diverged)").c_str() : "");
+  }
+  const taskff::Json& t = r.timing;
+  std::printf(
+      "  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",
+      t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
+      t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());
+  std::printf("  results in %s\n", dir.c_str());
+}
+
+int RunRun(const RunArgs& a) {
+  CheckRunArgs(a);
   const taskff::Scene scene =
       a.resume.empty() ? LoadWith(a.scene, a.set, a.seed) : SceneOfCheckpoint(a.resume);
   taskff::RunOptions options;
@@ -250,20 +273,7 @@ int RunRun(const RunArgs& a) {
   options.plots = !a.no_plots;
   const taskff::RunResult r = taskff::RunScene(scene, options);
   if (options.plots && scene.plots) WriteMotionStrip(scene, options.out_dir);
-  std::printf("scene %s, seed %llu, %d tasks of learner %s\n", scene.name.c_str(),
-              static_cast<unsigned long long>(scene.seed), scene.task_count,
-              scene.learner.name.c_str());
-  for (const taskff::Checkpoint& cp : r.checkpoints) {
-    std::printf("  after %4d tasks: held-out mean |Y| %.5f (U = 0: %.5f), R = %.2f%s\n", cp.tasks,
-                cp.mean_y, cp.mean_y0, cp.reduction,
-                cp.diverged ? (" (" + std::to_string(cp.diverged) + " diverged)").c_str() : "");
-  }
-  const taskff::Json& t = r.timing;
-  std::printf(
-      "  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",
-      t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
-      t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());
-  std::printf("  results in %s\n", options.out_dir.c_str());
+  PrintRun(scene, r, options.out_dir);
   const taskff::Checkpoint& last = r.checkpoints.back();
   if (!std::isfinite(last.reduction)) {
     std::fprintf(
@@ -508,7 +518,8 @@ void AddRender(CLI::App& app, RenderArgs* a) {
   r->add_flag("--mp4", a->mp4, "Also assemble motion.mp4 with ffmpeg, if installed");
 }
 
-int RunRender(const RenderArgs& a) {
+// The frames' options from render's arguments, each checked.
+taskff::MotionOptions RenderOptionsOf(const RenderArgs& a) {
   if (!a.state.empty() && !a.u.empty())
     throw std::invalid_argument("--state and --u exclude each other");
   if (a.side_by_side && a.state.empty() && a.u.empty()) {
@@ -539,6 +550,11 @@ int RunRender(const RenderArgs& a) {
   options.overlay = !a.no_overlay;
   options.ghost = !a.no_ghost;
   options.mp4 = a.mp4;
+  return options;
+}
+
+int RunRender(const RenderArgs& a) {
+  const taskff::MotionOptions options = RenderOptionsOf(a);
   std::unique_ptr<taskff::ArmPlant> arm;
   std::unique_ptr<taskff::Learner> learner;
   if (!a.state.empty()) {

@@ -164,8 +164,9 @@ ArmPose PoseAt(const Trajectory& trajectory, double t) {
   return pose;
 }
 
-MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
-                         const std::string& out_dir, const MotionOptions& options) {
+namespace {
+
+void CheckMotionOptions(const MotionOptions& options) {
   if (!(options.fps > 0) || !std::isfinite(options.fps) || options.fps > 10000) {
     std::ostringstream os;
     os << "fps must be in (0, 10000], got " << options.fps;
@@ -174,6 +175,13 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
   options.render.Check();
   if (options.side_by_side && options.render.width < 2)
     throw std::invalid_argument("side by side needs a width ≥ 2");
+}
+
+}  // namespace
+
+MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
+                         const std::string& out_dir, const MotionOptions& options) {
+  CheckMotionOptions(options);
   const Clock::time_point start = Clock::now();
   EnsureWritableDir(out_dir);
   MotionStats stats;
