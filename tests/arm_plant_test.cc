@@ -393,7 +393,9 @@ TEST(ArmPlantBadInput, DivergingSimulationIsAFailedTask) {
   ArmPlant plant;
   const TaskResult r = plant.Run(plant.TestMotion(), Eigen::VectorXd::Constant(12, 1e300));
   EXPECT_EQ(r.status, TaskStatus::kDiverged);
-  EXPECT_FALSE(r.message.empty());
+  // The warning named is the one MuJoCo's text is about.
+  EXPECT_EQ(r.message.rfind("MuJoCo warning BADCTRL: ", 0), 0u) << r.message;
+  EXPECT_NE(r.message.find("in CTRL"), std::string::npos) << r.message;
   std::printf("diverged: %s\n", r.message.c_str());
   EXPECT_TRUE(r.y.array().isNaN().all());
   // The plant is usable afterwards, with the same numbers as a fresh one.

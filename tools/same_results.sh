@@ -6,6 +6,8 @@
 # the checksum of checkpoint.json) are left out; files only one side has are listed, and
 # a scene that one binary cannot run (a scene newer than it) is reported and skipped.
 #   tools/same_results.sh BEFORE_TASKFF AFTER_TASKFF [WORKDIR]
+# SCENES="fig5 noise …" runs only those scenes (names without .json), e.g. to leave out
+# the scenes whose offline fits take many minutes.
 set -euo pipefail
 before=$1 after=$2 work=${3:-$(mktemp -d)}
 scenes=$(cd "$(dirname "$0")/../scenes" && pwd)
@@ -14,6 +16,7 @@ run_all() {  # binary, folder
   rm -rf "$out" && mkdir -p "$out"
   for f in "$scenes"/*.json; do
     n=$(basename "$f" .json)
+    if [ -n "${SCENES:-}" ] && [[ " $SCENES " != *" $n "* ]]; then continue; fi
     events=()  # a scene with events keeps one, inside the shortened run
     if grep -q '"events"' "$f"; then events=(--set 'events=[{"at":30,"set":{"plant.stiffness":[160,200]}}]'); fi
     if grep -q '"compare"' "$f"; then

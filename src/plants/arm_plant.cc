@@ -346,17 +346,24 @@ std::string ArmPlant::CheckDiverged() const {
   static const struct {
     int id;
     const char* name;
-  } kWarnings[] = {{mjWARN_BADQPOS, "BADQPOS"},
-                   {mjWARN_BADQVEL, "BADQVEL"},
-                   {mjWARN_BADQACC, "BADQACC"},
-                   {mjWARN_BADCTRL, "BADCTRL"},
-                   {mjWARN_INERTIA, "INERTIA"}};
+    const char* field;  // what MuJoCo's text of the warning names
+  } kWarnings[] = {{mjWARN_BADQPOS, "BADQPOS", "QPOS"},
+                   {mjWARN_BADQVEL, "BADQVEL", "QVEL"},
+                   {mjWARN_BADQACC, "BADQACC", "QACC"},
+                   {mjWARN_BADCTRL, "BADCTRL", "CTRL"},
+                   {mjWARN_INERTIA, "INERTIA", "inertia"}};
+  // The text is MuJoCo's last message; the name given is the raised warning it is about
+  // (several may be raised in one step), so that the two agree.
+  const char* name = nullptr;
+  std::string text;
   for (const auto& w : kWarnings) {
-    if (data_->warning[w.id].number > 0) {
-      std::string text = TakeMujocoWarning();
-      return std::string("MuJoCo warning ") + w.name + (text.empty() ? "" : ": " + text);
-    }
+    if (data_->warning[w.id].number == 0) continue;
+    if (name == nullptr) text = TakeMujocoWarning();  // only when one is raised: every step
+    if (name == nullptr || text.find(w.field) != std::string::npos) name = w.name;
+    if (text.find(w.field) != std::string::npos) break;
   }
+  if (name != nullptr)
+    return std::string("MuJoCo warning ") + name + (text.empty() ? "" : ": " + text);
   for (int i = 0; i < model_->nq; ++i) {
     if (!std::isfinite(data_->qpos[i])) return "non-finite joint position";
   }
