@@ -41,9 +41,13 @@ while read -r f; do
   case $f in
     */checkpoint.json) strip='s/"(physics_s|learner_s|checksum)":"?[^,}"]*"?//g' ;;
     */comparison.md) strip='s/\| [^|]* \|$//' ;;
+    */sweep.csv) strip='s/,[^,]*$//' ;;  # its last column, total_s, is wall-clock
     *) strip='' ;;
   esac
-  if cmp -s <(sed -E "$strip" "$work/before/$f") <(sed -E "$strip" "$work/after/$f"); then
+  # A sweep plan (sweep.json, jobs.txt, slurm.sbatch, README.txt) names the program and
+  # the folders it ran in: those two paths are the runs', not results.
+  side() { sed -E "$strip" "$work/$1/$f" | sed -e "s|$2|TASKFF|g" -e "s|$work/$1|WORK|g"; }
+  if cmp -s <(side before "$before") <(side after "$after"); then
     same=$((same + 1))
   else
     echo "DIFFERS $f"
