@@ -1,6 +1,7 @@
 #include "learners/ceiling.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <stdexcept>
 
 #include "src/io/csv.h"
@@ -107,7 +108,13 @@ TaskOptimum Ceiling::Optimum(const Eigen::Ref<const Eigen::VectorXd>& p) const {
   // asking for the same p both solve it, to the same result).
   const TaskOptimum o = Solve(p);
   std::lock_guard<std::mutex> lock(memory_->mutex);
-  return memory_->optima.emplace(key, o).first->second;
+  const auto [it, added] = memory_->optima.emplace(key, o);
+  if (added) ReportProgress(memory_->optima.size());
+  return it->second;
+}
+
+void Ceiling::ReportProgress(std::size_t known) {
+  if (known % 10 == 0) std::fprintf(stderr, "ceiling: %zu task optima known\n", known);
 }
 
 void Ceiling::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,

@@ -73,6 +73,8 @@ class Ceiling final : public Learner {
     std::mutex mutex;
     std::map<std::vector<double>, TaskOptimum> optima;
   };
+  // A progress line on stderr every 10 new optima: the held-out set's can take minutes.
+  static void ReportProgress(std::size_t known);
   TaskOptimum Solve(const Eigen::VectorXd& p) const;
 
   Json options_;
