@@ -57,6 +57,13 @@ TEST(AdaptiveAffine, ConvergesToTheExactParametricOptimumOnAnAffinePlant) {
   EXPECT_LT((g - plant.G(points.col(0))).norm(), 1e-6);
 }
 
+// The learner of the illustrative example [T V-B]: 6 × 6 Gaussian grid, d = 0.3,
+// ρ = 4e-4, μ = 5ρ, Δ = 0.002, |ξ| ≤ 1/k.
+Json IllustrativeOptions() {
+  return Json{{"nodes", {6, 6}},   {"width", 0.3},      {"rho", 4e-4}, {"mu", 2e-3},
+              {"deadzone", 0.002}, {"excitation", 1.0}, {"seed", 1}};
+}
+
 // The 200 tasks of the illustrative example [T V-B], uniform in the unit square.
 void LearnIllustrative(AdaptiveAffine* learner, AnalyticPlant* plant) {
   Rng rng(2024);
@@ -76,14 +83,7 @@ TEST(AdaptiveAffine, IllustrativeExampleOfThePaper) {
   // p uniform in the unit square. After 200 tasks the largest |Y| over a fine grid
   // must be at least 40 times smaller than with U = 0 (the paper's figure).
   AnalyticPlant plant;
-  AdaptiveAffine learner(Json{{"nodes", {6, 6}},
-                              {"width", 0.3},
-                              {"rho", 4e-4},
-                              {"mu", 2e-3},
-                              {"deadzone", 0.002},
-                              {"excitation", 1.0},
-                              {"seed", 1}},
-                         LearnerContext::ForPlant(plant));
+  AdaptiveAffine learner(IllustrativeOptions(), LearnerContext::ForPlant(plant));
   LearnIllustrative(&learner, &plant);
   double max_zero = 0, max_learned = 0, sum_zero = 0, sum_learned = 0;
   for (int i = 0; i <= 50; ++i) {
@@ -424,17 +424,10 @@ TEST(AdaptiveAffineLs, IllustrativeExampleAndTheNetworksMinimaxBoundOnTheMaximum
   // factor 40 on the largest |Y| over the square is out of reach of this network for ANY
   // K: no K has max|Y| below the minimax bound over the grid, a factor of 26.4 (README).
   AnalyticPlant plant;
-  AdaptiveAffine learner(Json{{"nodes", {6, 6}},
-                              {"width", 0.3},
-                              {"rho", 4e-4},
-                              {"mu", 2e-3},
-                              {"deadzone", 0.002},
-                              {"excitation", 1.0},
-                              {"seed", 1},
-                              {"model_update", "rls"},
-                              {"control_update", "certainty_equivalent"},
-                              {"ce_every", 1}},
-                         LearnerContext::ForPlant(plant));
+  Json options = IllustrativeOptions();
+  options.update(
+      Json{{"model_update", "rls"}, {"control_update", "certainty_equivalent"}, {"ce_every", 1}});
+  AdaptiveAffine learner(options, LearnerContext::ForPlant(plant));
   LearnIllustrative(&learner, &plant);
   const IllustrativeGrid grid(&plant);
   double max_learned = 0, sum_learned = 0;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 
 #include "tests/test_util.h"
 
@@ -81,18 +82,17 @@ TEST(Refusal, CommandLineListsAreParsedWhole) {
                 "task 1 '1.5,1.8' has 2 values, the learner expects 3");
   ExpectRefused(eval + " --heldout 0", 2, "--heldout");
   ExpectRefused("simulate --u 1,2,x", 2, "--u");
-  ExpectRefused(
-      "sweep " + kScenes + "fig5.json --seeds 18446744073709551615 --plan --out " + d + "_s", 2,
-      "'18446744073709551615' is not a seed");
-  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 0-20000 --plan --out " + d + "_s", 2,
-                "more than 10000 seeds");
-  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 1,2,1 --plan --out " + d + "_s", 2,
-                "the seed 1 is given twice");
-  // A leading zero reached a JSON parser, whose exception aborted the program (fuzz_cli).
-  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 01,1 --plan --out " + d + "_s", 2,
-                "the seed 1 is given twice");
-  ExpectRefused("sweep " + kScenes + "fig5.json --seeds 1-0x5 --plan --out " + d + "_s", 2,
-                "'0x5' is not a seed");
+  const std::pair<const char*, const char*> seeds[] = {
+      {"18446744073709551615", "'18446744073709551615' is not a seed"},
+      {"0-20000", "more than 10000 seeds"},
+      {"1,2,1", "the seed 1 is given twice"},
+      // A leading zero reached a JSON parser, whose exception aborted the program (fuzz_cli).
+      {"01,1", "the seed 1 is given twice"},
+      {"1-0x5", "'0x5' is not a seed"}};
+  for (const auto& [list, message] : seeds) {
+    ExpectRefused("sweep " + kScenes + "fig5.json --seeds " + list + " --plan --out " + d + "_s", 2,
+                  message);
+  }
   EXPECT_FALSE(fs::exists(d + "_s"));
   ExpectRefused("frobnicate", 2, "unknown subcommand 'frobnicate' (known: simulate, run,");
 }

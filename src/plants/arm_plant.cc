@@ -359,8 +359,9 @@ std::string ArmPlant::CheckDiverged() const {
   for (const auto& w : kWarnings) {
     if (data_->warning[w.id].number == 0) continue;
     if (name == nullptr) text = TakeMujocoWarning();  // only when one is raised: every step
-    if (name == nullptr || text.find(w.field) != std::string::npos) name = w.name;
-    if (text.find(w.field) != std::string::npos) break;
+    const bool named = text.find(w.field) != std::string::npos;
+    if (name == nullptr || named) name = w.name;
+    if (named) break;
   }
   if (name != nullptr)
     return std::string("MuJoCo warning ") + name + (text.empty() ? "" : ": " + text);
