@@ -14,6 +14,7 @@ option(TASKFF_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TASKFF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TASKFF_BUILD_RENDER "Build off-screen rendering (taskff render)" ON)
 option(TASKFF_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OFF)
+option(TASKFF_PYTHON "Build the Python module (src/python) when pybind11 is found" ON)
 set(TASKFF_GL_BACKEND "OSMESA" CACHE STRING "Off-screen OpenGL backend: OSMESA or EGL")
 set_property(CACHE TASKFF_GL_BACKEND PROPERTY STRINGS OSMESA EGL)
 
@@ -27,6 +28,12 @@ if(TASKFF_CCACHE AND TASKFF_CCACHE_PROGRAM)
   set(CMAKE_C_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${CMAKE_CURRENT_SOURCE_DIR} CCACHE_NOHASHDIR=1
       CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime ${TASKFF_CCACHE_PROGRAM})
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_C_COMPILER_LAUNCHER})
+endif()
+
+# The Python module links the libraries into a shared object: they are compiled as
+# position-independent code when it is built.
+if(TASKFF_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -175,6 +182,11 @@ if(TASKFF_BUILD_BENCHMARKS)
   target_link_libraries(bench_learners PRIVATE taskff_learners benchmark::benchmark taskff_warnings)
   # It replaces operator new to count allocations; GCC 12 misreads the free() in it.
   target_compile_options(bench_learners PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-mismatched-new-delete>)
+endif()
+
+# --- the Python module (src/python): build/python/taskff, with pybind11 (Debian pybind11-dev)
+if(TASKFF_PYTHON)
+  include(src/python/python.cmake)
 endif()
 
 # --- fuzz targets (libFuzzer): the scene parser, the state loader, the CLI lists ------------

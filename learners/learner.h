@@ -195,6 +195,12 @@ void CheckLearnerOptions(const std::string& name, const Json& options,
 /// The registered traits of a learner; throws std::invalid_argument for an unknown name.
 const LearnerTraits& TraitsOfLearner(const std::string& name);
 
+/// Called with a name the registry does not hold, before it is refused: registers it
+/// (RegisterLearner) and returns true, or returns false. The Python module sets one that
+/// imports "module.Class" learners written in Python. Set it before any run starts.
+using LearnerResolver = std::function<bool(const std::string& name)>;
+void SetLearnerResolver(LearnerResolver resolver);
+
 /// Names known to MakeLearner, sorted.
 std::vector<std::string> LearnerNames();
 

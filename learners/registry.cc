@@ -2,6 +2,7 @@
 // (learner.h: MakeLearner, RegisterLearner, LearnerNames). A new learner is a file pair
 // in learners/ and a line here.
 #include <map>
+#include <mutex>
 #include <stdexcept>
 
 #include "learners/adaptive_affine.h"
@@ -49,14 +50,35 @@ std::map<std::string, LearnerRegistration>& Registry() {
   return registry;
 }
 
-const LearnerRegistration& Find(const std::string& name) {
+// The registry is read by a comparison's threads and extended by RegisterLearner (a
+// resolver's, for one): every access holds this lock. Entries are never removed, so a
+// reference to one stays valid after the lock is released.
+std::mutex& RegistryMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+LearnerResolver& Resolver() {
+  static LearnerResolver resolver;
+  return resolver;
+}
+
+const LearnerRegistration* Lookup(const std::string& name) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
   const auto it = Registry().find(name);
-  if (it == Registry().end()) {
+  return it == Registry().end() ? nullptr : &it->second;
+}
+
+const LearnerRegistration& Find(const std::string& name) {
+  const LearnerRegistration* found = Lookup(name);
+  if (!found && Resolver() && Resolver()(name)) found = Lookup(name);
+  if (!found) {
     std::string known;
     for (const std::string& n : LearnerNames()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown learner '" + name + "' (known: " + known + ")");
+    throw std::invalid_argument("unknown learner '" + name + "' (known: " + known +
+                                (Resolver() ? "" : "; a learner written in Python runs from the taskff Python module") + ")");
   }
-  return it->second;
+  return *found;
 }
 
 }  // namespace
@@ -64,6 +86,7 @@ const LearnerRegistration& Find(const std::string& name) {
 bool RegisterLearner(const std::string& name, LearnerRegistration registration) {
   if (name.empty() || !registration.make)
     throw std::logic_error("RegisterLearner: a name and a factory are needed");
+  std::lock_guard<std::mutex> lock(RegistryMutex());
   if (!Registry().emplace(name, std::move(registration)).second) {
     throw std::logic_error("RegisterLearner: a learner named '" + name + "' is already registered");
   }
@@ -84,7 +107,10 @@ void CheckLearnerOptions(const std::string& name, const Json& options,
 
 const LearnerTraits& TraitsOfLearner(const std::string& name) { return Find(name).traits; }
 
+void SetLearnerResolver(LearnerResolver resolver) { Resolver() = std::move(resolver); }
+
 std::vector<std::string> LearnerNames() {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
   std::vector<std::string> names;
   for (const auto& entry : Registry()) names.push_back(entry.first);
   return names;

@@ -16,6 +16,8 @@ packages=(
   parallel                           # GNU parallel: running a sweep's jobs.txt
   slurm-wlm munge                    # a one-node Slurm for the sweep test (label slurm)
   ccache                             # compiler cache: a rebuild recompiles only what changed
+  pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (src/python)
+  ffmpeg                             # video of motions (taskff render --video)
 )
 
 missing=()

@@ -9,8 +9,6 @@ void HeldoutPool::Work(bool until_empty) {
   Eigen::VectorXd u;
   while (true) {
     std::pair<int, int> job;
-    std::shared_ptr<const Learner> learner;
-    std::shared_ptr<const Plant> prototype;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       if (until_empty) {
@@ -22,26 +20,44 @@ void HeldoutPool::Work(bool until_empty) {
       job = queue_.front();
       queue_.pop();
       ++in_flight_;
-      learner = slots_[job.first].learner;
-      prototype = slots_[job.first].plant;
     }
-    std::unique_ptr<Plant>& plant = mine[prototype.get()];
-    if (!plant) plant = prototype->Clone();
-    u.resize(plant->nu());
-    const Eigen::VectorXd& p = tasks_[job.second];
-    if (learner)
-      learner->Predict(p, u);
-    else
-      u.setZero();
-    const TaskResult r = plant->Run(p, u);
+    try {
+      RunJob(job, &mine, &u);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!error_) error_ = std::current_exception();
+      while (!queue_.empty()) queue_.pop();  // the run stops: nothing else to measure
+    }
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      slots_[job.first].norms[job.second] = r.ok() ? r.y.norm() : INFINITY;
-      if (!r.ok()) ++slots_[job.first].diverged;
       --in_flight_;
     }
     done_cv_.notify_all();
   }
+}
+
+void HeldoutPool::RunJob(std::pair<int, int> job,
+                         std::map<const Plant*, std::unique_ptr<Plant>>* mine,
+                         Eigen::VectorXd* u) {
+  std::shared_ptr<const Learner> learner;
+  std::shared_ptr<const Plant> prototype;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    learner = slots_[job.first].learner;
+    prototype = slots_[job.first].plant;
+  }
+  std::unique_ptr<Plant>& plant = (*mine)[prototype.get()];
+  if (!plant) plant = prototype->Clone();
+  u->resize(plant->nu());
+  const Eigen::VectorXd& p = tasks_[job.second];
+  if (learner)
+    learner->Predict(p, *u);
+  else
+    u->setZero();
+  const TaskResult r = plant->Run(p, *u);
+  std::lock_guard<std::mutex> lock(mutex_);
+  slots_[job.first].norms[job.second] = r.ok() ? r.y.norm() : INFINITY;
+  if (!r.ok()) ++slots_[job.first].diverged;
 }
 
 }  // namespace taskff

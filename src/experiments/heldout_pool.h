@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <condition_variable>
+#include <exception>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -20,6 +21,8 @@ namespace taskff {
 // Evaluates frozen learners on the held-out set: jobs are (slot, task), done by
 // background workers, each with its own copy of the slot's plant (the plant as it was
 // when the snapshot was taken: scene events change it); Wait() lets the caller help.
+// A job that throws (a learner written in Python may) does not end its worker: the
+// first exception is kept, the remaining jobs are dropped, and Wait() rethrows it.
 class HeldoutPool {
  public:
   HeldoutPool(std::vector<Eigen::VectorXd> tasks, int background) : tasks_(std::move(tasks)) {
@@ -65,6 +68,7 @@ class HeldoutPool {
     Work(true);
     std::unique_lock<std::mutex> lock(mutex_);
     done_cv_.wait(lock, [this] { return queue_.empty() && in_flight_ == 0; });
+    if (error_) std::rethrow_exception(error_);
   }
 
   const std::vector<double>& norms(int slot) const { return slots_[slot].norms; }
@@ -80,11 +84,15 @@ class HeldoutPool {
   };
 
   void Work(bool until_empty);
+  // Runs job (slot, task) on the worker's own copies of the plants.
+  void RunJob(std::pair<int, int> job, std::map<const Plant*, std::unique_ptr<Plant>>* mine,
+              Eigen::VectorXd* u);
 
   std::vector<Eigen::VectorXd> tasks_;
   std::vector<Slot> slots_;
   std::queue<std::pair<int, int>> queue_;
   int in_flight_ = 0;
+  std::exception_ptr error_;  // the first job's exception
   bool stop_ = false;
   std::mutex mutex_;
   std::condition_variable cv_;

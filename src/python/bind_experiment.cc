@@ -1,0 +1,116 @@
+// Scenes and runs from Python: the same loader and checks as the CLI, the same files.
+#include <pybind11/stl.h>
+
+#include "src/experiments/experiment.h"
+#include "src/python/bindings.h"
+#include "src/python/convert.h"
+
+namespace taskff::python {
+
+namespace {
+
+using ScenePtr = std::shared_ptr<Scene>;
+
+// {"a.b": value} as the CLI's --set a.b=<value as JSON>.
+std::vector<std::string> Settings(const py::dict& set) {
+  std::vector<std::string> settings;
+  for (const auto& item : set) {
+    const std::string key = py::str(item.first).cast<std::string>();
+    settings.push_back(key + "=" + ToJson(item.second, "set['" + key + "']").dump());
+  }
+  return settings;
+}
+
+ScenePtr LoadSceneFromPython(const std::string& path, const py::dict& set) {
+  return std::make_shared<Scene>(LoadScene(path, Settings(set)));
+}
+
+ScenePtr SceneFromDict(const py::dict& json, const std::string& file) {
+  return std::make_shared<Scene>(ParseScene(ToJson(json, "scene"), file));
+}
+
+py::dict ResultToPython(const RunResult& r) {
+  py::list checkpoints;
+  for (const Checkpoint& c : r.checkpoints) {
+    py::dict d;
+    d["tasks"] = c.tasks;
+    d["mean_y0"] = c.mean_y0;
+    d["mean_y"] = c.mean_y;
+    d["reduction"] = c.reduction;
+    d["diverged"] = c.diverged;
+    checkpoints.append(d);
+  }
+  py::dict out;
+  out["checkpoints"] = checkpoints;
+  out["online_norm_y"] = VectorArray(Eigen::Map<const Eigen::VectorXd>(
+      r.online_norm_y.data(), static_cast<Eigen::Index>(r.online_norm_y.size())));
+  out["summary"] = ToPython(r.summary);
+  out["timing"] = ToPython(r.timing);
+  return out;
+}
+
+py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int threads,
+             bool progress, bool plots, const std::string& cache_dir) {
+  if (threads < 0) throw std::invalid_argument("threads: " + std::to_string(threads) + " (≥ 0)");
+  RunOptions options;
+  options.out_dir = out;
+  options.cache_dir = cache_dir;
+  options.threads = threads;
+  options.progress = progress;
+  options.plots = plots;
+  options.resume = resume;
+  RunResult r;
+  {
+    py::gil_scoped_release release;  // a Python learner takes the GIL when it is called
+    CheckSceneRunnable(*scene);
+    r = RunScene(*scene, options);
+  }
+  return ResultToPython(r);
+}
+
+py::object Compare(const ScenePtr& scene, const std::string& out, int jobs,
+                   const std::string& cache_dir) {
+  if (scene->compare_learners.empty())
+    throw std::invalid_argument("scene '" + scene->file +
+                                "': field 'compare.learners' is required by taskff.compare");
+  if (jobs < 1) throw std::invalid_argument("jobs: " + std::to_string(jobs) + " (≥ 1)");
+  Json table;
+  {
+    py::gil_scoped_release release;
+    PrecomputeOffline(*scene, jobs, cache_dir);
+    table = RunComparison(*scene, out, jobs, cache_dir);
+  }
+  return ToPython(table);
+}
+
+}  // namespace
+
+void BindExperiment(py::module_& m) {
+  py::class_<Scene, std::shared_ptr<Scene>>(m, "Scene", R"doc(
+A scene: one experiment (plant, tasks, learner, held-out set, outputs), loaded and checked
+as the taskff program loads it. Read-only; its JSON (after the settings) is scene.json.)doc")
+      .def_readonly("file", &Scene::file)
+      .def_readonly("name", &Scene::name)
+      .def_readonly("description", &Scene::description)
+      .def_readonly("seed", &Scene::seed)
+      .def_readonly("task_count", &Scene::task_count)
+      .def_readonly("heldout_count", &Scene::heldout_count)
+      .def_property_readonly("learner", [](const Scene& s) { return s.learner.name; })
+      .def_property_readonly("json", [](const Scene& s) { return ToPython(s.json); },
+                             "The scene as loaded (after the settings), a dict.")
+      .def("__repr__", [](const Scene& s) {
+        return "<taskff.Scene '" + s.name + "' from " + s.file + ": " + std::to_string(s.task_count) +
+               " tasks, learner " + s.learner.name + ">";
+      });
+  m.def("load_scene", &LoadSceneFromPython, py::arg("path"), py::arg("set") = py::dict(), R"doc(
+Reads and checks a scene file. set: {"field.path": value} applied as the CLI's --set. A bad
+scene is ValueError naming the file, the field and the value (the CLI's message).)doc");
+  m.def("scene_from_dict", &SceneFromDict, py::arg("scene"), py::arg("file") = "<python>",
+        "A scene from a dict, checked as a file is; `file` names it in messages.");
+  m.def("_run", &Run, py::arg("scene"), py::arg("out"), py::arg("resume"), py::arg("threads"),
+        py::arg("progress"), py::arg("plots"), py::arg("cache_dir"));
+  m.def("_compare", &Compare, py::arg("scene"), py::arg("out"), py::arg("jobs"),
+        py::arg("cache_dir"));
+}
+
+}  // namespace taskff::python

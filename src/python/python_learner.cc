@@ -1,0 +1,161 @@
+#include "src/python/python_learner.h"
+
+#include <stdexcept>
+
+#include "src/python/convert.h"
+
+namespace taskff::python {
+
+namespace {
+
+Outcome OutcomeFrom(const py::object& value, const std::string& learner) {
+  if (value.is_none()) return Outcome::kUpdated;
+  if (py::isinstance<py::str>(value)) {
+    const std::string text = value.cast<std::string>();
+    for (Outcome o : {Outcome::kUpdated, Outcome::kInsideDeadzone, Outcome::kStepRejected,
+                      Outcome::kDivergedTask, Outcome::kNoUpdate, Outcome::kChangeDetected}) {
+      if (text == ToString(o)) return o;
+    }
+  }
+  throw std::invalid_argument(
+      "learner '" + learner + "': observe returned " + std::string(py::repr(value)) +
+      " (None or one of 'updated', 'deadzone', 'rejected', 'diverged', 'none', 'change')");
+}
+
+LearnerTraits::Model ModelTrait(const py::object& cls, const std::string& name) {
+  const std::string model =
+      py::hasattr(cls, "model") ? py::str(cls.attr("model")).cast<std::string>() : "none";
+  if (model == "none") return LearnerTraits::Model::kNone;
+  if (model == "scene") return LearnerTraits::Model::kScene;
+  if (model == "plant") return LearnerTraits::Model::kPlant;
+  throw std::invalid_argument("learner '" + name + "': class attribute model = '" + model +
+                              "' (one of 'none', 'scene', 'plant')");
+}
+
+}  // namespace
+
+PythonLearner::PythonLearner(std::string name, Json options, LearnerContext context,
+                             py::object instance)
+    : Learner(std::move(context)),
+      name_(std::move(name)),
+      options_(std::move(options)),
+      instance_(new py::object(std::move(instance))) {}
+
+PythonLearner::~PythonLearner() {
+  if (!Py_IsInitialized()) return;  // the interpreter is gone: nothing to release
+  py::gil_scoped_acquire gil;
+  delete instance_;
+}
+
+py::object PythonLearner::instance() const {
+  py::gil_scoped_acquire gil;
+  return *instance_;
+}
+
+template <class... Args>
+py::object PythonLearner::Call(const char* method, Args&&... args) const {
+  py::gil_scoped_acquire gil;
+  try {
+    return instance_->attr(method)(std::forward<Args>(args)...);
+  } catch (py::error_already_set& e) {
+    throw std::runtime_error("learner '" + name_ + "': " + method + " raised\n" +
+                             DescribePythonError(e));
+  }
+}
+
+void PythonLearner::ReadU(const py::object& value, const char* method,
+                          Eigen::Ref<Eigen::VectorXd> u) const {
+  py::gil_scoped_acquire gil;
+  u = ToVector(value, nu(), "learner '" + name_ + "': " + method + "(p)");
+}
+
+std::unique_ptr<Learner> PythonLearner::Clone() const {
+  py::object copy = Call("clone");
+  py::gil_scoped_acquire gil;
+  return std::make_unique<PythonLearner>(name_, options_, context(), std::move(copy));
+}
+
+void PythonLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                            Eigen::Ref<Eigen::VectorXd> u) {
+  py::gil_scoped_acquire gil;
+  ReadU(Call("propose", VectorArray(p)), "propose", u);
+}
+
+void PythonLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                            Eigen::Ref<Eigen::VectorXd> u) const {
+  py::gil_scoped_acquire gil;
+  ReadU(Call("predict", VectorArray(p)), "predict", u);
+}
+
+Outcome PythonLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                               const Eigen::Ref<const Eigen::VectorXd>& u,
+                               const TaskResult& result) {
+  if (!result.ok()) return Outcome::kDivergedTask;  // Y is NaN: nothing to learn from
+  py::gil_scoped_acquire gil;
+  return OutcomeFrom(Call("observe", VectorArray(p), VectorArray(u), VectorArray(result.y)), name_);
+}
+
+Json PythonLearner::Report() const {
+  py::gil_scoped_acquire gil;
+  return ToJson(Call("report"), "learner '" + name_ + "': report()");
+}
+
+Json PythonLearner::State() const {
+  py::gil_scoped_acquire gil;
+  return ToJson(Call("state"), "learner '" + name_ + "': state()");
+}
+
+void PythonLearner::SetState(const Json& state) {
+  py::gil_scoped_acquire gil;
+  Call("set_state", ToPython(state));
+}
+
+void RegisterPythonLearner(const std::string& name, py::object cls) {
+  py::object base = py::module_::import("taskff").attr("Learner");
+  if (!py::isinstance<py::type>(cls) ||
+      !PyObject_IsSubclass(cls.ptr(), base.ptr())) {
+    throw std::invalid_argument("register_learner('" + name + "'): " +
+                                std::string(py::repr(cls)) +
+                                " is not a subclass of taskff.Learner");
+  }
+  LearnerRegistration r;
+  r.traits.model = ModelTrait(cls, name);
+  r.traits.seeded = py::hasattr(cls, "seeded") && cls.attr("seeded").cast<bool>();
+  auto shared_cls = std::make_shared<py::object>(cls);  // kept for the process's life
+  r.make = [name, shared_cls](const Json& options, const LearnerContext& context) {
+    py::gil_scoped_acquire gil;
+    try {
+      py::object instance = (*shared_cls)(ToPython(options), py::cast(context));
+      return std::unique_ptr<Learner>(
+          std::make_unique<PythonLearner>(name, options, context, std::move(instance)));
+    } catch (py::error_already_set& e) {
+      const bool value_error = e.matches(PyExc_ValueError);
+      const std::string text = "learner '" + name + "': " + DescribePythonError(e);
+      if (value_error) throw std::invalid_argument(text);  // bad options, as a C++ learner's
+      throw std::runtime_error(text);
+    }
+  };
+  RegisterLearner(name, std::move(r));
+}
+
+void InstallPythonResolver() {
+  SetLearnerResolver([](const std::string& name) {
+    const std::size_t dot = name.rfind('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == name.size()) return false;
+    py::gil_scoped_acquire gil;
+    py::object cls;
+    try {
+      cls = py::module_::import(name.substr(0, dot).c_str()).attr(name.substr(dot + 1).c_str());
+    } catch (py::error_already_set& e) {
+      throw std::invalid_argument("learner '" + name + "': cannot import it from Python: " +
+                                  DescribePythonError(e));
+    }
+    try {
+      RegisterPythonLearner(name, cls);
+    } catch (const std::logic_error&) {  // another thread registered it while this one waited
+    }
+    return true;
+  });
+}
+
+}  // namespace taskff::python

@@ -1,0 +1,71 @@
+// Learners written in Python, run by the C++ experiment loop like any learner
+// (learners/learner.h): a PythonLearner holds an instance of a subclass of
+// taskff.Learner (src/python/taskff/learner.py) and forwards Propose, Predict,
+// Observe, Clone and the state to its methods.
+//
+// The GIL: every call into Python takes it (py::gil_scoped_acquire), so the held-out
+// snapshots' Predict, run on the pool's background threads (heldout_pool.h), take turns
+// with the learning loop's Propose and Observe; the physics runs without it. A Python
+// exception becomes a std::runtime_error whose message is the Python traceback: the run
+// stops there, with its last checkpoint as it was written.
+#pragma once
+
+#include <pybind11/pybind11.h>
+
+#include <memory>
+#include <string>
+
+#include "learners/learner.h"
+
+namespace taskff::python {
+
+namespace py = pybind11;
+
+class PythonLearner final : public Learner {
+ public:
+  /// `instance`: the Python learner, built with (options, context).
+  PythonLearner(std::string name, Json options, LearnerContext context, py::object instance);
+  ~PythonLearner() override;
+
+  std::string name() const override { return name_; }
+  Json options() const override { return options_; }
+  std::unique_ptr<Learner> Clone() const override;
+  using Learner::Predict;
+  using Learner::Propose;
+  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+               Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
+  Json Report() const override;
+
+  /// The Python object (for make_learner's callers).
+  py::object instance() const;
+
+ protected:
+  Json State() const override;
+  void SetState(const Json& state) override;
+
+ private:
+  // Calls instance.method(args...) with the GIL; a Python exception is rethrown as
+  // std::runtime_error carrying the traceback.
+  template <class... Args>
+  py::object Call(const char* method, Args&&... args) const;
+  // U from the value a propose or predict returned: NU finite entries.
+  void ReadU(const py::object& value, const char* method, Eigen::Ref<Eigen::VectorXd> u) const;
+
+  std::string name_;
+  Json options_;
+  py::object* instance_;  // owned; released with the GIL held (see the destructor)
+};
+
+/// Registers the Python class `cls` (a subclass of taskff.Learner) under `name`. Its
+/// traits come from its class attributes: model ("none", "scene" or "plant") and seeded.
+/// Throws std::invalid_argument for a bad class or trait, std::logic_error for a name taken.
+void RegisterPythonLearner(const std::string& name, py::object cls);
+
+/// Installs the registry's resolver: an unknown name "module.Class" imports the module and
+/// registers the class (a scene's learner or compare list can name it).
+void InstallPythonResolver();
+
+}  // namespace taskff::python

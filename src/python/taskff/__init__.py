@@ -1,0 +1,42 @@
+"""taskff from Python: the plant, the scenes and every learner from numpy.
+
+The C++ core (the MuJoCo arm, the learners, the experiment loop) runs at C++ speed;
+Python gives and takes float64 numpy arrays.
+
+    import taskff
+    plant = taskff.make_plant("arm", stiffness=[160, 200])
+    y = plant.run(plant.test_motion, u)            # Y for task p and feedforward U
+    scene = taskff.load_scene("scenes/fig5.json", set={"tasks.count": 100})
+    result = taskff.run(scene, out="out/fig5_py")  # the files `taskff run` writes
+    result.R                                       # the final held-out reduction
+
+Learners written in Python derive from taskff.Learner and are run by the same C++ loop
+(held-out evaluation, curve, plots, checkpoints, resume); see help(taskff.Learner).
+taskff.TaskEnv is a Gymnasium-style environment with one task per step.
+
+Errors: bad input is ValueError naming the argument and the value; a diverged motion
+taskff.DivergedError; a run that cannot go on taskff.Error (both RuntimeError).
+"""
+
+from ._taskff import (  # noqa: F401  (the C++ core)
+    CppLearner,
+    DivergedError,
+    Error,
+    LearnerContext,
+    Plant,
+    Scene,
+    learner_names,
+    load_scene,
+    make_learner,
+    register_learner,
+    scene_from_dict,
+)
+from .learner import Learner  # noqa: F401
+from .runs import RunResult, compare, default_cache_dir, make_plant, run  # noqa: F401
+from .env import TaskEnv  # noqa: F401
+
+__all__ = [
+    "CppLearner", "DivergedError", "Error", "Learner", "LearnerContext", "Plant", "RunResult",
+    "Scene", "TaskEnv", "compare", "default_cache_dir", "learner_names", "load_scene",
+    "make_learner", "make_plant", "register_learner", "run", "scene_from_dict",
+]

@@ -1,0 +1,68 @@
+"""The base class of learners written in Python (the C++ interface: learners/learner.h)."""
+
+import copy
+
+
+class Learner:
+    """A learner written in Python, run by taskff's C++ experiment loop.
+
+    Per task k the loop calls U = propose(p); Y = plant(p, U); observe(p, U, Y).
+    predict(p) is the learned feedforward without excitation and changes nothing: the
+    held-out evaluation applies it to frozen copies made by clone(), on background
+    threads (each call holds the GIL, so keep it short; the physics runs without it).
+
+    Override:
+      __init__(self, options, context)  options: the scene's learner options (a dict);
+                                        context: a taskff.LearnerContext (np, nu, ny,
+                                        box_lower, box_upper, model). Raise ValueError
+                                        for a bad option: the scene is refused.
+      predict(self, p) -> U             (nu,) float64, finite
+      propose(self, p) -> U             default: predict(p)
+      observe(self, p, u, y) -> None or an outcome ('updated', 'deadzone', 'rejected',
+                                        'none', 'change'); not called for a diverged task
+      clone(self)                       default: copy.deepcopy(self)
+      state(self) / set_state(self, s)  a JSON-able value (dicts, lists, numbers, strings,
+                                        numpy arrays) for checkpoints, --resume and
+                                        learner_state.json; default: no state (a run is
+                                        not resumable)
+      report(self)                      what summary.json echoes as learner_report
+
+    Class attributes: model = 'none' | 'scene' | 'plant' (the offline model in
+    context.model), seeded = True if it takes a 'seed' option (derived from the scene's
+    seed when the scene does not set it).
+
+    A scene names the class as "module.Class" (importable) or by the name given to
+    taskff.register_learner(name, cls).
+    """
+
+    model = "none"
+    seeded = False
+
+    def __init__(self, options, context):
+        self.options = dict(options)
+        self.context = context
+
+    def propose(self, p):
+        return self.predict(p)
+
+    def predict(self, p):
+        raise NotImplementedError(f"{type(self).__name__}.predict")
+
+    def observe(self, p, u, y):
+        return "none"
+
+    def clone(self):
+        return copy.deepcopy(self)
+
+    def state(self):
+        return None
+
+    def set_state(self, state):
+        if state is None:
+            raise ValueError(
+                f"{type(self).__name__} keeps no state (define state() and set_state()): "
+                "it cannot be resumed or restored")
+        raise NotImplementedError(f"{type(self).__name__}.set_state")
+
+    def report(self):
+        return None
