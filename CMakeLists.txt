@@ -30,10 +30,11 @@ if(TASKFF_CCACHE AND TASKFF_CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_C_COMPILER_LAUNCHER})
 endif()
 
-# The Python module links the libraries into a shared object: they are compiled as
-# position-independent code when it is built.
+# The Python module links the libraries into a shared object: everything is compiled as
+# position-independent code when it is built (-fPIC for every target alike, so that one
+# precompiled header serves the libraries, the programs and the tests).
 if(TASKFF_PYTHON)
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fPIC)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

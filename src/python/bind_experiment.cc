@@ -49,8 +49,8 @@ py::dict ResultToPython(const RunResult& r) {
   return out;
 }
 
-py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int threads,
-             bool progress, bool plots, const std::string& cache_dir) {
+py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int threads, bool progress,
+             bool plots, const std::string& cache_dir) {
   if (threads < 0) throw std::invalid_argument("threads: " + std::to_string(threads) + " (≥ 0)");
   RunOptions options;
   options.out_dir = out;
@@ -96,11 +96,12 @@ as the taskff program loads it. Read-only; its JSON (after the settings) is scen
       .def_readonly("task_count", &Scene::task_count)
       .def_readonly("heldout_count", &Scene::heldout_count)
       .def_property_readonly("learner", [](const Scene& s) { return s.learner.name; })
-      .def_property_readonly("json", [](const Scene& s) { return ToPython(s.json); },
-                             "The scene as loaded (after the settings), a dict.")
+      .def_property_readonly(
+          "json", [](const Scene& s) { return ToPython(s.json); },
+          "The scene as loaded (after the settings), a dict.")
       .def("__repr__", [](const Scene& s) {
-        return "<taskff.Scene '" + s.name + "' from " + s.file + ": " + std::to_string(s.task_count) +
-               " tasks, learner " + s.learner.name + ">";
+        return "<taskff.Scene '" + s.name + "' from " + s.file + ": " +
+               std::to_string(s.task_count) + " tasks, learner " + s.learner.name + ">";
       });
   m.def("load_scene", &LoadSceneFromPython, py::arg("path"), py::arg("set") = py::dict(), R"doc(
 Reads and checks a scene file. set: {"field.path": value} applied as the CLI's --set. A bad

@@ -81,8 +81,10 @@ learners, an offline model plant (possibly with wrong parameters).)doc")
       .def_readonly("np", &LearnerContext::np)
       .def_readonly("nu", &LearnerContext::nu)
       .def_readonly("ny", &LearnerContext::ny)
-      .def_property_readonly("box_lower", [](const LearnerContext& c) { return VectorArray(c.box_lower); })
-      .def_property_readonly("box_upper", [](const LearnerContext& c) { return VectorArray(c.box_upper); })
+      .def_property_readonly("box_lower",
+                             [](const LearnerContext& c) { return VectorArray(c.box_lower); })
+      .def_property_readonly("box_upper",
+                             [](const LearnerContext& c) { return VectorArray(c.box_upper); })
       .def_property_readonly(
           "model",
           [](const LearnerContext& c) -> py::object {
@@ -103,43 +105,57 @@ A learner of the C++ registry (taskff.make_learner builds one): propose(p) -> U,
 observe(p, U, Y) -> outcome, predict(p) -> U, its state as a dict.)doc")
       .def_property_readonly("name", &Learner::name)
       .def_property_readonly("options", [](const Learner& l) { return ToPython(l.options()); })
-      .def("propose", [](Learner& l, const py::handle& p) {
-        const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
-        Eigen::VectorXd u(l.nu());
-        {
-          py::gil_scoped_release release;
-          l.Propose(pv, u);
-        }
-        return VectorArray(u);
-      }, py::arg("p"), "The input to apply for task p (with self-excitation where the learner uses it).")
-      .def("predict", [](const Learner& l, const py::handle& p) {
-        const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
-        Eigen::VectorXd u(l.nu());
-        {
-          py::gil_scoped_release release;
-          l.Predict(pv, u);
-        }
-        return VectorArray(u);
-      }, py::arg("p"), "The learned feedforward for p, without excitation. Changes nothing.")
-      .def("observe", [](Learner& l, const py::handle& p, const py::handle& u, const py::handle& y) {
-        const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
-        const Eigen::VectorXd uv = ToVector(u, l.nu(), "u");
-        const TaskResult r = ResultFrom(y, l.ny());
-        Outcome o;
-        {
-          py::gil_scoped_release release;
-          o = l.Observe(pv, uv, r);
-        }
-        return std::string(ToString(o));
-      }, py::arg("p"), py::arg("u"), py::arg("y"),
-      "Learns from task p run with U and measured Y (a Y with NaN: a diverged task). Returns the outcome.")
-      .def("save_state", [](const Learner& l) { return ToPython(l.SaveState()); },
-           "The complete state as a dict, as learner_state.json holds it.")
-      .def("load_state", [](Learner& l, const py::object& s) { l.LoadState(ToJson(s, "state")); },
-           py::arg("state"), "Restores a state saved by a learner of the same name and options.")
+      .def(
+          "propose",
+          [](Learner& l, const py::handle& p) {
+            const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
+            Eigen::VectorXd u(l.nu());
+            {
+              py::gil_scoped_release release;
+              l.Propose(pv, u);
+            }
+            return VectorArray(u);
+          },
+          py::arg("p"),
+          "The input to apply for task p (with self-excitation where the learner uses it).")
+      .def(
+          "predict",
+          [](const Learner& l, const py::handle& p) {
+            const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
+            Eigen::VectorXd u(l.nu());
+            {
+              py::gil_scoped_release release;
+              l.Predict(pv, u);
+            }
+            return VectorArray(u);
+          },
+          py::arg("p"), "The learned feedforward for p, without excitation. Changes nothing.")
+      .def(
+          "observe",
+          [](Learner& l, const py::handle& p, const py::handle& u, const py::handle& y) {
+            const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
+            const Eigen::VectorXd uv = ToVector(u, l.nu(), "u");
+            const TaskResult r = ResultFrom(y, l.ny());
+            Outcome o;
+            {
+              py::gil_scoped_release release;
+              o = l.Observe(pv, uv, r);
+            }
+            return std::string(ToString(o));
+          },
+          py::arg("p"), py::arg("u"), py::arg("y"),
+          "Learns from task p run with U and measured Y (a Y with NaN: a diverged task). Returns "
+          "the outcome.")
+      .def(
+          "save_state", [](const Learner& l) { return ToPython(l.SaveState()); },
+          "The complete state as a dict, as learner_state.json holds it.")
+      .def(
+          "load_state", [](Learner& l, const py::object& s) { l.LoadState(ToJson(s, "state")); },
+          py::arg("state"), "Restores a state saved by a learner of the same name and options.")
       .def("report", [](const Learner& l) { return ToPython(l.Report()); })
       .def("clone", [](const Learner& l) { return std::shared_ptr<Learner>(l.Clone()); })
-      .def("__deepcopy__", [](const Learner& l, py::dict) { return std::shared_ptr<Learner>(l.Clone()); })
+      .def("__deepcopy__",
+           [](const Learner& l, py::dict) { return std::shared_ptr<Learner>(l.Clone()); })
       .def("__repr__", [](const Learner& l) { return "<taskff.CppLearner " + l.name() + ">"; });
 
   m.def("make_learner", &MakeLearnerFromPython, py::arg("name"), py::arg("options") = py::none(),

@@ -51,8 +51,8 @@ py::dict RunTrajectory(PlantHandle& handle, const py::handle& p, const py::handl
   py::dict out;
   for (const std::string& column : trajectory.columns) {
     const std::vector<double> c = trajectory.Column(column);
-    out[py::str(column)] =
-        VectorArray(Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size())));
+    out[py::str(column)] = VectorArray(
+        Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size())));
   }
   return out;
 }
@@ -60,9 +60,8 @@ py::dict RunTrajectory(PlantHandle& handle, const py::handle& p, const py::handl
 // The rows of P and U, `threads` workers each with its own copy of the plant; task i's
 // measurement noise (if any) from its own stream, DeriveSeed(seed, "run_many/i"), so that
 // the result does not depend on the number of threads.
-py::array_t<double> RunMany(PlantHandle& handle, const py::handle& p_rows,
-                            const py::handle& u_rows, int threads, const std::string& diverged,
-                            std::uint64_t seed) {
+py::array_t<double> RunMany(PlantHandle& handle, const py::handle& p_rows, const py::handle& u_rows,
+                            int threads, const std::string& diverged, std::uint64_t seed) {
   if (diverged != "raise" && diverged != "nan")
     throw std::invalid_argument("diverged: '" + diverged + "' (one of 'raise', 'nan')");
   if (threads < 0) throw std::invalid_argument("threads: " + std::to_string(threads) + " (≥ 0)");
@@ -94,7 +93,8 @@ py::array_t<double> RunMany(PlantHandle& handle, const py::handle& p_rows,
       }
     };
     std::vector<std::thread> pool;
-    const int n = std::min<Eigen::Index>(WorkerThreads(threads), std::max<Eigen::Index>(1, p.rows()));
+    const int n =
+        std::min<Eigen::Index>(WorkerThreads(threads), std::max<Eigen::Index>(1, p.rows()));
     for (int t = 1; t < n; ++t) pool.emplace_back(work);
     work();
     for (std::thread& t : pool) t.join();
@@ -117,12 +117,14 @@ measured motion error Y. Build one with taskff.make_plant. Arrays are float64; a
 shape, a non-finite entry or a task outside the box is ValueError naming the argument, a
 diverged motion taskff.DivergedError.)doc")
       .def_property_readonly("name", [](const PlantHandle& h) { return h.plant->name(); })
-      .def_property_readonly("np", [](const PlantHandle& h) { return h.plant->np(); },
-                             "Number of task parameters.")
-      .def_property_readonly("nu", [](const PlantHandle& h) { return h.plant->nu(); },
-                             "Number of feedforward weights U.")
-      .def_property_readonly("ny", [](const PlantHandle& h) { return h.plant->ny(); },
-                             "Number of entries of the motion error Y.")
+      .def_property_readonly(
+          "np", [](const PlantHandle& h) { return h.plant->np(); }, "Number of task parameters.")
+      .def_property_readonly(
+          "nu", [](const PlantHandle& h) { return h.plant->nu(); },
+          "Number of feedforward weights U.")
+      .def_property_readonly(
+          "ny", [](const PlantHandle& h) { return h.plant->ny(); },
+          "Number of entries of the motion error Y.")
       .def_property_readonly(
           "box",
           [](const PlantHandle& h) {
@@ -151,13 +153,16 @@ Runs the tasks P (n, np) with feedforward U (n, nu) on `threads` C++ worker thre
 cores) with the GIL released; returns Y (n, ny). diverged='raise' raises DivergedError
 naming the first diverged row, 'nan' leaves NaN rows. With measurement noise, task i draws
 its noise from a stream seeded by (seed, i): the result does not depend on threads.)doc")
-      .def("clone", [](const PlantHandle& h) { return std::make_shared<PlantHandle>(h.plant->Clone()); },
-           "A deep copy (with the noise stream's state).")
-      .def("__deepcopy__",
-           [](const PlantHandle& h, py::dict) { return std::make_shared<PlantHandle>(h.plant->Clone()); })
+      .def(
+          "clone",
+          [](const PlantHandle& h) { return std::make_shared<PlantHandle>(h.plant->Clone()); },
+          "A deep copy (with the noise stream's state).")
+      .def("__deepcopy__", [](const PlantHandle& h,
+                              py::dict) { return std::make_shared<PlantHandle>(h.plant->Clone()); })
       .def("__repr__", [](const PlantHandle& h) {
         return "<taskff.Plant " + h.plant->name() + ": np=" + std::to_string(h.plant->np()) +
-               " nu=" + std::to_string(h.plant->nu()) + " ny=" + std::to_string(h.plant->ny()) + ">";
+               " nu=" + std::to_string(h.plant->nu()) + " ny=" + std::to_string(h.plant->ny()) +
+               ">";
       });
   m.def("_make_plant", &MakePlantFromJson, py::arg("section"), py::arg("seed") = 0);
 }

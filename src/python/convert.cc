@@ -45,8 +45,8 @@ Eigen::VectorXd ToVector(const py::handle& object, Eigen::Index size, const std:
   if (!a) throw std::invalid_argument(what + ": expected an array of numbers");
   if (a.ndim() != 1 || (size >= 0 && a.shape(0) != size)) {
     throw std::invalid_argument(what + ": expected shape (" +
-                                (size >= 0 ? std::to_string(size) : std::string("n")) +
-                                ",), got " + ShapeText(a));
+                                (size >= 0 ? std::to_string(size) : std::string("n")) + ",), got " +
+                                ShapeText(a));
   }
   CheckEntries(a.data(), a.size(), what, allow_nan);
   return Eigen::Map<const Eigen::VectorXd>(a.data(), a.shape(0));
@@ -113,7 +113,21 @@ py::object ToPython(const Json& json) {
 Json ToJson(const py::handle& object, const std::string& what) {
   if (object.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(object)) return object.cast<bool>();
-  if (py::isinstance<py::int_>(object)) return object.cast<long long>();
+  if (py::isinstance<py::int_>(object)) {
+    const int overflow = [&] {
+      int o = 0;
+      PyLong_AsLongLongAndOverflow(object.ptr(), &o);
+      return o;
+    }();
+    if (overflow == 0) return object.cast<long long>();
+    if (overflow > 0) {
+      const unsigned long long v = PyLong_AsUnsignedLongLong(object.ptr());
+      if (!PyErr_Occurred()) return v;
+      PyErr_Clear();
+    }
+    throw std::invalid_argument(what + ": the integer " + std::string(py::str(object)) +
+                                " does not fit 64 bits (JSON numbers here are 64-bit)");
+  }
   if (py::isinstance<py::float_>(object)) return object.cast<double>();
   if (py::isinstance<py::str>(object)) return object.cast<std::string>();
   if (py::isinstance<py::dict>(object)) {
@@ -129,7 +143,8 @@ Json ToJson(const py::handle& object, const std::string& what) {
   if (py::isinstance<py::list>(object) || py::isinstance<py::tuple>(object)) {
     Json out = Json::array();
     std::size_t i = 0;
-    for (const py::handle item : object) out.push_back(ToJson(item, what + "[" + std::to_string(i++) + "]"));
+    for (const py::handle item : object)
+      out.push_back(ToJson(item, what + "[" + std::to_string(i++) + "]"));
     return out;
   }
   if (py::isinstance<py::array>(object) || py::hasattr(object, "tolist")) {  // numpy

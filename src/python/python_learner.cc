@@ -58,8 +58,11 @@ py::object PythonLearner::Call(const char* method, Args&&... args) const {
   try {
     return instance_->attr(method)(std::forward<Args>(args)...);
   } catch (py::error_already_set& e) {
-    throw std::runtime_error("learner '" + name_ + "': " + method + " raised\n" +
-                             DescribePythonError(e));
+    const bool value_error = e.matches(PyExc_ValueError);  // a refusal (ValueError from Python)
+    const std::string text =
+        "learner '" + name_ + "': " + method + " raised\n" + DescribePythonError(e);
+    if (value_error) throw std::invalid_argument(text);
+    throw std::runtime_error(text);
   }
 }
 
@@ -112,10 +115,8 @@ void PythonLearner::SetState(const Json& state) {
 
 void RegisterPythonLearner(const std::string& name, py::object cls) {
   py::object base = py::module_::import("taskff").attr("Learner");
-  if (!py::isinstance<py::type>(cls) ||
-      !PyObject_IsSubclass(cls.ptr(), base.ptr())) {
-    throw std::invalid_argument("register_learner('" + name + "'): " +
-                                std::string(py::repr(cls)) +
+  if (!py::isinstance<py::type>(cls) || !PyObject_IsSubclass(cls.ptr(), base.ptr())) {
+    throw std::invalid_argument("register_learner('" + name + "'): " + std::string(py::repr(cls)) +
                                 " is not a subclass of taskff.Learner");
   }
   LearnerRegistration r;
@@ -147,8 +148,8 @@ void InstallPythonResolver() {
     try {
       cls = py::module_::import(name.substr(0, dot).c_str()).attr(name.substr(dot + 1).c_str());
     } catch (py::error_already_set& e) {
-      throw std::invalid_argument("learner '" + name + "': cannot import it from Python: " +
-                                  DescribePythonError(e));
+      throw std::invalid_argument("learner '" + name +
+                                  "': cannot import it from Python: " + DescribePythonError(e));
     }
     try {
       RegisterPythonLearner(name, cls);

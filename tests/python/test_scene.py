@@ -1,0 +1,37 @@
+"""Scenes from Python: the CLI's checks and messages."""
+
+import pytest
+
+import taskff
+from conftest import cli
+
+
+def test_a_scene_loads_with_settings(scenes):
+    scene = taskff.load_scene(str(scenes / "fig5.json"), set={"tasks.count": 7, "heldout.at": [5], "seed": 3})
+    assert scene.task_count == 7 and scene.seed == 3 and scene.learner == "adaptive_affine"
+    assert scene.json["tasks"]["count"] == 7
+
+
+@pytest.mark.parametrize("setting", ["tasks.count=-5", "heldout.count=1e9", "plant.kp=[1,2,3]",
+                                     "learner.options.rho=\"a\"", "tasks.generator=\"spiral\""])
+def test_a_bad_scene_gives_the_programs_message(scenes, tmp_path, setting):
+    key, value = setting.split("=", 1)
+    import json
+    with pytest.raises(ValueError) as error:
+        scene = taskff.load_scene(str(scenes / "fig5.json"), set={key: json.loads(value)})
+        taskff.run(scene, out=tmp_path, plots=False)  # the learner's options: checked on run
+    r = cli("run", scenes / "fig5.json", "--out", tmp_path, "--set", setting, check=False)
+    assert r.returncode != 0
+    assert str(error.value) in r.stderr, (str(error.value), r.stderr)
+
+
+def test_a_missing_scene_file_is_an_error_naming_it(tmp_path):
+    with pytest.raises((RuntimeError, ValueError), match="nope.json"):
+        taskff.load_scene(str(tmp_path / "nope.json"))
+
+
+def test_help_says_something():
+    assert "numpy" in taskff.__doc__
+    assert "propose" in taskff.Learner.__doc__
+    assert "run_many" in dir(taskff.Plant) and "threads" in taskff.Plant.run_many.__doc__
+    assert "Gymnasium" in taskff.TaskEnv.__doc__ or "gymnasium" in taskff.env.__doc__.lower()
