@@ -3,7 +3,8 @@
 # suite four ways, the fast stages first and no build twice (ccache, when installed,
 # makes a rebuild compile only what changed; precompiled headers parse Eigen, JSON and
 # GoogleTest once per build):
-#   1. the default build (RelWithDebInfo, OSMesa rendering): every test, then the Slurm
+#   1. the default build (RelWithDebInfo, OSMesa rendering): every test (the Python
+#      module's too, ctest -L python), then the Slurm
 #      test (ctest -L slurm: a one-node Slurm on this machine runs a sweep's job array);
 #   2. EGL (Mesa's surfaceless platform), chosen at run time in the same build: the
 #      render tests again, and the same frames from OSMesa, EGL surfaceless and EGL
@@ -24,6 +25,8 @@ cmake --preset default
 start=$SECONDS
 cmake --build --preset default -j "$(nproc)"
 echo "default build: $((SECONDS - start)) s"
+compgen -G "build/python/taskff/_taskff*.so" > /dev/null ||
+  { echo "tools/test.sh: the Python module was not built (pybind11-dev, python3-dev)"; exit 1; }
 ctest --preset default
 if [ "${TASKFF_QUICK:-0}" = 1 ]; then exit 0; fi
 echo "== a sweep on a one-node Slurm (at ${SECONDS} s) =="
