@@ -129,7 +129,8 @@ if(TASKFF_BUILD_RENDER)
     message(FATAL_ERROR "TASKFF_GL_BACKEND must be OSMESA or EGL, got '${TASKFF_GL_BACKEND}'")
   endif()
   add_library(taskff_render src/rendering/gl_context.cc src/rendering/png_writer.cc src/rendering/renderer.cc
-                            src/rendering/render_motion.cc)
+                            src/rendering/render_motion.cc
+                            src/rendering/video_pipe.cc)
   target_link_libraries(taskff_render PUBLIC taskff_plants PNG::PNG ${CMAKE_DL_LIBS} PRIVATE taskff_warnings)
   target_compile_definitions(taskff_render PRIVATE TASKFF_GL_EGL=$<STREQUAL:${TASKFF_GL_BACKEND},EGL>)
 endif()
@@ -249,5 +250,7 @@ if(TASKFF_BUILD_TESTS)
     taskff_add_test(renderer_test render taskff_render tests/renderer_test.cc)
     string(TOLOWER "${TASKFF_GL_BACKEND}" backend)  # the tests check they ran on it
     target_compile_definitions(renderer_test PRIVATE TASKFF_GL_BACKEND_NAME="${backend}")
+    taskff_add_test(video_test render taskff_render tests/video_test.cc)
+    add_dependencies(video_test taskff renderer_test)
   endif()
 endif()

@@ -28,7 +28,32 @@ TEST(Registry, BuildsEveryLearnerByName) {
   EXPECT_EQ(ErrorOf([&] { MakeLearner("newton", Json::object(), c); }),
             "unknown learner 'newton' (known: adaptive_affine, best_fit, ceiling, "
             "fixed_interpolation, sensitivity, "
-            "single_task, zero)");
+            "single_task, zero; a learner written in Python runs from the taskff Python "
+            "module)");
+}
+
+TEST(Registry, AResolverRegistersAnUnknownNameOnce) {
+  const LearnerContext c = LearnerContext::ForPlant(testing_util::AffinePlant(2, 3, 1));
+  int asked = 0;
+  SetLearnerResolver([&](const std::string& name) {
+    ++asked;
+    if (name != "resolved.Zero") return false;
+    LearnerRegistration r;
+    r.make = [](const Json& o, const LearnerContext& context) {
+      return MakeLearner("zero", o, context);
+    };
+    RegisterLearner(name, r);
+    return true;
+  });
+  EXPECT_EQ(MakeLearner("resolved.Zero", Json::object(), c)->name(), "zero");
+  EXPECT_EQ(MakeLearner("resolved.Zero", Json::object(), c)->name(), "zero");
+  EXPECT_EQ(asked, 1);  // registered by the first call
+  EXPECT_NE(ErrorOf([&] {
+              MakeLearner("other.Name", Json::object(), c);
+            }).find("unknown learner 'other.Name'"),
+            std::string::npos);
+  EXPECT_EQ(asked, 2);
+  SetLearnerResolver(nullptr);
 }
 
 TEST(LearnerState, RefusesAStateOfAnotherLearnerOrOptions) {

@@ -37,6 +37,7 @@
 #include "src/plants/arm_plant.h"
 #ifdef TASKFF_WITH_RENDER
 #include "src/rendering/render_motion.h"
+#include "src/rendering/video_pipe.h"
 #endif
 #include "src/io/csv.h"
 #include "src/plants/trajectory.h"
@@ -495,6 +496,7 @@ struct RenderArgs {
   bool no_overlay = false;
   bool no_ghost = false;
   bool mp4 = false;
+  std::string video;
 };
 
 void AddRender(CLI::App& app, RenderArgs* a) {
@@ -504,7 +506,9 @@ void AddRender(CLI::App& app, RenderArgs* a) {
       ->delimiter(',');
   r->add_option("--state", a->state, "Feedforward from a saved learner (learner_state.json)");
   r->add_option("--u", a->u, "Explicit feedforward weights U")->delimiter(',');
-  r->add_option("--out", a->out, "Output folder for frame_00000.png, ...")->required();
+  r->add_option("--out", a->out,
+                "Output folder for frame_00000.png, ... (with --video: only where ffmpeg is "
+                "missing; default FILE's name + _frames)");
   r->add_option("--size", a->size, "Frame size WxH")->capture_default_str();
   r->add_option("--fps", a->fps, "Frames per second")->capture_default_str();
   r->add_option("--quality", a->quality,
@@ -515,7 +519,10 @@ void AddRender(CLI::App& app, RenderArgs* a) {
               "Learned (left) and zero feedforward (right) in one frame");
   r->add_flag("--no-overlay", a->no_overlay, "No time and task text");
   r->add_flag("--no-ghost", a->no_ghost, "No translucent goal pose");
-  r->add_flag("--mp4", a->mp4, "Also assemble motion.mp4 with ffmpeg, if installed");
+  r->add_option("--video", a->video,
+                "Pipe the frames to ffmpeg into this MP4 (H.264, yuv420p) instead of PNGs; "
+                "where ffmpeg is missing, a notice and the PNG frames");
+  r->add_flag("--mp4", a->mp4, "The PNG frames and OUT/motion.mp4 (where ffmpeg is installed)");
 }
 
 // The frames' options from render's arguments, each checked.
@@ -549,8 +556,27 @@ taskff::MotionOptions RenderOptionsOf(const RenderArgs& a) {
   options.label = a.u.empty() ? "learned feedforward" : "given feedforward (--u)";
   options.overlay = !a.no_overlay;
   options.ghost = !a.no_ghost;
-  options.mp4 = a.mp4;
+  if (a.out.empty() && a.video.empty())
+    throw std::invalid_argument("give --out DIR or --video FILE");
+  if (a.mp4 && !a.video.empty())
+    throw std::invalid_argument("--mp4 and --video exclude each other");
+  options.video = a.mp4 ? a.out + "/motion.mp4" : a.video;
+  options.frames = a.video.empty();
+  if (!options.video.empty() && !taskff::FfmpegAvailable()) {
+    std::fprintf(stderr,
+                 "taskff render: ffmpeg not found, no video (the PNG frames are written)\n");
+    options.video.clear();
+    options.frames = true;
+  }
   return options;
+}
+
+// Where the PNG frames go: --out, or beside the --video file (FILE's name + _frames) when
+// ffmpeg is missing and no --out is given.
+std::string FramesFolder(const RenderArgs& a) {
+  if (!a.out.empty()) return a.out;
+  std::filesystem::path v(a.video);
+  return (v.parent_path() / (v.stem().string() + "_frames")).string();
 }
 
 int RunRender(const RenderArgs& a) {
@@ -579,16 +605,18 @@ int RunRender(const RenderArgs& a) {
     u = learner->Predict(p);
   }
   if (!a.u.empty()) u = ToVector(a.u);
-  const taskff::MotionStats s = taskff::RenderMotion(*arm, p, u, a.out, options);
+  const std::string out = FramesFolder(a);
+  const taskff::MotionStats s = taskff::RenderMotion(*arm, p, u, out, options);
   std::printf("%d frames %dx%d at %g fps in %s (%s, %s)\n", s.frames, options.render.width,
-              options.render.height, options.fps, a.out.c_str(), a.quality.c_str(),
+              options.render.height, options.fps,
+              options.frames ? out.c_str() : options.video.c_str(), a.quality.c_str(),
               s.backend.c_str());
   std::printf(
       "  %.1f frames/s end to end; per frame: render %.2f ms, read-back %.2f ms, encode %.2f ms "
       "(other thread)\n",
       s.frames / s.total_s, 1e3 * s.render_s / s.frames, 1e3 * s.read_s / s.frames,
       1e3 * s.encode_s / s.frames);
-  if (!s.mp4.empty()) std::printf("  %s\n", s.mp4.c_str());
+  if (!s.video.empty()) std::printf("  %s\n", s.video.c_str());
   return kExitOk;
 }
 #endif

@@ -7,12 +7,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <functional>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
 
 #include "src/io/csv.h"
+#include "src/rendering/video_pipe.h"
 
 namespace taskff {
 namespace {
@@ -24,12 +27,13 @@ double Seconds(Clock::time_point a, Clock::time_point b) {
 
 // Frames handed from the renderer to the encoder thread; a small pool of buffers is
 // recycled so no frame allocates after the first few.
+// The sink writes frame `index` (width × height × 3 bytes, bottom-up): a PNG, the video
+// pipe, or both.
 class EncoderQueue {
  public:
-  EncoderQueue(std::string dir, int width, int height, PngOptions png)
-      : dir_(std::move(dir)), width_(width), height_(height), png_(png), thread_([this] {
-          Run();
-        }) {}
+  using Sink = std::function<void(int index, const unsigned char* rgb)>;
+  EncoderQueue(int width, int height, Sink sink)
+      : width_(width), height_(height), sink_(std::move(sink)), thread_([this] { Run(); }) {}
   ~EncoderQueue() { Finish(); }
 
   std::vector<unsigned char> Buffer() {
@@ -78,10 +82,8 @@ class EncoderQueue {
         jobs_.pop_front();
       }
       const Clock::time_point t0 = Clock::now();
-      char name[64];
-      std::snprintf(name, sizeof name, "/frame_%05d.png", job.first);
       try {
-        if (error_.empty()) WritePngBottomUp(dir_ + name, job.second.data(), width_, height_, png_);
+        if (error_.empty()) sink_(job.first, job.second.data());
       } catch (const std::exception& e) {
         error_ = e.what();
       }
@@ -94,9 +96,8 @@ class EncoderQueue {
     }
   }
 
-  std::string dir_;
   int width_, height_;
-  PngOptions png_;
+  Sink sink_;
   std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<std::pair<int, std::vector<unsigned char>>> jobs_;
@@ -122,22 +123,6 @@ std::string TaskText(const Eigen::VectorXd& p) {
   std::snprintf(b, sizeof b, "start [0, %.0f] deg -> goal [%.0f, %.0f] deg", p[0] * deg, p[2] * deg,
                 p[1] * deg);
   return b;
-}
-
-// motion.mp4 from the frames with ffmpeg, where it is installed; its path, or "" (with a
-// one-line notice) if it is not made. The PNG frames stay the primary output.
-std::string MakeMp4(const std::string& out_dir, double fps) {
-  if (std::system("ffmpeg -version > /dev/null 2>&1") != 0) {
-    std::fprintf(stderr, "taskff render: ffmpeg not found, no MP4 (the PNG frames are written)\n");
-    return "";
-  }
-  const std::string cmd = "ffmpeg -y -loglevel error -framerate " + FormatDouble(fps) + " -i " +
-                          ShellQuote(out_dir + "/frame_%05d.png", "--out") +
-                          " -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' " +
-                          ShellQuote(out_dir + "/motion.mp4", "--out");
-  if (std::system(cmd.c_str()) == 0) return out_dir + "/motion.mp4";
-  std::fprintf(stderr, "taskff render: ffmpeg failed, no MP4\n");
-  return "";
 }
 
 }  // namespace
@@ -183,7 +168,7 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
                          const std::string& out_dir, const MotionOptions& options) {
   CheckMotionOptions(options);
   const Clock::time_point start = Clock::now();
-  EnsureWritableDir(out_dir);
+  if (options.frames) EnsureWritableDir(out_dir);
   MotionStats stats;
 
   std::unique_ptr<Plant> sim = plant.Clone();
@@ -200,7 +185,20 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
   const double tf = plant.options().motion_time + plant.options().observe_time;
   stats.frames = static_cast<int>(std::floor(tf * options.fps + 1e-9)) + 1;
   const std::string task = TaskText(p);
-  EncoderQueue encoder(out_dir, options.render.width, options.render.height, options.png);
+  std::unique_ptr<VideoPipe> video;
+  if (!options.video.empty())
+    video = std::make_unique<VideoPipe>(options.video, options.render.width, options.render.height,
+                                        options.fps);
+  const auto sink = [&](int index, const unsigned char* rgb) {
+    if (options.frames) {
+      char name[64];
+      std::snprintf(name, sizeof name, "/frame_%05d.png", index);
+      WritePngBottomUp(out_dir + name, rgb, options.render.width, options.render.height,
+                       options.png);
+    }
+    if (video) video->Write(rgb);
+  };
+  EncoderQueue encoder(options.render.width, options.render.height, sink);
   const int w = options.render.width;
   for (int f = 0; f < stats.frames; ++f) {
     const double t = f / options.fps;
@@ -230,7 +228,10 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
   }
   encoder.Finish();
   stats.encode_s = encoder.encode_s();
-  if (options.mp4) stats.mp4 = MakeMp4(out_dir, options.fps);
+  if (video) {
+    video->Finish();
+    stats.video = options.video;
+  }
   stats.total_s = Seconds(start, Clock::now());
   return stats;
 }

@@ -3,8 +3,8 @@
 // trajectory at the frame times (linear interpolation between integrator steps),
 // render, read back, and encode on a second thread while the next frame renders.
 // Options: learned and zero feedforward side by side, a text overlay (time, task),
-// the goal pose as a translucent ghost, and an MP4 from the frames where ffmpeg is
-// installed (the PNGs stay the primary output).
+// the goal pose as a translucent ghost, and a video: the frames piped to ffmpeg as they
+// are rendered (video_pipe.h), with or without the PNGs.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,7 +23,8 @@ struct MotionOptions {
   std::string label = "learned feedforward";  // what U is, on the left panel
   bool overlay = true;
   bool ghost = true;
-  bool mp4 = false;
+  bool frames = true;  // the PNG sequence frame_00000.png, … in out_dir
+  std::string video;   // an MP4 to pipe the frames into ("" = none); needs ffmpeg
   PngOptions png;
 };
 
@@ -32,15 +33,16 @@ struct MotionStats {
   double simulate_s = 0;
   double render_s = 0;  // scene update and mjr_render
   double read_s = 0;    // mjr_readPixels
-  double encode_s = 0;  // libpng, on the encoder thread
+  double encode_s = 0;  // libpng and the pipe to ffmpeg, on the encoder thread
   double total_s = 0;
-  std::string mp4;      // path of the MP4, if one was made
+  std::string video;    // path of the MP4, if one was made
   std::string backend;  // the GL backend that rendered ("osmesa", "egl")
 };
 
-/// Renders task p with feedforward u into out_dir. Throws std::invalid_argument for
-/// bad options (fps ≤ 0, size) or a diverged task, std::runtime_error for an
-/// unwritable folder or a rendering failure.
+/// Renders task p with feedforward u into out_dir (the PNGs, if options.frames) and
+/// options.video. Throws std::invalid_argument for bad options (fps ≤ 0, size, an odd size
+/// for a video) or a diverged task, std::runtime_error for an unwritable folder, a
+/// rendering failure or a failed ffmpeg (no video is then left under its name).
 MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
                          const std::string& out_dir, const MotionOptions& options);
 
