@@ -2,7 +2,11 @@
 // encode, write) for the papers' test motion at 640 × 480, fast and high quality, with
 // the split per frame, and the ratio to rendering alone (draw + glFinish, no read-back,
 // no encoding) measured in the same run. Targets: ≥ 100 frames/s fast, ≥ 30 high.
-//   bench_render [--frames N] [--out DIR]
+// Then the video path (--video: the frames piped to ffmpeg, H.264, instead of PNGs) against
+// the PNG path in the same run, at 640 × 480 fast, alternated three times each (target:
+// ≥ 0.8 × the PNG path's frames per second).
+//   bench_render [--fps N] [--out DIR]
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +15,40 @@
 #include <string>
 
 #include "src/rendering/render_motion.h"
+#include "src/rendering/video_pipe.h"
+
+namespace {
+
+// The video path against the PNG path: the best of three alternated runs each.
+void CompareVideo(const taskff::ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
+                  int fps, const std::string& out) {
+  if (!taskff::FfmpegAvailable()) {
+    std::printf("video: ffmpeg not found, not measured\n");
+    return;
+  }
+  double best[2] = {0, 0};  // frames/s: PNG, video
+  int frames = 0;
+  for (int round = 0; round < 3; ++round) {
+    for (int video = 0; video < 2; ++video) {
+      taskff::MotionOptions o;
+      o.fps = fps;
+      o.frames = video == 0;
+      if (video) o.video = out + "/video/motion.mp4";
+      const std::string dir = out + (video ? "/video" : "/png");
+      std::filesystem::remove_all(dir);
+      std::filesystem::create_directories(dir);
+      const taskff::MotionStats s = taskff::RenderMotion(plant, p, u, dir, o);
+      frames = s.frames;
+      best[video] = std::max(best[video], s.frames / s.total_s);
+    }
+  }
+  std::printf("\nvideo vs PNG at 640x480 fast, %d frames, best of 3 alternated runs:\n", frames);
+  std::printf(
+      "  PNG frames   %8.1f frames/s\n  --video MP4  %8.1f frames/s   ratio %.2f (target >= 0.8)\n",
+      best[0], best[1], best[1] / best[0]);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   int fps = 150;  // 301 frames over Tf = 2 s
@@ -54,5 +92,6 @@ int main(int argc, char** argv) {
       "(render and read-back on the main thread; encode on a second thread, overlapped; backend "
       "%s)\n",
       backend.c_str());
+  CompareVideo(plant, p, u, fps, out);
   return 0;
 }
