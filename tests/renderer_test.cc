@@ -116,6 +116,8 @@ TEST(Renderer, SequenceHasTheRightFramesInOrderAndIsDeterministic) {
   Trajectory traj;
   plant.Clone()->Run(p, u, &traj);
   ArmRenderer renderer(plant, o.render);
+  const double tf = plant.options().motion_time + plant.options().observe_time;
+  renderer.FitTo(MotionPoses({&traj}, GoalPose(p), tf));  // the sequence's camera
   for (int f : {0, 7, 20}) {
     std::vector<unsigned char> rgb;
     renderer.Render(PoseAt(traj, f / o.fps), nullptr, "", &rgb);
@@ -262,13 +264,17 @@ TEST(Renderer, MotionStripHasTheFramesOfBothMotionsInPlace) {
   o.render.height = 48;
   const std::string dir = Dir("strip");
   std::filesystem::create_directories(dir);
-  ASSERT_EQ(RenderMotionStrip(plant, p, learned, zero, dir + "/strip.png", o), 9);
+  ASSERT_EQ(RenderMotionStrip(plant, p, {{"learned", &learned}, {"zero feedforward", &zero}},
+                              dir + "/strip.png", o),
+            9);
   int width = 0, height = 0;
   const std::vector<unsigned char> sheet = ReadPng(dir + "/strip.png", &width, &height);
   ASSERT_EQ(width, 9 * 64);
   ASSERT_EQ(height, 2 * 48);
   ArmRenderer renderer(plant, o.render);
   ArmPose goal = Pose(p[2], p[1]);
+  renderer.FitTo(MotionPoses({&learned, &zero}, goal,
+                             plant.options().motion_time + plant.options().observe_time));
   auto cell_matches = [&](const Trajectory& t, int row, int col, const std::string& text) {
     std::vector<unsigned char> rgb;
     renderer.Render(PoseAt(t, 0.25 * col), &goal, text, &rgb);
@@ -286,6 +292,41 @@ TEST(Renderer, MotionStripHasTheFramesOfBothMotionsInPlace) {
   EXPECT_EQ(cell_matches(learned, 0, 4, "t = 1.00 s"), 0);
   EXPECT_EQ(cell_matches(zero, 1, 4, "t = 1.00 s"), 0);
   EXPECT_GT(cell_matches(zero, 0, 4, "t = 1.00 s"), 0);  // the rows differ: U = 3 moves the arm
+}
+
+// The camera fitted to a motion: every joint of every pose in the frame, below the
+// overlay's band, and the motion filling it (the joints' centres span ≥ 70 % of the width
+// or of the height below the band; the rest is the rotors' radius and the margin), for
+// both cameras.
+TEST(Renderer, TheCameraIsFittedToTheMotion) {
+  ArmPlant plant;
+  const Eigen::VectorXd p = plant.TestMotion();
+  Trajectory zero;
+  plant.Run(p, Eigen::VectorXd::Zero(plant.nu()), &zero);
+  for (const char* camera : {"oblique", "top"}) {
+    RenderOptions o;
+    o.width = 320;
+    o.height = 240;
+    o.camera = camera;
+    ArmRenderer renderer(plant, o);
+    const std::vector<ArmPose> poses = MotionPoses({&zero}, GoalPose(p), 2.0);
+    renderer.FitTo(poses);
+    Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+    for (const ArmPose& pose : poses) {
+      for (const Eigen::Vector3d& joint : renderer.LinkPoints(pose)) {
+        const Eigen::Vector2d px = renderer.Project(pose, joint);
+        lo = lo.cwiseMin(px);
+        hi = hi.cwiseMax(px);
+      }
+    }
+    EXPECT_GE(lo.x(), 0) << camera;
+    EXPECT_GE(lo.y(), 0.1 * o.height) << camera << ": under the overlay's band";
+    EXPECT_LE(hi.x(), o.width) << camera;
+    EXPECT_LE(hi.y(), o.height) << camera;
+    const double fill =
+        std::max((hi.x() - lo.x()) / o.width, (hi.y() - lo.y()) / (0.88 * o.height));
+    EXPECT_GE(fill, 0.7) << camera << ": the joints span " << (hi - lo).transpose();
+  }
 }
 
 TEST(Renderer, SideBySideNeedsAFeedforwardToCompare) {

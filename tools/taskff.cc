@@ -190,9 +190,10 @@ void WriteMotionStrip(const taskff::Scene& scene, const std::string& dir) {
     const std::optional<Eigen::VectorXd> test = plant->test_motion();
     const taskff::ArmPlant* arm = taskff::RenderableArm(*plant);
     if (!test || arm == nullptr) return;  // nothing recorded, or nothing to draw it with
-    taskff::RenderMotionStrip(
-        *arm, *test, taskff::ReadTrajectoryCsv(dir + "/test_motion_learned.csv"),
-        taskff::ReadTrajectoryCsv(dir + "/test_motion_zero.csv"), dir + "/motion_strip.png");
+    const taskff::Trajectory learned = taskff::ReadTrajectoryCsv(dir + "/test_motion_learned.csv");
+    const taskff::Trajectory zero = taskff::ReadTrajectoryCsv(dir + "/test_motion_zero.csv");
+    taskff::RenderMotionStrip(*arm, *test, {{"learned", &learned}, {"zero feedforward", &zero}},
+                              dir + "/motion_strip.png");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "taskff run: no motion_strip.png: %s\n", e.what());
   }

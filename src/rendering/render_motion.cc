@@ -109,14 +109,6 @@ class EncoderQueue {
   std::thread thread_;  // last: starts after the members it uses
 };
 
-// The goal pose of task p, at rest: q(T) = γ(T) = [p3, p2] (the shoulder turns by p3 from 0).
-ArmPose GoalPose(const Eigen::VectorXd& p) {
-  ArmPose goal;
-  goal.q[0] = goal.gamma[0] = p[2];
-  goal.q[1] = goal.gamma[1] = p[1];
-  return goal;
-}
-
 std::string TaskText(const Eigen::VectorXd& p) {
   char b[160];
   const double deg = 180 / M_PI;
@@ -126,6 +118,23 @@ std::string TaskText(const Eigen::VectorXd& p) {
 }
 
 }  // namespace
+
+std::vector<ArmPose> MotionPoses(const std::vector<const Trajectory*>& motions, const ArmPose& goal,
+                                 double tf) {
+  std::vector<ArmPose> poses = {goal};
+  for (const Trajectory* motion : motions) {
+    if (motion == nullptr) continue;
+    for (double t = 0; t <= tf + 1e-9; t += 0.05) poses.push_back(PoseAt(*motion, t));
+  }
+  return poses;
+}
+
+ArmPose GoalPose(const Eigen::VectorXd& p) {
+  ArmPose goal;
+  goal.q[0] = goal.gamma[0] = p[2];
+  goal.q[1] = goal.gamma[1] = p[1];
+  return goal;
+}
 
 ArmPose PoseAt(const Trajectory& trajectory, double t) {
   const std::size_t rows = trajectory.rows();
@@ -184,6 +193,7 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
   const ArmPose goal = GoalPose(p);
   const double tf = plant.options().motion_time + plant.options().observe_time;
   stats.frames = static_cast<int>(std::floor(tf * options.fps + 1e-9)) + 1;
+  renderer.FitTo(MotionPoses({&learned, options.side_by_side ? &zero : nullptr}, goal, tf));
   const std::string task = TaskText(p);
   std::unique_ptr<VideoPipe> video;
   if (!options.video.empty())
@@ -236,33 +246,34 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
   return stats;
 }
 
-int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Trajectory& learned,
-                      const Trajectory& zero, const std::string& path,
+int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p,
+                      const std::vector<StripRow>& rows, const std::string& path,
                       const StripOptions& options) {
   options.render.Check();
   if (!(options.every > 0) || !std::isfinite(options.every)) {
     throw std::invalid_argument("strip: the time between frames must be positive");
   }
-  const Trajectory* rows[2] = {&learned, &zero};
+  if (rows.empty() || rows.size() > 16)
+    throw std::invalid_argument("strip: 1 to 16 rows, got " + std::to_string(rows.size()));
   const double tf = plant.options().motion_time + plant.options().observe_time;
   const int columns = static_cast<int>(std::floor(tf / options.every + 1e-9)) + 1;
-  const int w = options.render.width, h = options.render.height;
+  const int w = options.render.width, h = options.render.height, n = static_cast<int>(rows.size());
   ArmRenderer renderer(plant, options.render);
   const ArmPose goal = GoalPose(p);
-  std::vector<unsigned char> sheet(static_cast<std::size_t>(columns) * w * 2 * h * 3), cell;
-  for (int row = 0; row < 2; ++row) {
+  std::vector<const Trajectory*> motions;
+  for (const StripRow& row : rows) motions.push_back(row.motion);
+  renderer.FitTo(MotionPoses(motions, goal, tf));
+  std::vector<unsigned char> sheet(static_cast<std::size_t>(columns) * w * n * h * 3), cell;
+  for (int row = 0; row < n; ++row) {
     for (int c = 0; c < columns; ++c) {
       const double t = c * options.every;
-      char text[64];
       // The row's label and the time on one line in the first cell (two lines drew the
       // time's box over the arm), the time alone in the others.
-      std::snprintf(text, sizeof text, "%st = %.2f s",
-                    c > 0      ? ""
-                    : row == 0 ? "learned   "
-                               : "zero feedforward   ",
-                    t);
-      renderer.Render(PoseAt(*rows[row], t), &goal, text, &cell);
-      const int y0 = (1 - row) * h;  // bottom-up: the first row is on top
+      char time[32];
+      std::snprintf(time, sizeof time, "t = %.2f s", t);
+      const std::string text = (c > 0 ? "" : rows[row].label + "   ") + time;
+      renderer.Render(PoseAt(*rows[row].motion, t), &goal, text, &cell);
+      const int y0 = (n - 1 - row) * h;  // bottom-up: the first row is on top
       for (int y = 0; y < h; ++y) {
         std::copy_n(&cell[static_cast<std::size_t>(y) * w * 3], w * 3,
                     &sheet[(static_cast<std::size_t>(y0 + y) * columns * w +
@@ -271,7 +282,7 @@ int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Tra
       }
     }
   }
-  WritePngBottomUp(path, sheet.data(), columns * w, 2 * h, options.png);
+  WritePngBottomUp(path, sheet.data(), columns * w, n * h, options.png);
   return columns;
 }
 

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "src/plants/arm_plant.h"
 #include "src/rendering/png_writer.h"
@@ -52,14 +53,26 @@ struct StripOptions {
   PngOptions png;
 };
 
-/// A contact sheet of task p, written to the PNG `path`: a row of frames at t = 0, every,
-/// 2·every, … ≤ Tf of the recorded motion `learned`, above the same row of `zero` (the
-/// zero feedforward); each cell is labelled with its time, the first of each row with
-/// its feedforward. Returns the number of columns. Throws like RenderMotion.
-int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p, const Trajectory& learned,
-                      const Trajectory& zero, const std::string& path,
+/// One row of a strip: a recorded motion and what its feedforward is.
+struct StripRow {
+  std::string label;  // "learned", "zero feedforward", a learner's label
+  const Trajectory* motion;
+};
+/// A contact sheet of task p, written to the PNG `path`: per row, frames at t = 0, every,
+/// 2·every, … ≤ Tf of its recorded motion (the first row on top, e.g. learned above zero
+/// feedforward); each cell is labelled with its time, the first of each row with its
+/// label; one camera fitted to every row's motion. Returns the number of columns. Throws
+/// like RenderMotion (and for no rows or more than 16).
+int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p,
+                      const std::vector<StripRow>& rows, const std::string& path,
                       const StripOptions& options = StripOptions());
 
+/// The goal pose of task p, at rest: q(T) = γ(T) = [p3, p2].
+ArmPose GoalPose(const Eigen::VectorXd& p);
+/// The poses a camera is fitted to for these motions (null ones skipped): each every
+/// 0.05 s over [0, tf], and the goal (ArmRenderer::FitTo).
+std::vector<ArmPose> MotionPoses(const std::vector<const Trajectory*>& motions, const ArmPose& goal,
+                                 double tf);
 /// The pose at time t of a recorded arm trajectory (linear interpolation).
 ArmPose PoseAt(const Trajectory& trajectory, double t);
 

@@ -1,5 +1,6 @@
 #include "src/rendering/renderer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -7,6 +8,43 @@
 namespace taskff {
 
 const ArmPlant* RenderableArm(const Plant& plant) { return dynamic_cast<const ArmPlant*>(&plant); }
+
+namespace {
+
+// Points on a ring around each joint and the tip, at the rotors' radius (0.16 m) and a
+// little more: what must be in the frame of a pose.
+void AddRings(const std::vector<Eigen::Vector3d>& joints, std::vector<Eigen::Vector3d>* points) {
+  constexpr double kRadius = 0.18;
+  for (const Eigen::Vector3d& c : joints) {
+    for (int k = 0; k < 8; ++k) {
+      const double a = k * M_PI / 4;
+      points->push_back(c + kRadius * Eigen::Vector3d(std::cos(a), std::sin(a), 0));
+    }
+  }
+}
+
+// The shoulder, elbow and tip of every pose on a grid over the task box's joint ranges
+// (start q = [0, p1], goal q = [p3, p2]), the arm at rest (γ = q), with a ring of points
+// around each at the rotors' radius: what a camera fitted to the reach must see.
+std::vector<Eigen::Vector3d> ReachPoints(const ArmPlant& plant, ArmRenderer* renderer) {
+  const TaskBox& box = plant.task_box();
+  const double q1_lo = std::min(0.0, box.lower()[2]), q1_hi = std::max(0.0, box.upper()[2]);
+  const double q2_lo = std::min(box.lower()[0], box.lower()[1]);
+  const double q2_hi = std::max(box.upper()[0], box.upper()[1]);
+  constexpr int kSteps = 8;
+  std::vector<Eigen::Vector3d> points;
+  for (int i = 0; i <= kSteps; ++i) {
+    for (int j = 0; j <= kSteps; ++j) {
+      ArmPose pose;
+      pose.q[0] = pose.gamma[0] = q1_lo + (q1_hi - q1_lo) * i / kSteps;
+      pose.q[1] = pose.gamma[1] = q2_lo + (q2_hi - q2_lo) * j / kSteps;
+      AddRings(renderer->LinkPoints(pose), &points);
+    }
+  }
+  return points;
+}
+
+}  // namespace
 
 void RenderOptions::Check() const {
   std::ostringstream os;
@@ -47,6 +85,7 @@ ArmRenderer::ArmRenderer(const ArmPlant& plant, const RenderOptions& options) : 
   elbow_body_ = mj_name2id(m, mjOBJ_BODY, "link2");
   tip_body_ = mj_name2id(m, mjOBJ_BODY, "payload");
 
+  reach_ = ReachPoints(plant, this);
   mjv_defaultCamera(&camera_);
   camera_.type = mjCAMERA_FIXED;
   camera_.fixedcamid = camera_id_;
@@ -95,9 +134,51 @@ void ArmRenderer::SetPose(mjData* d, const ArmPose& pose) const {
   mj_camlight(model_.get(), d);
 }
 
+void ArmRenderer::FitTo(const std::vector<ArmPose>& poses) {
+  reach_.clear();
+  for (const ArmPose& pose : poses) AddRings(LinkPoints(pose), &reach_);
+  fitted_aspect_ = 0;
+}
+
+void ArmRenderer::FitCamera(double aspect) {
+  if (aspect == fitted_aspect_) return;
+  fitted_aspect_ = aspect;
+  mjModel* m = model_.get();
+  double mat[9];
+  mju_quat2Mat(mat, m->cam_quat + 4 * camera_id_);  // the camera's axes in the world
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> r(mat);
+  const Eigen::Vector3d right = r.col(0), up = r.col(1), back = r.col(2);
+  const double ty = std::tan(m->cam_fovy[camera_id_] * M_PI / 360.0), tx = ty * aspect;
+  // The reach in normalized image coordinates (−1 … 1) must fill x ∈ [−1, 1] and
+  // y ∈ [−1, 1 − 2·kTop] (the top kTop of the frame is left to the overlay text), inside a
+  // margin. Start from the model's camera and correct: shift across the view to centre
+  // the reach's projection, move along it to scale it; a perspective view converges in a
+  // few rounds.
+  constexpr double kMargin = 1.06, kTop = 0.12;
+  Eigen::Vector3d position(m->cam_pos + 3 * camera_id_);
+  for (int round = 0; round < 8; ++round) {
+    Eigen::Vector2d lo(INFINITY, INFINITY), hi(-INFINITY, -INFINITY);
+    double depth = 0;
+    for (const Eigen::Vector3d& p : reach_) {
+      const Eigen::Vector3d d = p - position;
+      const double z = std::max(-d.dot(back), 1e-3);
+      const Eigen::Vector2d v(d.dot(right) / (z * tx), d.dot(up) / (z * ty));
+      lo = lo.cwiseMin(v);
+      hi = hi.cwiseMax(v);
+      depth += z / reach_.size();
+    }
+    const Eigen::Vector2d centre = (lo + hi) / 2, half = (hi - lo) / 2;
+    const double scale = kMargin * std::max(half.x(), half.y() / (1 - kTop));
+    position += right * centre.x() * depth * tx + up * (centre.y() + kTop * scale) * depth * ty;
+    position += back * (scale - 1) * depth;
+  }
+  for (int i = 0; i < 3; ++i) m->cam_pos[3 * camera_id_ + i] = position[i];
+}
+
 void ArmRenderer::Draw(const ArmPose& pose, const ArmPose* ghost, const std::string& overlay, int x,
                        int w) {
   mjModel* m = model_.get();
+  FitCamera(static_cast<double>(w) / options_.height);
   SetPose(data_.get(), pose);
   mjv_updateScene(m, data_.get(), &vopt_, nullptr, &camera_, mjCAT_ALL, &scene_);
   if (ghost != nullptr) {
@@ -193,6 +274,7 @@ std::vector<Eigen::Vector3d> ArmRenderer::LinkPoints(const ArmPose& pose) {
 }
 
 Eigen::Vector2d ArmRenderer::Project(const ArmPose& pose, const Eigen::Vector3d& world) {
+  FitCamera(static_cast<double>(options_.width) / options_.height);
   SetPose(data_.get(), pose);
   const Eigen::Vector3d c(data_->cam_xpos + 3 * camera_id_);
   // cam_xmat is row-major; its columns are the camera's x (right), y (up), z (back).

@@ -10,6 +10,14 @@
 // Quality: "fast" — no multisampling, a 512 shadow map; "high" — 4× multisampling and
 // a 1024 shadow map, no floor reflection. Frames come back as RGB8 rows bottom-up, as OpenGL reads
 // them.
+//
+// The camera is fitted to the arm's reach: the model's camera (oblique or top) keeps its
+// direction and field of view, and is moved along its view axis and across it so that
+// the poses to be shown, with the rotors and a margin, fill the viewport being drawn
+// below the overlay's band (for its aspect: a half-width panel is fitted on its own).
+// The poses: those given to FitTo (a motion's, every row of a strip's), else every pose
+// of the task box (the shoulder from 0 over the goals' range, the elbow over the start
+// and goal range).
 #pragma once
 
 #include <mujoco/mujoco.h>
@@ -78,11 +86,15 @@ class ArmRenderer {
   /// Pixel (column, row from the top) of a world point, for the camera and a
   /// full-frame viewport, given the pose that was drawn.
   Eigen::Vector2d Project(const ArmPose& pose, const Eigen::Vector3d& world);
+  /// Fits the camera to these poses (a motion's frames, its goal) instead of the task box.
+  void FitTo(const std::vector<ArmPose>& poses);
   /// World positions of the shoulder, the elbow and the tip for a pose.
   std::vector<Eigen::Vector3d> LinkPoints(const ArmPose& pose);
 
  private:
   void SetPose(mjData* d, const ArmPose& pose) const;
+  // Moves the camera so that the reach fills a viewport of this aspect (width / height).
+  void FitCamera(double aspect);
 
   RenderOptions options_;
   std::unique_ptr<GlContext> gl_;
@@ -94,6 +106,8 @@ class ArmRenderer {
   int gadr_[2] = {0, 0};
   int elbow_body_ = 0;
   int tip_body_ = 0;
+  std::vector<Eigen::Vector3d> reach_;  // points the camera must see: every pose's links
+  double fitted_aspect_ = 0;
   mjvCamera camera_;
   mjvOption vopt_;
   mjvScene scene_;
