@@ -75,8 +75,10 @@ const LearnerRegistration& Find(const std::string& name) {
   if (!found) {
     std::string known;
     for (const std::string& n : LearnerNames()) known += (known.empty() ? "" : ", ") + n;
-    throw std::invalid_argument("unknown learner '" + name + "' (known: " + known +
-                                (Resolver() ? "" : "; a learner written in Python runs from the taskff Python module") + ")");
+    throw std::invalid_argument(
+        "unknown learner '" + name + "' (known: " + known +
+        (Resolver() ? "" : "; a learner written in Python runs from the taskff Python module") +
+        ")");
   }
   return *found;
 }

@@ -37,8 +37,7 @@ void HeldoutPool::Work(bool until_empty) {
 }
 
 void HeldoutPool::RunJob(std::pair<int, int> job,
-                         std::map<const Plant*, std::unique_ptr<Plant>>* mine,
-                         Eigen::VectorXd* u) {
+                         std::map<const Plant*, std::unique_ptr<Plant>>* mine, Eigen::VectorXd* u) {
   std::shared_ptr<const Learner> learner;
   std::shared_ptr<const Plant> prototype;
   {
