@@ -111,6 +111,7 @@ add_library(taskff_experiments
   src/experiments/checkpoint.cc
   src/experiments/comparison.cc
   src/experiments/heldout_pool.cc
+  src/experiments/report.cc
   src/experiments/results.cc
   src/experiments/run.cc
   src/experiments/saved_learner.cc
@@ -163,7 +164,7 @@ if(TASKFF_PCH)
 endif()
 
 # --- programs --------------------------------------------------------------------------
-add_executable(taskff tools/taskff.cc)
+add_executable(taskff tools/taskff.cc tools/report_command.cc)
 target_link_libraries(taskff PRIVATE taskff_experiments CLI11::CLI11 taskff_warnings)
 taskff_reuse_pch(taskff_io taskff)
 target_compile_definitions(taskff PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
@@ -234,7 +235,7 @@ if(TASKFF_BUILD_TESTS)
   foreach(t learner zero fixed_interpolation single_task sensitivity adaptive_affine best_fit ceiling)
     taskff_add_test(${t}_test unit taskff_learners tests/${t}_test.cc)
   endforeach()
-  foreach(t tasks scene experiment registry)
+  foreach(t tasks scene experiment registry report)
     taskff_add_test(${t}_test unit taskff_experiments tests/${t}_test.cc)
   endforeach()
   # The program's own tests run taskff itself.

@@ -1,18 +1,31 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds taskff, and runs the papers' main
-# experiment — the Fig. 5 run of scenes/fig5.json: the adaptive affine RBF learner on the
-# flexible arm, 500 chained random tasks, no prior model — into out/fig5 (curve.csv,
-# heldout.csv, summary.json, learner_state.json, fig5–fig8 PNG plots, motion_strip.png),
-# then the learned test motion beside zero feedforward as a video, out/fig5/test_motion.mp4
-# (where ffmpeg is installed).
-# Extra arguments go to `taskff run` (e.g. --seed 2, --set learner.options.rho=1e-7).
+# The main job: what the testbed is for, in one run. Installs what is missing, builds
+# taskff, and runs on the same chained Fig. 5 tasks (seed 1) and held-out set, one per core:
+#   the papers' learner        scenes/fig5.json     (adaptive affine RBF, 500 tasks)
+#                              -> out/fig5/papers/
+#   the least-squares learner  scenes/fig5_ls.json  (the same network, 1000 tasks)
+#                              -> out/fig5/least_squares/
+# then `taskff report`: one table (R at every checkpoint of both), the learning curves of
+# both, the test motion with zero, the papers' and the least-squares feedforward, a motion
+# strip with three rows and a video (out/fig5/test_motion.mp4, where ffmpeg is installed).
+# Extra arguments go to both `taskff run`s (e.g. --seed 2, --set heldout.count=100).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 cmake --preset default
 cmake --build --preset default -j "$(nproc)" --target taskff
-./build/taskff run scenes/fig5.json --out out/fig5 "$@"
-if ./build/taskff render --help > /dev/null 2>&1; then  # a build without rendering has no render
-  ./build/taskff render --state out/fig5/learner_state.json --side-by-side \
-    --video out/fig5/test_motion.mp4 --out out/fig5/test_motion_frames
+start=$SECONDS
+./build/taskff run scenes/fig5.json --out out/fig5/papers --threads 1 "$@" &
+papers=$!
+./build/taskff run scenes/fig5_ls.json --out out/fig5/least_squares --threads 1 "$@" &
+least_squares=$!
+status=0
+wait $papers || status=$?
+wait $least_squares || status=$?
+if [ "$status" != 0 ]; then
+  echo "tools/main.sh: a run failed (exit $status); its folder says why" >&2
+  exit "$status"
 fi
+echo "== both runs done in $((SECONDS - start)) s =="
+./build/taskff report --out out/fig5 --video out/fig5/test_motion.mp4 \
+  papers=out/fig5/papers least_squares=out/fig5/least_squares

@@ -5,7 +5,8 @@
 //   sweep      a grid of scene fields × learners × seeds, one run per cell (or its job list)
 //   collect    merge a sweep's finished cells into sweep.csv, sweep.md and plots
 //   eval       evaluate a saved learner state on given tasks
-//   render     render a task's motion to PNG frames (OSMesa, no display needed)
+//   report     finished runs of the same tasks side by side (tools/report_command.cc)
+//   render     render a task's motion to PNG frames or a video (OSMesa or EGL, no display)
 //
 // Exit codes (scripts rely on them):
 //   0  success
@@ -41,6 +42,7 @@
 #endif
 #include "src/io/csv.h"
 #include "src/plants/trajectory.h"
+#include "tools/report_command.h"
 
 namespace {
 
@@ -638,6 +640,9 @@ int main(int argc, char** argv) {
   AddSweep(app, &sweep);
   EvalArgs eval;
   AddEval(app, &eval);
+  ReportArgs report;
+  report.cache = DefaultCacheDir();
+  AddReport(app, &report);
 #ifdef TASKFF_WITH_RENDER
   RenderArgs render;
   AddRender(app, &render);
@@ -666,6 +671,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("sweep")) return RunSweep(sweep);
     if (app.got_subcommand("collect")) return RunCollect(sweep.out);
     if (app.got_subcommand("eval")) return RunEval(eval);
+    if (app.got_subcommand("report")) return RunReport(report);
 #ifdef TASKFF_WITH_RENDER
     if (app.got_subcommand("render")) return RunRender(render);
 #endif

@@ -8,6 +8,7 @@
 
 #include "src/experiments/checkpoint.h"
 #include "src/experiments/comparison.h"
+#include "src/experiments/report.h"
 #include "src/experiments/results.h"
 #include "src/experiments/run.h"
 #include "src/experiments/saved_learner.h"

@@ -173,19 +173,54 @@ void CheckMotionOptions(const MotionOptions& options) {
 
 }  // namespace
 
+namespace {
+
+// The overlay of panel i of n at time t: one panel has the time and the task; side by
+// side, the first has its label and the time, the last its label and the task (the
+// middle ones their label).
+std::string PanelText(const std::vector<MotionPanel>& panels, std::size_t i, double t,
+                      double motion_time, const std::string& task) {
+  char time[64];
+  if (panels.size() == 1) {
+    std::snprintf(time, sizeof time, "t = %.2f s%s\n", t, t >= motion_time ? "  (after T)" : "");
+    return time + task;
+  }
+  std::snprintf(time, sizeof time, "\nt = %.2f s", t);
+  if (i == 0) return panels[i].label + time;
+  return panels[i].label + (i + 1 == panels.size() ? "\n" + task : "");
+}
+
+}  // namespace
+
 MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
                          const std::string& out_dir, const MotionOptions& options) {
+  std::vector<MotionPanel> panels = {{options.label, u}};
+  if (options.side_by_side)
+    panels.push_back({"zero feedforward", Eigen::VectorXd::Zero(plant.nu())});
+  return RenderMotionPanels(plant, p, panels, out_dir, options);
+}
+
+MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
+                               const std::vector<MotionPanel>& panels, const std::string& out_dir,
+                               const MotionOptions& options) {
   CheckMotionOptions(options);
+  const int w = options.render.width, n = static_cast<int>(panels.size());
+  if (n < 1 || n > 8 || w < n)
+    throw std::invalid_argument("1 to 8 panels, each at least a pixel wide: " + std::to_string(n) +
+                                " panels in a width of " + std::to_string(w));
   const Clock::time_point start = Clock::now();
   if (options.frames) EnsureWritableDir(out_dir);
   MotionStats stats;
 
   std::unique_ptr<Plant> sim = plant.Clone();
   sim->SetMeasurementNoise(0.0, 0);
-  Trajectory learned, zero;
-  const TaskResult r = sim->Run(p, u, &learned);
-  if (!r.ok()) throw std::invalid_argument("the task diverged, nothing to render: " + r.message);
-  if (options.side_by_side) sim->Run(p, Eigen::VectorXd::Zero(plant.nu()), &zero);
+  std::vector<Trajectory> motions(panels.size());
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    const TaskResult r = sim->Run(p, panels[i].u, &motions[i]);
+    if (!r.ok())
+      throw std::invalid_argument("the task diverged, nothing to render (feedforward '" +
+                                  panels[i].label + "'): " + r.message);
+  }
   stats.simulate_s = Seconds(start, Clock::now());
 
   ArmRenderer renderer(plant, options.render);
@@ -193,7 +228,9 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
   const ArmPose goal = GoalPose(p);
   const double tf = plant.options().motion_time + plant.options().observe_time;
   stats.frames = static_cast<int>(std::floor(tf * options.fps + 1e-9)) + 1;
-  renderer.FitTo(MotionPoses({&learned, options.side_by_side ? &zero : nullptr}, goal, tf));
+  std::vector<const Trajectory*> shown;
+  for (const Trajectory& m : motions) shown.push_back(&m);
+  renderer.FitTo(MotionPoses(shown, goal, tf));
   const std::string task = TaskText(p);
   std::unique_ptr<VideoPipe> video;
   if (!options.video.empty())
@@ -209,24 +246,15 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
     if (video) video->Write(rgb);
   };
   EncoderQueue encoder(options.render.width, options.render.height, sink);
-  const int w = options.render.width;
   for (int f = 0; f < stats.frames; ++f) {
     const double t = f / options.fps;
     std::vector<unsigned char> frame = encoder.Buffer();
     const Clock::time_point t0 = Clock::now();
-    char text[256];
-    std::snprintf(text, sizeof text, "t = %.2f s%s\n%s", t,
-                  t >= plant.options().motion_time ? "  (after T)" : "", task.c_str());
-    const std::string overlay = options.overlay ? text : "";
-    if (options.side_by_side) {  // half-width panels: the task goes under the right one
-      char left[160];
-      std::snprintf(left, sizeof left, "%s\nt = %.2f s", options.label.c_str(), t);
-      renderer.Draw(PoseAt(learned, t), options.ghost ? &goal : nullptr,
-                    options.overlay ? left : "", 0, w / 2);
-      renderer.Draw(PoseAt(zero, t), options.ghost ? &goal : nullptr,
-                    options.overlay ? "zero feedforward\n" + task : "", w / 2, w - w / 2);
-    } else {
-      renderer.Draw(PoseAt(learned, t), options.ghost ? &goal : nullptr, overlay, 0, w);
+    for (int i = 0; i < n; ++i) {  // panel i: [i·w/n, (i+1)·w/n)
+      const std::string text =
+          options.overlay ? PanelText(panels, i, t, plant.options().motion_time, task) : "";
+      renderer.Draw(PoseAt(motions[i], t), options.ghost ? &goal : nullptr, text, i * w / n,
+                    (i + 1) * w / n - i * w / n);
     }
     renderer.Finish();
     const Clock::time_point t1 = Clock::now();

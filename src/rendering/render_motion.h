@@ -47,6 +47,19 @@ struct MotionStats {
 MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
                          const std::string& out_dir, const MotionOptions& options);
 
+/// One panel of a frame: a feedforward and what it is ("learned", a learner's label).
+struct MotionPanel {
+  std::string label;
+  Eigen::VectorXd u;
+};
+/// Task p with each panel's feedforward, the panels side by side in every frame (equal
+/// widths, one camera fitted to every panel's motion), into out_dir and options.video as
+/// RenderMotion does (which is this with one panel, or two with side_by_side: U and zero
+/// feedforward). options.side_by_side and options.label are not used. 1 to 8 panels.
+MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
+                               const std::vector<MotionPanel>& panels, const std::string& out_dir,
+                               const MotionOptions& options);
+
 struct StripOptions {
   RenderOptions render{320, 240};  // one cell of the sheet
   double every = 0.25;             // seconds between columns

@@ -1,0 +1,285 @@
+#include "src/experiments/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "src/experiments/results.h"
+#include "src/io/csv.h"
+#include "src/io/plot.h"
+#include "src/plants/trajectory.h"
+
+namespace taskff {
+
+namespace {
+
+struct LoadedRun {
+  ReportRun run;
+  RunResult result;
+  std::vector<std::string> tasks;  // curve.csv's task columns per row, as written
+};
+
+// The task columns (p1 … pn) of every row of DIR/curve.csv, as text.
+std::vector<std::string> CurveTasks(const std::string& dir) {
+  std::istringstream in(ReadTextFile(dir + "/curve.csv"));
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = SplitAt(line, ',');
+  const auto p_columns = std::count_if(header.begin(), header.end(), [](const std::string& h) {
+    return h.size() > 1 && h[0] == 'p' && std::isdigit(static_cast<unsigned char>(h[1]));
+  });
+  std::vector<std::string> tasks;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> cells = SplitAt(line, ',');
+    std::string p;
+    for (std::ptrdiff_t i = 1; i <= p_columns && i < static_cast<std::ptrdiff_t>(cells.size()); ++i)
+      p += cells[i] + ",";
+    tasks.push_back(p);
+  }
+  return tasks;
+}
+
+// Refuses runs that are not of the same plant, task sequence and held-out set.
+void CheckSameTasks(const std::vector<LoadedRun>& runs) {
+  const LoadedRun& a = runs[0];
+  for (std::size_t r = 1; r < runs.size(); ++r) {
+    const LoadedRun& b = runs[r];
+    const std::string both = "'" + a.run.label + "' and '" + b.run.label + "'";
+    const auto differ = [&](const char* what, const Json& x, const Json& y) {
+      if (x != y)
+        throw std::invalid_argument("runs " + both + " differ in " + what + " (" + x.dump() +
+                                    " against " + y.dump() + "): not the same tasks");
+    };
+    differ("the plant", a.result.summary.at("scene").at("plant"),
+           b.result.summary.at("scene").at("plant"));
+    differ("the held-out set", a.result.summary.at("heldout").at("seed"),
+           b.result.summary.at("heldout").at("seed"));
+    differ("the held-out count", a.result.summary.at("heldout").at("count"),
+           b.result.summary.at("heldout").at("count"));
+    differ("the mean held-out ‖Y(U = 0)‖", a.result.checkpoints.front().mean_y0,
+           b.result.checkpoints.front().mean_y0);
+    const std::size_t n = std::min(a.tasks.size(), b.tasks.size());
+    for (std::size_t k = 0; k < n; ++k) {
+      if (a.tasks[k] != b.tasks[k])
+        throw std::invalid_argument("runs " + both + " differ at task " + std::to_string(k + 1) +
+                                    " (" + a.tasks[k] + " against " + b.tasks[k] +
+                                    "): not the same task sequence");
+    }
+  }
+}
+
+std::vector<LoadedRun> LoadRuns(const std::vector<ReportRun>& runs) {
+  if (runs.size() < 2 || runs.size() > 8)
+    throw std::invalid_argument("a report compares 2 to 8 runs, got " +
+                                std::to_string(runs.size()));
+  std::vector<LoadedRun> loaded;
+  std::set<std::string> labels;
+  for (const ReportRun& run : runs) {
+    if (!labels.insert(run.label).second)
+      throw std::invalid_argument("the label '" + run.label + "' is given twice");
+    loaded.push_back({run, LoadRunResult(run.dir), CurveTasks(run.dir)});
+    if (loaded.back().result.checkpoints.empty())
+      throw std::invalid_argument("run '" + run.dir + "' has no held-out checkpoint");
+  }
+  CheckSameTasks(loaded);
+  return loaded;
+}
+
+std::string Fixed(double x, int digits) {
+  if (!std::isfinite(x)) return x > 0 ? "inf" : "nan";
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << x;
+  return s.str();
+}
+
+// The online reduction: mean ‖Y‖ of the first 10 tasks over that of the last 50.
+double OnlineReduction(const RunResult& r) {
+  const Json& online = r.summary.at("online");
+  return online.at("mean_norm_y_first10").get<double>() /
+         online.at("mean_norm_y_last50").get<double>();
+}
+
+// The table: a row per checkpoint of any run; a run without that checkpoint shows its last
+// value (marked †) past its end and "—" inside it.
+void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std::string* markdown) {
+  std::set<int> at;
+  for (const LoadedRun& r : runs)
+    for (const Checkpoint& c : r.result.checkpoints) at.insert(c.tasks);
+  std::ostringstream md, csv;
+  md << "| tasks |";
+  csv << "tasks";
+  for (const LoadedRun& r : runs) {
+    md << " R " << r.run.label << " (" << r.result.summary.value("name", "") << ") |";
+    csv << ",R_" << r.run.label << ",carried_" << r.run.label;
+  }
+  md << "\n|---|";
+  for (std::size_t i = 0; i < runs.size(); ++i) md << "---|";
+  md << "\n";
+  csv << "\n";
+  bool any_carried = false;
+  for (int tasks : at) {
+    md << "| " << tasks << " |";
+    csv << tasks;
+    for (const LoadedRun& r : runs) {
+      const std::vector<Checkpoint>& cs = r.result.checkpoints;
+      const auto it =
+          std::find_if(cs.begin(), cs.end(), [&](const Checkpoint& c) { return c.tasks == tasks; });
+      if (it != cs.end()) {
+        md << " " << Fixed(it->reduction, 2) << " |";
+        csv << "," << FormatDouble(it->reduction) << ",0";
+      } else if (tasks > cs.back().tasks) {
+        md << " " << Fixed(cs.back().reduction, 2) << " † |";
+        csv << "," << FormatDouble(cs.back().reduction) << ",1";
+        any_carried = true;
+      } else {
+        md << " — |";
+        csv << ",,0";
+      }
+    }
+    md << "\n";
+    csv << "\n";
+  }
+  md << "| online ‖Y‖, first 10 / last 50 tasks (with the excitation) |";
+  for (const LoadedRun& r : runs) md << " " << Fixed(OnlineReduction(r.result), 2) << " |";
+  md << "\n| time (s) |";
+  for (const LoadedRun& r : runs)
+    md << " " << Fixed(r.result.timing.at("total_s").get<double>(), 1) << " |";
+  md << "\n";
+  if (any_carried) md << "\n† a shorter run's last value, carried (it ran no more tasks)\n";
+  *markdown = md.str();
+  WriteFileDurably(dir + "/main_table.md", *markdown);
+  WriteFileDurably(dir + "/main_table.csv", csv.str());
+}
+
+// learning_curves.csv (k, online ‖Y‖ per run) and heldout_curves.csv (tasks, held-out mean
+// ‖Y‖ per run), and their plot.
+void WriteCurves(const std::string& dir, const std::vector<LoadedRun>& runs) {
+  std::size_t longest = 0;
+  for (const LoadedRun& r : runs) longest = std::max(longest, r.result.online_norm_y.size());
+  std::ostringstream online, heldout;
+  online << "k";
+  heldout << "tasks";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    online << ",norm_y_" << i + 1;
+    heldout << ",tasks_" << i + 1 << ",mean_norm_y_" << i + 1;
+  }
+  online << "\n";
+  heldout << "\n";
+  for (std::size_t k = 0; k < longest; ++k) {
+    online << k + 1;
+    for (const LoadedRun& r : runs)
+      online << ","
+             << (k < r.result.online_norm_y.size() ? FormatDouble(r.result.online_norm_y[k]) : "");
+    online << "\n";
+  }
+  std::size_t most = 0;
+  for (const LoadedRun& r : runs) most = std::max(most, r.result.checkpoints.size());
+  for (std::size_t c = 0; c < most; ++c) {
+    heldout << c;
+    for (const LoadedRun& r : runs) {
+      const auto& cs = r.result.checkpoints;
+      heldout << ","
+              << (c < cs.size() ? std::to_string(cs[c].tasks) + "," + FormatDouble(cs[c].mean_y)
+                                : ",");
+    }
+    heldout << "\n";
+  }
+  WriteFileDurably(dir + "/learning_curves.csv", online.str());
+  WriteFileDurably(dir + "/heldout_curves.csv", heldout.str());
+  std::ostringstream gp;
+  gp << "set title 'learning curves: the same tasks, the same held-out set'\n"
+     << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key top right\n"
+     << "set datafile separator ','\nset datafile missing ''\nplot ";
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string label = runs[i].run.label;
+    gp << (i ? ", " : "") << "'learning_curves.csv' every ::1 using 1:" << i + 2
+       << " with points pt 7 ps 0.3 lc " << i + 1 << " title "
+       << GnuplotQuote(label + ": online ‖Y(k)‖") << ", 'heldout_curves.csv' every ::1 using "
+       << 2 * i + 2 << ":" << 2 * i + 3 << " with linespoints lw 3 pt 5 lc " << i + 1 << " title "
+       << GnuplotQuote(label + ": held-out mean ‖Y‖");
+  }
+  gp << ", 'heldout_curves.csv' every ::1::1 using 2:("
+     << FormatDouble(runs[0].result.checkpoints.front().mean_y0)
+     << ") with lines dt 2 lc 0 notitle\n";
+  Plot(dir, "learning_curves", gp.str(), 1000, 600);
+}
+
+// test_motion.csv: t, then u1, u2, q1 − γ1, q2 − γ2 with zero feedforward and per run;
+// test_motion.png: the feedforward (top) and the elbow's deformation (bottom).
+void WriteTestMotion(const std::string& dir, const std::vector<LoadedRun>& runs) {
+  for (const LoadedRun& r : runs)  // a plant without a test motion records none
+    if (!std::ifstream(r.run.dir + "/test_motion_learned.csv")) return;
+  std::vector<Trajectory> motions = {ReadTrajectoryCsv(runs[0].run.dir + "/test_motion_zero.csv")};
+  for (const LoadedRun& r : runs)
+    motions.push_back(ReadTrajectoryCsv(r.run.dir + "/test_motion_learned.csv"));
+  std::size_t rows = motions[0].rows();
+  for (const Trajectory& m : motions) rows = std::min(rows, m.rows());
+  std::ostringstream csv;
+  csv << "t";
+  for (std::size_t i = 0; i < motions.size(); ++i)
+    csv << ",u1_" << i << ",u2_" << i << ",dq1_" << i << ",dq2_" << i;
+  csv << "\n";
+  for (std::size_t row = 0; row < rows; ++row) {
+    csv << FormatDouble(motions[0].at(row, motions[0].column("t")));
+    for (const Trajectory& m : motions) {
+      const auto at = [&](const char* c) { return m.at(row, m.column(c)); };
+      csv << "," << FormatDouble(at("u1")) << "," << FormatDouble(at("u2")) << ","
+          << FormatDouble(at("q1") - at("gamma1")) << "," << FormatDouble(at("q2") - at("gamma2"));
+    }
+    csv << "\n";
+  }
+  WriteFileDurably(dir + "/test_motion.csv", csv.str());
+  std::ostringstream gp;
+  gp << "set datafile separator ','\nset multiplot layout 2,1 title 'the test motion (Figs. 6-8)'\n"
+     << "set grid\nset key outside right\nset lmargin 12\nset rmargin 36\n"
+     << "set ylabel 'feedforward u'\nplot ";
+  for (std::size_t i = 1; i < motions.size(); ++i) {
+    const std::string label = runs[i - 1].run.label;
+    gp << (i > 1 ? ", " : "") << "'test_motion.csv' every ::1 using 1:" << 4 * i + 2
+       << " with lines lw 2 lc " << i << " title " << GnuplotQuote(label + ": shoulder u1")
+       << ", '' every ::1 using 1:" << 4 * i + 3 << " with lines lw 2 dt 2 lc " << i << " title "
+       << GnuplotQuote(label + ": elbow u2");
+  }
+  gp << "\nset xlabel 't (s)'\nset ylabel 'elbow q2 − γ2'\nplot 'test_motion.csv' every ::1 using "
+        "1:5 with lines lw 2 lc 0 "
+        "title 'zero feedforward'";
+  for (std::size_t i = 1; i < motions.size(); ++i)
+    gp << ", '' every ::1 using 1:" << 4 * i + 5 << " with lines lw 2 lc " << i << " title "
+       << GnuplotQuote(runs[i - 1].run.label);
+  gp << "\nunset multiplot\n";
+  Plot(dir, "test_motion", gp.str(), 1000, 800);
+}
+
+}  // namespace
+
+ReportRun ParseReportRun(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  const std::string label = eq == std::string::npos ? "" : text.substr(0, eq);
+  const bool ok =
+      !label.empty() && label.size() <= 40 && std::all_of(label.begin(), label.end(), [](char c) {
+        return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+      });
+  if (!ok || eq + 1 >= text.size())
+    throw std::invalid_argument(
+        "a run is LABEL=DIR with a label of 1 to 40 letters, digits, '_', '-' or '.', got '" +
+        text + "'");
+  return {label, text.substr(eq + 1)};
+}
+
+std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs) {
+  const std::vector<LoadedRun> loaded = LoadRuns(runs);
+  EnsureWritableDir(out_dir);
+  std::string markdown;
+  WriteTable(out_dir, loaded, &markdown);
+  WriteCurves(out_dir, loaded);
+  WriteTestMotion(out_dir, loaded);
+  return markdown;
+}
+
+}  // namespace taskff

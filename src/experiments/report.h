@@ -1,0 +1,34 @@
+// The main job's report: finished runs of the same tasks side by side (tools/main.sh:
+// the papers' learner and the least-squares learner on the Fig. 5 tasks).
+//
+// The runs must share the plant, the chained task sequence (the tasks of the shorter run
+// are the first tasks of the longer one, checked row by row in curve.csv) and the
+// held-out set (its seed and count, and the same mean ‖Y(U = 0)‖); otherwise there is
+// nothing to compare and the report refuses, naming what differs.
+//
+// Into its folder: main_table.md and main_table.csv (R at every checkpoint of either
+// run, a shorter run's last value carried and marked; the online reduction; the time),
+// learning_curves.csv/.png (online ‖Y‖ and held-out mean ‖Y‖ of every run against
+// tasks), test_motion.csv/.png (the feedforward u(t) of every run on the test motion,
+// and the joint deformation q − γ with zero feedforward and with each run's).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace taskff {
+
+struct ReportRun {
+  std::string label;  // [A-Za-z0-9_.-], 1 to 40 characters: the table's column
+  std::string dir;    // a finished run's folder (taskff run --out)
+};
+
+/// "label=dir" as the command line gives it; throws std::invalid_argument naming it.
+ReportRun ParseReportRun(const std::string& text);
+
+/// Writes the report of `runs` into out_dir and returns the table as Markdown. Throws
+/// std::invalid_argument if the runs are not of the same tasks (naming what differs) or a
+/// label repeats, std::runtime_error if a run's files are missing.
+std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs);
+
+}  // namespace taskff

@@ -1,0 +1,95 @@
+// The main job's report (src/experiments/report.h): the table of runs of the same tasks,
+// with the shorter run's last value carried and marked, its numbers the runs' own, and the
+// refusal of runs of other tasks.
+#include "src/experiments/report.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "src/experiments/experiment.h"
+#include "src/io/csv.h"
+#include "tests/test_util.h"
+
+namespace taskff {
+namespace {
+
+using testing_util::ErrorOf;
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// fig5 (the papers' learner) or fig5_ls on a few tasks, into a fresh folder.
+std::string RunFig5(const std::string& scene, const std::string& name, int tasks,
+                    std::vector<std::string> settings = {}) {
+  settings.insert(settings.end(),
+                  {"tasks.count=" + std::to_string(tasks), "heldout.count=8",
+                   "heldout.at=[0," + std::to_string(tasks / 2) + "]", "output.plots=false"});
+  RunOptions o;
+  o.out_dir = ::testing::TempDir() + "taskff_report_" + name;
+  std::filesystem::remove_all(o.out_dir);
+  o.threads = 2;
+  o.progress = false;
+  RunScene(LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/" + scene + ".json", settings), o);
+  return o.out_dir;
+}
+
+TEST(Report, TheTableHoldsBothRunsAndCarriesTheShorterOnesLastValue) {
+  const std::string papers = RunFig5("fig5", "papers", 10);
+  const std::string ls = RunFig5("fig5_ls", "ls", 20);
+  const std::string out = ::testing::TempDir() + "taskff_report_out";
+  std::filesystem::remove_all(out);
+  const std::string table = WriteRunsReport(out, {{"papers", papers}, {"least_squares", ls}});
+  const RunResult a = LoadRunResult(papers), b = LoadRunResult(ls);
+  // rows 0, 5, 10 (both), 20 (the papers' run carried)
+  char row[256];
+  std::snprintf(row, sizeof row, "| 5 | %.2f | — |", a.checkpoints[1].reduction);
+  EXPECT_NE(table.find(row), std::string::npos) << table;
+  std::snprintf(row, sizeof row, "| 10 | %.2f | %.2f |", a.checkpoints[2].reduction,
+                b.checkpoints[1].reduction);
+  EXPECT_NE(table.find(row), std::string::npos) << table;
+  std::snprintf(row, sizeof row, "| 20 | %.2f † | %.2f |", a.checkpoints[2].reduction,
+                b.checkpoints[2].reduction);
+  EXPECT_NE(table.find(row), std::string::npos) << table;
+  EXPECT_NE(table.find("† a shorter run's last value, carried"), std::string::npos);
+  EXPECT_EQ(Read(out + "/main_table.md"), table);
+  const std::string csv = Read(out + "/main_table.csv");
+  EXPECT_NE(csv.find("tasks,R_papers,carried_papers,R_least_squares,carried_least_squares"),
+            std::string::npos)
+      << csv;
+  EXPECT_NE(csv.find("\n20," + FormatDouble(a.checkpoints[2].reduction) + ",1,"), std::string::npos)
+      << csv;
+  for (const char* f : {"learning_curves.csv", "heldout_curves.csv", "test_motion.csv"})
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + f)) << f;
+}
+
+TEST(Report, RunsOfOtherTasksAreRefusedNamingWhatDiffers) {
+  const std::string one = RunFig5("fig5", "seed1", 6);
+  const std::string two = RunFig5("fig5", "seed2", 6, {"seed=2"});
+  const std::string other_heldout = RunFig5("fig5", "heldout", 6, {"heldout.seed=9001"});
+  const std::string out = ::testing::TempDir() + "taskff_report_refused";
+  EXPECT_NE(ErrorOf([&] {
+              WriteRunsReport(out, {{"a", one}, {"b", two}});
+            }).find("runs 'a' and 'b' differ at task 1"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              WriteRunsReport(out, {{"a", one}, {"b", other_heldout}});
+            }).find("differ in the held-out set (777 against 9001)"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              WriteRunsReport(out, {{"a", one}, {"a", one}});
+            }).find("the label 'a' is given twice"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] { ParseReportRun("bad label=" + one); }).find("LABEL=DIR"),
+            std::string::npos);
+  EXPECT_FALSE(std::filesystem::exists(out + "/main_table.md"));
+}
+
+}  // namespace
+}  // namespace taskff
