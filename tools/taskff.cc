@@ -188,14 +188,7 @@ taskff::Scene SceneOfCheckpoint(const std::string& dir) {
 void WriteMotionStrip(const taskff::Scene& scene, const std::string& dir) {
 #ifdef TASKFF_WITH_RENDER
   try {
-    const std::unique_ptr<taskff::Plant> plant = taskff::MakePlant(scene.plant, 0);
-    const std::optional<Eigen::VectorXd> test = plant->test_motion();
-    const taskff::ArmPlant* arm = taskff::RenderableArm(*plant);
-    if (!test || arm == nullptr) return;  // nothing recorded, or nothing to draw it with
-    const taskff::Trajectory learned = taskff::ReadTrajectoryCsv(dir + "/test_motion_learned.csv");
-    const taskff::Trajectory zero = taskff::ReadTrajectoryCsv(dir + "/test_motion_zero.csv");
-    taskff::RenderMotionStrip(*arm, *test, {{"learned", &learned}, {"zero feedforward", &zero}},
-                              dir + "/motion_strip.png");
+    taskff::WriteRunStrip(*taskff::MakePlant(scene.plant, 0), dir);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "taskff run: no motion_strip.png: %s\n", e.what());
   }

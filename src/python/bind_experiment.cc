@@ -1,7 +1,12 @@
 // Scenes and runs from Python: the same loader and checks as the CLI, the same files.
 #include <pybind11/stl.h>
 
+#include <cstdio>
+
 #include "src/experiments/experiment.h"
+#ifdef TASKFF_WITH_RENDER
+#include "src/rendering/render_motion.h"
+#endif
 #include "src/python/bindings.h"
 #include "src/python/convert.h"
 
@@ -49,6 +54,21 @@ py::dict ResultToPython(const RunResult& r) {
   return out;
 }
 
+// motion_strip.png, as the program draws it after a run: a picture, not a result (a
+// one-line notice if it cannot be drawn).
+void WriteStrip(const Scene& scene, const std::string& dir) {
+#ifdef TASKFF_WITH_RENDER
+  try {
+    WriteRunStrip(*MakePlant(scene.plant, 0), dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "taskff.run: no motion_strip.png: %s\n", e.what());
+  }
+#else
+  (void)scene;
+  (void)dir;
+#endif
+}
+
 py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int threads, bool progress,
              bool plots, const std::string& cache_dir) {
   if (threads < 0) throw std::invalid_argument("threads: " + std::to_string(threads) + " (≥ 0)");
@@ -64,6 +84,7 @@ py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int thr
     py::gil_scoped_release release;  // a Python learner takes the GIL when it is called
     CheckSceneRunnable(*scene);
     r = RunScene(*scene, options);
+    if (plots && scene->plots) WriteStrip(*scene, out);
   }
   return ResultToPython(r);
 }

@@ -26,6 +26,10 @@ pybind11_add_module(taskff_python MODULE
   src/python/bind_experiment.cc
   src/python/python_learner.cc)
 target_link_libraries(taskff_python PRIVATE taskff_experiments taskff_warnings)
+if(TASKFF_BUILD_RENDER)  # motion_strip.png after a run, as the program draws it
+  target_link_libraries(taskff_python PRIVATE taskff_render)
+  target_compile_definitions(taskff_python PRIVATE TASKFF_WITH_RENDER=1)
+endif()
 set_target_properties(taskff_python PROPERTIES OUTPUT_NAME _taskff LIBRARY_OUTPUT_DIRECTORY ${TASKFF_PYTHON_DIR})
 # pybind11's headers are heavy: the module's six files as two unity files (one per core).
 set_target_properties(taskff_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 3)

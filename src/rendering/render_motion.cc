@@ -315,3 +315,18 @@ int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p,
 }
 
 }  // namespace taskff
+
+namespace taskff {
+
+bool WriteRunStrip(const Plant& plant, const std::string& dir) {
+  const std::optional<Eigen::VectorXd> test = plant.test_motion();
+  const ArmPlant* arm = RenderableArm(plant);
+  if (!test || arm == nullptr) return false;  // nothing recorded, or nothing to draw it with
+  const Trajectory learned = ReadTrajectoryCsv(dir + "/test_motion_learned.csv");
+  const Trajectory zero = ReadTrajectoryCsv(dir + "/test_motion_zero.csv");
+  RenderMotionStrip(*arm, *test, {{"learned", &learned}, {"zero feedforward", &zero}},
+                    dir + "/motion_strip.png");
+  return true;
+}
+
+}  // namespace taskff

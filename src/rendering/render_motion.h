@@ -80,6 +80,11 @@ int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p,
                       const std::vector<StripRow>& rows, const std::string& path,
                       const StripOptions& options = StripOptions());
 
+/// A run's motion_strip.png in its folder `dir`: its test motion as recorded
+/// (test_motion_learned.csv above test_motion_zero.csv). Returns false, drawing nothing,
+/// for a plant that is not the arm or has no test motion. Throws like RenderMotionStrip
+/// (and std::runtime_error for a missing recording).
+bool WriteRunStrip(const Plant& plant, const std::string& dir);
 /// The goal pose of task p, at rest: q(T) = γ(T) = [p3, p2].
 ArmPose GoalPose(const Eigen::VectorXd& p);
 /// The poses a camera is fitted to for these motions (null ones skipped): each every

@@ -205,3 +205,22 @@ def test_the_program_refuses_a_python_learner_with_a_hint(scenes, tmp_path):
             "learner.name=taskff.examples.AffineRls", check=False)
     assert r.returncode != 0
     assert "a learner written in Python runs from the taskff Python module" in r.stderr
+
+
+def test_taskff_run_writes_exactly_the_programs_files(scenes, tmp_path):
+    settings = {"tasks.count": 12, "heldout.count": 6, "heldout.at": [6]}
+    scene = taskff.load_scene(str(scenes / "fig5.json"), set=settings)
+    taskff.run(scene, out=tmp_path / "py")
+    cli("run", scenes / "fig5.json", "--out", tmp_path / "cli",
+        *[a for k, v in settings.items() for a in ("--set", f"{k}={json.dumps(v)}")])
+    files = sorted(p.name for p in (tmp_path / "cli").iterdir())
+    assert sorted(p.name for p in (tmp_path / "py").iterdir()) == files
+    assert "motion_strip.png" in files and "fig5_learning_curve.png" in files
+    for name in files:
+        if not name.startswith("timing") and name != "checkpoint.json":
+            assert read_bytes(tmp_path / "py" / name) == read_bytes(tmp_path / "cli" / name), name
+
+
+def read_bytes(path):
+    with open(path, "rb") as f:
+        return f.read()
