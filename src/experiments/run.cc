@@ -96,6 +96,7 @@ class SceneRun {
   SceneRun& operator=(const SceneRun&) = delete;
 
   bool finished() const { return progress_.tasks_done >= scene_.task_count; }
+  int tasks_done() const { return progress_.tasks_done; }
   void LearnTask();
   // Between tasks: the only point at which the run's state is whole (every file and the
   // learner agree on tasks_done). Scene events act here, before the next task.
@@ -438,6 +439,9 @@ RunResult RunScene(const Scene& scene, const RunOptions& options) {
   while (!run.finished()) {
     run.LearnTask();
     run.BetweenTasks();
+    if (options.interrupted && options.interrupted())  // the files stay as after the last task
+      throw RunInterrupted("the run was interrupted after task " +
+                           std::to_string(run.tasks_done()) + "; resume it from its checkpoint");
   }
   return run.Finish();
 }

@@ -10,7 +10,9 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "learners/learner.h"
@@ -26,6 +28,14 @@ struct RunOptions {
   bool progress = true;   // a progress line on stderr
   bool plots = true;      // and the scene's output.plots
   bool resume = false;    // continue from out_dir/checkpoint.json
+  /// Asked after every task; true stops the run with RunInterrupted (the Python module
+  /// asks whether Ctrl-C was pressed). Null: never.
+  std::function<bool()> interrupted;
+};
+
+/// A run stopped by RunOptions::interrupted: its checkpoint is the last one written.
+struct RunInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 using Clock = std::chrono::steady_clock;

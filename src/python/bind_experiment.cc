@@ -79,6 +79,10 @@ py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int thr
   options.progress = progress;
   options.plots = plots;
   options.resume = resume;
+  options.interrupted = [] {  // Ctrl-C: Python's handler runs here, between two tasks
+    py::gil_scoped_acquire gil;
+    return PyErr_CheckSignals() != 0;
+  };
   RunResult r;
   {
     py::gil_scoped_release release;  // a Python learner takes the GIL when it is called

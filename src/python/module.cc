@@ -3,6 +3,7 @@
 // experiment loop. Above every layer it binds; nothing in the library includes it.
 #include <pybind11/pybind11.h>
 
+#include "src/experiments/run.h"
 #include "src/python/bindings.h"
 #include "src/python/python_learner.h"
 
@@ -17,6 +18,8 @@ PYBIND11_MODULE(_taskff, m) {
       if (p) std::rethrow_exception(p);
     } catch (const taskff::python::DivergedTask& e) {
       diverged(e.what());
+    } catch (const taskff::RunInterrupted& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     } catch (const std::invalid_argument& e) {
       PyErr_SetString(PyExc_ValueError, e.what());
     } catch (const std::runtime_error& e) {

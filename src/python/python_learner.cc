@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "src/experiments/run.h"
 #include "src/python/convert.h"
 
 namespace taskff::python {
@@ -58,6 +59,12 @@ py::object PythonLearner::Call(const char* method, Args&&... args) const {
   try {
     return instance_->attr(method)(std::forward<Args>(args)...);
   } catch (py::error_already_set& e) {
+    if (e.matches(PyExc_KeyboardInterrupt)) {  // Ctrl-C inside the learner: the run stops
+      e.restore();
+      PyErr_Clear();
+      throw RunInterrupted("the run was interrupted (Ctrl-C in the learner's " +
+                           std::string(method) + "); resume it from its checkpoint");
+    }
     const bool value_error = e.matches(PyExc_ValueError);  // a refusal (ValueError from Python)
     const std::string text =
         "learner '" + name_ + "': " + method + " raised\n" + DescribePythonError(e);

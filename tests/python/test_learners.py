@@ -224,3 +224,23 @@ def test_taskff_run_writes_exactly_the_programs_files(scenes, tmp_path):
 def read_bytes(path):
     with open(path, "rb") as f:
         return f.read()
+
+
+def test_ctrl_c_stops_a_run_that_then_resumes(scenes, tmp_path):
+    import os
+    import signal
+    import threading
+    settings = {"tasks.count": 300, "heldout.count": 10, "heldout.at": [100],
+                "output.checkpoint_every": 10, "output.plots": False}
+    scene = taskff.load_scene(str(scenes / "fig5.json"), set=settings)
+    timer = threading.Timer(1.0, lambda: os.kill(os.getpid(), signal.SIGINT))
+    timer.start()
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            taskff.run(scene, out=tmp_path, progress=False)
+    finally:
+        timer.cancel()
+    done = json.loads(read(tmp_path / "checkpoint.json"))["payload"]["tasks_done"]
+    assert 0 < done < 300
+    result = taskff.run(scene, out=tmp_path, resume=True, progress=False)
+    assert result.checkpoints[-1]["tasks"] == 300

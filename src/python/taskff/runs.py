@@ -89,7 +89,7 @@ def _scene(scene, learner=None, options=None):
     return _taskff.scene_from_dict(json, scene.file)
 
 
-def run(scene, out, learner=None, options=None, resume=False, threads=0, progress=False,
+def run(scene, out, learner=None, options=None, resume=False, threads=0, progress=True,
         plots=True, cache_dir=None):
     """Runs a scene (a path or a taskff.Scene) into the folder `out`, writing exactly the
     files `taskff run` writes (curve.csv, heldout*.csv, summary.json, checkpoint.json,
@@ -98,7 +98,8 @@ def run(scene, out, learner=None, options=None, resume=False, threads=0, progres
     learner: None (the scene's), a registered name, or a subclass of taskff.Learner (run
     under the name "module.Class"); options: the learner's options (default: the scene's
     when the learner is the scene's, else none). resume: continue from out's checkpoint.
-    threads: held-out workers (0: all cores). A Python learner's exception stops the run
+    threads: held-out workers (0: all cores). progress: the program's progress line on
+    stderr. A Python learner's exception stops the run
     with its traceback (taskff.Error); the last checkpoint stays as it was written.
     """
     scene = _scene(scene, learner, options)
