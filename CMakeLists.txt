@@ -206,52 +206,64 @@ if(TASKFF_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   include(GoogleTest)
-  # taskff_add_test(NAME LABEL LAYER sources...): one test file per unit, labelled for
-  # ctest -L, linked to the layer it tests (and so to the layers below it only).
-  macro(taskff_add_test name label layer)
+  # taskff_add_tests(NAME LABEL LAYER sources...): the test files of one layer (one file
+  # per unit) as one program, labelled for ctest -L, linked to the layer it tests (and so
+  # to the layers below it only). Compiled as unity batches of up to 4 files, so that the
+  # GoogleTest and Eigen code they share is instantiated once per batch, and linked once
+  # instead of once per file. Each test file's helpers are in its own anonymous namespace;
+  # shared ones are in tests/test_util.h.
+  macro(taskff_add_tests name label layer)
     add_executable(${name} ${ARGN})
     target_link_libraries(${name} PRIVATE ${layer} GTest::gtest GTest::gtest_main taskff_warnings)
+    target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     # -O1: the tests run the libraries' -O2 code; their own code is assertions and set-up,
     # and compiles in two thirds of the time.
     target_compile_options(${name} PRIVATE $<$<CONFIG:RelWithDebInfo>:-O1>)
-    if(NOT "${name}" STREQUAL "bspline_test")
-      taskff_reuse_pch(bspline_test ${name})
+    if(NOT "${name}" STREQUAL "numerics_tests")
+      taskff_reuse_pch(numerics_tests ${name})
+    endif()
+    if(TASKFF_UNITY)
+      set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
     endif()
     target_compile_definitions(${name} PRIVATE
       TASKFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
       TASKFF_TOOL="$<TARGET_FILE:taskff>")
     gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
   endmacro()
+  macro(taskff_test_files var)
+    set(${var})
+    foreach(t ${ARGN})
+      list(APPEND ${var} tests/${t}_test.cc)
+    endforeach()
+  endmacro()
 
-  foreach(t bspline task_box random rbf rls change_detector)
-    taskff_add_test(${t}_test unit taskff_numerics tests/${t}_test.cc)
-  endforeach()
+  taskff_test_files(files bspline task_box random rbf rls change_detector)
+  taskff_add_tests(numerics_tests unit taskff_numerics ${files})
   if(TASKFF_PCH)  # the tests' headers, GoogleTest with them, parsed once for every test
-    target_precompile_headers(bspline_test PRIVATE ${TASKFF_PCH_HEADERS} <gtest/gtest.h>)
+    target_precompile_headers(numerics_tests PRIVATE ${TASKFF_PCH_HEADERS} <gtest/gtest.h>)
   endif()
-  foreach(t certainty_equivalent analytic_plant arm_plant lm)  # (the affine test plant is a plant)
-    taskff_add_test(${t}_test unit taskff_plants tests/${t}_test.cc)
-  endforeach()
-  foreach(t learner zero fixed_interpolation single_task sensitivity adaptive_affine best_fit ceiling)
-    taskff_add_test(${t}_test unit taskff_learners tests/${t}_test.cc)
-  endforeach()
-  foreach(t tasks scene experiment registry report)
-    taskff_add_test(${t}_test unit taskff_experiments tests/${t}_test.cc)
-  endforeach()
+  taskff_test_files(files certainty_equivalent analytic_plant arm_plant lm)  # (the affine test plant is a plant)
+  taskff_add_tests(plants_tests unit taskff_plants ${files})
+  taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine best_fit
+                    ceiling)
+  taskff_add_tests(learners_tests unit taskff_learners ${files})
+  taskff_test_files(files tasks scene experiment report)
+  taskff_add_tests(experiments_tests unit taskff_experiments ${files})
+  # The registry test registers a toy plant and a toy learner: a program of its own, so
+  # that no other test sees them among the names.
+  taskff_add_tests(registry_tests unit taskff_experiments tests/registry_test.cc)
   # The program's own tests run taskff itself.
-  foreach(t taskff_cli reliability sweep refusal)
-    taskff_add_test(${t}_test unit taskff_experiments tests/${t}_test.cc)
-    add_dependencies(${t}_test taskff)
-  endforeach()
+  taskff_test_files(files taskff_cli reliability sweep refusal)
+  taskff_add_tests(program_tests unit taskff_experiments ${files})
+  add_dependencies(program_tests taskff)
   # A one-node Slurm runs a sweep's job array (root, slurm-wlm, munge); 77: skipped, with why.
   add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_test.sh $<TARGET_FILE:taskff>
                                     ${CMAKE_CURRENT_SOURCE_DIR})
   set_tests_properties(slurm_sweep PROPERTIES LABELS slurm SKIP_RETURN_CODE 77)
   if(TASKFF_BUILD_RENDER)
-    taskff_add_test(renderer_test render taskff_render tests/renderer_test.cc)
+    taskff_add_tests(render_tests render taskff_render tests/renderer_test.cc tests/video_test.cc)
     string(TOLOWER "${TASKFF_GL_BACKEND}" backend)  # the tests check they ran on it
-    target_compile_definitions(renderer_test PRIVATE TASKFF_GL_BACKEND_NAME="${backend}")
-    taskff_add_test(video_test render taskff_render tests/video_test.cc)
-    add_dependencies(video_test taskff renderer_test)
+    target_compile_definitions(render_tests PRIVATE TASKFF_GL_BACKEND_NAME="${backend}")
+    add_dependencies(render_tests taskff)
   endif()
 endif()

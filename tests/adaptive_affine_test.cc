@@ -10,6 +10,7 @@
 #include "tests/learn_util.h"
 
 namespace taskff {
+namespace adaptive_affine_test {
 namespace {
 
 using testing_util::AffinePlant;
@@ -456,4 +457,5 @@ TEST(AdaptiveAffineLs, IllustrativeExampleAndTheNetworksMinimaxBoundOnTheMaximum
 }
 
 }  // namespace
+}  // namespace adaptive_affine_test
 }  // namespace taskff

@@ -5,6 +5,7 @@
 #include <cmath>
 
 namespace taskff {
+namespace analytic_plant_test {
 namespace {
 
 TEST(AnalyticPlant, MatchesItsFormula) {
@@ -36,4 +37,5 @@ TEST(AnalyticPlant, BadInput) {
 }
 
 }  // namespace
+}  // namespace analytic_plant_test
 }  // namespace taskff

@@ -14,6 +14,7 @@
 #include "tests/test_util.h"
 
 namespace taskff {
+namespace arm_plant_test {
 namespace {
 
 // ---- Independent reference: fixed-step RK4 of the 8-state ODE ----------------------
@@ -441,4 +442,5 @@ TEST(ArmPlantBadInput, InvalidOptionsNameTheOption) {
 }
 
 }  // namespace
+}  // namespace arm_plant_test
 }  // namespace taskff

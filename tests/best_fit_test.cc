@@ -12,6 +12,7 @@
 #include "tests/affine_plant.h"
 
 namespace taskff {
+namespace best_fit_test {
 namespace {
 
 using testing_util::AffinePlant;
@@ -194,4 +195,5 @@ TEST(BestFit, NeedsAModelAndNamesBadOptions) {
 }
 
 }  // namespace
+}  // namespace best_fit_test
 }  // namespace taskff

@@ -5,6 +5,7 @@
 #include <cmath>
 
 namespace taskff {
+namespace bspline_test {
 namespace {
 
 TEST(FeedforwardBasis, FirstOrderIsPiecewiseLinearThroughTheKnotValues) {
@@ -92,4 +93,5 @@ TEST(FeedforwardBasis, BadArguments) {
 }
 
 }  // namespace
+}  // namespace bspline_test
 }  // namespace taskff

@@ -11,6 +11,7 @@
 #include "tests/affine_plant.h"
 
 namespace taskff {
+namespace ceiling_test {
 namespace {
 
 using testing_util::AffinePlant;
@@ -133,4 +134,5 @@ TEST(Ceiling, OnlineItAppliesZeroUnlessAsked) {
 }
 
 }  // namespace
+}  // namespace ceiling_test
 }  // namespace taskff

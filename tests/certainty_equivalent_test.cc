@@ -8,6 +8,7 @@
 #include "tests/affine_plant.h"
 
 namespace taskff {
+namespace certainty_equivalent_test {
 namespace {
 
 using testing_util::AffinePlant;
@@ -129,4 +130,5 @@ TEST(CertaintyEquivalent, EmptySetLeavesKAlone) {
 }
 
 }  // namespace
+}  // namespace certainty_equivalent_test
 }  // namespace taskff

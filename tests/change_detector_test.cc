@@ -9,6 +9,7 @@
 #include "src/numerics/random.h"
 
 namespace taskff {
+namespace change_detector_test {
 namespace {
 
 // A prediction-error-like sequence: log-normal around `level` with the spread measured
@@ -76,4 +77,5 @@ TEST(ChangeDetector, BadOptionsAreRefused) {
 }
 
 }  // namespace
+}  // namespace change_detector_test
 }  // namespace taskff

@@ -13,6 +13,7 @@
 #include "src/plants/trajectory.h"
 
 namespace taskff {
+namespace experiment_test {
 namespace {
 
 std::string Read(const std::string& path) {
@@ -200,9 +201,11 @@ TEST(Experiment, UnwritableOutputFolderFailsBeforeAnyWork) {
 }
 
 }  // namespace
+}  // namespace experiment_test
 }  // namespace taskff
 
 namespace taskff {
+namespace experiment_test {
 namespace {
 
 // gnuplot's enhanced text would print "best_fit" as "best" with "fit" as a subscript:
@@ -237,9 +240,11 @@ TEST(Trajectory, CsvRoundTripsExactly) {
 }
 
 }  // namespace
+}  // namespace experiment_test
 }  // namespace taskff
 
 namespace taskff {
+namespace experiment_test {
 namespace {
 
 // A scene event changes the plant exactly at its task: the Y of task 5 on is that of a
@@ -327,4 +332,5 @@ TEST(PayloadScene, TheFourParameterBoxAndGridRoundTripThroughTheSavedState) {
 }
 
 }  // namespace
+}  // namespace experiment_test
 }  // namespace taskff

@@ -8,6 +8,7 @@
 #include "tests/affine_plant.h"
 
 namespace taskff {
+namespace fixed_interpolation_test {
 namespace {
 
 using testing_util::AffinePlant;
@@ -77,4 +78,5 @@ TEST(FixedInterpolation, SingularInterpolationAndBadOptions) {
 }
 
 }  // namespace
+}  // namespace fixed_interpolation_test
 }  // namespace taskff

@@ -6,6 +6,7 @@
 #include "tests/affine_plant.h"
 
 namespace taskff {
+namespace learner_test {
 namespace {
 
 using testing_util::ErrorOf;
@@ -80,4 +81,5 @@ TEST(SelfExcitation, BoundedByAmplitudeOverK) {
 }
 
 }  // namespace
+}  // namespace learner_test
 }  // namespace taskff

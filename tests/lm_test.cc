@@ -5,6 +5,7 @@
 #include "tests/affine_plant.h"
 
 namespace taskff {
+namespace lm_test {
 namespace {
 
 TEST(MinimizeTask, FindsTheClosedFormOptimumOfAnAffinePlant) {
@@ -49,4 +50,5 @@ TEST(LmDamping, FallsByAThirdOnAGoodStepAndClimbsEverFasterOnRejections) {
 }
 
 }  // namespace
+}  // namespace lm_test
 }  // namespace taskff

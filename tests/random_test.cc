@@ -5,6 +5,7 @@
 #include <cmath>
 
 namespace taskff {
+namespace random_test {
 namespace {
 
 TEST(Rng, SameSeedSameStreamOnEveryMachine) {
@@ -44,4 +45,5 @@ TEST(DeriveSeed, NamedStreamsDiffer) {
 }
 
 }  // namespace
+}  // namespace random_test
 }  // namespace taskff

@@ -5,6 +5,7 @@
 #include <cmath>
 
 namespace taskff {
+namespace rbf_test {
 namespace {
 
 TaskBox Arm() {
@@ -118,4 +119,5 @@ TEST(RbfNetwork, BadArguments) {
 }
 
 }  // namespace
+}  // namespace rbf_test
 }  // namespace taskff

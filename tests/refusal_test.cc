@@ -13,6 +13,7 @@
 #include "tests/test_util.h"
 
 namespace taskff {
+namespace refusal_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -231,4 +232,5 @@ TEST(Refusal, PhysicsLimitsAreInputErrorsOrDivergedTasks) {
 }
 
 }  // namespace
+}  // namespace refusal_test
 }  // namespace taskff

@@ -15,6 +15,7 @@
 #include "test_util.h"
 
 namespace taskff {
+namespace registry_test {
 namespace {
 
 // Y = p1 − U on p1 ∈ [0, 1]: scalar U and Y.
@@ -170,4 +171,5 @@ TEST(Registry, RegisteredLearnerTakesPartInAComparison) {
 }
 
 }  // namespace
+}  // namespace registry_test
 }  // namespace taskff

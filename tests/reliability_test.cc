@@ -22,6 +22,7 @@
 extern char** environ;
 
 namespace taskff {
+namespace reliability_test {
 namespace {
 
 std::string Read(const std::string& path) {
@@ -371,4 +372,5 @@ TEST(Divergence, ADivergingTaskIsRecordedAndTheRunGoesOn) {
 }
 
 }  // namespace
+}  // namespace reliability_test
 }  // namespace taskff

@@ -14,6 +14,7 @@
 #include "tests/test_util.h"
 
 namespace taskff {
+namespace renderer_test {
 namespace {
 
 struct Rgb {
@@ -204,9 +205,11 @@ TEST(Renderer, CommandRefusesAStateOfAnotherPlant) {
 }
 
 }  // namespace
+}  // namespace renderer_test
 }  // namespace taskff
 
 namespace taskff {
+namespace renderer_test {
 namespace {
 
 // The tests run on the backend this build was configured with, or the one
@@ -349,4 +352,5 @@ TEST(Renderer, RunWritesTheMotionStrip) {
 }
 
 }  // namespace
+}  // namespace renderer_test
 }  // namespace taskff

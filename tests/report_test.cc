@@ -14,6 +14,7 @@
 #include "tests/test_util.h"
 
 namespace taskff {
+namespace report_test {
 namespace {
 
 using testing_util::ErrorOf;
@@ -92,4 +93,5 @@ TEST(Report, RunsOfOtherTasksAreRefusedNamingWhatDiffers) {
 }
 
 }  // namespace
+}  // namespace report_test
 }  // namespace taskff

@@ -9,6 +9,7 @@
 #include "tests/test_util.h"
 
 namespace taskff {
+namespace rls_test {
 namespace {
 
 using testing_util::ErrorOf;
@@ -138,4 +139,5 @@ TEST(Rls, BadOptionsAreNamed) {
 }
 
 }  // namespace
+}  // namespace rls_test
 }  // namespace taskff

@@ -7,6 +7,7 @@
 #include "src/plants/arm_plant.h"
 
 namespace taskff {
+namespace scene_test {
 namespace {
 
 std::string Write(const std::string& name, const std::string& text) {
@@ -144,4 +145,5 @@ TEST(Scene, MalformedJsonAndMissingFile) {
 }
 
 }  // namespace
+}  // namespace scene_test
 }  // namespace taskff

@@ -9,6 +9,7 @@
 #include "tests/learn_util.h"
 
 namespace taskff {
+namespace sensitivity_test {
 namespace {
 
 using testing_util::AffinePlant;
@@ -85,4 +86,5 @@ TEST(Sensitivity, DeadzoneAndSaveRestore) {
 }
 
 }  // namespace
+}  // namespace sensitivity_test
 }  // namespace taskff

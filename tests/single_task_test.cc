@@ -8,6 +8,7 @@
 #include "tests/affine_plant.h"
 
 namespace taskff {
+namespace single_task_test {
 namespace {
 
 using testing_util::AffinePlant;
@@ -132,4 +133,5 @@ TEST(SingleTask, SaveRestoreAndBadInput) {
 }
 
 }  // namespace
+}  // namespace single_task_test
 }  // namespace taskff

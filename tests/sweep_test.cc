@@ -12,6 +12,7 @@
 #include "tests/test_util.h"
 
 namespace taskff {
+namespace sweep_test {
 namespace {
 
 namespace fs = std::filesystem;
@@ -182,4 +183,5 @@ TEST(Sweep, BadGridIsRefusedBeforeAnyCellRuns) {
 }
 
 }  // namespace
+}  // namespace sweep_test
 }  // namespace taskff

@@ -5,6 +5,7 @@
 #include <cmath>
 
 namespace taskff {
+namespace task_box_test {
 namespace {
 
 TaskBox Box() { return TaskBox(Eigen::Vector2d(0, -1), Eigen::Vector2d(1, 1), {"a", "b"}); }
@@ -31,4 +32,5 @@ TEST(TaskBox, RejectsInvertedBounds) {
 }
 
 }  // namespace
+}  // namespace task_box_test
 }  // namespace taskff

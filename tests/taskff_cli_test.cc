@@ -9,6 +9,7 @@
 
 #include "src/plants/arm_plant.h"
 
+namespace taskff_cli_test {
 namespace {
 
 struct Output {
@@ -83,7 +84,6 @@ TEST(TaskffSimulate, BadInputExitCodes) {
   EXPECT_EQ(o.code, 2);
 }
 
-}  // namespace
 
 TEST(TaskffRun, RunThenEvalTheSavedState) {
   const std::string out = ::testing::TempDir() + "cli_run";
@@ -124,3 +124,6 @@ TEST(TaskffRun, BadSceneAndBadStateExitWithTwo) {
   EXPECT_EQ(o.code, 0);
   EXPECT_NE(o.out.find("--set"), std::string::npos);
 }
+
+}  // namespace
+}  // namespace taskff_cli_test

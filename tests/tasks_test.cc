@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 namespace taskff {
+namespace tasks_test {
 namespace {
 
 TaskBox ArmBox() {
@@ -42,4 +43,5 @@ TEST(Tasks, ListRepeatsAndBadNames) {
 }
 
 }  // namespace
+}  // namespace tasks_test
 }  // namespace taskff

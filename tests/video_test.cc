@@ -15,6 +15,7 @@
 #include "tests/test_util.h"
 
 namespace taskff {
+namespace video_test {
 namespace {
 
 using testing_util::RunShell;
@@ -154,4 +155,5 @@ TEST(Video, AFailingFfmpegLeavesNoFileAndSaysSo) {
 }
 
 }  // namespace
+}  // namespace video_test
 }  // namespace taskff

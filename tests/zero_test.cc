@@ -5,6 +5,7 @@
 #include "tests/affine_plant.h"
 
 namespace taskff {
+namespace zero_test {
 namespace {
 
 TEST(ZeroLearner, AlwaysZeroAndNeverUpdates) {
@@ -19,4 +20,5 @@ TEST(ZeroLearner, AlwaysZeroAndNeverUpdates) {
 }
 
 }  // namespace
+}  // namespace zero_test
 }  // namespace taskff
