@@ -84,7 +84,6 @@ TEST(TaskffSimulate, BadInputExitCodes) {
   EXPECT_EQ(o.code, 2);
 }
 
-
 TEST(TaskffRun, RunThenEvalTheSavedState) {
   const std::string out = ::testing::TempDir() + "cli_run";
   const Output o =
