@@ -6,8 +6,6 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "src/experiments/experiment.h"
 #include "src/io/csv.h"
@@ -18,13 +16,6 @@ namespace report_test {
 namespace {
 
 using testing_util::ErrorOf;
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // fig5 (the papers' learner) or fig5_ls on a few tasks, into a fresh folder.
 std::string RunFig5(const std::string& scene, const std::string& name, int tasks,
@@ -59,8 +50,8 @@ TEST(Report, TheTableHoldsBothRunsAndCarriesTheShorterOnesLastValue) {
                 b.checkpoints[2].reduction);
   EXPECT_NE(table.find(row), std::string::npos) << table;
   EXPECT_NE(table.find("† a shorter run's last value, carried"), std::string::npos);
-  EXPECT_EQ(Read(out + "/main_table.md"), table);
-  const std::string csv = Read(out + "/main_table.csv");
+  EXPECT_EQ(ReadTextFile(out + "/main_table.md"), table);
+  const std::string csv = ReadTextFile(out + "/main_table.csv");
   EXPECT_NE(csv.find("tasks,R_papers,carried_papers,R_least_squares,carried_least_squares"),
             std::string::npos)
       << csv;

@@ -45,10 +45,11 @@ void WriteStripAndVideo(const ReportArgs& a, const std::vector<taskff::ReportRun
       std::fprintf(stderr, "taskff report: ffmpeg not found, no video\n");
       return;
     }
-    std::vector<taskff::MotionPanel> panels;
-    for (const taskff::ReportRun& r : runs) {
-      taskff::SavedLearner saved = taskff::LoadSavedLearner(r.dir + "/learner_state.json", a.cache);
-      panels.push_back({r.label, saved.learner->Predict(*p)});
+    std::vector<taskff::MotionPanel> panels = {{runs[0].label, first.learner->Predict(*p)}};
+    for (std::size_t i = 1; i < runs.size(); ++i) {  // the first run's state is loaded above
+      taskff::SavedLearner saved =
+          taskff::LoadSavedLearner(runs[i].dir + "/learner_state.json", a.cache);
+      panels.push_back({runs[i].label, saved.learner->Predict(*p)});
     }
     panels.push_back({"zero feedforward", Eigen::VectorXd::Zero(arm->nu())});
     taskff::MotionOptions o;

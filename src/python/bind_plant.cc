@@ -24,30 +24,28 @@ std::shared_ptr<PlantHandle> MakePlantFromJson(const py::dict& section, std::uin
   return std::make_shared<PlantHandle>(MakePlant(parsed.plant, seed));
 }
 
-py::object RunOne(PlantHandle& handle, const py::handle& p, const py::handle& u) {
+// One task, p and u checked, the physics without the GIL; a diverged motion raises.
+Eigen::VectorXd RunChecked(PlantHandle& handle, const py::handle& p, const py::handle& u,
+                           Trajectory* record) {
   const Eigen::VectorXd pv = ToVector(p, handle.plant->np(), "p");
   const Eigen::VectorXd uv = ToVector(u, handle.plant->nu(), "u");
   TaskResult r;
   {
     py::gil_scoped_release release;
     std::lock_guard<std::mutex> lock(handle.mutex);
-    r = handle.plant->Run(pv, uv);
+    r = handle.plant->Run(pv, uv, record);
   }
   if (!r.ok()) throw DivergedTask("the motion diverged: " + r.message);
-  return VectorArray(r.y);
+  return r.y;
+}
+
+py::object RunOne(PlantHandle& handle, const py::handle& p, const py::handle& u) {
+  return VectorArray(RunChecked(handle, p, u, nullptr));
 }
 
 py::dict RunTrajectory(PlantHandle& handle, const py::handle& p, const py::handle& u) {
-  const Eigen::VectorXd pv = ToVector(p, handle.plant->np(), "p");
-  const Eigen::VectorXd uv = ToVector(u, handle.plant->nu(), "u");
   Trajectory trajectory;
-  TaskResult r;
-  {
-    py::gil_scoped_release release;
-    std::lock_guard<std::mutex> lock(handle.mutex);
-    r = handle.plant->Run(pv, uv, &trajectory);
-  }
-  if (!r.ok()) throw DivergedTask("the motion diverged: " + r.message);
+  RunChecked(handle, p, u, &trajectory);
   py::dict out;
   for (const std::string& column : trajectory.columns) {
     const std::vector<double> c = trajectory.Column(column);

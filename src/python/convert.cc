@@ -42,7 +42,6 @@ void CheckEntries(const double* data, py::ssize_t n, const std::string& what, bo
 Eigen::VectorXd ToVector(const py::handle& object, Eigen::Index size, const std::string& what,
                          bool allow_nan) {
   py::array_t<double, py::array::c_style> a = AsFloatArray(object, what);
-  if (!a) throw std::invalid_argument(what + ": expected an array of numbers");
   if (a.ndim() != 1 || (size >= 0 && a.shape(0) != size)) {
     throw std::invalid_argument(what + ": expected shape (" +
                                 (size >= 0 ? std::to_string(size) : std::string("n")) + ",), got " +
