@@ -75,6 +75,7 @@ add_library(taskff_numerics
   src/numerics/random.cc
   src/numerics/rbf.cc
   src/numerics/rls.cc
+  src/numerics/svd.cc
   src/numerics/task_box.cc
 )
 target_link_libraries(taskff_numerics PUBLIC taskff_io PRIVATE taskff_warnings)
@@ -148,12 +149,16 @@ macro(taskff_reuse_pch owner)
     endforeach()
   endif()
 endmacro()
-# Unity builds: each library compiled as a few large files, so that the Eigen and JSON
-# templates its files share are instantiated once (TASKFF_UNITY=OFF for one file each).
+# Unity builds: each library and test program compiled as batches of up to 8 files, so
+# that the Eigen and JSON templates its files share are instantiated once per batch (8
+# measured 351 s of compiler CPU against 403 s with 4, and 16 gave no more;
+# TASKFF_UNITY=OFF for one file each). The Ninja generator (the presets') compiles a
+# layer's files while the layer below still compiles; only linking waits.
 option(TASKFF_UNITY "Compile each library as unity batches" ON)
+set(TASKFF_UNITY_BATCH 8 CACHE STRING "Files per unity batch")
 if(TASKFF_UNITY)
   set_target_properties(taskff_io taskff_numerics taskff_plants taskff_learners taskff_experiments
-                        PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+                        PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${TASKFF_UNITY_BATCH})
 endif()
 if(TASKFF_PCH)
   target_precompile_headers(taskff_io PRIVATE ${TASKFF_PCH_HEADERS})
@@ -208,7 +213,7 @@ if(TASKFF_BUILD_TESTS)
   include(GoogleTest)
   # taskff_add_tests(NAME LABEL LAYER sources...): the test files of one layer (one file
   # per unit) as one program, labelled for ctest -L, linked to the layer it tests (and so
-  # to the layers below it only). Compiled as unity batches of up to 4 files, so that the
+  # to the layers below it only). Compiled as unity batches of up to 8 files, so that the
   # GoogleTest and Eigen code they share is instantiated once per batch, and linked once
   # instead of once per file. Each test file's helpers are in its own anonymous namespace;
   # shared ones are in tests/test_util.h.
@@ -223,7 +228,7 @@ if(TASKFF_BUILD_TESTS)
       taskff_reuse_pch(numerics_tests ${name})
     endif()
     if(TASKFF_UNITY)
-      set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
+      set_target_properties(${name} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${TASKFF_UNITY_BATCH})
     endif()
     target_compile_definitions(${name} PRIVATE
       TASKFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

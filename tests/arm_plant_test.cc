@@ -5,12 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <Eigen/SVD>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <thread>
 
+#include "src/numerics/svd.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -276,7 +276,7 @@ TEST(ArmPlant, JacobianWithRespectToUHasRankEight) {
     um[j] -= h;
     G.col(j) = (plant.Run(p, up).y - plant.Run(p, um).y) / (2 * h);
   }
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(G).singularValues();
+  const Eigen::VectorXd sv = SingularValues(G);
   std::printf("singular values of dY/dU:");
   for (int i = 0; i < sv.size(); ++i) std::printf(" %.3g", sv[i]);
   std::printf("\n");

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "src/numerics/random.h"
+#include "src/numerics/svd.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -93,9 +94,8 @@ TEST(Rls, CovarianceStaysSymmetricPositiveDefiniteAndEqualsTheInverseGram) {
   // The Gram matrix of these overlapping regressors has a condition number near 1e8, so
   // P·Gram − I is at the round-off of that inverse, not at machine precision.
   const double err = ((p * gram) - Eigen::MatrixXd::Identity(15, 15)).cwiseAbs().maxCoeff();
-  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(gram);
   std::printf("after 2000 steps at λ = 0.98: max |P·Gram − I| = %.1e, cond(Gram) = %.1e\n", err,
-              svd.singularValues()(0) / svd.singularValues()(14));
+              ConditionNumber(gram));
   EXPECT_LT(err, 1e-6);
 }
 

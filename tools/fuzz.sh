@@ -9,7 +9,7 @@ seconds=${FUZZ_SECONDS:-20}
 # uses it, so that CI compiles the libraries with clang once); default: the fuzz preset.
 preset=${FUZZ_PRESET:-fuzz}
 bd=build-$preset
-cmake --preset "$preset" > /dev/null
+bash tools/configure.sh "$preset" > /dev/null
 # The corpus' state comes from the default build's taskff when there is one (the state
 # format is the build's, not the compiler's); else the fuzz build makes its own.
 taskff=build/taskff targets=(fuzz_scene fuzz_state fuzz_cli)

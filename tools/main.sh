@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
-cmake --preset default
+bash tools/configure.sh default
 cmake --build --preset default -j "$(nproc)" --target taskff
 start=$SECONDS
 ./build/taskff run scenes/fig5.json --out out/fig5/papers --threads 1 "$@" &

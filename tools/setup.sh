@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config
+  build-essential cmake ninja-build pkg-config   # ninja: the presets' generator
   libmujoco-dev libmujoco-samples    # MuJoCo 2.2 and its tools (mujoco-compile)
   libeigen3-dev
   libosmesa6-dev libpng-dev          # off-screen rendering to PNG

@@ -21,7 +21,7 @@ echo "== formatting: .clang-format (Google, 100 columns) on every C++ file =="
 if git rev-parse --is-inside-work-tree > /dev/null 2>&1; then
   git ls-files -z '*.h' '*.cc' | xargs -0 clang-format --dry-run --Werror
 fi
-cmake --preset default
+bash tools/configure.sh default
 start=$SECONDS
 cmake --build --preset default -j "$(nproc)"
 echo "default build: $((SECONDS - start)) s"
@@ -45,7 +45,7 @@ TASKFF_GL_BACKEND=egl TASKFF_EGL_PLATFORM=device ./build/taskff render --out "$f
 diff -r "$frames/osmesa" "$frames/egl" && diff -r "$frames/osmesa" "$frames/egl_device" &&
   echo "OSMesa, EGL surfaceless and EGL device frames are byte-identical"
 echo "== the sanitizer build (ASan + UBSan, clang, with the libFuzzer targets) (at ${SECONDS} s) =="
-cmake --preset asan
+bash tools/configure.sh asan
 cmake --build --preset asan -j "$(nproc)"
 echo "== fuzzing (at ${SECONDS} s) =="
 FUZZ_PRESET=asan bash tools/fuzz.sh

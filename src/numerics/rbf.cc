@@ -2,10 +2,11 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
-#include <Eigen/SVD>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include "src/numerics/svd.h"
 
 namespace taskff {
 
@@ -118,11 +119,6 @@ Eigen::MatrixXd RbfNetwork::InterpolationMatrix() const {
 namespace {
 
 constexpr double kMaxCondition = 1e14;
-
-double ConditionNumber(const Eigen::MatrixXd& a) {
-  const Eigen::VectorXd sv = Eigen::JacobiSVD<Eigen::MatrixXd>(a).singularValues();
-  return sv[sv.size() - 1] > 0 ? sv[0] / sv[sv.size() - 1] : INFINITY;
-}
 
 void CheckCondition(double cond, const char* what) {
   if (!(cond < kMaxCondition)) {
