@@ -82,6 +82,7 @@ target_link_libraries(taskff_numerics PUBLIC taskff_io PRIVATE taskff_warnings)
 
 add_library(taskff_plants
   src/plants/analytic_plant.cc
+  src/plants/arm_options.cc
   src/plants/arm_plant.cc
   src/plants/lm.cc
   src/plants/mujoco_util.cc

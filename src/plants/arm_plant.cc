@@ -10,22 +10,9 @@
 
 namespace taskff {
 
-std::string DefaultArmModelPath() {
-  if (const char* env = std::getenv("TASKFF_MODEL")) return env;
-  return TASKFF_DEFAULT_MODEL;
-}
-
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-bool AllFinite(const Eigen::Vector2d& v) { return v.allFinite(); }
-
-std::string Vec2(const Eigen::Vector2d& v) {
-  std::ostringstream os;
-  os << "[" << v[0] << ", " << v[1] << "]";
-  return os.str();
-}
 
 mjtIntegrator ParseIntegrator(const std::string& name) {
   if (name == "RK4") return mjINT_RK4;
@@ -70,36 +57,6 @@ TimeGrid MakeTimeGrid(const ArmOptions& o) {
 
 }  // namespace
 
-namespace {
-
-// Reads a pair option: a number (both joints) or [joint1, joint2].
-Eigen::Vector2d ReadPair(OptionReader* r, const std::string& key, const Eigen::Vector2d& fallback) {
-  const std::vector<double> x =
-      r->NumberOrVector(key, {fallback[0], fallback[1]}, 2, "[joint1, joint2]");
-  return Eigen::Vector2d(x[0], x[1]);
-}
-
-ArmOptions ReadArmOptions(OptionReader* r) {
-  ArmOptions a;
-  a.model_path = r->String("model_path", a.model_path);
-  a.stiffness = ReadPair(r, "stiffness", a.stiffness);
-  a.rotor_inertia = ReadPair(r, "rotor_inertia", a.rotor_inertia);
-  a.drive_damping = ReadPair(r, "drive_damping", a.drive_damping);
-  a.kp = ReadPair(r, "kp", a.kp);
-  a.kd = ReadPair(r, "kd", a.kd);
-  a.payload = r->Number("payload", a.payload, "≥ 0", NonNegative);
-  a.payload_is_task_parameter = r->Bool("payload_is_task_parameter", a.payload_is_task_parameter);
-  a.payload_max = r->Number("payload_max", a.payload_max, "positive", Positive);
-  a.spline_degree = r->Integer("spline_degree", a.spline_degree, 0);
-  a.max_timestep = r->Number("max_timestep", a.max_timestep, "positive", Positive);
-  a.integrator = r->String("integrator", a.integrator);
-  std::string why;
-  if (!a.IsValid(&why)) r->FailAll(why);
-  return a;
-}
-
-}  // namespace
-
 std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& /*object*/) {
   const ArmOptions options = ReadArmOptions(reader);
   try {
@@ -107,47 +64,6 @@ std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& /
   } catch (const std::exception& e) {  // the options are valid: the model file is not
     reader->Fail("model_path", options.model_path, e.what());
   }
-}
-
-bool ArmOptions::IsValid(std::string* why) const {
-  std::ostringstream os;
-  if (!AllFinite(stiffness) || !(stiffness.array() > 0).all())
-    os << "stiffness must be positive, got " << Vec2(stiffness);
-  else if (!AllFinite(rotor_inertia) || !(rotor_inertia.array() > 0).all())
-    os << "rotor_inertia must be positive, got " << Vec2(rotor_inertia);
-  else if (!AllFinite(drive_damping) || !(drive_damping.array() >= 0).all())
-    os << "drive_damping must be ≥ 0, got " << Vec2(drive_damping);
-  else if (!AllFinite(kp) || !(kp.array() >= 0).all())
-    os << "kp must be ≥ 0, got " << Vec2(kp);
-  else if (!AllFinite(kd) || !(kd.array() >= 0).all())
-    os << "kd must be ≥ 0, got " << Vec2(kd);
-  else if (!std::isfinite(payload) || payload < 0)
-    os << "payload must be ≥ 0, got " << payload;
-  else if (!std::isfinite(payload_max) || !(payload_max > 0))
-    os << "payload_max must be positive, got " << payload_max;
-  else if (!std::isfinite(motion_time) || !(motion_time > 0))
-    os << "motion_time must be positive, got " << motion_time;
-  else if (!std::isfinite(observe_time) || !(observe_time > 0))
-    os << "observe_time must be positive, got " << observe_time;
-  else if (samples < 1)
-    os << "samples must be ≥ 1, got " << samples;
-  else if (spline_degree < 0 || spline_degree > 3)
-    os << "spline_degree must be 0, 1, 2 or 3, got " << spline_degree;
-  else if (spline_intervals < 2)
-    os << "spline_intervals must be ≥ 2, got " << spline_intervals;
-  else if (!std::isfinite(max_timestep) || !(max_timestep >= kMinTimestep) ||
-           max_timestep > std::min(motion_time / spline_intervals,
-                                   samples > 1 ? observe_time / (samples - 1) : motion_time))
-    os << "max_timestep must be in [" << kMinTimestep << ", "
-       << std::min(motion_time / spline_intervals,
-                   samples > 1 ? observe_time / (samples - 1) : motion_time)
-       << "] s (from a step that keeps a task under 2 million steps to the spacing of the knots "
-          "and the samples), got "
-       << max_timestep;
-  else if (integrator != "RK4" && integrator != "Euler" && integrator != "implicit")
-    os << "integrator must be RK4, Euler or implicit, got '" << integrator << "'";
-  if (why != nullptr) *why = os.str();
-  return os.str().empty();
 }
 
 // The servo of one Run(): the control callback reads it through a thread-local
