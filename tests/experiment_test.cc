@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "src/io/csv.h"
 #include "src/io/plot.h"
 #include "src/plants/arm_plant.h"
 #include "src/plants/trajectory.h"
@@ -15,13 +16,6 @@
 namespace taskff {
 namespace experiment_test {
 namespace {
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::vector<std::string> Lines(const std::string& text) {
   std::vector<std::string> lines;
@@ -64,14 +58,14 @@ TEST(Experiment, AdaptiveArmRunWritesEveryFileWithItsColumns) {
         "fig7_deformation_learned.png", "fig8_deformation_zero.png"}) {
     EXPECT_TRUE(std::filesystem::exists(o.out_dir + "/" + f)) << f;
   }
-  const auto curve = Lines(Read(o.out_dir + "/curve.csv"));
+  const auto curve = Lines(ReadTextFile(o.out_dir + "/curve.csv"));
   ASSERT_EQ(curve.size(), 13u);
   EXPECT_EQ(curve[0], "k,p1,p2,p3,norm_y,norm_u,outcome");
-  EXPECT_EQ(Lines(Read(o.out_dir + "/timing.csv"))[0], "k,propose_us,plant_ms,observe_us");
-  const auto heldout = Lines(Read(o.out_dir + "/heldout.csv"));
+  EXPECT_EQ(Lines(ReadTextFile(o.out_dir + "/timing.csv"))[0], "k,propose_us,plant_ms,observe_us");
+  const auto heldout = Lines(ReadTextFile(o.out_dir + "/heldout.csv"));
   ASSERT_EQ(heldout.size(), 7u);
   EXPECT_EQ(heldout[0], "i,p1,p2,p3,norm_y0,norm_y_k4,norm_y_k8,norm_y_k12");
-  const Json summary = Json::parse(Read(o.out_dir + "/summary.json"));
+  const Json summary = Json::parse(ReadTextFile(o.out_dir + "/summary.json"));
   ASSERT_EQ(r.checkpoints.size(), 3u);
   EXPECT_EQ(summary["reduction"], r.checkpoints.back().reduction);
   EXPECT_EQ(summary["scene"], scene.json);
@@ -98,14 +92,14 @@ TEST(Experiment, SameSceneAndSeedGiveIdenticalFiles) {
   RunScene(scene, a);
   RunScene(scene, b);
   for (const char* f : kResultFiles)
-    EXPECT_EQ(Read(a.out_dir + "/" + f), Read(b.out_dir + "/" + f)) << f;
+    EXPECT_EQ(ReadTextFile(a.out_dir + "/" + f), ReadTextFile(b.out_dir + "/" + f)) << f;
   // A different seed gives different tasks.
   RunOptions c = Options("same_c");
   c.plots = false;
   Scene other = scene;
   other.seed = 2;
   RunScene(other, c);
-  EXPECT_NE(Read(a.out_dir + "/curve.csv"), Read(c.out_dir + "/curve.csv"));
+  EXPECT_NE(ReadTextFile(a.out_dir + "/curve.csv"), ReadTextFile(c.out_dir + "/curve.csv"));
 }
 
 TEST(Experiment, IllustrativeSceneLearns) {
@@ -157,12 +151,12 @@ TEST(Experiment, CompareWritesTheTable) {
   ASSERT_EQ(table.size(), 2u);
   EXPECT_EQ(table[0]["label"], "zero");
   EXPECT_EQ(table[0]["reduction_median"], 1.0);  // zero against zero
-  const auto md = Lines(Read(out + "/comparison.md"));
+  const auto md = Lines(ReadTextFile(out + "/comparison.md"));
   ASSERT_EQ(md.size(), 4u);
   EXPECT_EQ(md[0].rfind("| learner | R at 3 (median, min–max) | R median |", 0), 0u) << md[0];
   EXPECT_EQ(md[2].rfind("| zero | 1 (1–1) | 1 | 1 | 1 |", 0), 0u) << md[2];
   // The held-out R at every checkpoint (0 is not one here; 3 and the last, 6), per learner.
-  const auto heldout = Lines(Read(out + "/comparison_heldout.csv"));
+  const auto heldout = Lines(ReadTextFile(out + "/comparison_heldout.csv"));
   ASSERT_EQ(heldout.size(), 3u);
   EXPECT_EQ(
       heldout[0],
@@ -170,7 +164,7 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_EQ(heldout[1].rfind("3,1,1,1,", 0), 0u) << heldout[1];
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_heldout.png"));
   // Labels are printed literally: gnuplot's enhanced text would lower what follows "_".
-  EXPECT_NE(Read(out + "/comparison_heldout.gp").find("set terminal pngcairo noenhanced"),
+  EXPECT_NE(ReadTextFile(out + "/comparison_heldout.gp").find("set terminal pngcairo noenhanced"),
             std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out + "/cells/adaptive_seed=2/curve.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_curves.png"));
@@ -181,7 +175,7 @@ TEST(Experiment, CompareWritesTheTable) {
   for (const char* f : {"comparison.csv", "comparison_curves.csv", "comparison_heldout.csv",
                         "cells/adaptive_seed=2/curve.csv", "cells/adaptive_seed=2/summary.json",
                         "cells/adaptive_seed=1/learner_state.json"}) {
-    EXPECT_TRUE(Read(out + "/" + f) == Read(serial + "/" + f)) << f;
+    EXPECT_TRUE(ReadTextFile(out + "/" + f) == ReadTextFile(serial + "/" + f)) << f;
   }
 }
 
@@ -217,7 +211,7 @@ TEST(Plot, NamesWithUnderscoresArePrintedLiterally) {
   std::filesystem::create_directories(dir);
   ASSERT_TRUE(Plot(dir, "legend", "plot x title 'best_fit and rls_model+ce_control'"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/legend.png"));
-  const std::string gp = Read(dir + "/legend.gp");
+  const std::string gp = ReadTextFile(dir + "/legend.gp");
   const std::size_t terminal = gp.find("set terminal pngcairo noenhanced");
   ASSERT_NE(terminal, std::string::npos) << gp;
   EXPECT_LT(terminal, gp.find("plot x"));  // set before the plot that uses it
@@ -285,11 +279,12 @@ TEST(SceneEvents, ThePlantChangesExactlyAtTheEventsTask) {
   ASSERT_TRUE(r.summary.contains("events"));
   EXPECT_EQ(r.summary["events"][0]["at"], 5);
   EXPECT_EQ(r.summary["events"][0]["set"]["plant.drive_damping"], 0.5);
-  EXPECT_NE(
-      Read(o.out_dir + "/fig5_learning_curve.gp").find("set arrow from 5, graph 0 to 5, graph 1"),
-      std::string::npos);
-  EXPECT_NE(Lines(Read(o.out_dir + "/heldout.csv"))[0].find("norm_y0,norm_y0_event1,norm_y_k0"),
+  EXPECT_NE(ReadTextFile(o.out_dir + "/fig5_learning_curve.gp")
+                .find("set arrow from 5, graph 0 to 5, graph 1"),
             std::string::npos);
+  EXPECT_NE(
+      Lines(ReadTextFile(o.out_dir + "/heldout.csv"))[0].find("norm_y0,norm_y0_event1,norm_y_k0"),
+      std::string::npos);
 }
 
 TEST(PayloadScene, TheFourParameterBoxAndGridRoundTripThroughTheSavedState) {

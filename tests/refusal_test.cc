@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "src/io/csv.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -25,16 +26,7 @@ const std::string kSmall =
     " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]' --no-plots";
 
 std::string Dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "taskff_refusal_" + name;
-  fs::remove_all(d);
-  return d;
-}
-
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+  return testing_util::FreshTempDir("taskff_refusal_" + name);
 }
 
 void Write(const std::string& path, const std::string& text) {
@@ -143,7 +135,8 @@ TEST(Refusal, SweepsMeanWhatTheySay) {
       RunTaskffTool("sweep " + scene + " --grid learner.options.c=3,7 --out " + d + " --jobs 1");
   ASSERT_EQ(rc, 0) << out;
   for (const char* c : {"3", "7"}) {
-    const std::string summary = Read(d + "/cells/c=" + std::string(c) + "_seed=1/summary.json");
+    const std::string summary =
+        ReadTextFile(d + "/cells/c=" + std::string(c) + "_seed=1/summary.json");
     EXPECT_NE(summary.find("\"c\": " + std::string(c)), std::string::npos) << c << "\n" << summary;
   }
   ExpectRefused("sweep " + scene + " --grid seed=1,2 --out " + d + "_2", 2,
@@ -161,17 +154,17 @@ TEST(Refusal, SweepsMeanWhatTheySay) {
   fs::remove(labels);
   EXPECT_FALSE(fs::exists(d + "_2"));
   // A damaged plan or cell is named, exit 2.
-  const std::string plan = Read(d + "/sweep.json");
+  const std::string plan = ReadTextFile(d + "/sweep.json");
   Write(d + "/sweep.json", plan.substr(0, plan.size() / 2));
   ExpectRefused("collect " + d, 2, "sweep plan '" + d + "/sweep.json' is damaged");
   ExpectRefused("sweep --resume " + d, 2, "is damaged");
   Write(d + "/sweep.json", plan);
   const std::string cell = d + "/cells/c=3_seed=1";
-  const std::string timing = Read(cell + "/timing.json");
+  const std::string timing = ReadTextFile(cell + "/timing.json");
   Write(cell + "/timing.json", timing.substr(0, timing.size() / 2));
   ExpectRefused("collect " + d, 2, "sweep cell 'c=3_seed=1'");
   Write(cell + "/timing.json", timing);
-  std::string summary = Read(cell + "/summary.json");
+  std::string summary = ReadTextFile(cell + "/summary.json");
   summary.replace(summary.find("\"online\": {"), 11,
                   "\"online\": 5, \"was_online\": {");  // a wrong shape
   Write(cell + "/summary.json", summary);
@@ -186,11 +179,11 @@ TEST(Refusal, RunsDoNotMix) {
   ExpectRefused("run " + kScenes + "illustrative.json --resume " + a, 2, "give no scene file");
   // A checkpoint resumed in another run's folder: refused, that folder's curve untouched.
   ASSERT_EQ(RunTaskffTool("run " + kScenes + "illustrative.json --out " + b + kSmall).first, 0);
-  const std::string curve = Read(b + "/curve.csv");
+  const std::string curve = ReadTextFile(b + "/curve.csv");
   fs::copy_file(a + "/checkpoint.json", b + "/checkpoint.json",
                 fs::copy_options::overwrite_existing);
   ExpectRefused("run --resume " + b, 2, "is not the run of its checkpoint");
-  EXPECT_EQ(Read(b + "/curve.csv"), curve);
+  EXPECT_EQ(ReadTextFile(b + "/curve.csv"), curve);
   // A new run into an old folder: nothing of the old run is left beside the new results.
   Write(a + "/fig5_learning_curve.png", "old");
   Write(a + "/checkpoint.json.tmp.host.1.2", "half");
@@ -222,7 +215,7 @@ TEST(Refusal, PhysicsLimitsAreInputErrorsOrDivergedTasks) {
       RunTaskffTool("run " + kScenes + "fig5.json --out " + d + " --set plant.noise=1e200" + kSmall)
           .first,
       0);
-  const std::string curve = Read(d + "/curve.csv");
+  const std::string curve = ReadTextFile(d + "/curve.csv");
   EXPECT_EQ(curve.find("updated"), std::string::npos) << curve;
   EXPECT_NE(curve.find("diverged"), std::string::npos) << curve;
   // A payload that makes every held-out task diverge: R is not a number, exit 3.

@@ -88,9 +88,7 @@ const bool kLearnerRegistered = RegisterLearner(
      {LearnerTraits::Model::kNone, /*seeded=*/true, /*offline_work=*/false}});
 
 std::string Dir(const std::string& name) {
-  const std::string dir = ::testing::TempDir() + "taskff_registry_" + name;
-  std::filesystem::remove_all(dir);
-  return dir;
+  return testing_util::FreshTempDir("taskff_registry_" + name);
 }
 
 Json ReadJson(const std::string& path) {

@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "src/experiments/experiment.h"
+#include "src/io/csv.h"
 #include "tests/test_util.h"
 
 extern char** environ;
@@ -25,15 +26,8 @@ namespace taskff {
 namespace reliability_test {
 namespace {
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 int CountLines(const std::string& path) {
-  const std::string text = Read(path);
+  const std::string text = ReadTextFile(path);
   return static_cast<int>(std::count(text.begin(), text.end(), '\n'));
 }
 
@@ -42,9 +36,7 @@ std::pair<int, std::string> Taskff(const std::string& args) {
 }
 
 std::string Dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "taskff_reliability_" + name;
-  std::filesystem::remove_all(d);
-  return d;
+  return testing_util::FreshTempDir("taskff_reliability_" + name);
 }
 
 const std::vector<std::string> kSets = {"tasks.count=80", "heldout.count=8",
@@ -111,13 +103,13 @@ void KillAndResume(const std::string& name, const std::vector<std::string>& extr
   // Every result file (timing.* and checkpoint.json hold wall-clock times).
   for (const char* f : {"curve.csv", "heldout.csv", "heldout_curve.csv", "summary.json",
                         "learner_state.json", "test_motion_learned.csv", "test_motion_zero.csv"}) {
-    EXPECT_TRUE(Read(ref + "/" + f) == Read(killed + "/" + f))
+    EXPECT_TRUE(ReadTextFile(ref + "/" + f) == ReadTextFile(killed + "/" + f))
         << f << " differs after resuming at task " << rows;
   }
   // Resuming a finished run rewrites the same results.
   r = Taskff("run --resume '" + killed + "' --no-plots");
   ASSERT_EQ(r.first, 0) << r.second;
-  EXPECT_EQ(Read(ref + "/summary.json"), Read(killed + "/summary.json"));
+  EXPECT_EQ(ReadTextFile(ref + "/summary.json"), ReadTextFile(killed + "/summary.json"));
 }
 
 TEST(Resume, RunKilledWithSigkillResumesToIdenticalFiles) { KillAndResume("papers", {}); }
@@ -169,7 +161,7 @@ TEST(StateFiles, TruncatedOrCorruptedStateIsRefused) {
   const std::string dir = Dir("state");
   auto r = Taskff(Join(RunArgs(dir)) + " --set tasks.count=6 --set 'heldout.at=[]'");
   ASSERT_EQ(r.first, 0) << r.second;
-  const std::string state = Read(dir + "/learner_state.json");
+  const std::string state = ReadTextFile(dir + "/learner_state.json");
   r = Taskff("eval '" + dir + "/learner_state.json' --tasks '1,1,0'");
   EXPECT_EQ(r.first, 0) << r.second;
 
@@ -194,7 +186,7 @@ TEST(StateFiles, TruncatedOrCorruptedStateIsRefused) {
   EXPECT_EQ(r.first, 2);
   EXPECT_NE(r.second.find("has format version 9"), std::string::npos) << r.second;
 
-  std::string checkpoint = Read(dir + "/checkpoint.json");
+  std::string checkpoint = ReadTextFile(dir + "/checkpoint.json");
   std::ofstream(dir + "/checkpoint.json") << checkpoint.substr(0, checkpoint.size() - 20);
   r = Taskff("run --resume '" + dir + "'");
   EXPECT_EQ(r.first, 2);
@@ -322,7 +314,8 @@ const FieldCase kFieldCases[] = {
 };
 
 TEST(BadScenes, EveryFieldMalformedExitsTwoNamesItAndWritesNothing) {
-  const Json base = Json::parse(Read(TASKFF_SOURCE_DIR "/scenes/fig5.json"), nullptr, true, true);
+  const Json base =
+      Json::parse(ReadTextFile(TASKFF_SOURCE_DIR "/scenes/fig5.json"), nullptr, true, true);
   int index = 0;
   for (const FieldCase& c : kFieldCases) {
     Json scene = base;
@@ -357,13 +350,13 @@ TEST(Divergence, ADivergingTaskIsRecordedAndTheRunGoesOn) {
                   "' --no-plots --set tasks.count=6 --set 'heldout.at=[3]' --set heldout.count=2"
                   " --set learner.options.excitation=1e300");
   ASSERT_EQ(r.first, 0) << r.second;
-  const std::string curve = Read(dir + "/curve.csv");
+  const std::string curve = ReadTextFile(dir + "/curve.csv");
   EXPECT_EQ(std::count(curve.begin(), curve.end(), '\n'), 7) << curve;
   EXPECT_NE(curve.find(",inf,"), std::string::npos) << curve;  // ‖Y‖ written as inf, not null
-  const Json summary = Json::parse(Read(dir + "/summary.json"));
+  const Json summary = Json::parse(ReadTextFile(dir + "/summary.json"));
   EXPECT_EQ(summary["online"]["outcomes"]["diverged"].get<int>(), 6);
   EXPECT_TRUE(summary["reduction"].is_number());  // the frozen learner (U = 0) is finite
-  const std::string state = Read(dir + "/learner_state.json");
+  const std::string state = ReadTextFile(dir + "/learner_state.json");
   EXPECT_EQ(state.find("nan"), std::string::npos);
   EXPECT_EQ(state.find("inf"), std::string::npos);
   EXPECT_NE(

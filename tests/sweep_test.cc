@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "src/io/csv.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -19,17 +20,8 @@ namespace fs = std::filesystem;
 using testing_util::RunShell;
 using testing_util::RunTaskffTool;
 
-std::string Read(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::string Dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "taskff_sweep_" + name;
-  fs::remove_all(d);
-  return d;
+  return testing_util::FreshTempDir("taskff_sweep_" + name);
 }
 
 // 2 values × 2 seeds of a few tasks of the arm.
@@ -70,20 +62,20 @@ TEST(Sweep, ThreeWaysGiveTheSameTable) {
   EXPECT_NE(out.find("2 of 4 cells done"), std::string::npos) << out;
   EXPECT_NE(out.find("rho=1e-6_seed=1: missing"), std::string::npos) << out;
   EXPECT_NE(out.find("rho=1e-6_seed=2: missing"), std::string::npos) << out;
-  const std::string half = Read(c + "/sweep.csv");
+  const std::string half = ReadTextFile(c + "/sweep.csv");
   EXPECT_EQ(std::count(half.begin(), half.end(), '\n'), 3);  // header + 2 cells
   ASSERT_EQ(RunShell("tail -n 2 " + c + "/jobs.txt | bash").first, 0);
   ASSERT_EQ(RunTaskffTool("collect " + c).first, 0);
 
-  const std::string table = WithoutTime(Read(a + "/sweep.csv"));
+  const std::string table = WithoutTime(ReadTextFile(a + "/sweep.csv"));
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 5);  // header + 4 cells
-  EXPECT_EQ(WithoutTime(Read(b + "/sweep.csv")), table);
-  EXPECT_EQ(WithoutTime(Read(c + "/sweep.csv")), table);
+  EXPECT_EQ(WithoutTime(ReadTextFile(b + "/sweep.csv")), table);
+  EXPECT_EQ(WithoutTime(ReadTextFile(c + "/sweep.csv")), table);
   EXPECT_TRUE(fs::exists(a + "/sweep_learner.options.rho.png") || !fs::exists("/usr/bin/gnuplot"));
   // Run again: every cell is skipped, the table is the same.
   std::tie(rc, out) = RunTaskffTool("sweep " + SmallSweep(a, cache) + " --jobs 2");
   EXPECT_NE(out.find("4 done before, running 0"), std::string::npos) << out;
-  EXPECT_EQ(WithoutTime(Read(a + "/sweep.csv")), table);
+  EXPECT_EQ(WithoutTime(ReadTextFile(a + "/sweep.csv")), table);
 }
 
 TEST(Sweep, AKilledCellResumesFromItsCheckpoint) {
@@ -92,7 +84,7 @@ TEST(Sweep, AKilledCellResumesFromItsCheckpoint) {
   ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(a, cache) + sweep + " --jobs 2").first, 0);
   ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(b, cache) + sweep + " --plan").first, 0);
   // The first line, killed once it has a checkpoint; then the whole sweep.
-  const std::string jobs = Read(b + "/jobs.txt");
+  const std::string jobs = ReadTextFile(b + "/jobs.txt");
   const std::string line = jobs.substr(0, jobs.find('\n'));
   const std::string cell = b + "/cells/rho=1e-7_seed=1";
   RunShell("(bash -c \"" + std::string("exec ") + line.substr(0, line.find(" > ")) +
@@ -103,8 +95,9 @@ TEST(Sweep, AKilledCellResumesFromItsCheckpoint) {
   auto [rc, out] = RunTaskffTool("collect " + b);
   EXPECT_NE(out.find("rho=1e-7_seed=1: unfinished"), std::string::npos) << out;
   ASSERT_EQ(RunTaskffTool("sweep --resume " + b + " --jobs 2").first, 0);
-  EXPECT_NE(Read(cell + "/timing.json").find("\"resumed\": true"), std::string::npos);
-  EXPECT_EQ(WithoutTime(Read(b + "/sweep.csv")), WithoutTime(Read(a + "/sweep.csv")));
+  EXPECT_NE(ReadTextFile(cell + "/timing.json").find("\"resumed\": true"), std::string::npos);
+  EXPECT_EQ(WithoutTime(ReadTextFile(b + "/sweep.csv")),
+            WithoutTime(ReadTextFile(a + "/sweep.csv")));
 }
 
 TEST(Sweep, TwoSweepsAtOnceOnOneFolderAndOneCache) {
@@ -118,14 +111,15 @@ TEST(Sweep, TwoSweepsAtOnceOnOneFolderAndOneCache) {
   const std::string sweep = sweep_into(d);
   const auto [rc, out] = RunShell("(" + sweep + " > " + d + ".1 2>&1 & " + sweep + " > " + d +
                                   ".2 2>&1 & wait %1; a=$?; wait %2; b=$?; echo \"exit $a $b\")");
-  EXPECT_NE(out.find("exit 0 0"), std::string::npos) << out << Read(d + ".1") << Read(d + ".2");
+  EXPECT_NE(out.find("exit 0 0"), std::string::npos)
+      << out << ReadTextFile(d + ".1") << ReadTextFile(d + ".2");
   const auto [rc2, collected] = RunTaskffTool("collect " + d);
   EXPECT_EQ(rc2, 0) << collected;
   EXPECT_NE(collected.find("4 of 4 cells done"), std::string::npos) << collected;
   int entries = 0;
   for (const fs::directory_entry& f : fs::directory_iterator(cache)) {
     EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
-    const Json j = Json::parse(Read(f.path().string()));  // whole and parseable
+    const Json j = Json::parse(ReadTextFile(f.path().string()));  // whole and parseable
     EXPECT_TRUE(j.contains("key")) << f.path();
     ++entries;
   }
@@ -134,9 +128,10 @@ TEST(Sweep, TwoSweepsAtOnceOnOneFolderAndOneCache) {
   // a new folder, take their K from it (no offline work) and give the same table.
   const std::string again = Dir("twice_again");
   ASSERT_EQ(RunShell(sweep_into(again)).first, 0);
-  EXPECT_EQ(WithoutTime(Read(again + "/sweep.csv")), WithoutTime(Read(d + "/sweep.csv")));
+  EXPECT_EQ(WithoutTime(ReadTextFile(again + "/sweep.csv")),
+            WithoutTime(ReadTextFile(d + "/sweep.csv")));
   for (const char* cell : {"rho=1e-7_seed=1", "rho=1e-6_seed=2"}) {
-    const Json timing = Json::parse(Read(again + "/cells/" + cell + "/timing.json"));
+    const Json timing = Json::parse(ReadTextFile(again + "/cells/" + cell + "/timing.json"));
     EXPECT_LT(timing["offline_s"].get<double>(), 0.5) << cell;
   }
 }
@@ -146,12 +141,12 @@ TEST(Sweep, SlurmScriptRunsTheLineOfItsArrayTask) {
   ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(d, Dir("cache_sbatch")) + " --plan").first, 0);
   const auto [syntax, message] = RunShell("bash -n " + d + "/slurm.sbatch");
   EXPECT_EQ(syntax, 0) << message;
-  EXPECT_NE(Read(d + "/slurm.sbatch").find("#SBATCH --array=1-4"), std::string::npos);
+  EXPECT_NE(ReadTextFile(d + "/slurm.sbatch").find("#SBATCH --array=1-4"), std::string::npos);
   ASSERT_EQ(RunShell("SLURM_ARRAY_TASK_ID=3 bash " + d + "/slurm.sbatch").first, 0);
   const auto [rc, out] = RunTaskffTool("collect " + d);
   EXPECT_NE(out.find("1 of 4 cells done"), std::string::npos) << out;
   // The third line is ρ = 1e-6, seed 1: the one cell done.
-  const Json plan = Json::parse(Read(d + "/sweep.json"));
+  const Json plan = Json::parse(ReadTextFile(d + "/sweep.json"));
   const std::string third = plan["cells"][2]["name"];
   EXPECT_EQ(third, "rho=1e-6_seed=1");
   EXPECT_TRUE(fs::exists(d + "/cells/" + third + "/summary.json"));

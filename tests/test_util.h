@@ -1,10 +1,12 @@
 // Helpers shared by the tests.
 #pragma once
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <utility>
 
@@ -20,6 +22,14 @@ std::string ErrorOf(F&& f) {
     return e.what();
   }
   return "(no error)";
+}
+
+/// A path in GoogleTest's temporary folder named `name`, removed with all it holds: each
+/// test starts from no such file or folder.
+inline std::string FreshTempDir(const std::string& name) {
+  const std::string dir = ::testing::TempDir() + name;
+  std::filesystem::remove_all(dir);
+  return dir;
 }
 
 /// Runs a shell command: its exit code and what it printed on both streams.
