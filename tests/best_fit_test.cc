@@ -10,6 +10,7 @@
 #include "src/io/csv.h"
 #include "src/plants/arm_plant.h"
 #include "tests/affine_plant.h"
+#include "tests/test_util.h"
 
 namespace taskff {
 namespace best_fit_test {
@@ -121,8 +122,8 @@ TEST(BestFit, TrainingTasksComeFromTheirOwnSeedInsideTheBox) {
 
 TEST(BestFit, CachedResultIsReadBackIdentically) {
   AffinePlant plant(2, 5, 17);
-  const std::string dir = ::testing::TempDir() + "/best_fit_cache_" + std::to_string(::getpid());
-  std::filesystem::remove_all(dir);
+  const std::string dir =
+      testing_util::FreshTempDir("/best_fit_cache_" + std::to_string(::getpid()));
   const BestFit first(Options(), WithModel(plant, dir));
   ASSERT_EQ(std::distance(std::filesystem::directory_iterator(dir),
                           std::filesystem::directory_iterator()),

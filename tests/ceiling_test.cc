@@ -9,6 +9,7 @@
 #include "learners/single_task.h"
 #include "src/plants/arm_plant.h"
 #include "tests/affine_plant.h"
+#include "tests/test_util.h"
 
 namespace taskff {
 namespace ceiling_test {
@@ -89,8 +90,8 @@ TEST(Ceiling, OnTheArmIsBestFitWithOneNodeOnOneTask) {
 
 TEST(Ceiling, OptimaAreCachedPerTaskAndRestoredFromTheState) {
   AffinePlant plant(3, 5, 7);
-  const std::string dir = ::testing::TempDir() + "/ceiling_cache_" + std::to_string(::getpid());
-  std::filesystem::remove_all(dir);
+  const std::string dir =
+      testing_util::FreshTempDir("/ceiling_cache_" + std::to_string(::getpid()));
   const Eigen::Vector2d p(0.3, 0.7), q(0.6, 0.2);
   const Ceiling first(Json{{"rho", kRho}},
                       WithModel(plant, std::make_shared<AffinePlant>(plant), dir));

@@ -12,6 +12,7 @@
 #include "src/io/plot.h"
 #include "src/plants/arm_plant.h"
 #include "src/plants/trajectory.h"
+#include "tests/test_util.h"
 
 namespace taskff {
 namespace experiment_test {
@@ -35,8 +36,7 @@ Scene Shipped(const std::string& name, const std::vector<std::string>& settings)
 
 RunOptions Options(const std::string& name) {
   RunOptions o;
-  o.out_dir = ::testing::TempDir() + "taskff_run_" + name;
-  std::filesystem::remove_all(o.out_dir);
+  o.out_dir = testing_util::FreshTempDir("taskff_run_" + name);
   o.cache_dir = ::testing::TempDir() + "taskff_cache";
   o.threads = 2;
   o.progress = false;
@@ -145,8 +145,7 @@ TEST(Experiment, CompareWritesTheTable) {
       {"tasks.count=6", "heldout.count=3", "heldout.at=[3]", "compare.seeds=[1,2]",
        "compare.table_at=[3]",
        R"(compare.learners=[{"name":"zero"},{"label":"adaptive","name":"adaptive_affine","options":{"c":10}}])"});
-  const std::string out = ::testing::TempDir() + "taskff_compare";
-  std::filesystem::remove_all(out);
+  const std::string out = testing_util::FreshTempDir("taskff_compare");
   const Json table = RunComparison(scene, out, 2, "");
   ASSERT_EQ(table.size(), 2u);
   EXPECT_EQ(table[0]["label"], "zero");
@@ -169,8 +168,7 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_TRUE(std::filesystem::exists(out + "/cells/adaptive_seed=2/curve.csv"));
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_curves.png"));
   // The same comparison with one job at a time: identical results.
-  const std::string serial = ::testing::TempDir() + "taskff_compare_serial";
-  std::filesystem::remove_all(serial);
+  const std::string serial = testing_util::FreshTempDir("taskff_compare_serial");
   RunComparison(scene, serial, 1, "");
   for (const char* f : {"comparison.csv", "comparison_curves.csv", "comparison_heldout.csv",
                         "cells/adaptive_seed=2/curve.csv", "cells/adaptive_seed=2/summary.json",
@@ -206,8 +204,7 @@ namespace {
 // every plot turns it off, so names come out as written.
 TEST(Plot, NamesWithUnderscoresArePrintedLiterally) {
   if (!GnuplotAvailable()) GTEST_SKIP() << "gnuplot is not installed";
-  const std::string dir = ::testing::TempDir() + "taskff_plot_underscore";
-  std::filesystem::remove_all(dir);
+  const std::string dir = testing_util::FreshTempDir("taskff_plot_underscore");
   std::filesystem::create_directories(dir);
   ASSERT_TRUE(Plot(dir, "legend", "plot x title 'best_fit and rls_model+ce_control'"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/legend.png"));

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "tests/affine_plant.h"
+#include "tests/test_util.h"
 
 namespace taskff {
 namespace fixed_interpolation_test {
@@ -46,8 +47,7 @@ TEST(FixedInterpolation, ReproducesTheNodeOptimaExactlyAtTheNodes) {
 }
 
 TEST(FixedInterpolation, CachesTheNodeOptima) {
-  const std::string dir = ::testing::TempDir() + "taskff_cache_test";
-  std::filesystem::remove_all(dir);
+  const std::string dir = testing_util::FreshTempDir("taskff_cache_test");
   std::filesystem::create_directories(dir);
   AffinePlant plant(2, 3, 11);
   FixedInterpolation first(kOptions, WithModel(plant, dir));

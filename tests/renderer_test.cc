@@ -27,9 +27,7 @@ Rgb At(const std::vector<unsigned char>& top_down, int width, int col, int row) 
 }
 
 std::string Dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "taskff_render_" + name;
-  std::filesystem::remove_all(d);
-  return d;
+  return testing_util::FreshTempDir("taskff_render_" + name);
 }
 
 std::string Bytes(const std::string& path) {

@@ -24,8 +24,7 @@ std::string RunFig5(const std::string& scene, const std::string& name, int tasks
                   {"tasks.count=" + std::to_string(tasks), "heldout.count=8",
                    "heldout.at=[0," + std::to_string(tasks / 2) + "]", "output.plots=false"});
   RunOptions o;
-  o.out_dir = ::testing::TempDir() + "taskff_report_" + name;
-  std::filesystem::remove_all(o.out_dir);
+  o.out_dir = testing_util::FreshTempDir("taskff_report_" + name);
   o.threads = 2;
   o.progress = false;
   RunScene(LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/" + scene + ".json", settings), o);
@@ -35,8 +34,7 @@ std::string RunFig5(const std::string& scene, const std::string& name, int tasks
 TEST(Report, TheTableHoldsBothRunsAndCarriesTheShorterOnesLastValue) {
   const std::string papers = RunFig5("fig5", "papers", 10);
   const std::string ls = RunFig5("fig5_ls", "ls", 20);
-  const std::string out = ::testing::TempDir() + "taskff_report_out";
-  std::filesystem::remove_all(out);
+  const std::string out = testing_util::FreshTempDir("taskff_report_out");
   const std::string table = WriteRunsReport(out, {{"papers", papers}, {"least_squares", ls}});
   const RunResult a = LoadRunResult(papers), b = LoadRunResult(ls);
   // rows 0, 5, 10 (both), 20 (the papers' run carried)

@@ -22,8 +22,7 @@ using testing_util::RunShell;
 using testing_util::RunTaskffTool;
 
 std::string Dir(const std::string& name) {
-  const std::string d = ::testing::TempDir() + "taskff_video_" + name;
-  std::filesystem::remove_all(d);
+  const std::string d = testing_util::FreshTempDir("taskff_video_" + name);
   std::filesystem::create_directories(d);
   return d;
 }
