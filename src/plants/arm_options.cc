@@ -53,6 +53,7 @@ ArmOptions ReadArmOptions(OptionReader* r) {
 
 bool ArmOptions::IsValid(std::string* why) const {
   std::ostringstream os;
+  const double max_step = std::min(KnotSpacing(), SampleSpacing());
   if (!AllFinite(stiffness) || !(stiffness.array() > 0).all())
     os << "stiffness must be positive, got " << Vec2(stiffness);
   else if (!AllFinite(rotor_inertia) || !(rotor_inertia.array() > 0).all())
@@ -78,11 +79,8 @@ bool ArmOptions::IsValid(std::string* why) const {
   else if (spline_intervals < 2)
     os << "spline_intervals must be ≥ 2, got " << spline_intervals;
   else if (!std::isfinite(max_timestep) || !(max_timestep >= kMinTimestep) ||
-           max_timestep > std::min(motion_time / spline_intervals,
-                                   samples > 1 ? observe_time / (samples - 1) : motion_time))
-    os << "max_timestep must be in [" << kMinTimestep << ", "
-       << std::min(motion_time / spline_intervals,
-                   samples > 1 ? observe_time / (samples - 1) : motion_time)
+           max_timestep > max_step)
+    os << "max_timestep must be in [" << kMinTimestep << ", " << max_step
        << "] s (from a step that keeps a task under 2 million steps to the spacing of the knots "
           "and the samples), got "
        << max_timestep;

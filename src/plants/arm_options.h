@@ -36,6 +36,13 @@ struct ArmOptions {
                                     // in [kMinTimestep, the knot and sample spacings]
   std::string integrator = "RK4";   // RK4 | Euler | implicit (MuJoCo's)
 
+  /// The knot spacing T/n and the sample spacing (Tf − T)/(L − 1) (the knot spacing when
+  /// L = 1): the fixed time step divides both.
+  double KnotSpacing() const { return motion_time / spline_intervals; }
+  double SampleSpacing() const {
+    return samples > 1 ? observe_time / (samples - 1) : KnotSpacing();
+  }
+
   /// False, with the offending option and value in *why, if an option is invalid.
   bool IsValid(std::string* why) const;
 };

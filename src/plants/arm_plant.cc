@@ -4,7 +4,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -30,8 +29,7 @@ struct TimeGrid {
 };
 
 TimeGrid MakeTimeGrid(const ArmOptions& o) {
-  const double knot = o.motion_time / o.spline_intervals;
-  const double sample = o.samples > 1 ? o.observe_time / (o.samples - 1) : knot;
+  const double knot = o.KnotSpacing(), sample = o.SampleSpacing();
   double base = 0;
   for (int m = 1; m <= 100000 && base == 0; ++m) {
     const double ratio = sample * m / knot;
