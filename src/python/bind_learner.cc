@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "learners/adaptive_affine.h"
 #include "learners/learner.h"
 #include "src/python/bindings.h"
 #include "src/python/convert.h"
@@ -152,6 +153,23 @@ observe(p, U, Y) -> outcome, predict(p) -> U, its state as a dict.)doc")
       .def(
           "load_state", [](Learner& l, const py::object& s) { l.LoadState(ToJson(s, "state")); },
           py::arg("state"), "Restores a state saved by a learner of the same name and options.")
+      .def(
+          "affine_model",
+          [](const Learner& l, const py::handle& p) {
+            const auto* affine = dynamic_cast<const AdaptiveAffine*>(&l);
+            if (affine == nullptr) {
+              throw std::invalid_argument("affine_model: learner '" + l.name() +
+                                          "' has no affine model (adaptive_affine has)");
+            }
+            const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
+            Eigen::MatrixXd g;
+            Eigen::VectorXd z;
+            affine->ModelAt(pv, &g, &z);
+            return py::make_tuple(MatrixArray(g), VectorArray(z));
+          },
+          py::arg("p"),
+          "The learner's model of the plant at p, (G, Z) with Y ≈ G U + Z [T 40]: "
+          "adaptive_affine only (ValueError otherwise).")
       .def("report", [](const Learner& l) { return ToPython(l.Report()); })
       .def("clone", [](const Learner& l) { return std::shared_ptr<Learner>(l.Clone()); })
       .def("__deepcopy__",

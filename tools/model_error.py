@@ -1,0 +1,126 @@
+#!/usr/bin/env python3
+"""How good is an adaptive_affine learner's model of the plant? (README: past R = 20)
+
+    python3 tools/model_error.py RUN/learner_state.json [--tasks 20] [--seed 5]
+
+Loads the learner a run saved and its plant (the state holds the scene), draws random
+tasks p in the task box and, at the learner's U = KΦ(p) for each, compares the model
+Ĝ(p) [T 40] with the plant's Jacobian J = ∂Y/∂U by central differences (2·NU runs):
+
+  rel_error     ‖Ĝ − J‖_F / ‖J‖_F
+  weak_error    ‖(Ĝ − J) v_i‖ / σ_i along J's right singular vectors v_i, σ_i > 0: the
+                model's slope error in each direction of U, relative to the slope itself
+                (≥ 1: the direction is not identified)
+  R, R_J, R_G   ‖Y(0)‖ / ‖Y‖ at U, and after one Gauss–Newton step from U,
+                U − (AᵀA + ρI)⁻¹(AᵀY + ρU), with A = J and with A = Ĝ (the measured Y
+                both): what a step with the true slope would give, and the model's step
+  cost_J, cost_G  ‖Y‖² + ρ‖U‖² after each step over its value at U (< 1: the step helps)
+
+Prints one line per task and the medians. The functions are importable for tests.
+"""
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+
+def _import_taskff():
+    """The taskff module on the path (PYTHONPATH), else the default build's."""
+    try:
+        import taskff
+    except ImportError:
+        here = os.path.dirname(os.path.abspath(__file__))
+        sys.path.append(os.path.join(here, "..", "build", "python"))
+        import taskff
+    return taskff
+
+
+def load(state_path, taskff):
+    """(learner, plant, rho) from a learner_state.json of a run."""
+    with open(state_path) as f:
+        payload = json.load(f)["payload"]
+    saved = payload["learner"]
+    if saved.get("learner") != "adaptive_affine":
+        raise SystemExit(f"{state_path}: learner '{saved.get('learner')}' has no affine model "
+                         "(adaptive_affine has)")
+    plant = taskff.make_plant(payload["scene"].get("plant", {"type": "arm"}))
+    learner = taskff.make_learner("adaptive_affine", saved["options"], plant)
+    learner.load_state(saved)
+    return learner, plant, float(saved["options"]["rho"])
+
+
+def jacobian(plant, p, u, step=1e-3, threads=0):
+    """∂Y/∂U at (p, U) by central differences: NY × NU."""
+    nu = len(u)
+    shifts = np.vstack([np.eye(nu), -np.eye(nu)]) * step
+    ys = plant.run_many(np.tile(p, (2 * nu, 1)), u + shifts, threads=threads)
+    return (ys[:nu] - ys[nu:]).T / (2 * step)
+
+
+def diagnose(learner, plant, p, rho, step=1e-3, threads=0):
+    """The figures of the module's docstring for one task p, as a dict."""
+    p = np.asarray(p, float)
+    u = learner.predict(p)
+    g, _ = learner.affine_model(p)
+    y = plant.run(p, u)
+    y0 = plant.run(p, np.zeros_like(u))
+    j = jacobian(plant, p, u, step, threads)
+    _, sigma, vt = np.linalg.svd(j)
+    rank = int(np.sum(sigma > sigma[0] * 1e-6))
+
+    def cost(y_, u_):
+        return y_ @ y_ + rho * u_ @ u_
+
+    def step_with(a):
+        un = u - np.linalg.solve(a.T @ a + rho * np.eye(len(u)), a.T @ y + rho * u)
+        return un, plant.run(p, un)
+
+    (uj, yj), (ug, yg) = step_with(j), step_with(g)
+    n0 = np.linalg.norm(y0)
+    return {
+        "p": p, "jacobian": j, "model": g, "sigma": sigma[:rank],
+        "rel_error": np.linalg.norm(g - j) / np.linalg.norm(j),
+        "weak_error": np.array([np.linalg.norm((g - j) @ vt[i]) / sigma[i] for i in range(rank)]),
+        "R": n0 / np.linalg.norm(y), "R_J": n0 / np.linalg.norm(yj), "R_G": n0 / np.linalg.norm(yg),
+        "cost_J": cost(yj, uj) / cost(y, u), "cost_G": cost(yg, ug) / cost(y, u),
+    }
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("state", help="a run's learner_state.json (adaptive_affine)")
+    ap.add_argument("--tasks", type=int, default=20, help="random tasks to check (≥ 1)")
+    ap.add_argument("--seed", type=int, default=5, help="seed of the tasks")
+    ap.add_argument("--fd-step", type=float, default=1e-3, help="central-difference step on U")
+    ap.add_argument("--threads", type=int, default=0, help="threads for the runs (0: all)")
+    args = ap.parse_args()
+    if args.tasks < 1 or not args.fd_step > 0:
+        ap.error(f"--tasks must be ≥ 1 (got {args.tasks}), --fd-step > 0 (got {args.fd_step})")
+    taskff = _import_taskff()
+    learner, plant, rho = load(args.state, taskff)
+    lower, upper = (np.asarray(b) for b in plant.box)
+    rng = np.random.default_rng(args.seed)
+    rows = []
+    for k in range(args.tasks):
+        d = diagnose(learner, plant, lower + (upper - lower) * rng.random(len(lower)), rho,
+                     args.fd_step, args.threads)
+        rows.append(d)
+        print(f"task {k + 1:3d}: R {d['R']:7.2f}  R_J {d['R_J']:7.2f}  R_G {d['R_G']:7.2f}  "
+              f"cost_J {d['cost_J']:.3f}  cost_G {d['cost_G']:.3f}  rel_error {d['rel_error']:.3f}  "
+              f"weak_error " + " ".join(f"{e:.2f}" for e in d["weak_error"]), flush=True)
+    med = {k: float(np.median([r[k] for r in rows]))
+           for k in ("R", "R_J", "R_G", "cost_J", "cost_G", "rel_error")}
+    weak = np.median(np.array([r["weak_error"] for r in rows
+                               if len(r["weak_error"]) == len(rows[0]["weak_error"])]), axis=0)
+    print("median: " + "  ".join(f"{k} {v:.3f}" for k, v in med.items()))
+    print("median weak_error per direction (σ_1 first): " + " ".join(f"{e:.2f}" for e in weak))
+    helps = sum(r["cost_G"] < 1 for r in rows)
+    print(f"the model's step lowers the cost on {helps} of {len(rows)} tasks, "
+          f"the true Jacobian's on {sum(r['cost_J'] < 1 for r in rows)}")
+
+
+if __name__ == "__main__":
+    main()
