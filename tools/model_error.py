@@ -16,7 +16,16 @@ tasks p in the task box and, at the learner's U = KΦ(p) for each, compares the 
                 both): what a step with the true slope would give, and the model's step
   cost_J, cost_G  ‖Y‖² + ρ‖U‖² after each step over its value at U (< 1: the step helps)
 
-Prints one line per task and the medians. The functions are importable for tests.
+Prints one line per task and the medians.
+
+    python3 tools/model_error.py STATE --fit 400 [--network 5,5,9:1.571 ...]
+
+asks instead what a network could represent at best: the Jacobian J(p) at the learner's
+U(p) at --fit random tasks, fitted by least squares as Σ_j φ_j(p) G_j on each network
+(NODES:WIDTH; the learner's own network when none is given), and the fit's errors
+(rel_error, weak_error) at 40 other tasks. A weak_error near 1 there means no model of
+that form, however many tasks it learns from, has the slope in that direction.
+The functions are importable for tests.
 """
 
 import argparse
@@ -89,6 +98,46 @@ def diagnose(learner, plant, p, rho, step=1e-3, threads=0):
     }
 
 
+def fit_slopes(net, points, jacobians, ridge=1e-10):
+    """Least-squares weights W (Na × NY·NU) of Σ_j φ_j(p) G_j through the Jacobians."""
+    f = np.array([net.regressor(p) for p in points])
+    y = np.array(jacobians).reshape(len(points), -1)
+    return np.linalg.solve(f.T @ f + ridge * np.eye(net.size), f.T @ y)
+
+
+def slope_errors(model, j):
+    """(rel_error, weak_error) of a slope model against the Jacobian j."""
+    _, sigma, vt = np.linalg.svd(j)
+    rank = int(np.sum(sigma > sigma[0] * 1e-6))
+    weak = np.array([np.linalg.norm((model - j) @ vt[i]) / sigma[i] for i in range(rank)])
+    return np.linalg.norm(model - j) / np.linalg.norm(j), weak
+
+
+def representation(learner, plant, nets, fit, rng, test=40, step=1e-3, threads=0):
+    """For each network, the medians (rel_error, weak_error) at `test` tasks of the
+    least-squares fit of J(p) at the learner's U(p) over `fit` other tasks."""
+    lower, upper = (np.asarray(b) for b in plant.box)
+    points = lower + (upper - lower) * rng.random((fit + test, len(lower)))
+    jac = [jacobian(plant, p, learner.predict(p), step, threads) for p in points]
+    out = []
+    for net in nets:
+        w = fit_slopes(net, points[:fit], jac[:fit])
+        errs = [slope_errors((net.regressor(p) @ w).reshape(jac[0].shape), j)
+                for p, j in zip(points[fit:], jac[fit:])]
+        rank = min(len(e[1]) for e in errs)
+        out.append((float(np.median([e[0] for e in errs])),
+                    np.median([e[1][:rank] for e in errs], axis=0)))
+    return out
+
+
+def _network(text, taskff, plant):
+    try:
+        nodes, width = text.split(":")
+        return taskff.RbfNetwork(*plant.box, [int(n) for n in nodes.split(",")], float(width))
+    except ValueError as e:
+        raise SystemExit(f"--network {text!r}: {e} (expected NODES:WIDTH, e.g. 5,5,9:1.571)")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("state", help="a run's learner_state.json (adaptive_affine)")
@@ -96,13 +145,29 @@ def main():
     ap.add_argument("--seed", type=int, default=5, help="seed of the tasks")
     ap.add_argument("--fd-step", type=float, default=1e-3, help="central-difference step on U")
     ap.add_argument("--threads", type=int, default=0, help="threads for the runs (0: all)")
+    ap.add_argument("--fit", type=int, default=0,
+                    help="fit the Jacobians of this many tasks on each --network instead")
+    ap.add_argument("--network", action="append", default=[], metavar="NODES:WIDTH",
+                    help="a network for --fit, e.g. 5,5,9:1.571 (repeatable)")
     args = ap.parse_args()
-    if args.tasks < 1 or not args.fd_step > 0:
-        ap.error(f"--tasks must be ≥ 1 (got {args.tasks}), --fd-step > 0 (got {args.fd_step})")
+    if args.tasks < 1 or not args.fd_step > 0 or args.fit < 0 or args.threads < 0:
+        ap.error(f"--tasks must be ≥ 1 (got {args.tasks}), --fd-step > 0 (got {args.fd_step}), "
+                 f"--fit ≥ 0 (got {args.fit}), --threads ≥ 0 (got {args.threads})")
+    if args.network and not args.fit:
+        ap.error("--network applies only with --fit")
     taskff = _import_taskff()
     learner, plant, rho = load(args.state, taskff)
-    lower, upper = (np.asarray(b) for b in plant.box)
     rng = np.random.default_rng(args.seed)
+    if args.fit:
+        o = learner.options
+        nets = [_network(t, taskff, plant) for t in args.network] or [
+            taskff.RbfNetwork(*plant.box, o["nodes"], o["width"], o.get("kernel", "gaussian"))]
+        names = args.network or [f"{','.join(map(str, o['nodes']))}:{o['width']:.4g} (the learner's)"]
+        for name, (rel, weak) in zip(names, representation(learner, plant, nets, args.fit, rng,
+                                                           step=args.fd_step, threads=args.threads)):
+            print(f"{name}: rel_error {rel:.4f}  weak_error " + " ".join(f"{e:.2f}" for e in weak))
+        return
+    lower, upper = (np.asarray(b) for b in plant.box)
     rows = []
     for k in range(args.tasks):
         d = diagnose(learner, plant, lower + (upper - lower) * rng.random(len(lower)), rho,

@@ -7,6 +7,7 @@
 
 #include "learners/adaptive_affine.h"
 #include "learners/learner.h"
+#include "src/numerics/rbf.h"
 #include "src/python/bindings.h"
 #include "src/python/convert.h"
 #include "src/python/plant_handle.h"
@@ -71,9 +72,41 @@ TaskResult ResultFrom(const py::handle& y, int ny) {
   return r;
 }
 
+// An RBF network on the box [lower, upper]: width one number or one per axis.
+RbfNetwork MakeRbfNetwork(const py::handle& lower, const py::handle& upper, std::vector<int> nodes,
+                          const py::handle& width, const std::string& kernel) {
+  const Eigen::VectorXd lo = ToVector(lower, -1, "lower");
+  const Eigen::VectorXd hi = ToVector(upper, lo.size(), "upper");
+  std::vector<std::string> names;
+  for (Eigen::Index a = 0; a < lo.size(); ++a) names.push_back("p" + std::to_string(a + 1));
+  TaskBox box(lo, hi, names);
+  std::vector<double> widths;
+  if (py::isinstance<py::float_>(width) || py::isinstance<py::int_>(width))
+    widths.assign(lo.size(), width.cast<double>());
+  else
+    widths = width.cast<std::vector<double>>();
+  return RbfNetwork(box, std::move(nodes), std::move(widths), ParseRbfKernel(kernel));
+}
+
 }  // namespace
 
 void BindLearner(py::module_& m) {
+  py::class_<RbfNetwork>(m, "RbfNetwork", R"doc(
+An RBF network on a uniform grid over a box (the learners' networks; README: RBF networks):
+RbfNetwork(lower, upper, nodes, width, kernel="gaussian"), width one number or one per
+axis. regressor(p) is Φ(p), one entry per node.)doc")
+      .def(py::init(&MakeRbfNetwork), py::arg("lower"), py::arg("upper"), py::arg("nodes"),
+           py::arg("width"), py::arg("kernel") = "gaussian")
+      .def_property_readonly("size", &RbfNetwork::size)
+      .def_property_readonly("centers",
+                             [](const RbfNetwork& n) { return MatrixArray(n.centers()); })
+      .def(
+          "regressor",
+          [](const RbfNetwork& n, const py::handle& p) {
+            return VectorArray(n.Regressor(ToVector(p, n.dim(), "p")));
+          },
+          py::arg("p"), "Φ(p) (size,).");
+
   py::class_<LearnerContext>(m, "LearnerContext", R"doc(
 What a learner may know of the set-up: sizes, the task box and, for the model-based
 learners, an offline model plant (possibly with wrong parameters).)doc")

@@ -81,3 +81,36 @@ def test_an_untrained_model_is_all_error():
     assert d["rel_error"] == pytest.approx(1.0)
     assert d["R"] == pytest.approx(1.0)  # U = 0
     assert d["cost_G"] == pytest.approx(1.0)  # Ĝ = 0: the step only shrinks U = 0
+
+
+def test_the_best_fit_of_a_constant_network_is_the_mean_slope():
+    # One node of a width far above the box: Φ(p) is the same number at every p, so the
+    # least-squares fit of G(p) is the mean of G over the fitted tasks.
+    m = tool()
+    plant = taskff.make_plant("analytic")
+    learner = taskff.make_learner("adaptive_affine", OPTIONS, plant)
+    lower, upper = (np.asarray(b) for b in plant.box)
+    flat = taskff.RbfNetwork(lower, upper, [1, 1], 1e4)
+    rich = taskff.RbfNetwork(lower, upper, [1, 5], [1e4, 0.25])  # flat along p1
+    (rel_flat, weak_flat), (rel_rich, _) = m.representation(
+        learner, plant, [flat, rich], fit=100, rng=np.random.default_rng(4), test=10)
+    points = lower + (upper - lower) * np.random.default_rng(4).random((110, 2))
+    mean = np.mean([g_true(p) for p in points[:100]])
+    expected = np.median([abs(mean - g_true(p)) / abs(g_true(p)) for p in points[100:]])
+    assert rel_flat == pytest.approx(expected, rel=1e-5)
+    assert weak_flat[0] == pytest.approx(rel_flat, rel=1e-9)
+    assert rel_rich < 0.1 * rel_flat  # G varies with p2 only, smoothly: a grid along it fits
+
+
+def test_rbf_network_is_the_learners_regressor():
+    plant = taskff.make_plant("arm")
+    lower, upper = (np.asarray(b) for b in plant.box)
+    net = taskff.RbfNetwork(lower, upper, [3, 3, 5], math.pi)
+    assert net.size == 45 and net.centers.shape == (45, 3)
+    p = lower + 0.3 * (upper - lower)
+    phi = net.regressor(p)
+    assert phi == pytest.approx(np.exp(-((net.centers - p) ** 2).sum(1) / math.pi ** 2), rel=1e-12)
+    with pytest.raises(ValueError, match="nodes has 2 entries"):
+        taskff.RbfNetwork(lower, upper, [3, 3], 1.0)
+    with pytest.raises(ValueError, match="p: expected shape"):
+        net.regressor([1.0, 2.0])

@@ -24,6 +24,7 @@ from ._taskff import (  # noqa: F401  (the C++ core)
     Error,
     LearnerContext,
     Plant,
+    RbfNetwork,
     Scene,
     learner_names,
     load_scene,
