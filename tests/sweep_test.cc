@@ -78,6 +78,32 @@ TEST(Sweep, ThreeWaysGiveTheSameTable) {
   EXPECT_EQ(WithoutTime(ReadTextFile(a + "/sweep.csv")), table);
 }
 
+// Collected with the cells of the first two learners missing, the plot draws the third's
+// data under its own name: gnuplot drops empty data blocks, so an empty block for each
+// missing learner put the third's data under the first learner's title.
+TEST(Sweep, APartialPlotNamesTheLearnersItDraws) {
+  const std::string cache = Dir("cache_partial"), d = Dir("partial");
+  const std::string learners =
+      " --set 'compare={\"learners\":[{\"label\":\"first\",\"name\":\"adaptive_affine\"},"
+      "{\"label\":\"second\",\"name\":\"adaptive_affine\"},{\"label\":\"third\",\"name\":"
+      "\"adaptive_affine\"}],\"seeds\":[1]}'";
+  ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(d, cache) + learners + " --plan").first, 0);
+  ASSERT_EQ(RunShell("grep -F '_third_seed=' " + d + "/jobs.txt | bash").first, 0);
+  const auto [rc, out] = RunTaskffTool("collect " + d);
+  EXPECT_EQ(rc, 3) << out;  // cells missing
+  EXPECT_NE(out.find("4 of 12 cells done"), std::string::npos) << out;
+  const std::string script = ReadTextFile(d + "/sweep_learner.options.rho.gp");
+  EXPECT_NE(script.find("index 0 using 1:2 with linespoints lw 2 lc 3 title 'third'"),
+            std::string::npos)
+      << script;
+  EXPECT_EQ(script.find("'first'"), std::string::npos) << script;
+  EXPECT_EQ(script.find("index 1"), std::string::npos) << script;
+  const std::string data = ReadTextFile(d + "/sweep_learner.options.rho.dat");
+  EXPECT_EQ(data.find("# learner 1"), std::string::npos) << data;
+  EXPECT_EQ(data.rfind("# learner 3\n", 0), 0u) << data;            // the only block, first
+  EXPECT_EQ(std::count(data.begin(), data.end(), ','), 6) << data;  // 2 values × 3 commas
+}
+
 TEST(Sweep, AKilledCellResumesFromItsCheckpoint) {
   const std::string cache = Dir("cache_kill"), a = Dir("kill_ref"), b = Dir("kill");
   const std::string sweep = " --set output.checkpoint_every=3 --set tasks.count=12";

@@ -192,6 +192,25 @@ bool IsNumber(const std::string& s) {
   return !s.empty() && end == s.c_str() + s.size();
 }
 
+// The rows "value,median,min,max" of one learner's finished cells along grid field f.
+std::string FieldRows(const SweepPlan& plan, const std::vector<CellResult>& done, std::size_t f,
+                      const std::string& learner, bool numeric) {
+  const GridField& g = plan.grid[f];
+  std::ostringstream rows;
+  for (std::size_t i = 0; i < g.values.size(); ++i) {
+    std::vector<const CellResult*> cells;
+    for (const CellResult& r : done) {
+      if (r.cell->values[f] == g.values[i] && r.cell->learner == learner) cells.push_back(&r);
+    }
+    if (cells.empty()) continue;
+    double r[3];
+    MedianAndRange(FinalR(cells), r);
+    rows << (numeric ? g.values[i] : std::to_string(i)) << "," << FormatDouble(r[0]) << ","
+         << FormatDouble(r[1]) << "," << FormatDouble(r[2]) << "\n";
+  }
+  return rows.str();
+}
+
 // sweep_<field>.csv/.gp/.png: median final R and its min–max band against the field's
 // value, one line per learner, over every other field and seed.
 void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done,
@@ -215,28 +234,22 @@ void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<
       script << (i ? ", " : "") << GnuplotQuote(g.values[i]) << " " << i;
     script << ")\nset xrange [-0.5:" << g.values.size() - 0.5 << "]\n";
   }
-  script << "plot ";
+  // One data block per learner with results, indexed in the order written: gnuplot merges
+  // the separators of an empty block (and skips comment lines), so a block left empty
+  // would shift every later learner's data under the earlier one's title.
+  int blocks = 0;
   for (std::size_t l = 0; l < plan.learners.size(); ++l) {
-    data << "# learner " << l + 1
-         << "\n";  // a comment line: a label with a newline must not end it
-    for (std::size_t i = 0; i < g.values.size(); ++i) {
-      std::vector<const CellResult*> cells;
-      for (const CellResult& r : done) {
-        if (r.cell->values[f] == g.values[i] && r.cell->learner == plan.learners[l])
-          cells.push_back(&r);
-      }
-      if (cells.empty()) continue;
-      double r[3];
-      MedianAndRange(FinalR(cells), r);
-      data << (numeric ? g.values[i] : std::to_string(i)) << "," << FormatDouble(r[0]) << ","
-           << FormatDouble(r[1]) << "," << FormatDouble(r[2]) << "\n";
-    }
-    data << "\n\n";
-    script << (l ? ", " : "") << GnuplotQuote(name + ".dat") << " index " << l
-           << " using 1:3:4 with filledcurves lc " << l + 1 << " notitle, '' index " << l
+    const std::string rows = FieldRows(plan, done, f, plan.learners[l], numeric);
+    if (rows.empty()) continue;            // no finished cell of this learner: not drawn
+    data << "# learner " << l + 1 << "\n"  // a comment line: a label with a newline must not end it
+         << rows << "\n\n";
+    script << (blocks ? ", " : "plot ") << GnuplotQuote(name + ".dat") << " index " << blocks
+           << " using 1:3:4 with filledcurves lc " << l + 1 << " notitle, '' index " << blocks
            << " using 1:2 with linespoints lw 2 lc " << l + 1 << " title "
            << GnuplotQuote(plan.learners[l]);
+    ++blocks;
   }
+  if (blocks == 0) return;  // nothing finished to draw
   WriteFileDurably(dir + "/" + name + ".dat", data.str());
   Plot(dir, name, script.str() + "\n");
 }
