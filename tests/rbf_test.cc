@@ -116,6 +116,14 @@ TEST(RbfNetwork, BadArguments) {
   EXPECT_THROW(RbfNetwork(Arm(), {3, 0, 5}, 1.0), std::invalid_argument);
   EXPECT_THROW(RbfNetwork(Arm(), {3, 3, 5}, 0.0), std::invalid_argument);
   EXPECT_THROW(ParseRbfKernel("cubic"), std::invalid_argument);
+  // A node count whose product wraps an int (65536³ = 2⁴⁸) is refused, not allocated.
+  try {
+    RbfNetwork(Arm(), {65536, 65536, 65536}, 1.0);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "RBF grid: more than 1000000 nodes in all");
+  }
+  EXPECT_EQ(RbfNetwork(Arm(), {100, 100, 100}, 1.0).size(), kMaxRbfNodes);  // the bound itself
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -54,9 +55,13 @@ RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis,
       if (widths_.size() > 1) why << " on axis " << a + 1;
     }
   }
+  long long product = 1;  // saturates at kMaxRbfNodes + 1: no overflow
   for (std::size_t i = 0; i < nodes_.size() && why.str().empty(); ++i) {
     if (nodes_[i] < 1) why << "RBF grid: nodes[" << i << "] = " << nodes_[i] << " must be ≥ 1";
+    product = std::min<long long>(product * std::max(nodes_[i], 1), kMaxRbfNodes + 1LL);
   }
+  if (why.str().empty() && product > kMaxRbfNodes)
+    why << "RBF grid: more than " << kMaxRbfNodes << " nodes in all";
   if (!why.str().empty()) throw std::invalid_argument(why.str());
 
   scale_.resize(box.dim());

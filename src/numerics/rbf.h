@@ -31,10 +31,15 @@ const char* ToString(RbfKernel kernel);
 /// Throws std::invalid_argument naming the value.
 RbfKernel ParseRbfKernel(const std::string& name);
 
+/// The most nodes a network may have (the learners allow far fewer; this guards the
+/// count's arithmetic and the centers' memory for any caller).
+inline constexpr int kMaxRbfNodes = 1000000;
+
 class RbfNetwork {
  public:
   /// nodes_per_axis: one entry ≥ 1 per box dimension (an axis with 1 node puts it at
-  /// the middle); width d > 0. Throws std::invalid_argument on bad arguments.
+  /// the middle), at most kMaxRbfNodes in all; width d > 0. Throws std::invalid_argument
+  /// on bad arguments.
   RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, double width,
              RbfKernel kernel = RbfKernel::kGaussian);
   /// The same with one width d_a > 0 per box dimension.

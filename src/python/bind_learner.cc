@@ -81,10 +81,15 @@ RbfNetwork MakeRbfNetwork(const py::handle& lower, const py::handle& upper, std:
   for (Eigen::Index a = 0; a < lo.size(); ++a) names.push_back("p" + std::to_string(a + 1));
   TaskBox box(lo, hi, names);
   std::vector<double> widths;
-  if (py::isinstance<py::float_>(width) || py::isinstance<py::int_>(width))
-    widths.assign(lo.size(), width.cast<double>());
-  else
-    widths = width.cast<std::vector<double>>();
+  try {
+    if (py::isinstance<py::float_>(width) || py::isinstance<py::int_>(width))
+      widths.assign(lo.size(), width.cast<double>());
+    else
+      widths = width.cast<std::vector<double>>();
+  } catch (const py::cast_error&) {
+    throw std::invalid_argument("width: " + std::string(py::repr(width)) +
+                                " is not a number or a list of numbers");
+  }
   return RbfNetwork(box, std::move(nodes), std::move(widths), ParseRbfKernel(kernel));
 }
 

@@ -114,3 +114,7 @@ def test_rbf_network_is_the_learners_regressor():
         taskff.RbfNetwork(lower, upper, [3, 3], 1.0)
     with pytest.raises(ValueError, match="p: expected shape"):
         net.regressor([1.0, 2.0])
+    with pytest.raises(ValueError, match="width: 'wide' is not a number"):
+        taskff.RbfNetwork(lower, upper, [3, 3, 5], "wide")
+    with pytest.raises(ValueError, match="more than 1000000 nodes"):
+        taskff.RbfNetwork(lower, upper, [65536, 65536, 65536], 1.0)
