@@ -69,6 +69,15 @@ def jacobian(plant, p, u, step=1e-3, threads=0):
     return (ys[:nu] - ys[nu:]).T / (2 * step)
 
 
+def slope_errors(model, j):
+    """(rel_error, weak_error, σ) of a slope model against the Jacobian j (σ: j's nonzero
+    singular values)."""
+    _, sigma, vt = np.linalg.svd(j)
+    rank = int(np.sum(sigma > sigma[0] * 1e-6))
+    weak = np.array([np.linalg.norm((model - j) @ vt[i]) / sigma[i] for i in range(rank)])
+    return np.linalg.norm(model - j) / np.linalg.norm(j), weak, sigma[:rank]
+
+
 def diagnose(learner, plant, p, rho, step=1e-3, threads=0):
     """The figures of the module's docstring for one task p, as a dict."""
     p = np.asarray(p, float)
@@ -77,8 +86,7 @@ def diagnose(learner, plant, p, rho, step=1e-3, threads=0):
     y = plant.run(p, u)
     y0 = plant.run(p, np.zeros_like(u))
     j = jacobian(plant, p, u, step, threads)
-    _, sigma, vt = np.linalg.svd(j)
-    rank = int(np.sum(sigma > sigma[0] * 1e-6))
+    rel, weak, sigma = slope_errors(g, j)
 
     def cost(y_, u_):
         return y_ @ y_ + rho * u_ @ u_
@@ -90,9 +98,7 @@ def diagnose(learner, plant, p, rho, step=1e-3, threads=0):
     (uj, yj), (ug, yg) = step_with(j), step_with(g)
     n0 = np.linalg.norm(y0)
     return {
-        "p": p, "jacobian": j, "model": g, "sigma": sigma[:rank],
-        "rel_error": np.linalg.norm(g - j) / np.linalg.norm(j),
-        "weak_error": np.array([np.linalg.norm((g - j) @ vt[i]) / sigma[i] for i in range(rank)]),
+        "p": p, "jacobian": j, "model": g, "sigma": sigma, "rel_error": rel, "weak_error": weak,
         "R": n0 / np.linalg.norm(y), "R_J": n0 / np.linalg.norm(yj), "R_G": n0 / np.linalg.norm(yg),
         "cost_J": cost(yj, uj) / cost(y, u), "cost_G": cost(yg, ug) / cost(y, u),
     }
@@ -105,14 +111,6 @@ def fit_slopes(net, points, jacobians, ridge=1e-10):
     return np.linalg.solve(f.T @ f + ridge * np.eye(net.size), f.T @ y)
 
 
-def slope_errors(model, j):
-    """(rel_error, weak_error) of a slope model against the Jacobian j."""
-    _, sigma, vt = np.linalg.svd(j)
-    rank = int(np.sum(sigma > sigma[0] * 1e-6))
-    weak = np.array([np.linalg.norm((model - j) @ vt[i]) / sigma[i] for i in range(rank)])
-    return np.linalg.norm(model - j) / np.linalg.norm(j), weak
-
-
 def representation(learner, plant, nets, fit, rng, test=40, step=1e-3, threads=0):
     """For each network, the medians (rel_error, weak_error) at `test` tasks of the
     least-squares fit of J(p) at the learner's U(p) over `fit` other tasks."""
@@ -122,7 +120,7 @@ def representation(learner, plant, nets, fit, rng, test=40, step=1e-3, threads=0
     out = []
     for net in nets:
         w = fit_slopes(net, points[:fit], jac[:fit])
-        errs = [slope_errors((net.regressor(p) @ w).reshape(jac[0].shape), j)
+        errs = [slope_errors((net.regressor(p) @ w).reshape(jac[0].shape), j)[:2]
                 for p, j in zip(points[fit:], jac[fit:])]
         rank = min(len(e[1]) for e in errs)
         out.append((float(np.median([e[0] for e in errs])),
@@ -138,7 +136,7 @@ def _network(text, taskff, plant):
         raise SystemExit(f"--network {text!r}: {e} (expected NODES:WIDTH, e.g. 5,5,9:1.571)")
 
 
-def main():
+def _parse_args():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("state", help="a run's learner_state.json (adaptive_affine)")
     ap.add_argument("--tasks", type=int, default=20, help="random tasks to check (≥ 1)")
@@ -155,18 +153,21 @@ def main():
                  f"--fit ≥ 0 (got {args.fit}), --threads ≥ 0 (got {args.threads})")
     if args.network and not args.fit:
         ap.error("--network applies only with --fit")
-    taskff = _import_taskff()
-    learner, plant, rho = load(args.state, taskff)
-    rng = np.random.default_rng(args.seed)
-    if args.fit:
-        o = learner.options
-        nets = [_network(t, taskff, plant) for t in args.network] or [
-            taskff.RbfNetwork(*plant.box, o["nodes"], o["width"], o.get("kernel", "gaussian"))]
-        names = args.network or [f"{','.join(map(str, o['nodes']))}:{o['width']:.4g} (the learner's)"]
-        for name, (rel, weak) in zip(names, representation(learner, plant, nets, args.fit, rng,
-                                                           step=args.fd_step, threads=args.threads)):
-            print(f"{name}: rel_error {rel:.4f}  weak_error " + " ".join(f"{e:.2f}" for e in weak))
-        return
+    return args
+
+
+def _print_fit(args, taskff, learner, plant, rng):
+    o = learner.options
+    nets = [_network(t, taskff, plant) for t in args.network] or [
+        taskff.RbfNetwork(*plant.box, o["nodes"], o["width"], o.get("kernel", "gaussian"))]
+    names = args.network or [f"{','.join(map(str, o['nodes']))}:{o['width']:.4g} (the learner's)"]
+    results = representation(learner, plant, nets, args.fit, rng, step=args.fd_step,
+                             threads=args.threads)
+    for name, (rel, weak) in zip(names, results):
+        print(f"{name}: rel_error {rel:.4f}  weak_error " + " ".join(f"{e:.2f}" for e in weak))
+
+
+def _print_tasks(args, learner, plant, rho, rng):
     lower, upper = (np.asarray(b) for b in plant.box)
     rows = []
     for k in range(args.tasks):
@@ -178,13 +179,23 @@ def main():
               f"weak_error " + " ".join(f"{e:.2f}" for e in d["weak_error"]), flush=True)
     med = {k: float(np.median([r[k] for r in rows]))
            for k in ("R", "R_J", "R_G", "cost_J", "cost_G", "rel_error")}
-    weak = np.median(np.array([r["weak_error"] for r in rows
-                               if len(r["weak_error"]) == len(rows[0]["weak_error"])]), axis=0)
+    rank = min(len(r["weak_error"]) for r in rows)
+    weak = np.median(np.array([r["weak_error"][:rank] for r in rows]), axis=0)
     print("median: " + "  ".join(f"{k} {v:.3f}" for k, v in med.items()))
     print("median weak_error per direction (σ_1 first): " + " ".join(f"{e:.2f}" for e in weak))
-    helps = sum(r["cost_G"] < 1 for r in rows)
-    print(f"the model's step lowers the cost on {helps} of {len(rows)} tasks, "
-          f"the true Jacobian's on {sum(r['cost_J'] < 1 for r in rows)}")
+    print(f"the model's step lowers the cost on {sum(r['cost_G'] < 1 for r in rows)} of "
+          f"{len(rows)} tasks, the true Jacobian's on {sum(r['cost_J'] < 1 for r in rows)}")
+
+
+def main():
+    args = _parse_args()
+    taskff = _import_taskff()
+    learner, plant, rho = load(args.state, taskff)
+    rng = np.random.default_rng(args.seed)
+    if args.fit:
+        _print_fit(args, taskff, learner, plant, rng)
+    else:
+        _print_tasks(args, learner, plant, rho, rng)
 
 
 if __name__ == "__main__":
