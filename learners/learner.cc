@@ -33,11 +33,7 @@ LearnerContext LearnerContext::ForPlant(const Plant& plant) {
   return c;
 }
 
-TaskBox LearnerContext::box() const {
-  std::vector<std::string> names;
-  for (int i = 0; i < np; ++i) names.push_back("p" + std::to_string(i + 1));
-  return TaskBox(box_lower, box_upper, names);
-}
+TaskBox LearnerContext::box() const { return TaskBox::Numbered(box_lower, box_upper); }
 
 Json Learner::SaveState() const {
   return Json{{"learner", name()}, {"options", options()}, {"state", State()}};
@@ -106,10 +102,7 @@ RbfNetwork ReadRbfOptions(OptionReader* r, const LearnerContext& c) {
   if (static_cast<int>(nodes.size()) != c.np) {
     r->Fail("nodes", nodes, "needs one entry per task parameter (" + std::to_string(c.np) + ")");
   }
-  long long total = 1;
-  for (int n : nodes)
-    total = std::min<long long>(total * n, kMaxNodes + 1LL);  // saturates: no overflow
-  if (total > kMaxNodes) {
+  if (NodeCount(nodes, kMaxNodes) > kMaxNodes) {
     r->Fail("nodes", nodes,
             "at most " + std::to_string(kMaxNodes) +
                 " nodes in all (the learners' matrices grow with the square of the count)");

@@ -36,6 +36,12 @@ RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, doub
                        RbfKernel kernel)
     : RbfNetwork(box, std::move(nodes_per_axis), std::vector<double>(box.dim(), width), kernel) {}
 
+long long NodeCount(const std::vector<int>& nodes_per_axis, long long cap) {
+  long long product = 1;
+  for (int n : nodes_per_axis) product = std::min(product * std::max(n, 1), cap + 1);
+  return product;
+}
+
 RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis,
                        std::vector<double> widths, RbfKernel kernel)
     : nodes_(std::move(nodes_per_axis)), widths_(std::move(widths)), kernel_(kernel) {
@@ -55,12 +61,10 @@ RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis,
       if (widths_.size() > 1) why << " on axis " << a + 1;
     }
   }
-  long long product = 1;  // saturates at kMaxRbfNodes + 1: no overflow
   for (std::size_t i = 0; i < nodes_.size() && why.str().empty(); ++i) {
     if (nodes_[i] < 1) why << "RBF grid: nodes[" << i << "] = " << nodes_[i] << " must be ≥ 1";
-    product = std::min<long long>(product * std::max(nodes_[i], 1), kMaxRbfNodes + 1LL);
   }
-  if (why.str().empty() && product > kMaxRbfNodes)
+  if (why.str().empty() && NodeCount(nodes_, kMaxRbfNodes) > kMaxRbfNodes)
     why << "RBF grid: more than " << kMaxRbfNodes << " nodes in all";
   if (!why.str().empty()) throw std::invalid_argument(why.str());
 

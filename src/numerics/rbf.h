@@ -34,6 +34,9 @@ RbfKernel ParseRbfKernel(const std::string& name);
 /// The most nodes a network may have (the learners allow far fewer; this guards the
 /// count's arithmetic and the centers' memory for any caller).
 inline constexpr int kMaxRbfNodes = 1000000;
+/// The product of nodes_per_axis (entries below 1 count as 1), saturated at cap + 1 so
+/// that it cannot overflow: "more than cap" is a comparison with cap.
+long long NodeCount(const std::vector<int>& nodes_per_axis, long long cap);
 
 class RbfNetwork {
  public:

@@ -20,6 +20,12 @@ TaskBox::TaskBox(Eigen::VectorXd lower, Eigen::VectorXd upper, std::vector<std::
   }
 }
 
+TaskBox TaskBox::Numbered(Eigen::VectorXd lower, Eigen::VectorXd upper) {
+  std::vector<std::string> names;
+  for (Eigen::Index i = 0; i < lower.size(); ++i) names.push_back("p" + std::to_string(i + 1));
+  return TaskBox(std::move(lower), std::move(upper), std::move(names));
+}
+
 bool TaskBox::Contains(const Eigen::Ref<const Eigen::VectorXd>& p, double tol) const {
   return Violation(p, tol).empty();
 }

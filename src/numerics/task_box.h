@@ -11,6 +11,8 @@ class TaskBox {
  public:
   /// names: one per component, used in error messages ("p2 (elbow goal)").
   TaskBox(Eigen::VectorXd lower, Eigen::VectorXd upper, std::vector<std::string> names);
+  /// The same with the components named p1, p2, ….
+  static TaskBox Numbered(Eigen::VectorXd lower, Eigen::VectorXd upper);
 
   int dim() const { return static_cast<int>(lower_.size()); }
   const Eigen::VectorXd& lower() const { return lower_; }

@@ -77,9 +77,7 @@ RbfNetwork MakeRbfNetwork(const py::handle& lower, const py::handle& upper, std:
                           const py::handle& width, const std::string& kernel) {
   const Eigen::VectorXd lo = ToVector(lower, -1, "lower");
   const Eigen::VectorXd hi = ToVector(upper, lo.size(), "upper");
-  std::vector<std::string> names;
-  for (Eigen::Index a = 0; a < lo.size(); ++a) names.push_back("p" + std::to_string(a + 1));
-  TaskBox box(lo, hi, names);
+  const TaskBox box = TaskBox::Numbered(lo, hi);
   std::vector<double> widths;
   try {
     if (py::isinstance<py::float_>(width) || py::isinstance<py::int_>(width))
