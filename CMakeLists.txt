@@ -84,6 +84,7 @@ add_library(taskff_plants
   src/plants/analytic_plant.cc
   src/plants/arm_options.cc
   src/plants/arm_plant.cc
+  src/plants/counting_plant.cc
   src/plants/lm.cc
   src/plants/mujoco_util.cc
   src/plants/plant.cc
@@ -101,6 +102,7 @@ add_library(taskff_learners
   learners/ceiling.cc
   learners/fixed_interpolation.cc
   learners/learner.cc
+  learners/probed_gauss_newton.cc
   learners/registry.cc
   learners/sensitivity.cc
   learners/single_task.cc
@@ -113,6 +115,8 @@ add_library(taskff_experiments
   src/experiments/checkpoint.cc
   src/experiments/comparison.cc
   src/experiments/heldout_pool.cc
+  src/experiments/learning_probes.cc
+  src/experiments/refinement.cc
   src/experiments/report.cc
   src/experiments/results.cc
   src/experiments/run.cc

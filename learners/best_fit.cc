@@ -10,9 +10,9 @@
 
 namespace taskff {
 
-// Bumped when the solver changes what it computes for the same options, so that a cache
-// written by an older solver is not read back as this one's result.
-constexpr int kSolverVersion = 2;
+// Bumped when the solver changes what it computes for the same options, or the cache what
+// it holds (3: the runs of the fit), so that an older cache is not read back as this one's.
+constexpr int kSolverVersion = 3;
 
 struct BestFit::Config {
   Json options;
@@ -58,14 +58,15 @@ namespace {
 
 // The plant's outputs (and Jacobians, if g is not null) at U_i = KΦ_i for every training
 // task, in parallel. Returns the mean cost, or +∞ if a task diverged.
-double Evaluate(const LearnerContext& c, const RbfNetwork& net, const Eigen::MatrixXd& training,
-                const Eigen::MatrixXd& k, double rho, double fd_step, Eigen::MatrixXd* y,
-                std::vector<Eigen::MatrixXd>* g, const std::string& label) {
+double Evaluate(const Plant& model, const LearnerContext& c, const RbfNetwork& net,
+                const Eigen::MatrixXd& training, const Eigen::MatrixXd& k, double rho,
+                double fd_step, Eigen::MatrixXd* y, std::vector<Eigen::MatrixXd>* g,
+                const std::string& label) {
   const int m = static_cast<int>(training.cols());
   y->resize(c.ny, m);
   if (g != nullptr) g->assign(m, Eigen::MatrixXd());
   Eigen::VectorXd cost(m);
-  ForEachTaskParallel(*c.model, m, c.threads, label, [&](Plant* plant, int i) {
+  ForEachTaskParallel(model, m, c.threads, label, [&](Plant* plant, int i) {
     const Eigen::VectorXd p = training.col(i);
     const Eigen::VectorXd u = k * net.Regressor(p);
     const TaskResult r = plant->Run(p, u);
@@ -93,15 +94,21 @@ Json ReportToJson(const BestFitReport& r) {
               {"gradient", r.gradient},
               {"iterations", r.iterations},
               {"converged", r.converged},
-              {"stopped_by", r.stopped_by}};
+              {"stopped_by", r.stopped_by},
+              {"runs", r.runs}};
 }
 
 BestFitReport ReportFromJson(const Json& r) {
-  return BestFitReport{
-      r.at("cost").get<std::vector<double>>(), r.at("mean_norm_y").get<std::vector<double>>(),
-      r.at("mu").get<std::vector<double>>(),   r.at("gradient").get<std::vector<double>>(),
-      r.at("iterations").get<int>(),           r.at("converged").get<bool>(),
-      r.at("stopped_by").get<std::string>()};
+  BestFitReport report;
+  report.cost = r.at("cost").get<std::vector<double>>();
+  report.mean_norm_y = r.at("mean_norm_y").get<std::vector<double>>();
+  report.mu = r.at("mu").get<std::vector<double>>();
+  report.gradient = r.at("gradient").get<std::vector<double>>();
+  report.iterations = r.at("iterations").get<int>();
+  report.converged = r.at("converged").get<bool>();
+  report.stopped_by = r.at("stopped_by").get<std::string>();
+  report.runs = r.value("runs", 0L);  // states saved before runs were counted lack it
+  return report;
 }
 
 }  // namespace
@@ -155,11 +162,16 @@ void BestFit::Start(const Config& o) {
 
 void BestFit::Fit(const Config& o) {
   const LearnerContext& c = context();
+  const auto runs = std::make_shared<RunCounter>();  // the fit's own count, for its report
+  const CountingPlant model(c.model->Clone(), runs);
   Eigen::MatrixXd y;
   std::vector<Eigen::MatrixXd> g;
-  double cost =
-      Evaluate(c, net_, training_, k_, o.rho, o.fd_step, &y, &g, "best_fit Jacobians, iteration 1");
-  report_ = BestFitReport{{cost}, {MeanNorm(y)}, {}, {}, 0, false, "max_iterations"};
+  double cost = Evaluate(model, c, net_, training_, k_, o.rho, o.fd_step, &y, &g,
+                         "best_fit Jacobians, iteration 1");
+  report_ = BestFitReport();
+  report_.cost = {cost};
+  report_.mean_norm_y = {MeanNorm(y)};
+  report_.stopped_by = "max_iterations";
   const double scale = CurvatureScale(g);
   LmDamping damping(o.damping * scale, 1e-16 * scale);
   CertaintyEquivalentSolver solver(nu(), net_.size(), o.training);
@@ -171,7 +183,7 @@ void BestFit::Fit(const Config& o) {
     if (report_.iterations > 1) {
       const std::string label =
           "best_fit Jacobians, iteration " + std::to_string(report_.iterations);
-      Evaluate(c, net_, training_, k_, o.rho, o.fd_step, &y, &g, label);
+      Evaluate(model, c, net_, training_, k_, o.rho, o.fd_step, &y, &g, label);
     }
     report_.gradient.push_back(Linearize(o, y, g, &solver));
     if (report_.gradient.back() <= o.gradient_tolerance * report_.gradient.front()) {
@@ -180,7 +192,7 @@ void BestFit::Fit(const Config& o) {
     }
     const double cost_before = cost;
     const Eigen::MatrixXd k_before = k_;
-    if (!Step(o, &solver, &damping, &cost, &y)) {
+    if (!Step(o, model, &solver, &damping, &cost, &y)) {
       report_.stopped_by = "no_descent";
       break;
     }
@@ -195,6 +207,7 @@ void BestFit::Fit(const Config& o) {
   }
   report_.iterations = std::min(report_.iterations, o.max_iterations);
   report_.converged = report_.stopped_by != "max_iterations";
+  report_.runs = runs->value();
   std::fprintf(stderr,
                "best_fit: %s (stopped by %s) after %d Jacobian evaluations, mean |Y| %.5g\n",
                report_.converged ? "converged" : "NOT converged", report_.stopped_by.c_str(),
@@ -220,8 +233,8 @@ double BestFit::Linearize(const Config& o, const Eigen::MatrixXd& y,
 // One damped Gauss–Newton step from k_: the solve at the current μ, retried with a larger
 // μ until the true cost falls (at most 12 attempts). On success k_, *cost and *y are the
 // new point's and the step is recorded.
-bool BestFit::Step(const Config& o, CertaintyEquivalentSolver* solver, LmDamping* damping,
-                   double* cost, Eigen::MatrixXd* y) {
+bool BestFit::Step(const Config& o, const Plant& model, CertaintyEquivalentSolver* solver,
+                   LmDamping* damping, double* cost, Eigen::MatrixXd* y) {
   const LearnerContext& c = context();
   const double m = o.training;
   const double model_before = solver->ModelCost(k_, o.rho);
@@ -234,7 +247,7 @@ bool BestFit::Step(const Config& o, CertaintyEquivalentSolver* solver, LmDamping
     }
     Eigen::MatrixXd y_new;
     const double cost_new =
-        Evaluate(c, net_, training_, k_new, o.rho, o.fd_step, &y_new, nullptr, "");
+        Evaluate(model, c, net_, training_, k_new, o.rho, o.fd_step, &y_new, nullptr, "");
     const double predicted = model_before - solver->ModelCost(k_new, o.rho);
     std::fprintf(stderr, "best_fit: iteration %d, mu %.3g: mean |Y| %.6g, cost %.6g → %.6g%s\n",
                  report_.iterations, mu, MeanNorm(y_new), *cost, cost_new,
@@ -273,6 +286,7 @@ bool BestFit::LoadCache(const std::string& file, const Json& key) {
     const Eigen::MatrixXd k = MatrixFromJson(j.at("K"), "best_fit cache K", nu(), net_.size());
     report_ = ReportFromJson(j.at("report"));
     k_ = k;
+    context().CreditModelRuns(report_.runs);
   });
 }
 

@@ -52,6 +52,7 @@ struct BestFitReport {
   int iterations = 0;            // Jacobian evaluations
   bool converged = false;        // stopped by a tolerance or no descent, not by max_iterations
   std::string stopped_by;        // cost | gradient | step | no_descent | max_iterations
+  long runs = 0;                 // plant runs of the fit (SPEC §9), kept in the cache
 };
 
 class BestFit final : public FixedWeightsLearner {
@@ -79,8 +80,8 @@ class BestFit final : public FixedWeightsLearner {
   void Fit(const Config& config);
   double Linearize(const Config& config, const Eigen::MatrixXd& y,
                    const std::vector<Eigen::MatrixXd>& g, CertaintyEquivalentSolver* solver) const;
-  bool Step(const Config& config, CertaintyEquivalentSolver* solver, LmDamping* damping,
-            double* cost, Eigen::MatrixXd* y);
+  bool Step(const Config& config, const Plant& model, CertaintyEquivalentSolver* solver,
+            LmDamping* damping, double* cost, Eigen::MatrixXd* y);
   void Start(const Config& config);
   bool LoadCache(const std::string& file, const Json& key);
   void WriteCache(const std::string& file, const Json& key) const;

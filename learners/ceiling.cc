@@ -21,7 +21,8 @@ Json OptimumToJson(const std::vector<double>& p, const TaskOptimum& o) {
               {"cost_zero", o.cost_zero},
               {"gradient_ratio", o.gradient_ratio},
               {"iterations", o.iterations},
-              {"converged", o.converged}};
+              {"converged", o.converged},
+              {"runs", o.runs}};
 }
 
 TaskOptimum OptimumFromJson(const Json& j, int nu, const std::string& what) {
@@ -32,6 +33,7 @@ TaskOptimum OptimumFromJson(const Json& j, int nu, const std::string& what) {
   o.gradient_ratio = j.at("gradient_ratio").get<double>();
   o.iterations = j.at("iterations").get<int>();
   o.converged = j.at("converged").get<bool>();
+  o.runs = j.value("runs", 0L);  // states saved before runs were counted lack it
   return o;
 }
 
@@ -74,16 +76,22 @@ Ceiling::Ceiling(const Json& options, const LearnerContext& context)
 }
 
 TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
-  const Json key{{"model", context().model_id}, {"lm", lm_.ToJson()}, {"p", Key(p)}};
+  // format 2: the cache holds the runs of the solve (older ones are not read back).
+  const Json key{
+      {"model", context().model_id}, {"lm", lm_.ToJson()}, {"p", Key(p)}, {"format", 2}};
   const std::string file = context().cache_dir.empty() ? ""
                                                        : context().cache_dir + "/ceiling_" +
                                                              Fnv1a64Hex(key.dump()) + ".json";
   TaskOptimum o;
   if (!file.empty() && ReadJsonCache(file, key, "ceiling", [&](const Json& j) {
         o = OptimumFromJson(j, nu(), "ceiling cache");
-      }))
+      })) {
+    context().CreditModelRuns(o.runs);
     return o;
-  const std::unique_ptr<Plant> plant = context().model->Clone();
+  }
+  const auto runs = std::make_shared<RunCounter>();  // this solve's own count
+  const std::unique_ptr<Plant> plant =
+      std::make_unique<CountingPlant>(context().model->Clone(), runs);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nu());
   const LmResult r = MinimizeTask(plant.get(), p, zero, lm_);
   if (r.status == LmStatus::kFailed) throw std::runtime_error("learner 'ceiling': " + r.message);
@@ -93,6 +101,7 @@ TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
   o.gradient_ratio = r.gradient_start > 0 ? r.gradient_end / r.gradient_start : 0;
   o.iterations = r.iterations;
   o.converged = r.status == LmStatus::kConverged;
+  o.runs = runs->value();
   if (!file.empty()) WriteJsonCache(file, key, OptimumToJson(Key(p), o), "ceiling");
   return o;
 }
@@ -100,17 +109,29 @@ TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
 TaskOptimum Ceiling::Optimum(const Eigen::Ref<const Eigen::VectorXd>& p) const {
   const std::vector<double> key = Key(p);
   {
-    std::lock_guard<std::mutex> lock(memory_->mutex);
+    std::unique_lock<std::mutex> lock(memory_->mutex);
+    memory_->solved.wait(lock, [&] { return memory_->solving.count(key) == 0; });
     const auto it = memory_->optima.find(key);
     if (it != memory_->optima.end()) return it->second;
+    memory_->solving.insert(key);
   }
-  // Solved outside the lock: the held-out workers solve their tasks side by side (two
-  // asking for the same p both solve it, to the same result).
-  const TaskOptimum o = Solve(p);
+  // Solved outside the lock: the held-out workers solve their tasks side by side; one
+  // asking for the p another is solving waits above (each p is solved, and counted, once).
+  TaskOptimum o;
+  try {
+    o = Solve(p);
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(memory_->mutex);
+    memory_->solving.erase(key);
+    memory_->solved.notify_all();
+    throw;
+  }
   std::lock_guard<std::mutex> lock(memory_->mutex);
-  const auto [it, added] = memory_->optima.emplace(key, o);
-  if (added) ReportProgress(memory_->optima.size());
-  return it->second;
+  memory_->optima.emplace(key, o);
+  memory_->solving.erase(key);
+  memory_->solved.notify_all();
+  ReportProgress(memory_->optima.size());
+  return o;
 }
 
 void Ceiling::ReportProgress(std::size_t known) {

@@ -8,9 +8,12 @@
 // learner: it runs the plant itself for every task it is asked about.
 //
 // Predict(p) is U*(p). Each optimum is computed once: held in memory (shared by the
-// clones, which the held-out snapshots are, so a later checkpoint costs nothing) and
-// cached on disk per task like the node optima (key: model, LM options, p), so the
-// held-out set of a comparison is solved once for all its runs. Online, by default, the
+// clones, which the held-out snapshots are, so a later checkpoint costs nothing; a thread
+// asking for an optimum another is solving waits for it) and cached on disk per task like
+// the node optima (key: model, LM options, p), so the held-out set of a comparison is
+// solved once for all its runs. Every solve's plant runs are counted as offline runs
+// (SPEC §9), a cached one's as it was solved: they are made while the ceiling is evaluated,
+// so they appear in the run's total, not at its checkpoints (it is an oracle). Online, by default, the
 // tasks run with U = 0 and no update ("online": false), so that the ceiling can stand in
 // a comparison of 500-task runs at the cost of 500 plant runs; with "online": true every
 // online task is solved too. The state holds every optimum computed, and Report() how
@@ -20,9 +23,11 @@
 // by less than this fraction), fd_step; online.
 #pragma once
 
+#include <condition_variable>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <vector>
 
 #include "learners/learner.h"
@@ -38,6 +43,7 @@ struct TaskOptimum {
   double gradient_ratio = 0;  // ‖GᵀY + ρU‖ at U* over its value at U = 0
   int iterations = 0;         // Jacobian evaluations
   bool converged = false;     // the LM status
+  long runs = 0;              // plant runs of the solve (SPEC §9), kept in the cache
 };
 
 class Ceiling final : public Learner {
@@ -71,7 +77,9 @@ class Ceiling final : public Learner {
  private:
   struct Memory {  // the optima computed so far, by p; shared by the clones
     std::mutex mutex;
+    std::condition_variable solved;  // an optimum being solved by another thread is done
     std::map<std::vector<double>, TaskOptimum> optima;
+    std::set<std::vector<double>> solving;  // being solved now, by one thread each
   };
   // A progress line on stderr every 10 new optima: the held-out set's can take minutes.
   static void ReportProgress(std::size_t known);

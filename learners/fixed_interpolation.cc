@@ -22,14 +22,10 @@ NodeOptima OfflineNodeOptima(const LearnerContext& c, const RbfNetwork& net, con
   if (!c.model) {
     throw std::invalid_argument("learner '" + learner + "' needs an offline model plant");
   }
-  std::string cache;
-  if (!c.cache_dir.empty()) {
-    const Json key{{"model", c.model_id},
-                   {"centers", MatrixToJson(net.centers(), "centers")},
-                   {"lm", lm.ToJson()}};
-    cache = c.cache_dir + "/node_optima_" + Fnv1a64Hex(key.dump()) + ".json";
-  }
-  return ComputeNodeOptima(*c.model, c.model_id, net.centers(), lm, c.threads, cache);
+  const std::string cache = NodeOptimaCacheFile(c.cache_dir, c.model_id, net.centers(), lm);
+  NodeOptima nodes = ComputeNodeOptima(*c.model, c.model_id, net.centers(), lm, c.threads, cache);
+  if (nodes.cached) c.CreditModelRuns(nodes.runs);
+  return nodes;
 }
 
 void FixedInterpolation::CheckOptions(const Json& options, const LearnerContext& context) {

@@ -1,6 +1,7 @@
 #include "learners/learner.h"
 
 #include <algorithm>
+#include <cctype>
 #include <stdexcept>
 
 namespace taskff {
@@ -34,6 +35,45 @@ LearnerContext LearnerContext::ForPlant(const Plant& plant) {
 }
 
 TaskBox LearnerContext::box() const { return TaskBox::Numbered(box_lower, box_upper); }
+
+void LearnerContext::SetModel(const Plant& plant, std::string id) {
+  std::unique_ptr<Plant> copy = plant.Clone();
+  copy->SetMeasurementNoise(0.0, 0);  // offline: exact evaluations
+  model_runs = std::make_shared<RunCounter>();
+  model = std::make_shared<CountingPlant>(std::move(copy), model_runs);
+  model_id = std::move(id);
+}
+
+void LearnerContext::CreditModelRuns(long runs) const {
+  if (model_runs) model_runs->Add(runs);
+}
+
+void CheckProbePurpose(const std::string& purpose) {
+  const bool ok = !purpose.empty() && purpose.size() <= 40 &&
+                  std::all_of(purpose.begin(), purpose.end(), [](char ch) {
+                    return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+                  });
+  if (!ok)
+    throw std::invalid_argument("probe purpose \"" + purpose.substr(0, 60) +
+                                "\": must be 1 to 40 letters, digits or _");
+}
+
+std::vector<TaskResult> Probes::RunMany(const Eigen::Ref<const Eigen::MatrixXd>& p,
+                                        const Eigen::Ref<const Eigen::MatrixXd>& u,
+                                        const std::string& purpose) {
+  if (p.cols() != u.cols())
+    throw std::invalid_argument("probes: " + std::to_string(p.cols()) + " tasks and " +
+                                std::to_string(u.cols()) + " inputs");
+  std::vector<TaskResult> results;
+  for (Eigen::Index i = 0; i < p.cols(); ++i) results.push_back(Run(p.col(i), u.col(i), purpose));
+  return results;
+}
+
+void Learner::Explore(const Eigen::Ref<const Eigen::VectorXd>& /*p*/, Probes* /*probes*/) {}
+
+void Learner::Refine(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
+                     const Eigen::Ref<const Eigen::VectorXd>& /*u*/, const TaskResult& /*first*/,
+                     Refinement* /*refinement*/) const {}
 
 Json Learner::SaveState() const {
   return Json{{"learner", name()}, {"options", options()}, {"state", State()}};

@@ -9,8 +9,14 @@
 //   U = Propose(p)        the input to apply (with self-excitation where the learner uses it)
 //   result = plant.Run(p, U)
 //   outcome = Observe(p, U, result)
+//   Explore(p, probes)    extra runs the learner asks for (probes; none by default)
 // Predict(p) is the learned feedforward without excitation and changes nothing: it is
-// what the held-out evaluation applies with the learner frozen.
+// what the held-out evaluation applies with the learner frozen. Refine is the learner's
+// per-task correction of a new task in the held-out refinement (SPEC §9), frozen too.
+//
+// What a learner spends (SPEC §9) is counted by the loop, by purpose: the task's own run
+// (online), the learner's probes (Probes, counted as they run) and the runs of its
+// offline model (the model counts its own runs, OfflineRuns()).
 #pragma once
 
 #include <Eigen/Core>
@@ -21,6 +27,7 @@
 
 #include "src/io/json_util.h"
 #include "src/numerics/rbf.h"
+#include "src/plants/counting_plant.h"
 #include "src/plants/plant.h"
 
 namespace taskff {
@@ -46,8 +53,11 @@ struct LearnerContext {
   int ny = 0;
   Eigen::VectorXd box_lower;  // np
   Eigen::VectorXd box_upper;  // np
-  /// The offline model, for learners that use one; null if there is none.
+  /// The offline model, for learners that use one; null if there is none. Set it with
+  /// SetModel, which counts its runs in model_runs.
   std::shared_ptr<const Plant> model;
+  /// The runs of the offline model (null when it was set without SetModel).
+  std::shared_ptr<RunCounter> model_runs;
   /// Identifies the model's configuration (its options), for caches.
   std::string model_id;
   /// Folder for offline results ("" disables caching).
@@ -61,6 +71,51 @@ struct LearnerContext {
   /// Sizes and box from a plant (the model stays null).
   static LearnerContext ForPlant(const Plant& plant);
   TaskBox box() const;
+  /// A noise-free copy of `plant` as the offline model, counting its runs; `id` for caches.
+  void SetModel(const Plant& plant, std::string id);
+  /// Adds the runs that made a cached offline result to model_runs (none without a counter).
+  void CreditModelRuns(long runs) const;
+};
+
+/// The plant as a learner may use it beyond the runs the loop makes for it (SPEC §9):
+/// extra runs ("probes") at a task p and an input U of the learner's choice. The
+/// experiment loop implements it, counts every run, records it (probes.csv) and keeps it in
+/// its checkpoints; a learner never holds the plant. It is handed a Probes only where it may
+/// run the plant: Explore while learning, Refine in the held-out refinement, each for the
+/// duration of that call.
+class Probes {
+ public:
+  /// No budget: while learning, a learner may probe as often as it likes (and pays for it).
+  static constexpr long kUnlimited = -1;
+
+  virtual ~Probes() = default;
+  /// Runs task p (NP, in the task box) with input u (NU); `purpose` names the run in the
+  /// loop's records (1 to 40 letters, digits or _). The result is a task's: Y measured as
+  /// the online runs are (with the plant's noise), or diverged. Throws std::invalid_argument
+  /// on a bad p, u or purpose, std::logic_error if no run is left or the call it was handed
+  /// to has returned.
+  virtual TaskResult Run(const Eigen::Ref<const Eigen::VectorXd>& p,
+                         const Eigen::Ref<const Eigen::VectorXd>& u, const std::string& purpose) = 0;
+  /// Runs column i of p (NP × n) with column i of u (NU × n) for every i, on the loop's
+  /// worker threads where it has them: the results of n calls to Run, in that order.
+  virtual std::vector<TaskResult> RunMany(const Eigen::Ref<const Eigen::MatrixXd>& p,
+                                          const Eigen::Ref<const Eigen::MatrixXd>& u,
+                                          const std::string& purpose);
+  /// Runs left here (a refinement's budget), or kUnlimited.
+  virtual long remaining() const = 0;
+};
+
+/// Checks a probe's purpose: 1 to 40 letters, digits or _ (it is written into CSV files).
+/// Throws std::invalid_argument naming it.
+void CheckProbePurpose(const std::string& purpose);
+
+/// One held-out task in new-task refinement (SPEC §9): the loop has applied U = Predict(p)
+/// as run 1; Apply runs the learner's next correction of the task, Probes::Run a probe (any
+/// task). R_j is measured on the last applied run among the first j runs.
+class Refinement : public Probes {
+ public:
+  /// Runs the task with input u as the learner's correction (counted in the budget).
+  virtual TaskResult Apply(const Eigen::Ref<const Eigen::VectorXd>& u) = 0;
 };
 
 class Learner {
@@ -83,6 +138,20 @@ class Learner {
   /// Learns from the task just run with input u.
   virtual Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
                           const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) = 0;
+
+  /// Extra runs after Observe of the task p (SPEC §9), through `probes`, which is valid
+  /// during this call only. The default spends none.
+  virtual void Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes);
+  /// New-task refinement (SPEC §9): the learner's per-task correction of held-out task p,
+  /// with its cross-task state frozen. Run 1 applied u = Predict(p) and measured `first`;
+  /// the learner may run up to refinement->remaining() more through `refinement`. The
+  /// default makes no correction (R_j = R_1 for every j, and no run is spent).
+  virtual void Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
+                      const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
+                      Refinement* refinement) const;
+  /// Runs of the offline model so far, those that made cached results included (0 for a
+  /// learner without one).
+  long OfflineRuns() const { return context_.model_runs ? context_.model_runs->value() : 0; }
 
   /// What the learner reports of its own work, e.g. an offline fit's convergence; echoed
   /// in summary.json as "learner_report" unless null (the default).
@@ -172,6 +241,9 @@ struct LearnerTraits {
   bool seeded = false;
   /// Builds costly, cached offline results: a comparison builds them once before its runs.
   bool offline_work = false;
+  /// An oracle rather than a learner (the per-task ceiling): its offline runs are made
+  /// while it is evaluated, and it is drawn as a line at its R, not at a cost.
+  bool oracle = false;
 };
 
 struct LearnerRegistration {

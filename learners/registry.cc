@@ -10,6 +10,7 @@
 #include "learners/ceiling.h"
 #include "learners/fixed_interpolation.h"
 #include "learners/learner.h"
+#include "learners/probed_gauss_newton.h"
 #include "learners/sensitivity.h"
 #include "learners/single_task.h"
 #include "learners/zero.h"
@@ -38,14 +39,15 @@ LearnerRegistration CheckedEntry(LearnerTraits traits) {
 
 std::map<std::string, LearnerRegistration>& Registry() {
   static std::map<std::string, LearnerRegistration> registry = {
-      //                                            offline model   seeded  offline work
+      //                                            offline model   seeded  offline work  oracle
       {"zero", Entry<ZeroLearner>({Model::kNone, false, false})},
       {"fixed_interpolation", CheckedEntry<FixedInterpolation>({Model::kScene, false, true})},
       {"single_task", Entry<SingleTaskLearner>({Model::kScene, true, false})},
       {"sensitivity", CheckedEntry<SensitivityLearner>({Model::kScene, false, true})},
       {"adaptive_affine", Entry<AdaptiveAffine>({Model::kNone, true, false})},
       {"best_fit", CheckedEntry<BestFit>({Model::kPlant, false, true})},
-      {"ceiling", CheckedEntry<Ceiling>({Model::kPlant, false, false})},
+      {"ceiling", CheckedEntry<Ceiling>({Model::kPlant, false, false, true})},
+      {"probed_gauss_newton", Entry<ProbedGaussNewton>({Model::kNone, false, false})},
   };
   return registry;
 }

@@ -61,7 +61,9 @@ TEST(Experiment, AdaptiveArmRunWritesEveryFileWithItsColumns) {
   const auto curve = Lines(ReadTextFile(o.out_dir + "/curve.csv"));
   ASSERT_EQ(curve.size(), 13u);
   EXPECT_EQ(curve[0], "k,p1,p2,p3,norm_y,norm_u,outcome");
-  EXPECT_EQ(Lines(ReadTextFile(o.out_dir + "/timing.csv"))[0], "k,propose_us,plant_ms,observe_us");
+  EXPECT_EQ(Lines(ReadTextFile(o.out_dir + "/timing.csv"))[0],
+            "k,propose_us,plant_ms,observe_us,explore_us,probes_ms");
+  EXPECT_FALSE(std::filesystem::exists(o.out_dir + "/probes.csv"));  // the learner made none
   const auto heldout = Lines(ReadTextFile(o.out_dir + "/heldout.csv"));
   ASSERT_EQ(heldout.size(), 7u);
   EXPECT_EQ(heldout[0], "i,p1,p2,p3,norm_y0,norm_y_k4,norm_y_k8,norm_y_k12");
@@ -72,6 +74,14 @@ TEST(Experiment, AdaptiveArmRunWritesEveryFileWithItsColumns) {
   EXPECT_TRUE(summary.contains("version"));
   EXPECT_GT(r.timing["physics_s"].get<double>(), 0.0);
   EXPECT_FALSE(summary.contains("times"));  // wall-clock times live in timing.json
+  // Every run by purpose: 12 tasks, no probe, no offline model; the held-out set of 6 at
+  // U = 0 and at the 3 checkpoints. Each checkpoint has spent its own tasks.
+  EXPECT_EQ(summary["plant_runs"],
+            Json::parse(R"({"online": 12, "probe": 0, "offline": 0, "heldout": 24})"));
+  for (const Json& cp : summary["heldout"]["checkpoints"]) {
+    EXPECT_EQ(cp["plant_runs"], Json({{"online", cp["tasks"]}, {"probe", 0}, {"offline", 0}}));
+  }
+  EXPECT_FALSE(summary["heldout"].contains("refinement"));
   // The held-out baseline is the mean of the U = 0 column.
   double sum = 0;
   for (std::size_t i = 1; i < heldout.size(); ++i) {

@@ -16,7 +16,7 @@ TEST(Registry, BuildsEveryLearnerByName) {
   LearnerContext c = LearnerContext::ForPlant(plant);
   c.model = std::make_shared<testing_util::AffinePlant>(plant);
   const std::vector<std::string> names = LearnerNames();
-  EXPECT_EQ(names.size(), 7u);
+  EXPECT_EQ(names.size(), 8u);
   for (const std::string& name : names) {
     Json options = Json::object();
     if (name == "fixed_interpolation" || name == "sensitivity") options["nodes"] = {2, 2};
@@ -28,7 +28,7 @@ TEST(Registry, BuildsEveryLearnerByName) {
   }
   EXPECT_EQ(ErrorOf([&] { MakeLearner("newton", Json::object(), c); }),
             "unknown learner 'newton' (known: adaptive_affine, best_fit, ceiling, "
-            "fixed_interpolation, sensitivity, "
+            "fixed_interpolation, probed_gauss_newton, sensitivity, "
             "single_task, zero; a learner written in Python runs from the taskff Python "
             "module)");
 }

@@ -25,16 +25,33 @@ Rng::State RngStateFromJson(const Json& j) {
 
 }  // namespace
 
+Json CheckpointState::HeldoutToJson(const HeldoutNorms& h) {
+  Json j{{"norms", NumbersToJson(h.norms)}, {"diverged", h.diverged}};
+  if (h.refined.empty()) return j;  // only with the refinement
+  for (const std::vector<double>& r : h.refined) j["refined"].push_back(NumbersToJson(r));
+  j["refine_runs"] = h.refine_runs;
+  return j;
+}
+
+HeldoutNorms CheckpointState::HeldoutFromJson(const Json& j) {
+  HeldoutNorms h{NormsFromJson(j.at("norms")), j.at("diverged").get<int>(), {}, 0};
+  for (const Json& r : j.value("refined", Json::array())) h.refined.push_back(NormsFromJson(r));
+  h.refine_runs = j.value("refine_runs", 0L);
+  return h;
+}
+
 Json CheckpointState::ToJson() const {
   Json snaps = Json::array();
-  for (const auto& [tasks, h] : snapshots) {
-    Json s = HeldoutToJson(h);
-    s["tasks"] = tasks;
+  for (const HeldoutSnapshot& snapshot : snapshots) {
+    Json s = HeldoutToJson(snapshot.heldout);
+    s["tasks"] = snapshot.tasks;
+    s["runs"] = snapshot.runs.ToJson();
     snaps.push_back(s);
   }
   Json j{{"scene", scene},
          {"scene_file", scene_file},
          {"tasks_done", progress.tasks_done},
+         {"probe_runs", progress.probe_runs},
          {"learner", learner},
          {"noise", RngStateToJson(noise)},
          {"online_norm_y", NumbersToJson(progress.online_norm_y)},
@@ -53,6 +70,7 @@ CheckpointState CheckpointState::FromJson(const Json& j) {
   c.scene = j.at("scene");
   c.scene_file = j.at("scene_file").get<std::string>();
   c.progress.tasks_done = j.at("tasks_done").get<int>();
+  c.progress.probe_runs = j.at("probe_runs").get<long>();
   c.learner = j.at("learner");
   c.noise = RngStateFromJson(j.at("noise"));
   c.progress.online_norm_y = NormsFromJson(j.at("online_norm_y"));
@@ -62,8 +80,10 @@ CheckpointState CheckpointState::FromJson(const Json& j) {
   c.zero = HeldoutFromJson(j.at("zero"));
   for (const Json& e : j.value("event_zero", Json::array()))
     c.event_zero.push_back(HeldoutFromJson(e));
-  for (const Json& s : j.at("snapshots"))
-    c.snapshots.emplace_back(s.at("tasks").get<int>(), HeldoutFromJson(s));
+  for (const Json& s : j.at("snapshots")) {
+    c.snapshots.push_back(
+        {s.at("tasks").get<int>(), LearningRuns::FromJson(s.at("runs")), HeldoutFromJson(s)});
+  }
   return c;
 }
 

@@ -14,20 +14,46 @@
 namespace taskff {
 
 inline constexpr char kCheckpointFormat[] = "taskff-checkpoint";
-inline constexpr int kCheckpointVersion = 1;
+inline constexpr int kCheckpointVersion = 2;  // 2: the plant runs by purpose (SPEC §9)
 
 // How far learning has gone: what the task loop accumulates.
 struct LearningProgress {
   int tasks_done = 0;
+  long probe_runs = 0;                // the learner's probes so far (the rows of probes.csv)
   std::vector<double> online_norm_y;  // ‖Y(k)‖ per task, ∞ for a diverged one
   std::map<std::string, int> outcomes;
-  double physics_s = 0;
+  double physics_s = 0;  // every plant run of the learning loop, probes included
   double learner_s = 0;
+};
+
+// The plant runs a learner has spent (SPEC §9): its tasks' own, its probes and the runs of
+// its offline model.
+struct LearningRuns {
+  long online = 0;
+  long probe = 0;
+  long offline = 0;
+  long total() const { return online + probe + offline; }
+  Json ToJson() const { return Json{{"online", online}, {"probe", probe}, {"offline", offline}}; }
+  static LearningRuns FromJson(const Json& j) {
+    return {j.at("online").get<long>(), j.at("probe").get<long>(), j.at("offline").get<long>()};
+  }
 };
 
 struct HeldoutNorms {
   std::vector<double> norms;  // ‖Y‖ per held-out task
   int diverged = 0;
+  // New-task refinement (heldout.refine = J > 1; SPEC §9): refined[j - 2][i] is ‖Y‖ of
+  // task i's last applied run among its first j runs (j = 2 … J), refine_runs the runs
+  // spent after run 1.
+  std::vector<std::vector<double>> refined;
+  long refine_runs = 0;
+};
+
+// A held-out evaluation of the learner after `tasks` tasks, with what it had spent then.
+struct HeldoutSnapshot {
+  int tasks = 0;
+  LearningRuns runs;
+  HeldoutNorms heldout;
 };
 
 // Everything a checkpoint holds: what is needed to continue after progress.tasks_done.
@@ -39,15 +65,11 @@ struct CheckpointState {
   Json learner;                                         // Learner::SaveState()
   Rng::State noise;                                     // the plant's measurement-noise stream
   HeldoutNorms zero;                                    // U = 0
-  std::vector<HeldoutNorms> event_zero;                 // U = 0 on the plant of each event applied
-  std::vector<std::pair<int, HeldoutNorms>> snapshots;  // (tasks learned, results)
+  std::vector<HeldoutNorms> event_zero;    // U = 0 on the plant of each event applied
+  std::vector<HeldoutSnapshot> snapshots;  // in task order
 
-  static Json HeldoutToJson(const HeldoutNorms& h) {
-    return Json{{"norms", NumbersToJson(h.norms)}, {"diverged", h.diverged}};
-  }
-  static HeldoutNorms HeldoutFromJson(const Json& j) {
-    return {NormsFromJson(j.at("norms")), j.at("diverged").get<int>()};
-  }
+  static Json HeldoutToJson(const HeldoutNorms& h);
+  static HeldoutNorms HeldoutFromJson(const Json& j);
 
   Json ToJson() const;
   static CheckpointState FromJson(const Json& j);

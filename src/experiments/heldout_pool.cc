@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "src/experiments/refinement.h"
+
 namespace taskff {
 
 void HeldoutPool::Work(bool until_empty) {
@@ -40,10 +42,12 @@ void HeldoutPool::RunJob(std::pair<int, int> job,
                          std::map<const Plant*, std::unique_ptr<Plant>>* mine, Eigen::VectorXd* u) {
   std::shared_ptr<const Learner> learner;
   std::shared_ptr<const Plant> prototype;
+  int refine = 1;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     learner = slots_[job.first].learner;
     prototype = slots_[job.first].plant;
+    refine = slots_[job.first].refine;
   }
   std::unique_ptr<Plant>& plant = (*mine)[prototype.get()];
   if (!plant) plant = prototype->Clone();
@@ -54,9 +58,22 @@ void HeldoutPool::RunJob(std::pair<int, int> job,
   else
     u->setZero();
   const TaskResult r = plant->Run(p, *u);
+  const double first = r.ok() ? r.y.norm() : INFINITY;
+  std::vector<double> refined;  // ‖Y‖ after 1 … refine runs
+  int spent = 0;
+  if (learner && refine > 1) {
+    TaskRefinement refinement(plant.get(), p, refine - 1, first);
+    if (r.ok()) learner->Refine(p, *u, r, &refinement);
+    refinement.Close();
+    refined = refinement.NormsByRuns();
+    spent = refinement.runs();
+  }
   std::lock_guard<std::mutex> lock(mutex_);
-  slots_[job.first].norms[job.second] = r.ok() ? r.y.norm() : INFINITY;
-  if (!r.ok()) ++slots_[job.first].diverged;
+  HeldoutNorms& results = slots_[job.first].results;
+  results.norms[job.second] = first;
+  if (!r.ok()) ++results.diverged;
+  for (std::size_t j = 1; j < refined.size(); ++j) results.refined[j - 1][job.second] = refined[j];
+  results.refine_runs += spent;
 }
 
 }  // namespace taskff

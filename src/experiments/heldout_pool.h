@@ -14,13 +14,16 @@
 #include <vector>
 
 #include "learners/learner.h"
+#include "src/experiments/checkpoint.h"
 #include "src/plants/plant.h"
 
 namespace taskff {
 
 // Evaluates frozen learners on the held-out set: jobs are (slot, task), done by
 // background workers, each with its own copy of the slot's plant (the plant as it was
-// when the snapshot was taken: scene events change it); Wait() lets the caller help.
+// when the snapshot was taken: scene events change it); Wait() lets the caller help. A
+// slot submitted with refine = J > 1 refines every task after its run 1 with the learner's
+// own correction, J − 1 runs more at most (new-task refinement, refinement.h).
 // A job that throws (a learner written in Python may) does not end its worker: the
 // first exception is kept, the remaining jobs are dropped, and Wait() rethrows it.
 class HeldoutPool {
@@ -45,19 +48,22 @@ class HeldoutPool {
   }
 
   // A slot whose results are already known (restored from a checkpoint).
-  int AddCompleted(std::vector<double> norms, int diverged) {
+  int AddCompleted(HeldoutNorms results) {
     std::lock_guard<std::mutex> lock(mutex_);
-    slots_.push_back(Slot{nullptr, nullptr, std::move(norms), diverged});
+    slots_.push_back(Slot{nullptr, nullptr, 1, std::move(results)});
     return static_cast<int>(slots_.size()) - 1;
   }
 
   // The held-out tasks with the learner's Predict on `plant` (a Prototype); a null learner
-  // means U = 0.
-  int Submit(std::shared_ptr<const Learner> learner, std::shared_ptr<const Plant> plant) {
+  // means U = 0. refine: runs per task with the learner's refinement (1: none).
+  int Submit(std::shared_ptr<const Learner> learner, std::shared_ptr<const Plant> plant,
+             int refine = 1) {
     std::lock_guard<std::mutex> lock(mutex_);
     const int slot = static_cast<int>(slots_.size());
-    slots_.push_back(
-        Slot{std::move(learner), std::move(plant), std::vector<double>(tasks_.size(), 0.0), 0});
+    HeldoutNorms results{std::vector<double>(tasks_.size(), 0.0), 0, {}, 0};
+    if (learner && refine > 1)
+      results.refined.assign(refine - 1, std::vector<double>(tasks_.size(), 0.0));
+    slots_.push_back(Slot{std::move(learner), std::move(plant), refine, std::move(results)});
     for (std::size_t i = 0; i < tasks_.size(); ++i) queue_.push({slot, static_cast<int>(i)});
     cv_.notify_all();
     return slot;
@@ -71,16 +77,21 @@ class HeldoutPool {
     if (error_) std::rethrow_exception(error_);
   }
 
-  const std::vector<double>& norms(int slot) const { return slots_[slot].norms; }
-  int diverged(int slot) const { return slots_[slot].diverged; }
+  const std::vector<double>& norms(int slot) const { return slots_[slot].results.norms; }
+  int diverged(int slot) const { return slots_[slot].results.diverged; }
+  const HeldoutNorms& results(int slot) const { return slots_[slot].results; }
+  // The plant runs of a slot: one per task, and those its refinement spent.
+  long runs(int slot) const {
+    return static_cast<long>(tasks_.size()) + slots_[slot].results.refine_runs;
+  }
   const std::vector<Eigen::VectorXd>& tasks() const { return tasks_; }
 
  private:
   struct Slot {
     std::shared_ptr<const Learner> learner;
     std::shared_ptr<const Plant> plant;
-    std::vector<double> norms;
-    int diverged;
+    int refine;
+    HeldoutNorms results;
   };
 
   void Work(bool until_empty);

@@ -19,7 +19,8 @@
 
 namespace taskff {
 
-const char* const kRunFiles[23] = {"curve.csv",
+const char* const kRunFiles[24] = {"curve.csv",
+                                   "probes.csv",
                                    "timing.csv",
                                    "heldout.csv",
                                    "heldout_curve.csv",
@@ -97,6 +98,7 @@ double Mean(const std::vector<double>& v) {
 void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd>& tasks,
                        const std::vector<std::vector<double>>& zero, const std::vector<int>& at,
                        const std::vector<std::vector<double>>& snapshots,
+                       const std::vector<std::vector<double>>& refined,
                        const std::vector<Checkpoint>& checkpoints) {
   const int np = tasks.empty() ? 0 : static_cast<int>(tasks.front().size());
   std::vector<std::string> header = {"i"};
@@ -105,6 +107,8 @@ void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd
   for (std::size_t e = 1; e < zero.size(); ++e)
     header.push_back("norm_y0_event" + std::to_string(e));
   for (int a : at) header.push_back("norm_y_k" + std::to_string(a));
+  for (std::size_t j = 0; j < refined.size(); ++j)
+    header.push_back("norm_y_refined" + std::to_string(j + 2));
   CsvWriter csv(dir + "/heldout.csv", header);
   std::vector<double> row(header.size());
   for (std::size_t i = 0; i < tasks.size(); ++i) {
@@ -113,14 +117,19 @@ void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd
     const std::size_t z = zero.size();
     for (std::size_t e = 0; e < z; ++e) row[1 + np + e] = zero[e][i];
     for (std::size_t c = 0; c < snapshots.size(); ++c) row[1 + np + z + c] = snapshots[c][i];
+    for (std::size_t j = 0; j < refined.size(); ++j)
+      row[1 + np + z + snapshots.size() + j] = refined[j][i];
     csv.Row(row.data());
   }
   csv.Close();
-  CsvWriter hc(dir + "/heldout_curve.csv",
-               {"tasks", "mean_norm_y0", "mean_norm_y", "reduction", "diverged"});
+  CsvWriter hc(dir + "/heldout_curve.csv", {"tasks", "mean_norm_y0", "mean_norm_y", "reduction",
+                                            "diverged", "learning_runs"});
   for (const Checkpoint& cp : checkpoints) {
-    const double r[] = {static_cast<double>(cp.tasks), cp.mean_y0, cp.mean_y, cp.reduction,
-                        static_cast<double>(cp.diverged)};
+    const double r[] = {static_cast<double>(cp.tasks), cp.mean_y0,
+                        cp.mean_y,
+                        cp.reduction,
+                        static_cast<double>(cp.diverged),
+                        static_cast<double>(cp.runs.total())};
     hc.Row(r);
   }
   hc.Close();
@@ -135,9 +144,16 @@ Json RunSummary(const Scene& scene, const RunResult& result,
                            {"mean_norm_y0", JsonNumber(cp.mean_y0)},
                            {"mean_norm_y", JsonNumber(cp.mean_y)},
                            {"reduction", JsonNumber(cp.reduction)},
-                           {"diverged", cp.diverged}});
+                           {"diverged", cp.diverged},
+                           {"plant_runs", cp.runs.ToJson()}});
     reduction_at[std::to_string(cp.tasks)] = JsonNumber(cp.reduction);
   }
+  Json heldout{{"count", scene.heldout_count},
+               {"seed", scene.heldout_seed},
+               {"checkpoints", checkpoints}};
+  const std::vector<double>& refinement = result.checkpoints.back().refinement;
+  for (std::size_t j = 0; j < refinement.size(); ++j)
+    heldout["refinement"][std::to_string(j + 1)] = JsonNumber(refinement[j]);
   const std::vector<double>& on = result.online_norm_y;
   const int head = std::min<int>(10, static_cast<int>(on.size()));
   const int tail = std::min<int>(50, static_cast<int>(on.size()));
@@ -151,10 +167,8 @@ Json RunSummary(const Scene& scene, const RunResult& result,
       {"learner", scene.learner.name},
       {"reduction", JsonNumber(result.checkpoints.back().reduction)},
       {"reduction_at", reduction_at},
-      {"heldout",
-       {{"count", scene.heldout_count},
-        {"seed", scene.heldout_seed},
-        {"checkpoints", checkpoints}}},
+      {"plant_runs", result.plant_runs.ToJson()},
+      {"heldout", heldout},
       {"online",
        {{"tasks", scene.task_count},
         {"mean_norm_y_first10",
@@ -267,9 +281,19 @@ RunResult ReadRunFolder(const std::string& dir) {
   for (const Json& c : r.summary.at("heldout").at("checkpoints")) {
     const std::vector<double> v =
         NormsFromJson(Json::array({c.at("mean_norm_y0"), c.at("mean_norm_y"), c.at("reduction")}));
-    r.checkpoints.push_back(
-        Checkpoint{c.at("tasks").get<int>(), v[0], v[1], v[2], c.at("diverged").get<int>()});
+    r.checkpoints.push_back(Checkpoint{c.at("tasks").get<int>(), v[0], v[1], v[2],
+                                       c.at("diverged").get<int>(),
+                                       LearningRuns::FromJson(c.at("plant_runs")),
+                                       {}});
   }
+  if (r.checkpoints.empty()) throw std::runtime_error("run folder '" + dir + "': no checkpoint");
+  const Json refinement = r.summary.at("heldout").value("refinement", Json::object());
+  std::vector<double>& by_runs = r.checkpoints.back().refinement;  // keys "1" … "J"
+  by_runs.assign(refinement.size(), NAN);
+  for (std::size_t j = 0; j < by_runs.size(); ++j)
+    by_runs[j] = NormsFromJson(Json::array({refinement.at(std::to_string(j + 1))}))[0];
+  const Json& runs = r.summary.at("plant_runs");
+  r.plant_runs = {LearningRuns::FromJson(runs), runs.at("heldout").get<long>()};
   std::ifstream curve(dir + "/curve.csv");  // k, p…, norm_y, norm_u, outcome
   std::string line;
   std::getline(curve, line);

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "src/experiments/checkpoint.h"
 #include "src/experiments/scene.h"
 #include "src/io/json_util.h"
 
@@ -20,18 +21,34 @@ struct Checkpoint {
   double mean_y = 0;     // mean ‖Y(U=Predict)‖
   double reduction = 0;  // R = mean_y0 / mean_y
   int diverged = 0;      // held-out tasks that diverged (counted as ‖Y‖ = ∞)
+  LearningRuns runs;     // what the learner had spent at the snapshot (SPEC §9)
+  // New-task refinement (heldout.refine = J > 1, the final checkpoint): R_j for j = 1 … J,
+  // R_1 = reduction; else empty.
+  std::vector<double> refinement;
+};
+
+// Every plant run of a run, by purpose (SPEC §9).
+struct PlantRuns {
+  LearningRuns learning;  // the learner's: its tasks', its probes and its offline model's
+  long heldout = 0;       // the evaluation's (U = 0, the snapshots, the refinement)
+  Json ToJson() const {
+    Json j = learning.ToJson();
+    j["heldout"] = heldout;
+    return j;
+  }
 };
 
 struct RunResult {
   std::vector<Checkpoint> checkpoints;  // in task order; the last is the final one
   std::vector<double> online_norm_y;    // ‖Y(k)‖ of the learning sequence
+  PlantRuns plant_runs;                 // the totals
   Json summary;                         // what summary.json holds (deterministic)
   Json timing;                          // what timing.json holds (wall-clock times)
 };
 
 /// Every file a run writes into its folder, the plots' scripts and logs and the motion
 /// strip (tools/taskff.cc) included: what a new run clears, and whose temporaries it removes.
-extern const char* const kRunFiles[23];
+extern const char* const kRunFiles[24];
 
 /// A new run in a folder that holds an earlier run's results removes the files a run
 /// writes (kRunFiles, and only those) and their temporaries: nothing of the earlier run
@@ -52,10 +69,12 @@ std::string PColumns(int np);
 double Mean(const std::vector<double>& v);
 
 /// heldout.csv (‖Y‖ per held-out task: at U = 0 on the plant of each epoch, then at each
-/// checkpoint `at`) and heldout_curve.csv (the means per checkpoint).
+/// checkpoint `at`, then after j = 2 … J runs of the refinement, `refined`, if any) and
+/// heldout_curve.csv (the means per checkpoint, with the learning runs spent).
 void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd>& tasks,
                        const std::vector<std::vector<double>>& zero, const std::vector<int>& at,
                        const std::vector<std::vector<double>>& snapshots,
+                       const std::vector<std::vector<double>>& refined,
                        const std::vector<Checkpoint>& checkpoints);
 
 /// What summary.json holds, less the learner's report and the events (deterministic).

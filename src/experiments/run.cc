@@ -12,6 +12,7 @@
 
 #include "src/experiments/checkpoint.h"
 #include "src/experiments/heldout_pool.h"
+#include "src/experiments/learning_probes.h"
 #include "src/io/csv.h"
 #include "src/numerics/random.h"
 
@@ -29,10 +30,7 @@ LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, c
   if (wants != LearnerTraits::Model::kNone) {
     const bool plant_itself = spec.true_model || wants == LearnerTraits::Model::kPlant;
     const PlantSpec& model = plant_itself ? scene.plant : scene.model_spec();
-    std::unique_ptr<Plant> m = MakePlant(model, 0);
-    m->SetMeasurementNoise(0.0, 0);  // offline: exact evaluations
-    c.model = std::move(m);
-    c.model_id = model.json.dump();
+    c.SetModel(*MakePlant(model, 0), model.json.dump());
   }
   c.cache_dir = options.cache_dir;
   c.threads = WorkerThreads(options.threads);
@@ -84,7 +82,7 @@ std::vector<int> HeldoutCheckpoints(const Scene& scene) {
 // One run of a scene. Its public steps are the data path:
 //   SceneRun run(scene, options);          open the folder, or resume from its checkpoint
 //   while (!run.finished()) {
-//     run.LearnTask();                     propose → run → observe → record
+//     run.LearnTask();                     propose → run → observe → record → explore
 //     run.BetweenTasks();                  snapshots due, checkpoint, progress line
 //   }
 //   run.Finish();                          held-out results, result files, plots
@@ -117,12 +115,17 @@ class SceneRun {
     WriteFileDurably(dir_ + "/checkpoint.json",
                      SealJson(kCheckpointFormat, kCheckpointVersion, Snapshot().ToJson()));
   }
-  void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[3]);
+  void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[5]);
+  void Explore(const Eigen::VectorXd& p, double seconds[5]);
+  LearningRuns Spent() const {
+    return {progress_.tasks_done, progress_.probe_runs, learner_->OfflineRuns()};
+  }
+  PlantRuns TotalRuns() const;
   void PrintProgress(double norm_y) const;
   std::vector<Checkpoint> HeldoutResults() const;
   void WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) const;
   void WriteTestMotion();
-  Json Timing(double heldout_tail_s) const;
+  Json Timing(double heldout_tail_s, const PlantRuns& runs) const;
 
   const Scene& scene_;
   const RunOptions& options_;
@@ -141,6 +144,8 @@ class SceneRun {
   std::vector<std::shared_ptr<const Plant>> heldout_plants_;
   std::vector<int> zero_slots_;
   std::vector<int> slots_;  // one per entry of at_ reached
+  std::vector<LearningRuns> slot_runs_;  // what the learner had spent at each
+  LearningProbes probes_;
   std::FILE* curve_ = nullptr;
   std::FILE* timing_ = nullptr;
   Eigen::VectorXd u_;
@@ -152,7 +157,8 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
       options_(options),
       dir_(options.out_dir),
       threads_(WorkerThreads(options.threads)),
-      at_(HeldoutCheckpoints(scene)) {
+      at_(HeldoutCheckpoints(scene)),
+      probes_(threads_) {
   plant_ = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
   CheckSceneLearner(scene, scene.learner, "learner", *plant_);
   EnsureWritableDir(dir_);
@@ -182,8 +188,9 @@ void SceneRun::Open() {
                  dir_.c_str(), removed);
   }
   WriteFileDurably(dir_ + "/curve.csv", "k" + PColumns(plant_->np()) + ",norm_y,norm_u,outcome\n");
-  WriteFileDurably(dir_ + "/timing.csv", "k,propose_us,plant_ms,observe_us\n");
+  WriteFileDurably(dir_ + "/timing.csv", "k,propose_us,plant_ms,observe_us,explore_us,probes_ms\n");
   zero_slots_.push_back(pool_->Submit(nullptr, heldout_plants_[0]));
+  probes_.SetLog(dir_ + "/probes.csv", plant_->np());
 }
 
 void SceneRun::Resume() {
@@ -195,16 +202,17 @@ void SceneRun::Resume() {
   }
   progress_ = cp.progress;
   learner_->LoadState(cp.learner);
-  zero_slots_.push_back(pool_->AddCompleted(cp.zero.norms, cp.zero.diverged));
+  zero_slots_.push_back(pool_->AddCompleted(cp.zero));
   if (cp.event_zero.size() > scene_.events.size())
     throw std::invalid_argument("cannot resume: the checkpoint has more events than the scene");
   for (std::size_t e = 0; e < cp.event_zero.size(); ++e) {  // the plant as it was at the checkpoint
     SwitchPlant(scene_.events[e]);
-    zero_slots_.push_back(pool_->AddCompleted(cp.event_zero[e].norms, cp.event_zero[e].diverged));
+    zero_slots_.push_back(pool_->AddCompleted(cp.event_zero[e]));
   }
   plant_->set_noise_state(cp.noise);
-  for (const auto& snapshot : cp.snapshots) {
-    slots_.push_back(pool_->AddCompleted(snapshot.second.norms, snapshot.second.diverged));
+  for (const HeldoutSnapshot& snapshot : cp.snapshots) {
+    slots_.push_back(pool_->AddCompleted(snapshot.heldout));
+    slot_runs_.push_back(snapshot.runs);
   }
   RemoveRunTemporaries(dir_);  // of a write the kill interrupted
   // The rows after the checkpoint are recomputed; those before must be this run's.
@@ -215,6 +223,13 @@ void SceneRun::Resume() {
       progress_.online_norm_y);
   WriteFileDurably(dir_ + "/curve.csv", curve);
   WriteFileDurably(dir_ + "/timing.csv", KeepRows(dir_ + "/timing.csv", progress_.tasks_done));
+  const std::string probes = dir_ + "/probes.csv";  // a file only once a probe was made
+  if (progress_.probe_runs > 0)
+    WriteFileDurably(probes, KeepRows(probes, static_cast<int>(progress_.probe_runs)));
+  else
+    std::filesystem::remove(probes);
+  probes_.set_runs(progress_.probe_runs);
+  probes_.SetLog(probes, plant_->np());
 }
 
 void SceneRun::OpenLogs() {
@@ -228,14 +243,17 @@ void SceneRun::CloseLogs() {
   if (curve_ != nullptr) std::fclose(curve_);
   if (timing_ != nullptr) std::fclose(timing_);
   curve_ = timing_ = nullptr;
+  probes_.CloseLog();
 }
 
 // Frozen copies of the learner for the held-out checkpoints reached, measured on the
-// plant of the task just run.
+// plant of the task just run; the last refined (heldout.refine).
 void SceneRun::SubmitSnapshotsDue() {
   while (slots_.size() < at_.size() && at_[slots_.size()] <= progress_.tasks_done) {
-    slots_.push_back(
-        pool_->Submit(std::shared_ptr<const Learner>(learner_->Clone()), heldout_plants_.back()));
+    const int refine = slots_.size() + 1 == at_.size() ? scene_.heldout_refine : 1;
+    slot_runs_.push_back(Spent());
+    slots_.push_back(pool_->Submit(std::shared_ptr<const Learner>(learner_->Clone()),
+                                   heldout_plants_.back(), refine));
   }
 }
 
@@ -266,14 +284,11 @@ CheckpointState SceneRun::Snapshot() {
   cp.progress = progress_;
   cp.learner = learner_->SaveState();
   cp.noise = plant_->noise_state();
-  cp.zero = {pool_->norms(zero_slots_[0]), pool_->diverged(zero_slots_[0])};
-  for (std::size_t e = 1; e < zero_slots_.size(); ++e) {
-    cp.event_zero.push_back({pool_->norms(zero_slots_[e]), pool_->diverged(zero_slots_[e])});
-  }
-  for (std::size_t c = 0; c < slots_.size(); ++c) {
-    cp.snapshots.emplace_back(at_[c],
-                              HeldoutNorms{pool_->norms(slots_[c]), pool_->diverged(slots_[c])});
-  }
+  cp.zero = pool_->results(zero_slots_[0]);
+  for (std::size_t e = 1; e < zero_slots_.size(); ++e)
+    cp.event_zero.push_back(pool_->results(zero_slots_[e]));
+  for (std::size_t c = 0; c < slots_.size(); ++c)
+    cp.snapshots.push_back({at_[c], slot_runs_[c], pool_->results(slots_[c])});
   return cp;
 }
 
@@ -286,16 +301,35 @@ void SceneRun::LearnTask() {
   const Clock::time_point t2 = Clock::now();
   const Outcome outcome = learner_->Observe(p, u_, r);
   const Clock::time_point t3 = Clock::now();
-  const double seconds[3] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3)};
+  double seconds[5] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), 0, 0};
+  Explore(p, seconds);
   Record(p, r.ok() ? r.y.norm() : INFINITY, outcome, seconds);
 }
 
-// seconds: propose, plant, observe.
+// The learner's probes after task k (= tasks_done + 1); seconds[3], [4]: the learner's
+// own time in Explore and the probes' plant time.
+void SceneRun::Explore(const Eigen::VectorXd& p, double seconds[5]) {
+  const long before = probes_.runs();
+  const Clock::time_point t0 = Clock::now();
+  probes_.Begin(plant_.get(), progress_.tasks_done + 1);
+  try {
+    learner_->Explore(p, &probes_);
+  } catch (...) {
+    probes_.End();
+    throw;
+  }
+  probes_.End();
+  seconds[4] = probes_.plant_seconds();
+  seconds[3] = Seconds(t0, Clock::now()) - seconds[4];
+  progress_.probe_runs += probes_.runs() - before;
+}
+
+// seconds: propose, plant, observe, explore (less its probes), probes.
 void SceneRun::Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome,
-                      const double seconds[3]) {
+                      const double seconds[5]) {
   const int k = ++progress_.tasks_done;
-  progress_.physics_s += seconds[1];
-  progress_.learner_s += seconds[0] + seconds[2];
+  progress_.physics_s += seconds[1] + seconds[4];
+  progress_.learner_s += seconds[0] + seconds[2] + seconds[3];
   ++progress_.outcomes[ToString(outcome)];
   progress_.online_norm_y.push_back(norm_y);
   std::fprintf(curve_, "%d", k);
@@ -304,8 +338,8 @@ void SceneRun::Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome,
   std::fprintf(curve_, ",%s,%s,%s\n", FormatDouble(norm_y).c_str(), FormatDouble(u_.norm()).c_str(),
                ToString(outcome));
   std::fflush(curve_);  // a killed run leaves a readable curve up to its last task
-  std::fprintf(timing_, "%d,%.3f,%.4f,%.3f\n", k, seconds[0] * 1e6, seconds[1] * 1e3,
-               seconds[2] * 1e6);
+  std::fprintf(timing_, "%d,%.3f,%.4f,%.3f,%.3f,%.4f\n", k, seconds[0] * 1e6, seconds[1] * 1e3,
+               seconds[2] * 1e6, seconds[3] * 1e6, seconds[4] * 1e3);
   std::fflush(timing_);
 }
 
@@ -340,6 +374,7 @@ RunResult SceneRun::Finish() {
   RunResult result;
   result.checkpoints = HeldoutResults();
   result.online_norm_y = progress_.online_norm_y;
+  result.plant_runs = TotalRuns();
   WriteHeldoutFiles(result.checkpoints);
   WriteTestMotion();
   // State and summary: deterministic (times go to timing.json).
@@ -356,7 +391,7 @@ RunResult SceneRun::Finish() {
   for (std::size_t e = 0; e < scene_.events.size(); ++e)
     result.summary["events"].push_back(EventRecovery(scene_, e, result));
   WriteFileDurably(dir_ + "/summary.json", result.summary.dump(2) + "\n");
-  result.timing = Timing(heldout_tail_s);
+  result.timing = Timing(heldout_tail_s, result.plant_runs);
   WriteFileDurably(dir_ + "/timing.json", result.timing.dump(2) + "\n");
   if (options_.plots && scene_.plots)
     DrawRunPlots(dir_, scene_, result, plant_->np(), plant_->test_motion().has_value());
@@ -373,9 +408,24 @@ std::vector<Checkpoint> SceneRun::HeldoutResults() const {
     cp.mean_y = Mean(pool_->norms(slots_[c]));
     cp.reduction = cp.mean_y0 / cp.mean_y;
     cp.diverged = pool_->diverged(slots_[c]);
+    cp.runs = slot_runs_[c];
     checkpoints.push_back(cp);
   }
+  const std::vector<std::vector<double>>& refined = pool_->results(slots_.back()).refined;
+  Checkpoint& last = checkpoints.back();
+  if (!refined.empty()) last.refinement.push_back(last.reduction);
+  for (const std::vector<double>& norms : refined)
+    last.refinement.push_back(last.mean_y0 / Mean(norms));
   return checkpoints;
+}
+
+// Every plant run: the learner's (its tasks, probes and offline model, whose runs made
+// while it was evaluated count too: the ceiling's) and the evaluation's.
+PlantRuns SceneRun::TotalRuns() const {
+  PlantRuns runs{Spent(), 0};
+  for (const int slot : zero_slots_) runs.heldout += pool_->runs(slot);
+  for (const int slot : slots_) runs.heldout += pool_->runs(slot);
+  return runs;
 }
 
 // heldout.csv and heldout_curve.csv, from the pool's results.
@@ -383,7 +433,8 @@ void SceneRun::WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) con
   std::vector<std::vector<double>> zero, snapshots;
   for (const int slot : zero_slots_) zero.push_back(pool_->norms(slot));
   for (const int slot : slots_) snapshots.push_back(pool_->norms(slot));
-  taskff::WriteHeldoutFiles(dir_, pool_->tasks(), zero, at_, snapshots, checkpoints);
+  taskff::WriteHeldoutFiles(dir_, pool_->tasks(), zero, at_, snapshots,
+                            pool_->results(slots_.back()).refined, checkpoints);
 }
 
 // The papers' test motion, learned and zero feedforward (Figs. 6–8), noise-free.
@@ -402,11 +453,13 @@ void SceneRun::WriteTestMotion() {
 }
 
 // The speed target's unit: one task at the bare-stepping cost (where the plant can
-// measure it: the arm), else the measured cost of a task.
-Json SceneRun::Timing(double heldout_tail_s) const {
+// measure it: the arm), else the measured cost of a run. The budget: the online runs one
+// after another, the probes (run in batches) and the held-out runs spread over the threads.
+Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
   const double total_s = Seconds(start_, Clock::now());
   const double physics_s = progress_.physics_s;
-  double bare_task = physics_s / scene_.task_count;
+  const double learning_runs = static_cast<double>(runs.learning.online + runs.learning.probe);
+  double bare_task = physics_s / learning_runs;
   std::vector<double> t;  // the median of five, where the plant can measure it
   for (int i = 0; i < 5; ++i) {
     if (const std::optional<double> s = plant_->TimeBareSteppingTask()) t.push_back(*s);
@@ -415,15 +468,16 @@ Json SceneRun::Timing(double heldout_tail_s) const {
     std::sort(t.begin(), t.end());
     bare_task = t[2];
   }
-  const double heldout_tasks =
-      static_cast<double>(pool_->tasks().size()) * (zero_slots_.size() + slots_.size());
-  const double budget = bare_task * (scene_.task_count + heldout_tasks / threads_);
+  const double heldout_tasks = static_cast<double>(runs.heldout);
+  const double budget = bare_task * (runs.learning.online +
+                                     static_cast<double>(runs.learning.probe) / threads_ +
+                                     heldout_tasks / threads_);
   return Json{{"total_s", total_s},
               {"offline_s", offline_s_},
               {"physics_s", physics_s},
               {"learner_s", progress_.learner_s},
               {"heldout_tail_s", heldout_tail_s},
-              {"task_cost_ms", physics_s / scene_.task_count * 1e3},
+              {"run_cost_ms", physics_s / learning_runs * 1e3},
               {"bare_stepping_task_ms", bare_task * 1e3},
               {"heldout_tasks", heldout_tasks},
               {"threads", threads_},

@@ -160,6 +160,7 @@ void ParseHeldout(OptionReader* top, const std::string& context, Scene* s) {
   s->heldout_count = h.Integer("count", 200, 1, kMaxHeldoutCount);
   s->heldout_seed = ReadSeed(&h, "seed", 777);
   s->heldout_at = h.IntVector("at", {}, 0, /*allow_empty=*/true, kMaxTaskCount);
+  s->heldout_refine = h.Integer("refine", 1, 1, kMaxRefine);
   for (int at : s->heldout_at) {
     if (at > s->task_count)
       h.Fail("at", s->heldout_at,

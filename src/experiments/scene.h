@@ -11,7 +11,10 @@
 //   "tasks":   {"generator": "chained" | "uniform" | "list", "count": 500, "list": [[p…], …]},
 //   "learner": {"name": "adaptive_affine", "options": {…},
 //               "model": "scene" | "plant"}   offline model: the scene's model, or the plant
-//   "heldout": {"count": 200, "seed": 777, "at": [100, 200, 500]},
+//   "heldout": {"count": 200, "seed": 777, "at": [100, 200, 500],
+//               "refine": 1}              runs per held-out task at the last checkpoint: run
+//                                        1 applies U(p), the others the learner's per-task
+//                                        correction (new-task refinement, R_1 … R_J)
 //   "output":  {"plots": true, "checkpoint_every": 50},
 //   "events":  [{"at": 300, "set": {"plant.stiffness": [160, 200]}}, …]   the plant changes
 //              from task `at` on (any option of the plant but its type; the sizes of U, Y
@@ -68,6 +71,7 @@ struct SceneEvent {
 /// Limits on counts whose memory or time grows with them (README: what taskff refuses).
 inline constexpr int kMaxTaskCount = 1000000;            // tasks.count: about 1.5 h of arm physics
 inline constexpr int kMaxHeldoutCount = 100000;          // heldout.count: run at every checkpoint
+inline constexpr int kMaxRefine = 20;                     // heldout.refine: runs per held-out task
 inline constexpr long long kMaxSeed = 9000000000000000;  // seeds: exact as JSON numbers (doubles)
 
 struct Scene {
@@ -84,6 +88,7 @@ struct Scene {
   int heldout_count = 200;
   std::uint64_t heldout_seed = 777;
   std::vector<int> heldout_at;  // task counts (0 = before learning) of held-out evaluations
+  int heldout_refine = 1;       // runs per held-out task at the last checkpoint (SPEC §9)
   bool plots = true;
   int checkpoint_every = 50;  // tasks between checkpoints (0: only at the end)
   std::vector<LearnerSpec> compare_learners;

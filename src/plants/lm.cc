@@ -160,8 +160,11 @@ namespace {
 
 Json CacheKey(const std::string& model_id, const Eigen::Ref<const Eigen::MatrixXd>& centers,
               const LmOptions& options) {
-  return Json{
-      {"model", model_id}, {"centers", MatrixToJson(centers, "centers")}, {"lm", options.ToJson()}};
+  // format 2: the cache holds the runs that computed it (older ones are not read back).
+  return Json{{"model", model_id},
+              {"centers", MatrixToJson(centers, "centers")},
+              {"lm", options.ToJson()},
+              {"format", 2}};
 }
 
 bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny, NodeOptima* out) {
@@ -169,6 +172,8 @@ bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny,
     out->u = MatrixFromJson(j.at("u"), "cache u", nu, na);
     out->cost = MatrixFromJson(j.at("cost"), "cache cost", na, 1);
     out->cost_zero = MatrixFromJson(j.at("cost_zero"), "cache cost_zero", na, 1);
+    out->runs = j.at("runs").get<long>();
+    out->cached = true;
     out->jacobian.clear();
     for (int i = 0; i < na; ++i) {
       out->jacobian.push_back(MatrixFromJson(j.at("jacobian").at(i), "cache jacobian", ny, nu));
@@ -180,12 +185,21 @@ void WriteCache(const std::string& file, const Json& key, const NodeOptima& n) {
   Json j{{"u", MatrixToJson(n.u, "u")},
          {"cost", MatrixToJson(n.cost, "cost")},
          {"cost_zero", MatrixToJson(n.cost_zero, "cost_zero")},
+         {"runs", n.runs},
          {"jacobian", Json::array()}};
   for (const Eigen::MatrixXd& g : n.jacobian) j["jacobian"].push_back(MatrixToJson(g, "jacobian"));
   WriteJsonCache(file, key, std::move(j), "node optima");
 }
 
 }  // namespace
+
+std::string NodeOptimaCacheFile(const std::string& cache_dir, const std::string& model_id,
+                                const Eigen::Ref<const Eigen::MatrixXd>& centers,
+                                const LmOptions& options) {
+  if (cache_dir.empty()) return "";
+  return cache_dir + "/node_optima_" + Fnv1a64Hex(CacheKey(model_id, centers, options).dump()) +
+         ".json";
+}
 
 void ForEachTaskParallel(const Plant& model, int count, int threads, const std::string& label,
                          const std::function<void(Plant*, int)>& fn) {
@@ -232,6 +246,7 @@ NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
   out.cost.resize(na);
   out.cost_zero.resize(na);
   out.jacobian.assign(na, Eigen::MatrixXd());
+  std::atomic<long> runs{0};
   ForEachTaskParallel(model, na, threads, "offline LM at the RBF nodes", [&](Plant* plant, int j) {
     const Eigen::VectorXd q = centers.row(j).transpose();
     const Eigen::VectorXd zero = Eigen::VectorXd::Zero(plant->nu());
@@ -241,7 +256,9 @@ NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
     out.jacobian[j] = r.jacobian;
     out.cost[j] = r.cost;
     out.cost_zero[j] = plant->Run(q, zero).y.squaredNorm();
+    runs += r.evaluations + 1;
   });
+  out.runs = runs;
   if (!cache_file.empty()) WriteCache(cache_file, key, out);
   return out;
 }

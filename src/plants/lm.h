@@ -85,12 +85,19 @@ struct NodeOptima {
   std::vector<Eigen::MatrixXd> jacobian;  // Na matrices NY × NU, at U*(Q_j)
   Eigen::VectorXd cost;                   // Na
   Eigen::VectorXd cost_zero;              // Na, J at U = 0
+  long runs = 0;                          // the model runs that computed them (SPEC §9)
+  bool cached = false;                    // read back from the cache (its runs were made before)
 };
 
 /// Runs MinimizeTask at every row of `centers` (Na × Np), on `threads` clones of the
 /// model. If cache_file is not empty: loads it when its key (model_id, centers, LM
-/// options) matches, else computes and writes it (atomically). A progress line goes
-/// to stderr. Throws std::runtime_error if a node fails.
+/// options) matches, else computes and writes it (atomically), with the runs it took. A
+/// progress line goes to stderr. Throws std::runtime_error if a node fails.
+/// The cache file of the node optima in `cache_dir` (named by their key), "" for no cache.
+std::string NodeOptimaCacheFile(const std::string& cache_dir, const std::string& model_id,
+                                const Eigen::Ref<const Eigen::MatrixXd>& centers,
+                                const LmOptions& options);
+
 NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
                              const Eigen::Ref<const Eigen::MatrixXd>& centers,
                              const LmOptions& options, int threads, const std::string& cache_file);

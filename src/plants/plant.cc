@@ -45,6 +45,13 @@ void Plant::SetMeasurementNoise(double stddev, std::uint64_t seed) {
 
 TaskResult Plant::Run(const Eigen::Ref<const Eigen::VectorXd>& p,
                       const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record) {
+  TaskResult result = RunWithoutNoise(p, u, record);
+  AddMeasurementNoise(&result);
+  return result;
+}
+
+TaskResult Plant::RunWithoutNoise(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                  const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record) {
   CheckVector(p, np(), name() + ": task parameters p");
   CheckVector(u, nu(), name() + ": feedforward U");
   if (!allow_extrapolation_) {
@@ -67,21 +74,20 @@ TaskResult Plant::Run(const Eigen::Ref<const Eigen::VectorXd>& p,
       }
     }
   }
-  if (!result.ok()) {
-    result.y.setConstant(std::numeric_limits<double>::quiet_NaN());
-    return result;
-  }
-  if (noise_stddev_ > 0) {
-    for (Eigen::Index i = 0; i < result.y.size(); ++i)
-      result.y[i] += noise_stddev_ * noise_rng_.Normal();
-    if (!std::isfinite(result.y.squaredNorm())) {  // a noise so large that ‖Y‖ overflows
-      result.status = TaskStatus::kDiverged;
-      result.message = "the measured Y (with noise of stddev " + std::to_string(noise_stddev_) +
-                       ") is not finite";
-      result.y.setConstant(std::numeric_limits<double>::quiet_NaN());
-    }
-  }
+  if (!result.ok()) result.y.setConstant(std::numeric_limits<double>::quiet_NaN());
   return result;
+}
+
+void Plant::AddMeasurementNoise(TaskResult* result) {
+  if (!result->ok() || noise_stddev_ <= 0) return;
+  for (Eigen::Index i = 0; i < result->y.size(); ++i)
+    result->y[i] += noise_stddev_ * noise_rng_.Normal();
+  if (!std::isfinite(result->y.squaredNorm())) {  // a noise so large that ‖Y‖ overflows
+    result->status = TaskStatus::kDiverged;
+    result->message = "the measured Y (with noise of stddev " + std::to_string(noise_stddev_) +
+                      ") is not finite";
+    result->y.setConstant(std::numeric_limits<double>::quiet_NaN());
+  }
 }
 
 }  // namespace taskff

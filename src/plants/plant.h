@@ -57,6 +57,15 @@ class Plant {
   /// Throws std::invalid_argument on bad input (see the header comment).
   TaskResult Run(const Eigen::Ref<const Eigen::VectorXd>& p,
                  const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record = nullptr);
+  /// Run() in two halves, so that runs simulated on other threads (on noise-free clones)
+  /// can take their noise from this plant's stream in order: Run(p, U) is exactly
+  /// RunWithoutNoise(p, U) followed by AddMeasurementNoise on its result.
+  TaskResult RunWithoutNoise(const Eigen::Ref<const Eigen::VectorXd>& p,
+                             const Eigen::Ref<const Eigen::VectorXd>& u,
+                             Trajectory* record = nullptr);
+  /// Adds this plant's measurement noise to a successful result (none if disabled); a noise
+  /// so large that ‖Y‖ overflows makes the task diverged.
+  void AddMeasurementNoise(TaskResult* result);
 
   /// A deep copy, including the noise stream's state.
   virtual std::unique_ptr<Plant> Clone() const = 0;

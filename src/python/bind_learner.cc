@@ -17,20 +17,16 @@ namespace taskff::python {
 
 namespace {
 
-std::shared_ptr<const Plant> CopyOf(const std::shared_ptr<PlantHandle>& handle) {
-  if (!handle) return nullptr;
-  std::lock_guard<std::mutex> lock(handle->mutex);
-  return std::shared_ptr<const Plant>(handle->plant->Clone());
-}
-
 LearnerContext MakeContext(const std::shared_ptr<PlantHandle>& plant,
                            const std::shared_ptr<PlantHandle>& model, const std::string& cache_dir,
                            int threads) {
   if (!plant) throw std::invalid_argument("plant: a taskff.Plant is needed, got None");
   if (threads < 1) throw std::invalid_argument("threads: " + std::to_string(threads) + " (≥ 1)");
   LearnerContext c = LearnerContext::ForPlant(*plant->plant);
-  c.model = CopyOf(model);
-  if (c.model) c.model_id = "python:" + c.model->name();
+  if (model) {
+    std::lock_guard<std::mutex> lock(model->mutex);
+    c.SetModel(*model->plant, "python:" + model->plant->name());
+  }
   c.cache_dir = cache_dir;
   c.threads = threads;
   return c;

@@ -1,0 +1,27 @@
+#include "src/plants/counting_plant.h"
+
+#include <stdexcept>
+
+namespace taskff {
+
+CountingPlant::CountingPlant(std::unique_ptr<Plant> inner, std::shared_ptr<RunCounter> counter)
+    : inner_(std::move(inner)), counter_(std::move(counter)) {
+  if (!inner_ || !counter_) throw std::logic_error("CountingPlant: a plant and a counter");
+  set_allow_extrapolation(inner_->allow_extrapolation());  // the wrapper's own Run checks
+  inner_->set_allow_extrapolation(true);                   // the box, once
+}
+
+std::unique_ptr<Plant> CountingPlant::Clone() const {
+  auto clone = std::make_unique<CountingPlant>(inner_->Clone(), counter_);
+  clone->set_allow_extrapolation(allow_extrapolation());
+  return clone;
+}
+
+void CountingPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
+                             const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
+                             TaskResult* result) {
+  counter_->Add(1);
+  *result = inner_->RunWithoutNoise(p, u, record);
+}
+
+}  // namespace taskff

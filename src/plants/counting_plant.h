@@ -1,0 +1,53 @@
+// A plant that counts its runs (SPEC §9: every plant run is counted by purpose).
+//
+// The offline model a learner is given (LearnerContext::model) is one of these: every run
+// a learner makes of it, on any of its clones and threads, adds one to a shared counter,
+// and a cached offline result adds the runs that made it (Credit), so that a fit read back
+// from the cache reports what it cost, not zero.
+#pragma once
+
+#include <atomic>
+#include <memory>
+
+#include "src/plants/plant.h"
+
+namespace taskff {
+
+/// Runs counted across threads; shared by a counting plant and its clones.
+class RunCounter {
+ public:
+  void Add(long runs) { runs_.fetch_add(runs, std::memory_order_relaxed); }
+  long value() const { return runs_.load(std::memory_order_relaxed); }
+
+ private:
+  std::atomic<long> runs_{0};
+};
+
+/// Forwards every run to `inner` (noise-free: the wrapper adds its own noise, off by
+/// default) and counts it in `counter`; clones share the counter.
+class CountingPlant final : public Plant {
+ public:
+  CountingPlant(std::unique_ptr<Plant> inner, std::shared_ptr<RunCounter> counter);
+
+  std::string name() const override { return inner_->name(); }
+  int nu() const override { return inner_->nu(); }
+  int ny() const override { return inner_->ny(); }
+  const TaskBox& task_box() const override { return inner_->task_box(); }
+  std::unique_ptr<Plant> Clone() const override;
+  std::optional<Eigen::VectorXd> test_motion() const override { return inner_->test_motion(); }
+  std::optional<double> TimeBareSteppingTask() const override {
+    return inner_->TimeBareSteppingTask();
+  }
+  const std::shared_ptr<RunCounter>& counter() const { return counter_; }
+
+ protected:
+  void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
+                const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
+                TaskResult* result) override;
+
+ private:
+  std::unique_ptr<Plant> inner_;
+  std::shared_ptr<RunCounter> counter_;
+};
+
+}  // namespace taskff
