@@ -255,13 +255,15 @@ if(TASKFF_BUILD_TESTS)
   taskff_test_files(files certainty_equivalent analytic_plant arm_plant lm)  # (the affine test plant is a plant)
   taskff_add_tests(plants_tests unit taskff_plants ${files})
   taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine best_fit
-                    ceiling)
+                    ceiling probed_gauss_newton)
   taskff_add_tests(learners_tests unit taskff_learners ${files})
   taskff_test_files(files tasks scene experiment report)
   taskff_add_tests(experiments_tests unit taskff_experiments ${files})
-  # The registry test registers a toy plant and a toy learner: a program of its own, so
-  # that no other test sees them among the names.
-  taskff_add_tests(registry_tests unit taskff_experiments tests/registry_test.cc)
+  # The registry test registers a toy plant and a toy learner, and the plant-runs test toy
+  # learners that probe: a program of their own, so that no other test sees them among the
+  # names.
+  taskff_add_tests(registry_tests unit taskff_experiments tests/registry_test.cc
+                   tests/plant_runs_test.cc)
   # The program's own tests run taskff itself.
   taskff_test_files(files taskff_cli reliability sweep refusal)
   taskff_add_tests(program_tests unit taskff_experiments ${files})

@@ -69,9 +69,9 @@ struct ProbedGaussNewton::Config {
 };
 
 ProbedGaussNewton::ProbedGaussNewton(const Json& options, const LearnerContext& context)
-    : ProbedGaussNewton(Config::Parse(options, context), context) {}
+    : ProbedGaussNewton(Config::Parse(options, context), context, std::in_place) {}
 
-ProbedGaussNewton::ProbedGaussNewton(Config c, const LearnerContext& context)
+ProbedGaussNewton::ProbedGaussNewton(Config c, const LearnerContext& context, std::in_place_t)
     : Learner(context),
       options_(std::move(c.options)),
       rho_(c.rho),
@@ -204,8 +204,10 @@ void ProbedGaussNewton::Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
     const Eigen::VectorXd step = -a.llt().solve(g.transpose() * best_y + rho_ * best_u);
     const Eigen::VectorXd next_u = best_u + step;
     const TaskResult r = refinement->Apply(next_u);
-    if (!r.ok() || !(step.squaredNorm() > 0)) return;
-    g += (r.y - best_y - g * step) * step.transpose() / step.squaredNorm();  // Broyden [S 50]
+    if (!r.ok()) return;
+    // Broyden [S 50], unless the step is at the round-off of the secant ΔY (at an optimum).
+    if (step.norm() > 1e-6 * (1 + best_u.norm()))
+      g += (r.y - best_y - g * step) * step.transpose() / step.squaredNorm();
     const double cost = Cost(r.y, next_u, rho_);
     if (cost < best_cost) best_u = next_u, best_y = r.y, best_cost = cost;
   }

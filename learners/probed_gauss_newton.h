@@ -28,7 +28,8 @@
 //
 // New-task refinement (Refine, SPEC §9): for a held-out task p after run 1 (U_1, Y_1),
 // each further run is a damped Gauss–Newton step with the Jacobian of the nearest task
-// seen, updated between runs by Broyden's rule [S 50]:
+// seen, updated between runs by Broyden's rule [S 50] (not after a step too short for the
+// secant to be above round-off):
 //   U_{j+1} = U_j − (ĜᵀĜ + (ρ + μ_r)I)⁻¹ (ĜᵀY_j + ρU_j),
 //   Ĝ += (ΔY − ĜΔU) ΔUᵀ / ‖ΔU‖², ΔU = U_{j+1} − U_j, ΔY = Y_{j+1} − Y_j,
 // from the best point so far (the lowest ‖Y‖² + ρ‖U‖²) when a step made things worse.
@@ -38,6 +39,7 @@
 // "width": w}, …], in task order), refine_mu (μ_r).
 #pragma once
 
+#include <utility>
 #include <vector>
 
 #include "learners/learner.h"
@@ -86,7 +88,7 @@ class ProbedGaussNewton final : public Learner {
     RbfNetwork net;
   };
   struct Config;
-  ProbedGaussNewton(Config config, const LearnerContext& context);
+  ProbedGaussNewton(Config config, const LearnerContext& context, std::in_place_t);
   void Solve();
   void GrowTo(std::size_t stage);
   int Nearest(const Eigen::Ref<const Eigen::VectorXd>& p) const;

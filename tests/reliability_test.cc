@@ -12,12 +12,15 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <cstdlib>
+#include <functional>
 #include <random>
 #include <sstream>
 #include <thread>
 
 #include "src/experiments/experiment.h"
 #include "src/io/csv.h"
+#include "src/numerics/random.h"
 #include "tests/test_util.h"
 
 extern char** environ;
@@ -43,11 +46,11 @@ const std::vector<std::string> kSets = {"tasks.count=80", "heldout.count=8",
                                         "heldout.at=[0,20,40,60]", "output.checkpoint_every=10",
                                         "plant.noise=1e-4"};
 
-std::vector<std::string> RunArgs(const std::string& out,
-                                 const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> args = {TASKFF_TOOL, "run", TASKFF_SOURCE_DIR "/scenes/fig5.json",
-                                   "--out",     out,   "--no-plots",
-                                   "--threads", "2"};
+std::vector<std::string> RunArgs(const std::string& out, const std::vector<std::string>& extra = {},
+                                 const std::string& scene = "fig5") {
+  std::vector<std::string> args = {
+      TASKFF_TOOL, "run", TASKFF_SOURCE_DIR "/scenes/" + scene + ".json", "--out", out,
+      "--no-plots", "--threads", "2"};
   std::vector<std::string> sets = kSets;
   sets.insert(sets.end(), extra.begin(), extra.end());
   for (const std::string& s : sets) {
@@ -63,17 +66,30 @@ std::string Join(const std::vector<std::string>& args) {
   return s;
 }
 
-// Runs the fig5 scene (with `extra` settings) once through, and once killed for real at a
-// random task and resumed; every result file must be identical.
-void KillAndResume(const std::string& name, const std::vector<std::string>& extra) {
+// The kill point of a test: drawn from a seed that the test prints, so that a failure can
+// be replayed (TASKFF_KILL_SEED=<seed> sets it).
+int KillPoint(const std::string& name, int first, int count) {
+  const char* given = std::getenv("TASKFF_KILL_SEED");
+  const std::uint64_t seed =
+      given != nullptr ? std::strtoull(given, nullptr, 10) : DeriveSeed(1, name) % 1000;
+  std::mt19937_64 rng(seed);
+  const int at = first + static_cast<int>(rng() % static_cast<std::uint64_t>(count));
+  std::printf("%s: kill point %d from seed %llu (TASKFF_KILL_SEED replays it)\n", name.c_str(),
+              at, static_cast<unsigned long long>(seed));
+  return at;
+}
+
+// Runs a scene (fig5 unless given, with `extra` settings) once through, and once killed
+// for real at a seeded task and resumed; every result file must be identical.
+void KillAndResume(const std::string& name, const std::vector<std::string>& extra,
+                   const std::string& scene = "fig5") {
   const std::string ref = Dir(name + "_ref"), killed = Dir(name + "_killed");
-  auto r = Taskff(Join(RunArgs(ref, extra)));
+  auto r = Taskff(Join(RunArgs(ref, extra, scene)));
   ASSERT_EQ(r.first, 0) << r.second;
 
-  // The same run, killed for real at a random task between 12 and 75.
-  std::random_device device;
-  const int kill_at = 12 + static_cast<int>(device() % 64);
-  std::vector<std::string> args = RunArgs(killed, extra);
+  // The same run, killed for real at a task between 12 and 75.
+  const int kill_at = KillPoint(name, 12, 64);
+  std::vector<std::string> args = RunArgs(killed, extra, scene);
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -106,6 +122,12 @@ void KillAndResume(const std::string& name, const std::vector<std::string>& extr
     EXPECT_TRUE(ReadTextFile(ref + "/" + f) == ReadTextFile(killed + "/" + f))
         << f << " differs after resuming at task " << rows;
   }
+  EXPECT_EQ(std::filesystem::exists(ref + "/probes.csv"),
+            std::filesystem::exists(killed + "/probes.csv"));
+  if (std::filesystem::exists(ref + "/probes.csv")) {
+    EXPECT_TRUE(ReadTextFile(ref + "/probes.csv") == ReadTextFile(killed + "/probes.csv"))
+        << "probes.csv differs after resuming at task " << rows;
+  }
   // Resuming a finished run rewrites the same results.
   r = Taskff("run --resume '" + killed + "' --no-plots");
   ASSERT_EQ(r.first, 0) << r.second;
@@ -122,6 +144,12 @@ TEST(Resume, LeastSquaresLearnersResumeToIdenticalFilesToo) {
   KillAndResume("rls_rls",
                 {"learner.options.model_update=\"rls\"", "learner.options.forgetting=0.99",
                  "learner.options.control_update=\"rls\""});
+}
+
+TEST(Resume, AProbingRunKilledAmidItsProbesResumesToIdenticalFiles) {
+  // 13 runs a task: the kill lands among a task's probes as often as not, and probes.csv
+  // then holds rows past the checkpoint that the resume drops and makes again.
+  KillAndResume("probing", {"heldout.refine=3", "heldout.at=[0,20,40,60]"}, "fig5_probe");
 }
 
 TEST(Resume, RunsWithSceneEventsResumeToIdenticalFiles) {
