@@ -120,6 +120,7 @@ add_library(taskff_experiments
   src/experiments/report.cc
   src/experiments/results.cc
   src/experiments/run.cc
+  src/experiments/runs_plot.cc
   src/experiments/saved_learner.cc
   src/experiments/scene.cc
   src/experiments/sweep.cc

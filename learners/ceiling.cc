@@ -77,8 +77,7 @@ Ceiling::Ceiling(const Json& options, const LearnerContext& context)
 
 TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
   // format 2: the cache holds the runs of the solve (older ones are not read back).
-  const Json key{
-      {"model", context().model_id}, {"lm", lm_.ToJson()}, {"p", Key(p)}, {"format", 2}};
+  const Json key{{"model", context().model_id}, {"lm", lm_.ToJson()}, {"p", Key(p)}, {"format", 2}};
   const std::string file = context().cache_dir.empty() ? ""
                                                        : context().cache_dir + "/ceiling_" +
                                                              Fnv1a64Hex(key.dump()) + ".json";

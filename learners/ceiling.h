@@ -13,11 +13,11 @@
 // the node optima (key: model, LM options, p), so the held-out set of a comparison is
 // solved once for all its runs. Every solve's plant runs are counted as offline runs
 // (SPEC §9), a cached one's as it was solved: they are made while the ceiling is evaluated,
-// so they appear in the run's total, not at its checkpoints (it is an oracle). Online, by default, the
-// tasks run with U = 0 and no update ("online": false), so that the ceiling can stand in
-// a comparison of 500-task runs at the cost of 500 plant runs; with "online": true every
-// online task is solved too. The state holds every optimum computed, and Report() how
-// well they converged: the LM status, and ‖GᵀY + ρU‖ at U* against its value at U = 0.
+// so they appear in the run's total, not at its checkpoints (it is an oracle). Online, by default,
+// the tasks run with U = 0 and no update ("online": false), so that the ceiling can stand in a
+// comparison of 500-task runs at the cost of 500 plant runs; with "online": true every online task
+// is solved too. The state holds every optimum computed, and Report() how well they converged: the
+// LM status, and ‖GᵀY + ρU‖ at U* against its value at U = 0.
 //
 // Options: rho (ρ), mu (initial damping), max_iterations, tolerance (stop when J falls
 // by less than this fraction), fd_step; online.

@@ -95,7 +95,8 @@ class Probes {
   /// on a bad p, u or purpose, std::logic_error if no run is left or the call it was handed
   /// to has returned.
   virtual TaskResult Run(const Eigen::Ref<const Eigen::VectorXd>& p,
-                         const Eigen::Ref<const Eigen::VectorXd>& u, const std::string& purpose) = 0;
+                         const Eigen::Ref<const Eigen::VectorXd>& u,
+                         const std::string& purpose) = 0;
   /// Runs column i of p (NP × n) with column i of u (NU × n) for every i, on the loop's
   /// worker threads where it has them: the results of n calls to Run, in that order.
   virtual std::vector<TaskResult> RunMany(const Eigen::Ref<const Eigen::MatrixXd>& p,

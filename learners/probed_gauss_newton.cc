@@ -235,7 +235,8 @@ void ProbedGaussNewton::SetState(const Json& state) {
   const int n = static_cast<int>(p.cols());
   const Eigen::MatrixXd u = MatrixFromJson(state.at("u"), what + "u", nu(), n);
   const Eigen::MatrixXd y = MatrixFromJson(state.at("y"), what + "y", ny(), n);
-  const Eigen::MatrixXd j = MatrixFromJson(state.at("jacobians"), what + "jacobians", ny() * nu(), n);
+  const Eigen::MatrixXd j =
+      MatrixFromJson(state.at("jacobians"), what + "jacobians", ny() * nu(), n);
   std::size_t stage = 0;
   while (stage + 1 < stages_.size() && stages_[stage + 1].at <= n) ++stage;
   const RbfNetwork& net = stages_[stage].net;

@@ -66,17 +66,20 @@ class ProbedGaussNewton final : public Learner {
   Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
                   const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
   void Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes) override;
-  void Refine(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-              const TaskResult& first, Refinement* refinement) const override;
+  void Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
+              const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
+              Refinement* refinement) const override;
 
   const RbfNetwork& network() const { return net_; }
-  const Eigen::MatrixXd& weights() const { return k_; }  // K, NU × Na
-  int tasks() const { return static_cast<int>(p_.size()); }  // tasks kept (with a Jacobian)
+  const Eigen::MatrixXd& weights() const { return k_; }           // K, NU × Na
+  int tasks() const { return static_cast<int>(p_.size()); }       // tasks kept (with a Jacobian)
   const Eigen::MatrixXd& jacobian(int k) const { return j_[k]; }  // J_k, NY × NU
 
   /// Adds a task's measured model (p, U, Y, J) and solves as Explore does (for tests).
-  void AddTask(const Eigen::Ref<const Eigen::VectorXd>& p, const Eigen::Ref<const Eigen::VectorXd>& u,
-               const Eigen::Ref<const Eigen::VectorXd>& y, const Eigen::Ref<const Eigen::MatrixXd>& j);
+  void AddTask(const Eigen::Ref<const Eigen::VectorXd>& p,
+               const Eigen::Ref<const Eigen::VectorXd>& u,
+               const Eigen::Ref<const Eigen::VectorXd>& y,
+               const Eigen::Ref<const Eigen::MatrixXd>& j);
 
  protected:
   Json State() const override;
@@ -100,11 +103,11 @@ class ProbedGaussNewton final : public Learner {
   // State.
   std::size_t stage_ = 0;
   RbfNetwork net_;
-  Eigen::MatrixXd k_;                // NU × Na
-  std::vector<Eigen::VectorXd> p_;   // the tasks kept: p_k (NP)
-  std::vector<Eigen::VectorXd> u_;   // U_k (NU)
-  std::vector<Eigen::VectorXd> y_;   // Y_k (NY)
-  std::vector<Eigen::MatrixXd> j_;   // J_k (NY × NU)
+  Eigen::MatrixXd k_;               // NU × Na
+  std::vector<Eigen::VectorXd> p_;  // the tasks kept: p_k (NP)
+  std::vector<Eigen::VectorXd> u_;  // U_k (NU)
+  std::vector<Eigen::VectorXd> y_;  // Y_k (NY)
+  std::vector<Eigen::MatrixXd> j_;  // J_k (NY × NU)
   // The task of the last Observe, for Explore.
   Eigen::VectorXd last_u_, last_y_;
   bool last_ok_ = false;

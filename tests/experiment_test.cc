@@ -161,9 +161,18 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_EQ(table[0]["label"], "zero");
   EXPECT_EQ(table[0]["reduction_median"], 1.0);  // zero against zero
   const auto md = Lines(ReadTextFile(out + "/comparison.md"));
-  ASSERT_EQ(md.size(), 4u);
-  EXPECT_EQ(md[0].rfind("| learner | R at 3 (median, min–max) | R median |", 0), 0u) << md[0];
-  EXPECT_EQ(md[2].rfind("| zero | 1 (1–1) | 1 | 1 | 1 |", 0), 0u) << md[2];
+  ASSERT_EQ(md.size(), 10u);
+  EXPECT_EQ(md[0].rfind("| learner | R at 3 (median, min–max) | R median | R min | R max | "
+                        "learning runs (median) |",
+                        0),
+            0u)
+      << md[0];
+  EXPECT_EQ(md[2].rfind("| zero | 1 (1–1) | 1 | 1 | 1 | 6 |", 0), 0u) << md[2];  // 6 tasks
+  // Then R within budgets of learning runs: 100 holds every run here.
+  EXPECT_EQ(md[7], "| learning runs at most | R zero | R adaptive |");
+  EXPECT_EQ(md[9].rfind("| 100 | 1.00 | ", 0), 0u) << md[9];
+  EXPECT_EQ(table[1]["learning_runs"], 6);
+  EXPECT_TRUE(std::filesystem::exists(out + "/comparison_runs.csv"));
   // The held-out R at every checkpoint (0 is not one here; 3 and the last, 6), per learner.
   const auto heldout = Lines(ReadTextFile(out + "/comparison_heldout.csv"));
   ASSERT_EQ(heldout.size(), 3u);

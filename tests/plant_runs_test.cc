@@ -49,8 +49,8 @@ class ProbingToy final : public Learner {
     u.setZero();
     if (leak_ && kept_ != nullptr) kept_->Run(p, u, "leak");
   }
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
-                  const TaskResult&) override {
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>&,
+                  const Eigen::Ref<const Eigen::VectorXd>&, const TaskResult&) override {
     return Outcome::kNoUpdate;
   }
   void Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes) override {
@@ -92,8 +92,8 @@ class OverspendingToy final : public Learner {
                Eigen::Ref<Eigen::VectorXd> u) const override {
     u.setZero();
   }
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>&,
-                  const TaskResult&) override {
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>&,
+                  const Eigen::Ref<const Eigen::VectorXd>&, const TaskResult&) override {
     return Outcome::kNoUpdate;
   }
   void Refine(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>& u,
@@ -212,8 +212,8 @@ TEST(PlantRuns, TheHeldoutEvaluationRefusesAProbe) {
 }
 
 TEST(PlantRuns, ARefinementOverItsBudgetIsRefused) {
-  const Scene scene = AnalyticScene({{"name", "toy_overspending"}}, 4,
-                                    R"({"count": 5, "at": [0], "refine": 3})");
+  const Scene scene =
+      AnalyticScene({{"name", "toy_overspending"}}, 4, R"({"count": 5, "at": [0], "refine": 3})");
   const std::string error = ErrorOf([&] { RunScene(scene, Options("overspending")); });
   EXPECT_NE(error.find("more than its budget of 2 runs after run 1"), std::string::npos) << error;
 }
@@ -232,9 +232,10 @@ double AnalyticY(const Eigen::VectorXd& p, double u) {
 // formula, against heldout.csv and R_j of summary.json.
 TEST(PlantRuns, RefinementOfTheAnalyticPlantFollowsItsClosedForm) {
   const double rho = 4e-4, mu_r = 1e-3;
-  Json learner{{"name", "probed_gauss_newton"},
-               {"options",
-                {{"nodes", {6, 6}}, {"width", 0.3}, {"rho", rho}, {"mu", 1e-4}, {"refine_mu", mu_r}}}};
+  Json learner{
+      {"name", "probed_gauss_newton"},
+      {"options",
+       {{"nodes", {6, 6}}, {"width", 0.3}, {"rho", rho}, {"mu", 1e-4}, {"refine_mu", mu_r}}}};
   Scene scene = AnalyticScene(learner, 25, R"({"count": 30, "at": [0, 10], "refine": 3})");
   scene.plant.noise = 0;  // the held-out set is noise-free anyway; learn without it too
   scene.plant.json["noise"] = 0;
@@ -325,7 +326,8 @@ TEST(PlantRuns, ACachedOfflineResultReportsTheRunsOfTheComputationThatMadeIt) {
 TEST(PlantRuns, TheBestFitReportCarriesItsRuns) {
   const AnalyticPlant plant;
   const LearnerContext c = CountedContext(plant, "");
-  const BestFit fit({{"nodes", {3, 3}}, {"width", 0.5}, {"training", 12}, {"max_iterations", 3}}, c);
+  const BestFit fit({{"nodes", {3, 3}}, {"width", 0.5}, {"training", 12}, {"max_iterations", 3}},
+                    c);
   EXPECT_EQ(fit.report().runs, fit.OfflineRuns());
   EXPECT_EQ(fit.Report()["runs"], fit.OfflineRuns());
 }

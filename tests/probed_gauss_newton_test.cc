@@ -86,7 +86,8 @@ TEST(ProbedGaussNewton, ConvergesToTheLeastSquaresKOfTheTasksItSaw) {
     Eigen::MatrixXd h = g.transpose() * g;
     h.diagonal().array() += 1e-3;
     Eigen::MatrixXd m(nu, nu * na);  // vec(KΦ) = (Φᵀ ⊗ I) vec(K)
-    for (int j = 0; j < na; ++j) m.middleCols(nu * j, nu) = phi[j] * Eigen::MatrixXd::Identity(nu, nu);
+    for (int j = 0; j < na; ++j)
+      m.middleCols(nu * j, nu) = phi[j] * Eigen::MatrixXd::Identity(nu, nu);
     a += m.transpose() * h * m;
     b -= m.transpose() * (g.transpose() * plant.Z(p));
   }
@@ -114,8 +115,8 @@ TEST(ProbedGaussNewton, AStageGrowsTheNetworkAndCarriesTheFeedforwardOver) {
   const std::vector<Eigen::VectorXd> probe_points = RandomTasks(5, 77);
   std::vector<Eigen::VectorXd> before;
   for (const Eigen::VectorXd& q : probe_points) before.push_back(learner.Predict(q));
-  learner.AddTask(tasks[11], learner.Predict(tasks[11]), plant.Run(tasks[11], learner.Predict(tasks[11])).y,
-                  plant.G(tasks[11]));
+  learner.AddTask(tasks[11], learner.Predict(tasks[11]),
+                  plant.Run(tasks[11], learner.Predict(tasks[11])).y, plant.G(tasks[11]));
   EXPECT_EQ(learner.network().size(), 25);
   EXPECT_EQ(learner.weights().cols(), 25);
   // The 5 × 5 network holds a 2 × 2 one's smooth feedforward closely, and the solve after
@@ -186,17 +187,24 @@ TEST(ProbedGaussNewton, RefinementStepsAreDampedGaussNewtonStepsWithTheNearestJa
 TEST(ProbedGaussNewton, BadStagesAreRefusedNamingTheField) {
   AffinePlant plant(2, 3, 1);
   const LearnerContext c = LearnerContext::ForPlant(plant);
-  EXPECT_EQ(ErrorOf([&] { ProbedGaussNewton({{"stages", 3}}, c); }),
+  EXPECT_EQ(ErrorOf([&] {
+              ProbedGaussNewton({{"stages", 3}}, c);
+            }),
             "learner 'probed_gauss_newton': option 'stages' = 3: must be an array of "
             "{\"at\", \"nodes\", \"width\"}");
-  EXPECT_EQ(ErrorOf([&] { ProbedGaussNewton({{"stages", {{{"nodes", {2, 2}}}}}}, c); }),
+  EXPECT_EQ(ErrorOf([&] {
+              ProbedGaussNewton({{"stages", {{{"nodes", {2, 2}}}}}}, c);
+            }),
             "learner 'probed_gauss_newton': option 'stages[0].at' = null: is required: the tasks "
             "from which the stage holds");
   const Json twice = Json::array({{{"at", 5}}, {{"at", 5}}});
-  EXPECT_NE(ErrorOf([&] { ProbedGaussNewton({{"stages", twice}}, c); }).find("stages[1].at"),
+  EXPECT_NE(ErrorOf([&] {
+              ProbedGaussNewton({{"stages", twice}}, c);
+            }).find("stages[1].at"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ProbedGaussNewton({{"stages", {{{"at", 5}, {"nodez", 1}}}}}, c); })
-                .find("stages[0].nodez"),
+  EXPECT_NE(ErrorOf([&] {
+              ProbedGaussNewton({{"stages", {{{"at", 5}, {"nodez", 1}}}}}, c);
+            }).find("stages[0].nodez"),
             std::string::npos);
 }
 

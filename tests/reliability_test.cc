@@ -10,9 +10,9 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <cstdlib>
 #include <functional>
 #include <random>
 #include <sstream>
@@ -49,8 +49,9 @@ const std::vector<std::string> kSets = {"tasks.count=80", "heldout.count=8",
 std::vector<std::string> RunArgs(const std::string& out, const std::vector<std::string>& extra = {},
                                  const std::string& scene = "fig5") {
   std::vector<std::string> args = {
-      TASKFF_TOOL, "run", TASKFF_SOURCE_DIR "/scenes/" + scene + ".json", "--out", out,
-      "--no-plots", "--threads", "2"};
+      TASKFF_TOOL, "run", TASKFF_SOURCE_DIR "/scenes/" + scene + ".json",
+      "--out",     out,   "--no-plots",
+      "--threads", "2"};
   std::vector<std::string> sets = kSets;
   sets.insert(sets.end(), extra.begin(), extra.end());
   for (const std::string& s : sets) {
@@ -74,8 +75,8 @@ int KillPoint(const std::string& name, int first, int count) {
       given != nullptr ? std::strtoull(given, nullptr, 10) : DeriveSeed(1, name) % 1000;
   std::mt19937_64 rng(seed);
   const int at = first + static_cast<int>(rng() % static_cast<std::uint64_t>(count));
-  std::printf("%s: kill point %d from seed %llu (TASKFF_KILL_SEED replays it)\n", name.c_str(),
-              at, static_cast<unsigned long long>(seed));
+  std::printf("%s: kill point %d from seed %llu (TASKFF_KILL_SEED replays it)\n", name.c_str(), at,
+              static_cast<unsigned long long>(seed));
   return at;
 }
 

@@ -62,9 +62,9 @@ struct CheckpointState {
   Json scene;
   std::string scene_file;
   LearningProgress progress;
-  Json learner;                                         // Learner::SaveState()
-  Rng::State noise;                                     // the plant's measurement-noise stream
-  HeldoutNorms zero;                                    // U = 0
+  Json learner;                            // Learner::SaveState()
+  Rng::State noise;                        // the plant's measurement-noise stream
+  HeldoutNorms zero;                       // U = 0
   std::vector<HeldoutNorms> event_zero;    // U = 0 on the plant of each event applied
   std::vector<HeldoutSnapshot> snapshots;  // in task order
 

@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "src/experiments/run.h"
+#include "src/experiments/runs_plot.h"
 #include "src/io/csv.h"
 #include "src/io/plot.h"
 
@@ -198,15 +199,16 @@ std::string TableCell(double x) {
 }
 
 // One learner's row of the comparison table: seeds, R median, min, max, median tasks to
-// R = 10 and 20, median seconds per run.
+// R = 10 and 20, median seconds per run, median learning runs at the last checkpoint.
 std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_t l) {
-  std::vector<double> r, t10, t20, secs;
+  std::vector<double> r, t10, t20, secs, runs;
   for (const CompareJob& job : all) {
     if (job.learner != l) continue;
     r.push_back(job.result.checkpoints.back().reduction);
     t10.push_back(FirstReaching(job.result, 10));
     t20.push_back(FirstReaching(job.result, 20));
     secs.push_back(job.seconds);
+    runs.push_back(static_cast<double>(job.result.checkpoints.back().runs.total()));
   }
   return {static_cast<double>(r.size()),
           Median(r),
@@ -214,7 +216,44 @@ std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_
           *std::max_element(r.begin(), r.end()),
           Median(t10),
           Median(t20),
-          Median(secs)};
+          Median(secs),
+          Median(runs)};
+}
+
+// The median over seeds of R_j (new-task refinement) of a learner's runs, j = 1 … J.
+std::vector<double> RefinementMedians(const std::vector<const RunResult*>& runs) {
+  std::size_t most = 0;
+  for (const RunResult* r : runs) most = std::max(most, r->checkpoints.back().refinement.size());
+  std::vector<double> medians;
+  for (std::size_t j = 0; j < most; ++j) {
+    std::vector<double> v;
+    for (const RunResult* r : runs)
+      if (j < r->checkpoints.back().refinement.size())
+        v.push_back(r->checkpoints.back().refinement[j]);
+    medians.push_back(Median(v));
+  }
+  return medians;
+}
+
+// Per learner: the median over seeds of R and of the learning runs at each checkpoint
+// (every run of a comparison has the same checkpoints), for runs_plot.h.
+std::vector<RunsSeries> ComparisonSeries(
+    const Scene& scene, const std::vector<std::vector<const RunResult*>>& by_learner) {
+  std::vector<RunsSeries> series;
+  for (std::size_t l = 0; l < by_learner.size(); ++l) {
+    const LearnerSpec& spec = scene.compare_learners[l];
+    RunsSeries s{spec.label, {}, TraitsOfLearner(spec.name).oracle};
+    for (std::size_t c = 0; c < by_learner[l].front()->checkpoints.size(); ++c) {
+      std::vector<double> runs, r;
+      for (const RunResult* run : by_learner[l]) {
+        runs.push_back(static_cast<double>(run->checkpoints[c].runs.total()));
+        r.push_back(run->checkpoints[c].reduction);
+      }
+      s.points.emplace_back(Median(runs), Median(r));
+    }
+    series.push_back(std::move(s));
+  }
+  return series;
 }
 
 // comparison.csv (deterministic: the same for any --jobs), comparison.md (with the
@@ -225,18 +264,30 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
   std::ofstream md(out_dir + "/comparison.md");
   md << "| learner |";
   for (int at : scene.compare_table_at) md << " R at " << at << " (median, min–max) |";
-  md << " R median | R min | R max | tasks to R=10 (median) | tasks to R=20 (median) | time per "
+  std::size_t refined = 0;
+  for (const auto& runs : by_learner) refined = std::max(refined, RefinementMedians(runs).size());
+  md << " R median | R min | R max |";
+  for (std::size_t j = 2; j <= refined; ++j) md << " R_" << j << " (median) |";
+  md << " learning runs (median) | tasks to R=10 (median) | tasks to R=20 (median) | time per "
         "run (s) |\n|---|";
-  for (std::size_t i = 0; i < scene.compare_table_at.size() + 6; ++i) md << "---|";
+  for (std::size_t i = 0; i < scene.compare_table_at.size() + 7 + (refined ? refined - 1 : 0); ++i)
+    md << "---|";
   md << "\n";
-  CsvWriter csv(out_dir + "/comparison.csv", {"learner_index", "seeds", "r_median", "r_min",
-                                              "r_max", "tasks_to_r10", "tasks_to_r20"});
+  std::vector<std::string> columns = {"learner_index", "seeds",        "r_median",
+                                      "r_min",         "r_max",        "tasks_to_r10",
+                                      "tasks_to_r20",  "learning_runs"};
+  for (std::size_t j = 1; j <= refined; ++j) columns.push_back("r_refined_" + std::to_string(j));
+  CsvWriter csv(out_dir + "/comparison.csv", columns);
   Json table = Json::array();
   for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
     const LearnerSpec& spec = scene.compare_learners[l];
     std::vector<double> row = ComparisonRow(all, l);
     row.insert(row.begin(), static_cast<double>(l));
-    csv.Row(row.data());  // the first seven columns
+    const std::vector<double> rj = RefinementMedians(by_learner[l]);
+    std::vector<double> csv_row(row.begin(), row.begin() + 7);  // all but the seconds
+    csv_row.push_back(row[8]);
+    for (std::size_t j = 0; j < refined; ++j) csv_row.push_back(j < rj.size() ? rj[j] : NAN);
+    csv.Row(csv_row.data());
     md << "| " << spec.label << " | ";
     for (int at : scene.compare_table_at) {
       double range[3];
@@ -244,7 +295,11 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
       md << TableCell(range[0]) << " (" << TableCell(range[1]) << "–" << TableCell(range[2])
          << ") | ";
     }
-    for (int c = 2; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
+    for (int c = 2; c <= 4; ++c) md << TableCell(row[c]) << " | ";
+    for (std::size_t j = 2; j <= refined; ++j)
+      md << (j <= rj.size() ? TableCell(rj[j - 1]) : "—") << " | ";
+    md << FormatCount(row[8]) << " | ";
+    for (int c = 5; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
     table.push_back({{"label", spec.label},
                      {"name", spec.name},
                      {"reduction_median", JsonNumber(row[2])},
@@ -252,9 +307,17 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
                      {"reduction_max", JsonNumber(row[4])},
                      {"tasks_to_r10", JsonNumber(row[5])},
                      {"tasks_to_r20", JsonNumber(row[6])},
-                     {"seconds", row[7]}});
+                     {"seconds", row[7]},
+                     {"learning_runs", JsonNumber(row[8])},
+                     {"refinement", NumbersToJson(rj)}});
   }
   csv.Close();
+  const std::vector<RunsSeries> series = ComparisonSeries(scene, by_learner);
+  md << "\nHeld-out R (median over seeds) within a budget of learning runs:\n\n"
+     << BudgetTable(series);
+  PlotReductionAgainstRuns(out_dir, "comparison_runs",
+                           scene.name + ": held-out R (median over seeds) against learning runs",
+                           series);
   return table;
 }
 

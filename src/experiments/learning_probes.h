@@ -35,8 +35,8 @@ class LearningProbes final : public Probes {
   void Begin(Plant* plant, int task);
   void End() { plant_ = nullptr; }
 
-  long runs() const { return runs_; }            // every probe of the run so far
-  void set_runs(long runs) { runs_ = runs; }     // after a resume
+  long runs() const { return runs_; }                // every probe of the run so far
+  void set_runs(long runs) { runs_ = runs; }         // after a resume
   double plant_seconds() const { return plant_s_; }  // their simulation time, since Begin
 
   TaskResult Run(const Eigen::Ref<const Eigen::VectorXd>& p,

@@ -5,8 +5,8 @@
 
 namespace taskff {
 
-TaskRefinement::TaskRefinement(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
-                               int budget, double first_norm)
+TaskRefinement::TaskRefinement(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p, int budget,
+                               double first_norm)
     : plant_(plant), p_(p), budget_(budget), first_norm_(first_norm) {}
 
 TaskResult TaskRefinement::Spend(const Eigen::Ref<const Eigen::VectorXd>& p,

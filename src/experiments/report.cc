@@ -8,7 +8,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "learners/learner.h"
 #include "src/experiments/results.h"
+#include "src/experiments/runs_plot.h"
 #include "src/io/csv.h"
 #include "src/io/plot.h"
 #include "src/plants/trajectory.h"
@@ -105,6 +107,22 @@ double OnlineReduction(const RunResult& r) {
          online.at("mean_norm_y_last50").get<double>();
 }
 
+// Each run's held-out R against the learning runs it had spent (runs_plot.h).
+std::vector<RunsSeries> Series(const std::vector<LoadedRun>& runs) {
+  std::vector<RunsSeries> series;
+  for (const LoadedRun& r : runs) {
+    RunsSeries s{r.run.label, {}, false};
+    for (const Checkpoint& c : r.result.checkpoints)
+      s.points.emplace_back(static_cast<double>(c.runs.total()), c.reduction);
+    try {
+      s.oracle = TraitsOfLearner(r.result.summary.value("learner", "")).oracle;
+    } catch (const std::invalid_argument&) {  // a learner this program does not know
+    }
+    series.push_back(std::move(s));
+  }
+  return series;
+}
+
 // The table: a row per checkpoint of any run; a run without that checkpoint shows its last
 // value (marked †) past its end and "—" inside it.
 void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std::string* markdown) {
@@ -147,11 +165,26 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
   }
   md << "| online ‖Y‖, first 10 / last 50 tasks (with the excitation) |";
   for (const LoadedRun& r : runs) md << " " << Fixed(OnlineReduction(r.result), 2) << " |";
+  md << "\n| learning runs (online + probe + offline), last checkpoint |";
+  for (const LoadedRun& r : runs)
+    md << " " << FormatCount(static_cast<double>(r.result.checkpoints.back().runs.total())) << " |";
+  std::size_t refined = 0;
+  for (const LoadedRun& r : runs)
+    refined = std::max(refined, r.result.checkpoints.back().refinement.size());
+  for (std::size_t j = 2; j <= refined; ++j) {
+    md << "\n| R_" << j << ": " << j << " runs per new task (refinement) |";
+    for (const LoadedRun& r : runs) {
+      const std::vector<double>& rj = r.result.checkpoints.back().refinement;
+      md << " " << (j <= rj.size() ? Fixed(rj[j - 1], 2) : "—") << " |";
+    }
+  }
   md << "\n| time (s) |";
   for (const LoadedRun& r : runs)
     md << " " << Fixed(r.result.timing.at("total_s").get<double>(), 1) << " |";
   md << "\n";
   if (any_carried) md << "\n† a shorter run's last value, carried (it ran no more tasks)\n";
+  md << "\nHeld-out R within a budget of learning runs (each run's last checkpoint within it):\n\n"
+     << BudgetTable(Series(runs));
   *markdown = md.str();
   WriteFileDurably(dir + "/main_table.md", *markdown);
   WriteFileDurably(dir + "/main_table.csv", csv.str());
@@ -278,6 +311,10 @@ std::string WriteRunsReport(const std::string& out_dir, const std::vector<Report
   std::string markdown;
   WriteTable(out_dir, loaded, &markdown);
   WriteCurves(out_dir, loaded);
+  PlotReductionAgainstRuns(out_dir, "runs_plot",
+                           "held-out R against the learning runs spent: the same tasks, the same "
+                           "held-out set",
+                           Series(loaded));
   WriteTestMotion(out_dir, loaded);
   return markdown;
 }

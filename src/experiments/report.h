@@ -7,7 +7,9 @@
 // nothing to compare and the report refuses, naming what differs.
 //
 // Into its folder: main_table.md and main_table.csv (R at every checkpoint of either
-// run, a shorter run's last value carried and marked; the online reduction; the time),
+// run, a shorter run's last value carried and marked; the online reduction; the learning
+// runs spent, the refinement's R_j and the time; R within budgets of learning runs),
+// runs_plot.csv/.png (held-out R against the learning runs spent, runs_plot.h),
 // learning_curves.csv/.png (online ‖Y‖ and held-out mean ‖Y‖ of every run against
 // tasks), test_motion.csv/.png (the feedforward u(t) of every run on the test motion,
 // and the joint deformation q − γ with zero feedforward and with each run's).

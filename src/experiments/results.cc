@@ -122,10 +122,11 @@ void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd
     csv.Row(row.data());
   }
   csv.Close();
-  CsvWriter hc(dir + "/heldout_curve.csv", {"tasks", "mean_norm_y0", "mean_norm_y", "reduction",
-                                            "diverged", "learning_runs"});
+  CsvWriter hc(dir + "/heldout_curve.csv",
+               {"tasks", "mean_norm_y0", "mean_norm_y", "reduction", "diverged", "learning_runs"});
   for (const Checkpoint& cp : checkpoints) {
-    const double r[] = {static_cast<double>(cp.tasks), cp.mean_y0,
+    const double r[] = {static_cast<double>(cp.tasks),
+                        cp.mean_y0,
                         cp.mean_y,
                         cp.reduction,
                         static_cast<double>(cp.diverged),
@@ -148,9 +149,8 @@ Json RunSummary(const Scene& scene, const RunResult& result,
                            {"plant_runs", cp.runs.ToJson()}});
     reduction_at[std::to_string(cp.tasks)] = JsonNumber(cp.reduction);
   }
-  Json heldout{{"count", scene.heldout_count},
-               {"seed", scene.heldout_seed},
-               {"checkpoints", checkpoints}};
+  Json heldout{
+      {"count", scene.heldout_count}, {"seed", scene.heldout_seed}, {"checkpoints", checkpoints}};
   const std::vector<double>& refinement = result.checkpoints.back().refinement;
   for (std::size_t j = 0; j < refinement.size(); ++j)
     heldout["refinement"][std::to_string(j + 1)] = JsonNumber(refinement[j]);
@@ -281,7 +281,10 @@ RunResult ReadRunFolder(const std::string& dir) {
   for (const Json& c : r.summary.at("heldout").at("checkpoints")) {
     const std::vector<double> v =
         NormsFromJson(Json::array({c.at("mean_norm_y0"), c.at("mean_norm_y"), c.at("reduction")}));
-    r.checkpoints.push_back(Checkpoint{c.at("tasks").get<int>(), v[0], v[1], v[2],
+    r.checkpoints.push_back(Checkpoint{c.at("tasks").get<int>(),
+                                       v[0],
+                                       v[1],
+                                       v[2],
                                        c.at("diverged").get<int>(),
                                        LearningRuns::FromJson(c.at("plant_runs")),
                                        {}});

@@ -143,7 +143,7 @@ class SceneRun {
   // event's as it is applied; and the U = 0 slot of each.
   std::vector<std::shared_ptr<const Plant>> heldout_plants_;
   std::vector<int> zero_slots_;
-  std::vector<int> slots_;  // one per entry of at_ reached
+  std::vector<int> slots_;               // one per entry of at_ reached
   std::vector<LearningRuns> slot_runs_;  // what the learner had spent at each
   LearningProbes probes_;
   std::FILE* curve_ = nullptr;
@@ -469,9 +469,9 @@ Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
     bare_task = t[2];
   }
   const double heldout_tasks = static_cast<double>(runs.heldout);
-  const double budget = bare_task * (runs.learning.online +
-                                     static_cast<double>(runs.learning.probe) / threads_ +
-                                     heldout_tasks / threads_);
+  const double budget =
+      bare_task * (runs.learning.online + static_cast<double>(runs.learning.probe) / threads_ +
+                   heldout_tasks / threads_);
   return Json{{"total_s", total_s},
               {"offline_s", offline_s_},
               {"physics_s", physics_s},

@@ -71,7 +71,7 @@ struct SceneEvent {
 /// Limits on counts whose memory or time grows with them (README: what taskff refuses).
 inline constexpr int kMaxTaskCount = 1000000;            // tasks.count: about 1.5 h of arm physics
 inline constexpr int kMaxHeldoutCount = 100000;          // heldout.count: run at every checkpoint
-inline constexpr int kMaxRefine = 20;                     // heldout.refine: runs per held-out task
+inline constexpr int kMaxRefine = 20;                    // heldout.refine: runs per held-out task
 inline constexpr long long kMaxSeed = 9000000000000000;  // seeds: exact as JSON numbers (doubles)
 
 struct Scene {

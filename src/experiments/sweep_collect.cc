@@ -27,6 +27,8 @@ struct CellResult {
   double reduction, first10,
       last50;  // the final R, the online mean ‖Y‖ of the first 10 and last 50 tasks
   double total_s;
+  LearningRuns runs;               // what the learner had spent at the last checkpoint
+  std::vector<double> refinement;  // R_1 … R_J of the new-task refinement, if any
 };
 
 // A figure of summary.json: a number, or "nan", "inf", "-inf" as the run writes them.
@@ -43,7 +45,12 @@ double Figure(const Json& j) {
 CellResult ReadCell(const std::string& dir, const SweepCell& cell, const Json& summary) {
   const std::string what = "sweep cell '" + cell.name + "'";
   try {
-    CellResult r{&cell, {}, Figure(summary.at("reduction")), 0, 0, 0};
+    CellResult r{&cell, {}, Figure(summary.at("reduction")), 0, 0, 0, {}, {}};
+    r.runs =
+        LearningRuns::FromJson(summary.at("heldout").at("checkpoints").back().at("plant_runs"));
+    const Json refinement = summary.at("heldout").value("refinement", Json::object());
+    for (std::size_t j = 1; j <= refinement.size(); ++j)
+      r.refinement.push_back(Figure(refinement.at(std::to_string(j))));
     for (const auto& kv : summary.at("reduction_at").items()) {
       double at = 0;
       if (!ParseDouble(kv.key(), &at) || at < 0 || at != std::floor(at) || at > 1e9)
@@ -94,6 +101,13 @@ std::vector<int> CheckpointsOf(const std::vector<CellResult>& done) {
   return {at.begin(), at.end()};
 }
 
+// The most refinement runs of any cell (0: none refined).
+std::size_t RefinementsOf(const std::vector<CellResult>& done) {
+  std::size_t j = 0;
+  for (const CellResult& r : done) j = std::max(j, r.refinement.size());
+  return j;
+}
+
 void WriteSweepCsv(const std::string& dir, const SweepPlan& plan,
                    const std::vector<CellResult>& done) {
   const std::vector<int> at = CheckpointsOf(done);
@@ -102,7 +116,11 @@ void WriteSweepCsv(const std::string& dir, const SweepPlan& plan,
   for (const GridField& g : plan.grid) s << "," << g.field;
   s << ",learner,seed";
   for (int t : at) s << ",R_at_" << t;
-  s << ",R_final,online_mean_norm_y_first10,online_mean_norm_y_last50,total_s\n";
+  s << ",R_final,online_mean_norm_y_first10,online_mean_norm_y_last50";
+  s << ",runs_online,runs_probe,runs_offline";
+  const std::size_t refined = RefinementsOf(done);
+  for (std::size_t j = 1; j <= refined; ++j) s << ",R_refined_" << j;
+  s << ",total_s\n";  // last: the one column that differs between two runs of a cell
   for (const CellResult& r : done) {
     s << r.cell->name;
     for (const std::string& v : r.cell->values) s << "," << CsvField(v);
@@ -110,7 +128,11 @@ void WriteSweepCsv(const std::string& dir, const SweepPlan& plan,
     for (int t : at)
       s << "," << (r.reduction_at.count(t) ? FormatDouble(r.reduction_at.at(t)) : "");
     s << "," << FormatDouble(r.reduction) << "," << FormatDouble(r.first10) << ","
-      << FormatDouble(r.last50) << "," << FormatDouble(r.total_s) << "\n";
+      << FormatDouble(r.last50);
+    s << "," << r.runs.online << "," << r.runs.probe << "," << r.runs.offline;
+    for (std::size_t j = 0; j < refined; ++j)
+      s << "," << (j < r.refinement.size() ? FormatDouble(r.refinement[j]) : "");
+    s << "," << FormatDouble(r.total_s) << "\n";
   }
   WriteFileDurably(dir + "/sweep.csv", s.str());
 }
@@ -153,15 +175,34 @@ std::vector<double> FinalR(const std::vector<const CellResult*>& cells, int at =
   return r;
 }
 
+// The median learning runs of cells (a whole number when the cells agree).
+std::string RunsCell(const std::vector<const CellResult*>& cells) {
+  std::vector<double> runs;
+  for (const CellResult* c : cells) runs.push_back(static_cast<double>(c->runs.total()));
+  return FormatCount(Median(runs));
+}
+
+// R_j of the cells that were refined that far.
+std::vector<double> RefinedR(const std::vector<const CellResult*>& cells, std::size_t j) {
+  std::vector<double> r;
+  for (const CellResult* c : cells)
+    if (c->refinement.size() >= j) r.push_back(c->refinement[j - 1]);
+  return r;
+}
+
 void WriteSweepMd(const std::string& dir, const SweepPlan& plan,
                   const std::vector<CellResult>& done, const CollectReport& report) {
   const std::vector<int> at = CheckpointsOf(done);
   std::string table = "|";
   for (const GridField& g : plan.grid) table += " " + g.field + " |";
-  table += " learner | seeds | R final, median (min–max) |";
+  table += " learner | seeds | R final, median (min–max) | learning runs (median) |";
+  const std::size_t refined = RefinementsOf(done);
+  for (std::size_t j = 2; j <= refined; ++j) table += " R_" + std::to_string(j) + " (median) |";
   for (int t : at) table += " R at " + std::to_string(t) + " (median) |";
   table += "\n|";
-  for (std::size_t i = 0; i < plan.grid.size() + 3 + at.size(); ++i) table += "---|";
+  for (std::size_t i = 0; i < plan.grid.size() + 4 + (refined > 1 ? refined - 1 : 0) + at.size();
+       ++i)
+    table += "---|";
   table += "\n";
   for (const auto& g : GroupBy(done, &SettingKey)) {
     double r[3];
@@ -170,7 +211,9 @@ void WriteSweepMd(const std::string& dir, const SweepPlan& plan,
     row << "|";
     for (std::size_t f = 0; f < plan.grid.size(); ++f) row << " " << g.first[f] << " |";
     row << " " << g.first.back() << " | " << g.second.size() << " | " << Fixed(r[0]) << " ("
-        << Fixed(r[1]) << "–" << Fixed(r[2]) << ") |";
+        << Fixed(r[1]) << "–" << Fixed(r[2]) << ") | " << RunsCell(g.second) << " |";
+    for (std::size_t j = 2; j <= refined; ++j)
+      row << " " << Fixed(Median(RefinedR(g.second, j))) << " |";
     for (int t : at) row << " " << Fixed(Median(FinalR(g.second, t))) << " |";
     table += row.str() + "\n";
   }

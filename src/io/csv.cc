@@ -57,6 +57,20 @@ std::string FormatDouble(double x) {
   return buffer;
 }
 
+std::string FormatCount(double x) {
+  if (std::isnan(x)) return "—";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.0f", x);
+  std::string digits = buffer, grouped;
+  const std::size_t sign = digits[0] == '-' ? 1 : 0;
+  for (std::size_t i = sign; i < digits.size(); ++i) {
+    if (i > sign && (digits.size() - i) % 3 == 0 && digits.size() - sign > 4) grouped += ' ';
+    grouped += digits[i];
+  }
+  return digits.substr(0, sign) + grouped;
+}
+
 void EnsureWritableDir(const std::string& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);

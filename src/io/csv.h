@@ -20,6 +20,8 @@ namespace taskff {
 /// Shortest decimal text that reads back to the same double; non-finite values as
 /// nan, inf, -inf.
 std::string FormatDouble(double x);
+/// A count for a table: whole ("2990"), with thousands apart as 210 000 reads; NaN as "—".
+std::string FormatCount(double x);
 
 /// A finite number written whole, as strtod reads it ("0.5x", "", " 1", "1e400" and "nan"
 /// are refused). Returns false, *out untouched, if not.

@@ -84,8 +84,8 @@ void Plant::AddMeasurementNoise(TaskResult* result) {
     result->y[i] += noise_stddev_ * noise_rng_.Normal();
   if (!std::isfinite(result->y.squaredNorm())) {  // a noise so large that ‖Y‖ overflows
     result->status = TaskStatus::kDiverged;
-    result->message = "the measured Y (with noise of stddev " + std::to_string(noise_stddev_) +
-                      ") is not finite";
+    result->message =
+        "the measured Y (with noise of stddev " + std::to_string(noise_stddev_) + ") is not finite";
     result->y.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
 }

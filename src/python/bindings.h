@@ -20,5 +20,6 @@ struct DivergedTask : std::runtime_error {
 void BindPlant(py::module_& m);       // Plant, make_plant
 void BindLearner(py::module_& m);     // LearnerContext, CppLearner, make_learner, register_learner
 void BindExperiment(py::module_& m);  // Scene, load_scene, run, compare
+void BindProbes(py::module_& m);      // Probes (a Python learner's explore and refine)
 
 }  // namespace taskff::python

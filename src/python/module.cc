@@ -29,5 +29,6 @@ PYBIND11_MODULE(_taskff, m) {
   taskff::python::BindPlant(m);
   taskff::python::BindLearner(m);
   taskff::python::BindExperiment(m);
+  taskff::python::BindProbes(m);
   taskff::python::InstallPythonResolver();
 }

@@ -24,6 +24,7 @@ pybind11_add_module(taskff_python MODULE
   src/python/bind_plant.cc
   src/python/bind_learner.cc
   src/python/bind_experiment.cc
+  src/python/bind_probes.cc
   src/python/python_learner.cc)
 target_link_libraries(taskff_python PRIVATE taskff_experiments taskff_warnings)
 if(TASKFF_BUILD_RENDER)  # motion_strip.png after a run, as the program draws it
@@ -31,8 +32,8 @@ if(TASKFF_BUILD_RENDER)  # motion_strip.png after a run, as the program draws it
   target_compile_definitions(taskff_python PRIVATE TASKFF_WITH_RENDER=1)
 endif()
 set_target_properties(taskff_python PROPERTIES OUTPUT_NAME _taskff LIBRARY_OUTPUT_DIRECTORY ${TASKFF_PYTHON_DIR})
-# pybind11's headers are heavy: the module's six files as two unity files (one per core).
-set_target_properties(taskff_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 3)
+# pybind11's headers are heavy: the module's seven files as two unity files (one per core).
+set_target_properties(taskff_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
 
 # The Python part, copied beside the extension whenever a file of it changes.
 file(GLOB TASKFF_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/python/taskff/*.py)

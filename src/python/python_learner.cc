@@ -105,6 +105,38 @@ Outcome PythonLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
   return OutcomeFrom(Call("observe", VectorArray(p), VectorArray(u), VectorArray(result.y)), name_);
 }
 
+namespace {
+
+// Hands `handle` to fn and closes it when fn returns or throws: the Python object may
+// outlive the call, its runs may not.
+template <class F>
+void WithHandle(const std::shared_ptr<ProbesHandle>& handle, F&& fn) {
+  try {
+    fn();
+  } catch (...) {
+    handle->open = false;
+    throw;
+  }
+  handle->open = false;
+}
+
+}  // namespace
+
+void PythonLearner::Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes) {
+  auto handle = std::make_shared<ProbesHandle>(ProbesHandle{probes, nullptr, true});
+  py::gil_scoped_acquire gil;
+  WithHandle(handle, [&] { Call("explore", VectorArray(p), handle); });
+}
+
+void PythonLearner::Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
+                           const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
+                           Refinement* refinement) const {
+  auto handle = std::make_shared<ProbesHandle>(ProbesHandle{refinement, refinement, true});
+  py::gil_scoped_acquire gil;
+  WithHandle(handle,
+             [&] { Call("refine", VectorArray(p), VectorArray(u), VectorArray(first.y), handle); });
+}
+
 Json PythonLearner::Report() const {
   py::gil_scoped_acquire gil;
   return ToJson(Call("report"), "learner '" + name_ + "': report()");

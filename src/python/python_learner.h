@@ -1,7 +1,7 @@
 // Learners written in Python, run by the C++ experiment loop like any learner
 // (learners/learner.h): a PythonLearner holds an instance of a subclass of
 // taskff.Learner (src/python/taskff/learner.py) and forwards Propose, Predict,
-// Observe, Clone and the state to its methods.
+// Observe, Explore, Refine, Clone and the state to its methods.
 //
 // The GIL: every call into Python takes it (py::gil_scoped_acquire), so the held-out
 // snapshots' Predict, run on the pool's background threads (heldout_pool.h), take turns
@@ -21,6 +21,14 @@ namespace taskff::python {
 
 namespace py = pybind11;
 
+/// The Probes (or Refinement) a Python learner is handed in explore (or refine), as the
+/// Python object taskff.Probes: valid only during that call (the loop closes it after).
+struct ProbesHandle {
+  Probes* probes = nullptr;
+  Refinement* refinement = nullptr;  // set in refine: apply() is allowed
+  bool open = true;
+};
+
 class PythonLearner final : public Learner {
  public:
   /// `instance`: the Python learner, built with (options, context).
@@ -37,6 +45,10 @@ class PythonLearner final : public Learner {
                Eigen::Ref<Eigen::VectorXd> u) const override;
   Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
                   const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
+  void Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes) override;
+  void Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
+              const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
+              Refinement* refinement) const override;
   Json Report() const override;
 
   /// The Python object (for make_learner's callers).

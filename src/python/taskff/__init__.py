@@ -24,6 +24,7 @@ from ._taskff import (  # noqa: F401  (the C++ core)
     Error,
     LearnerContext,
     Plant,
+    Probes,
     RbfNetwork,
     Scene,
     learner_names,
@@ -37,7 +38,7 @@ from .runs import RunResult, compare, default_cache_dir, make_plant, run  # noqa
 from .env import TaskEnv  # noqa: F401
 
 __all__ = [
-    "CppLearner", "DivergedError", "Error", "Learner", "LearnerContext", "Plant", "RunResult",
+    "CppLearner", "DivergedError", "Error", "Learner", "LearnerContext", "Plant", "Probes", "RunResult",
     "Scene", "TaskEnv", "compare", "default_cache_dir", "learner_names", "load_scene",
     "make_learner", "make_plant", "register_learner", "run", "scene_from_dict",
 ]

@@ -6,7 +6,8 @@ import copy
 class Learner:
     """A learner written in Python, run by taskff's C++ experiment loop.
 
-    Per task k the loop calls U = propose(p); Y = plant(p, U); observe(p, U, Y).
+    Per task k the loop calls U = propose(p); Y = plant(p, U); observe(p, U, Y);
+    explore(p, probes).
     predict(p) is the learned feedforward without excitation and changes nothing: the
     held-out evaluation applies it to frozen copies made by clone(), on background
     threads (each call holds the GIL, so keep it short; the physics runs without it).
@@ -20,6 +21,14 @@ class Learner:
       propose(self, p) -> U             default: predict(p)
       observe(self, p, u, y) -> None or an outcome ('updated', 'deadzone', 'rejected',
                                         'none', 'change'); not called for a diverged task
+      explore(self, p, probes)          after every task: extra runs (probes, SPEC §9) through
+                                        probes.run(p, u, purpose) -> y and probes.run_many(P,
+                                        U, purpose) -> Y, counted and recorded by the loop;
+                                        default: none
+      refine(self, p, u, y, refinement) new-task refinement of held-out task p (heldout.refine
+                                        > 1): run 1 applied u = predict(p) and measured y;
+                                        refinement.apply(u) runs a correction, .run(p, u) a
+                                        probe, .remaining runs are left; default: none
       clone(self)                       default: copy.deepcopy(self)
       state(self) / set_state(self, s)  a JSON-able value (dicts, lists, numbers, strings,
                                         numpy arrays) for checkpoints, --resume and
@@ -50,6 +59,12 @@ class Learner:
 
     def observe(self, p, u, y):
         return "none"
+
+    def explore(self, p, probes):
+        return None
+
+    def refine(self, p, u, y, refinement):
+        return None
 
     def clone(self):
         return copy.deepcopy(self)

@@ -1,0 +1,91 @@
+#include "src/experiments/runs_plot.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "src/io/csv.h"
+#include "src/io/plot.h"
+
+namespace taskff {
+
+namespace {
+
+std::string TableR(double r) {
+  if (std::isnan(r)) return "—";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", r);
+  return b;
+}
+
+}  // namespace
+
+void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
+                              const std::string& title, const std::vector<RunsSeries>& series) {
+  std::ostringstream csv, gp;
+  csv << "series,learning_runs,reduction\n";
+  gp << "set title " << GnuplotQuote(title) << " noenhanced\n"
+     << "set xlabel 'learning runs (online + probe + offline), log scale'\n"
+     << "set ylabel 'held-out R'\nset logscale x\nset grid\nset key outside right top noenhanced\n";
+  int drawn = 0;
+  double lowest = INFINITY;
+  for (const RunsSeries& s : series)
+    for (const auto& [runs, r] : s.points)
+      if (runs > 0) lowest = std::min(lowest, runs);
+  if (!std::isfinite(lowest)) return;  // nothing spent: nothing to draw on a log axis
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const RunsSeries& s = series[i];
+    if (s.points.empty()) continue;
+    gp << (drawn++ ? ", " : "plot ");
+    if (s.oracle) {
+      gp << FormatDouble(s.points.back().second) << " with lines dt 2 lw 2 lc " << i + 1
+         << " title " << GnuplotQuote(s.label + " (per task; runs made at its evaluation)");
+      continue;
+    }
+    for (const auto& [runs, r] : s.points) {
+      if (runs > 0) csv << i << "," << FormatDouble(runs) << "," << FormatDouble(r) << "\n";
+    }
+    gp << GnuplotQuote(name + ".csv") << " every ::1 using ($1 == " << i << " ? $2 : 1/0):3"
+       << " with linespoints lw 2 pt 7 lc " << i + 1 << " title " << GnuplotQuote(s.label);
+  }
+  gp << "\n";
+  WriteFileDurably(dir + "/" + name + ".csv", csv.str());
+  Plot(dir, name, gp.str(), 1000, 600);
+}
+
+std::vector<double> RunBudgets(const std::vector<RunsSeries>& series) {
+  double most = 0;
+  for (const RunsSeries& s : series)
+    if (!s.oracle)
+      for (const auto& point : s.points) most = std::max(most, point.first);
+  std::vector<double> budgets;
+  for (double b = 100; budgets.empty() || budgets.back() < most;
+       b *= (budgets.size() % 2 ? 3 : 10.0 / 3))
+    budgets.push_back(std::round(b));
+  return budgets;
+}
+
+double ReductionWithin(const RunsSeries& series, double budget) {
+  if (series.oracle) return series.points.empty() ? NAN : series.points.back().second;
+  double r = NAN;
+  for (const auto& [runs, value] : series.points)
+    if (runs <= budget) r = value;
+  return r;
+}
+
+std::string BudgetTable(const std::vector<RunsSeries>& series) {
+  std::ostringstream md;
+  md << "| learning runs at most |";
+  for (const RunsSeries& s : series) md << " R " << s.label << " |";
+  md << "\n|---|";
+  for (std::size_t i = 0; i < series.size(); ++i) md << "---|";
+  md << "\n";
+  for (double budget : RunBudgets(series)) {
+    md << "| " << FormatCount(budget) << " |";
+    for (const RunsSeries& s : series) md << " " << TableR(ReductionWithin(s, budget)) << " |";
+    md << "\n";
+  }
+  return md.str();
+}
+
+}  // namespace taskff
