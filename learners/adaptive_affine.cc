@@ -44,6 +44,7 @@ struct AdaptiveAffine::Config {
   int ce_every = 1;
   double ce_ridge = 0;
   bool step_between = true;
+  double refine_mu = 0;  // the refinement's damping; μ unless given
 
   static Config Parse(const Json& options, const LearnerContext& ctx) {
     OptionReader r(options, "learner 'adaptive_affine'");
@@ -73,6 +74,12 @@ struct AdaptiveAffine::Config {
                std::nullopt,
                std::nullopt};
     cfg.ParseUpdates(&r, options);
+    // refine_mu, echoed in options() only when given (older states still load).
+    cfg.refine_mu = mu;
+    if (r.Raw("refine_mu") != nullptr)
+      cfg.refine_mu = r.Number("refine_mu", mu, "≥ 0", NonNegative);
+    if (rho + cfg.refine_mu <= 0)
+      r.Fail("refine_mu", cfg.refine_mu, "rho + refine_mu must be positive");
     cfg.options = r.Finish();
     return cfg;
   }
@@ -155,7 +162,8 @@ AdaptiveAffine::AdaptiveAffine(Config cfg, const LearnerContext& context, std::i
       decay_(cfg.decay),
       control_update_(cfg.control_update),
       ce_every_(cfg.ce_every),
-      step_between_(cfg.step_between) {
+      step_between_(cfg.step_between),
+      refine_mu_(cfg.refine_mu) {
   const int na = net_.size(), nu = context.nu, ny = context.ny;
   k_ = Eigen::MatrixXd::Zero(nu, na);
   theta_ = Eigen::MatrixXd::Zero(ny, na * (nu + 1));
@@ -328,6 +336,17 @@ Outcome AdaptiveAffine::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
   }
   const bool updated = UpdateModel(u, result.y);
   return change ? Outcome::kChangeDetected : updated ? Outcome::kUpdated : Outcome::kInsideDeadzone;
+}
+
+// The per-task correction of new-task refinement: damped Gauss–Newton steps with the
+// model's slope Ĝ(p) and Broyden's update (GaussNewtonRefinement, learner.h).
+void AdaptiveAffine::Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
+                            const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
+                            Refinement* refinement) const {
+  Eigen::MatrixXd g;
+  Eigen::VectorXd z;
+  ModelAt(p, &g, &z);
+  GaussNewtonRefinement(std::move(g), rho_, refine_mu_, u, first, refinement);
 }
 
 Json AdaptiveAffine::State() const {

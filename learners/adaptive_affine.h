@@ -28,13 +28,17 @@
 //     certainty-equivalent set holds task parameters only (its cost is the current model's), so it
 //     is kept, unless detector_restart_ce. The task's outcome is "change".
 //
+// New-task refinement (Refine, SPEC §9): damped Gauss–Newton steps with the model's slope
+// Ĝ(p), updated by Broyden's rule [S 50] between runs (GaussNewtonRefinement, learner.h),
+// damping refine_mu (default μ).
+//
 // Options: kernel, nodes, width; rho (ρ), mu (μ), c, deadzone (Δ), excitation (a),
 // excitation_decay (inverse_k: |ξ| ≤ a/k as in the papers; none: |ξ| ≤ a), seed (of ξ);
 // model_update (projection | rls), forgetting (λ), delta (δ); control_update
 // (projection | rls | certainty_equivalent), control_forgetting (λ_K), control_delta
 // (δ_K), ce_every (N), ce_ridge (ε), ce_between (projection | none); detector (none | cusum),
 // detector_threshold (h), detector_drift, detector_memory, detector_warmup, detector_restart_ce,
-// detector_inflate.
+// detector_inflate; refine_mu.
 #pragma once
 
 #include <Eigen/Cholesky>
@@ -66,6 +70,9 @@ class AdaptiveAffine final : public Learner {
                Eigen::Ref<Eigen::VectorXd> u) const override;
   Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
                   const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
+  void Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
+              const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
+              Refinement* refinement) const override;
 
   const RbfNetwork& network() const { return net_; }
   const Eigen::MatrixXd& weights() const { return k_; }    // K, NU × Na
@@ -105,6 +112,7 @@ class AdaptiveAffine final : public Learner {
   enum class ControlUpdate { kProjection, kRls, kCertaintyEquivalent } control_update_;
   int ce_every_;
   bool step_between_;  // the projection step [T 52] on the tasks between solves (ce_between)
+  double refine_mu_;   // the refinement's damping (refine_mu, default μ)
   CertaintyEquivalentOptions ce_;
   // State.
   Eigen::MatrixXd k_;      // NU × Na

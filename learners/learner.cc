@@ -1,5 +1,6 @@
 #include "learners/learner.h"
 
+#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cctype>
 #include <stdexcept>
@@ -158,6 +159,29 @@ RbfNetwork ReadRbfOptions(OptionReader* r, const LearnerContext& c) {
                         "positive", Positive);
   const RbfKernel kernel = ParseRbfKernel(r->String("kernel", "gaussian"));
   return RbfNetwork(c.box(), nodes, widths, kernel);
+}
+
+void GaussNewtonRefinement(Eigen::MatrixXd g, double rho, double mu,
+                           const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
+                           Refinement* refinement) {
+  const auto cost = [rho](const Eigen::VectorXd& y, const Eigen::VectorXd& v) {
+    return y.squaredNorm() + rho * v.squaredNorm();
+  };
+  Eigen::VectorXd best_u = u, best_y = first.y;
+  double best_cost = cost(best_y, best_u);
+  Eigen::MatrixXd a(g.cols(), g.cols());
+  while (refinement->remaining() > 0) {
+    a.noalias() = g.transpose() * g;
+    a.diagonal().array() += rho + mu;
+    const Eigen::VectorXd step = -a.llt().solve(g.transpose() * best_y + rho * best_u);
+    const Eigen::VectorXd next_u = best_u + step;
+    const TaskResult r = refinement->Apply(next_u);
+    if (!r.ok()) return;
+    if (step.norm() > 1e-6 * (1 + best_u.norm()))
+      g += (r.y - best_y - g * step) * step.transpose() / step.squaredNorm();
+    const double c = cost(r.y, next_u);
+    if (c < best_cost) best_u = next_u, best_y = r.y, best_cost = c;
+  }
 }
 
 void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eigen::VectorXd> xi) {

@@ -220,6 +220,16 @@ inline constexpr int kMaxNodes = 1000;
 /// "width" is a number (every axis) or one width per task parameter.
 RbfNetwork ReadRbfOptions(OptionReader* reader, const LearnerContext& context);
 
+/// A refinement by damped Gauss–Newton steps (SPEC §9), the per-task correction of the
+/// learners with a slope: from run 1 (u, first), every run left is
+///   U ← U_b − (ĜᵀĜ + (ρ + μ)I)⁻¹ (ĜᵀY_b + ρU_b)
+/// from the best point b so far (the lowest ‖Y‖² + ρ‖U‖²), with Ĝ = g at first and updated
+/// after every step by Broyden's rule [S 50], Ĝ += (ΔY − ĜΔU) ΔUᵀ / ‖ΔU‖² (not after a step
+/// too short for the secant to be above round-off). Stops when a run diverges.
+void GaussNewtonRefinement(Eigen::MatrixXd g, double rho, double mu,
+                           const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
+                           Refinement* refinement);
+
 /// The self-excitation ξ(k) of [T 53]: uniform, |ξ_i(k)| ≤ amplitude / k, a pure
 /// function of (seed, k), so it needs no saved state. Allocates nothing.
 void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eigen::VectorXd> xi);

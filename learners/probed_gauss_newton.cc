@@ -14,10 +14,6 @@ namespace {
 constexpr char kWho[] = "learner 'probed_gauss_newton'";
 constexpr int kCarrySample = 1000;  // points of the box that carry K over to a finer network
 
-double Cost(const Eigen::VectorXd& y, const Eigen::VectorXd& u, double rho) {
-  return y.squaredNorm() + rho * u.squaredNorm();
-}
-
 }  // namespace
 
 struct ProbedGaussNewton::Config {
@@ -37,7 +33,7 @@ struct ProbedGaussNewton::Config {
         r.Number("forgetting", 1.0, "in (0, 1]", [](double x) { return x > 0 && x <= 1; });
     f.fd_step = r.Number("fd_step", 1e-3, "positive", Positive);
     f.solve_every = r.Integer("solve_every", 1, 1, 100000);
-    f.refine_mu = r.Number("refine_mu", 1e-7, "≥ 0", NonNegative);
+    f.refine_mu = r.Number("refine_mu", 1e-8, "≥ 0", NonNegative);
     if (f.rho + f.refine_mu <= 0) r.Fail("refine_mu", f.refine_mu, "rho + refine_mu must be > 0");
     const Json stages = f.ParseStages(&r, c);
     f.options = r.Finish();
@@ -194,23 +190,7 @@ void ProbedGaussNewton::Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
                                Refinement* refinement) const {
   const int nearest = Nearest(p);
   if (nearest < 0) return;  // nothing learned: no slope to step with
-  Eigen::MatrixXd g = j_[nearest];
-  Eigen::VectorXd best_u = u, best_y = first.y;
-  double best_cost = Cost(best_y, best_u, rho_);
-  Eigen::MatrixXd a(nu(), nu());
-  while (refinement->remaining() > 0) {
-    a.noalias() = g.transpose() * g;
-    a.diagonal().array() += rho_ + refine_mu_;
-    const Eigen::VectorXd step = -a.llt().solve(g.transpose() * best_y + rho_ * best_u);
-    const Eigen::VectorXd next_u = best_u + step;
-    const TaskResult r = refinement->Apply(next_u);
-    if (!r.ok()) return;
-    // Broyden [S 50], unless the step is at the round-off of the secant ΔY (at an optimum).
-    if (step.norm() > 1e-6 * (1 + best_u.norm()))
-      g += (r.y - best_y - g * step) * step.transpose() / step.squaredNorm();
-    const double cost = Cost(r.y, next_u, rho_);
-    if (cost < best_cost) best_u = next_u, best_y = r.y, best_cost = cost;
-  }
+  GaussNewtonRefinement(j_[nearest], rho_, refine_mu_, u, first, refinement);
 }
 
 Json ProbedGaussNewton::State() const {

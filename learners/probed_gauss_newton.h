@@ -26,13 +26,10 @@
 // learner had at the tasks seen and at a fixed sample of the box, and the tasks' models
 // are kept, since they do not depend on the network.
 //
-// New-task refinement (Refine, SPEC §9): for a held-out task p after run 1 (U_1, Y_1),
-// each further run is a damped Gauss–Newton step with the Jacobian of the nearest task
-// seen, updated between runs by Broyden's rule [S 50] (not after a step too short for the
-// secant to be above round-off):
-//   U_{j+1} = U_j − (ĜᵀĜ + (ρ + μ_r)I)⁻¹ (ĜᵀY_j + ρU_j),
-//   Ĝ += (ΔY − ĜΔU) ΔUᵀ / ‖ΔU‖², ΔU = U_{j+1} − U_j, ΔY = Y_{j+1} − Y_j,
-// from the best point so far (the lowest ‖Y‖² + ρ‖U‖²) when a step made things worse.
+// New-task refinement (Refine, SPEC §9): for a held-out task p after run 1, damped
+// Gauss–Newton steps from the best point so far, starting with the Jacobian of the nearest
+// task seen and updated by Broyden's rule [S 50] (GaussNewtonRefinement, learner.h):
+//   U ← U_b − (ĜᵀĜ + (ρ + μ_r)I)⁻¹ (ĜᵀY_b + ρU_b).
 //
 // Options: kernel, nodes, width (the first network); rho (ρ), mu (μ), ridge (ε),
 // forgetting (λ), fd_step (h), solve_every, stages ([{"at": tasks, "nodes": […],
@@ -80,6 +77,8 @@ class ProbedGaussNewton final : public Learner {
                const Eigen::Ref<const Eigen::VectorXd>& u,
                const Eigen::Ref<const Eigen::VectorXd>& y,
                const Eigen::Ref<const Eigen::MatrixXd>& j);
+  /// The certainty-equivalent solve over the tasks kept (what every solve_every-th task does).
+  void Solve();
 
  protected:
   Json State() const override;
@@ -92,7 +91,6 @@ class ProbedGaussNewton final : public Learner {
   };
   struct Config;
   ProbedGaussNewton(Config config, const LearnerContext& context, std::in_place_t);
-  void Solve();
   void GrowTo(std::size_t stage);
   int Nearest(const Eigen::Ref<const Eigen::VectorXd>& p) const;
 

@@ -9,6 +9,11 @@
 // (ArmPlant::Run) in the same run. Target: the learner's work per task, amortized over
 // ce_every = 5 tasks (the fig5_ls setting), at most the plant's task time (ratio ≤ 1.0); no heap
 // allocation in the per-task RLS updates.
+//
+// Probed Gauss–Newton (SPEC §9): a task's own work (its model kept and the certainty-
+// equivalent solve over the tasks kept, Explore less its probes) after 76 and 230 tasks
+// (1000 and 3000 learning runs of scenes/fig5_probe.json), per run of the task's 13, against
+// one arm run. Target: at most 2× the plant's time per run.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -17,6 +22,7 @@
 #include <new>
 
 #include "learners/adaptive_affine.h"
+#include "learners/probed_gauss_newton.h"
 #include "src/numerics/random.h"
 #include "src/plants/arm_plant.h"
 #include "tools/bench_ratio.h"
@@ -112,6 +118,34 @@ void BM_CertaintyEquivalentSolve(benchmark::State& state) {
 }
 BENCHMARK(BM_CertaintyEquivalentSolve)->Arg(250)->Arg(500)->Unit(benchmark::kMillisecond);
 
+// scenes/fig5_probe.json's learner with state.range(0) random tasks kept; each iteration
+// keeps one more and solves.
+void BM_ProbedGaussNewtonTask(benchmark::State& state) {
+  ArmSized arm;  // for its context
+  taskff::ProbedGaussNewton learner(taskff::Json{{"nodes", {3, 3, 5}},
+                                                 {"width", 4.0},
+                                                 {"rho", 3e-9},
+                                                 {"mu", 1e-7},
+                                                 {"solve_every", 100000}},
+                                    arm.context);
+  taskff::Rng rng(2);
+  Eigen::MatrixXd j(56, 12);
+  auto add = [&] {
+    Eigen::VectorXd p(3);
+    for (int i = 0; i < 2; ++i) p[i] = rng.Uniform(M_PI / 4, 3 * M_PI / 4);
+    p[2] = rng.Uniform(-M_PI / 2, M_PI / 2);
+    for (int i = 0; i < j.size(); ++i) j.data()[i] = rng.Uniform(-0.01, 0.01);
+    learner.AddTask(p, Eigen::VectorXd::Constant(12, rng.Uniform(-1, 1)),
+                    Eigen::VectorXd::Constant(56, rng.Uniform(-0.1, 0.1)), j);
+  };
+  for (int k = 0; k < state.range(0); ++k) add();
+  for (auto _ : state) {
+    add();
+    learner.Solve();
+  }
+}
+BENCHMARK(BM_ProbedGaussNewtonTask)->Arg(76)->Arg(230)->Unit(benchmark::kMillisecond);
+
 void BM_PlantRun(benchmark::State& state) {
   taskff::ArmPlant plant;
   const Eigen::VectorXd p = plant.TestMotion();
@@ -151,6 +185,8 @@ int main(int argc, char** argv) {
   const double projection = reporter.time("BM_UpdateControl_T52") * ns;
   const double control_rls = reporter.time("BM_UpdateControl_Rls") * ns;
   const double solve500 = reporter.time("BM_CertaintyEquivalentSolve/500") * ms;
+  const double probed1000 = reporter.time("BM_ProbedGaussNewtonTask/76") * ms;
+  const double probed3000 = reporter.time("BM_ProbedGaussNewtonTask/230") * ms;
   if (plant > 0) {
     const int every = 5;  // scenes/fig5_ls.json
     const double ce = model + ((every - 1) * projection + solve500) / every;
@@ -162,6 +198,14 @@ int main(int argc, char** argv) {
         "  RLS model + certainty equivalent every %d tasks\n"
         "  over 500 tasks seen (amortized):                %.4f ms, ratio %.3f (target <= 1.0)\n",
         every, ce / ms, ce / plant);
+    const double runs = 13;  // a task of fig5_probe: its own run and 12 probes
+    std::printf(
+        "probed Gauss–Newton, its work per learning run (a task's over its 13 runs), against\n"
+        "one arm run:\n"
+        "  after 1000 runs (76 tasks kept):                %.4f ms, ratio %.3f (target <= 2.0)\n"
+        "  after 3000 runs (230 tasks kept):               %.4f ms, ratio %.3f (target <= 2.0)\n",
+        probed1000 / runs / ms, probed1000 / runs / plant, probed3000 / runs / ms,
+        probed3000 / runs / plant);
   }
   benchmark::Shutdown();
   return 0;

@@ -1,14 +1,19 @@
 #!/usr/bin/env bash
 # The main job: what the testbed is for, in one run. Installs what is missing, builds
-# taskff, and runs on the same chained Fig. 5 tasks (seed 1) and held-out set, one per core:
-#   the papers' learner        scenes/fig5.json     (adaptive affine RBF, 500 tasks)
+# taskff, and runs on the same chained Fig. 5 tasks (seed 1) and held-out set:
+#   the papers' learner        scenes/fig5.json        (adaptive affine RBF, 500 tasks)
 #                              -> out/fig5/papers/
-#   the least-squares learner  scenes/fig5_ls.json  (the same network, 1000 tasks)
+#   the least-squares learner  scenes/fig5_ls.json     (the same network, 1000 tasks)
 #                              -> out/fig5/least_squares/
-# then `taskff report`: one table (R at every checkpoint of both), the learning curves of
-# both, the test motion with zero, the papers' and the least-squares feedforward, a motion
-# strip with three rows and a video (out/fig5/test_motion.mp4, where ffmpeg is installed).
-# Extra arguments go to both `taskff run`s (e.g. --seed 2, --set heldout.count=100).
+#   probed Gauss–Newton        scenes/fig5_probe.json  (the same network, 230 tasks of 13
+#                              runs each: 12 probes measure every task's Jacobian)
+#                              -> out/fig5/probed/
+# (the first two one per core, then the third on both), then `taskff report`: one table
+# (R at every checkpoint, the learning runs spent, R within budgets of runs, the probed
+# learner's refinement R_j), R against the learning runs (runs_plot.png), the learning
+# curves, the test motion with zero and each learner's feedforward, a motion strip and a
+# video (out/fig5/test_motion.mp4, where ffmpeg is installed).
+# Extra arguments go to every `taskff run` (e.g. --seed 2, --set heldout.count=100).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
@@ -26,6 +31,7 @@ if [ "$status" != 0 ]; then
   echo "tools/main.sh: a run failed (exit $status); its folder says why" >&2
   exit "$status"
 fi
-echo "== both runs done in $((SECONDS - start)) s =="
+./build/taskff run scenes/fig5_probe.json --out out/fig5/probed --threads 2 "$@"
+echo "== the three runs done in $((SECONDS - start)) s =="
 ./build/taskff report --out out/fig5 --video out/fig5/test_motion.mp4 \
-  papers=out/fig5/papers least_squares=out/fig5/least_squares
+  papers=out/fig5/papers least_squares=out/fig5/least_squares probed=out/fig5/probed
