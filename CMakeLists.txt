@@ -62,7 +62,8 @@ target_compile_options(taskff_warnings INTERFACE
 # LM on a plant) < learners/ < experiments (scenes, the run, held-out, checkpoints,
 # results, comparisons, sweeps); rendering sits on plants. An include that runs upward
 # is a link error.
-add_library(taskff_io src/io/csv.cc src/io/json_util.cc src/io/plot.cc)
+add_library(taskff_io src/io/cache.cc src/io/csv.cc src/io/files.cc src/io/json_util.cc src/io/plot.cc
+                      src/io/text.cc)
 target_include_directories(taskff_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(taskff_io PUBLIC cxx_std_17)
 target_link_libraries(taskff_io PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
@@ -175,7 +176,19 @@ if(TASKFF_PCH)
 endif()
 
 # --- programs --------------------------------------------------------------------------
-add_executable(taskff tools/taskff.cc tools/report_command.cc)
+add_executable(taskff
+  src/cli/collect.cc
+  src/cli/compare.cc
+  src/cli/eval.cc
+  src/cli/jobs.cc
+  src/cli/main.cc
+  src/cli/render.cc
+  src/cli/report.cc
+  src/cli/run.cc
+  src/cli/scene_flags.cc
+  src/cli/simulate.cc
+  src/cli/sweep.cc
+)
 target_link_libraries(taskff PRIVATE taskff_experiments CLI11::CLI11 taskff_warnings)
 taskff_reuse_pch(taskff_io taskff)
 target_compile_definitions(taskff PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")

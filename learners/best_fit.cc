@@ -5,7 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "src/io/csv.h"
+#include "src/io/cache.h"
+#include "src/io/files.h"
 #include "src/numerics/random.h"
 
 namespace taskff {

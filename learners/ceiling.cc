@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "src/io/csv.h"
+#include "src/io/cache.h"
 
 namespace taskff {
 

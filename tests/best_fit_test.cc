@@ -7,7 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "src/plants/arm_plant.h"
 #include "tests/affine_plant.h"
 #include "tests/test_util.h"

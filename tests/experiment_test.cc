@@ -8,7 +8,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "src/io/plot.h"
 #include "src/plants/arm_plant.h"
 #include "src/plants/trajectory.h"

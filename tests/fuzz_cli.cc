@@ -9,7 +9,7 @@
 #include <string>
 
 #include "src/experiments/sweep.h"
-#include "src/io/csv.h"
+#include "src/io/text.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size == 0) return 0;

@@ -10,7 +10,7 @@
 #include <string>
 #include <utility>
 
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "tests/test_util.h"
 
 namespace taskff {

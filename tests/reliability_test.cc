@@ -19,7 +19,7 @@
 #include <thread>
 
 #include "src/experiments/experiment.h"
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "src/numerics/random.h"
 #include "tests/test_util.h"
 

@@ -8,7 +8,8 @@
 #include <filesystem>
 
 #include "src/experiments/experiment.h"
-#include "src/io/csv.h"
+#include "src/io/files.h"
+#include "src/io/text.h"
 #include "tests/test_util.h"
 
 namespace taskff {

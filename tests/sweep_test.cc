@@ -9,7 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "tests/test_util.h"
 
 namespace taskff {

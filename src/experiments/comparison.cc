@@ -92,16 +92,7 @@ struct CompareJob {
   std::uint64_t seed;
   RunResult result;
   double seconds = 0;
-  std::string error;
 };
-
-// The scene of one comparison run: the scene with the job's learner and seed.
-Scene JobScene(const Scene& scene, const CompareJob& job) {
-  Scene s = scene;
-  s.learner = scene.compare_learners[job.learner];
-  s.seed = job.seed;
-  return s;
-}
 
 // Every learner of the comparison is checked before any work or any file.
 void CheckComparison(const Scene& scene, const Plant& plant) {
@@ -127,53 +118,6 @@ void PrecomputeOfflineOn(const Scene& scene, const Plant& plant, int jobs,
     s.learner = spec;
     MakeSceneLearner(s, spec, MakeLearnerContext(s, spec, plant, o));
   }
-}
-
-// Every learner × seed, `jobs` runs at a time, each a RunScene into cells/<label>_seed=<s>.
-std::vector<CompareJob> RunCompareJobs(const Scene& scene, const std::vector<std::uint64_t>& seeds,
-                                       const std::string& out_dir, int jobs,
-                                       const std::string& cache_dir) {
-  std::vector<CompareJob> all;
-  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
-    for (std::uint64_t seed : seeds) all.push_back(CompareJob{l, seed, {}, 0, ""});
-  }
-  std::atomic<std::size_t> next{0};
-  std::atomic<int> done{0};
-  std::mutex print;
-  auto worker = [&] {
-    for (std::size_t i = next++; i < all.size(); i = next++) {
-      CompareJob& job = all[i];
-      const std::string& label = scene.compare_learners[job.learner].label;
-      RunOptions o;
-      o.out_dir = out_dir + "/cells/" + CompareRunName(label, job.seed);
-      o.cache_dir = cache_dir;
-      o.threads = 1;
-      o.progress = false;
-      o.plots = false;
-      const Clock::time_point t0 = Clock::now();
-      try {
-        job.result = RunScene(JobScene(scene, job), o);
-      } catch (const std::exception& e) {
-        job.error = e.what();
-      }
-      job.seconds = Seconds(t0, Clock::now());
-      std::lock_guard<std::mutex> lock(print);
-      std::fprintf(stderr, "taskff compare %s: %d/%zu runs done (%s, seed %llu%s)\n",
-                   scene.name.c_str(), ++done, all.size(), label.c_str(),
-                   static_cast<unsigned long long>(job.seed),
-                   job.error.empty() ? "" : (": " + job.error).c_str());
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, jobs); ++t) pool.emplace_back(worker);
-  for (std::thread& t : pool) t.join();
-  for (const CompareJob& job : all) {
-    if (!job.error.empty()) {
-      throw std::runtime_error("compare run " + scene.compare_learners[job.learner].label +
-                               " failed: " + job.error);
-    }
-  }
-  return all;
 }
 
 // The runs of each learner, in seed order.
@@ -359,21 +303,6 @@ void WriteComparisonCurves(const std::string& out_dir, const Scene& scene,
 
 }  // namespace
 
-Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
-                   const std::string& cache_dir) {
-  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
-  CheckComparison(scene, *plant);
-  EnsureWritableDir(out_dir);
-  PrecomputeOfflineOn(scene, *plant, jobs, cache_dir);
-  const std::vector<std::uint64_t> seeds =
-      scene.compare_seeds.empty() ? std::vector<std::uint64_t>{1, 2, 3, 4, 5} : scene.compare_seeds;
-  const std::vector<CompareJob> all = RunCompareJobs(scene, seeds, out_dir, jobs, cache_dir);
-  WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all));
-  Json table = WriteComparisonTable(out_dir, scene, all);
-  WriteComparisonCurves(out_dir, scene, all, seeds.size());
-  return table;
-}
-
 std::string CompareRunName(const std::string& label, std::uint64_t seed) {
   return SafeName(label) + "_seed=" + std::to_string(seed);
 }
@@ -402,7 +331,7 @@ Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,
   std::vector<CompareJob> all;
   for (std::size_t l = 0; l < dirs.size(); ++l) {
     for (std::size_t s = 0; s < dirs[l].size(); ++s) {
-      CompareJob job{l, s, LoadRunResult(dirs[l][s]), 0, ""};
+      CompareJob job{l, s, LoadRunResult(dirs[l][s]), 0};
       job.seconds = job.result.timing.value("total_s", 0.0);
       all.push_back(std::move(job));
     }

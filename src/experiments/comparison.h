@@ -1,6 +1,8 @@
 // Comparisons: every learner of a scene's compare section × seeds on the same task
 // sequences and held-out set; the table (median, min and max over seeds of R at the
-// checkpoints, tasks to R = 10 and 20), the held-out and online bands and their plots.
+// checkpoints, the learning runs spent, tasks to R = 10 and 20), the held-out and online
+// bands and their plots, and R against learning runs. A comparison runs as a sweep over
+// learners × seeds (sweep.h: RunComparison), whose collect writes these files.
 #pragma once
 
 #include <cstdint>
@@ -29,13 +31,5 @@ void PrecomputeOffline(const Scene& scene, int jobs, const std::string& cache_di
 /// same seeds). Returns the table as JSON.
 Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,
                            const std::vector<std::vector<std::string>>& dirs);
-
-/// A comparison in this process: every learner of scene.compare × every seed, `jobs` at
-/// a time, on the same task sequences; writes cells/<label>_seed=<s>/…, comparison.csv,
-/// comparison.md and the learning-curve plot. Returns the table as JSON. (`taskff
-/// compare` runs the same cells as a sweep, src/experiments/sweep.h, so that it can be
-/// planned for a cluster and collected; its files are the same.)
-Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
-                   const std::string& cache_dir);
 
 }  // namespace taskff

@@ -13,3 +13,4 @@
 #include "src/experiments/run.h"
 #include "src/experiments/saved_learner.h"
 #include "src/experiments/scene.h"
+#include "src/experiments/sweep.h"

@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "src/io/csv.h"
+#include "src/io/text.h"
 
 namespace taskff {
 

@@ -11,8 +11,9 @@
 #include "learners/learner.h"
 #include "src/experiments/results.h"
 #include "src/experiments/runs_plot.h"
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "src/io/plot.h"
+#include "src/io/text.h"
 #include "src/plants/trajectory.h"
 
 namespace taskff {

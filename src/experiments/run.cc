@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -13,7 +14,8 @@
 #include "src/experiments/checkpoint.h"
 #include "src/experiments/heldout_pool.h"
 #include "src/experiments/learning_probes.h"
-#include "src/io/csv.h"
+#include "src/io/files.h"
+#include "src/io/text.h"
 #include "src/numerics/random.h"
 
 namespace taskff {
@@ -21,6 +23,13 @@ namespace taskff {
 int WorkerThreads(int requested) {
   if (requested > 0) return requested;
   return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+std::string DefaultCacheDir() {
+  if (const char* env = std::getenv("TASKFF_CACHE"); env != nullptr && *env != '\0') return env;
+  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0')
+    return std::string(home) + "/.cache/taskff";
+  return ".taskff_cache";
 }
 
 LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, const Plant& plant,
@@ -487,6 +496,38 @@ Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
 }
 
 }  // namespace
+
+std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::string& dir) {
+  char line[512];
+  std::string text;
+  std::snprintf(line, sizeof line, "scene %s, seed %llu, %d tasks of learner %s\n",
+                scene.name.c_str(), static_cast<unsigned long long>(scene.seed), scene.task_count,
+                scene.learner.name.c_str());
+  text += line;
+  for (const Checkpoint& cp : r.checkpoints) {
+    std::snprintf(
+        line, sizeof line,
+        "  after %4d tasks (%ld learning runs): held-out mean |Y| %.5f (U = 0: %.5f), R = "
+        "%.2f%s\n",
+        cp.tasks, cp.runs.total(), cp.mean_y, cp.mean_y0, cp.reduction,
+        cp.diverged ? (" (" + std::to_string(cp.diverged) + " diverged)").c_str() : "");
+    text += line;
+  }
+  const std::vector<double>& refined = r.checkpoints.back().refinement;
+  for (std::size_t j = 1; j < refined.size(); ++j) {
+    std::snprintf(line, sizeof line, "  refined, %zu runs per held-out task: R_%zu = %.2f\n", j + 1,
+                  j + 1, refined[j]);
+    text += line;
+  }
+  const Json& t = r.timing;
+  std::snprintf(
+      line, sizeof line,
+      "  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",
+      t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
+      t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());
+  text += line;
+  return text + "  results in " + dir + "\n";
+}
 
 RunResult RunScene(const Scene& scene, const RunOptions& options) {
   SceneRun run(scene, options);

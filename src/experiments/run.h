@@ -42,8 +42,11 @@ using Clock = std::chrono::steady_clock;
 inline double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
-/// `requested` worker threads, or all cores for 0.
+/// `requested` worker threads, or all cores for 0 (the program's and Python's policy).
 int WorkerThreads(int requested);
+/// The offline cache the program and Python use by default: $TASKFF_CACHE, else
+/// ~/.cache/taskff, else .taskff_cache.
+std::string DefaultCacheDir();
 
 /// The learner context of a scene: sizes, box, the offline model (for learners that
 /// use one), cache and threads.
@@ -71,5 +74,10 @@ void CheckSceneRunnable(const Scene& scene);
 /// also across a kill and --resume. Throws std::runtime_error if the folder cannot be
 /// written (before any work is done).
 RunResult RunScene(const Scene& scene, const RunOptions& options);
+
+/// A run's figures as text: its scene, R at every checkpoint with the learning runs spent,
+/// the refinement's R_j, the time split and where its results are (what `taskff run`
+/// prints, and a sweep cell's log).
+std::string RunSummaryText(const Scene& scene, const RunResult& result, const std::string& dir);
 
 }  // namespace taskff

@@ -4,8 +4,9 @@
 #include <cstdio>
 #include <sstream>
 
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "src/io/plot.h"
+#include "src/io/text.h"
 
 namespace taskff {
 

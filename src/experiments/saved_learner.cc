@@ -1,5 +1,6 @@
 #include "src/experiments/saved_learner.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -40,6 +41,22 @@ SavedLearner SavedLearnerFromPayload(const Json& state, const std::string& what,
     throw std::invalid_argument(what + ": the learner's state is malformed: " + e.what());
   }
   return saved;
+}
+
+TaskEvaluation EvaluateLearner(const Learner& learner, Plant* plant,
+                               const std::vector<Eigen::VectorXd>& tasks) {
+  TaskEvaluation e;
+  double sum0 = 0, sum = 0;
+  for (const Eigen::VectorXd& p : tasks) {
+    const TaskResult r0 = plant->Run(p, Eigen::VectorXd::Zero(plant->nu()));
+    const TaskResult r = plant->Run(p, learner.Predict(p));
+    e.norm_y0.push_back(r0.ok() ? r0.y.norm() : INFINITY);
+    e.norm_y.push_back(r.ok() ? r.y.norm() : INFINITY);
+    sum0 += e.norm_y0.back();
+    sum += e.norm_y.back();
+  }
+  e.reduction = sum0 / sum;
+  return e;
 }
 
 }  // namespace taskff

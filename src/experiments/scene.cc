@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "src/io/csv.h"
+#include "src/io/text.h"
 #include "src/numerics/random.h"
 #include "src/plants/plant_registry.h"
 
@@ -104,19 +104,25 @@ void ApplySetting(Json* scene, const std::string& assignment) {
   }
 }
 
-Scene LoadScene(const std::string& path, const std::vector<std::string>& settings) {
+Json ReadSceneJson(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("scene '" + path + "' cannot be opened");
   std::stringstream text;
   text << in.rdbuf();
-  Json json;
   try {
-    json = Json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
+    return Json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
   } catch (const Json::exception& e) {  // parse errors, and numbers out of range (1e777)
     throw std::invalid_argument("scene '" + path + "' is not valid JSON: " + e.what());
   }
+}
+
+Scene SceneWith(Json json, const std::vector<std::string>& settings, const std::string& file) {
   for (const std::string& s : settings) ApplySetting(&json, s);
-  return ParseScene(json, path);
+  return ParseScene(json, file);
+}
+
+Scene LoadScene(const std::string& path, const std::vector<std::string>& settings) {
+  return SceneWith(ReadSceneJson(path), settings, path);
 }
 
 namespace {
@@ -367,6 +373,11 @@ std::unique_ptr<Plant> MakePlant(const PlantSpec& spec, std::uint64_t noise_seed
   std::unique_ptr<Plant> plant = ReadAndBuildPlant(spec.options, "plant", "", &read);
   plant->SetMeasurementNoise(spec.noise, noise_seed);
   return plant;
+}
+
+std::unique_ptr<Plant> MakePlantFromSection(const Json& section, const std::string& what,
+                                            std::uint64_t noise_seed) {
+  return MakePlant(ParseScene(Json{{"plant", section}}, what).plant, noise_seed);
 }
 
 std::vector<Eigen::VectorXd> SceneTasks(const Scene& scene, const TaskBox& box) {

@@ -107,10 +107,20 @@ void ApplySetting(Json* scene, const std::string& assignment);
 /// Reads and checks a scene. Throws std::invalid_argument with the file, field and
 /// value for a bad scene; std::runtime_error if the file cannot be read.
 Scene LoadScene(const std::string& path, const std::vector<std::string>& settings = {});
+/// A scene file's JSON as written (comments dropped), before any setting. Throws as
+/// LoadScene does.
+Json ReadSceneJson(const std::string& path);
+/// A scene from its JSON with the settings applied, named `file` in messages (LoadScene is
+/// SceneWith(ReadSceneJson(path), settings, path)).
+Scene SceneWith(Json json, const std::vector<std::string>& settings, const std::string& file);
 Scene ParseScene(const Json& json, const std::string& file);
 
 /// A plant from a spec; noise_seed seeds its measurement noise.
 std::unique_ptr<Plant> MakePlant(const PlantSpec& spec, std::uint64_t noise_seed);
+/// A plant from a scene's "plant" object, checked as in a scene (`what` names it in
+/// messages: "scene 'what': field 'plant.…'"); noise_seed seeds its measurement noise.
+std::unique_ptr<Plant> MakePlantFromSection(const Json& section, const std::string& what,
+                                            std::uint64_t noise_seed);
 
 /// The tasks of the learning sequence and the held-out set.
 std::vector<Eigen::VectorXd> SceneTasks(const Scene& scene, const TaskBox& box);

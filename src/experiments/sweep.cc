@@ -16,8 +16,9 @@
 
 #include "src/experiments/experiment.h"
 #include "src/experiments/scene.h"
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "src/io/plot.h"
+#include "src/io/text.h"
 
 namespace taskff {
 
@@ -127,7 +128,7 @@ void CheckCells(const SweepPlan& plan) {
     std::vector<std::string> s(cell.settings.begin(), cell.settings.end() - 1);  // all but the seed
     if (!checked.insert(s).second) continue;
     try {
-      CheckSceneRunnable(LoadScene(plan.scene_file, SettingsOf(plan, cell)));
+      CheckSceneRunnable(CellScene(plan, cell));
     } catch (const std::invalid_argument& e) {
       std::string grid;
       for (std::size_t f = 0; f < plan.grid.size(); ++f)
@@ -135,45 +136,6 @@ void CheckCells(const SweepPlan& plan) {
       throw std::invalid_argument("sweep cell" + grid + ": " + e.what());
     }
   }
-}
-
-std::string SbatchScript(const SweepPlan& plan, const SweepPaths& paths) {
-  std::ostringstream s;
-  s << "#!/bin/bash\n"
-    << "# A Slurm job array over jobs.txt: array task i runs line i. Submit: sbatch slurm.sbatch\n"
-    << "#SBATCH --job-name=taskff-sweep\n"
-    << "#SBATCH --array=1-" << plan.cells.size() << "\n"
-    << "#SBATCH --output=" << paths.dir << "/slurm-%A_%a.out\n"
-    << "# --- edit for your cluster: one cell is one single-threaded taskff run ---\n"
-    << "#SBATCH --cpus-per-task=1   # EDIT\n"
-    << "#SBATCH --mem=2G            # EDIT\n"
-    << "#SBATCH --time=02:00:00     # EDIT\n"
-    << "##SBATCH --partition=...    # EDIT (remove one #)\n"
-    << "# ---\n"
-    << "set -euo pipefail\n"
-    << "line=$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" " << ShellQuote(paths.dir + "/jobs.txt") << ")\n"
-    << "[ -n \"$line\" ] || { echo \"no line ${SLURM_ARRAY_TASK_ID} in jobs.txt\" >&2; exit 2; }\n"
-    << "bash -c \"$line\"\n";
-  return s.str();
-}
-
-std::string ReadmeText(const SweepPlan& plan, const SweepPaths& paths) {
-  std::ostringstream s;
-  s << "A taskff sweep of " << plan.scene_file << ": " << plan.cells.size()
-    << " cells, one line of jobs.txt each.\n"
-    << "Each line is self-contained and safe to run again: a finished cell is skipped, a killed\n"
-    << "one resumes from its checkpoint, and a cell runs only once at a time (a lock).\n\n"
-    << "Run the cells on this machine, N at a time:\n"
-    << "  parallel -j N < " << paths.dir << "/jobs.txt\n"
-    << "or over SSH on machines that share this folder (and have taskff at the same path):\n"
-    << "  parallel --sshlogin 8/node1,8/node2 < " << paths.dir << "/jobs.txt\n"
-    << "or as a Slurm job array (edit the lines marked EDIT first):\n"
-    << "  sbatch " << paths.dir << "/slurm.sbatch\n"
-    << "or let taskff run them:\n"
-    << "  " << paths.taskff << " sweep --resume " << paths.dir << " --jobs N\n"
-    << "Then merge what has finished (sweep.csv, sweep.md, one plot per grid field):\n"
-    << "  " << paths.taskff << " collect " << paths.dir << "\n";
-  return s.str();
 }
 
 }  // namespace
@@ -274,15 +236,16 @@ Json SweepPlan::ToJson() const {
                           {"learner", c.learner},
                           {"seed", c.seed}});
   }
-  return Json{{"scene_file", scene_file}, {"base_settings", base_settings},
-              {"grid", grid_json},        {"learners", learners},
-              {"seeds", seeds},           {"cells", cells_json}};
+  return Json{{"scene_file", scene_file}, {"scene", scene},       {"base_settings", base_settings},
+              {"grid", grid_json},        {"learners", learners}, {"seeds", seeds},
+              {"cells", cells_json}};
 }
 
 SweepPlan SweepPlan::FromJson(const Json& j, const std::string& what) {
   try {
     SweepPlan p;
     p.scene_file = j.at("scene_file").get<std::string>();
+    p.scene = j.at("scene");
     p.base_settings = j.at("base_settings").get<std::vector<std::string>>();
     for (const Json& g : j.at("grid")) p.grid.push_back({g.at("field"), g.at("values")});
     p.learners = j.at("learners").get<std::vector<std::string>>();
@@ -297,14 +260,13 @@ SweepPlan SweepPlan::FromJson(const Json& j, const std::string& what) {
   }
 }
 
-SweepPlan MakeSweepPlan(const std::string& scene_file,
-                        const std::vector<std::string>& base_settings,
-                        const std::vector<GridField>& grid, std::vector<std::uint64_t> seeds) {
-  SweepPlan plan;
-  plan.scene_file = fs::absolute(scene_file).lexically_normal().string();
-  plan.base_settings = base_settings;
+namespace {
+
+// The plan's cells for its scene (plan->scene, scene_file and base_settings set).
+SweepPlan PlanCells(SweepPlan plan, const std::vector<GridField>& grid,
+                    std::vector<std::uint64_t> seeds) {
   plan.grid = grid;
-  const Scene scene = LoadScene(plan.scene_file, base_settings);
+  const Scene scene = SceneWith(plan.scene, plan.base_settings, plan.scene_file);
   if (seeds.empty()) seeds = scene.compare_seeds;
   if (seeds.empty()) seeds = {scene.seed};
   plan.seeds = seeds;
@@ -330,28 +292,45 @@ SweepPlan MakeSweepPlan(const std::string& scene_file,
   return plan;
 }
 
-std::string CellCommand(const SweepPlan& plan, const SweepCell& cell, const SweepPaths& paths) {
-  std::ostringstream s;
-  s << ShellQuote(paths.taskff) << " run " << ShellQuote(plan.scene_file);
-  for (const std::string& setting : SettingsOf(plan, cell))
-    s << " --set " << ShellQuote(setting, "setting");
-  s << " --out " << ShellQuote(CellDir(paths.dir, cell)) << " --cache " << ShellQuote(paths.cache)
-    << " --threads 1" << (paths.plots ? "" : " --no-plots") << " --continue > "
-    << ShellQuote(CellDir(paths.dir, cell) + ".log") << " 2>&1";
-  return s.str();
+}  // namespace
+
+SweepPlan MakeSweepPlan(const std::string& scene_file,
+                        const std::vector<std::string>& base_settings,
+                        const std::vector<GridField>& grid, std::vector<std::uint64_t> seeds) {
+  SweepPlan plan;
+  plan.scene_file = fs::absolute(scene_file).lexically_normal().string();
+  plan.scene = ReadSceneJson(plan.scene_file);
+  plan.base_settings = base_settings;
+  return PlanCells(std::move(plan), grid, std::move(seeds));
 }
 
-void WriteSweepPlan(const SweepPlan& plan, const SweepPaths& paths) {
-  EnsureWritableDir(paths.dir + "/cells");
-  std::string jobs;
-  for (const SweepCell& cell : plan.cells) jobs += CellCommand(plan, cell, paths) + "\n";
+SweepPlan MakeSweepPlanOf(const Scene& scene, const std::vector<GridField>& grid,
+                          std::vector<std::uint64_t> seeds) {
+  SweepPlan plan;
+  plan.scene_file = scene.file;
+  plan.scene = scene.json;
+  return PlanCells(std::move(plan), grid, std::move(seeds));
+}
+
+Scene CellScene(const SweepPlan& plan, const SweepCell& cell) {
+  return SceneWith(plan.scene, SettingsOf(plan, cell), plan.scene_file);
+}
+
+std::vector<std::string> ValidationSettings() { return {"heldout.seed=9001", "heldout.count=100"}; }
+
+void WriteSweepPlan(const SweepPlan& plan, const SweepFolder& folder) {
+  EnsureWritableDir(folder.dir + "/cells");
   Json j = plan.ToJson();
-  j["taskff"] = paths.taskff;
-  j["cache"] = paths.cache;
-  WriteFileDurably(paths.dir + "/sweep.json", j.dump(2) + "\n");
-  WriteFileDurably(paths.dir + "/jobs.txt", jobs);
-  WriteFileDurably(paths.dir + "/slurm.sbatch", SbatchScript(plan, paths));
-  WriteFileDurably(paths.dir + "/README.txt", ReadmeText(plan, paths));
+  j["cache"] = folder.cache;
+  j["plots"] = folder.plots;
+  WriteFileDurably(folder.dir + "/sweep.json", j.dump(2) + "\n");
+}
+
+SweepFolder ReadSweepFolder(const std::string& dir) {
+  const Json j = Json::parse(ReadTextFile(dir + "/sweep.json"), nullptr, false);
+  if (!j.is_object() || !j.contains("cache") || !j["cache"].is_string())
+    throw std::invalid_argument("sweep plan '" + dir + "/sweep.json' names no cache folder");
+  return {dir, j["cache"].get<std::string>(), j.value("plots", false)};
 }
 
 RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json) {
@@ -383,16 +362,73 @@ const char* ToString(CellStatus status) {
   return "?";
 }
 
-std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs) {
+namespace {
+
+// A cell's outcome, as the last lines of its log: the run's figures, or taskff's error line.
+void LogCell(const std::string& log, const std::string& text) {
+  std::ofstream out(log, std::ios::app);
+  out << text;
+}
+
+}  // namespace
+
+bool ContinueRun(const Scene& scene, RunOptions options, RunResult* result) {
+  const FolderLock lock(options.out_dir, FolderLock::Mode::kWait);
+  const RunStatus status = StatusOfRun(options.out_dir, scene.json);
+  if (status == RunStatus::kDone) return false;
+  options.resume = status == RunStatus::kResumable;
+  *result = RunScene(scene, options);
+  return true;
+}
+
+bool RunSweepCell(const SweepFolder& folder, const SweepPlan& plan, const SweepCell& cell) {
+  const std::string out = CellDir(folder.dir, cell), log = out + ".log";
+  try {
+    const Scene scene = CellScene(plan, cell);
+    RunOptions o;
+    o.out_dir = out;
+    o.cache_dir = folder.cache;
+    o.threads = 1;
+    o.progress = false;
+    o.plots = folder.plots;
+    RunResult r;
+    if (ContinueRun(scene, o, &r)) LogCell(log, RunSummaryText(scene, r, out));
+    return true;
+  } catch (const std::exception& e) {
+    LogCell(log, std::string("taskff: ") + e.what() + "\n");
+    return false;
+  }
+}
+
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
+                   const std::string& cache_dir) {
+  if (scene.compare_learners.empty()) {
+    throw std::invalid_argument("scene '" + scene.file +
+                                "': field 'compare.learners' is required by a comparison");
+  }
+  EnsureWritableDir(out_dir);
+  const std::string dir = fs::absolute(out_dir).lexically_normal().string();
+  const SweepPlan plan = MakeSweepPlanOf(scene, {}, {});
+  const std::string cache =
+      cache_dir.empty() ? "" : fs::absolute(cache_dir).lexically_normal().string();
+  WriteSweepPlan(plan, {dir, cache, false});
+  PrecomputeOffline(scene, jobs, cache);  // once, on every job's core, before the cells
+  const std::vector<std::string> failed = RunSweepCells(dir, jobs);
+  if (!failed.empty()) {
+    std::string names;
+    for (const std::string& f : failed) names += (names.empty() ? "" : ", ") + f;
+    throw std::runtime_error("compare: the runs " + names + " failed (see " + dir +
+                             "/cells/NAME.log)");
+  }
+  return CollectSweep(dir).comparison;
+}
+
+std::vector<std::string> RunSweepCells(const std::string& dir, int jobs) {
   const SweepPlan plan = ReadSweepPlan(dir);
-  std::vector<std::string> lines;
-  std::istringstream text(ReadTextFile(dir + "/jobs.txt"));
-  for (std::string line; std::getline(text, line);) lines.push_back(line);
-  if (lines.size() != plan.cells.size())
-    throw std::invalid_argument(dir + "/jobs.txt does not match sweep.json");
+  const SweepFolder folder = ReadSweepFolder(dir);
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < plan.cells.size(); ++i) {
-    const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, plan.cells[i])).json;
+    const Json scene = CellScene(plan, plan.cells[i]).json;
     if (StatusOfRun(CellDir(dir, plan.cells[i]), scene) != RunStatus::kDone) todo.push_back(i);
   }
   std::fprintf(stderr, "taskff sweep: %zu cells, %zu done before, running %zu, %d at a time\n",
@@ -404,12 +440,12 @@ std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs) {
   auto worker = [&] {
     for (std::size_t k; (k = next++) < todo.size();) {
       const SweepCell& cell = plan.cells[todo[k]];
-      const int rc = std::system(lines[todo[k]].c_str());
+      const bool done = RunSweepCell(folder, plan, cell);
       std::lock_guard<std::mutex> lock(mutex);
-      if (rc != 0) failed.push_back(cell.name);
+      if (!done) failed.push_back(cell.name);
       std::fprintf(stderr, "taskff sweep: %zu/%zu cells run (%s: %s)\n", ++finished, todo.size(),
                    cell.name.c_str(),
-                   rc == 0 ? "done" : ("failed, see cells/" + cell.name + ".log").c_str());
+                   done ? "done" : ("failed, see cells/" + cell.name + ".log").c_str());
     }
   };
   std::vector<std::thread> pool;

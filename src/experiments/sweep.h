@@ -1,24 +1,26 @@
 // Sweeps: the Cartesian product of scene fields (--grid FIELD=v1,v2,…), the learners of
-// the scene's compare section (or its one learner) and seeds, one `taskff run` per cell.
+// the scene's compare section (or its one learner) and seeds, one run per cell.
 //
 // A sweep folder DIR holds
-//   sweep.json        the plan: the scene, the grid, every cell's name and settings
-//   jobs.txt          one self-contained command line per cell (absolute paths)
-//   slurm.sbatch      a Slurm job array over jobs.txt (line SLURM_ARRAY_TASK_ID)
-//   README.txt        how to run the lines (GNU parallel, over SSH, Slurm) and collect
-//   cells/NAME/       a normal run's files; cells/NAME.log its output
+//   sweep.json        the plan: the scene, the grid, every cell's name and settings, the
+//                     cache the cells share and whether they draw plots
+//   cells/NAME/       a normal run's files; cells/NAME.log what the cell's run said
 //   sweep.csv, sweep.md, sweep_<field>.png   written by CollectSweep
+// and, from the program (src/cli/: it owns the command line), the cells' job list for a
+// cluster: jobs.txt, slurm.sbatch and README.txt.
 // A cell is done when its summary.json and timing.json (each written whole, by rename)
 // are there and the summary's scene equals the cell's scene; a killed cell resumes from
-// its checkpoint. Each line runs `taskff run --continue`, which holds a lock on the
-// cell (cells/NAME.lock, flock) so that two sweeps started at once on one folder run
-// every cell once and never write one folder twice.
+// its checkpoint. A cell runs under a lock on its folder (cells/NAME.lock, flock), taken
+// by RunSweepCell here and by `taskff run --continue` for a job line, so that two sweeps
+// started at once on one folder run every cell once and never write one folder twice.
 #pragma once
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "src/experiments/run.h"
+#include "src/experiments/scene.h"
 #include "src/io/json_util.h"
 
 namespace taskff {
@@ -45,7 +47,8 @@ struct SweepCell {
 };
 
 struct SweepPlan {
-  std::string scene_file;                  // absolute
+  std::string scene_file;                  // absolute (or the name a scene without a file has)
+  Json scene;                              // the scene as the file holds it, before any setting
   std::vector<std::string> base_settings;  // --set of every cell
   std::vector<GridField> grid;
   std::vector<std::string> learners;  // labels, in the scene's order
@@ -61,25 +64,43 @@ struct SweepPlan {
 SweepPlan MakeSweepPlan(const std::string& scene_file,
                         const std::vector<std::string>& base_settings,
                         const std::vector<GridField>& grid, std::vector<std::uint64_t> seeds);
+/// The same for a scene held in memory (Python's), named scene.file in its runs.
+SweepPlan MakeSweepPlanOf(const Scene& scene, const std::vector<GridField>& grid,
+                          std::vector<std::uint64_t> seeds);
+/// The scene of a cell: the plan's scene with the plan's and the cell's settings.
+Scene CellScene(const SweepPlan& plan, const SweepCell& cell);
 
-struct SweepPaths {
-  std::string dir;     // the sweep folder
-  std::string taskff;  // the program the lines run
-  std::string cache;   // the offline cache every cell shares
+/// The held-out set for choosing hyperparameters (sweep --validation): its settings, seed
+/// 9001 and 100 tasks, never the reporting set (seed 777).
+std::vector<std::string> ValidationSettings();
+
+struct SweepFolder {
+  std::string dir;     // the sweep folder (absolute)
+  std::string cache;   // the offline cache every cell shares (absolute)
   bool plots = false;  // cells draw their plots
 };
 
-/// The command line of a cell: `taskff run … --continue > cells/NAME.log 2>&1`, every
-/// path absolute and every argument quoted for sh.
-std::string CellCommand(const SweepPlan& plan, const SweepCell& cell, const SweepPaths& paths);
+/// Writes sweep.json into folder.dir (with the cache and plots), whole (by rename), and
+/// creates cells/: two sweeps may write it at once.
+void WriteSweepPlan(const SweepPlan& plan, const SweepFolder& folder);
+/// The folder of DIR/sweep.json (its cache and plots).
+SweepFolder ReadSweepFolder(const std::string& dir);
 
-/// Writes sweep.json, jobs.txt, slurm.sbatch and README.txt into paths.dir (and creates
-/// cells/). Each file whole (by rename), so two sweeps may write them at once.
-void WriteSweepPlan(const SweepPlan& plan, const SweepPaths& paths);
+/// A run that continues what its folder holds (`taskff run --continue`, a sweep cell):
+/// under the folder's lock (waiting while another process or thread holds it), a folder
+/// with this scene's finished results is left as it is (returns false), one with its
+/// checkpoint is resumed, else the run starts; *result receives what it ran.
+bool ContinueRun(const Scene& scene, RunOptions options, RunResult* result);
 
-/// Runs every cell of the folder's plan that is not done, `jobs` at a time, each as its
-/// line of jobs.txt through /bin/sh, with a progress line. Returns the cells that failed.
-std::vector<std::string> RunSweepJobs(const std::string& dir, int jobs);
+/// Runs one cell in this process, as its job line (`taskff run --continue`) would: under
+/// the cell's lock, a done cell is skipped and a killed one resumed from its checkpoint; the
+/// run's outcome goes to cells/NAME.log (its last line "taskff: …" if it failed). Returns
+/// true if the cell is done.
+bool RunSweepCell(const SweepFolder& folder, const SweepPlan& plan, const SweepCell& cell);
+
+/// Runs every cell of the folder's plan that is not done, `jobs` at a time in this process
+/// (RunSweepCell), with a progress line. Returns the cells that failed.
+std::vector<std::string> RunSweepCells(const std::string& dir, int jobs);
 
 // The sweep folder, as the runner (sweep.cc) and collect (sweep_collect.cc) read it.
 /// DIR/sweep.json; std::invalid_argument naming it if it is missing, truncated or of
@@ -91,6 +112,15 @@ std::string CellDir(const std::string& dir, const SweepCell& cell);
 std::vector<std::string> SettingsOf(const SweepPlan& plan, const SweepCell& cell);
 /// True if the last non-empty line of a cell's log is taskff's error line.
 bool LogEndsInError(const std::string& log);
+
+/// A comparison (every learner of scene.compare × its seeds, on the same tasks) run in this
+/// process as a sweep into out_dir, `jobs` cells at a time, planned from the scene in memory
+/// (MakeSweepPlanOf: its runs name its file as it does), the learners' offline work done once
+/// first, the cells run (RunSweepCells) and are collected (the comparison files). Returns
+/// the comparison table. Throws std::invalid_argument for a scene without compare learners,
+/// std::runtime_error naming the cells that failed.
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
+                   const std::string& cache_dir);
 
 /// An output folder against the scene it should hold (`taskff run --continue`): done
 /// (summary.json and timing.json of this scene), resumable (a checkpoint of this scene),
@@ -107,6 +137,7 @@ const char* ToString(CellStatus status);
 struct CollectReport {
   int done = 0;
   std::vector<std::pair<std::string, CellStatus>> left_out;  // cell name and why
+  Json comparison;  // the comparison table, for a sweep of learners × seeds all done (else null)
 };
 
 /// `taskff collect DIR`: sweep.csv (a row per finished cell: settings, seed, R at every

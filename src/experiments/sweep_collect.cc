@@ -9,8 +9,9 @@
 #include "src/experiments/comparison.h"
 #include "src/experiments/scene.h"
 #include "src/experiments/sweep.h"
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "src/io/plot.h"
+#include "src/io/text.h"
 
 // taskff collect: the figures of the finished cells of a sweep folder, as sweep.csv,
 // sweep.md and a plot per grid field (and the comparison files for learners × seeds).
@@ -83,7 +84,7 @@ std::string CsvField(const std::string& s) {
 CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const SweepCell& cell,
                         Json* summary) {
   const std::string out = CellDir(dir, cell);
-  const Json scene = LoadScene(plan.scene_file, SettingsOf(plan, cell)).json;
+  const Json scene = CellScene(plan, cell).json;
   if (fs::exists(out) && StatusOfRun(out, scene) == RunStatus::kDone) {
     *summary = Json::parse(ReadTextFile(out + "/summary.json"));  // parsed by StatusOfRun already
     return CellStatus::kDone;
@@ -300,13 +301,13 @@ void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<
 // A sweep over learners × seeds alone is a comparison: once every cell is done, the
 // comparison files of `taskff compare` too.
 void WriteComparisonIfComplete(const std::string& dir, const SweepPlan& plan,
-                               const CollectReport& report) {
-  const Scene scene = LoadScene(plan.scene_file, plan.base_settings);
-  if (!plan.grid.empty() || scene.compare_learners.empty() || !report.left_out.empty()) return;
+                               CollectReport* report) {
+  const Scene scene = SceneWith(plan.scene, plan.base_settings, plan.scene_file);
+  if (!plan.grid.empty() || scene.compare_learners.empty() || !report->left_out.empty()) return;
   std::vector<std::vector<std::string>> dirs(plan.learners.size());
   for (std::size_t i = 0; i < plan.cells.size(); ++i)
     dirs[i / plan.seeds.size()].push_back(CellDir(dir, plan.cells[i]));
-  WriteComparisonOfRuns(scene, dir, dirs);
+  report->comparison = WriteComparisonOfRuns(scene, dir, dirs);
 }
 
 }  // namespace
@@ -330,7 +331,7 @@ CollectReport CollectSweep(const std::string& dir) {
   if (!done.empty()) {
     for (std::size_t f = 0; f < plan.grid.size(); ++f) PlotField(dir, plan, done, f);
   }
-  WriteComparisonIfComplete(dir, plan, report);
+  WriteComparisonIfComplete(dir, plan, &report);
   return report;
 }
 

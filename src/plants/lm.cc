@@ -12,7 +12,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "src/io/csv.h"
+#include "src/io/cache.h"
 
 namespace taskff {
 

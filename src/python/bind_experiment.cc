@@ -102,8 +102,7 @@ py::object Compare(const ScenePtr& scene, const std::string& out, int jobs,
   Json table;
   {
     py::gil_scoped_release release;
-    PrecomputeOffline(*scene, jobs, cache_dir);
-    table = RunComparison(*scene, out, jobs, cache_dir);
+    table = RunComparison(*scene, out, jobs, cache_dir);  // the program's sweep, in-process
   }
   return ToPython(table);
 }
@@ -137,6 +136,10 @@ scene is ValueError naming the file, the field and the value (the CLI's message)
         py::arg("progress"), py::arg("plots"), py::arg("cache_dir"));
   m.def("_compare", &Compare, py::arg("scene"), py::arg("out"), py::arg("jobs"),
         py::arg("cache_dir"));
+  m.def("default_cache_dir", &DefaultCacheDir,
+        "The offline cache the taskff program uses: $TASKFF_CACHE, else ~/.cache/taskff.");
+  m.def("worker_threads", &WorkerThreads, py::arg("requested"),
+        "The worker threads of a run asking for `requested` (0: all cores).");
 }
 
 }  // namespace taskff::python

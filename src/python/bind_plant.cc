@@ -19,9 +19,8 @@ namespace {
 // A plant section as the scene parser reads it (the same checks and messages as a scene's
 // "plant"), built with its measurement noise seeded with `seed`.
 std::shared_ptr<PlantHandle> MakePlantFromJson(const py::dict& section, std::uint64_t seed) {
-  Json scene = {{"plant", ToJson(section, "plant")}};
-  const Scene parsed = ParseScene(scene, "make_plant");
-  return std::make_shared<PlantHandle>(MakePlant(parsed.plant, seed));
+  return std::make_shared<PlantHandle>(
+      MakePlantFromSection(ToJson(section, "plant"), "make_plant", seed));
 }
 
 // One task, p and u checked, the physics without the GIL; a diverged motion raises.

@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "src/io/csv.h"
+#include "src/io/files.h"
 #include "src/rendering/video_pipe.h"
 
 namespace taskff {

@@ -10,12 +10,9 @@ from .learner import Learner
 
 
 def default_cache_dir():
-    """The offline cache the taskff program uses: $TASKFF_CACHE, else ~/.cache/taskff."""
-    if os.environ.get("TASKFF_CACHE"):
-        return os.environ["TASKFF_CACHE"]
-    if os.environ.get("HOME"):
-        return os.path.join(os.environ["HOME"], ".cache", "taskff")
-    return ".taskff_cache"
+    """The offline cache the taskff program uses: $TASKFF_CACHE, else ~/.cache/taskff
+    (the C++ core's policy, one for the program and Python)."""
+    return _taskff.default_cache_dir()
 
 
 def make_plant(plant="arm", *, seed=0, **options):

@@ -1,0 +1,98 @@
+// taskff simulate: one task of the flexible arm, its Y printed in full precision. The plant
+// is built from the flags through the plant registry, as a scene's "plant" object.
+#include <iostream>
+#include <optional>
+
+#include "src/cli/cli.h"
+#include "src/experiments/scene.h"
+#include "src/io/text.h"
+#include "src/plants/arm_options.h"
+#include "src/plants/trajectory.h"
+
+namespace taskff::cli {
+
+namespace {
+
+class Simulate final : public Command {
+ public:
+  CLI::App* Add(CLI::App& app) override {
+    CLI::App* s = app.add_subcommand(
+        "simulate", "Run one task of the flexible arm; print Y (full precision) and ‖Y‖.");
+    s->add_option("--task", task_,
+                  "Task parameters p1,p2,p3[,mu] in radians: elbow start, elbow goal, shoulder "
+                  "increment (default: the papers' test motion)")
+        ->delimiter(',');
+    s->add_option("--u", u_, "Feedforward weights U (default: zeros)")->delimiter(',');
+    s->add_option("--payload", payload_, "Tip payload mass mu (default 0)");
+    s->add_option("--trajectory", trajectory_,
+                  "Write the trajectory (t, q, gamma, q_d, u, tau) to this CSV file");
+    s->add_option("--model", model_, "MJCF model file")->capture_default_str();
+    s->add_flag("--allow-extrapolation", allow_extrapolation_, "Run tasks outside the task box");
+    s->add_option("--degree", degree_, "B-spline degree of the feedforward: 0, 1, 2 or 3")
+        ->capture_default_str();
+    s->add_option("--noise", noise_, "Measurement noise stddev on Y")->capture_default_str();
+    s->add_option("--seed", seed_, "Seed of the measurement noise")->capture_default_str();
+    s->add_option("--stiffness", stiffness_, "Joint stiffness K (one value, or K1,K2)")
+        ->delimiter(',');
+    s->add_option("--max-timestep", max_timestep_, "Largest integrator step");
+    s->add_option("--integrator", integrator_, "RK4, Euler or implicit")->capture_default_str();
+    return s;
+  }
+
+  int Run() override {
+    const std::unique_ptr<Plant> plant = MakePlantFromSection(Section(), "taskff simulate", seed_);
+    const std::optional<Eigen::VectorXd> test = plant->test_motion();
+    const Eigen::VectorXd p = task_.empty() && test ? *test : ToVector(task_);
+    const Eigen::VectorXd u = u_.empty() ? Eigen::VectorXd::Zero(plant->nu()) : ToVector(u_);
+    Trajectory trajectory;
+    const TaskResult result = plant->Run(p, u, trajectory_.empty() ? nullptr : &trajectory);
+    if (!result.ok()) {
+      std::cerr << "taskff simulate: task failed: " << result.message << "\n";
+      return kExitTaskFailed;
+    }
+    std::cout << "Y:";
+    for (Eigen::Index i = 0; i < result.y.size(); ++i)
+      std::cout << ' ' << FormatDouble(result.y[i]);
+    std::cout << "\nnorm_Y: " << FormatDouble(result.y.norm()) << "\n";
+    if (!trajectory_.empty()) WriteTrajectoryCsv(trajectory, trajectory_);
+    return kExitOk;
+  }
+
+ private:
+  // The scene "plant" object of the flags.
+  Json Section() const {
+    Json s{{"type", "arm"},
+           {"model_path", model_},
+           {"spline_degree", degree_},
+           {"integrator", integrator_},
+           {"noise", noise_},
+           {"allow_extrapolation", allow_extrapolation_}};
+    if (payload_) s["payload"] = *payload_;
+    if (max_timestep_) s["max_timestep"] = *max_timestep_;
+    if (stiffness_.size() == 1) s["stiffness"] = stiffness_[0];
+    if (stiffness_.size() == 2) s["stiffness"] = stiffness_;
+    if (stiffness_.size() > 2)
+      throw std::invalid_argument("--stiffness: expected 1 or 2 values, got " +
+                                  std::to_string(stiffness_.size()));
+    if (task_.size() == 4) s["payload_is_task_parameter"] = true;
+    return s;
+  }
+
+  std::vector<double> task_, u_, stiffness_;
+  std::optional<double> payload_, max_timestep_;
+  std::string trajectory_, model_ = DefaultArmModelPath(), integrator_ = "RK4";
+  bool allow_extrapolation_ = false;
+  int degree_ = 1;
+  double noise_ = 0;
+  unsigned long long seed_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> SimulateCommand() { return std::make_unique<Simulate>(); }
+
+Eigen::VectorXd ToVector(const std::vector<double>& v) {
+  return Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+}
+
+}  // namespace taskff::cli

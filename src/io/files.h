@@ -1,0 +1,42 @@
+// Files: read whole, written durably (a crash leaves the old file or the new one, never a
+// half), and folders checked writable before any work. Part of the io layer (src/io/).
+#pragma once
+
+#include <string>
+
+namespace taskff {
+
+/// An exclusive lock on a folder, held while this object lives: flock(2) on DIR.lock
+/// beside the folder, so the kernel releases it when the holder dies (a lock a killed
+/// process left is free again, with nothing to clean up). The holder's process id and
+/// command line are written in the lock file, so that a refusal names it. Locks of two
+/// threads of one process exclude each other too.
+class FolderLock {
+ public:
+  enum class Mode {
+    kWait,    // wait for the holder to finish (sweep cells: a second sweep runs each cell once)
+    kRefuse,  // throw std::runtime_error naming the holder (one writer per folder)
+  };
+  FolderLock(const std::string& dir, Mode mode);
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+/// The whole text of a file. Throws std::runtime_error naming it if it cannot be read.
+std::string ReadTextFile(const std::string& path);
+
+/// Creates the folder (and parents) and checks that a file can be written in it.
+/// Throws std::runtime_error naming the folder.
+void EnsureWritableDir(const std::string& dir);
+
+/// Writes a whole file so that a crash leaves either the old file or the new one: a
+/// temporary in the same folder (of this process and thread), flushed and fsync'ed,
+/// renamed, and the folder fsync'ed.
+/// Throws std::runtime_error naming the file.
+void WriteFileDurably(const std::string& path, const std::string& text);
+
+}  // namespace taskff

@@ -1,0 +1,98 @@
+#include "src/io/text.h"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+namespace taskff {
+
+bool ParseDouble(const std::string& text, double* out) {
+  if (text.empty() || std::isspace(static_cast<unsigned char>(text[0]))) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double x = std::strtod(text.c_str(), &end);
+  if (end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(x)) return false;
+  *out = x;
+  return true;
+}
+
+std::vector<std::string> SplitAt(const std::string& text, char sep) {
+  std::vector<std::string> pieces;
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find(sep, start)) != std::string::npos; start = end + 1)
+    pieces.push_back(text.substr(start, end - start));
+  pieces.push_back(text.substr(start));
+  return pieces;
+}
+
+std::vector<double> ParseNumberList(const std::string& text, char sep, const std::string& what) {
+  if (text.empty()) throw std::invalid_argument(what + " is empty");
+  std::vector<double> values;
+  for (const std::string& item : SplitAt(text, sep)) {
+    double x = 0;
+    if (!ParseDouble(item, &x)) {
+      throw std::invalid_argument(what + ": entry " + std::to_string(values.size() + 1) + " '" +
+                                  item + "' is not a finite number");
+    }
+    values.push_back(x);
+  }
+  return values;
+}
+
+std::string FormatDouble(double x) {
+  if (std::isnan(x)) return "nan";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buffer[32];
+  // %.17g always reads back exactly; it is longer than needed but portable.
+  std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+std::string FormatCount(double x) {
+  if (std::isnan(x)) return "—";
+  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.0f", x);
+  std::string digits = buffer, grouped;
+  const std::size_t sign = digits[0] == '-' ? 1 : 0;
+  for (std::size_t i = sign; i < digits.size(); ++i) {
+    if (i > sign && (digits.size() - i) % 3 == 0 && digits.size() - sign > 4) grouped += ' ';
+    grouped += digits[i];
+  }
+  return digits.substr(0, sign) + grouped;
+}
+
+std::string ShellQuote(const std::string& s, const std::string& what) {
+  std::string q = "'";
+  for (const char ch : s) {
+    if (static_cast<unsigned char>(ch) < 0x20 || ch == 0x7f) {
+      throw std::invalid_argument(what + " '" + s +
+                                  "' holds a control character (a newline, a tab, …)");
+    }
+    q += ch == '\'' ? std::string("'\\''") : std::string(1, ch);
+  }
+  return q + "'";
+}
+
+std::string FolderName(const std::string& s) {
+  const std::string safe = SafeName(s);
+  return safe.find_first_not_of('.') == std::string::npos ? "_" + safe : safe;
+}
+
+std::string SafeName(const std::string& s) {
+  std::string out;
+  for (char ch : s)
+    out += std::isalnum(static_cast<unsigned char>(ch)) || std::strchr("._=+-", ch) ? ch : '-';
+  return out;
+}
+
+}  // namespace taskff

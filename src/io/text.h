@@ -1,0 +1,42 @@
+// Text: numbers written and read back exactly, lists split, names made safe for files and
+// shells, and the one formatter of table cells. Part of the io layer (src/io/).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace taskff {
+
+/// Shortest decimal text that reads back to the same double; non-finite values as
+/// nan, inf, -inf.
+std::string FormatDouble(double x);
+
+/// A finite number written whole, as strtod reads it ("0.5x", "", " 1", "1e400" and "nan"
+/// are refused). Returns false, *out untouched, if not.
+bool ParseDouble(const std::string& text, double* out);
+
+/// The pieces of text between the separators (one piece for a text without any; an
+/// empty text gives one empty piece).
+std::vector<std::string> SplitAt(const std::string& text, char sep);
+
+/// Numbers separated by `sep`, each parsed whole by ParseDouble. Throws
+/// std::invalid_argument naming `what`, the entry (1-based) and its text; an empty text
+/// is refused too.
+std::vector<double> ParseNumberList(const std::string& text, char sep, const std::string& what);
+
+/// `s` as one shell word: single-quoted, each ' as '\''. Refuses (std::invalid_argument,
+/// naming `what`) a text with a control character: a newline would end a line of a job
+/// list, and the rest of it would run as a command of its own.
+std::string ShellQuote(const std::string& s, const std::string& what = "a shell word");
+
+/// A name safe in a file name: letters, digits and . _ = + - kept, anything else '-'.
+std::string SafeName(const std::string& s);
+
+/// SafeName as one folder name inside a parent: never empty, "." or ".." (a leading '_'
+/// is added), so that out/<name> stays under out/.
+std::string FolderName(const std::string& s);
+
+/// A count for a table: whole ("2990"), with thousands apart as 210 000 reads; NaN as "—".
+std::string FormatCount(double x);
+
+}  // namespace taskff
