@@ -73,6 +73,7 @@ add_library(taskff_numerics
   src/numerics/bspline.cc
   src/numerics/certainty_equivalent.cc
   src/numerics/change_detector.cc
+  src/numerics/levenberg_marquardt.cc
   src/numerics/random.cc
   src/numerics/rbf.cc
   src/numerics/rls.cc
@@ -261,7 +262,7 @@ if(TASKFF_BUILD_TESTS)
     endforeach()
   endmacro()
 
-  taskff_test_files(files bspline task_box random rbf rls change_detector)
+  taskff_test_files(files bspline task_box random rbf rls change_detector levenberg_marquardt)
   taskff_add_tests(numerics_tests unit taskff_numerics ${files})
   if(TASKFF_PCH)  # the tests' headers, GoogleTest with them, parsed once for every test
     target_precompile_headers(numerics_tests PRIVATE ${TASKFF_PCH_HEADERS} <gtest/gtest.h>)

@@ -8,6 +8,7 @@
 #include "src/io/cache.h"
 #include "src/io/files.h"
 #include "src/numerics/random.h"
+#include "src/plants/lm.h"
 
 namespace taskff {
 
@@ -161,53 +162,101 @@ void BestFit::Start(const Config& o) {
     k_.data()[i] += o.start_perturbation * rms * rng.Normal();
 }
 
+// best_fit's objective as the one solver sees it (levenberg_marquardt.h): linearized by
+// fresh Jacobians of every training task at K = k_ (not at the start: the first evaluation
+// made them), each trial K the certainty-equivalent solve with the damping as its step
+// weight μ, its gain ratio the actual decrease of the mean cost over the model's.
+class BestFit::FitProblem final : public LeastSquaresProblem {
+ public:
+  FitProblem(BestFit* fit, const Config& o, const Plant& model)
+      : fit_(fit), o_(o), model_(model), solver_(fit->nu(), fit->net_.size(), o.training) {}
+
+  // The first evaluation, with the Jacobians: returns the mean cost at K = k_.
+  double Start() {
+    cost_ = Evaluate(model_, fit_->context(), fit_->net_, fit_->training_, fit_->k_, o_.rho,
+                     o_.fd_step, &y_, &g_, "best_fit Jacobians, iteration 1");
+    fresh_ = true;
+    return cost_;
+  }
+  // max_i max diag(G_iᵀG_i) at the start: the damping's scale.
+  double CurvatureScale() const { return taskff::CurvatureScale(g_); }
+  const Eigen::MatrixXd& y() const { return y_; }
+
+  double Linearize() override {
+    ++iteration_;
+    if (!fresh_) {
+      Evaluate(model_, fit_->context(), fit_->net_, fit_->training_, fit_->k_, o_.rho, o_.fd_step,
+               &y_, &g_, "best_fit Jacobians, iteration " + std::to_string(iteration_));
+    }
+    fresh_ = false;
+    const double gradient = fit_->Linearize(o_, y_, g_, &solver_);
+    model_before_ = solver_.ModelCost(fit_->k_, o_.rho);
+    return gradient;
+  }
+  bool SolveDamped(double mu) override {
+    mu_ = mu;
+    if (!solver_.Solve(CertaintyEquivalentOptions{o_.rho, mu, o_.ridge}, fit_->k_, &k_new_))
+      return false;
+    predicted_ = model_before_ - solver_.ModelCost(k_new_, o_.rho);
+    return true;
+  }
+  double TrialCost() override {
+    trial_cost_ = Evaluate(model_, fit_->context(), fit_->net_, fit_->training_, k_new_, o_.rho,
+                           o_.fd_step, &y_new_, nullptr, "");
+    std::fprintf(stderr, "best_fit: iteration %d, mu %.3g: mean |Y| %.6g, cost %.6g → %.6g%s\n",
+                 iteration_, mu_, MeanNorm(y_new_), cost_, trial_cost_,
+                 trial_cost_ < cost_ ? "" : " (rejected)");
+    return trial_cost_;
+  }
+  double GainRatio(double actual) const override {
+    return static_cast<double>(o_.training) * actual / predicted_;
+  }
+  void AcceptTrial() override {
+    step_ = (k_new_ - fit_->k_).norm();
+    fit_->k_ = k_new_;
+    y_ = y_new_;
+    cost_ = trial_cost_;
+    BestFitReport& r = fit_->report_;
+    r.cost.push_back(cost_);
+    r.mean_norm_y.push_back(MeanNorm(y_));
+    r.mu.push_back(mu_);
+  }
+  double StepNorm() const override { return step_; }
+  double ParameterNorm() const override { return fit_->k_.norm(); }
+
+ private:
+  BestFit* fit_;
+  const Config& o_;
+  const Plant& model_;
+  CertaintyEquivalentSolver solver_;
+  Eigen::MatrixXd y_, y_new_, k_new_;
+  std::vector<Eigen::MatrixXd> g_;
+  double cost_ = 0, trial_cost_ = 0, model_before_ = 0, predicted_ = 0, mu_ = 0, step_ = 0;
+  int iteration_ = 0;
+  bool fresh_ = false;
+};
+
 void BestFit::Fit(const Config& o) {
-  const LearnerContext& c = context();
   const auto runs = std::make_shared<RunCounter>();  // the fit's own count, for its report
-  const CountingPlant model(c.model->Clone(), runs);
-  Eigen::MatrixXd y;
-  std::vector<Eigen::MatrixXd> g;
-  double cost = Evaluate(model, c, net_, training_, k_, o.rho, o.fd_step, &y, &g,
-                         "best_fit Jacobians, iteration 1");
+  const CountingPlant model(context().model->Clone(), runs);
+  FitProblem problem(this, o, model);
+  const double cost = problem.Start();
   report_ = BestFitReport();
   report_.cost = {cost};
-  report_.mean_norm_y = {MeanNorm(y)};
-  report_.stopped_by = "max_iterations";
-  const double scale = CurvatureScale(g);
-  LmDamping damping(o.damping * scale, 1e-16 * scale);
-  CertaintyEquivalentSolver solver(nu(), net_.size(), o.training);
-  for (report_.iterations = 1;; ++report_.iterations) {
-    if (report_.iterations > o.max_iterations) {
-      report_.stopped_by = "max_iterations";
-      break;
-    }
-    if (report_.iterations > 1) {
-      const std::string label =
-          "best_fit Jacobians, iteration " + std::to_string(report_.iterations);
-      Evaluate(model, c, net_, training_, k_, o.rho, o.fd_step, &y, &g, label);
-    }
-    report_.gradient.push_back(Linearize(o, y, g, &solver));
-    if (report_.gradient.back() <= o.gradient_tolerance * report_.gradient.front()) {
-      report_.stopped_by = "gradient";
-      break;
-    }
-    const double cost_before = cost;
-    const Eigen::MatrixXd k_before = k_;
-    if (!Step(o, model, &solver, &damping, &cost, &y)) {
-      report_.stopped_by = "no_descent";
-      break;
-    }
-    if (cost_before - cost <= o.tolerance * cost) {
-      report_.stopped_by = "cost";
-      break;
-    }
-    if ((k_ - k_before).norm() <= o.step_tolerance * (k_.norm() + o.step_tolerance)) {
-      report_.stopped_by = "step";
-      break;
-    }
-  }
-  report_.iterations = std::min(report_.iterations, o.max_iterations);
-  report_.converged = report_.stopped_by != "max_iterations";
+  report_.mean_norm_y = {MeanNorm(problem.y())};
+  LevenbergMarquardtOptions solver;
+  solver.damping = LevenbergMarquardtOptions::Damping::kGainRatio;
+  solver.initial_damping = o.damping * problem.CurvatureScale();
+  solver.min_damping = 1e-16 * problem.CurvatureScale();
+  solver.max_iterations = o.max_iterations;
+  solver.cost_tolerance = o.tolerance;
+  solver.gradient_tolerance = o.gradient_tolerance;
+  solver.step_tolerance = o.step_tolerance;
+  const LevenbergMarquardtSummary summary = MinimizeLeastSquares(&problem, cost, solver);
+  report_.gradient = summary.gradient;
+  report_.iterations = summary.iterations;
+  report_.stopped_by = ToString(summary.status);
+  report_.converged = summary.converged();
   report_.runs = runs->value();
   std::fprintf(stderr,
                "best_fit: %s (stopped by %s) after %d Jacobian evaluations, mean |Y| %.5g\n",
@@ -229,44 +278,6 @@ double BestFit::Linearize(const Config& o, const Eigen::MatrixXd& y,
     gradient.noalias() += (g[i].transpose() * y.col(i) + o.rho * u) * phi.transpose();
   }
   return gradient.norm() / o.training;
-}
-
-// One damped Gauss–Newton step from k_: the solve at the current μ, retried with a larger
-// μ until the true cost falls (at most 12 attempts). On success k_, *cost and *y are the
-// new point's and the step is recorded.
-bool BestFit::Step(const Config& o, const Plant& model, CertaintyEquivalentSolver* solver,
-                   LmDamping* damping, double* cost, Eigen::MatrixXd* y) {
-  const LearnerContext& c = context();
-  const double m = o.training;
-  const double model_before = solver->ModelCost(k_, o.rho);
-  for (int attempt = 0; attempt < 12; ++attempt) {
-    const double mu = damping->mu();
-    Eigen::MatrixXd k_new;
-    if (!solver->Solve(CertaintyEquivalentOptions{o.rho, mu, o.ridge}, k_, &k_new)) {
-      damping->Reject();
-      continue;
-    }
-    Eigen::MatrixXd y_new;
-    const double cost_new =
-        Evaluate(model, c, net_, training_, k_new, o.rho, o.fd_step, &y_new, nullptr, "");
-    const double predicted = model_before - solver->ModelCost(k_new, o.rho);
-    std::fprintf(stderr, "best_fit: iteration %d, mu %.3g: mean |Y| %.6g, cost %.6g → %.6g%s\n",
-                 report_.iterations, mu, MeanNorm(y_new), *cost, cost_new,
-                 cost_new < *cost ? "" : " (rejected)");
-    if (!(cost_new < *cost)) {
-      damping->Reject();
-      continue;
-    }
-    damping->Accept(m * (*cost - cost_new) / predicted);
-    k_ = k_new;
-    *cost = cost_new;
-    *y = y_new;
-    report_.cost.push_back(cost_new);
-    report_.mean_norm_y.push_back(MeanNorm(y_new));
-    report_.mu.push_back(mu);
-    return true;
-  }
-  return false;
 }
 
 Json BestFit::Report() const { return ReportToJson(report_); }

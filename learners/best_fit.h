@@ -9,17 +9,17 @@
 //   Y_i = S(KΦ_i, p_i), G_i = ∂S/∂U at KΦ_i (central differences, 2·NU runs a task);
 //   Z_i = Y_i − G_i KΦ_i; K_new = the certainty-equivalent solve
 //   (src/numerics/certainty_equivalent.h) with Ĝ_i = G_i, Ẑ_i = Z_i and step weight μ (the LM
-//   damping, src/plants/lm.h's LmDamping); accepted if the true cost falls, else μ grows and the
-//   step is solved again.
+//   damping); accepted if the true cost falls, else μ grows and the step is solved again —
+//   the one solver's iteration (src/numerics/levenberg_marquardt.h, Nielsen's damping rule).
 // μ starts at `damping` × the largest curvature max_i max diag(G_iᵀG_i) at K = 0 and may
 // fall to 1e-16 of it: the weak directions of ∂S/∂U (σ₈ ≈ 1e-5 on the arm, σ² ≈ 1e-10
 // against a largest σ² ≈ 2e-4) are reached only by a nearly undamped step. (Held near
 // 1e-6, as before this solver, μ stalled the fit at about half of its floor.)
 // It stops, converged, when an accepted step lowers the cost by less than `tolerance` of
 // it, when the gradient ‖Σ_i (G_iᵀY_i + ρU_i)Φ_iᵀ‖_F has fallen below
-// `gradient_tolerance` of its value at the start, when the step ‖ΔK‖_F is below
-// `step_tolerance`·(‖K‖_F + step_tolerance), or when no μ gives a descent; else after
-// max_iterations Jacobian evaluations (not converged). The plant runs on context.threads
+// `gradient_tolerance` of its value at the start, or when the step ‖ΔK‖_F is below
+// `step_tolerance`·(‖K‖_F + step_tolerance); not converged when no μ gives a descent
+// (no_descent) or after max_iterations Jacobian evaluations. The plant runs on context.threads
 // clones. The result is cached like the node optima (key: model, network, training set,
 // ρ, the solver and its options), with the cost, damping and gradient of every iteration,
 // so a floor can be shown to be converged; the saved state holds K and that report, so
@@ -38,8 +38,8 @@
 
 #include "learners/learner.h"
 #include "src/numerics/certainty_equivalent.h"
+#include "src/numerics/levenberg_marquardt.h"
 #include "src/numerics/rbf.h"
-#include "src/plants/lm.h"
 
 namespace taskff {
 
@@ -50,7 +50,7 @@ struct BestFitReport {
   std::vector<double> mu;           // the damping of each accepted step
   std::vector<double> gradient;  // ‖∇_K‖_F / M at each Jacobian evaluation; [0] at the start
   int iterations = 0;            // Jacobian evaluations
-  bool converged = false;        // stopped by a tolerance or no descent, not by max_iterations
+  bool converged = false;        // stopped by a tolerance (cost, gradient or step)
   std::string stopped_by;        // cost | gradient | step | no_descent | max_iterations
   long runs = 0;                 // plant runs of the fit (SPEC §9), kept in the cache
 };
@@ -80,8 +80,7 @@ class BestFit final : public FixedWeightsLearner {
   void Fit(const Config& config);
   double Linearize(const Config& config, const Eigen::MatrixXd& y,
                    const std::vector<Eigen::MatrixXd>& g, CertaintyEquivalentSolver* solver) const;
-  bool Step(const Config& config, const Plant& model, CertaintyEquivalentSolver* solver,
-            LmDamping* damping, double* cost, Eigen::MatrixXd* y);
+  class FitProblem;  // the fit as the solver sees it (best_fit.cc)
   void Start(const Config& config);
   bool LoadCache(const std::string& file, const Json& key);
   void WriteCache(const std::string& file, const Json& key) const;

@@ -22,6 +22,7 @@ Json OptimumToJson(const std::vector<double>& p, const TaskOptimum& o) {
               {"gradient_ratio", o.gradient_ratio},
               {"iterations", o.iterations},
               {"converged", o.converged},
+              {"status", o.status},
               {"runs", o.runs}};
 }
 
@@ -34,6 +35,7 @@ TaskOptimum OptimumFromJson(const Json& j, int nu, const std::string& what) {
   o.iterations = j.at("iterations").get<int>();
   o.converged = j.at("converged").get<bool>();
   o.runs = j.value("runs", 0L);  // states saved before runs were counted lack it
+  o.status = j.value("status", o.converged ? "cost" : "max_iterations");
   return o;
 }
 
@@ -99,7 +101,8 @@ TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
   o.cost_zero = plant->Run(p, zero).y.squaredNorm();
   o.gradient_ratio = r.gradient_start > 0 ? r.gradient_end / r.gradient_start : 0;
   o.iterations = r.iterations;
-  o.converged = r.status == LmStatus::kConverged;
+  o.converged = r.converged();
+  o.status = ToString(r.status);
   o.runs = runs->value();
   if (!file.empty()) WriteJsonCache(file, key, OptimumToJson(Key(p), o), "ceiling");
   return o;
@@ -189,6 +192,9 @@ void Ceiling::SetState(const Json& state) {
       throw std::invalid_argument("ceiling state: a task of the wrong size");
     optima.emplace(p, OptimumFromJson(j, nu(), "ceiling state"));
   }
+  long runs = 0;  // a resumed run has spent them all the same (SPEC §9)
+  for (const auto& [p, o] : optima) runs += o.runs;
+  context().CreditModelRuns(runs);
   std::lock_guard<std::mutex> lock(memory_->mutex);
   memory_->optima = std::move(optima);
 }

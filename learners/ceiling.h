@@ -2,9 +2,9 @@
 // plant,
 //   U*(p) = argmin_U ‖S(U, p)‖² + ρ‖U‖²,
 // by Levenberg–Marquardt with fresh central-difference Jacobians from U = 0 (src/plants/lm.h,
-// MinimizeTask: the step (GᵀG + (ρ+μ)I)⁻¹(GᵀY + ρU), μ ÷ 3 on an accepted step, × 4 on a
-// rejected one). No map p ↦ U, and so no learner, beats it at that ρ: it is the line every
-// learner and every floor (learners/best_fit.h) is drawn against. It is an oracle, not a
+// MinimizeTask on the one solver: the step (GᵀG + (ρ+μ)I)⁻¹(GᵀY + ρU), μ ÷ 3 on an accepted
+// step, × 4 on a rejected one). No map p ↦ U, and so no learner, beats it at that ρ: it is the line
+// every learner and every floor (learners/best_fit.h) is drawn against. It is an oracle, not a
 // learner: it runs the plant itself for every task it is asked about.
 //
 // Predict(p) is U*(p). Each optimum is computed once: held in memory (shared by the
@@ -42,7 +42,8 @@ struct TaskOptimum {
   double cost_zero = 0;       // J(0) = ‖Y(0)‖²
   double gradient_ratio = 0;  // ‖GᵀY + ρU‖ at U* over its value at U = 0
   int iterations = 0;         // Jacobian evaluations
-  bool converged = false;     // the LM status
+  bool converged = false;     // stopped by the cost tolerance (not by no descent or iterations)
+  std::string status;         // the solver's status (levenberg_marquardt.h: cost, no_descent, …)
   long runs = 0;              // plant runs of the solve (SPEC §9), kept in the cache
 };
 

@@ -1,6 +1,5 @@
 #include "learners/learner.h"
 
-#include <Eigen/Cholesky>
 #include <algorithm>
 #include <cctype>
 #include <stdexcept>
@@ -167,13 +166,11 @@ void GaussNewtonRefinement(Eigen::MatrixXd g, double rho, double mu,
   const auto cost = [rho](const Eigen::VectorXd& y, const Eigen::VectorXd& v) {
     return y.squaredNorm() + rho * v.squaredNorm();
   };
-  Eigen::VectorXd best_u = u, best_y = first.y;
+  Eigen::VectorXd best_u = u, best_y = first.y, step(g.cols());
   double best_cost = cost(best_y, best_u);
-  Eigen::MatrixXd a(g.cols(), g.cols());
+  DampedStep damped(static_cast<int>(g.cols()));
   while (refinement->remaining() > 0) {
-    a.noalias() = g.transpose() * g;
-    a.diagonal().array() += rho + mu;
-    const Eigen::VectorXd step = -a.llt().solve(g.transpose() * best_y + rho * best_u);
+    if (!damped.Compute(g, best_y, best_u, rho, mu, step)) return;
     const Eigen::VectorXd next_u = best_u + step;
     const TaskResult r = refinement->Apply(next_u);
     if (!r.ok()) return;

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "src/io/json_util.h"
+#include "src/numerics/levenberg_marquardt.h"
 #include "src/numerics/rbf.h"
 #include "src/plants/counting_plant.h"
 #include "src/plants/plant.h"

@@ -8,7 +8,7 @@
 namespace taskff {
 
 SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& context)
-    : Learner(context) {
+    : Learner(context), step_(context.nu) {
   OptionReader r(options, "learner 'single_task'");
   const std::vector<double> task = r.NumberVector("task", {});
   const std::string jacobian = r.String("jacobian", "projection");
@@ -48,10 +48,6 @@ SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& 
   s_.resize(nu);
   yhat_.resize(ny);
   xi_.resize(nu);
-  a_.resize(nu, nu);
-  // Factor once so the solver is sized and its status set (a default LLT leaves it
-  // unset, and copying that, as Clone() does, reads an indeterminate value).
-  llt_.compute(Eigen::MatrixXd::Identity(nu, nu));
   if (!task.empty()) CheckTask(Eigen::Map<const Eigen::VectorXd>(task.data(), context.np));
 }
 
@@ -78,13 +74,7 @@ void SingleTaskLearner::SetJacobian(const Eigen::Ref<const Eigen::MatrixXd>& g) 
 // U ← base − ((ρ+μ)I + ĜᵀĜ)⁻¹ (ρ base + Ĝᵀ y).
 void SingleTaskLearner::LmStep(const Eigen::Ref<const Eigen::VectorXd>& base,
                                const Eigen::Ref<const Eigen::VectorXd>& y) {
-  a_.noalias() = g_.transpose() * g_;
-  a_.diagonal().array() += rho_ + mu_;
-  s_.noalias() = g_.transpose() * y;
-  s_ += rho_ * base;
-  llt_.compute(a_);
-  llt_.solveInPlace(s_);
-  u_ = base - s_;
+  if (step_.Compute(g_, y, base, rho_, mu_, s_)) u_ = base + s_;  // the one solver's step
 }
 
 void SingleTaskLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,

@@ -1,6 +1,7 @@
 // Single-task learning [S 4], [T II] (Problem 2): one fixed task p, repeated.
 //
-// Levenberg–Marquardt with a constant μ [S 44]:
+// Levenberg–Marquardt with a constant μ [S 44], the one solver's damped step
+// (src/numerics/levenberg_marquardt.h, DampedStep):
 //   U ← U − ((ρ+μ)I + ĜᵀĜ)⁻¹ (ρU + Ĝᵀ Ŷ)
 // with the Jacobian estimate Ĝ from one of:
 //   "given":      fixed, by finite differences of the context's model at (p, U = 0);
@@ -20,9 +21,8 @@
 // "given"/"broyden").
 #pragma once
 
-#include <Eigen/Cholesky>
-
 #include "learners/learner.h"
+#include "src/numerics/levenberg_marquardt.h"
 
 namespace taskff {
 
@@ -77,8 +77,7 @@ class SingleTaskLearner final : public Learner {
   long tasks_ = 0;
   // Workspace.
   Eigen::VectorXd w_, e_, s_, yhat_, xi_;
-  Eigen::MatrixXd a_;
-  Eigen::LLT<Eigen::MatrixXd> llt_;
+  DampedStep step_;
 };
 
 }  // namespace taskff

@@ -308,6 +308,35 @@ TEST(ArmPlant, CloneGivesIdenticalResultsOnOtherThreads) {
   EXPECT_EQ(yb, plant.Run(Vec({2.0, 1.0, -1.0}), -SomeU()).y);
 }
 
+// The model is read, never written, while running: clones share it (a clone copies its
+// mjData only), and with the payload a task parameter each clone has its own, whose mass
+// each run sets; two clones of different payloads on two threads give what one gives alone.
+TEST(ArmPlant, ClonesShareOneModelAndCopyOnlyTheirData) {
+  ArmPlant plant;
+  const std::unique_ptr<Plant> clone = plant.Clone();
+  EXPECT_EQ(&dynamic_cast<const ArmPlant&>(*clone).model(), &plant.model());
+  ArmOptions options;
+  options.payload_is_task_parameter = true;
+  ArmPlant loaded(options);
+  const std::unique_ptr<Plant> a = loaded.Clone(), b = loaded.Clone();
+  EXPECT_NE(&dynamic_cast<const ArmPlant&>(*a).model(), &loaded.model());
+  const Eigen::VectorXd light = Vec({1.0, 1.8, 1.2, 0.0}), heavy = Vec({1.0, 1.8, 1.2, 0.4});
+  const Eigen::VectorXd y_light = loaded.Run(light, SomeU()).y,
+                        y_heavy = loaded.Run(heavy, SomeU()).y;
+  ASSERT_NE(y_light, y_heavy);
+  Eigen::VectorXd ya, yb;
+  std::thread ta([&] {
+    for (int i = 0; i < 10; ++i) ya = a->Run(light, SomeU()).y;
+  });
+  std::thread tb([&] {
+    for (int i = 0; i < 10; ++i) yb = b->Run(heavy, SomeU()).y;
+  });
+  ta.join();
+  tb.join();
+  EXPECT_EQ(ya, y_light);
+  EXPECT_EQ(yb, y_heavy);
+}
+
 TEST(ArmPlant, TrajectoryRecordsTheMotion) {
   ArmPlant plant;
   Trajectory traj;

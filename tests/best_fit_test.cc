@@ -80,14 +80,17 @@ TEST(BestFit, FromAHeavilyDampedStartTheDampingFallsAndTheFitConverges) {
   Json o = Options();
   o["damping"] = 100.0;
   o["max_iterations"] = 40;
-  o["gradient_tolerance"] = 1e-12;
-  o["tolerance"] = 0.0;  // stop on the gradient only
+  // Stop on the gradient only, at 1e-11 of its start: this fit's round-off ends it at about
+  // 4e-12, where no step lowers the cost any more (a stop by no descent, not convergence).
+  o["gradient_tolerance"] = 1e-11;
+  o["tolerance"] = 0.0;
   const BestFit fit(o, WithModel(plant));
   const std::vector<double>& mu = fit.report().mu;
   ASSERT_GE(mu.size(), 3u);
   for (std::size_t i = 1; i < mu.size(); ++i) EXPECT_LT(mu[i], mu[i - 1]) << "step " << i;
   const Eigen::MatrixXd expected = LeastSquaresK(plant, fit.network(), fit.training(), 1e-3);
   EXPECT_TRUE(fit.report().converged) << fit.report().stopped_by;
+  EXPECT_EQ(fit.report().stopped_by, "gradient");
   EXPECT_LT((fit.weights() - expected).norm(), 1e-8 * expected.norm());
   EXPECT_LT(fit.report().iterations, 40);
 }

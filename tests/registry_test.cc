@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "learners/learner.h"
 #include "src/experiments/experiment.h"
@@ -102,6 +103,23 @@ const char* const kScene = R"({"name": "toy", "seed": 3,
   "learner": {"name": "toy_constant", "options": {"u": 0.25}},
   "heldout": {"count": 40, "at": [0, 10]},
   "output": {"plots": false, "checkpoint_every": 10}})";
+
+// FindPlant's pointers stay valid while plants are registered, from other threads too
+// (the registry was a vector: an entry added could move every other one).
+TEST(Registry, APlantFoundStaysValidWhilePlantsAreRegistered) {
+  const PlantRegistration* arm = FindPlant("arm");
+  ASSERT_NE(arm, nullptr);
+  const auto not_identity = arm->not_identity;
+  std::thread writer([] {
+    for (int i = 0; i < 200; ++i)
+      RegisterPlant("toy_copy_" + std::to_string(i), {&ToyPlant::FromOptions, {}});
+  });
+  for (int i = 0; i < 2000; ++i) ASSERT_NE(FindPlant("analytic"), nullptr);
+  writer.join();
+  EXPECT_EQ(arm->not_identity, not_identity);  // read through the old pointer
+  EXPECT_EQ(FindPlant("arm"), arm);
+  EXPECT_NE(FindPlant("toy_copy_199"), nullptr);
+}
 
 TEST(Registry, RegisteredLearnerAndPlantRunASceneEndToEnd) {
   ASSERT_TRUE(kPlantRegistered && kLearnerRegistered);

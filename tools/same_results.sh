@@ -14,6 +14,9 @@ scenes=$(cd "$(dirname "$0")/../scenes" && pwd)
 run_all() {  # binary, folder
   local bin=$1 out=$2 n events
   rm -rf "$out" && mkdir -p "$out"
+  # Each side its own empty offline cache: neither reads the other's node optima or fits.
+  export TASKFF_CACHE="$out.cache"
+  rm -rf "$TASKFF_CACHE"
   for f in "$scenes"/*.json; do
     n=$(basename "$f" .json)
     if [ -n "${SCENES:-}" ] && [[ " $SCENES " != *" $n "* ]]; then continue; fi
@@ -34,7 +37,7 @@ run_all() {  # binary, folder
 run_all "$before" "$work/before"
 run_all "$after" "$work/after"
 status=0 same=0
-list() { (cd "$1" && find . -type f ! -name '*.log' ! -name 'timing.csv' ! -name 'timing.json' | sort); }
+list() { (cd "$1" && find . -type f ! -name '*.log' ! -name '*.lock' ! -name 'timing.csv' ! -name 'timing.json' | sort); }
 diff <(list "$work/before") <(list "$work/after") || echo "(files only one side has: < before, > after)"
 while read -r f; do
   [ -f "$work/after/$f" ] || continue

@@ -126,8 +126,12 @@ class SceneRun {
   }
   void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[5]);
   void Explore(const Eigen::VectorXd& p, double seconds[5]);
+  // What the learner has spent now. An oracle's offline runs are made while it is
+  // evaluated, on the held-out workers (they are in the total, TotalRuns): at a checkpoint
+  // it has spent those of its construction only, whatever the workers have done by then.
   LearningRuns Spent() const {
-    return {progress_.tasks_done, progress_.probe_runs, learner_->OfflineRuns()};
+    return {progress_.tasks_done, progress_.probe_runs,
+            oracle_ ? offline_at_start_ : learner_->OfflineRuns()};
   }
   PlantRuns TotalRuns() const;
   void PrintProgress(double norm_y) const;
@@ -144,6 +148,8 @@ class SceneRun {
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<Learner> learner_;
   double offline_s_ = 0;
+  long offline_at_start_ = 0;  // the learner's offline runs when it was built
+  bool oracle_ = false;        // an oracle (learner.h: LearnerTraits::oracle)
   std::vector<Eigen::VectorXd> tasks_;
   const std::vector<int> at_;  // held-out checkpoints
   std::unique_ptr<HeldoutPool> pool_;
@@ -175,6 +181,8 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
   const Clock::time_point offline_start = Clock::now();
   learner_ = MakeSceneLearner(scene, scene.learner, context);
   offline_s_ = Seconds(offline_start, Clock::now());
+  offline_at_start_ = learner_->OfflineRuns();
+  oracle_ = TraitsOfLearner(scene.learner.name).oracle;
   tasks_ = SceneTasks(scene, plant_->task_box());
   pool_ = std::make_unique<HeldoutPool>(HeldoutTasks(scene, plant_->task_box()),
                                         std::max(0, threads_ - 1));

@@ -147,11 +147,13 @@ TaskBox MakeArmTaskBox(const ArmOptions& options) {
 ArmPlant::ArmPlant(const ArmOptions& options)
     : options_(Validated(options)),
       basis_(options_.spline_degree, options_.spline_intervals, options_.motion_time, 2),
-      box_(MakeArmTaskBox(options_)),
-      model_(LoadMujocoModel(options_.model_path)) {
-  BindModel();
-  ApplyParameters();
-  data_.reset(mj_makeData(model_.get()));
+      box_(MakeArmTaskBox(options_)) {
+  MjModelPtr model = LoadMujocoModel(options_.model_path);
+  BindModel(model.get());
+  ApplyParameters(model.get());
+  model_ = std::shared_ptr<const mjModel>(model.release(), MjModelDeleter());
+  if (options_.payload_is_task_parameter) payload_model_ = CopyMujocoModel(*model_);
+  data_.reset(mj_makeData(Model()));
   if (!data_) throw std::runtime_error("mj_makeData failed for '" + options_.model_path + "'");
 }
 
@@ -160,8 +162,9 @@ ArmPlant::ArmPlant(const ArmPlant& other)
       options_(other.options_),
       basis_(other.basis_),
       box_(other.box_),
-      model_(CopyMujocoModel(*other.model_)),
-      data_(mj_makeData(model_.get())),
+      model_(other.model_),
+      payload_model_(other.payload_model_ ? CopyMujocoModel(*other.payload_model_) : nullptr),
+      data_(mj_makeData(Model())),
       timestep_(other.timestep_),
       steps_(other.steps_),
       sample_steps_(other.sample_steps_),
@@ -176,8 +179,7 @@ ArmPlant::ArmPlant(const ArmPlant& other)
 
 std::unique_ptr<Plant> ArmPlant::Clone() const { return std::make_unique<ArmPlant>(*this); }
 
-void ArmPlant::BindModel() {
-  const mjModel* m = model_.get();
+void ArmPlant::BindModel(const mjModel* m) {
   const std::string file = "model '" + options_.model_path + "': ";
   auto id = [&](mjtObj type, const char* name, const char* kind) {
     const int i = mj_name2id(m, type, name);
@@ -217,8 +219,7 @@ void ArmPlant::BindModel() {
   }
 }
 
-void ArmPlant::ApplyParameters() {
-  mjModel* m = model_.get();
+void ArmPlant::ApplyParameters(mjModel* m) {
   for (int i = 0; i < 2; ++i) {
     m->tendon_stiffness[tendon_[i]] = options_.stiffness[i];
     m->tendon_damping[tendon_[i]] = 0.0;
@@ -249,7 +250,7 @@ Eigen::VectorXd ArmPlant::TestMotion() const {
 }
 
 void ArmPlant::SetInitialState(double q1, double q2) {
-  mj_resetData(model_.get(), data_.get());
+  mj_resetData(Model(), data_.get());
   data_->qpos[qadr_[0]] = q1;
   data_->qpos[qadr_[1]] = q2;
   data_->qpos[gadr_[0]] = q1;
@@ -291,9 +292,9 @@ std::string ArmPlant::CheckDiverged() const {
 void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                         const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                         TaskResult* result) {
-  model_->body_mass[payload_body_] = options_.payload_is_task_parameter ? p[3] : options_.payload;
-  if (model_->body_mass[payload_body_] < 0) {
-    throw std::invalid_argument("arm: payload must be ≥ 0");
+  if (payload_model_) {  // the payload of this run: a task parameter
+    if (!(p[3] >= 0)) throw std::invalid_argument("arm: payload must be ≥ 0");
+    payload_model_->body_mass[payload_body_] = p[3];
   }
   Servo servo;
   servo.plant = this;
@@ -334,7 +335,7 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
   for (int k = 0; k < steps_; ++k) {
     data_->time = k * timestep_;
     servo.t_mid = (k + 0.5) * timestep_;
-    mj_step(model_.get(), data_.get());
+    mj_step(Model(), data_.get());
     const std::string diverged = CheckDiverged();
     if (!diverged.empty()) {
       std::ostringstream os;
@@ -359,22 +360,22 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
 }
 
 double ArmPlant::TimeBareStepping() const {
-  MjModelPtr model = CopyMujocoModel(*model_);
-  MjDataPtr data(mj_makeData(model.get()));
-  mj_resetData(model.get(), data.get());
+  const mjModel* model = Model();
+  MjDataPtr data(mj_makeData(model));
+  mj_resetData(model, data.get());
   const Eigen::VectorXd p = TestMotion();
   data->qpos[qadr_[1]] = data->qpos[gadr_[1]] = p[0];
   data->ctrl[actuator_[0]] = data->ctrl[actuator_[1]] = 5.0;
   // taskff's control callback stays installed (it is global, and other threads may be
   // simulating); with no servo active on this thread it returns at once.
   const auto start = std::chrono::steady_clock::now();
-  for (int k = 0; k < steps_; ++k) mj_step(model.get(), data.get());
+  for (int k = 0; k < steps_; ++k) mj_step(model, data.get());
   const auto end = std::chrono::steady_clock::now();
   return std::chrono::duration<double>(end - start).count();
 }
 
 std::vector<double> ArmPlant::ModalPeriods(double elbow) const {
-  const mjModel* m = model_.get();
+  const mjModel* m = Model();
   MjDataPtr d(mj_makeData(m));
   const int nv = m->nv;
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(m->nq);

@@ -50,7 +50,9 @@ class ArmPlant final : public Plant {
 
   const ArmOptions& options() const { return options_; }
   const FeedforwardBasis& basis() const { return basis_; }
-  const mjModel& model() const { return *model_; }
+  /// The model runs use: shared by every clone (const), or this plant's own copy when the
+  /// payload is a task parameter (each run sets its mass).
+  const mjModel& model() const { return *Model(); }
   double timestep() const { return timestep_; }
   int steps() const { return steps_; }
   /// Integrator steps at which Y is sampled (1-based step counts).
@@ -66,9 +68,9 @@ class ArmPlant final : public Plant {
   std::vector<double> ModalPeriods(double elbow) const;
 
   /// The "bare stepping" baseline of the speed targets: seconds for a plain mj_step
-  /// loop of steps() steps on a copy of this model, with no servo active, from the
-  /// test motion's start and constant drive torques (so the trigonometry sees real
-  /// angles; libm has fast paths for exactly zero). The copy is made outside the timing.
+  /// loop of steps() steps on this model with data of its own, with no servo active, from
+  /// the test motion's start and constant drive torques (so the trigonometry sees real
+  /// angles; libm has fast paths for exactly zero). The data is made outside the timing.
   double TimeBareStepping() const;
 
   std::optional<Eigen::VectorXd> test_motion() const override { return TestMotion(); }
@@ -79,15 +81,20 @@ class ArmPlant final : public Plant {
   void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                 const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                 TaskResult* result) override;
-  void BindModel();
-  void ApplyParameters();
+  const mjModel* Model() const { return payload_model_ ? payload_model_.get() : model_.get(); }
+  void BindModel(const mjModel* m);
+  void ApplyParameters(mjModel* m);
   void SetInitialState(double q1, double q2);
   std::string CheckDiverged() const;
 
   ArmOptions options_;
   FeedforwardBasis basis_;
   TaskBox box_;
-  MjModelPtr model_;
+  // The model and the per-run data: the model is read, never written, while running, so
+  // that clones share it across threads and a clone copies only its mjData (and, with the
+  // payload a task parameter, its own model, whose payload mass each run sets).
+  std::shared_ptr<const mjModel> model_;
+  MjModelPtr payload_model_;
   MjDataPtr data_;
   double timestep_ = 0;
   int steps_ = 0;

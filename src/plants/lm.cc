@@ -52,35 +52,6 @@ LmOptions LmOptions::FromReader(OptionReader* r, const LmOptions& defaults) {
   return o;
 }
 
-LmDamping::LmDamping(double initial, double floor) : mu_(std::max(initial, floor)), floor_(floor) {
-  if (!(floor > 0) || !std::isfinite(initial)) {
-    throw std::invalid_argument("LM damping: the floor must be positive and the start finite");
-  }
-}
-
-void LmDamping::Accept(double gain_ratio) {
-  const double r = std::isfinite(gain_ratio) ? std::clamp(gain_ratio, 0.0, 1.0) : 0.0;
-  mu_ = std::max(floor_, mu_ * std::max(1.0 / 3, 1 - std::pow(2 * r - 1, 3)));
-  growth_ = 2;
-}
-
-void LmDamping::Reject() {
-  mu_ = std::min(mu_ * growth_, 1e300);
-  growth_ = std::min(2 * growth_, 1e30);
-}
-
-const char* ToString(LmStatus status) {
-  switch (status) {
-    case LmStatus::kConverged:
-      return "converged";
-    case LmStatus::kMaxIterations:
-      return "max_iterations";
-    case LmStatus::kFailed:
-      return "failed";
-  }
-  return "unknown";
-}
-
 Eigen::MatrixXd FiniteDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                                          const Eigen::Ref<const Eigen::VectorXd>& u, double step) {
   Eigen::MatrixXd g(plant->ny(), plant->nu());
@@ -100,58 +71,80 @@ Eigen::MatrixXd FiniteDifferenceJacobian(Plant* plant, const Eigen::Ref<const Ei
   return g;
 }
 
+namespace {
+
+// One task's cost J(U) = ‖Y(U)‖² + ρ‖U‖² as the solver sees it: linearized by central
+// differences, the trial point a DampedStep from the current U. Counts its runs in *res.
+class TaskCost final : public LeastSquaresProblem {
+ public:
+  TaskCost(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p, const LmOptions& o,
+           LmResult* res)
+      : plant_(plant), p_(p), o_(o), res_(res), step_(plant->nu()), s_(plant->nu()) {}
+
+  double Linearize() override {
+    const Eigen::MatrixXd g = FiniteDifferenceJacobian(plant_, p_, res_->u, o_.fd_step);
+    res_->evaluations += 2 * plant_->nu();
+    gtg_ = g.transpose() * g;
+    grad_ = g.transpose() * res_->y + o_.rho * res_->u;
+    if (res_->iterations++ == 0) res_->gradient_start = grad_.norm();
+    return grad_.norm();
+  }
+  bool SolveDamped(double mu) override {
+    if (!step_.FromNormal(gtg_, grad_, o_.rho, mu, s_)) return false;
+    trial_u_ = res_->u + s_;
+    return true;
+  }
+  double TrialCost() override {
+    trial_ = plant_->Run(p_, trial_u_);
+    ++res_->evaluations;
+    return trial_.ok() ? trial_.y.squaredNorm() + o_.rho * trial_u_.squaredNorm() : INFINITY;
+  }
+  double GainRatio(double /*actual*/) const override { return NAN; }  // kFixedFactors
+  void AcceptTrial() override {
+    res_->u = trial_u_;
+    res_->y = trial_.y;
+  }
+  double StepNorm() const override { return s_.norm(); }
+  double ParameterNorm() const override { return res_->u.norm(); }
+
+ private:
+  Plant* plant_;
+  Eigen::VectorXd p_;
+  const LmOptions& o_;
+  LmResult* res_;
+  DampedStep step_;
+  Eigen::MatrixXd gtg_;
+  Eigen::VectorXd grad_, s_, trial_u_;
+  TaskResult trial_;
+};
+
+}  // namespace
+
 LmResult MinimizeTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                       const Eigen::Ref<const Eigen::VectorXd>& u0, const LmOptions& o) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument("LM options: " + why);
   LmResult res;
   res.u = u0;
-  TaskResult r = plant->Run(p, res.u);
+  const TaskResult r = plant->Run(p, res.u);
   ++res.evaluations;
   if (!r.ok()) {
     res.message = "initial task diverged: " + r.message;
     return res;
   }
   res.y = r.y;
-  auto cost = [&](const Eigen::VectorXd& y, const Eigen::VectorXd& u) {
-    return y.squaredNorm() + o.rho * u.squaredNorm();
-  };
-  res.cost = cost(res.y, res.u);
-  double mu = o.mu;
-  const int nu = plant->nu();
-  res.status = LmStatus::kMaxIterations;
-  for (res.iterations = 0; res.iterations < o.max_iterations;) {
-    const Eigen::MatrixXd g = FiniteDifferenceJacobian(plant, p, res.u, o.fd_step);
-    res.evaluations += 2 * nu;
-    ++res.iterations;
-    const Eigen::MatrixXd gtg = g.transpose() * g;
-    const Eigen::VectorXd grad = g.transpose() * res.y + o.rho * res.u;
-    if (res.iterations == 1) res.gradient_start = grad.norm();
-    bool accepted = false;
-    for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
-      Eigen::MatrixXd a = gtg;
-      a.diagonal().array() += o.rho + mu;
-      const Eigen::VectorXd u_new = res.u - a.ldlt().solve(grad);
-      r = plant->Run(p, u_new);
-      ++res.evaluations;
-      const double c = r.ok() ? cost(r.y, u_new) : INFINITY;
-      if (c < res.cost) {
-        const double decrease = res.cost - c;
-        res.u = u_new;
-        res.y = r.y;
-        res.cost = c;
-        mu = std::max(mu / 3, 1e-300);
-        accepted = true;
-        if (decrease <= o.tolerance * c) res.status = LmStatus::kConverged;
-      } else {
-        mu *= 4;
-      }
-    }
-    if (!accepted) res.status = LmStatus::kConverged;  // no descent left at this scale
-    if (res.status == LmStatus::kConverged) break;
-  }
+  LevenbergMarquardtOptions solver;
+  solver.max_iterations = o.max_iterations;
+  solver.initial_damping = o.mu;
+  solver.cost_tolerance = o.tolerance;
+  solver.damping = LevenbergMarquardtOptions::Damping::kFixedFactors;
+  TaskCost cost(plant, p, o, &res);
+  const LevenbergMarquardtSummary summary =
+      MinimizeLeastSquares(&cost, res.y.squaredNorm() + o.rho * res.u.squaredNorm(), solver);
+  res.status = summary.status;
+  res.cost = summary.cost.back();
   res.jacobian = FiniteDifferenceJacobian(plant, p, res.u, o.fd_step);
-  res.evaluations += 2 * nu;
+  res.evaluations += 2 * plant->nu();
   res.gradient_end = (res.jacobian.transpose() * res.y + o.rho * res.u).norm();
   return res;
 }

@@ -1,9 +1,11 @@
 // Offline Levenberg–Marquardt on a plant model, for the node optima U*(Q_j) of the
-// fixed-interpolation and sensitivity learners ([S 3.4], [S 44], [S 54, 57]).
+// fixed-interpolation and sensitivity learners ([S 3.4], [S 44], [S 54, 57]) and the
+// per-task ceiling.
 //
-// Minimizes J(U) = ‖Y(U)‖² + ρ‖U‖² for a fixed task p, with the Jacobian by central
-// finite differences; the damping μ adapts (÷3 on an accepted step, ×4 on a rejected
-// one), as commercial LM codes do — offline, evaluations are cheap.
+// Minimizes J(U) = ‖Y(U)‖² + ρ‖U‖² for a fixed task p with the one solver
+// (src/numerics/levenberg_marquardt.h): the Jacobian by central finite differences at each
+// iteration, the damped step DampedStep, the damping ÷ 3 on an accepted step and × 4 on a
+// rejected one (kFixedFactors) — offline, evaluations are cheap.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "src/io/json_util.h"
+#include "src/numerics/levenberg_marquardt.h"
 #include "src/plants/plant.h"
 
 namespace taskff {
@@ -30,28 +33,6 @@ struct LmOptions {
   static LmOptions FromReader(OptionReader* reader);
 };
 
-/// The damping μ of a Levenberg–Marquardt step (A + μI)⁻¹g for a many-parameter
-/// Gauss–Newton fit (learners/best_fit.h), after Nielsen (1999), the rule of most LM
-/// codes (ceres' trust region too): on an accepted step μ ← μ·max(1/3, 1 − (2r − 1)³),
-/// r the ratio of the actual to the model's predicted decrease, and ν ← 2; on a rejected
-/// one μ ← μν, ν ← 2ν, so that a run of rejections climbs fast from a tiny μ. μ never
-/// falls below `floor`, which the caller sets far below every curvature of its problem
-/// (the damping may fall "to nothing": an undamped Gauss–Newton step).
-/// (MinimizeTask keeps its own ÷3 / ×4 rule, with which the node optima were computed.)
-class LmDamping {
- public:
-  LmDamping(double initial, double floor);
-  double mu() const { return mu_; }
-  void Accept(double gain_ratio);
-  void Reject();
-
- private:
-  double mu_, floor_, growth_ = 2;
-};
-
-enum class LmStatus { kConverged, kMaxIterations, kFailed };
-const char* ToString(LmStatus status);
-
 struct LmResult {
   Eigen::VectorXd u;          // U*
   Eigen::VectorXd y;          // Y(U*)
@@ -60,9 +41,12 @@ struct LmResult {
   double gradient_start = 0;  // ‖GᵀY + ρU‖ at u0 (∇J / 2)
   double gradient_end = 0;    // the same at U*, with the Jacobian at U*
   int iterations = 0;
-  int evaluations = 0;  // plant runs
-  LmStatus status = LmStatus::kFailed;
+  int evaluations = 0;                  // plant runs
+  LmStatus status = LmStatus::kFailed;  // kFailed: the start diverged (message says why)
   std::string message;
+  bool converged() const {  // stopped by the cost tolerance, not by no descent or iterations
+    return status == LmStatus::kCostConverged;
+  }
 };
 
 /// ∂Y/∂U at u by central differences (2·NU runs). Throws std::runtime_error if a

@@ -1,5 +1,7 @@
 #include "src/plants/plant_registry.h"
 
+#include <deque>
+#include <mutex>
 #include <stdexcept>
 #include <utility>
 
@@ -9,12 +11,27 @@
 namespace taskff {
 namespace {
 
-std::vector<std::pair<std::string, PlantRegistration>>& Registry() {
-  static std::vector<std::pair<std::string, PlantRegistration>> registry = {
+// The registry, in registration order. A deque: adding an entry moves none of the others,
+// so the pointers FindPlant hands out stay valid; every access holds the lock (a scene's
+// plant is looked up from a comparison's threads while a test or a module registers one).
+std::deque<std::pair<std::string, PlantRegistration>>& Registry() {
+  static std::deque<std::pair<std::string, PlantRegistration>> registry = {
       {"arm", {&ArmPlant::FromOptions, {"model_path"}}},
       {"analytic", {&AnalyticPlant::FromOptions, {}}},
   };
   return registry;
+}
+
+std::mutex& RegistryMutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+const PlantRegistration* Find(const std::string& type) {  // the lock held
+  for (const auto& [name, registration] : Registry()) {
+    if (name == type) return &registration;
+  }
+  return nullptr;
 }
 
 }  // namespace
@@ -22,20 +39,20 @@ std::vector<std::pair<std::string, PlantRegistration>>& Registry() {
 bool RegisterPlant(const std::string& type, PlantRegistration registration) {
   if (type.empty() || !registration.build)
     throw std::logic_error("RegisterPlant: a name and a builder are needed");
-  if (FindPlant(type) != nullptr)
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  if (Find(type) != nullptr)
     throw std::logic_error("RegisterPlant: a plant named '" + type + "' is already registered");
   Registry().emplace_back(type, std::move(registration));
   return true;
 }
 
 const PlantRegistration* FindPlant(const std::string& type) {
-  for (const auto& [name, registration] : Registry()) {
-    if (name == type) return &registration;
-  }
-  return nullptr;
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  return Find(type);
 }
 
 std::vector<std::string> PlantTypes() {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
   std::vector<std::string> types;
   for (const auto& entry : Registry()) types.push_back(entry.first);
   return types;

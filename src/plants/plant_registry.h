@@ -30,7 +30,8 @@ struct PlantRegistration {
 
 /// Adds a plant type. Throws std::logic_error if the name is taken; returns true.
 bool RegisterPlant(const std::string& type, PlantRegistration registration);
-/// The registration of a plant type, or null.
+/// The registration of a plant type, or null. The pointer stays valid for the process's
+/// life (registering another plant moves no entry); safe to call from any thread.
 const PlantRegistration* FindPlant(const std::string& type);
 /// The registered types, in registration order ("arm" first: the default).
 std::vector<std::string> PlantTypes();

@@ -42,10 +42,10 @@ PythonLearner::PythonLearner(std::string name, Json options, LearnerContext cont
       options_(std::move(options)),
       instance_(new py::object(std::move(instance))) {}
 
-PythonLearner::~PythonLearner() {
+void PythonLearner::ReleaseWithGil::operator()(py::object* object) const {
   if (!Py_IsInitialized()) return;  // the interpreter is gone: nothing to release
   py::gil_scoped_acquire gil;
-  delete instance_;
+  delete object;
 }
 
 py::object PythonLearner::instance() const {

@@ -14,6 +14,7 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
 
 #include "learners/learner.h"
 
@@ -33,7 +34,10 @@ class PythonLearner final : public Learner {
  public:
   /// `instance`: the Python learner, built with (options, context).
   PythonLearner(std::string name, Json options, LearnerContext context, py::object instance);
-  ~PythonLearner() override;
+  // One owner per Python object: a copy would release it twice. Clone() copies the Python
+  // learner itself (its clone method).
+  PythonLearner(const PythonLearner&) = delete;
+  PythonLearner& operator=(const PythonLearner&) = delete;
 
   std::string name() const override { return name_; }
   Json options() const override { return options_; }
@@ -66,10 +70,20 @@ class PythonLearner final : public Learner {
   // U from the value a propose or predict returned: NU finite entries.
   void ReadU(const py::object& value, const char* method, Eigen::Ref<Eigen::VectorXd> u) const;
 
+  // Releases the Python object with the GIL held (and not at all once the interpreter is
+  // gone: a learner may outlive it at exit).
+  struct ReleaseWithGil {
+    void operator()(py::object* object) const;
+  };
+
   std::string name_;
   Json options_;
-  py::object* instance_;  // owned; released with the GIL held (see the destructor)
+  std::unique_ptr<py::object, ReleaseWithGil> instance_;
 };
+
+static_assert(!std::is_copy_constructible_v<PythonLearner> &&
+                  !std::is_copy_assignable_v<PythonLearner>,
+              "a PythonLearner owns its Python object alone");
 
 /// Registers the Python class `cls` (a subclass of taskff.Learner) under `name`. Its
 /// traits come from its class attributes: model ("none", "scene" or "plant") and seeded.
