@@ -6,23 +6,7 @@
 
 namespace taskff {
 
-const char* ToString(Outcome outcome) {
-  switch (outcome) {
-    case Outcome::kUpdated:
-      return "updated";
-    case Outcome::kInsideDeadzone:
-      return "deadzone";
-    case Outcome::kStepRejected:
-      return "rejected";
-    case Outcome::kDivergedTask:
-      return "diverged";
-    case Outcome::kNoUpdate:
-      return "none";
-    case Outcome::kChangeDetected:
-      return "change";
-  }
-  return "unknown";
-}
+const char* ToString(Outcome outcome) { return NameOf(outcome, kOutcomeNames); }
 
 LearnerContext LearnerContext::ForPlant(const Plant& plant) {
   LearnerContext c;

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "src/io/enum_names.h"
 #include "src/io/json_util.h"
 #include "src/numerics/levenberg_marquardt.h"
 #include "src/numerics/rbf.h"
@@ -42,6 +43,10 @@ enum class Outcome {
   kChangeDetected,  // the learner detected a change of the plant, restarted its estimates and
                     // updated
 };
+inline constexpr EnumName<Outcome> kOutcomeNames[] = {
+    {Outcome::kUpdated, "updated"},      {Outcome::kInsideDeadzone, "deadzone"},
+    {Outcome::kStepRejected, "rejected"}, {Outcome::kDivergedTask, "diverged"},
+    {Outcome::kNoUpdate, "none"},         {Outcome::kChangeDetected, "change"}};
 const char* ToString(Outcome outcome);
 
 /// The envelope of learner_state.json (SealJson): its format name and version.

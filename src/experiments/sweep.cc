@@ -348,19 +348,7 @@ RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json) {
   return RunStatus::kFresh;
 }
 
-const char* ToString(CellStatus status) {
-  switch (status) {
-    case CellStatus::kDone:
-      return "done";
-    case CellStatus::kMissing:
-      return "missing";
-    case CellStatus::kFailed:
-      return "failed";
-    case CellStatus::kUnfinished:
-      return "unfinished";
-  }
-  return "?";
-}
+const char* ToString(CellStatus status) { return NameOf(status, kCellStatusNames); }
 
 namespace {
 

@@ -6,24 +6,12 @@
 
 namespace taskff {
 
-const char* ToString(TaskGenerator generator) {
-  switch (generator) {
-    case TaskGenerator::kChained:
-      return "chained";
-    case TaskGenerator::kUniform:
-      return "uniform";
-    case TaskGenerator::kList:
-      return "list";
-  }
-  return "unknown";
-}
+const char* ToString(TaskGenerator generator) { return NameOf(generator, kTaskGeneratorNames); }
 
 TaskGenerator ParseTaskGenerator(const std::string& name) {
-  for (TaskGenerator g : {TaskGenerator::kChained, TaskGenerator::kUniform, TaskGenerator::kList}) {
-    if (name == ToString(g)) return g;
-  }
-  throw std::invalid_argument("task generator must be chained, uniform or list, got '" + name +
-                              "'");
+  if (const auto g = ValueOf(name, kTaskGeneratorNames)) return *g;
+  throw std::invalid_argument("task generator must be " + NamesOf(kTaskGeneratorNames) +
+                              ", got '" + name + "'");
 }
 
 std::vector<Eigen::VectorXd> MakeTasks(TaskGenerator generator, const TaskBox& box, int count,

@@ -14,11 +14,16 @@
 #include <string>
 #include <vector>
 
+#include "src/io/enum_names.h"
 #include "src/numerics/task_box.h"
 
 namespace taskff {
 
 enum class TaskGenerator { kChained, kUniform, kList };
+inline constexpr EnumName<TaskGenerator> kTaskGeneratorNames[] = {
+    {TaskGenerator::kChained, "chained"},
+    {TaskGenerator::kUniform, "uniform"},
+    {TaskGenerator::kList, "list"}};
 const char* ToString(TaskGenerator generator);
 /// Throws std::invalid_argument naming the value.
 TaskGenerator ParseTaskGenerator(const std::string& name);

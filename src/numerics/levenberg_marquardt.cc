@@ -23,23 +23,7 @@ bool LevenbergMarquardtOptions::IsValid(std::string* why) const {
   return os.str().empty();
 }
 
-const char* ToString(LmStatus status) {
-  switch (status) {
-    case LmStatus::kCostConverged:
-      return "cost";
-    case LmStatus::kGradientConverged:
-      return "gradient";
-    case LmStatus::kStepConverged:
-      return "step";
-    case LmStatus::kNoDescent:
-      return "no_descent";
-    case LmStatus::kMaxIterations:
-      return "max_iterations";
-    case LmStatus::kFailed:
-      return "failed";
-  }
-  return "unknown";
-}
+const char* ToString(LmStatus status) { return NameOf(status, kLmStatusNames); }
 
 namespace {
 

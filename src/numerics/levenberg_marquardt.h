@@ -29,6 +29,8 @@
 #include <string>
 #include <vector>
 
+#include "src/io/enum_names.h"
+
 namespace taskff {
 
 struct LevenbergMarquardtOptions {
@@ -55,6 +57,10 @@ enum class LmStatus {
   kMaxIterations,      // max_iterations linearizations, no tolerance met
   kFailed,             // the problem could not be evaluated at the start
 };
+inline constexpr EnumName<LmStatus> kLmStatusNames[] = {
+    {LmStatus::kCostConverged, "cost"},  {LmStatus::kGradientConverged, "gradient"},
+    {LmStatus::kStepConverged, "step"},  {LmStatus::kNoDescent, "no_descent"},
+    {LmStatus::kMaxIterations, "max_iterations"}, {LmStatus::kFailed, "failed"}};
 const char* ToString(LmStatus status);
 
 struct LevenbergMarquardtSummary {

@@ -11,25 +11,12 @@
 
 namespace taskff {
 
-const char* ToString(RbfKernel kernel) {
-  switch (kernel) {
-    case RbfKernel::kGaussian:
-      return "gaussian";
-    case RbfKernel::kMultiquadric:
-      return "multiquadric";
-    case RbfKernel::kInverseMultiquadric:
-      return "inverse_multiquadric";
-  }
-  return "unknown";
-}
+const char* ToString(RbfKernel kernel) { return NameOf(kernel, kRbfKernelNames); }
 
 RbfKernel ParseRbfKernel(const std::string& name) {
-  for (RbfKernel k :
-       {RbfKernel::kGaussian, RbfKernel::kMultiquadric, RbfKernel::kInverseMultiquadric}) {
-    if (name == ToString(k)) return k;
-  }
-  throw std::invalid_argument(
-      "kernel must be gaussian, multiquadric or inverse_multiquadric, got '" + name + "'");
+  if (const auto k = ValueOf(name, kRbfKernelNames)) return *k;
+  throw std::invalid_argument("kernel must be " + NamesOf(kRbfKernelNames) + ", got '" + name +
+                              "'");
 }
 
 RbfNetwork::RbfNetwork(const TaskBox& box, std::vector<int> nodes_per_axis, double width,

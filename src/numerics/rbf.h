@@ -21,12 +21,16 @@
 #include <string>
 #include <vector>
 
+#include "src/io/enum_names.h"
 #include "src/numerics/task_box.h"
 
 namespace taskff {
 
 enum class RbfKernel { kGaussian, kMultiquadric, kInverseMultiquadric };
-/// "gaussian", "multiquadric", "inverse_multiquadric".
+inline constexpr EnumName<RbfKernel> kRbfKernelNames[] = {
+    {RbfKernel::kGaussian, "gaussian"},
+    {RbfKernel::kMultiquadric, "multiquadric"},
+    {RbfKernel::kInverseMultiquadric, "inverse_multiquadric"}};
 const char* ToString(RbfKernel kernel);
 /// Throws std::invalid_argument naming the value.
 RbfKernel ParseRbfKernel(const std::string& name);

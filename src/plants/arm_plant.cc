@@ -13,11 +13,13 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
+constexpr EnumName<mjtIntegrator> kIntegratorNames[] = {
+    {mjINT_RK4, "RK4"}, {mjINT_EULER, "Euler"}, {mjINT_IMPLICIT, "implicit"}};
+
 mjtIntegrator ParseIntegrator(const std::string& name) {
-  if (name == "RK4") return mjINT_RK4;
-  if (name == "Euler") return mjINT_EULER;
-  if (name == "implicit") return mjINT_IMPLICIT;
-  throw std::invalid_argument("integrator must be RK4, Euler or implicit, got '" + name + "'");
+  if (const auto i = ValueOf(name, kIntegratorNames)) return *i;
+  throw std::invalid_argument("integrator must be " + NamesOf(kIntegratorNames) + ", got '" +
+                              name + "'");
 }
 
 // The fixed step: the largest h ≤ max_timestep such that the knot spacing T/n and the

@@ -7,15 +7,7 @@
 
 namespace taskff {
 
-const char* ToString(TaskStatus status) {
-  switch (status) {
-    case TaskStatus::kOk:
-      return "ok";
-    case TaskStatus::kDiverged:
-      return "diverged";
-  }
-  return "unknown";
-}
+const char* ToString(TaskStatus status) { return NameOf(status, kTaskStatusNames); }
 
 void CheckVector(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index expected,
                  const std::string& what) {

@@ -23,6 +23,7 @@
 #include <optional>
 #include <string>
 
+#include "src/io/enum_names.h"
 #include "src/numerics/random.h"
 #include "src/numerics/task_box.h"
 #include "src/plants/trajectory.h"
@@ -33,6 +34,8 @@ enum class TaskStatus {
   kOk,        // Y measured
   kDiverged,  // simulation failed (MuJoCo warning or non-finite state); Y is NaN
 };
+inline constexpr EnumName<TaskStatus> kTaskStatusNames[] = {{TaskStatus::kOk, "ok"},
+                                                            {TaskStatus::kDiverged, "diverged"}};
 const char* ToString(TaskStatus status);
 
 struct TaskResult {

@@ -8,6 +8,8 @@
 #include "learners/adaptive_affine.h"
 #include "learners/learner.h"
 #include "src/numerics/rbf.h"
+#include <cctype>
+
 #include "src/python/bindings.h"
 #include "src/python/convert.h"
 #include "src/python/plant_handle.h"
@@ -90,6 +92,17 @@ RbfNetwork MakeRbfNetwork(const py::handle& lower, const py::handle& upper, std:
 }  // namespace
 
 void BindLearner(py::module_& m) {
+  py::enum_<Outcome> outcome(m, "Outcome", R"doc(
+What a learner's observe did with a task; str(o) is the name curve.csv writes. A Python
+learner's observe may return one, its name ('updated', …) or None (updated).)doc");
+  for (const EnumName<Outcome>& e : kOutcomeNames) {
+    std::string upper = e.name;
+    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    outcome.value(upper.c_str(), e.value);
+  }
+  outcome.attr("__str__") = py::cpp_function(
+      [](Outcome o) { return std::string(ToString(o)); }, py::is_method(outcome));
+
   py::class_<RbfNetwork>(m, "RbfNetwork", R"doc(
 An RBF network on a uniform grid over a box (the learners' networks; README: RBF networks):
 RbfNetwork(lower, upper, nodes, width, kernel="gaussian"), width one number or one per
@@ -174,11 +187,11 @@ observe(p, U, Y) -> outcome, predict(p) -> U, its state as a dict.)doc")
               py::gil_scoped_release release;
               o = l.Observe(pv, uv, r);
             }
-            return std::string(ToString(o));
+            return o;
           },
           py::arg("p"), py::arg("u"), py::arg("y"),
           "Learns from task p run with U and measured Y (a Y with NaN: a diverged task). Returns "
-          "the outcome.")
+          "the outcome (a taskff.Outcome).")
       .def(
           "save_state", [](const Learner& l) { return ToPython(l.SaveState()); },
           "The complete state as a dict, as learner_state.json holds it.")

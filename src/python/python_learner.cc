@@ -11,16 +11,13 @@ namespace {
 
 Outcome OutcomeFrom(const py::object& value, const std::string& learner) {
   if (value.is_none()) return Outcome::kUpdated;
+  if (py::isinstance<Outcome>(value)) return value.cast<Outcome>();  // taskff.Outcome
   if (py::isinstance<py::str>(value)) {
-    const std::string text = value.cast<std::string>();
-    for (Outcome o : {Outcome::kUpdated, Outcome::kInsideDeadzone, Outcome::kStepRejected,
-                      Outcome::kDivergedTask, Outcome::kNoUpdate, Outcome::kChangeDetected}) {
-      if (text == ToString(o)) return o;
-    }
+    if (const auto o = ValueOf(value.cast<std::string>(), kOutcomeNames)) return *o;
   }
   throw std::invalid_argument(
       "learner '" + learner + "': observe returned " + std::string(py::repr(value)) +
-      " (None or one of 'updated', 'deadzone', 'rejected', 'diverged', 'none', 'change')");
+      " (None, a taskff.Outcome or one of its names: " + NamesOf(kOutcomeNames) + ")");
 }
 
 LearnerTraits::Model ModelTrait(const py::object& cls, const std::string& name) {

@@ -186,12 +186,14 @@ def test_cpp_learners_from_numpy():
     for _ in range(30):
         p = rng.uniform(0, 1, 2)
         u = learner.propose(p)
-        assert learner.observe(p, u, plant.run(p, u)) in {"updated", "deadzone", "none"}
+        outcome = learner.observe(p, u, plant.run(p, u))
+        assert outcome in {taskff.Outcome.UPDATED, taskff.Outcome.DEADZONE, taskff.Outcome.NONE}
+        assert str(outcome) in {"updated", "deadzone", "none"}
     p = np.array([0.3, 0.6])
     copy = taskff.make_learner("adaptive_affine", ILLUSTRATIVE_OPTIONS, plant)
     copy.load_state(learner.save_state())
     np.testing.assert_array_equal(copy.predict(p), learner.predict(p))
-    assert learner.observe(p, np.zeros(1), np.array([np.nan])) == "diverged"
+    assert learner.observe(p, np.zeros(1), np.array([np.nan])) == taskff.Outcome.DIVERGED
     with pytest.raises(ValueError, match="rho"):
         taskff.make_learner("adaptive_affine", {"rho": -1}, plant)
     with pytest.raises(ValueError, match="unknown learner 'nope'"):

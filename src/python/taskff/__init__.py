@@ -23,6 +23,7 @@ from ._taskff import (  # noqa: F401  (the C++ core)
     DivergedError,
     Error,
     LearnerContext,
+    Outcome,
     Plant,
     Probes,
     RbfNetwork,
@@ -38,7 +39,7 @@ from .runs import RunResult, compare, default_cache_dir, make_plant, run  # noqa
 from .env import TaskEnv  # noqa: F401
 
 __all__ = [
-    "CppLearner", "DivergedError", "Error", "Learner", "LearnerContext", "Plant", "Probes", "RunResult",
+    "CppLearner", "DivergedError", "Error", "Learner", "LearnerContext", "Outcome", "Plant", "Probes", "RunResult",
     "Scene", "TaskEnv", "compare", "default_cache_dir", "learner_names", "load_scene",
     "make_learner", "make_plant", "register_learner", "run", "scene_from_dict",
 ]
