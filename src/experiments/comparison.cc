@@ -135,11 +135,9 @@ double FirstReaching(const RunResult& r, double target) {
   return static_cast<double>(INFINITY);
 }
 
+// "not reached" for tasks to a target never met (∞), else the table's number.
 std::string TableCell(double x) {
-  if (std::isinf(x)) return "not reached";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.4g", x);
-  return b;
+  return std::isinf(x) && x > 0 ? "not reached" : FormatSignificant(x, 4);
 }
 
 // One learner's row of the comparison table: seeds, R median, min, max, median tasks to

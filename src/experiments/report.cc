@@ -92,15 +92,6 @@ std::vector<LoadedRun> LoadRuns(const std::vector<ReportRun>& runs) {
   return loaded;
 }
 
-std::string Fixed(double x, int digits) {
-  if (!std::isfinite(x)) return x > 0 ? "inf" : "nan";
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << x;
-  return s.str();
-}
-
 // The online reduction: mean ‖Y‖ of the first 10 tasks over that of the last 50.
 double OnlineReduction(const RunResult& r) {
   const Json& online = r.summary.at("online");
@@ -150,10 +141,10 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
       const auto it =
           std::find_if(cs.begin(), cs.end(), [&](const Checkpoint& c) { return c.tasks == tasks; });
       if (it != cs.end()) {
-        md << " " << Fixed(it->reduction, 2) << " |";
+        md << " " << FormatFixed(it->reduction, 2) << " |";
         csv << "," << FormatDouble(it->reduction) << ",0";
       } else if (tasks > cs.back().tasks) {
-        md << " " << Fixed(cs.back().reduction, 2) << " † |";
+        md << " " << FormatFixed(cs.back().reduction, 2) << " † |";
         csv << "," << FormatDouble(cs.back().reduction) << ",1";
         any_carried = true;
       } else {
@@ -165,7 +156,7 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
     csv << "\n";
   }
   md << "| online ‖Y‖, first 10 / last 50 tasks (with the excitation) |";
-  for (const LoadedRun& r : runs) md << " " << Fixed(OnlineReduction(r.result), 2) << " |";
+  for (const LoadedRun& r : runs) md << " " << FormatFixed(OnlineReduction(r.result), 2) << " |";
   md << "\n| learning runs (online + probe + offline), last checkpoint |";
   for (const LoadedRun& r : runs)
     md << " " << FormatCount(static_cast<double>(r.result.checkpoints.back().runs.total())) << " |";
@@ -176,12 +167,12 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
     md << "\n| R_" << j << ": " << j << " runs per new task (refinement) |";
     for (const LoadedRun& r : runs) {
       const std::vector<double>& rj = r.result.checkpoints.back().refinement;
-      md << " " << (j <= rj.size() ? Fixed(rj[j - 1], 2) : "—") << " |";
+      md << " " << (j <= rj.size() ? FormatFixed(rj[j - 1], 2) : "—") << " |";
     }
   }
   md << "\n| time (s) |";
   for (const LoadedRun& r : runs)
-    md << " " << Fixed(r.result.timing.at("total_s").get<double>(), 1) << " |";
+    md << " " << FormatFixed(r.result.timing.at("total_s").get<double>(), 1) << " |";
   md << "\n";
   if (any_carried) md << "\n† a shorter run's last value, carried (it ran no more tasks)\n";
   md << "\nHeld-out R within a budget of learning runs (each run's last checkpoint within it):\n\n"

@@ -10,17 +10,6 @@
 
 namespace taskff {
 
-namespace {
-
-std::string TableR(double r) {
-  if (std::isnan(r)) return "—";
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2f", r);
-  return b;
-}
-
-}  // namespace
-
 void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
                               const std::string& title, const std::vector<RunsSeries>& series) {
   std::ostringstream csv, gp;
@@ -83,7 +72,8 @@ std::string BudgetTable(const std::vector<RunsSeries>& series) {
   md << "\n";
   for (double budget : RunBudgets(series)) {
     md << "| " << FormatCount(budget) << " |";
-    for (const RunsSeries& s : series) md << " " << TableR(ReductionWithin(s, budget)) << " |";
+    for (const RunsSeries& s : series)
+      md << " " << FormatFixed(ReductionWithin(s, budget), 2) << " |";
     md << "\n";
   }
   return md.str();

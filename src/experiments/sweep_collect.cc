@@ -138,12 +138,6 @@ void WriteSweepCsv(const std::string& dir, const SweepPlan& plan,
   WriteFileDurably(dir + "/sweep.csv", s.str());
 }
 
-std::string Fixed(double x) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.2f", x);
-  return b;
-}
-
 // Groups the finished cells by key (in plan order); each group's final R.
 template <class Key>
 std::vector<std::pair<Key, std::vector<const CellResult*>>> GroupBy(
@@ -211,11 +205,12 @@ void WriteSweepMd(const std::string& dir, const SweepPlan& plan,
     std::ostringstream row;
     row << "|";
     for (std::size_t f = 0; f < plan.grid.size(); ++f) row << " " << g.first[f] << " |";
-    row << " " << g.first.back() << " | " << g.second.size() << " | " << Fixed(r[0]) << " ("
-        << Fixed(r[1]) << "–" << Fixed(r[2]) << ") | " << RunsCell(g.second) << " |";
+    row << " " << g.first.back() << " | " << g.second.size() << " | " << FormatFixed(r[0], 2)
+        << " (" << FormatFixed(r[1], 2) << "–" << FormatFixed(r[2], 2) << ") | "
+        << RunsCell(g.second) << " |";
     for (std::size_t j = 2; j <= refined; ++j)
-      row << " " << Fixed(Median(RefinedR(g.second, j))) << " |";
-    for (int t : at) row << " " << Fixed(Median(FinalR(g.second, t))) << " |";
+      row << " " << FormatFixed(Median(RefinedR(g.second, j)), 2) << " |";
+    for (int t : at) row << " " << FormatFixed(Median(FinalR(g.second, t)), 2) << " |";
     table += row.str() + "\n";
   }
   table += "\n" + std::to_string(report.done) + " of " + std::to_string(plan.cells.size()) +

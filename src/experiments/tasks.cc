@@ -10,8 +10,8 @@ const char* ToString(TaskGenerator generator) { return NameOf(generator, kTaskGe
 
 TaskGenerator ParseTaskGenerator(const std::string& name) {
   if (const auto g = ValueOf(name, kTaskGeneratorNames)) return *g;
-  throw std::invalid_argument("task generator must be " + NamesOf(kTaskGeneratorNames) +
-                              ", got '" + name + "'");
+  throw std::invalid_argument("task generator must be " + NamesOf(kTaskGeneratorNames) + ", got '" +
+                              name + "'");
 }
 
 std::vector<Eigen::VectorXd> MakeTasks(TaskGenerator generator, const TaskBox& box, int count,

@@ -57,9 +57,36 @@ std::string FormatDouble(double x) {
   return buffer;
 }
 
+namespace {
+
+// A table cell's text for a non-finite x (and false for a finite one).
+bool NonFiniteCell(double x, std::string* text) {
+  if (std::isfinite(x)) return false;
+  *text = std::isnan(x) ? "—" : x > 0 ? "inf" : "-inf";
+  return true;
+}
+
+}  // namespace
+
+std::string FormatFixed(double x, int decimals) {
+  std::string text;
+  if (NonFiniteCell(x, &text)) return text;
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
+  return buffer;
+}
+
+std::string FormatSignificant(double x, int digits) {
+  std::string text;
+  if (NonFiniteCell(x, &text)) return text;
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);
+  return buffer;
+}
+
 std::string FormatCount(double x) {
-  if (std::isnan(x)) return "—";
-  if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+  std::string text;
+  if (NonFiniteCell(x, &text)) return text;
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.0f", x);
   std::string digits = buffer, grouped;

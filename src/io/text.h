@@ -36,7 +36,12 @@ std::string SafeName(const std::string& s);
 /// is added), so that out/<name> stays under out/.
 std::string FolderName(const std::string& s);
 
-/// A count for a table: whole ("2990"), with thousands apart as 210 000 reads; NaN as "—".
+/// The one formatter of table cells (Markdown tables, printed tables). NaN (a figure that
+/// does not exist: a missing checkpoint) is "—", ±∞ "inf" and "-inf", in every form:
+/// FormatFixed with `decimals` decimals ("44.11"), FormatSignificant with `digits`
+/// significant digits ("115.2", "1e-05"), FormatCount whole, thousands apart ("210 000").
+std::string FormatFixed(double x, int decimals);
+std::string FormatSignificant(double x, int digits);
 std::string FormatCount(double x);
 
 }  // namespace taskff
