@@ -33,9 +33,9 @@ RlsOptions ReadRls(OptionReader* r, const std::string& forgetting, const std::st
 struct AdaptiveAffine::Config {
   Json options;
   RbfNetwork net;
-  double rho, mu, c, deadzone, excitation;
-  std::uint64_t seed;
-  bool decay;
+  double rho = 0, mu = 0, c = 0, deadzone = 0, excitation = 0;
+  std::uint64_t seed = 0;
+  bool decay = true;
   std::optional<RlsOptions> model_rls, control_rls;
   std::optional<CusumOptions> detector;
   bool restart_ce = false;
@@ -46,39 +46,30 @@ struct AdaptiveAffine::Config {
   bool step_between = true;
   double refine_mu = 0;  // the refinement's damping; μ unless given
 
+  explicit Config(RbfNetwork network) : net(std::move(network)) {}
+
   static Config Parse(const Json& options, const LearnerContext& ctx) {
-    OptionReader r(options, "learner 'adaptive_affine'");
-    RbfNetwork net = ReadRbfOptions(&r, ctx);
+    OptionReader r(options, LearnerWho(AdaptiveAffine::kName));
+    Config cfg(ReadRbfOptions(&r, ctx));
     // Defaults: the settings of the illustrative example [T V-B]; scenes set the arm's.
-    const double rho = r.Number("rho", 4e-4, "≥ 0", NonNegative);
-    const double mu = r.Number("mu", 5 * rho, "≥ 0", NonNegative);
-    const double c = r.Number("c", 1.0, "positive", Positive);
-    const double deadzone = r.Number("deadzone", 0.002, "≥ 0", NonNegative);
-    const double excitation = r.Number("excitation", 1.0, "≥ 0", NonNegative);
+    cfg.rho = r.Number("rho", 4e-4, "≥ 0", NonNegative);
+    cfg.mu = r.Number("mu", 5 * cfg.rho, "≥ 0", NonNegative);
+    cfg.c = r.Number("c", 1.0, "positive", Positive);
+    cfg.deadzone = r.Number("deadzone", 0.002, "≥ 0", NonNegative);
+    cfg.excitation = r.Number("excitation", 1.0, "≥ 0", NonNegative);
     const std::string decay = r.String("excitation_decay", "inverse_k");
     if (decay != "inverse_k" && decay != "none")
       r.Fail("excitation_decay", decay, "must be inverse_k or none");
-    const int seed = r.Integer("seed", 0, 0);
-    if (rho + mu <= 0)
-      r.Fail("mu", mu, "rho + mu must be positive (the LM matrix must be invertible)");
-    Config cfg{Json(),
-               std::move(net),
-               rho,
-               mu,
-               c,
-               deadzone,
-               excitation,
-               static_cast<std::uint64_t>(seed),
-               decay == "inverse_k",
-               std::nullopt,
-               std::nullopt,
-               std::nullopt};
+    cfg.decay = decay == "inverse_k";
+    cfg.seed = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
+    if (cfg.rho + cfg.mu <= 0)
+      r.Fail("mu", cfg.mu, "rho + mu must be positive (the LM matrix must be invertible)");
     cfg.ParseUpdates(&r, options);
     // refine_mu, echoed in options() only when given (older states still load).
-    cfg.refine_mu = mu;
+    cfg.refine_mu = cfg.mu;
     if (r.Raw("refine_mu") != nullptr)
-      cfg.refine_mu = r.Number("refine_mu", mu, "≥ 0", NonNegative);
-    if (rho + cfg.refine_mu <= 0)
+      cfg.refine_mu = r.Number("refine_mu", cfg.mu, "≥ 0", NonNegative);
+    if (cfg.rho + cfg.refine_mu <= 0)
       r.Fail("refine_mu", cfg.refine_mu, "rho + refine_mu must be positive");
     cfg.options = r.Finish();
     return cfg;

@@ -60,7 +60,9 @@ class AdaptiveAffine final : public Learner {
   using Learner::Predict;  // the allocating conveniences
   using Learner::Propose;
 
-  std::string name() const override { return "adaptive_affine"; }
+  /// The registry name, written here only (registry.cc reads it).
+  static constexpr char kName[] = "adaptive_affine";
+  std::string name() const override { return kName; }
   std::unique_ptr<Learner> Clone() const override {
     return std::make_unique<AdaptiveAffine>(*this);
   }

@@ -25,14 +25,16 @@ struct BestFit::Config {
   std::string start_state{};
   double start_perturbation = 0;
 
+  explicit Config(RbfNetwork network) : net(std::move(network)) {}
+
   static Config Parse(const Json& options, const LearnerContext& c) {
-    OptionReader r(options, "learner 'best_fit'");
+    OptionReader r(options, LearnerWho(BestFit::kName));
     if (options.is_object() && options.contains("mu")) {
       r.Fail("mu", options["mu"],
              "replaced by 'damping', the initial damping relative to the largest curvature");
     }
     RbfNetwork net = ReadRbfOptions(&r, c);
-    Config f{Json(), std::move(net)};
+    Config f(std::move(net));
     f.rho = r.Number("rho", 1e-6, "≥ 0", NonNegative);
     f.training = r.Integer("training", 400, 1);
     f.training_seed = r.Integer("training_seed", 4242, 0);
@@ -125,7 +127,8 @@ BestFit::BestFit(const Json& options, const LearnerContext& context)
 BestFit::BestFit(Config config, const LearnerContext& context, std::in_place_t)
     : FixedWeightsLearner(context, std::move(config.net)), options_(std::move(config.options)) {
   if (!context.model)
-    throw std::invalid_argument("learner 'best_fit' needs the plant as its offline model");
+    throw std::invalid_argument(LearnerWho(BestFit::kName) +
+                                " needs the plant as its offline model");
   Rng rng(DeriveSeed(static_cast<std::uint64_t>(config.training_seed), "best_fit training"));
   training_.resize(np(), config.training);
   for (int i = 0; i < config.training; ++i) {
@@ -149,7 +152,8 @@ BestFit::BestFit(Config config, const LearnerContext& context, std::in_place_t)
 // K = 0, or the K of start_state perturbed by start_perturbation × its rms entry.
 void BestFit::Start(const Config& o) {
   if (o.start_state.empty()) return;
-  const std::string what = "learner 'best_fit': option 'start_state' = \"" + o.start_state + "\"";
+  const std::string what =
+      LearnerWho(BestFit::kName) + ": option 'start_state' = \"" + o.start_state + "\"";
   const Json payload =
       OpenSealedJson(ReadTextFile(o.start_state), kLearnerStateFormat, kLearnerStateVersion, what);
   const Json& saved = payload.at("learner");

@@ -61,7 +61,9 @@ class BestFit final : public FixedWeightsLearner {
   /// Validates the options only (no offline work).
   static void CheckOptions(const Json& options, const LearnerContext& context);
 
-  std::string name() const override { return "best_fit"; }
+  /// The registry name, written here only (registry.cc reads it).
+  static constexpr char kName[] = "best_fit";
+  std::string name() const override { return kName; }
   std::unique_ptr<Learner> Clone() const override { return std::make_unique<BestFit>(*this); }
   Json options() const override { return options_; }
 

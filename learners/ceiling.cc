@@ -50,7 +50,7 @@ struct Config {
 };
 
 Config Parse(const Json& options) {
-  OptionReader r(options, "learner 'ceiling'");
+  OptionReader r(options, LearnerWho(Ceiling::kName));
   LmOptions defaults;
   defaults.rho = 1e-7;
   defaults.mu = 1e-6;
@@ -74,7 +74,8 @@ Ceiling::Ceiling(const Json& options, const LearnerContext& context)
   lm_ = config.lm;
   online_ = config.online;
   if (!context.model)
-    throw std::invalid_argument("learner 'ceiling' needs the plant as its offline model");
+    throw std::invalid_argument(LearnerWho(Ceiling::kName) +
+                                " needs the plant as its offline model");
 }
 
 TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
@@ -95,7 +96,8 @@ TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
       std::make_unique<CountingPlant>(context().model->Clone(), runs);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nu());
   const LmResult r = MinimizeTask(plant.get(), p, zero, lm_);
-  if (r.status == LmStatus::kFailed) throw std::runtime_error("learner 'ceiling': " + r.message);
+  if (r.status == LmStatus::kFailed)
+    throw std::runtime_error(LearnerWho(Ceiling::kName) + ": " + r.message);
   o.u = r.u;
   o.cost = r.cost;
   o.cost_zero = plant->Run(p, zero).y.squaredNorm();

@@ -56,7 +56,9 @@ class Ceiling final : public Learner {
   using Learner::Predict;  // the allocating conveniences
   using Learner::Propose;
 
-  std::string name() const override { return "ceiling"; }
+  /// The registry name, written here only (registry.cc reads it).
+  static constexpr char kName[] = "ceiling";
+  std::string name() const override { return kName; }
   std::unique_ptr<Learner> Clone() const override { return std::make_unique<Ceiling>(*this); }
   Json options() const override { return options_; }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;

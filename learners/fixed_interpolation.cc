@@ -10,7 +10,7 @@ struct FixedInterpolation::Config {
   LmOptions lm;
 
   static Config Parse(const Json& options, const LearnerContext& c) {
-    OptionReader r(options, "learner 'fixed_interpolation'");
+    OptionReader r(options, LearnerWho(FixedInterpolation::kName));
     RbfNetwork net = ReadRbfOptions(&r, c);
     const LmOptions lm = LmOptions::FromReader(&r);
     return Config{r.Finish(), std::move(net), lm};

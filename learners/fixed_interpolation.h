@@ -28,7 +28,9 @@ class FixedInterpolation final : public FixedWeightsLearner {
   /// Validates the options only (no offline work).
   static void CheckOptions(const Json& options, const LearnerContext& context);
 
-  std::string name() const override { return "fixed_interpolation"; }
+  /// The registry name, written here only (registry.cc reads it).
+  static constexpr char kName[] = "fixed_interpolation";
+  std::string name() const override { return kName; }
   std::unique_ptr<Learner> Clone() const override {
     return std::make_unique<FixedInterpolation>(*this);
   }

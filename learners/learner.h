@@ -44,7 +44,7 @@ enum class Outcome {
                     // updated
 };
 inline constexpr EnumName<Outcome> kOutcomeNames[] = {
-    {Outcome::kUpdated, "updated"},      {Outcome::kInsideDeadzone, "deadzone"},
+    {Outcome::kUpdated, "updated"},       {Outcome::kInsideDeadzone, "deadzone"},
     {Outcome::kStepRejected, "rejected"}, {Outcome::kDivergedTask, "diverged"},
     {Outcome::kNoUpdate, "none"},         {Outcome::kChangeDetected, "change"}};
 const char* ToString(Outcome outcome);
@@ -111,6 +111,9 @@ class Probes {
   /// Runs left here (a refinement's budget), or kUnlimited.
   virtual long remaining() const = 0;
 };
+
+/// "learner 'NAME'", how messages name a learner.
+inline std::string LearnerWho(const std::string& name) { return "learner '" + name + "'"; }
 
 /// Checks a probe's purpose: 1 to 40 letters, digits or _ (it is written into CSV files).
 /// Throws std::invalid_argument naming it.
@@ -241,8 +244,8 @@ void GaussNewtonRefinement(Eigen::MatrixXd g, double rho, double mu,
 void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eigen::VectorXd> xi);
 
 // --- the registry: every learner by name, with what the experiment needs to know of it.
-// A new learner is a file pair in learners/ and one line in learner.cc's table (or one
-// RegisterLearner call, e.g. from a test file).
+// A new learner is a file pair in learners/ and one line in registry.cc's table (or one
+// RegisterLearner call, e.g. from a test file or Python).
 
 using LearnerFactory =
     std::function<std::unique_ptr<Learner>(const Json& options, const LearnerContext&)>;
@@ -261,6 +264,11 @@ struct LearnerTraits {
   /// An oracle rather than a learner (the per-task ceiling): its offline runs are made
   /// while it is evaluated, and it is drawn as a line at its R, not at a cost.
   bool oracle = false;
+
+  // Named setters, so that a registration reads as what it says.
+  LearnerTraits& Seeded() { return seeded = true, *this; }
+  LearnerTraits& WithOfflineWork() { return offline_work = true, *this; }
+  LearnerTraits& Oracle() { return oracle = true, *this; }
 };
 
 struct LearnerRegistration {

@@ -11,7 +11,7 @@ namespace taskff {
 
 namespace {
 
-constexpr char kWho[] = "learner 'probed_gauss_newton'";
+std::string Who() { return LearnerWho(ProbedGaussNewton::kName); }
 constexpr int kCarrySample = 1000;  // points of the box that carry K over to a finer network
 
 }  // namespace
@@ -23,7 +23,7 @@ struct ProbedGaussNewton::Config {
   std::vector<Stage> stages;
 
   static Config Parse(const Json& options, const LearnerContext& c) {
-    OptionReader r(options, kWho);
+    OptionReader r(options, Who());
     Config f;
     f.stages.push_back(Stage{0, ReadRbfOptions(&r, c)});
     f.rho = r.Number("rho", 3e-9, "≥ 0", NonNegative);
@@ -55,7 +55,7 @@ struct ProbedGaussNewton::Config {
         r->Fail(prefix.substr(0, prefix.size() - 1), (*given)[i], "must be an object");
       if (!(*given)[i].contains("at"))
         r->Fail(prefix + "at", Json(), "is required: the tasks from which the stage holds");
-      OptionReader s((*given)[i], kWho, "option", prefix);
+      OptionReader s((*given)[i], Who(), "option", prefix);
       const int at = s.Integer("at", 0, stages.back().at + 1, 1000000);
       stages.push_back(Stage{at, ReadRbfOptions(&s, c)});
       resolved.push_back(s.Finish());
@@ -121,9 +121,9 @@ void ProbedGaussNewton::AddTask(const Eigen::Ref<const Eigen::VectorXd>& p,
                                 const Eigen::Ref<const Eigen::VectorXd>& u,
                                 const Eigen::Ref<const Eigen::VectorXd>& y,
                                 const Eigen::Ref<const Eigen::MatrixXd>& j) {
-  CheckVector(p, np(), std::string(kWho) + ": task p");
+  CheckVector(p, np(), Who() + ": task p");
   if (u.size() != nu() || y.size() != ny() || j.rows() != ny() || j.cols() != nu())
-    throw std::invalid_argument(std::string(kWho) + ": a task of the wrong size");
+    throw std::invalid_argument(Who() + ": a task of the wrong size");
   p_.push_back(p);
   u_.push_back(u);
   y_.push_back(y);

@@ -52,7 +52,9 @@ class ProbedGaussNewton final : public Learner {
   using Learner::Predict;  // the allocating conveniences
   using Learner::Propose;
 
-  std::string name() const override { return "probed_gauss_newton"; }
+  /// The registry name, written here only (registry.cc reads it).
+  static constexpr char kName[] = "probed_gauss_newton";
+  std::string name() const override { return kName; }
   std::unique_ptr<Learner> Clone() const override {
     return std::make_unique<ProbedGaussNewton>(*this);
   }

@@ -1,6 +1,7 @@
-// The learner registry: the one table of every learner's name, factory and traits
-// (learner.h: MakeLearner, RegisterLearner, LearnerNames). A new learner is a file pair
-// in learners/ and a line here.
+// The learner registry: the one table of every learner's factory and traits, by the name
+// its class declares (kName) (learner.h: MakeLearner, RegisterLearner, LearnerNames). A new
+// C++ learner is a file pair in learners/ with its test, a line here, and its two files'
+// lines in CMakeLists.txt (which lists sources by name, never by glob).
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -21,33 +22,39 @@ namespace {
 
 using Model = LearnerTraits::Model;
 
+// A learner's line of the registry: its name (L::kName), its factory and its traits.
 template <class L>
-LearnerRegistration Entry(LearnerTraits traits) {
+std::pair<const std::string, LearnerRegistration> Entry(LearnerTraits traits) {
   LearnerRegistration r;
   r.make = [](const Json& o, const LearnerContext& c) { return std::make_unique<L>(o, c); };
   r.traits = traits;
-  return r;
+  return {L::kName, std::move(r)};
 }
 
 // For learners with offline work: their CheckOptions reads the options without doing it.
 template <class L>
-LearnerRegistration CheckedEntry(LearnerTraits traits) {
-  LearnerRegistration r = Entry<L>(traits);
-  r.check = &L::CheckOptions;
-  return r;
+std::pair<const std::string, LearnerRegistration> CheckedEntry(LearnerTraits traits) {
+  auto entry = Entry<L>(traits);
+  entry.second.check = &L::CheckOptions;
+  return entry;
+}
+
+LearnerTraits Traits(Model model) {
+  LearnerTraits t;
+  t.model = model;
+  return t;
 }
 
 std::map<std::string, LearnerRegistration>& Registry() {
   static std::map<std::string, LearnerRegistration> registry = {
-      //                                            offline model   seeded  offline work  oracle
-      {"zero", Entry<ZeroLearner>({Model::kNone, false, false})},
-      {"fixed_interpolation", CheckedEntry<FixedInterpolation>({Model::kScene, false, true})},
-      {"single_task", Entry<SingleTaskLearner>({Model::kScene, true, false})},
-      {"sensitivity", CheckedEntry<SensitivityLearner>({Model::kScene, false, true})},
-      {"adaptive_affine", Entry<AdaptiveAffine>({Model::kNone, true, false})},
-      {"best_fit", CheckedEntry<BestFit>({Model::kPlant, false, true})},
-      {"ceiling", CheckedEntry<Ceiling>({Model::kPlant, false, false, true})},
-      {"probed_gauss_newton", Entry<ProbedGaussNewton>({Model::kNone, false, false})},
+      Entry<ZeroLearner>(Traits(Model::kNone)),
+      CheckedEntry<FixedInterpolation>(Traits(Model::kScene).WithOfflineWork()),
+      Entry<SingleTaskLearner>(Traits(Model::kScene).Seeded()),
+      CheckedEntry<SensitivityLearner>(Traits(Model::kScene).WithOfflineWork()),
+      Entry<AdaptiveAffine>(Traits(Model::kNone).Seeded()),
+      CheckedEntry<BestFit>(Traits(Model::kPlant).WithOfflineWork()),
+      CheckedEntry<Ceiling>(Traits(Model::kPlant).Oracle()),
+      Entry<ProbedGaussNewton>(Traits(Model::kNone)),
   };
   return registry;
 }

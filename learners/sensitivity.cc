@@ -11,7 +11,7 @@ struct SensitivityLearner::Config {
   LmOptions lm;
 
   static Config Parse(const Json& options, const LearnerContext& ctx) {
-    OptionReader r(options, "learner 'sensitivity'");
+    OptionReader r(options, LearnerWho(SensitivityLearner::kName));
     RbfNetwork net = ReadRbfOptions(&r, ctx);
     const double rho = r.Number("rho", 1e-6, "≥ 0", NonNegative);
     const double mu = r.Number("mu", 1e-5, "≥ 0", NonNegative);
@@ -20,7 +20,7 @@ struct SensitivityLearner::Config {
     const Json* offline = r.Object("offline");
     Json offline_options = offline != nullptr ? *offline : Json::object();
     if (!offline_options.contains("rho")) offline_options["rho"] = rho;
-    OptionReader lr(offline_options, "learner 'sensitivity' option 'offline'");
+    OptionReader lr(offline_options, LearnerWho(SensitivityLearner::kName) + " option 'offline'");
     const LmOptions lm = LmOptions::FromReader(&lr);
     Json resolved = r.Finish();
     resolved["offline"] = lr.Finish();

@@ -28,7 +28,9 @@ class SensitivityLearner final : public Learner {
   using Learner::Predict;  // the allocating conveniences
   using Learner::Propose;
 
-  std::string name() const override { return "sensitivity"; }
+  /// The registry name, written here only (registry.cc reads it).
+  static constexpr char kName[] = "sensitivity";
+  std::string name() const override { return kName; }
   std::unique_ptr<Learner> Clone() const override {
     return std::make_unique<SensitivityLearner>(*this);
   }

@@ -9,7 +9,7 @@ namespace taskff {
 
 SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& context)
     : Learner(context), step_(context.nu) {
-  OptionReader r(options, "learner 'single_task'");
+  OptionReader r(options, LearnerWho(SingleTaskLearner::kName));
   const std::vector<double> task = r.NumberVector("task", {});
   const std::string jacobian = r.String("jacobian", "projection");
   if (jacobian == "given")
@@ -54,7 +54,8 @@ SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& 
 void SingleTaskLearner::CheckTask(const Eigen::Ref<const Eigen::VectorXd>& p) {
   if (has_task_) {
     if (p != task_) {
-      throw std::invalid_argument("learner 'single_task' learns one task; it was given another");
+      throw std::invalid_argument(LearnerWho(SingleTaskLearner::kName) +
+                                  " learns one task; it was given another");
     }
     return;
   }

@@ -35,7 +35,9 @@ class SingleTaskLearner final : public Learner {
   using Learner::Predict;  // the allocating conveniences
   using Learner::Propose;
 
-  std::string name() const override { return "single_task"; }
+  /// The registry name, written here only (registry.cc reads it).
+  static constexpr char kName[] = "single_task";
+  std::string name() const override { return kName; }
   std::unique_ptr<Learner> Clone() const override {
     return std::make_unique<SingleTaskLearner>(*this);
   }

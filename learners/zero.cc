@@ -3,7 +3,7 @@
 namespace taskff {
 
 ZeroLearner::ZeroLearner(const Json& options, const LearnerContext& context) : Learner(context) {
-  OptionReader(options, "learner 'zero'").Finish();
+  OptionReader(options, LearnerWho(ZeroLearner::kName)).Finish();
 }
 
 void ZeroLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,

@@ -14,7 +14,9 @@ class ZeroLearner final : public Learner {
   using Learner::Predict;  // the allocating conveniences
   using Learner::Propose;
 
-  std::string name() const override { return "zero"; }
+  /// The registry name, written here only (registry.cc reads it).
+  static constexpr char kName[] = "zero";
+  std::string name() const override { return kName; }
   std::unique_ptr<Learner> Clone() const override { return std::make_unique<ZeroLearner>(*this); }
   Json options() const override { return Json::object(); }
   void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
