@@ -1,5 +1,8 @@
 cmake_minimum_required(VERSION 3.22)
-project(taskff VERSION 0.1.0 LANGUAGES C CXX)
+# The version is written once, in the Python package (pyproject.toml reads it too).
+file(STRINGS src/python/taskff/_version.py TASKFF_VERSION_LINE REGEX "^__version__ = ")
+string(REGEX REPLACE "^__version__ = \"([0-9.]+)\"$" "\\1" TASKFF_VERSION_FROM_PY "${TASKFF_VERSION_LINE}")
+project(taskff VERSION ${TASKFF_VERSION_FROM_PY} LANGUAGES C CXX)
 
 # taskff: a MuJoCo testbed for learning task-dependent feedforward control.
 # Targets: a library per layer of src/ (taskff_io, _numerics, _plants, _experiments,

@@ -4,7 +4,8 @@
 # makes a rebuild compile only what changed; precompiled headers parse Eigen, JSON and
 # GoogleTest once per build):
 #   1. the default build (RelWithDebInfo, OSMesa rendering): every test (the Python
-#      module's too, ctest -L python), then the Slurm
+#      module's too, ctest -L python); the Python package installed with pip into a fresh
+#      venv and imported from elsewhere, and mypy on it; then the Slurm
 #      test (ctest -L slurm: a one-node Slurm on this machine runs a sweep's job array);
 #   2. EGL (Mesa's surfaceless platform), chosen at run time in the same build: the
 #      render tests again, and the same frames from OSMesa, EGL surfaceless and EGL
@@ -28,6 +29,15 @@ echo "default build: $((SECONDS - start)) s"
 compgen -G "build/python/taskff/_taskff*.so" > /dev/null ||
   { echo "tools/test.sh: the Python module was not built (pybind11-dev, python3-dev)"; exit 1; }
 ctest --preset default
+echo "== the Python package: pip install . into a fresh venv, import it elsewhere, mypy (at ${SECONDS} s) =="
+package=$(mktemp -d)
+/usr/bin/python3 -m venv --system-site-packages "$package/V"
+# The module built above is installed, not built again (setup.py: TASKFF_CMAKE_BUILD).
+TASKFF_CMAKE_BUILD="$PWD/build" "$package/V/bin/pip" install --quiet --no-build-isolation --no-index .
+(cd "$package" && "$package/V/bin/python" -c \
+  'import taskff; print("taskff", taskff.__version__, "imports from", taskff.__file__)')
+rm -rf "$package" build-python src/python/taskff.egg-info
+/usr/bin/python3 -m mypy --config-file pyproject.toml src/python/taskff tools/model_error.py
 if [ "${TASKFF_QUICK:-0}" = 1 ]; then exit 0; fi
 echo "== a sweep on a one-node Slurm (at ${SECONDS} s) =="
 ctest --preset slurm

@@ -8,10 +8,21 @@
 
 namespace taskff {
 
+namespace {
+
+std::string& DefaultModel() {
+  static std::string path = TASKFF_DEFAULT_MODEL;
+  return path;
+}
+
+}  // namespace
+
 std::string DefaultArmModelPath() {
   if (const char* env = std::getenv("TASKFF_MODEL")) return env;
-  return TASKFF_DEFAULT_MODEL;
+  return DefaultModel();
 }
+
+void SetDefaultArmModelPath(const std::string& path) { DefaultModel() = path; }
 
 namespace {
 

@@ -11,8 +11,12 @@
 
 namespace taskff {
 
-/// Path of models/flexible_arm.xml in the source tree.
+/// The arm's model file when a scene names none: $TASKFF_MODEL if set, else the one
+/// SetDefaultArmModelPath gave (the installed Python package's copy), else
+/// models/flexible_arm.xml of the source tree taskff was built from.
 std::string DefaultArmModelPath();
+/// Sets the default of DefaultArmModelPath (before any plant is built; not thread-safe).
+void SetDefaultArmModelPath(const std::string& path);
 
 /// The smallest max_timestep: a task of Tf = 2 s then takes 2 million steps (about 15 s).
 inline constexpr double kMinTimestep = 1e-6;

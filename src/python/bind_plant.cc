@@ -8,6 +8,7 @@
 
 #include "src/experiments/run.h"
 #include "src/experiments/scene.h"
+#include "src/plants/arm_options.h"
 #include "src/python/bindings.h"
 #include "src/python/convert.h"
 #include "src/python/plant_handle.h"
@@ -162,6 +163,8 @@ its noise from a stream seeded by (seed, i): the result does not depend on threa
                ">";
       });
   m.def("_make_plant", &MakePlantFromJson, py::arg("section"), py::arg("seed") = 0);
+  m.def("_set_default_model", &SetDefaultArmModelPath, py::arg("path"),
+        "The arm's model file when a scene names none (the package's copy, at import).");
 }
 
 }  // namespace taskff::python

@@ -36,7 +36,8 @@ set_target_properties(taskff_python PROPERTIES OUTPUT_NAME _taskff LIBRARY_OUTPU
 set_target_properties(taskff_python PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 4)
 
 # The Python part, copied beside the extension whenever a file of it changes.
-file(GLOB TASKFF_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/python/taskff/*.py)
+file(GLOB TASKFF_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/python/taskff/*.py
+     ${CMAKE_CURRENT_SOURCE_DIR}/src/python/taskff/*.pyi ${CMAKE_CURRENT_SOURCE_DIR}/src/python/taskff/py.typed)
 set(TASKFF_PY_COPIES)
 foreach(source ${TASKFF_PY_SOURCES})
   get_filename_component(file ${source} NAME)

@@ -1,15 +1,13 @@
-"""tools/model_error.py and CppLearner.affine_model: the model of adaptive_affine against
+"""taskff.diagnostics (tools/model_error.py) and CppLearner.affine_model: the model of adaptive_affine against
 the plant's Jacobian, checked on the analytic plant, where G(p) and the optimum are known
 in closed form (SPEC §2)."""
 
-import importlib.util
 import math
 
 import numpy as np
 import pytest
 
 import taskff
-from conftest import SOURCE
 
 RHO = 4e-4
 OPTIONS = {"nodes": [6, 6], "width": 0.3, "rho": RHO, "mu": 0.002, "c": 2.0,
@@ -17,10 +15,7 @@ OPTIONS = {"nodes": [6, 6], "width": 0.3, "rho": RHO, "mu": 0.002, "c": 2.0,
 
 
 def tool():
-    spec = importlib.util.spec_from_file_location("model_error", SOURCE / "tools" / "model_error.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return taskff.diagnostics
 
 
 def g_true(p):  # [T 83]: Y = Z(p) − (1 − 0.5 cos π p2) U

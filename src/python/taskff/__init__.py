@@ -8,7 +8,7 @@ Python gives and takes float64 numpy arrays.
     y = plant.run(plant.test_motion, u)            # Y for task p and feedforward U
     scene = taskff.load_scene("scenes/fig5.json", set={"tasks.count": 100})
     result = taskff.run(scene, out="out/fig5_py")  # the files `taskff run` writes
-    result.R                                       # the final held-out reduction
+    result.R, result.plant_runs                    # the final held-out R and what it cost
 
 Learners written in Python derive from taskff.Learner and are run by the same C++ loop
 (held-out evaluation, curve, plots, checkpoints, resume); see help(taskff.Learner).
@@ -28,18 +28,30 @@ from ._taskff import (  # noqa: F401  (the C++ core)
     Probes,
     RbfNetwork,
     Scene,
+    _set_default_model,
     learner_names,
     load_scene,
     make_learner,
     register_learner,
     scene_from_dict,
 )
+from ._version import __version__  # noqa: F401
 from .learner import Learner  # noqa: F401
-from .runs import RunResult, compare, default_cache_dir, make_plant, run  # noqa: F401
+from .runs import CompareResult, RunResult, compare, default_cache_dir, make_plant, run  # noqa: F401
 from .env import TaskEnv  # noqa: F401
+from . import diagnostics  # noqa: F401  (python3 -m taskff.diagnostics)
+
+import pathlib as _pathlib
+
+# An installed package carries the arm's model (models/flexible_arm.xml beside this file):
+# it is the default, unless TASKFF_MODEL says otherwise; a build tree uses its sources'.
+_MODEL = _pathlib.Path(__file__).with_name("models") / "flexible_arm.xml"
+if _MODEL.is_file():
+    _set_default_model(str(_MODEL))
 
 __all__ = [
-    "CppLearner", "DivergedError", "Error", "Learner", "LearnerContext", "Outcome", "Plant", "Probes", "RunResult",
-    "Scene", "TaskEnv", "compare", "default_cache_dir", "learner_names", "load_scene",
-    "make_learner", "make_plant", "register_learner", "run", "scene_from_dict",
+    "CompareResult", "CppLearner", "DivergedError", "Error", "Learner", "LearnerContext",
+    "Outcome", "Plant", "Probes", "RunResult", "Scene", "TaskEnv", "__version__", "compare",
+    "default_cache_dir", "diagnostics", "learner_names", "load_scene", "make_learner",
+    "make_plant", "register_learner", "run", "scene_from_dict",
 ]

@@ -6,12 +6,18 @@ environment derives from gymnasium.Env, its spaces are gymnasium.spaces.Box, and
 registered as "taskff/Task-v0".
 """
 
+from __future__ import annotations
+
 import time
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _taskff
 from .runs import make_plant
+
+Vector = npt.NDArray[np.float64]
 
 try:  # optional: not in Debian
     import gymnasium as _gym
@@ -23,7 +29,9 @@ class Box:
     """The shape and bounds of a space, as gymnasium.spaces.Box holds them (used when
     Gymnasium is not installed)."""
 
-    def __init__(self, low, high, shape=None, dtype=np.float64, seed=None):
+    def __init__(self, low: npt.ArrayLike, high: npt.ArrayLike,
+                 shape: Optional[Tuple[int, ...]] = None, dtype: Any = np.float64,
+                 seed: Optional[int] = None) -> None:
         shape = tuple(shape) if shape is not None else np.shape(low)
         self.low = np.broadcast_to(np.asarray(low, dtype=dtype), shape).copy()
         self.high = np.broadcast_to(np.asarray(high, dtype=dtype), shape).copy()
@@ -31,30 +39,30 @@ class Box:
         self.dtype = np.dtype(dtype)
         self._rng = np.random.default_rng(seed)
 
-    def seed(self, seed=None):
+    def seed(self, seed: Optional[int] = None) -> List[Optional[int]]:
         self._rng = np.random.default_rng(seed)
         return [seed]
 
-    def sample(self):
+    def sample(self) -> Vector:
         if not (np.all(np.isfinite(self.low)) and np.all(np.isfinite(self.high))):
             raise ValueError("Box.sample: the box is unbounded")
         return self._rng.uniform(self.low, self.high).astype(self.dtype)
 
-    def contains(self, x):
+    def contains(self, x: npt.ArrayLike) -> bool:
         x = np.asarray(x)
         return x.shape == self.shape and bool(np.all(x >= self.low) and np.all(x <= self.high))
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Box({self.low}, {self.high}, {self.shape}, {self.dtype})"
 
 
-def _box(low, high, shape):
+def _box(low: npt.ArrayLike, high: npt.ArrayLike, shape: Tuple[int, ...]) -> Any:
     if _gym is not None:
         return _gym.spaces.Box(low=low, high=high, shape=shape, dtype=np.float64)
     return Box(low, high, shape)
 
 
-class TaskEnv(_gym.Env if _gym is not None else object):
+class TaskEnv(_gym.Env if _gym is not None else object):  # type: ignore[misc]
     """One task per step: the observation is the task p, the action the feedforward U.
 
         env = taskff.TaskEnv("scenes/fig5.json")      # or a Scene, a plant section dict
@@ -70,10 +78,11 @@ class TaskEnv(_gym.Env if _gym is not None else object):
     observation_space: the task box; action_space: U unbounded, shape (nu,).
     """
 
-    metadata = {"render_modes": []}
+    metadata: Dict[str, Any] = {"render_modes": []}
     render_mode = None
 
-    def __init__(self, scene_or_options="arm", rho=None, **plant_options):
+    def __init__(self, scene_or_options: Any = "arm", rho: Optional[float] = None,
+                 **plant_options: Any) -> None:
         scene = scene_or_options
         if isinstance(scene, str) and scene.endswith(".json"):
             scene = _taskff.load_scene(scene)
@@ -89,13 +98,14 @@ class TaskEnv(_gym.Env if _gym is not None else object):
         self.observation_space = _box(low, high, (self.plant.np,))
         self.action_space = _box(-np.inf, np.inf, (self.plant.nu,))
         self.np_random = np.random.default_rng()
-        self._p = None
+        self._p: Optional[Vector] = None
 
-    def _draw(self):
+    def _draw(self) -> Vector:
         low, high = self.plant.box
         return self.np_random.uniform(low, high)
 
-    def reset(self, *, seed=None, options=None):
+    def reset(self, *, seed: Optional[int] = None,
+              options: Optional[Dict[str, Any]] = None) -> Tuple[Vector, Dict[str, Any]]:
         """Starts with a new task: (p, info). seed reseeds the task generator (Gymnasium's
         rule: once at the start, then only to restart the same sequence). options may give
         the task itself: {"task": p}."""
@@ -109,7 +119,7 @@ class TaskEnv(_gym.Env if _gym is not None else object):
             self._p = self._draw()
         return self._p.copy(), {"task": self._p.copy()}
 
-    def step(self, action):
+    def step(self, action: npt.ArrayLike) -> Tuple[Vector, float, bool, bool, Dict[str, Any]]:
         if self._p is None:
             raise _taskff.Error("TaskEnv.step before reset()")
         u = np.asarray(action, dtype=np.float64)
@@ -129,10 +139,10 @@ class TaskEnv(_gym.Env if _gym is not None else object):
                 "status": status}
         return self._p.copy(), reward, True, False, info
 
-    def render(self):
+    def render(self) -> None:
         return None
 
-    def close(self):
+    def close(self) -> None:
         pass
 
 

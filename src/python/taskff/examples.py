@@ -15,9 +15,14 @@ identifiable. A scene names it "taskff.examples.AffineRls". Its state (W, P, k) 
 saved, so its runs resume.
 """
 
+from __future__ import annotations
+
+from typing import Any, Dict, Tuple
+
 import numpy as np
 
-from .learner import Learner
+from . import _taskff
+from .learner import Learner, Vector
 
 
 class AffineRls(Learner):
@@ -29,7 +34,7 @@ class AffineRls(Learner):
 
     seeded = True
 
-    def __init__(self, options, context):
+    def __init__(self, options: Dict[str, Any], context: _taskff.LearnerContext) -> None:
         super().__init__(options, context)
         known = {"nodes", "width", "rho", "forgetting", "prior", "excitation", "seed"}
         unknown = set(options) - known
@@ -60,29 +65,29 @@ class AffineRls(Learner):
         self.P = float(options.get("prior", 1e3)) * np.eye(na * (1 + nu))
         self.k = 0
 
-    def _phi(self, p):
+    def _phi(self, p: Vector) -> Vector:
         d2 = np.sum((self.centres - p) ** 2, axis=1)
         phi = np.exp(-d2 / (2 * self.width**2))
         return phi / phi.sum()
 
-    def _model(self, p):
+    def _model(self, p: Vector) -> Tuple[Vector, Vector]:
         """Ẑ (ny,) and Ĝ (ny, nu) at p."""
         nu = self.context.nu
         W = self.W.reshape(self.W.shape[0], len(self.centres), 1 + nu)
         ZG = np.tensordot(W, self._phi(p), axes=([1], [0]))  # ny × (1 + nu)
         return ZG[:, 0], ZG[:, 1:]
 
-    def predict(self, p):
+    def predict(self, p: Vector) -> Vector:
         z, g = self._model(np.asarray(p))
         return -np.linalg.solve(g.T @ g + self.rho * np.eye(g.shape[1]), g.T @ z)
 
-    def propose(self, p):
+    def propose(self, p: Vector) -> Vector:
         self.k += 1
         rng = np.random.default_rng([self.seed, self.k])  # ξ(k): a function of (seed, k)
         xi = rng.uniform(-1, 1, self.context.nu) * self.excitation / self.k
         return self.predict(p) + xi
 
-    def observe(self, p, u, y):
+    def observe(self, p: Vector, u: Vector, y: Vector) -> str:
         x = np.kron(self._phi(np.asarray(p)), np.concatenate([[1.0], u]))
         Px = self.P @ x
         gain = Px / (self.forgetting + x @ Px)
@@ -90,10 +95,10 @@ class AffineRls(Learner):
         self.P = (self.P - np.outer(gain, Px)) / self.forgetting
         return "updated"
 
-    def state(self):
+    def state(self) -> Dict[str, Any]:
         return {"W": self.W, "P": self.P, "k": self.k}
 
-    def set_state(self, state):
+    def set_state(self, state: Any) -> None:
         self.W = np.array(state["W"], dtype=np.float64)
         self.P = np.array(state["P"], dtype=np.float64)
         self.k = int(state["k"])

@@ -1,6 +1,16 @@
 """The base class of learners written in Python (the C++ interface: learners/learner.h)."""
 
+from __future__ import annotations
+
 import copy
+from typing import Any, Dict, Optional, Union
+
+import numpy as np
+import numpy.typing as npt
+
+from . import _taskff
+
+Vector = npt.NDArray[np.float64]
 
 
 class Learner:
@@ -44,40 +54,40 @@ class Learner:
     taskff.register_learner(name, cls).
     """
 
-    model = "none"
-    seeded = False
+    model: str = "none"
+    seeded: bool = False
 
-    def __init__(self, options, context):
+    def __init__(self, options: Dict[str, Any], context: _taskff.LearnerContext) -> None:
         self.options = dict(options)
         self.context = context
 
-    def propose(self, p):
+    def propose(self, p: Vector) -> npt.ArrayLike:
         return self.predict(p)
 
-    def predict(self, p):
+    def predict(self, p: Vector) -> npt.ArrayLike:
         raise NotImplementedError(f"{type(self).__name__}.predict")
 
-    def observe(self, p, u, y):
+    def observe(self, p: Vector, u: Vector, y: Vector) -> Union[_taskff.Outcome, str, None]:
         return "none"
 
-    def explore(self, p, probes):
+    def explore(self, p: Vector, probes: _taskff.Probes) -> None:
         return None
 
-    def refine(self, p, u, y, refinement):
+    def refine(self, p: Vector, u: Vector, y: Vector, refinement: _taskff.Probes) -> None:
         return None
 
-    def clone(self):
+    def clone(self) -> "Learner":
         return copy.deepcopy(self)
 
-    def state(self):
+    def state(self) -> Any:
         return None
 
-    def set_state(self, state):
+    def set_state(self, state: Any) -> None:
         if state is None:
             raise ValueError(
                 f"{type(self).__name__} keeps no state (define state() and set_state()): "
                 "it cannot be resumed or restored")
         raise NotImplementedError(f"{type(self).__name__}.set_state")
 
-    def report(self):
+    def report(self) -> Optional[Any]:
         return None

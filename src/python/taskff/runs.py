@@ -1,28 +1,36 @@
 """Plants, runs and comparisons: the Python face of the C++ core (src/python/*.cc)."""
 
+from __future__ import annotations
+
 import dataclasses
 import os
+from typing import Any, Dict, List, Optional, Union
 
 import numpy as np
+import numpy.typing as npt
 
 from . import _taskff
 from .learner import Learner
 
+PathLike = Union[str, "os.PathLike[str]"]
+SceneLike = Union[PathLike, _taskff.Scene]
 
-def default_cache_dir():
+
+def default_cache_dir() -> str:
     """The offline cache the taskff program uses: $TASKFF_CACHE, else ~/.cache/taskff
     (the C++ core's policy, one for the program and Python)."""
     return _taskff.default_cache_dir()
 
 
-def make_plant(plant="arm", *, seed=0, **options):
+def make_plant(plant: Union[str, Dict[str, Any], _taskff.Scene] = "arm", *, seed: int = 0,
+               **options: Any) -> _taskff.Plant:
     """A plant from a type name and keyword options, a scene's plant section (a dict), or a
     taskff.Scene (its plant).
 
         taskff.make_plant("arm", stiffness=[160, 200], noise=0.001)
         taskff.make_plant({"type": "analytic"})
 
-    The options and their checks are a scene's "plant" object's (README: scenes); a bad
+    The options and their checks are a scene's "plant" object's (docs/scenes.md); a bad
     one is ValueError naming it. seed seeds the measurement noise stream.
     """
     if isinstance(plant, _taskff.Scene):
@@ -43,21 +51,50 @@ def make_plant(plant="arm", *, seed=0, **options):
 @dataclasses.dataclass
 class RunResult:
     """A run's results: the held-out checkpoints (tasks, mean_y0, mean_y, reduction,
-    diverged), the online ‖Y(k)‖, summary.json and timing.json as dicts."""
+    diverged, plant_runs), the online ‖Y(k)‖, summary.json and timing.json as dicts, and
+    the folder."""
 
-    checkpoints: list
-    online_norm_y: np.ndarray
-    summary: dict
-    timing: dict
+    checkpoints: List[Dict[str, Any]]
+    online_norm_y: npt.NDArray[np.float64]
+    summary: Dict[str, Any]
+    timing: Dict[str, Any]
     out: str
 
     @property
-    def R(self):
+    def R(self) -> float:
         """The held-out reduction R at the last checkpoint."""
-        return self.checkpoints[-1]["reduction"] if self.checkpoints else float("nan")
+        return float(self.checkpoints[-1]["reduction"]) if self.checkpoints else float("nan")
+
+    @property
+    def plant_runs(self) -> Dict[str, int]:
+        """Every plant run of the run by purpose: online, probe, offline, heldout."""
+        return dict(self.summary["plant_runs"])
 
 
-def _learner_name(learner):
+@dataclasses.dataclass
+class CompareResult:
+    """A comparison's results: its table (a row per learner: label, name, the median, min
+    and max of the final R over seeds, the learning runs, R_j, tasks to R = 10 and 20, the
+    seconds per run) and the folder holding comparison.md/.csv, the plots and cells/."""
+
+    table: List[Dict[str, Any]]
+    out: str
+
+    def row(self, label: str) -> Dict[str, Any]:
+        """The table's row of the learner labelled `label` (KeyError if none)."""
+        for r in self.table:
+            if r["label"] == label:
+                return r
+        raise KeyError(f"no learner labelled {label!r} (labels: "
+                       f"{', '.join(r['label'] for r in self.table)})")
+
+    @property
+    def R(self) -> Dict[str, float]:
+        """The median final R of every learner, by label."""
+        return {r["label"]: float(r["reduction_median"]) for r in self.table}
+
+
+def _learner_name(learner: Union[str, type]) -> str:
     if isinstance(learner, str):
         return learner
     if isinstance(learner, type) and issubclass(learner, Learner):
@@ -68,7 +105,8 @@ def _learner_name(learner):
     raise ValueError(f"learner: a registered name or a subclass of taskff.Learner, got {learner!r}")
 
 
-def _scene(scene, learner=None, options=None):
+def _scene(scene: SceneLike, learner: Union[str, type, None] = None,
+           options: Optional[Dict[str, Any]] = None) -> _taskff.Scene:
     if isinstance(scene, (str, os.PathLike)):
         scene = _taskff.load_scene(os.fspath(scene))
     if not isinstance(scene, _taskff.Scene):
@@ -86,8 +124,10 @@ def _scene(scene, learner=None, options=None):
     return _taskff.scene_from_dict(json, scene.file)
 
 
-def run(scene, out, learner=None, options=None, resume=False, threads=0, progress=True,
-        plots=True, cache_dir=None):
+def run(scene: SceneLike, out: PathLike, learner: Union[str, type, None] = None,
+        options: Optional[Dict[str, Any]] = None, resume: bool = False, threads: int = 0,
+        progress: bool = True, plots: bool = True,
+        cache_dir: Optional[PathLike] = None) -> RunResult:
     """Runs a scene (a path or a taskff.Scene) into the folder `out`, writing exactly the
     files `taskff run` writes (curve.csv, heldout*.csv, summary.json, checkpoint.json,
     learner_state.json, the plots), and returns a RunResult.
@@ -100,18 +140,23 @@ def run(scene, out, learner=None, options=None, resume=False, threads=0, progres
     with its traceback (taskff.Error); the last checkpoint stays as it was written.
     """
     scene = _scene(scene, learner, options)
-    cache = default_cache_dir() if cache_dir is None else cache_dir
+    cache = default_cache_dir() if cache_dir is None else os.fspath(cache_dir)
     r = _taskff._run(scene, os.fspath(out), bool(resume), int(threads), bool(progress),
-                     bool(plots), os.fspath(cache))
+                     bool(plots), cache)
     return RunResult(r["checkpoints"], r["online_norm_y"], r["summary"], r["timing"],
                      os.fspath(out))
 
 
-def compare(scene, out, jobs=1, cache_dir=None):
+def compare(scene: SceneLike, out: PathLike, jobs: int = 1,
+            cache_dir: Optional[PathLike] = None) -> CompareResult:
     """Runs a scene's compare section (every learner × every seed on the same tasks; C++
-    and Python learners alike, "module.Class" names included) into `out`, `jobs` runs at a
-    time in this process, writing the files `taskff compare` writes (cells/…,
-    comparison.md/.csv, the bands and plots). Returns the table as a dict."""
+    and Python learners alike, "module.Class" names included) into `out` as the program's
+    `taskff compare` does (the same sweep of cells, `jobs` at a time, in this process),
+    writing its files (cells/…, comparison.md/.csv, the bands and plots, R against
+    learning runs). Returns a CompareResult."""
     scene = _scene(scene)
-    cache = default_cache_dir() if cache_dir is None else cache_dir
-    return _taskff._compare(scene, os.fspath(out), int(jobs), os.fspath(cache))
+    if not isinstance(jobs, (int, np.integer)) or jobs < 1:
+        raise ValueError(f"jobs: {jobs!r} (an integer ≥ 1)")
+    cache = default_cache_dir() if cache_dir is None else os.fspath(cache_dir)
+    table = _taskff._compare(scene, os.fspath(out), int(jobs), cache)
+    return CompareResult(list(table), os.fspath(out))
