@@ -150,7 +150,7 @@ std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_
     t10.push_back(FirstReaching(job.result, 10));
     t20.push_back(FirstReaching(job.result, 20));
     secs.push_back(job.seconds);
-    runs.push_back(static_cast<double>(job.result.checkpoints.back().runs.total()));
+    runs.push_back(static_cast<double>(job.result.plant_runs.learning.total()));  // an oracle's too
   }
   return {static_cast<double>(r.size()),
           Median(r),

@@ -157,9 +157,9 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
   }
   md << "| online ‖Y‖, first 10 / last 50 tasks (with the excitation) |";
   for (const LoadedRun& r : runs) md << " " << FormatFixed(OnlineReduction(r.result), 2) << " |";
-  md << "\n| learning runs (online + probe + offline), last checkpoint |";
+  md << "\n| learning runs (online + probe + offline) |";
   for (const LoadedRun& r : runs)
-    md << " " << FormatCount(static_cast<double>(r.result.checkpoints.back().runs.total())) << " |";
+    md << " " << FormatCount(static_cast<double>(r.result.plant_runs.learning.total())) << " |";
   std::size_t refined = 0;
   for (const LoadedRun& r : runs)
     refined = std::max(refined, r.result.checkpoints.back().refinement.size());

@@ -28,7 +28,7 @@ struct CellResult {
   double reduction, first10,
       last50;  // the final R, the online mean ‖Y‖ of the first 10 and last 50 tasks
   double total_s;
-  LearningRuns runs;               // what the learner had spent at the last checkpoint
+  LearningRuns runs;               // what the learner spent in all (an oracle too)
   std::vector<double> refinement;  // R_1 … R_J of the new-task refinement, if any
 };
 
@@ -47,8 +47,7 @@ CellResult ReadCell(const std::string& dir, const SweepCell& cell, const Json& s
   const std::string what = "sweep cell '" + cell.name + "'";
   try {
     CellResult r{&cell, {}, Figure(summary.at("reduction")), 0, 0, 0, {}, {}};
-    r.runs =
-        LearningRuns::FromJson(summary.at("heldout").at("checkpoints").back().at("plant_runs"));
+    r.runs = LearningRuns::FromJson(summary.at("plant_runs"));
     const Json refinement = summary.at("heldout").value("refinement", Json::object());
     for (std::size_t j = 1; j <= refinement.size(); ++j)
       r.refinement.push_back(Figure(refinement.at(std::to_string(j))));
