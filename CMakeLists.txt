@@ -128,6 +128,7 @@ add_library(taskff_experiments
   src/experiments/runs_plot.cc
   src/experiments/saved_learner.cc
   src/experiments/scene.cc
+  src/experiments/scene_learner.cc
   src/experiments/sweep.cc
   src/experiments/sweep_collect.cc
   src/experiments/tasks.cc
@@ -195,6 +196,9 @@ add_executable(taskff
 )
 target_link_libraries(taskff PRIVATE taskff_experiments CLI11::CLI11 taskff_warnings)
 taskff_reuse_pch(taskff_io taskff)
+if(TASKFF_UNITY)  # one file per subcommand, compiled together: CLI11 parsed once per batch
+  set_target_properties(taskff PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
+endif()
 target_compile_definitions(taskff PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
 if(TASKFF_BUILD_RENDER)
   target_link_libraries(taskff PRIVATE taskff_render)
@@ -275,7 +279,7 @@ if(TASKFF_BUILD_TESTS)
   taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine best_fit
                     ceiling probed_gauss_newton)
   taskff_add_tests(learners_tests unit taskff_learners ${files})
-  taskff_test_files(files tasks scene experiment report)
+  taskff_test_files(files tasks scene experiment report runs_plot)
   taskff_add_tests(experiments_tests unit taskff_experiments ${files})
   # The registry test registers a toy plant and a toy learner, and the plant-runs test toy
   # learners that probe: a program of their own, so that no other test sees them among the
@@ -286,6 +290,13 @@ if(TASKFF_BUILD_TESTS)
   taskff_test_files(files taskff_cli reliability sweep refusal)
   taskff_add_tests(program_tests unit taskff_experiments ${files})
   add_dependencies(program_tests taskff)
+  # The README and docs/ name only paths, targets and flags that exist (needs an interpreter).
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME docs_names_exist COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/docs_test.py
+                                           --tool $<TARGET_FILE:taskff> --root ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(docs_names_exist PROPERTIES LABELS unit)
+  endif()
   # A one-node Slurm runs a sweep's job array (root, slurm-wlm, munge); 77: skipped, with why.
   add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_test.sh $<TARGET_FILE:taskff>
                                     ${CMAKE_CURRENT_SOURCE_DIR})
