@@ -140,7 +140,7 @@ TEST(Refusal, SweepsMeanWhatTheySay) {
     EXPECT_NE(summary.find("\"c\": " + std::string(c)), std::string::npos) << c << "\n" << summary;
   }
   ExpectRefused("sweep " + scene + " --grid seed=1,2 --out " + d + "_2", 2,
-                "swept with --seeds, not --grid");
+                "--grid 'seed=1,2': the seeds are swept by the seed list, not as a grid field");
   ExpectRefused("sweep " + scene + " --grid learner.options.c=3,3 --out " + d + "_2", 2,
                 "the value '3' is given twice");
   ExpectRefused("sweep " + scene + " --grid 'name=a/b,a b' --out " + d + "_2", 2,

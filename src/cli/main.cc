@@ -9,6 +9,19 @@
 
 namespace cli = taskff::cli;
 
+namespace {
+
+// The layers name a bad setting, grid or seed list as "set '…'", "grid '…'" or "seeds '…'"
+// (what taskff.load_scene and the scene files call them); here they came from the flag of
+// that name.
+std::string AsFlags(const std::string& message) {
+  for (const char* flag : {"set '", "grid '", "seeds '"})
+    if (message.rfind(flag, 0) == 0) return "--" + message;
+  return message;
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"taskff: task-level learning of feedforward control on a MuJoCo flexible arm"};
   app.require_subcommand(1);
@@ -38,7 +51,7 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < commands.size(); ++i)
       if (subcommands[i]->parsed()) return commands[i]->Run();
   } catch (const std::invalid_argument& e) {
-    std::cerr << "taskff: " << e.what() << "\n";
+    std::cerr << "taskff: " << AsFlags(e.what()) << "\n";
     return cli::kExitBadInput;
   } catch (const std::runtime_error& e) {  // model files, output files, busy folders
     std::cerr << "taskff: " << e.what() << "\n";

@@ -116,7 +116,7 @@ void PrecomputeOfflineOn(const Scene& scene, const Plant& plant, int jobs,
     if (!TraitsOfLearner(spec.name).offline_work) continue;
     Scene s = scene;
     s.learner = spec;
-    MakeSceneLearner(s, spec, MakeLearnerContext(s, spec, plant, o));
+    MakeSceneLearner(s, spec, MakeLearnerContext(s, spec, plant, o.cache_dir, o.threads));
   }
 }
 

@@ -326,4 +326,56 @@ RunResult LoadRunResult(const std::string& dir) {
   }
 }
 
+std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::string& dir) {
+  char line[512];
+  std::string text;
+  std::snprintf(line, sizeof line, "scene %s, seed %llu, %d tasks of learner %s\n",
+                scene.name.c_str(), static_cast<unsigned long long>(scene.seed), scene.task_count,
+                scene.learner.name.c_str());
+  text += line;
+  for (const Checkpoint& cp : r.checkpoints) {
+    std::snprintf(
+        line, sizeof line,
+        "  after %4d tasks (%ld learning runs): held-out mean |Y| %.5f (U = 0: %.5f), R = "
+        "%.2f%s\n",
+        cp.tasks, cp.runs.total(), cp.mean_y, cp.mean_y0, cp.reduction,
+        cp.diverged ? (" (" + std::to_string(cp.diverged) + " diverged)").c_str() : "");
+    text += line;
+  }
+  const std::vector<double>& refined = r.checkpoints.back().refinement;
+  for (std::size_t j = 1; j < refined.size(); ++j) {
+    std::snprintf(line, sizeof line, "  refined, %zu runs per held-out task: R_%zu = %.2f\n", j + 1,
+                  j + 1, refined[j]);
+    text += line;
+  }
+  const Json& t = r.timing;
+  std::snprintf(
+      line, sizeof line,
+      "  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",
+      t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
+      t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());
+  text += line;
+  return text + "  results in " + dir + "\n";
+}
+
+void WriteTestMotionFiles(const std::string& dir, Plant& plant, const Eigen::VectorXd& p,
+                          const Eigen::VectorXd& u) {
+  Trajectory learned, zero;
+  plant.Run(p, u, &learned);
+  plant.Run(p, Eigen::VectorXd::Zero(plant.nu()), &zero);
+  WriteTrajectoryCsv(learned, dir + "/test_motion_learned.csv");
+  WriteTrajectoryCsv(zero, dir + "/test_motion_zero.csv");
+}
+
+std::optional<double> BareSteppingTask(const Plant& plant) {
+  std::vector<double> t;
+  for (int i = 0; i < 5; ++i) {
+    const std::optional<double> s = plant.TimeBareSteppingTask();
+    if (!s) return std::nullopt;
+    t.push_back(*s);
+  }
+  std::sort(t.begin(), t.end());
+  return t[2];
+}
+
 }  // namespace taskff

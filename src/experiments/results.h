@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -91,5 +92,19 @@ void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& r
 /// timing.json): checkpoints, online ‖Y‖, summary and timing. Throws std::runtime_error
 /// naming the folder if a file is missing, std::invalid_argument if one is malformed.
 RunResult LoadRunResult(const std::string& dir);
+
+/// A run's figures as text: its scene, R at every checkpoint with the learning runs spent,
+/// the refinement's R_j, the time split and where its results are (what `taskff run`
+/// prints, and a sweep cell's log).
+std::string RunSummaryText(const Scene& scene, const RunResult& result, const std::string& dir);
+
+/// test_motion_learned.csv and test_motion_zero.csv in dir: the motion of task p with U = u
+/// and with U = 0 on `plant` (the papers' Figs. 6–8).
+void WriteTestMotionFiles(const std::string& dir, Plant& plant, const Eigen::VectorXd& p,
+                          const Eigen::VectorXd& u);
+
+/// The time of one task at the bare-stepping cost, the median of five measurements, where
+/// the plant can measure it (the arm); nullopt otherwise. The unit of the speed targets.
+std::optional<double> BareSteppingTask(const Plant& plant);
 
 }  // namespace taskff

@@ -5,11 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 
 #include "src/experiments/checkpoint.h"
 #include "src/experiments/heldout_pool.h"
@@ -20,73 +18,7 @@
 
 namespace taskff {
 
-int WorkerThreads(int requested) {
-  if (requested > 0) return requested;
-  return static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-}
-
-std::string DefaultCacheDir() {
-  if (const char* env = std::getenv("TASKFF_CACHE"); env != nullptr && *env != '\0') return env;
-  if (const char* home = std::getenv("HOME"); home != nullptr && *home != '\0')
-    return std::string(home) + "/.cache/taskff";
-  return ".taskff_cache";
-}
-
-LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, const Plant& plant,
-                                  const RunOptions& options) {
-  LearnerContext c = LearnerContext::ForPlant(plant);
-  const LearnerTraits::Model wants = TraitsOfLearner(spec.name).model;
-  if (wants != LearnerTraits::Model::kNone) {
-    const bool plant_itself = spec.true_model || wants == LearnerTraits::Model::kPlant;
-    const PlantSpec& model = plant_itself ? scene.plant : scene.model_spec();
-    c.SetModel(*MakePlant(model, 0), model.json.dump());
-  }
-  c.cache_dir = options.cache_dir;
-  c.threads = WorkerThreads(options.threads);
-  return c;
-}
-
-std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec& spec,
-                                          const LearnerContext& context) {
-  Json options = spec.options;
-  if (TraitsOfLearner(spec.name).seeded && !options.contains("seed")) {
-    options["seed"] = static_cast<int>(DeriveSeed(scene.seed, "self-excitation") & 0x7fffffff);
-  }
-  return MakeLearner(spec.name, options, context);
-}
-
-void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field,
-                       const Plant& plant) {
-  try {
-    CheckLearnerOptions(spec.name, spec.options, LearnerContext::ForPlant(plant));
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument("scene '" + scene.file + "': field '" + field + "': " + e.what());
-  }
-}
-
-void CheckSceneRunnable(const Scene& scene) {
-  const std::unique_ptr<Plant> plant = MakePlant(scene.plant, 0);
-  CheckSceneLearner(scene, scene.learner, "learner", *plant);
-}
-
 namespace {
-
-// The plant epoch of a held-out checkpoint after `tasks` tasks: the number of events
-// applied by then (a snapshot is measured on the plant of the task just run).
-std::size_t EpochAt(const Scene& scene, int tasks) {
-  std::size_t e = 0;
-  while (e < scene.events.size() && scene.events[e].at <= tasks) ++e;
-  return e;
-}
-
-// The held-out checkpoints of a scene: heldout.at and the last task, sorted, unique.
-std::vector<int> HeldoutCheckpoints(const Scene& scene) {
-  std::vector<int> at = scene.heldout_at;
-  at.push_back(scene.task_count);
-  std::sort(at.begin(), at.end());
-  at.erase(std::unique(at.begin(), at.end()), at.end());
-  return at;
-}
 
 // One run of a scene. Its public steps are the data path:
 //   SceneRun run(scene, options);          open the folder, or resume from its checkpoint
@@ -172,12 +104,13 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
       options_(options),
       dir_(options.out_dir),
       threads_(WorkerThreads(options.threads)),
-      at_(HeldoutCheckpoints(scene)),
+      at_(scene.HeldoutCheckpoints()),
       probes_(threads_) {
   plant_ = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
   CheckSceneLearner(scene, scene.learner, "learner", *plant_);
   EnsureWritableDir(dir_);
-  const LearnerContext context = MakeLearnerContext(scene, scene.learner, *plant_, options);
+  const LearnerContext context =
+      MakeLearnerContext(scene, scene.learner, *plant_, options.cache_dir, options.threads);
   const Clock::time_point offline_start = Clock::now();
   learner_ = MakeSceneLearner(scene, scene.learner, context);
   offline_s_ = Seconds(offline_start, Clock::now());
@@ -421,7 +354,7 @@ std::vector<Checkpoint> SceneRun::HeldoutResults() const {
     Checkpoint cp;
     cp.tasks = at_[c];
     cp.mean_y0 =
-        Mean(pool_->norms(zero_slots_[EpochAt(scene_, cp.tasks)]));  // the plant it was measured on
+        Mean(pool_->norms(zero_slots_[scene_.EpochAt(cp.tasks)]));  // the plant it was measured on
     cp.mean_y = Mean(pool_->norms(slots_[c]));
     cp.reduction = cp.mean_y0 / cp.mean_y;
     cp.diverged = pool_->diverged(slots_[c]);
@@ -454,19 +387,13 @@ void SceneRun::WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) con
                             pool_->results(slots_.back()).refined, checkpoints);
 }
 
-// The papers' test motion, learned and zero feedforward (Figs. 6–8), noise-free.
+// The papers' test motion, learned and zero feedforward (Figs. 6–8), noise-free: on the
+// plant as it is now.
 void SceneRun::WriteTestMotion() {
   const std::optional<Eigen::VectorXd> test = plant_->test_motion();
   if (!test) return;
-  std::unique_ptr<Plant> clean =
-      heldout_plants_.back()->Clone();  // the plant as it is now, noise-free
-  const Eigen::VectorXd& p = *test;
-  Trajectory learned, zero;
-  learner_->Predict(p, u_);
-  clean->Run(p, u_, &learned);
-  clean->Run(p, Eigen::VectorXd::Zero(plant_->nu()), &zero);
-  WriteTrajectoryCsv(learned, dir_ + "/test_motion_learned.csv");
-  WriteTrajectoryCsv(zero, dir_ + "/test_motion_zero.csv");
+  learner_->Predict(*test, u_);
+  WriteTestMotionFiles(dir_, *heldout_plants_.back()->Clone(), *test, u_);
 }
 
 // The speed target's unit: one task at the bare-stepping cost (where the plant can
@@ -476,15 +403,7 @@ Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
   const double total_s = Seconds(start_, Clock::now());
   const double physics_s = progress_.physics_s;
   const double learning_runs = static_cast<double>(runs.learning.online + runs.learning.probe);
-  double bare_task = physics_s / learning_runs;
-  std::vector<double> t;  // the median of five, where the plant can measure it
-  for (int i = 0; i < 5; ++i) {
-    if (const std::optional<double> s = plant_->TimeBareSteppingTask()) t.push_back(*s);
-  }
-  if (t.size() == 5) {
-    std::sort(t.begin(), t.end());
-    bare_task = t[2];
-  }
+  const double bare_task = BareSteppingTask(*plant_).value_or(physics_s / learning_runs);
   const double heldout_tasks = static_cast<double>(runs.heldout);
   const double budget =
       bare_task * (runs.learning.online + static_cast<double>(runs.learning.probe) / threads_ +
@@ -504,38 +423,6 @@ Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
 }
 
 }  // namespace
-
-std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::string& dir) {
-  char line[512];
-  std::string text;
-  std::snprintf(line, sizeof line, "scene %s, seed %llu, %d tasks of learner %s\n",
-                scene.name.c_str(), static_cast<unsigned long long>(scene.seed), scene.task_count,
-                scene.learner.name.c_str());
-  text += line;
-  for (const Checkpoint& cp : r.checkpoints) {
-    std::snprintf(
-        line, sizeof line,
-        "  after %4d tasks (%ld learning runs): held-out mean |Y| %.5f (U = 0: %.5f), R = "
-        "%.2f%s\n",
-        cp.tasks, cp.runs.total(), cp.mean_y, cp.mean_y0, cp.reduction,
-        cp.diverged ? (" (" + std::to_string(cp.diverged) + " diverged)").c_str() : "");
-    text += line;
-  }
-  const std::vector<double>& refined = r.checkpoints.back().refinement;
-  for (std::size_t j = 1; j < refined.size(); ++j) {
-    std::snprintf(line, sizeof line, "  refined, %zu runs per held-out task: R_%zu = %.2f\n", j + 1,
-                  j + 1, refined[j]);
-    text += line;
-  }
-  const Json& t = r.timing;
-  std::snprintf(
-      line, sizeof line,
-      "  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",
-      t["total_s"].get<double>(), t["offline_s"].get<double>(), t["physics_s"].get<double>(),
-      t["learner_s"].get<double>(), t["ratio_to_physics"].get<double>());
-  text += line;
-  return text + "  results in " + dir + "\n";
-}
 
 RunResult RunScene(const Scene& scene, const RunOptions& options) {
   SceneRun run(scene, options);

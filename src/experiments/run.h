@@ -18,6 +18,7 @@
 #include "learners/learner.h"
 #include "src/experiments/results.h"
 #include "src/experiments/scene.h"
+#include "src/experiments/scene_learner.h"
 
 namespace taskff {
 
@@ -42,31 +43,6 @@ using Clock = std::chrono::steady_clock;
 inline double Seconds(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double>(b - a).count();
 }
-/// `requested` worker threads, or all cores for 0 (the program's and Python's policy).
-int WorkerThreads(int requested);
-/// The offline cache the program and Python use by default: $TASKFF_CACHE, else
-/// ~/.cache/taskff, else .taskff_cache.
-std::string DefaultCacheDir();
-
-/// The learner context of a scene: sizes, box, the offline model (for learners that
-/// use one), cache and threads.
-LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, const Plant& plant,
-                                  const RunOptions& options);
-
-/// The scene's learner with its seed option derived from the scene seed when the
-/// learner takes one and the scene does not set it.
-std::unique_ptr<Learner> MakeSceneLearner(const Scene& scene, const LearnerSpec& spec,
-                                          const LearnerContext& context);
-
-/// A learner's options are part of the scene: checked before any work or any file, and
-/// reported with the scene's file and `field`. Throws std::invalid_argument.
-void CheckSceneLearner(const Scene& scene, const LearnerSpec& spec, const std::string& field,
-                       const Plant& plant);
-
-/// Checks what loading a scene does not: its learner's options against its plant.
-/// Throws std::invalid_argument naming the scene and the field (as RunScene would).
-void CheckSceneRunnable(const Scene& scene);
-
 /// Runs the experiment and writes into options.out_dir: curve.csv (flushed per task),
 /// timing.csv, heldout.csv, heldout_curve.csv, summary.json, timing.json,
 /// learner_state.json, checkpoint.json (every scene.checkpoint_every tasks and at the
@@ -74,10 +50,5 @@ void CheckSceneRunnable(const Scene& scene);
 /// also across a kill and --resume. Throws std::runtime_error if the folder cannot be
 /// written (before any work is done).
 RunResult RunScene(const Scene& scene, const RunOptions& options);
-
-/// A run's figures as text: its scene, R at every checkpoint with the learning runs spent,
-/// the refinement's R_j, the time split and where its results are (what `taskff run`
-/// prints, and a sweep cell's log).
-std::string RunSummaryText(const Scene& scene, const RunResult& result, const std::string& dir);
 
 }  // namespace taskff

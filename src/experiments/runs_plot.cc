@@ -66,7 +66,11 @@ double ReductionWithin(const RunsSeries& series, double budget) {
 std::string BudgetTable(const std::vector<RunsSeries>& series) {
   std::ostringstream md;
   md << "| learning runs at most |";
-  for (const RunsSeries& s : series) md << " R " << s.label << " |";
+  bool oracle = false;
+  for (const RunsSeries& s : series) {
+    md << " R " << s.label << (s.oracle ? " ‡" : "") << " |";
+    oracle = oracle || s.oracle;
+  }
   md << "\n|---|";
   for (std::size_t i = 0; i < series.size(); ++i) md << "---|";
   md << "\n";
@@ -76,6 +80,9 @@ std::string BudgetTable(const std::vector<RunsSeries>& series) {
       md << " " << FormatFixed(ReductionWithin(s, budget), 2) << " |";
     md << "\n";
   }
+  if (oracle)
+    md << "\n‡ an oracle, not a learner: each held-out task solved on its own, its runs made "
+          "while it is evaluated; the same R at every budget\n";
   return md.str();
 }
 

@@ -33,7 +33,8 @@ std::vector<double> RunBudgets(const std::vector<RunsSeries>& series);
 double ReductionWithin(const RunsSeries& series, double budget);
 
 /// The Markdown table "held-out R within a budget of learning runs": a row per budget, a
-/// column per series ("—" where a series had not spent so little).
+/// column per series ("—" where a series had not spent so little; an oracle marked ‡ and
+/// explained below the table).
 std::string BudgetTable(const std::vector<RunsSeries>& series);
 
 }  // namespace taskff

@@ -29,10 +29,8 @@ SavedLearner SavedLearnerFromPayload(const Json& state, const std::string& what,
                          : Json(what);
   SavedLearner saved{ParseScene(state.at("scene"), file.get<std::string>()), nullptr, nullptr};
   saved.plant = MakePlant(saved.scene.plant, 0);
-  RunOptions options;
-  options.cache_dir = cache_dir;
   LearnerContext context =
-      MakeLearnerContext(saved.scene, saved.scene.learner, *saved.plant, options);
+      MakeLearnerContext(saved.scene, saved.scene.learner, *saved.plant, cache_dir, 0);
   context.restoring = true;
   saved.learner = MakeSceneLearner(saved.scene, saved.scene.learner, context);
   try {

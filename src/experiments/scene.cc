@@ -68,10 +68,24 @@ LearnerSpec ParseLearner(const Json& j, const std::string& context, const std::s
 
 }  // namespace
 
+std::size_t Scene::EpochAt(int tasks) const {
+  std::size_t e = 0;
+  while (e < events.size() && events[e].at <= tasks) ++e;
+  return e;
+}
+
+std::vector<int> Scene::HeldoutCheckpoints() const {
+  std::vector<int> at = heldout_at;
+  at.push_back(task_count);
+  std::sort(at.begin(), at.end());
+  at.erase(std::unique(at.begin(), at.end()), at.end());
+  return at;
+}
+
 void ApplySetting(Json* scene, const std::string& assignment) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw std::invalid_argument("--set '" + assignment +
+    throw std::invalid_argument("set '" + assignment +
                                 "': expected key=value, e.g. learner.options.rho=1e-6");
   }
   const std::string path = assignment.substr(0, eq);
@@ -88,10 +102,9 @@ void ApplySetting(Json* scene, const std::string& assignment) {
     const std::size_t dot = path.find('.', start);
     const std::string key =
         path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (key.empty())
-      throw std::invalid_argument("--set '" + assignment + "': empty key in the path");
+    if (key.empty()) throw std::invalid_argument("set '" + assignment + "': empty key in the path");
     if (!node->is_object()) {
-      throw std::invalid_argument("--set '" + assignment + "': '" + path.substr(0, start - 1) +
+      throw std::invalid_argument("set '" + assignment + "': '" + path.substr(0, start - 1) +
                                   "' is not an object");
     }
     if (dot == std::string::npos) {

@@ -98,6 +98,11 @@ struct Scene {
   Json json;                          // the scene as loaded (after --set), echoed in summaries
 
   const PlantSpec& model_spec() const { return model ? *model : plant; }
+  /// The plant epoch of a held-out checkpoint after `tasks` tasks: the number of events
+  /// applied by then (a snapshot is measured on the plant of the task just run).
+  std::size_t EpochAt(int tasks) const;
+  /// The held-out checkpoints: heldout.at and the last task, sorted, unique.
+  std::vector<int> HeldoutCheckpoints() const;
 };
 
 /// Applies "a.b.c=value" (value as JSON, else as a string) to a scene's JSON.

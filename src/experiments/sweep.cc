@@ -103,7 +103,7 @@ void CheckNames(const SweepPlan& plan) {
   std::set<std::string> fields;
   for (const GridField& g : plan.grid) {
     if (!fields.insert(g.field).second)
-      throw std::invalid_argument("--grid " + g.field + ": the field is swept twice");
+      throw std::invalid_argument("grid '" + g.field + "': the field is swept twice");
   }
   std::map<std::string, const SweepCell*> names;
   for (const SweepCell& cell : plan.cells) {
@@ -175,20 +175,20 @@ SweepPlan ReadSweepPlan(const std::string& dir) {
 GridField ParseGrid(const std::string& text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string::npos || eq == 0) {
-    throw std::invalid_argument("--grid '" + text +
+    throw std::invalid_argument("grid '" + text +
                                 "': expected FIELD=v1,v2,..., e.g. learner.options.rho=1e-7,1e-6");
   }
   GridField g{text.substr(0, eq), SplitTopLevel(text.substr(eq + 1))};
   if (g.field == "seed")
-    throw std::invalid_argument("--grid '" + text +
-                                "': the seeds are swept with --seeds, not --grid");
+    throw std::invalid_argument("grid '" + text +
+                                "': the seeds are swept by the seed list, not as a grid field");
   if (text.size() == eq + 1)
-    throw std::invalid_argument("--grid '" + text + "': empty list of values");
+    throw std::invalid_argument("grid '" + text + "': empty list of values");
   std::set<std::string> seen;
   for (const std::string& v : g.values) {
-    if (v.empty()) throw std::invalid_argument("--grid '" + text + "': an empty value");
+    if (v.empty()) throw std::invalid_argument("grid '" + text + "': an empty value");
     if (!seen.insert(v).second)
-      throw std::invalid_argument("--grid '" + text + "': the value '" + v + "' is given twice");
+      throw std::invalid_argument("grid '" + text + "': the value '" + v + "' is given twice");
   }
   return g;
 }
@@ -196,7 +196,7 @@ GridField ParseGrid(const std::string& text) {
 std::vector<std::uint64_t> ParseSeeds(const std::string& text) {
   std::vector<std::uint64_t> seeds;
   std::set<std::uint64_t> seen;
-  const std::string what = "--seeds '" + text + "'";
+  const std::string what = "seeds '" + text + "'";
   auto number = [&](const std::string& s) {
     // Digits only (at most 16: no overflow), so "01" is 1 and nothing reaches a parser
     // that could throw anything but this message.

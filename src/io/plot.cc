@@ -1,6 +1,7 @@
 #include "src/io/plot.h"
 
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,13 +10,11 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <vector>
+
+extern char** environ;
 
 namespace taskff {
-
-bool GnuplotAvailable() {
-  static const bool available = std::system("gnuplot --version > /dev/null 2>&1") == 0;
-  return available;
-}
 
 std::string GnuplotQuote(const std::string& text) {
   std::string q = "'";
@@ -32,18 +31,24 @@ std::string GnuplotQuote(const std::string& text) {
 
 namespace {
 
-// Runs `gnuplot script` in dir, its stderr into log; no shell is involved, so no name
-// reaches one. Returns gnuplot's exit status (−1 if it could not be started).
-int RunGnuplot(const std::string& dir, const std::string& script, const std::string& log) {
-  const pid_t pid = fork();
-  if (pid < 0) return -1;
-  if (pid == 0) {
-    if (chdir(dir.c_str()) != 0) _exit(126);
-    const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd >= 0) dup2(fd, STDERR_FILENO);
-    execlp("gnuplot", "gnuplot", script.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+// Runs gnuplot with `args` in dir, its stdout to /dev/null and its stderr into log (or
+// /dev/null); no shell is involved, so no name reaches one. Returns gnuplot's exit
+// status (−1 if it could not be started).
+int RunGnuplot(const std::string& dir, std::vector<std::string> args, const std::string& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  args.insert(args.begin(), "gnuplot");
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int started = posix_spawnp(&pid, "gnuplot", &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (started != 0) return -1;
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) return -1;
@@ -52,6 +57,11 @@ int RunGnuplot(const std::string& dir, const std::string& script, const std::str
 }
 
 }  // namespace
+
+bool GnuplotAvailable() {
+  static const bool available = RunGnuplot(".", {"--version"}, "/dev/null") == 0;
+  return available;
+}
 
 bool Plot(const std::string& dir, const std::string& name, const std::string& script, int width,
           int height) {
@@ -76,7 +86,7 @@ bool Plot(const std::string& dir, const std::string& name, const std::string& sc
   namespace fs = std::filesystem;
   const fs::path folder(dir);
   std::error_code ec;
-  if (RunGnuplot(dir, name + ".gp", name + ".gp.log") != 0) {
+  if (RunGnuplot(dir, {name + ".gp"}, name + ".gp.log") != 0) {
     std::fprintf(stderr, "taskff: gnuplot failed on %s (see %s.gp.log)\n", gp.c_str(),
                  name.c_str());
     return false;
