@@ -90,7 +90,8 @@ TEST(TaskffRun, RunThenEvalTheSavedState) {
       RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
                 " --no-plots --set tasks.count=5 --set heldout.count=3 --set 'heldout.at=[2]'");
   ASSERT_EQ(o.code, 0) << o.out;
-  EXPECT_NE(o.out.find("after    5 tasks (5 learning runs): held-out mean |Y|"), std::string::npos) << o.out;
+  EXPECT_NE(o.out.find("after    5 tasks (5 learning runs): held-out mean |Y|"), std::string::npos)
+      << o.out;
   const Output e =
       RunTaskff("eval " + out + "/learner_state.json --tasks '1.0,2.0,0.5;1.5,1.5,-1'");
   ASSERT_EQ(e.code, 0) << e.out;

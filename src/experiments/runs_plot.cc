@@ -16,7 +16,7 @@ void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
   csv << "series,learning_runs,reduction\n";
   gp << "set title " << GnuplotQuote(title) << " noenhanced\n"
      << "set xlabel 'learning runs (online + probe + offline), log scale'\n"
-     << "set ylabel 'held-out R'\nset logscale x\nset grid\nset key outside right top noenhanced\n";
+     << "set ylabel 'held-out R'\nset logscale x\nset grid\nset key below horizontal noenhanced\n";
   int drawn = 0;
   double lowest = INFINITY;
   for (const RunsSeries& s : series)
@@ -29,7 +29,7 @@ void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
     gp << (drawn++ ? ", " : "plot ");
     if (s.oracle) {
       gp << FormatDouble(s.points.back().second) << " with lines dt 2 lw 2 lc " << i + 1
-         << " title " << GnuplotQuote(s.label + " (per task; runs made at its evaluation)");
+         << " title " << GnuplotQuote(s.label + " (oracle: each task on its own)");
       continue;
     }
     for (const auto& [runs, r] : s.points) {

@@ -133,10 +133,11 @@ RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json);
 /// A cell, for collect: done; missing (no folder); failed (not done, and its log ends
 /// in taskff's error line); unfinished (half-written: killed, or still running).
 enum class CellStatus { kDone, kMissing, kFailed, kUnfinished };
-inline constexpr EnumName<CellStatus> kCellStatusNames[] = {{CellStatus::kDone, "done"},
-                                                            {CellStatus::kMissing, "missing"},
-                                                            {CellStatus::kFailed, "failed"},
-                                                            {CellStatus::kUnfinished, "unfinished"}};
+inline constexpr EnumName<CellStatus> kCellStatusNames[] = {
+    {CellStatus::kDone, "done"},
+    {CellStatus::kMissing, "missing"},
+    {CellStatus::kFailed, "failed"},
+    {CellStatus::kUnfinished, "unfinished"}};
 const char* ToString(CellStatus status);
 
 struct CollectReport {

@@ -58,8 +58,8 @@ enum class LmStatus {
   kFailed,             // the problem could not be evaluated at the start
 };
 inline constexpr EnumName<LmStatus> kLmStatusNames[] = {
-    {LmStatus::kCostConverged, "cost"},  {LmStatus::kGradientConverged, "gradient"},
-    {LmStatus::kStepConverged, "step"},  {LmStatus::kNoDescent, "no_descent"},
+    {LmStatus::kCostConverged, "cost"},           {LmStatus::kGradientConverged, "gradient"},
+    {LmStatus::kStepConverged, "step"},           {LmStatus::kNoDescent, "no_descent"},
     {LmStatus::kMaxIterations, "max_iterations"}, {LmStatus::kFailed, "failed"}};
 const char* ToString(LmStatus status);
 

@@ -18,8 +18,8 @@ constexpr EnumName<mjtIntegrator> kIntegratorNames[] = {
 
 mjtIntegrator ParseIntegrator(const std::string& name) {
   if (const auto i = ValueOf(name, kIntegratorNames)) return *i;
-  throw std::invalid_argument("integrator must be " + NamesOf(kIntegratorNames) + ", got '" +
-                              name + "'");
+  throw std::invalid_argument("integrator must be " + NamesOf(kIntegratorNames) + ", got '" + name +
+                              "'");
 }
 
 // The fixed step: the largest h ≤ max_timestep such that the knot spacing T/n and the

@@ -3,13 +3,12 @@
 // of learners written in Python (python_learner.h).
 #include <pybind11/stl.h>
 
+#include <cctype>
 #include <cmath>
 
 #include "learners/adaptive_affine.h"
 #include "learners/learner.h"
 #include "src/numerics/rbf.h"
-#include <cctype>
-
 #include "src/python/bindings.h"
 #include "src/python/convert.h"
 #include "src/python/plant_handle.h"
@@ -100,8 +99,8 @@ learner's observe may return one, its name ('updated', …) or None (updated).)d
     for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
     outcome.value(upper.c_str(), e.value);
   }
-  outcome.attr("__str__") = py::cpp_function(
-      [](Outcome o) { return std::string(ToString(o)); }, py::is_method(outcome));
+  outcome.attr("__str__") =
+      py::cpp_function([](Outcome o) { return std::string(ToString(o)); }, py::is_method(outcome));
 
   py::class_<RbfNetwork>(m, "RbfNetwork", R"doc(
 An RBF network on a uniform grid over a box (the learners' networks; README: RBF networks):
