@@ -235,6 +235,21 @@ TEST(Plot, NamesWithUnderscoresArePrintedLiterally) {
 }
 
 // The test motion's CSV reads back to the same values (the motion strip draws from it).
+TEST(Experiment, AnOraclesRunsOnTheHeldOutWorkersAreInTheTotalNotAtItsCheckpoints) {
+  // The ceiling solves each held-out task while it is evaluated: those runs are what it
+  // cost in all (summary.plant_runs.offline), none of them spent at a checkpoint.
+  const Scene scene = Shipped(
+      "fig5", {"learner={\"name\": \"ceiling\", \"options\": {\"max_iterations\": 2}}",
+               "tasks.count=2", "heldout.count=2", "heldout.at=[]"});
+  RunOptions o = Options("oracle");
+  o.cache_dir = "";  // solved here, not read from a cache of another test
+  RunScene(scene, o);
+  const Json summary = Json::parse(ReadTextFile(o.out_dir + "/summary.json"));
+  EXPECT_GT(summary["plant_runs"]["offline"].get<long>(), 2 * 12) << summary["plant_runs"];
+  for (const Json& cp : summary["heldout"]["checkpoints"])
+    EXPECT_EQ(cp["plant_runs"]["offline"], 0) << cp;
+}
+
 TEST(Trajectory, CsvRoundTripsExactly) {
   ArmPlant plant;
   Trajectory t;

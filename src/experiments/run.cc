@@ -372,7 +372,8 @@ std::vector<Checkpoint> SceneRun::HeldoutResults() const {
 // Every plant run: the learner's (its tasks, probes and offline model, whose runs made
 // while it was evaluated count too: the ceiling's) and the evaluation's.
 PlantRuns SceneRun::TotalRuns() const {
-  PlantRuns runs{Spent(), 0};
+  // Everything the learner spent, an oracle's runs on the held-out workers included.
+  PlantRuns runs{{progress_.tasks_done, progress_.probe_runs, learner_->OfflineRuns()}, 0};
   for (const int slot : zero_slots_) runs.heldout += pool_->runs(slot);
   for (const int slot : slots_) runs.heldout += pool_->runs(slot);
   return runs;
