@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "src/experiments/experiment.h"
+#include "src/experiments/scene_settings.h"
 #include "src/io/files.h"
 #include "src/numerics/random.h"
 #include "tests/test_util.h"

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <vector>
 
+#include "src/experiments/scene_settings.h"
 #include "src/plants/arm_plant.h"
 
 namespace taskff {
@@ -136,6 +138,67 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadCase>& param) {
       return "case" + std::to_string(param.index);
     });
+
+std::string ErrorWith(const std::string& text, const std::vector<std::string>& settings) {
+  try {
+    LoadScene(Write(OwnName("_scene.json"), text), settings);
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const char* const kFaultLike = R"({"tasks": {"count": 500}, "heldout": {"count": 5,
+  "at": [0, 100, 200, 300, 400]}, "compare": {"table_at": [100, 400]},
+  "events": [{"at": 150, "set": {"plant.payload": 0.1}},
+             {"at": 300, "set": {"plant.stiffness": [160, 200]}}]})";
+
+TEST(ShortenedRun, KeepsTheReachableCheckpointsAndEventsWithANotice) {
+  const Scene s = LoadScene(Write(OwnName(".json"), kFaultLike), {"tasks.count=200"});
+  EXPECT_EQ(s.heldout_at, (std::vector<int>{0, 100, 200}));
+  EXPECT_EQ(s.HeldoutCheckpoints(), (std::vector<int>{0, 100, 200}));
+  EXPECT_EQ(s.compare_table_at, (std::vector<int>{100}));
+  ASSERT_EQ(s.events.size(), 1u);
+  EXPECT_EQ(s.events[0].at, 150);
+  ASSERT_EQ(s.notices.size(), 3u);
+  EXPECT_EQ(s.notices[0], "heldout.at 300, 400 dropped: beyond tasks.count = 200 (set)");
+  EXPECT_EQ(s.notices[1], "compare.table_at 400 dropped: beyond tasks.count = 200 (set)");
+  EXPECT_EQ(s.notices[2], "events at 300 dropped: beyond tasks.count = 200 (set)");
+  // The trimmed scene is what the run echoes (and a resume parses again).
+  EXPECT_EQ(s.json["heldout"]["at"], Json::parse("[0, 100, 200]"));
+}
+
+TEST(ShortenedRun, TheShippedFig5SceneAt200TasksChecksAt0_50_100_200) {
+  const Scene s = LoadScene(TASKFF_SOURCE_DIR "/scenes/fig5.json", {"tasks.count=200"});
+  EXPECT_EQ(s.HeldoutCheckpoints(), (std::vector<int>{0, 50, 100, 200}));
+  // The last task is added when it is not a listed checkpoint.
+  const Scene t = LoadScene(TASKFF_SOURCE_DIR "/scenes/fig5.json", {"tasks.count=120"});
+  EXPECT_EQ(t.HeldoutCheckpoints(), (std::vector<int>{0, 50, 100, 120}));
+}
+
+TEST(ShortenedRun, TheFilesOwnMistakesAndTheUsersOwnListsAreStillRefused) {
+  // The file lists a checkpoint beyond its own count: refused, shortened or not.
+  const char* const bad = R"({"tasks": {"count": 100}, "heldout": {"at": [50, 200]}})";
+  EXPECT_NE(ErrorOf(bad).find("'heldout.at' = [50,200]: every entry must be ≤ tasks.count = 100"),
+            std::string::npos);
+  EXPECT_NE(ErrorWith(bad, {"tasks.count=40"}).find("'heldout.at' = [200]"), std::string::npos)
+      << ErrorWith(bad, {"tasks.count=40"});
+  // A list the user sets with the count is checked as given.
+  EXPECT_NE(ErrorWith(kFaultLike, {"tasks.count=200", "heldout.at=[0,300]"})
+                .find("'heldout.at' = [0,300]: every entry must be ≤ tasks.count = 200"),
+            std::string::npos);
+  EXPECT_NE(ErrorWith(kFaultLike, {"tasks.count=200",
+                                   "events=[{\"at\": 300, \"set\": "
+                                   "{\"plant.payload\": 0.1}}]"})
+                .find("'events[0].at' = 300: must be ≤ tasks.count = 200"),
+            std::string::npos);
+  // No setting of the count, no trimming: the scene as written.
+  Json j = Json::parse(kFaultLike);
+  EXPECT_TRUE(ShortenToTaskCount(&j, Json::parse(kFaultLike), {"heldout.count=3"}).empty());
+  EXPECT_EQ(j, Json::parse(kFaultLike));
+  // A longer run than the file's keeps everything.
+  EXPECT_TRUE(LoadScene(Write(OwnName(".json"), kFaultLike), {"tasks.count=900"}).notices.empty());
+}
 
 TEST(Scene, MalformedJsonAndMissingFile) {
   EXPECT_NE(ErrorOf("{\"seed\": 1,").find("is not valid JSON"), std::string::npos);

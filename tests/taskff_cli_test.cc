@@ -6,7 +6,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "src/io/json_util.h"
 #include "src/plants/arm_plant.h"
 
 namespace taskff_cli_test {
@@ -97,6 +99,22 @@ TEST(TaskffRun, RunThenEvalTheSavedState) {
   ASSERT_EQ(e.code, 0) << e.out;
   EXPECT_NE(e.out.find("R = mean|Y(U=0)| / mean|Y| = "), std::string::npos) << e.out;
   EXPECT_NE(e.out.find("over 2 tasks"), std::string::npos) << e.out;
+}
+
+TEST(TaskffRun, AShortenedRunKeepsTheReachableCheckpointsWithANotice) {
+  const std::string out = ::testing::TempDir() + "cli_short";
+  const Output o = RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
+                             " --no-plots --set tasks.count=60 --set heldout.count=3");
+  ASSERT_EQ(o.code, 0) << o.out;
+  EXPECT_NE(o.out.find("taskff: note: heldout.at 100, 200, 300, 400 dropped: beyond tasks.count "
+                       "= 60 (set)"),
+            std::string::npos)
+      << o.out;
+  std::ifstream in(out + "/summary.json");
+  std::vector<int> at;
+  const taskff::Json summary = taskff::Json::parse(in);
+  for (const taskff::Json& c : summary["heldout"]["checkpoints"]) at.push_back(c["tasks"]);
+  EXPECT_EQ(at, (std::vector<int>{0, 50, 60}));
 }
 
 TEST(TaskffRun, BadSceneAndBadStateExitWithTwo) {

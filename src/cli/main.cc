@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "src/cli/cli.h"
+#include "src/io/text.h"
 
 namespace cli = taskff::cli;
 
@@ -38,6 +39,12 @@ int main(int argc, char** argv) {
       std::string names;
       for (const CLI::App* s : subcommands) names += (names.empty() ? "" : ", ") + s->get_name();
       std::cerr << "taskff: unknown subcommand '" << argv[1] << "' (known: " << names << ")\n";
+      return cli::kExitBadInput;
+    }
+  }
+  for (int i = 1; i < argc; ++i) {  // every name taskff writes is JSON, which is UTF-8
+    if (!taskff::IsValidUtf8(argv[i])) {
+      std::cerr << "taskff: argument " << i << " is not valid UTF-8\n";
       return cli::kExitBadInput;
     }
   }

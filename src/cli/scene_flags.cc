@@ -1,5 +1,7 @@
 #include "src/cli/scene_flags.h"
 
+#include <iostream>
+
 #include "src/cli/cli.h"
 
 namespace taskff::cli {
@@ -17,7 +19,9 @@ Scene LoadSceneWith(const std::string& path, const SceneFlags& flags) {
                                 ": must be an integer in [0, " + std::to_string(kMaxSeed) + "]");
   }
   if (flags.seed) settings.push_back("seed=" + std::to_string(*flags.seed));
-  return LoadScene(path, settings);
+  Scene scene = LoadScene(path, settings);
+  for (const std::string& notice : scene.notices) std::cerr << "taskff: note: " << notice << "\n";
+  return scene;
 }
 
 }  // namespace taskff::cli

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/io/files.h"
+
 namespace taskff {
 
 namespace {
@@ -108,12 +110,11 @@ std::string KeepRows(const std::string& path, int rows) {
 
 Json OpenCheckpoint(const std::string& dir) {
   const std::string path = dir + "/checkpoint.json";
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot resume: no checkpoint in '" + dir + "'");
-  std::stringstream text;
-  text << in.rdbuf();
-  return OpenSealedJson(text.str(), kCheckpointFormat, kCheckpointVersion,
-                        "checkpoint '" + path + "'");
+  if (!std::ifstream(path))
+    throw std::runtime_error("cannot resume: no checkpoint in '" + dir + "'");
+  const std::string what = "checkpoint '" + path + "'";
+  return OpenSealedJson(ReadTextFileAtMost(path, JsonLimits{}.max_bytes, what), kCheckpointFormat,
+                        kCheckpointVersion, what);
 }
 
 }  // namespace taskff

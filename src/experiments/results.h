@@ -81,7 +81,7 @@ void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd
 /// What summary.json holds, less the learner's report and the events (deterministic).
 Json RunSummary(const Scene& scene, const RunResult& result,
                 const std::map<std::string, int>& outcomes);
-/// The recovery figures of event e (README: scene events).
+/// The recovery figures of event e (docs/scenes.md: scene events).
 Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result);
 
 /// fig5_learning_curve.png and, when the plant has a test motion, Figs. 6–8.

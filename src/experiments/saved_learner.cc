@@ -6,17 +6,15 @@
 #include <stdexcept>
 
 #include "src/experiments/run.h"
+#include "src/io/files.h"
 
 namespace taskff {
 
 SavedLearner LoadSavedLearner(const std::string& path, const std::string& cache_dir) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("state file '" + path + "' cannot be opened");
-  std::stringstream text;
-  text << in.rdbuf();
   const std::string what = "state file '" + path + "'";
+  const std::string text = ReadTextFileAtMost(path, JsonLimits{}.max_bytes, what);
   return SavedLearnerFromPayload(
-      OpenSealedJson(text.str(), kLearnerStateFormat, kLearnerStateVersion, what), what, cache_dir);
+      OpenSealedJson(text, kLearnerStateFormat, kLearnerStateVersion, what), what, cache_dir);
 }
 
 SavedLearner SavedLearnerFromPayload(const Json& state, const std::string& what,

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/experiments/scene_settings.h"
+#include "src/io/files.h"
 #include "src/io/text.h"
 #include "src/numerics/random.h"
 #include "src/plants/plant_registry.h"
@@ -82,56 +84,19 @@ std::vector<int> Scene::HeldoutCheckpoints() const {
   return at;
 }
 
-void ApplySetting(Json* scene, const std::string& assignment) {
-  const std::size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw std::invalid_argument("set '" + assignment +
-                                "': expected key=value, e.g. learner.options.rho=1e-6");
-  }
-  const std::string path = assignment.substr(0, eq);
-  const std::string text = assignment.substr(eq + 1);
-  Json value;
-  try {
-    value = Json::parse(text);
-  } catch (const Json::exception&) {  // parse errors, and numbers out of range (1e777)
-    value = text;                     // a bare word is a string
-  }
-  Json* node = scene;
-  std::size_t start = 0;
-  while (true) {
-    const std::size_t dot = path.find('.', start);
-    const std::string key =
-        path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (key.empty()) throw std::invalid_argument("set '" + assignment + "': empty key in the path");
-    if (!node->is_object()) {
-      throw std::invalid_argument("set '" + assignment + "': '" + path.substr(0, start - 1) +
-                                  "' is not an object");
-    }
-    if (dot == std::string::npos) {
-      (*node)[key] = value;
-      return;
-    }
-    node = &(*node)[key];
-    if (node->is_null()) *node = Json::object();
-    start = dot + 1;
-  }
-}
-
 Json ReadSceneJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("scene '" + path + "' cannot be opened");
-  std::stringstream text;
-  text << in.rdbuf();
-  try {
-    return Json::parse(text.str(), nullptr, true, /*ignore_comments=*/true);
-  } catch (const Json::exception& e) {  // parse errors, and numbers out of range (1e777)
-    throw std::invalid_argument("scene '" + path + "' is not valid JSON: " + e.what());
-  }
+  const std::string what = "scene '" + path + "'";
+  return ParseJson(ReadTextFileAtMost(path, kSceneJsonLimits.max_bytes, what), what,
+                   kSceneJsonLimits);
 }
 
 Scene SceneWith(Json json, const std::vector<std::string>& settings, const std::string& file) {
+  const Json file_json = json;
   for (const std::string& s : settings) ApplySetting(&json, s);
-  return ParseScene(json, file);
+  std::vector<std::string> notices = ShortenToTaskCount(&json, file_json, settings);
+  Scene scene = ParseScene(json, file);
+  scene.notices = std::move(notices);
+  return scene;
 }
 
 Scene LoadScene(const std::string& path, const std::vector<std::string>& settings) {

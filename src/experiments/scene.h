@@ -68,7 +68,7 @@ struct SceneEvent {
   PlantSpec plant;  // the plant from task `at` on
 };
 
-/// Limits on counts whose memory or time grows with them (README: what taskff refuses).
+/// Limits on counts whose memory or time grows with them (docs/reliability.md: what taskff refuses).
 inline constexpr int kMaxTaskCount = 1000000;            // tasks.count: about 1.5 h of arm physics
 inline constexpr int kMaxHeldoutCount = 100000;          // heldout.count: run at every checkpoint
 inline constexpr int kMaxRefine = 20;                    // heldout.refine: runs per held-out task
@@ -96,6 +96,8 @@ struct Scene {
   std::vector<int> compare_table_at;  // task counts whose R the comparison table shows
   std::vector<SceneEvent> events;     // in task order
   Json json;                          // the scene as loaded (after --set), echoed in summaries
+  /// One line per field a shortened run trimmed (ShortenToTaskCount), for the user to see.
+  std::vector<std::string> notices;
 
   const PlantSpec& model_spec() const { return model ? *model : plant; }
   /// The plant epoch of a held-out checkpoint after `tasks` tasks: the number of events
@@ -104,10 +106,6 @@ struct Scene {
   /// The held-out checkpoints: heldout.at and the last task, sorted, unique.
   std::vector<int> HeldoutCheckpoints() const;
 };
-
-/// Applies "a.b.c=value" (value as JSON, else as a string) to a scene's JSON.
-/// Throws std::invalid_argument naming the assignment if malformed.
-void ApplySetting(Json* scene, const std::string& assignment);
 
 /// Reads and checks a scene. Throws std::invalid_argument with the file, field and
 /// value for a bad scene; std::runtime_error if the file cannot be read.

@@ -82,6 +82,23 @@ std::string ReadTextFile(const std::string& path) {
   return text.str();
 }
 
+std::string ReadTextFileAtMost(const std::string& path, std::size_t max_bytes,
+                               const std::string& what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(what + " cannot be opened");
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size > static_cast<std::streamoff>(max_bytes)) {
+    throw std::invalid_argument(what + " has " + std::to_string(size) +
+                                " bytes, more than the limit of " + std::to_string(max_bytes));
+  }
+  in.seekg(0);
+  std::string text(size > 0 ? static_cast<std::size_t>(size) : 0, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (!in && !text.empty()) throw std::runtime_error(what + " cannot be read");
+  return text;
+}
+
 void WriteFileDurably(const std::string& path, const std::string& text) {
   // A temporary of this machine, process and thread: several runs, threads and machines
   // sharing a folder may write one file (the last rename wins; no file is ever torn).

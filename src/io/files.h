@@ -2,6 +2,7 @@
 // half), and folders checked writable before any work. Part of the io layer (src/io/).
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 namespace taskff {
@@ -28,6 +29,12 @@ class FolderLock {
 
 /// The whole text of a file. Throws std::runtime_error naming it if it cannot be read.
 std::string ReadTextFile(const std::string& path);
+
+/// The whole text of a file of at most max_bytes, `what` naming it in messages: throws
+/// std::runtime_error "<what> cannot be opened" if it cannot be read, and
+/// std::invalid_argument if it is larger (checked before it is read).
+std::string ReadTextFileAtMost(const std::string& path, std::size_t max_bytes,
+                               const std::string& what);
 
 /// Creates the folder (and parents) and checks that a file can be written in it.
 /// Throws std::runtime_error naming the folder.

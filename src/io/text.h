@@ -31,6 +31,9 @@ std::string ShellQuote(const std::string& s, const std::string& what = "a shell 
 
 /// A name safe in a file name: letters, digits and . _ = + - kept, anything else '-'.
 std::string SafeName(const std::string& s);
+/// Whether s is well-formed UTF-8 (no overlong forms, surrogates or code points past
+/// U+10FFFF): what JSON strings, and so every name taskff writes, must be.
+bool IsValidUtf8(const std::string& s);
 
 /// SafeName as one folder name inside a parent: never empty, "." or ".." (a leading '_'
 /// is added), so that out/<name> stays under out/.

@@ -15,7 +15,7 @@
 namespace taskff {
 
 // The defaults were chosen on the fault scene's validation runs (seeds 101–102, with and
-// without the fault; README): without a change S stayed ≤ 4.9, after the fault it reached
+// without the fault; docs/results/faults_payload_noise.md): without a change S stayed ≤ 4.9, after the fault it reached
 // 9.2–11 within 30 tasks.
 struct CusumOptions {
   double threshold = 7.0;  // h

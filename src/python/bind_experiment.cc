@@ -27,7 +27,12 @@ std::vector<std::string> Settings(const py::dict& set) {
 }
 
 ScenePtr LoadSceneFromPython(const std::string& path, const py::dict& set) {
-  return std::make_shared<Scene>(LoadScene(path, Settings(set)));
+  auto scene = std::make_shared<Scene>(LoadScene(path, Settings(set)));
+  for (const std::string& notice : scene->notices) {
+    if (PyErr_WarnEx(PyExc_UserWarning, ("taskff: " + notice).c_str(), 1) < 0)
+      throw py::error_already_set();  // warnings turned into errors
+  }
+  return scene;
 }
 
 ScenePtr SceneFromDict(const py::dict& json, const std::string& file) {

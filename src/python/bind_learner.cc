@@ -103,7 +103,7 @@ learner's observe may return one, its name ('updated', …) or None (updated).)d
       py::cpp_function([](Outcome o) { return std::string(ToString(o)); }, py::is_method(outcome));
 
   py::class_<RbfNetwork>(m, "RbfNetwork", R"doc(
-An RBF network on a uniform grid over a box (the learners' networks; README: RBF networks):
+An RBF network on a uniform grid over a box (the learners' networks; docs/learners.md):
 RbfNetwork(lower, upper, nodes, width, kernel="gaussian"), width one number or one per
 axis. regressor(p) is Φ(p), one entry per node.)doc")
       .def(py::init(&MakeRbfNetwork), py::arg("lower"), py::arg("upper"), py::arg("nodes"),

@@ -109,7 +109,11 @@ py::object ToPython(const Json& json) {
   }
 }
 
-Json ToJson(const py::handle& object, const std::string& what) {
+Json ToJson(const py::handle& object, const std::string& what, int depth) {
+  if (depth > JsonLimits{}.max_depth) {  // as deep as a file may be; a list holding itself
+    throw std::invalid_argument(what + ": nests lists and dicts deeper than " +
+                                std::to_string(JsonLimits{}.max_depth));
+  }
   if (object.is_none()) return nullptr;
   if (py::isinstance<py::bool_>(object)) return object.cast<bool>();
   if (py::isinstance<py::int_>(object)) {
@@ -127,7 +131,13 @@ Json ToJson(const py::handle& object, const std::string& what) {
     throw std::invalid_argument(what + ": the integer " + std::string(py::str(object)) +
                                 " does not fit 64 bits (JSON numbers here are 64-bit)");
   }
-  if (py::isinstance<py::float_>(object)) return object.cast<double>();
+  if (py::isinstance<py::float_>(object)) {
+    const double x = object.cast<double>();
+    if (!std::isfinite(x))
+      throw std::invalid_argument(what + ": " + std::string(py::str(object)) +
+                                  " is not finite (JSON has no NaN or infinity)");
+    return x;
+  }
   if (py::isinstance<py::str>(object)) return object.cast<std::string>();
   if (py::isinstance<py::dict>(object)) {
     Json out = Json::object();
@@ -135,7 +145,7 @@ Json ToJson(const py::handle& object, const std::string& what) {
       if (!py::isinstance<py::str>(item.first))
         throw std::invalid_argument(what + ": a key that is not a string");
       const std::string key = item.first.cast<std::string>();
-      out[key] = ToJson(item.second, what + "." + key);
+      out[key] = ToJson(item.second, what + "." + key, depth + 1);
     }
     return out;
   }
@@ -143,11 +153,11 @@ Json ToJson(const py::handle& object, const std::string& what) {
     Json out = Json::array();
     std::size_t i = 0;
     for (const py::handle item : object)
-      out.push_back(ToJson(item, what + "[" + std::to_string(i++) + "]"));
+      out.push_back(ToJson(item, what + "[" + std::to_string(i++) + "]", depth + 1));
     return out;
   }
   if (py::isinstance<py::array>(object) || py::hasattr(object, "tolist")) {  // numpy
-    return ToJson(object.attr("tolist")(), what);
+    return ToJson(object.attr("tolist")(), what, depth);
   }
   throw std::invalid_argument(what + ": a " +
                               std::string(py::str(py::type::handle_of(object).attr("__name__"))) +

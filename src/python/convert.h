@@ -29,9 +29,10 @@ py::array_t<double> MatrixArray(const Eigen::Ref<const Eigen::MatrixXd>& m);
 
 /// JSON to Python (dict, list, str, int, float, bool, None) and back. Python to JSON
 /// accepts numpy arrays and numpy scalars; anything else is std::invalid_argument
-/// naming `what` and the type.
+/// naming `what` and the type, and so are non-finite floats and nesting deeper than a JSON
+/// file may be (JsonLimits; a list that holds itself).
 py::object ToPython(const Json& json);
-Json ToJson(const py::handle& object, const std::string& what);
+Json ToJson(const py::handle& object, const std::string& what, int depth = 0);
 
 /// The current Python exception (the GIL held) as "Type: message" and its traceback,
 /// for a C++ error that crosses the run; clears it.

@@ -25,6 +25,12 @@ def test_a_bad_scene_gives_the_programs_message(scenes, tmp_path, setting):
     assert str(error.value) in r.stderr, (str(error.value), r.stderr)
 
 
+def test_a_shortened_scene_keeps_the_reachable_checkpoints_with_a_warning(scenes):
+    with pytest.warns(UserWarning, match=r"heldout.at 200, 300, 400 dropped: beyond tasks.count = 100"):
+        scene = taskff.load_scene(str(scenes / "fig5.json"), set={"tasks.count": 100})
+    assert scene.json["heldout"]["at"] == [0, 50, 100]
+
+
 def test_a_missing_scene_file_is_an_error_naming_it(tmp_path):
     with pytest.raises((RuntimeError, ValueError), match="nope.json"):
         taskff.load_scene(str(tmp_path / "nope.json"))
@@ -35,3 +41,19 @@ def test_help_says_something():
     assert "propose" in taskff.Learner.__doc__
     assert "run_many" in dir(taskff.Plant) and "threads" in taskff.Plant.run_many.__doc__
     assert "Gymnasium" in taskff.TaskEnv.__doc__ or "gymnasium" in taskff.env.__doc__.lower()
+
+
+def test_hostile_structure_from_python_is_a_value_error():
+    deep: object = 1
+    for _ in range(10000):
+        deep = {"a": deep}
+    with pytest.raises(ValueError, match="deeper than 64"):
+        taskff.scene_from_dict({"comment": deep})
+    loop: list = []
+    loop.append(loop)
+    with pytest.raises(ValueError, match="deeper than 64"):
+        taskff.scene_from_dict({"comment": loop})
+    with pytest.raises(ValueError, match="nan is not finite"):
+        taskff.scene_from_dict({"seed": float("nan")})
+    with pytest.raises(ValueError, match="nests lists and dicts deeper than 64"):
+        taskff.load_scene("scenes/fig5.json", set={"comment": deep})

@@ -1,0 +1,132 @@
+// Running sweep cells: a cell's status from its folder, a run continued under its folder's
+// lock, and the cells of a sweep or a comparison on a pool of threads (sweep.h).
+#include <algorithm>
+#include <atomic>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include "src/experiments/experiment.h"
+#include "src/experiments/scene.h"
+#include "src/experiments/sweep.h"
+#include "src/io/files.h"
+
+namespace taskff {
+
+namespace fs = std::filesystem;
+
+RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json) {
+  const std::string summary = out_dir + "/summary.json", checkpoint = out_dir + "/checkpoint.json";
+  if (fs::exists(summary) && fs::exists(out_dir + "/timing.json")) {
+    Json s;
+    try {
+      s = ParseJson(ReadTextFile(summary), "'" + summary + "'");
+    } catch (const std::invalid_argument&) {  // damaged: not done, resumed or run again
+    }
+    if (s.is_object() && s.contains("scene") && s["scene"] == scene_json) return RunStatus::kDone;
+  }
+  if (fs::exists(checkpoint)) {
+    if (OpenCheckpoint(out_dir).at("scene") == scene_json) return RunStatus::kResumable;
+    throw std::runtime_error(
+        "folder '" + out_dir +
+        "' holds a run of another scene (its checkpoint.json): use another --out");
+  }
+  return RunStatus::kFresh;
+}
+
+namespace {
+
+// A cell's outcome, as the last lines of its log: the run's figures, or taskff's error line.
+void LogCell(const std::string& log, const std::string& text) {
+  std::ofstream out(log, std::ios::app);
+  out << text;
+}
+
+}  // namespace
+
+bool ContinueRun(const Scene& scene, RunOptions options, RunResult* result) {
+  const FolderLock lock(options.out_dir, FolderLock::Mode::kWait);
+  const RunStatus status = StatusOfRun(options.out_dir, scene.json);
+  if (status == RunStatus::kDone) return false;
+  options.resume = status == RunStatus::kResumable;
+  *result = RunScene(scene, options);
+  return true;
+}
+
+bool RunSweepCell(const SweepFolder& folder, const SweepPlan& plan, const SweepCell& cell) {
+  const std::string out = CellDir(folder.dir, cell), log = out + ".log";
+  try {
+    const Scene scene = CellScene(plan, cell);
+    RunOptions o;
+    o.out_dir = out;
+    o.cache_dir = folder.cache;
+    o.threads = 1;
+    o.progress = false;
+    o.plots = folder.plots;
+    RunResult r;
+    if (ContinueRun(scene, o, &r)) LogCell(log, RunSummaryText(scene, r, out));
+    return true;
+  } catch (const std::exception& e) {
+    LogCell(log, std::string("taskff: ") + e.what() + "\n");
+    return false;
+  }
+}
+
+Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
+                   const std::string& cache_dir) {
+  if (scene.compare_learners.empty()) {
+    throw std::invalid_argument("scene '" + scene.file +
+                                "': field 'compare.learners' is required by a comparison");
+  }
+  EnsureWritableDir(out_dir);
+  const std::string dir = fs::absolute(out_dir).lexically_normal().string();
+  const SweepPlan plan = MakeSweepPlanOf(scene, {}, {});
+  const std::string cache =
+      cache_dir.empty() ? "" : fs::absolute(cache_dir).lexically_normal().string();
+  WriteSweepPlan(plan, {dir, cache, false});
+  PrecomputeOffline(scene, jobs, cache);  // once, on every job's core, before the cells
+  const std::vector<std::string> failed = RunSweepCells(dir, jobs);
+  if (!failed.empty()) {
+    std::string names;
+    for (const std::string& f : failed) names += (names.empty() ? "" : ", ") + f;
+    throw std::runtime_error("compare: the runs " + names + " failed (see " + dir +
+                             "/cells/NAME.log)");
+  }
+  return CollectSweep(dir).comparison;
+}
+
+std::vector<std::string> RunSweepCells(const std::string& dir, int jobs) {
+  const SweepPlan plan = ReadSweepPlan(dir);
+  const SweepFolder folder = ReadSweepFolder(dir);
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < plan.cells.size(); ++i) {
+    const Json scene = CellScene(plan, plan.cells[i]).json;
+    if (StatusOfRun(CellDir(dir, plan.cells[i]), scene) != RunStatus::kDone) todo.push_back(i);
+  }
+  std::fprintf(stderr, "taskff sweep: %zu cells, %zu done before, running %zu, %d at a time\n",
+               plan.cells.size(), plan.cells.size() - todo.size(), todo.size(), jobs);
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::vector<std::string> failed;
+  std::size_t finished = 0;
+  auto worker = [&] {
+    for (std::size_t k; (k = next++) < todo.size();) {
+      const SweepCell& cell = plan.cells[todo[k]];
+      const bool done = RunSweepCell(folder, plan, cell);
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!done) failed.push_back(cell.name);
+      std::fprintf(stderr, "taskff sweep: %zu/%zu cells run (%s: %s)\n", ++finished, todo.size(),
+                   cell.name.c_str(),
+                   done ? "done" : ("failed, see cells/" + cell.name + ".log").c_str());
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < std::max(1, jobs); ++t) pool.emplace_back(worker);
+  for (std::thread& t : pool) t.join();
+  return failed;
+}
+
+}  // namespace taskff
