@@ -132,6 +132,7 @@ add_library(taskff_experiments
   src/experiments/scene_learner.cc
   src/experiments/sweep.cc
   src/experiments/sweep_run.cc
+  src/experiments/stop.cc
   src/experiments/sweep_collect.cc
   src/experiments/tasks.cc
 )
@@ -289,7 +290,7 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_tests(registry_tests unit taskff_experiments tests/registry_test.cc
                    tests/plant_runs_test.cc)
   # The program's own tests run taskff itself.
-  taskff_test_files(files taskff_cli reliability sweep refusal hostile_input)
+  taskff_test_files(files taskff_cli reliability sweep refusal hostile_input folder_lock)
   taskff_add_tests(program_tests unit taskff_experiments ${files})
   add_dependencies(program_tests taskff)
   # The README and docs/ name only paths, targets and flags that exist (needs an interpreter).

@@ -81,10 +81,12 @@ int KillPoint(const std::string& name, int first, int count) {
   return at;
 }
 
-// Runs a scene (fig5 unless given, with `extra` settings) once through, and once killed
-// for real at a seeded task and resumed; every result file must be identical.
+// Runs a scene (fig5 unless given, with `extra` settings) once through, and once stopped
+// for real at a seeded task by `signals` (SIGKILL; SIGINT or SIGTERM, which stop it after
+// the task with its checkpoint, exit 130 or 143; or two of them, the second stopping it at
+// once) and resumed; every result file must be identical.
 void KillAndResume(const std::string& name, const std::vector<std::string>& extra,
-                   const std::string& scene = "fig5") {
+                   const std::string& scene = "fig5", const std::vector<int>& signals = {SIGKILL}) {
   const std::string ref = Dir(name + "_ref"), killed = Dir(name + "_killed");
   auto r = Taskff(Join(RunArgs(ref, extra, scene)));
   ASSERT_EQ(r.first, 0) << r.second;
@@ -106,13 +108,21 @@ void KillAndResume(const std::string& name, const std::vector<std::string>& extr
           CountLines(killed + "/curve.csv") < kill_at + 1)) {
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
-  kill(pid, SIGKILL);
+  for (const int signal : signals) kill(pid, signal);
   int status = 0;
   waitpid(pid, &status, 0);
   posix_spawn_file_actions_destroy(&actions);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  if (signals.front() == SIGKILL) {
+    ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  } else {  // stopped by the program itself, with 128 + the first signal
+    ASSERT_TRUE(WIFEXITED(status)) << "status " << status;
+    ASSERT_EQ(WEXITSTATUS(status), 128 + signals.front());
+  }
   const int rows = CountLines(killed + "/curve.csv") - 1;
-  std::printf("killed at task %d (target %d); the curve is readable up to it\n", rows, kill_at);
+  std::printf("stopped at task %d (target %d); the curve is readable up to it\n", rows, kill_at);
+  if (signals.size() == 1 && signals.front() != SIGKILL) {  // the checkpoint of that task
+    EXPECT_EQ(OpenCheckpoint(killed).at("tasks_done"), rows);
+  }
   EXPECT_LT(rows, 80);
   EXPECT_FALSE(std::filesystem::exists(killed + "/summary.json"));
 
@@ -137,6 +147,16 @@ void KillAndResume(const std::string& name, const std::vector<std::string>& extr
 }
 
 TEST(Resume, RunKilledWithSigkillResumesToIdenticalFiles) { KillAndResume("papers", {}); }
+
+TEST(Resume, SigintAndSigtermStopAfterTheTaskWithItsCheckpointAndResumeToIdenticalFiles) {
+  KillAndResume("sigint", {}, "fig5", {SIGINT});
+  KillAndResume("sigterm", {}, "fig5", {SIGTERM});
+}
+
+TEST(Resume, ASecondSignalStopsAtOnceAndTheLastCheckpointResumesToIdenticalFiles) {
+  KillAndResume("sigint_twice", {}, "fig5", {SIGINT, SIGINT});
+  KillAndResume("sigterm_twice", {"heldout.refine=3"}, "fig5_probe", {SIGTERM, SIGTERM});
+}
 
 TEST(Resume, LeastSquaresLearnersResumeToIdenticalFilesToo) {
   // The RLS covariances and the certainty-equivalent set of tasks seen are in the state.

@@ -1,5 +1,5 @@
 // taskff sweep and collect, end to end through the program: the same small sweep run
-// three ways gives the same table; two sweeps at once on one folder and one cache; the
+// three ways gives the same table; two sweeps at once sharing one cache; the
 // Slurm script runs its array task's line; a bad --grid is refused before any cell runs.
 #include "src/experiments/sweep.h"
 
@@ -126,22 +126,49 @@ TEST(Sweep, AKilledCellResumesFromItsCheckpoint) {
             WithoutTime(ReadTextFile(a + "/sweep.csv")));
 }
 
-TEST(Sweep, TwoSweepsAtOnceOnOneFolderAndOneCache) {
-  // best_fit computes an offline cache entry per ρ: both sweeps want the same two.
-  const std::string cache = Dir("cache2"), d = Dir("twice");
+TEST(Sweep, SigtermStopsTheSweepWithItsCellsCheckpointedAndNoWorkerLeft) {
+  const std::string cache = Dir("cache_term"), a = Dir("term_ref"), b = Dir("term");
+  const std::string longer = " --set tasks.count=300 --set output.checkpoint_every=20";
+  ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(a, cache) + longer + " --jobs 2").first, 0);
+  // Stopped once the first cells have begun: the sweep exits 143 naming its folder, its
+  // threads with it (no taskff process of the folder is left), and resumes to the table.
+  const auto [rc, out] = RunShell(
+      "(" + std::string(TASKFF_TOOL) + " sweep " + SmallSweep(b, cache) + longer + " --jobs 2 > " +
+      b + ".log 2>&1 & pid=$!; while ! ls " + b +
+      "/cells/*/curve.csv > /dev/null 2>&1; do sleep 0.05; done; sleep 0.3; kill -TERM $pid; "
+      "wait $pid; echo \"exit $?\"; pgrep -a -f -- '^" +
+      std::string(TASKFF_TOOL) + " .*" + b + "' || echo 'no worker left')");
+  EXPECT_NE(out.find("exit 143"), std::string::npos) << out << ReadTextFile(b + ".log");
+  EXPECT_NE(out.find("no worker left"), std::string::npos) << out;
+  EXPECT_NE(ReadTextFile(b + ".log").find("the sweep in " + b + " was stopped"), std::string::npos)
+      << ReadTextFile(b + ".log");
+  const auto [rc2, resumed] = RunTaskffTool("sweep --resume " + b + " --jobs 2");
+  ASSERT_EQ(rc2, 0) << resumed;
+  EXPECT_EQ(WithoutTime(ReadTextFile(b + "/sweep.csv")),
+            WithoutTime(ReadTextFile(a + "/sweep.csv")));
+}
+
+TEST(Sweep, TwoSweepsAtOnceShareOneCache) {
+  // best_fit computes an offline cache entry per ρ: both sweeps want the same two. (Two
+  // sweeps into one folder: the second is refused, folder_lock_test.cc.)
+  const std::string cache = Dir("cache2"), d = Dir("twice"), d2 = Dir("twice_other");
   auto sweep_into = [&](const std::string& out) {
     return std::string(TASKFF_TOOL) + " sweep " + SmallSweep(out, cache) +
            " --set 'learner={\"name\":\"best_fit\",\"options\":{\"nodes\":[2,2,2],\"width\":2.0,"
            "\"training\":6,\"max_iterations\":2}}' --jobs 2";
   };
-  const std::string sweep = sweep_into(d);
-  const auto [rc, out] = RunShell("(" + sweep + " > " + d + ".1 2>&1 & " + sweep + " > " + d +
-                                  ".2 2>&1 & wait %1; a=$?; wait %2; b=$?; echo \"exit $a $b\")");
+  const auto [rc, out] =
+      RunShell("(" + sweep_into(d) + " > " + d + ".1 2>&1 & " + sweep_into(d2) + " > " + d +
+               ".2 2>&1 & wait %1; a=$?; wait %2; b=$?; echo \"exit $a $b\")");
   EXPECT_NE(out.find("exit 0 0"), std::string::npos)
       << out << ReadTextFile(d + ".1") << ReadTextFile(d + ".2");
-  const auto [rc2, collected] = RunTaskffTool("collect " + d);
-  EXPECT_EQ(rc2, 0) << collected;
-  EXPECT_NE(collected.find("4 of 4 cells done"), std::string::npos) << collected;
+  for (const std::string& folder : {d, d2}) {
+    const auto [rc2, collected] = RunTaskffTool("collect " + folder);
+    EXPECT_EQ(rc2, 0) << collected;
+    EXPECT_NE(collected.find("4 of 4 cells done"), std::string::npos) << collected;
+  }
+  EXPECT_EQ(WithoutTime(ReadTextFile(d2 + "/sweep.csv")),
+            WithoutTime(ReadTextFile(d + "/sweep.csv")));
   int entries = 0;
   for (const fs::directory_entry& f : fs::directory_iterator(cache)) {
     EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();

@@ -3,6 +3,7 @@
 #include "src/cli/cli.h"
 #include "src/cli/scene_flags.h"
 #include "src/experiments/experiment.h"
+#include "src/io/files.h"
 #include "src/io/text.h"
 
 namespace taskff::cli {
@@ -33,6 +34,7 @@ class Compare final : public Command {
                                   "': field 'compare.learners' is required by taskff compare");
     }
     const std::string out = out_.empty() ? "out/" + FolderName(scene.name) : out_;
+    const FolderLock lock(out, FolderLock::Mode::kRefuse);  // one writer per folder
     WritePlanAndJobs(MakeSweepPlan(scene_, flags_.set, {}, {}), out, cache_, false);
     if (plan_) return kExitOk;
     PrecomputeOffline(scene, WorkerThreads(jobs_), cache_);  // once, on every core

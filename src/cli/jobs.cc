@@ -90,7 +90,9 @@ void WritePlanAndJobs(const SweepPlan& plan, const std::string& dir, const std::
 }
 
 int RunCellsAndCollect(const std::string& dir, int jobs) {
-  for (const std::string& f : RunSweepCells(dir, WorkerThreads(jobs)))
+  const std::vector<std::string> failed = RunSweepCells(dir, WorkerThreads(jobs));
+  ThrowIfStopped(dir);
+  for (const std::string& f : failed)
     std::fprintf(stderr, "taskff sweep: cell %s failed (cells/%s.log)\n", f.c_str(), f.c_str());
   return Collect(dir);
 }

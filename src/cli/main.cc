@@ -1,4 +1,7 @@
 // taskff: the project's one program (cli.h: its subcommands and exit codes).
+#include <signal.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <exception>
 #include <iostream>
@@ -6,6 +9,7 @@
 #include <vector>
 
 #include "src/cli/cli.h"
+#include "src/experiments/experiment.h"
 #include "src/io/text.h"
 
 namespace cli = taskff::cli;
@@ -19,6 +23,29 @@ std::string AsFlags(const std::string& message) {
   for (const char* flag : {"set '", "grid '", "seeds '"})
     if (message.rfind(flag, 0) == 0) return "--" + message;
   return message;
+}
+
+// SIGINT and SIGTERM: the first asks the run to stop after its task, with its checkpoint
+// (exit 130 or 143); a second stops at once (the last checkpoint, written by rename, is
+// whole). Only async-signal-safe calls here.
+void OnSignal(int signal) {
+  if (taskff::StopRequested() != 0) {
+    constexpr char kNow[] = "\ntaskff: stopped at once (the last checkpoint is kept)\n";
+    [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, kNow, sizeof kNow - 1);
+    _exit(128 + signal);
+  }
+  taskff::RequestStop(signal);
+  constexpr char kSoon[] =
+      "\ntaskff: stopping after the current task (a second signal stops at once)\n";
+  [[maybe_unused]] const ssize_t n = write(STDERR_FILENO, kSoon, sizeof kSoon - 1);
+}
+
+void InstallSignalHandlers() {
+  struct sigaction action = {};
+  action.sa_handler = OnSignal;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART;
+  for (const int signal : {SIGINT, SIGTERM}) sigaction(signal, &action, nullptr);
 }
 
 }  // namespace
@@ -54,9 +81,13 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? cli::kExitOk : cli::kExitBadInput;
   }
+  InstallSignalHandlers();
   try {
     for (std::size_t i = 0; i < commands.size(); ++i)
       if (subcommands[i]->parsed()) return commands[i]->Run();
+  } catch (const taskff::RunInterrupted& e) {
+    std::cerr << "taskff: " << e.what() << "\n";
+    return 128 + (taskff::StopRequested() != 0 ? taskff::StopRequested() : SIGINT);
   } catch (const std::invalid_argument& e) {
     std::cerr << "taskff: " << AsFlags(e.what()) << "\n";
     return cli::kExitBadInput;

@@ -1,8 +1,11 @@
 // taskff sweep: a grid of scene fields × learners × seeds (src/experiments/sweep.h), run in
 // this process or planned as a job list for a cluster (--plan, jobs.cc).
+#include <optional>
+
 #include "src/cli/cli.h"
 #include "src/cli/scene_flags.h"
 #include "src/experiments/experiment.h"
+#include "src/io/files.h"
 #include "src/io/text.h"
 
 namespace taskff::cli {
@@ -39,6 +42,8 @@ class Sweep final : public Command {
     if (resume_.empty() == scene_.empty())
       throw std::invalid_argument("taskff sweep: give a scene file or --resume DIR");
     std::string dir = resume_;
+    std::optional<FolderLock> lock;  // one writer per folder
+    if (!dir.empty()) lock.emplace(dir, FolderLock::Mode::kRefuse);
     if (dir.empty()) {
       std::vector<GridField> grid;
       for (const std::string& g : grid_) grid.push_back(ParseGrid(g));
@@ -50,6 +55,7 @@ class Sweep final : public Command {
       const SweepPlan plan = MakeSweepPlan(
           scene_, base, grid, seeds_.empty() ? std::vector<std::uint64_t>{} : ParseSeeds(seeds_));
       dir = out_.empty() ? "out/sweep_" + FolderName(LoadScene(scene_).name) : out_;
+      lock.emplace(dir, FolderLock::Mode::kRefuse);
       WritePlanAndJobs(plan, dir, cache_, plots_);
       if (plan_) return kExitOk;
     }

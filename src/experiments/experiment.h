@@ -13,4 +13,5 @@
 #include "src/experiments/run.h"
 #include "src/experiments/saved_learner.h"
 #include "src/experiments/scene.h"
+#include "src/experiments/stop.h"
 #include "src/experiments/sweep.h"

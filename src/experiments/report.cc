@@ -299,6 +299,7 @@ ReportRun ParseReportRun(const std::string& text) {
 
 std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs) {
   const std::vector<LoadedRun> loaded = LoadRuns(runs);
+  const FolderLock lock(out_dir, FolderLock::Mode::kRefuse);  // one writer per folder
   EnsureWritableDir(out_dir);
   std::string markdown;
   WriteTable(out_dir, loaded, &markdown);

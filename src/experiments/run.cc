@@ -12,6 +12,7 @@
 #include "src/experiments/checkpoint.h"
 #include "src/experiments/heldout_pool.h"
 #include "src/experiments/learning_probes.h"
+#include "src/experiments/stop.h"
 #include "src/io/files.h"
 #include "src/io/text.h"
 #include "src/numerics/random.h"
@@ -41,6 +42,10 @@ class SceneRun {
   // learner agree on tasks_done). Scene events act here, before the next task.
   void BetweenTasks();
   RunResult Finish();
+  void WriteCheckpoint() {
+    WriteFileDurably(dir_ + "/checkpoint.json",
+                     SealJson(kCheckpointFormat, kCheckpointVersion, Snapshot().ToJson()));
+  }
 
  private:
   void Open();
@@ -52,10 +57,6 @@ class SceneRun {
   void ApplyEventsDue();
   std::size_t events_applied() const { return heldout_plants_.size() - 1; }
   CheckpointState Snapshot();
-  void WriteCheckpoint() {
-    WriteFileDurably(dir_ + "/checkpoint.json",
-                     SealJson(kCheckpointFormat, kCheckpointVersion, Snapshot().ToJson()));
-  }
   void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[5]);
   void Explore(const Eigen::VectorXd& p, double seconds[5]);
   // What the learner has spent now. An oracle's offline runs are made while it is
@@ -426,13 +427,18 @@ Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
 }  // namespace
 
 RunResult RunScene(const Scene& scene, const RunOptions& options) {
+  const FolderLock lock(options.out_dir, FolderLock::Mode::kRefuse);  // one writer per folder
   SceneRun run(scene, options);
   while (!run.finished()) {
     run.LearnTask();
     run.BetweenTasks();
-    if (options.interrupted && options.interrupted())  // the files stay as after the last task
-      throw RunInterrupted("the run was interrupted after task " +
-                           std::to_string(run.tasks_done()) + "; resume it from its checkpoint");
+    if (StopRequested() != 0 || (options.interrupted && options.interrupted())) {
+      run.WriteCheckpoint();  // the files and the checkpoint as after this task
+      throw RunInterrupted("the run was stopped after task " + std::to_string(run.tasks_done()) +
+                           " of " + std::to_string(scene.task_count) +
+                           ", its checkpoint written in " + options.out_dir +
+                           " (resume it from there)");
+    }
   }
   return run.Finish();
 }

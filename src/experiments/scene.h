@@ -68,7 +68,8 @@ struct SceneEvent {
   PlantSpec plant;  // the plant from task `at` on
 };
 
-/// Limits on counts whose memory or time grows with them (docs/reliability.md: what taskff refuses).
+/// Limits on counts whose memory or time grows with them (docs/reliability.md: what taskff
+/// refuses).
 inline constexpr int kMaxTaskCount = 1000000;            // tasks.count: about 1.5 h of arm physics
 inline constexpr int kMaxHeldoutCount = 100000;          // heldout.count: run at every checkpoint
 inline constexpr int kMaxRefine = 20;                    // heldout.refine: runs per held-out task

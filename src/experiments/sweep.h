@@ -93,6 +93,10 @@ SweepFolder ReadSweepFolder(const std::string& dir);
 /// checkpoint is resumed, else the run starts; *result receives what it ran.
 bool ContinueRun(const Scene& scene, RunOptions options, RunResult* result);
 
+/// Throws RunInterrupted naming the sweep folder if a stop was requested (stop.h): what a
+/// sweep's driver calls after its cells.
+void ThrowIfStopped(const std::string& dir);
+
 /// Runs one cell in this process, as its job line (`taskff run --continue`) would: under
 /// the cell's lock, a done cell is skipped and a killed one resumed from its checkpoint; the
 /// run's outcome goes to cells/NAME.log (its last line "taskff: …" if it failed). Returns

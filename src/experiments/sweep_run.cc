@@ -11,6 +11,7 @@
 
 #include "src/experiments/experiment.h"
 #include "src/experiments/scene.h"
+#include "src/experiments/stop.h"
 #include "src/experiments/sweep.h"
 #include "src/io/files.h"
 
@@ -56,6 +57,14 @@ bool ContinueRun(const Scene& scene, RunOptions options, RunResult* result) {
   return true;
 }
 
+void ThrowIfStopped(const std::string& dir) {
+  if (StopRequested() != 0) {
+    throw RunInterrupted("the sweep in " + dir +
+                         " was stopped, its running cells with their checkpoints (resume it "
+                         "from there)");
+  }
+}
+
 bool RunSweepCell(const SweepFolder& folder, const SweepPlan& plan, const SweepCell& cell) {
   const std::string out = CellDir(folder.dir, cell), log = out + ".log";
   try {
@@ -69,6 +78,9 @@ bool RunSweepCell(const SweepFolder& folder, const SweepPlan& plan, const SweepC
     RunResult r;
     if (ContinueRun(scene, o, &r)) LogCell(log, RunSummaryText(scene, r, out));
     return true;
+  } catch (const RunInterrupted& e) {  // stopped with its checkpoint: not a failure
+    LogCell(log, std::string("taskff: ") + e.what() + "\n");
+    return true;
   } catch (const std::exception& e) {
     LogCell(log, std::string("taskff: ") + e.what() + "\n");
     return false;
@@ -81,6 +93,7 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
     throw std::invalid_argument("scene '" + scene.file +
                                 "': field 'compare.learners' is required by a comparison");
   }
+  const FolderLock lock(out_dir, FolderLock::Mode::kRefuse);  // one writer per folder
   EnsureWritableDir(out_dir);
   const std::string dir = fs::absolute(out_dir).lexically_normal().string();
   const SweepPlan plan = MakeSweepPlanOf(scene, {}, {});
@@ -89,6 +102,7 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
   WriteSweepPlan(plan, {dir, cache, false});
   PrecomputeOffline(scene, jobs, cache);  // once, on every job's core, before the cells
   const std::vector<std::string> failed = RunSweepCells(dir, jobs);
+  ThrowIfStopped(dir);
   if (!failed.empty()) {
     std::string names;
     for (const std::string& f : failed) names += (names.empty() ? "" : ", ") + f;
@@ -113,14 +127,16 @@ std::vector<std::string> RunSweepCells(const std::string& dir, int jobs) {
   std::vector<std::string> failed;
   std::size_t finished = 0;
   auto worker = [&] {
-    for (std::size_t k; (k = next++) < todo.size();) {
+    for (std::size_t k; StopRequested() == 0 && (k = next++) < todo.size();) {
       const SweepCell& cell = plan.cells[todo[k]];
       const bool done = RunSweepCell(folder, plan, cell);
       std::lock_guard<std::mutex> lock(mutex);
       if (!done) failed.push_back(cell.name);
       std::fprintf(stderr, "taskff sweep: %zu/%zu cells run (%s: %s)\n", ++finished, todo.size(),
                    cell.name.c_str(),
-                   done ? "done" : ("failed, see cells/" + cell.name + ".log").c_str());
+                   StopRequested() != 0 ? "stopped"
+                   : done               ? "done"
+                                        : ("failed, see cells/" + cell.name + ".log").c_str());
     }
   };
   std::vector<std::thread> pool;

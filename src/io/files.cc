@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -30,13 +31,37 @@ std::string OwnCommand() {
 
 }  // namespace
 
+namespace {
+
+// The folder locks this thread holds, by lock file, and how often each is taken: a writer
+// that calls another writer of the same folder (a sweep cell's run, a report's motion
+// frames) holds it once.
+std::map<std::string, int>& HeldByThisThread() {
+  thread_local std::map<std::string, int> held;
+  return held;
+}
+
+}  // namespace
+
 FolderLock::FolderLock(const std::string& dir, Mode mode) {
-  const std::string lock = std::filesystem::path(dir).lexically_normal().string() + ".lock";
-  const std::filesystem::path parent = std::filesystem::path(lock).parent_path();
   std::error_code ec;
+  const std::filesystem::path folder = std::filesystem::absolute(dir, ec).lexically_normal();
+  std::string lock = (ec ? std::filesystem::path(dir) : folder).string();
+  while (lock.size() > 1 && lock.back() == '/') lock.pop_back();
+  lock += ".lock";
+  if (int& times = HeldByThisThread()[lock]; times > 0) {
+    ++times;
+    path_ = lock;
+    return;
+  }
+  HeldByThisThread().erase(lock);
+  const std::filesystem::path parent = std::filesystem::path(lock).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
   fd_ = open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw std::runtime_error("cannot lock '" + dir + "': " + std::strerror(errno));
+  if (fd_ < 0) {  // the folder's parent cannot be written: neither can the folder
+    throw std::runtime_error("output folder '" + dir + "' cannot be written (its lock '" + lock +
+                             "': " + std::strerror(errno) + ")");
+  }
   if (flock(fd_, mode == Mode::kWait ? LOCK_EX : LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;
     std::ifstream in(lock);
@@ -55,9 +80,15 @@ FolderLock::FolderLock(const std::string& dir, Mode mode) {
   if (ftruncate(fd_, 0) != 0 || pwrite(fd_, me.data(), me.size(), 0) < 0) {
     // the lock holds all the same; only the name of its holder is missing
   }
+  path_ = lock;
+  HeldByThisThread()[lock] = 1;
 }
 
 FolderLock::~FolderLock() {
+  if (path_.empty()) return;
+  auto& held = HeldByThisThread();
+  if (--held[path_] > 0) return;
+  held.erase(path_);
   if (fd_ >= 0) close(fd_);  // releases the flock
 }
 

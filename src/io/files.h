@@ -11,7 +11,8 @@ namespace taskff {
 /// beside the folder, so the kernel releases it when the holder dies (a lock a killed
 /// process left is free again, with nothing to clean up). The holder's process id and
 /// command line are written in the lock file, so that a refusal names it. Locks of two
-/// threads of one process exclude each other too.
+/// threads of one process exclude each other too; a thread that holds a folder's lock and
+/// locks it again (a writer calling another writer of the folder) holds it once.
 class FolderLock {
  public:
   enum class Mode {
@@ -25,6 +26,7 @@ class FolderLock {
 
  private:
   int fd_ = -1;
+  std::string path_;  // the lock file, "" if not held
 };
 
 /// The whole text of a file. Throws std::runtime_error naming it if it cannot be read.

@@ -10,6 +10,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -209,7 +210,11 @@ MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
     throw std::invalid_argument("1 to 8 panels, each at least a pixel wide: " + std::to_string(n) +
                                 " panels in a width of " + std::to_string(w));
   const Clock::time_point start = Clock::now();
-  if (options.frames) EnsureWritableDir(out_dir);
+  std::optional<FolderLock> lock;  // one writer per folder (the frames')
+  if (options.frames) {
+    lock.emplace(out_dir, FolderLock::Mode::kRefuse);
+    EnsureWritableDir(out_dir);
+  }
   MotionStats stats;
 
   std::unique_ptr<Plant> sim = plant.Clone();

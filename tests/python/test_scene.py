@@ -57,3 +57,21 @@ def test_hostile_structure_from_python_is_a_value_error():
         taskff.scene_from_dict({"seed": float("nan")})
     with pytest.raises(ValueError, match="nests lists and dicts deeper than 64"):
         taskff.load_scene("scenes/fig5.json", set={"comment": deep})
+
+
+def test_taskff_run_is_refused_a_folder_another_process_writes(scenes, tmp_path):
+    import fcntl
+    import os
+
+    out = tmp_path / "busy"
+    with open(str(out) + ".lock", "w") as lock:  # the program's lock: flock on DIR.lock
+        fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        lock.write(f"pid {os.getpid()}: a test holding the folder\n")
+        lock.flush()
+        scene = taskff.load_scene(str(scenes / "fig5.json"),
+                                  set={"tasks.count": 3, "heldout.count": 2, "heldout.at": []})
+        with pytest.raises(RuntimeError, match=rf"is being written by another process \(pid {os.getpid()}: a test"):
+            taskff.run(scene, out=out, plots=False, progress=False)
+        assert not (out / "curve.csv").exists()
+    taskff.run(scene, out=out, plots=False, progress=False)  # free again
+    assert (out / "summary.json").exists()
