@@ -238,9 +238,9 @@ TEST(Plot, NamesWithUnderscoresArePrintedLiterally) {
 TEST(Experiment, AnOraclesRunsOnTheHeldOutWorkersAreInTheTotalNotAtItsCheckpoints) {
   // The ceiling solves each held-out task while it is evaluated: those runs are what it
   // cost in all (summary.plant_runs.offline), none of them spent at a checkpoint.
-  const Scene scene = Shipped(
-      "fig5", {"learner={\"name\": \"ceiling\", \"options\": {\"max_iterations\": 2}}",
-               "tasks.count=2", "heldout.count=2", "heldout.at=[]"});
+  const Scene scene =
+      Shipped("fig5", {"learner={\"name\": \"ceiling\", \"options\": {\"max_iterations\": 2}}",
+                       "tasks.count=2", "heldout.count=2", "heldout.at=[]"});
   RunOptions o = Options("oracle");
   o.cache_dir = "";  // solved here, not read from a cache of another test
   RunScene(scene, o);

@@ -15,8 +15,8 @@
 namespace taskff {
 
 // The defaults were chosen on the fault scene's validation runs (seeds 101–102, with and
-// without the fault; docs/results/faults_payload_noise.md): without a change S stayed ≤ 4.9, after the fault it reached
-// 9.2–11 within 30 tasks.
+// without the fault; docs/results/faults_payload_noise.md): without a change S stayed ≤ 4.9, after
+// the fault it reached 9.2–11 within 30 tasks.
 struct CusumOptions {
   double threshold = 7.0;  // h
   double drift = 0.25;     // allowance per step, in log units (e^0.25 ≈ 1.28)
