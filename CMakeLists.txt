@@ -227,12 +227,13 @@ if(TASKFF_PYTHON)
   include(src/python/python.cmake)
 endif()
 
-# --- fuzz targets (libFuzzer): the scene parser, the state loader, the CLI lists ------------
+# --- fuzz targets (libFuzzer): the scene reader, the state and checkpoint loaders, the CLI lists
 if(TASKFF_FUZZ)
-  foreach(target fuzz_scene fuzz_state fuzz_cli)
+  foreach(target fuzz_scene fuzz_state fuzz_checkpoint fuzz_cli)
     add_executable(${target} tests/${target}.cc)
     target_link_libraries(${target} PRIVATE taskff_experiments)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+    target_compile_definitions(${target} PRIVATE TASKFF_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   endforeach()
 endif()
 

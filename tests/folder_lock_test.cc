@@ -1,7 +1,6 @@
 // One writer per folder, for every writer: a second writer of a folder another process
 // holds is refused with exit 2 naming the holder's PID and command, before it writes; a
-// lock a killed process held is free again; a writer that calls another writer of its own
-// folder (a report's motion frames, a sweep cell's run) holds the lock once.
+// lock a killed process held is free again; two locks of one process exclude each other.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -135,12 +134,20 @@ TEST(FolderLock, ALockAKilledProcessHeldIsFreeAgain) {
   EXPECT_EQ(rc, 0) << out;
 }
 
-TEST(FolderLock, AThreadThatHoldsAFolderLocksItAgainOnce) {
-  const std::string dir = Dir("reentrant");
+TEST(FolderLock, TwoLocksOfOneProcessExcludeEachOther) {
+  // Another thread, or a writer started inside a writer (a Python learner's nested run):
+  // refused, and named as this process.
+  const std::string dir = Dir("same_process");
   {
     const FolderLock outer(dir, FolderLock::Mode::kRefuse);
-    { const FolderLock inner(dir + "/", FolderLock::Mode::kRefuse); }  // the same folder
-    // Still held by this thread after the inner one ends: another thread is refused.
+    try {
+      const FolderLock inner(dir + "/", FolderLock::Mode::kRefuse);  // the same folder
+      ADD_FAILURE() << "a second lock of one folder was taken";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("is being written by this process, by another writer"),
+                std::string::npos)
+          << e.what();
+    }
     bool refused = false;
     std::thread([&] {
       try {

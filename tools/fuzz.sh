@@ -1,7 +1,10 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (preset "fuzz", clang) and runs each for a bounded time
-# (FUZZ_SECONDS, default 20) on a corpus seeded with the shipped scenes, a saved learner
-# state and the command-line lists (--grid, --seeds, --u, --tasks). Exits non-zero on any crash; the crashing input is kept in the build folder.
+# (FUZZ_SECONDS, default 20) with the JSON dictionary (tests/fuzz_json.dict) on a corpus
+# seeded with the shipped scenes, a saved learner state, a checkpoint, inputs at the
+# nesting limit and past it, a large one, and the command-line lists (--grid, --seeds,
+# --u, --tasks). Prints the inputs each explored; exits non-zero on any crash (the
+# crashing input is kept in the build folder).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${FUZZ_SECONDS:-20}
@@ -12,18 +15,38 @@ bd=build-$preset
 bash tools/configure.sh "$preset" > /dev/null
 # The corpus' state comes from the default build's taskff when there is one (the state
 # format is the build's, not the compiler's); else the fuzz build makes its own.
-taskff=build/taskff targets=(fuzz_scene fuzz_state fuzz_cli)
+taskff=build/taskff targets=(fuzz_scene fuzz_state fuzz_checkpoint fuzz_cli)
 if [ ! -x "$taskff" ]; then taskff=$bd/taskff targets+=(taskff); fi
 cmake --build --preset "$preset" -j "$(nproc)" --target "${targets[@]}" > /dev/null
 corpus=$bd/corpus
-rm -rf "$corpus" && mkdir -p "$corpus/scene" "$corpus/state" "$corpus/cli"
+rm -rf "$corpus" && mkdir -p "$corpus/scene" "$corpus/state" "$corpus/checkpoint" "$corpus/cli"
 cp scenes/*.json "$corpus/scene/"
-# A real state: a short run, then the payload (first byte 0) and the sealed file (1).
-rm -rf $bd/state_run
-"$taskff" run scenes/fig5.json --out $bd/state_run --no-plots \
-  --set tasks.count=3 --set 'heldout.at=[]' --set heldout.count=2 > /dev/null 2>&1
-{ printf '\001'; cat $bd/state_run/learner_state.json; } > "$corpus/state/sealed"
-{ printf '\000'; sed -e 's/^.*"payload"://' -e 's/}$//' $bd/state_run/learner_state.json; } > "$corpus/state/payload"
+# Nesting at the limit (64) and past it, and a large input, for every JSON target.
+nest() { python3 -c "import sys; n = int(sys.argv[1]); print('[' * n + ']' * n)" "$1"; }
+for target in scene checkpoint; do
+  nest 64 > "$corpus/$target/nest64"; nest 65 > "$corpus/$target/nest65"
+  python3 -c "print('[' + ','.join(['1.5e308'] * 4000) + ']')" > "$corpus/$target/large"
+done
+# Real states: short runs (the papers', the least-squares, the probing and single-task
+# learners), then the sealed file (first byte odd), each learner's own state (first byte
+# 0, second the learner: the prototypes of fuzz_state.cc) and the whole payload (0x1E).
+payload() { sed -e 's/^.*"payload"://' -e 's/}$//' "$1"; }
+learner=0
+for scene in fig5 fig5_ls fig5_probe single_task; do
+  run=$bd/state_run_$scene
+  rm -rf "$run"
+  "$taskff" run scenes/$scene.json --out "$run" --no-plots \
+    --set tasks.count=3 --set 'heldout.at=[]' --set heldout.count=2 > /dev/null 2>&1
+  { printf '\001\000'; cat "$run/learner_state.json"; } > "$corpus/state/sealed_$scene"
+  { printf "\\000\\$(printf %o $learner)"; payload "$run/learner_state.json" |
+      python3 -c "import json, sys; print(json.dumps(json.load(sys.stdin)['learner']))"; } \
+    > "$corpus/state/learner_$scene"
+  { printf '\036\000'; payload "$run/learner_state.json"; } > "$corpus/state/payload_$scene"
+  { printf '\001'; cat "$run/checkpoint.json"; } > "$corpus/checkpoint/sealed_$scene"
+  { printf '\000'; payload "$run/checkpoint.json"; } > "$corpus/checkpoint/payload_$scene"
+  learner=$((learner + 1))
+done
+{ printf '\000\000'; nest 65; } > "$corpus/state/nest65"
 # The CLI lists: the first byte picks the parser (grid, seeds, numbers, tasks).
 printf '\000learner.options.rho=1e-7,1e-6' > "$corpus/cli/grid"
 printf '\000plant.stiffness=[160,200],180' > "$corpus/cli/grid_array"
@@ -32,10 +55,12 @@ printf '\00101,1' > "$corpus/cli/seeds_leading_zero"  # once aborted: a JSON par
 printf '\0021,2,3,4,5,6,7,8,9,10,11,12' > "$corpus/cli/numbers"
 printf '\0031.5,1.8,0.3;1.2,2.0,-0.4' > "$corpus/cli/tasks"
 status=0
-for target in scene state cli; do
+for target in scene state checkpoint cli; do
   log=$bd/fuzz_$target.log
+  dict=()
+  if [ "$target" != cli ]; then dict=(-dict="$PWD/tests/fuzz_json.dict"); fi
   if (cd "$bd" && ./fuzz_$target -max_total_time="$seconds" -timeout=10 -rss_limit_mb=4096 \
-        -print_final_stats=1 "corpus/$target" > "fuzz_$target.log" 2>&1); then
+        "${dict[@]}" -print_final_stats=1 "corpus/$target" > "fuzz_$target.log" 2>&1); then
     echo "fuzz_$target: no crash in ${seconds} s, $(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$') inputs"
   else
     echo "fuzz_$target: FAILED (see $log and the crash-* input in $bd/)"

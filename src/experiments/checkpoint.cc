@@ -68,6 +68,25 @@ Json CheckpointState::ToJson() const {
 }
 
 CheckpointState CheckpointState::FromJson(const Json& j) {
+  try {
+    return FromJsonUnchecked(j);
+  } catch (const Json::exception& e) {  // a wrong type or a missing key: a crafted file
+    throw std::invalid_argument(std::string("the checkpoint is malformed: ") + e.what());
+  }
+}
+
+void CheckpointState::CheckFits(int task_count, const std::string& dir) const {
+  const int done = progress.tasks_done;
+  if (done < 0 || done > task_count ||
+      progress.online_norm_y.size() != static_cast<std::size_t>(done) || progress.probe_runs < 0) {
+    throw std::invalid_argument("cannot resume: the checkpoint in '" + dir +
+                                "' is malformed (its task count " + std::to_string(done) +
+                                " does not fit the scene's " + std::to_string(task_count) +
+                                " tasks or its own curve)");
+  }
+}
+
+CheckpointState CheckpointState::FromJsonUnchecked(const Json& j) {
   CheckpointState c;
   c.scene = j.at("scene");
   c.scene_file = j.at("scene_file").get<std::string>();

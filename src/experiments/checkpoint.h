@@ -72,7 +72,14 @@ struct CheckpointState {
   static HeldoutNorms HeldoutFromJson(const Json& j);
 
   Json ToJson() const;
+  /// Throws std::invalid_argument for a wrong type or a missing key.
   static CheckpointState FromJson(const Json& j);
+  /// Throws std::invalid_argument naming dir unless the progress fits a run of task_count
+  /// tasks (0 ≤ tasks done ≤ task_count, one ‖Y‖ per task done, no negative count).
+  void CheckFits(int task_count, const std::string& dir) const;
+
+ private:
+  static CheckpointState FromJsonUnchecked(const Json& j);
 };
 
 /// Keeps the header and the first `rows` lines of a CSV file written by an interrupted

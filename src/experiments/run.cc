@@ -151,6 +151,7 @@ void SceneRun::Resume() {
         "cannot resume: the checkpoint in '" + dir_ +
         "' is of another scene or seed (run it with that scene, or use another --out)");
   }
+  cp.CheckFits(scene_.task_count, dir_);
   progress_ = cp.progress;
   learner_->LoadState(cp.learner);
   zero_slots_.push_back(pool_->AddCompleted(cp.zero));
@@ -427,7 +428,8 @@ Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
 }  // namespace
 
 RunResult RunScene(const Scene& scene, const RunOptions& options) {
-  const FolderLock lock(options.out_dir, FolderLock::Mode::kRefuse);  // one writer per folder
+  std::optional<FolderLock> lock;  // one writer per folder
+  if (!options.folder_locked) lock.emplace(options.out_dir, FolderLock::Mode::kRefuse);
   SceneRun run(scene, options);
   while (!run.finished()) {
     run.LearnTask();

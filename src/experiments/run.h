@@ -23,12 +23,13 @@
 namespace taskff {
 
 struct RunOptions {
-  std::string out_dir;    // created if missing; must be writable
-  std::string cache_dir;  // offline node optima ("" = no cache)
-  int threads = 0;        // held-out and offline workers; 0 = all cores
-  bool progress = true;   // a progress line on stderr
-  bool plots = true;      // and the scene's output.plots
-  bool resume = false;    // continue from out_dir/checkpoint.json
+  std::string out_dir;         // created if missing; must be writable
+  std::string cache_dir;       // offline node optima ("" = no cache)
+  int threads = 0;             // held-out and offline workers; 0 = all cores
+  bool progress = true;        // a progress line on stderr
+  bool plots = true;           // and the scene's output.plots
+  bool resume = false;         // continue from out_dir/checkpoint.json
+  bool folder_locked = false;  // the caller holds out_dir's FolderLock (a sweep cell's)
   /// Asked after every task; true stops the run with RunInterrupted (the Python module
   /// asks whether Ctrl-C was pressed). Null: never.
   std::function<bool()> interrupted;

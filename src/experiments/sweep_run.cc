@@ -53,6 +53,7 @@ bool ContinueRun(const Scene& scene, RunOptions options, RunResult* result) {
   const RunStatus status = StatusOfRun(options.out_dir, scene.json);
   if (status == RunStatus::kDone) return false;
   options.resume = status == RunStatus::kResumable;
+  options.folder_locked = true;  // by this lock
   *result = RunScene(scene, options);
   return true;
 }

@@ -10,7 +10,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -31,30 +30,12 @@ std::string OwnCommand() {
 
 }  // namespace
 
-namespace {
-
-// The folder locks this thread holds, by lock file, and how often each is taken: a writer
-// that calls another writer of the same folder (a sweep cell's run, a report's motion
-// frames) holds it once.
-std::map<std::string, int>& HeldByThisThread() {
-  thread_local std::map<std::string, int> held;
-  return held;
-}
-
-}  // namespace
-
 FolderLock::FolderLock(const std::string& dir, Mode mode) {
   std::error_code ec;
   const std::filesystem::path folder = std::filesystem::absolute(dir, ec).lexically_normal();
   std::string lock = (ec ? std::filesystem::path(dir) : folder).string();
   while (lock.size() > 1 && lock.back() == '/') lock.pop_back();
   lock += ".lock";
-  if (int& times = HeldByThisThread()[lock]; times > 0) {
-    ++times;
-    path_ = lock;
-    return;
-  }
-  HeldByThisThread().erase(lock);
   const std::filesystem::path parent = std::filesystem::path(lock).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent, ec);
   fd_ = open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
@@ -70,8 +51,10 @@ FolderLock::FolderLock(const std::string& dir, Mode mode) {
     close(fd_);
     fd_ = -1;
     if (error == EWOULDBLOCK) {
-      throw std::runtime_error("folder '" + dir + "' is being written by another process (" +
-                               (holder.empty() ? "unknown" : holder) +
+      const bool mine = holder.rfind("pid " + std::to_string(getpid()) + ":", 0) == 0;
+      throw std::runtime_error("folder '" + dir + "' is being written by " +
+                               (mine ? "this process, by another writer" : "another process") +
+                               " (" + (holder.empty() ? "unknown" : holder) +
                                "): one writer per folder; wait for it or use another folder");
     }
     throw std::runtime_error("cannot lock '" + dir + "': " + std::strerror(error));
@@ -80,15 +63,9 @@ FolderLock::FolderLock(const std::string& dir, Mode mode) {
   if (ftruncate(fd_, 0) != 0 || pwrite(fd_, me.data(), me.size(), 0) < 0) {
     // the lock holds all the same; only the name of its holder is missing
   }
-  path_ = lock;
-  HeldByThisThread()[lock] = 1;
 }
 
 FolderLock::~FolderLock() {
-  if (path_.empty()) return;
-  auto& held = HeldByThisThread();
-  if (--held[path_] > 0) return;
-  held.erase(path_);
   if (fd_ >= 0) close(fd_);  // releases the flock
 }
 

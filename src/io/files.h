@@ -10,9 +10,8 @@ namespace taskff {
 /// An exclusive lock on a folder, held while this object lives: flock(2) on DIR.lock
 /// beside the folder, so the kernel releases it when the holder dies (a lock a killed
 /// process left is free again, with nothing to clean up). The holder's process id and
-/// command line are written in the lock file, so that a refusal names it. Locks of two
-/// threads of one process exclude each other too; a thread that holds a folder's lock and
-/// locks it again (a writer calling another writer of the folder) holds it once.
+/// command line are written in the lock file, so that a refusal names it. Two locks of one
+/// process exclude each other too (two threads, or a run started inside a run).
 class FolderLock {
  public:
   enum class Mode {
@@ -26,7 +25,6 @@ class FolderLock {
 
  private:
   int fd_ = -1;
-  std::string path_;  // the lock file, "" if not held
 };
 
 /// The whole text of a file. Throws std::runtime_error naming it if it cannot be read.

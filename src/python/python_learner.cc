@@ -79,6 +79,12 @@ void PythonLearner::ReadU(const py::object& value, const char* method,
 std::unique_ptr<Learner> PythonLearner::Clone() const {
   py::object copy = Call("clone");
   py::gil_scoped_acquire gil;
+  const py::object base = py::module_::import("taskff").attr("Learner");
+  if (!py::isinstance(copy, base)) {
+    throw std::runtime_error("learner '" + name_ + "': clone() returned a " +
+                             std::string(py::str(py::type::handle_of(copy).attr("__name__"))) +
+                             ", not a taskff.Learner");
+  }
   return std::make_unique<PythonLearner>(name_, options_, context(), std::move(copy));
 }
 

@@ -61,16 +61,15 @@ def test_hostile_structure_from_python_is_a_value_error():
 
 def test_taskff_run_is_refused_a_folder_another_process_writes(scenes, tmp_path):
     import fcntl
-    import os
 
     out = tmp_path / "busy"
     with open(str(out) + ".lock", "w") as lock:  # the program's lock: flock on DIR.lock
         fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        lock.write(f"pid {os.getpid()}: a test holding the folder\n")
+        lock.write("pid 1: another program\n")  # as the holder names itself
         lock.flush()
         scene = taskff.load_scene(str(scenes / "fig5.json"),
                                   set={"tasks.count": 3, "heldout.count": 2, "heldout.at": []})
-        with pytest.raises(RuntimeError, match=rf"is being written by another process \(pid {os.getpid()}: a test"):
+        with pytest.raises(RuntimeError, match=r"is being written by another process \(pid 1: another program"):
             taskff.run(scene, out=out, plots=False, progress=False)
         assert not (out / "curve.csv").exists()
     taskff.run(scene, out=out, plots=False, progress=False)  # free again

@@ -94,13 +94,27 @@ class CompareResult:
         return {r["label"]: float(r["reduction_median"]) for r in self.table}
 
 
+_CLASS_NAMES: Dict[type, str] = {}  # the name each learner class was registered under
+
+
 def _learner_name(learner: Union[str, type]) -> str:
+    """A learner class's registry name: "module.Qualname", or, when another class of that
+    name was registered first (a class redefined in a notebook, two classes made by one
+    function), "module.Qualname~2", "~3", … in the order they are first run: each class
+    runs as itself, and the same class always gets the same name."""
     if isinstance(learner, str):
         return learner
     if isinstance(learner, type) and issubclass(learner, Learner):
-        name = f"{learner.__module__}.{learner.__qualname__}"
-        if name not in _taskff.learner_names():
-            _taskff.register_learner(name, learner)
+        if learner in _CLASS_NAMES:
+            return _CLASS_NAMES[learner]
+        base = f"{learner.__module__}.{learner.__qualname__}"
+        taken = set(_taskff.learner_names())
+        name, n = base, 1
+        while name in taken:
+            n += 1
+            name = f"{base}~{n}"
+        _taskff.register_learner(name, learner)
+        _CLASS_NAMES[learner] = name
         return name
     raise ValueError(f"learner: a registered name or a subclass of taskff.Learner, got {learner!r}")
 
