@@ -354,7 +354,7 @@ void AdaptiveAffine::SetState(const Json& state) {
   const std::string what = "adaptive_affine state ";
   k_ = MatrixFromJson(state.at("K"), what + "K", k_.rows(), k_.cols());
   theta_ = MatrixFromJson(state.at("Theta"), what + "Theta", theta_.rows(), theta_.cols());
-  tasks_ = state.at("tasks").get<long>();
+  tasks_ = IntegerAs<long>(state.at("tasks"), "tasks");
   if (model_rls_)
     model_rls_->SetCovariance(MatrixFromJson(state.at("P_Theta"), what + "P_Theta"),
                               what + "P_Theta");

@@ -108,7 +108,7 @@ BestFitReport ReportFromJson(const Json& r) {
   report.mean_norm_y = r.at("mean_norm_y").get<std::vector<double>>();
   report.mu = r.at("mu").get<std::vector<double>>();
   report.gradient = r.at("gradient").get<std::vector<double>>();
-  report.iterations = r.at("iterations").get<int>();
+  report.iterations = IntegerAs<int>(r.at("iterations"), "iterations");
   report.converged = r.at("converged").get<bool>();
   report.stopped_by = r.at("stopped_by").get<std::string>();
   report.runs = r.value("runs", 0L);  // states saved before runs were counted lack it

@@ -32,7 +32,7 @@ TaskOptimum OptimumFromJson(const Json& j, int nu, const std::string& what) {
   o.cost = j.at("cost").get<double>();
   o.cost_zero = j.at("cost_zero").get<double>();
   o.gradient_ratio = j.at("gradient_ratio").get<double>();
-  o.iterations = j.at("iterations").get<int>();
+  o.iterations = IntegerAs<int>(j.at("iterations"), "iterations");
   o.converged = j.at("converged").get<bool>();
   o.runs = j.value("runs", 0L);  // states saved before runs were counted lack it
   o.status = j.value("status", o.converged ? "cost" : "max_iterations");

@@ -154,7 +154,7 @@ void SingleTaskLearner::SetState(const Json& s) {
   u_prev_ = MatrixFromJson(s.at("u_prev"), "single_task state u_prev", nu(), 1);
   y_prev_ = MatrixFromJson(s.at("y_prev"), "single_task state y_prev", ny(), 1);
   has_previous_ = s.at("has_previous").get<bool>();
-  tasks_ = s.at("tasks").get<long>();
+  tasks_ = IntegerAs<long>(s.at("tasks"), "tasks");
   has_task_ = s.at("has_task").get<bool>();
   if (has_task_) task_ = MatrixFromJson(s.at("task"), "single_task state task", np(), 1);
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "src/io/files.h"
 #include "src/io/json_util.h"
 #include "src/io/text.h"
 #include "tests/test_util.h"
@@ -31,6 +32,9 @@ std::string Write(const std::string& dir, const std::string& name, const std::st
   std::ofstream(path, std::ios::binary) << text;
   return path;
 }
+
+// The payload of a sealed file's text, unchecked (to craft one).
+Json OpenCheckpointText(const std::string& text) { return Json::parse(text)["payload"]; }
 
 std::string Nested(const std::string& open, const std::string& inner, const std::string& close,
                    int depth) {
@@ -119,7 +123,30 @@ TEST(HostileInput, StateAndCheckpointFilesOfAnyDepthAreRefused) {
   ExpectRefused("run --resume " + run, "field 'format' is given twice");
 }
 
+TEST(HostileInput, ACheckpointWithAValidChecksumButNumbersOutOfRangeIsRefused) {
+  // FNV-1a is a checksum, not a signature: a crafted file passes it. Its integers are read
+  // checked (a double cast to int is undefined behaviour; the fuzzer found it).
+  const std::string d = Dir("crafted");
+  const std::string run = d + "/run";
+  ASSERT_EQ(RunTaskffTool("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + run + kSmall).first,
+            0);
+  Json payload = OpenCheckpointText(ReadTextFile(run + "/checkpoint.json"));
+  payload["tasks_done"] = 1e300;
+  Write(run, "checkpoint.json", SealJson("taskff-checkpoint", 2, payload));
+  ExpectRefused("run --resume " + run, "tasks_done = 1e+300: expected an integer in");
+  payload["tasks_done"] = 99;  // an integer, but beyond the scene's 3 tasks
+  Write(run, "checkpoint.json", SealJson("taskff-checkpoint", 2, payload));
+  ExpectRefused("run --resume " + run, "is malformed (its task count 99 does not fit");
+}
+
 TEST(HostileInput, ParseJsonAndUtf8ChecksAtTheirEdges) {
+  EXPECT_EQ(IntegerIn(Json(7), "x", 0, 9), 7);
+  for (const Json& bad :
+       {Json(1e300), Json(7.5), Json("7"), Json(18446744073709551615ull), Json(-1), Json(10)})
+    EXPECT_THROW(IntegerIn(bad, "x", 0, 9), std::invalid_argument) << bad;
+  EXPECT_THROW(
+      MatrixFromJson(Json::parse(R"({"rows": 4294967296, "cols": 4294967296, "data": []})"), "m"),
+      std::invalid_argument);
   EXPECT_TRUE(IsValidUtf8("plain, \xC3\xA9, \xE2\x82\xAC, \xF0\x9F\x98\x80"));
   for (const char* bad : {"\xC0\xAF", "\xE0\x80\xAF", "\xED\xA0\x80", "\xF4\x90\x80\x80", "\xC3",
                           "\xE2\x82", "\xFF", "\x80"})

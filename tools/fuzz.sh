@@ -25,17 +25,21 @@ cp scenes/*.json "$corpus/scene/"
 nest() { python3 -c "import sys; n = int(sys.argv[1]); print('[' * n + ']' * n)" "$1"; }
 for target in scene checkpoint; do
   nest 64 > "$corpus/$target/nest64"; nest 65 > "$corpus/$target/nest65"
-  python3 -c "print('[' + ','.join(['1.5e308'] * 4000) + ']')" > "$corpus/$target/large"
+  python3 -c "print('[' + ','.join(['1.5e308'] * 400) + ']')" > "$corpus/$target/large"
 done
-# Real states: short runs (the papers', the least-squares, the probing and single-task
-# learners), then the sealed file (first byte odd), each learner's own state (first byte
-# 0, second the learner: the prototypes of fuzz_state.cc) and the whole payload (0x1E).
+# Real states: short runs of the prototypes of tests/fuzz_state.cc (the papers' and the
+# least-squares learner on the illustrative plant, probed Gauss–Newton on it, single-task),
+# small so that mutating them is quick; then the sealed file (first byte odd), each
+# learner's own state (first byte 0, second the prototype) and the whole payload (0x1E).
 payload() { sed -e 's/^.*"payload"://' -e 's/}$//' "$1"; }
-learner=0
-for scene in fig5 fig5_ls fig5_probe single_task; do
+prototypes=("illustrative" "illustrative_ls --set learner.options.nodes=[2,2]"
+  "fig5_probe --set plant={\"type\":\"analytic\"} --set learner.options.nodes=[3,3]" "single_task")
+for learner in 0 1 2 3; do
+  read -r scene settings <<< "${prototypes[$learner]}"
   run=$bd/state_run_$scene
   rm -rf "$run"
-  "$taskff" run scenes/$scene.json --out "$run" --no-plots \
+  # shellcheck disable=SC2086  # the settings are words
+  "$taskff" run scenes/$scene.json --out "$run" --no-plots $settings \
     --set tasks.count=3 --set 'heldout.at=[]' --set heldout.count=2 > /dev/null 2>&1
   { printf '\001\000'; cat "$run/learner_state.json"; } > "$corpus/state/sealed_$scene"
   { printf "\\000\\$(printf %o $learner)"; payload "$run/learner_state.json" |
@@ -44,7 +48,6 @@ for scene in fig5 fig5_ls fig5_probe single_task; do
   { printf '\036\000'; payload "$run/learner_state.json"; } > "$corpus/state/payload_$scene"
   { printf '\001'; cat "$run/checkpoint.json"; } > "$corpus/checkpoint/sealed_$scene"
   { printf '\000'; payload "$run/checkpoint.json"; } > "$corpus/checkpoint/payload_$scene"
-  learner=$((learner + 1))
 done
 { printf '\000\000'; nest 65; } > "$corpus/state/nest65"
 # The CLI lists: the first byte picks the parser (grid, seeds, numbers, tasks).

@@ -36,9 +36,9 @@ Json CheckpointState::HeldoutToJson(const HeldoutNorms& h) {
 }
 
 HeldoutNorms CheckpointState::HeldoutFromJson(const Json& j) {
-  HeldoutNorms h{NormsFromJson(j.at("norms")), j.at("diverged").get<int>(), {}, 0};
+  HeldoutNorms h{NormsFromJson(j.at("norms")), IntegerAs<int>(j.at("diverged"), "diverged"), {}, 0};
   for (const Json& r : j.value("refined", Json::array())) h.refined.push_back(NormsFromJson(r));
-  h.refine_runs = j.value("refine_runs", 0L);
+  h.refine_runs = IntegerAs<long>(j.value("refine_runs", Json(0)), "refine_runs");
   return h;
 }
 
@@ -90,20 +90,21 @@ CheckpointState CheckpointState::FromJsonUnchecked(const Json& j) {
   CheckpointState c;
   c.scene = j.at("scene");
   c.scene_file = j.at("scene_file").get<std::string>();
-  c.progress.tasks_done = j.at("tasks_done").get<int>();
-  c.progress.probe_runs = j.at("probe_runs").get<long>();
+  c.progress.tasks_done = IntegerAs<int>(j.at("tasks_done"), "tasks_done");
+  c.progress.probe_runs = IntegerAs<long>(j.at("probe_runs"), "probe_runs");
   c.learner = j.at("learner");
   c.noise = RngStateFromJson(j.at("noise"));
   c.progress.online_norm_y = NormsFromJson(j.at("online_norm_y"));
-  c.progress.outcomes = j.at("outcomes").get<std::map<std::string, int>>();
+  for (const auto& [name, count] : j.at("outcomes").items())
+    c.progress.outcomes[name] = IntegerAs<int>(count, "outcomes." + name);
   c.progress.physics_s = j.at("physics_s").get<double>();
   c.progress.learner_s = j.at("learner_s").get<double>();
   c.zero = HeldoutFromJson(j.at("zero"));
   for (const Json& e : j.value("event_zero", Json::array()))
     c.event_zero.push_back(HeldoutFromJson(e));
   for (const Json& s : j.at("snapshots")) {
-    c.snapshots.push_back(
-        {s.at("tasks").get<int>(), LearningRuns::FromJson(s.at("runs")), HeldoutFromJson(s)});
+    c.snapshots.push_back({IntegerAs<int>(s.at("tasks"), "snapshots[].tasks"),
+                           LearningRuns::FromJson(s.at("runs")), HeldoutFromJson(s)});
   }
   return c;
 }

@@ -35,7 +35,9 @@ struct LearningRuns {
   long total() const { return online + probe + offline; }
   Json ToJson() const { return Json{{"online", online}, {"probe", probe}, {"offline", offline}}; }
   static LearningRuns FromJson(const Json& j) {
-    return {j.at("online").get<long>(), j.at("probe").get<long>(), j.at("offline").get<long>()};
+    return {IntegerAs<long>(j.at("online"), "runs.online"),
+            IntegerAs<long>(j.at("probe"), "runs.probe"),
+            IntegerAs<long>(j.at("offline"), "runs.offline")};
   }
 };
 

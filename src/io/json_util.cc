@@ -106,6 +106,24 @@ Json ParseJson(const std::string& text, const std::string& what, const JsonLimit
   }
 }
 
+long long IntegerIn(const Json& j, const std::string& what, long long lo, long long hi) {
+  bool ok = false;
+  long long v = 0;
+  if (j.is_number_unsigned()) {
+    const auto u = j.get<unsigned long long>();
+    ok = u <= static_cast<unsigned long long>(std::numeric_limits<long long>::max());
+    v = ok ? static_cast<long long>(u) : 0;
+  } else if (j.is_number_integer()) {
+    ok = true;
+    v = j.get<long long>();
+  }
+  if (!ok || v < lo || v > hi) {
+    throw std::invalid_argument(what + " = " + j.dump() + ": expected an integer in [" +
+                                std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  }
+  return v;
+}
+
 std::string SealJson(const std::string& format, int version, const Json& payload) {
   const std::string text = payload.dump();
   // The payload is written as the exact text that was checksummed.
@@ -171,7 +189,9 @@ Eigen::MatrixXd MatrixFromJson(const Json& j, const std::string& what, Eigen::In
       !j["rows"].is_number_integer() || !j["cols"].is_number_integer() || !j["data"].is_array()) {
     fail("expected {\"rows\", \"cols\", \"data\"}");
   }
-  const Eigen::Index r = j["rows"].get<Eigen::Index>(), c = j["cols"].get<Eigen::Index>();
+  const auto n = static_cast<long long>(j["data"].size());  // bounds rows and cols: no overflow
+  const Eigen::Index r = IntegerIn(j["rows"], what + ": rows", 0, n == 0 ? 1000000 : n);
+  const Eigen::Index c = IntegerIn(j["cols"], what + ": cols", 0, n == 0 ? 1000000 : n);
   if ((rows >= 0 && r != rows) || (cols >= 0 && c != cols)) {
     std::ostringstream os;
     os << "expected shape " << rows << " × " << cols << ", got " << r << " × " << c;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <stdexcept>
@@ -44,6 +45,15 @@ struct JsonStructureError : std::invalid_argument {
 /// invalid UTF-8, numbers beyond the range of a double, and any other syntax error. The
 /// structural refusals are JsonStructureError.
 Json ParseJson(const std::string& text, const std::string& what, const JsonLimits& limits = {});
+
+/// j as an integer in [lo, hi]; anything else (a double, a string, out of range) is
+/// std::invalid_argument naming `what`, never a cast that wraps or is undefined.
+long long IntegerIn(const Json& j, const std::string& what, long long lo, long long hi);
+template <class T>
+T IntegerAs(const Json& j, const std::string& what) {
+  return static_cast<T>(IntegerIn(j, what, std::numeric_limits<T>::min(),
+                                  static_cast<long long>(std::numeric_limits<T>::max())));
+}
 
 /// A state file's envelope: {"format", "version", "checksum", "payload"}, the checksum
 /// being FNV-1a 64 of the payload's compact text. Open() refuses another format, another

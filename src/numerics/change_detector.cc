@@ -45,7 +45,7 @@ void CusumDetector::SetState(const Json& state, const std::string& what) {
   try {
     s_ = state.at("S").get<double>();
     level_ = state.at("level").get<double>();
-    steps_ = state.at("steps").get<long>();
+    steps_ = IntegerAs<long>(state.at("steps"), "steps");
   } catch (const Json::exception& e) {
     throw std::invalid_argument(what + ": " + e.what());
   }

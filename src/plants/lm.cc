@@ -165,7 +165,7 @@ bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny,
     out->u = MatrixFromJson(j.at("u"), "cache u", nu, na);
     out->cost = MatrixFromJson(j.at("cost"), "cache cost", na, 1);
     out->cost_zero = MatrixFromJson(j.at("cost_zero"), "cache cost_zero", na, 1);
-    out->runs = j.at("runs").get<long>();
+    out->runs = IntegerAs<long>(j.at("runs"), "runs");
     out->cached = true;
     out->jacobian.clear();
     for (int i = 0; i < na; ++i) {
