@@ -300,6 +300,26 @@ if(TASKFF_BUILD_TESTS)
     add_test(NAME docs_names_exist COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/docs_test.py
                                            --tool $<TARGET_FILE:taskff> --root ${CMAKE_CURRENT_SOURCE_DIR})
     set_tests_properties(docs_names_exist PROPERTIES LABELS unit)
+    set(soak_python ${Python3_EXECUTABLE})  # the module's interpreter when there is one
+    if(DEFINED Python_EXECUTABLE)
+      set(soak_python ${Python_EXECUTABLE})
+    endif()
+    # Every sh and python block of the README and docs/ runs (quick: 20 tasks, 5 held-out)
+    # or says why not; needs the Python module for its python blocks.
+    if(TARGET taskff_python)
+      add_test(NAME docs_examples_run
+               COMMAND ${soak_python} ${CMAKE_CURRENT_SOURCE_DIR}/tests/examples_test.py
+                       --tool $<TARGET_FILE:taskff> --python ${CMAKE_BINARY_DIR}/python
+                       --root ${CMAKE_CURRENT_SOURCE_DIR})
+      set_tests_properties(docs_examples_run PROPERTIES LABELS unit TIMEOUT 120)
+    endif()
+    # The soak test: runs, a sweep and a Python run at once, stopped at seeded moments and
+    # resumed, for SOAK_SECONDS; then repeated in-process runs whose memory must stay flat.
+    set(TASKFF_SOAK_SECONDS 40 CACHE STRING "How long the soak test runs (ctest -L soak)")
+    add_test(NAME soak COMMAND ${soak_python} ${CMAKE_CURRENT_SOURCE_DIR}/tests/soak_test.py
+                               --tool $<TARGET_FILE:taskff> --source ${CMAKE_CURRENT_SOURCE_DIR}
+                               --python ${CMAKE_BINARY_DIR}/python --seconds ${TASKFF_SOAK_SECONDS})
+    set_tests_properties(soak PROPERTIES LABELS soak TIMEOUT 300)
   endif()
   # A one-node Slurm runs a sweep's job array (root, slurm-wlm, munge); 77: skipped, with why.
   add_test(NAME slurm_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tests/slurm_test.sh $<TARGET_FILE:taskff>

@@ -1,0 +1,206 @@
+#!/usr/bin/env python3
+"""The soak test (ctest -L soak): for a bounded time, several runs, a sweep and a Python run
+at once, each stopped at a seeded moment by SIGKILL, SIGTERM or SIGINT and resumed; every
+run's result files must equal those of an uninterrupted run. Then one Python process runs
+the same scene again and again in-process: its peak resident memory (getrusage) must not
+grow from the second repetition to the last. Under the sanitizer build, every taskff that
+exits by itself is checked by LeakSanitizer (a leak is a non-zero exit, and fails here).
+The repeated runs' peak must stay flat after three warm-up runs.
+
+  soak_test.py --tool build/taskff --source . [--python build/python] [--seconds 40] [--seed 1]
+
+The seed (printed) replays the kill moments and signals: --seed N."""
+
+import argparse
+import os
+import pathlib
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+RESULT_FILES = ["curve.csv", "heldout.csv", "heldout_curve.csv", "summary.json",
+                "learner_state.json"]
+SIGNALS = [signal.SIGKILL, signal.SIGTERM, signal.SIGINT]
+
+
+def run_settings(*pairs):
+    out = []
+    for p in pairs:
+        out += ["--set", p]
+    return out
+
+
+class Job:
+    """One kind of work: how to start it into a folder, resume it, and what to compare."""
+
+    def __init__(self, name, start, resume, files):
+        self.name, self.start, self.resume, self.files = name, start, resume, files
+
+
+def jobs(tool, source, python_path):
+    scenes = source / "scenes"
+    small = ("heldout.count=6", "output.checkpoint_every=5", "plant.noise=1e-4")
+    papers = [tool, "run", str(scenes / "fig5.json"), "--no-plots", "--threads", "1",
+              *run_settings("tasks.count=60", "heldout.at=[0,20,40]", *small)]
+    probed = [tool, "run", str(scenes / "fig5_probe.json"), "--no-plots", "--threads", "1",
+              *run_settings("tasks.count=16", "heldout.at=[0,8]", "heldout.refine=2", *small)]
+    sweep = [tool, "sweep", str(scenes / "fig5_ls.json"), "--grid",
+             "learner.options.rho=1e-7,1e-6", "--seeds", "1-2", "--jobs", "2",
+             *run_settings("tasks.count=40", "heldout.count=4", "heldout.at=[20]",
+                           "output.checkpoint_every=5")]
+    made = [
+        Job("papers", lambda out: papers + ["--out", out],
+            lambda out: [tool, "run", "--resume", out, "--no-plots"], RESULT_FILES),
+        Job("probed", lambda out: probed + ["--out", out],
+            lambda out: [tool, "run", "--resume", out, "--no-plots"], RESULT_FILES + ["probes.csv"]),
+        Job("sweep", lambda out: sweep + ["--out", out, "--cache", out + "_cache"],
+            lambda out: [tool, "sweep", "--resume", out, "--jobs", "2"], ["sweep.csv"]),
+    ]
+    if python_path is not None:
+        script = ("import sys, taskff; from taskff.examples import AffineRls; "
+                  "s = taskff.load_scene(sys.argv[1], set={'tasks.count': 80, 'heldout.count': 6, "
+                  "'heldout.at': [0, 40], 'output.checkpoint_every': 5}); "
+                  "taskff.run(s, out=sys.argv[2], learner=AffineRls, plots=False, progress=False, "
+                  "resume=sys.argv[3] == '1')")
+        py = [sys.executable, "-c", script, str(scenes / "illustrative.json")]
+        made.append(Job("python", lambda out: py + [out, "0"], lambda out: py + [out, "1"],
+                        RESULT_FILES))
+    return made
+
+
+def env_with(python_path):
+    env = dict(os.environ)
+    if python_path is not None:
+        env["PYTHONPATH"] = str(python_path)
+    return env
+
+
+def without_time(name, text):
+    """sweep.csv's last column is a wall time."""
+    if name != "sweep.csv":
+        return text
+    return "\n".join(line.rsplit(",", 1)[0] for line in text.splitlines())
+
+
+def read_results(folder, files):
+    out = {}
+    for f in files:
+        path = pathlib.Path(folder) / f
+        out[f] = without_time(f, path.read_text()) if path.exists() else None
+    return out
+
+
+def finish(command, env, what):
+    r = subprocess.run(command, env=env, capture_output=True, text=True, timeout=600)
+    if r.returncode != 0:
+        raise SystemExit(f"soak: {what} failed (exit {r.returncode}):\n{r.stdout}{r.stderr}")
+
+
+def soak_round(round_no, work, job_list, references, rng, env):
+    """Every job at once, each stopped at its own seeded moment, then resumed."""
+    started = []
+    for job in job_list:
+        out = str(work / f"{job.name}_{round_no}")
+        delay, sig = rng.uniform(0.3, 2.5), rng.choice(SIGNALS)
+        proc = subprocess.Popen(job.start(out), env=env, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.PIPE, text=True)
+        started.append((job, out, delay, sig, proc))
+    t0 = time.monotonic()
+    for job, out, delay, sig, proc in sorted(started, key=lambda s: s[2]):
+        time.sleep(max(0.0, t0 + delay - time.monotonic()))
+        if proc.poll() is None:
+            proc.send_signal(sig)
+    for job, out, delay, sig, proc in started:
+        code = proc.wait(timeout=600)
+        stderr = proc.stderr.read()
+        allowed = {0, -signal.SIGKILL, 128 + sig, -sig}  # done first, killed, or stopped
+        if code not in allowed:
+            raise SystemExit(f"soak: {job.name} stopped by {sig.name} after {delay:.2f} s exited "
+                             f"{code} (not {sorted(allowed)}):\n{stderr}")
+        if code != 0:
+            resumable = (pathlib.Path(out) / "checkpoint.json").exists() or job.name == "sweep"
+            if resumable:
+                finish(job.resume(out), env, f"{job.name} resumed after {sig.name}")
+            else:  # stopped before its first checkpoint: started again
+                shutil.rmtree(out, ignore_errors=True)
+                finish(job.start(out), env, f"{job.name} started again")
+        got = read_results(out, job.files)
+        for f in job.files:
+            if got[f] != references[job.name][f]:
+                raise SystemExit(f"soak: round {round_no}: {job.name}'s {f} differs from the "
+                                 f"uninterrupted run's after {sig.name} at {delay:.2f} s")
+        print(f"round {round_no}: {job.name} stopped by {sig.name} at {delay:.2f} s "
+              f"(exit {code}), resumed: the same files", flush=True)
+        shutil.rmtree(out, ignore_errors=True)
+        shutil.rmtree(out + "_cache", ignore_errors=True)
+
+
+MEMORY_SCRIPT = """
+import resource, sys, taskff
+scene = taskff.load_scene(sys.argv[1], set={"tasks.count": 60, "heldout.count": 20,
+                                            "heldout.at": [0, 30]})
+peaks = []
+for i in range(int(sys.argv[3])):
+    taskff.run(scene, out=f"{sys.argv[2]}/rep{i}", plots=False, progress=False)
+    peaks.append(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print(" ".join(map(str, peaks)))
+"""
+
+
+def memory_does_not_grow(work, source, env, repetitions=12):
+    r = subprocess.run([sys.executable, "-c", MEMORY_SCRIPT, str(source / "scenes" / "fig5.json"),
+                        str(work / "memory"), str(repetitions)], env=env, capture_output=True,
+                       text=True, timeout=600)
+    if r.returncode != 0:
+        raise SystemExit(f"soak: the repeated in-process runs failed:\n{r.stderr}")
+    peaks = [int(x) for x in r.stdout.split()]
+    print(f"peak resident memory (KiB) after each of {repetitions} in-process runs: {peaks}")
+    # The first runs warm up (the module's imports, the allocator's arenas, caches): from the
+    # 4th on, the peak must stay within 2 MiB (a leak of a run's worth would exceed it).
+    growth = peaks[-1] - peaks[3]
+    if growth > 2048:
+        raise SystemExit(f"soak: resident memory grew by {growth} KiB from the 4th run to the "
+                         f"last ({peaks})")
+
+
+def main():
+    a = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    a.add_argument("--tool", required=True)
+    a.add_argument("--source", required=True, type=pathlib.Path)
+    a.add_argument("--python", type=pathlib.Path, help="the built module's folder (build/python)")
+    a.add_argument("--seconds", type=float, default=40)
+    a.add_argument("--seed", type=int, default=int(os.environ.get("TASKFF_SOAK_SEED", "1")))
+    args = a.parse_args()
+    python_path = args.python
+    env = env_with(python_path)
+    if python_path is not None and subprocess.run([sys.executable, "-c", "import taskff"],
+                                                  env=env, capture_output=True).returncode != 0:
+        print("soak: the Python module does not import here: its runs are left out")
+        python_path = None
+    rng = random.Random(args.seed)
+    print(f"soak: seed {args.seed} (--seed replays it), {args.seconds:.0f} s", flush=True)
+    start = time.monotonic()
+    with tempfile.TemporaryDirectory(prefix="taskff_soak_") as tmp:
+        work = pathlib.Path(tmp)
+        job_list = jobs(args.tool, args.source, python_path)
+        references = {}
+        for job in job_list:  # uninterrupted, one after another
+            out = str(work / f"{job.name}_ref")
+            finish(job.start(out), env, f"{job.name} (uninterrupted)")
+            references[job.name] = read_results(out, job.files)
+        rounds = 0
+        while rounds < 1 or time.monotonic() - start < args.seconds:
+            soak_round(rounds, work, job_list, references, rng, env)
+            rounds += 1
+        if python_path is not None:
+            memory_does_not_grow(work, args.source, env)
+    print(f"soak: {rounds} rounds of {len(job_list)} jobs, every one resumed to the "
+          f"uninterrupted files, in {time.monotonic() - start:.0f} s")
+
+
+if __name__ == "__main__":
+    main()
