@@ -211,14 +211,6 @@ TEST(Experiment, UnwritableOutputFolderFailsBeforeAnyWork) {
   }
 }
 
-}  // namespace
-}  // namespace experiment_test
-}  // namespace taskff
-
-namespace taskff {
-namespace experiment_test {
-namespace {
-
 // gnuplot's enhanced text would print "best_fit" as "best" with "fit" as a subscript:
 // every plot turns it off, so names come out as written.
 TEST(Plot, NamesWithUnderscoresArePrintedLiterally) {
@@ -263,14 +255,6 @@ TEST(Trajectory, CsvRoundTripsExactly) {
   EXPECT_THROW(ReadTrajectoryCsv(path), std::runtime_error);
   EXPECT_THROW(ReadTrajectoryCsv(path + ".missing"), std::runtime_error);
 }
-
-}  // namespace
-}  // namespace experiment_test
-}  // namespace taskff
-
-namespace taskff {
-namespace experiment_test {
-namespace {
 
 // A scene event changes the plant exactly at its task: the Y of task 5 on is that of a
 // plant built with the new option, the Y before it that of the scene's plant; the

@@ -1,10 +1,8 @@
 // One writer per folder, for every writer: a second writer of a folder another process
 // holds is refused with exit 2 naming the holder's PID and command, before it writes; a
 // lock a killed process held is free again; two locks of one process exclude each other.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -17,8 +15,6 @@
 #include "src/io/files.h"
 #include "src/io/json_util.h"
 #include "tests/test_util.h"
-
-extern char** environ;
 
 namespace taskff {
 namespace folder_lock_test {
@@ -96,23 +92,10 @@ TEST(FolderLock, ASecondRunIntoABusyFolderIsRefusedAndTheFirstsFilesAreItsOwn) {
 
 TEST(FolderLock, ALockAKilledProcessHeldIsFreeAgain) {
   const std::string dir = Dir("stale");
-  std::vector<std::string> args = {TASKFF_TOOL,
-                                   "run",
-                                   TASKFF_SOURCE_DIR "/scenes/fig5.json",
-                                   "--out",
-                                   dir,
-                                   "--no-plots",
-                                   "--set",
-                                   "tasks.count=2000"};
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t child = 0;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  ASSERT_EQ(posix_spawn(&child, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
+  const pid_t child =
+      testing_util::SpawnQuietly({TASKFF_TOOL, "run", TASKFF_SOURCE_DIR "/scenes/fig5.json",
+                                  "--out", dir, "--no-plots", "--set", "tasks.count=2000"});
+  ASSERT_GT(child, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (!fs::exists(dir + "/curve.csv") && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -4,14 +4,13 @@
 
 #include <cmath>
 
+#include "tests/test_util.h"
+
 namespace taskff {
 namespace rbf_test {
 namespace {
 
-TaskBox Arm() {
-  return TaskBox(Eigen::Vector3d(M_PI / 4, M_PI / 4, -M_PI / 2),
-                 Eigen::Vector3d(3 * M_PI / 4, 3 * M_PI / 4, M_PI / 2), {"p1", "p2", "p3"});
-}
+TaskBox Arm() { return testing_util::ArmTaskBox(); }
 
 TEST(RbfNetwork, GridOfTheArm) {
   // [T VI-B]: 3 × 3 × 5 nodes, equal spacing π/4 on every axis.

@@ -1,10 +1,8 @@
 // Reliability: a run killed for real (SIGKILL) and resumed gives the files of an
 // uninterrupted run; corrupted and truncated state files are refused; a diverging task
 // is recorded and the run goes on.
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -23,8 +21,6 @@
 #include "src/io/files.h"
 #include "src/numerics/random.h"
 #include "tests/test_util.h"
-
-extern char** environ;
 
 namespace taskff {
 namespace reliability_test {
@@ -93,15 +89,8 @@ void KillAndResume(const std::string& name, const std::vector<std::string>& extr
 
   // The same run, killed for real at a task between 12 and 75.
   const int kill_at = KillPoint(name, 12, 64);
-  std::vector<std::string> args = RunArgs(killed, extra, scene);
-  std::vector<char*> argv;
-  for (std::string& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
-  ASSERT_EQ(posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
+  const pid_t pid = testing_util::SpawnQuietly(RunArgs(killed, extra, scene));
+  ASSERT_GT(pid, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (std::chrono::steady_clock::now() < deadline &&
          (!std::filesystem::exists(killed + "/curve.csv") ||
@@ -111,7 +100,6 @@ void KillAndResume(const std::string& name, const std::vector<std::string>& extr
   for (const int signal : signals) kill(pid, signal);
   int status = 0;
   waitpid(pid, &status, 0);
-  posix_spawn_file_actions_destroy(&actions);
   if (signals.front() == SIGKILL) {
     ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
   } else {  // stopped by the program itself, with 128 + the first signal

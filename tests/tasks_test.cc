@@ -2,14 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/test_util.h"
+
 namespace taskff {
 namespace tasks_test {
 namespace {
 
-TaskBox ArmBox() {
-  return TaskBox(Eigen::Vector3d(M_PI / 4, M_PI / 4, -M_PI / 2),
-                 Eigen::Vector3d(3 * M_PI / 4, 3 * M_PI / 4, M_PI / 2), {"p1", "p2", "p3"});
-}
+TaskBox ArmBox() { return testing_util::ArmTaskBox(); }
 
 TEST(Tasks, ChainedTasksStartWhereThePreviousEnded) {
   const auto tasks = MakeTasks(TaskGenerator::kChained, ArmBox(), 100, 9);

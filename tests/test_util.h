@@ -1,7 +1,9 @@
 // Helpers shared by the tests.
 #pragma once
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <spawn.h>
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -9,9 +11,35 @@
 #include <filesystem>
 #include <string>
 #include <utility>
+#include <vector>
+
+#include "src/numerics/task_box.h"
+
+extern char** environ;
 
 namespace taskff {
 namespace testing_util {
+
+/// The arm's task box [T VI-B]: p1, p2 in [π/4, 3π/4], p3 in [−π/2, π/2].
+inline TaskBox ArmTaskBox() {
+  return TaskBox(Eigen::Vector3d(M_PI / 4, M_PI / 4, -M_PI / 2),
+                 Eigen::Vector3d(3 * M_PI / 4, 3 * M_PI / 4, M_PI / 2), {"p1", "p2", "p3"});
+}
+
+/// Starts a program (args[0], a path) with its stderr sent to /dev/null; its process id,
+/// or 0 if it could not be started.
+inline pid_t SpawnQuietly(std::vector<std::string> args) {
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+  const int error = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  return error == 0 ? pid : 0;
+}
 
 /// The message of the exception f() throws, or "(no error)".
 template <typename F>
