@@ -11,9 +11,10 @@
 #      render tests again, and the same frames from OSMesa, EGL surfaceless and EGL
 #      device, byte for byte;
 #   3. the sanitizer build (AddressSanitizer + UndefinedBehaviorSanitizer, clang, -O1),
-#      which builds the libFuzzer targets too: the targets for the scene parser, the state
-#      loader and the command-line lists, FUZZ_SECONDS (default 20) each, on a corpus
-#      seeded with the shipped scenes; then every test under the sanitizers.
+#      which builds the libFuzzer targets too: the scene reader, the state loader, the
+#      checkpoint reader and the command-line lists, FUZZ_SECONDS (default 20) each, on a
+#      corpus seeded with the shipped scenes; then every test under the sanitizers (the
+#      soak test too, so that LeakSanitizer checks every taskff that exits).
 # Set TASKFF_QUICK=1 to run the first stage only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
