@@ -280,7 +280,8 @@ if(TASKFF_BUILD_TESTS)
   endif()
   taskff_test_files(files certainty_equivalent analytic_plant arm_plant lm)  # (the affine test plant is a plant)
   taskff_add_tests(plants_tests unit taskff_plants ${files})
-  taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine best_fit
+  taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine
+                    adaptive_affine_illustrative best_fit
                     ceiling probed_gauss_newton)
   taskff_add_tests(learners_tests unit taskff_learners ${files})
   taskff_test_files(files tasks scene experiment report runs_plot)
