@@ -2,10 +2,10 @@
 """The soak test (ctest -L soak): for a bounded time, several runs, a sweep and a Python run
 at once, each stopped at a seeded moment by SIGKILL, SIGTERM or SIGINT and resumed; every
 run's result files must equal those of an uninterrupted run. Then one Python process runs
-the same scene again and again in-process: its peak resident memory (getrusage) must not
-grow from the second repetition to the last. Under the sanitizer build, every taskff that
+the same scene again and again in-process: the memory it holds after each (resident, with
+freed memory returned) must not grow; its peak (getrusage) is printed beside it. Under the sanitizer build, every taskff that
 exits by itself is checked by LeakSanitizer (a leak is a non-zero exit, and fails here).
-The repeated runs' peak must stay flat after three warm-up runs.
+What the repeated runs leave resident must stay flat after three warm-up runs.
 
   soak_test.py --tool build/taskff --source . [--python build/python] [--seconds 40] [--seed 1]
 
@@ -140,13 +140,18 @@ def soak_round(round_no, work, job_list, references, rng, env):
 
 
 MEMORY_SCRIPT = """
-import resource, sys, taskff
+import ctypes, resource, sys, taskff
+libc = ctypes.CDLL("libc.so.6")
 scene = taskff.load_scene(sys.argv[1], set={"tasks.count": 60, "heldout.count": 20,
                                             "heldout.at": [0, 30]})
-peaks = []
+resident, peaks = [], []
 for i in range(int(sys.argv[3])):
     taskff.run(scene, out=f"{sys.argv[2]}/rep{i}", plots=False, progress=False)
+    libc.malloc_trim(0)  # freed memory back to the system: what stays is held
+    with open("/proc/self/statm") as f:
+        resident.append(int(f.read().split()[1]) * 4)
     peaks.append(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)
+print(" ".join(map(str, resident)))
 print(" ".join(map(str, peaks)))
 """
 
@@ -157,14 +162,17 @@ def memory_does_not_grow(work, source, env, repetitions=12):
                        text=True, timeout=600)
     if r.returncode != 0:
         raise SystemExit(f"soak: the repeated in-process runs failed:\n{r.stderr}")
-    peaks = [int(x) for x in r.stdout.split()]
-    print(f"peak resident memory (KiB) after each of {repetitions} in-process runs: {peaks}")
-    # The first runs warm up (the module's imports, the allocator's arenas, caches): from the
-    # 4th on, the peak must stay within 2 MiB (a leak of a run's worth would exceed it).
-    growth = peaks[-1] - peaks[3]
+    resident, peaks = ([int(x) for x in line.split()] for line in r.stdout.splitlines()[-2:])
+    print(f"resident memory (KiB) after each of {repetitions} in-process runs: {resident}; "
+          f"the peak (getrusage): {peaks}")
+    # What a run leaves held must not grow: the first runs warm up (imports, caches), so from
+    # the 4th on the resident memory, freed memory returned (malloc_trim), stays within
+    # 2 MiB. The peak is reported, not judged: it depends on how the held-out threads'
+    # allocations overlapped (each thread may take a malloc arena), not on what is held.
+    growth = resident[-1] - resident[3]
     if growth > 2048:
         raise SystemExit(f"soak: resident memory grew by {growth} KiB from the 4th run to the "
-                         f"last ({peaks})")
+                         f"last ({resident})")
 
 
 def main():
