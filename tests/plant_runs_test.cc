@@ -192,7 +192,10 @@ TEST(PlantRuns, ABatchOfProbesIsTheSameRunsAsOneByOneOnAnyNumberOfThreads) {
   LearningProbes probes(2);
   probes.Begin(&a, 1);
   Eigen::MatrixXd p(2, 7), u(1, 7);
-  for (int i = 0; i < 7; ++i) p.col(i) << 0.1 * i, 0.5, u(0, i) = i - 3.0;
+  for (int i = 0; i < 7; ++i) {
+    p.col(i) << 0.1 * i, 0.5;
+    u(0, i) = i - 3.0;
+  }
   const std::vector<TaskResult> batch = probes.RunMany(p, u, "x");
   probes.End();
   for (int i = 0; i < 7; ++i) EXPECT_EQ(batch[i].y, b.Run(p.col(i), u.col(i)).y) << i;

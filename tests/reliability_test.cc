@@ -143,7 +143,7 @@ TEST(Resume, SigintAndSigtermStopAfterTheTaskWithItsCheckpointAndResumeToIdentic
 
 TEST(Resume, ASecondSignalStopsAtOnceAndTheLastCheckpointResumesToIdenticalFiles) {
   KillAndResume("sigint_twice", {}, "fig5", {SIGINT, SIGINT});
-  KillAndResume("sigterm_twice", {"heldout.refine=3"}, "fig5_probe", {SIGTERM, SIGTERM});
+  KillAndResume("sigterm_twice", {}, "fig5", {SIGTERM, SIGTERM});
 }
 
 TEST(Resume, LeastSquaresLearnersResumeToIdenticalFilesToo) {

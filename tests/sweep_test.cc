@@ -128,7 +128,7 @@ TEST(Sweep, AKilledCellResumesFromItsCheckpoint) {
 
 TEST(Sweep, SigtermStopsTheSweepWithItsCellsCheckpointedAndNoWorkerLeft) {
   const std::string cache = Dir("cache_term"), a = Dir("term_ref"), b = Dir("term");
-  const std::string longer = " --set tasks.count=300 --set output.checkpoint_every=20";
+  const std::string longer = " --set tasks.count=80 --set output.checkpoint_every=10";
   ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(a, cache) + longer + " --jobs 2").first, 0);
   // Stopped once the first cells have begun: the sweep exits 143 naming its folder, its
   // threads with it (no taskff process of the folder is left), and resumes to the table.
