@@ -19,7 +19,13 @@ Json RngStateToJson(const Rng::State& st) {
 
 Rng::State RngStateFromJson(const Json& j) {
   Rng::State st{};
-  for (int i = 0; i < 4; ++i) st.s[i] = j.at("s").at(i).get<std::uint64_t>();
+  for (int i = 0; i < 4; ++i) {
+    const Json& word = j.at("s").at(i);  // 64 bits as written: a double would be cast
+    if (!word.is_number_unsigned() && !(word.is_number_integer() && word.get<long long>() >= 0))
+      throw std::invalid_argument("noise: s[" + std::to_string(i) + "] = " + word.dump() +
+                                  ": expected an unsigned 64-bit integer");
+    st.s[i] = word.get<std::uint64_t>();
+  }
   st.spare_normal = j.at("spare_normal").get<double>();
   st.has_spare = j.at("has_spare").get<bool>();
   return st;
