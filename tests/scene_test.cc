@@ -194,7 +194,8 @@ TEST(ShortenedRun, TheFilesOwnMistakesAndTheUsersOwnListsAreStillRefused) {
             std::string::npos);
   // No setting of the count, no trimming: the scene as written.
   Json j = Json::parse(kFaultLike);
-  EXPECT_TRUE(ShortenToTaskCount(&j, Json::parse(kFaultLike), {"heldout.count=3"}).empty());
+  EXPECT_TRUE(
+      ShortenToTaskCount(&j, TaskCountOf(Json::parse(kFaultLike)), {"heldout.count=3"}).empty());
   EXPECT_EQ(j, Json::parse(kFaultLike));
   // A longer run than the file's keeps everything.
   EXPECT_TRUE(LoadScene(Write(OwnName(".json"), kFaultLike), {"tasks.count=900"}).notices.empty());

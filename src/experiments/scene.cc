@@ -91,9 +91,9 @@ Json ReadSceneJson(const std::string& path) {
 }
 
 Scene SceneWith(Json json, const std::vector<std::string>& settings, const std::string& file) {
-  const Json file_json = json;
+  const Json file_count = TaskCountOf(json);  // the one field the rule needs of the file
   for (const std::string& s : settings) ApplySetting(&json, s);
-  std::vector<std::string> notices = ShortenToTaskCount(&json, file_json, settings);
+  std::vector<std::string> notices = ShortenToTaskCount(&json, file_count, settings);
   Scene scene = ParseScene(json, file);
   scene.notices = std::move(notices);
   return scene;

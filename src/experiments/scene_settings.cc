@@ -102,15 +102,19 @@ J* Member(J* j, const std::string& a, const std::string& b = "") {
 
 }  // namespace
 
-std::vector<std::string> ShortenToTaskCount(Json* scene, const Json& file_json,
+Json TaskCountOf(const Json& scene) {
+  const Json* count = Member(&scene, "tasks", "count");
+  return count ? *count : Json();
+}
+
+std::vector<std::string> ShortenToTaskCount(Json* scene, const Json& file_count_json,
                                             const std::vector<std::string>& settings) {
   std::vector<std::string> notices;
   const Json* set_count = Member(scene, "tasks", "count");
-  const Json* file_count_json = Member(&file_json, "tasks", "count");
-  const long long file_count = file_count_json && file_count_json->is_number_integer()
-                                   ? file_count_json->get<long long>()
-                               : file_count_json ? -1
-                                                 : 500;  // ParseTasks' default
+  const long long file_count = file_count_json.is_number_integer()
+                                   ? file_count_json.get<long long>()
+                               : file_count_json.is_null() ? 500  // ParseTasks' default
+                                                           : -1;
   if (!SettingTouches(settings, "tasks.count") || set_count == nullptr ||
       !set_count->is_number_integer() || set_count->get<long long>() >= file_count) {
     return notices;

@@ -17,8 +17,12 @@ void ApplySetting(Json* scene, const std::string& assignment);
 /// below the file's own, every task index the file names beyond the new count (heldout.at,
 /// compare.table_at, events' at) is dropped, unless a setting names that field itself.
 /// Entries beyond the file's own count stay, so the file's own mistakes are refused as
-/// before. Returns one notice per trimmed field ("heldout.at drops 300, 400: …").
-std::vector<std::string> ShortenToTaskCount(Json* scene, const Json& file_json,
+/// before. `file_count` is the file's tasks.count as written (TaskCountOf, taken before
+/// the settings; null if absent). Returns one notice per trimmed field ("heldout.at 300,
+/// 400 dropped: …").
+std::vector<std::string> ShortenToTaskCount(Json* scene, const Json& file_count,
                                             const std::vector<std::string>& settings);
+/// A scene's tasks.count as written, or null.
+Json TaskCountOf(const Json& scene);
 
 }  // namespace taskff
