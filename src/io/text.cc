@@ -66,23 +66,20 @@ bool NonFiniteCell(double x, std::string* text) {
   return true;
 }
 
+// x by a printf conversion with a precision ("%.*f", "%.*g"), a non-finite x as a cell.
+std::string FormatWith(const char* format, int precision, double x) {
+  std::string text;
+  if (NonFiniteCell(x, &text)) return text;
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, format, precision, x);
+  return buffer;
+}
+
 }  // namespace
 
-std::string FormatFixed(double x, int decimals) {
-  std::string text;
-  if (NonFiniteCell(x, &text)) return text;
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, x);
-  return buffer;
-}
+std::string FormatFixed(double x, int decimals) { return FormatWith("%.*f", decimals, x); }
 
-std::string FormatSignificant(double x, int digits) {
-  std::string text;
-  if (NonFiniteCell(x, &text)) return text;
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);
-  return buffer;
-}
+std::string FormatSignificant(double x, int digits) { return FormatWith("%.*g", digits, x); }
 
 std::string FormatCount(double x) {
   std::string text;
