@@ -65,12 +65,13 @@ target_compile_options(taskff_warnings INTERFACE
 # LM on a plant) < learners/ < experiments (scenes, the run, held-out, checkpoints,
 # results, comparisons, sweeps); rendering sits on plants. An include that runs upward
 # is a link error.
-add_library(taskff_io src/io/cache.cc src/io/csv.cc src/io/files.cc src/io/json_util.cc src/io/plot.cc
-                      src/io/text.cc)
+add_library(taskff_io src/io/cache.cc src/io/csv.cc src/io/files.cc src/io/json_util.cc
+                      src/io/output_folder.cc src/io/plot.cc src/io/text.cc)
 target_include_directories(taskff_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(taskff_io PUBLIC cxx_std_17)
 target_link_libraries(taskff_io PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
                                 PRIVATE taskff_warnings)
+target_compile_definitions(taskff_io PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")  # the markers
 
 add_library(taskff_numerics
   src/numerics/bspline.cc

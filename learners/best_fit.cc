@@ -140,13 +140,10 @@ BestFit::BestFit(Config config, const LearnerContext& context, std::in_place_t)
                  {"centers", MatrixToJson(net_.centers(), "centers")},
                  {"options", options_},
                  {"solver", kSolverVersion}};
-  const std::string cache = context.cache_dir.empty() ? ""
-                                                      : context.cache_dir + "/best_fit_" +
-                                                            Fnv1a64Hex(key.dump()) + ".json";
-  if (!cache.empty() && LoadCache(cache, key)) return;
+  if (LoadCache(key)) return;
   Start(config);
   Fit(config);
-  if (!cache.empty()) WriteCache(cache, key);
+  WriteCache(key);
 }
 
 // K = 0, or the K of start_state perturbed by start_perturbation × its rms entry.
@@ -297,8 +294,8 @@ void BestFit::SetState(const Json& state) {
   report_ = ReportFromJson(state.at("report"));
 }
 
-bool BestFit::LoadCache(const std::string& file, const Json& key) {
-  return ReadJsonCache(file, key, "best_fit", [&](const Json& j) {
+bool BestFit::LoadCache(const Json& key) {
+  return context().cache.Read("best_fit", key, "best_fit", [&](const Json& j) {
     const Eigen::MatrixXd k = MatrixFromJson(j.at("K"), "best_fit cache K", nu(), net_.size());
     report_ = ReportFromJson(j.at("report"));
     k_ = k;
@@ -306,9 +303,10 @@ bool BestFit::LoadCache(const std::string& file, const Json& key) {
   });
 }
 
-void BestFit::WriteCache(const std::string& file, const Json& key) const {
-  WriteJsonCache(file, key, Json{{"K", MatrixToJson(k_, "K")}, {"report", ReportToJson(report_)}},
-                 "best_fit");
+void BestFit::WriteCache(const Json& key) const {
+  context().cache.Write("best_fit", key,
+                        Json{{"K", MatrixToJson(k_, "K")}, {"report", ReportToJson(report_)}},
+                        "best_fit");
 }
 
 }  // namespace taskff

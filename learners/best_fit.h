@@ -84,8 +84,8 @@ class BestFit final : public FixedWeightsLearner {
                    const std::vector<Eigen::MatrixXd>& g, CertaintyEquivalentSolver* solver) const;
   class FitProblem;  // the fit as the solver sees it (best_fit.cc)
   void Start(const Config& config);
-  bool LoadCache(const std::string& file, const Json& key);
-  void WriteCache(const std::string& file, const Json& key) const;
+  bool LoadCache(const Json& key);
+  void WriteCache(const Json& key) const;
 
   Json options_;
   Eigen::MatrixXd training_;  // Np × M

@@ -81,13 +81,9 @@ Ceiling::Ceiling(const Json& options, const LearnerContext& context)
 TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
   // format 2: the cache holds the runs of the solve (older ones are not read back).
   const Json key{{"model", context().model_id}, {"lm", lm_.ToJson()}, {"p", Key(p)}, {"format", 2}};
-  const std::string file = context().cache_dir.empty() ? ""
-                                                       : context().cache_dir + "/ceiling_" +
-                                                             Fnv1a64Hex(key.dump()) + ".json";
   TaskOptimum o;
-  if (!file.empty() && ReadJsonCache(file, key, "ceiling", [&](const Json& j) {
-        o = OptimumFromJson(j, nu(), "ceiling cache");
-      })) {
+  if (context().cache.Read("ceiling", key, "ceiling",
+                           [&](const Json& j) { o = OptimumFromJson(j, nu(), "ceiling cache"); })) {
     context().CreditModelRuns(o.runs);
     return o;
   }
@@ -106,7 +102,7 @@ TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
   o.converged = r.converged();
   o.status = ToString(r.status);
   o.runs = runs->value();
-  if (!file.empty()) WriteJsonCache(file, key, OptimumToJson(Key(p), o), "ceiling");
+  context().cache.Write("ceiling", key, OptimumToJson(Key(p), o), "ceiling");
   return o;
 }
 

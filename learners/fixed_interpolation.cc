@@ -22,8 +22,7 @@ NodeOptima OfflineNodeOptima(const LearnerContext& c, const RbfNetwork& net, con
   if (!c.model) {
     throw std::invalid_argument("learner '" + learner + "' needs an offline model plant");
   }
-  const std::string cache = NodeOptimaCacheFile(c.cache_dir, c.model_id, net.centers(), lm);
-  NodeOptima nodes = ComputeNodeOptima(*c.model, c.model_id, net.centers(), lm, c.threads, cache);
+  NodeOptima nodes = ComputeNodeOptima(*c.model, c.model_id, net.centers(), lm, c.threads, c.cache);
   if (nodes.cached) c.CreditModelRuns(nodes.runs);
   return nodes;
 }

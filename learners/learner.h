@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "src/io/cache.h"
 #include "src/io/enum_names.h"
 #include "src/io/json_util.h"
 #include "src/numerics/levenberg_marquardt.h"
@@ -66,8 +67,8 @@ struct LearnerContext {
   std::shared_ptr<RunCounter> model_runs;
   /// Identifies the model's configuration (its options), for caches.
   std::string model_id;
-  /// Folder for offline results ("" disables caching).
-  std::string cache_dir;
+  /// The cache of offline results (none by default: every result is computed).
+  OfflineCache cache;
   /// Threads for offline computations.
   int threads = 1;
   /// The caller restores a saved state right after construction (taskff eval, render):

@@ -23,7 +23,7 @@ LearnerContext WithModel(const AffinePlant& plant, const std::string& cache = ""
   LearnerContext c = LearnerContext::ForPlant(plant);
   c.model = std::make_shared<AffinePlant>(plant);
   c.model_id = "affine test plant";
-  c.cache_dir = cache;
+  c.cache = OfflineCache(cache);
   c.threads = 2;
   return c;
 }
@@ -128,9 +128,7 @@ TEST(BestFit, CachedResultIsReadBackIdentically) {
   const std::string dir =
       testing_util::FreshTempDir("/best_fit_cache_" + std::to_string(::getpid()));
   const BestFit first(Options(), WithModel(plant, dir));
-  ASSERT_EQ(std::distance(std::filesystem::directory_iterator(dir),
-                          std::filesystem::directory_iterator()),
-            1);
+  ASSERT_EQ(testing_util::EntriesOf(dir).size(), 1u);
   AffinePlant changed = plant;
   changed.PerturbJacobian(0.5, 3);  // same model_id: the cache must be what answers
   const BestFit second(Options(), WithModel(changed, dir));

@@ -23,7 +23,7 @@ LearnerContext WithModel(const Plant& plant, std::shared_ptr<const Plant> model,
   LearnerContext c = LearnerContext::ForPlant(plant);
   c.model = std::move(model);
   c.model_id = "test model";
-  c.cache_dir = cache;
+  c.cache = OfflineCache(cache);
   c.threads = 2;
   return c;
 }
@@ -98,9 +98,7 @@ TEST(Ceiling, OptimaAreCachedPerTaskAndRestoredFromTheState) {
   const Eigen::VectorXd u = first.Predict(p);
   first.Predict(q);
   first.Predict(p);  // from memory
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
-                          std::filesystem::directory_iterator()),
-            2);
+  EXPECT_EQ(testing_util::EntriesOf(dir).size(), 2u);
   AffinePlant changed = plant;
   changed.PerturbJacobian(0.5, 3);  // same model_id: the cache must be what answers
   const Ceiling second(Json{{"rho", kRho}},

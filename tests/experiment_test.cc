@@ -252,7 +252,7 @@ TEST(Trajectory, CsvRoundTripsExactly) {
   EXPECT_EQ(back.columns, t.columns);
   EXPECT_EQ(back.values, t.values);  // bit for bit
   std::ofstream(path, std::ios::app) << "1,2\n";
-  EXPECT_THROW(ReadTrajectoryCsv(path), std::runtime_error);
+  EXPECT_THROW(ReadTrajectoryCsv(path), std::invalid_argument);  // a row of another width
   EXPECT_THROW(ReadTrajectoryCsv(path + ".missing"), std::runtime_error);
 }
 

@@ -19,7 +19,7 @@ LearnerContext WithModel(const Plant& plant, const std::string& cache_dir = "") 
   LearnerContext c = LearnerContext::ForPlant(plant);
   c.model = std::make_shared<AffinePlant>(dynamic_cast<const AffinePlant&>(plant));
   c.model_id = "affine-11";
-  c.cache_dir = cache_dir;
+  c.cache = OfflineCache(cache_dir);
   c.threads = 2;
   return c;
 }
@@ -51,12 +51,9 @@ TEST(FixedInterpolation, CachesTheNodeOptima) {
   std::filesystem::create_directories(dir);
   AffinePlant plant(2, 3, 11);
   FixedInterpolation first(kOptions, WithModel(plant, dir));
-  int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    ++files;
-    EXPECT_EQ(entry.path().extension(), ".json");
-  }
-  EXPECT_EQ(files, 1);
+  const std::vector<std::string> files = testing_util::EntriesOf(dir);
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_EQ(std::filesystem::path(files[0]).extension(), ".json");
   FixedInterpolation second(kOptions, WithModel(plant, dir));
   EXPECT_EQ(first.weights(), second.weights());  // bit-identical from the cache
 }

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <string>
 
+#include "src/experiments/checkpoint.h"
 #include "src/io/files.h"
 #include "src/io/json_util.h"
 #include "src/io/text.h"
@@ -132,15 +133,15 @@ TEST(HostileInput, ACheckpointWithAValidChecksumButNumbersOutOfRangeIsRefused) {
             0);
   Json payload = OpenCheckpointText(ReadTextFile(run + "/checkpoint.json"));
   payload["tasks_done"] = 1e300;
-  Write(run, "checkpoint.json", SealJson("taskff-checkpoint", 2, payload));
+  Write(run, "checkpoint.json", SealJson(kCheckpointFormat, kCheckpointVersion, payload));
   ExpectRefused("run --resume " + run, "tasks_done = 1e+300: expected an integer in");
   payload["tasks_done"] = 3;
   payload["noise"]["s"][0] = 3.79383e25;  // the noise stream's state: 64-bit words
-  Write(run, "checkpoint.json", SealJson("taskff-checkpoint", 2, payload));
+  Write(run, "checkpoint.json", SealJson(kCheckpointFormat, kCheckpointVersion, payload));
   ExpectRefused("run --resume " + run, "noise: s[0] = 3.79383e+25: expected an unsigned");
   payload["noise"]["s"][0] = 1;
   payload["tasks_done"] = 99;  // an integer, but beyond the scene's 3 tasks
-  Write(run, "checkpoint.json", SealJson("taskff-checkpoint", 2, payload));
+  Write(run, "checkpoint.json", SealJson(kCheckpointFormat, kCheckpointVersion, payload));
   ExpectRefused("run --resume " + run, "is malformed (its task count 99 does not fit");
 }
 

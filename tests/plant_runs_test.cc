@@ -291,7 +291,7 @@ TEST(PlantRuns, RefinementOfTheAnalyticPlantFollowsItsClosedForm) {
 LearnerContext CountedContext(const Plant& plant, const std::string& cache) {
   LearnerContext c = LearnerContext::ForPlant(plant);
   c.SetModel(plant, "analytic test model");
-  c.cache_dir = cache;
+  c.cache = OfflineCache(cache);
   c.threads = 2;
   return c;
 }

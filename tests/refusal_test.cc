@@ -114,8 +114,9 @@ TEST(Refusal, NoStringFromASceneRunsAsAPlotCommand) {
   if (RunShell("gnuplot --version").first == 0) {
     EXPECT_TRUE(fs::exists(d + "/comparison_heldout.png"));
   }
-  const auto [rc2, out2] = RunTaskffTool(
-      "sweep " + scene + " --grid \"name=a'b,c\" --seeds 1 --out " + d + "_sweep --jobs 1");
+  const auto [rc2, out2] =
+      RunTaskffTool("sweep " + scene + " --grid \"name=a'b,c\" --seeds 1 --out " +
+                    Dir("inject_sweep") + " --jobs 1");
   EXPECT_EQ(rc2, 0) << out2;
   EXPECT_FALSE(fs::exists(marker));
   fs::remove(scene);
@@ -169,7 +170,9 @@ TEST(Refusal, SweepsMeanWhatTheySay) {
                   "\"online\": 5, \"was_online\": {");  // a wrong shape
   Write(cell + "/summary.json", summary);
   ExpectRefused("collect " + d, 2,
-                "sweep cell 'c=3_seed=1': summary.json or timing.json is damaged");
+                "sweep cell 'c=3_seed=1': '" + cell +
+                    "/summary.json' has changed since taskff "
+                    "wrote it");
   fs::remove(scene);
 }
 

@@ -109,14 +109,14 @@ const char* const kScene = R"({"name": "toy", "seed": 3,
 TEST(Registry, APlantFoundStaysValidWhilePlantsAreRegistered) {
   const PlantRegistration* arm = FindPlant("arm");
   ASSERT_NE(arm, nullptr);
-  const auto not_identity = arm->not_identity;
+  const auto file_options = arm->file_options;
   std::thread writer([] {
     for (int i = 0; i < 200; ++i)
       RegisterPlant("toy_copy_" + std::to_string(i), {&ToyPlant::FromOptions, {}});
   });
   for (int i = 0; i < 2000; ++i) ASSERT_NE(FindPlant("analytic"), nullptr);
   writer.join();
-  EXPECT_EQ(arm->not_identity, not_identity);  // read through the old pointer
+  EXPECT_EQ(arm->file_options, file_options);  // read through the old pointer
   EXPECT_EQ(FindPlant("arm"), arm);
   EXPECT_NE(FindPlant("toy_copy_199"), nullptr);
 }

@@ -98,13 +98,10 @@ TEST(Renderer, SequenceHasTheRightFramesInOrderAndIsDeterministic) {
   const std::string a = Dir("seq_a"), b = Dir("seq_b");
   const MotionStats s = RenderMotion(plant, p, u, a, o);
   RenderMotion(plant, p, u, b, o);
-  EXPECT_EQ(s.frames, 21);  // [0, Tf = 2] at 10 fps
-  int files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(a)) {
-    ++files;
-    EXPECT_EQ(e.path().extension(), ".png") << e.path();
-  }
-  EXPECT_EQ(files, 21);
+  EXPECT_EQ(s.frames, 21);                                            // [0, Tf = 2] at 10 fps
+  const std::vector<std::string> files = testing_util::EntriesOf(a);  // all but its marker
+  for (const std::string& f : files) EXPECT_EQ(std::filesystem::path(f).extension(), ".png") << f;
+  EXPECT_EQ(files.size(), 21u);
   for (int f = 0; f < 21; ++f) {
     char name[32];
     std::snprintf(name, sizeof name, "/frame_%05d.png", f);

@@ -170,10 +170,11 @@ TEST(Sweep, TwoSweepsAtOnceShareOneCache) {
   EXPECT_EQ(WithoutTime(ReadTextFile(d2 + "/sweep.csv")),
             WithoutTime(ReadTextFile(d + "/sweep.csv")));
   int entries = 0;
-  for (const fs::directory_entry& f : fs::directory_iterator(cache)) {
-    EXPECT_EQ(f.path().string().find(".tmp"), std::string::npos) << f.path();
-    const Json j = Json::parse(ReadTextFile(f.path().string()));  // whole and parseable
-    EXPECT_TRUE(j.contains("key")) << f.path();
+  for (const std::string& name : testing_util::EntriesOf(cache)) {
+    EXPECT_EQ(name.find(".tmp"), std::string::npos) << name;
+    const std::string path = cache + "/" + name;  // whole, sealed and of its key
+    const Json j = OpenSealedJson(ReadTextFile(path), kCacheFormat, kCacheVersion, path);
+    EXPECT_TRUE(j.contains("key")) << path;
     ++entries;
   }
   EXPECT_EQ(entries, 2);

@@ -10,6 +10,7 @@
 
 #include "src/io/json_util.h"
 #include "src/plants/arm_plant.h"
+#include "tests/test_util.h"
 
 namespace taskff_cli_test {
 namespace {
@@ -87,7 +88,7 @@ TEST(TaskffSimulate, BadInputExitCodes) {
 }
 
 TEST(TaskffRun, RunThenEvalTheSavedState) {
-  const std::string out = ::testing::TempDir() + "cli_run";
+  const std::string out = taskff::testing_util::FreshTempDir("cli_run");
   const Output o =
       RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
                 " --no-plots --set tasks.count=5 --set heldout.count=3 --set 'heldout.at=[2]'");
@@ -102,7 +103,7 @@ TEST(TaskffRun, RunThenEvalTheSavedState) {
 }
 
 TEST(TaskffRun, AShortenedRunKeepsTheReachableCheckpointsWithANotice) {
-  const std::string out = ::testing::TempDir() + "cli_short";
+  const std::string out = taskff::testing_util::FreshTempDir("cli_short");
   const Output o = RunTaskff("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + out +
                              " --no-plots --set tasks.count=60 --set heldout.count=3");
   ASSERT_EQ(o.code, 0) << o.out;

@@ -60,6 +60,16 @@ inline std::string FreshTempDir(const std::string& name) {
   return dir;
 }
 
+/// The files of a folder but its taskff marker (.taskff) and lock: a cache's entries.
+inline std::vector<std::string> EntriesOf(const std::string& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name != ".taskff" && name != ".taskff.lock") names.push_back(name);
+  }
+  return names;
+}
+
 /// Runs a shell command: its exit code and what it printed on both streams.
 inline std::pair<int, std::string> RunShell(const std::string& command) {
   FILE* pipe = popen((command + " 2>&1").c_str(), "r");

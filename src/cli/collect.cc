@@ -6,6 +6,7 @@
 
 #include "src/cli/cli.h"
 #include "src/experiments/experiment.h"
+#include "src/io/output_folder.h"
 
 namespace taskff::cli {
 
@@ -19,7 +20,11 @@ class CollectCells final : public Command {
     c->add_option("dir", dir_, "Sweep folder")->required();
     return c;
   }
-  int Run() override { return Collect(dir_); }
+  int Run() override {
+    ReadOutputMarker(dir_, OutputKind::kSweep);           // a sweep's folder, not made here
+    const OutputFolder folder(dir_, OutputKind::kSweep);  // one writer per folder
+    return Collect(dir_);
+  }
 
  private:
   std::string dir_;

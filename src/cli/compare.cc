@@ -3,7 +3,7 @@
 #include "src/cli/cli.h"
 #include "src/cli/scene_flags.h"
 #include "src/experiments/experiment.h"
-#include "src/io/files.h"
+#include "src/io/output_folder.h"
 #include "src/io/text.h"
 
 namespace taskff::cli {
@@ -34,7 +34,7 @@ class Compare final : public Command {
                                   "': field 'compare.learners' is required by taskff compare");
     }
     const std::string out = out_.empty() ? "out/" + FolderName(scene.name) : out_;
-    const FolderLock lock(out, FolderLock::Mode::kRefuse);  // one writer per folder
+    const OutputFolder folder(out, OutputKind::kSweep);  // one writer, and only a sweep's folder
     WritePlanAndJobs(MakeSweepPlan(scene_, flags_.set, {}, {}), out, cache_, false);
     if (plan_) return kExitOk;
     PrecomputeOffline(scene, WorkerThreads(jobs_), cache_);  // once, on every core

@@ -6,6 +6,7 @@
 #include "src/cli/cli.h"
 #ifdef TASKFF_WITH_RENDER
 #include "src/experiments/experiment.h"
+#include "src/io/files.h"
 #include "src/plants/arm_plant.h"
 #include "src/rendering/render_motion.h"
 #include "src/rendering/video_pipe.h"
@@ -113,6 +114,7 @@ int RunRender(const RenderArgs& a) {
   }
   if (!a.u.empty()) u = ToVector(a.u);
   const std::string out = FramesFolder(a);
+  if (!a.state.empty() && options.frames) RefuseOutputOverInputs("render", out, {a.state});
   const MotionStats s = RenderMotion(*arm, p, u, out, options);
   std::printf("%d frames %dx%d at %g fps in %s (%s, %s)\n", s.frames, options.render.width,
               options.render.height, options.fps,

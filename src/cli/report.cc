@@ -28,8 +28,8 @@ void WriteStripAndVideo(const std::string& out, const std::string& video, const 
     if (arm == nullptr || !p) return;
     std::vector<Trajectory> motions;
     for (const ReportRun& r : runs)
-      motions.push_back(ReadTrajectoryCsv(r.dir + "/test_motion_learned.csv"));
-    motions.push_back(ReadTrajectoryCsv(runs[0].dir + "/test_motion_zero.csv"));
+      motions.push_back(ReadRunMotion(r.dir, "test_motion_learned.csv"));
+    motions.push_back(ReadRunMotion(runs[0].dir, "test_motion_zero.csv"));
     std::vector<StripRow> rows;
     for (std::size_t i = 0; i < runs.size(); ++i) rows.push_back({runs[i].label, &motions[i]});
     rows.push_back({"zero feedforward", &motions.back()});
@@ -75,11 +75,13 @@ class Report final : public Command {
   int Run() override {
     std::vector<ReportRun> runs;
     for (const std::string& r : runs_) runs.push_back(ParseReportRun(r));
-    std::cout << WriteRunsReport(out_, runs);
 #ifdef TASKFF_WITH_RENDER
-    WriteStripAndVideo(out_, video_, DefaultCacheDir(), runs);
+    std::cout << WriteRunsReport(out_, runs, [&](const std::string& out) {
+      WriteStripAndVideo(out, video_, DefaultCacheDir(), runs);
+    });
     const char* strip = ", runs_plot.png, motion_strip.png";
 #else
+    std::cout << WriteRunsReport(out_, runs);
     const char* strip = ", runs_plot.png";
 #endif
     std::printf("  report in %s (main_table.md, learning_curves.png, test_motion.png%s)\n",

@@ -75,6 +75,8 @@ class RunSubcommand final : public Command {
     options.cache_dir = cache_;
     options.threads = threads_;
     options.plots = !no_plots_;
+    if (options.plots && scene.plots)  // under the run's claim of its folder, before its seal
+      options.extra_files = [&scene](const std::string& dir) { WriteMotionStrip(scene, dir); };
     RunResult r;
     if (keep_going_) {
       if (!ContinueRun(scene, options, &r)) {
@@ -85,7 +87,6 @@ class RunSubcommand final : public Command {
     } else {
       r = RunScene(scene, options);
     }
-    if (options.plots && scene.plots) WriteMotionStrip(scene, options.out_dir);
     std::fputs(RunSummaryText(scene, r, options.out_dir).c_str(), stdout);
     const Checkpoint& last = r.checkpoints.back();
     if (!std::isfinite(last.reduction)) {

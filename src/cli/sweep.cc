@@ -5,7 +5,7 @@
 #include "src/cli/cli.h"
 #include "src/cli/scene_flags.h"
 #include "src/experiments/experiment.h"
-#include "src/io/files.h"
+#include "src/io/output_folder.h"
 #include "src/io/text.h"
 
 namespace taskff::cli {
@@ -42,8 +42,11 @@ class Sweep final : public Command {
     if (resume_.empty() == scene_.empty())
       throw std::invalid_argument("taskff sweep: give a scene file or --resume DIR");
     std::string dir = resume_;
-    std::optional<FolderLock> lock;  // one writer per folder
-    if (!dir.empty()) lock.emplace(dir, FolderLock::Mode::kRefuse);
+    std::optional<OutputFolder> folder;  // one writer per folder, and only a sweep's
+    if (!dir.empty()) {
+      ReadOutputMarker(dir, OutputKind::kSweep);  // a sweep's folder, not made here
+      folder.emplace(dir, OutputKind::kSweep);
+    }
     if (dir.empty()) {
       std::vector<GridField> grid;
       for (const std::string& g : grid_) grid.push_back(ParseGrid(g));
@@ -55,7 +58,7 @@ class Sweep final : public Command {
       const SweepPlan plan = MakeSweepPlan(
           scene_, base, grid, seeds_.empty() ? std::vector<std::uint64_t>{} : ParseSeeds(seeds_));
       dir = out_.empty() ? "out/sweep_" + FolderName(LoadScene(scene_).name) : out_;
-      lock.emplace(dir, FolderLock::Mode::kRefuse);
+      folder.emplace(dir, OutputKind::kSweep);
       WritePlanAndJobs(plan, dir, cache_, plots_);
       if (plan_) return kExitOk;
     }

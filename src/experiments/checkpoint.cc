@@ -67,7 +67,8 @@ Json CheckpointState::ToJson() const {
          {"physics_s", progress.physics_s},
          {"learner_s", progress.learner_s},
          {"zero", HeldoutToJson(zero)},
-         {"snapshots", snaps}};
+         {"snapshots", snaps},
+         {"inputs", {{"files", input_files}, {"cache", cache_entries}}}};
   for (const HeldoutNorms& h : event_zero)
     j["event_zero"].push_back(HeldoutToJson(h));  // only with events
   return j;
@@ -78,6 +79,20 @@ CheckpointState CheckpointState::FromJson(const Json& j) {
     return FromJsonUnchecked(j);
   } catch (const Json::exception& e) {  // a wrong type or a missing key: a crafted file
     throw std::invalid_argument(std::string("the checkpoint is malformed: ") + e.what());
+  }
+}
+
+void CheckpointState::CheckInputs(const std::map<std::string, std::string>& now,
+                                  const std::string& dir) const {
+  for (const auto& [path, hash] : input_files) {
+    const auto it = now.find(path);
+    if (it != now.end() && it->second == hash) continue;
+    throw std::invalid_argument(
+        "cannot resume the run in '" + dir + "': the file '" + path +
+        "' it is built from has changed since its checkpoint (FNV-1a 64 " + hash + ", now " +
+        (it == now.end() ? std::string("not used") : it->second) +
+        "): the resumed half would run on another plant; restore the file, or start the run "
+        "again into another folder");
   }
 }
 
@@ -112,6 +127,9 @@ CheckpointState CheckpointState::FromJsonUnchecked(const Json& j) {
     c.snapshots.push_back({IntegerAs<int>(s.at("tasks"), "snapshots[].tasks"),
                            LearningRuns::FromJson(s.at("runs")), HeldoutFromJson(s)});
   }
+  const Json& inputs = j.at("inputs");
+  c.input_files = inputs.at("files").get<std::map<std::string, std::string>>();
+  c.cache_entries = inputs.at("cache").get<std::map<std::string, std::string>>();
   return c;
 }
 

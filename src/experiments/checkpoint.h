@@ -14,7 +14,8 @@
 namespace taskff {
 
 inline constexpr char kCheckpointFormat[] = "taskff-checkpoint";
-inline constexpr int kCheckpointVersion = 2;  // 2: the plant runs by purpose (SPEC §9)
+// 2: the plant runs by purpose (SPEC §9); 3: the inputs the run was made with.
+inline constexpr int kCheckpointVersion = 3;
 
 // How far learning has gone: what the task loop accumulates.
 struct LearningProgress {
@@ -69,6 +70,10 @@ struct CheckpointState {
   HeldoutNorms zero;                       // U = 0
   std::vector<HeldoutNorms> event_zero;    // U = 0 on the plant of each event applied
   std::vector<HeldoutSnapshot> snapshots;  // in task order
+  // What the run was made with besides its scene, by content: the files its plants are
+  // built from (path → FNV-1a 64) and the offline cache entries it used (name → checksum).
+  std::map<std::string, std::string> input_files;
+  std::map<std::string, std::string> cache_entries;
 
   static Json HeldoutToJson(const HeldoutNorms& h);
   static HeldoutNorms HeldoutFromJson(const Json& j);
@@ -79,6 +84,9 @@ struct CheckpointState {
   /// Throws std::invalid_argument naming dir unless the progress fits a run of task_count
   /// tasks (0 ≤ tasks done ≤ task_count, one ‖Y‖ per task done, no negative count).
   void CheckFits(int task_count, const std::string& dir) const;
+  /// Throws std::invalid_argument naming the file if one of input_files has another
+  /// content now (`now`: path → FNV-1a 64, Scene::InputFiles of the resumed scene).
+  void CheckInputs(const std::map<std::string, std::string>& now, const std::string& dir) const;
 
  private:
   static CheckpointState FromJsonUnchecked(const Json& j);

@@ -11,7 +11,9 @@
 #include "learners/learner.h"
 #include "src/experiments/results.h"
 #include "src/experiments/runs_plot.h"
+#include "src/io/csv.h"
 #include "src/io/files.h"
+#include "src/io/output_folder.h"
 #include "src/io/plot.h"
 #include "src/io/text.h"
 #include "src/plants/trajectory.h"
@@ -26,24 +28,33 @@ struct LoadedRun {
   std::vector<std::string> tasks;  // curve.csv's task columns per row, as written
 };
 
-// The task columns (p1 … pn) of every row of DIR/curve.csv, as text.
+// The task columns (p1 … pn) of every row of DIR/curve.csv, as text (checked against the
+// run's seal, and whole).
 std::vector<std::string> CurveTasks(const std::string& dir) {
-  std::istringstream in(ReadTextFile(dir + "/curve.csv"));
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = SplitAt(line, ',');
-  const auto p_columns = std::count_if(header.begin(), header.end(), [](const std::string& h) {
-    return h.size() > 1 && h[0] == 'p' && std::isdigit(static_cast<unsigned char>(h[1]));
-  });
+  const CsvTable curve = ParseCsv(ReadRunFile(dir, "curve.csv"), "'" + dir + "/curve.csv'");
+  std::vector<std::size_t> p_columns;
+  for (std::size_t i = 0; i < curve.header.size(); ++i) {
+    const std::string& h = curve.header[i];
+    if (h.size() > 1 && h[0] == 'p' && std::isdigit(static_cast<unsigned char>(h[1])))
+      p_columns.push_back(i);
+  }
   std::vector<std::string> tasks;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> cells = SplitAt(line, ',');
+  for (const std::vector<std::string>& row : curve.rows) {
     std::string p;
-    for (std::ptrdiff_t i = 1; i <= p_columns && i < static_cast<std::ptrdiff_t>(cells.size()); ++i)
-      p += cells[i] + ",";
+    for (const std::size_t i : p_columns) p += row[i] + ",";
     tasks.push_back(p);
   }
   return tasks;
+}
+
+// Whether a finished run recorded a file (a plant without a test motion records none).
+bool RunHas(const std::string& dir, const std::string& name) {
+  try {
+    ReadRunFile(dir, name);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
 }
 
 // Refuses runs that are not of the same plant, task sequence and held-out set.
@@ -239,10 +250,10 @@ void WriteCurves(const std::string& dir, const std::vector<LoadedRun>& runs) {
 // test_motion.png: the feedforward (top) and the elbow's deformation (bottom).
 void WriteTestMotion(const std::string& dir, const std::vector<LoadedRun>& runs) {
   for (const LoadedRun& r : runs)  // a plant without a test motion records none
-    if (!std::ifstream(r.run.dir + "/test_motion_learned.csv")) return;
-  std::vector<Trajectory> motions = {ReadTrajectoryCsv(runs[0].run.dir + "/test_motion_zero.csv")};
+    if (!RunHas(r.run.dir, "test_motion_learned.csv")) return;
+  std::vector<Trajectory> motions = {ReadRunMotion(runs[0].run.dir, "test_motion_zero.csv")};
   for (const LoadedRun& r : runs)
-    motions.push_back(ReadTrajectoryCsv(r.run.dir + "/test_motion_learned.csv"));
+    motions.push_back(ReadRunMotion(r.run.dir, "test_motion_learned.csv"));
   std::size_t rows = motions[0].rows();
   for (const Trajectory& m : motions) rows = std::min(rows, m.rows());
   std::ostringstream csv;
@@ -297,10 +308,29 @@ ReportRun ParseReportRun(const std::string& text) {
   return {label, text.substr(eq + 1)};
 }
 
-std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs) {
+std::vector<std::string> ReportFileNames() {
+  std::vector<std::string> names = {"main_table.md",      "main_table.csv", "learning_curves.csv",
+                                    "heldout_curves.csv", "runs_plot.csv",  "test_motion.csv",
+                                    "motion_strip.png"};
+  for (const char* plot : {"learning_curves", "runs_plot", "test_motion"}) {
+    for (const std::string& f : PlotFiles(plot)) names.push_back(f);
+  }
+  return names;
+}
+
+Trajectory ReadRunMotion(const std::string& dir, const std::string& name) {
+  return ParseTrajectoryCsv(ReadRunFile(dir, name), "'" + dir + "/" + name + "'");
+}
+
+std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs,
+                            const std::function<void(const std::string&)>& extra_files) {
+  std::vector<std::string> inputs;
+  for (const ReportRun& run : runs) inputs.push_back(run.dir);
+  RefuseOutputOverInputs("report", out_dir, inputs);
   const std::vector<LoadedRun> loaded = LoadRuns(runs);
-  const FolderLock lock(out_dir, FolderLock::Mode::kRefuse);  // one writer per folder
-  EnsureWritableDir(out_dir);
+  OutputFolder folder(out_dir, OutputKind::kReport);  // one writer, and only a report's folder
+  folder.Clear();                                     // an earlier report's files, only those
+  folder.Own(ReportFileNames());
   std::string markdown;
   WriteTable(out_dir, loaded, &markdown);
   WriteCurves(out_dir, loaded);
@@ -309,6 +339,8 @@ std::string WriteRunsReport(const std::string& out_dir, const std::vector<Report
                            "held-out set",
                            Series(loaded));
   WriteTestMotion(out_dir, loaded);
+  if (extra_files) extra_files(out_dir);
+  folder.Seal();
   return markdown;
 }
 

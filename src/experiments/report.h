@@ -15,8 +15,11 @@
 // and the joint deformation q − γ with zero feedforward and with each run's).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
+
+#include "src/plants/trajectory.h"
 
 namespace taskff {
 
@@ -28,9 +31,18 @@ struct ReportRun {
 /// "label=dir" as the command line gives it; throws std::invalid_argument naming it.
 ReportRun ParseReportRun(const std::string& text);
 
-/// Writes the report of `runs` into out_dir and returns the table as Markdown. Throws
-/// std::invalid_argument if the runs are not of the same tasks (naming what differs) or a
-/// label repeats, std::runtime_error if a run's files are missing.
-std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs);
+/// Writes the report of `runs` into out_dir (a new or empty folder, or a report's: an
+/// earlier report's files are removed first) and returns the table as Markdown;
+/// extra_files(out_dir) adds the caller's (motion_strip.png) under the folder's claim.
+/// Every run file is checked against its run's seal before it is read. Throws
+/// std::invalid_argument if out_dir is, contains or lies inside a run's folder, the runs are
+/// not of the same tasks (naming what differs), a label repeats, or a run's files are not
+/// whole.
+std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs,
+                            const std::function<void(const std::string&)>& extra_files = {});
+/// The files a report writes (its folder's marker lists them).
+std::vector<std::string> ReportFileNames();
+/// A motion file (test_motion_*.csv) of a finished run, checked against its seal.
+Trajectory ReadRunMotion(const std::string& dir, const std::string& name);
 
 }  // namespace taskff

@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "src/io/csv.h"
+#include "src/io/output_folder.h"
 #include "src/io/plot.h"
 #include "src/plants/mujoco_util.h"
 
@@ -19,49 +20,24 @@
 
 namespace taskff {
 
-const char* const kRunFiles[24] = {"curve.csv",
-                                   "probes.csv",
-                                   "timing.csv",
-                                   "heldout.csv",
-                                   "heldout_curve.csv",
-                                   "summary.json",
-                                   "timing.json",
-                                   "learner_state.json",
-                                   "checkpoint.json",
-                                   "test_motion_learned.csv",
-                                   "test_motion_zero.csv",
-                                   "fig5_learning_curve.png",
-                                   "fig5_learning_curve.gp",
-                                   "fig5_learning_curve.gp.log",
-                                   "fig6_feedforward.png",
-                                   "fig6_feedforward.gp",
-                                   "fig6_feedforward.gp.log",
-                                   "fig7_deformation_learned.png",
-                                   "fig7_deformation_learned.gp",
-                                   "fig7_deformation_learned.gp.log",
-                                   "fig8_deformation_zero.png",
-                                   "fig8_deformation_zero.gp",
-                                   "fig8_deformation_zero.gp.log",
-                                   "motion_strip.png"};
-
-int ClearRunFiles(const std::string& dir) {
-  namespace fs = std::filesystem;
-  int removed = 0;
-  std::error_code ec;
-  for (const char* own : kRunFiles) removed += fs::remove(fs::path(dir) / own, ec) ? 1 : 0;
-  RemoveRunTemporaries(dir);
-  return removed;
-}
-
-void RemoveRunTemporaries(const std::string& dir) {
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec)) {
-    const std::string name = e.path().filename().string();
-    for (const char* own : kRunFiles) {
-      if (name.rfind(std::string(own) + ".tmp", 0) == 0) fs::remove(e.path(), ec);
-    }
+std::vector<std::string> RunFileNames() {
+  std::vector<std::string> names = {"curve.csv",
+                                    "probes.csv",
+                                    "timing.csv",
+                                    "heldout.csv",
+                                    "heldout_curve.csv",
+                                    "summary.json",
+                                    "timing.json",
+                                    "learner_state.json",
+                                    "checkpoint.json",
+                                    "test_motion_learned.csv",
+                                    "test_motion_zero.csv",
+                                    "motion_strip.png"};
+  for (const char* plot : {"fig5_learning_curve", "fig6_feedforward", "fig7_deformation_learned",
+                           "fig8_deformation_zero"}) {
+    for (const char* ext : {".png", ".gp", ".gp.log"}) names.push_back(std::string(plot) + ext);
   }
+  return names;
 }
 
 void CheckCurveRows(const std::string& dir, const std::string& kept, int np,
@@ -272,50 +248,50 @@ void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& r
 namespace {
 
 RunResult ReadRunFolder(const std::string& dir) {
+  const OutputMarker marker = ReadOutputMarker(dir, OutputKind::kRun);
   auto read = [&](const std::string& name) {
-    return Json::parse(ReadTextFile(dir + "/" + name));
-  };  // throws Json::exception
+    return ParseJson(ReadSealedFile(dir, name, marker), "'" + dir + "/" + name + "'");
+  };  // throws Json::exception for a wrong shape below
   RunResult r;
   r.summary = read("summary.json");
   r.timing = read("timing.json");
   for (const Json& c : r.summary.at("heldout").at("checkpoints")) {
     const std::vector<double> v =
         NormsFromJson(Json::array({c.at("mean_norm_y0"), c.at("mean_norm_y"), c.at("reduction")}));
-    r.checkpoints.push_back(Checkpoint{c.at("tasks").get<int>(),
+    r.checkpoints.push_back(Checkpoint{IntegerAs<int>(c.at("tasks"), "tasks"),
                                        v[0],
                                        v[1],
                                        v[2],
-                                       c.at("diverged").get<int>(),
+                                       IntegerAs<int>(c.at("diverged"), "diverged"),
                                        LearningRuns::FromJson(c.at("plant_runs")),
                                        {}});
   }
-  if (r.checkpoints.empty()) throw std::runtime_error("run folder '" + dir + "': no checkpoint");
+  if (r.checkpoints.empty()) throw std::invalid_argument("run folder '" + dir + "': no checkpoint");
   const Json refinement = r.summary.at("heldout").value("refinement", Json::object());
   std::vector<double>& by_runs = r.checkpoints.back().refinement;  // keys "1" … "J"
   by_runs.assign(refinement.size(), NAN);
   for (std::size_t j = 0; j < by_runs.size(); ++j)
     by_runs[j] = NormsFromJson(Json::array({refinement.at(std::to_string(j + 1))}))[0];
   const Json& runs = r.summary.at("plant_runs");
-  r.plant_runs = {LearningRuns::FromJson(runs), runs.at("heldout").get<long>()};
-  std::ifstream curve(dir + "/curve.csv");  // k, p…, norm_y, norm_u, outcome
-  std::string line;
-  std::getline(curve, line);
-  const std::string::difference_type col =
-      std::count(line.begin(), line.begin() + line.find("norm_y,"), ',');
-  while (std::getline(curve, line)) {
-    std::size_t at = 0;
-    for (std::string::difference_type c = 0; c < col; ++c) at = line.find(',', at) + 1;
+  r.plant_runs = {LearningRuns::FromJson(runs), IntegerAs<long>(runs.at("heldout"), "heldout")};
+  const std::string what = "'" + dir + "/curve.csv'";
+  const CsvTable curve = ParseCsv(ReadSealedFile(dir, "curve.csv", marker), what);
+  const std::size_t norm_y = curve.Column("norm_y", what);
+  for (std::size_t k = 0; k < curve.rows.size(); ++k)  // "inf" for a diverged task
     r.online_norm_y.push_back(
-        std::strtod(line.c_str() + at, nullptr));  // "inf" for a diverged task
-  }
+        CsvNumber(curve.rows[k][norm_y], what + ": row " + std::to_string(k + 1)));
   if (r.online_norm_y.size() !=
       static_cast<std::size_t>(r.summary.at("online").at("tasks").get<int>())) {
-    throw std::runtime_error("run folder '" + dir + "': curve.csv does not hold every task");
+    throw std::invalid_argument(what + " does not hold every task of the run");
   }
   return r;
 }
 
 }  // namespace
+
+std::string ReadRunFile(const std::string& dir, const std::string& name) {
+  return ReadSealedFile(dir, name, ReadOutputMarker(dir, OutputKind::kRun));
+}
 
 RunResult LoadRunResult(const std::string& dir) {
   try {

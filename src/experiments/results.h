@@ -48,15 +48,9 @@ struct RunResult {
 };
 
 /// Every file a run writes into its folder, the plots' scripts and logs and the motion
-/// strip (tools/taskff.cc) included: what a new run clears, and whose temporaries it removes.
-extern const char* const kRunFiles[24];
-
-/// A new run in a folder that holds an earlier run's results removes the files a run
-/// writes (kRunFiles, and only those) and their temporaries: nothing of the earlier run
-/// stays beside the new. Returns how many files it removed.
-int ClearRunFiles(const std::string& dir);
-/// Removes the temporaries (NAME.tmp…) of the run's own files that a killed write left.
-void RemoveRunTemporaries(const std::string& dir);
+/// strip (the program's, RunOptions::extra_files) included: what its folder's marker lists
+/// (output_folder.h), what a new run clears and what the seal covers.
+std::vector<std::string> RunFileNames();
 /// The rows of DIR/curve.csv a resume keeps (`kept`: the header and one row per task)
 /// must be the checkpoint's: the header of np task parameters, per task k ≤ tasks.size()
 /// its task tasks[k-1] and its ‖Y‖ norm_y[k-1]. A curve.csv of another run is
@@ -89,9 +83,15 @@ void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& r
                   bool test_motion);
 
 /// A finished run's results read back from its folder (summary.json, curve.csv,
-/// timing.json): checkpoints, online ‖Y‖, summary and timing. Throws std::runtime_error
-/// naming the folder if a file is missing, std::invalid_argument if one is malformed.
+/// timing.json): checkpoints, online ‖Y‖, summary and timing. Every file is checked
+/// against the run's seal first (ReadRunFile). Throws std::invalid_argument naming the
+/// folder or the file if it is not a finished run's, or a file is missing, cut, changed or
+/// malformed.
 RunResult LoadRunResult(const std::string& dir);
+/// The text of a file of a finished run's folder, checked against the run's seal before it
+/// is believed (output_folder.h: ReadSealedFile); std::invalid_argument naming the folder
+/// or the file otherwise.
+std::string ReadRunFile(const std::string& dir, const std::string& name);
 
 /// A run's figures as text: its scene, R at every checkpoint with the learning runs spent,
 /// the refinement's R_j, the time split and where its results are (what `taskff run`

@@ -30,7 +30,7 @@ namespace {
 //   run.Finish();                          held-out results, result files, plots
 class SceneRun {
  public:
-  SceneRun(const Scene& scene, const RunOptions& options);
+  SceneRun(const Scene& scene, const RunOptions& options, OutputFolder* folder);
   ~SceneRun() { CloseLogs(); }
   SceneRun(const SceneRun&) = delete;
   SceneRun& operator=(const SceneRun&) = delete;
@@ -49,7 +49,8 @@ class SceneRun {
 
  private:
   void Open();
-  void Resume();
+  CheckpointState OpenResumable() const;
+  void Resume(const CheckpointState& cp);
   void OpenLogs();
   void CloseLogs();
   void SubmitSnapshotsDue();
@@ -75,11 +76,13 @@ class SceneRun {
 
   const Scene& scene_;
   const RunOptions& options_;
+  OutputFolder* const folder_;
   const std::string dir_;
   const Clock::time_point start_ = Clock::now();
   const int threads_;
   std::unique_ptr<Plant> plant_;
   std::unique_ptr<Learner> learner_;
+  OfflineCache cache_;  // the learner's (it logs the entries the run used)
   double offline_s_ = 0;
   long offline_at_start_ = 0;  // the learner's offline runs when it was built
   bool oracle_ = false;        // an oracle (learner.h: LearnerTraits::oracle)
@@ -100,18 +103,22 @@ class SceneRun {
   const bool tty_ = isatty(fileno(stderr)) != 0;
 };
 
-SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
+SceneRun::SceneRun(const Scene& scene, const RunOptions& options, OutputFolder* folder)
     : scene_(scene),
       options_(options),
+      folder_(folder),
       dir_(options.out_dir),
       threads_(WorkerThreads(options.threads)),
       at_(scene.HeldoutCheckpoints()),
       probes_(threads_) {
   plant_ = MakePlant(scene.plant, DeriveSeed(scene.seed, "noise"));
   CheckSceneLearner(scene, scene.learner, "learner", *plant_);
-  EnsureWritableDir(dir_);
+  std::optional<CheckpointState> resumed;
+  if (options.resume) resumed = OpenResumable();  // before any offline work
   const LearnerContext context =
       MakeLearnerContext(scene, scene.learner, *plant_, options.cache_dir, options.threads);
+  cache_ = context.cache;
+  if (resumed) cache_.Expect(resumed->cache_entries);  // the learner reads them again
   const Clock::time_point offline_start = Clock::now();
   learner_ = MakeSceneLearner(scene, scene.learner, context);
   offline_s_ = Seconds(offline_start, Clock::now());
@@ -122,8 +129,8 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
                                         std::max(0, threads_ - 1));
   heldout_plants_.push_back(HeldoutPool::Prototype(*plant_));
   u_.resize(plant_->nu());
-  if (options.resume)
-    Resume();
+  if (resumed)
+    Resume(*resumed);
   else
     Open();
   OpenLogs();
@@ -132,26 +139,35 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options)
 }
 
 void SceneRun::Open() {
-  const int removed = ClearRunFiles(dir_);
+  const int removed = folder_->Clear();  // an earlier run's files, and only those
   if (removed > 0 && options_.progress) {
     std::fprintf(stderr,
                  "taskff run: '%s' held an earlier run's results: removed its %d files first\n",
                  dir_.c_str(), removed);
   }
+  folder_->Own(RunFileNames());
   WriteFileDurably(dir_ + "/curve.csv", "k" + PColumns(plant_->np()) + ",norm_y,norm_u,outcome\n");
   WriteFileDurably(dir_ + "/timing.csv", "k,propose_us,plant_ms,observe_us,explore_us,probes_ms\n");
   zero_slots_.push_back(pool_->Submit(nullptr, heldout_plants_[0]));
   probes_.SetLog(dir_ + "/probes.csv", plant_->np());
 }
 
-void SceneRun::Resume() {
-  const CheckpointState cp = CheckpointState::FromJson(OpenCheckpoint(dir_));
+// The checkpoint of the run to resume, checked against the scene and the files it was made
+// with (a model file changed since is refused, naming it).
+CheckpointState SceneRun::OpenResumable() const {
+  CheckpointState cp = CheckpointState::FromJson(OpenCheckpoint(dir_));
   if (cp.scene != scene_.json) {
     throw std::invalid_argument(
         "cannot resume: the checkpoint in '" + dir_ +
         "' is of another scene or seed (run it with that scene, or use another --out)");
   }
   cp.CheckFits(scene_.task_count, dir_);
+  cp.CheckInputs(scene_.InputFiles(), dir_);
+  return cp;
+}
+
+void SceneRun::Resume(const CheckpointState& cp) {
+  folder_->Own(RunFileNames());  // no longer sealed: its files change from here on
   progress_ = cp.progress;
   learner_->LoadState(cp.learner);
   zero_slots_.push_back(pool_->AddCompleted(cp.zero));
@@ -166,7 +182,7 @@ void SceneRun::Resume() {
     slots_.push_back(pool_->AddCompleted(snapshot.heldout));
     slot_runs_.push_back(snapshot.runs);
   }
-  RemoveRunTemporaries(dir_);  // of a write the kill interrupted
+  folder_->RemoveTemporaries();  // of a write the kill interrupted
   // The rows after the checkpoint are recomputed; those before must be this run's.
   const std::string curve = KeepRows(dir_ + "/curve.csv", progress_.tasks_done);
   CheckCurveRows(
@@ -241,6 +257,8 @@ CheckpointState SceneRun::Snapshot() {
     cp.event_zero.push_back(pool_->results(zero_slots_[e]));
   for (std::size_t c = 0; c < slots_.size(); ++c)
     cp.snapshots.push_back({at_[c], slot_runs_[c], pool_->results(slots_[c])});
+  cp.input_files = scene_.InputFiles();
+  cp.cache_entries = cache_.Used();
   return cp;
 }
 
@@ -347,6 +365,8 @@ RunResult SceneRun::Finish() {
   WriteFileDurably(dir_ + "/timing.json", result.timing.dump(2) + "\n");
   if (options_.plots && scene_.plots)
     DrawRunPlots(dir_, scene_, result, plant_->np(), plant_->test_motion().has_value());
+  if (options_.extra_files) options_.extra_files(dir_);
+  folder_->Seal();  // finished: readers check every file against this
   return result;
 }
 
@@ -428,9 +448,10 @@ Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
 }  // namespace
 
 RunResult RunScene(const Scene& scene, const RunOptions& options) {
-  std::optional<FolderLock> lock;  // one writer per folder
-  if (!options.folder_locked) lock.emplace(options.out_dir, FolderLock::Mode::kRefuse);
-  SceneRun run(scene, options);
+  std::optional<OutputFolder> claim;  // one writer per folder, and only a run's folder
+  OutputFolder* folder = options.folder;
+  if (folder == nullptr) folder = &claim.emplace(options.out_dir, OutputKind::kRun);
+  SceneRun run(scene, options, folder);
   while (!run.finished()) {
     run.LearnTask();
     run.BetweenTasks();

@@ -39,7 +39,14 @@ std::unique_ptr<Plant> ReadAndBuildPlant(const Json& j, const std::string& conte
   std::unique_ptr<Plant> plant = registration->build(&r, j);
   spec->options = j;
   spec->json = r.Finish();
-  for (const std::string& key : registration->not_identity) spec->json.erase(key);
+  for (const std::string& key : registration->file_options) {
+    if (!spec->json.contains(key) || !spec->json[key].is_string()) continue;
+    const std::string path = spec->json[key].get<std::string>();
+    const std::string hash = Fnv1a64Hex(ReadTextFile(path));  // the builder has just read it
+    spec->json.erase(key);
+    spec->json[key + "_fnv1a64"] = hash;
+    spec->files.push_back({path, hash});
+  }
   plant->set_allow_extrapolation(spec->allow_extrapolation);
   return plant;
 }
@@ -74,6 +81,13 @@ std::size_t Scene::EpochAt(int tasks) const {
   std::size_t e = 0;
   while (e < events.size() && events[e].at <= tasks) ++e;
   return e;
+}
+
+std::map<std::string, std::string> Scene::InputFiles() const {
+  std::map<std::string, std::string> files(plant.files.begin(), plant.files.end());
+  if (model) files.insert(model->files.begin(), model->files.end());
+  for (const SceneEvent& e : events) files.insert(e.plant.files.begin(), e.plant.files.end());
+  return files;
 }
 
 std::vector<int> Scene::HeldoutCheckpoints() const {

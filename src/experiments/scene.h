@@ -33,6 +33,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,7 +51,9 @@ struct PlantSpec {
   double noise = 0.0;  // stddev of the measurement noise on Y
   bool allow_extrapolation = false;
   Json options = Json::object();  // the plant object as written (what MakePlant builds from)
-  Json json;                      // with defaults filled, less what is not its identity (a path)
+  Json json;  // with defaults filled, a file option by its content's FNV-1a 64, not its path
+  /// The files the plant is built from (its model file): path and FNV-1a 64 of the content.
+  std::vector<std::pair<std::string, std::string>> files;
 };
 
 struct LearnerSpec {
@@ -101,6 +104,9 @@ struct Scene {
   std::vector<std::string> notices;
 
   const PlantSpec& model_spec() const { return model ? *model : plant; }
+  /// Every file the scene's plants are built from (the plant's, the model's, the events'),
+  /// path → FNV-1a 64 of its content when the scene was read: what a resume checks.
+  std::map<std::string, std::string> InputFiles() const;
   /// The plant epoch of a held-out checkpoint after `tasks` tasks: the number of events
   /// applied by then (a snapshot is measured on the plant of the task just run).
   std::size_t EpochAt(int tasks) const;

@@ -30,7 +30,7 @@ LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, c
     const PlantSpec& model = plant_itself ? scene.plant : scene.model_spec();
     c.SetModel(*MakePlant(model, 0), model.json.dump());
   }
-  c.cache_dir = cache_dir;
+  c.cache = OfflineCache(cache_dir);
   c.threads = WorkerThreads(threads);
   return c;
 }

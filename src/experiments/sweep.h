@@ -128,11 +128,13 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
                    const std::string& cache_dir);
 
 /// An output folder against the scene it should hold (`taskff run --continue`): done
-/// (summary.json and timing.json of this scene), resumable (a checkpoint of this scene),
-/// or fresh (nothing of a run). A folder with another scene's results is
-/// std::runtime_error naming it: it is never overwritten.
+/// (sealed, its summary.json and timing.json whole and of this scene), resumable (a
+/// checkpoint of this scene), or fresh (nothing of a run). A folder with another scene's
+/// results is std::runtime_error naming it: it is never overwritten. *damage (if given)
+/// receives why a sealed run is not done (a file cut or changed since), else stays.
 enum class RunStatus { kDone, kResumable, kFresh };
-RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json);
+RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json,
+                      std::string* damage = nullptr);
 
 /// A cell, for collect: done; missing (no folder); failed (not done, and its log ends
 /// in taskff's error line); unfinished (half-written: killed, or still running).

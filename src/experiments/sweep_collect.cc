@@ -60,7 +60,7 @@ CellResult ReadCell(const std::string& dir, const SweepCell& cell, const Json& s
     const Json& on = summary.at("online");
     r.first10 = Figure(on.at("mean_norm_y_first10"));
     r.last50 = Figure(on.at("mean_norm_y_last50"));
-    const Json timing = Json::parse(ReadTextFile(CellDir(dir, cell) + "/timing.json"));
+    const Json timing = Json::parse(ReadRunFile(CellDir(dir, cell), "timing.json"));
     r.total_s = Figure(timing.at("total_s"));
     return r;
   } catch (const Json::exception& e) {
@@ -84,10 +84,12 @@ CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const Swe
                         Json* summary) {
   const std::string out = CellDir(dir, cell);
   const Json scene = CellScene(plan, cell).json;
-  if (fs::exists(out) && StatusOfRun(out, scene) == RunStatus::kDone) {
-    *summary = Json::parse(ReadTextFile(out + "/summary.json"));  // parsed by StatusOfRun already
+  std::string damage;
+  if (fs::exists(out) && StatusOfRun(out, scene, &damage) == RunStatus::kDone) {
+    *summary = Json::parse(ReadRunFile(out, "summary.json"));  // checked by StatusOfRun already
     return CellStatus::kDone;
   }
+  if (!damage.empty()) throw std::invalid_argument("sweep cell '" + cell.name + "': " + damage);
   if (LogEndsInError(out + ".log")) return CellStatus::kFailed;
   return fs::exists(out) || fs::exists(out + ".log") ? CellStatus::kUnfinished
                                                      : CellStatus::kMissing;

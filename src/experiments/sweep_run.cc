@@ -4,8 +4,8 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -14,21 +14,25 @@
 #include "src/experiments/stop.h"
 #include "src/experiments/sweep.h"
 #include "src/io/files.h"
+#include "src/io/output_folder.h"
 
 namespace taskff {
 
 namespace fs = std::filesystem;
 
-RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json) {
-  const std::string summary = out_dir + "/summary.json", checkpoint = out_dir + "/checkpoint.json";
-  if (fs::exists(summary) && fs::exists(out_dir + "/timing.json")) {
-    Json s;
-    try {
-      s = ParseJson(ReadTextFile(summary), "'" + summary + "'");
-    } catch (const std::invalid_argument&) {  // damaged: not done, resumed or run again
-    }
-    if (s.is_object() && s.contains("scene") && s["scene"] == scene_json) return RunStatus::kDone;
+RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json, std::string* damage) {
+  const std::string checkpoint = out_dir + "/checkpoint.json";
+  Json s;
+  std::optional<OutputMarker> marker;
+  try {  // done: sealed, and its summary of this scene
+    marker = ReadOutputMarker(out_dir, OutputKind::kRun);
+    ReadSealedFile(out_dir, "timing.json", *marker);
+    s = ParseJson(ReadSealedFile(out_dir, "summary.json", *marker),
+                  "'" + out_dir + "/summary.json'");
+  } catch (const std::invalid_argument& e) {  // not finished, damaged or not a run's: not done
+    if (damage != nullptr && marker && !marker->sealed.is_null()) *damage = e.what();
   }
+  if (s.is_object() && s.contains("scene") && s["scene"] == scene_json) return RunStatus::kDone;
   if (fs::exists(checkpoint)) {
     if (OpenCheckpoint(out_dir).at("scene") == scene_json) return RunStatus::kResumable;
     throw std::runtime_error(
@@ -42,18 +46,19 @@ namespace {
 
 // A cell's outcome, as the last lines of its log: the run's figures, or taskff's error line.
 void LogCell(const std::string& log, const std::string& text) {
-  std::ofstream out(log, std::ios::app);
-  out << text;
+  std::FILE* out = OpenForAppend(log, /*create=*/true);
+  std::fputs(text.c_str(), out);
+  std::fclose(out);
 }
 
 }  // namespace
 
 bool ContinueRun(const Scene& scene, RunOptions options, RunResult* result) {
-  const FolderLock lock(options.out_dir, FolderLock::Mode::kWait);
+  OutputFolder folder(options.out_dir, OutputKind::kRun, FolderLock::Mode::kWait);
   const RunStatus status = StatusOfRun(options.out_dir, scene.json);
   if (status == RunStatus::kDone) return false;
   options.resume = status == RunStatus::kResumable;
-  options.folder_locked = true;  // by this lock
+  options.folder = &folder;  // claimed here
   *result = RunScene(scene, options);
   return true;
 }
@@ -94,8 +99,7 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
     throw std::invalid_argument("scene '" + scene.file +
                                 "': field 'compare.learners' is required by a comparison");
   }
-  const FolderLock lock(out_dir, FolderLock::Mode::kRefuse);  // one writer per folder
-  EnsureWritableDir(out_dir);
+  const OutputFolder folder(out_dir, OutputKind::kSweep);  // one writer, only a sweep's folder
   const std::string dir = fs::absolute(out_dir).lexically_normal().string();
   const SweepPlan plan = MakeSweepPlanOf(scene, {}, {});
   const std::string cache =

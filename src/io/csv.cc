@@ -1,6 +1,7 @@
 #include "src/io/csv.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -8,12 +9,49 @@
 
 namespace taskff {
 
+std::size_t CsvTable::Column(const std::string& name, const std::string& what) const {
+  for (std::size_t i = 0; i < header.size(); ++i)
+    if (header[i] == name) return i;
+  throw std::invalid_argument(what + " has no column '" + name + "'");
+}
+
+CsvTable ParseCsv(const std::string& text, const std::string& what) {
+  if (text.empty()) throw std::invalid_argument(what + " is empty");
+  if (text.back() != '\n')
+    throw std::invalid_argument(what + " is cut: its last line ends without a line break");
+  CsvTable table;
+  std::size_t start = 0;
+  for (std::size_t line = 1; start < text.size(); ++line) {
+    const std::size_t end = text.find('\n', start);
+    std::vector<std::string> fields = SplitAt(text.substr(start, end - start), ',');
+    start = end + 1;
+    if (line == 1) {
+      table.header = std::move(fields);
+      continue;
+    }
+    if (fields.size() != table.header.size()) {
+      throw std::invalid_argument(what + ": row " + std::to_string(line - 1) + " has " +
+                                  std::to_string(fields.size()) + " fields, the header " +
+                                  std::to_string(table.header.size()));
+    }
+    table.rows.push_back(std::move(fields));
+  }
+  return table;
+}
+
+double CsvNumber(const std::string& cell, const std::string& what) {
+  if (cell == "inf") return INFINITY;
+  if (cell == "-inf") return -INFINITY;
+  if (cell == "nan") return NAN;
+  double x = 0;
+  if (!ParseDouble(cell, &x))
+    throw std::invalid_argument(what + ": '" + cell + "' is not a number");
+  return x;
+}
+
 CsvWriter::CsvWriter(std::string path, const std::vector<std::string>& header)
     : path_(std::move(path)), tmp_path_(path_ + ".tmp"), width_(header.size()) {
-  file_ = std::fopen(tmp_path_.c_str(), "w");
-  if (file_ == nullptr) {
-    throw std::runtime_error("cannot write '" + path_ + "': " + std::strerror(errno));
-  }
+  file_ = OpenNewFile(tmp_path_, path_);
   for (std::size_t i = 0; i < header.size(); ++i) {
     std::fputs(header[i].c_str(), file_);
     std::fputc(i + 1 < header.size() ? ',' : '\n', file_);

@@ -132,7 +132,7 @@ std::string SealJson(const std::string& format, int version, const Json& payload
 }
 
 Json OpenSealedJson(const std::string& text, const std::string& format, int version,
-                    const std::string& what) {
+                    const std::string& what, std::string* checksum) {
   Json j;
   try {
     j = ParseJson(text, what);
@@ -161,6 +161,7 @@ Json OpenSealedJson(const std::string& text, const std::string& format, int vers
   if (Fnv1a64Hex(payload) != j["checksum"].get<std::string>()) {
     throw std::invalid_argument(what + " is corrupt: its checksum does not match its contents");
   }
+  if (checksum != nullptr) *checksum = j["checksum"].get<std::string>();
   return j["payload"];
 }
 

@@ -62,8 +62,9 @@ T IntegerAs(const Json& j, const std::string& what) {
 std::string Fnv1a64Hex(const std::string& text);
 
 std::string SealJson(const std::string& format, int version, const Json& payload);
+/// The payload of a sealed text; *checksum (if given) receives its checksum.
 Json OpenSealedJson(const std::string& text, const std::string& format, int version,
-                    const std::string& what);
+                    const std::string& what, std::string* checksum = nullptr);
 
 /// Reads options from a JSON object: each Get names its key, checks the type and a
 /// condition, and fills the default when the key is absent; Finish() rejects keys

@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
+#include <string>
 #include <vector>
+
+#include "src/io/files.h"
 
 extern char** environ;
 
@@ -40,7 +42,7 @@ int RunGnuplot(const std::string& dir, std::vector<std::string> args, const std:
   posix_spawn_file_actions_addchdir_np(&actions, dir.c_str());
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+                                   O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0644);
   args.insert(args.begin(), "gnuplot");
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
@@ -71,21 +73,22 @@ bool Plot(const std::string& dir, const std::string& name, const std::string& sc
     return false;
   }
   const std::string gp = dir + "/" + name + ".gp";
-  {
-    std::ofstream out(gp);
-    // noenhanced: names such as best_fit are printed as they are, not with subscripts.
-    out << "set terminal pngcairo noenhanced size " << width << "," << height << " font 'Sans,11'\n"
-        << "set output " << GnuplotQuote(name + ".png.tmp") << "\n"
-        << "set datafile separator ','\n"
-        << script << "\nunset output\n";
-    if (!out) {
-      std::fprintf(stderr, "taskff: cannot write %s\n", gp.c_str());
-      return false;
-    }
-  }
   namespace fs = std::filesystem;
   const fs::path folder(dir);
   std::error_code ec;
+  try {
+    // noenhanced: names such as best_fit are printed as they are, not with subscripts.
+    WriteFileDurably(gp, "set terminal pngcairo noenhanced size " + std::to_string(width) + "," +
+                             std::to_string(height) + " font 'Sans,11'\nset output " +
+                             GnuplotQuote(name + ".png.tmp") + "\nset datafile separator ','\n" +
+                             script + "\nunset output\n");
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "taskff: %s\n", e.what());
+    return false;
+  }
+  // gnuplot opens its output itself: whatever is under that name (a planted link) goes
+  // first, so that it writes a file of its own; the log is opened with O_NOFOLLOW.
+  fs::remove(folder / (name + ".png.tmp"), ec);
   if (RunGnuplot(dir, {name + ".gp"}, name + ".gp.log") != 0) {
     std::fprintf(stderr, "taskff: gnuplot failed on %s (see %s.gp.log)\n", gp.c_str(),
                  name.c_str());
@@ -98,6 +101,10 @@ bool Plot(const std::string& dir, const std::string& name, const std::string& sc
   }
   fs::remove(folder / (name + ".gp.log"), ec);
   return true;
+}
+
+std::vector<std::string> PlotFiles(const std::string& name) {
+  return {name + ".png", name + ".gp", name + ".gp.log"};
 }
 
 }  // namespace taskff

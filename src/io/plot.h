@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace taskff {
 
@@ -20,5 +21,7 @@ std::string GnuplotQuote(const std::string& text);
 /// false (with a warning on stderr) if gnuplot is missing or fails; plots never fail a run.
 bool Plot(const std::string& dir, const std::string& name, const std::string& script,
           int width = 900, int height = 560);
+/// The files Plot writes for `name` (name.png, name.gp, name.gp.log), for an output's list.
+std::vector<std::string> PlotFiles(const std::string& name);
 
 }  // namespace taskff

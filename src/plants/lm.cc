@@ -151,6 +151,8 @@ LmResult MinimizeTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
 
 namespace {
 
+constexpr char kCachePrefix[] = "node_optima";
+
 Json CacheKey(const std::string& model_id, const Eigen::Ref<const Eigen::MatrixXd>& centers,
               const LmOptions& options) {
   // format 2: the cache holds the runs that computed it (older ones are not read back).
@@ -160,8 +162,9 @@ Json CacheKey(const std::string& model_id, const Eigen::Ref<const Eigen::MatrixX
               {"format", 2}};
 }
 
-bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny, NodeOptima* out) {
-  return ReadJsonCache(file, key, "node optima", [&](const Json& j) {
+bool LoadCache(const OfflineCache& cache, const Json& key, int na, int nu, int ny,
+               NodeOptima* out) {
+  return cache.Read(kCachePrefix, key, "node optima", [&](const Json& j) {
     out->u = MatrixFromJson(j.at("u"), "cache u", nu, na);
     out->cost = MatrixFromJson(j.at("cost"), "cache cost", na, 1);
     out->cost_zero = MatrixFromJson(j.at("cost_zero"), "cache cost_zero", na, 1);
@@ -174,25 +177,17 @@ bool LoadCache(const std::string& file, const Json& key, int na, int nu, int ny,
   });
 }
 
-void WriteCache(const std::string& file, const Json& key, const NodeOptima& n) {
+void WriteCache(const OfflineCache& cache, const Json& key, const NodeOptima& n) {
   Json j{{"u", MatrixToJson(n.u, "u")},
          {"cost", MatrixToJson(n.cost, "cost")},
          {"cost_zero", MatrixToJson(n.cost_zero, "cost_zero")},
          {"runs", n.runs},
          {"jacobian", Json::array()}};
   for (const Eigen::MatrixXd& g : n.jacobian) j["jacobian"].push_back(MatrixToJson(g, "jacobian"));
-  WriteJsonCache(file, key, std::move(j), "node optima");
+  cache.Write(kCachePrefix, key, j, "node optima");
 }
 
 }  // namespace
-
-std::string NodeOptimaCacheFile(const std::string& cache_dir, const std::string& model_id,
-                                const Eigen::Ref<const Eigen::MatrixXd>& centers,
-                                const LmOptions& options) {
-  if (cache_dir.empty()) return "";
-  return cache_dir + "/node_optima_" + Fnv1a64Hex(CacheKey(model_id, centers, options).dump()) +
-         ".json";
-}
 
 void ForEachTaskParallel(const Plant& model, int count, int threads, const std::string& label,
                          const std::function<void(Plant*, int)>& fn) {
@@ -228,11 +223,11 @@ void ForEachTaskParallel(const Plant& model, int count, int threads, const std::
 
 NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
                              const Eigen::Ref<const Eigen::MatrixXd>& centers,
-                             const LmOptions& options, int threads, const std::string& cache_file) {
+                             const LmOptions& options, int threads, const OfflineCache& cache) {
   const int na = static_cast<int>(centers.rows());
   NodeOptima out;
   const Json key = CacheKey(model_id, centers, options);
-  if (!cache_file.empty() && LoadCache(cache_file, key, na, model.nu(), model.ny(), &out)) {
+  if (LoadCache(cache, key, na, model.nu(), model.ny(), &out)) {
     return out;
   }
   out.u.resize(model.nu(), na);
@@ -252,7 +247,7 @@ NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
     runs += r.evaluations + 1;
   });
   out.runs = runs;
-  if (!cache_file.empty()) WriteCache(cache_file, key, out);
+  WriteCache(cache, key, out);
   return out;
 }
 

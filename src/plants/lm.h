@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "src/io/cache.h"
 #include "src/io/json_util.h"
 #include "src/numerics/levenberg_marquardt.h"
 #include "src/plants/plant.h"
@@ -74,16 +75,11 @@ struct NodeOptima {
 };
 
 /// Runs MinimizeTask at every row of `centers` (Na × Np), on `threads` clones of the
-/// model. If cache_file is not empty: loads it when its key (model_id, centers, LM
-/// options) matches, else computes and writes it (atomically), with the runs it took. A
+/// model. With a cache: read back when its entry of this key (model_id, centers, LM
+/// options) is whole, else computed and written (whole), with the runs it took. A
 /// progress line goes to stderr. Throws std::runtime_error if a node fails.
-/// The cache file of the node optima in `cache_dir` (named by their key), "" for no cache.
-std::string NodeOptimaCacheFile(const std::string& cache_dir, const std::string& model_id,
-                                const Eigen::Ref<const Eigen::MatrixXd>& centers,
-                                const LmOptions& options);
-
 NodeOptima ComputeNodeOptima(const Plant& model, const std::string& model_id,
                              const Eigen::Ref<const Eigen::MatrixXd>& centers,
-                             const LmOptions& options, int threads, const std::string& cache_file);
+                             const LmOptions& options, int threads, const OfflineCache& cache);
 
 }  // namespace taskff

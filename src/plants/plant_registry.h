@@ -23,9 +23,9 @@ using PlantBuilder =
 
 struct PlantRegistration {
   PlantBuilder build;
-  /// Options that do not change the plant's behaviour (a model file's path), left out of
-  /// its identity in caches and checkpoints.
-  std::vector<std::string> not_identity;
+  /// Options that name a file the plant is built from (a model file): in its identity in
+  /// caches and checkpoints by the file's content (KEY_fnv1a64), not by its path.
+  std::vector<std::string> file_options;
 };
 
 /// Adds a plant type. Throws std::logic_error if the name is taken; returns true.

@@ -1,8 +1,5 @@
 #include "src/plants/trajectory.h"
 
-#include <cstdlib>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "src/io/csv.h"
@@ -32,26 +29,17 @@ void WriteTrajectoryCsv(const Trajectory& trajectory, const std::string& path) {
 }
 
 Trajectory ReadTrajectoryCsv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("trajectory '" + path + "' cannot be opened");
+  return ParseTrajectoryCsv(ReadTextFile(path), "trajectory '" + path + "'");
+}
+
+Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& what) {
+  const CsvTable csv = ParseCsv(text, what);
   Trajectory t;
-  std::string line;
-  if (!std::getline(in, line) || line.empty())
-    throw std::runtime_error("trajectory '" + path + "' has no header");
-  std::stringstream header(line);
-  for (std::string name; std::getline(header, name, ',');) t.columns.push_back(name);
-  for (int number = 2; std::getline(in, line); ++number) {
-    std::stringstream row(line);
-    std::size_t n = 0;
-    for (std::string cell; std::getline(row, cell, ','); ++n) {
-      char* end = nullptr;
-      t.values.push_back(std::strtod(cell.c_str(), &end));
-      if (cell.empty() || *end != '\0') n = t.columns.size() + 1;  // reported below
-    }
-    if (n != t.columns.size()) {
-      throw std::runtime_error("trajectory '" + path + "': line " + std::to_string(number) +
-                               " is malformed");
-    }
+  t.columns = csv.header;
+  t.values.reserve(csv.rows.size() * csv.header.size());
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    for (const std::string& cell : csv.rows[r])
+      t.values.push_back(CsvNumber(cell, what + ": row " + std::to_string(r + 1)));
   }
   return t;
 }

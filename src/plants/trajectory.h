@@ -23,7 +23,11 @@ struct Trajectory {
 /// Throws std::runtime_error naming the file if it cannot be written.
 void WriteTrajectoryCsv(const Trajectory& trajectory, const std::string& path);
 /// Reads a file written by WriteTrajectoryCsv (the values round-trip exactly). Throws
-/// std::runtime_error naming the file and line if it is missing or malformed.
+/// std::runtime_error naming the file if it cannot be read, std::invalid_argument naming
+/// it and the row if it is malformed (ParseTrajectoryCsv).
 Trajectory ReadTrajectoryCsv(const std::string& path);
+/// The same from the text of such a file, `what` naming it in messages: an empty or cut
+/// text, a row of another width and a cell that is not a number are refused.
+Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& what);
 
 }  // namespace taskff

@@ -84,6 +84,8 @@ py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int thr
   options.progress = progress;
   options.plots = plots;
   options.resume = resume;
+  if (plots && scene->plots)
+    options.extra_files = [scene](const std::string& dir) { WriteStrip(*scene, dir); };
   options.interrupted = [] {  // Ctrl-C: Python's handler runs here, between two tasks
     py::gil_scoped_acquire gil;
     return PyErr_CheckSignals() != 0;
@@ -93,7 +95,6 @@ py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int thr
     py::gil_scoped_release release;  // a Python learner takes the GIL when it is called
     CheckSceneRunnable(*scene);
     r = RunScene(*scene, options);
-    if (plots && scene->plots) WriteStrip(*scene, out);
   }
   return ResultToPython(r);
 }

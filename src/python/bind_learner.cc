@@ -28,7 +28,7 @@ LearnerContext MakeContext(const std::shared_ptr<PlantHandle>& plant,
     std::lock_guard<std::mutex> lock(model->mutex);
     c.SetModel(*model->plant, "python:" + model->plant->name());
   }
-  c.cache_dir = cache_dir;
+  c.cache = OfflineCache(cache_dir);
   c.threads = threads;
   return c;
 }
@@ -137,7 +137,7 @@ learners, an offline model plant (possibly with wrong parameters).)doc")
             return py::cast(std::make_shared<PlantHandle>(c.model->Clone()));
           },
           "A copy of the offline model plant, or None.")
-      .def_readonly("cache_dir", &LearnerContext::cache_dir)
+      .def_property_readonly("cache_dir", [](const LearnerContext& c) { return c.cache.dir(); })
       .def_readonly("threads", &LearnerContext::threads)
       .def("__deepcopy__", [](const LearnerContext& c, py::dict) { return c; })
       .def("__repr__", [](const LearnerContext& c) {

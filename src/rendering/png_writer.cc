@@ -7,14 +7,14 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "src/io/files.h"
+
 namespace taskff {
 
 void WritePngBottomUp(const std::string& path, const unsigned char* rgb, int width, int height,
                       const PngOptions& options) {
   const std::string tmp = path + ".tmp";
-  std::FILE* file = std::fopen(tmp.c_str(), "wb");
-  if (file == nullptr)
-    throw std::runtime_error("cannot write '" + path + "': " + std::strerror(errno));
+  std::FILE* file = OpenNewFile(tmp, path);  // never through a link planted under its name
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png != nullptr ? png_create_info_struct(png) : nullptr;
   if (png == nullptr || info == nullptr || setjmp(png_jmpbuf(png))) {

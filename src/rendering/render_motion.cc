@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -16,6 +17,8 @@
 #include <thread>
 
 #include "src/io/files.h"
+#include "src/io/output_folder.h"
+#include "src/io/text.h"
 #include "src/rendering/video_pipe.h"
 
 namespace taskff {
@@ -161,6 +164,13 @@ ArmPose PoseAt(const Trajectory& trajectory, double t) {
 
 namespace {
 
+// frame_00000.png, …: the name of frame `index`.
+std::string FrameName(int index) {
+  char name[32];
+  std::snprintf(name, sizeof name, "frame_%05d.png", index);
+  return name;
+}
+
 void CheckMotionOptions(const MotionOptions& options) {
   if (!(options.fps > 0) || !std::isfinite(options.fps) || options.fps > 10000) {
     std::ostringstream os;
@@ -210,12 +220,26 @@ MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
     throw std::invalid_argument("1 to 8 panels, each at least a pixel wide: " + std::to_string(n) +
                                 " panels in a width of " + std::to_string(w));
   const Clock::time_point start = Clock::now();
-  std::optional<FolderLock> lock;  // one writer per folder (the frames')
-  if (options.frames) {
-    lock.emplace(out_dir, FolderLock::Mode::kRefuse);
-    EnsureWritableDir(out_dir);
-  }
   MotionStats stats;
+  const double tf = plant.options().motion_time + plant.options().observe_time;
+  stats.frames = static_cast<int>(std::floor(tf * options.fps + 1e-9)) + 1;
+  if (stats.frames > kMaxFrames) {
+    throw std::invalid_argument("fps " + FormatDouble(options.fps) + " over a motion of " +
+                                FormatDouble(tf) + " s is " + std::to_string(stats.frames) +
+                                " frames, more than the limit of " + std::to_string(kMaxFrames));
+  }
+  std::optional<OutputFolder> folder;  // one writer, and only a render's folder
+  if (options.frames) {
+    folder.emplace(out_dir, OutputKind::kRender);
+    folder->Clear();  // an earlier render's frames: what is left is this render's
+    std::vector<std::string> own;
+    for (int f = 0; f < stats.frames; ++f) own.push_back(FrameName(f));
+    const std::filesystem::path video(options.video);
+    if (!options.video.empty() && PathWithin(video.parent_path().string(), out_dir) &&
+        PathWithin(out_dir, video.parent_path().string()))
+      own.push_back(video.filename().string());
+    folder->Own(own);
+  }
 
   std::unique_ptr<Plant> sim = plant.Clone();
   sim->SetMeasurementNoise(0.0, 0);
@@ -231,8 +255,6 @@ MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
   ArmRenderer renderer(plant, options.render);
   stats.backend = renderer.backend();
   const ArmPose goal = GoalPose(p);
-  const double tf = plant.options().motion_time + plant.options().observe_time;
-  stats.frames = static_cast<int>(std::floor(tf * options.fps + 1e-9)) + 1;
   std::vector<const Trajectory*> shown;
   for (const Trajectory& m : motions) shown.push_back(&m);
   renderer.FitTo(MotionPoses(shown, goal, tf));
@@ -242,12 +264,9 @@ MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
     video = std::make_unique<VideoPipe>(options.video, options.render.width, options.render.height,
                                         options.fps);
   const auto sink = [&](int index, const unsigned char* rgb) {
-    if (options.frames) {
-      char name[64];
-      std::snprintf(name, sizeof name, "/frame_%05d.png", index);
-      WritePngBottomUp(out_dir + name, rgb, options.render.width, options.render.height,
-                       options.png);
-    }
+    if (options.frames)
+      WritePngBottomUp(out_dir + "/" + FrameName(index), rgb, options.render.width,
+                       options.render.height, options.png);
     if (video) video->Write(rgb);
   };
   EncoderQueue encoder(options.render.width, options.render.height, sink);
@@ -275,6 +294,7 @@ MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
     video->Finish();
     stats.video = options.video;
   }
+  if (folder) folder->Seal();
   stats.total_s = Seconds(start, Clock::now());
   return stats;
 }

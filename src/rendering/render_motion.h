@@ -17,6 +17,10 @@
 
 namespace taskff {
 
+/// The most frames one render writes (fps × the motion's duration, plus one): 100 000
+/// frames of 640 × 480 are about 5 GB of PNGs.
+inline constexpr int kMaxFrames = 100000;
+
 struct MotionOptions {
   RenderOptions render;
   double fps = 30;
@@ -41,9 +45,12 @@ struct MotionStats {
 };
 
 /// Renders task p with feedforward u into out_dir (the PNGs, if options.frames) and
-/// options.video. Throws std::invalid_argument for bad options (fps ≤ 0, size, an odd size
-/// for a video) or a diverged task, std::runtime_error for an unwritable folder, a
-/// rendering failure or a failed ffmpeg (no video is then left under its name).
+/// options.video. The frames' folder must be new, empty or a render's (output_folder.h):
+/// an earlier render's frames are removed first, so that it holds this render's alone.
+/// Throws std::invalid_argument for bad options (fps ≤ 0, size, an odd size for a video,
+/// more than kMaxFrames frames), a folder that is not a render's or a diverged task,
+/// std::runtime_error for an unwritable folder, a rendering failure or a failed ffmpeg
+/// (no video is then left under its name).
 MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
                          const std::string& out_dir, const MotionOptions& options);
 

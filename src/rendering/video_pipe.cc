@@ -58,6 +58,7 @@ VideoPipe::VideoPipe(const std::string& path, int width, int height, double fps)
   }
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   if (!parent.empty()) std::filesystem::create_directories(parent);
+  std::remove(temporary_.c_str());  // ffmpeg opens it itself: never through a planted link
   int pipe_fds[2];
   if (pipe(pipe_fds) != 0) throw std::runtime_error("video: pipe() failed");
   const std::string size = std::to_string(width) + "x" + std::to_string(height);

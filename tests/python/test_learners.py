@@ -219,7 +219,8 @@ def test_taskff_run_writes_exactly_the_programs_files(scenes, tmp_path):
     assert sorted(p.name for p in (tmp_path / "py").iterdir()) == files
     assert "motion_strip.png" in files and "fig5_learning_curve.png" in files
     for name in files:
-        if not name.startswith("timing") and name != "checkpoint.json":
+        # timing.*, the checkpoint and the seal (.taskff: timing.*'s checksums) hold times
+        if not name.startswith("timing") and name not in ("checkpoint.json", ".taskff"):
             assert read_bytes(tmp_path / "py" / name) == read_bytes(tmp_path / "cli" / name), name
 
 

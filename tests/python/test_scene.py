@@ -63,7 +63,8 @@ def test_taskff_run_is_refused_a_folder_another_process_writes(scenes, tmp_path)
     import fcntl
 
     out = tmp_path / "busy"
-    with open(str(out) + ".lock", "w") as lock:  # the program's lock: flock on DIR.lock
+    out.mkdir()
+    with open(out / ".taskff.lock", "w") as lock:  # the program's lock: flock on DIR/.taskff.lock
         fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         lock.write("pid 1: another program\n")  # as the holder names itself
         lock.flush()
