@@ -224,7 +224,7 @@ TEST(Refusal, PhysicsLimitsAreInputErrorsOrDivergedTasks) {
   // A payload that makes every held-out task diverge: R is not a number, exit 3.
   ExpectRefused("run " + kScenes + "fig5.json --out " + d +
                     " --set 'events=[{\"at\": 2, \"set\": {\"plant.payload\": 1e308}}]'" + kSmall,
-                3, "the run's held-out R is");
+                3, "the run's held-out R diverged");
 }
 
 }  // namespace

@@ -12,7 +12,8 @@
 # (R at every checkpoint, the learning runs spent, R within budgets of runs, the probed
 # learner's refinement R_j), R against the learning runs (runs_plot.png), the learning
 # curves, the test motion with zero and each learner's feedforward, a motion strip and a
-# video (out/fig5/test_motion.mp4, where ffmpeg is installed).
+# video (out/fig5/report/test_motion.mp4, where ffmpeg is installed), into out/fig5/report/
+# (a writer never writes into a folder of its inputs).
 # Extra arguments go to every `taskff run` (e.g. --seed 2, --set heldout.count=100).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -33,5 +34,5 @@ if [ "$status" != 0 ]; then
 fi
 ./build/taskff run scenes/fig5_probe.json --out out/fig5/probed --threads 2 "$@"
 echo "== the three runs done in $((SECONDS - start)) s =="
-./build/taskff report --out out/fig5 --video out/fig5/test_motion.mp4 \
+./build/taskff report --out out/fig5/report --video out/fig5/report/test_motion.mp4 \
   papers=out/fig5/papers least_squares=out/fig5/least_squares probed=out/fig5/probed

@@ -1,5 +1,6 @@
 // taskff collect: a sweep folder's finished cells merged (sweep.csv, sweep.md, plots; the
 // comparison files for a sweep of learners × seeds), its table printed.
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -40,6 +41,12 @@ int Collect(const std::string& dir) {
   std::ifstream md(dir + (comparison ? "/comparison.md" : "/sweep.md"));
   std::cout << md.rdbuf() << "results in " << dir << "/sweep.csv, sweep.md"
             << (comparison ? ", comparison.md" : "") << "\n";
+  if (r.done > 0 && r.diverged == r.done) {  // as a run whose R diverged: no result at all
+    std::fprintf(stderr,
+                 "taskff: the held-out R of every one of the %d cells diverged: not a result\n",
+                 r.done);
+    return kExitTaskFailed;
+  }
   return r.left_out.empty() ? kExitOk : kExitTaskFailed;
 }
 

@@ -38,7 +38,7 @@ class Eval final : public Command {
                   FormatDouble(e.norm_y[i]).c_str());
     }
     std::printf("R = mean|Y(U=0)| / mean|Y| = %s over %zu tasks\n",
-                FormatDouble(e.reduction).c_str(), tasks.size());
+                RField(RankedR(e.reduction)).c_str(), tasks.size());
     return kExitOk;
   }
 

@@ -3,10 +3,12 @@
 // a motion strip with a row per run and zero feedforward, and a video with a panel per run
 // and zero feedforward.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "src/cli/cli.h"
 #include "src/experiments/experiment.h"
+#include "src/io/files.h"
 #ifdef TASKFF_WITH_RENDER
 #include "src/rendering/render_motion.h"
 #include "src/rendering/video_pipe.h"
@@ -76,8 +78,11 @@ class Report final : public Command {
     std::vector<ReportRun> runs;
     for (const std::string& r : runs_) runs.push_back(ParseReportRun(r));
 #ifdef TASKFF_WITH_RENDER
-    std::cout << WriteRunsReport(out_, runs, [&](const std::string& out) {
-      WriteStripAndVideo(out, video_, DefaultCacheDir(), runs);
+    std::cout << WriteRunsReport(out_, runs, [&](OutputFolder& folder) {
+      const std::filesystem::path video(video_);  // the report's own file, when it is inside
+      if (!video_.empty() && ResolvedPath(video.parent_path().string()) == ResolvedPath(out_))
+        folder.Own({video.filename().string()});
+      WriteStripAndVideo(folder.dir(), video_, DefaultCacheDir(), runs);
     });
     const char* strip = ", runs_plot.png, motion_strip.png";
 #else

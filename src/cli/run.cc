@@ -76,7 +76,7 @@ class RunSubcommand final : public Command {
     options.threads = threads_;
     options.plots = !no_plots_;
     if (options.plots && scene.plots)  // under the run's claim of its folder, before its seal
-      options.extra_files = [&scene](const std::string& dir) { WriteMotionStrip(scene, dir); };
+      options.extra_files = [&scene](OutputFolder& f) { WriteMotionStrip(scene, f.dir()); };
     RunResult r;
     if (keep_going_) {
       if (!ContinueRun(scene, options, &r)) {
@@ -89,12 +89,12 @@ class RunSubcommand final : public Command {
     }
     std::fputs(RunSummaryText(scene, r, options.out_dir).c_str(), stdout);
     const Checkpoint& last = r.checkpoints.back();
-    if (!std::isfinite(last.reduction)) {
-      std::fprintf(
-          stderr,
-          "taskff: the run's held-out R is %s (%d of %zu held-out tasks diverged): not a result\n",
-          FormatDouble(last.reduction).c_str(), last.diverged,
-          static_cast<std::size_t>(scene.heldout_count));
+    if (RankedR(last.reduction) == kDivergedR) {
+      std::fprintf(stderr,
+                   "taskff: the run's held-out R diverged (%d of %zu held-out tasks diverged, mean "
+                   "|Y| %s, with U = 0 %s): not a result\n",
+                   last.diverged, static_cast<std::size_t>(scene.heldout_count),
+                   FormatDouble(last.mean_y).c_str(), FormatDouble(last.mean_y0).c_str());
       return kExitTaskFailed;
     }
     return kExitOk;

@@ -44,17 +44,21 @@ std::string BandPlot(const std::string& csv, const std::vector<LearnerSpec>& lea
   return gp.str();
 }
 
-// R of each run at the checkpoint after `tasks` tasks (NaN where a run has none).
+// R of each run at the checkpoint after `tasks` tasks (RankedR: kDivergedR for a diverged
+// one); a run without that checkpoint adds nothing.
 std::vector<double> ReductionsAt(const std::vector<const RunResult*>& runs, int tasks) {
   std::vector<double> r;
   for (const RunResult* run : runs) {
-    double value = NAN;
     for (const Checkpoint& cp : run->checkpoints) {
-      if (cp.tasks == tasks) value = cp.reduction;
+      if (cp.tasks == tasks) r.push_back(RankedR(cp.reduction));
     }
-    r.push_back(value);
   }
   return r;
+}
+
+// The fields of a median, min and max of R (RField).
+void AppendRFields(const double* range, std::vector<std::string>* row) {
+  for (int i = 0; i < 3; ++i) row->push_back(RField(range[i]));
 }
 
 // comparison_heldout.csv and its plot: median, min and max over seeds of the held-out R
@@ -66,13 +70,14 @@ void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
     for (const char* s : {"_r_median", "_r_min", "_r_max"}) header.push_back(spec.label + s);
   }
   CsvWriter csv(out_dir + "/comparison_heldout.csv", header);
-  std::vector<double> row(header.size());
   for (const Checkpoint& cp : by_learner.front().front()->checkpoints) {
-    row[0] = cp.tasks;
+    std::vector<std::string> row = {std::to_string(cp.tasks)};
     for (std::size_t l = 0; l < by_learner.size(); ++l) {
-      MedianAndRange(ReductionsAt(by_learner[l], cp.tasks), &row[1 + 3 * l]);
+      double range[3];
+      MedianAndRange(ReductionsAt(by_learner[l], cp.tasks), range);
+      AppendRFields(range, &row);
     }
-    csv.Row(row.data());
+    csv.Row(row);
   }
   csv.Close();
   std::ostringstream gp;
@@ -128,9 +133,11 @@ std::vector<std::vector<const RunResult*>> ByLearner(const Scene& scene,
   return by_learner;
 }
 
+// The tasks of the first checkpoint whose R reaches `target` (∞: never; a diverged one
+// never does).
 double FirstReaching(const RunResult& r, double target) {
   for (const Checkpoint& cp : r.checkpoints) {
-    if (cp.reduction >= target) return static_cast<double>(cp.tasks);
+    if (RankedR(cp.reduction) >= target) return static_cast<double>(cp.tasks);
   }
   return static_cast<double>(INFINITY);
 }
@@ -146,7 +153,7 @@ std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_
   std::vector<double> r, t10, t20, secs, runs;
   for (const CompareJob& job : all) {
     if (job.learner != l) continue;
-    r.push_back(job.result.checkpoints.back().reduction);
+    r.push_back(RankedR(job.result.checkpoints.back().reduction));
     t10.push_back(FirstReaching(job.result, 10));
     t20.push_back(FirstReaching(job.result, 20));
     secs.push_back(job.seconds);
@@ -171,7 +178,7 @@ std::vector<double> RefinementMedians(const std::vector<const RunResult*>& runs)
     std::vector<double> v;
     for (const RunResult* r : runs)
       if (j < r->checkpoints.back().refinement.size())
-        v.push_back(r->checkpoints.back().refinement[j]);
+        v.push_back(RankedR(r->checkpoints.back().refinement[j]));
     medians.push_back(Median(v));
   }
   return medians;
@@ -189,13 +196,19 @@ std::vector<RunsSeries> ComparisonSeries(
       std::vector<double> runs, r;
       for (const RunResult* run : by_learner[l]) {
         runs.push_back(static_cast<double>(run->checkpoints[c].runs.total()));
-        r.push_back(run->checkpoints[c].reduction);
+        r.push_back(RankedR(run->checkpoints[c].reduction));
       }
       s.points.emplace_back(Median(runs), Median(r));
     }
     series.push_back(std::move(s));
   }
   return series;
+}
+
+Json RefinementJson(const std::vector<double>& rj) {
+  Json j = Json::array();
+  for (const double r : rj) j.push_back(RJson(r));
+  return j;
 }
 
 // comparison.csv (deterministic: the same for any --jobs), comparison.md (with the
@@ -226,32 +239,34 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
     std::vector<double> row = ComparisonRow(all, l);
     row.insert(row.begin(), static_cast<double>(l));
     const std::vector<double> rj = RefinementMedians(by_learner[l]);
-    std::vector<double> csv_row(row.begin(), row.begin() + 7);  // all but the seconds
-    csv_row.push_back(row[8]);
-    for (std::size_t j = 0; j < refined; ++j) csv_row.push_back(j < rj.size() ? rj[j] : NAN);
-    csv.Row(csv_row.data());
+    std::vector<std::string> csv_row = {std::to_string(l), FormatDouble(row[1])};
+    AppendRFields(&row[2], &csv_row);
+    for (int c : {5, 6, 8}) csv_row.push_back(FormatDouble(row[c]));  // all but the seconds
+    for (std::size_t j = 0; j < refined; ++j)
+      csv_row.push_back(RField(j < rj.size() ? rj[j] : NAN));
+    csv.Row(csv_row);
     md << "| " << spec.label << " | ";
     for (int at : scene.compare_table_at) {
       double range[3];
       MedianAndRange(ReductionsAt(by_learner[l], at), range);
-      md << TableCell(range[0]) << " (" << TableCell(range[1]) << "–" << TableCell(range[2])
-         << ") | ";
+      md << RCell(range[0], 4, FormatSignificant) << " (" << RCell(range[1], 4, FormatSignificant)
+         << "–" << RCell(range[2], 4, FormatSignificant) << ") | ";
     }
-    for (int c = 2; c <= 4; ++c) md << TableCell(row[c]) << " | ";
+    for (int c = 2; c <= 4; ++c) md << RCell(row[c], 4, FormatSignificant) << " | ";
     for (std::size_t j = 2; j <= refined; ++j)
-      md << (j <= rj.size() ? TableCell(rj[j - 1]) : "—") << " | ";
+      md << (j <= rj.size() ? RCell(rj[j - 1], 4, FormatSignificant) : "—") << " | ";
     md << FormatCount(row[8]) << " | ";
     for (int c = 5; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
     table.push_back({{"label", spec.label},
                      {"name", spec.name},
-                     {"reduction_median", JsonNumber(row[2])},
-                     {"reduction_min", JsonNumber(row[3])},
-                     {"reduction_max", JsonNumber(row[4])},
+                     {"reduction_median", RJson(row[2])},
+                     {"reduction_min", RJson(row[3])},
+                     {"reduction_max", RJson(row[4])},
                      {"tasks_to_r10", JsonNumber(row[5])},
                      {"tasks_to_r20", JsonNumber(row[6])},
                      {"seconds", row[7]},
                      {"learning_runs", JsonNumber(row[8])},
-                     {"refinement", NumbersToJson(rj)}});
+                     {"refinement", RefinementJson(rj)}});
   }
   csv.Close();
   const std::vector<RunsSeries> series = ComparisonSeries(scene, by_learner);
@@ -272,6 +287,7 @@ void WriteComparisonCurves(const std::string& out_dir, const Scene& scene,
     for (const char* s : {"_median", "_min", "_max"}) header.push_back(spec.label + s);
   }
   CsvWriter curves(out_dir + "/comparison_curves.csv", header);
+  bool drawable = false;  // a finite ‖Y‖ to draw on the log axis
   std::vector<double> row(header.size());
   for (int k = 0; k < scene.task_count; ++k) {
     row[0] = k + 1;
@@ -285,6 +301,7 @@ void WriteComparisonCurves(const std::string& out_dir, const Scene& scene,
       }
       MedianAndRange(std::move(v), &row[1 + 3 * l]);
     }
+    for (std::size_t i = 1; i < row.size(); ++i) drawable = drawable || std::isfinite(row[i]);
     curves.Row(row.data());
   }
   curves.Close();
@@ -296,7 +313,7 @@ void WriteComparisonCurves(const std::string& out_dir, const Scene& scene,
         "top\n"
      << "set style fill transparent solid 0.2 noborder\nplot "
      << BandPlot("comparison_curves.csv", scene.compare_learners, "lines");
-  Plot(out_dir, "comparison_curves", gp.str());
+  if (drawable) Plot(out_dir, "comparison_curves", gp.str());  // every task diverged: no picture
 }
 
 }  // namespace

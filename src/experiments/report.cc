@@ -116,7 +116,7 @@ std::vector<RunsSeries> Series(const std::vector<LoadedRun>& runs) {
   for (const LoadedRun& r : runs) {
     RunsSeries s{r.run.label, {}, false};
     for (const Checkpoint& c : r.result.checkpoints)
-      s.points.emplace_back(static_cast<double>(c.runs.total()), c.reduction);
+      s.points.emplace_back(static_cast<double>(c.runs.total()), RankedR(c.reduction));
     try {
       s.oracle = TraitsOfLearner(r.result.summary.value("learner", "")).oracle;
     } catch (const std::invalid_argument&) {  // a learner this program does not know
@@ -152,11 +152,11 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
       const auto it =
           std::find_if(cs.begin(), cs.end(), [&](const Checkpoint& c) { return c.tasks == tasks; });
       if (it != cs.end()) {
-        md << " " << FormatFixed(it->reduction, 2) << " |";
-        csv << "," << FormatDouble(it->reduction) << ",0";
+        md << " " << RCell(RankedR(it->reduction), 2) << " |";
+        csv << "," << RField(RankedR(it->reduction)) << ",0";
       } else if (tasks > cs.back().tasks) {
-        md << " " << FormatFixed(cs.back().reduction, 2) << " † |";
-        csv << "," << FormatDouble(cs.back().reduction) << ",1";
+        md << " " << RCell(RankedR(cs.back().reduction), 2) << " † |";
+        csv << "," << RField(RankedR(cs.back().reduction)) << ",1";
         any_carried = true;
       } else {
         md << " — |";
@@ -178,7 +178,7 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
     md << "\n| R_" << j << ": " << j << " runs per new task (refinement) |";
     for (const LoadedRun& r : runs) {
       const std::vector<double>& rj = r.result.checkpoints.back().refinement;
-      md << " " << (j <= rj.size() ? FormatFixed(rj[j - 1], 2) : "—") << " |";
+      md << " " << (j <= rj.size() ? RCell(RankedR(rj[j - 1]), 2) : "—") << " |";
     }
   }
   md << "\n| time (s) |";
@@ -323,7 +323,7 @@ Trajectory ReadRunMotion(const std::string& dir, const std::string& name) {
 }
 
 std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs,
-                            const std::function<void(const std::string&)>& extra_files) {
+                            const std::function<void(OutputFolder&)>& extra_files) {
   std::vector<std::string> inputs;
   for (const ReportRun& run : runs) inputs.push_back(run.dir);
   RefuseOutputOverInputs("report", out_dir, inputs);
@@ -339,7 +339,7 @@ std::string WriteRunsReport(const std::string& out_dir, const std::vector<Report
                            "held-out set",
                            Series(loaded));
   WriteTestMotion(out_dir, loaded);
-  if (extra_files) extra_files(out_dir);
+  if (extra_files) extra_files(folder);
   folder.Seal();
   return markdown;
 }

@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "src/io/output_folder.h"
 #include "src/plants/trajectory.h"
 
 namespace taskff {
@@ -33,13 +34,14 @@ ReportRun ParseReportRun(const std::string& text);
 
 /// Writes the report of `runs` into out_dir (a new or empty folder, or a report's: an
 /// earlier report's files are removed first) and returns the table as Markdown;
-/// extra_files(out_dir) adds the caller's (motion_strip.png) under the folder's claim.
+/// extra_files(folder) adds the caller's (motion_strip.png, a video) under the folder's
+/// claim (names not in ReportFileNames Own-ed first).
 /// Every run file is checked against its run's seal before it is read. Throws
 /// std::invalid_argument if out_dir is, contains or lies inside a run's folder, the runs are
 /// not of the same tasks (naming what differs), a label repeats, or a run's files are not
 /// whole.
 std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs,
-                            const std::function<void(const std::string&)>& extra_files = {});
+                            const std::function<void(OutputFolder&)>& extra_files = {});
 /// The files a report writes (its folder's marker lists them).
 std::vector<std::string> ReportFileNames();
 /// A motion file (test_motion_*.csv) of a finished run, checked against its seal.

@@ -20,6 +20,23 @@
 
 namespace taskff {
 
+double RankedR(double r) { return std::isfinite(r) && r > 0 ? r : kDivergedR; }
+
+std::string RCell(double r, int digits, std::string (*format)(double, int)) {
+  if (r == kDivergedR) return "diverged";
+  return format(r, digits);  // NaN: "—"
+}
+
+std::string RField(double r) {
+  if (r == kDivergedR) return "diverged";
+  return std::isnan(r) ? "" : FormatDouble(r);
+}
+
+Json RJson(double r) {
+  if (r == kDivergedR) return "diverged";
+  return std::isnan(r) ? Json() : Json(r);
+}
+
 std::vector<std::string> RunFileNames() {
   std::vector<std::string> names = {"curve.csv",
                                     "probes.csv",
@@ -100,14 +117,10 @@ void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd
   csv.Close();
   CsvWriter hc(dir + "/heldout_curve.csv",
                {"tasks", "mean_norm_y0", "mean_norm_y", "reduction", "diverged", "learning_runs"});
-  for (const Checkpoint& cp : checkpoints) {
-    const double r[] = {static_cast<double>(cp.tasks),
-                        cp.mean_y0,
-                        cp.mean_y,
-                        cp.reduction,
-                        static_cast<double>(cp.diverged),
-                        static_cast<double>(cp.runs.total())};
-    hc.Row(r);
+  for (const Checkpoint& cp : checkpoints) {  // R as every table shows it: "diverged", or a number
+    hc.Row({FormatDouble(cp.tasks), FormatDouble(cp.mean_y0), FormatDouble(cp.mean_y),
+            RField(RankedR(cp.reduction)), FormatDouble(cp.diverged),
+            FormatDouble(static_cast<double>(cp.runs.total()))});
   }
   hc.Close();
 }
@@ -313,15 +326,15 @@ std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::st
     std::snprintf(
         line, sizeof line,
         "  after %4d tasks (%ld learning runs): held-out mean |Y| %.5f (U = 0: %.5f), R = "
-        "%.2f%s\n",
-        cp.tasks, cp.runs.total(), cp.mean_y, cp.mean_y0, cp.reduction,
+        "%s%s\n",
+        cp.tasks, cp.runs.total(), cp.mean_y, cp.mean_y0, RCell(RankedR(cp.reduction), 2).c_str(),
         cp.diverged ? (" (" + std::to_string(cp.diverged) + " diverged)").c_str() : "");
     text += line;
   }
   const std::vector<double>& refined = r.checkpoints.back().refinement;
   for (std::size_t j = 1; j < refined.size(); ++j) {
-    std::snprintf(line, sizeof line, "  refined, %zu runs per held-out task: R_%zu = %.2f\n", j + 1,
-                  j + 1, refined[j]);
+    std::snprintf(line, sizeof line, "  refined, %zu runs per held-out task: R_%zu = %s\n", j + 1,
+                  j + 1, RCell(RankedR(refined[j]), 2).c_str());
     text += line;
   }
   const Json& t = r.timing;

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <map>
 #include <optional>
 #include <string>
@@ -13,6 +14,7 @@
 #include "src/experiments/checkpoint.h"
 #include "src/experiments/scene.h"
 #include "src/io/json_util.h"
+#include "src/io/text.h"
 
 namespace taskff {
 
@@ -46,6 +48,22 @@ struct RunResult {
   Json summary;                         // what summary.json holds (deterministic)
   Json timing;                          // what timing.json holds (wall-clock times)
 };
+
+/// R in every table, CSV file and plot (SPEC §6): a number when it is finite and positive;
+/// otherwise the run has none, it diverged (a held-out mean ‖Y‖ that is not finite). A
+/// diverged R ranks below every number, as kDivergedR (−∞): a median over seeds that falls
+/// on a diverged run says so, and a diverged run never reaches a "tasks to R = 10".
+inline constexpr double kDivergedR = -std::numeric_limits<double>::infinity();
+/// A checkpoint's R if it is a number (finite, > 0), else kDivergedR (∞/∞ is NaN: diverged
+/// too). Only for an R that exists: a missing one is NaN, and is not passed through this.
+double RankedR(double r);
+/// A table's R: "diverged", "—" for NaN (none), else format(r, digits) (FormatFixed,
+/// FormatSignificant).
+std::string RCell(double r, int digits, std::string (*format)(double, int) = &FormatFixed);
+/// A CSV file's R: "diverged", "" for NaN (none), else FormatDouble(r).
+std::string RField(double r);
+/// A JSON R: "diverged", null for NaN (none), else the number.
+Json RJson(double r);
 
 /// Every file a run writes into its folder, the plots' scripts and logs and the motion
 /// strip (the program's, RunOptions::extra_files) included: what its folder's marker lists

@@ -365,7 +365,7 @@ RunResult SceneRun::Finish() {
   WriteFileDurably(dir_ + "/timing.json", result.timing.dump(2) + "\n");
   if (options_.plots && scene_.plots)
     DrawRunPlots(dir_, scene_, result, plant_->np(), plant_->test_motion().has_value());
-  if (options_.extra_files) options_.extra_files(dir_);
+  if (options_.extra_files) options_.extra_files(*folder_);
   folder_->Seal();  // finished: readers check every file against this
   return result;
 }

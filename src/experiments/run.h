@@ -34,8 +34,9 @@ struct RunOptions {
   /// null: RunScene claims it (output_folder.h: a new or empty folder, or a run's).
   OutputFolder* folder = nullptr;
   /// Files of the caller's (the motion strip) written into out_dir once the results are,
-  /// under the folder's claim and before its seal; named in OwnRunFiles. Null: none.
-  std::function<void(const std::string& out_dir)> extra_files;
+  /// under the folder's claim and before its seal (names not in RunFileNames Own-ed
+  /// first). Null: none.
+  std::function<void(OutputFolder& folder)> extra_files;
   /// Asked after every task; true stops the run with RunInterrupted (the Python module
   /// asks whether Ctrl-C was pressed). Null: never.
   std::function<bool()> interrupted;

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
+#include "src/experiments/results.h"
 #include "src/io/files.h"
 #include "src/io/plot.h"
 #include "src/io/text.h"
@@ -25,7 +26,7 @@ void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
   if (!std::isfinite(lowest)) return;  // nothing spent: nothing to draw on a log axis
   for (std::size_t i = 0; i < series.size(); ++i) {
     const RunsSeries& s = series[i];
-    if (s.points.empty()) continue;
+    if (s.points.empty() || (s.oracle && s.points.back().second == kDivergedR)) continue;
     gp << (drawn++ ? ", " : "plot ");
     if (s.oracle) {
       gp << FormatDouble(s.points.back().second) << " with lines dt 2 lw 2 lc " << i + 1
@@ -33,14 +34,14 @@ void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
       continue;
     }
     for (const auto& [runs, r] : s.points) {
-      if (runs > 0) csv << i << "," << FormatDouble(runs) << "," << FormatDouble(r) << "\n";
+      if (runs > 0) csv << i << "," << FormatDouble(runs) << "," << RField(r) << "\n";
     }
     gp << GnuplotQuote(name + ".csv") << " every ::1 using ($1 == " << i << " ? $2 : 1/0):3"
        << " with linespoints lw 2 pt 7 lc " << i + 1 << " title " << GnuplotQuote(s.label);
   }
   gp << "\n";
   WriteFileDurably(dir + "/" + name + ".csv", csv.str());
-  Plot(dir, name, gp.str(), 1000, 600);
+  if (drawn > 0) Plot(dir, name, gp.str(), 1000, 600);  // every series diverged: no picture
 }
 
 std::vector<double> RunBudgets(const std::vector<RunsSeries>& series) {
@@ -76,8 +77,7 @@ std::string BudgetTable(const std::vector<RunsSeries>& series) {
   md << "\n";
   for (double budget : RunBudgets(series)) {
     md << "| " << FormatCount(budget) << " |";
-    for (const RunsSeries& s : series)
-      md << " " << FormatFixed(ReductionWithin(s, budget), 2) << " |";
+    for (const RunsSeries& s : series) md << " " << RCell(ReductionWithin(s, budget), 2) << " |";
     md << "\n";
   }
   if (oracle)

@@ -94,6 +94,23 @@ SweepCell MakeCell(const std::vector<GridField>& grid, const std::vector<std::si
   return cell;
 }
 
+// The number of cells, bounded before one is made (a product that would pass the limit is
+// refused as it grows, so it never overflows).
+void CheckCellCount(const std::vector<GridField>& grid, std::size_t learners, std::size_t seeds) {
+  std::uint64_t cells = static_cast<std::uint64_t>(learners) * seeds;
+  std::string factors =
+      std::to_string(learners) + " learner(s) × " + std::to_string(seeds) + " seed(s)";
+  for (const GridField& g : grid) {
+    factors += " × " + std::to_string(g.values.size()) + " values of " + g.field;
+    cells = cells > kMaxSweepCells ? cells : cells * g.values.size();
+  }
+  if (cells > kMaxSweepCells) {
+    throw std::invalid_argument("sweep: " + factors + " are more than " +
+                                std::to_string(kMaxSweepCells) +
+                                " cells, the limit of one sweep; split it into several");
+  }
+}
+
 // Each cell has a folder of its own: a field swept twice, or values (or labels) whose
 // folder names collide ("a/b" and "a b" are both "a-b"), are refused before any cell runs.
 void CheckNames(const SweepPlan& plan) {
@@ -163,9 +180,10 @@ SweepPlan ReadSweepPlan(const std::string& dir) {
   if (!fs::exists(file))
     throw std::invalid_argument("'" + dir + "' is not a sweep folder: no sweep.json");
   const std::string what = "sweep plan '" + file + "'";
+  const std::string text = ReadTextFileAtMost(file, kMaxSweepPlanBytes, what);
   Json j;
   try {
-    j = ParseJson(ReadTextFile(file), what);
+    j = ParseJson(text, what);
   } catch (const JsonStructureError&) {
     throw;
   } catch (const std::invalid_argument&) {
@@ -252,6 +270,9 @@ SweepPlan SweepPlan::FromJson(const Json& j, const std::string& what) {
     for (const Json& g : j.at("grid")) p.grid.push_back({g.at("field"), g.at("values")});
     p.learners = j.at("learners").get<std::vector<std::string>>();
     p.seeds = j.at("seeds").get<std::vector<std::uint64_t>>();
+    if (j.at("cells").size() > kMaxSweepCells)
+      throw std::invalid_argument(what + ": more than " + std::to_string(kMaxSweepCells) +
+                                  " cells");
     for (const Json& c : j.at("cells")) {
       p.cells.push_back(
           {c.at("name"), c.at("settings"), c.at("values"), c.at("learner"), c.at("seed")});
@@ -274,6 +295,7 @@ SweepPlan PlanCells(SweepPlan plan, const std::vector<GridField>& grid,
   plan.seeds = seeds;
   const auto learners = SweptLearners(scene);
   for (const auto& l : learners) plan.learners.push_back(l.first);
+  CheckCellCount(grid, learners.size(), seeds.size());
   const std::vector<std::string> names = FieldNames(grid);
   std::vector<std::size_t> index(grid.size(), 0);
   for (bool more = true; more;) {
@@ -329,8 +351,8 @@ void WriteSweepPlan(const SweepPlan& plan, const SweepFolder& folder) {
 }
 
 SweepFolder ReadSweepFolder(const std::string& dir) {
-  const Json j =
-      ParseJson(ReadTextFile(dir + "/sweep.json"), "sweep plan '" + dir + "/sweep.json'");
+  const std::string what = "sweep plan '" + dir + "/sweep.json'";
+  const Json j = ParseJson(ReadTextFileAtMost(dir + "/sweep.json", kMaxSweepPlanBytes, what), what);
   if (!j.is_object() || !j.contains("cache") || !j["cache"].is_string())
     throw std::invalid_argument("sweep plan '" + dir + "/sweep.json' names no cache folder");
   return {dir, j["cache"].get<std::string>(), j.value("plots", false)};

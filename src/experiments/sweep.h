@@ -38,6 +38,10 @@ GridField ParseGrid(const std::string& text);
 /// At most kMaxSeeds seeds, each in [0, kMaxSeed], none twice.
 std::vector<std::uint64_t> ParseSeeds(const std::string& text);
 inline constexpr std::uint64_t kMaxSeeds = 10000;
+/// The most cells a sweep plans (grid values × learners × seeds), checked before any is
+/// made: a plan of this many cells is a sweep.json of about 50 MB.
+inline constexpr std::uint64_t kMaxSweepCells = 100000;
+inline constexpr std::size_t kMaxSweepPlanBytes = std::size_t{256} << 20;  // sweep.json
 
 struct SweepCell {
   std::string name;                   // its folder under cells/
@@ -148,6 +152,7 @@ const char* ToString(CellStatus status);
 
 struct CollectReport {
   int done = 0;
+  int diverged = 0;  // done cells whose final R diverged (no number: RankedR)
   std::vector<std::pair<std::string, CellStatus>> left_out;  // cell name and why
   Json comparison;  // the comparison table, for a sweep of learners × seeds all done (else null)
 };

@@ -46,16 +46,16 @@ double Figure(const Json& j) {
 CellResult ReadCell(const std::string& dir, const SweepCell& cell, const Json& summary) {
   const std::string what = "sweep cell '" + cell.name + "'";
   try {
-    CellResult r{&cell, {}, Figure(summary.at("reduction")), 0, 0, 0, {}, {}};
+    CellResult r{&cell, {}, RankedR(Figure(summary.at("reduction"))), 0, 0, 0, {}, {}};
     r.runs = LearningRuns::FromJson(summary.at("plant_runs"));
     const Json refinement = summary.at("heldout").value("refinement", Json::object());
     for (std::size_t j = 1; j <= refinement.size(); ++j)
-      r.refinement.push_back(Figure(refinement.at(std::to_string(j))));
+      r.refinement.push_back(RankedR(Figure(refinement.at(std::to_string(j)))));
     for (const auto& kv : summary.at("reduction_at").items()) {
       double at = 0;
       if (!ParseDouble(kv.key(), &at) || at < 0 || at != std::floor(at) || at > 1e9)
         throw std::invalid_argument("a checkpoint named " + kv.key());
-      r.reduction_at[static_cast<int>(at)] = Figure(kv.value());
+      r.reduction_at[static_cast<int>(at)] = RankedR(Figure(kv.value()));
     }
     const Json& on = summary.at("online");
     r.first10 = Figure(on.at("mean_norm_y_first10"));
@@ -127,13 +127,12 @@ void WriteSweepCsv(const std::string& dir, const SweepPlan& plan,
     s << r.cell->name;
     for (const std::string& v : r.cell->values) s << "," << CsvField(v);
     s << "," << CsvField(r.cell->learner) << "," << r.cell->seed;
-    for (int t : at)
-      s << "," << (r.reduction_at.count(t) ? FormatDouble(r.reduction_at.at(t)) : "");
-    s << "," << FormatDouble(r.reduction) << "," << FormatDouble(r.first10) << ","
+    for (int t : at) s << "," << (r.reduction_at.count(t) ? RField(r.reduction_at.at(t)) : "");
+    s << "," << RField(r.reduction) << "," << FormatDouble(r.first10) << ","
       << FormatDouble(r.last50);
     s << "," << r.runs.online << "," << r.runs.probe << "," << r.runs.offline;
     for (std::size_t j = 0; j < refined; ++j)
-      s << "," << (j < r.refinement.size() ? FormatDouble(r.refinement[j]) : "");
+      s << "," << (j < r.refinement.size() ? RField(r.refinement[j]) : "");
     s << "," << FormatDouble(r.total_s) << "\n";
   }
   WriteFileDurably(dir + "/sweep.csv", s.str());
@@ -206,12 +205,11 @@ void WriteSweepMd(const std::string& dir, const SweepPlan& plan,
     std::ostringstream row;
     row << "|";
     for (std::size_t f = 0; f < plan.grid.size(); ++f) row << " " << g.first[f] << " |";
-    row << " " << g.first.back() << " | " << g.second.size() << " | " << FormatFixed(r[0], 2)
-        << " (" << FormatFixed(r[1], 2) << "–" << FormatFixed(r[2], 2) << ") | "
-        << RunsCell(g.second) << " |";
+    row << " " << g.first.back() << " | " << g.second.size() << " | " << RCell(r[0], 2) << " ("
+        << RCell(r[1], 2) << "–" << RCell(r[2], 2) << ") | " << RunsCell(g.second) << " |";
     for (std::size_t j = 2; j <= refined; ++j)
-      row << " " << FormatFixed(Median(RefinedR(g.second, j)), 2) << " |";
-    for (int t : at) row << " " << FormatFixed(Median(FinalR(g.second, t)), 2) << " |";
+      row << " " << RCell(Median(RefinedR(g.second, j)), 2) << " |";
+    for (int t : at) row << " " << RCell(Median(FinalR(g.second, t)), 2) << " |";
     table += row.str() + "\n";
   }
   table += "\n" + std::to_string(report.done) + " of " + std::to_string(plan.cells.size()) +
@@ -245,8 +243,8 @@ std::string FieldRows(const SweepPlan& plan, const std::vector<CellResult>& done
     if (cells.empty()) continue;
     double r[3];
     MedianAndRange(FinalR(cells), r);
-    rows << (numeric ? g.values[i] : std::to_string(i)) << "," << FormatDouble(r[0]) << ","
-         << FormatDouble(r[1]) << "," << FormatDouble(r[2]) << "\n";
+    rows << (numeric ? g.values[i] : std::to_string(i)) << "," << RField(r[0]) << ","
+         << RField(r[1]) << "," << RField(r[2]) << "\n";
   }
   return rows.str();
 }
@@ -322,6 +320,7 @@ CollectReport CollectSweep(const std::string& dir) {
     done.push_back(ReadCell(dir, cell, summary));
   }
   report.done = static_cast<int>(done.size());
+  for (const CellResult& r : done) report.diverged += r.reduction == kDivergedR ? 1 : 0;
   WriteSweepCsv(dir, plan, done);
   WriteSweepMd(dir, plan, done, report);
   if (!done.empty()) {

@@ -72,6 +72,16 @@ void CsvWriter::Row(const double* values) {
   }
 }
 
+void CsvWriter::Row(const std::vector<std::string>& fields) {
+  if (fields.size() != width_)
+    throw std::logic_error("CsvWriter: a row of " + std::to_string(fields.size()) + " fields for " +
+                           std::to_string(width_) + " columns");
+  for (std::size_t i = 0; i < width_; ++i) {
+    std::fputs(fields[i].c_str(), file_);
+    std::fputc(i + 1 < width_ ? ',' : '\n', file_);
+  }
+}
+
 void CsvWriter::Close() {
   if (file_ == nullptr) return;
   const bool write_failed = std::ferror(file_) != 0;

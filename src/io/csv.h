@@ -41,6 +41,8 @@ class CsvWriter {
 
   /// One row of header.size() numbers.
   void Row(const double* values);
+  /// One row of header.size() fields as written (no comma or line break in them).
+  void Row(const std::vector<std::string>& fields);
   /// Flushes, closes and renames onto the final name.
   void Close();
 

@@ -85,7 +85,7 @@ py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int thr
   options.plots = plots;
   options.resume = resume;
   if (plots && scene->plots)
-    options.extra_files = [scene](const std::string& dir) { WriteStrip(*scene, dir); };
+    options.extra_files = [scene](OutputFolder& folder) { WriteStrip(*scene, folder.dir()); };
   options.interrupted = [] {  // Ctrl-C: Python's handler runs here, between two tasks
     py::gil_scoped_acquire gil;
     return PyErr_CheckSignals() != 0;
