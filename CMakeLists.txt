@@ -274,7 +274,8 @@ if(TASKFF_BUILD_TESTS)
     endforeach()
   endmacro()
 
-  taskff_test_files(files bspline task_box random rbf rls change_detector levenberg_marquardt)
+  taskff_test_files(files output_folder bspline task_box random rbf rls change_detector
+                    levenberg_marquardt)  # (the io layer's tests too)
   taskff_add_tests(numerics_tests unit taskff_numerics ${files})
   if(TASKFF_PCH)  # the tests' headers, GoogleTest with them, parsed once for every test
     target_precompile_headers(numerics_tests PRIVATE ${TASKFF_PCH_HEADERS} <gtest/gtest.h>)
@@ -293,7 +294,8 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_tests(registry_tests unit taskff_experiments tests/registry_test.cc
                    tests/plant_runs_test.cc)
   # The program's own tests run taskff itself.
-  taskff_test_files(files taskff_cli reliability sweep refusal hostile_input folder_lock)
+  taskff_test_files(files taskff_cli reliability sweep refusal hostile_input folder_lock
+                    hostile_folders)
   taskff_add_tests(program_tests unit taskff_experiments ${files})
   add_dependencies(program_tests taskff)
   # The README and docs/ name only paths, targets and flags that exist (needs an interpreter).

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <filesystem>
 #include <string>
@@ -80,10 +81,16 @@ inline std::pair<int, std::string> RunShell(const std::string& command) {
 }
 
 #ifdef TASKFF_TOOL
+/// The taskff program the tests run: this build's, or TASKFF_TOOL_UNDER_TEST's (to run the
+/// program's tests against another build of it, an older one say).
+inline std::string TaskffTool() {
+  const char* other = std::getenv("TASKFF_TOOL_UNDER_TEST");
+  return other != nullptr && *other != '\0' ? other : TASKFF_TOOL;
+}
 /// Runs the taskff program with `args` (a shell word list): its exit code and what it
 /// printed on both streams.
 inline std::pair<int, std::string> RunTaskffTool(const std::string& args) {
-  return RunShell(std::string(TASKFF_TOOL) + " " + args);
+  return RunShell(TaskffTool() + " " + args);
 }
 #endif
 

@@ -50,8 +50,11 @@ class RunSubcommand final : public Command {
     run->add_option("--resume", resume_,
                     "Continue the interrupted run in this folder (its checkpoint.json)");
     AddSceneFlags(run, &flags_);
-    run->add_option(RunFlags::kCache, cache_, "Folder for offline results (node optima, fits)")
-        ->capture_default_str();
+    cache_flag_ =
+        run->add_option(RunFlags::kCache, cache_,
+                        "Folder for offline results (node optima, fits); with --resume, the "
+                        "run's own unless given")
+            ->capture_default_str();
     run->add_option(RunFlags::kThreads, threads_, "Worker threads (0: all cores; at most 256)")
         ->check(CLI::Range(0, 256))
         ->capture_default_str();
@@ -73,6 +76,8 @@ class RunSubcommand final : public Command {
                                        : out_;
     options.resume = !resume_.empty();
     options.cache_dir = cache_;
+    if (!resume_.empty() && cache_flag_->count() == 0)  // the cache the run began with
+      options.cache_dir = CheckpointState::FromJson(OpenCheckpoint(resume_)).cache_dir;
     options.threads = threads_;
     options.plots = !no_plots_;
     if (options.plots && scene.plots)  // under the run's claim of its folder, before its seal
@@ -120,6 +125,7 @@ class RunSubcommand final : public Command {
   }
 
   std::string scene_, out_, resume_, cache_ = DefaultCacheDir();
+  CLI::Option* cache_flag_ = nullptr;
   SceneFlags flags_;
   int threads_ = 0;
   bool no_plots_ = false, keep_going_ = false;

@@ -68,7 +68,7 @@ Json CheckpointState::ToJson() const {
          {"learner_s", progress.learner_s},
          {"zero", HeldoutToJson(zero)},
          {"snapshots", snaps},
-         {"inputs", {{"files", input_files}, {"cache", cache_entries}}}};
+         {"inputs", {{"files", input_files}, {"cache", cache_entries}, {"cache_dir", cache_dir}}}};
   for (const HeldoutNorms& h : event_zero)
     j["event_zero"].push_back(HeldoutToJson(h));  // only with events
   return j;
@@ -130,6 +130,7 @@ CheckpointState CheckpointState::FromJsonUnchecked(const Json& j) {
   const Json& inputs = j.at("inputs");
   c.input_files = inputs.at("files").get<std::map<std::string, std::string>>();
   c.cache_entries = inputs.at("cache").get<std::map<std::string, std::string>>();
+  c.cache_dir = inputs.at("cache_dir").get<std::string>();
   return c;
 }
 

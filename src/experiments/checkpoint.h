@@ -74,6 +74,7 @@ struct CheckpointState {
   // built from (path → FNV-1a 64) and the offline cache entries it used (name → checksum).
   std::map<std::string, std::string> input_files;
   std::map<std::string, std::string> cache_entries;
+  std::string cache_dir;  // the cache those entries are in (absolute; "" for none)
 
   static Json HeldoutToJson(const HeldoutNorms& h);
   static HeldoutNorms HeldoutFromJson(const Json& j);

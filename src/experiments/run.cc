@@ -259,6 +259,7 @@ CheckpointState SceneRun::Snapshot() {
     cp.snapshots.push_back({at_[c], slot_runs_[c], pool_->results(slots_[c])});
   cp.input_files = scene_.InputFiles();
   cp.cache_entries = cache_.Used();
+  cp.cache_dir = cache_.enabled() ? ResolvedPath(cache_.dir()) : "";
   return cp;
 }
 
