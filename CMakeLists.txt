@@ -228,9 +228,10 @@ if(TASKFF_PYTHON)
   include(src/python/python.cmake)
 endif()
 
-# --- fuzz targets (libFuzzer): the scene reader, the state and checkpoint loaders, the CLI lists
+# --- fuzz targets (libFuzzer): the scene reader, the state and checkpoint loaders, the CLI
+# lists, and the readers of taskff's own folders (CSV, markers and seals, cache entries, plans)
 if(TASKFF_FUZZ)
-  foreach(target fuzz_scene fuzz_state fuzz_checkpoint fuzz_cli)
+  foreach(target fuzz_scene fuzz_state fuzz_checkpoint fuzz_cli fuzz_files)
     add_executable(${target} tests/${target}.cc)
     target_link_libraries(${target} PRIVATE taskff_experiments)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)

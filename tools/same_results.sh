@@ -3,8 +3,10 @@
 # runs each scene (shortened: 60 tasks, 20 held-out tasks; compare scenes on 2 seeds of 40
 # tasks) and the full fig5 main job with two taskff binaries, and compares the folders.
 # Wall-clock files (timing.*, the time column of comparison.md, the two time fields and
-# the checksum of checkpoint.json) are left out; files only one side has are listed, and
-# a scene that one binary cannot run (a scene newer than it) is reported and skipped.
+# the checksum of checkpoint.json) are left out, and so are the folders' markers (.taskff:
+# the seal holds timing.*'s checksums) and a checkpoint's record of its inputs (the paths
+# of each side's own cache); files only one side has are listed, and a scene that one
+# binary cannot run (a scene newer than it) is reported and skipped.
 #   tools/same_results.sh BEFORE_TASKFF AFTER_TASKFF [WORKDIR]
 # SCENES="fig5 noise …" runs only those scenes (names without .json), e.g. to leave out
 # the scenes whose offline fits take many minutes.
@@ -37,19 +39,27 @@ run_all() {  # binary, folder
 run_all "$before" "$work/before"
 run_all "$after" "$work/after"
 status=0 same=0
-list() { (cd "$1" && find . -type f ! -name '*.log' ! -name '*.lock' ! -name 'timing.csv' ! -name 'timing.json' | sort); }
+list() { (cd "$1" && find . -type f ! -name '*.log' ! -name '*.lock' ! -name 'timing.csv' ! -name 'timing.json' ! -name '.taskff' | sort); }
+# A checkpoint's payload without its times, its checksum and its inputs.
+checkpoint() { python3 -c 'import json, sys
+p = json.load(open(sys.argv[1]))["payload"]
+for k in ("physics_s", "learner_s", "inputs"): p.pop(k, None)
+print(json.dumps(p, sort_keys=True))' "$1"; }
 diff <(list "$work/before") <(list "$work/after") || echo "(files only one side has: < before, > after)"
 while read -r f; do
   [ -f "$work/after/$f" ] || continue
   case $f in
-    */checkpoint.json) strip='s/"(physics_s|learner_s|checksum)":"?[^,}"]*"?//g' ;;
+    */checkpoint.json) strip='checkpoint' ;;
     */comparison.md) strip='s/\| [^|]* \|$//' ;;
     */sweep.csv) strip='s/,[^,]*$//' ;;  # its last column, total_s, is wall-clock
     *) strip='' ;;
   esac
   # A sweep plan (sweep.json, jobs.txt, slurm.sbatch, README.txt) names the program and
   # the folders it ran in: those two paths are the runs', not results.
-  side() { sed -E "$strip" "$work/$1/$f" | sed -e "s|$2|TASKFF|g" -e "s|$work/$1|WORK|g"; }
+  side() {
+    if [ "$strip" = checkpoint ]; then checkpoint "$work/$1/$f"; else sed -E "$strip" "$work/$1/$f"; fi |
+      sed -e "s|$2|TASKFF|g" -e "s|$work/$1|WORK|g"
+  }
   if cmp -s <(side before "$before") <(side after "$after"); then
     same=$((same + 1))
   else
