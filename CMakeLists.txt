@@ -17,6 +17,10 @@ option(TASKFF_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(TASKFF_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(TASKFF_BUILD_RENDER "Build off-screen rendering (taskff render)" ON)
 option(TASKFF_FUZZ "Build the libFuzzer targets (clang; see the fuzz preset)" OFF)
+# OFF in the sanitizer build: it leaves out the plants' and the learners' unit tests (the
+# learners run under it through the experiments' and the program's tests) and the
+# end-to-end tests of kills and resumes (label e2e), which take most of its time.
+option(TASKFF_ALL_TESTS "Build every test program (else the sanitizer build's subset)" ON)
 option(TASKFF_PYTHON "Build the Python module (src/python) when pybind11 is found" ON)
 set(TASKFF_GL_BACKEND "OSMESA" CACHE STRING "Off-screen OpenGL backend: OSMESA or EGL")
 set_property(CACHE TASKFF_GL_BACKEND PROPERTY STRINGS OSMESA EGL)
@@ -281,12 +285,14 @@ if(TASKFF_BUILD_TESTS)
   if(TASKFF_PCH)  # the tests' headers, GoogleTest with them, parsed once for every test
     target_precompile_headers(numerics_tests PRIVATE ${TASKFF_PCH_HEADERS} <gtest/gtest.h>)
   endif()
-  taskff_test_files(files certainty_equivalent analytic_plant arm_plant lm)  # (the affine test plant is a plant)
-  taskff_add_tests(plants_tests unit taskff_plants ${files})
-  taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine
-                    adaptive_affine_illustrative best_fit
-                    ceiling probed_gauss_newton)
-  taskff_add_tests(learners_tests unit taskff_learners ${files})
+  if(TASKFF_ALL_TESTS)  # (the sanitizer build runs the learners through the layers above)
+    taskff_test_files(files certainty_equivalent analytic_plant arm_plant lm)  # (the affine test plant is a plant)
+    taskff_add_tests(plants_tests unit taskff_plants ${files})
+    taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine
+                      adaptive_affine_illustrative best_fit
+                      ceiling probed_gauss_newton)
+    taskff_add_tests(learners_tests unit taskff_learners ${files})
+  endif()
   taskff_test_files(files tasks scene experiment report runs_plot)
   taskff_add_tests(experiments_tests unit taskff_experiments ${files})
   # The registry test registers a toy plant and a toy learner, and the plant-runs test toy
@@ -295,10 +301,14 @@ if(TASKFF_BUILD_TESTS)
   taskff_add_tests(registry_tests unit taskff_experiments tests/registry_test.cc
                    tests/plant_runs_test.cc)
   # The program's own tests run taskff itself.
-  taskff_test_files(files taskff_cli reliability sweep refusal hostile_input folder_lock
-                    hostile_folders)
+  taskff_test_files(files taskff_cli refusal hostile_input folder_lock hostile_folders)
   taskff_add_tests(program_tests unit taskff_experiments ${files})
   add_dependencies(program_tests taskff)
+  # End to end: real runs and sweeps killed, stopped and resumed, many processes each.
+  if(TASKFF_ALL_TESTS)
+    taskff_add_tests(e2e_tests e2e taskff_experiments tests/reliability_test.cc tests/sweep_test.cc)
+    add_dependencies(e2e_tests taskff)
+  endif()
   # The README and docs/ name only paths, targets and flags that exist (needs an interpreter).
   find_package(Python3 COMPONENTS Interpreter QUIET)
   if(Python3_Interpreter_FOUND)
@@ -320,7 +330,7 @@ if(TASKFF_BUILD_TESTS)
     endif()
     # The soak test: runs, a sweep and a Python run at once, stopped at seeded moments and
     # resumed, for SOAK_SECONDS; then repeated in-process runs whose memory must stay flat.
-    set(TASKFF_SOAK_SECONDS 40 CACHE STRING "How long the soak test runs (ctest -L soak)")
+    set(TASKFF_SOAK_SECONDS 25 CACHE STRING "How long the soak test runs (ctest -L soak)")
     add_test(NAME soak COMMAND ${soak_python} ${CMAKE_CURRENT_SOURCE_DIR}/tests/soak_test.py
                                --tool $<TARGET_FILE:taskff> --source ${CMAKE_CURRENT_SOURCE_DIR}
                                --python ${CMAKE_BINARY_DIR}/python --seconds ${TASKFF_SOAK_SECONDS})

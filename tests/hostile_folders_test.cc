@@ -144,25 +144,33 @@ TEST(HostileFolders, AReportIntoItsOwnInputIsRefusedAndARenderReplacesItsFrames)
 
 TEST(HostileFolders, ADamagedCacheEntryIsRecomputedAndAnotherArmsIsNotUsed) {
   const std::string d = Dir("cache"), cache = d + "/cache";
-  const std::string scene = kScenes + "fixed_interpolation.json";
-  const auto clean =
-      RunTaskffTool("run " + scene + " --out " + d + "/a --cache " + cache + kCached);
+  // Fixed interpolation on the analytic plant: node optima in a few milliseconds.
+  const std::string analytic = "run " + kScenes +
+                               "illustrative.json --no-plots --set learner.name=fixed_interpolation"
+                               " --set 'learner.options={\"nodes\":[3,3],\"width\":0.4}'"
+                               " --set tasks.count=3 --set heldout.count=20 --cache " +
+                               cache;
+  const auto clean = RunTaskffTool(analytic + " --out " + d + "/a");
   ASSERT_EQ(clean.first, 0) << clean.second;
   std::string entry;
   for (const fs::directory_entry& e : fs::directory_iterator(cache))
     if (e.path().filename().string().rfind("node_optima_", 0) == 0) entry = e.path().string();
   ASSERT_FALSE(entry.empty());
   std::string text = ReadTextFile(entry);  // one number of U* changed: still valid JSON
-  const std::size_t u = text.find_first_of("0123456789", text.find("\"u\":{\"cols\":8,\"data\":["));
+  const std::size_t u =
+      text.find_first_of("0123456789", text.find("\"data\":[", text.find("\"u\":{")));
   text.insert(u, "1");
   Write(entry, text);
-  const auto damaged =
-      RunTaskffTool("run " + scene + " --out " + d + "/b --cache " + cache + kCached);
+  const auto damaged = RunTaskffTool(analytic + " --out " + d + "/b");
   ASSERT_EQ(damaged.first, 0) << damaged.second;
   EXPECT_NE(damaged.second.find("recomputing"), std::string::npos) << damaged.second;
   EXPECT_EQ(PrintedR(damaged.second), PrintedR(clean.second));
   // Another arm (a model file of the user's, link 1 heavier) with the stock arm's cache: its
   // own node optima, the R of a run with no cache at all.
+  const std::string scene = kScenes + "fixed_interpolation.json";
+  const auto stock =
+      RunTaskffTool("run " + scene + " --out " + d + "/stock --cache " + cache + kCached);
+  ASSERT_EQ(stock.first, 0) << stock.second;
   const std::string heavier = " --set plant.model_path=" + HeavierArm(d);
   const auto shared =
       RunTaskffTool("run " + scene + " --out " + d + "/c --cache " + cache + kCached + heavier);
@@ -171,7 +179,7 @@ TEST(HostileFolders, ADamagedCacheEntryIsRecomputedAndAnotherArmsIsNotUsed) {
   ASSERT_EQ(shared.first, 0) << shared.second;
   ASSERT_EQ(cold.first, 0) << cold.second;
   EXPECT_EQ(PrintedR(shared.second), PrintedR(cold.second));
-  EXPECT_NE(PrintedR(shared.second), PrintedR(clean.second));
+  EXPECT_NE(PrintedR(shared.second), PrintedR(stock.second));
 }
 
 // Starts a run, kills it (SIGKILL) once its curve has `rows` rows (a checkpoint every 10
@@ -246,8 +254,14 @@ TEST(HostileFolders, AGridOfTenMillionCellsIsRefusedBeforeItIsPlanned) {
   const char* fields[] = {"rho", "mu", "c", "deadzone", "width", "excitation", "nu"};
   for (const char* f : fields)
     grid += std::string(" --grid learner.options.") + f + "=1,2,3,4,5,6,7,8,9,10";
-  // Bounded memory, so that a build that allocates the plan fails fast instead of swapping.
-  const auto r = RunShell("ulimit -v 4000000; " + testing_util::TaskffTool() + " sweep " + kScenes +
+    // Bounded memory, so that a build that allocates the plan fails fast instead of swapping
+    // (not under AddressSanitizer, which reserves terabytes of address space for its shadow).
+#if defined(__SANITIZE_ADDRESS__) || (defined(__has_feature) && __has_feature(address_sanitizer))
+  const std::string limit;
+#else
+  const std::string limit = "ulimit -v 4000000; ";
+#endif
+  const auto r = RunShell(limit + testing_util::TaskffTool() + " sweep " + kScenes +
                           "fig5.json --plan --out " + d + grid);
   ExpectExit(r, 2, "are more than 100000 cells, the limit of one sweep");
   EXPECT_FALSE(fs::exists(d + "/sweep.json"));

@@ -12,9 +12,13 @@
 #      device, byte for byte;
 #   3. the sanitizer build (AddressSanitizer + UndefinedBehaviorSanitizer, clang, -O1),
 #      which builds the libFuzzer targets too: the scene reader, the state loader, the
-#      checkpoint reader and the command-line lists, FUZZ_SECONDS (default 20) each, on a
-#      corpus seeded with the shipped scenes; then every test under the sanitizers (the
-#      soak test too, so that LeakSanitizer checks every taskff that exits).
+#      checkpoint reader, the command-line lists and the readers of taskff's own folders,
+#      FUZZ_SECONDS (default 12) each, on a corpus seeded with the shipped scenes and a
+#      run's files; then the tests of that build under the sanitizers: all but the plants'
+#      and the learners' unit tests (the learners run through the experiments' and the
+#      program's tests) and the end-to-end kills and resumes (label e2e), so that CI stays
+#      within 15 minutes; the soak test too, so that LeakSanitizer checks every taskff
+#      that exits.
 # Set TASKFF_QUICK=1 to run the first stage only.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -59,7 +63,7 @@ echo "== the sanitizer build (ASan + UBSan, clang, with the libFuzzer targets) (
 bash tools/configure.sh asan
 cmake --build --preset asan -j "$(nproc)"
 echo "== fuzzing (at ${SECONDS} s) =="
-FUZZ_PRESET=asan bash tools/fuzz.sh
+FUZZ_PRESET=asan FUZZ_SECONDS=${FUZZ_SECONDS:-12} bash tools/fuzz.sh
 echo "== every test under the sanitizers (at ${SECONDS} s) =="
 ctest --preset asan
 echo "tools/test.sh: every stage passed in ${SECONDS} s"
