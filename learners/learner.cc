@@ -118,10 +118,23 @@ void FixedWeightsLearner::SetState(const Json& state) {
   k_ = MatrixFromJson(state.at("K"), name() + " state K", nu(), net_.size());
 }
 
+std::vector<int> DefaultRbfGrid(const LearnerContext& c) {
+  if (c.np == 2) return {6, 6};
+  std::vector<int> nodes;
+  for (int a = 0; a < c.np; ++a) {
+    const double range = c.box_upper[a] - c.box_lower[a];
+    nodes.push_back(std::clamp(static_cast<int>(std::lround(range / (M_PI / 4))) + 1, 2, 9));
+  }
+  while (NodeCount(nodes, kMaxNodes) > kMaxNodes) {  // the widest axis loses a node
+    int& widest = *std::max_element(nodes.begin(), nodes.end());
+    if (widest <= 2) break;
+    --widest;
+  }
+  return nodes;
+}
+
 RbfNetwork ReadRbfOptions(OptionReader* r, const LearnerContext& c) {
-  std::vector<int> nodes(c.np, 3);
-  if (c.np == 3) nodes = {3, 3, 5};
-  if (c.np == 2) nodes = {6, 6};
+  std::vector<int> nodes = DefaultRbfGrid(c);
   nodes = r->IntVector("nodes", nodes, 1, /*allow_empty=*/false, kMaxNodesPerAxis);
   if (static_cast<int>(nodes.size()) != c.np) {
     r->Fail("nodes", nodes, "needs one entry per task parameter (" + std::to_string(c.np) + ")");

@@ -224,10 +224,15 @@ class FixedWeightsLearner : public Learner {
 inline constexpr int kMaxNodesPerAxis = 64;
 inline constexpr int kMaxNodes = 1000;
 
+/// The default grid of "nodes", from the task box: 6 × 6 on a box of two parameters (the
+/// illustrative example, [T V-B]); else a node every π/4 or so on each axis (its range over
+/// π/4, rounded, plus one; 2 to 9), the papers' reading of the arm's 3 × 3 × 5 mesh
+/// [T VI-B], which this gives for its box; the widest axes thinned to at most kMaxNodes.
+std::vector<int> DefaultRbfGrid(const LearnerContext& context);
+
 /// Reads the RBF network options "kernel", "nodes" (per axis) and "width". Defaults:
-/// Gaussian; 3 × 3 × 5 nodes for a 3-parameter task box (the arm, [T VI-B]), 6 per
-/// axis for 2 parameters ([T V-B]), else 3; width 1.5 grid spacings of the first axis.
-/// "width" is a number (every axis) or one width per task parameter.
+/// Gaussian; DefaultRbfGrid; width 1.5 grid spacings of the first axis with more than one
+/// node. "width" is a number (every axis) or one width per task parameter.
 RbfNetwork ReadRbfOptions(OptionReader* reader, const LearnerContext& context);
 
 /// A refinement by damped Gauss–Newton steps (SPEC §9), the per-task correction of the

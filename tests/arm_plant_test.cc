@@ -79,11 +79,11 @@ TEST(ArmPlant, OtherTasksMatchReference) {
 
 TEST(ArmPlant, OverriddenParametersAndPayloadMatchReference) {
   ArmOptions options;
-  options.stiffness << 150, 250;
-  options.rotor_inertia << 1.5, 2.5;
-  options.drive_damping << 0.5, 1.0;
-  options.kp << 80, 120;
-  options.kd << 30, 50;
+  options.stiffness = {150, 250};
+  options.rotor_inertia = {1.5, 2.5};
+  options.drive_damping = {0.5, 1.0};
+  options.kp = {80, 120};
+  options.kd = {30, 50};
   options.payload = 0.4;
   ArmPlant plant(options);
   ReferenceArm ref;
@@ -352,12 +352,14 @@ TEST(ArmPlantBadInput, MissingBrokenOrWrongModelFile) {
                           "<geom type='sphere' size='0.1'/></body></worldbody></mujoco>";
   options.model_path = wrong;
   msg = ErrorOf([&] { ArmPlant plant(options); });
-  EXPECT_EQ(msg, "model '" + wrong + "': no joint named 'gamma1'");
+  EXPECT_EQ(msg, "model '" + wrong +
+                     "': no joint named 'gamma1' (the rotor of q1): an arm's elements are named "
+                     "q<i>, gamma<i>, spring<i> and drive<i> (docs/plant.md, Bring your own arm)");
 }
 
 TEST(ArmPlantBadInput, InvalidOptionsNameTheOption) {
   ArmOptions options;
-  options.stiffness << 200, -1;
+  options.stiffness = {200, -1};
   EXPECT_EQ(ErrorOf([&] { ArmPlant plant(options); }),
             "arm options: stiffness must be positive, got [200, -1]");
   options = ArmOptions();

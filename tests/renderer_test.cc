@@ -37,12 +37,7 @@ std::string Bytes(const std::string& path) {
   return s.str();
 }
 
-ArmPose Pose(double q1, double q2) {
-  ArmPose p;
-  p.q[0] = p.gamma[0] = q1;
-  p.q[1] = p.gamma[1] = q2;
-  return p;
-}
+ArmPose Pose(double q1, double q2) { return ArmPose::AtRest({q1, q2}); }
 
 TEST(Renderer, LinksAreWhereTheCameraProjectsThemAndTheRowsAreUpright) {
   ArmPlant plant;
@@ -113,7 +108,7 @@ TEST(Renderer, SequenceHasTheRightFramesInOrderAndIsDeterministic) {
   plant.Clone()->Run(p, u, &traj);
   ArmRenderer renderer(plant, o.render);
   const double tf = plant.options().motion_time + plant.options().observe_time;
-  renderer.FitTo(MotionPoses({&traj}, GoalPose(p), tf));  // the sequence's camera
+  renderer.FitTo(MotionPoses({&traj}, GoalPose(plant, p), tf));  // the sequence's camera
   for (int f : {0, 7, 20}) {
     std::vector<unsigned char> rgb;
     renderer.Render(PoseAt(traj, f / o.fps), nullptr, "", &rgb);
@@ -307,7 +302,7 @@ TEST(Renderer, TheCameraIsFittedToTheMotion) {
     o.height = 240;
     o.camera = camera;
     ArmRenderer renderer(plant, o);
-    const std::vector<ArmPose> poses = MotionPoses({&zero}, GoalPose(p), 2.0);
+    const std::vector<ArmPose> poses = MotionPoses({&zero}, GoalPose(plant, p), 2.0);
     renderer.FitTo(poses);
     Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
     for (const ArmPose& pose : poses) {

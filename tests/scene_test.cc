@@ -49,9 +49,10 @@ TEST(Scene, EveryShippedSceneLoads) {
 }
 
 // The options of the arm that a plant spec builds.
-ArmOptions ArmOptionsOf(const PlantSpec& spec) {
+// The physical values the arm of a scene's plant section runs with.
+ArmParameters ArmOf(const PlantSpec& spec) {
   const std::unique_ptr<Plant> plant = MakePlant(spec, 0);
-  return dynamic_cast<const ArmPlant&>(*plant).options();
+  return dynamic_cast<const ArmPlant&>(*plant).physical();
 }
 
 TEST(Scene, DefaultsCommentsAndValues) {
@@ -63,8 +64,9 @@ TEST(Scene, DefaultsCommentsAndValues) {
     "learner": {"name": "adaptive_affine", "options": {"rho": 1e-6}},
     "heldout": {"count": 30, "seed": 5, "at": [10, 20]} })"));
   EXPECT_EQ(s.seed, 7u);
-  EXPECT_EQ(ArmOptionsOf(s.plant).stiffness, Eigen::Vector2d(150, 250));
-  EXPECT_EQ(ArmOptionsOf(s.model_spec()).stiffness, Eigen::Vector2d(180, 180));
+  EXPECT_EQ(ArmOf(s.plant).stiffness, (std::vector<double>{150, 250}));
+  EXPECT_EQ(ArmOf(s.plant).payload, 0.2);
+  EXPECT_EQ(ArmOf(s.model_spec()).stiffness, (std::vector<double>{180, 180}));
   EXPECT_EQ(s.plant.noise, 1e-4);
   EXPECT_EQ(s.generator, TaskGenerator::kUniform);
   EXPECT_EQ(s.task_count, 40);
@@ -80,7 +82,7 @@ TEST(Scene, SetOverridesAField) {
   EXPECT_EQ(s.task_count, 12);
   EXPECT_EQ(s.learner.name, "adaptive_affine");
   EXPECT_EQ(s.learner.options["rho"], 1e-7);
-  EXPECT_EQ(ArmOptionsOf(s.plant).stiffness, Eigen::Vector2d(100, 120));
+  EXPECT_EQ(ArmOf(s.plant).stiffness, (std::vector<double>{100, 120}));
   EXPECT_THROW(LoadScene(path, {"tasks.count"}), std::invalid_argument);
 }
 
@@ -107,9 +109,10 @@ INSTANTIATE_TEST_SUITE_P(
                 "field 'plant.type' = \"crane\": must be arm or analytic"},
         BadCase{R"({"plant": {"stiffnes": 1}})", "field 'plant.stiffnes' = 1: unknown field"},
         BadCase{R"({"plant": {"stiffness": [1, 2, 3]}})",
-                "field 'plant.stiffness' = [1,2,3]: must be a number or [joint1, joint2]"},
+                "field 'plant.stiffness' = [1,2,3]: needs one value for every joint or one per "
+                "joint (the model's arm has 2 links)"},
         BadCase{R"({"plant": {"stiffness": -5}})",
-                "field 'plant': stiffness must be positive, got [-5, -5]"},
+                "field 'plant.stiffness' = -5: must be positive"},
         BadCase{R"({"plant": {"noise": -1}})", "field 'plant.noise' = -1.0: must be ≥ 0"},
         BadCase{R"({"plant": 3})", "field 'plant' = 3: must be an object"},
         BadCase{R"({"tasks": {"count": 0}})", "field 'tasks.count' = 0: must be ≥ 1"},

@@ -20,6 +20,7 @@ namespace {
 struct RenderArgs {
   std::vector<double> task;
   std::string state;
+  std::string model = DefaultArmModelPath();
   std::vector<double> u;
   std::string out;
   std::string size = "640x480";
@@ -101,7 +102,9 @@ int RunRender(const RenderArgs& a) {
     arm = std::make_unique<ArmPlant>(*plant);
     learner = std::move(saved.learner);
   } else {
-    arm = std::make_unique<ArmPlant>();
+    ArmOptions options;
+    options.model_path = a.model;
+    arm = std::make_unique<ArmPlant>(options);
   }
   const Eigen::VectorXd p = a.task.empty() ? arm->TestMotion() : ToVector(a.task);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(arm->nu());
@@ -135,8 +138,12 @@ class Render final : public Command {
     RenderArgs* a = &args_;
     CLI::App* r =
         app.add_subcommand("render", "Render one task's motion to a numbered PNG sequence.");
-    r->add_option("--task", a->task, "Task p1,p2,p3 (default: the papers' test motion)")
+    r->add_option("--task", a->task,
+                  "Task parameters, in radians (the papers' arm: p1,p2,p3; default: the arm's "
+                  "test motion)")
         ->delimiter(',');
+    r->add_option("--model", a->model, "MJCF model file of the arm (without --state)")
+        ->capture_default_str();
     r->add_option("--state", a->state, "Feedforward from a saved learner (learner_state.json)");
     r->add_option("--u", a->u, "Explicit feedforward weights U")->delimiter(',');
     r->add_option("--out", a->out,

@@ -1,5 +1,6 @@
-// taskff simulate: one task of the flexible arm, its Y printed in full precision. The plant
-// is built from the flags through the plant registry, as a scene's "plant" object.
+// taskff simulate: one task of an elastic-joint arm (the papers', or the model file's), its Y
+// printed in full precision, and the physical values the plant ran with. The plant is built
+// from the flags through the plant registry, as a scene's "plant" object.
 #include <iostream>
 #include <optional>
 
@@ -17,10 +18,12 @@ class Simulate final : public Command {
  public:
   CLI::App* Add(CLI::App& app) override {
     CLI::App* s = app.add_subcommand(
-        "simulate", "Run one task of the flexible arm; print Y (full precision) and ‖Y‖.");
+        "simulate",
+        "Run one task of an arm; print Y (full precision), ‖Y‖ and the arm's parameters.");
     s->add_option("--task", task_,
-                  "Task parameters p1,p2,p3[,mu] in radians: elbow start, elbow goal, shoulder "
-                  "increment (default: the papers' test motion)")
+                  "Task parameters in radians (the papers' arm: p1,p2,p3 = elbow start, elbow "
+                  "goal, shoulder increment; any arm: docs/plant.md), the payload mu last when "
+                  "it is one (default: the arm's test motion)")
         ->delimiter(',');
     s->add_option("--u", u_, "Feedforward weights U (default: zeros)")->delimiter(',');
     s->add_option("--payload", payload_, "Tip payload mass mu (default 0)");
@@ -32,7 +35,8 @@ class Simulate final : public Command {
         ->capture_default_str();
     s->add_option("--noise", noise_, "Measurement noise stddev on Y")->capture_default_str();
     s->add_option("--seed", seed_, "Seed of the measurement noise")->capture_default_str();
-    s->add_option("--stiffness", stiffness_, "Joint stiffness K (one value, or K1,K2)")
+    s->add_option("--stiffness", stiffness_,
+                  "Joint stiffness K, overriding the model file's (one value, or one per joint)")
         ->delimiter(',');
     s->add_option("--max-timestep", max_timestep_, "Largest integrator step");
     s->add_option("--integrator", integrator_, "RK4, Euler or implicit")->capture_default_str();
@@ -40,7 +44,9 @@ class Simulate final : public Command {
   }
 
   int Run() override {
-    const std::unique_ptr<Plant> plant = MakePlantFromSection(Section(), "taskff simulate", seed_);
+    std::unique_ptr<Plant> plant = MakePlantFromSection(Section(false), "taskff simulate", seed_);
+    if (task_.size() == static_cast<std::size_t>(plant->np()) + 1)  // the payload, last
+      plant = MakePlantFromSection(Section(true), "taskff simulate", seed_);
     const std::optional<Eigen::VectorXd> test = plant->test_motion();
     const Eigen::VectorXd p = task_.empty() && test ? *test : ToVector(task_);
     const Eigen::VectorXd u = u_.empty() ? Eigen::VectorXd::Zero(plant->nu()) : ToVector(u_);
@@ -54,13 +60,15 @@ class Simulate final : public Command {
     for (Eigen::Index i = 0; i < result.y.size(); ++i)
       std::cout << ' ' << FormatDouble(result.y[i]);
     std::cout << "\nnorm_Y: " << FormatDouble(result.y.norm()) << "\n";
+    if (const Json parameters = plant->parameters(); !parameters.is_null())
+      std::cout << "parameters: " << parameters.dump() << "\n";
     if (!trajectory_.empty()) WriteTrajectoryCsv(trajectory, trajectory_);
     return kExitOk;
   }
 
  private:
-  // The scene "plant" object of the flags.
-  Json Section() const {
+  // The scene "plant" object of the flags (payload: the task's last parameter).
+  Json Section(bool payload_task) const {
     Json s{{"type", "arm"},
            {"model_path", model_},
            {"spline_degree", degree_},
@@ -70,11 +78,8 @@ class Simulate final : public Command {
     if (payload_) s["payload"] = *payload_;
     if (max_timestep_) s["max_timestep"] = *max_timestep_;
     if (stiffness_.size() == 1) s["stiffness"] = stiffness_[0];
-    if (stiffness_.size() == 2) s["stiffness"] = stiffness_;
-    if (stiffness_.size() > 2)
-      throw std::invalid_argument("--stiffness: expected 1 or 2 values, got " +
-                                  std::to_string(stiffness_.size()));
-    if (task_.size() == 4) s["payload_is_task_parameter"] = true;
+    if (stiffness_.size() > 1) s["stiffness"] = stiffness_;
+    if (payload_task) s["payload_is_task_parameter"] = true;
     return s;
   }
 

@@ -254,40 +254,57 @@ void WriteTestMotion(const std::string& dir, const std::vector<LoadedRun>& runs)
   std::vector<Trajectory> motions = {ReadRunMotion(runs[0].run.dir, "test_motion_zero.csv")};
   for (const LoadedRun& r : runs)
     motions.push_back(ReadRunMotion(r.run.dir, "test_motion_learned.csv"));
+  const std::size_t n = LinksOf(motions[0].columns);
+  for (const Trajectory& m : motions) {
+    if (LinksOf(m.columns) != n)
+      throw std::invalid_argument("the runs' test motions are of arms of different links");
+  }
   std::size_t rows = motions[0].rows();
   for (const Trajectory& m : motions) rows = std::min(rows, m.rows());
+  // Per motion i (zero feedforward, then each run) 2n columns: u1 … un, then the joints'
+  // deformations dq1 … dqn (q − γ).
   std::ostringstream csv;
   csv << "t";
-  for (std::size_t i = 0; i < motions.size(); ++i)
-    csv << ",u1_" << i << ",u2_" << i << ",dq1_" << i << ",dq2_" << i;
+  for (std::size_t i = 0; i < motions.size(); ++i) {
+    for (const char* channel : {"u", "dq"})
+      for (std::size_t j = 1; j <= n; ++j) csv << "," << channel << j << "_" << i;
+  }
   csv << "\n";
   for (std::size_t row = 0; row < rows; ++row) {
     csv << FormatDouble(motions[0].at(row, motions[0].column("t")));
     for (const Trajectory& m : motions) {
-      const auto at = [&](const char* c) { return m.at(row, m.column(c)); };
-      csv << "," << FormatDouble(at("u1")) << "," << FormatDouble(at("u2")) << ","
-          << FormatDouble(at("q1") - at("gamma1")) << "," << FormatDouble(at("q2") - at("gamma2"));
+      const auto at = [&](const std::string& c) { return m.at(row, m.column(c)); };
+      for (std::size_t j = 1; j <= n; ++j) csv << "," << FormatDouble(at("u" + std::to_string(j)));
+      for (std::size_t j = 1; j <= n; ++j) {
+        const std::string joint = std::to_string(j);
+        csv << "," << FormatDouble(at("q" + joint) - at("gamma" + joint));
+      }
     }
     csv << "\n";
   }
   WriteFileDurably(dir + "/test_motion.csv", csv.str());
+  const auto u_column = [&](std::size_t i, std::size_t j) { return 2 + 2 * n * i + j; };
+  const auto dq_column = [&](std::size_t i, std::size_t j) { return 2 + 2 * n * i + n + j; };
+  const std::string last = std::to_string(n);  // the papers' elbow: the last joint
   std::ostringstream gp;
   gp << "set datafile separator ','\nset multiplot layout 2,1 title 'the test motion (Figs. 6-8)'\n"
      << "set grid\nset key outside right\nset lmargin 12\nset rmargin 36\n"
      << "set ylabel 'feedforward u'\nplot ";
   for (std::size_t i = 1; i < motions.size(); ++i) {
     const std::string label = runs[i - 1].run.label;
-    gp << (i > 1 ? ", " : "") << "'test_motion.csv' every ::1 using 1:" << 4 * i + 2
-       << " with lines lw 2 lc " << i << " title " << GnuplotQuote(label + ": shoulder u1")
-       << ", '' every ::1 using 1:" << 4 * i + 3 << " with lines lw 2 dt 2 lc " << i << " title "
-       << GnuplotQuote(label + ": elbow u2");
+    for (std::size_t j = 0; j < n; ++j) {
+      gp << (i > 1 || j > 0 ? ", " : "") << (j == 0 ? "'test_motion.csv'" : "''")
+         << " every ::1 using 1:" << u_column(i, j) << " with lines lw 2"
+         << (j > 0 ? " dt " + std::to_string(j + 1) : "") << " lc " << i << " title "
+         << GnuplotQuote(label + ": " + JointName(j, n) + " u" + std::to_string(j + 1));
+    }
   }
-  gp << "\nset xlabel 't (s)'\nset ylabel 'elbow q2 − γ2'\nplot 'test_motion.csv' every ::1 using "
-        "1:5 with lines lw 2 lc 0 "
-        "title 'zero feedforward'";
+  gp << "\nset xlabel 't (s)'\nset ylabel '" << JointName(n - 1, n) << " q" << last << " − γ"
+     << last << "'\nplot 'test_motion.csv' every ::1 using 1:" << dq_column(0, n - 1)
+     << " with lines lw 2 lc 0 title 'zero feedforward'";
   for (std::size_t i = 1; i < motions.size(); ++i)
-    gp << ", '' every ::1 using 1:" << 4 * i + 5 << " with lines lw 2 lc " << i << " title "
-       << GnuplotQuote(runs[i - 1].run.label);
+    gp << ", '' every ::1 using 1:" << dq_column(i, n - 1) << " with lines lw 2 lc " << i
+       << " title " << GnuplotQuote(runs[i - 1].run.label);
   gp << "\nunset multiplot\n";
   Plot(dir, "test_motion", gp.str(), 1000, 800);
 }

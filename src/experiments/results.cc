@@ -5,9 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "src/io/csv.h"
 #include "src/io/output_folder.h"
@@ -223,8 +225,45 @@ std::string EventLines(const Scene& scene) {
 
 }  // namespace
 
+std::string JointName(std::size_t i, std::size_t links) {
+  if (i == 0) return "shoulder";
+  return links == 2 ? "elbow" : "joint " + std::to_string(i + 1);
+}
+
+namespace {
+
+// gnuplot's column number of a recorded channel (1-based), from its name.
+std::string ColumnOf(const std::vector<std::string>& columns, const std::string& name) {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  if (it == columns.end()) throw std::logic_error("the test motion records no '" + name + "'");
+  return std::to_string(it - columns.begin() + 1);
+}
+
+// The lines of one plot, a line per joint: the first solid, the others dashed (dt 2, 3, …).
+std::string JointLines(const std::string& file, std::size_t links,
+                       const std::function<std::string(std::size_t)>& using_of,
+                       const std::function<std::string(std::size_t)>& title_of) {
+  std::string plot = "plot ";
+  for (std::size_t i = 0; i < links; ++i) {
+    plot += (i ? ", '' every ::1 using 1:" : "'" + file + "' every ::1 using 1:") + using_of(i) +
+            " with lines lw 2" + (i ? " dt " + std::to_string(i + 1) : "") + " title '" +
+            title_of(i) + "'";
+  }
+  return plot;
+}
+
+}  // namespace
+
+std::size_t LinksOf(const std::vector<std::string>& motion_columns) {
+  std::size_t links = 0;
+  while (std::find(motion_columns.begin(), motion_columns.end(), "q" + std::to_string(links + 1)) !=
+         motion_columns.end())
+    ++links;
+  return links;
+}
+
 void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np,
-                  bool test_motion) {
+                  const std::vector<std::string>& motion_columns, double motion_time) {
   std::ostringstream fig5;
   fig5 << "set title " << GnuplotQuote(scene.name + ": learning curve (online ‖Y‖ per task)")
        << "\n"
@@ -238,24 +277,36 @@ void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& r
             "‖Y‖, U = 0'";
   }
   Plot(dir, "fig5_learning_curve", fig5.str());
-  if (!test_motion) return;
+  const std::size_t links = LinksOf(motion_columns);
+  if (links == 0) return;  // no test motion recorded
+  const std::vector<std::string>& c = motion_columns;
+  const auto index = [](std::size_t i) { return std::to_string(i + 1); };
   Plot(dir, "fig6_feedforward",
        "set title 'learned feedforward u(t), test motion'\nset xlabel 't'\nset ylabel 'u'\nset "
-       "grid\n"
-       "plot 'test_motion_learned.csv' every ::1 using 1:8 with lines lw 2 title 'shoulder u1',"
-       " '' every ::1 using 1:9 with lines lw 2 dt 2 title 'elbow u2'");
-  const char* deformation =
-      "set xlabel 't'\nset ylabel 'q − γ'\nset grid\nset arrow from 1.5, graph 0 to 1.5, graph 1 "
-      "nohead dt 3\n"
-      "plot '%s' every ::1 using 1:($2-$4) with lines lw 2 title 'shoulder q1 − γ1',"
-      " '' every ::1 using 1:($3-$5) with lines lw 2 dt 2 title 'elbow q2 − γ2'";
-  char buffer[1024];
-  std::snprintf(buffer, sizeof buffer, deformation, "test_motion_learned.csv");
-  Plot(dir, "fig7_deformation_learned",
-       std::string("set title 'joint deformation, learned feedforward'\n") + buffer);
-  std::snprintf(buffer, sizeof buffer, deformation, "test_motion_zero.csv");
-  Plot(dir, "fig8_deformation_zero",
-       std::string("set title 'joint deformation, zero feedforward'\n") + buffer);
+       "grid\n" +
+           JointLines(
+               "test_motion_learned.csv", links,
+               [&](std::size_t i) { return ColumnOf(c, "u" + index(i)); },
+               [&](std::size_t i) { return JointName(i, links) + " u" + index(i); }));
+  const std::string deformation = "set xlabel 't'\nset ylabel 'q − γ'\nset grid\nset arrow from " +
+                                  FormatDouble(motion_time) + ", graph 0 to " +
+                                  FormatDouble(motion_time) + ", graph 1 nohead dt 3\n";
+  for (const auto& [file, name, title] :
+       {std::tuple<const char*, const char*, const char*>{
+            "test_motion_learned.csv", "fig7_deformation_learned", "learned feedforward"},
+        {"test_motion_zero.csv", "fig8_deformation_zero", "zero feedforward"}}) {
+    Plot(dir, name,
+         std::string("set title 'joint deformation, ") + title + "'\n" + deformation +
+             JointLines(
+                 file, links,
+                 [&](std::size_t i) {
+                   return "($" + ColumnOf(c, "q" + index(i)) + "-$" +
+                          ColumnOf(c, "gamma" + index(i)) + ")";
+                 },
+                 [&](std::size_t i) {
+                   return JointName(i, links) + " q" + index(i) + " − γ" + index(i);
+                 }));
+  }
 }
 
 namespace {
@@ -347,13 +398,14 @@ std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::st
   return text + "  results in " + dir + "\n";
 }
 
-void WriteTestMotionFiles(const std::string& dir, Plant& plant, const Eigen::VectorXd& p,
-                          const Eigen::VectorXd& u) {
+std::vector<std::string> WriteTestMotionFiles(const std::string& dir, Plant& plant,
+                                              const Eigen::VectorXd& p, const Eigen::VectorXd& u) {
   Trajectory learned, zero;
   plant.Run(p, u, &learned);
   plant.Run(p, Eigen::VectorXd::Zero(plant.nu()), &zero);
   WriteTrajectoryCsv(learned, dir + "/test_motion_learned.csv");
   WriteTrajectoryCsv(zero, dir + "/test_motion_zero.csv");
+  return learned.columns;
 }
 
 std::optional<double> BareSteppingTask(const Plant& plant) {

@@ -96,9 +96,16 @@ Json RunSummary(const Scene& scene, const RunResult& result,
 /// The recovery figures of event e (docs/scenes.md: scene events).
 Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result);
 
-/// fig5_learning_curve.png and, when the plant has a test motion, Figs. 6–8.
+/// fig5_learning_curve.png and, when a test motion was recorded (its channels, t, q1 … qN,
+/// gamma1 …, u1 …: motion_columns; none: empty), Figs. 6–8, per joint by the channels'
+/// names, T (motion_time) marked.
 void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np,
-                  bool test_motion);
+                  const std::vector<std::string>& motion_columns, double motion_time);
+/// The links of a recorded motion: its channels q1, q2, … (0 for none).
+std::size_t LinksOf(const std::vector<std::string>& motion_columns);
+/// Joint i's name (0-based) in plots: the papers' shoulder and elbow for two links, else
+/// shoulder, joint 2, joint 3, ….
+std::string JointName(std::size_t i, std::size_t links);
 
 /// A finished run's results read back from its folder (summary.json, curve.csv,
 /// timing.json): checkpoints, online ‖Y‖, summary and timing. Every file is checked
@@ -117,9 +124,9 @@ std::string ReadRunFile(const std::string& dir, const std::string& name);
 std::string RunSummaryText(const Scene& scene, const RunResult& result, const std::string& dir);
 
 /// test_motion_learned.csv and test_motion_zero.csv in dir: the motion of task p with U = u
-/// and with U = 0 on `plant` (the papers' Figs. 6–8).
-void WriteTestMotionFiles(const std::string& dir, Plant& plant, const Eigen::VectorXd& p,
-                          const Eigen::VectorXd& u);
+/// and with U = 0 on `plant` (the papers' Figs. 6–8). Returns the channels recorded.
+std::vector<std::string> WriteTestMotionFiles(const std::string& dir, Plant& plant,
+                                              const Eigen::VectorXd& p, const Eigen::VectorXd& u);
 
 /// The time of one task at the bare-stepping cost, the median of five measurements, where
 /// the plant can measure it (the arm); nullopt otherwise. The unit of the speed targets.

@@ -100,6 +100,7 @@ class SceneRun {
   std::FILE* curve_ = nullptr;
   std::FILE* timing_ = nullptr;
   Eigen::VectorXd u_;
+  std::vector<std::string> motion_columns_;  // the test motion's channels (none: no test motion)
   const bool tty_ = isatty(fileno(stderr)) != 0;
 };
 
@@ -359,13 +360,22 @@ RunResult SceneRun::Finish() {
   result.summary = RunSummary(scene_, result, progress_.outcomes);
   if (const Json report = learner_->Report(); !report.is_null())
     result.summary["learner_report"] = report;
-  for (std::size_t e = 0; e < scene_.events.size(); ++e)
+  // What the plant ran with (every physical value: the model file's and the scene's
+  // overrides), at the start and after each event.
+  if (Json p = heldout_plants_.front()->parameters(); !p.is_null())
+    result.summary["plant_parameters"] = p;
+  for (std::size_t e = 0; e < scene_.events.size(); ++e) {
     result.summary["events"].push_back(EventRecovery(scene_, e, result));
+    if (Json p = e + 1 < heldout_plants_.size() ? heldout_plants_[e + 1]->parameters() : Json();
+        !p.is_null())
+      result.summary["events"].back()["plant_parameters"] = p;
+  }
   WriteFileDurably(dir_ + "/summary.json", result.summary.dump(2) + "\n");
   result.timing = Timing(heldout_tail_s, result.plant_runs);
   WriteFileDurably(dir_ + "/timing.json", result.timing.dump(2) + "\n");
   if (options_.plots && scene_.plots)
-    DrawRunPlots(dir_, scene_, result, plant_->np(), plant_->test_motion().has_value());
+    DrawRunPlots(dir_, scene_, result, plant_->np(), motion_columns_,
+                 plant_->motion_time().value_or(0.0));
   if (options_.extra_files) options_.extra_files(*folder_);
   folder_->Seal();  // finished: readers check every file against this
   return result;
@@ -417,7 +427,7 @@ void SceneRun::WriteTestMotion() {
   const std::optional<Eigen::VectorXd> test = plant_->test_motion();
   if (!test) return;
   learner_->Predict(*test, u_);
-  WriteTestMotionFiles(dir_, *heldout_plants_.back()->Clone(), *test, u_);
+  motion_columns_ = WriteTestMotionFiles(dir_, *heldout_plants_.back()->Clone(), *test, u_);
 }
 
 // The speed target's unit: one task at the bare-stepping cost (where the plant can

@@ -392,6 +392,39 @@ const Json* OptionReader::Object(const std::string& key) {
   return v;
 }
 
+std::vector<double> OptionReader::NumberOrList(const std::string& key,
+                                               const std::vector<double>& fallback,
+                                               std::size_t max_entries, const char* condition,
+                                               bool (*ok)(double)) {
+  const Json* v = Find(key);
+  if (v == nullptr) {
+    if (!fallback.empty())
+      resolved_[key] = fallback.size() == 1 ? Json(fallback[0]) : Json(fallback);
+    return fallback;
+  }
+  const std::string shape =
+      "a number or an array of 1 to " + std::to_string(max_entries) + " numbers (one per joint)";
+  std::vector<double> x;
+  if (v->is_number()) {
+    x = {v->get<double>()};
+  } else if (v->is_array() && !v->empty() && v->size() <= max_entries) {
+    for (const Json& e : *v) {
+      if (!e.is_number()) Fail(key, *v, "must be " + shape);
+      x.push_back(e.get<double>());
+    }
+  } else {
+    Fail(key, *v, "must be " + shape);
+  }
+  for (const double e : x) {
+    if (!std::isfinite(e) || (ok != nullptr && !ok(e)))
+      Fail(key, *v,
+           std::string(x.size() == 1 ? "must be " : "every entry must be ") +
+               (condition ? condition : "finite"));
+  }
+  resolved_[key] = *v;
+  return x;
+}
+
 const Json* OptionReader::Raw(const std::string& key) {
   const Json* v = Find(key);
   if (v != nullptr) resolved_[key] = *v;

@@ -97,6 +97,12 @@ class OptionReader {
   std::vector<double> NumberOrVector(const std::string& key, const std::vector<double>& fallback,
                                      std::size_t n, const std::string& shape,
                                      const char* condition = nullptr, bool (*ok)(double) = nullptr);
+  /// A number or an array of 1 to max_entries numbers, recorded as written; absent, the
+  /// fallback (not recorded when it is empty: "the default of another source"). Every
+  /// entry must be finite and pass ok.
+  std::vector<double> NumberOrList(const std::string& key, const std::vector<double>& fallback,
+                                   std::size_t max_entries, const char* condition = nullptr,
+                                   bool (*ok)(double) = nullptr);
   const Json* Object(const std::string& key);
   /// Any value (or null if absent), for the caller to check; marks the key as read.
   const Json* Raw(const std::string& key);

@@ -24,34 +24,27 @@ std::string DefaultArmModelPath() {
 
 void SetDefaultArmModelPath(const std::string& path) { DefaultModel() = path; }
 
-namespace {
-
-bool AllFinite(const Eigen::Vector2d& v) { return v.allFinite(); }
-
-std::string Vec2(const Eigen::Vector2d& v) {
+std::vector<double> Expanded(const JointValues& values, int n, const char* option) {
+  if (values.size() == 1) return std::vector<double>(static_cast<std::size_t>(n), values[0]);
+  if (static_cast<int>(values.size()) == n) return values;
   std::ostringstream os;
-  os << "[" << v[0] << ", " << v[1] << "]";
-  return os.str();
+  os << "option '" << option << "' = [";
+  for (std::size_t i = 0; i < values.size(); ++i) os << (i ? ", " : "") << values[i];
+  os << "]: needs one value for every joint or one per joint (the model's arm has " << n
+     << " links)";
+  throw std::invalid_argument(os.str());
 }
-
-// Reads a pair option: a number (both joints) or [joint1, joint2].
-Eigen::Vector2d ReadPair(OptionReader* r, const std::string& key, const Eigen::Vector2d& fallback) {
-  const std::vector<double> x =
-      r->NumberOrVector(key, {fallback[0], fallback[1]}, 2, "[joint1, joint2]");
-  return Eigen::Vector2d(x[0], x[1]);
-}
-
-}  // namespace
 
 ArmOptions ReadArmOptions(OptionReader* r) {
   ArmOptions a;
+  constexpr std::size_t n = kMaxArmLinks;
   a.model_path = r->String("model_path", a.model_path);
-  a.stiffness = ReadPair(r, "stiffness", a.stiffness);
-  a.rotor_inertia = ReadPair(r, "rotor_inertia", a.rotor_inertia);
-  a.drive_damping = ReadPair(r, "drive_damping", a.drive_damping);
-  a.kp = ReadPair(r, "kp", a.kp);
-  a.kd = ReadPair(r, "kd", a.kd);
-  a.payload = r->Number("payload", a.payload, "≥ 0", NonNegative);
+  a.stiffness = r->NumberOrList("stiffness", a.stiffness, n, "positive", Positive);
+  a.rotor_inertia = r->NumberOrList("rotor_inertia", a.rotor_inertia, n, "positive", Positive);
+  a.drive_damping = r->NumberOrList("drive_damping", a.drive_damping, n, "≥ 0", NonNegative);
+  a.kp = r->NumberOrList("kp", a.kp, n, "≥ 0", NonNegative);
+  a.kd = r->NumberOrList("kd", a.kd, n, "≥ 0", NonNegative);
+  if (r->Raw("payload") != nullptr) a.payload = r->Number("payload", 0.0, "≥ 0", NonNegative);
   a.payload_is_task_parameter = r->Bool("payload_is_task_parameter", a.payload_is_task_parameter);
   a.payload_max = r->Number("payload_max", a.payload_max, "positive", Positive);
   a.spline_degree = r->Integer("spline_degree", a.spline_degree, 0);
@@ -65,18 +58,29 @@ ArmOptions ReadArmOptions(OptionReader* r) {
 bool ArmOptions::IsValid(std::string* why) const {
   std::ostringstream os;
   const double max_step = std::min(KnotSpacing(), SampleSpacing());
-  if (!AllFinite(stiffness) || !(stiffness.array() > 0).all())
-    os << "stiffness must be positive, got " << Vec2(stiffness);
-  else if (!AllFinite(rotor_inertia) || !(rotor_inertia.array() > 0).all())
-    os << "rotor_inertia must be positive, got " << Vec2(rotor_inertia);
-  else if (!AllFinite(drive_damping) || !(drive_damping.array() >= 0).all())
-    os << "drive_damping must be ≥ 0, got " << Vec2(drive_damping);
-  else if (!AllFinite(kp) || !(kp.array() >= 0).all())
-    os << "kp must be ≥ 0, got " << Vec2(kp);
-  else if (!AllFinite(kd) || !(kd.array() >= 0).all())
-    os << "kd must be ≥ 0, got " << Vec2(kd);
-  else if (!std::isfinite(payload) || payload < 0)
-    os << "payload must be ≥ 0, got " << payload;
+  auto positive = [](const JointValues& v, bool zero_ok) {
+    for (const double x : v)
+      if (!std::isfinite(x) || x < 0 || (!zero_ok && x == 0)) return false;
+    return true;
+  };
+  auto list = [](const JointValues& v) {
+    std::ostringstream s;
+    s << "[";
+    for (std::size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
+    return s.str() + "]";
+  };
+  if (!positive(stiffness, false))
+    os << "stiffness must be positive, got " << list(stiffness);
+  else if (!positive(rotor_inertia, false))
+    os << "rotor_inertia must be positive, got " << list(rotor_inertia);
+  else if (!positive(drive_damping, true))
+    os << "drive_damping must be ≥ 0, got " << list(drive_damping);
+  else if (kp.empty() || !positive(kp, true))
+    os << "kp must be ≥ 0, got " << list(kp);
+  else if (kd.empty() || !positive(kd, true))
+    os << "kd must be ≥ 0, got " << list(kd);
+  else if (payload && (!std::isfinite(*payload) || *payload < 0))
+    os << "payload must be ≥ 0, got " << *payload;
   else if (!std::isfinite(payload_max) || !(payload_max > 0))
     os << "payload_max must be positive, got " << payload_max;
   else if (!std::isfinite(motion_time) || !(motion_time > 0))

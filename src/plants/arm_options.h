@@ -1,11 +1,13 @@
-// The arm's options (SPEC §1): the joint springs, rotor inertias, drive damping and servo
-// gains of [S 8–10], the payload, the motion and output windows T and Tf − T, the
-// B-spline feedforward [T 88] and the integrator; how a scene's plant object sets them
-// and what values they may take.
+// The arm's options (SPEC §1, §10): what a scene may set on top of the model file — the
+// servo gains of [S 10], overrides of the file's joint springs, rotor inertias and drive
+// damping (given, they are the plant's values, and the run's summary lists them), the
+// payload, the motion and output windows T and Tf − T, the B-spline feedforward [T 88] and
+// the integrator; how a scene's plant object sets them and what values they may take.
 #pragma once
 
-#include <Eigen/Core>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "src/io/json_util.h"
 
@@ -18,18 +20,28 @@ std::string DefaultArmModelPath();
 /// Sets the default of DefaultArmModelPath (before any plant is built; not thread-safe).
 void SetDefaultArmModelPath(const std::string& path);
 
+/// The most links an arm may have (ArmStructure).
+inline constexpr int kMaxArmLinks = 8;
+
 /// The smallest max_timestep: a task of Tf = 2 s then takes 2 million steps (about 15 s).
 inline constexpr double kMinTimestep = 1e-6;
 
+/// A per-joint value: one entry for every joint, or one per joint (N, the model's links).
+/// Empty: the model file's own value (for the physical ones).
+using JointValues = std::vector<double>;
+
 struct ArmOptions {
   std::string model_path = DefaultArmModelPath();
-  Eigen::Vector2d stiffness{200, 200};     // K: joint springs on q − γ
-  Eigen::Vector2d rotor_inertia{2, 2};     // J: rotor inertia (joint armature)
-  Eigen::Vector2d drive_damping{0, 0};     // B: viscous drive damping on γ'
-  Eigen::Vector2d kp{100, 100};            // K*: servo gain on q_d − γ
-  Eigen::Vector2d kd{40, 40};              // B*: servo gain on q_d' − γ'
-  double payload = 0.0;                    // μ: tip point mass, when not a task parameter
-  bool payload_is_task_parameter = false;  // p = [p1, p2, p3, μ], μ ∈ [0, payload_max]
+  // Physical values: empty keeps the model file's; given, they override it (visibly: the
+  // run's summary lists the plant's values and what the scene set).
+  JointValues stiffness;          // K: the springs on q − γ (spring<i>'s stiffness)
+  JointValues rotor_inertia;      // J: rotor inertia (gamma<i>'s armature)
+  JointValues drive_damping;      // B: viscous drive damping on γ' (gamma<i>'s damping)
+  std::optional<double> payload;  // μ: the tip's point mass, when not a task parameter
+  // The servo [S 10]: not the arm's, the controller's.
+  JointValues kp{100};                     // K*: gain on the drive reference − γ
+  JointValues kd{40};                      // B*: gain on q_d' − γ'
+  bool payload_is_task_parameter = false;  // p = [p…, μ], μ ∈ [0, payload_max]
   double payload_max = 1.0;
   double motion_time = 1.5;         // T: reference and feedforward duration
   double observe_time = 0.5;        // Tf − T: the output window after T
@@ -47,12 +59,17 @@ struct ArmOptions {
     return samples > 1 ? observe_time / (samples - 1) : KnotSpacing();
   }
 
-  /// False, with the offending option and value in *why, if an option is invalid.
+  /// False, with the offending option and value in *why, if an option is invalid (the
+  /// per-joint ones by their values; their count is the model's to check: Expanded).
   bool IsValid(std::string* why) const;
 };
 
-/// The ArmOptions keys of a scene's plant object (a pair option is a number for both
-/// joints or [joint1, joint2]); a key that is out of range fails through the reader.
+/// A per-joint option for an arm of n links: one value for all, or n. Throws
+/// std::invalid_argument naming the option, its value and n otherwise.
+std::vector<double> Expanded(const JointValues& values, int n, const char* option);
+
+/// The ArmOptions keys of a scene's plant object (a per-joint option is a number for every
+/// joint or an array of one per joint); a key that is out of range fails through the reader.
 ArmOptions ReadArmOptions(OptionReader* reader);
 
 }  // namespace taskff

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/io/files.h"
+
 namespace taskff {
 
 namespace {
@@ -57,10 +59,12 @@ TimeGrid MakeTimeGrid(const ArmOptions& o) {
 
 }  // namespace
 
-std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& /*object*/) {
+std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& object) {
   const ArmOptions options = ReadArmOptions(reader);
   try {
     return std::make_unique<ArmPlant>(options);
+  } catch (const ArmOptionError& e) {  // an option that does not fit the model, as written
+    reader->Fail(e.option, object.is_object() ? object.value(e.option, e.value) : e.value, e.why);
   } catch (const std::exception& e) {  // the options are valid: the model file is not
     reader->Fail("model_path", options.model_path, e.what());
   }
@@ -71,27 +75,40 @@ std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& /
 struct ArmPlant::Servo {
   const ArmPlant* plant = nullptr;
   const double* weights = nullptr;  // U, NU
-  double lambda[2] = {0, 0};
-  double nu[2] = {0, 0};
+  double lambda[kMaxArmLinks] = {};
+  double nu[kMaxArmLinks] = {};
+  // With gravity: ĝ(q_d) at the stage times j·h/2 of [0, T] (links() per time), and at ν.
+  std::vector<double> gravity;
+  double gravity_goal[kMaxArmLinks] = {};
   double t_mid = 0;  // midpoint of the current step: selects the polynomial pieces
 
   // τ, u and q_d at time t for the state of d.
   void Compute(const mjData* d, double t, double* tau, double* u, double* qd) const {
     const ArmOptions& o = plant->options_;
+    const int n = plant->links();
     double s = 1.0;
     double s_dot = 0.0;
-    if (t_mid < o.motion_time) {
+    const bool moving = t_mid < o.motion_time;
+    if (moving) {
       const double x = t / o.motion_time;
       s = x * x * (3.0 - 2.0 * x);
       s_dot = 6.0 * x * (1.0 - x) / o.motion_time;
     }
     plant->basis_.Evaluate(t, plant->basis_.Span(t_mid), weights, u);
-    for (int i = 0; i < 2; ++i) {
+    const double* g = nullptr;  // ĝ(q_d(t)), or none
+    if (!gravity.empty()) {
+      const long j = std::lround(2.0 * t / plant->timestep_);
+      g = moving && j < static_cast<long>(gravity.size()) / n ? &gravity[j * n] : gravity_goal;
+    }
+    for (int i = 0; i < n; ++i) {
       qd[i] = lambda[i] + (nu[i] - lambda[i]) * s;
       const double qd_dot = (nu[i] - lambda[i]) * s_dot;
-      const double gamma = d->qpos[plant->gadr_[i]];
-      const double gamma_dot = d->qvel[plant->gdof_[i]];
-      tau[i] = o.kp[i] * (qd[i] - gamma) + o.kd[i] * (qd_dot - gamma_dot) + u[i];
+      const double gamma = d->qpos[plant->arm_.gadr[i]];
+      const double gamma_dot = d->qvel[plant->arm_.gdof[i]];
+      const double hold = g != nullptr ? g[i] : 0.0;  // ĝ: held by the spring's deflection
+      const double gamma_d = qd[i] + hold / plant->params_.stiffness[i];
+      tau[i] =
+          plant->kp_[i] * (gamma_d - gamma) + plant->kd_[i] * (qd_dot - gamma_dot) + hold + u[i];
     }
   }
 
@@ -99,10 +116,10 @@ struct ArmPlant::Servo {
 
   static void Callback(const mjModel* /*m*/, mjData* d) {
     if (active == nullptr) return;
-    double tau[2], u[2], qd[2];
+    double tau[kMaxArmLinks], u[kMaxArmLinks], qd[kMaxArmLinks];
     active->Compute(d, d->time, tau, u, qd);
-    d->ctrl[active->plant->actuator_[0]] = tau[0];
-    d->ctrl[active->plant->actuator_[1]] = tau[1];
+    for (int i = 0; i < active->plant->links(); ++i)
+      d->ctrl[active->plant->arm_.actuator[i]] = tau[i];
   }
 };
 
@@ -118,9 +135,6 @@ class ActiveServoScope {
   ActiveServoScope(const ActiveServoScope&) = delete;
   ActiveServoScope& operator=(const ActiveServoScope&) = delete;
 };
-}  // namespace
-
-namespace {
 
 const ArmOptions& Validated(const ArmOptions& options) {
   std::string why;
@@ -128,111 +142,123 @@ const ArmOptions& Validated(const ArmOptions& options) {
   return options;
 }
 
-TaskBox MakeArmTaskBox(const ArmOptions& options) {
-  const bool payload = options.payload_is_task_parameter;
-  Eigen::VectorXd lower(payload ? 4 : 3);
-  Eigen::VectorXd upper(lower.size());
-  std::vector<std::string> names = {"p1 (elbow start)", "p2 (elbow goal)",
-                                    "p3 (shoulder increment)"};
-  lower.head<3>() << M_PI / 4, M_PI / 4, -M_PI / 2;
-  upper.head<3>() << 3 * M_PI / 4, 3 * M_PI / 4, M_PI / 2;
-  if (payload) {
-    lower[3] = 0.0;
-    upper[3] = options.payload_max;
-    names.push_back("p4 (payload)");
+// The task box of SPEC §10 (arm_plant.h): relative joints, the shoulder's increment or its
+// absolute angle, the payload.
+TaskBox MakeArmTaskBox(const ArmOptions& options, const ArmStructure& arm) {
+  const int n = arm.links;
+  std::vector<double> lower, upper;
+  std::vector<std::string> names;
+  auto add = [&](double lo, double hi, const std::string& name) {
+    lower.push_back(lo);
+    upper.push_back(hi);
+    names.push_back("p" + std::to_string(names.size() + 1) + " (" + name + ")");
+  };
+  if (!arm.gravity && n == 2) {  // the papers' names
+    add(M_PI / 4, 3 * M_PI / 4, "elbow start");
+    add(M_PI / 4, 3 * M_PI / 4, "elbow goal");
+    add(-M_PI / 2, M_PI / 2, "shoulder increment");
+  } else {
+    for (const char* when : {"start", "goal"}) {
+      if (arm.gravity) add(-M_PI / 4, M_PI / 4, std::string("q1 ") + when);
+      for (int i = 1; i < n; ++i)
+        add(M_PI / 4, 3 * M_PI / 4, "q" + std::to_string(i + 1) + " " + when);
+    }
+    if (!arm.gravity) add(-M_PI / 2, M_PI / 2, "shoulder increment");
   }
-  return TaskBox(lower, upper, names);
+  if (options.payload_is_task_parameter) add(0.0, options.payload_max, "payload");
+  return TaskBox(
+      Eigen::Map<const Eigen::VectorXd>(lower.data(), static_cast<Eigen::Index>(lower.size())),
+      Eigen::Map<const Eigen::VectorXd>(upper.data(), static_cast<Eigen::Index>(upper.size())),
+      names);
+}
+
+// The model's arm, checked, with the options that must fit it.
+ArmStructure FindArm(const mjModel& m, const ArmOptions& o) {
+  ArmStructure arm = ArmStructure::Find(m, o.model_path);
+  if (arm.payload_body < 0 && (o.payload || o.payload_is_task_parameter)) {
+    throw ArmOptionError(o.payload ? "payload" : "payload_is_task_parameter",
+                         o.payload ? Json(*o.payload) : Json(true),
+                         "the model '" + o.model_path + "' has no body named 'payload'");
+  }
+  return arm;
+}
+
+std::vector<double> ExpandedOption(const JointValues& v, int n, const char* option) {
+  if (v.size() == 1 || static_cast<int>(v.size()) == n) return Expanded(v, n, option);
+  throw ArmOptionError(option, v.size() == 1 ? Json(v[0]) : Json(v),
+                       "needs one value for every joint or one per joint (the model's arm has " +
+                           std::to_string(n) + " links)");
 }
 
 }  // namespace
 
 ArmPlant::ArmPlant(const ArmOptions& options)
-    : options_(Validated(options)),
-      basis_(options_.spline_degree, options_.spline_intervals, options_.motion_time, 2),
-      box_(MakeArmTaskBox(options_)) {
-  MjModelPtr model = LoadMujocoModel(options_.model_path);
-  BindModel(model.get());
-  ApplyParameters(model.get());
+    : ArmPlant(Validated(options), LoadMujocoModel(options.model_path)) {}
+
+ArmPlant::ArmPlant(const ArmOptions& options, MjModelPtr model)
+    : options_(options),
+      arm_(FindArm(*model, options_)),
+      kp_(ExpandedOption(options_.kp, arm_.links, "kp")),
+      kd_(ExpandedOption(options_.kd, arm_.links, "kd")),
+      basis_(options_.spline_degree, options_.spline_intervals, options_.motion_time, arm_.links),
+      box_(MakeArmTaskBox(options_, arm_)) {
+  ApplyOverrides(model.get());
+  params_ = ArmParameters::Of(*model, arm_);
   model_ = std::shared_ptr<const mjModel>(model.release(), MjModelDeleter());
   if (options_.payload_is_task_parameter) payload_model_ = CopyMujocoModel(*model_);
   data_.reset(mj_makeData(Model()));
   if (!data_) throw std::runtime_error("mj_makeData failed for '" + options_.model_path + "'");
+  if (arm_.gravity) gravity_data_.reset(mj_makeData(Model()));
 }
 
 ArmPlant::ArmPlant(const ArmPlant& other)
     : Plant(other),
       options_(other.options_),
+      arm_(other.arm_),
+      params_(other.params_),
+      kp_(other.kp_),
+      kd_(other.kd_),
       basis_(other.basis_),
       box_(other.box_),
       model_(other.model_),
       payload_model_(other.payload_model_ ? CopyMujocoModel(*other.payload_model_) : nullptr),
       data_(mj_makeData(Model())),
+      gravity_data_(other.gravity_data_ ? mj_makeData(Model()) : nullptr),
       timestep_(other.timestep_),
       steps_(other.steps_),
-      sample_steps_(other.sample_steps_),
-      payload_body_(other.payload_body_) {
-  std::copy(other.qadr_, other.qadr_ + 2, qadr_);
-  std::copy(other.gadr_, other.gadr_ + 2, gadr_);
-  std::copy(other.qdof_, other.qdof_ + 2, qdof_);
-  std::copy(other.gdof_, other.gdof_ + 2, gdof_);
-  std::copy(other.actuator_, other.actuator_ + 2, actuator_);
-  std::copy(other.tendon_, other.tendon_ + 2, tendon_);
-}
+      motion_steps_(other.motion_steps_),
+      sample_steps_(other.sample_steps_) {}
 
 std::unique_ptr<Plant> ArmPlant::Clone() const { return std::make_unique<ArmPlant>(*this); }
 
-void ArmPlant::BindModel(const mjModel* m) {
-  const std::string file = "model '" + options_.model_path + "': ";
-  auto id = [&](mjtObj type, const char* name, const char* kind) {
-    const int i = mj_name2id(m, type, name);
-    if (i < 0) throw std::runtime_error(file + "no " + kind + " named '" + name + "'");
-    return i;
-  };
-  const char* qnames[2] = {"q1", "q2"};
-  const char* gnames[2] = {"gamma1", "gamma2"};
-  const char* anames[2] = {"drive1", "drive2"};
-  const char* tnames[2] = {"spring1", "spring2"};
-  for (int i = 0; i < 2; ++i) {
-    const int qj = id(mjOBJ_JOINT, qnames[i], "joint");
-    const int gj = id(mjOBJ_JOINT, gnames[i], "joint");
-    for (int j : {qj, gj}) {
-      if (m->jnt_type[j] != mjJNT_HINGE) {
-        throw std::runtime_error(file + "joint '" + mj_id2name(m, mjOBJ_JOINT, j) +
-                                 "' must be a hinge");
-      }
+// The scene's overrides of the model file's physical values, and the numerical settings.
+void ArmPlant::ApplyOverrides(mjModel* m) {
+  const int n = links();
+  if (!options_.stiffness.empty()) {
+    const std::vector<double> k = ExpandedOption(options_.stiffness, n, "stiffness");
+    for (int i = 0; i < n; ++i) m->tendon_stiffness[arm_.tendon[i]] = k[i];
+  }
+  if (!options_.rotor_inertia.empty()) {
+    const std::vector<double> j = ExpandedOption(options_.rotor_inertia, n, "rotor_inertia");
+    for (int i = 0; i < n; ++i) m->dof_armature[arm_.gdof[i]] = j[i];
+  }
+  if (!options_.drive_damping.empty()) {
+    const std::vector<double> b = ExpandedOption(options_.drive_damping, n, "drive_damping");
+    for (int i = 0; i < n; ++i) m->dof_damping[arm_.gdof[i]] = b[i];
+  }
+  if (options_.payload) m->body_mass[arm_.payload_body] = *options_.payload;
+  for (int i = 0; i < n; ++i) {
+    if (!(m->tendon_stiffness[arm_.tendon[i]] > 0)) {
+      throw ArmOptionError("stiffness", m->tendon_stiffness[arm_.tendon[i]],
+                           "the spring of joint q" + std::to_string(i + 1) +
+                               " must have a positive stiffness (model '" + options_.model_path +
+                               "')");
     }
-    qadr_[i] = m->jnt_qposadr[qj];
-    qdof_[i] = m->jnt_dofadr[qj];
-    gadr_[i] = m->jnt_qposadr[gj];
-    gdof_[i] = m->jnt_dofadr[gj];
-    actuator_[i] = id(mjOBJ_ACTUATOR, anames[i], "actuator");
-    if (m->actuator_trntype[actuator_[i]] != mjTRN_JOINT ||
-        m->actuator_trnid[2 * actuator_[i]] != gj) {
-      throw std::runtime_error(file + "actuator '" + anames[i] + "' must drive joint '" +
-                               gnames[i] + "'");
-    }
-    tendon_[i] = id(mjOBJ_TENDON, tnames[i], "tendon");
   }
-  payload_body_ = id(mjOBJ_BODY, "payload", "body");
-  if (m->nq != 4 || m->nv != 4 || m->nu != 2) {
-    std::ostringstream os;
-    os << file << "expected 4 joints and 2 actuators, got nq = " << m->nq << ", nu = " << m->nu;
-    throw std::runtime_error(os.str());
-  }
-}
-
-void ArmPlant::ApplyParameters(mjModel* m) {
-  for (int i = 0; i < 2; ++i) {
-    m->tendon_stiffness[tendon_[i]] = options_.stiffness[i];
-    m->tendon_damping[tendon_[i]] = 0.0;
-    m->tendon_lengthspring[tendon_[i]] = 0.0;
-    m->dof_armature[gdof_[i]] = options_.rotor_inertia[i];
-    m->dof_damping[gdof_[i]] = options_.drive_damping[i];
-  }
-  m->body_mass[payload_body_] = options_.payload;
   const TimeGrid grid = MakeTimeGrid(options_);
   timestep_ = grid.h;
   steps_ = grid.steps;
+  motion_steps_ = static_cast<int>(std::lround(options_.motion_time / grid.h));
   sample_steps_ = grid.sample_steps;
   m->opt.timestep = timestep_;
   m->opt.integrator = ParseIntegrator(options_.integrator);
@@ -244,19 +270,110 @@ void ArmPlant::ApplyParameters(mjModel* m) {
   mjcb_control = &Servo::Callback;
 }
 
+Json ArmPlant::parameters() const {
+  Json j = params_.ToJson();
+  j["kp"] = kp_;
+  j["kd"] = kd_;
+  j["model_fnv1a64"] = Fnv1a64Hex(ReadTextFile(options_.model_path));
+  Json set = Json::array();  // what the scene set on top of the model file
+  if (!options_.stiffness.empty()) set.push_back("stiffness");
+  if (!options_.rotor_inertia.empty()) set.push_back("rotor_inertia");
+  if (!options_.drive_damping.empty()) set.push_back("drive_damping");
+  if (options_.payload) set.push_back("payload");
+  j["overridden"] = set;
+  return j;
+}
+
+Eigen::VectorXd ArmPlant::Start(const Eigen::Ref<const Eigen::VectorXd>& p) const {
+  const int n = links();
+  Eigen::VectorXd q(n);
+  if (arm_.gravity) {
+    q = p.head(n);
+  } else {
+    q[0] = 0.0;
+    q.tail(n - 1) = p.head(n - 1);
+  }
+  return q;
+}
+
+Eigen::VectorXd ArmPlant::Goal(const Eigen::Ref<const Eigen::VectorXd>& p) const {
+  const int n = links();
+  Eigen::VectorXd q(n);
+  if (arm_.gravity) {
+    q = p.segment(n, n);
+  } else {
+    q[0] = p[2 * n - 2];
+    q.tail(n - 1) = p.segment(n - 1, n - 1);
+  }
+  return q;
+}
+
+Eigen::VectorXd ArmPlant::GravityTorque(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(links());
+  if (!arm_.gravity) return g;
+  MjDataPtr d(mj_makeData(Model()));
+  mj_resetData(Model(), d.get());
+  for (int i = 0; i < links(); ++i) d->qpos[arm_.qadr[i]] = d->qpos[arm_.gadr[i]] = q[i];
+  mj_kinematics(Model(), d.get());
+  mj_comPos(Model(), d.get());
+  std::vector<mjtNum> bias(Model()->nv);
+  mj_rne(Model(), d.get(), 0, bias.data());  // zero velocity: the gravity forces alone
+  for (int i = 0; i < links(); ++i) g[i] = bias[arm_.qdof[i]];
+  return g;
+}
+
+// ĝ(q_d(t)) at every stage time t = j·h/2 of [0, T] and at the goal.
+void ArmPlant::GravityTable(Servo* servo) const {
+  const int n = links();
+  const mjModel* m = Model();
+  mjData* d = gravity_data_.get();
+  std::vector<mjtNum> bias(m->nv);
+  auto torques = [&](const double* q, double* out) {
+    for (int i = 0; i < n; ++i) d->qpos[arm_.qadr[i]] = d->qpos[arm_.gadr[i]] = q[i];
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_rne(m, d, 0, bias.data());
+    for (int i = 0; i < n; ++i) out[i] = bias[arm_.qdof[i]];
+  };
+  mj_resetData(m, d);
+  const int points = 2 * motion_steps_ + 1;
+  servo->gravity.resize(static_cast<std::size_t>(points) * n);
+  double qd[kMaxArmLinks];
+  for (int j = 0; j < points; ++j) {
+    const double x = std::min(1.0, j * 0.5 * timestep_ / options_.motion_time);
+    const double s = x * x * (3.0 - 2.0 * x);
+    for (int i = 0; i < n; ++i) qd[i] = servo->lambda[i] + (servo->nu[i] - servo->lambda[i]) * s;
+    torques(qd, &servo->gravity[static_cast<std::size_t>(j) * n]);
+  }
+  torques(servo->nu, servo->gravity_goal);
+}
+
 Eigen::VectorXd ArmPlant::TestMotion() const {
+  const int n = links();
+  Eigen::VectorXd lambda(n), nu(n);
+  lambda.setConstant(60 * kDeg);
+  nu.setConstant(105 * kDeg);
+  lambda[0] = arm_.gravity ? -20 * kDeg : 0.0;
+  nu[0] = arm_.gravity ? 25 * kDeg : 70 * kDeg;
   Eigen::VectorXd p(np());
-  p.head<3>() << 60 * kDeg, 105 * kDeg, 70 * kDeg;
-  if (np() == 4) p[3] = options_.payload;
+  if (arm_.gravity) {
+    p.head(n) = lambda;
+    p.segment(n, n) = nu;
+  } else {
+    p.head(n - 1) = lambda.tail(n - 1);
+    p.segment(n - 1, n - 1) = nu.tail(n - 1);
+    p[2 * n - 2] = nu[0];
+  }
+  if (options_.payload_is_task_parameter) p[np() - 1] = params_.payload;
   return p;
 }
 
-void ArmPlant::SetInitialState(double q1, double q2) {
+void ArmPlant::SetInitialState(const double* lambda, const double* gamma) {
   mj_resetData(Model(), data_.get());
-  data_->qpos[qadr_[0]] = q1;
-  data_->qpos[qadr_[1]] = q2;
-  data_->qpos[gadr_[0]] = q1;
-  data_->qpos[gadr_[1]] = q2;
+  for (int i = 0; i < links(); ++i) {
+    data_->qpos[arm_.qadr[i]] = lambda[i];
+    data_->qpos[arm_.gadr[i]] = gamma[i];
+  }
 }
 
 std::string ArmPlant::CheckDiverged() const {
@@ -294,39 +411,44 @@ std::string ArmPlant::CheckDiverged() const {
 void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                         const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                         TaskResult* result) {
+  const int n = links();
   if (payload_model_) {  // the payload of this run: a task parameter
-    if (!(p[3] >= 0)) throw std::invalid_argument("arm: payload must be ≥ 0");
-    payload_model_->body_mass[payload_body_] = p[3];
+    if (!(p[np() - 1] >= 0)) throw std::invalid_argument("arm: payload must be ≥ 0");
+    payload_model_->body_mass[arm_.payload_body] = p[np() - 1];
   }
   Servo servo;
   servo.plant = this;
   servo.weights = u.data();
-  servo.lambda[0] = 0.0;
-  servo.lambda[1] = p[0];
-  servo.nu[0] = p[2];
-  servo.nu[1] = p[1];
-  SetInitialState(servo.lambda[0], servo.lambda[1]);
+  const Eigen::VectorXd lambda = Start(p), nu = Goal(p);
+  for (int i = 0; i < n; ++i) {
+    servo.lambda[i] = lambda[i];
+    servo.nu[i] = nu[i];
+  }
+  // At rest at λ: the rotors where the springs hold the links against gravity.
+  double gamma0[kMaxArmLinks], deflection[kMaxArmLinks] = {};
+  if (arm_.gravity) GravityTable(&servo);
+  for (int i = 0; i < n; ++i) {
+    const double g0 = arm_.gravity ? servo.gravity[i] : 0.0;
+    gamma0[i] = lambda[i] + g0 / params_.stiffness[i];
+    deflection[i] = arm_.gravity ? -servo.gravity_goal[i] / params_.stiffness[i] : 0.0;
+  }
+  SetInitialState(servo.lambda, gamma0);
   ActiveServoScope<Servo> scope(&servo);
 
-  double tau[2], uff[2], qd[2];
+  double tau[kMaxArmLinks], uff[kMaxArmLinks], qd[kMaxArmLinks];
   auto append_row = [&](double t) {
     servo.Compute(data_.get(), t, tau, uff, qd);
-    const double row[] = {t,
-                          data_->qpos[qadr_[0]],
-                          data_->qpos[qadr_[1]],
-                          data_->qpos[gadr_[0]],
-                          data_->qpos[gadr_[1]],
-                          qd[0],
-                          qd[1],
-                          uff[0],
-                          uff[1],
-                          tau[0],
-                          tau[1]};
-    record->values.insert(record->values.end(), std::begin(row), std::end(row));
+    record->values.push_back(t);
+    for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.qadr[i]]);
+    for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.gadr[i]]);
+    record->values.insert(record->values.end(), qd, qd + n);
+    record->values.insert(record->values.end(), uff, uff + n);
+    record->values.insert(record->values.end(), tau, tau + n);
   };
   if (record != nullptr) {
-    record->columns = {"t",   "q1", "q2", "gamma1", "gamma2", "qd1",
-                       "qd2", "u1", "u2", "tau1",   "tau2"};
+    record->columns = {"t"};
+    for (const char* channel : {"q", "gamma", "qd", "u", "tau"})
+      for (int i = 0; i < n; ++i) record->columns.push_back(channel + std::to_string(i + 1));
     record->values.clear();
     record->values.reserve(static_cast<std::size_t>(steps_ + 1) * record->columns.size());
     servo.t_mid = 0.5 * timestep_;
@@ -347,11 +469,12 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
       return;
     }
     while (next_sample < sample_steps_.size() && sample_steps_[next_sample] == k + 1) {
-      double* y = result->y.data() + 4 * next_sample;
-      y[0] = data_->qpos[qadr_[0]] - servo.nu[0];
-      y[1] = data_->qpos[qadr_[1]] - servo.nu[1];
-      y[2] = data_->qpos[qadr_[0]] - data_->qpos[gadr_[0]];
-      y[3] = data_->qpos[qadr_[1]] - data_->qpos[gadr_[1]];
+      double* y = result->y.data() + 2 * n * next_sample;
+      for (int i = 0; i < n; ++i) {
+        const double q = data_->qpos[arm_.qadr[i]];
+        y[i] = q - servo.nu[i];
+        y[n + i] = q - data_->qpos[arm_.gadr[i]] - deflection[i];
+      }
       ++next_sample;
     }
     if (record != nullptr) append_row((k + 1) * timestep_);
@@ -365,35 +488,46 @@ double ArmPlant::TimeBareStepping() const {
   const mjModel* model = Model();
   MjDataPtr data(mj_makeData(model));
   mj_resetData(model, data.get());
-  const Eigen::VectorXd p = TestMotion();
-  data->qpos[qadr_[1]] = data->qpos[gadr_[1]] = p[0];
-  data->ctrl[actuator_[0]] = data->ctrl[actuator_[1]] = 5.0;
+  const Eigen::VectorXd start = Start(TestMotion());
+  for (int i = 0; i < links(); ++i) {
+    data->qpos[arm_.qadr[i]] = data->qpos[arm_.gadr[i]] = start[i];
+    data->ctrl[arm_.actuator[i]] = 5.0;
+  }
   // taskff's control callback stays installed (it is global, and other threads may be
   // simulating); with no servo active on this thread it returns at once.
-  const auto start = std::chrono::steady_clock::now();
+  const auto begin = std::chrono::steady_clock::now();
   for (int k = 0; k < steps_; ++k) mj_step(model, data.get());
   const auto end = std::chrono::steady_clock::now();
-  return std::chrono::duration<double>(end - start).count();
+  return std::chrono::duration<double>(end - begin).count();
 }
 
 std::vector<double> ArmPlant::ModalPeriods(double elbow) const {
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(links(), elbow);
+  q[0] = 0.0;
+  return ModalPeriods(q);
+}
+
+std::vector<double> ArmPlant::ModalPeriods(const Eigen::Ref<const Eigen::VectorXd>& q_links) const {
   const mjModel* m = Model();
   MjDataPtr d(mj_makeData(m));
   const int nv = m->nv;
+  const Eigen::VectorXd g0 = GravityTorque(q_links);
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(m->nq);
-  q0[qadr_[1]] = elbow;
-  q0[gadr_[1]] = elbow;
-  // Generalized force at rest for configuration q: springs (passive) and the servo
-  // holding the drives at their reference (ctrl = K* (γ0 − γ)).
+  for (int i = 0; i < links(); ++i) {
+    q0[arm_.qadr[i]] = q_links[i];
+    q0[arm_.gadr[i]] = q_links[i] + g0[i] / params_.stiffness[i];  // at rest
+  }
+  // Generalized force at rest for configuration q: springs (passive), gravity and the
+  // servo holding the drives at their reference (ctrl = K* (γ0 − γ) + ĝ).
   auto force = [&](const Eigen::VectorXd& q) {
     mj_resetData(m, d.get());
     for (int i = 0; i < m->nq; ++i) d->qpos[i] = q[i];
-    for (int i = 0; i < 2; ++i) {
-      d->ctrl[actuator_[i]] = options_.kp[i] * (q0[gadr_[i]] - q[gadr_[i]]);
+    for (int i = 0; i < links(); ++i) {
+      d->ctrl[arm_.actuator[i]] = kp_[i] * (q0[arm_.gadr[i]] - q[arm_.gadr[i]]) + g0[i];
     }
     mj_forward(m, d.get());
     Eigen::VectorXd f(nv);
-    for (int i = 0; i < nv; ++i) f[i] = d->qfrc_passive[i] + d->qfrc_actuator[i];
+    for (int i = 0; i < nv; ++i) f[i] = d->qfrc_passive[i] + d->qfrc_actuator[i] - d->qfrc_bias[i];
     return f;
   };
   mj_resetData(m, d.get());

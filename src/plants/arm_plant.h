@@ -1,20 +1,37 @@
-// The two-link flexible-joint arm in MuJoCo (SPEC §1; [S 2.2, 6.4], [T VI-B]).
+// The elastic-joint arm of N links in MuJoCo (SPEC §1, §10; [S 2.2, 6.4], [T VI-B]): the
+// papers' two-link arm, or any arm a model file holds by the convention of
+// arm_structure.h.
 //
-// Plant equations [S 8, 9]:  M(q) q'' + C(q, q') + K (q − γ) = 0,
-//                            J γ'' + B γ' + K (γ − q) = τ,
-// servo [S 10], [T 92]:      τ = K* (q_d − γ) + B* (q_d' − γ') + u(t),
-// reference [S 12]:          q_d = λ (1 − s) + ν s, s = 3(t/T)² − 2(t/T)³ (t ≤ T), 1 after,
-// feedforward [T 88]:        u(t) from B-spline weights U (src/numerics/bspline.h), 0 for t ≥ T,
-// output [T 89]:             Y = stack over t_1 = T … t_L = Tf of [q − ν; q − γ].
-// Task parameters [T 94, 95]: p = [q2(0), q2(T), q1(T) − q1(0)] (q1(0) = 0), optionally
-// a 4th component, the tip payload μ.
+// Plant equations [S 8, 9], SPEC §10:
+//                   M(q) q'' + C(q, q') + g(q) + K (q − γ) + f_q(q') = 0,
+//                   J γ'' + B γ' + f_γ(γ') + K (γ − q) = τ,
+// servo [S 10], [T 92], with gravity compensated from the nominal model (ĝ, K̂):
+//                   τ = K* (γ_d − γ) + B* (q_d' − γ') + ĝ(q_d) + u(t),
+//                   γ_d = q_d + K̂⁻¹ ĝ(q_d)   (the rotor angle that holds the link at q_d),
+// reference [S 12]: q_d = λ (1 − s) + ν s, s = 3(t/T)² − 2(t/T)³ (t ≤ T), 1 after,
+// feedforward [T 88]: u(t) from B-spline weights U (src/numerics/bspline.h), one program per
+//                   drive, 0 for t ≥ T,
+// output [T 89]:    Y = stack over t_1 = T … t_L = Tf of [q − ν; (q − γ) − δ_ν], where
+//                   δ_ν = −K̂⁻¹ ĝ(ν) is the nominal spring deflection at rest at the goal
+//                   (0 without gravity): Y = 0 means at the goal and at rest.
+// Without gravity in the plane of motion (a horizontal arm: the papers') ĝ = 0, γ_d = q_d
+// and every line above is the papers'. The nominal model is the plant's own model.
+//
+// Task parameters [T 94, 95], SPEC §10 (N links):
+//   horizontal (the shoulder is cyclic):  p = [q2 … qN at 0, q2 … qN at T, q1(T) − q1(0)],
+//                                         q1(0) = 0 (2N − 1 parameters; the papers' for N = 2),
+//   vertical (gravity acts):              p = [q1 … qN at 0, q1 … qN at T] (2N),
+// optionally followed by the tip payload μ. The box: every relative joint in [π/4, 3π/4],
+// the shoulder's increment in [−π/2, π/2], an absolute shoulder angle (vertical) in
+// [−π/4, π/4] (the link within 45° of the horizontal, where gravity loads it most).
 //
 // Integration: the servo is evaluated at every integrator stage (mjcb_control) from
 // that stage's time and state, and the fixed step divides both the knot spacing T/n
 // and the sample spacing (Tf − T)/(L − 1), so steps land on every knot and sample
 // instant. The control callback is one global pointer; the per-instance servo travels
 // in a thread-local context set for the duration of a Run(), so instances on
-// different threads never share state.
+// different threads never share state. With gravity, ĝ(q_d(t)) is computed once per run
+// at every stage time of [0, T] (the half steps) and after T once.
 #pragma once
 
 #include <Eigen/Core>
@@ -25,30 +42,50 @@
 #include "src/io/json_util.h"
 #include "src/numerics/bspline.h"
 #include "src/plants/arm_options.h"
+#include "src/plants/arm_structure.h"
 #include "src/plants/mujoco_util.h"
 #include "src/plants/plant.h"
 
 namespace taskff {
 
+/// A value of the options that does not fit the model (a per-joint option of another
+/// length, a payload for a model with no payload body): named by the option.
+struct ArmOptionError : std::invalid_argument {
+  ArmOptionError(std::string option, Json value, std::string why)
+      : std::invalid_argument("option '" + option + "' = " + value.dump() + ": " + why),
+        option(std::move(option)),
+        value(std::move(value)),
+        why(std::move(why)) {}
+  std::string option;
+  Json value;
+  std::string why;
+};
+
 class ArmPlant final : public Plant {
  public:
-  /// Loads the model and applies the options. Throws std::invalid_argument for bad
-  /// options and std::runtime_error for a missing or broken model file.
+  /// Loads the model and applies the options. Throws ArmOptionError for an option that
+  /// does not fit the model, std::invalid_argument for bad options or a model that is not
+  /// an arm (naming what is missing), std::runtime_error for a missing or broken file.
   explicit ArmPlant(const ArmOptions& options = ArmOptions());
   /// The plant registry's builder: reads the ArmOptions keys of a scene's plant object
-  /// (a pair option is a number for both joints or [joint1, joint2]) and builds the arm;
-  /// a model file that does not load fails as option "model_path".
+  /// (a per-joint option is a number for every joint or one per joint) and builds the
+  /// arm; a model file that does not load, or is not an arm, fails as option "model_path".
   static std::unique_ptr<Plant> FromOptions(OptionReader* reader, const Json& object);
   ArmPlant(const ArmPlant& other);
   ArmPlant& operator=(const ArmPlant&) = delete;
 
   std::string name() const override { return "arm"; }
   int nu() const override { return basis_.size(); }
-  int ny() const override { return 4 * options_.samples; }
+  int ny() const override { return 2 * links() * options_.samples; }
   const TaskBox& task_box() const override { return box_; }
   std::unique_ptr<Plant> Clone() const override;
+  Json parameters() const override;
 
   const ArmOptions& options() const { return options_; }
+  const ArmStructure& structure() const { return arm_; }
+  const ArmParameters& physical() const { return params_; }
+  int links() const { return arm_.links; }
+  bool gravity() const { return arm_.gravity; }
   const FeedforwardBasis& basis() const { return basis_; }
   /// The model runs use: shared by every clone (const), or this plant's own copy when the
   /// payload is a task parameter (each run sets its mass).
@@ -58,13 +95,22 @@ class ArmPlant final : public Plant {
   /// Integrator steps at which Y is sampled (1-based step counts).
   const std::vector<int>& sample_steps() const { return sample_steps_; }
 
-  /// The papers' test motion: λ = [0°, 60°], ν = [70°, 105°] → p = [60°, 105°, 70°]
-  /// (with the payload appended when it is a task parameter).
+  /// The start λ and the goal ν (N joint angles) of task p.
+  Eigen::VectorXd Start(const Eigen::Ref<const Eigen::VectorXd>& p) const;
+  Eigen::VectorXd Goal(const Eigen::Ref<const Eigen::VectorXd>& p) const;
+  /// The nominal gravity torques ĝ(q) on the links (0 for a horizontal arm).
+  Eigen::VectorXd GravityTorque(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// The test motion: the papers' λ = [0°, 60°], ν = [70°, 105°] → p = [60°, 105°, 70°]
+  /// for two links; for N, every relative joint 60° → 105° and the shoulder 0° → 70°
+  /// (vertical: −20° → 25°); the payload appended when it is a task parameter.
   Eigen::VectorXd TestMotion() const;
 
-  /// Periods of the undamped linearization at rest with elbow angle q2 (drives held
-  /// by K*), from MuJoCo's mass matrix and finite differences of its forces; sorted
-  /// from the longest (the lowest mode).
+  /// Periods of the undamped linearization at rest at the link angles q (drives held by
+  /// K* at their reference), from MuJoCo's mass matrix and finite differences of its
+  /// forces; sorted from the longest (the lowest mode). ModalPeriods(elbow): a two-link
+  /// arm's, shoulder at 0.
+  std::vector<double> ModalPeriods(const Eigen::Ref<const Eigen::VectorXd>& q) const;
   std::vector<double> ModalPeriods(double elbow) const;
 
   /// The "bare stepping" baseline of the speed targets: seconds for a plain mj_step
@@ -74,20 +120,25 @@ class ArmPlant final : public Plant {
   double TimeBareStepping() const;
 
   std::optional<Eigen::VectorXd> test_motion() const override { return TestMotion(); }
+  std::optional<double> motion_time() const override { return options_.motion_time; }
   std::optional<double> TimeBareSteppingTask() const override { return TimeBareStepping(); }
 
  private:
   struct Servo;  // the per-run servo context read by the control callback
+  ArmPlant(const ArmOptions& options, MjModelPtr model);
   void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                 const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                 TaskResult* result) override;
   const mjModel* Model() const { return payload_model_ ? payload_model_.get() : model_.get(); }
-  void BindModel(const mjModel* m);
-  void ApplyParameters(mjModel* m);
-  void SetInitialState(double q1, double q2);
+  void ApplyOverrides(mjModel* m);
+  void SetInitialState(const double* lambda, const double* gamma);
+  void GravityTable(Servo* servo) const;
   std::string CheckDiverged() const;
 
   ArmOptions options_;
+  ArmStructure arm_;
+  ArmParameters params_;         // what the plant runs with (the file's, and the overrides)
+  std::vector<double> kp_, kd_;  // K*, B* per joint
   FeedforwardBasis basis_;
   TaskBox box_;
   // The model and the per-run data: the model is read, never written, while running, so
@@ -96,17 +147,11 @@ class ArmPlant final : public Plant {
   std::shared_ptr<const mjModel> model_;
   MjModelPtr payload_model_;
   MjDataPtr data_;
+  MjDataPtr gravity_data_;  // scratch for ĝ (a vertical arm only)
   double timestep_ = 0;
   int steps_ = 0;
+  int motion_steps_ = 0;  // steps of [0, T]
   std::vector<int> sample_steps_;
-  // Addresses in the model, from the element names.
-  int qadr_[2] = {0, 0};      // qpos of q1, q2
-  int gadr_[2] = {0, 0};      // qpos of γ1, γ2
-  int qdof_[2] = {0, 0};      // dof of q1, q2
-  int gdof_[2] = {0, 0};      // dof of γ1, γ2
-  int actuator_[2] = {0, 0};  // drive1, drive2
-  int tendon_[2] = {0, 0};    // spring1, spring2
-  int payload_body_ = 0;
 };
 
 }  // namespace taskff

@@ -24,6 +24,7 @@
 #include <string>
 
 #include "src/io/enum_names.h"
+#include "src/io/json_util.h"
 #include "src/numerics/random.h"
 #include "src/numerics/task_box.h"
 #include "src/plants/trajectory.h"
@@ -76,9 +77,15 @@ class Plant {
   // Capabilities a plant may offer: the experiment and the program ask, never cast.
   /// A test motion to record and draw (the arm's is the papers' Figs. 6–8), if any.
   virtual std::optional<Eigen::VectorXd> test_motion() const { return std::nullopt; }
+  /// The duration T of a commanded motion (the reference's and the feedforward's), if the
+  /// plant has one: plots mark it.
+  virtual std::optional<double> motion_time() const { return std::nullopt; }
   /// Seconds of one task's bare stepping (the simulation alone, no servo, no learner),
   /// the unit of the speed targets, if the plant can measure it.
   virtual std::optional<double> TimeBareSteppingTask() const { return std::nullopt; }
+  /// The physical values the plant runs with (the arm's: every per-joint value, from its
+  /// model file and the scene's overrides), for the run's summary; null if it has none.
+  virtual Json parameters() const { return Json(); }
 
   /// Tasks outside the box are an error unless extrapolation is allowed.
   void set_allow_extrapolation(bool allow) { allow_extrapolation_ = allow; }

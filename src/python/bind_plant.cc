@@ -140,6 +140,10 @@ diverged motion taskff.DivergedError.)doc")
             return p ? py::object(VectorArray(*p)) : py::none();
           },
           "The plant's test motion p (the arm's is the papers' Figs. 6-8), or None.")
+      .def_property_readonly(
+          "parameters", [](const PlantHandle& h) { return ToPython(h.plant->parameters()); },
+          "The physical values the plant runs with (the arm's per joint, from its model file "
+          "and the overrides), as a dict; None if it has none.")
       .def("run", &RunOne, py::arg("p"), py::arg("u"), R"doc(
 Runs task p with feedforward U; returns Y (ny,). Raises DivergedError if the motion diverged.)doc")
       .def("trajectory", &RunTrajectory, py::arg("p"), py::arg("u"), R"doc(

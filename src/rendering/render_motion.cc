@@ -113,12 +113,18 @@ class EncoderQueue {
   std::thread thread_;  // last: starts after the members it uses
 };
 
-std::string TaskText(const Eigen::VectorXd& p) {
-  char b[160];
-  const double deg = 180 / M_PI;
-  std::snprintf(b, sizeof b, "start [0, %.0f] deg -> goal [%.0f, %.0f] deg", p[0] * deg, p[2] * deg,
-                p[1] * deg);
-  return b;
+// "start [0, 60] deg -> goal [70, 105] deg": the task's joint angles.
+std::string TaskText(const ArmPlant& plant, const Eigen::VectorXd& p) {
+  const auto degrees = [](const Eigen::VectorXd& q) {
+    std::string s = "[";
+    char b[32];
+    for (Eigen::Index i = 0; i < q.size(); ++i) {
+      std::snprintf(b, sizeof b, "%s%.0f", i ? ", " : "", q[i] * 180 / M_PI);
+      s += b;
+    }
+    return s + "]";
+  };
+  return "start " + degrees(plant.Start(p)) + " deg -> goal " + degrees(plant.Goal(p)) + " deg";
 }
 
 }  // namespace
@@ -133,18 +139,26 @@ std::vector<ArmPose> MotionPoses(const std::vector<const Trajectory*>& motions, 
   return poses;
 }
 
-ArmPose GoalPose(const Eigen::VectorXd& p) {
+ArmPose GoalPose(const ArmPlant& plant, const Eigen::VectorXd& p) {
+  const Eigen::VectorXd nu = plant.Goal(p), hold = plant.GravityTorque(nu);
   ArmPose goal;
-  goal.q[0] = goal.gamma[0] = p[2];
-  goal.q[1] = goal.gamma[1] = p[1];
+  for (int i = 0; i < plant.links(); ++i) {
+    goal.q.push_back(nu[i]);
+    goal.gamma.push_back(nu[i] + hold[i] / plant.physical().stiffness[i]);  // at rest
+  }
   return goal;
 }
 
 ArmPose PoseAt(const Trajectory& trajectory, double t) {
   const std::size_t rows = trajectory.rows();
-  const std::size_t ct = trajectory.column("t"), q1 = trajectory.column("q1"),
-                    q2 = trajectory.column("q2"), g1 = trajectory.column("gamma1"),
-                    g2 = trajectory.column("gamma2");
+  std::vector<std::size_t> q, g;
+  for (std::size_t j = 1; std::find(trajectory.columns.begin(), trajectory.columns.end(),
+                                    "q" + std::to_string(j)) != trajectory.columns.end();
+       ++j) {
+    q.push_back(trajectory.column("q" + std::to_string(j)));
+    g.push_back(trajectory.column("gamma" + std::to_string(j)));
+  }
+  const std::size_t ct = trajectory.column("t");
   const double h = trajectory.at(1, ct) - trajectory.at(0, ct);
   double x = t / h;
   if (x < 0) x = 0;
@@ -155,10 +169,10 @@ ArmPose PoseAt(const Trajectory& trajectory, double t) {
     return (1 - w) * trajectory.at(i, c) + w * trajectory.at(i + 1, c);
   };
   ArmPose pose;
-  pose.q[0] = lerp(q1);
-  pose.q[1] = lerp(q2);
-  pose.gamma[0] = lerp(g1);
-  pose.gamma[1] = lerp(g2);
+  for (std::size_t j = 0; j < q.size(); ++j) {
+    pose.q.push_back(lerp(q[j]));
+    pose.gamma.push_back(lerp(g[j]));
+  }
   return pose;
 }
 
@@ -254,11 +268,11 @@ MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
 
   ArmRenderer renderer(plant, options.render);
   stats.backend = renderer.backend();
-  const ArmPose goal = GoalPose(p);
+  const ArmPose goal = GoalPose(plant, p);
   std::vector<const Trajectory*> shown;
   for (const Trajectory& m : motions) shown.push_back(&m);
   renderer.FitTo(MotionPoses(shown, goal, tf));
-  const std::string task = TaskText(p);
+  const std::string task = TaskText(plant, p);
   std::unique_ptr<VideoPipe> video;
   if (!options.video.empty())
     video = std::make_unique<VideoPipe>(options.video, options.render.width, options.render.height,
@@ -312,7 +326,7 @@ int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p,
   const int columns = static_cast<int>(std::floor(tf / options.every + 1e-9)) + 1;
   const int w = options.render.width, h = options.render.height, n = static_cast<int>(rows.size());
   ArmRenderer renderer(plant, options.render);
-  const ArmPose goal = GoalPose(p);
+  const ArmPose goal = GoalPose(plant, p);
   std::vector<const Trajectory*> motions;
   for (const StripRow& row : rows) motions.push_back(row.motion);
   renderer.FitTo(MotionPoses(motions, goal, tf));

@@ -92,8 +92,9 @@ int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p,
 /// for a plant that is not the arm or has no test motion. Throws like RenderMotionStrip
 /// (and std::runtime_error for a missing recording).
 bool WriteRunStrip(const Plant& plant, const std::string& dir);
-/// The goal pose of task p, at rest: q(T) = γ(T) = [p3, p2].
-ArmPose GoalPose(const Eigen::VectorXd& p);
+/// The goal pose of task p, at rest: q = ν, and γ where the springs hold the links
+/// against gravity (γ = ν for a horizontal arm).
+ArmPose GoalPose(const ArmPlant& plant, const Eigen::VectorXd& p);
 /// The poses a camera is fitted to for these motions (null ones skipped): each every
 /// 0.05 s over [0, tf], and the goal (ArmRenderer::FitTo).
 std::vector<ArmPose> MotionPoses(const std::vector<const Trajectory*>& motions, const ArmPose& goal,

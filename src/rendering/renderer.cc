@@ -23,22 +23,31 @@ void AddRings(const std::vector<Eigen::Vector3d>& joints, std::vector<Eigen::Vec
   }
 }
 
-// The shoulder, elbow and tip of every pose on a grid over the task box's joint ranges
-// (start q = [0, p1], goal q = [p3, p2]), the arm at rest (γ = q), with a ring of points
-// around each at the rotors' radius: what a camera fitted to the reach must see.
+// The joints and tip of every pose on a grid over the task box's joint ranges (each
+// joint's range over the starts and the goals), the arm at rest (γ = q), with a ring of
+// points around each at the rotors' radius: what a camera fitted to the reach must see.
+// The grid has kSteps + 1 angles per joint for two links (9 × 9), fewer for more, about
+// 5000 poses in all.
 std::vector<Eigen::Vector3d> ReachPoints(const ArmPlant& plant, ArmRenderer* renderer) {
   const TaskBox& box = plant.task_box();
-  const double q1_lo = std::min(0.0, box.lower()[2]), q1_hi = std::max(0.0, box.upper()[2]);
-  const double q2_lo = std::min(box.lower()[0], box.lower()[1]);
-  const double q2_hi = std::max(box.upper()[0], box.upper()[1]);
-  constexpr int kSteps = 8;
+  const int n = plant.links();
+  Eigen::VectorXd lo = plant.Start(box.lower()).cwiseMin(plant.Goal(box.lower()));
+  Eigen::VectorXd hi = plant.Start(box.upper()).cwiseMax(plant.Goal(box.upper()));
+  lo = lo.cwiseMin(plant.Start(box.upper())).cwiseMin(plant.Goal(box.upper()));
+  hi = hi.cwiseMax(plant.Start(box.lower())).cwiseMax(plant.Goal(box.lower()));
+  const int steps = n <= 2 ? 8 : std::max(1, static_cast<int>(std::pow(5000.0, 1.0 / n)) - 1);
   std::vector<Eigen::Vector3d> points;
-  for (int i = 0; i <= kSteps; ++i) {
-    for (int j = 0; j <= kSteps; ++j) {
-      ArmPose pose;
-      pose.q[0] = pose.gamma[0] = q1_lo + (q1_hi - q1_lo) * i / kSteps;
-      pose.q[1] = pose.gamma[1] = q2_lo + (q2_hi - q2_lo) * j / kSteps;
-      AddRings(renderer->LinkPoints(pose), &points);
+  std::vector<int> index(static_cast<std::size_t>(n), 0);  // the odometer, joint 1 slowest
+  for (bool more = true; more;) {
+    std::vector<double> q(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) q[i] = lo[i] + (hi[i] - lo[i]) * index[i] / steps;
+    AddRings(renderer->LinkPoints(ArmPose::AtRest(q)), &points);
+    more = false;
+    for (int i = n; i-- > 0 && !more;) {
+      if (++index[i] <= steps)
+        more = true;
+      else
+        index[i] = 0;
     }
   }
   return points;
@@ -76,14 +85,7 @@ ArmRenderer::ArmRenderer(const ArmPlant& plant, const RenderOptions& options) : 
   ghost_.reset(mj_makeData(m));
   camera_id_ = mj_name2id(m, mjOBJ_CAMERA, options_.camera.c_str());
   if (camera_id_ < 0) throw std::runtime_error("model has no camera '" + options_.camera + "'");
-  const char* q[2] = {"q1", "q2"};
-  const char* g[2] = {"gamma1", "gamma2"};
-  for (int i = 0; i < 2; ++i) {
-    qadr_[i] = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, q[i])];
-    gadr_[i] = m->jnt_qposadr[mj_name2id(m, mjOBJ_JOINT, g[i])];
-  }
-  elbow_body_ = mj_name2id(m, mjOBJ_BODY, "link2");
-  tip_body_ = mj_name2id(m, mjOBJ_BODY, "payload");
+  arm_ = plant.structure();  // the copy's addresses are the plant model's
 
   reach_ = ReachPoints(plant, this);
   mjv_defaultCamera(&camera_);
@@ -126,9 +128,14 @@ ArmRenderer::~ArmRenderer() {
 }
 
 void ArmRenderer::SetPose(mjData* d, const ArmPose& pose) const {
-  for (int i = 0; i < 2; ++i) {
-    d->qpos[qadr_[i]] = pose.q[i];
-    d->qpos[gadr_[i]] = pose.gamma[i];
+  if (static_cast<int>(pose.q.size()) != arm_.links ||
+      static_cast<int>(pose.gamma.size()) != arm_.links) {
+    throw std::invalid_argument("a pose of " + std::to_string(pose.q.size()) +
+                                " joints for an arm of " + std::to_string(arm_.links));
+  }
+  for (int i = 0; i < arm_.links; ++i) {
+    d->qpos[arm_.qadr[i]] = pose.q[i];
+    d->qpos[arm_.gadr[i]] = pose.gamma[i];
   }
   mj_kinematics(model_.get(), d);
   mj_camlight(model_.get(), d);
@@ -266,9 +273,24 @@ void ArmRenderer::Render(const ArmPose& pose, const ArmPose* ghost, const std::s
 std::vector<Eigen::Vector3d> ArmRenderer::LinkPoints(const ArmPose& pose) {
   SetPose(data_.get(), pose);
   std::vector<Eigen::Vector3d> points;
-  for (int body : {mj_name2id(model_.get(), mjOBJ_BODY, "link1"), elbow_body_, tip_body_}) {
-    points.emplace_back(data_->xpos[3 * body], data_->xpos[3 * body + 1],
-                        data_->xpos[3 * body + 2]);
+  const auto position = [&](int body) {
+    return Eigen::Vector3d(data_->xpos[3 * body], data_->xpos[3 * body + 1],
+                           data_->xpos[3 * body + 2]);
+  };
+  for (const int body : arm_.link_body) points.push_back(position(body));
+  if (arm_.payload_body >= 0) {
+    points.push_back(position(arm_.payload_body));
+  } else {  // no payload body: the far end of the last link's geoms
+    const int last = arm_.link_body.back();
+    const mjModel* m = model_.get();
+    Eigen::Vector3d tip = position(last);
+    for (int g = 0; g < m->ngeom; ++g) {
+      if (m->geom_bodyid[g] != last) continue;
+      const Eigen::Vector3d centre(data_->geom_xpos + 3 * g);
+      const Eigen::Vector3d end = 2 * centre - position(last);
+      if ((end - position(last)).norm() > (tip - position(last)).norm()) tip = end;
+    }
+    points.push_back(tip);
   }
   return points;
 }

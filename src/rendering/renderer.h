@@ -42,14 +42,16 @@ struct RenderOptions {
   void Check() const;
 };
 
-/// Arm pose: joint angles q1, q2 and rotor angles γ1, γ2.
+/// Arm pose: joint angles q1 … qN and rotor angles γ1 … γN.
 struct ArmPose {
-  double q[2] = {0, 0};
-  double gamma[2] = {0, 0};
+  std::vector<double> q;
+  std::vector<double> gamma;
+  /// At rest: γ = q.
+  static ArmPose AtRest(std::vector<double> q) { return {q, q}; }
 };
 
-/// What a plant renders as: the renderer draws the MuJoCo arm (its joints q1, q2 and
-/// rotors γ1, γ2), so a plant that is the arm renders as itself; any other plant has
+/// What a plant renders as: the renderer draws the MuJoCo arm (its joints q1 … qN and
+/// rotors γ1 … γN), so a plant that is the arm renders as itself; any other plant has
 /// nothing to draw (nullptr). The one place that asks a plant what it is.
 const ArmPlant* RenderableArm(const Plant& plant);
 
@@ -88,8 +90,9 @@ class ArmRenderer {
   Eigen::Vector2d Project(const ArmPose& pose, const Eigen::Vector3d& world);
   /// Fits the camera to these poses (a motion's frames, its goal) instead of the task box.
   void FitTo(const std::vector<ArmPose>& poses);
-  /// World positions of the shoulder, the elbow and the tip for a pose.
+  /// World positions of the joints (shoulder, elbow, …) and the tip for a pose.
   std::vector<Eigen::Vector3d> LinkPoints(const ArmPose& pose);
+  int links() const { return arm_.links; }
 
  private:
   void SetPose(mjData* d, const ArmPose& pose) const;
@@ -102,10 +105,7 @@ class ArmRenderer {
   MjDataPtr data_;
   MjDataPtr ghost_;
   int camera_id_ = -1;
-  int qadr_[2] = {0, 0};
-  int gadr_[2] = {0, 0};
-  int elbow_body_ = 0;
-  int tip_body_ = 0;
+  ArmStructure arm_;                    // the model's joints, rotors and links
   std::vector<Eigen::Vector3d> reach_;  // points the camera must see: every pose's links
   double fitted_aspect_ = 0;
   mjvCamera camera_;

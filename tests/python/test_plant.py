@@ -98,7 +98,7 @@ def test_a_diverging_motion_raises_and_run_many_can_give_nan_rows():
 
 
 def test_a_bad_option_names_it_as_a_scene_would():
-    with pytest.raises(ValueError, match="stiffness must be positive"):
+    with pytest.raises(ValueError, match=r"field 'plant.stiffness' = -1: must be positive"):
         taskff.make_plant("arm", stiffness=-1)
     with pytest.raises(ValueError, match="wings"):
         taskff.make_plant("arm", wings=2)
