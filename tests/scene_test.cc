@@ -3,9 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <functional>
+#include <string>
 #include <vector>
 
 #include "src/experiments/scene_settings.h"
+#include "src/io/files.h"
 #include "src/plants/arm_plant.h"
 
 namespace taskff {
@@ -73,6 +76,38 @@ TEST(Scene, DefaultsCommentsAndValues) {
   EXPECT_EQ(s.learner.name, "adaptive_affine");
   EXPECT_EQ(s.heldout_at, (std::vector<int>{10, 20}));
   EXPECT_EQ(s.name, "good");  // from the file name
+}
+
+// What identifies an offline result's plant (a cache key's "model"): the plant section with
+// its model file by content.
+std::string PlantIdentity(const std::string& model_path) {
+  return LoadScene(Write(OwnName("_identity.json"), "{}"), {"plant.model_path=" + model_path})
+      .plant.json.dump();
+}
+
+TEST(Scene, ModelFilesOfAnotherArmNeverShareACacheEntryACopyDoes) {
+  // One mass, one stiffness, one friction apart: another plant, another cache key. The same
+  // file copied elsewhere: the same plant, the same key. (The key ignored the file: a run of
+  // an edited arm read the stock arm's cached node optima.)
+  const std::string stock = TASKFF_SOURCE_DIR "/models/flexible_arm.xml";
+  const std::string xml = ReadTextFile(stock);
+  const auto edited = [&](const std::string& from, const std::string& to) {
+    std::string text = xml;
+    text.replace(text.find(from), from.size(), to);
+    return Write(OwnName("_" + std::to_string(std::hash<std::string>()(to)) + ".xml"), text);
+  };
+  const std::string identity = PlantIdentity(stock);
+  EXPECT_EQ(PlantIdentity(Write(OwnName("_copy.xml"), xml)), identity);
+  for (const std::string& other :
+       {edited("mass=\"1\" diaginertia", "mass=\"1.01\" diaginertia"),
+        edited("stiffness=\"200\"", "stiffness=\"201\""),
+        edited("<joint name=\"q2\" type=\"hinge\" axis=\"0 0 1\"/>",
+               "<joint name=\"q2\" type=\"hinge\" axis=\"0 0 1\" frictionloss=\"0.1\"/>")})
+    EXPECT_NE(PlantIdentity(other), identity) << other;
+  // And an option that changes Y is in it, at its default too.
+  EXPECT_NE(LoadScene(Write(OwnName("_kp.json"), "{}"), {"plant.kp=90"}).plant.json.dump(),
+            identity);
+  EXPECT_NE(identity.find("\"kp\":100"), std::string::npos) << identity;
 }
 
 TEST(Scene, SetOverridesAField) {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "src/io/files.h"
 #include "src/io/json_util.h"
 #include "src/plants/arm_plant.h"
 #include "tests/test_util.h"
@@ -21,7 +22,7 @@ struct Output {
 };
 
 Output RunTaskff(const std::string& args) {
-  const std::string cmd = std::string(TASKFF_TOOL) + " " + args + " 2>&1";
+  const std::string cmd = taskff::testing_util::TaskffTool() + " " + args + " 2>&1";
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buffer;
@@ -47,6 +48,32 @@ TEST(TaskffSimulate, PrintsYAtFullPrecision) {
   const Eigen::VectorXd expected = plant.Run(plant.TestMotion(), Eigen::VectorXd::Zero(12)).y;
   EXPECT_EQ(y, expected);  // bit-identical: printed with round-trip precision
   EXPECT_EQ(norm, expected.norm());
+}
+
+// The number after "norm_Y:" in what simulate printed.
+std::string NormY(const Output& o) {
+  const std::size_t at = o.out.find("norm_Y: ");
+  return at == std::string::npos ? "" : o.out.substr(at + 8, o.out.find('\n', at) - at - 8);
+}
+
+TEST(TaskffSimulate, AModelFilesOwnStiffnessIsThePlantsAndItsParametersArePrinted) {
+  // The papers' arm with its springs edited to 150 in the file: its Y is the stock arm's
+  // with --stiffness 150, not the stock arm's (the plant wrote its default over the file's).
+  std::string xml = taskff::ReadTextFile(TASKFF_SOURCE_DIR "/models/flexible_arm.xml");
+  for (std::size_t at = xml.find("stiffness=\"200\""); at != std::string::npos;
+       at = xml.find("stiffness=\"200\""))
+    xml.replace(at, 15, "stiffness=\"150\"");
+  const std::string file = ::testing::TempDir() + "arm_k150.xml";
+  std::ofstream(file) << xml;
+  const Output edited = RunTaskff("simulate --model " + file);
+  const Output overridden = RunTaskff("simulate --stiffness 150");
+  const Output stock = RunTaskff("simulate");
+  ASSERT_EQ(edited.code, 0) << edited.out;
+  EXPECT_EQ(NormY(edited), NormY(overridden));
+  EXPECT_NE(NormY(edited), NormY(stock));
+  EXPECT_NE(edited.out.find("\"stiffness\":[150.0,150.0]"), std::string::npos) << edited.out;
+  EXPECT_NE(edited.out.find("\"overridden\":[]"), std::string::npos) << edited.out;
+  EXPECT_NE(overridden.out.find("\"overridden\":[\"stiffness\"]"), std::string::npos);
 }
 
 TEST(TaskffSimulate, WritesTheTrajectory) {

@@ -1,0 +1,203 @@
+// The arm family (src/plants/arm_structure.h, arm_plant.h, SPEC §10): arms of N links from
+// MJCF files the test writes, against an independent integration of their equations
+// (tests/arm_family.h), horizontal and vertical; every physical value from the file, the
+// scene's overrides visible; files that do not follow the convention refused by name.
+#include "tests/arm_family.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "src/io/files.h"
+#include "src/plants/arm_plant.h"
+#include "tests/test_util.h"
+
+namespace taskff {
+namespace arm_family_test {
+namespace {
+
+using arm_family::ArmSpec;
+using arm_family::ReferenceChain;
+using arm_family::WriteArm;
+using testing_util::ErrorOf;
+
+constexpr double kPlantTolerance = 1e-4;  // SPEC §7
+
+std::string Path(const std::string& name) { return ::testing::TempDir() + "taskff_arm_" + name; }
+
+ArmPlant PlantOf(const std::string& file) {
+  ArmOptions o;
+  o.model_path = file;
+  return ArmPlant(o);
+}
+
+// A feedforward of a few N m on every drive.
+Eigen::VectorXd SomeU(int nu) {
+  Eigen::VectorXd u(nu);
+  for (int i = 0; i < nu; ++i) u[i] = 4.0 * std::sin(1.7 * i + 0.3);
+  return u;
+}
+
+double RelativeError(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return (a - b).norm() / b.norm();
+}
+
+// The plant's Y of task p against the reference's, for zero and a nonzero U.
+void ExpectMatchesReference(const ArmSpec& spec, const std::string& name) {
+  const ArmPlant plant = PlantOf(WriteArm(Path(name + ".xml"), spec));
+  ReferenceChain ref;
+  ref.arm = spec;
+  const Eigen::VectorXd p = plant.TestMotion();
+  for (const Eigen::VectorXd& u :
+       {Eigen::VectorXd(Eigen::VectorXd::Zero(plant.nu())), SomeU(plant.nu())}) {
+    ArmPlant run = plant;
+    const TaskResult r = run.Run(p, u);
+    ASSERT_TRUE(r.ok()) << r.message;
+    const Eigen::VectorXd y = ref.Run(plant.Start(p), plant.Goal(p), u, 8);
+    const double err = RelativeError(r.y, y);
+    std::printf("%s, |U| = %.3g: |Y| = %.6f, |dY|/|Y| = %.3g\n", name.c_str(), u.norm(), y.norm(),
+                err);
+    EXPECT_LT(err, kPlantTolerance) << name;
+  }
+}
+
+TEST(ArmFamily, AThreeLinkArmMatchesTheReference) {
+  ArmSpec a;
+  a.mass = {1.2, 0.8, 0.5};
+  a.length = {1.0, 0.8, 0.5};
+  a.stiffness = {220, 180, 90};
+  a.rotor_inertia = {2.0, 1.5, 0.8};
+  a.drive_damping = {0.2, 0.1, 0.0};
+  a.link_damping = {0.05, 0.0, 0.1};
+  a.payload = 0.3;
+  ExpectMatchesReference(a, "three");
+  const ArmPlant plant = PlantOf(Path("three.xml"));
+  EXPECT_EQ(plant.links(), 3);
+  EXPECT_FALSE(plant.gravity());
+  EXPECT_EQ(plant.np(), 5);  // q2, q3 at 0 and at T, the shoulder's increment
+  EXPECT_EQ(plant.nu(), 18);
+  EXPECT_EQ(plant.ny(), 84);
+}
+
+TEST(ArmFamily, VerticalArmsOfTwoAndFourLinksMatchTheReference) {
+  ArmSpec two;
+  two.vertical = true;
+  ExpectMatchesReference(two, "vertical2");
+  const ArmPlant plant = PlantOf(Path("vertical2.xml"));
+  EXPECT_TRUE(plant.gravity());
+  EXPECT_EQ(plant.np(), 4);  // q1, q2 at 0 and at T
+  ArmSpec four;
+  four.vertical = true;
+  four.mass = {1.0, 0.8, 0.6, 0.4};
+  four.length = {0.8, 0.7, 0.6, 0.5};
+  four.stiffness = {300, 250, 200, 150};
+  four.rotor_inertia = {2, 1.5, 1.2, 1};
+  four.drive_damping = {0, 0, 0, 0};
+  four.link_damping = {0, 0, 0, 0};
+  ExpectMatchesReference(four, "vertical4");
+}
+
+TEST(ArmFamily, AVerticalArmHeldAtItsStartStaysThere) {
+  // The servo compensates gravity from the nominal model and the rotors start where the
+  // springs hold the links: a task from λ to λ with U = 0 is at rest throughout.
+  ArmSpec a;
+  a.vertical = true;
+  ArmPlant plant = PlantOf(WriteArm(Path("hold.xml"), a));
+  Eigen::VectorXd p(4);
+  p << 0.4, 1.2, 0.4, 1.2;
+  const TaskResult r = plant.Run(p, Eigen::VectorXd::Zero(plant.nu()));
+  ASSERT_TRUE(r.ok());
+  EXPECT_LT(r.y.norm(), 1e-10);
+  // Gravity does act: the same arm without its compensation would sag (the spring's
+  // static deflection, ĝ/K, is about 0.1 rad at the shoulder).
+  const Eigen::VectorXd g = plant.GravityTorque(plant.Start(p));
+  EXPECT_GT(std::abs(g[0] / 200), 0.05);
+}
+
+TEST(ArmFamily, TheModelFilesValuesAreThePlantsAndAnOverrideIsVisible) {
+  // The papers' arm with stiffness 150 and rotor armature 3 in the file: the plant's Y is
+  // that of the stock arm with those two values set by the scene (it used to be the stock
+  // arm's: the plant wrote its defaults over the file's).
+  std::string xml = ReadTextFile(TASKFF_SOURCE_DIR "/models/flexible_arm.xml");
+  for (const char* from : {"stiffness=\"200\"", "armature=\"2\""}) {
+    const std::string to =
+        std::string(from) == "stiffness=\"200\"" ? "stiffness=\"150\"" : "armature=\"3\"";
+    for (std::size_t at = xml.find(from); at != std::string::npos; at = xml.find(from))
+      xml.replace(at, std::string(from).size(), to);
+  }
+  const std::string edited = Path("edited.xml");
+  std::ofstream(edited) << xml;
+  ArmPlant from_file = PlantOf(edited);
+  EXPECT_EQ(from_file.physical().stiffness, (std::vector<double>{150, 150}));
+  EXPECT_EQ(from_file.physical().rotor_inertia, (std::vector<double>{3, 3}));
+  EXPECT_EQ(from_file.parameters()["overridden"], Json::array());
+  ArmOptions o;
+  o.stiffness = {150};
+  o.rotor_inertia = {3};
+  ArmPlant overridden(o);
+  EXPECT_EQ(overridden.parameters()["overridden"], (Json{"stiffness", "rotor_inertia"}));
+  ArmPlant stock;
+  const Eigen::VectorXd p = stock.TestMotion(), u = Eigen::VectorXd::Zero(stock.nu());
+  const Eigen::VectorXd y = from_file.Run(p, u).y;
+  EXPECT_EQ(y, overridden.Run(p, u).y);
+  EXPECT_GT((y - stock.Run(p, u).y).norm(), 1e-3 * y.norm());
+}
+
+TEST(ArmFamily, AFileThatDoesNotFollowTheConventionIsRefusedNamingWhatIsWrong) {
+  ArmSpec a;
+  a.mass = {1, 1, 1};
+  a.length = a.stiffness = a.rotor_inertia = {1, 1, 1};
+  a.drive_damping = a.link_damping = {0, 0, 0};
+  std::string good = arm_family::ArmXml(a);
+  const auto refusal = [&](const std::string& from, const std::string& to, bool all = true) {
+    std::string xml = good;
+    EXPECT_NE(xml.find(from), std::string::npos) << from;
+    for (std::size_t at = xml.find(from); at != std::string::npos;
+         at = all ? xml.find(from, at + to.size()) : std::string::npos)
+      xml.replace(at, from.size(), to);
+    const std::string file = Path("bad.xml");
+    std::ofstream(file) << xml;
+    return ErrorOf([&] { PlantOf(file); });
+  };
+  EXPECT_NE(refusal("name=\"spring3\"", "name=\"springy\"")
+                .find("no tendon named 'spring3' (the spring of q3)"),
+            std::string::npos);
+  EXPECT_NE(refusal("\"gamma2\"", "\"rotor_two\"")  // the joint, its tendon and drive
+                .find("no joint named 'gamma2' (the rotor of q2)"),
+            std::string::npos);
+  EXPECT_NE(refusal("<joint joint=\"gamma1\" coef=\"-1\"/>", "<joint joint=\"gamma1\" coef=\"1\"/>")
+                .find("tendon 'spring1' must be the fixed tendon of its joint and rotor"),
+            std::string::npos);
+  EXPECT_NE(refusal("joint=\"gamma3\" gear=\"1\"", "joint=\"gamma3\" gear=\"2\"")
+                .find("actuator 'drive3' must be a motor of gear 1 on joint 'gamma3'"),
+            std::string::npos);
+  EXPECT_NE(refusal("stiffness=\"1\" springlength=\"0\"", "stiffness=\"1\" springlength=\"0.1\"")
+                .find("has springlength 0.1"),
+            std::string::npos);
+  EXPECT_NE(refusal("<geom type=\"capsule\" fromto=\"0 0 0 1 0 0\" size=\"0.04\"/>",
+                    "<joint name=\"extra\" type=\"hinge\"/><geom type=\"capsule\" fromto=\"0 0 0 "
+                    "1 0 0\" size=\"0.04\"/>",
+                    /*all=*/false)
+                .find("this model has nq = 7"),
+            std::string::npos);
+  a.payload_body = false;
+  const std::string no_payload = WriteArm(Path("no_payload.xml"), a);
+  ArmOptions o;
+  o.model_path = no_payload;
+  o.payload = 0.2;
+  EXPECT_NE(ErrorOf([&] { ArmPlant plant(o); }).find("has no body named 'payload'"),
+            std::string::npos);
+  EXPECT_EQ(PlantOf(no_payload).links(), 3);  // without a payload option, fine
+  o = ArmOptions();
+  o.model_path = no_payload;
+  o.kp = {100, 100};
+  EXPECT_EQ(ErrorOf([&] { ArmPlant plant(o); }),
+            "option 'kp' = [100.0,100.0]: needs one value for every joint or one per joint (the "
+            "model's arm has 3 links)");
+}
+
+}  // namespace
+}  // namespace arm_family_test
+}  // namespace taskff
