@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -98,10 +99,39 @@ std::vector<int> Scene::HeldoutCheckpoints() const {
   return at;
 }
 
+namespace {
+
+// A model file named in a scene file relative to it: the path from the working directory.
+void ResolveBeside(const std::string& scene_file, Json* path) {
+  if (path == nullptr || !path->is_string()) return;
+  const std::filesystem::path p(path->get<std::string>());
+  if (p.empty() || p.is_absolute()) return;
+  std::error_code ec;
+  const std::filesystem::path folder =
+      std::filesystem::absolute(std::filesystem::path(scene_file).parent_path(), ec);
+  if (!ec) *path = (folder / p).lexically_normal().string();
+}
+
+Json* Member(Json* object, const char* key) {
+  return object->is_object() && object->contains(key) ? &(*object)[key] : nullptr;
+}
+
+}  // namespace
+
 Json ReadSceneJson(const std::string& path) {
   const std::string what = "scene '" + path + "'";
-  return ParseJson(ReadTextFileAtMost(path, kSceneJsonLimits.max_bytes, what), what,
-                   kSceneJsonLimits);
+  Json json =
+      ParseJson(ReadTextFileAtMost(path, kSceneJsonLimits.max_bytes, what), what, kSceneJsonLimits);
+  // Model files the file names relative to itself (a --set value is the working
+  // directory's, as every path on the command line).
+  for (const char* section : {"plant", "model"}) {
+    if (Json* s = Member(&json, section)) ResolveBeside(path, Member(s, "model_path"));
+  }
+  if (Json* events = Member(&json, "events"); events != nullptr && events->is_array()) {
+    for (Json& e : *events)
+      if (Json* set = Member(&e, "set")) ResolveBeside(path, Member(set, "plant.model_path"));
+  }
+  return json;
 }
 
 Scene SceneWith(Json json, const std::vector<std::string>& settings, const std::string& file) {

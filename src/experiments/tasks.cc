@@ -28,8 +28,8 @@ std::vector<Eigen::VectorXd> MakeTasks(TaskGenerator generator, const TaskBox& b
   Eigen::VectorXd p(box.dim());
   for (int k = 0; k < count; ++k) {
     for (int i = 0; i < box.dim(); ++i) p[i] = rng.Uniform(box.lower()[i], box.upper()[i]);
-    if (generator == TaskGenerator::kChained && k > 0 && box.dim() >= 2) {
-      p[0] = tasks.back()[1];  // start where the previous task ended
+    if (generator == TaskGenerator::kChained && k > 0) {
+      for (const auto& [a, b] : box.chain()) p[a] = tasks.back()[b];  // start where it ended
     }
     tasks.push_back(p);
   }

@@ -1,7 +1,8 @@
 // Task sequences ([T VI-B], SPEC §1, §6).
 //
-// - chained: each task starts where the previous one ended — component 0 of task k+1
-//   (elbow start) is component 1 of task k (elbow goal); every other component is
+// - chained: each task starts where the previous one ended — the box's chain (TaskBox::
+//   chain: for the papers' arm component 0 of task k+1, the elbow's start, is component 1
+//   of task k, its goal; for an arm of N links every joint's); every other component is
 //   uniform in the box. The first task is uniform.
 // - uniform: every component uniform in the box, independently per task.
 // - list: the given tasks, in order, repeated to the count.

@@ -10,6 +10,7 @@ TaskBox::TaskBox(Eigen::VectorXd lower, Eigen::VectorXd upper, std::vector<std::
   if (lower_.size() != upper_.size() || static_cast<Eigen::Index>(names_.size()) != lower_.size()) {
     throw std::invalid_argument("TaskBox: lower, upper and names must have the same size");
   }
+  if (dim() >= 2) chain_ = {{0, 1}};
   for (int i = 0; i < dim(); ++i) {
     if (!(lower_[i] <= upper_[i])) {
       std::ostringstream os;

@@ -3,6 +3,7 @@
 
 #include <Eigen/Core>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace taskff {
@@ -27,10 +28,18 @@ class TaskBox {
   /// Maps unit-cube coordinates z ∈ [0, 1]^n to the box.
   Eigen::VectorXd FromUnit(const Eigen::Ref<const Eigen::VectorXd>& z) const;
 
+  /// How a chained sequence links its tasks (each starts where the previous one ended):
+  /// pairs (a, b), component a of a task being component b of the task before. By default
+  /// (0, 1) for a box of two or more components (the papers' arm: the elbow's start is
+  /// the previous goal); a plant sets its own (an arm of N links: every joint's).
+  const std::vector<std::pair<int, int>>& chain() const { return chain_; }
+  void set_chain(std::vector<std::pair<int, int>> chain) { chain_ = std::move(chain); }
+
  private:
   Eigen::VectorXd lower_;  // dim
   Eigen::VectorXd upper_;  // dim
   std::vector<std::string> names_;
+  std::vector<std::pair<int, int>> chain_;
 };
 
 }  // namespace taskff

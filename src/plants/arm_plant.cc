@@ -166,10 +166,17 @@ TaskBox MakeArmTaskBox(const ArmOptions& options, const ArmStructure& arm) {
     if (!arm.gravity) add(-M_PI / 2, M_PI / 2, "shoulder increment");
   }
   if (options.payload_is_task_parameter) add(0.0, options.payload_max, "payload");
-  return TaskBox(
+  TaskBox box(
       Eigen::Map<const Eigen::VectorXd>(lower.data(), static_cast<Eigen::Index>(lower.size())),
       Eigen::Map<const Eigen::VectorXd>(upper.data(), static_cast<Eigen::Index>(upper.size())),
       names);
+  // A chained sequence: every joint starts where the previous task left it (the
+  // horizontal shoulder is cyclic: its increment is drawn afresh).
+  const int starts = arm.gravity ? n : n - 1;
+  std::vector<std::pair<int, int>> chain;
+  for (int i = 0; i < starts; ++i) chain.emplace_back(i, starts + i);
+  box.set_chain(chain);
+  return box;
 }
 
 // The model's arm, checked, with the options that must fit it.

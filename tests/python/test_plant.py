@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import taskff
-from conftest import cli
+from conftest import SOURCE, cli
 
 U12 = np.arange(1.0, 13.0)
 
@@ -114,3 +114,25 @@ def test_the_trajectory_ends_where_the_motion_ends():
     assert np.all(np.diff(tr["t"]) > 0)
     # the servo brings the link angles to the goal (p3 is the goal of the second joint)
     assert len(tr["t"]) == len(tr["q1"]) > 100
+
+
+def test_any_arm_of_a_model_file_and_what_it_runs_with():
+    plant = taskff.make_plant("arm", model_path=str(SOURCE / "models" / "arm3.xml"))
+    assert (plant.np, plant.nu, plant.ny) == (5, 18, 84)  # three links, horizontal
+    params = plant.parameters
+    assert params["links"] == 3 and params["stiffness"] == [200.0, 200.0, 100.0]
+    assert params["overridden"] == []
+    y = plant.run(plant.test_motion, np.zeros(plant.nu))
+    assert y.shape == (84,) and np.linalg.norm(y) > 0.1
+    tr = plant.trajectory(plant.test_motion, np.zeros(plant.nu))
+    assert {"q3", "gamma3", "u3", "tau3"} <= set(tr)
+    vertical = taskff.make_plant("arm", model_path=str(SOURCE / "models" / "arm2_vertical.xml"),
+                                 stiffness=250)
+    assert vertical.np == 4 and vertical.parameters["gravity_in_plane"]
+    assert vertical.parameters["stiffness"] == [250.0, 250.0]
+    assert vertical.parameters["overridden"] == ["stiffness"]
+    env = taskff.TaskEnv({"type": "arm", "model_path": str(SOURCE / "models" / "arm3.xml")})
+    p, _ = env.reset(seed=1)
+    assert p.shape == (5,)
+    _, reward, *_ = env.step(np.zeros(18))
+    assert reward < 0
