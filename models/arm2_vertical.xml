@@ -37,6 +37,8 @@
   <worldbody>
     <light name="key" pos="0.5 -3 3" dir="0 0.7 -0.7" diffuse="0.6 0.6 0.6" castshadow="true"/>
     <geom name="floor" type="plane" pos="0 0 -2.3" size="4 4 1" material="floor"/>
+    <!-- A wall behind the plane of motion, so that the side cameras see more than the sky. -->
+    <geom name="wall" type="plane" pos="0.5 1 0" zaxis="0 -1 0" size="4 4 1" material="floor"/>
     <!-- From the side: "oblique" a little from above, "top" level with the shoulder. -->
     <camera name="oblique" pos="0.5 -5 1.6" xyaxes="1 0 0 0 0.3 0.954" fovy="50"/>
     <camera name="top" pos="0.5 -5 0.3" xyaxes="1 0 0 0 0 1" fovy="50"/>

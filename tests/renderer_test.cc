@@ -80,6 +80,38 @@ TEST(Renderer, LinksAreWhereTheCameraProjectsThemAndTheRowsAreUpright) {
   EXPECT_GT(bottom.r, 100) << "bottom-middle pixel should be floor";
 }
 
+TEST(Renderer, AThreeLinkArmIsDrawnLinkByLinkAndItsMotionRendered) {
+  ArmOptions options;
+  options.model_path = TASKFF_SOURCE_DIR "/models/arm3.xml";
+  const ArmPlant plant(options);
+  RenderOptions o;
+  o.width = 320;
+  o.height = 240;
+  ArmRenderer renderer(plant, o);
+  const ArmPose pose = ArmPose::AtRest({0.2, 1.0, 1.2});
+  std::vector<unsigned char> rgb;
+  renderer.Render(pose, nullptr, "", &rgb);
+  const std::string png = Dir("three") + ".png";
+  WritePngBottomUp(png, rgb.data(), o.width, o.height);
+  int w = 0, h = 0;
+  const std::vector<unsigned char> image = ReadPng(png, &w, &h);
+  const std::vector<Eigen::Vector3d> pts = renderer.LinkPoints(pose);
+  ASSERT_EQ(pts.size(), 4u);                         // three joints and the tip
+  EXPECT_NEAR((pts[3] - pts[2]).norm(), 0.5, 1e-9);  // the third link's length
+  // Link 3 (green, 0.25 0.65 0.30) halfway between its joint and the tip.
+  const Eigen::Vector2d c = renderer.Project(pose, 0.5 * (pts[2] + pts[3]));
+  const Rgb link3 = At(image, w, static_cast<int>(c.x()), static_cast<int>(c.y()));
+  EXPECT_GT(link3.g, link3.r + 40) << c.transpose();
+  EXPECT_GT(link3.g, link3.b + 40) << c.transpose();
+  // Its test motion as frames: every joint moves (the poses differ joint by joint).
+  MotionOptions m;
+  m.render = o;
+  m.fps = 2;
+  const MotionStats stats = RenderMotion(plant, plant.TestMotion(),
+                                         Eigen::VectorXd::Zero(plant.nu()), Dir("three_frames"), m);
+  EXPECT_EQ(stats.frames, 5);
+}
+
 TEST(Renderer, SequenceHasTheRightFramesInOrderAndIsDeterministic) {
   ArmPlant plant;
   MotionOptions o;

@@ -11,14 +11,20 @@ const ArmPlant* RenderableArm(const Plant& plant) { return dynamic_cast<const Ar
 
 namespace {
 
-// Points on a ring around each joint and the tip, at the rotors' radius (0.16 m) and a
-// little more: what must be in the frame of a pose.
-void AddRings(const std::vector<Eigen::Vector3d>& joints, std::vector<Eigen::Vector3d>* points) {
+// Points on a ring around each joint and the tip, in the plane of motion (normal to the
+// hinge axes), at the rotors' radius (0.16 m) and a little more: what must be in the frame
+// of a pose.
+void AddRings(const std::vector<Eigen::Vector3d>& joints, const Eigen::Vector3d& axis,
+              std::vector<Eigen::Vector3d>* points) {
   constexpr double kRadius = 0.18;
+  // x projected onto the plane (exactly x for the papers' axis z), and the normal's cross.
+  const Eigen::Vector3d x =
+      std::abs(axis.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d e1 = (x - axis.dot(x) * axis).normalized(), e2 = axis.cross(e1);
   for (const Eigen::Vector3d& c : joints) {
     for (int k = 0; k < 8; ++k) {
       const double a = k * M_PI / 4;
-      points->push_back(c + kRadius * Eigen::Vector3d(std::cos(a), std::sin(a), 0));
+      points->push_back(c + kRadius * (std::cos(a) * e1 + std::sin(a) * e2));
     }
   }
 }
@@ -41,7 +47,7 @@ std::vector<Eigen::Vector3d> ReachPoints(const ArmPlant& plant, ArmRenderer* ren
   for (bool more = true; more;) {
     std::vector<double> q(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) q[i] = lo[i] + (hi[i] - lo[i]) * index[i] / steps;
-    AddRings(renderer->LinkPoints(ArmPose::AtRest(q)), &points);
+    AddRings(renderer->LinkPoints(ArmPose::AtRest(q)), renderer->axis(), &points);
     more = false;
     for (int i = n; i-- > 0 && !more;) {
       if (++index[i] <= steps)
@@ -85,7 +91,10 @@ ArmRenderer::ArmRenderer(const ArmPlant& plant, const RenderOptions& options) : 
   ghost_.reset(mj_makeData(m));
   camera_id_ = mj_name2id(m, mjOBJ_CAMERA, options_.camera.c_str());
   if (camera_id_ < 0) throw std::runtime_error("model has no camera '" + options_.camera + "'");
-  arm_ = plant.structure();  // the copy's addresses are the plant model's
+  arm_ = plant.structure();                         // the copy's addresses are the plant model's
+  const int q1 = mj_name2id(m, mjOBJ_JOINT, "q1");  // the hinges' axis: the first's, in the world
+  mj_kinematics(m, data_.get());
+  axis_ = Eigen::Vector3d(data_->xaxis + 3 * q1);
 
   reach_ = ReachPoints(plant, this);
   mjv_defaultCamera(&camera_);
@@ -143,7 +152,7 @@ void ArmRenderer::SetPose(mjData* d, const ArmPose& pose) const {
 
 void ArmRenderer::FitTo(const std::vector<ArmPose>& poses) {
   reach_.clear();
-  for (const ArmPose& pose : poses) AddRings(LinkPoints(pose), &reach_);
+  for (const ArmPose& pose : poses) AddRings(LinkPoints(pose), axis_, &reach_);
   fitted_aspect_ = 0;
 }
 

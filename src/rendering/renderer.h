@@ -23,6 +23,7 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <memory>
 #include <string>
 #include <vector>
@@ -93,6 +94,8 @@ class ArmRenderer {
   /// World positions of the joints (shoulder, elbow, …) and the tip for a pose.
   std::vector<Eigen::Vector3d> LinkPoints(const ArmPose& pose);
   int links() const { return arm_.links; }
+  /// The hinges' axis in the world: the normal of the plane of motion.
+  const Eigen::Vector3d& axis() const { return axis_; }
 
  private:
   void SetPose(mjData* d, const ArmPose& pose) const;
@@ -105,7 +108,8 @@ class ArmRenderer {
   MjDataPtr data_;
   MjDataPtr ghost_;
   int camera_id_ = -1;
-  ArmStructure arm_;                    // the model's joints, rotors and links
+  ArmStructure arm_;  // the model's joints, rotors and links
+  Eigen::Vector3d axis_ = Eigen::Vector3d::UnitZ();
   std::vector<Eigen::Vector3d> reach_;  // points the camera must see: every pose's links
   double fitted_aspect_ = 0;
   mjvCamera camera_;
