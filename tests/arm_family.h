@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -23,6 +24,7 @@ struct ArmSpec {
   std::vector<double> mass{1, 1}, length{1, 1};
   std::vector<double> stiffness{200, 200}, rotor_inertia{2, 2}, drive_damping{0, 0};
   std::vector<double> link_damping{0, 0};
+  std::vector<double> link_friction{0, 0}, rotor_friction{0, 0};  // Coulomb (frictionloss)
   double payload = 0;     // a point mass at the tip (a body "payload")
   bool vertical = false;  // hinge axes along -y, gravity (0 0 -9.81): moves in x-z, loaded
   bool payload_body = true;
@@ -31,6 +33,11 @@ struct ArmSpec {
 };
 
 // The MJCF text of the arm (names by the convention: q<i>, gamma<i>, spring<i>, drive<i>).
+// v[i], or 0 past its end (the friction fields of an ArmSpec of more links than two).
+inline double ValueOr0(const std::vector<double>& v, std::size_t i) {
+  return i < v.size() ? v[i] : 0.0;
+}
+
 inline std::string ArmXml(const ArmSpec& a) {
   const std::string axis = a.vertical ? "0 -1 0" : "0 0 1";
   std::ostringstream x;
@@ -47,12 +54,14 @@ inline std::string ArmXml(const ArmSpec& a) {
     const double l = a.length[i], m = a.mass[i], inertia = m * l * l / 12;
     x << "<body name=\"rotor" << n << "\" pos=\"" << offset << " 0 0\">"
       << "<joint name=\"gamma" << n << "\" type=\"hinge\" axis=\"" << axis << "\" armature=\""
-      << a.rotor_inertia[i] << "\" damping=\"" << a.drive_damping[i] << "\"/>"
+      << a.rotor_inertia[i] << "\" damping=\"" << a.drive_damping[i] << "\" frictionloss=\""
+      << ValueOr0(a.rotor_friction, static_cast<std::size_t>(i)) << "\"/>"
       << "<inertial pos=\"0 0 0\" mass=\"1e-9\" diaginertia=\"1e-12 1e-12 1e-12\"/>"
       << "<geom type=\"sphere\" size=\"0.1\"/></body>\n"
       << "<body name=\"link" << n << "\" pos=\"" << offset << " 0 0\">"
       << "<joint name=\"q" << n << "\" type=\"hinge\" axis=\"" << axis << "\" damping=\""
-      << a.link_damping[i] << "\"/>"
+      << a.link_damping[i] << "\" frictionloss=\""
+      << ValueOr0(a.link_friction, static_cast<std::size_t>(i)) << "\"/>"
       << "<inertial pos=\"" << l / 2 << " 0 0\" mass=\"" << m << "\" diaginertia=\"1e-4 " << inertia
       << " " << inertia << "\"/>"
       << "<geom type=\"capsule\" fromto=\"0 0 0 " << l << " 0 0\" size=\"0.04\"/>\n";
@@ -89,6 +98,12 @@ inline std::string WriteArm(const std::string& path, const ArmSpec& a) {
 struct ReferenceChain {
   ArmSpec arm;
   double kp = 100, kd = 40;
+  double friction_velocity = 0.01;  // Coulomb friction F tanh(v / this): sign(v), smoothed
+  // What real arms have (SPEC §10), none by default:
+  std::vector<double> stiffening;       // K3: the springs' K e + K3 e³
+  std::vector<double> torque_limit;     // |τ| ≤ this
+  double delay = 0;                     // τ applied = τ commanded this long before (s)
+  std::vector<double> servo_stiffness;  // K̂ of the servo's γ_d (default: the arm's K)
   double T = 1.5, Tf = 2.0;
   int intervals = 7, samples = 14;
 
@@ -174,13 +189,11 @@ struct ReferenceChain {
     return (1 - w) * left + w * right;
   }
 
-  // x = [q, q', γ, γ'].
-  Eigen::VectorXd Derivative(const Eigen::VectorXd& x, double t, double t_mid,
-                             const Eigen::VectorXd& u, const Eigen::VectorXd& lambda,
-                             const Eigen::VectorXd& nu) const {
+  // The servo's commanded τ at time t for the state x = [q, q', γ, γ'].
+  Eigen::VectorXd Commanded(const Eigen::VectorXd& x, double t, double t_mid,
+                            const Eigen::VectorXd& u, const Eigen::VectorXd& lambda,
+                            const Eigen::VectorXd& nu) const {
     const int N = n();
-    const Eigen::VectorXd q = x.segment(0, N), qd = x.segment(N, N), g = x.segment(2 * N, N),
-                          gd = x.segment(3 * N, N);
     double s = 1, sd = 0;
     if (t_mid < T) {
       const double r = t / T;
@@ -190,24 +203,49 @@ struct ReferenceChain {
     const Eigen::VectorXd qref = lambda + (nu - lambda) * s, qref_d = (nu - lambda) * sd;
     const Eigen::VectorXd hold = Gravity(qref);
     const int span = t_mid < T ? static_cast<int>(t_mid / (T / intervals)) : intervals;
+    Eigen::VectorXd tau(N);
+    for (int i = 0; i < N; ++i) {
+      const double gamma_ref = qref[i] + hold[i] / ServoStiffness(i);
+      tau[i] = kp * (gamma_ref - x[2 * N + i]) + kd * (qref_d[i] - x[3 * N + i]) + hold[i] +
+               Feedforward(u, t, span, i);
+    }
+    return tau;
+  }
+
+  double ServoStiffness(int i) const {
+    return servo_stiffness.empty() ? arm.stiffness[i] : servo_stiffness[i];
+  }
+
+  // x' for the applied drive torques tau (already delayed and saturated).
+  Eigen::VectorXd Derivative(const Eigen::VectorXd& x, const Eigen::VectorXd& tau) const {
+    const int N = n();
+    const Eigen::VectorXd q = x.segment(0, N), qd = x.segment(N, N), g = x.segment(2 * N, N),
+                          gd = x.segment(3 * N, N);
+    Eigen::VectorXd spring(N), coulomb(N);
+    for (int i = 0; i < N; ++i) {
+      const double e = q[i] - g[i];
+      spring[i] = arm.stiffness[i] * e + (stiffening.empty() ? 0.0 : stiffening[i] * e * e * e);
+      coulomb[i] = ValueOr0(arm.link_friction, static_cast<std::size_t>(i)) *
+                       std::tanh(qd[i] / friction_velocity) +
+                   arm.link_damping[i] * qd[i];
+    }
     Eigen::VectorXd dx(4 * N);
-    const Eigen::VectorXd spring =
-        Eigen::Map<const Eigen::VectorXd>(arm.stiffness.data(), N).cwiseProduct(q - g);
-    const Eigen::VectorXd b = Eigen::Map<const Eigen::VectorXd>(arm.link_damping.data(), N);
     dx.segment(0, N) = qd;
-    dx.segment(N, N) =
-        Mass(q).ldlt().solve(-Coriolis(q, qd) - Gravity(q) - spring - b.cwiseProduct(qd));
+    dx.segment(N, N) = Mass(q).ldlt().solve(-Coriolis(q, qd) - Gravity(q) - spring - coulomb);
     dx.segment(2 * N, N) = gd;
     for (int i = 0; i < N; ++i) {
-      const double gamma_ref = qref[i] + hold[i] / arm.stiffness[i];
-      const double tau =
-          kp * (gamma_ref - g[i]) + kd * (qref_d[i] - gd[i]) + hold[i] + Feedforward(u, t, span, i);
-      dx[3 * N + i] = (tau - arm.drive_damping[i] * gd[i] + spring[i]) / arm.rotor_inertia[i];
+      dx[3 * N + i] = (tau[i] - arm.drive_damping[i] * gd[i] -
+                       ValueOr0(arm.rotor_friction, static_cast<std::size_t>(i)) *
+                           std::tanh(gd[i] / friction_velocity) +
+                       spring[i]) /
+                      arm.rotor_inertia[i];
     }
     return dx;
   }
 
-  // Y of the task from λ to ν with `steps_per_unit` RK4 steps per 1/182 s.
+  // Y of the task from λ to ν with `steps_per_unit` RK4 steps per 1/182 s. The applied
+  // torque: the commanded one `delay` s before (linear between the steps; before t = 0 the
+  // torque at rest), clamped to ±torque_limit.
   Eigen::VectorXd Run(const Eigen::VectorXd& lambda, const Eigen::VectorXd& nu,
                       const Eigen::VectorXd& u, int steps_per_unit) const {
     const int N = n();
@@ -217,22 +255,44 @@ struct ReferenceChain {
     const Eigen::VectorXd g0 = Gravity(lambda), goal_hold = Gravity(nu);
     for (int i = 0; i < N; ++i) {
       x[i] = lambda[i];
-      x[2 * N + i] = lambda[i] + g0[i] / arm.stiffness[i];
+      x[2 * N + i] = lambda[i] + g0[i] / ServoStiffness(i);
     }
+    std::vector<Eigen::VectorXd> history;  // τ commanded at every step's start
+    double t_mid = 0;
+    const auto applied = [&](const Eigen::VectorXd& state, double t) {
+      Eigen::VectorXd tau;
+      if (delay > 0) {
+        const double at = std::max(0.0, (t - delay) / h);
+        const std::size_t j = std::min(static_cast<std::size_t>(at), history.size() - 1);
+        const std::size_t next = std::min(j + 1, history.size() - 1);
+        const double w = std::min(1.0, at - static_cast<double>(j));
+        tau = (1 - w) * history[j] + w * history[next];
+      } else {
+        tau = Commanded(state, t, t_mid, u, lambda, nu);
+      }
+      for (int i = 0; i < N; ++i)
+        if (!torque_limit.empty()) tau[i] = std::clamp(tau[i], -torque_limit[i], torque_limit[i]);
+      return tau;
+    };
     Eigen::VectorXd y(2 * N * samples);
     int sample = 0;
     const double sample_dt = (Tf - T) / (samples - 1);
     for (int k = 0; k < steps; ++k) {
-      const double t = k * h, tm = t + 0.5 * h;
-      const Eigen::VectorXd k1 = Derivative(x, t, tm, u, lambda, nu);
-      const Eigen::VectorXd k2 = Derivative(x + 0.5 * h * k1, t + 0.5 * h, tm, u, lambda, nu);
-      const Eigen::VectorXd k3 = Derivative(x + 0.5 * h * k2, t + 0.5 * h, tm, u, lambda, nu);
-      const Eigen::VectorXd k4 = Derivative(x + h * k3, t + h, tm, u, lambda, nu);
+      const double t = k * h;
+      t_mid = t + 0.5 * h;
+      if (delay > 0) history.push_back(Commanded(x, t, t_mid, u, lambda, nu));
+      const Eigen::VectorXd k1 = Derivative(x, applied(x, t));
+      const Eigen::VectorXd x2 = x + 0.5 * h * k1;
+      const Eigen::VectorXd k2 = Derivative(x2, applied(x2, t + 0.5 * h));
+      const Eigen::VectorXd x3 = x + 0.5 * h * k2;
+      const Eigen::VectorXd k3 = Derivative(x3, applied(x3, t + 0.5 * h));
+      const Eigen::VectorXd x4 = x + h * k3;
+      const Eigen::VectorXd k4 = Derivative(x4, applied(x4, t + h));
       x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
       if (sample < samples && std::abs((k + 1) * h - (T + sample * sample_dt)) < 0.25 * h) {
         for (int i = 0; i < N; ++i) {
           y[2 * N * sample + i] = x[i] - nu[i];
-          y[2 * N * sample + N + i] = x[i] - x[2 * N + i] + goal_hold[i] / arm.stiffness[i];
+          y[2 * N * sample + N + i] = x[i] - x[2 * N + i] + goal_hold[i] / ServoStiffness(i);
         }
         ++sample;
       }

@@ -99,6 +99,98 @@ TEST(ArmFamily, VerticalArmsOfTwoAndFourLinksMatchTheReference) {
   ExpectMatchesReference(four, "vertical4");
 }
 
+// The non-idealities (SPEC §10), each alone and all together, against the reference:
+// Coulomb and viscous friction from the file, the rest from the scene's options.
+struct RealArm {
+  ArmSpec spec;
+  ReferenceChain ref;
+  ArmOptions options;
+};
+
+void ExpectRealArmMatches(RealArm a, const std::string& name) {
+  a.options.model_path = WriteArm(Path(name + ".xml"), a.spec);
+  const ArmPlant plant(a.options);
+  a.ref.arm = a.spec;
+  if (!a.options.stiffness.empty()) {  // the servo's K̂ is the file's, the arm's the scene's
+    a.ref.servo_stiffness = a.spec.stiffness;
+    a.ref.arm.stiffness = a.options.stiffness;
+  }
+  const Eigen::VectorXd p = plant.TestMotion();
+  ArmPlant run = plant;
+  const Eigen::VectorXd u = SomeU(plant.nu());
+  const TaskResult r = run.Run(p, u);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const Eigen::VectorXd y = a.ref.Run(plant.Start(p), plant.Goal(p), u, 8);
+  ReferenceChain ideal;
+  ideal.arm = ArmSpec();
+  ideal.arm.vertical = a.spec.vertical;
+  const Eigen::VectorXd y_ideal = ideal.Run(plant.Start(p), plant.Goal(p), u, 8);
+  const double err = RelativeError(r.y, y), effect = RelativeError(y, y_ideal);
+  std::printf("%s: |Y| = %.6f, |dY|/|Y| = %.3g (the effect on Y: %.3g)\n", name.c_str(), y.norm(),
+              err, effect);
+  EXPECT_LT(err, kPlantTolerance) << name;
+  EXPECT_GT(effect, 100 * kPlantTolerance) << name << ": the non-ideality must show in Y";
+}
+
+TEST(ArmFamily, FrictionMatchesTheReference) {
+  RealArm a;
+  a.spec.link_friction = {0.3, 0.3};
+  a.spec.rotor_friction = {1.0, 0.8};
+  a.spec.drive_damping = {0.5, 0.5};
+  a.spec.link_damping = {0.1, 0.05};
+  ExpectRealArmMatches(a, "friction");
+  a.options.model_path = Path("friction.xml");
+  const ArmPlant plant(a.options);
+  EXPECT_EQ(plant.physical().link_friction, (std::vector<double>{0.3, 0.3}));
+}
+
+TEST(ArmFamily, TorqueLimitsMatchTheReferenceAndAreReached) {
+  RealArm a;
+  a.options.torque_limit = {12, 6};
+  a.ref.torque_limit = {12, 6};
+  ExpectRealArmMatches(a, "limits");
+  a.options.model_path = Path("limits.xml");
+  ArmPlant plant(a.options);
+  Trajectory record;
+  ASSERT_TRUE(plant.Run(plant.TestMotion(), SomeU(plant.nu()), &record).ok());
+  double peak = 0;
+  for (double tau : record.Column("tau1")) peak = std::max(peak, std::abs(tau));
+  EXPECT_DOUBLE_EQ(peak, 12.0);  // the drive saturates, and the record shows it
+}
+
+TEST(ArmFamily, ADelayMatchesTheReference) {
+  RealArm a;
+  a.options.delay = 0.0075;
+  a.ref.delay = 0.0075;
+  ExpectRealArmMatches(a, "delay");
+  a.options.delay = 0.001;  // under the time step: refused, naming it
+  EXPECT_NE(ErrorOf([&] { ArmPlant plant(a.options); }).find("option 'delay' = 0.001"),
+            std::string::npos);
+}
+
+TEST(ArmFamily, AStiffeningSpringMatchesTheReference) {
+  RealArm a;
+  a.options.stiffening = {2e4, 1e4};
+  a.ref.stiffening = {2e4, 1e4};
+  ExpectRealArmMatches(a, "stiffening");
+}
+
+TEST(ArmFamily, AVerticalRealArmWithEverythingMatchesTheReference) {
+  RealArm a;
+  a.spec.vertical = true;
+  a.spec.link_friction = {0.3, 0.3};
+  a.spec.rotor_friction = {1.0, 1.0};
+  a.spec.drive_damping = {0.5, 0.5};
+  a.options.stiffness = {180, 220};  // the real springs, 10 % off the file's (the servo's)
+  a.options.torque_limit = {25, 12};
+  a.ref.torque_limit = {25, 12};
+  a.options.delay = 0.005;
+  a.ref.delay = 0.005;
+  a.options.stiffening = {5e3, 5e3};
+  a.ref.stiffening = {5e3, 5e3};
+  ExpectRealArmMatches(a, "real");
+}
+
 TEST(ArmFamily, AVerticalArmHeldAtItsStartStaysThere) {
   // The servo compensates gravity from the nominal model and the rotors start where the
   // springs hold the links: a task from λ to λ with U = 0 is at rest throughout.

@@ -102,9 +102,9 @@ int RunRender(const RenderArgs& a) {
     arm = std::make_unique<ArmPlant>(*plant);
     learner = std::move(saved.learner);
   } else {
-    ArmOptions options;
-    options.model_path = a.model;
-    arm = std::make_unique<ArmPlant>(options);
+    ArmOptions arm_options;
+    arm_options.model_path = a.model;
+    arm = std::make_unique<ArmPlant>(arm_options);
   }
   const Eigen::VectorXd p = a.task.empty() ? arm->TestMotion() : ToVector(a.task);
   Eigen::VectorXd u = Eigen::VectorXd::Zero(arm->nu());

@@ -45,6 +45,14 @@ ArmOptions ReadArmOptions(OptionReader* r) {
   a.kp = r->NumberOrList("kp", a.kp, n, "≥ 0", NonNegative);
   a.kd = r->NumberOrList("kd", a.kd, n, "≥ 0", NonNegative);
   if (r->Raw("payload") != nullptr) a.payload = r->Number("payload", 0.0, "≥ 0", NonNegative);
+  a.link_damping = r->NumberOrList("link_damping", a.link_damping, n, "≥ 0", NonNegative);
+  a.link_friction = r->NumberOrList("link_friction", a.link_friction, n, "≥ 0", NonNegative);
+  a.rotor_friction = r->NumberOrList("rotor_friction", a.rotor_friction, n, "≥ 0", NonNegative);
+  a.torque_limit = r->NumberOrList("torque_limit", a.torque_limit, n, "positive", Positive);
+  a.stiffening = r->NumberOrList("stiffening", a.stiffening, n, "≥ 0", NonNegative);
+  a.delay = r->Number("delay", a.delay, "≥ 0", NonNegative);
+  a.friction_velocity = r->Number("friction_velocity", a.friction_velocity, "positive", Positive);
+  a.nominal = r->Bool("nominal", a.nominal);
   a.payload_is_task_parameter = r->Bool("payload_is_task_parameter", a.payload_is_task_parameter);
   a.payload_max = r->Number("payload_max", a.payload_max, "positive", Positive);
   a.spline_degree = r->Integer("spline_degree", a.spline_degree, 0);
@@ -81,6 +89,23 @@ bool ArmOptions::IsValid(std::string* why) const {
     os << "kd must be ≥ 0, got " << list(kd);
   else if (payload && (!std::isfinite(*payload) || *payload < 0))
     os << "payload must be ≥ 0, got " << *payload;
+  else if (!positive(link_damping, true))
+    os << "link_damping must be ≥ 0, got " << list(link_damping);
+  else if (!positive(link_friction, true))
+    os << "link_friction must be ≥ 0, got " << list(link_friction);
+  else if (!positive(rotor_friction, true))
+    os << "rotor_friction must be ≥ 0, got " << list(rotor_friction);
+  else if (!positive(torque_limit, false))
+    os << "torque_limit must be positive, got " << list(torque_limit);
+  else if (!positive(stiffening, true))
+    os << "stiffening must be ≥ 0, got " << list(stiffening);
+  else if (!std::isfinite(delay) || delay < 0 || delay > kMaxDelay)
+    os << "delay must be in [0, " << kMaxDelay << "] s, got " << delay;
+  else if (!std::isfinite(friction_velocity) || !(friction_velocity > 0))
+    os << "friction_velocity must be positive, got " << friction_velocity;
+  else if (nominal && (!link_damping.empty() || !link_friction.empty() || !rotor_friction.empty() ||
+                       !torque_limit.empty() || !stiffening.empty() || delay > 0))
+    os << "a nominal arm has no friction, limits, stiffening or delay of the scene's";
   else if (!std::isfinite(payload_max) || !(payload_max > 0))
     os << "payload_max must be positive, got " << payload_max;
   else if (!std::isfinite(motion_time) || !(motion_time > 0))

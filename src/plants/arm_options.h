@@ -38,6 +38,18 @@ struct ArmOptions {
   JointValues rotor_inertia;      // J: rotor inertia (gamma<i>'s armature)
   JointValues drive_damping;      // B: viscous drive damping on γ' (gamma<i>'s damping)
   std::optional<double> payload;  // μ: the tip's point mass, when not a task parameter
+  // What real arms have (SPEC §10), off unless the model file or the scene has them:
+  JointValues link_damping;    // b_q: viscous friction on q' (q<i>'s damping)
+  JointValues link_friction;   // F_q: Coulomb friction on the links (q<i>'s frictionloss)
+  JointValues rotor_friction;  // F_γ: Coulomb friction on the rotors (gamma<i>'s frictionloss)
+  JointValues torque_limit;    // |τ| ≤ this: the drives saturate (drive<i>'s ctrlrange)
+  JointValues stiffening;      // K3: the springs' torque K e + K3 e³, e = q − γ (default 0)
+  double delay = 0;            // δ (s): the applied torque is the one commanded δ before
+  double friction_velocity = 0.01;  // v_s (rad/s): Coulomb friction F tanh(v / v_s)
+  /// The nominal arm (a learner's offline model by default): the model file's values
+  /// without its friction (Coulomb, and viscous on the links) and drive limits, and none of
+  /// the options above; the scene's overrides are not its (Scene: the nominal section).
+  bool nominal = false;
   // The servo [S 10]: not the arm's, the controller's.
   JointValues kp{100};                     // K*: gain on the drive reference − γ
   JointValues kd{40};                      // B*: gain on q_d' − γ'
@@ -51,6 +63,8 @@ struct ArmOptions {
   double max_timestep = 1.0 / 364;  // h ≤ this, the largest that lands on the grids;
                                     // in [kMinTimestep, the knot and sample spacings]
   std::string integrator = "RK4";   // RK4 | Euler | implicit (MuJoCo's)
+  /// The most delay (s): a tenth of a second is ten times the transport delays of real drives.
+  static constexpr double kMaxDelay = 0.1;
 
   /// The knot spacing T/n and the sample spacing (Tf − T)/(L − 1) (the knot spacing when
   /// L = 1): the fixed time step divides both.

@@ -4,10 +4,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "src/io/files.h"
+#include "src/io/text.h"
 
 namespace taskff {
 
@@ -80,9 +83,11 @@ struct ArmPlant::Servo {
   // With gravity: ĝ(q_d) at the stage times j·h/2 of [0, T] (links() per time), and at ν.
   std::vector<double> gravity;
   double gravity_goal[kMaxArmLinks] = {};
+  // With a delay: the torques commanded at the steps taken so far (links() per step).
+  std::vector<double> commanded;
   double t_mid = 0;  // midpoint of the current step: selects the polynomial pieces
 
-  // τ, u and q_d at time t for the state of d.
+  // The commanded τ, u and q_d at time t for the state of d.
   void Compute(const mjData* d, double t, double* tau, double* u, double* qd) const {
     const ArmOptions& o = plant->options_;
     const int n = plant->links();
@@ -106,20 +111,48 @@ struct ArmPlant::Servo {
       const double gamma = d->qpos[plant->arm_.gadr[i]];
       const double gamma_dot = d->qvel[plant->arm_.gdof[i]];
       const double hold = g != nullptr ? g[i] : 0.0;  // ĝ: held by the spring's deflection
-      const double gamma_d = qd[i] + hold / plant->params_.stiffness[i];
+      const double gamma_d = qd[i] + hold / plant->nominal_stiffness_[i];
       tau[i] =
           plant->kp_[i] * (gamma_d - gamma) + plant->kd_[i] * (qd_dot - gamma_dot) + hold + u[i];
     }
   }
 
+  // The torque applied at time t: commanded (then) δ before, saturated by the drives.
+  void Applied(const mjData* d, double t, double* tau, double* u, double* qd) const {
+    Compute(d, t, tau, u, qd);
+    const int n = plant->links();
+    if (!commanded.empty()) {  // τ(t − δ), linear between the steps (δ ≥ h: all taken)
+      const double x = std::max(0.0, (t - plant->options_.delay) / plant->timestep_);
+      const std::size_t j = std::min(static_cast<std::size_t>(x), commanded.size() / n - 1);
+      const std::size_t next = std::min(j + 1, commanded.size() / n - 1);
+      const double w = std::min(1.0, x - static_cast<double>(j));
+      for (int i = 0; i < n; ++i)
+        tau[i] = (1 - w) * commanded[j * n + i] + w * commanded[next * n + i];
+    }
+    const ArmParameters& p = plant->params_;
+    for (int i = 0; i < n; ++i) tau[i] = std::min(std::max(tau[i], p.drive_min[i]), p.drive_max[i]);
+  }
+
   static thread_local const Servo* active;
 
+  // At every stage: the drives' torques, and the forces MuJoCo does not apply itself:
+  // Coulomb friction F tanh(v / v_s) on every joint, the springs' stiffening K3 e³.
   static void Callback(const mjModel* /*m*/, mjData* d) {
     if (active == nullptr) return;
+    const ArmPlant& plant = *active->plant;
     double tau[kMaxArmLinks], u[kMaxArmLinks], qd[kMaxArmLinks];
-    active->Compute(d, d->time, tau, u, qd);
-    for (int i = 0; i < active->plant->links(); ++i)
-      d->ctrl[active->plant->arm_.actuator[i]] = tau[i];
+    active->Applied(d, d->time, tau, u, qd);
+    for (int i = 0; i < plant.links(); ++i) d->ctrl[plant.arm_.actuator[i]] = tau[i];
+    if (!plant.extra_forces_) return;
+    const ArmParameters& p = plant.params_;
+    const double vs = plant.options_.friction_velocity;
+    for (int i = 0; i < plant.links(); ++i) {
+      const int q = plant.arm_.qdof[i], g = plant.arm_.gdof[i];
+      const double e = d->qpos[plant.arm_.qadr[i]] - d->qpos[plant.arm_.gadr[i]];
+      const double stiffening = p.stiffening[i] * e * e * e;
+      d->qfrc_applied[q] = -p.link_friction[i] * std::tanh(d->qvel[q] / vs) - stiffening;
+      d->qfrc_applied[g] = -p.rotor_friction[i] * std::tanh(d->qvel[g] / vs) + stiffening;
+    }
   }
 };
 
@@ -209,13 +242,24 @@ ArmPlant::ArmPlant(const ArmOptions& options, MjModelPtr model)
       kd_(ExpandedOption(options_.kd, arm_.links, "kd")),
       basis_(options_.spline_degree, options_.spline_intervals, options_.motion_time, arm_.links),
       box_(MakeArmTaskBox(options_, arm_)) {
+  // The nominal model the servo compensates gravity with: the file's (K̂, ĝ).
+  for (int i = 0; i < links(); ++i)
+    nominal_stiffness_.push_back(model->tendon_stiffness[arm_.tendon[i]]);
+  if (arm_.gravity) {
+    nominal_model_ =
+        std::shared_ptr<const mjModel>(CopyMujocoModel(*model).release(), MjModelDeleter());
+  }
   ApplyOverrides(model.get());
   params_ = ArmParameters::Of(*model, arm_);
+  params_.stiffening = options_.stiffening.empty()
+                           ? std::vector<double>(links(), 0.0)
+                           : ExpandedOption(options_.stiffening, links(), "stiffening");
+  FinishModel(model.get());
   model_ = std::shared_ptr<const mjModel>(model.release(), MjModelDeleter());
   if (options_.payload_is_task_parameter) payload_model_ = CopyMujocoModel(*model_);
   data_.reset(mj_makeData(Model()));
   if (!data_) throw std::runtime_error("mj_makeData failed for '" + options_.model_path + "'");
-  if (arm_.gravity) gravity_data_.reset(mj_makeData(Model()));
+  if (nominal_model_) gravity_data_.reset(mj_makeData(nominal_model_.get()));
 }
 
 ArmPlant::ArmPlant(const ArmPlant& other)
@@ -227,10 +271,13 @@ ArmPlant::ArmPlant(const ArmPlant& other)
       kd_(other.kd_),
       basis_(other.basis_),
       box_(other.box_),
+      nominal_stiffness_(other.nominal_stiffness_),
+      extra_forces_(other.extra_forces_),
       model_(other.model_),
+      nominal_model_(other.nominal_model_),
       payload_model_(other.payload_model_ ? CopyMujocoModel(*other.payload_model_) : nullptr),
       data_(mj_makeData(Model())),
-      gravity_data_(other.gravity_data_ ? mj_makeData(Model()) : nullptr),
+      gravity_data_(other.nominal_model_ ? mj_makeData(other.nominal_model_.get()) : nullptr),
       timestep_(other.timestep_),
       steps_(other.steps_),
       motion_steps_(other.motion_steps_),
@@ -238,21 +285,41 @@ ArmPlant::ArmPlant(const ArmPlant& other)
 
 std::unique_ptr<Plant> ArmPlant::Clone() const { return std::make_unique<ArmPlant>(*this); }
 
-// The scene's overrides of the model file's physical values, and the numerical settings.
+// The scene's overrides of the model file's physical values (a nominal arm: the file's
+// values without its friction and drive limits).
 void ArmPlant::ApplyOverrides(mjModel* m) {
   const int n = links();
-  if (!options_.stiffness.empty()) {
-    const std::vector<double> k = ExpandedOption(options_.stiffness, n, "stiffness");
-    for (int i = 0; i < n; ++i) m->tendon_stiffness[arm_.tendon[i]] = k[i];
+  const auto set = [&](const JointValues& values, const char* option,
+                       const std::function<void(int, double)>& apply) {
+    if (values.empty()) return;
+    const std::vector<double> v = ExpandedOption(values, n, option);
+    for (int i = 0; i < n; ++i) apply(i, v[i]);
+  };
+  if (options_.nominal) {
+    for (int i = 0; i < n; ++i) {
+      m->dof_damping[arm_.qdof[i]] = 0;
+      m->dof_frictionloss[arm_.qdof[i]] = m->dof_frictionloss[arm_.gdof[i]] = 0;
+      m->actuator_ctrllimited[arm_.actuator[i]] = 0;
+    }
   }
-  if (!options_.rotor_inertia.empty()) {
-    const std::vector<double> j = ExpandedOption(options_.rotor_inertia, n, "rotor_inertia");
-    for (int i = 0; i < n; ++i) m->dof_armature[arm_.gdof[i]] = j[i];
-  }
-  if (!options_.drive_damping.empty()) {
-    const std::vector<double> b = ExpandedOption(options_.drive_damping, n, "drive_damping");
-    for (int i = 0; i < n; ++i) m->dof_damping[arm_.gdof[i]] = b[i];
-  }
+  set(options_.stiffness, "stiffness",
+      [&](int i, double k) { m->tendon_stiffness[arm_.tendon[i]] = k; });
+  set(options_.rotor_inertia, "rotor_inertia",
+      [&](int i, double j) { m->dof_armature[arm_.gdof[i]] = j; });
+  set(options_.drive_damping, "drive_damping",
+      [&](int i, double b) { m->dof_damping[arm_.gdof[i]] = b; });
+  set(options_.link_damping, "link_damping",
+      [&](int i, double b) { m->dof_damping[arm_.qdof[i]] = b; });
+  set(options_.link_friction, "link_friction",
+      [&](int i, double f) { m->dof_frictionloss[arm_.qdof[i]] = f; });
+  set(options_.rotor_friction, "rotor_friction",
+      [&](int i, double f) { m->dof_frictionloss[arm_.gdof[i]] = f; });
+  set(options_.torque_limit, "torque_limit", [&](int i, double limit) {
+    const int a = arm_.actuator[i];
+    m->actuator_ctrllimited[a] = 1;
+    m->actuator_ctrlrange[2 * a] = -limit;
+    m->actuator_ctrlrange[2 * a + 1] = limit;
+  });
   if (options_.payload) m->body_mass[arm_.payload_body] = *options_.payload;
   for (int i = 0; i < n; ++i) {
     if (!(m->tendon_stiffness[arm_.tendon[i]] > 0)) {
@@ -262,6 +329,13 @@ void ArmPlant::ApplyOverrides(mjModel* m) {
                                "')");
     }
   }
+}
+
+// The numerical settings, and the forces the plant applies itself: Coulomb friction (the
+// file's frictionloss, and the scene's) as F tanh(v / v_s), MuJoCo's own frictionloss
+// constraint off (a soft constraint of 20 ms time constant: 0.8 % off the Coulomb law on
+// the papers' arm), so that what is integrated is the law of SPEC §10.
+void ArmPlant::FinishModel(mjModel* m) {
   const TimeGrid grid = MakeTimeGrid(options_);
   timestep_ = grid.h;
   steps_ = grid.steps;
@@ -269,12 +343,49 @@ void ArmPlant::ApplyOverrides(mjModel* m) {
   sample_steps_ = grid.sample_steps;
   m->opt.timestep = timestep_;
   m->opt.integrator = ParseIntegrator(options_.integrator);
+  if (options_.delay > 0 && options_.delay < timestep_ * (1 - 1e-12)) {
+    throw ArmOptionError("delay", options_.delay,
+                         "must be 0 or at least the time step h = " + FormatDouble(timestep_) +
+                             " s (the applied torque is the one commanded at the steps taken)");
+  }
+  for (int i = 0; i < links(); ++i) {
+    m->dof_frictionloss[arm_.qdof[i]] = m->dof_frictionloss[arm_.gdof[i]] = 0;
+    extra_forces_ = extra_forces_ || params_.link_friction[i] > 0 ||
+                    params_.rotor_friction[i] > 0 || params_.stiffening[i] > 0;
+  }
   // Constants that MuJoCo derives at compile time from these fields (the rotor
   // armature among them) must be recomputed, or the overrides act only in part.
   MjDataPtr scratch(mj_makeData(m));
   mj_setConst(m, scratch.get());
+  CheckFrictionIntegrable(m);
   InstallMujocoHandlers();
   mjcb_control = &Servo::Callback;
+}
+
+// F tanh(v / v_s) acts near v = 0 as a damping F / v_s, which the fixed step must resolve:
+// h F / (v_s I) ≤ 2 (RK4 is stable to 2.78 for a real decay) for every joint, I its own
+// inertia (the diagonal of M at rest, the rotor's armature).
+void ArmPlant::CheckFrictionIntegrable(const mjModel* m) const {
+  MjDataPtr d(mj_makeData(m));
+  mj_forward(m, d.get());
+  std::vector<mjtNum> mass(static_cast<std::size_t>(m->nv) * m->nv);
+  mj_fullM(m, mass.data(), d->qM);
+  const double vs = options_.friction_velocity;
+  for (int i = 0; i < links(); ++i) {
+    for (const auto& [dof, force, what] :
+         {std::tuple<int, double, const char*>{arm_.qdof[i], params_.link_friction[i], "link"},
+          {arm_.gdof[i], params_.rotor_friction[i], "rotor"}}) {
+      const double inertia = mass[static_cast<std::size_t>(dof) * m->nv + dof];
+      if (force > 0 && timestep_ * force / (vs * inertia) > 2) {
+        throw ArmOptionError(
+            "friction_velocity", vs,
+            std::string("too small for the time step: the ") + what + " friction " +
+                FormatDouble(force) + " of joint " + std::to_string(i + 1) + " needs v_s ≥ " +
+                FormatDouble(timestep_ * force / (2 * inertia)) +
+                " rad/s at h = " + FormatDouble(timestep_) + " s (or a smaller max_timestep)");
+      }
+    }
+  }
 }
 
 Json ArmPlant::parameters() const {
@@ -287,7 +398,19 @@ Json ArmPlant::parameters() const {
   if (!options_.rotor_inertia.empty()) set.push_back("rotor_inertia");
   if (!options_.drive_damping.empty()) set.push_back("drive_damping");
   if (options_.payload) set.push_back("payload");
+  for (const auto& [name, values] :
+       {std::pair<const char*, const JointValues&>{"link_damping", options_.link_damping},
+        {"link_friction", options_.link_friction},
+        {"rotor_friction", options_.rotor_friction},
+        {"torque_limit", options_.torque_limit},
+        {"stiffening", options_.stiffening}}) {
+    if (!values.empty()) set.push_back(name);
+  }
   j["overridden"] = set;
+  j["stiffening"] = params_.stiffening;
+  j["delay"] = options_.delay;
+  j["friction_velocity"] = options_.friction_velocity;
+  j["nominal"] = options_.nominal;
   return j;
 }
 
@@ -318,21 +441,22 @@ Eigen::VectorXd ArmPlant::Goal(const Eigen::Ref<const Eigen::VectorXd>& p) const
 Eigen::VectorXd ArmPlant::GravityTorque(const Eigen::Ref<const Eigen::VectorXd>& q) const {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(links());
   if (!arm_.gravity) return g;
-  MjDataPtr d(mj_makeData(Model()));
-  mj_resetData(Model(), d.get());
+  const mjModel* m = nominal_model_.get();
+  MjDataPtr d(mj_makeData(m));
+  mj_resetData(m, d.get());
   for (int i = 0; i < links(); ++i) d->qpos[arm_.qadr[i]] = d->qpos[arm_.gadr[i]] = q[i];
-  mj_kinematics(Model(), d.get());
-  mj_comPos(Model(), d.get());
-  std::vector<mjtNum> bias(Model()->nv);
-  mj_rne(Model(), d.get(), 0, bias.data());  // zero velocity: the gravity forces alone
+  mj_kinematics(m, d.get());
+  mj_comPos(m, d.get());
+  std::vector<mjtNum> bias(m->nv);
+  mj_rne(m, d.get(), 0, bias.data());  // zero velocity: the gravity forces alone
   for (int i = 0; i < links(); ++i) g[i] = bias[arm_.qdof[i]];
   return g;
 }
 
-// ĝ(q_d(t)) at every stage time t = j·h/2 of [0, T] and at the goal.
+// ĝ(q_d(t)) at every stage time t = j·h/2 of [0, T] and at the goal, on the nominal model.
 void ArmPlant::GravityTable(Servo* servo) const {
   const int n = links();
-  const mjModel* m = Model();
+  const mjModel* m = nominal_model_.get();
   mjData* d = gravity_data_.get();
   std::vector<mjtNum> bias(m->nv);
   auto torques = [&](const double* q, double* out) {
@@ -431,20 +555,30 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
     servo.lambda[i] = lambda[i];
     servo.nu[i] = nu[i];
   }
-  // At rest at λ: the rotors where the springs hold the links against gravity.
+  // At the nominal rest at λ: the rotors where the nominal springs hold the links against
+  // the nominal gravity; Y's deflection from the nominal one at rest at the goal.
   double gamma0[kMaxArmLinks], deflection[kMaxArmLinks] = {};
   if (arm_.gravity) GravityTable(&servo);
   for (int i = 0; i < n; ++i) {
     const double g0 = arm_.gravity ? servo.gravity[i] : 0.0;
-    gamma0[i] = lambda[i] + g0 / params_.stiffness[i];
-    deflection[i] = arm_.gravity ? -servo.gravity_goal[i] / params_.stiffness[i] : 0.0;
+    gamma0[i] = lambda[i] + g0 / nominal_stiffness_[i];
+    deflection[i] = arm_.gravity ? -servo.gravity_goal[i] / nominal_stiffness_[i] : 0.0;
   }
   SetInitialState(servo.lambda, gamma0);
   ActiveServoScope<Servo> scope(&servo);
 
   double tau[kMaxArmLinks], uff[kMaxArmLinks], qd[kMaxArmLinks];
+  // With a delay: the torque commanded at the step just reached, for later stages.
+  const auto command = [&](int k) {
+    if (options_.delay <= 0) return;
+    servo.t_mid = (k + 0.5) * timestep_;
+    servo.Compute(data_.get(), k * timestep_, tau, uff, qd);
+    servo.commanded.insert(servo.commanded.end(), tau, tau + n);
+  };
+  if (options_.delay > 0) servo.commanded.reserve(static_cast<std::size_t>(steps_ + 1) * n);
+  command(0);
   auto append_row = [&](double t) {
-    servo.Compute(data_.get(), t, tau, uff, qd);
+    servo.Applied(data_.get(), t, tau, uff, qd);
     record->values.push_back(t);
     for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.qadr[i]]);
     for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.gadr[i]]);
@@ -467,6 +601,7 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
     data_->time = k * timestep_;
     servo.t_mid = (k + 0.5) * timestep_;
     mj_step(Model(), data_.get());
+    command(k + 1);
     const std::string diverged = CheckDiverged();
     if (!diverged.empty()) {
       std::ostringstream os;

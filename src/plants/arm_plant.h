@@ -51,11 +51,11 @@ namespace taskff {
 /// A value of the options that does not fit the model (a per-joint option of another
 /// length, a payload for a model with no payload body): named by the option.
 struct ArmOptionError : std::invalid_argument {
-  ArmOptionError(std::string option, Json value, std::string why)
-      : std::invalid_argument("option '" + option + "' = " + value.dump() + ": " + why),
-        option(std::move(option)),
-        value(std::move(value)),
-        why(std::move(why)) {}
+  ArmOptionError(std::string name, Json given, std::string reason)
+      : std::invalid_argument("option '" + name + "' = " + given.dump() + ": " + reason),
+        option(std::move(name)),
+        value(std::move(given)),
+        why(std::move(reason)) {}
   std::string option;
   Json value;
   std::string why;
@@ -131,6 +131,8 @@ class ArmPlant final : public Plant {
                 TaskResult* result) override;
   const mjModel* Model() const { return payload_model_ ? payload_model_.get() : model_.get(); }
   void ApplyOverrides(mjModel* m);
+  void FinishModel(mjModel* m);
+  void CheckFrictionIntegrable(const mjModel* m) const;
   void SetInitialState(const double* lambda, const double* gamma);
   void GravityTable(Servo* servo) const;
   std::string CheckDiverged() const;
@@ -141,13 +143,16 @@ class ArmPlant final : public Plant {
   std::vector<double> kp_, kd_;  // K*, B* per joint
   FeedforwardBasis basis_;
   TaskBox box_;
+  std::vector<double> nominal_stiffness_;  // K̂: the model file's, for the servo's γ_d
+  bool extra_forces_ = false;              // Coulomb friction or stiffening to apply
   // The model and the per-run data: the model is read, never written, while running, so
   // that clones share it across threads and a clone copies only its mjData (and, with the
   // payload a task parameter, its own model, whose payload mass each run sets).
   std::shared_ptr<const mjModel> model_;
+  std::shared_ptr<const mjModel> nominal_model_;  // the file's (ĝ), a vertical arm only
   MjModelPtr payload_model_;
   MjDataPtr data_;
-  MjDataPtr gravity_data_;  // scratch for ĝ (a vertical arm only)
+  MjDataPtr gravity_data_;  // scratch for ĝ on the nominal model (a vertical arm only)
   double timestep_ = 0;
   int steps_ = 0;
   int motion_steps_ = 0;  // steps of [0, T]
