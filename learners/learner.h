@@ -67,6 +67,9 @@ struct LearnerContext {
   std::shared_ptr<RunCounter> model_runs;
   /// Identifies the model's configuration (its options), for caches.
   std::string model_id;
+  /// The model is the plant itself (the floor, the ceiling, a scene's "model": "plant"): its
+  /// runs are plant runs (offline); else they are compute (model; SPEC §10).
+  bool model_is_plant = false;
   /// The cache of offline results (none by default: every result is computed).
   OfflineCache cache;
   /// Threads for offline computations.

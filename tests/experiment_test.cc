@@ -77,9 +77,10 @@ TEST(Experiment, AdaptiveArmRunWritesEveryFileWithItsColumns) {
   // Every run by purpose: 12 tasks, no probe, no offline model; the held-out set of 6 at
   // U = 0 and at the 3 checkpoints. Each checkpoint has spent its own tasks.
   EXPECT_EQ(summary["plant_runs"],
-            Json::parse(R"({"online": 12, "probe": 0, "offline": 0, "heldout": 24})"));
+            Json::parse(R"({"online": 12, "probe": 0, "offline": 0, "model": 0, "heldout": 24})"));
   for (const Json& cp : summary["heldout"]["checkpoints"]) {
-    EXPECT_EQ(cp["plant_runs"], Json({{"online", cp["tasks"]}, {"probe", 0}, {"offline", 0}}));
+    EXPECT_EQ(cp["plant_runs"],
+              Json({{"online", cp["tasks"]}, {"probe", 0}, {"offline", 0}, {"model", 0}}));
   }
   EXPECT_FALSE(summary["heldout"].contains("refinement"));
   // The held-out baseline is the mean of the U = 0 column.

@@ -110,14 +110,52 @@ class OverspendingToy final : public Learner {
   Json options_;
 };
 
+// U = 0, after running its offline model "k" times when built (at U = 0.1 i).
+class ModelledToy final : public Learner {
+ public:
+  ModelledToy(const Json& options, const LearnerContext& context) : Learner(context) {
+    OptionReader r(options, "learner 'toy_modelled'");
+    const int k = r.Integer("k", 1, 0, 100);
+    options_ = r.Finish();
+    if (!context.model) return;  // options checked without a model
+    std::unique_ptr<Plant> model = context.model->Clone();
+    for (int i = 1; i <= k; ++i)
+      model->Run((model->task_box().lower() + model->task_box().upper()) / 2,
+                 Eigen::VectorXd::Constant(nu(), 0.1 * i));
+  }
+  std::string name() const override { return "toy_modelled"; }
+  Json options() const override { return options_; }
+  std::unique_ptr<Learner> Clone() const override { return std::make_unique<ModelledToy>(*this); }
+  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override {
+    Predict(p, u);
+  }
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>&,
+               Eigen::Ref<Eigen::VectorXd> u) const override {
+    u.setZero();
+  }
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>&,
+                  const Eigen::Ref<const Eigen::VectorXd>&, const TaskResult&) override {
+    return Outcome::kNoUpdate;
+  }
+
+ protected:
+  Json State() const override { return Json::object(); }
+  void SetState(const Json&) override {}
+
+ private:
+  Json options_;
+};
+
 template <class L>
-LearnerRegistration Toy() {
+LearnerRegistration Toy(LearnerTraits::Model model = LearnerTraits::Model::kNone) {
   return {[](const Json& o, const LearnerContext& c) { return std::make_unique<L>(o, c); },
           nullptr,
-          {LearnerTraits::Model::kNone, false, false}};
+          {model, false, false}};
 }
-const bool kRegistered = RegisterLearner("toy_probing", Toy<ProbingToy>()) &&
-                         RegisterLearner("toy_overspending", Toy<OverspendingToy>());
+const bool kRegistered =
+    RegisterLearner("toy_probing", Toy<ProbingToy>()) &&
+    RegisterLearner("toy_overspending", Toy<OverspendingToy>()) &&
+    RegisterLearner("toy_modelled", Toy<ModelledToy>(LearnerTraits::Model::kScene));
 
 std::string Dir(const std::string& name) {
   return testing_util::FreshTempDir("taskff_plant_runs_" + name);
@@ -157,12 +195,15 @@ TEST(PlantRuns, KProbesATaskAreKProbesATaskInEveryFile) {
   const RunOptions o = Options("k5");
   const RunResult r = RunScene(scene, o);
   const Json summary = Json::parse(ReadTextFile(o.out_dir + "/summary.json"));
-  EXPECT_EQ(summary["plant_runs"],
-            Json::parse(R"({"online": 12, "probe": 60, "offline": 0, "heldout": 35})"));  // 7 tasks
+  EXPECT_EQ(
+      summary["plant_runs"],
+      Json::parse(
+          R"({"online": 12, "probe": 60, "offline": 0, "model": 0, "heldout": 35})"));  // 7 tasks
   // at U = 0 and at the checkpoints 0, 4, 8 and 12
   for (const Json& cp : summary["heldout"]["checkpoints"]) {
     const int t = cp["tasks"];
-    EXPECT_EQ(cp["plant_runs"], Json({{"online", t}, {"probe", 5 * t}, {"offline", 0}}));
+    EXPECT_EQ(cp["plant_runs"],
+              Json({{"online", t}, {"probe", 5 * t}, {"offline", 0}, {"model", 0}}));
   }
   ASSERT_EQ(r.checkpoints.back().runs.total(), 72);
   // probes.csv: a row per probe, task by task, i = 1 … 5, the batch first.
@@ -182,6 +223,28 @@ TEST(PlantRuns, KProbesATaskAreKProbesATaskInEveryFile) {
   const auto curve = CsvRows(o.out_dir + "/heldout_curve.csv");
   EXPECT_EQ(curve[0].back(), "learning_runs");
   EXPECT_EQ(curve.back().back(), "72");
+}
+
+TEST(PlantRuns, RunsOfAModelApartFromThePlantAreComputeNotLearningRuns) {
+  // The scene's model (by default the plant's nominal) is not the plant: its runs are
+  // counted as `model`, never in the learning runs; with "model": "plant" they are the
+  // plant's own offline runs.
+  ASSERT_TRUE(kRegistered);
+  for (const bool plant_itself : {false, true}) {
+    Json learner{{"name", "toy_modelled"}, {"options", {{"k", 7}}}};
+    if (plant_itself) learner["model"] = "plant";
+    const Scene scene = AnalyticScene(learner, 6, R"({"count": 3, "at": [3]})");
+    const RunOptions o = Options(plant_itself ? "modelled_plant" : "modelled");
+    const RunResult r = RunScene(scene, o);
+    const Json summary = Json::parse(ReadTextFile(o.out_dir + "/summary.json"));
+    const Json expected =
+        plant_itself ? R"({"online": 6, "probe": 0, "offline": 7, "model": 0, "heldout": 9})"_json
+                     : R"({"online": 6, "probe": 0, "offline": 0, "model": 7, "heldout": 9})"_json;
+    EXPECT_EQ(summary["plant_runs"], expected);
+    EXPECT_EQ(r.checkpoints.back().runs.total(), plant_itself ? 13 : 6);
+    const Json timing = Json::parse(ReadTextFile(o.out_dir + "/timing.json"));
+    EXPECT_GT(timing["model_runs_s"].get<double>(), 0.0) << timing;  // the 7 runs took time
+  }
 }
 
 TEST(PlantRuns, ABatchOfProbesIsTheSameRunsAsOneByOneOnAnyNumberOfThreads) {

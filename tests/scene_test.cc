@@ -58,6 +58,29 @@ ArmParameters ArmOf(const PlantSpec& spec) {
   return dynamic_cast<const ArmPlant&>(*plant).physical();
 }
 
+TEST(Scene, TheDefaultModelIsThePlantsNominalArm) {
+  // The real arm: friction, limits, a delay and springs 10 % off the file's; the model a
+  // learner may use, by default: the file's arm without any of it, noise-free.
+  const Scene s = LoadScene(Write("real.json", R"({
+    "plant": {"stiffness": 180, "link_friction": 0.3, "rotor_friction": [1.0, 0.8],
+              "torque_limit": 40, "delay": 0.0075, "stiffening": 1000, "noise": 1e-4,
+              "payload": 0.2},
+    "learner": {"name": "fixed_interpolation"}})"));
+  const ArmParameters real = ArmOf(s.plant), model = ArmOf(s.model_spec());
+  EXPECT_EQ(real.stiffness, (std::vector<double>{180, 180}));
+  EXPECT_EQ(real.link_friction, (std::vector<double>{0.3, 0.3}));
+  EXPECT_EQ(real.drive_max, (std::vector<double>{40, 40}));
+  EXPECT_EQ(model.stiffness, (std::vector<double>{200, 200}));
+  EXPECT_EQ(model.link_friction, (std::vector<double>{0, 0}));
+  EXPECT_EQ(model.rotor_friction, (std::vector<double>{0, 0}));
+  EXPECT_EQ(model.drive_max, (std::vector<double>{INFINITY, INFINITY}));
+  EXPECT_EQ(model.stiffening, (std::vector<double>{0, 0}));
+  EXPECT_EQ(model.payload, 0.2);  // the load stays: it is not the arm's
+  EXPECT_EQ(s.model_spec().noise, 0.0);
+  EXPECT_EQ(s.model_spec().json["nominal"], true);
+  EXPECT_EQ(s.model_spec().json["delay"], 0.0);
+}
+
 TEST(Scene, DefaultsCommentsAndValues) {
   const Scene s = LoadScene(Write("good.json", R"(// a comment
   { "seed": 7, /* another */ "comment": "free text",

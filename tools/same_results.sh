@@ -6,8 +6,9 @@
 # the checksum of checkpoint.json) are left out, and so are the folders' markers (.taskff:
 # the seal holds timing.*'s checksums), a checkpoint's record of its inputs (the paths
 # of each side's own cache) and, in summary.json, the program's version and the plant's
-# parameters (a listing added in 0.3.0, of what the scene ran with); files only one side
-# has are listed, and a scene that one binary cannot run (a scene newer than it) is
+# parameters (a listing added in 0.3.0, of what the scene ran with), and a count of runs
+# of an offline model apart from the plant that is zero (`model` in plant_runs, and
+# sweep.csv's runs_model column, added in 0.3.0); files only one side has are listed, and a scene that one binary cannot run (a scene newer than it) is
 # reported and skipped.
 #   tools/same_results.sh BEFORE_TASKFF AFTER_TASKFF [WORKDIR]
 # SCENES="fig5 noise …" runs only those scenes (names without .json), e.g. to leave out
@@ -47,17 +48,39 @@ fi
 run_all "$after" "$work/after"
 status=0 same=0
 list() { (cd "$1" && find . -type f ! -name '*.log' ! -name '*.lock' ! -name 'timing.csv' ! -name 'timing.json' ! -name '.taskff' | sort); }
+# Counts of runs without a zero count of model runs (in every object that has one).
+no_zero_model='
+def no_zero_model(x):
+    if isinstance(x, dict):
+        if x.get("model") == 0 and "offline" in x: x.pop("model")
+        for v in x.values(): no_zero_model(v)
+    elif isinstance(x, list):
+        for v in x: no_zero_model(v)
+'
 # A checkpoint's payload without its times, its checksum and its inputs.
-checkpoint() { python3 -c 'import json, sys
+checkpoint() { python3 -c "import json, sys
+$no_zero_model"'
 p = json.load(open(sys.argv[1]))["payload"]
 for k in ("physics_s", "learner_s", "inputs"): p.pop(k, None)
+no_zero_model(p)
 print(json.dumps(p, sort_keys=True))' "$1"; }
 # A summary without the program's version and the plant's parameters.
-summary() { python3 -c 'import json, sys
+summary() { python3 -c "import json, sys
+$no_zero_model"'
 s = json.load(open(sys.argv[1]))
 for k in ("version", "plant_parameters"): s.pop(k, None)
 for e in s.get("events", []): e.pop("plant_parameters", None)
+no_zero_model(s)
 print(json.dumps(s, sort_keys=True, indent=1))' "$1"; }
+# sweep.csv without its wall-clock last column (total_s) and a runs_model column of zeros.
+sweep_csv() { python3 -c 'import csv, sys
+rows = list(csv.reader(open(sys.argv[1])))
+drop = {len(rows[0]) - 1}
+if "runs_model" in rows[0]:
+    m = rows[0].index("runs_model")
+    if all(r[m] == "0" for r in rows[1:]): drop.add(m)
+w = csv.writer(sys.stdout, lineterminator="\n")
+for r in rows: w.writerow([c for i, c in enumerate(r) if i not in drop])' "$1"; }
 diff <(list "$work/before") <(list "$work/after") || echo "(files only one side has: < before, > after)"
 while read -r f; do
   [ -f "$work/after/$f" ] || continue
@@ -65,14 +88,14 @@ while read -r f; do
     */checkpoint.json) strip='checkpoint' ;;
     */summary.json) strip='summary' ;;
     */comparison.md) strip='s/\| [^|]* \|$//' ;;
-    */sweep.csv) strip='s/,[^,]*$//' ;;  # its last column, total_s, is wall-clock
+    */sweep.csv) strip='sweep_csv' ;;
     *) strip='' ;;
   esac
   # A sweep plan (sweep.json, jobs.txt, slurm.sbatch, README.txt) names the program and
   # the folders it ran in: those two paths are the runs', not results.
   side() {
     case $strip in
-      checkpoint | summary) "$strip" "$work/$1/$f" ;;
+      checkpoint | summary | sweep_csv) "$strip" "$work/$1/$f" ;;
       *) sed -E "$strip" "$work/$1/$f" ;;
     esac |
       sed -e "s|$2|TASKFF|g" -e "s|$work/$1|WORK|g"

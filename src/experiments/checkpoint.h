@@ -27,18 +27,24 @@ struct LearningProgress {
   double learner_s = 0;
 };
 
-// The plant runs a learner has spent (SPEC §9): its tasks' own, its probes and the runs of
-// its offline model.
+// The plant runs a learner has spent (SPEC §9): its tasks' own, its probes and its offline
+// runs of the plant itself (the floor's fit, the ceiling's optima). The runs of an offline
+// model apart from the plant (the scene's model, by default the nominal arm) are compute,
+// not plant runs: counted as `model`, never in the total of learning runs (SPEC §10).
 struct LearningRuns {
   long online = 0;
   long probe = 0;
   long offline = 0;
+  long model = 0;
   long total() const { return online + probe + offline; }
-  Json ToJson() const { return Json{{"online", online}, {"probe", probe}, {"offline", offline}}; }
+  Json ToJson() const {
+    return Json{{"online", online}, {"probe", probe}, {"offline", offline}, {"model", model}};
+  }
   static LearningRuns FromJson(const Json& j) {
     return {IntegerAs<long>(j.at("online"), "runs.online"),
             IntegerAs<long>(j.at("probe"), "runs.probe"),
-            IntegerAs<long>(j.at("offline"), "runs.offline")};
+            IntegerAs<long>(j.at("offline"), "runs.offline"),
+            j.contains("model") ? IntegerAs<long>(j.at("model"), "runs.model") : 0};
   }
 };
 

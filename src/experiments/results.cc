@@ -389,6 +389,12 @@ std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::st
     text += line;
   }
   const Json& t = r.timing;
+  if (r.plant_runs.learning.model > 0) {
+    std::snprintf(line, sizeof line,
+                  "  runs of the offline model: %ld (compute, not plant runs; %.1f s)\n",
+                  r.plant_runs.learning.model, t.value("model_runs_s", 0.0));
+    text += line;
+  }
   std::snprintf(
       line, sizeof line,
       "  time %.1f s (offline %.1f s, physics %.1f s, learner %.3f s); ratio to physics %.3f\n",

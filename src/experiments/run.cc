@@ -63,9 +63,13 @@ class SceneRun {
   // What the learner has spent now. An oracle's offline runs are made while it is
   // evaluated, on the held-out workers (they are in the total, TotalRuns): at a checkpoint
   // it has spent those of its construction only, whatever the workers have done by then.
-  LearningRuns Spent() const {
-    return {progress_.tasks_done, progress_.probe_runs,
-            oracle_ ? offline_at_start_ : learner_->OfflineRuns()};
+  LearningRuns Spent() const { return Runs(oracle_ ? offline_at_start_ : learner_->OfflineRuns()); }
+  // The learner's runs with `offline` runs of its offline model: of the plant, or of a
+  // model apart from it (compute, SPEC §10).
+  LearningRuns Runs(long offline) const {
+    LearningRuns r{progress_.tasks_done, progress_.probe_runs, 0, 0};
+    (model_is_plant_ ? r.offline : r.model) = offline;
+    return r;
   }
   PlantRuns TotalRuns() const;
   void PrintProgress(double norm_y) const;
@@ -84,8 +88,10 @@ class SceneRun {
   std::unique_ptr<Learner> learner_;
   OfflineCache cache_;  // the learner's (it logs the entries the run used)
   double offline_s_ = 0;
-  long offline_at_start_ = 0;  // the learner's offline runs when it was built
-  bool oracle_ = false;        // an oracle (learner.h: LearnerTraits::oracle)
+  long offline_at_start_ = 0;   // the learner's offline runs when it was built
+  bool model_is_plant_ = true;  // its offline runs are of the plant (else of a model apart)
+  std::shared_ptr<RunCounter> model_counter_;  // the offline model's runs and their time
+  bool oracle_ = false;                        // an oracle (learner.h: LearnerTraits::oracle)
   std::vector<Eigen::VectorXd> tasks_;
   const std::vector<int> at_;  // held-out checkpoints
   std::unique_ptr<HeldoutPool> pool_;
@@ -119,6 +125,8 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options, OutputFolder* 
   const LearnerContext context =
       MakeLearnerContext(scene, scene.learner, *plant_, options.cache_dir, options.threads);
   cache_ = context.cache;
+  model_is_plant_ = context.model == nullptr || context.model_is_plant;
+  model_counter_ = context.model_runs;
   if (resumed) cache_.Expect(resumed->cache_entries);  // the learner reads them again
   const Clock::time_point offline_start = Clock::now();
   learner_ = MakeSceneLearner(scene, scene.learner, context);
@@ -406,7 +414,7 @@ std::vector<Checkpoint> SceneRun::HeldoutResults() const {
 // while it was evaluated count too: the ceiling's) and the evaluation's.
 PlantRuns SceneRun::TotalRuns() const {
   // Everything the learner spent, an oracle's runs on the held-out workers included.
-  PlantRuns runs{{progress_.tasks_done, progress_.probe_runs, learner_->OfflineRuns()}, 0};
+  PlantRuns runs{Runs(learner_->OfflineRuns()), 0};
   for (const int slot : zero_slots_) runs.heldout += pool_->runs(slot);
   for (const int slot : slots_) runs.heldout += pool_->runs(slot);
   return runs;
@@ -444,6 +452,7 @@ Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
                    heldout_tasks / threads_);
   return Json{{"total_s", total_s},
               {"offline_s", offline_s_},
+              {"model_runs_s", model_counter_ ? model_counter_->seconds() : 0.0},
               {"physics_s", physics_s},
               {"learner_s", progress_.learner_s},
               {"heldout_tail_s", heldout_tail_s},

@@ -366,6 +366,9 @@ Scene ParseScene(const Json& json, const std::string& file) {
       ReadPlantShape(plant ? *plant : Json::object(), context, "plant.", &s.plant);
   if (const Json* model = r.Object("model"))
     ReadPlantShape(*model, context, "model.", &s.model.emplace());
+  const PlantRegistration* registration = FindPlant(s.plant.type);
+  ReadPlantShape(registration->nominal ? registration->nominal(s.plant.options) : s.plant.options,
+                 context, "plant.", &s.nominal);
 
   ParseTasks(&r, context, &s);
   ParseEvents(&r, context, plant_for_box, &s);

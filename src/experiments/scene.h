@@ -7,7 +7,7 @@
 //               (a number or [joint1, joint2]), "payload", "payload_is_task_parameter",
 //               "payload_max", "spline_degree", "max_timestep", "integrator", "model_path"},
 //   "model":   {like "plant"}            the offline model of model-based learners
-//                                        (default: the plant itself, the true model)
+//                                        (default: the plant's nominal arm, SPEC §10)
 //   "tasks":   {"generator": "chained" | "uniform" | "list", "count": 500, "list": [[p…], …]},
 //   "learner": {"name": "adaptive_affine", "options": {…},
 //               "model": "scene" | "plant"}   offline model: the scene's model, or the plant
@@ -84,7 +84,8 @@ struct Scene {
   std::string description;
   std::uint64_t seed = 1;
   PlantSpec plant;
-  std::optional<PlantSpec> model;
+  std::optional<PlantSpec> model;  // the scene's "model" section
+  PlantSpec nominal;               // the plant's nominal (PlantRegistration::nominal)
   TaskGenerator generator = TaskGenerator::kChained;
   int task_count = 500;
   std::vector<Eigen::VectorXd> task_list;
@@ -103,7 +104,10 @@ struct Scene {
   /// One line per field a shortened run trimmed (ShortenToTaskCount), for the user to see.
   std::vector<std::string> notices;
 
-  const PlantSpec& model_spec() const { return model ? *model : plant; }
+  /// The offline model of the learners that use one: the "model" section, else the plant's
+  /// nominal (the arm: its model file without the real arm's friction, limits, delay and
+  /// overrides; SPEC §10).
+  const PlantSpec& model_spec() const { return model ? *model : nominal; }
   /// Every file the scene's plants are built from (the plant's, the model's, the events'),
   /// path → FNV-1a 64 of its content when the scene was read: what a resume checks.
   std::map<std::string, std::string> InputFiles() const;

@@ -29,6 +29,7 @@ LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, c
     const bool plant_itself = spec.true_model || wants == LearnerTraits::Model::kPlant;
     const PlantSpec& model = plant_itself ? scene.plant : scene.model_spec();
     c.SetModel(*MakePlant(model, 0), model.json.dump());
+    c.model_is_plant = plant_itself;
   }
   c.cache = OfflineCache(cache_dir);
   c.threads = WorkerThreads(threads);

@@ -119,7 +119,7 @@ void WriteSweepCsv(const std::string& dir, const SweepPlan& plan,
   s << ",learner,seed";
   for (int t : at) s << ",R_at_" << t;
   s << ",R_final,online_mean_norm_y_first10,online_mean_norm_y_last50";
-  s << ",runs_online,runs_probe,runs_offline";
+  s << ",runs_online,runs_probe,runs_offline,runs_model";
   const std::size_t refined = RefinementsOf(done);
   for (std::size_t j = 1; j <= refined; ++j) s << ",R_refined_" << j;
   s << ",total_s\n";  // last: the one column that differs between two runs of a cell
@@ -130,7 +130,8 @@ void WriteSweepCsv(const std::string& dir, const SweepPlan& plan,
     for (int t : at) s << "," << (r.reduction_at.count(t) ? RField(r.reduction_at.at(t)) : "");
     s << "," << RField(r.reduction) << "," << FormatDouble(r.first10) << ","
       << FormatDouble(r.last50);
-    s << "," << r.runs.online << "," << r.runs.probe << "," << r.runs.offline;
+    s << "," << r.runs.online << "," << r.runs.probe << "," << r.runs.offline << ","
+      << r.runs.model;
     for (std::size_t j = 0; j < refined; ++j)
       s << "," << (j < r.refinement.size() ? RField(r.refinement[j]) : "");
     s << "," << FormatDouble(r.total_s) << "\n";

@@ -73,6 +73,17 @@ std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& o
   }
 }
 
+Json ArmPlant::NominalOptions(const Json& plant) {
+  Json nominal = plant;
+  for (const char* real :
+       {"noise", "stiffness", "rotor_inertia", "drive_damping", "link_damping", "link_friction",
+        "rotor_friction", "torque_limit", "stiffening", "delay", "friction_velocity"}) {
+    nominal.erase(real);
+  }
+  nominal["nominal"] = true;
+  return nominal;
+}
+
 // The servo of one Run(): the control callback reads it through a thread-local
 // pointer, so each thread's plant has its own.
 struct ArmPlant::Servo {

@@ -71,6 +71,11 @@ class ArmPlant final : public Plant {
   /// (a per-joint option is a number for every joint or one per joint) and builds the
   /// arm; a model file that does not load, or is not an arm, fails as option "model_path".
   static std::unique_ptr<Plant> FromOptions(OptionReader* reader, const Json& object);
+  /// The plant object of the nominal arm of a plant object: the same model file, servo and
+  /// numerics, "nominal": true, without the measurement noise and the options of the real
+  /// arm alone (the overrides of stiffness, rotor inertia and damping; friction, limits,
+  /// stiffening, delay). The payload stays: it is the load, not the arm.
+  static Json NominalOptions(const Json& plant);
   ArmPlant(const ArmPlant& other);
   ArmPlant& operator=(const ArmPlant&) = delete;
 

@@ -1,5 +1,6 @@
 #include "src/plants/counting_plant.h"
 
+#include <chrono>
 #include <stdexcept>
 
 namespace taskff {
@@ -21,7 +22,11 @@ void CountingPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                              const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                              TaskResult* result) {
   counter_->Add(1);
+  const auto start = std::chrono::steady_clock::now();
   *result = inner_->RunWithoutNoise(p, u, record);
+  counter_->AddNanoseconds(
+      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start)
+          .count());
 }
 
 }  // namespace taskff

@@ -13,14 +13,18 @@
 
 namespace taskff {
 
-/// Runs counted across threads; shared by a counting plant and its clones.
+/// Runs counted across threads, and the time they took (summed over threads; runs credited
+/// from a cache took none); shared by a counting plant and its clones.
 class RunCounter {
  public:
   void Add(long runs) { runs_.fetch_add(runs, std::memory_order_relaxed); }
   long value() const { return runs_.load(std::memory_order_relaxed); }
+  void AddNanoseconds(long long ns) { ns_.fetch_add(ns, std::memory_order_relaxed); }
+  double seconds() const { return 1e-9 * static_cast<double>(ns_.load(std::memory_order_relaxed)); }
 
  private:
   std::atomic<long> runs_{0};
+  std::atomic<long long> ns_{0};
 };
 
 /// Forwards every run to `inner` (noise-free: the wrapper adds its own noise, off by

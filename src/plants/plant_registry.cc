@@ -16,8 +16,8 @@ namespace {
 // plant is looked up from a comparison's threads while a test or a module registers one).
 std::deque<std::pair<std::string, PlantRegistration>>& Registry() {
   static std::deque<std::pair<std::string, PlantRegistration>> registry = {
-      {"arm", {&ArmPlant::FromOptions, {"model_path"}}},
-      {"analytic", {&AnalyticPlant::FromOptions, {}}},
+      {"arm", {&ArmPlant::FromOptions, {"model_path"}, &ArmPlant::NominalOptions}},
+      {"analytic", {&AnalyticPlant::FromOptions, {}, nullptr}},
   };
   return registry;
 }

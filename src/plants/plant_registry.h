@@ -26,6 +26,9 @@ struct PlantRegistration {
   /// Options that name a file the plant is built from (a model file): in its identity in
   /// caches and checkpoints by the file's content (KEY_fnv1a64), not by its path.
   std::vector<std::string> file_options;
+  /// The plant object of the nominal plant of a plant object (a learner's offline model by
+  /// default, SPEC §10): what an offline model of the real plant knows; null: the same.
+  std::function<Json(const Json& plant)> nominal = nullptr;
 };
 
 /// Adds a plant type. Throws std::logic_error if the name is taken; returns true.

@@ -82,7 +82,8 @@ def test_k_probes_a_task_are_counted_in_every_file(tmp_path):
     scene = analytic_scene({"name": "test_probes.Probing", "options": {"k": 3}})
     taskff.run(scene, out=tmp_path, progress=False)
     summary = json.loads((tmp_path / "summary.json").read_text())
-    assert summary["plant_runs"] == {"online": 6, "probe": 18, "offline": 0, "heldout": 20}
+    assert summary["plant_runs"] == {
+        "online": 6, "probe": 18, "offline": 0, "model": 0, "heldout": 20}
     assert [c["plant_runs"]["probe"] for c in summary["heldout"]["checkpoints"]] == [0, 9, 18]
     rows = (tmp_path / "probes.csv").read_text().splitlines()
     assert rows[0] == "k,i,purpose,p1,p2,norm_y,norm_u" and len(rows) == 19
