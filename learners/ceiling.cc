@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <map>
 #include <stdexcept>
 
 #include "src/io/cache.h"
+#include "src/io/text.h"
 
 namespace taskff {
 
@@ -158,21 +160,42 @@ Outcome Ceiling::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
 Json Ceiling::Report() const {
   std::vector<double> ratios;
   int converged = 0, iterations = 0;
+  std::map<std::string, int> stopped_by;  // the solver's status: why each solve stopped
   {
     std::lock_guard<std::mutex> lock(memory_->mutex);
     for (const auto& [p, o] : memory_->optima) {
       ratios.push_back(o.gradient_ratio);
       converged += o.converged ? 1 : 0;
       iterations = std::max(iterations, o.iterations);
+      ++stopped_by[o.status];
     }
   }
   if (ratios.empty()) return Json{{"tasks", 0}};
   std::sort(ratios.begin(), ratios.end());
-  return Json{{"tasks", ratios.size()},
+  Json report{{"tasks", ratios.size()},
               {"converged", converged},
+              {"stopped_by", stopped_by},
               {"gradient_ratio_max", ratios.back()},
               {"gradient_ratio_median", ratios[ratios.size() / 2]},
               {"iterations_max", iterations}};
+  // A solve that stopped with no descent or at its iteration limit, its gradient not small:
+  // where Y(U) is only piecewise smooth (friction, torque limits) the finite-difference
+  // Jacobian is a secant, not a derivative, and that task's ceiling is a lower bound.
+  const auto count = [&](const char* status) {
+    const auto it = stopped_by.find(status);
+    return it == stopped_by.end() ? 0 : it->second;
+  };
+  const int stalled = count("no_descent") + count("max_iterations");
+  if (stalled > 0) {
+    report["note"] = std::to_string(stalled) + " of " + std::to_string(ratios.size()) +
+                     " solves stopped before converging (no descent or the iteration limit; "
+                     "gradient ratio up to " +
+                     FormatDouble(ratios.back()) +
+                     "): where Y(U) is only piecewise smooth (friction, torque limits) the "
+                     "finite-difference Jacobian is a secant, and those tasks' optima are "
+                     "lower bounds";
+  }
+  return report;
 }
 
 Json Ceiling::State() const {

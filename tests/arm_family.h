@@ -25,7 +25,8 @@ struct ArmSpec {
   std::vector<double> stiffness{200, 200}, rotor_inertia{2, 2}, drive_damping{0, 0};
   std::vector<double> link_damping{0, 0};
   std::vector<double> link_friction{0, 0}, rotor_friction{0, 0};  // Coulomb (frictionloss)
-  double payload = 0;     // a point mass at the tip (a body "payload")
+  std::vector<double> force_limit;  // the drives' forcerange ±this (none where 0 or absent)
+  double payload = 0;               // a point mass at the tip (a body "payload")
   bool vertical = false;  // hinge axes along -y, gravity (0 0 -9.81): moves in x-z, loaded
   bool payload_body = true;
   double gravity = 9.81;
@@ -82,7 +83,12 @@ inline std::string ArmXml(const ArmSpec& a) {
   x << "</tendon>\n<actuator>\n";
   for (int i = 0; i < a.links(); ++i) {
     const std::string n = std::to_string(i + 1);
-    x << "<motor name=\"drive" << n << "\" joint=\"gamma" << n << "\" gear=\"1\"/>\n";
+    x << "<motor name=\"drive" << n << "\" joint=\"gamma" << n << "\" gear=\"1\"";
+    if (ValueOr0(a.force_limit, static_cast<std::size_t>(i)) > 0) {
+      const double f = a.force_limit[i];
+      x << " forcelimited=\"true\" forcerange=\"" << -f << " " << f << "\"";
+    }
+    x << "/>\n";
   }
   x << "</actuator>\n</mujoco>\n";
   return x.str();

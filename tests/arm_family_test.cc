@@ -156,6 +156,15 @@ TEST(ArmFamily, TorqueLimitsMatchTheReferenceAndAreReached) {
   double peak = 0;
   for (double tau : record.Column("tau1")) peak = std::max(peak, std::abs(tau));
   EXPECT_DOUBLE_EQ(peak, 12.0);  // the drive saturates, and the record shows it
+  // The same limits from the model file (the drives' forcerange): the same Y.
+  RealArm from_file;
+  from_file.spec.force_limit = {12, 6};
+  from_file.options.model_path = WriteArm(Path("forcerange.xml"), from_file.spec);
+  ArmPlant limited(from_file.options);
+  EXPECT_EQ(limited.physical().drive_max, (std::vector<double>{12, 6}));
+  ArmPlant run = plant;
+  EXPECT_EQ(limited.Run(plant.TestMotion(), SomeU(plant.nu())).y,
+            run.Run(plant.TestMotion(), SomeU(plant.nu())).y);
 }
 
 TEST(ArmFamily, ADelayMatchesTheReference) {

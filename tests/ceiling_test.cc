@@ -46,6 +46,47 @@ TEST(Ceiling, IsTheClosedFormOptimumOfEveryTaskOnAnAffinePlant) {
   EXPECT_LT(report.at("gradient_ratio_max").get<double>(), 1e-8);
 }
 
+// Y_i = |u_i − 1| + 0.1: not differentiable at its optimum, as a plant with friction or a
+// torque limit is not everywhere.
+class KinkedPlant final : public Plant {
+ public:
+  std::string name() const override { return "kinked"; }
+  int nu() const override { return 2; }
+  int ny() const override { return 2; }
+  const TaskBox& task_box() const override { return box_; }
+  std::unique_ptr<Plant> Clone() const override { return std::make_unique<KinkedPlant>(*this); }
+
+ protected:
+  void Simulate(const Eigen::Ref<const Eigen::VectorXd>&,
+                const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory*,
+                TaskResult* result) override {
+    result->y = (u.array() - 1).abs() + 0.1;
+  }
+
+ private:
+  TaskBox box_{Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), {"p1", "p2"}};
+};
+
+TEST(Ceiling, SaysSoWhenItsSolveStallsOnAPlantThatIsNotSmooth) {
+  KinkedPlant plant;
+  const Ceiling kinked(Json{{"rho", 1e-6}}, WithModel(plant, std::make_shared<KinkedPlant>()));
+  const Eigen::VectorXd u = kinked.Predict(Eigen::Vector2d(0.5, 0.5));
+  EXPECT_TRUE(u.allFinite());
+  // The solve stalls short of the kink at u = 1 (Gauss–Newton's step on the secant
+  // overshoots it), and the report says so rather than a converged optimum.
+  EXPECT_GT((u.array() - 1).abs().maxCoeff(), 1e-2);
+  const Json report = kinked.Report();
+  EXPECT_EQ(report.at("converged"), 0) << report;
+  EXPECT_NE(report.at("note").get<std::string>().find("1 of 1 solves stopped before converging"),
+            std::string::npos)
+      << report;
+  AffinePlant smooth(3, 5, 7);  // the smooth plant's report has no such note
+  const Ceiling ceiling(Json{{"rho", kRho}},
+                        WithModel(smooth, std::make_shared<AffinePlant>(smooth)));
+  ceiling.Predict(Eigen::Vector2d(0.3, 0.7));
+  EXPECT_FALSE(ceiling.Report().contains("note")) << ceiling.Report();
+}
+
 TEST(Ceiling, AgreesWithTheSingleTaskLearnerConvergedOnOneTask) {
   AffinePlant plant(3, 5, 7);
   const auto model = std::make_shared<AffinePlant>(plant);

@@ -3,6 +3,7 @@
 // from the flags through the plant registry, as a scene's "plant" object.
 #include <iostream>
 #include <optional>
+#include <stdexcept>
 
 #include "src/cli/cli.h"
 #include "src/experiments/scene.h"
@@ -40,6 +41,10 @@ class Simulate final : public Command {
         ->delimiter(',');
     s->add_option("--max-timestep", max_timestep_, "Largest integrator step");
     s->add_option("--integrator", integrator_, "RK4, Euler or implicit")->capture_default_str();
+    s->add_option("--set", settings_,
+                  "Any option of the arm as KEY=JSON, as in a scene's plant object, e.g. "
+                  "--set link_friction=0.3 --set 'torque_limit=[40,20]' --set delay=0.0075 "
+                  "(docs/plant.md)");
     return s;
   }
 
@@ -80,10 +85,28 @@ class Simulate final : public Command {
     if (stiffness_.size() == 1) s["stiffness"] = stiffness_[0];
     if (stiffness_.size() > 1) s["stiffness"] = stiffness_;
     if (payload_task) s["payload_is_task_parameter"] = true;
+    for (const std::string& setting : settings_) {
+      const std::size_t eq = setting.find('=');
+      const std::string key = setting.substr(0, eq);
+      const bool name_ok =
+          eq != std::string::npos && !key.empty() && key.size() <= 40 &&
+          key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
+      if (!name_ok) {
+        throw std::invalid_argument("--set '" + setting.substr(0, 80) +
+                                    "': must be KEY=JSON, KEY an option of the arm (docs/plant.md)");
+      }
+      try {
+        s[key] = Json::parse(setting.substr(eq + 1));
+      } catch (const Json::parse_error&) {
+        throw std::invalid_argument("--set '" + setting.substr(0, 80) + "': the value of '" + key +
+                                    "' is not JSON (a number, [list] or \"string\")");
+      }
+    }
     return s;
   }
 
   std::vector<double> task_, u_, stiffness_;
+  std::vector<std::string> settings_;
   std::optional<double> payload_, max_timestep_;
   std::string trajectory_, model_ = DefaultArmModelPath(), integrator_ = "RK4";
   bool allow_extrapolation_ = false;

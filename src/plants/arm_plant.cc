@@ -310,7 +310,7 @@ void ArmPlant::ApplyOverrides(mjModel* m) {
     for (int i = 0; i < n; ++i) {
       m->dof_damping[arm_.qdof[i]] = 0;
       m->dof_frictionloss[arm_.qdof[i]] = m->dof_frictionloss[arm_.gdof[i]] = 0;
-      m->actuator_ctrllimited[arm_.actuator[i]] = 0;
+      m->actuator_ctrllimited[arm_.actuator[i]] = m->actuator_forcelimited[arm_.actuator[i]] = 0;
     }
   }
   set(options_.stiffness, "stiffness",

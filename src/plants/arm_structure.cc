@@ -1,5 +1,6 @@
 #include "src/plants/arm_structure.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -144,9 +145,12 @@ ArmParameters ArmParameters::Of(const mjModel& m, const ArmStructure& arm) {
     p.rotor_friction.push_back(m.dof_frictionloss[arm.gdof[i]]);
     p.link_mass.push_back(m.body_mass[arm.link_body[i]]);
     const int a = arm.actuator[i];
-    const bool limited = m.actuator_ctrllimited[a] != 0;
-    p.drive_min.push_back(limited ? m.actuator_ctrlrange[2 * a] : -kInf);
-    p.drive_max.push_back(limited ? m.actuator_ctrlrange[2 * a + 1] : kInf);
+    // The drive's torque: its control range and its force range, where limited (gear 1).
+    const bool ctrl = m.actuator_ctrllimited[a] != 0, force = m.actuator_forcelimited[a] != 0;
+    p.drive_min.push_back(std::max(ctrl ? m.actuator_ctrlrange[2 * a] : -kInf,
+                                   force ? m.actuator_forcerange[2 * a] : -kInf));
+    p.drive_max.push_back(std::min(ctrl ? m.actuator_ctrlrange[2 * a + 1] : kInf,
+                                   force ? m.actuator_forcerange[2 * a + 1] : kInf));
   }
   p.payload = arm.payload_body >= 0 ? m.body_mass[arm.payload_body] : 0.0;
   p.gravity = Eigen::Vector3d(m.opt.gravity[0], m.opt.gravity[1], m.opt.gravity[2]);

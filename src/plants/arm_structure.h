@@ -58,7 +58,7 @@ struct ArmParameters {
   std::vector<double> link_friction;         // q<i>'s frictionloss (Coulomb friction)
   std::vector<double> rotor_friction;        // gamma<i>'s frictionloss
   std::vector<double> link_mass;             // the body q<i> moves
-  std::vector<double> drive_min, drive_max;  // drive<i>'s ctrlrange, ±∞ when not limited
+  std::vector<double> drive_min, drive_max;  // drive<i>'s ctrlrange ∩ forcerange, ±∞ unlimited
   std::vector<double> stiffening;            // K3: the springs' K e + K3 e³ (the plant's option)
   double payload = 0;                        // the payload body's mass (0 without one)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
