@@ -388,6 +388,15 @@ std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::st
                   j + 1, RCell(RankedR(refined[j]), 2).c_str());
     text += line;
   }
+  const Checkpoint& last = r.checkpoints.back();
+  if (std::isfinite(last.reduction) && last.reduction > 0 && last.reduction < 1) {
+    std::snprintf(line, sizeof line,
+                  "  note: R = %.3g < 1: the learned feedforward is worse than none on the "
+                  "held-out tasks (on a plant that is not smooth, docs/learners.md: what each "
+                  "learner assumes)\n",
+                  last.reduction);
+    text += line;
+  }
   const Json& t = r.timing;
   if (r.plant_runs.learning.model > 0) {
     std::snprintf(line, sizeof line,
