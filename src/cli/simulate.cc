@@ -92,8 +92,9 @@ class Simulate final : public Command {
           eq != std::string::npos && !key.empty() && key.size() <= 40 &&
           key.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789_") == std::string::npos;
       if (!name_ok) {
-        throw std::invalid_argument("--set '" + setting.substr(0, 80) +
-                                    "': must be KEY=JSON, KEY an option of the arm (docs/plant.md)");
+        throw std::invalid_argument(
+            "--set '" + setting.substr(0, 80) +
+            "': must be KEY=JSON, KEY an option of the arm (docs/plant.md)");
       }
       try {
         s[key] = Json::parse(setting.substr(eq + 1));
