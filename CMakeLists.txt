@@ -75,7 +75,9 @@ target_include_directories(taskff_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(taskff_io PUBLIC cxx_std_17)
 target_link_libraries(taskff_io PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
                                 PRIVATE taskff_warnings)
-target_compile_definitions(taskff_io PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")  # the markers
+# The version as a generated header (not a definition: every target reuses one PCH).
+configure_file(src/io/version.h.in ${CMAKE_BINARY_DIR}/generated/taskff_version.h @ONLY)
+target_include_directories(taskff_io PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 add_library(taskff_numerics
   src/numerics/bspline.cc
@@ -143,7 +145,6 @@ add_library(taskff_experiments
   src/experiments/tasks.cc
 )
 target_link_libraries(taskff_experiments PUBLIC taskff_learners PRIVATE taskff_warnings)
-target_compile_definitions(taskff_experiments PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
 
 # --- rendering (its own target: the rest builds and tests without it) --------------------
 if(TASKFF_BUILD_RENDER)
@@ -208,7 +209,6 @@ taskff_reuse_pch(taskff_io taskff)
 if(TASKFF_UNITY)  # one file per subcommand, compiled together: CLI11 parsed once per batch
   set_target_properties(taskff PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)
 endif()
-target_compile_definitions(taskff PRIVATE TASKFF_VERSION="${PROJECT_VERSION}")
 if(TASKFF_BUILD_RENDER)
   target_link_libraries(taskff PRIVATE taskff_render)
   target_compile_definitions(taskff PRIVATE TASKFF_WITH_RENDER=1)

@@ -11,6 +11,7 @@
 #include "src/cli/cli.h"
 #include "src/experiments/experiment.h"
 #include "src/io/text.h"
+#include "taskff_version.h"
 
 namespace cli = taskff::cli;
 

@@ -15,10 +15,7 @@
 #include "src/io/output_folder.h"
 #include "src/io/plot.h"
 #include "src/plants/mujoco_util.h"
-
-#ifndef TASKFF_VERSION
-#define TASKFF_VERSION "unknown"
-#endif
+#include "taskff_version.h"
 
 namespace taskff {
 

@@ -8,9 +8,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#ifndef TASKFF_VERSION
-#define TASKFF_VERSION "unknown"
-#endif
+#include "taskff_version.h"
 
 namespace taskff {
 
