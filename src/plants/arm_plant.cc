@@ -368,7 +368,7 @@ void ArmPlant::FinishModel(mjModel* m) {
   // armature among them) must be recomputed, or the overrides act only in part.
   MjDataPtr scratch(mj_makeData(m));
   mj_setConst(m, scratch.get());
-  CheckFrictionIntegrable(m);
+  CheckFrictionIntegrable(m, scratch.get());
   InstallMujocoHandlers();
   mjcb_control = &Servo::Callback;
 }
@@ -376,9 +376,9 @@ void ArmPlant::FinishModel(mjModel* m) {
 // F tanh(v / v_s) acts near v = 0 as a damping F / v_s, which the fixed step must resolve:
 // h F / (v_s I) ≤ 2 (RK4 is stable to 2.78 for a real decay) for every joint, I its own
 // inertia (the diagonal of M at rest, the rotor's armature).
-void ArmPlant::CheckFrictionIntegrable(const mjModel* m) const {
-  MjDataPtr d(mj_makeData(m));
-  mj_forward(m, d.get());
+void ArmPlant::CheckFrictionIntegrable(const mjModel* m, mjData* d) const {
+  if (!extra_forces_) return;  // no Coulomb friction (nor stiffening): nothing to resolve
+  mj_forward(m, d);
   std::vector<mjtNum> mass(static_cast<std::size_t>(m->nv) * m->nv);
   mj_fullM(m, mass.data(), d->qM);
   const double vs = options_.friction_velocity;

@@ -137,7 +137,7 @@ class ArmPlant final : public Plant {
   const mjModel* Model() const { return payload_model_ ? payload_model_.get() : model_.get(); }
   void ApplyOverrides(mjModel* m);
   void FinishModel(mjModel* m);
-  void CheckFrictionIntegrable(const mjModel* m) const;
+  void CheckFrictionIntegrable(const mjModel* m, mjData* scratch) const;
   void SetInitialState(const double* lambda, const double* gamma);
   void GravityTable(Servo* servo) const;
   std::string CheckDiverged() const;
