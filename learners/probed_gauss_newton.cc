@@ -1,6 +1,7 @@
 #include "learners/probed_gauss_newton.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -191,6 +192,27 @@ void ProbedGaussNewton::Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
   const int nearest = Nearest(p);
   if (nearest < 0) return;  // nothing learned: no slope to step with
   GaussNewtonRefinement(j_[nearest], rho_, refine_mu_, u, first, refinement);
+}
+
+Json ProbedGaussNewton::Report() const {
+  int dead_tasks = 0, dead_max = 0;
+  for (const Eigen::MatrixXd& j : j_) {
+    const Eigen::VectorXd norms = j.colwise().norm().transpose();
+    const double largest = norms.maxCoeff();
+    const int dead = static_cast<int>((norms.array() <= kDeadInput * largest).count());
+    dead_tasks += dead > 0 ? 1 : 0;
+    dead_max = std::max(dead_max, dead);
+  }
+  Json report{{"tasks", tasks()}, {"tasks_with_dead_inputs", dead_tasks},
+              {"dead_inputs_max", dead_max}};
+  if (dead_tasks > 0) {
+    report["note"] = std::to_string(dead_tasks) + " of " + std::to_string(tasks()) +
+                     " measured Jacobians have inputs with no effect (up to " +
+                     std::to_string(dead_max) + " of " + std::to_string(nu()) +
+                     "): the plant is not smooth there (a saturated drive or a stuck joint), "
+                     "its probes measured secants, and those weights move by rho and mu alone";
+  }
+  return report;
 }
 
 Json ProbedGaussNewton::State() const {

@@ -68,6 +68,13 @@ class ProbedGaussNewton final : public Learner {
   void Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
               const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
               Refinement* refinement) const override;
+  /// The tasks kept and how many of their measured Jacobians have a dead input, a column
+  /// below kDeadInput of the task's largest (a drive saturated over that weight's whole
+  /// support, or a joint stuck by friction: the plant is only piecewise smooth there, the
+  /// probe measured a secant, and the solve moves that weight by ρ and μ alone); with a
+  /// "note" when any has.
+  Json Report() const override;
+  static constexpr double kDeadInput = 1e-6;
 
   const RbfNetwork& network() const { return net_; }
   const Eigen::MatrixXd& weights() const { return k_; }           // K, NU × Na

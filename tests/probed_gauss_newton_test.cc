@@ -184,6 +184,50 @@ TEST(ProbedGaussNewton, RefinementStepsAreDampedGaussNewtonStepsWithTheNearestJa
   EXPECT_LT((u - plant.Optimum(p, 1e-3)).norm(), (u1 - plant.Optimum(p, 1e-3)).norm());
 }
 
+// The affine plant behind a saturation of its inputs, |U_i| ≤ 0.05, as a drive's torque
+// limit: where a weight is saturated it has no effect, and Y(U) is only piecewise smooth.
+class SaturatedPlant final : public Plant {
+ public:
+  explicit SaturatedPlant(AffinePlant inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return "saturated"; }
+  int nu() const override { return inner_.nu(); }
+  int ny() const override { return inner_.ny(); }
+  const TaskBox& task_box() const override { return inner_.task_box(); }
+  std::unique_ptr<Plant> Clone() const override { return std::make_unique<SaturatedPlant>(*this); }
+
+ private:
+  void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
+                const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory*,
+                TaskResult* result) override {
+    *result = inner_.Run(p, u.cwiseMax(-0.05).cwiseMin(0.05));
+  }
+  AffinePlant inner_;
+};
+
+TEST(ProbedGaussNewton, ItsReportSaysWhenMeasuredJacobiansHaveInputsWithNoEffect) {
+  AffinePlant smooth(3, 5, 7);
+  SaturatedPlant saturated(smooth);
+  for (Plant* plant : std::vector<Plant*>{&smooth, &saturated}) {
+    ProbedGaussNewton learner(Options(smooth, 1e-6), LearnerContext::ForPlant(*plant));
+    for (const Eigen::VectorXd& p : RandomTasks(20, 3)) LearnTask(&learner, plant, p);
+    const Json report = learner.Report();
+    EXPECT_EQ(report.at("tasks"), 20);
+    if (plant == &smooth) {
+      EXPECT_EQ(report.at("tasks_with_dead_inputs"), 0) << report;
+      EXPECT_FALSE(report.contains("note")) << report;
+      continue;
+    }
+    // The optimum lies outside the limits (|U*| ≫ 0.05), so the solve pushes weights into
+    // saturation and their probes measure nothing.
+    EXPECT_GT(smooth.Optimum(Eigen::Vector2d(0.5, 0.5), 1e-3).cwiseAbs().maxCoeff(), 0.1);
+    EXPECT_GT(report.at("tasks_with_dead_inputs").get<int>(), 0) << report;
+    EXPECT_NE(report.at("note").get<std::string>().find("inputs with no effect"),
+              std::string::npos)
+        << report;
+    EXPECT_TRUE(learner.weights().allFinite());
+  }
+}
+
 TEST(ProbedGaussNewton, BadStagesAreRefusedNamingTheField) {
   AffinePlant plant(2, 3, 1);
   const LearnerContext c = LearnerContext::ForPlant(plant);
