@@ -141,8 +141,7 @@ AdaptiveAffine::AdaptiveAffine(const Json& options, const LearnerContext& contex
     : AdaptiveAffine(Config::Parse(options, context), context, std::in_place) {}
 
 AdaptiveAffine::AdaptiveAffine(Config cfg, const LearnerContext& context, std::in_place_t)
-    : Learner(context),
-      options_(std::move(cfg.options)),
+    : LearnerBase(context, std::move(cfg.options)),
       net_(std::move(cfg.net)),
       rho_(cfg.rho),
       mu_(cfg.mu),
@@ -300,44 +299,39 @@ bool AdaptiveAffine::UpdateModel(const Eigen::Ref<const Eigen::VectorXd>& u,
   return true;
 }
 
-void AdaptiveAffine::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
-                             Eigen::Ref<Eigen::VectorXd> u) {
+void AdaptiveAffine::DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                               Eigen::Ref<Eigen::VectorXd> u) {
   UpdateControl(p);
   Control(u);
 }
 
-void AdaptiveAffine::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-                             Eigen::Ref<Eigen::VectorXd> u) const {
+void AdaptiveAffine::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                               Eigen::Ref<Eigen::VectorXd> u) const {
   u.noalias() = k_ * net_.Regressor(p);
 }
 
-Outcome AdaptiveAffine::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                const Eigen::Ref<const Eigen::VectorXd>& u,
-                                const TaskResult& result) {
-  if (!result.ok()) return Outcome::kDivergedTask;
-  net_.Regressor(p, phi_);
+Outcome AdaptiveAffine::DoObserve(const TaskRecord& task) {
+  net_.Regressor(task.p, phi_);
   bool change = false;
   if (detector_) {
-    FillPhiBar(u);
-    change = DetectChange(result.y);
+    FillPhiBar(task.u);
+    change = DetectChange(task.result.y);
   }
   if (ce_solver_) {
     if (seen_count_ == seen_.cols()) seen_.conservativeResize(Eigen::NoChange, 2 * seen_.cols());
-    seen_.col(seen_count_++) = p;
+    seen_.col(seen_count_++) = task.p;
   }
-  const bool updated = UpdateModel(u, result.y);
+  const bool updated = UpdateModel(task.u, task.result.y);
   return change ? Outcome::kChangeDetected : updated ? Outcome::kUpdated : Outcome::kInsideDeadzone;
 }
 
 // The per-task correction of new-task refinement: damped Gauss–Newton steps with the
 // model's slope Ĝ(p) and Broyden's update (GaussNewtonRefinement, learner.h).
-void AdaptiveAffine::Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
-                            const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-                            Refinement* refinement) const {
+void AdaptiveAffine::DoRefine(const TaskRecord& first, Refinement* refinement) const {
   Eigen::MatrixXd g;
   Eigen::VectorXd z;
-  ModelAt(p, &g, &z);
-  GaussNewtonRefinement(std::move(g), rho_, refine_mu_, u, first, refinement);
+  ModelAt(first.p, &g, &z);
+  GaussNewtonRefinement(std::move(g), rho_, refine_mu_, first.u, first.result, refinement);
 }
 
 Json AdaptiveAffine::State() const {

@@ -53,29 +53,12 @@
 
 namespace taskff {
 
-class AdaptiveAffine final : public Learner {
+class AdaptiveAffine final : public LearnerBase<AdaptiveAffine> {
  public:
   AdaptiveAffine(const Json& options, const LearnerContext& context);
 
-  using Learner::Predict;  // the allocating conveniences
-  using Learner::Propose;
-
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "adaptive_affine";
-  std::string name() const override { return kName; }
-  std::unique_ptr<Learner> Clone() const override {
-    return std::make_unique<AdaptiveAffine>(*this);
-  }
-  Json options() const override { return options_; }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-               Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
-  void Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
-              const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-              Refinement* refinement) const override;
-
   const RbfNetwork& network() const { return net_; }
   const Eigen::MatrixXd& weights() const { return k_; }    // K, NU × Na
   const Eigen::MatrixXd& model() const { return theta_; }  // Θ, NY × Na(NU+1)
@@ -94,6 +77,13 @@ class AdaptiveAffine final : public Learner {
   bool SolveCertaintyEquivalent(const Eigen::Ref<const Eigen::VectorXd>& p);
 
  protected:
+  /// UpdateControl, then Control.
+  void DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) override;
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome DoObserve(const TaskRecord& task) override;
+  void DoRefine(const TaskRecord& first, Refinement* refinement) const override;
   Json State() const override;
   void SetState(const Json& state) override;
 
@@ -106,7 +96,6 @@ class AdaptiveAffine final : public Learner {
   bool DetectChange(const Eigen::Ref<const Eigen::VectorXd>&
                         y);  // a detector step on phibar_; restarts on an alarm
 
-  Json options_;
   RbfNetwork net_;
   double rho_, mu_, c_, deadzone_, excitation_;
   std::uint64_t seed_;

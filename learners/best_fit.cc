@@ -125,7 +125,7 @@ BestFit::BestFit(const Json& options, const LearnerContext& context)
     : BestFit(Config::Parse(options, context), context, std::in_place) {}
 
 BestFit::BestFit(Config config, const LearnerContext& context, std::in_place_t)
-    : FixedWeightsLearner(context, std::move(config.net)), options_(std::move(config.options)) {
+    : LearnerBase(context, std::move(config.net), std::move(config.options)) {
   if (!context.model)
     throw std::invalid_argument(LearnerWho(BestFit::kName) +
                                 " needs the plant as its offline model");
@@ -138,7 +138,7 @@ BestFit::BestFit(Config config, const LearnerContext& context, std::in_place_t)
   if (context.restoring) return;  // K and the report come with the state
   const Json key{{"model", context.model_id},
                  {"centers", MatrixToJson(net_.centers(), "centers")},
-                 {"options", options_},
+                 {"options", options()},
                  {"solver", kSolverVersion}};
   if (LoadCache(key)) return;
   Start(config);
@@ -281,7 +281,7 @@ double BestFit::Linearize(const Config& o, const Eigen::MatrixXd& y,
   return gradient.norm() / o.training;
 }
 
-Json BestFit::Report() const { return ReportToJson(report_); }
+Json BestFit::DoReport() const { return ReportToJson(report_); }
 
 Json BestFit::State() const {
   Json state = FixedWeightsLearner::State();

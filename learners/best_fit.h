@@ -55,7 +55,7 @@ struct BestFitReport {
   long runs = 0;                 // plant runs of the fit (SPEC §9), kept in the cache
 };
 
-class BestFit final : public FixedWeightsLearner {
+class BestFit final : public LearnerBase<BestFit, FixedWeightsLearner> {
  public:
   BestFit(const Json& options, const LearnerContext& context);
   /// Validates the options only (no offline work).
@@ -63,16 +63,13 @@ class BestFit final : public FixedWeightsLearner {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "best_fit";
-  std::string name() const override { return kName; }
-  std::unique_ptr<Learner> Clone() const override { return std::make_unique<BestFit>(*this); }
-  Json options() const override { return options_; }
 
   const BestFitReport& report() const { return report_; }
-  Json Report() const override;
   /// The training tasks, Np × M.
   const Eigen::MatrixXd& training() const { return training_; }
 
  protected:
+  Json DoReport() const override;
   Json State() const override;  // K and the report
   void SetState(const Json& state) override;
 
@@ -87,7 +84,6 @@ class BestFit final : public FixedWeightsLearner {
   bool LoadCache(const Json& key);
   void WriteCache(const Json& key) const;
 
-  Json options_;
   Eigen::MatrixXd training_;  // Np × M
   BestFitReport report_;
 };

@@ -70,9 +70,8 @@ void Ceiling::CheckOptions(const Json& options, const LearnerContext& /*context*
 }
 
 Ceiling::Ceiling(const Json& options, const LearnerContext& context)
-    : Learner(context), memory_(std::make_shared<Memory>()) {
-  Config config = Parse(options);
-  options_ = std::move(config.options);
+    : LearnerBase(context, Parse(options).options), memory_(std::make_shared<Memory>()) {
+  const Config config = Parse(options);
   lm_ = config.lm;
   online_ = config.online;
   if (!context.model)
@@ -140,24 +139,19 @@ void Ceiling::ReportProgress(std::size_t known) {
   if (known % 10 == 0) std::fprintf(stderr, "ceiling: %zu task optima known\n", known);
 }
 
-void Ceiling::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-                      Eigen::Ref<Eigen::VectorXd> u) const {
+void Ceiling::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                        Eigen::Ref<Eigen::VectorXd> u) const {
   u = Optimum(p).u;
 }
 
-void Ceiling::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
+void Ceiling::DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
   if (online_)
-    Predict(p, u);
+    DoPredict(p, u);
   else
     u.setZero();
 }
 
-Outcome Ceiling::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-                         const Eigen::Ref<const Eigen::VectorXd>& /*u*/, const TaskResult& result) {
-  return result.ok() ? Outcome::kNoUpdate : Outcome::kDivergedTask;
-}
-
-Json Ceiling::Report() const {
+Json Ceiling::DoReport() const {
   std::vector<double> ratios;
   int converged = 0, iterations = 0;
   std::map<std::string, int> stopped_by;  // the solver's status: why each solve stopped

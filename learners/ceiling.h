@@ -47,33 +47,27 @@ struct TaskOptimum {
   long runs = 0;              // plant runs of the solve (SPEC §9), kept in the cache
 };
 
-class Ceiling final : public Learner {
+class Ceiling final : public LearnerBase<Ceiling> {
  public:
   Ceiling(const Json& options, const LearnerContext& context);
   /// Validates the options only.
   static void CheckOptions(const Json& options, const LearnerContext& context);
 
-  using Learner::Predict;  // the allocating conveniences
-  using Learner::Propose;
-
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "ceiling";
-  std::string name() const override { return kName; }
-  std::unique_ptr<Learner> Clone() const override { return std::make_unique<Ceiling>(*this); }
-  Json options() const override { return options_; }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-               Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
-  /// {"tasks", "converged", "gradient_ratio_max", "gradient_ratio_median", "iterations_max"}
-  /// over the optima computed.
-  Json Report() const override;
-
   /// U*(p) and how it was found (computed, or from memory or the disk cache).
   TaskOptimum Optimum(const Eigen::Ref<const Eigen::VectorXd>& p) const;
 
  protected:
+  /// U*(p).
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override;
+  /// U*(p) with "online", else 0 (the ceiling is evaluated, not learned).
+  void DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) override;
+  /// {"tasks", "converged", "stopped_by", "gradient_ratio_max", "gradient_ratio_median",
+  /// "iterations_max"} over the optima computed, with a "note" when solves stalled.
+  Json DoReport() const override;
   Json State() const override;
   void SetState(const Json& state) override;
 
@@ -88,7 +82,6 @@ class Ceiling final : public Learner {
   static void ReportProgress(std::size_t known);
   TaskOptimum Solve(const Eigen::VectorXd& p) const;
 
-  Json options_;
   LmOptions lm_;
   bool online_;
   std::shared_ptr<Memory> memory_;

@@ -36,7 +36,7 @@ FixedInterpolation::FixedInterpolation(const Json& options, const LearnerContext
 
 FixedInterpolation::FixedInterpolation(Config config, const LearnerContext& context,
                                        std::in_place_t)
-    : FixedWeightsLearner(context, std::move(config.net)), options_(std::move(config.options)) {
+    : LearnerBase(context, std::move(config.net), std::move(config.options)) {
   nodes_ = OfflineNodeOptima(context, net_, config.lm, name());
   SolveReport report;
   k_ = InterpolateAtNodes(net_, nodes_.u, &report);

@@ -22,7 +22,7 @@ namespace taskff {
 NodeOptima OfflineNodeOptima(const LearnerContext& context, const RbfNetwork& net,
                              const LmOptions& lm, const std::string& learner);
 
-class FixedInterpolation final : public FixedWeightsLearner {
+class FixedInterpolation final : public LearnerBase<FixedInterpolation, FixedWeightsLearner> {
  public:
   FixedInterpolation(const Json& options, const LearnerContext& context);
   /// Validates the options only (no offline work).
@@ -30,11 +30,6 @@ class FixedInterpolation final : public FixedWeightsLearner {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "fixed_interpolation";
-  std::string name() const override { return kName; }
-  std::unique_ptr<Learner> Clone() const override {
-    return std::make_unique<FixedInterpolation>(*this);
-  }
-  Json options() const override { return options_; }
 
   const NodeOptima& node_optima() const { return nodes_; }
   double condition_number() const { return condition_; }
@@ -43,7 +38,6 @@ class FixedInterpolation final : public FixedWeightsLearner {
   struct Config;
   FixedInterpolation(Config config, const LearnerContext& context, std::in_place_t);
 
-  Json options_;
   NodeOptima nodes_;
   double condition_ = 0;
 };

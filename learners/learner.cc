@@ -4,6 +4,8 @@
 #include <cctype>
 #include <stdexcept>
 
+#include "src/io/text.h"
+
 namespace taskff {
 
 const char* ToString(Outcome outcome) { return NameOf(outcome, kOutcomeNames); }
@@ -53,11 +55,70 @@ std::vector<TaskResult> Probes::RunMany(const Eigen::Ref<const Eigen::MatrixXd>&
   return results;
 }
 
-void Learner::Explore(const Eigen::Ref<const Eigen::VectorXd>& /*p*/, Probes* /*probes*/) {}
+namespace {
 
-void Learner::Refine(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-                     const Eigen::Ref<const Eigen::VectorXd>& /*u*/, const TaskResult& /*first*/,
-                     Refinement* /*refinement*/) const {}
+// "… has N entries, not M" unless the sizes agree.
+void CheckSize(Eigen::Index size, int expected, const std::string& who, const char* what) {
+  if (size != expected)
+    throw std::invalid_argument(who + ": " + what + " has " + std::to_string(size) +
+                                " entries, not " + std::to_string(expected));
+}
+
+}  // namespace
+
+void Learner::CheckCall(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Index u_size,
+                        const char* method) const {
+  const std::string who = LearnerWho(name()) + ": " + method;
+  CheckSize(p.size(), np(), who, "p");
+  if (!p.allFinite()) throw std::invalid_argument(who + ": p is not finite");
+  CheckSize(u_size, nu(), who, "U");
+}
+
+void Learner::CheckRecord(const TaskRecord& task, const char* method) const {
+  CheckCall(task.p, task.u.size(), method);
+  if (task.result.ok())
+    CheckSize(task.result.y.size(), ny(), LearnerWho(name()) + ": " + method, "Y");
+}
+
+void Learner::CheckOutput(const Eigen::Ref<const Eigen::VectorXd>& p,
+                          const Eigen::Ref<const Eigen::VectorXd>& u, const char* method) const {
+  if (u.allFinite()) return;
+  std::string at;
+  for (Eigen::Index i = 0; i < p.size(); ++i) at += (i ? ", " : "") + FormatSignificant(p[i], 6);
+  throw std::runtime_error(LearnerWho(name()) + ": " + method +
+                           " gave a U that is not finite at p = [" + at + "]");
+}
+
+void Learner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) {
+  CheckCall(p, u.size(), "Propose");
+  DoPropose(p, u);
+  CheckOutput(p, u, "Propose");
+}
+
+void Learner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                      Eigen::Ref<Eigen::VectorXd> u) const {
+  CheckCall(p, u.size(), "Predict");
+  DoPredict(p, u);
+  CheckOutput(p, u, "Predict");
+}
+
+Outcome Learner::Observe(const TaskRecord& task) {
+  CheckRecord(task, "Observe");
+  if (!task.result.ok()) return Outcome::kDivergedTask;  // nothing to learn from
+  return DoObserve(task);
+}
+
+void Learner::Explore(const TaskRecord& task, Probes* probes) {
+  CheckRecord(task, "Explore");
+  DoExplore(task, probes);
+}
+
+void Learner::Refine(const TaskRecord& first, Refinement* refinement) const {
+  CheckRecord(first, "Refine");
+  if (!first.result.ok())
+    throw std::invalid_argument(LearnerWho(name()) + ": Refine: run 1 diverged");
+  DoRefine(first, refinement);
+}
 
 Json Learner::SaveState() const {
   return Json{{"learner", name()}, {"options", options()}, {"state", State()}};
@@ -91,25 +152,14 @@ Eigen::VectorXd Learner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p) con
   return u;
 }
 
-FixedWeightsLearner::FixedWeightsLearner(LearnerContext context, RbfNetwork net)
-    : Learner(std::move(context)),
+FixedWeightsLearner::FixedWeightsLearner(LearnerContext context, RbfNetwork net, Json options)
+    : Learner(std::move(context), std::move(options)),
       net_(std::move(net)),
       k_(Eigen::MatrixXd::Zero(nu(), net_.size())) {}
 
-void FixedWeightsLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                  Eigen::Ref<Eigen::VectorXd> u) {
-  Predict(p, u);
-}
-
-void FixedWeightsLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                  Eigen::Ref<Eigen::VectorXd> u) const {
+void FixedWeightsLearner::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                    Eigen::Ref<Eigen::VectorXd> u) const {
   u.noalias() = k_ * net_.Regressor(p);
-}
-
-Outcome FixedWeightsLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-                                     const Eigen::Ref<const Eigen::VectorXd>& /*u*/,
-                                     const TaskResult& result) {
-  return result.ok() ? Outcome::kNoUpdate : Outcome::kDivergedTask;
 }
 
 Json FixedWeightsLearner::State() const { return Json{{"K", MatrixToJson(k_, "K")}}; }

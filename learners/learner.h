@@ -9,7 +9,8 @@
 //   U = Propose(p)        the input to apply (with self-excitation where the learner uses it)
 //   result = plant.Run(p, U)
 //   outcome = Observe(p, U, result)
-//   Explore(p, probes)    extra runs the learner asks for (probes; none by default)
+//   Explore(task, probes) extra runs the learner asks for (probes; none by default), with
+//                         the task's record (p, U, result)
 // Predict(p) is the learned feedforward without excitation and changes nothing: it is
 // what the held-out evaluation applies with the learner frozen. Refine is the learner's
 // per-task correction of a new task in the held-out refinement (SPEC §9), frozen too.
@@ -132,44 +133,57 @@ class Refinement : public Probes {
   virtual TaskResult Apply(const Eigen::Ref<const Eigen::VectorXd>& u) = 0;
 };
 
+/// One task as the loop ran it: its parameters, the input applied and what was measured.
+/// A view: it holds references to the caller's vectors for the duration of a call.
+struct TaskRecord {
+  Eigen::Ref<const Eigen::VectorXd> p;  // NP
+  Eigen::Ref<const Eigen::VectorXd> u;  // NU
+  const TaskResult& result;             // Y (NY), or diverged
+};
+
+/// The interface is non-virtual (the habit of Drake's systems): each public method checks
+/// its arguments once, here, then calls the protected Do… hook a learner overrides; the
+/// hooks with a natural default have it. A learner is then its constructor, DoPredict and
+/// its state; LearnerBase<Derived> gives it its name and Clone.
 class Learner {
  public:
   virtual ~Learner() = default;
 
   /// The registry name, e.g. "adaptive_affine".
   virtual std::string name() const = 0;
-  /// All options with their defaults filled in.
-  virtual Json options() const = 0;
   /// A deep copy (a frozen snapshot for the held-out evaluation, for instance).
   virtual std::unique_ptr<Learner> Clone() const = 0;
+  /// All options with their defaults filled in (as the constructor gave them).
+  const Json& options() const { return options_; }
 
-  /// The input to apply for task parameters p (NU, into *u). May change the state.
-  virtual void Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
-                       Eigen::Ref<Eigen::VectorXd> u) = 0;
-  /// The learned feedforward for p without excitation. Changes nothing.
-  virtual void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-                       Eigen::Ref<Eigen::VectorXd> u) const = 0;
-  /// Learns from the task just run with input u.
-  virtual Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                          const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) = 0;
-
-  /// Extra runs after Observe of the task p (SPEC §9), through `probes`, which is valid
-  /// during this call only. The default spends none.
-  virtual void Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes);
-  /// New-task refinement (SPEC §9): the learner's per-task correction of held-out task p,
-  /// with its cross-task state frozen. Run 1 applied u = Predict(p) and measured `first`;
-  /// the learner may run up to refinement->remaining() more through `refinement`. The
-  /// default makes no correction (R_j = R_1 for every j, and no run is spent).
-  virtual void Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
-                      const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-                      Refinement* refinement) const;
+  /// The input to apply for task parameters p (NP, finite), into *u (NU). May change the
+  /// state. Throws std::invalid_argument on a p or u of the wrong size or a p not finite,
+  /// std::runtime_error naming the learner if the U it gives is not finite.
+  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u);
+  /// The learned feedforward for p without excitation. Changes nothing. Checked as Propose.
+  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) const;
+  /// Learns from the task just run. A diverged task is kDivergedTask without a call to the
+  /// learner's hook. Throws std::invalid_argument on a record of the wrong sizes.
+  Outcome Observe(const TaskRecord& task);
+  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
+                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) {
+    return Observe(TaskRecord{p, u, result});
+  }
+  /// Extra runs after Observe of `task` (SPEC §9), through `probes`, which is valid during
+  /// this call only; called after every task, a diverged one too. The default spends none.
+  void Explore(const TaskRecord& task, Probes* probes);
+  /// New-task refinement (SPEC §9): the learner's per-task correction of held-out task
+  /// first.p, with its cross-task state frozen. Run 1 applied first.u = Predict(p) and
+  /// measured first.result (not diverged); the learner may run up to
+  /// refinement->remaining() more through `refinement`. The default makes no correction
+  /// (R_j = R_1 for every j, and no run is spent).
+  void Refine(const TaskRecord& first, Refinement* refinement) const;
+  /// What the learner reports of its own work, e.g. an offline fit's convergence; echoed
+  /// in summary.json as "learner_report" unless null (the default).
+  Json Report() const { return DoReport(); }
   /// Runs of the offline model so far, those that made cached results included (0 for a
   /// learner without one).
   long OfflineRuns() const { return context_.model_runs ? context_.model_runs->value() : 0; }
-
-  /// What the learner reports of its own work, e.g. an offline fit's convergence; echoed
-  /// in summary.json as "learner_report" unless null (the default).
-  virtual Json Report() const { return nullptr; }
 
   /// The complete state: {"learner": name, "options": …, "state": …}.
   Json SaveState() const;
@@ -187,12 +201,51 @@ class Learner {
   Eigen::VectorXd Predict(const Eigen::Ref<const Eigen::VectorXd>& p) const;
 
  protected:
-  explicit Learner(LearnerContext context) : context_(std::move(context)) {}
-  virtual Json State() const = 0;
-  virtual void SetState(const Json& state) = 0;
+  /// `options`: the learner's options with their defaults filled in (OptionReader::Finish).
+  explicit Learner(LearnerContext context, Json options = Json::object())
+      : context_(std::move(context)), options_(std::move(options)) {}
+
+  // The hooks: their arguments are checked (sizes; p finite; Observe's task not diverged).
+  virtual void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                         Eigen::Ref<Eigen::VectorXd> u) const = 0;
+  /// Default: DoPredict (no self-excitation).
+  virtual void DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                         Eigen::Ref<Eigen::VectorXd> u) {
+    DoPredict(p, u);
+  }
+  /// Default: no update (kNoUpdate).
+  virtual Outcome DoObserve(const TaskRecord& /*task*/) { return Outcome::kNoUpdate; }
+  virtual void DoExplore(const TaskRecord& /*task*/, Probes* /*probes*/) {}
+  virtual void DoRefine(const TaskRecord& /*first*/, Refinement* /*refinement*/) const {}
+  virtual Json DoReport() const { return nullptr; }
+  /// The state that SaveState writes and LoadState restores; default: none.
+  virtual Json State() const { return Json::object(); }
+  virtual void SetState(const Json& /*state*/) {}
 
  private:
+  // p of NP finite entries and U of NU; std::invalid_argument naming the learner and method.
+  void CheckCall(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Index u_size,
+                 const char* method) const;
+  void CheckRecord(const TaskRecord& task, const char* method) const;
+  void CheckOutput(const Eigen::Ref<const Eigen::VectorXd>& p,
+                   const Eigen::Ref<const Eigen::VectorXd>& u, const char* method) const;
+
   LearnerContext context_;
+  Json options_;
+};
+
+/// A learner's base: name() from Derived::kName (the registry name, written there only)
+/// and Clone() as a copy of Derived; `Base` is Learner or one of its abstract bases.
+template <class Derived, class Base = Learner>
+class LearnerBase : public Base {
+ public:
+  std::string name() const final { return Derived::kName; }
+  std::unique_ptr<Learner> Clone() const final {
+    return std::make_unique<Derived>(static_cast<const Derived&>(*this));
+  }
+
+ protected:
+  using Base::Base;
 };
 
 /// Base of the offline learners whose online behaviour is U = KΦ(p) with a K fixed
@@ -200,21 +253,14 @@ class Learner {
 /// and the state is K (NU × Na).
 class FixedWeightsLearner : public Learner {
  public:
-  using Learner::Predict;  // the allocating conveniences
-  using Learner::Propose;
-
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-               Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
-
   const RbfNetwork& network() const { return net_; }
   const Eigen::MatrixXd& weights() const { return k_; }  // K, NU × Na
 
  protected:
   /// K = 0 until the derived learner sets it.
-  FixedWeightsLearner(LearnerContext context, RbfNetwork net);
+  FixedWeightsLearner(LearnerContext context, RbfNetwork net, Json options);
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override;
   Json State() const override;
   void SetState(const Json& state) override;
 

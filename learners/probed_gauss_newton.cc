@@ -69,8 +69,7 @@ ProbedGaussNewton::ProbedGaussNewton(const Json& options, const LearnerContext& 
     : ProbedGaussNewton(Config::Parse(options, context), context, std::in_place) {}
 
 ProbedGaussNewton::ProbedGaussNewton(Config c, const LearnerContext& context, std::in_place_t)
-    : Learner(context),
-      options_(std::move(c.options)),
+    : LearnerBase(context, std::move(c.options)),
       rho_(c.rho),
       mu_(c.mu),
       ridge_(c.ridge),
@@ -82,40 +81,29 @@ ProbedGaussNewton::ProbedGaussNewton(Config c, const LearnerContext& context, st
       net_(stages_.front().net),
       k_(Eigen::MatrixXd::Zero(context.nu, net_.size())) {}
 
-void ProbedGaussNewton::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                Eigen::Ref<Eigen::VectorXd> u) {
-  Predict(p, u);
-}
-
-void ProbedGaussNewton::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                Eigen::Ref<Eigen::VectorXd> u) const {
+void ProbedGaussNewton::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                  Eigen::Ref<Eigen::VectorXd> u) const {
   u.noalias() = k_ * net_.Regressor(p);
 }
 
-Outcome ProbedGaussNewton::Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-                                   const Eigen::Ref<const Eigen::VectorXd>& u,
-                                   const TaskResult& result) {
-  last_ok_ = result.ok();
-  if (!last_ok_) return Outcome::kDivergedTask;
-  last_u_ = u;
-  last_y_ = result.y;
+Outcome ProbedGaussNewton::DoObserve(const TaskRecord& /*task*/) {
   return Outcome::kUpdated;  // by the task's model, once Explore has measured its Jacobian
 }
 
 // NU probes: the task's Jacobian by forward differences at the U it ran with.
-void ProbedGaussNewton::Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes) {
-  if (!last_ok_) return;
+void ProbedGaussNewton::DoExplore(const TaskRecord& task, Probes* probes) {
+  if (!task.result.ok()) return;
   const int n = nu();
-  const Eigen::MatrixXd tasks = p.replicate(1, n);
-  Eigen::MatrixXd inputs = last_u_.replicate(1, n);
+  const Eigen::MatrixXd tasks = task.p.replicate(1, n);
+  Eigen::MatrixXd inputs = task.u.replicate(1, n);
   inputs.diagonal().array() += fd_step_;
   const std::vector<TaskResult> runs = probes->RunMany(tasks, inputs, "jacobian");
   Eigen::MatrixXd j(ny(), n);
   for (int i = 0; i < n; ++i) {
     if (!runs[i].ok()) return;  // a probe diverged: the task is not kept
-    j.col(i) = (runs[i].y - last_y_) / fd_step_;
+    j.col(i) = (runs[i].y - task.result.y) / fd_step_;
   }
-  AddTask(p, last_u_, last_y_, j);
+  AddTask(task.p, task.u, task.result.y, j);
 }
 
 void ProbedGaussNewton::AddTask(const Eigen::Ref<const Eigen::VectorXd>& p,
@@ -186,15 +174,13 @@ int ProbedGaussNewton::Nearest(const Eigen::Ref<const Eigen::VectorXd>& p) const
   return best;
 }
 
-void ProbedGaussNewton::Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
-                               const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-                               Refinement* refinement) const {
-  const int nearest = Nearest(p);
+void ProbedGaussNewton::DoRefine(const TaskRecord& first, Refinement* refinement) const {
+  const int nearest = Nearest(first.p);
   if (nearest < 0) return;  // nothing learned: no slope to step with
-  GaussNewtonRefinement(j_[nearest], rho_, refine_mu_, u, first, refinement);
+  GaussNewtonRefinement(j_[nearest], rho_, refine_mu_, first.u, first.result, refinement);
 }
 
-Json ProbedGaussNewton::Report() const {
+Json ProbedGaussNewton::DoReport() const {
   int dead_tasks = 0, dead_max = 0;
   for (const Eigen::MatrixXd& j : j_) {
     const Eigen::VectorXd norms = j.colwise().norm().transpose();
@@ -203,8 +189,8 @@ Json ProbedGaussNewton::Report() const {
     dead_tasks += dead > 0 ? 1 : 0;
     dead_max = std::max(dead_max, dead);
   }
-  Json report{{"tasks", tasks()}, {"tasks_with_dead_inputs", dead_tasks},
-              {"dead_inputs_max", dead_max}};
+  Json report{
+      {"tasks", tasks()}, {"tasks_with_dead_inputs", dead_tasks}, {"dead_inputs_max", dead_max}};
   if (dead_tasks > 0) {
     report["note"] = std::to_string(dead_tasks) + " of " + std::to_string(tasks()) +
                      " measured Jacobians have inputs with no effect (up to " +

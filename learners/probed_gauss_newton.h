@@ -45,35 +45,17 @@
 
 namespace taskff {
 
-class ProbedGaussNewton final : public Learner {
+class ProbedGaussNewton final : public LearnerBase<ProbedGaussNewton> {
  public:
   ProbedGaussNewton(const Json& options, const LearnerContext& context);
 
-  using Learner::Predict;  // the allocating conveniences
-  using Learner::Propose;
-
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "probed_gauss_newton";
-  std::string name() const override { return kName; }
-  std::unique_ptr<Learner> Clone() const override {
-    return std::make_unique<ProbedGaussNewton>(*this);
-  }
-  Json options() const override { return options_; }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-               Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
-  void Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes) override;
-  void Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
-              const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-              Refinement* refinement) const override;
-  /// The tasks kept and how many of their measured Jacobians have a dead input, a column
-  /// below kDeadInput of the task's largest (a drive saturated over that weight's whole
-  /// support, or a joint stuck by friction: the plant is only piecewise smooth there, the
-  /// probe measured a secant, and the solve moves that weight by ρ and μ alone); with a
-  /// "note" when any has.
-  Json Report() const override;
+  /// What its report (Report(), learner_report) holds: the tasks kept and how many of their
+  /// measured Jacobians have a dead input, a column below kDeadInput of the task's largest (a drive
+  /// saturated over that weight's whole support, or a joint stuck by friction: the plant is only
+  /// piecewise smooth there, the probe measured a secant, and the solve moves that weight by ρ and
+  /// μ alone); with a "note" when any has.
   static constexpr double kDeadInput = 1e-6;
 
   const RbfNetwork& network() const { return net_; }
@@ -90,6 +72,14 @@ class ProbedGaussNewton final : public Learner {
   void Solve();
 
  protected:
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override;
+  /// Nothing: the task is kept once Explore has measured its Jacobian.
+  Outcome DoObserve(const TaskRecord& task) override;
+  /// NU probes at the task's U: its Jacobian; the task kept and K solved (AddTask).
+  void DoExplore(const TaskRecord& task, Probes* probes) override;
+  void DoRefine(const TaskRecord& first, Refinement* refinement) const override;
+  Json DoReport() const override;
   Json State() const override;
   void SetState(const Json& state) override;
 
@@ -103,7 +93,6 @@ class ProbedGaussNewton final : public Learner {
   void GrowTo(std::size_t stage);
   int Nearest(const Eigen::Ref<const Eigen::VectorXd>& p) const;
 
-  Json options_;
   double rho_, mu_, ridge_, forgetting_, fd_step_, refine_mu_;
   int solve_every_;
   std::vector<Stage> stages_;  // stages_[0]: the first network, at 0
@@ -115,9 +104,6 @@ class ProbedGaussNewton final : public Learner {
   std::vector<Eigen::VectorXd> u_;  // U_k (NU)
   std::vector<Eigen::VectorXd> y_;  // Y_k (NY)
   std::vector<Eigen::MatrixXd> j_;  // J_k (NY × NU)
-  // The task of the last Observe, for Explore.
-  Eigen::VectorXd last_u_, last_y_;
-  bool last_ok_ = false;
 };
 
 }  // namespace taskff

@@ -36,8 +36,7 @@ SensitivityLearner::SensitivityLearner(const Json& options, const LearnerContext
     : SensitivityLearner(Config::Parse(options, context), context, std::in_place) {}
 
 SensitivityLearner::SensitivityLearner(Config cfg, const LearnerContext& context, std::in_place_t)
-    : Learner(context),
-      options_(std::move(cfg.options)),
+    : LearnerBase(context, std::move(cfg.options)),
       net_(std::move(cfg.net)),
       rho_(cfg.rho),
       mu_(cfg.mu),
@@ -63,28 +62,25 @@ Eigen::MatrixXd SensitivityLearner::Jacobian(const Eigen::Ref<const Eigen::Vecto
   return Eigen::Map<const Eigen::MatrixXd>(g.data(), ny(), nu());
 }
 
-void SensitivityLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                 Eigen::Ref<Eigen::VectorXd> u) {
+void SensitivityLearner::DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                   Eigen::Ref<Eigen::VectorXd> u) {
   net_.Regressor(p, phi_);
   u.noalias() = k_ * phi_;
 }
 
-void SensitivityLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                 Eigen::Ref<Eigen::VectorXd> u) const {
+void SensitivityLearner::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                   Eigen::Ref<Eigen::VectorXd> u) const {
   u.noalias() = k_ * net_.Regressor(p);
 }
 
-Outcome SensitivityLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                    const Eigen::Ref<const Eigen::VectorXd>& u,
-                                    const TaskResult& result) {
-  if (!result.ok()) return Outcome::kDivergedTask;
-  net_.Regressor(p, phi_);
+Outcome SensitivityLearner::DoObserve(const TaskRecord& task) {
+  net_.Regressor(task.p, phi_);
   gvec_.noalias() = gamma_ * phi_;
   const Eigen::Map<const Eigen::MatrixXd> g(gvec_.data(), ny(), nu());
   a_.noalias() = g.transpose() * g;
   a_.diagonal().array() += rho_ + mu_;
-  du_.noalias() = g.transpose() * result.y;
-  du_ += rho_ * u;
+  du_.noalias() = g.transpose() * task.result.y;
+  du_ += rho_ * task.u;
   llt_.compute(a_);
   llt_.solveInPlace(du_);
   du_ *= -1.0;

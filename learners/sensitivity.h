@@ -19,33 +19,24 @@
 
 namespace taskff {
 
-class SensitivityLearner final : public Learner {
+class SensitivityLearner final : public LearnerBase<SensitivityLearner> {
  public:
   SensitivityLearner(const Json& options, const LearnerContext& context);
   /// Validates the options only (no offline work).
   static void CheckOptions(const Json& options, const LearnerContext& context);
 
-  using Learner::Predict;  // the allocating conveniences
-  using Learner::Propose;
-
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "sensitivity";
-  std::string name() const override { return kName; }
-  std::unique_ptr<Learner> Clone() const override {
-    return std::make_unique<SensitivityLearner>(*this);
-  }
-  Json options() const override { return options_; }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-               Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
-
   const Eigen::MatrixXd& weights() const { return k_; }
   /// Ĝ(p), NY × NU.
   Eigen::MatrixXd Jacobian(const Eigen::Ref<const Eigen::VectorXd>& p) const;
 
  protected:
+  void DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) override;
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome DoObserve(const TaskRecord& task) override;
   Json State() const override;
   void SetState(const Json& state) override;
 
@@ -53,7 +44,6 @@ class SensitivityLearner final : public Learner {
   struct Config;
   SensitivityLearner(Config config, const LearnerContext& context, std::in_place_t);
 
-  Json options_;
   RbfNetwork net_;
   double rho_, mu_, deadzone_;
   Eigen::MatrixXd k_;      // NU × Na (state)

@@ -7,36 +7,64 @@
 
 namespace taskff {
 
-SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& context)
-    : Learner(context), step_(context.nu) {
-  OptionReader r(options, LearnerWho(SingleTaskLearner::kName));
-  const std::vector<double> task = r.NumberVector("task", {});
-  const std::string jacobian = r.String("jacobian", "projection");
-  if (jacobian == "given")
-    variant_ = Jacobian::kGiven;
-  else if (jacobian == "broyden")
-    variant_ = Jacobian::kBroyden;
-  else if (jacobian == "projection")
-    variant_ = Jacobian::kProjection;
-  else
-    r.Fail("jacobian", jacobian, "must be given, broyden or projection");
-  rho_ = r.Number("rho", 1e-6, "≥ 0", NonNegative);
-  mu_ = r.Number("mu", 1e-5, "≥ 0", NonNegative);
-  if (rho_ + mu_ <= 0) r.Fail("mu", mu_, "rho + mu must be positive");
-  c_ = r.Number("c", 1.0, "positive", Positive);
-  deadzone_ = r.Number("deadzone", 0.0, "≥ 0", NonNegative);
-  excitation_ =
-      r.Number("excitation", variant_ == Jacobian::kProjection ? 1.0 : 0.0, "≥ 0", NonNegative);
-  const std::string decay = r.String("excitation_decay", "inverse_k");
-  if (decay != "inverse_k" && decay != "none")
-    r.Fail("excitation_decay", decay, "must be inverse_k or none");
-  decay_ = decay == "inverse_k";
-  seed_ = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
-  fd_step_ = r.Number("fd_step", 1e-3, "positive", Positive);
-  if (!task.empty() && static_cast<int>(task.size()) != context.np) {
-    r.Fail("task", task, "needs " + std::to_string(context.np) + " values");
+struct SingleTaskLearner::Config {
+  Json options;
+  std::vector<double> task;
+  Jacobian variant = Jacobian::kProjection;
+  double rho = 0, mu = 0, c = 1, deadzone = 0, excitation = 0, fd_step = 0;
+  std::uint64_t seed = 0;
+  bool decay = true;
+
+  static Config Parse(const Json& options, const LearnerContext& context) {
+    OptionReader r(options, LearnerWho(SingleTaskLearner::kName));
+    Config f;
+    f.task = r.NumberVector("task", {});
+    const std::string jacobian = r.String("jacobian", "projection");
+    if (jacobian == "given")
+      f.variant = Jacobian::kGiven;
+    else if (jacobian == "broyden")
+      f.variant = Jacobian::kBroyden;
+    else if (jacobian == "projection")
+      f.variant = Jacobian::kProjection;
+    else
+      r.Fail("jacobian", jacobian, "must be given, broyden or projection");
+    f.rho = r.Number("rho", 1e-6, "≥ 0", NonNegative);
+    f.mu = r.Number("mu", 1e-5, "≥ 0", NonNegative);
+    if (f.rho + f.mu <= 0) r.Fail("mu", f.mu, "rho + mu must be positive");
+    f.c = r.Number("c", 1.0, "positive", Positive);
+    f.deadzone = r.Number("deadzone", 0.0, "≥ 0", NonNegative);
+    f.excitation =
+        r.Number("excitation", f.variant == Jacobian::kProjection ? 1.0 : 0.0, "≥ 0", NonNegative);
+    const std::string decay = r.String("excitation_decay", "inverse_k");
+    if (decay != "inverse_k" && decay != "none")
+      r.Fail("excitation_decay", decay, "must be inverse_k or none");
+    f.decay = decay == "inverse_k";
+    f.seed = static_cast<std::uint64_t>(r.Integer("seed", 0, 0));
+    f.fd_step = r.Number("fd_step", 1e-3, "positive", Positive);
+    if (!f.task.empty() && static_cast<int>(f.task.size()) != context.np) {
+      r.Fail("task", f.task, "needs " + std::to_string(context.np) + " values");
+    }
+    f.options = r.Finish();
+    return f;
   }
-  options_ = r.Finish();
+};
+
+SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& context)
+    : SingleTaskLearner(Config::Parse(options, context), context, std::in_place) {}
+
+SingleTaskLearner::SingleTaskLearner(const Config& f, const LearnerContext& context,
+                                     std::in_place_t)
+    : LearnerBase(context, f.options),
+      variant_(f.variant),
+      rho_(f.rho),
+      mu_(f.mu),
+      c_(f.c),
+      deadzone_(f.deadzone),
+      excitation_(f.excitation),
+      fd_step_(f.fd_step),
+      seed_(f.seed),
+      decay_(f.decay),
+      step_(context.nu) {
   const int nu = context.nu, ny = context.ny;
   u_ = Eigen::VectorXd::Zero(nu);
   g_ = Eigen::MatrixXd::Zero(ny, nu);
@@ -48,10 +76,10 @@ SingleTaskLearner::SingleTaskLearner(const Json& options, const LearnerContext& 
   s_.resize(nu);
   yhat_.resize(ny);
   xi_.resize(nu);
-  if (!task.empty()) CheckTask(Eigen::Map<const Eigen::VectorXd>(task.data(), context.np));
+  if (!f.task.empty()) CheckOneTask(Eigen::Map<const Eigen::VectorXd>(f.task.data(), context.np));
 }
 
-void SingleTaskLearner::CheckTask(const Eigen::Ref<const Eigen::VectorXd>& p) {
+void SingleTaskLearner::CheckOneTask(const Eigen::Ref<const Eigen::VectorXd>& p) {
   if (has_task_) {
     if (p != task_) {
       throw std::invalid_argument(LearnerWho(SingleTaskLearner::kName) +
@@ -78,9 +106,9 @@ void SingleTaskLearner::LmStep(const Eigen::Ref<const Eigen::VectorXd>& base,
   if (step_.Compute(g_, y, base, rho_, mu_, s_)) u_ = base + s_;  // the one solver's step
 }
 
-void SingleTaskLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                Eigen::Ref<Eigen::VectorXd> u) {
-  CheckTask(p);
+void SingleTaskLearner::DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                  Eigen::Ref<Eigen::VectorXd> u) {
+  CheckOneTask(p);
   if (variant_ == Jacobian::kProjection) {
     // The step [T 11] on the current affine model, before the task is run.
     g_ = theta_.rightCols(nu());
@@ -97,16 +125,15 @@ void SingleTaskLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
   }
 }
 
-void SingleTaskLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-                                Eigen::Ref<Eigen::VectorXd> u) const {
+void SingleTaskLearner::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
+                                  Eigen::Ref<Eigen::VectorXd> u) const {
   u = u_;
 }
 
-Outcome SingleTaskLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                   const Eigen::Ref<const Eigen::VectorXd>& u,
-                                   const TaskResult& result) {
-  CheckTask(p);
-  if (!result.ok()) return Outcome::kDivergedTask;
+Outcome SingleTaskLearner::DoObserve(const TaskRecord& task) {
+  CheckOneTask(task.p);
+  const Eigen::Ref<const Eigen::VectorXd>& u = task.u;
+  const TaskResult& result = task.result;
   switch (variant_) {
     case Jacobian::kProjection: {
       w_[0] = c_;

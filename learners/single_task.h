@@ -26,43 +26,36 @@
 
 namespace taskff {
 
-class SingleTaskLearner final : public Learner {
+class SingleTaskLearner final : public LearnerBase<SingleTaskLearner> {
  public:
   enum class Jacobian { kGiven, kBroyden, kProjection };
 
   SingleTaskLearner(const Json& options, const LearnerContext& context);
 
-  using Learner::Predict;  // the allocating conveniences
-  using Learner::Propose;
-
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "single_task";
-  std::string name() const override { return kName; }
-  std::unique_ptr<Learner> Clone() const override {
-    return std::make_unique<SingleTaskLearner>(*this);
-  }
-  Json options() const override { return options_; }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-               Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
-
   /// Replaces Ĝ (the "given" and "broyden" variants), e.g. with a known Jacobian.
   void SetJacobian(const Eigen::Ref<const Eigen::MatrixXd>& g);
   const Eigen::MatrixXd& jacobian() const { return g_; }
   const Eigen::VectorXd& input() const { return u_; }  // the learned U
 
  protected:
+  void DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) override;
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome DoObserve(const TaskRecord& task) override;
   Json State() const override;
   void SetState(const Json& state) override;
 
  private:
-  void CheckTask(const Eigen::Ref<const Eigen::VectorXd>& p);
+  struct Config;
+  SingleTaskLearner(const Config& config, const LearnerContext& context, std::in_place_t);
+  // The one task: set by the first call, refused if another comes.
+  void CheckOneTask(const Eigen::Ref<const Eigen::VectorXd>& p);
   void LmStep(const Eigen::Ref<const Eigen::VectorXd>& base,
               const Eigen::Ref<const Eigen::VectorXd>& y);
 
-  Json options_;
   Jacobian variant_;
   double rho_, mu_, c_, deadzone_, excitation_, fd_step_;
   std::uint64_t seed_;

@@ -69,6 +69,77 @@ TEST(LearnerState, RefusesAStateOfAnotherLearnerOrOptions) {
             std::string::npos);
 }
 
+// The smallest learner the interface allows: a constructor and a prediction (U = s·p₁).
+// With "nan": a prediction that is not finite.
+class Minimal final : public LearnerBase<Minimal> {
+ public:
+  static constexpr char kName[] = "minimal";
+  Minimal(const Json& options, const LearnerContext& context)
+      : LearnerBase(context, options), scale_(options.value("scale", 1.0)) {}
+
+ protected:
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override {
+    u.setConstant(scale_ * p[0]);
+  }
+
+ private:
+  double scale_;
+};
+
+TEST(LearnerInterface, AMinimalLearnerIsAConstructorAndAPredictionWithEveryDefault) {
+  const testing_util::AffinePlant plant(3, 5, 7);
+  Minimal learner(Json{{"scale", 2.0}}, LearnerContext::ForPlant(plant));
+  const Eigen::Vector2d p(0.25, 0.5);
+  EXPECT_EQ(learner.name(), "minimal");
+  EXPECT_EQ(learner.Propose(p), Eigen::VectorXd::Constant(3, 0.5));  // propose = predict
+  const Eigen::VectorXd u = learner.Predict(p);
+  const TaskResult ok{TaskStatus::kOk, Eigen::VectorXd::Ones(5), ""};
+  EXPECT_EQ(learner.Observe(p, u, ok), Outcome::kNoUpdate);
+  TaskResult diverged{TaskStatus::kDiverged, Eigen::VectorXd::Constant(5, NAN), "diverged"};
+  EXPECT_EQ(learner.Observe(p, u, diverged), Outcome::kDivergedTask);
+  learner.Explore(TaskRecord{p, u, ok}, nullptr);  // spends nothing: no probes touched
+  EXPECT_TRUE(learner.Report().is_null());
+  const std::unique_ptr<Learner> copy = learner.Clone();
+  EXPECT_EQ(copy->name(), "minimal");
+  EXPECT_EQ(copy->Predict(p), u);
+  EXPECT_EQ(
+      learner.SaveState(),
+      (Json{{"learner", "minimal"}, {"options", {{"scale", 2.0}}}, {"state", Json::object()}}));
+  copy->LoadState(learner.SaveState());
+}
+
+TEST(LearnerInterface, TheBaseChecksEverySizeAndValueOnceNamingTheLearner) {
+  const testing_util::AffinePlant plant(3, 5, 7);
+  Minimal learner(Json::object(), LearnerContext::ForPlant(plant));
+  const Eigen::Vector2d p(0.25, 0.5);
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(3);
+  const TaskResult ok{TaskStatus::kOk, Eigen::VectorXd::Ones(5), ""};
+  EXPECT_EQ(ErrorOf([&] { learner.Predict(Eigen::Vector3d(0, 0, 0)); }),
+            "learner 'minimal': Predict: p has 3 entries, not 2");
+  EXPECT_EQ(ErrorOf([&] { learner.Propose(Eigen::Vector2d(NAN, 0)); }),
+            "learner 'minimal': Propose: p is not finite");
+  Eigen::VectorXd short_u(2);
+  EXPECT_EQ(ErrorOf([&] { learner.Predict(p, short_u); }),
+            "learner 'minimal': Predict: U has 2 entries, not 3");
+  EXPECT_EQ(ErrorOf([&] { learner.Observe(p, Eigen::VectorXd::Zero(4), ok); }),
+            "learner 'minimal': Observe: U has 4 entries, not 3");
+  const TaskResult long_y{TaskStatus::kOk, Eigen::VectorXd::Ones(6), ""};
+  EXPECT_EQ(ErrorOf([&] {
+              learner.Explore(TaskRecord{p, u, long_y}, nullptr);
+            }),
+            "learner 'minimal': Explore: Y has 6 entries, not 5");
+  const TaskResult diverged{TaskStatus::kDiverged, Eigen::VectorXd::Constant(5, NAN), "x"};
+  EXPECT_EQ(ErrorOf([&] {
+              learner.Refine(TaskRecord{p, u, diverged}, nullptr);
+            }),
+            "learner 'minimal': Refine: run 1 diverged");
+  // A learner whose U is not finite is stopped where it gives it, with the task.
+  Minimal nan(Json{{"scale", NAN}}, LearnerContext::ForPlant(plant));
+  EXPECT_EQ(ErrorOf([&] { nan.Predict(p); }),
+            "learner 'minimal': Predict gave a U that is not finite at p = [0.25, 0.5]");
+}
+
 TEST(SelfExcitation, BoundedByAmplitudeOverK) {
   Eigen::VectorXd xi(12);
   for (long k = 1; k <= 100; ++k) {

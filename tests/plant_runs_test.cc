@@ -31,119 +31,85 @@ using testing_util::ErrorOf;
 
 // U = 0; after every task, option "k" probes at U = 0.1 i (i = 1 … k), half of them as one
 // batch. With "leak": keeps the probes and runs one in Predict (a learner that misbehaves).
-class ProbingToy final : public Learner {
+class ProbingToy final : public LearnerBase<ProbingToy> {
  public:
-  ProbingToy(const Json& options, const LearnerContext& context) : Learner(context) {
-    OptionReader r(options, "learner 'toy_probing'");
-    k_ = r.Integer("k", 1, 0, 100);
-    leak_ = r.Bool("leak", false);
-    options_ = r.Finish();
+  static constexpr char kName[] = "toy_probing";
+  ProbingToy(const Json& options, const LearnerContext& context)
+      : LearnerBase(context, Read(options)) {
+    k_ = this->options().at("k").get<int>();
+    leak_ = this->options().at("leak").get<bool>();
   }
-  std::string name() const override { return "toy_probing"; }
-  Json options() const override { return options_; }
-  std::unique_ptr<Learner> Clone() const override { return std::make_unique<ProbingToy>(*this); }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override {
-    Predict(p, u);
-  }
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-               Eigen::Ref<Eigen::VectorXd> u) const override {
+
+ protected:
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override {
     u.setZero();
     if (leak_ && kept_ != nullptr) kept_->Run(p, u, "leak");
   }
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>&,
-                  const Eigen::Ref<const Eigen::VectorXd>&, const TaskResult&) override {
-    return Outcome::kNoUpdate;
-  }
-  void Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes) override {
+  void DoExplore(const TaskRecord& task, Probes* probes) override {
     kept_ = probes;
     const int batch = k_ / 2;
-    Eigen::MatrixXd tasks = p.replicate(1, batch), inputs(nu(), batch);
+    Eigen::MatrixXd tasks = task.p.replicate(1, batch), inputs(nu(), batch);
     for (int i = 0; i < batch; ++i) inputs.col(i).setConstant(0.1 * (i + 1));
     probes->RunMany(tasks, inputs, "batch");
     for (int i = batch; i < k_; ++i)
-      probes->Run(p, Eigen::VectorXd::Constant(nu(), 0.1 * (i + 1)), "single");
+      probes->Run(task.p, Eigen::VectorXd::Constant(nu(), 0.1 * (i + 1)), "single");
   }
 
- protected:
-  Json State() const override { return Json::object(); }
-  void SetState(const Json&) override {}
-
  private:
+  static Json Read(const Json& options) {
+    OptionReader r(options, LearnerWho(kName));
+    r.Integer("k", 1, 0, 100);
+    r.Bool("leak", false);
+    return r.Finish();
+  }
   int k_ = 1;
   bool leak_ = false;
   Probes* kept_ = nullptr;
-  Json options_;
 };
 
 // Predict as ProbingToy's; Refine applies U = 0 `over` more times than its budget allows.
-class OverspendingToy final : public Learner {
+class OverspendingToy final : public LearnerBase<OverspendingToy> {
  public:
-  OverspendingToy(const Json& options, const LearnerContext& context) : Learner(context) {
-    options_ = OptionReader(options, "learner 'toy_overspending'").Finish();
-  }
-  std::string name() const override { return "toy_overspending"; }
-  Json options() const override { return options_; }
-  std::unique_ptr<Learner> Clone() const override {
-    return std::make_unique<OverspendingToy>(*this);
-  }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override {
-    Predict(p, u);
-  }
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>&,
-               Eigen::Ref<Eigen::VectorXd> u) const override {
-    u.setZero();
-  }
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>&,
-                  const Eigen::Ref<const Eigen::VectorXd>&, const TaskResult&) override {
-    return Outcome::kNoUpdate;
-  }
-  void Refine(const Eigen::Ref<const Eigen::VectorXd>&, const Eigen::Ref<const Eigen::VectorXd>& u,
-              const TaskResult&, Refinement* refinement) const override {
-    for (int i = 0; i < 10; ++i) refinement->Apply(u);
-  }
+  static constexpr char kName[] = "toy_overspending";
+  OverspendingToy(const Json& options, const LearnerContext& context)
+      : LearnerBase(context, OptionReader(options, LearnerWho(kName)).Finish()) {}
 
  protected:
-  Json State() const override { return Json::object(); }
-  void SetState(const Json&) override {}
-
- private:
-  Json options_;
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>&,
+                 Eigen::Ref<Eigen::VectorXd> u) const override {
+    u.setZero();
+  }
+  void DoRefine(const TaskRecord& first, Refinement* refinement) const override {
+    for (int i = 0; i < 10; ++i) refinement->Apply(first.u);
+  }
 };
 
 // U = 0, after running its offline model "k" times when built (at U = 0.1 i).
-class ModelledToy final : public Learner {
+class ModelledToy final : public LearnerBase<ModelledToy> {
  public:
-  ModelledToy(const Json& options, const LearnerContext& context) : Learner(context) {
-    OptionReader r(options, "learner 'toy_modelled'");
-    const int k = r.Integer("k", 1, 0, 100);
-    options_ = r.Finish();
+  static constexpr char kName[] = "toy_modelled";
+  ModelledToy(const Json& options, const LearnerContext& context)
+      : LearnerBase(context, Read(options)) {
     if (!context.model) return;  // options checked without a model
     std::unique_ptr<Plant> model = context.model->Clone();
-    for (int i = 1; i <= k; ++i)
+    for (int i = 1; i <= this->options().at("k").get<int>(); ++i)
       model->Run((model->task_box().lower() + model->task_box().upper()) / 2,
                  Eigen::VectorXd::Constant(nu(), 0.1 * i));
   }
-  std::string name() const override { return "toy_modelled"; }
-  Json options() const override { return options_; }
-  std::unique_ptr<Learner> Clone() const override { return std::make_unique<ModelledToy>(*this); }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override {
-    Predict(p, u);
-  }
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>&,
-               Eigen::Ref<Eigen::VectorXd> u) const override {
-    u.setZero();
-  }
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>&,
-                  const Eigen::Ref<const Eigen::VectorXd>&, const TaskResult&) override {
-    return Outcome::kNoUpdate;
-  }
 
  protected:
-  Json State() const override { return Json::object(); }
-  void SetState(const Json&) override {}
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>&,
+                 Eigen::Ref<Eigen::VectorXd> u) const override {
+    u.setZero();
+  }
 
  private:
-  Json options_;
+  static Json Read(const Json& options) {
+    OptionReader r(options, LearnerWho(kName));
+    r.Integer("k", 1, 0, 100);
+    return r.Finish();
+  }
 };
 
 template <class L>

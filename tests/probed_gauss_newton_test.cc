@@ -36,9 +36,10 @@ class PlantProbes final : public Probes {
 // Runs the learner on task p as the experiment loop does; returns the probes spent.
 int LearnTask(Learner* learner, Plant* plant, const Eigen::VectorXd& p) {
   const Eigen::VectorXd u = learner->Propose(p);
-  learner->Observe(p, u, plant->Run(p, u));
+  const TaskResult result = plant->Run(p, u);
+  learner->Observe(p, u, result);
   PlantProbes probes(plant);
-  learner->Explore(p, &probes);
+  learner->Explore(TaskRecord{p, u, result}, &probes);
   return probes.runs;
 }
 
@@ -168,7 +169,7 @@ TEST(ProbedGaussNewton, RefinementStepsAreDampedGaussNewtonStepsWithTheNearestJa
   const Eigen::VectorXd u1 = learner.Predict(p) + Eigen::Vector2d(0.5, -0.3);
   const TaskResult first = plant.Run(p, u1);
   RecordingRefinement refinement(&plant, p, 3);
-  learner.Refine(p, u1, first, &refinement);
+  learner.Refine(TaskRecord{p, u1, first}, &refinement);
   ASSERT_EQ(refinement.applied.size(), 3u);
   const Eigen::MatrixXd g = plant.G(p);
   Eigen::MatrixXd a = g.transpose() * g;
@@ -221,8 +222,7 @@ TEST(ProbedGaussNewton, ItsReportSaysWhenMeasuredJacobiansHaveInputsWithNoEffect
     // saturation and their probes measure nothing.
     EXPECT_GT(smooth.Optimum(Eigen::Vector2d(0.5, 0.5), 1e-3).cwiseAbs().maxCoeff(), 0.1);
     EXPECT_GT(report.at("tasks_with_dead_inputs").get<int>(), 0) << report;
-    EXPECT_NE(report.at("note").get<std::string>().find("inputs with no effect"),
-              std::string::npos)
+    EXPECT_NE(report.at("note").get<std::string>().find("inputs with no effect"), std::string::npos)
         << report;
     EXPECT_TRUE(learner.weights().allFinite());
   }

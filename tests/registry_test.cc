@@ -42,42 +42,34 @@ class ToyPlant final : public Plant {
 };
 
 // U = c (option "u"), whatever the task; Observe counts the tasks it saw (its state).
-class ConstantLearner final : public Learner {
+class ConstantLearner final : public LearnerBase<ConstantLearner> {
  public:
-  ConstantLearner(const Json& options, const LearnerContext& context) : Learner(context) {
-    OptionReader r(options, "learner 'toy_constant'");
-    c_ = r.Number("u", 0.0);
-    r.Integer("seed", 0, 0);  // seeded: the experiment fills it in
-    options_ = r.Finish();
-  }
-  std::string name() const override { return "toy_constant"; }
-  Json options() const override { return options_; }
-  std::unique_ptr<Learner> Clone() const override {
-    return std::make_unique<ConstantLearner>(*this);
-  }
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override {
-    Predict(p, u);
-  }
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-               Eigen::Ref<Eigen::VectorXd> u) const override {
-    u.setConstant(c_);
-  }
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
-                  const Eigen::Ref<const Eigen::VectorXd>& /*u*/,
-                  const TaskResult& /*result*/) override {
-    ++seen_;
-    return Outcome::kUpdated;
-  }
+  static constexpr char kName[] = "toy_constant";
+  ConstantLearner(const Json& options, const LearnerContext& context)
+      : LearnerBase(context, Read(options)), c_(this->options().at("u").get<double>()) {}
   int seen() const { return seen_; }
 
  protected:
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& /*p*/,
+                 Eigen::Ref<Eigen::VectorXd> u) const override {
+    u.setConstant(c_);
+  }
+  Outcome DoObserve(const TaskRecord& /*task*/) override {
+    ++seen_;
+    return Outcome::kUpdated;
+  }
   Json State() const override { return Json{{"seen", seen_}}; }
   void SetState(const Json& state) override { seen_ = state.at("seen").get<int>(); }
 
  private:
+  static Json Read(const Json& options) {
+    OptionReader r(options, LearnerWho(kName));
+    r.Number("u", 0.0);
+    r.Integer("seed", 0, 0);  // seeded: the experiment fills it in
+    return r.Finish();
+  }
   double c_ = 0;
   int seen_ = 0;
-  Json options_;
 };
 
 // The one line each.

@@ -63,7 +63,7 @@ void HeldoutPool::RunJob(std::pair<int, int> job,
   int spent = 0;
   if (learner && refine > 1) {
     TaskRefinement refinement(plant.get(), p, refine - 1, first);
-    if (r.ok()) learner->Refine(p, *u, r, &refinement);
+    if (r.ok()) learner->Refine(TaskRecord{p, *u, r}, &refinement);
     refinement.Close();
     refined = refinement.NormsByRuns();
     spent = refinement.runs();

@@ -59,7 +59,7 @@ class SceneRun {
   std::size_t events_applied() const { return heldout_plants_.size() - 1; }
   CheckpointState Snapshot();
   void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[5]);
-  void Explore(const Eigen::VectorXd& p, double seconds[5]);
+  void Explore(const TaskRecord& task, double seconds[5]);
   // What the learner has spent now. An oracle's offline runs are made while it is
   // evaluated, on the held-out workers (they are in the total, TotalRuns): at a checkpoint
   // it has spent those of its construction only, whatever the workers have done by then.
@@ -282,18 +282,18 @@ void SceneRun::LearnTask() {
   const Outcome outcome = learner_->Observe(p, u_, r);
   const Clock::time_point t3 = Clock::now();
   double seconds[5] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), 0, 0};
-  Explore(p, seconds);
+  Explore(TaskRecord{p, u_, r}, seconds);
   Record(p, r.ok() ? r.y.norm() : INFINITY, outcome, seconds);
 }
 
 // The learner's probes after task k (= tasks_done + 1); seconds[3], [4]: the learner's
 // own time in Explore and the probes' plant time.
-void SceneRun::Explore(const Eigen::VectorXd& p, double seconds[5]) {
+void SceneRun::Explore(const TaskRecord& task, double seconds[5]) {
   const long before = probes_.runs();
   const Clock::time_point t0 = Clock::now();
   probes_.Begin(plant_.get(), progress_.tasks_done + 1);
   try {
-    learner_->Explore(p, &probes_);
+    learner_->Explore(task, &probes_);
   } catch (...) {
     probes_.End();
     throw;

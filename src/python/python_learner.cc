@@ -1,5 +1,6 @@
 #include "src/python/python_learner.h"
 
+#include <cmath>
 #include <stdexcept>
 
 #include "src/experiments/run.h"
@@ -34,9 +35,8 @@ LearnerTraits::Model ModelTrait(const py::object& cls, const std::string& name) 
 
 PythonLearner::PythonLearner(std::string name, Json options, LearnerContext context,
                              py::object instance)
-    : Learner(std::move(context)),
+    : Learner(std::move(context), std::move(options)),
       name_(std::move(name)),
-      options_(std::move(options)),
       instance_(new py::object(std::move(instance))) {}
 
 void PythonLearner::ReleaseWithGil::operator()(py::object* object) const {
@@ -85,27 +85,25 @@ std::unique_ptr<Learner> PythonLearner::Clone() const {
                              std::string(py::str(py::type::handle_of(copy).attr("__name__"))) +
                              ", not a taskff.Learner");
   }
-  return std::make_unique<PythonLearner>(name_, options_, context(), std::move(copy));
+  return std::make_unique<PythonLearner>(name_, options(), context(), std::move(copy));
 }
 
-void PythonLearner::Propose(const Eigen::Ref<const Eigen::VectorXd>& p,
-                            Eigen::Ref<Eigen::VectorXd> u) {
+void PythonLearner::DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                              Eigen::Ref<Eigen::VectorXd> u) {
   py::gil_scoped_acquire gil;
   ReadU(Call("propose", VectorArray(p)), "propose", u);
 }
 
-void PythonLearner::Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-                            Eigen::Ref<Eigen::VectorXd> u) const {
+void PythonLearner::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                              Eigen::Ref<Eigen::VectorXd> u) const {
   py::gil_scoped_acquire gil;
   ReadU(Call("predict", VectorArray(p)), "predict", u);
 }
 
-Outcome PythonLearner::Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                               const Eigen::Ref<const Eigen::VectorXd>& u,
-                               const TaskResult& result) {
-  if (!result.ok()) return Outcome::kDivergedTask;  // Y is NaN: nothing to learn from
+Outcome PythonLearner::DoObserve(const TaskRecord& task) {
   py::gil_scoped_acquire gil;
-  return OutcomeFrom(Call("observe", VectorArray(p), VectorArray(u), VectorArray(result.y)), name_);
+  return OutcomeFrom(
+      Call("observe", VectorArray(task.p), VectorArray(task.u), VectorArray(task.result.y)), name_);
 }
 
 namespace {
@@ -125,22 +123,25 @@ void WithHandle(const std::shared_ptr<ProbesHandle>& handle, F&& fn) {
 
 }  // namespace
 
-void PythonLearner::Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes) {
+void PythonLearner::DoExplore(const TaskRecord& task, Probes* probes) {
   auto handle = std::make_shared<ProbesHandle>(ProbesHandle{probes, nullptr, true});
+  const Eigen::VectorXd y =
+      task.result.ok() ? task.result.y : Eigen::VectorXd::Constant(ny(), std::nan(""));
   py::gil_scoped_acquire gil;
-  WithHandle(handle, [&] { Call("explore", VectorArray(p), handle); });
+  WithHandle(handle, [&] {
+    Call("explore", VectorArray(task.p), VectorArray(task.u), VectorArray(y), handle);
+  });
 }
 
-void PythonLearner::Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
-                           const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-                           Refinement* refinement) const {
+void PythonLearner::DoRefine(const TaskRecord& first, Refinement* refinement) const {
   auto handle = std::make_shared<ProbesHandle>(ProbesHandle{refinement, refinement, true});
   py::gil_scoped_acquire gil;
-  WithHandle(handle,
-             [&] { Call("refine", VectorArray(p), VectorArray(u), VectorArray(first.y), handle); });
+  WithHandle(handle, [&] {
+    Call("refine", VectorArray(first.p), VectorArray(first.u), VectorArray(first.result.y), handle);
+  });
 }
 
-Json PythonLearner::Report() const {
+Json PythonLearner::DoReport() const {
   py::gil_scoped_acquire gil;
   return ToJson(Call("report"), "learner '" + name_ + "': report()");
 }

@@ -40,25 +40,21 @@ class PythonLearner final : public Learner {
   PythonLearner& operator=(const PythonLearner&) = delete;
 
   std::string name() const override { return name_; }
-  Json options() const override { return options_; }
   std::unique_ptr<Learner> Clone() const override;
-  using Learner::Predict;
-  using Learner::Propose;
-  void Propose(const Eigen::Ref<const Eigen::VectorXd>& p, Eigen::Ref<Eigen::VectorXd> u) override;
-  void Predict(const Eigen::Ref<const Eigen::VectorXd>& p,
-               Eigen::Ref<Eigen::VectorXd> u) const override;
-  Outcome Observe(const Eigen::Ref<const Eigen::VectorXd>& p,
-                  const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& result) override;
-  void Explore(const Eigen::Ref<const Eigen::VectorXd>& p, Probes* probes) override;
-  void Refine(const Eigen::Ref<const Eigen::VectorXd>& p,
-              const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-              Refinement* refinement) const override;
-  Json Report() const override;
 
   /// The Python object (for make_learner's callers).
   py::object instance() const;
 
  protected:
+  void DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) override;
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome DoObserve(const TaskRecord& task) override;
+  /// explore(p, u, y, probes); y is NaN where the task diverged.
+  void DoExplore(const TaskRecord& task, Probes* probes) override;
+  void DoRefine(const TaskRecord& first, Refinement* refinement) const override;
+  Json DoReport() const override;
   Json State() const override;
   void SetState(const Json& state) override;
 
@@ -77,7 +73,6 @@ class PythonLearner final : public Learner {
   };
 
   std::string name_;
-  Json options_;
   std::unique_ptr<py::object, ReleaseWithGil> instance_;
 };
 

@@ -16,7 +16,7 @@ class Probing(taskff.Learner):
     def predict(self, p):
         return np.zeros(self.context.nu)
 
-    def explore(self, p, probes):
+    def explore(self, p, u, y, probes):
         k = self.options.get("k", 2)
         assert probes.remaining is None  # no budget while learning
         half = k // 2
@@ -37,8 +37,8 @@ class Probing(taskff.Learner):
 class Leaky(Probing):
     """Probes from predict with the probes of its last explore: refused."""
 
-    def explore(self, p, probes):
-        super().explore(p, probes)
+    def explore(self, p, u, y, probes):
+        super().explore(p, u, y, probes)
         self.kept = probes  # deep-copied with the learner: the same handle
 
     def predict(self, p):

@@ -17,7 +17,7 @@ class Learner:
     """A learner written in Python, run by taskff's C++ experiment loop.
 
     Per task k the loop calls U = propose(p); Y = plant(p, U); observe(p, U, Y);
-    explore(p, probes).
+    explore(p, U, Y, probes).
     predict(p) is the learned feedforward without excitation and changes nothing: the
     held-out evaluation applies it to frozen copies made by clone(), on background
     threads (each call holds the GIL, so keep it short; the physics runs without it).
@@ -31,7 +31,8 @@ class Learner:
       propose(self, p) -> U             default: predict(p)
       observe(self, p, u, y) -> None or an outcome ('updated', 'deadzone', 'rejected',
                                         'none', 'change'); not called for a diverged task
-      explore(self, p, probes)          after every task: extra runs (probes, SPEC §9) through
+      explore(self, p, u, y, probes)    after every task (y NaN if it diverged): extra runs
+                                        (probes, SPEC §9) through
                                         probes.run(p, u, purpose) -> y and probes.run_many(P,
                                         U, purpose) -> Y, counted and recorded by the loop;
                                         default: none
@@ -70,7 +71,7 @@ class Learner:
     def observe(self, p: Vector, u: Vector, y: Vector) -> Union[_taskff.Outcome, str, None]:
         return "none"
 
-    def explore(self, p: Vector, probes: _taskff.Probes) -> None:
+    def explore(self, p: Vector, u: Vector, y: Vector, probes: _taskff.Probes) -> None:
         return None
 
     def refine(self, p: Vector, u: Vector, y: Vector, refinement: _taskff.Probes) -> None:
