@@ -99,6 +99,7 @@ add_library(taskff_plants
   src/plants/arm_structure.cc
   src/plants/counting_plant.cc
   src/plants/lm.cc
+  src/plants/identification.cc
   src/plants/mujoco_util.cc
   src/plants/plant.cc
   src/plants/plant_registry.cc
@@ -116,6 +117,7 @@ add_library(taskff_learners
   learners/fixed_interpolation.cc
   learners/learner.cc
   learners/probed_gauss_newton.cc
+  learners/identified_model.cc
   learners/registry.cc
   learners/sensitivity.cc
   learners/single_task.cc
@@ -288,11 +290,11 @@ if(TASKFF_BUILD_TESTS)
     target_precompile_headers(numerics_tests PRIVATE ${TASKFF_PCH_HEADERS} <gtest/gtest.h>)
   endif()
   if(TASKFF_ALL_TESTS)  # (the sanitizer build runs the learners through the layers above)
-    taskff_test_files(files certainty_equivalent analytic_plant arm_plant arm_family lm)  # (the affine test plant is a plant)
+    taskff_test_files(files certainty_equivalent analytic_plant arm_plant arm_family lm identification)  # (the affine test plant is a plant)
     taskff_add_tests(plants_tests unit taskff_plants ${files})
     taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine
                       adaptive_affine_illustrative best_fit
-                      ceiling probed_gauss_newton)
+                      ceiling probed_gauss_newton identified_model)
     taskff_add_tests(learners_tests unit taskff_learners ${files})
   endif()
   taskff_test_files(files tasks scene experiment report runs_plot)

@@ -10,6 +10,7 @@
 #include "learners/best_fit.h"
 #include "learners/ceiling.h"
 #include "learners/fixed_interpolation.h"
+#include "learners/identified_model.h"
 #include "learners/learner.h"
 #include "learners/probed_gauss_newton.h"
 #include "learners/sensitivity.h"
@@ -55,6 +56,7 @@ std::map<std::string, LearnerRegistration>& Registry() {
       CheckedEntry<BestFit>(Traits(Model::kPlant).WithOfflineWork()),
       CheckedEntry<Ceiling>(Traits(Model::kPlant).Oracle()),
       Entry<ProbedGaussNewton>(Traits(Model::kNone)),
+      CheckedEntry<IdentifiedModel>(Traits(Model::kScene)),
   };
   return registry;
 }

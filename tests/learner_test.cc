@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "src/plants/arm_plant.h"
 #include "tests/affine_plant.h"
 
 namespace taskff {
@@ -16,8 +17,17 @@ TEST(Registry, BuildsEveryLearnerByName) {
   LearnerContext c = LearnerContext::ForPlant(plant);
   c.model = std::make_shared<testing_util::AffinePlant>(plant);
   const std::vector<std::string> names = LearnerNames();
-  EXPECT_EQ(names.size(), 8u);
+  EXPECT_EQ(names.size(), 9u);
   for (const std::string& name : names) {
+    if (name == "identified_model") {  // its model has physical parameters: an arm
+      const ArmPlant arm;
+      LearnerContext a = LearnerContext::ForPlant(arm);
+      a.model = std::make_shared<ArmPlant>(arm);
+      EXPECT_EQ(MakeLearner(name, Json::object(), a)->name(), name);
+      EXPECT_NE(ErrorOf([&] { MakeLearner(name, Json::object(), c); }).find("has no such value"),
+                std::string::npos);
+      continue;
+    }
     Json options = Json::object();
     if (name == "fixed_interpolation" || name == "sensitivity") options["nodes"] = {2, 2};
     if (name == "best_fit")
@@ -28,7 +38,7 @@ TEST(Registry, BuildsEveryLearnerByName) {
   }
   EXPECT_EQ(ErrorOf([&] { MakeLearner("newton", Json::object(), c); }),
             "unknown learner 'newton' (known: adaptive_affine, best_fit, ceiling, "
-            "fixed_interpolation, probed_gauss_newton, sensitivity, "
+            "fixed_interpolation, identified_model, probed_gauss_newton, sensitivity, "
             "single_task, zero; a learner written in Python runs from the taskff Python "
             "module)");
 }

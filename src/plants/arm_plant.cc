@@ -73,6 +73,24 @@ std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& o
   }
 }
 
+std::unique_ptr<Plant> ArmPlant::WithParameters(const Json& values) const {
+  OptionReader r(values, "arm parameters", "parameter");
+  constexpr std::size_t n = kMaxArmLinks;
+  ArmOptions o = options_;
+  o.stiffness = r.NumberOrList("stiffness", o.stiffness, n, "positive", Positive);
+  o.rotor_inertia = r.NumberOrList("rotor_inertia", o.rotor_inertia, n, "positive", Positive);
+  o.drive_damping = r.NumberOrList("drive_damping", o.drive_damping, n, "≥ 0", NonNegative);
+  o.link_damping = r.NumberOrList("link_damping", o.link_damping, n, "≥ 0", NonNegative);
+  if (r.Raw("payload") != nullptr) o.payload = r.Number("payload", 0.0, "≥ 0", NonNegative);
+  r.Finish();
+  try {
+    return std::make_unique<ArmPlant>(o);
+  } catch (const ArmOptionError& e) {
+    throw std::invalid_argument("arm parameters: parameter '" + e.option + "' = " + e.value.dump() +
+                                ": " + e.why);
+  }
+}
+
 Json ArmPlant::NominalOptions(const Json& plant) {
   Json nominal = plant;
   for (const char* real :

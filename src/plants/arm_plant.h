@@ -85,6 +85,10 @@ class ArmPlant final : public Plant {
   const TaskBox& task_box() const override { return box_; }
   std::unique_ptr<Plant> Clone() const override;
   Json parameters() const override;
+  /// The arm with the stiffness, rotor_inertia, drive_damping or link_damping of each joint
+  /// (an array of one per joint, or one number for all) or the payload replaced; the
+  /// servo's nominal values stay the model file's.
+  std::unique_ptr<Plant> WithParameters(const Json& values) const override;
 
   const ArmOptions& options() const { return options_; }
   const ArmStructure& structure() const { return arm_; }

@@ -18,6 +18,12 @@ std::unique_ptr<Plant> CountingPlant::Clone() const {
   return clone;
 }
 
+std::unique_ptr<Plant> CountingPlant::WithParameters(const Json& values) const {
+  auto variant = std::make_unique<CountingPlant>(inner_->WithParameters(values), counter_);
+  variant->set_allow_extrapolation(allow_extrapolation());
+  return variant;
+}
+
 void CountingPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                              const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                              TaskResult* result) {

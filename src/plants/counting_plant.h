@@ -38,6 +38,9 @@ class CountingPlant final : public Plant {
   int ny() const override { return inner_->ny(); }
   const TaskBox& task_box() const override { return inner_->task_box(); }
   std::unique_ptr<Plant> Clone() const override;
+  Json parameters() const override { return inner_->parameters(); }
+  /// The inner plant's variant, counting its runs in this plant's counter.
+  std::unique_ptr<Plant> WithParameters(const Json& values) const override;
   std::optional<Eigen::VectorXd> test_motion() const override { return inner_->test_motion(); }
   std::optional<double> TimeBareSteppingTask() const override {
     return inner_->TimeBareSteppingTask();

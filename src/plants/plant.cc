@@ -7,6 +7,10 @@
 
 namespace taskff {
 
+std::unique_ptr<Plant> Plant::WithParameters(const Json& /*values*/) const {
+  throw std::invalid_argument("plant '" + name() + "' has no physical parameters to set");
+}
+
 const char* ToString(TaskStatus status) { return NameOf(status, kTaskStatusNames); }
 
 void CheckVector(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index expected,

@@ -86,6 +86,11 @@ class Plant {
   /// The physical values the plant runs with (the arm's: every per-joint value, from its
   /// model file and the scene's overrides), for the run's summary; null if it has none.
   virtual Json parameters() const { return Json(); }
+  /// The same plant with some of its physical values replaced, named as parameters()
+  /// names them (the arm's: stiffness, rotor_inertia, drive_damping, link_damping, arrays
+  /// of one per joint; payload, a number): a model's variant for identification. Throws
+  /// std::invalid_argument naming a value the plant cannot set, or a bad one.
+  virtual std::unique_ptr<Plant> WithParameters(const Json& values) const;
 
   /// Tasks outside the box are an error unless extrapolation is allowed.
   void set_allow_extrapolation(bool allow) { allow_extrapolation_ = allow; }

@@ -1,0 +1,206 @@
+#include "learners/identified_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace taskff {
+
+namespace {
+
+std::string IdentifiedWho() { return LearnerWho(IdentifiedModel::kName); }
+
+const std::vector<std::string> kIdentifiable = {"stiffness", "rotor_inertia", "drive_damping",
+                                                "link_damping", "payload"};
+const std::vector<std::string> kDefaultIdentify = {"stiffness", "rotor_inertia", "drive_damping",
+                                                   "payload"};
+
+std::vector<std::string> ReadIdentify(OptionReader* r) {
+  const Json* given = r->Raw("identify");
+  if (given == nullptr) return kDefaultIdentify;
+  std::vector<std::string> names;
+  const bool list = given->is_array() && !given->empty() && given->size() <= kIdentifiable.size();
+  for (std::size_t i = 0; list && i < given->size(); ++i) {
+    const Json& x = (*given)[i];
+    if (!x.is_string() ||
+        std::find(kIdentifiable.begin(), kIdentifiable.end(), x.get<std::string>()) ==
+            kIdentifiable.end() ||
+        std::find(names.begin(), names.end(), x.get<std::string>()) != names.end())
+      r->Fail("identify", *given,
+              "entry " + std::to_string(i + 1) +
+                  " is not one of stiffness, rotor_inertia, "
+                  "drive_damping, link_damping, payload (each once)");
+    names.push_back(x.get<std::string>());
+  }
+  if (!list)
+    r->Fail("identify", *given,
+            "must be a list of 1 to 5 of stiffness, rotor_inertia, drive_damping, link_damping, "
+            "payload");
+  return names;
+}
+
+Eigen::MatrixXd Columns(const std::vector<MeasuredRun>& runs, Eigen::VectorXd MeasuredRun::*field,
+                        int rows) {
+  Eigen::MatrixXd m(rows, static_cast<Eigen::Index>(runs.size()));
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    m.col(static_cast<Eigen::Index>(i)) = runs[i].*field;
+  return m;
+}
+
+}  // namespace
+
+struct IdentifiedModel::Config {
+  Json options;
+  IdentificationOptions identify;
+  LmOptions lm;
+  double refine_mu = 0;
+  int window = 0, gap = 0;
+
+  static Config Parse(const Json& options, const LearnerContext& context) {
+    OptionReader r(options, IdentifiedWho());
+    Config f;
+    f.identify.parameters = ReadIdentify(&r);
+    f.window = r.Integer("window", 40, 1, 10000);
+    f.gap = r.Integer("identify_gap", 50, 1, 1000000);
+    f.identify.max_iterations = r.Integer("identify_iterations", 15, 1, 1000);
+    f.identify.fd_step = r.Number("identify_fd_step", 1e-5, "positive", Positive);
+    f.identify.threads = context.threads;
+    LmOptions plan;
+    plan.rho = 3e-9;
+    plan.max_iterations = 20;
+    plan.tolerance = 1e-9;
+    f.lm = LmOptions::FromReader(&r, plan);
+    f.refine_mu = r.Number("refine_mu", 1e-8, "≥ 0", NonNegative);
+    if (f.lm.rho + f.refine_mu <= 0)
+      r.Fail("refine_mu", f.refine_mu, "rho + refine_mu must be > 0");
+    f.options = r.Finish();
+    f.options["identify"] = f.identify.parameters;
+    return f;
+  }
+};
+
+void IdentifiedModel::CheckOptions(const Json& options, const LearnerContext& context) {
+  Config::Parse(options, context);
+}
+
+IdentifiedModel::IdentifiedModel(const Json& options, const LearnerContext& context)
+    : IdentifiedModel(Config::Parse(options, context), context, std::in_place) {}
+
+IdentifiedModel::IdentifiedModel(const Config& c, const LearnerContext& context, std::in_place_t)
+    : LearnerBase(context, c.options),
+      identify_(c.identify),
+      lm_(c.lm),
+      refine_mu_(c.refine_mu),
+      window_(c.window),
+      gap_(c.gap) {
+  if (!context.model)
+    throw std::invalid_argument(IdentifiedWho() + " needs an offline model to identify");
+  try {
+    start_ = StartValues(*context.model, identify_.parameters);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(IdentifiedWho() + ": option 'identify': " + e.what());
+  }
+  values_ = start_;
+  Rebuild();
+}
+
+void IdentifiedModel::Rebuild() { current_ = context().model->WithParameters(values_); }
+
+// U(p) = argmin ‖Y_θ̂(p, U)‖² + ρ‖U‖² on the identified model, from U = 0.
+void IdentifiedModel::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                Eigen::Ref<Eigen::VectorXd> u) const {
+  const std::unique_ptr<Plant> model = current_->Clone();
+  const LmResult r = MinimizeTask(model.get(), p, Eigen::VectorXd::Zero(nu()), lm_);
+  if (r.status == LmStatus::kFailed) {
+    u.setZero();  // the identified model diverges at U = 0 for this task: no plan
+    return;
+  }
+  u = r.u;
+}
+
+Outcome IdentifiedModel::DoObserve(const TaskRecord& task) {
+  runs_.push_back(MeasuredRun{task.p, task.u, task.result.y});
+  if (static_cast<int>(runs_.size()) > window_) runs_.erase(runs_.begin());
+  ++tasks_;
+  if (tasks_ < next_identify_) return Outcome::kUpdated;  // a run kept
+  Reidentify();
+  next_identify_ =
+      std::min(tasks_ + gap_, std::max(tasks_ + 1, static_cast<long>(std::ceil(1.5 * tasks_))));
+  return Outcome::kUpdated;
+}
+
+// From the last estimate on the runs kept; the model rebuilt with the new values. An
+// identification whose cost is not finite (the model diverged on every trial) keeps them.
+void IdentifiedModel::Reidentify() {
+  const Identification id = Identify(*context().model, values_, runs_, identify_);
+  ++identifications_;
+  identification_runs_ += id.runs;
+  last_ = id.ToJson();
+  last_["tasks"] = tasks_;
+  if (!std::isfinite(id.cost) || id.cost > id.cost_start) return;
+  values_ = id.values;
+  Rebuild();
+}
+
+// Gauss–Newton steps on the plant from the plan, with the identified model's Jacobian there.
+void IdentifiedModel::DoRefine(const TaskRecord& first, Refinement* refinement) const {
+  const std::unique_ptr<Plant> model = current_->Clone();
+  Eigen::MatrixXd g;
+  try {
+    g = FiniteDifferenceJacobian(model.get(), first.p, first.u, lm_.fd_step);
+  } catch (const std::runtime_error&) {
+    return;  // the model diverges near the plan: no slope to step with
+  }
+  GaussNewtonRefinement(std::move(g), lm_.rho, refine_mu_, first.u, first.result, refinement);
+}
+
+Json IdentifiedModel::DoReport() const {
+  Json report{{"identifications", identifications_},
+              {"identification_runs", identification_runs_},
+              {"runs_kept", runs_.size()},
+              {"values", values_}};
+  if (!last_.is_null()) report["last"] = last_;
+  return report;
+}
+
+Json IdentifiedModel::State() const {
+  return Json{{"values", values_},
+              {"p", MatrixToJson(Columns(runs_, &MeasuredRun::p, np()), "p")},
+              {"u", MatrixToJson(Columns(runs_, &MeasuredRun::u, nu()), "u")},
+              {"y", MatrixToJson(Columns(runs_, &MeasuredRun::y, ny()), "y")},
+              {"tasks", tasks_},
+              {"next_identify", next_identify_},
+              {"identifications", identifications_},
+              {"identification_runs", identification_runs_},
+              {"last", last_}};
+}
+
+void IdentifiedModel::SetState(const Json& state) {
+  const std::string what = IdentifiedWho() + " state ";
+  const Eigen::MatrixXd p = MatrixFromJson(state.at("p"), what + "p", np(), -1);
+  const Eigen::Index n = p.cols();
+  if (n > window_) throw std::invalid_argument(what + "holds more runs than its window");
+  const Eigen::MatrixXd u = MatrixFromJson(state.at("u"), what + "u", nu(), n);
+  const Eigen::MatrixXd y = MatrixFromJson(state.at("y"), what + "y", ny(), n);
+  const Json values = state.at("values");
+  try {
+    (void)context().model->WithParameters(values);  // values the model takes
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(what + "values: " + e.what());
+  }
+  std::vector<MeasuredRun> runs;
+  for (Eigen::Index i = 0; i < n; ++i) runs.push_back(MeasuredRun{p.col(i), u.col(i), y.col(i)});
+  const long tasks = state.at("tasks").get<long>();
+  const long next = state.at("next_identify").get<long>();
+  if (tasks < 0 || next < 1) throw std::invalid_argument(what + "tasks: out of range");
+  runs_ = std::move(runs);
+  tasks_ = tasks;
+  next_identify_ = next;
+  identifications_ = state.at("identifications").get<int>();
+  identification_runs_ = state.at("identification_runs").get<long>();
+  last_ = state.at("last");
+  values_ = values;
+  Rebuild();
+}
+
+}  // namespace taskff

@@ -1,0 +1,78 @@
+// Identify, then invert (SPEC §10): the control engineer's baseline. The learner keeps the
+// runs it has made (its online runs: the loop's records, never the plant), identifies the
+// free physical parameters of its model arm from them (src/plants/identification.h: nonlinear
+// least squares on Y, with standard errors), and plans each task's feedforward on the
+// identified model by a per-task Levenberg–Marquardt solve:
+//   Propose = Predict:  U(p) = argmin_U ‖Y_θ̂(p, U)‖² + ρ‖U‖²      (src/plants/lm.h, from U = 0)
+//   Observe:            the run (p, U, Y) kept (the last `window`); θ̂ re-identified, from the
+//                       last estimate, after tasks 1, 2, 3, 5, 8, … (each ⌈1.5×⌉ the one
+//                       before, at most identify_gap apart)
+//   Refine:             damped Gauss–Newton steps on the plant from the plan, with the
+//                       identified model's Jacobian at it and Broyden's update [S 50]
+//                       (GaussNewtonRefinement, learner.h)
+// It starts from the scene's model (by default the plant's nominal arm: a scene gives it a
+// wrong one to start from) and is never handed the plant's values. Every run of the model,
+// identification and planning, is compute (model runs), counted apart from learning runs.
+//
+// Options: identify (the parameters: stiffness, rotor_inertia, drive_damping, link_damping,
+// payload), window, identify_gap, identify_iterations, identify_fd_step (identification);
+// rho, mu, max_iterations, fd_step, tolerance (the plan's LM); refine_mu.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "learners/learner.h"
+#include "src/plants/identification.h"
+#include "src/plants/lm.h"
+
+namespace taskff {
+
+class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
+ public:
+  IdentifiedModel(const Json& options, const LearnerContext& context);
+  /// Validates the options only.
+  static void CheckOptions(const Json& options, const LearnerContext& context);
+
+  /// The registry name, written here only (registry.cc reads it).
+  static constexpr char kName[] = "identified_model";
+
+  /// The model's values now (Identification::values' form).
+  const Json& values() const { return values_; }
+  /// The last identification (Identification::ToJson; null before the first).
+  const Json& last_identification() const { return last_; }
+
+ protected:
+  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) const override;
+  Outcome DoObserve(const TaskRecord& task) override;
+  void DoRefine(const TaskRecord& first, Refinement* refinement) const override;
+  /// The last identification (values with their standard errors, the start), how many
+  /// were made and their model runs.
+  Json DoReport() const override;
+  Json State() const override;
+  void SetState(const Json& state) override;
+
+ private:
+  struct Config;
+  IdentifiedModel(const Config& config, const LearnerContext& context, std::in_place_t);
+  void Reidentify();
+  void Rebuild();  // current_ from values_
+
+  IdentificationOptions identify_;
+  LmOptions lm_;
+  double refine_mu_;
+  int window_, gap_;
+  Json start_;  // the model's own values of the parameters
+  // State.
+  Json values_;                    // the model's values now
+  std::vector<MeasuredRun> runs_;  // the last `window_` runs
+  long tasks_ = 0, next_identify_ = 1;
+  int identifications_ = 0;
+  long identification_runs_ = 0;
+  Json last_;  // the last identification's report
+  // The model with values_, shared by the clones (each plan clones it).
+  std::shared_ptr<const Plant> current_;
+};
+
+}  // namespace taskff

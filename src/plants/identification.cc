@@ -1,0 +1,243 @@
+#include "src/plants/identification.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "src/numerics/levenberg_marquardt.h"
+#include "src/plants/lm.h"
+
+namespace taskff {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Which entry of which named value each θ_k is, with its scale, bound and start.
+struct Layout {
+  std::vector<std::string> key;  // the named value
+  std::vector<int> index;        // its entry (−1: a number)
+  std::vector<std::string> names;
+  Eigen::VectorXd scale, lower, theta0, start;
+};
+
+bool MayBeZero(const std::string& key) {
+  return key == "payload" || key.find("damping") != std::string::npos;
+}
+
+Layout MakeLayout(const Json& start, const std::vector<std::string>& parameters,
+                  double zero_scale) {
+  Layout l;
+  std::vector<double> values;
+  for (const std::string& key : parameters) {
+    const Json& v = start.at(key);
+    const auto add = [&](double x, int index) {
+      l.key.push_back(key);
+      l.index.push_back(index);
+      l.names.push_back(index < 0 ? key : key + "[" + std::to_string(index + 1) + "]");
+      values.push_back(x);
+    };
+    if (v.is_number()) {
+      add(v.get<double>(), -1);
+    } else {
+      for (std::size_t i = 0; i < v.size(); ++i) add(v[i].get<double>(), static_cast<int>(i));
+    }
+  }
+  const int n = static_cast<int>(values.size());
+  l.scale.resize(n), l.lower.resize(n), l.theta0.resize(n), l.start.resize(n);
+  for (int k = 0; k < n; ++k) {
+    l.start[k] = values[k];
+    l.scale[k] = values[k] > 0 ? values[k] : zero_scale;
+    l.theta0[k] = values[k] > 0 ? 1.0 : 0.0;
+    l.lower[k] = MayBeZero(l.key[k]) ? 0.0 : IdentificationOptions::kMinRelative;
+  }
+  return l;
+}
+
+Json ValuesOf(const Layout& l, const Eigen::VectorXd& theta) {
+  Json v = Json::object();
+  for (Eigen::Index k = 0; k < theta.size(); ++k) {
+    const double x = l.scale[k] * theta[k];
+    if (l.index[k] < 0) {
+      v[l.key[k]] = x;
+    } else {
+      if (!v.contains(l.key[k])) v[l.key[k]] = Json::array();
+      v[l.key[k]].push_back(x);
+    }
+  }
+  return v;
+}
+
+// c(θ) = Σ_i ‖Y(θ; p_i, U_i) − Y_i‖² as the solver sees it.
+class IdentificationProblem final : public LeastSquaresProblem {
+ public:
+  IdentificationProblem(const Plant& model, const Layout& layout,
+                        const std::vector<MeasuredRun>& runs, const IdentificationOptions& o)
+      : model_(model), layout_(layout), runs_(runs), o_(o), theta_(layout.theta0) {}
+
+  // The residual at θ; false if a run diverged or the values are refused.
+  bool Residual(const Eigen::VectorXd& theta, Eigen::VectorXd* r) {
+    const std::unique_ptr<Plant> variant = model_.WithParameters(ValuesOf(layout_, theta));
+    const int m = static_cast<int>(runs_.size());
+    const int ny = static_cast<int>(runs_[0].y.size());
+    r->resize(static_cast<Eigen::Index>(m) * ny);
+    std::vector<char> ok(m, 0);
+    ForEachTaskParallel(*variant, m, o_.threads, "", [&](Plant* plant, int i) {
+      const TaskResult result = plant->Run(runs_[i].p, runs_[i].u);
+      if (!result.ok()) return;
+      r->segment(static_cast<Eigen::Index>(i) * ny, ny) = result.y - runs_[i].y;
+      ok[i] = 1;
+    });
+    runs_made_ += m;
+    return std::all_of(ok.begin(), ok.end(), [](char c) { return c != 0; }) && r->allFinite();
+  }
+
+  double Start() { return Residual(theta_, &r_) ? r_.squaredNorm() : kInf; }
+
+  double Linearize() override {
+    const Eigen::Index n = theta_.size();
+    j_.resize(r_.size(), n);
+    Eigen::VectorXd rk;
+    for (Eigen::Index k = 0; k < n; ++k) {
+      Eigen::VectorXd t = theta_;
+      t[k] += o_.fd_step;
+      if (!Residual(t, &rk)) return std::nan("");
+      j_.col(k) = (rk - r_) / o_.fd_step;
+    }
+    jtj_ = j_.transpose() * j_;
+    g_ = j_.transpose() * r_;
+    return g_.norm();
+  }
+
+  bool SolveDamped(double mu) override {
+    Eigen::MatrixXd a = jtj_;
+    const double floor = 1e-12 * std::max(1e-300, jtj_.trace() / static_cast<double>(a.rows()));
+    for (Eigen::Index k = 0; k < a.rows(); ++k) a(k, k) += mu * std::max(jtj_(k, k), floor);
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
+    if (ldlt.info() != Eigen::Success) return false;
+    const Eigen::VectorXd delta = -ldlt.solve(g_);
+    trial_ = (theta_ + delta).cwiseMax(layout_.lower);
+    step_ = trial_ - theta_;
+    return trial_.allFinite();
+  }
+
+  double TrialCost() override {
+    return Residual(trial_, &r_trial_) ? r_trial_.squaredNorm() : kInf;
+  }
+
+  double GainRatio(double actual) const override {
+    const double predicted = -(2 * g_.dot(step_) + step_.dot(jtj_ * step_));
+    return predicted > 0 ? actual / predicted : 0;
+  }
+
+  void AcceptTrial() override {
+    theta_ = trial_;
+    r_ = r_trial_;
+    accepted_step_ = step_.norm();
+  }
+  double StepNorm() const override { return accepted_step_; }
+  double ParameterNorm() const override { return theta_.norm(); }
+
+  const Eigen::VectorXd& theta() const { return theta_; }
+  const Eigen::VectorXd& residual() const { return r_; }
+  const Eigen::MatrixXd& jtj() const { return jtj_; }
+  long runs() const { return runs_made_; }
+
+ private:
+  const Plant& model_;
+  const Layout& layout_;
+  const std::vector<MeasuredRun>& runs_;
+  const IdentificationOptions& o_;
+  Eigen::VectorXd theta_, trial_, step_, r_, r_trial_, g_;
+  Eigen::MatrixXd j_, jtj_;
+  double accepted_step_ = 0;
+  long runs_made_ = 0;
+};
+
+void CheckRuns(const Plant& model, const std::vector<MeasuredRun>& runs) {
+  if (runs.empty()) throw std::invalid_argument("identification: no runs to identify from");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const MeasuredRun& r = runs[i];
+    if (r.p.size() != model.np() || r.u.size() != model.nu() || r.y.size() != model.ny() ||
+        !r.y.allFinite())
+      throw std::invalid_argument("identification: run " + std::to_string(i + 1) +
+                                  " is not a measured run of this model (sizes, or Y not finite)");
+  }
+}
+
+}  // namespace
+
+Json StartValues(const Plant& model, const std::vector<std::string>& names) {
+  const Json all = model.parameters();
+  Json start = Json::object();
+  for (const std::string& name : names) {
+    const bool numbers =
+        all.is_object() && all.contains(name) &&
+        (all[name].is_number() || (all[name].is_array() && !all[name].empty() &&
+                                   std::all_of(all[name].begin(), all[name].end(),
+                                               [](const Json& x) { return x.is_number(); })));
+    if (!numbers)
+      throw std::invalid_argument("identification: parameter '" + name + "': the model (plant '" +
+                                  model.name() + "') has no such value");
+    start[name] = all[name];
+  }
+  return start;
+}
+
+Json Identification::ToJson() const {
+  Json j = Json::object();
+  for (std::size_t k = 0; k < names.size(); ++k) {
+    j["parameters"][names[k]] = {
+        {"start", start[k]},
+        {"value", value[k]},
+        {"std_error", std::isfinite(std_error[k]) ? Json(std_error[k]) : Json()}};
+  }
+  j["cost_start"] = cost_start;
+  j["cost"] = cost;
+  j["iterations"] = iterations;
+  j["stopped_by"] = stopped_by;
+  j["runs"] = runs;
+  return j;
+}
+
+Identification Identify(const Plant& model, const Json& start, const std::vector<MeasuredRun>& runs,
+                        const IdentificationOptions& o) {
+  CheckRuns(model, runs);
+  if (o.parameters.empty()) throw std::invalid_argument("identification: no parameters named");
+  const Layout layout = MakeLayout(start, o.parameters, o.zero_scale);
+  IdentificationProblem problem(model, layout, runs, o);
+  Identification id;
+  id.names = layout.names;
+  id.start = layout.start;
+  id.cost_start = problem.Start();
+  LevenbergMarquardtOptions solver;
+  solver.damping = LevenbergMarquardtOptions::Damping::kGainRatio;
+  solver.initial_damping = 1e-3;
+  solver.max_iterations = o.max_iterations;
+  solver.cost_tolerance = o.tolerance;
+  solver.step_tolerance = 1e-12;
+  const LevenbergMarquardtSummary summary = MinimizeLeastSquares(&problem, id.cost_start, solver);
+  id.cost = summary.cost.empty() ? id.cost_start : summary.cost.back();
+  id.iterations = summary.iterations;
+  id.stopped_by = ToString(summary.status);
+  id.value = layout.scale.cwiseProduct(problem.theta());
+  id.values = ValuesOf(layout, problem.theta());
+  // The standard errors of the linearization at the estimate.
+  const Eigen::Index n = problem.theta().size(), m = problem.residual().size();
+  id.std_error = Eigen::VectorXd::Constant(n, std::nan(""));
+  if (std::isfinite(id.cost) && m > n && std::isfinite(problem.Linearize())) {
+    const Eigen::LDLT<Eigen::MatrixXd> ldlt(problem.jtj());
+    if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
+      const Eigen::MatrixXd cov =
+          (id.cost / static_cast<double>(m - n)) * ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+      for (Eigen::Index k = 0; k < n; ++k)
+        if (cov(k, k) >= 0) id.std_error[k] = layout.scale[k] * std::sqrt(cov(k, k));
+    }
+  }
+  id.runs = problem.runs();
+  return id;
+}
+
+}  // namespace taskff

@@ -1,0 +1,91 @@
+// identified_model: identifies a wrong model of the arm from the runs it is shown and plans
+// on it; the plan on the identified model is the plant's own optimum.
+#include "learners/identified_model.h"
+
+#include <gtest/gtest.h>
+
+#include "src/numerics/random.h"
+#include "src/plants/arm_plant.h"
+#include "tests/test_util.h"
+
+namespace taskff {
+namespace identified_model_test {
+namespace {
+
+using testing_util::ErrorOf;
+
+// The papers' arm's learner context with a wrong model: stiffness 150 (200), rotor inertia
+// 2.5 (2), drive damping 0.5 (0); the model's runs counted.
+LearnerContext WrongModel(const ArmPlant& arm) {
+  ArmOptions wrong;
+  wrong.stiffness = {150};
+  wrong.rotor_inertia = {2.5};
+  wrong.drive_damping = {0.5};
+  wrong.payload = 0.0;
+  LearnerContext c = LearnerContext::ForPlant(arm);
+  c.SetModel(ArmPlant(wrong), "wrong arm");
+  c.threads = 2;
+  return c;
+}
+
+TEST(IdentifiedModel, IdentifiesTheArmFromTwoRunsAndPlansItsOptimum) {
+  ArmPlant arm;
+  IdentifiedModel learner(Json::object(), WrongModel(arm));
+  Rng rng(3);
+  const TaskBox& box = arm.task_box();
+  const auto random_task = [&] {
+    Eigen::VectorXd p(arm.np());
+    for (int a = 0; a < arm.np(); ++a) p[a] = rng.Uniform(box.lower()[a], box.upper()[a]);
+    return p;
+  };
+  // Any U the learner is shown identifies the arm: two runs at random inputs.
+  for (int k = 0; k < 2; ++k) {
+    const Eigen::VectorXd p = random_task();
+    Eigen::VectorXd u(arm.nu());
+    for (int i = 0; i < arm.nu(); ++i) u[i] = rng.Uniform(-2, 2);
+    EXPECT_EQ(learner.Observe(p, u, arm.Run(p, u)), Outcome::kUpdated);
+  }
+  const Json& v = learner.values();
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(v.at("stiffness")[i].get<double>(), 200, 1e-6) << v;
+    EXPECT_NEAR(v.at("rotor_inertia")[i].get<double>(), 2, 1e-8) << v;
+    EXPECT_NEAR(v.at("drive_damping")[i].get<double>(), 0, 1e-8) << v;
+  }
+  EXPECT_NEAR(v.at("payload").get<double>(), 0, 1e-8) << v;
+  EXPECT_EQ(learner.Report().at("identifications"), 2);
+  // Its plan for a new task is the plant's optimum: R far above the wrong model's.
+  const Eigen::VectorXd p = random_task();
+  const double zero = arm.Run(p, Eigen::VectorXd::Zero(arm.nu())).y.norm();
+  const Eigen::VectorXd plan = learner.Predict(p);
+  EXPECT_GT(zero / arm.Run(p, plan).y.norm(), 50);
+  // None of it was a run of the plant: the identifications' and the plan's runs are the
+  // model's, counted by it.
+  const long identification = learner.Report().at("identification_runs").get<long>();
+  EXPECT_GT(identification, 2 * 8);  // a Jacobian of each identification at least
+  EXPECT_GT(learner.OfflineRuns(), identification + arm.nu());
+  // Its state restores to the same values and plan.
+  IdentifiedModel restored(Json::object(), WrongModel(arm));
+  restored.LoadState(learner.SaveState());
+  EXPECT_EQ(restored.SaveState(), learner.SaveState());
+  EXPECT_EQ(restored.Predict(p), plan);
+}
+
+TEST(IdentifiedModel, RefusesParametersItCannotIdentifyNamingThem) {
+  ArmPlant arm;
+  const LearnerContext c = WrongModel(arm);
+  EXPECT_NE(ErrorOf([&] {
+              IdentifiedModel(Json{{"identify", {"mass"}}}, c);
+            }).find("option 'identify' = [\"mass\"]: entry 1 is not one of"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              IdentifiedModel(Json{{"identify", "stiffness"}}, c);
+            }).find("must be a list"),
+            std::string::npos);
+  LearnerContext none = LearnerContext::ForPlant(arm);
+  EXPECT_EQ(ErrorOf([&] { IdentifiedModel(Json::object(), none); }),
+            "learner 'identified_model' needs an offline model to identify");
+}
+
+}  // namespace
+}  // namespace identified_model_test
+}  // namespace taskff
