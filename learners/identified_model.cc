@@ -55,6 +55,21 @@ struct IdentifiedModel::Config {
   LmOptions lm;
   double refine_mu = 0;
   int window = 0, gap = 0;
+  std::optional<RbfNetwork> residual;
+  double residual_mu = 0;
+
+  // "residual": {"kernel", "nodes", "width", "mu"}, read as a network's options.
+  void ParseResidual(OptionReader* r, const LearnerContext& context) {
+    const Json* given = r->Raw("residual");
+    if (given == nullptr || given->is_null()) return;
+    if (!given->is_object())
+      r->Fail("residual", *given, "must be an object of network options and mu");
+    OptionReader s(*given, IdentifiedWho(), "option", "residual.");
+    residual = ReadRbfOptions(&s, context);
+    residual_mu = s.Number("mu", 1e-4, "≥ 0", NonNegative);
+    resolved_residual = s.Finish();
+  }
+  Json resolved_residual;
 
   static Config Parse(const Json& options, const LearnerContext& context) {
     OptionReader r(options, IdentifiedWho());
@@ -71,10 +86,12 @@ struct IdentifiedModel::Config {
     plan.tolerance = 1e-9;
     f.lm = LmOptions::FromReader(&r, plan);
     f.refine_mu = r.Number("refine_mu", 1e-8, "≥ 0", NonNegative);
+    f.ParseResidual(&r, context);
     if (f.lm.rho + f.refine_mu <= 0)
       r.Fail("refine_mu", f.refine_mu, "rho + refine_mu must be > 0");
     f.options = r.Finish();
     f.options["identify"] = f.identify.parameters;
+    if (f.residual) f.options["residual"] = f.resolved_residual;
     return f;
   }
 };
@@ -92,7 +109,10 @@ IdentifiedModel::IdentifiedModel(const Config& c, const LearnerContext& context,
       lm_(c.lm),
       refine_mu_(c.refine_mu),
       window_(c.window),
-      gap_(c.gap) {
+      gap_(c.gap),
+      residual_net_(c.residual),
+      residual_mu_(c.residual_mu) {
+  if (residual_net_) k_r_ = Eigen::MatrixXd::Zero(context.nu, residual_net_->size());
   if (!context.model)
     throw std::invalid_argument(IdentifiedWho() + " needs an offline model to identify");
   try {
@@ -107,18 +127,42 @@ IdentifiedModel::IdentifiedModel(const Config& c, const LearnerContext& context,
 void IdentifiedModel::Rebuild() { current_ = context().model->WithParameters(values_); }
 
 // U(p) = argmin ‖Y_θ̂(p, U)‖² + ρ‖U‖² on the identified model, from U = 0.
+LmResult IdentifiedModel::Plan(const Eigen::Ref<const Eigen::VectorXd>& p) const {
+  const std::unique_ptr<Plant> model = current_->Clone();
+  LmResult r = MinimizeTask(model.get(), p, Eigen::VectorXd::Zero(nu()), lm_);
+  if (r.status == LmStatus::kFailed) r.u = Eigen::VectorXd::Zero(nu());  // no plan: U = 0
+  return r;
+}
+
 void IdentifiedModel::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
                                 Eigen::Ref<Eigen::VectorXd> u) const {
-  const std::unique_ptr<Plant> model = current_->Clone();
-  const LmResult r = MinimizeTask(model.get(), p, Eigen::VectorXd::Zero(nu()), lm_);
-  if (r.status == LmStatus::kFailed) {
-    u.setZero();  // the identified model diverges at U = 0 for this task: no plan
-    return;
-  }
-  u = r.u;
+  u = Plan(p).u;
+  if (residual_net_) u.noalias() += k_r_ * residual_net_->Regressor(p);
+}
+
+void IdentifiedModel::DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                Eigen::Ref<Eigen::VectorXd> u) {
+  const LmResult plan = Plan(p);
+  u = plan.u;
+  last_g_.resize(0, 0);
+  if (!residual_net_) return;
+  u.noalias() += k_r_ * residual_net_->Regressor(p);
+  if (plan.status != LmStatus::kFailed) last_g_ = plan.jacobian;
+}
+
+// The sensitivity update of the residual [S 60, 63] with the plan's Jacobian.
+void IdentifiedModel::UpdateResidual(const TaskRecord& task) {
+  if (!residual_net_ || last_g_.rows() != ny()) return;
+  const Eigen::VectorXd phi = residual_net_->Regressor(task.p);
+  DampedStep step(nu());
+  Eigen::VectorXd du(nu());
+  if (!step.Compute(last_g_, task.result.y, task.u, lm_.rho, residual_mu_, du)) return;
+  k_r_.noalias() += du * phi.transpose() / phi.squaredNorm();
 }
 
 Outcome IdentifiedModel::DoObserve(const TaskRecord& task) {
+  UpdateResidual(task);
+  last_g_.resize(0, 0);
   runs_.push_back(MeasuredRun{task.p, task.u, task.result.y});
   if (static_cast<int>(runs_.size()) > window_) runs_.erase(runs_.begin());
   ++tasks_;
@@ -172,7 +216,8 @@ Json IdentifiedModel::State() const {
               {"next_identify", next_identify_},
               {"identifications", identifications_},
               {"identification_runs", identification_runs_},
-              {"last", last_}};
+              {"last", last_},
+              {"residual", residual_net_ ? MatrixToJson(k_r_, "K_r") : Json()}};
 }
 
 void IdentifiedModel::SetState(const Json& state) {
@@ -198,6 +243,8 @@ void IdentifiedModel::SetState(const Json& state) {
   next_identify_ = next;
   identifications_ = state.at("identifications").get<int>();
   identification_runs_ = state.at("identification_runs").get<long>();
+  if (residual_net_)
+    k_r_ = MatrixFromJson(state.at("residual"), what + "residual", nu(), residual_net_->size());
   last_ = state.at("last");
   values_ = values;
   Rebuild();

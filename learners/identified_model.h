@@ -7,6 +7,11 @@
 //   Observe:            the run (p, U, Y) kept (the last `window`); θ̂ re-identified, from the
 //                       last estimate, after tasks 1, 2, 3, 5, 8, … (each ⌈1.5×⌉ the one
 //                       before, at most identify_gap apart)
+// With "residual" (an RBF network's options, and mu), a correction of what the identified
+// model misses, learned over p on top of its plan (the sensitivity update [S 60, 63] with
+// the identified model's Jacobian G at the plan, which its LM computes anyway):
+//   U(p) = plan(p) + K_r Φ(p);   after task p:  ΔU = −(GᵀG + (ρ + μ_r)I)⁻¹ (GᵀY + ρU),
+//   K_r += ΔU Φ(p)ᵀ / ‖Φ(p)‖².
 //   Refine:             damped Gauss–Newton steps on the plant from the plan, with the
 //                       identified model's Jacobian at it and Broyden's update [S 50]
 //                       (GaussNewtonRefinement, learner.h)
@@ -16,13 +21,16 @@
 //
 // Options: identify (the parameters: stiffness, rotor_inertia, drive_damping, link_damping,
 // payload), window, identify_gap, identify_iterations, identify_fd_step (identification);
+// residual ({kernel, nodes, width, mu}: off when absent);
 // rho, mu, max_iterations, fd_step, tolerance (the plan's LM); refine_mu.
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "learners/learner.h"
+#include "src/numerics/rbf.h"
 #include "src/plants/identification.h"
 #include "src/plants/lm.h"
 
@@ -43,6 +51,9 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
   const Json& last_identification() const { return last_; }
 
  protected:
+  /// The plan (and the residual's correction); keeps the plan's Jacobian for Observe.
+  void DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 Eigen::Ref<Eigen::VectorXd> u) override;
   void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
                  Eigen::Ref<Eigen::VectorXd> u) const override;
   Outcome DoObserve(const TaskRecord& task) override;
@@ -58,19 +69,26 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
   IdentifiedModel(const Config& config, const LearnerContext& context, std::in_place_t);
   void Reidentify();
   void Rebuild();  // current_ from values_
+  // The plan on the identified model (LM from U = 0); status kFailed if it diverges there.
+  LmResult Plan(const Eigen::Ref<const Eigen::VectorXd>& p) const;
+  void UpdateResidual(const TaskRecord& task);
 
   IdentificationOptions identify_;
   LmOptions lm_;
   double refine_mu_;
   int window_, gap_;
-  Json start_;  // the model's own values of the parameters
+  Json start_;                              // the model's own values of the parameters
+  std::optional<RbfNetwork> residual_net_;  // with "residual"
+  double residual_mu_ = 0;
   // State.
   Json values_;                    // the model's values now
   std::vector<MeasuredRun> runs_;  // the last `window_` runs
   long tasks_ = 0, next_identify_ = 1;
   int identifications_ = 0;
   long identification_runs_ = 0;
-  Json last_;  // the last identification's report
+  Json last_;               // the last identification's report
+  Eigen::MatrixXd k_r_;     // the residual's weights, NU × Na
+  Eigen::MatrixXd last_g_;  // the Jacobian of the last proposal's plan (NY × NU; empty: none)
   // The model with values_, shared by the clones (each plan clones it).
   std::shared_ptr<const Plant> current_;
 };

@@ -70,6 +70,32 @@ TEST(IdentifiedModel, IdentifiesTheArmFromTwoRunsAndPlansItsOptimum) {
   EXPECT_EQ(restored.Predict(p), plan);
 }
 
+// A model it cannot identify to the plant (only the payload free, the stiffness 25 % off):
+// the residual network learns, task after task, what the plan on it misses.
+TEST(IdentifiedModel, ItsResidualLearnsWhatTheModelCannotHold) {
+  ArmPlant arm;
+  const Eigen::VectorXd p = arm.TestMotion();
+  std::vector<double> norms[2];
+  for (int with = 0; with < 2; ++with) {
+    Json o{{"identify", {"payload"}}, {"max_iterations", 2}};
+    if (with) o["residual"] = Json{{"nodes", {2, 2, 2}}};
+    IdentifiedModel learner(o, WrongModel(arm));
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::VectorXd u = learner.Propose(p);
+      const TaskResult r = arm.Run(p, u);
+      norms[with].push_back(r.y.norm());
+      learner.Observe(p, u, r);
+    }
+  }
+  // The plan alone stays where the wrong model puts it; with the residual, ‖Y‖ falls (to
+  // where the wrong model's Jacobian sees no descent: Ĝᵀ Y + ρU = 0, not the optimum).
+  EXPECT_GT(norms[0].back(), 0.9 * norms[0].front()) << testing::PrintToString(norms[0]);
+  EXPECT_EQ(norms[1].front(), norms[0].front());  // K_r = 0 at the start
+  for (std::size_t k = 1; k < norms[1].size(); ++k)
+    EXPECT_LT(norms[1][k], norms[1][k - 1]) << testing::PrintToString(norms[1]);
+  EXPECT_LT(norms[1].back(), 0.9 * norms[1].front()) << testing::PrintToString(norms[1]);
+}
+
 TEST(IdentifiedModel, RefusesParametersItCannotIdentifyNamingThem) {
   ArmPlant arm;
   const LearnerContext c = WrongModel(arm);
