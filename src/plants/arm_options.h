@@ -48,7 +48,8 @@ struct ArmOptions {
   double friction_velocity = 0.01;  // v_s (rad/s): Coulomb friction F tanh(v / v_s)
   /// The nominal arm (a learner's offline model by default): the model file's values
   /// without its friction (Coulomb, and viscous on the links) and drive limits, and none of
-  /// the options above; the scene's overrides are not its (Scene: the nominal section).
+  /// the options above but link_damping (a model's viscous link friction, e.g. identified);
+  /// the scene's overrides are not its (Scene: the nominal section).
   bool nominal = false;
   // The servo [S 10]: not the arm's, the controller's.
   JointValues kp{100};                     // K*: gain on the drive reference − γ
