@@ -85,6 +85,10 @@ struct IdentifiedModel::Config {
     plan.max_iterations = 20;
     plan.tolerance = 1e-9;
     f.lm = LmOptions::FromReader(&r, plan);
+    const std::string differences = r.String("differences", "forward");
+    if (differences != "forward" && differences != "central")
+      r.Fail("differences", differences, "must be forward or central");
+    f.lm.forward_differences = differences == "forward";
     f.refine_mu = r.Number("refine_mu", 1e-8, "≥ 0", NonNegative);
     f.ParseResidual(&r, context);
     if (f.lm.rho + f.refine_mu <= 0)
@@ -127,22 +131,24 @@ IdentifiedModel::IdentifiedModel(const Config& c, const LearnerContext& context,
 void IdentifiedModel::Rebuild() { current_ = context().model->WithParameters(values_); }
 
 // U(p) = argmin ‖Y_θ̂(p, U)‖² + ρ‖U‖² on the identified model, from U = 0.
-LmResult IdentifiedModel::Plan(const Eigen::Ref<const Eigen::VectorXd>& p) const {
+LmResult IdentifiedModel::Plan(const Eigen::Ref<const Eigen::VectorXd>& p, bool jacobian) const {
   const std::unique_ptr<Plant> model = current_->Clone();
-  LmResult r = MinimizeTask(model.get(), p, Eigen::VectorXd::Zero(nu()), lm_);
+  LmOptions o = lm_;
+  o.final_jacobian = jacobian;
+  LmResult r = MinimizeTask(model.get(), p, Eigen::VectorXd::Zero(nu()), o);
   if (r.status == LmStatus::kFailed) r.u = Eigen::VectorXd::Zero(nu());  // no plan: U = 0
   return r;
 }
 
 void IdentifiedModel::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
                                 Eigen::Ref<Eigen::VectorXd> u) const {
-  u = Plan(p).u;
+  u = Plan(p, false).u;
   if (residual_net_) u.noalias() += k_r_ * residual_net_->Regressor(p);
 }
 
 void IdentifiedModel::DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
                                 Eigen::Ref<Eigen::VectorXd> u) {
-  const LmResult plan = Plan(p);
+  const LmResult plan = Plan(p, residual_net_.has_value());
   u = plan.u;
   last_g_.resize(0, 0);
   if (!residual_net_) return;

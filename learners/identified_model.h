@@ -22,7 +22,8 @@
 // Options: identify (the parameters: stiffness, rotor_inertia, drive_damping, link_damping,
 // payload), window, identify_gap, identify_iterations, identify_fd_step (identification);
 // residual ({kernel, nodes, width, mu}: off when absent);
-// rho, mu, max_iterations, fd_step, tolerance (the plan's LM); refine_mu.
+// rho, mu, max_iterations, fd_step, tolerance, differences (forward | central: the plan's LM
+// Jacobians); refine_mu.
 #pragma once
 
 #include <memory>
@@ -69,8 +70,9 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
   IdentifiedModel(const Config& config, const LearnerContext& context, std::in_place_t);
   void Reidentify();
   void Rebuild();  // current_ from values_
-  // The plan on the identified model (LM from U = 0); status kFailed if it diverges there.
-  LmResult Plan(const Eigen::Ref<const Eigen::VectorXd>& p) const;
+  // The plan on the identified model (LM from U = 0; with its Jacobian at the plan if
+  // `jacobian`); status kFailed if it diverges there.
+  LmResult Plan(const Eigen::Ref<const Eigen::VectorXd>& p, bool jacobian) const;
   void UpdateResidual(const TaskRecord& task);
 
   IdentificationOptions identify_;

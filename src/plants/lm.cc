@@ -71,7 +71,31 @@ Eigen::MatrixXd FiniteDifferenceJacobian(Plant* plant, const Eigen::Ref<const Ei
   return g;
 }
 
+Eigen::MatrixXd ForwardDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                                          const Eigen::Ref<const Eigen::VectorXd>& u,
+                                          const Eigen::Ref<const Eigen::VectorXd>& y, double step) {
+  Eigen::MatrixXd g(plant->ny(), plant->nu());
+  Eigen::VectorXd up = u;
+  for (int j = 0; j < plant->nu(); ++j) {
+    up[j] = u[j] + step;
+    const TaskResult rp = plant->Run(p, up);
+    if (!rp.ok())
+      throw std::runtime_error("finite-difference Jacobian: task diverged: " + rp.message);
+    g.col(j) = (rp.y - y) / step;
+    up[j] = u[j];
+  }
+  return g;
+}
+
 namespace {
+
+// ∂Y/∂U at the current point of *res by o's differences; counts the runs.
+Eigen::MatrixXd TaskJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                             const LmOptions& o, LmResult* res) {
+  res->evaluations += (o.forward_differences ? 1 : 2) * plant->nu();
+  return o.forward_differences ? ForwardDifferenceJacobian(plant, p, res->u, res->y, o.fd_step)
+                               : FiniteDifferenceJacobian(plant, p, res->u, o.fd_step);
+}
 
 // One task's cost J(U) = ‖Y(U)‖² + ρ‖U‖² as the solver sees it: linearized by central
 // differences, the trial point a DampedStep from the current U. Counts its runs in *res.
@@ -82,8 +106,7 @@ class TaskCost final : public LeastSquaresProblem {
       : plant_(plant), p_(p), o_(o), res_(res), step_(plant->nu()), s_(plant->nu()) {}
 
   double Linearize() override {
-    const Eigen::MatrixXd g = FiniteDifferenceJacobian(plant_, p_, res_->u, o_.fd_step);
-    res_->evaluations += 2 * plant_->nu();
+    const Eigen::MatrixXd g = TaskJacobian(plant_, p_, o_, res_);
     gtg_ = g.transpose() * g;
     grad_ = g.transpose() * res_->y + o_.rho * res_->u;
     if (res_->iterations++ == 0) res_->gradient_start = grad_.norm();
@@ -143,8 +166,8 @@ LmResult MinimizeTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
       MinimizeLeastSquares(&cost, res.y.squaredNorm() + o.rho * res.u.squaredNorm(), solver);
   res.status = summary.status;
   res.cost = summary.cost.back();
-  res.jacobian = FiniteDifferenceJacobian(plant, p, res.u, o.fd_step);
-  res.evaluations += 2 * plant->nu();
+  if (!o.final_jacobian) return res;
+  res.jacobian = TaskJacobian(plant, p, o, &res);
   res.gradient_end = (res.jacobian.transpose() * res.y + o.rho * res.u).norm();
   return res;
 }

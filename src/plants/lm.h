@@ -26,6 +26,10 @@ struct LmOptions {
   int max_iterations = 40;   // Jacobian evaluations
   double fd_step = 1e-3;     // central-difference step in each U component
   double tolerance = 1e-12;  // stop when J decreases by less than tolerance·J
+  // Not options of a scene's offline LM (neither read nor in ToJson: caches keep their keys),
+  // a planner's choices (identified_model):
+  bool forward_differences = false;  // Jacobians by NU forward differences, not 2·NU central
+  bool final_jacobian = true;        // LmResult::jacobian at U* (2·NU or NU more runs)
   bool IsValid(std::string* why) const;
   Json ToJson() const;
   /// Reads the keys rho, mu, max_iterations, fd_step, tolerance; absent keys take the
@@ -54,6 +58,10 @@ struct LmResult {
 /// perturbed task diverges.
 Eigen::MatrixXd FiniteDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                                          const Eigen::Ref<const Eigen::VectorXd>& u, double step);
+/// The same by forward differences from y = Y(u) (NU runs).
+Eigen::MatrixXd ForwardDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                                          const Eigen::Ref<const Eigen::VectorXd>& u,
+                                          const Eigen::Ref<const Eigen::VectorXd>& y, double step);
 
 LmResult MinimizeTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                       const Eigen::Ref<const Eigen::VectorXd>& u0, const LmOptions& options);
