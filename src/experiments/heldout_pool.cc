@@ -1,6 +1,8 @@
 #include "src/experiments/heldout_pool.h"
 
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 
 #include "src/experiments/refinement.h"
 
@@ -9,12 +11,18 @@ namespace taskff {
 void HeldoutPool::Work(bool until_empty) {
   std::map<const Plant*, std::unique_ptr<Plant>> mine;  // a copy per prototype
   Eigen::VectorXd u;
+  std::chrono::steady_clock::time_point progress =
+      std::chrono::steady_clock::now();  // a line every 10 s while a caller waits
   while (true) {
     std::pair<int, int> job;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       if (until_empty) {
         if (queue_.empty()) return;
+        if (std::chrono::steady_clock::now() - progress > std::chrono::seconds(10)) {
+          std::fprintf(stderr, "taskff: held-out evaluation: %zu task runs to go\n", queue_.size());
+          progress = std::chrono::steady_clock::now();
+        }
       } else {
         cv_.wait(lock, [this] { return stop_ || !queue_.empty(); });
         if (queue_.empty()) return;  // stopping
