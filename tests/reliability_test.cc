@@ -162,6 +162,16 @@ TEST(Resume, AProbingRunKilledAmidItsProbesResumesToIdenticalFiles) {
   KillAndResume("probing", {"heldout.refine=3", "heldout.at=[0,20,40,60]"}, "fig5_probe");
 }
 
+TEST(Resume, AnIdentifyingLearnerResumesToIdenticalFiles) {
+  // Its runs kept, its values and the schedule of its identifications are in the state
+  // (short plans and identifications: the test is of the state, not of the plans).
+  KillAndResume("identified",
+                {"learner.options.max_iterations=1", "learner.options.window=3",
+                 "learner.options.identify=[\"stiffness\"]",
+                 "learner.options.identify_iterations=3", "heldout.refine=2"},
+                "fig5_identified");
+}
+
 TEST(Resume, RunsWithSceneEventsResumeToIdenticalFiles) {
   // The plant changes at 25 (stiffness), 31 (noise) and 51 (payload, the task after a
   // checkpoint): a run resumed after an event has the changed plant and its noise stream.

@@ -57,11 +57,12 @@ def no_zero_model(x):
     elif isinstance(x, list):
         for v in x: no_zero_model(v)
 '
-# A checkpoint's payload without its times, its checksum and its inputs.
+# A checkpoint's payload without its times, its checksum, its inputs and its count of model
+# runs (recorded since 0.3.0).
 checkpoint() { python3 -c "import json, sys
 $no_zero_model"'
 p = json.load(open(sys.argv[1]))["payload"]
-for k in ("physics_s", "learner_s", "inputs"): p.pop(k, None)
+for k in ("physics_s", "learner_s", "inputs", "model_runs"): p.pop(k, None)
 no_zero_model(p)
 print(json.dumps(p, sort_keys=True))' "$1"; }
 # A summary without the program's version and the plant's parameters.

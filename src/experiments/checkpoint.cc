@@ -70,7 +70,8 @@ Json CheckpointState::ToJson() const {
          {"snapshots", snaps},
          {"inputs", {{"files", input_files}, {"cache", cache_entries}, {"cache_dir", cache_dir}}}};
   for (const HeldoutNorms& h : event_zero)
-    j["event_zero"].push_back(HeldoutToJson(h));  // only with events
+    j["event_zero"].push_back(HeldoutToJson(h));                        // only with events
+  if (progress.model_runs >= 0) j["model_runs"] = progress.model_runs;  // only with a model
   return j;
 }
 
@@ -99,7 +100,8 @@ void CheckpointState::CheckInputs(const std::map<std::string, std::string>& now,
 void CheckpointState::CheckFits(int task_count, const std::string& dir) const {
   const int done = progress.tasks_done;
   if (done < 0 || done > task_count ||
-      progress.online_norm_y.size() != static_cast<std::size_t>(done) || progress.probe_runs < 0) {
+      progress.online_norm_y.size() != static_cast<std::size_t>(done) || progress.probe_runs < 0 ||
+      progress.model_runs < -1) {
     throw std::invalid_argument("cannot resume: the checkpoint in '" + dir +
                                 "' is malformed (its task count " + std::to_string(done) +
                                 " does not fit the scene's " + std::to_string(task_count) +
@@ -113,6 +115,8 @@ CheckpointState CheckpointState::FromJsonUnchecked(const Json& j) {
   c.scene_file = j.at("scene_file").get<std::string>();
   c.progress.tasks_done = IntegerAs<int>(j.at("tasks_done"), "tasks_done");
   c.progress.probe_runs = IntegerAs<long>(j.at("probe_runs"), "probe_runs");
+  if (j.contains("model_runs"))
+    c.progress.model_runs = IntegerAs<long>(j.at("model_runs"), "model_runs");
   c.learner = j.at("learner");
   c.noise = RngStateFromJson(j.at("noise"));
   c.progress.online_norm_y = NormsFromJson(j.at("online_norm_y"));

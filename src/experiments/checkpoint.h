@@ -21,6 +21,7 @@ inline constexpr int kCheckpointVersion = 3;
 struct LearningProgress {
   int tasks_done = 0;
   long probe_runs = 0;                // the learner's probes so far (the rows of probes.csv)
+  long model_runs = -1;               // the runs of its offline model so far (−1: not recorded)
   std::vector<double> online_norm_y;  // ‖Y(k)‖ per task, ∞ for a diverged one
   std::map<std::string, int> outcomes;
   double physics_s = 0;  // every plant run of the learning loop, probes included

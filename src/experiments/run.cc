@@ -179,6 +179,9 @@ void SceneRun::Resume(const CheckpointState& cp) {
   folder_->Own(RunFileNames());  // no longer sealed: its files change from here on
   progress_ = cp.progress;
   learner_->LoadState(cp.learner);
+  // The model's runs as they were at the checkpoint (its construction's are among them).
+  if (model_counter_ && cp.progress.model_runs >= 0)
+    model_counter_->Add(cp.progress.model_runs - model_counter_->value());
   zero_slots_.push_back(pool_->AddCompleted(cp.zero));
   if (cp.event_zero.size() > scene_.events.size())
     throw std::invalid_argument("cannot resume: the checkpoint has more events than the scene");
@@ -259,6 +262,7 @@ CheckpointState SceneRun::Snapshot() {
   cp.scene = scene_.json;
   cp.scene_file = scene_.file;
   cp.progress = progress_;
+  cp.progress.model_runs = model_counter_ ? model_counter_->value() : -1;
   cp.learner = learner_->SaveState();
   cp.noise = plant_->noise_state();
   cp.zero = pool_->results(zero_slots_[0]);
