@@ -103,8 +103,8 @@ bool ArmOptions::IsValid(std::string* why) const {
     os << "delay must be in [0, " << kMaxDelay << "] s, got " << delay;
   else if (!std::isfinite(friction_velocity) || !(friction_velocity > 0))
     os << "friction_velocity must be positive, got " << friction_velocity;
-  else if (nominal && (!link_friction.empty() || !rotor_friction.empty() ||
-                       !torque_limit.empty() || !stiffening.empty() || delay > 0))
+  else if (nominal && (!link_friction.empty() || !rotor_friction.empty() || !torque_limit.empty() ||
+                       !stiffening.empty() || delay > 0))
     os << "a nominal arm has no Coulomb friction, limits, stiffening or delay of the scene's";
   else if (!std::isfinite(payload_max) || !(payload_max > 0))
     os << "payload_max must be positive, got " << payload_max;
