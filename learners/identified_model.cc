@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "src/numerics/random.h"
+
 namespace taskff {
 
 namespace {
@@ -55,6 +57,7 @@ struct IdentifiedModel::Config {
   LmOptions lm;
   double refine_mu = 0;
   int window = 0, gap = 0;
+  int starts = 1;
   std::optional<RbfNetwork> residual;
   double residual_mu = 0;
 
@@ -90,6 +93,7 @@ struct IdentifiedModel::Config {
       r.Fail("differences", differences, "must be forward or central");
     f.lm.forward_differences = differences == "forward";
     f.refine_mu = r.Number("refine_mu", 1e-8, "≥ 0", NonNegative);
+    f.starts = r.Integer("identify_starts", 4, 1, 100);
     f.ParseResidual(&r, context);
     if (f.lm.rho + f.refine_mu <= 0)
       r.Fail("refine_mu", f.refine_mu, "rho + refine_mu must be > 0");
@@ -114,6 +118,7 @@ IdentifiedModel::IdentifiedModel(const Config& c, const LearnerContext& context,
       refine_mu_(c.refine_mu),
       window_(c.window),
       gap_(c.gap),
+      starts_(c.starts),
       residual_net_(c.residual),
       residual_mu_(c.residual_mu) {
   if (residual_net_) k_r_ = Eigen::MatrixXd::Zero(context.nu, residual_net_->size());
@@ -166,30 +171,65 @@ void IdentifiedModel::UpdateResidual(const TaskRecord& task) {
   k_r_.noalias() += du * phi.transpose() / phi.squaredNorm();
 }
 
+void IdentifiedModel::Keep(MeasuredRun run) {
+  runs_.push_back(std::move(run));
+  if (static_cast<int>(runs_.size()) > window_) runs_.erase(runs_.begin());
+}
+
 Outcome IdentifiedModel::DoObserve(const TaskRecord& task) {
   UpdateResidual(task);
   last_g_.resize(0, 0);
-  runs_.push_back(MeasuredRun{task.p, task.u, task.result.y});
-  if (static_cast<int>(runs_.size()) > window_) runs_.erase(runs_.begin());
+  Keep(MeasuredRun{task.p, task.u, task.result.y});
   ++tasks_;
-  if (tasks_ < next_identify_) return Outcome::kUpdated;  // a run kept
+  return Outcome::kUpdated;  // a run kept
+}
+
+// The identification, when one is due (after the task's run is kept).
+void IdentifiedModel::DoExplore(const TaskRecord& task, Probes* /*probes*/) {
+  if (!task.result.ok()) return;
+  if (tasks_ < next_identify_) return;
   Reidentify();
   next_identify_ =
       std::min(tasks_ + gap_, std::max(tasks_ + 1, static_cast<long>(std::ceil(1.5 * tasks_))));
-  return Outcome::kUpdated;
 }
 
 // From the last estimate on the runs kept; the model rebuilt with the new values. An
 // identification whose cost is not finite (the model diverged on every trial) keeps them.
 void IdentifiedModel::Reidentify() {
-  const Identification id = Identify(*context().model, values_, runs_, identify_);
-  ++identifications_;
+  Identification id = Identify(*context().model, values_, runs_, identify_);
   identification_runs_ += id.runs;
+  double y2 = 0;
+  for (const MeasuredRun& r : runs_) y2 += r.y.squaredNorm();
+  // A fit that leaves more than kFitted of Σ‖Y‖²: a local minimum, perhaps; the other starts.
+  for (int s = 1; s < starts_ && !(id.cost <= kFitted * y2); ++s) {
+    Identification other = Identify(*context().model, OtherStart(s), runs_, identify_);
+    identification_runs_ += other.runs;
+    if (other.cost < id.cost) id = std::move(other);
+  }
+  ++identifications_;
   last_ = id.ToJson();
   last_["tasks"] = tasks_;
   if (!std::isfinite(id.cost) || id.cost > id.cost_start) return;
   values_ = id.values;
   Rebuild();
+}
+
+// Start s of the identification: the model's values, each times a factor in [0.5, 1.5] (a
+// zero one: a value in [0, zero_scale]), a pure function of s.
+Json IdentifiedModel::OtherStart(int s) const {
+  Rng rng(DeriveSeed(static_cast<std::uint64_t>(s), "identified_model start"));
+  const auto draw = [&](double x) {
+    return x > 0 ? x * rng.Uniform(0.5, 1.5) : rng.Uniform(0, identify_.zero_scale);
+  };
+  Json start = start_;
+  for (auto& [key, value] : start.items()) {
+    if (value.is_number()) {
+      value = draw(value.get<double>());
+    } else {
+      for (Json& x : value) x = draw(x.get<double>());
+    }
+  }
+  return start;
 }
 
 // Gauss–Newton steps on the plant from the plan, with the identified model's Jacobian there.

@@ -19,8 +19,14 @@
 // wrong one to start from) and is never handed the plant's values. Every run of the model,
 // identification and planning, is compute (model runs), counted apart from learning runs.
 //
+// An identification starts from the last estimate; where that leaves more than 1e-8 of
+// Σ‖Y‖² unexplained (a local minimum, perhaps: from 25 % off, two validation seeds of three
+// stopped at a second spring of 130–147 for 200), from identify_starts − 1 others too, the
+// model's values each times a factor in [0.5, 1.5], and keeps the best.
+//
 // Options: identify (the parameters: stiffness, rotor_inertia, drive_damping, link_damping,
-// payload), window, identify_gap, identify_iterations, identify_fd_step (identification);
+// payload), window, identify_gap, identify_iterations, identify_fd_step, identify_starts
+// (identification);
 // residual ({kernel, nodes, width, mu}: off when absent);
 // rho, mu, max_iterations, fd_step, tolerance, differences (forward | central: the plan's LM
 // Jacobians); refine_mu.
@@ -58,6 +64,8 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
   void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
                  Eigen::Ref<Eigen::VectorXd> u) const override;
   Outcome DoObserve(const TaskRecord& task) override;
+  /// The identification, when one is due.
+  void DoExplore(const TaskRecord& task, Probes* probes) override;
   void DoRefine(const TaskRecord& first, Refinement* refinement) const override;
   /// The last identification (values with their standard errors, the start), how many
   /// were made and their model runs.
@@ -69,6 +77,8 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
   struct Config;
   IdentifiedModel(const Config& config, const LearnerContext& context, std::in_place_t);
   void Reidentify();
+  void Keep(MeasuredRun run);  // into the window of runs kept
+  Json OtherStart(int s) const;
   void Rebuild();  // current_ from values_
   // The plan on the identified model (LM from U = 0; with its Jacobian at the plan if
   // `jacobian`); status kFailed if it diverges there.
@@ -79,6 +89,8 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
   LmOptions lm_;
   double refine_mu_;
   int window_, gap_;
+  int starts_;  // identification starts when the warm one does not fit
+  static constexpr double kFitted = 1e-8;
   Json start_;                              // the model's own values of the parameters
   std::optional<RbfNetwork> residual_net_;  // with "residual"
   double residual_mu_ = 0;

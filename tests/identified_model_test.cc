@@ -43,7 +43,9 @@ TEST(IdentifiedModel, IdentifiesTheArmFromTwoRunsAndPlansItsOptimum) {
     const Eigen::VectorXd p = random_task();
     Eigen::VectorXd u(arm.nu());
     for (int i = 0; i < arm.nu(); ++i) u[i] = rng.Uniform(-2, 2);
-    EXPECT_EQ(learner.Observe(p, u, arm.Run(p, u)), Outcome::kUpdated);
+    const TaskResult r = arm.Run(p, u);
+    EXPECT_EQ(learner.Observe(p, u, r), Outcome::kUpdated);
+    learner.Explore(TaskRecord{p, u, r}, nullptr);  // as the loop: the identification
   }
   const Json& v = learner.values();
   for (int i = 0; i < 2; ++i) {
@@ -77,7 +79,7 @@ TEST(IdentifiedModel, ItsResidualLearnsWhatTheModelCannotHold) {
   const Eigen::VectorXd p = arm.TestMotion();
   std::vector<double> norms[2];
   for (int with = 0; with < 2; ++with) {
-    Json o{{"identify", {"payload"}}, {"max_iterations", 2}};
+    Json o{{"identify", {"payload"}}, {"max_iterations", 2}, {"identify_starts", 1}};
     if (with) o["residual"] = Json{{"nodes", {2, 2, 2}}};
     IdentifiedModel learner(o, WrongModel(arm));
     for (int k = 0; k < 4; ++k) {
@@ -85,6 +87,7 @@ TEST(IdentifiedModel, ItsResidualLearnsWhatTheModelCannotHold) {
       const TaskResult r = arm.Run(p, u);
       norms[with].push_back(r.y.norm());
       learner.Observe(p, u, r);
+      learner.Explore(TaskRecord{p, u, r}, nullptr);
     }
   }
   // The plan alone stays where the wrong model puts it; with the residual, ‖Y‖ falls (to
