@@ -273,27 +273,42 @@ void IdentifiedModel::SetState(const Json& state) {
   if (n > window_) throw std::invalid_argument(what + "holds more runs than its window");
   const Eigen::MatrixXd u = MatrixFromJson(state.at("u"), what + "u", nu(), n);
   const Eigen::MatrixXd y = MatrixFromJson(state.at("y"), what + "y", ny(), n);
+  // The values of the parameters it identifies, each shaped as the model's, that the model
+  // takes; the variant built here is the one it plans on.
   const Json values = state.at("values");
+  const bool shaped =
+      values.is_object() && values.size() == start_.size() &&
+      std::all_of(start_.items().begin(), start_.items().end(), [&](const auto& kv) {
+        const Json* v = values.contains(kv.key()) ? &values.at(kv.key()) : nullptr;
+        return v != nullptr && v->type() == kv.value().type() && v->size() == kv.value().size();
+      });
+  if (!shaped)
+    throw std::invalid_argument(what + "values: not one value of each of " + start_.dump());
+  std::shared_ptr<const Plant> current;
   try {
-    (void)context().model->WithParameters(values);  // values the model takes
+    current = context().model->WithParameters(values);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(what + "values: " + e.what());
   }
   std::vector<MeasuredRun> runs;
   for (Eigen::Index i = 0; i < n; ++i) runs.push_back(MeasuredRun{p.col(i), u.col(i), y.col(i)});
-  const long tasks = state.at("tasks").get<long>();
-  const long next = state.at("next_identify").get<long>();
-  if (tasks < 0 || next < 1) throw std::invalid_argument(what + "tasks: out of range");
+  constexpr long long kMax = std::numeric_limits<long>::max();
+  const long tasks = IntegerIn(state.at("tasks"), what + "tasks", 0, kMax);
+  const long next = IntegerIn(state.at("next_identify"), what + "next_identify", 1, kMax);
+  const int identifications = static_cast<int>(
+      IntegerIn(state.at("identifications"), what + "identifications", 0, OptionReader::kMaxInt));
+  const long identification_runs =
+      IntegerIn(state.at("identification_runs"), what + "identification_runs", 0, kMax);
+  if (residual_net_)
+    k_r_ = MatrixFromJson(state.at("residual"), what + "residual", nu(), residual_net_->size());
   runs_ = std::move(runs);
   tasks_ = tasks;
   next_identify_ = next;
-  identifications_ = state.at("identifications").get<int>();
-  identification_runs_ = state.at("identification_runs").get<long>();
-  if (residual_net_)
-    k_r_ = MatrixFromJson(state.at("residual"), what + "residual", nu(), residual_net_->size());
+  identifications_ = identifications;
+  identification_runs_ = identification_runs;
   last_ = state.at("last");
   values_ = values;
-  Rebuild();
+  current_ = std::move(current);
 }
 
 }  // namespace taskff

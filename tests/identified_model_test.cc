@@ -70,6 +70,18 @@ TEST(IdentifiedModel, IdentifiesTheArmFromTwoRunsAndPlansItsOptimum) {
   restored.LoadState(learner.SaveState());
   EXPECT_EQ(restored.SaveState(), learner.SaveState());
   EXPECT_EQ(restored.Predict(p), plan);
+  // A state read from disk is checked before it is believed.
+  Json bad = learner.SaveState();
+  bad["state"]["values"].erase("payload");
+  EXPECT_NE(ErrorOf([&] { restored.LoadState(bad); }).find("values: not one value of each of"),
+            std::string::npos);
+  bad = learner.SaveState();
+  bad["state"]["values"]["stiffness"] = {-1, 200};
+  EXPECT_NE(ErrorOf([&] { restored.LoadState(bad); }).find("stiffness"), std::string::npos);
+  bad = learner.SaveState();
+  bad["state"]["tasks"] = -3;
+  EXPECT_NE(ErrorOf([&] { restored.LoadState(bad); }).find("tasks"), std::string::npos);
+  EXPECT_EQ(restored.Predict(p), plan);  // a refused state changed nothing
 }
 
 // A model it cannot identify to the plant (only the payload free, the stiffness 25 % off):
