@@ -111,7 +111,7 @@ TEST(FolderLock, ALockAKilledProcessHeldIsFreeAgain) {
   }
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
-  EXPECT_TRUE(fs::exists(dir + ".lock"));
+  EXPECT_TRUE(fs::exists(dir + "/" + kLockFileName));  // inside the folder
   const auto [rc, out] =
       RunTaskffTool("run " TASKFF_SOURCE_DIR "/scenes/fig5.json --out " + dir + kSmall);
   EXPECT_EQ(rc, 0) << out;

@@ -10,7 +10,7 @@
 // cluster: jobs.txt, slurm.sbatch and README.txt.
 // A cell is done when its summary.json and timing.json (each written whole, by rename)
 // are there and the summary's scene equals the cell's scene; a killed cell resumes from
-// its checkpoint. A cell runs under a lock on its folder (cells/NAME.lock, flock), taken
+// its checkpoint. A cell runs under a lock on its folder (cells/NAME/.taskff.lock, flock), taken
 // by RunSweepCell here and by `taskff run --continue` for a job line, so that two sweeps
 // started at once on one folder run every cell once and never write one folder twice.
 #pragma once
