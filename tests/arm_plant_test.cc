@@ -188,6 +188,92 @@ TEST(ArmPlant, JacobianWithRespectToUHasRankEight) {
   EXPECT_LT(sv[8], 1e-3 * sv[7]);
 }
 
+// The Jacobian by differences, made of full runs of Run(): the reference.
+Eigen::MatrixXd JacobianOfRuns(ArmPlant* plant, const Eigen::VectorXd& p, const Eigen::VectorXd& u,
+                               double h, bool central) {
+  const Eigen::VectorXd y = plant->Run(p, u).y;
+  Eigen::MatrixXd g(plant->ny(), plant->nu());
+  for (int j = 0; j < plant->nu(); ++j) {
+    Eigen::VectorXd up = u, um = u;
+    up[j] += h;
+    um[j] -= h;
+    g.col(j) = central ? Eigen::VectorXd((plant->Run(p, up).y - plant->Run(p, um).y) / (2 * h))
+                       : Eigen::VectorXd((plant->Run(p, up).y - y) / h);
+  }
+  return g;
+}
+
+// A perturbed run begins at the knot its weight acts after, from the state the run at U
+// saved there: the same numbers as full runs, bit for bit, on every kind of arm.
+TEST(ArmPlant, JacobianFromTheKnotsEqualsFullRunsBitForBit) {
+  struct Case {
+    const char* what;
+    ArmOptions options;
+  };
+  std::vector<Case> cases(6);
+  cases[0].what = "the papers' arm";
+  cases[1].what = "a vertical arm (gravity compensated)";
+  cases[1].options.model_path = TASKFF_SOURCE_DIR "/models/arm2_vertical.xml";
+  cases[2].what = "three links";
+  cases[2].options.model_path = TASKFF_SOURCE_DIR "/models/arm3.xml";
+  cases[3].what = "payload a task parameter";
+  cases[3].options.payload_is_task_parameter = true;
+  cases[4].what = "cubic splines";
+  cases[4].options.spline_degree = 3;
+  cases[5].what = "friction, stiffening and drive limits";
+  cases[5].options.link_friction = {0.2};
+  cases[5].options.rotor_friction = {0.1};
+  cases[5].options.stiffening = {400};
+  cases[5].options.torque_limit = {8, 4};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.what);
+    ArmPlant plant(c.options);
+    const Eigen::VectorXd p = plant.TestMotion();
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(plant.nu());
+    for (int i = 0; i < u.size(); ++i) u[i] = 2.0 * std::sin(1.7 * i + 0.3);
+    for (const bool central : {false, true}) {
+      const Eigen::MatrixXd want = JacobianOfRuns(&plant, p, u, 1e-3, central);
+      const Eigen::VectorXd y = plant.Run(p, u).y;
+      Eigen::MatrixXd got;
+      const double runs = plant.Jacobian(
+          p, u, y, 1e-3, central ? Differences::kCentral : Differences::kForward, &got);
+      ASSERT_EQ(got.rows(), want.rows());
+      ASSERT_EQ(got.cols(), want.cols());
+      EXPECT_EQ((got - want).cwiseAbs().maxCoeff(), 0.0);
+      EXPECT_LT(runs, (central ? 2.0 : 1.0) * plant.nu());
+      EXPECT_GT(runs, 0.5 * (central ? 2.0 : 1.0) * plant.nu());
+    }
+  }
+}
+
+// What the papers' arm saves: the hat of u(τ_k) acts from τ_(k-1) on, so its run takes
+// 1 − (k − 1)/7 · 1.5/2 of the steps; one more run when the last run was not at (p, U).
+TEST(ArmPlant, JacobianCountsTheStepsItTakesAndRunsAtUWhenTheLastRunWasElsewhere) {
+  ArmPlant plant;
+  const Eigen::VectorXd p = plant.TestMotion();
+  const Eigen::VectorXd u = SomeU() * 0.1;
+  const Eigen::VectorXd y = plant.Run(p, u).y;
+  double expected = 0;
+  for (int k = 0; k < 6; ++k) expected += 2 * (1.0 - k / 7.0 * 1.5 / 2.0);
+  Eigen::MatrixXd g;
+  EXPECT_NEAR(plant.Jacobian(p, u, y, 1e-3, Differences::kForward, &g), expected, 1e-12);
+  plant.Run(p, u * 2.0);  // elsewhere: the states saved are of another U
+  Eigen::MatrixXd again;
+  EXPECT_NEAR(plant.Jacobian(p, u, y, 1e-3, Differences::kForward, &again), expected + 1, 1e-12);
+  EXPECT_EQ((again - g).cwiseAbs().maxCoeff(), 0.0);
+  // With a delay the commanded history is part of the state: every run from the start.
+  ArmOptions delayed;
+  delayed.delay = 0.01;
+  ArmPlant late(delayed);
+  const Eigen::VectorXd y_late = late.Run(p, u).y;
+  EXPECT_EQ(late.Jacobian(p, u, y_late, 1e-3, Differences::kForward, &g), late.nu());
+  EXPECT_EQ((g - JacobianOfRuns(&late, p, u, 1e-3, false)).cwiseAbs().maxCoeff(), 0.0);
+  // Bad input is refused as Run refuses it.
+  EXPECT_THROW(plant.Jacobian(p, u, y, 0.0, Differences::kForward, &g), std::invalid_argument);
+  EXPECT_THROW(plant.Jacobian(p, u, y.head(3), 1e-3, Differences::kForward, &g),
+               std::invalid_argument);
+}
+
 TEST(ArmPlant, CloneGivesIdenticalResultsOnOtherThreads) {
   ArmPlant plant;
   const Eigen::VectorXd p = plant.TestMotion();

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace taskff {
@@ -90,6 +91,34 @@ TEST(FeedforwardBasis, BadArguments) {
   EXPECT_THROW(FeedforwardBasis(1, 7, 0.0, 2), std::invalid_argument);
   FeedforwardBasis basis(1, 7, 1.5, 2);
   EXPECT_THROW(basis.Evaluate(0.1, Eigen::VectorXd::Zero(11)), std::invalid_argument);
+}
+
+// A Jacobian's perturbed runs begin at a coefficient's first span: u(t) before it must not
+// depend on the coefficient, and must in that span.
+TEST(FeedforwardBasis, FirstSpanIsWhereACoefficientBeginsToAct) {
+  for (int degree = 0; degree <= 3; ++degree) {
+    const FeedforwardBasis b(degree, 7, 1.4, 2);
+    for (int k = 0; k < b.weights_per_channel(); ++k) {
+      Eigen::VectorXd w = Eigen::VectorXd::Zero(b.size());
+      w[2 * k + 1] = 1.0;  // the second channel's coefficient k
+      const int first = b.FirstSpan(k);
+      for (int s = 0; s < b.intervals(); ++s) {
+        double largest = 0;
+        for (int i = 0; i <= 20; ++i) {
+          const double t = b.knot(s) + (b.knot(s + 1) - b.knot(s)) * i / 20.0;
+          double out[2];
+          b.Evaluate(t, s, w.data(), out);
+          EXPECT_EQ(out[0], 0.0);
+          largest = std::max(largest, std::abs(out[1]));
+        }
+        if (s < first) EXPECT_EQ(largest, 0.0) << "degree " << degree << " k " << k << " s " << s;
+        if (s == first) EXPECT_GT(largest, 0.01) << "degree " << degree << " k " << k;
+      }
+    }
+    // The papers' hats: coefficient k is u(τ_{k+1}), nonzero from τ_k.
+    if (degree == 1)
+      for (int k = 0; k < b.weights_per_channel(); ++k) EXPECT_EQ(b.FirstSpan(k), k);
+  }
 }
 
 }  // namespace

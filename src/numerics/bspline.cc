@@ -24,6 +24,20 @@ FeedforwardBasis::FeedforwardBasis(int degree, int intervals, double duration, i
   for (int i = 0; i < degree; ++i) knots_.push_back(0.0);
   for (int j = 0; j <= intervals; ++j) knots_.push_back(knot(j));
   for (int i = 0; i < degree; ++i) knots_.push_back(duration);
+  // A coefficient's first span: where its function is nonzero at the span's midpoint (a
+  // B-spline function is positive inside its support, zero outside).
+  std::vector<double> unit(static_cast<std::size_t>(size()), 0.0), out(channels_);
+  for (int k = 0; k < weights_per_channel_; ++k) {
+    unit[static_cast<std::size_t>(k) * channels_] = 1.0;
+    int s = 0;
+    while (s < intervals_ - 1) {
+      Evaluate(knot(s) + 0.5 * (knot(s + 1) - knot(s)), s, unit.data(), out.data());
+      if (out[0] != 0.0) break;
+      ++s;
+    }
+    first_span_.push_back(s);
+    unit[static_cast<std::size_t>(k) * channels_] = 0.0;
+  }
 }
 
 int FeedforwardBasis::Span(double t) const {

@@ -41,6 +41,9 @@ class FeedforwardBasis {
   void Evaluate(double t, int span, const double* weights, double* out) const;
   /// Convenience: u(t) on its own span.
   Eigen::VectorXd Evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& weights) const;
+  /// The first span in which coefficient k (0 … weights_per_channel − 1) is not zero:
+  /// u(t) before the knot τ_s of that span does not depend on it.
+  int FirstSpan(int k) const { return first_span_.at(static_cast<std::size_t>(k)); }
   /// Times of the knots τ_0 … τ_n.
   double knot(int j) const { return duration_ * j / intervals_; }
 
@@ -50,7 +53,8 @@ class FeedforwardBasis {
   double duration_;
   int channels_;
   int weights_per_channel_;
-  std::vector<double> knots_;  // clamped knot vector, (degree+1)·2 + n − 1 entries
+  std::vector<double> knots_;    // clamped knot vector, (degree+1)·2 + n − 1 entries
+  std::vector<int> first_span_;  // per coefficient
 };
 
 }  // namespace taskff

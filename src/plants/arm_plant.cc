@@ -568,46 +568,90 @@ std::string ArmPlant::CheckDiverged() const {
   return {};
 }
 
-void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
-                        const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
-                        TaskResult* result) {
+// The servo of task p with the weights u, the arm at its nominal rest at λ (the rotors where
+// the nominal springs hold the links against the nominal gravity), and Y's deflection
+// from the nominal one at rest at the goal.
+void ArmPlant::Prepare(const Eigen::Ref<const Eigen::VectorXd>& p, const double* u, Servo* servo,
+                       double* deflection) {
   const int n = links();
   if (payload_model_) {  // the payload of this run: a task parameter
     if (!(p[np() - 1] >= 0)) throw std::invalid_argument("arm: payload must be ≥ 0");
     payload_model_->body_mass[arm_.payload_body] = p[np() - 1];
   }
-  Servo servo;
-  servo.plant = this;
-  servo.weights = u.data();
+  servo->plant = this;
+  servo->weights = u;
   const Eigen::VectorXd lambda = Start(p), nu = Goal(p);
   for (int i = 0; i < n; ++i) {
-    servo.lambda[i] = lambda[i];
-    servo.nu[i] = nu[i];
+    servo->lambda[i] = lambda[i];
+    servo->nu[i] = nu[i];
   }
-  // At the nominal rest at λ: the rotors where the nominal springs hold the links against
-  // the nominal gravity; Y's deflection from the nominal one at rest at the goal.
-  double gamma0[kMaxArmLinks], deflection[kMaxArmLinks] = {};
-  if (arm_.gravity) GravityTable(&servo);
+  double gamma0[kMaxArmLinks];
+  if (arm_.gravity) GravityTable(servo);
   for (int i = 0; i < n; ++i) {
-    const double g0 = arm_.gravity ? servo.gravity[i] : 0.0;
+    const double g0 = arm_.gravity ? servo->gravity[i] : 0.0;
     gamma0[i] = lambda[i] + g0 / nominal_stiffness_[i];
-    deflection[i] = arm_.gravity ? -servo.gravity_goal[i] / nominal_stiffness_[i] : 0.0;
+    deflection[i] = arm_.gravity ? -servo->gravity_goal[i] / nominal_stiffness_[i] : 0.0;
   }
-  SetInitialState(servo.lambda, gamma0);
-  ActiveServoScope<Servo> scope(&servo);
+  SetInitialState(servo->lambda, gamma0);
+}
 
+void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
+                        const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
+                        TaskResult* result) {
+  Servo servo;
+  double deflection[kMaxArmLinks] = {};
+  Prepare(p, u.data(), &servo, deflection);
+  ActiveServoScope<Servo> scope(&servo);
+  span_states_.valid = false;
+  Integrate(&servo, 0, deflection, record, result, &span_states_.states);
+  if (!result->ok()) return;
+  span_states_.p = p;
+  span_states_.u = u;
+  span_states_.valid = options_.delay <= 0;
+}
+
+// The state a step reads (with the servo's stages computed from it): positions,
+// velocities, activations and the solver's warm start.
+void ArmPlant::SaveState(std::vector<double>* out) const {
+  const mjModel* m = Model();
+  out->insert(out->end(), data_->qpos, data_->qpos + m->nq);
+  out->insert(out->end(), data_->qvel, data_->qvel + m->nv);
+  out->insert(out->end(), data_->act, data_->act + m->na);
+  out->insert(out->end(), data_->qacc_warmstart, data_->qacc_warmstart + m->nv);
+}
+
+void ArmPlant::RestoreState(const double* in) {
+  const mjModel* m = Model();
+  mj_resetData(m, data_.get());
+  std::copy(in, in + m->nq, data_->qpos);
+  in += m->nq;
+  std::copy(in, in + m->nv, data_->qvel);
+  in += m->nv;
+  std::copy(in, in + m->na, data_->act);
+  in += m->na;
+  std::copy(in, in + m->nv, data_->qacc_warmstart);
+}
+
+int ArmPlant::StateSize() const {
+  const mjModel* m = Model();
+  return m->nq + 2 * m->nv + m->na;
+}
+
+void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection, Trajectory* record,
+                         TaskResult* result, std::vector<double>* span_states) {
+  const int n = links();
   double tau[kMaxArmLinks], uff[kMaxArmLinks], qd[kMaxArmLinks];
   // With a delay: the torque commanded at the step just reached, for later stages.
   const auto command = [&](int k) {
     if (options_.delay <= 0) return;
-    servo.t_mid = (k + 0.5) * timestep_;
-    servo.Compute(data_.get(), k * timestep_, tau, uff, qd);
-    servo.commanded.insert(servo.commanded.end(), tau, tau + n);
+    servo->t_mid = (k + 0.5) * timestep_;
+    servo->Compute(data_.get(), k * timestep_, tau, uff, qd);
+    servo->commanded.insert(servo->commanded.end(), tau, tau + n);
   };
-  if (options_.delay > 0) servo.commanded.reserve(static_cast<std::size_t>(steps_ + 1) * n);
-  command(0);
+  if (options_.delay > 0) servo->commanded.reserve(static_cast<std::size_t>(steps_ + 1) * n);
+  command(first_step);
   auto append_row = [&](double t) {
-    servo.Applied(data_.get(), t, tau, uff, qd);
+    servo->Applied(data_.get(), t, tau, uff, qd);
     record->values.push_back(t);
     for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.qadr[i]]);
     for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.gadr[i]]);
@@ -621,14 +665,20 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
       for (int i = 0; i < n; ++i) record->columns.push_back(channel + std::to_string(i + 1));
     record->values.clear();
     record->values.reserve(static_cast<std::size_t>(steps_ + 1) * record->columns.size());
-    servo.t_mid = 0.5 * timestep_;
+    servo->t_mid = 0.5 * timestep_;
     append_row(0.0);
   }
+  if (span_states != nullptr) span_states->clear();
+  const int span_steps = motion_steps_ / basis_.intervals();
   TakeMujocoWarning();  // forget warnings of earlier runs on this thread
-  std::size_t next_sample = 0;
-  for (int k = 0; k < steps_; ++k) {
+  std::size_t next_sample = static_cast<std::size_t>(
+      std::upper_bound(sample_steps_.begin(), sample_steps_.end(), first_step) -
+      sample_steps_.begin());
+  for (int k = first_step; k < steps_; ++k) {
+    if (span_states != nullptr && k % span_steps == 0 && k / span_steps < basis_.intervals())
+      SaveState(span_states);
     data_->time = k * timestep_;
-    servo.t_mid = (k + 0.5) * timestep_;
+    servo->t_mid = (k + 0.5) * timestep_;
     mj_step(Model(), data_.get());
     command(k + 1);
     const std::string diverged = CheckDiverged();
@@ -643,7 +693,7 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
       double* y = result->y.data() + 2 * n * next_sample;
       for (int i = 0; i < n; ++i) {
         const double q = data_->qpos[arm_.qadr[i]];
-        y[i] = q - servo.nu[i];
+        y[i] = q - servo->nu[i];
         y[n + i] = q - data_->qpos[arm_.gadr[i]] - deflection[i];
       }
       ++next_sample;
@@ -653,6 +703,60 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
   if (next_sample != sample_steps_.size()) {
     throw std::logic_error("arm: not every output sample was taken");
   }
+}
+
+// A weight acts from the first span of its coefficient on: before it, the perturbed run is
+// the run at U step for step (the same state, the same servo), so it begins there, from the
+// state the run at U saved, and takes only the steps after. Bit for bit the full run's Y.
+double ArmPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                            const Eigen::Ref<const Eigen::VectorXd>& u,
+                            const Eigen::Ref<const Eigen::VectorXd>& y, double step,
+                            Differences differences, Eigen::MatrixXd* jacobian) {
+  if (options_.delay > 0)  // the commanded history would have to be restored too
+    return Plant::DoJacobian(p, u, y, step, differences, jacobian);
+  double runs = 0;
+  if (!span_states_.valid || span_states_.p != p || span_states_.u != u) {
+    const TaskResult at_u = RunWithoutNoise(p, u);
+    runs += 1;
+    if (!at_u.ok())
+      throw std::runtime_error(
+          name() + ": finite-difference Jacobian: the task at U diverged: " + at_u.message);
+  }
+  const std::vector<double> states = span_states_.states;  // the perturbed runs overwrite it
+  span_states_.valid = false;
+  const bool central = differences == Differences::kCentral;
+  const int span_steps = motion_steps_ / basis_.intervals();
+  Eigen::VectorXd perturbed = u;
+  TaskResult plus, minus;
+  plus.y.resize(ny());
+  minus.y.resize(ny());
+  Servo servo;
+  double deflection[kMaxArmLinks] = {};
+  ActiveServoScope<Servo> scope(&servo);
+  const auto run_from = [&](int span, double value, TaskResult* r, int j) {
+    perturbed[j] = value;
+    Prepare(p, perturbed.data(), &servo, deflection);
+    RestoreState(&states[static_cast<std::size_t>(span) * StateSize()]);
+    r->status = TaskStatus::kOk;
+    Integrate(&servo, span * span_steps, deflection, nullptr, r, nullptr);
+    for (Eigen::Index i = 0; r->ok() && i < r->y.size(); ++i)
+      if (!std::isfinite(r->y[i])) r->status = TaskStatus::kDiverged;
+    if (!r->ok()) {
+      throw std::runtime_error(name() + ": finite-difference Jacobian: the task perturbed in U[" +
+                               std::to_string(j + 1) + "] diverged: " +
+                               (r->message.empty() ? "non-finite output Y" : r->message));
+    }
+    perturbed[j] = u[j];
+    runs += static_cast<double>(steps_ - span * span_steps) / steps_;
+  };
+  for (int j = 0; j < nu(); ++j) {
+    const int span = basis_.FirstSpan(j / links());
+    run_from(span, u[j] + step, &plus, j);
+    if (central) run_from(span, u[j] - step, &minus, j);
+    jacobian->col(j) = central ? Eigen::VectorXd((plus.y - minus.y) / (2 * step))
+                               : Eigen::VectorXd((plus.y - y) / step);
+  }
+  return runs;
 }
 
 double ArmPlant::TimeBareStepping() const {

@@ -138,6 +138,20 @@ class ArmPlant final : public Plant {
   void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                 const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                 TaskResult* result) override;
+  /// Each perturbed run begins at the first knot its weight acts after (Plant::Jacobian).
+  double DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                    const Eigen::Ref<const Eigen::VectorXd>& u,
+                    const Eigen::Ref<const Eigen::VectorXd>& y, double step,
+                    Differences differences, Eigen::MatrixXd* jacobian) override;
+  void Prepare(const Eigen::Ref<const Eigen::VectorXd>& p, const double* u, Servo* servo,
+               double* deflection);
+  /// Steps from first_step (the state in data_) to Tf, filling Y's samples after it; saves
+  /// the state at every knot of [0, T) into *span_states if not null.
+  void Integrate(Servo* servo, int first_step, const double* deflection, Trajectory* record,
+                 TaskResult* result, std::vector<double>* span_states);
+  void SaveState(std::vector<double>* out) const;
+  void RestoreState(const double* in);
+  int StateSize() const;
   const mjModel* Model() const { return payload_model_ ? payload_model_.get() : model_.get(); }
   void ApplyOverrides(mjModel* m);
   void FinishModel(mjModel* m);
@@ -166,6 +180,12 @@ class ArmPlant final : public Plant {
   int steps_ = 0;
   int motion_steps_ = 0;  // steps of [0, T]
   std::vector<int> sample_steps_;
+  // The last run's states at the knots of [0, T), for a Jacobian at its p and U (not copied).
+  struct SpanStates {
+    Eigen::VectorXd p, u;
+    std::vector<double> states;
+    bool valid = false;
+  } span_states_;
 };
 
 }  // namespace taskff

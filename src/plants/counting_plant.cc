@@ -1,9 +1,18 @@
 #include "src/plants/counting_plant.h"
 
 #include <chrono>
+#include <cmath>
 #include <stdexcept>
 
 namespace taskff {
+
+namespace {
+long long NanosecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() -
+                                                              start)
+      .count();
+}
+}  // namespace
 
 CountingPlant::CountingPlant(std::unique_ptr<Plant> inner, std::shared_ptr<RunCounter> counter)
     : inner_(std::move(inner)), counter_(std::move(counter)) {
@@ -30,9 +39,24 @@ void CountingPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
   counter_->Add(1);
   const auto start = std::chrono::steady_clock::now();
   *result = inner_->RunWithoutNoise(p, u, record);
-  counter_->AddNanoseconds(
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now() - start)
-          .count());
+  counter_->AddNanoseconds(NanosecondsSince(start));
+}
+
+double CountingPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                 const Eigen::Ref<const Eigen::VectorXd>& u,
+                                 const Eigen::Ref<const Eigen::VectorXd>& y, double step,
+                                 Differences differences, Eigen::MatrixXd* jacobian) {
+  const auto start = std::chrono::steady_clock::now();
+  double runs = 0;
+  try {
+    runs = inner_->Jacobian(p, u, y, step, differences, jacobian);
+  } catch (...) {
+    counter_->AddNanoseconds(NanosecondsSince(start));
+    throw;
+  }
+  counter_->Add(static_cast<long>(std::ceil(runs)));
+  counter_->AddNanoseconds(NanosecondsSince(start));
+  return runs;
 }
 
 }  // namespace taskff

@@ -51,6 +51,11 @@ class CountingPlant final : public Plant {
   void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                 const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                 TaskResult* result) override;
+  /// The inner plant's Jacobian, counting the runs it reports (rounded up) and its time.
+  double DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                    const Eigen::Ref<const Eigen::VectorXd>& u,
+                    const Eigen::Ref<const Eigen::VectorXd>& y, double step,
+                    Differences differences, Eigen::MatrixXd* jacobian) override;
 
  private:
   std::unique_ptr<Plant> inner_;

@@ -54,36 +54,16 @@ LmOptions LmOptions::FromReader(OptionReader* r, const LmOptions& defaults) {
 
 Eigen::MatrixXd FiniteDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                                          const Eigen::Ref<const Eigen::VectorXd>& u, double step) {
-  Eigen::MatrixXd g(plant->ny(), plant->nu());
-  Eigen::VectorXd up = u, um = u;
-  for (int j = 0; j < plant->nu(); ++j) {
-    up[j] = u[j] + step;
-    um[j] = u[j] - step;
-    const TaskResult rp = plant->Run(p, up);
-    const TaskResult rm = plant->Run(p, um);
-    if (!rp.ok() || !rm.ok()) {
-      throw std::runtime_error("finite-difference Jacobian: task diverged: " +
-                               (rp.ok() ? rm.message : rp.message));
-    }
-    g.col(j) = (rp.y - rm.y) / (2 * step);
-    up[j] = um[j] = u[j];
-  }
+  Eigen::MatrixXd g;
+  plant->Jacobian(p, u, Eigen::VectorXd(), step, Differences::kCentral, &g);
   return g;
 }
 
 Eigen::MatrixXd ForwardDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                                           const Eigen::Ref<const Eigen::VectorXd>& u,
                                           const Eigen::Ref<const Eigen::VectorXd>& y, double step) {
-  Eigen::MatrixXd g(plant->ny(), plant->nu());
-  Eigen::VectorXd up = u;
-  for (int j = 0; j < plant->nu(); ++j) {
-    up[j] = u[j] + step;
-    const TaskResult rp = plant->Run(p, up);
-    if (!rp.ok())
-      throw std::runtime_error("finite-difference Jacobian: task diverged: " + rp.message);
-    g.col(j) = (rp.y - y) / step;
-    up[j] = u[j];
-  }
+  Eigen::MatrixXd g;
+  plant->Jacobian(p, u, y, step, Differences::kForward, &g);
   return g;
 }
 
@@ -92,9 +72,12 @@ namespace {
 // ∂Y/∂U at the current point of *res by o's differences; counts the runs.
 Eigen::MatrixXd TaskJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                              const LmOptions& o, LmResult* res) {
-  res->evaluations += (o.forward_differences ? 1 : 2) * plant->nu();
-  return o.forward_differences ? ForwardDifferenceJacobian(plant, p, res->u, res->y, o.fd_step)
-                               : FiniteDifferenceJacobian(plant, p, res->u, o.fd_step);
+  Eigen::MatrixXd g;
+  const double runs =
+      plant->Jacobian(p, res->u, res->y, o.fd_step,
+                      o.forward_differences ? Differences::kForward : Differences::kCentral, &g);
+  res->evaluations += static_cast<int>(std::ceil(runs));
+  return g;
 }
 
 // One task's cost J(U) = ‖Y(U)‖² + ρ‖U‖² as the solver sees it: linearized by central

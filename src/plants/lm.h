@@ -46,7 +46,7 @@ struct LmResult {
   double gradient_start = 0;  // ‖GᵀY + ρU‖ at u0 (∇J / 2)
   double gradient_end = 0;    // the same at U*, with the Jacobian at U*
   int iterations = 0;
-  int evaluations = 0;                  // plant runs
+  int evaluations = 0;  // plant runs (a Jacobian's as Plant::Jacobian counts them, rounded up)
   LmStatus status = LmStatus::kFailed;  // kFailed: the start diverged (message says why)
   std::string message;
   bool converged() const {  // stopped by the cost tolerance, not by no descent or iterations
@@ -54,11 +54,11 @@ struct LmResult {
   }
 };
 
-/// ∂Y/∂U at u by central differences (2·NU runs). Throws std::runtime_error if a
-/// perturbed task diverges.
+/// ∂Y/∂U at u by central differences (Plant::Jacobian: 2·NU runs, or the plant's cheaper
+/// equivalent). Throws std::runtime_error if a perturbed task diverges.
 Eigen::MatrixXd FiniteDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                                          const Eigen::Ref<const Eigen::VectorXd>& u, double step);
-/// The same by forward differences from y = Y(u) (NU runs).
+/// The same by forward differences from y = Y(u) (NU runs, or the plant's equivalent).
 Eigen::MatrixXd ForwardDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                                           const Eigen::Ref<const Eigen::VectorXd>& u,
                                           const Eigen::Ref<const Eigen::VectorXd>& y, double step);

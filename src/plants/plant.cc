@@ -46,8 +46,8 @@ TaskResult Plant::Run(const Eigen::Ref<const Eigen::VectorXd>& p,
   return result;
 }
 
-TaskResult Plant::RunWithoutNoise(const Eigen::Ref<const Eigen::VectorXd>& p,
-                                  const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record) {
+void Plant::CheckTask(const Eigen::Ref<const Eigen::VectorXd>& p,
+                      const Eigen::Ref<const Eigen::VectorXd>& u) const {
   CheckVector(p, np(), name() + ": task parameters p");
   CheckVector(u, nu(), name() + ": feedforward U");
   if (!allow_extrapolation_) {
@@ -58,6 +58,11 @@ TaskResult Plant::RunWithoutNoise(const Eigen::Ref<const Eigen::VectorXd>& p,
           " (outside the task box; the plant option allow_extrapolation runs it anyway)");
     }
   }
+}
+
+TaskResult Plant::RunWithoutNoise(const Eigen::Ref<const Eigen::VectorXd>& p,
+                                  const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record) {
+  CheckTask(p, u);
   TaskResult result;
   result.y.resize(ny());
   Simulate(p, u, record, &result);
@@ -72,6 +77,52 @@ TaskResult Plant::RunWithoutNoise(const Eigen::Ref<const Eigen::VectorXd>& p,
   }
   if (!result.ok()) result.y.setConstant(std::numeric_limits<double>::quiet_NaN());
   return result;
+}
+
+double Plant::Jacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                       const Eigen::Ref<const Eigen::VectorXd>& u,
+                       const Eigen::Ref<const Eigen::VectorXd>& y, double step,
+                       Differences differences, Eigen::MatrixXd* jacobian) {
+  CheckTask(p, u);
+  if (differences == Differences::kForward) CheckVector(y, ny(), name() + ": Y at U");
+  if (!(step > 0) || !std::isfinite(step)) {
+    std::ostringstream os;
+    os << name() << ": a Jacobian's difference step must be positive and finite, got " << step;
+    throw std::invalid_argument(os.str());
+  }
+  jacobian->resize(ny(), nu());
+  if (noise_stddev_ > 0) return DefaultJacobian(p, u, y, step, differences, jacobian);
+  return DoJacobian(p, u, y, step, differences, jacobian);
+}
+
+double Plant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                         const Eigen::Ref<const Eigen::VectorXd>& u,
+                         const Eigen::Ref<const Eigen::VectorXd>& y, double step,
+                         Differences differences, Eigen::MatrixXd* jacobian) {
+  return DefaultJacobian(p, u, y, step, differences, jacobian);
+}
+
+double Plant::DefaultJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                              const Eigen::Ref<const Eigen::VectorXd>& u,
+                              const Eigen::Ref<const Eigen::VectorXd>& y, double step,
+                              Differences differences, Eigen::MatrixXd* jacobian) {
+  const bool central = differences == Differences::kCentral;
+  Eigen::VectorXd up = u, um = u;
+  for (int j = 0; j < nu(); ++j) {
+    up[j] = u[j] + step;
+    um[j] = u[j] - step;
+    const TaskResult rp = Run(p, up);
+    const TaskResult rm = central ? Run(p, um) : TaskResult();
+    if (!rp.ok() || !rm.ok()) {
+      throw std::runtime_error(name() + ": finite-difference Jacobian: the task perturbed in U[" +
+                               std::to_string(j + 1) +
+                               "] diverged: " + (rp.ok() ? rm.message : rp.message));
+    }
+    jacobian->col(j) =
+        central ? Eigen::VectorXd((rp.y - rm.y) / (2 * step)) : Eigen::VectorXd((rp.y - y) / step);
+    up[j] = um[j] = u[j];
+  }
+  return (central ? 2.0 : 1.0) * nu();
 }
 
 void Plant::AddMeasurementNoise(TaskResult* result) {

@@ -46,6 +46,10 @@ struct TaskResult {
   bool ok() const { return status == TaskStatus::kOk; }
 };
 
+/// How a Jacobian ∂Y/∂U is differenced: forward, from Y(U) and NU perturbed runs; central,
+/// from 2·NU.
+enum class Differences { kForward, kCentral };
+
 class Plant {
  public:
   virtual ~Plant() = default;
@@ -70,6 +74,20 @@ class Plant {
   /// Adds this plant's measurement noise to a successful result (none if disabled); a noise
   /// so large that ‖Y‖ overflows makes the task diverged.
   void AddMeasurementNoise(TaskResult* result);
+
+  /// ∂Y/∂U at (p, U) by differences of `step` in each component of U into *jacobian
+  /// (NY × NU): forward, column i = (Y(U + step·e_i) − y) / step with y = Y(U) as measured;
+  /// central, (Y(U + step·e_i) − Y(U − step·e_i)) / (2·step), y unused (may be empty). The
+  /// same numbers as those runs of Run(), which a plant may compute with less simulation
+  /// (the arm: a perturbed run begins at the knot where its weight begins to act, from the
+  /// state the run at U reached there). Returns the simulation it took, in runs (a run
+  /// begun at a knot counts as the fraction of the steps it takes). Throws
+  /// std::invalid_argument on bad input (as Run), std::runtime_error naming the component if
+  /// a perturbed run diverges.
+  double Jacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                  const Eigen::Ref<const Eigen::VectorXd>& u,
+                  const Eigen::Ref<const Eigen::VectorXd>& y, double step, Differences differences,
+                  Eigen::MatrixXd* jacobian);
 
   /// A deep copy, including the noise stream's state.
   virtual std::unique_ptr<Plant> Clone() const = 0;
@@ -114,8 +132,23 @@ class Plant {
   virtual void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                         const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                         TaskResult* result) = 0;
+  /// Jacobian() with its input checked; the default makes NU (forward) or 2·NU (central)
+  /// runs of Run(). Called only without measurement noise on this plant (with it, the
+  /// default is used: every run draws its noise).
+  virtual double DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                            const Eigen::Ref<const Eigen::VectorXd>& u,
+                            const Eigen::Ref<const Eigen::VectorXd>& y, double step,
+                            Differences differences, Eigen::MatrixXd* jacobian);
+  /// Checks p (its size, finiteness, and the box unless extrapolation is allowed) and U.
+  void CheckTask(const Eigen::Ref<const Eigen::VectorXd>& p,
+                 const Eigen::Ref<const Eigen::VectorXd>& u) const;
 
  private:
+  double DefaultJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                         const Eigen::Ref<const Eigen::VectorXd>& u,
+                         const Eigen::Ref<const Eigen::VectorXd>& y, double step,
+                         Differences differences, Eigen::MatrixXd* jacobian);
+
   bool allow_extrapolation_ = false;
   double noise_stddev_ = 0.0;
   Rng noise_rng_{0};
