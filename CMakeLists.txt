@@ -80,6 +80,7 @@ configure_file(src/io/version.h.in ${CMAKE_BINARY_DIR}/generated/taskff_version.
 target_include_directories(taskff_io PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
 add_library(taskff_numerics
+  src/numerics/bootstrap.cc
   src/numerics/bspline.cc
   src/numerics/certainty_equivalent.cc
   src/numerics/change_detector.cc
@@ -283,7 +284,7 @@ if(TASKFF_BUILD_TESTS)
     endforeach()
   endmacro()
 
-  taskff_test_files(files output_folder bspline task_box random rbf rls change_detector
+  taskff_test_files(files output_folder bootstrap bspline task_box random rbf rls change_detector
                     levenberg_marquardt)  # (the io layer's tests too)
   taskff_add_tests(numerics_tests unit taskff_numerics ${files})
   if(TASKFF_PCH)  # the tests' headers, GoogleTest with them, parsed once for every test
