@@ -111,13 +111,18 @@ TEST(FeedforwardBasis, FirstSpanIsWhereACoefficientBeginsToAct) {
           EXPECT_EQ(out[0], 0.0);
           largest = std::max(largest, std::abs(out[1]));
         }
-        if (s < first) EXPECT_EQ(largest, 0.0) << "degree " << degree << " k " << k << " s " << s;
-        if (s == first) EXPECT_GT(largest, 0.01) << "degree " << degree << " k " << k;
+        if (s < first) {
+          EXPECT_EQ(largest, 0.0) << "degree " << degree << " k " << k << " s " << s;
+        }
+        if (s == first) {
+          EXPECT_GT(largest, 0.01) << "degree " << degree << " k " << k;
+        }
       }
     }
     // The papers' hats: coefficient k is u(τ_{k+1}), nonzero from τ_k.
-    if (degree == 1)
+    if (degree == 1) {
       for (int k = 0; k < b.weights_per_channel(); ++k) EXPECT_EQ(b.FirstSpan(k), k);
+    }
   }
 }
 
