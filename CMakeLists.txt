@@ -130,6 +130,7 @@ target_link_libraries(taskff_learners PUBLIC taskff_plants PRIVATE taskff_warnin
 add_library(taskff_experiments
   src/experiments/checkpoint.cc
   src/experiments/comparison.cc
+  src/experiments/comparison_stats.cc
   src/experiments/heldout_pool.cc
   src/experiments/learning_probes.cc
   src/experiments/refinement.cc

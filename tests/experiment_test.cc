@@ -162,16 +162,33 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_EQ(table[0]["label"], "zero");
   EXPECT_EQ(table[0]["reduction_median"], 1.0);  // zero against zero
   const auto md = Lines(ReadTextFile(out + "/comparison.md"));
-  ASSERT_EQ(md.size(), 10u);
-  EXPECT_EQ(md[0].rfind("| learner | R at 3 (median, min–max) | R median | R min | R max | "
-                        "learning runs (median) |",
+  const auto line = [&](const std::string& prefix) {  // the index of the first line with it
+    for (std::size_t i = 0; i < md.size(); ++i)
+      if (md[i].rfind(prefix, 0) == 0) return i;
+    ADD_FAILURE() << "no line begins with '" << prefix << "'";
+    return md.size();
+  };
+  EXPECT_NE(md[0].find("2 seeds: fewer than five; every interval here is unreliable"),
+            std::string::npos)
+      << md[0];
+  const std::size_t header = line(
+      "| learner | R at 3 [95 %] | R [95 %] | R min–max | learning runs (median) |");
+  ASSERT_LT(header + 2, md.size());
+  EXPECT_EQ(md[header + 2].rfind("| zero | 1 [1, 1] | 1 [1, 1] | 1–1 | 6 |", 0), 0u)
+      << md[header + 2];  // 6 tasks; zero against zero, on every resample
+  // Then R within budgets of learning runs: 100 holds every run here.
+  const std::size_t budgets = line("| learning runs at most | R zero | R adaptive |");
+  ASSERT_LT(budgets + 2, md.size());
+  EXPECT_EQ(md[budgets + 2].rfind("| 100 | 1 [1, 1] | ", 0), 0u) << md[budgets + 2];
+  // And the pair, at the last checkpoint and within the budget.
+  line("| adaptive | zero | last checkpoint | ");
+  line("| adaptive | zero | within 100 learning runs | ");
+  const std::string pairs = ReadTextFile(out + "/comparison_pairs.csv");
+  EXPECT_EQ(pairs.rfind("a,b,at,ratio,ratio_lo,ratio_hi,p_improvement,p_lo,p_hi,resolved,note\n"
+                        "adaptive,zero,last checkpoint,",
                         0),
             0u)
-      << md[0];
-  EXPECT_EQ(md[2].rfind("| zero | 1 (1–1) | 1 | 1 | 1 | 6 |", 0), 0u) << md[2];  // 6 tasks
-  // Then R within budgets of learning runs: 100 holds every run here.
-  EXPECT_EQ(md[7], "| learning runs at most | R zero | R adaptive |");
-  EXPECT_EQ(md[9].rfind("| 100 | 1.00 | ", 0), 0u) << md[9];
+      << pairs;
   EXPECT_EQ(table[1]["learning_runs"], 6);
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_runs.csv"));
   // The held-out R at every checkpoint (0 is not one here; 3 and the last, 6), per learner.
@@ -179,8 +196,9 @@ TEST(Experiment, CompareWritesTheTable) {
   ASSERT_EQ(heldout.size(), 3u);
   EXPECT_EQ(
       heldout[0],
-      "tasks,zero_r_median,zero_r_min,zero_r_max,adaptive_r_median,adaptive_r_min,adaptive_r_max");
-  EXPECT_EQ(heldout[1].rfind("3,1,1,1,", 0), 0u) << heldout[1];
+      "tasks,zero_r_median,zero_r_min,zero_r_max,zero_r_lo,zero_r_hi,adaptive_r_median,adaptive_r_"
+      "min,adaptive_r_max,adaptive_r_lo,adaptive_r_hi");
+  EXPECT_EQ(heldout[1].rfind("3,1,1,1,1,1,", 0), 0u) << heldout[1];
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_heldout.png"));
   // Labels are printed literally: gnuplot's enhanced text would lower what follows "_".
   EXPECT_NE(ReadTextFile(out + "/comparison_heldout.gp").find("set terminal pngcairo noenhanced"),

@@ -275,7 +275,7 @@ TEST(HostileFolders, AComparisonInWhichEverythingDivergedIsNoResult) {
                                " --set 'compare.table_at=[3]' --set 'compare.seeds=[1]'");
   ExpectExit(r, 3, "diverged: not a result");
   const std::string table = ReadTextFile(d + "/comparison.md");
-  EXPECT_NE(table.find("| diverged | diverged | diverged |"), std::string::npos) << table;
+  EXPECT_NE(table.find("| diverged | diverged | diverged–diverged |"), std::string::npos) << table;
   EXPECT_EQ(table.find("inf"), std::string::npos) << table;
   const std::string csv = ReadTextFile(d + "/comparison.csv");
   EXPECT_EQ(csv.find("inf,inf,inf"), std::string::npos) << csv;

@@ -38,20 +38,27 @@ TEST(Report, TheTableHoldsBothRunsAndCarriesTheShorterOnesLastValue) {
   const std::string out = testing_util::FreshTempDir("taskff_report_out");
   const std::string table = WriteRunsReport(out, {{"papers", papers}, {"least_squares", ls}});
   const RunResult a = LoadRunResult(papers), b = LoadRunResult(ls);
-  // rows 0, 5, 10 (both), 20 (the papers' run carried)
-  char row[256];
-  std::snprintf(row, sizeof row, "| 5 | %.2f | — |", a.checkpoints[1].reduction);
-  EXPECT_NE(table.find(row), std::string::npos) << table;
-  std::snprintf(row, sizeof row, "| 10 | %.2f | %.2f |", a.checkpoints[2].reduction,
-                b.checkpoints[1].reduction);
-  EXPECT_NE(table.find(row), std::string::npos) << table;
-  std::snprintf(row, sizeof row, "| 20 | %.2f † | %.2f |", a.checkpoints[2].reduction,
-                b.checkpoints[2].reduction);
-  EXPECT_NE(table.find(row), std::string::npos) << table;
+  // rows 0, 5, 10 (both), 20 (the papers' run carried), each R with its interval
+  const auto row = [&](const std::string& tasks) {
+    const std::size_t at = table.find("\n| " + tasks + " | ");
+    EXPECT_NE(at, std::string::npos) << tasks << "\n" << table;
+    return at == std::string::npos ? std::string()
+                                   : table.substr(at + 1, table.find('\n', at + 1) - at - 1);
+  };
+  const auto r = [](double x) { return FormatSignificant(x, 3) + " ["; };
+  EXPECT_EQ(row("5").rfind("| 5 | " + r(a.checkpoints[1].reduction), 0), 0u) << row("5");
+  EXPECT_NE(row("5").find("] | — |"), std::string::npos) << row("5");
+  EXPECT_NE(row("10").find("] | " + r(b.checkpoints[1].reduction)), std::string::npos) << row("10");
+  EXPECT_EQ(row("20").rfind("| 20 | " + r(a.checkpoints[2].reduction), 0), 0u) << row("20");
+  EXPECT_NE(row("20").find("] † | " + r(b.checkpoints[2].reduction)), std::string::npos)
+      << row("20");
+  EXPECT_NE(table.find("| least_squares | papers | last checkpoint | "), std::string::npos)
+      << table;
   EXPECT_NE(table.find("† a shorter run's last value, carried"), std::string::npos);
   EXPECT_EQ(ReadTextFile(out + "/main_table.md"), table);
   const std::string csv = ReadTextFile(out + "/main_table.csv");
-  EXPECT_NE(csv.find("tasks,R_papers,carried_papers,R_least_squares,carried_least_squares"),
+  EXPECT_NE(csv.find("tasks,R_papers,carried_papers,R_lo_papers,R_hi_papers,R_least_squares,"
+                     "carried_least_squares,R_lo_least_squares,R_hi_least_squares"),
             std::string::npos)
       << csv;
   EXPECT_NE(csv.find("\n20," + FormatDouble(a.checkpoints[2].reduction) + ",1,"), std::string::npos)

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "src/experiments/comparison_stats.h"
 #include "src/experiments/run.h"
 #include "src/experiments/runs_plot.h"
 #include "src/io/csv.h"
@@ -28,15 +29,21 @@ std::string LearnerColor(std::size_t l) {
   return std::string("rgb '") + kColors[l % 12] + "'";
 }
 
-// The plot clause of a comparison: per learner, its min–max band and its median as a
-// line (`with` is "lines" or "linespoints"), from a CSV whose columns 2, 3, 4 (and so on,
-// three per learner) hold median, min and max.
+std::vector<std::string> LearnerColors(std::size_t n) {
+  std::vector<std::string> colors;
+  for (std::size_t l = 0; l < n; ++l) colors.push_back(LearnerColor(l));
+  return colors;
+}
+
+// The plot clause of a comparison: per learner, a band and its median as a line (`with`
+// is "lines" or "linespoints"), from a CSV whose columns from 2 on hold, `stride` per
+// learner, the median, then at offsets `band` and `band` + 1 the band's bounds.
 std::string BandPlot(const std::string& csv, const std::vector<LearnerSpec>& learners,
-                     const char* with) {
+                     const char* with, int stride = 3, int band = 1) {
   std::ostringstream gp;
   for (std::size_t l = 0; l < learners.size(); ++l) {
-    const int c = 2 + 3 * static_cast<int>(l);
-    gp << (l ? ", " : "") << "'" << csv << "' every ::1 using 1:" << c + 1 << ":" << c + 2
+    const int c = 2 + stride * static_cast<int>(l);
+    gp << (l ? ", " : "") << "'" << csv << "' every ::1 using 1:" << c + band << ":" << c + band + 1
        << " with filledcurves lc " << LearnerColor(l) << " notitle, '' every ::1 using 1:" << c
        << " with " << with << " lw 2 lc " << LearnerColor(l) << " title "
        << GnuplotQuote(learners[l].label);
@@ -62,32 +69,39 @@ void AppendRFields(const double* range, std::vector<std::string>* row) {
 }
 
 // comparison_heldout.csv and its plot: median, min and max over seeds of the held-out R
-// at every checkpoint, per learner (every run of a comparison has the same checkpoints).
+// at every checkpoint, per learner (every run of a comparison has the same checkpoints),
+// and the median's 95 % interval (the plot's band).
 void WriteHeldoutComparison(const std::string& out_dir, const Scene& scene,
-                            const std::vector<std::vector<const RunResult*>>& by_learner) {
+                            const std::vector<std::vector<const RunResult*>>& by_learner,
+                            const ComparisonStats& stats) {
   std::vector<std::string> header = {"tasks"};
   for (const LearnerSpec& spec : scene.compare_learners) {
-    for (const char* s : {"_r_median", "_r_min", "_r_max"}) header.push_back(spec.label + s);
+    for (const char* s : {"_r_median", "_r_min", "_r_max", "_r_lo", "_r_hi"})
+      header.push_back(spec.label + s);
   }
   CsvWriter csv(out_dir + "/comparison_heldout.csv", header);
-  for (const Checkpoint& cp : by_learner.front().front()->checkpoints) {
-    std::vector<std::string> row = {std::to_string(cp.tasks)};
+  const std::vector<Checkpoint>& checkpoints = by_learner.front().front()->checkpoints;
+  for (std::size_t c = 0; c < checkpoints.size(); ++c) {
+    std::vector<std::string> row = {std::to_string(checkpoints[c].tasks)};
     for (std::size_t l = 0; l < by_learner.size(); ++l) {
       double range[3];
-      MedianAndRange(ReductionsAt(by_learner[l], cp.tasks), range);
+      MedianAndRange(ReductionsAt(by_learner[l], checkpoints[c].tasks), range);
       AppendRFields(range, &row);
+      const Estimate e = stats.AtCheckpoint(l, c);
+      row.push_back(e.has_value() ? RField(RankedR(e.lo)) : "");
+      row.push_back(e.has_value() ? RField(RankedR(e.hi)) : "");
     }
     csv.Row(row);
   }
   csv.Close();
   std::ostringstream gp;
   gp << "set title "
-     << GnuplotQuote(scene.name + ": held-out R, median and range over " +
-                     std::to_string(by_learner.front().size()) + " seeds")
-     << "\nset xlabel 'tasks learned'\nset ylabel 'R'\nset logscale y\nset grid\nset key outside "
-        "right top\n"
+     << GnuplotQuote(scene.name + ": held-out R, median over " +
+                     std::to_string(by_learner.front().size()) + " seeds, 95 % interval")
+     << "\nset xlabel 'tasks learned'\nset ylabel 'R = mean ‖Y(0)‖ / mean ‖Y‖'\nset logscale "
+        "y\nset grid\nset key outside right top\n"
      << "set style fill transparent solid 0.15 noborder\nplot "
-     << BandPlot("comparison_heldout.csv", scene.compare_learners, "linespoints");
+     << BandPlot("comparison_heldout.csv", scene.compare_learners, "linespoints", 5, 3);
   Plot(out_dir, "comparison_heldout", gp.str());
 }
 
@@ -185,14 +199,18 @@ std::vector<double> RefinementMedians(const std::vector<const RunResult*>& runs)
 }
 
 // Per learner: the median over seeds of R and of the learning runs at each checkpoint
-// (every run of a comparison has the same checkpoints), for runs_plot.h.
+// (every run of a comparison has the same checkpoints), with R's interval as the band
+// and the learner's colour, for runs_plot.h.
 std::vector<RunsSeries> ComparisonSeries(
-    const Scene& scene, const std::vector<std::vector<const RunResult*>>& by_learner) {
+    const Scene& scene, const std::vector<std::vector<const RunResult*>>& by_learner,
+    const ComparisonStats& stats) {
   std::vector<RunsSeries> series;
   for (std::size_t l = 0; l < by_learner.size(); ++l) {
     const LearnerSpec& spec = scene.compare_learners[l];
-    RunsSeries s{spec.label, {}, TraitsOfLearner(spec.name).oracle};
+    RunsSeries s{spec.label, {}, TraitsOfLearner(spec.name).oracle, {}, LearnerColor(l)};
     for (std::size_t c = 0; c < by_learner[l].front()->checkpoints.size(); ++c) {
+      const Estimate e = stats.AtCheckpoint(l, c);
+      s.band.emplace_back(e.has_value() ? RankedR(e.lo) : NAN, e.has_value() ? RankedR(e.hi) : NAN);
       std::vector<double> runs, r;
       for (const RunResult* run : by_learner[l]) {
         runs.push_back(static_cast<double>(run->checkpoints[c].runs.total()));
@@ -212,24 +230,28 @@ Json RefinementJson(const std::vector<double>& rj) {
 }
 
 // comparison.csv (deterministic: the same for any --jobs), comparison.md (with the
-// wall-clock seconds) and the table as JSON.
+// wall-clock seconds, the intervals, the paired differences) and the table as JSON.
 Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
-                          const std::vector<CompareJob>& all) {
+                          const std::vector<CompareJob>& all, const ComparisonStats& stats) {
   const std::vector<std::vector<const RunResult*>> by_learner = ByLearner(scene, all);
   std::ofstream md(out_dir + "/comparison.md");
+  md << stats.SeedsNote();
+  md << "R: the median over " << stats.seeds()
+     << " seeds of each seed's held-out R, with its 95 % interval in brackets (a bootstrap "
+        "resampling seeds and, within each, held-out tasks: docs/statistics.md).\n\n";
   md << "| learner |";
-  for (int at : scene.compare_table_at) md << " R at " << at << " (median, min–max) |";
+  for (int at : scene.compare_table_at) md << " R at " << at << " [95 %] |";
   std::size_t refined = 0;
   for (const auto& runs : by_learner) refined = std::max(refined, RefinementMedians(runs).size());
-  md << " R median | R min | R max |";
+  md << " R [95 %] | R min–max |";
   for (std::size_t j = 2; j <= refined; ++j) md << " R_" << j << " (median) |";
   md << " learning runs (median) | tasks to R=10 (median) | tasks to R=20 (median) | time per "
         "run (s) |\n|---|";
-  for (std::size_t i = 0; i < scene.compare_table_at.size() + 7 + (refined ? refined - 1 : 0); ++i)
+  for (std::size_t i = 0; i < scene.compare_table_at.size() + 6 + (refined ? refined - 1 : 0); ++i)
     md << "---|";
   md << "\n";
-  std::vector<std::string> columns = {"learner_index", "seeds",        "r_median",
-                                      "r_min",         "r_max",        "tasks_to_r10",
+  std::vector<std::string> columns = {"learner_index", "seeds", "r_median",     "r_min",
+                                      "r_max",         "r_lo",  "r_hi",         "tasks_to_r10",
                                       "tasks_to_r20",  "learning_runs"};
   for (std::size_t j = 1; j <= refined; ++j) columns.push_back("r_refined_" + std::to_string(j));
   CsvWriter csv(out_dir + "/comparison.csv", columns);
@@ -239,20 +261,19 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
     std::vector<double> row = ComparisonRow(all, l);
     row.insert(row.begin(), static_cast<double>(l));
     const std::vector<double> rj = RefinementMedians(by_learner[l]);
+    const Estimate last = stats.AtCheckpoint(l, by_learner[l].front()->checkpoints.size() - 1);
     std::vector<std::string> csv_row = {std::to_string(l), FormatDouble(row[1])};
     AppendRFields(&row[2], &csv_row);
+    csv_row.push_back(last.has_value() ? RField(RankedR(last.lo)) : "");
+    csv_row.push_back(last.has_value() ? RField(RankedR(last.hi)) : "");
     for (int c : {5, 6, 8}) csv_row.push_back(FormatDouble(row[c]));  // all but the seconds
     for (std::size_t j = 0; j < refined; ++j)
       csv_row.push_back(RField(j < rj.size() ? rj[j] : NAN));
     csv.Row(csv_row);
     md << "| " << spec.label << " | ";
-    for (int at : scene.compare_table_at) {
-      double range[3];
-      MedianAndRange(ReductionsAt(by_learner[l], at), range);
-      md << RCell(range[0], 4, FormatSignificant) << " (" << RCell(range[1], 4, FormatSignificant)
-         << "–" << RCell(range[2], 4, FormatSignificant) << ") | ";
-    }
-    for (int c = 2; c <= 4; ++c) md << RCell(row[c], 4, FormatSignificant) << " | ";
+    for (int at : scene.compare_table_at) md << IntervalCell(stats.AtTasks(l, at)) << " | ";
+    md << IntervalCell(last) << " | " << RCell(row[3], 4, FormatSignificant) << "–"
+       << RCell(row[4], 4, FormatSignificant) << " | ";
     for (std::size_t j = 2; j <= refined; ++j)
       md << (j <= rj.size() ? RCell(rj[j - 1], 4, FormatSignificant) : "—") << " | ";
     md << FormatCount(row[8]) << " | ";
@@ -262,6 +283,8 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
                      {"reduction_median", RJson(row[2])},
                      {"reduction_min", RJson(row[3])},
                      {"reduction_max", RJson(row[4])},
+                     {"reduction_lo", last.has_value() ? RJson(RankedR(last.lo)) : Json()},
+                     {"reduction_hi", last.has_value() ? RJson(RankedR(last.hi)) : Json()},
                      {"tasks_to_r10", JsonNumber(row[5])},
                      {"tasks_to_r20", JsonNumber(row[6])},
                      {"seconds", row[7]},
@@ -269,11 +292,18 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
                      {"refinement", RefinementJson(rj)}});
   }
   csv.Close();
-  const std::vector<RunsSeries> series = ComparisonSeries(scene, by_learner);
-  md << "\nHeld-out R (median over seeds) within a budget of learning runs:\n\n"
-     << BudgetTable(series);
+  const std::vector<RunsSeries> series = ComparisonSeries(scene, by_learner, stats);
+  md << "\nHeld-out R (median over seeds [95 % interval]) within a budget of learning runs:\n\n"
+     << BudgetTable(series, [&](std::size_t l, double budget) {
+          return IntervalCell(stats.WithinBudget(l, budget), 3);
+        });
+  md << "\nPaired differences (the same draws of seeds and held-out tasks for both learners): "
+        "the ratio of their R and the probability that a does better than b on a seed's "
+        "held-out task, P(a > b), with 95 % intervals; **not resolved** where the ratio's "
+        "interval includes 1 (comparison_pairs.csv):\n\n"
+     << stats.WritePairs(out_dir, RunBudgets(series));
   PlotReductionAgainstRuns(out_dir, "comparison_runs",
-                           scene.name + ": held-out R (median over seeds) against learning runs",
+                           scene.name + ": held-out R (median over seeds, 95 % interval) against learning runs",
                            series);
   return table;
 }
@@ -351,8 +381,19 @@ Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,
       all.push_back(std::move(job));
     }
   }
-  WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all));
-  Json table = WriteComparisonTable(out_dir, scene, all);
+  std::vector<std::string> labels;
+  std::vector<bool> oracle;
+  for (const LearnerSpec& spec : scene.compare_learners) {
+    labels.push_back(spec.label);
+    oracle.push_back(TraitsOfLearner(spec.name).oracle);
+  }
+  const ComparisonStats stats(ByLearner(scene, all), labels, oracle);
+  WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all), stats);
+  Json table = WriteComparisonTable(out_dir, scene, all, stats);
+  stats.WriteProfile(out_dir,
+                     scene.name + ": performance profiles at the last checkpoint, over " +
+                         std::to_string(stats.seeds()) + " seeds",
+                     LearnerColors(labels.size()));
   WriteComparisonCurves(out_dir, scene, all, dirs.front().size());
   return table;
 }

@@ -10,6 +10,7 @@
 
 #include "learners/learner.h"
 #include "src/experiments/results.h"
+#include "src/experiments/comparison_stats.h"
 #include "src/experiments/runs_plot.h"
 #include "src/io/csv.h"
 #include "src/io/files.h"
@@ -129,38 +130,56 @@ std::vector<RunsSeries> Series(const std::vector<LoadedRun>& runs) {
 // The table: a row per checkpoint of any run; a run without that checkpoint shows its last
 // value (marked †) past its end and "—" inside it.
 void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std::string* markdown) {
+  std::vector<std::vector<const RunResult*>> one_seed;
+  std::vector<std::string> labels;
+  std::vector<bool> oracle;
+  for (const LoadedRun& r : runs) {
+    one_seed.push_back({&r.result});
+    labels.push_back(r.run.label);
+    oracle.push_back(Series({r}).front().oracle);
+  }
+  const ComparisonStats stats(one_seed, labels, oracle);
   std::set<int> at;
   for (const LoadedRun& r : runs)
     for (const Checkpoint& c : r.result.checkpoints) at.insert(c.tasks);
   std::ostringstream md, csv;
-  md << "| tasks |";
+  md << "R of each run on the shared held-out set, with a 95 % interval over its held-out tasks "
+        "(one seed per run: the interval does not cover the variation between seeds; "
+        "docs/statistics.md).\n\n| tasks |";
   csv << "tasks";
   for (const LoadedRun& r : runs) {
     md << " R " << r.run.label << " (" << r.result.summary.value("name", "") << ") |";
-    csv << ",R_" << r.run.label << ",carried_" << r.run.label;
+    csv << ",R_" << r.run.label << ",carried_" << r.run.label << ",R_lo_" << r.run.label
+        << ",R_hi_" << r.run.label;
   }
   md << "\n|---|";
   for (std::size_t i = 0; i < runs.size(); ++i) md << "---|";
   md << "\n";
   csv << "\n";
   bool any_carried = false;
+  const auto bounds = [](const Estimate& e) {
+    return "," + (e.has_value() ? RField(RankedR(e.lo)) : "") + "," +
+           (e.has_value() ? RField(RankedR(e.hi)) : "");
+  };
   for (int tasks : at) {
     md << "| " << tasks << " |";
     csv << tasks;
-    for (const LoadedRun& r : runs) {
-      const std::vector<Checkpoint>& cs = r.result.checkpoints;
+    for (std::size_t l = 0; l < runs.size(); ++l) {
+      const std::vector<Checkpoint>& cs = runs[l].result.checkpoints;
       const auto it =
           std::find_if(cs.begin(), cs.end(), [&](const Checkpoint& c) { return c.tasks == tasks; });
       if (it != cs.end()) {
-        md << " " << RCell(RankedR(it->reduction), 2) << " |";
-        csv << "," << RField(RankedR(it->reduction)) << ",0";
+        const Estimate e = stats.AtTasks(l, tasks);
+        md << " " << IntervalCell(e) << " |";
+        csv << "," << RField(RankedR(it->reduction)) << ",0" << bounds(e);
       } else if (tasks > cs.back().tasks) {
-        md << " " << RCell(RankedR(cs.back().reduction), 2) << " † |";
-        csv << "," << RField(RankedR(cs.back().reduction)) << ",1";
+        const Estimate e = stats.AtCheckpoint(l, cs.size() - 1);
+        md << " " << IntervalCell(e) << " † |";
+        csv << "," << RField(RankedR(cs.back().reduction)) << ",1" << bounds(e);
         any_carried = true;
       } else {
         md << " — |";
-        csv << ",,0";
+        csv << ",,0,,";
       }
     }
     md << "\n";
@@ -186,8 +205,17 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
     md << " " << FormatFixed(r.result.timing.at("total_s").get<double>(), 1) << " |";
   md << "\n";
   if (any_carried) md << "\n† a shorter run's last value, carried (it ran no more tasks)\n";
-  md << "\nHeld-out R within a budget of learning runs (each run's last checkpoint within it):\n\n"
-     << BudgetTable(Series(runs));
+  const std::vector<RunsSeries> series = Series(runs);
+  md << "\nHeld-out R [95 % over held-out tasks] within a budget of learning runs (each run's "
+        "last checkpoint within it):\n\n"
+     << BudgetTable(series, [&](std::size_t l, double budget) {
+          return IntervalCell(stats.WithinBudget(l, budget));
+        });
+  md << "\nPaired differences on the same held-out tasks (resampled together; one seed each): the "
+        "ratio of the runs' R and the probability that a does better than b on a held-out task, "
+        "P(a > b), with 95 % intervals; **not resolved** where the ratio's interval includes 1 "
+        "(pairs.csv):\n\n"
+     << stats.WritePairs(dir, RunBudgets(series), "pairs.csv");
   *markdown = md.str();
   WriteFileDurably(dir + "/main_table.md", *markdown);
   WriteFileDurably(dir + "/main_table.csv", csv.str());
@@ -328,7 +356,7 @@ ReportRun ParseReportRun(const std::string& text) {
 std::vector<std::string> ReportFileNames() {
   std::vector<std::string> names = {"main_table.md",      "main_table.csv", "learning_curves.csv",
                                     "heldout_curves.csv", "runs_plot.csv",  "test_motion.csv",
-                                    "motion_strip.png"};
+                                    "motion_strip.png",   "pairs.csv"};
   for (const char* plot : {"learning_curves", "runs_plot", "test_motion"}) {
     for (const std::string& f : PlotFiles(plot)) names.push_back(f);
   }

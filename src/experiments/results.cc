@@ -308,6 +308,44 @@ void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& r
 
 namespace {
 
+// A column of heldout.csv as numbers ("inf" for a diverged task).
+std::vector<double> HeldoutColumn(const CsvTable& t, const std::string& name,
+                                  const std::string& what) {
+  const std::size_t c = t.Column(name, what);
+  std::vector<double> v;
+  for (std::size_t k = 0; k < t.rows.size(); ++k)
+    v.push_back(CsvNumber(t.rows[k][c], what + ": row " + std::to_string(k + 1) + ", " + name));
+  return v;
+}
+
+// Every checkpoint's ‖Y‖ per held-out task from heldout.csv, checked against summary.json's
+// means: the U = 0 column is the one of the checkpoint's plant (the epoch whose mean it
+// reports), and the checkpoint's own column must give its mean.
+void ReadHeldoutNorms(const std::string& dir, const std::string& text,
+                      std::vector<Checkpoint>* checkpoints) {
+  const std::string what = "'" + dir + "/heldout.csv'";
+  const CsvTable t = ParseCsv(text, what);
+  std::vector<std::vector<double>> zero;
+  for (const std::string& name : t.header)
+    if (name.rfind("norm_y0", 0) == 0) zero.push_back(HeldoutColumn(t, name, what));
+  const auto same = [](double a, double b) {
+    return a == b || std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b));
+  };
+  for (Checkpoint& cp : *checkpoints) {
+    cp.norm_y = HeldoutColumn(t, "norm_y_k" + std::to_string(cp.tasks), what);
+    cp.norm_y0.clear();
+    for (const std::vector<double>& z : zero)
+      if (same(Mean(z), cp.mean_y0)) cp.norm_y0 = z;
+    if (cp.norm_y0.empty() || !same(Mean(cp.norm_y), cp.mean_y)) {
+      throw std::invalid_argument(what + " does not hold the held-out means summary.json gives at " +
+                                  std::to_string(cp.tasks) + " tasks");
+    }
+  }
+  Checkpoint& last = checkpoints->back();
+  for (std::size_t j = 2; j <= last.refinement.size(); ++j)
+    last.refined_norm_y.push_back(HeldoutColumn(t, "norm_y_refined" + std::to_string(j), what));
+}
+
 RunResult ReadRunFolder(const std::string& dir) {
   const OutputMarker marker = ReadOutputMarker(dir, OutputKind::kRun);
   auto read = [&](const std::string& name) {
@@ -335,6 +373,7 @@ RunResult ReadRunFolder(const std::string& dir) {
     by_runs[j] = NormsFromJson(Json::array({refinement.at(std::to_string(j + 1))}))[0];
   const Json& runs = r.summary.at("plant_runs");
   r.plant_runs = {LearningRuns::FromJson(runs), IntegerAs<long>(runs.at("heldout"), "heldout")};
+  ReadHeldoutNorms(dir, ReadSealedFile(dir, "heldout.csv", marker), &r.checkpoints);
   const std::string what = "'" + dir + "/curve.csv'";
   const CsvTable curve = ParseCsv(ReadSealedFile(dir, "curve.csv", marker), what);
   const std::size_t norm_y = curve.Column("norm_y", what);

@@ -8,6 +8,7 @@
 // ceiling, whose runs are made while it is evaluated) a horizontal line at its R.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -18,6 +19,8 @@ struct RunsSeries {
   std::string label;
   std::vector<std::pair<double, double>> points;  // (learning runs, R) per checkpoint
   bool oracle = false;                            // drawn as a line at the last R
+  std::vector<std::pair<double, double>> band;    // (lo, hi) per point, drawn as a band; or none
+  std::string color;                              // a gnuplot colour ("rgb '#1b9e77'"); or the cycle's
 };
 
 /// name.csv (label index, runs, R) and name.png in dir, titled `title`.
@@ -36,5 +39,9 @@ double ReductionWithin(const RunsSeries& series, double budget);
 /// column per series ("—" where a series had not spent so little; an oracle marked ‡ and
 /// explained below the table).
 std::string BudgetTable(const std::vector<RunsSeries>& series);
+/// The same table with each cell given by cell(index of the series, budget) (a
+/// comparison's: R with its interval).
+std::string BudgetTable(const std::vector<RunsSeries>& series,
+                        const std::function<std::string(std::size_t, double)>& cell);
 
 }  // namespace taskff

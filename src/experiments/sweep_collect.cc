@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "src/experiments/comparison.h"
+#include "src/experiments/comparison_stats.h"
 #include "src/experiments/scene.h"
 #include "src/experiments/sweep.h"
 #include "src/io/files.h"
@@ -30,6 +31,7 @@ struct CellResult {
   double total_s;
   LearningRuns runs;               // what the learner spent in all (an oracle too)
   std::vector<double> refinement;  // R_1 … R_J of the new-task refinement, if any
+  std::vector<double> final_y0, final_y;  // ‖Y‖ per held-out task at the last checkpoint
 };
 
 // A figure of summary.json: a number, or "nan", "inf", "-inf" as the run writes them.
@@ -62,6 +64,9 @@ CellResult ReadCell(const std::string& dir, const SweepCell& cell, const Json& s
     r.last50 = Figure(on.at("mean_norm_y_last50"));
     const Json timing = Json::parse(ReadRunFile(CellDir(dir, cell), "timing.json"));
     r.total_s = Figure(timing.at("total_s"));
+    const RunResult run = LoadRunResult(CellDir(dir, cell));  // checked against its seal
+    r.final_y0 = run.checkpoints.back().norm_y0;
+    r.final_y = run.checkpoints.back().norm_y;
     return r;
   } catch (const Json::exception& e) {
     throw std::invalid_argument(what + ": summary.json or timing.json is damaged (" + e.what() +
@@ -186,17 +191,34 @@ std::vector<double> RefinedR(const std::vector<const CellResult*>& cells, std::s
   return r;
 }
 
+// The final R of a group of cells (its seeds) with its 95 % interval (comparison_stats.h),
+// or no interval where the cells' held-out sets differ in size.
+std::string FinalRCell(const std::vector<const CellResult*>& cells) {
+  const std::size_t n = cells.front()->final_y.size();
+  for (const CellResult* c : cells)
+    if (c->final_y.size() != n || c->final_y0.size() != n || n == 0) return "—";
+  HeldoutCells h{Eigen::MatrixXd(static_cast<Eigen::Index>(cells.size()), static_cast<Eigen::Index>(n)),
+                 Eigen::MatrixXd(static_cast<Eigen::Index>(cells.size()), static_cast<Eigen::Index>(n))};
+  for (std::size_t s = 0; s < cells.size(); ++s)
+    for (std::size_t t = 0; t < n; ++t) {
+      h.y0(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(t)) = cells[s]->final_y0[t];
+      h.y(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(t)) = cells[s]->final_y[t];
+    }
+  return IntervalCell(
+      PairedBootstrap(static_cast<int>(cells.size()), static_cast<int>(n)).Reduction(h));
+}
+
 void WriteSweepMd(const std::string& dir, const SweepPlan& plan,
                   const std::vector<CellResult>& done, const CollectReport& report) {
   const std::vector<int> at = CheckpointsOf(done);
   std::string table = "|";
   for (const GridField& g : plan.grid) table += " " + g.field + " |";
-  table += " learner | seeds | R final, median (min–max) | learning runs (median) |";
+  table += " learner | seeds | R final, median [95 %] | R min–max | learning runs (median) |";
   const std::size_t refined = RefinementsOf(done);
   for (std::size_t j = 2; j <= refined; ++j) table += " R_" + std::to_string(j) + " (median) |";
   for (int t : at) table += " R at " + std::to_string(t) + " (median) |";
   table += "\n|";
-  for (std::size_t i = 0; i < plan.grid.size() + 4 + (refined > 1 ? refined - 1 : 0) + at.size();
+  for (std::size_t i = 0; i < plan.grid.size() + 5 + (refined > 1 ? refined - 1 : 0) + at.size();
        ++i)
     table += "---|";
   table += "\n";
@@ -206,13 +228,16 @@ void WriteSweepMd(const std::string& dir, const SweepPlan& plan,
     std::ostringstream row;
     row << "|";
     for (std::size_t f = 0; f < plan.grid.size(); ++f) row << " " << g.first[f] << " |";
-    row << " " << g.first.back() << " | " << g.second.size() << " | " << RCell(r[0], 2) << " ("
-        << RCell(r[1], 2) << "–" << RCell(r[2], 2) << ") | " << RunsCell(g.second) << " |";
+    row << " " << g.first.back() << " | " << g.second.size() << " | " << FinalRCell(g.second)
+        << " | " << RCell(r[1], 2) << "–" << RCell(r[2], 2) << " | " << RunsCell(g.second) << " |";
     for (std::size_t j = 2; j <= refined; ++j)
       row << " " << RCell(Median(RefinedR(g.second, j)), 2) << " |";
     for (int t : at) row << " " << RCell(Median(FinalR(g.second, t)), 2) << " |";
     table += row.str() + "\n";
   }
+ table += "\nR final: the median over the seeds of a setting, with its 95 % interval (a bootstrap "
+           "over seeds and held-out tasks, docs/statistics.md; fewer than five seeds make it "
+           "unreliable).\n";
   table += "\n" + std::to_string(report.done) + " of " + std::to_string(plan.cells.size()) +
            " cells done.";
   if (!report.left_out.empty()) {

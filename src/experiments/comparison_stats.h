@@ -1,0 +1,72 @@
+// The statistics of a comparison (src/numerics/bootstrap.h, docs/statistics.md), from its
+// runs' held-out cells (heldout.csv: ‖Y‖ per held-out task at every checkpoint, on the
+// held-out set every learner and seed of a comparison shares):
+//
+// - per learner, R (the median over seeds) with its 95 % interval at every checkpoint and
+//   within every budget of learning runs (each seed's last checkpoint within it);
+// - for every pair of learners (each against the first when there are more than six), at
+//   the last checkpoint and within every budget: the ratio of their R and the probability
+//   of improvement P(a > b), with intervals, and whether the interval resolves them
+//   (comparison_pairs.csv and a table);
+// - per learner, the performance profile at the last checkpoint: the fraction of held-out
+//   cells (seeds × tasks) whose own reduction ‖Y(0)‖/‖Y‖ exceeds τ
+//   (comparison_profile.csv and its plot).
+//
+// Every learner is resampled with the same draws of seeds and tasks, so differences are
+// paired; the same runs give the same numbers.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "src/experiments/results.h"
+#include "src/numerics/bootstrap.h"
+
+namespace taskff {
+
+/// "29.1 [27.6, 31.2]" (digits significant), "diverged" where the value or a bound is, or
+/// "—" with no number.
+std::string IntervalCell(const Estimate& e, int digits = 3);
+
+class ComparisonStats {
+ public:
+  /// runs[l][s]: learner l on seed s, every learner the same seeds and checkpoints, read
+  /// back with their held-out cells (LoadRunResult); oracle[l]: its R at any budget is its
+  /// last (the per-task ceiling). Throws std::invalid_argument when the runs' held-out sets
+  /// differ in size.
+  ComparisonStats(std::vector<std::vector<const RunResult*>> runs, std::vector<std::string> labels,
+                  std::vector<bool> oracle, int resamples = 2000);
+
+  std::size_t learners() const { return runs_.size(); }
+  int seeds() const { return static_cast<int>(runs_.front().size()); }
+  /// Learner l's R at checkpoint c (an index into its checkpoints).
+  Estimate AtCheckpoint(std::size_t l, std::size_t c) const;
+  /// Learner l's R at the checkpoint after `tasks` tasks (no number if it has none).
+  Estimate AtTasks(std::size_t l, int tasks) const;
+  /// Learner l's R within `budget` learning runs (no number where a seed had not spent so
+  /// little).
+  Estimate WithinBudget(std::size_t l, double budget) const;
+
+  /// The pairs' CSV file (comparison_pairs.csv) in out_dir; returns its Markdown table.
+  std::string WritePairs(const std::string& out_dir, const std::vector<double>& budgets,
+                         const std::string& file = "comparison_pairs.csv") const;
+  /// comparison_profile.csv and comparison_profile.png in out_dir.
+  void WriteProfile(const std::string& out_dir, const std::string& title,
+                    const std::vector<std::string>& colors) const;
+  /// What the seeds allow: a warning with fewer than five, else empty.
+  std::string SeedsNote() const;
+
+ private:
+  HeldoutCells Cells(std::size_t l, const std::vector<int>& checkpoint_of_seed) const;
+  std::vector<int> LastCheckpoints(std::size_t l) const;
+  std::vector<int> WithinBudgetCheckpoints(std::size_t l, double budget) const;
+  std::vector<std::pair<std::size_t, std::size_t>> Pairs() const;
+
+  std::vector<std::vector<const RunResult*>> runs_;
+  std::vector<std::string> labels_;
+  std::vector<bool> oracle_;
+  int tasks_ = 0;
+  PairedBootstrap boot_;
+};
+
+}  // namespace taskff
