@@ -21,5 +21,6 @@ void BindPlant(py::module_& m);       // Plant, make_plant
 void BindLearner(py::module_& m);     // LearnerContext, CppLearner, make_learner, register_learner
 void BindExperiment(py::module_& m);  // Scene, load_scene, run, compare
 void BindProbes(py::module_& m);      // Probes (a Python learner's explore and refine)
+void BindStats(py::module_& m);       // the bootstrap of taskff.stats, a run's held-out cells
 
 }  // namespace taskff::python

@@ -30,5 +30,6 @@ PYBIND11_MODULE(_taskff, m) {
   taskff::python::BindLearner(m);
   taskff::python::BindExperiment(m);
   taskff::python::BindProbes(m);
+  taskff::python::BindStats(m);
   taskff::python::InstallPythonResolver();
 }

@@ -25,6 +25,7 @@ pybind11_add_module(taskff_python MODULE
   src/python/bind_learner.cc
   src/python/bind_experiment.cc
   src/python/bind_probes.cc
+  src/python/bind_stats.cc
   src/python/python_learner.cc)
 target_link_libraries(taskff_python PRIVATE taskff_experiments taskff_warnings)
 if(TASKFF_BUILD_RENDER)  # motion_strip.png after a run, as the program draws it

@@ -40,6 +40,7 @@ from .learner import Learner  # noqa: F401
 from .runs import CompareResult, RunResult, compare, default_cache_dir, make_plant, run  # noqa: F401
 from .env import TaskEnv  # noqa: F401
 from . import diagnostics  # noqa: F401  (python3 -m taskff.diagnostics)
+from . import stats  # noqa: F401  (intervals and paired differences of comparisons)
 
 import pathlib as _pathlib
 
@@ -53,5 +54,5 @@ __all__ = [
     "CompareResult", "CppLearner", "DivergedError", "Error", "Learner", "LearnerContext",
     "Outcome", "Plant", "Probes", "RunResult", "Scene", "TaskEnv", "__version__", "compare",
     "default_cache_dir", "diagnostics", "learner_names", "load_scene", "make_learner",
-    "make_plant", "register_learner", "run", "scene_from_dict",
+    "make_plant", "register_learner", "run", "scene_from_dict", "stats",
 ]
