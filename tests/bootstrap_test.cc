@@ -24,7 +24,8 @@ HeldoutCells Simulated(Rng* rng, int seeds, int tasks, double mu, double seed_sd
   HeldoutCells c{Eigen::MatrixXd::Ones(seeds, tasks), Eigen::MatrixXd(seeds, tasks)};
   for (int s = 0; s < seeds; ++s) {
     const double z = rng->Normal();
-    for (int t = 0; t < tasks; ++t) c.y(s, t) = std::exp(mu + seed_sd * z + task_sd * rng->Normal());
+    for (int t = 0; t < tasks; ++t)
+      c.y(s, t) = std::exp(mu + seed_sd * z + task_sd * rng->Normal());
   }
   return c;
 }
@@ -74,7 +75,9 @@ TEST(Bootstrap, IntervalsOfTheProbabilityOfImprovementCoverItsTrueValue) {
     HeldoutCells a = b;
     for (int s = 0; s < seeds; ++s)
       for (int t = 0; t < tasks; ++t) a.y(s, t) *= std::exp(delta + sd * rng.Normal());
-    covered += PairedBootstrap(seeds, tasks, 1000, 5000 + k).ProbabilityOfImprovement(a, b).Contains(truth);
+    covered += PairedBootstrap(seeds, tasks, 1000, 5000 + k)
+                   .ProbabilityOfImprovement(a, b)
+                   .Contains(truth);
   }
   const double coverage = static_cast<double>(covered) / trials;
   std::printf("P(a > b) = %.4f: coverage %.3f (%d trials)\n", truth, coverage, trials);

@@ -171,8 +171,8 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_NE(md[0].find("2 seeds: fewer than five; every interval here is unreliable"),
             std::string::npos)
       << md[0];
-  const std::size_t header = line(
-      "| learner | R at 3 [95 %] | R [95 %] | R min–max | learning runs (median) |");
+  const std::size_t header =
+      line("| learner | R at 3 [95 %] | R [95 %] | R min–max | learning runs (median) |");
   ASSERT_LT(header + 2, md.size());
   EXPECT_EQ(md[header + 2].rfind("| zero | 1 [1, 1] | 1 [1, 1] | 1–1 | 6 |", 0), 0u)
       << md[header + 2];  // 6 tasks; zero against zero, on every resample

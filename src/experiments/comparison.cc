@@ -250,8 +250,8 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
   for (std::size_t i = 0; i < scene.compare_table_at.size() + 6 + (refined ? refined - 1 : 0); ++i)
     md << "---|";
   md << "\n";
-  std::vector<std::string> columns = {"learner_index", "seeds", "r_median",     "r_min",
-                                      "r_max",         "r_lo",  "r_hi",         "tasks_to_r10",
+  std::vector<std::string> columns = {"learner_index", "seeds",        "r_median", "r_min",
+                                      "r_max",         "r_lo",         "r_hi",     "tasks_to_r10",
                                       "tasks_to_r20",  "learning_runs"};
   for (std::size_t j = 1; j <= refined; ++j) columns.push_back("r_refined_" + std::to_string(j));
   CsvWriter csv(out_dir + "/comparison.csv", columns);
@@ -302,9 +302,9 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
         "held-out task, P(a > b), with 95 % intervals; **not resolved** where the ratio's "
         "interval includes 1 (comparison_pairs.csv):\n\n"
      << stats.WritePairs(out_dir, RunBudgets(series));
-  PlotReductionAgainstRuns(out_dir, "comparison_runs",
-                           scene.name + ": held-out R (median over seeds, 95 % interval) against learning runs",
-                           series);
+  PlotReductionAgainstRuns(
+      out_dir, "comparison_runs",
+      scene.name + ": held-out R (median over seeds, 95 % interval) against learning runs", series);
   return table;
 }
 

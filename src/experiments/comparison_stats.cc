@@ -62,14 +62,16 @@ ComparisonStats::ComparisonStats(std::vector<std::vector<const RunResult*>> runs
       tasks_(HeldoutTasks(runs_)),
       boot_(static_cast<int>(runs_.front().size()), tasks_, resamples) {}
 
-HeldoutCells ComparisonStats::Cells(std::size_t l, const std::vector<int>& checkpoint_of_seed) const {
+HeldoutCells ComparisonStats::Cells(std::size_t l,
+                                    const std::vector<int>& checkpoint_of_seed) const {
   const int s_count = seeds();
   HeldoutCells c{Eigen::MatrixXd::Constant(s_count, tasks_, kNaN),
                  Eigen::MatrixXd::Constant(s_count, tasks_, kNaN)};
   for (int s = 0; s < s_count; ++s) {
     const int k = checkpoint_of_seed[static_cast<std::size_t>(s)];
     if (k < 0) continue;  // no checkpoint: NaN, no number
-    const Checkpoint& cp = runs_[l][static_cast<std::size_t>(s)]->checkpoints[static_cast<std::size_t>(k)];
+    const Checkpoint& cp =
+        runs_[l][static_cast<std::size_t>(s)]->checkpoints[static_cast<std::size_t>(k)];
     for (int t = 0; t < tasks_; ++t) {
       c.y0(s, t) = cp.norm_y0[static_cast<std::size_t>(t)];
       c.y(s, t) = cp.norm_y[static_cast<std::size_t>(t)];
@@ -97,8 +99,8 @@ std::vector<int> ComparisonStats::WithinBudgetCheckpoints(std::size_t l, double 
 }
 
 Estimate ComparisonStats::AtCheckpoint(std::size_t l, std::size_t c) const {
-  return boot_.Reduction(Cells(l, std::vector<int>(static_cast<std::size_t>(seeds()),
-                                                   static_cast<int>(c))));
+  return boot_.Reduction(
+      Cells(l, std::vector<int>(static_cast<std::size_t>(seeds()), static_cast<int>(c))));
 }
 
 Estimate ComparisonStats::AtTasks(std::size_t l, int tasks) const {
@@ -128,11 +130,11 @@ std::vector<std::pair<std::size_t, std::size_t>> ComparisonStats::Pairs() const 
 std::string ComparisonStats::WritePairs(const std::string& out_dir,
                                         const std::vector<double>& budgets,
                                         const std::string& file) const {
-  CsvWriter csv(out_dir + "/" + file,
-                {"a", "b", "at", "ratio", "ratio_lo", "ratio_hi", "p_improvement", "p_lo", "p_hi",
-                 "resolved", "note"});
+  CsvWriter csv(out_dir + "/" + file, {"a", "b", "at", "ratio", "ratio_lo", "ratio_hi",
+                                       "p_improvement", "p_lo", "p_hi", "resolved", "note"});
   std::ostringstream md;
-  md << "| a | b | at | R_a / R_b [95 %] | P(a > b) [95 %] | resolved |\n|---|---|---|---|---|---|\n";
+  md << "| a | b | at | R_a / R_b [95 %] | P(a > b) [95 %] | resolved "
+        "|\n|---|---|---|---|---|---|\n";
   for (const auto& [a, b] : Pairs()) {
     std::vector<std::pair<std::string, std::pair<HeldoutCells, HeldoutCells>>> at;
     at.push_back({"last checkpoint", {Cells(a, LastCheckpoints(a)), Cells(b, LastCheckpoints(b))}});
@@ -150,10 +152,10 @@ std::string ComparisonStats::WritePairs(const std::string& out_dir,
                Field(p.value), Field(p.lo), Field(p.hi), resolved, note});
       if (!ratio.has_value() && !p.has_value()) continue;  // neither had spent so little
       md << "| " << labels_[a] << " | " << labels_[b] << " | " << where << " | "
-         << (ratio.has_value() ? FormatSignificant(ratio.value, 3) + " [" +
-                                     FormatSignificant(ratio.lo, 3) + ", " +
-                                     FormatSignificant(ratio.hi, 3) + "]"
-                               : "—")
+         << (ratio.has_value()
+                 ? FormatSignificant(ratio.value, 3) + " [" + FormatSignificant(ratio.lo, 3) +
+                       ", " + FormatSignificant(ratio.hi, 3) + "]"
+                 : "—")
          << " | "
          << (p.has_value() ? FormatFixed(p.value, 2) + " [" + FormatFixed(p.lo, 2) + ", " +
                                  FormatFixed(p.hi, 2) + "]"

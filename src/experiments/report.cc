@@ -9,8 +9,8 @@
 #include <stdexcept>
 
 #include "learners/learner.h"
-#include "src/experiments/results.h"
 #include "src/experiments/comparison_stats.h"
+#include "src/experiments/results.h"
 #include "src/experiments/runs_plot.h"
 #include "src/io/csv.h"
 #include "src/io/files.h"
@@ -149,8 +149,8 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
   csv << "tasks";
   for (const LoadedRun& r : runs) {
     md << " R " << r.run.label << " (" << r.result.summary.value("name", "") << ") |";
-    csv << ",R_" << r.run.label << ",carried_" << r.run.label << ",R_lo_" << r.run.label
-        << ",R_hi_" << r.run.label;
+    csv << ",R_" << r.run.label << ",carried_" << r.run.label << ",R_lo_" << r.run.label << ",R_hi_"
+        << r.run.label;
   }
   md << "\n|---|";
   for (std::size_t i = 0; i < runs.size(); ++i) md << "---|";

@@ -337,7 +337,8 @@ void ReadHeldoutNorms(const std::string& dir, const std::string& text,
     for (const std::vector<double>& z : zero)
       if (same(Mean(z), cp.mean_y0)) cp.norm_y0 = z;
     if (cp.norm_y0.empty() || !same(Mean(cp.norm_y), cp.mean_y)) {
-      throw std::invalid_argument(what + " does not hold the held-out means summary.json gives at " +
+      throw std::invalid_argument(what +
+                                  " does not hold the held-out means summary.json gives at " +
                                   std::to_string(cp.tasks) + " tasks");
     }
   }

@@ -24,7 +24,7 @@ void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
     for (const auto& [runs, r] : s.points)
       if (runs > 0) lowest = std::min(lowest, runs);
   if (!std::isfinite(lowest)) return;  // nothing spent: nothing to draw on a log axis
-  int row = 0;  // rows of the CSV written so far, its header not counted
+  int row = 0;                         // rows of the CSV written so far, its header not counted
   bool banded = false;
   for (std::size_t i = 0; i < series.size(); ++i) {
     const RunsSeries& s = series[i];

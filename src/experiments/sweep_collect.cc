@@ -29,8 +29,8 @@ struct CellResult {
   double reduction, first10,
       last50;  // the final R, the online mean ‖Y‖ of the first 10 and last 50 tasks
   double total_s;
-  LearningRuns runs;               // what the learner spent in all (an oracle too)
-  std::vector<double> refinement;  // R_1 … R_J of the new-task refinement, if any
+  LearningRuns runs;                      // what the learner spent in all (an oracle too)
+  std::vector<double> refinement;         // R_1 … R_J of the new-task refinement, if any
   std::vector<double> final_y0, final_y;  // ‖Y‖ per held-out task at the last checkpoint
 };
 
@@ -197,8 +197,9 @@ std::string FinalRCell(const std::vector<const CellResult*>& cells) {
   const std::size_t n = cells.front()->final_y.size();
   for (const CellResult* c : cells)
     if (c->final_y.size() != n || c->final_y0.size() != n || n == 0) return "—";
-  HeldoutCells h{Eigen::MatrixXd(static_cast<Eigen::Index>(cells.size()), static_cast<Eigen::Index>(n)),
-                 Eigen::MatrixXd(static_cast<Eigen::Index>(cells.size()), static_cast<Eigen::Index>(n))};
+  HeldoutCells h{
+      Eigen::MatrixXd(static_cast<Eigen::Index>(cells.size()), static_cast<Eigen::Index>(n)),
+      Eigen::MatrixXd(static_cast<Eigen::Index>(cells.size()), static_cast<Eigen::Index>(n))};
   for (std::size_t s = 0; s < cells.size(); ++s)
     for (std::size_t t = 0; t < n; ++t) {
       h.y0(static_cast<Eigen::Index>(s), static_cast<Eigen::Index>(t)) = cells[s]->final_y0[t];
@@ -235,9 +236,10 @@ void WriteSweepMd(const std::string& dir, const SweepPlan& plan,
     for (int t : at) row << " " << RCell(Median(FinalR(g.second, t)), 2) << " |";
     table += row.str() + "\n";
   }
- table += "\nR final: the median over the seeds of a setting, with its 95 % interval (a bootstrap "
-           "over seeds and held-out tasks, docs/statistics.md; fewer than five seeds make it "
-           "unreliable).\n";
+  table +=
+      "\nR final: the median over the seeds of a setting, with its 95 % interval (a bootstrap "
+      "over seeds and held-out tasks, docs/statistics.md; fewer than five seeds make it "
+      "unreliable).\n";
   table += "\n" + std::to_string(report.done) + " of " + std::to_string(plan.cells.size()) +
            " cells done.";
   if (!report.left_out.empty()) {

@@ -56,8 +56,10 @@ Estimate NoNumber(std::string why) {
 PairedBootstrap::PairedBootstrap(int seeds, int tasks, int resamples, std::uint64_t seed)
     : seeds_(seeds), tasks_(tasks), resamples_(resamples), seed_(seed) {
   std::ostringstream why;
-  if (seeds < 1) why << "seeds must be at least 1, got " << seeds;
-  else if (tasks < 1) why << "held-out tasks must be at least 1, got " << tasks;
+  if (seeds < 1)
+    why << "seeds must be at least 1, got " << seeds;
+  else if (tasks < 1)
+    why << "held-out tasks must be at least 1, got " << tasks;
   else if (resamples < 100 || resamples > 1000000)
     why << "resamples must be in [100, 1000000], got " << resamples;
   else if (static_cast<double>(seeds) * tasks * resamples > 1e8)
@@ -129,7 +131,8 @@ std::string SeedNote(int seeds) {
 
 std::vector<double> SeedReductions(const HeldoutCells& c) {
   std::vector<double> r;
-  for (Eigen::Index s = 0; s < c.y.rows(); ++s) r.push_back(SeedR(c.y0.row(s).sum(), c.y.row(s).sum()));
+  for (Eigen::Index s = 0; s < c.y.rows(); ++s)
+    r.push_back(SeedR(c.y0.row(s).sum(), c.y.row(s).sum()));
   return r;
 }
 

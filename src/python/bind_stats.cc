@@ -68,7 +68,8 @@ void BindStats(py::module_& m) {
       [](const py::handle& a0, const py::handle& a, int resamples, std::uint64_t seed) {
         const HeldoutCells ca = CellsOf(a0, a, "a");
         const std::vector<double> d = BootstrapFor(ca, resamples, seed).ReductionDistribution(ca);
-        return VectorArray(Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size())));
+        return VectorArray(
+            Eigen::Map<const Eigen::VectorXd>(d.data(), static_cast<Eigen::Index>(d.size())));
       },
       py::arg("a0"), py::arg("a"), py::arg("resamples"), py::arg("seed"));
   m.def(
@@ -93,7 +94,8 @@ void BindStats(py::module_& m) {
         py::list out;
         for (const Checkpoint& cp : r.checkpoints) {
           const auto vec = [](const std::vector<double>& v) {
-            return VectorArray(Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
+            return VectorArray(
+                Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
           };
           out.append(py::make_tuple(cp.tasks, cp.runs.total(), vec(cp.norm_y0), vec(cp.norm_y)));
         }
