@@ -285,7 +285,7 @@ if(TASKFF_BUILD_TESTS)
     endforeach()
   endmacro()
 
-  taskff_test_files(files output_folder bootstrap bspline task_box random rbf rls change_detector
+  taskff_test_files(files output_folder text bootstrap bspline task_box random rbf rls change_detector
                     levenberg_marquardt)  # (the io layer's tests too)
   taskff_add_tests(numerics_tests unit taskff_numerics ${files})
   if(TASKFF_PCH)  # the tests' headers, GoogleTest with them, parsed once for every test

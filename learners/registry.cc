@@ -16,6 +16,7 @@
 #include "learners/sensitivity.h"
 #include "learners/single_task.h"
 #include "learners/zero.h"
+#include "src/io/text.h"
 
 namespace taskff {
 
@@ -86,8 +87,10 @@ const LearnerRegistration& Find(const std::string& name) {
   if (!found) {
     std::string known;
     for (const std::string& n : LearnerNames()) known += (known.empty() ? "" : ", ") + n;
+    const std::string hint = Suggestion(name, LearnerNames());
     throw std::invalid_argument(
-        "unknown learner '" + name + "' (known: " + known +
+        "unknown learner '" + name + "' (" +
+        (hint.rfind("did you", 0) == 0 ? hint + "; known: " + known : "known: " + known) +
         (Resolver() ? "" : "; a learner written in Python runs from the taskff Python module") +
         ")");
   }

@@ -40,6 +40,23 @@ void ExpectRefused(const std::string& args, int code, const std::string& says) {
   EXPECT_NE(out.find(says), std::string::npos) << args << "\n" << out;
 }
 
+// A name the program does not know gets the closest it does, or the list of them.
+TEST(Refusal, UnknownNamesGetTheClosestKnownOne) {
+  const std::string fig5 = "run " + kScenes + "fig5.json --out " + Dir("names") + kSmall;
+  ExpectRefused(fig5 + " --set tasks.cout=3", 2,
+                "'tasks.cout' = 3: unknown field (did you mean 'count'?)");
+  ExpectRefused(fig5 + " --set learner.options.rhoo=1", 2,
+                "option 'rhoo' = 1: unknown option (did you mean 'rho'?)");
+  ExpectRefused(fig5 + " --set learner.options.zzzzzz=1", 2, "unknown option (valid: c, ");
+  ExpectRefused(fig5 + " --set learner.name=adaptive_afine", 2,
+                "unknown learner 'adaptive_afine' (did you mean 'adaptive_affine'?");
+  ExpectRefused(fig5 + " --set plant.type=armm", 2,
+                "must be arm or analytic (did you mean 'arm'?)");
+  ExpectRefused(fig5 + " --set tasks.generator=chaned", 2, "(did you mean 'chained'?)");
+  ExpectRefused(fig5 + " --sed 2", 2, "taskff run: '--sed': did you mean '--seed' or '--set'?");
+  ExpectRefused("runn", 2, "unknown subcommand 'runn' (did you mean 'run'?; known: simulate");
+}
+
 TEST(Refusal, IntegersThatWouldWrapAroundAreNamed) {
   const std::string d = Dir("wrap");
   const std::string run = "run " + kScenes + "fig5.json --out " + d + " --no-plots --set ";

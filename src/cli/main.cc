@@ -65,8 +65,14 @@ int main(int argc, char** argv) {
     const auto known = [&](const CLI::App* s) { return s->get_name() == argv[1]; };
     if (std::none_of(subcommands.begin(), subcommands.end(), known)) {
       std::string names;
-      for (const CLI::App* s : subcommands) names += (names.empty() ? "" : ", ") + s->get_name();
-      std::cerr << "taskff: unknown subcommand '" << argv[1] << "' (known: " << names << ")\n";
+      std::vector<std::string> all;
+      for (const CLI::App* s : subcommands) {
+        names += (names.empty() ? "" : ", ") + s->get_name();
+        all.push_back(s->get_name());
+      }
+      const std::string hint = taskff::Suggestion(argv[1], all);
+      std::cerr << "taskff: unknown subcommand '" << argv[1] << "' ("
+                << (hint.rfind("did", 0) == 0 ? hint + "; " : "") << "known: " << names << ")\n";
       return cli::kExitBadInput;
     }
   }
@@ -78,6 +84,23 @@ int main(int argc, char** argv) {
   }
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ExtrasError& e) {  // a flag no subcommand has: suggest the closest
+    const int code = app.exit(e);
+    for (const CLI::App* s : subcommands) {
+      if (!s->parsed()) continue;
+      std::vector<std::string> flags;
+      for (const CLI::Option* o : s->get_options())
+        for (const std::string& l : o->get_lnames()) flags.push_back("--" + l);
+      for (int i = 2; i < argc; ++i) {
+        const std::string a = argv[i];
+        const std::string flag = a.substr(0, a.find('='));
+        if (a.rfind("--", 0) != 0 || std::find(flags.begin(), flags.end(), flag) != flags.end())
+          continue;
+        std::cerr << "taskff " << s->get_name() << ": '" << a
+                  << "': " << taskff::Suggestion(flag, flags) << "\n";
+      }
+    }
+    return code == 0 ? cli::kExitOk : cli::kExitBadInput;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? cli::kExitOk : cli::kExitBadInput;

@@ -34,7 +34,11 @@ std::unique_ptr<Plant> ReadAndBuildPlant(const Json& j, const std::string& conte
   r.String("comment", "");
   spec->type = r.String("type", "arm");
   const PlantRegistration* registration = FindPlant(spec->type);
-  if (registration == nullptr) r.Fail("type", spec->type, "must be " + OneOf(PlantTypes()));
+  if (registration == nullptr) {
+    const std::string hint = Suggestion(spec->type, PlantTypes());
+    r.Fail("type", spec->type,
+           "must be " + OneOf(PlantTypes()) + (hint.rfind("did", 0) == 0 ? " (" + hint + ")" : ""));
+  }
   spec->noise = r.Number("noise", 0.0, "≥ 0", NonNegative);
   spec->allow_extrapolation = r.Bool("allow_extrapolation", false);
   std::unique_ptr<Plant> plant = registration->build(&r, j);
@@ -158,7 +162,10 @@ void ParseTasks(OptionReader* top, const std::string& context, Scene* s) {
   try {
     s->generator = ParseTaskGenerator(generator);
   } catch (const std::invalid_argument&) {
-    t.Fail("generator", generator, "must be chained, uniform or list");
+    const std::string hint = Suggestion(generator, {"chained", "uniform", "list"});
+    t.Fail(
+        "generator", generator,
+        "must be chained, uniform or list" + (hint.rfind("did", 0) == 0 ? " (" + hint + ")" : ""));
   }
   s->task_count = t.Integer("count", 500, 1, kMaxTaskCount);
   if (const Json* list = t.Raw("list")) {

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/io/text.h"
+
 namespace taskff {
 
 std::string Fnv1a64Hex(const std::string& text) {
@@ -451,7 +453,11 @@ std::vector<double> NormsFromJson(const Json& j) {
 
 Json OptionReader::Finish() {
   for (auto it = options_.begin(); it != options_.end(); ++it) {
-    if (read_.count(it.key()) == 0) Fail(it.key(), it.value(), "unknown " + kind_);
+    if (read_.count(it.key()) == 0) {
+      const std::vector<std::string> valid(read_.begin(), read_.end());
+      const std::string hint = Suggestion(it.key(), valid);
+      Fail(it.key(), it.value(), "unknown " + kind_ + (hint.empty() ? "" : " (" + hint + ")"));
+    }
   }
   return resolved_;
 }

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 namespace taskff {
 
@@ -150,6 +152,54 @@ bool IsValidUtf8(const std::string& s) {
     i += static_cast<std::size_t>(n) + 1;
   }
   return true;
+}
+
+namespace {
+std::string Join(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+}  // namespace
+
+int EditDistance(const std::string& a, const std::string& b) {
+  // Optimal string alignment distance: Levenshtein with adjacent transpositions.
+  const std::size_t n = a.size(), m = b.size();
+  std::vector<std::vector<int>> d(n + 1, std::vector<int>(m + 1));
+  for (std::size_t i = 0; i <= n; ++i) d[i][0] = static_cast<int>(i);
+  for (std::size_t j = 0; j <= m; ++j) d[0][j] = static_cast<int>(j);
+  for (std::size_t i = 1; i <= n; ++i) {
+    for (std::size_t j = 1; j <= m; ++j) {
+      const int cost = a[i - 1] == b[j - 1] ? 0 : 1;
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + cost});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1])
+        d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  }
+  return d[n][m];
+}
+
+std::string Suggestion(const std::string& given, const std::vector<std::string>& names) {
+  if (names.empty()) return "";
+  if (given.size() > 256) return "valid: " + Join(names);  // no quadratic work on a huge name
+  const int limit = std::max(1, static_cast<int>(given.size()) / 3);
+  int best = limit + 1;
+  std::vector<std::string> closest;
+  for (const std::string& name : names) {
+    if (name.size() > 256) continue;
+    const int d = EditDistance(given, name);
+    if (d < best) {
+      best = d;
+      closest = {name};
+    } else if (d == best && d <= limit) {
+      closest.push_back(name);
+    }
+  }
+  if (best > limit) return "valid: " + Join(names);
+  std::string out = "did you mean ";
+  for (std::size_t i = 0; i < closest.size() && i < 3; ++i)
+    out += (i ? (i + 1 == closest.size() || i == 2 ? " or '" : ", '") : "'") + closest[i] + "'";
+  return out + "?";
 }
 
 }  // namespace taskff

@@ -47,4 +47,12 @@ std::string FormatFixed(double x, int decimals);
 std::string FormatSignificant(double x, int digits);
 std::string FormatCount(double x);
 
+/// The edit distance (insertions, deletions, substitutions; a transposition counts as one)
+/// between two names, in bytes.
+int EditDistance(const std::string& a, const std::string& b);
+/// What an error about the unknown name `given` should add: "did you mean 'x'?" for the
+/// closest of `names` within an edit distance of max(1, |given| / 3) (the closest few if
+/// they tie), else "valid: a, b, …" (every name); empty when there are no names.
+std::string Suggestion(const std::string& given, const std::vector<std::string>& names);
+
 }  // namespace taskff

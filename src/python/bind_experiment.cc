@@ -1,9 +1,12 @@
 // Scenes and runs from Python: the same loader and checks as the CLI, the same files.
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstdio>
 
+#include "learners/learner.h"
 #include "src/experiments/experiment.h"
+#include "src/experiments/scene_learner.h"
 #ifdef TASKFF_WITH_RENDER
 #include "src/rendering/render_motion.h"
 #endif
@@ -26,8 +29,18 @@ std::vector<std::string> Settings(const py::dict& set) {
   return settings;
 }
 
+// What loading does not check, a scene's learner options against its plant, checked at
+// once where the learner is one the registry knows (a Python learner registered later is
+// checked when it runs).
+void CheckKnownLearner(const Scene& scene) {
+  const std::vector<std::string> names = LearnerNames();
+  if (std::find(names.begin(), names.end(), scene.learner.name) != names.end())
+    CheckSceneRunnable(scene);
+}
+
 ScenePtr LoadSceneFromPython(const std::string& path, const py::dict& set) {
   auto scene = std::make_shared<Scene>(LoadScene(path, Settings(set)));
+  CheckKnownLearner(*scene);
   for (const std::string& notice : scene->notices) {
     if (PyErr_WarnEx(PyExc_UserWarning, ("taskff: " + notice).c_str(), 1) < 0)
       throw py::error_already_set();  // warnings turned into errors
@@ -36,7 +49,9 @@ ScenePtr LoadSceneFromPython(const std::string& path, const py::dict& set) {
 }
 
 ScenePtr SceneFromDict(const py::dict& json, const std::string& file) {
-  return std::make_shared<Scene>(ParseScene(ToJson(json, "scene"), file));
+  auto scene = std::make_shared<Scene>(ParseScene(ToJson(json, "scene"), file));
+  CheckKnownLearner(*scene);
+  return scene;
 }
 
 py::dict ResultToPython(const RunResult& r) {

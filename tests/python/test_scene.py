@@ -75,3 +75,10 @@ def test_taskff_run_is_refused_a_folder_another_process_writes(scenes, tmp_path)
         assert not (out / "curve.csv").exists()
     taskff.run(scene, out=out, plots=False, progress=False)  # free again
     assert (out / "summary.json").exists()
+
+
+def test_load_scene_checks_the_learners_options_at_once(scenes):
+    with pytest.raises(ValueError, match=r"option 'rhoo' = 1: unknown option \(did you mean 'rho'\?\)"):
+        taskff.load_scene(str(scenes / "fig5.json"), set={"learner.options.rhoo": 1})
+    with pytest.raises(ValueError, match=r"field 'tasks.cout' = 3: unknown field \(did you mean 'count'\?\)"):
+        taskff.load_scene(str(scenes / "fig5.json"), set={"tasks.cout": 3})
