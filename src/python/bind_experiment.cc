@@ -63,6 +63,7 @@ py::dict ResultToPython(const RunResult& r) {
     d["mean_y"] = c.mean_y;
     d["reduction"] = c.reduction;
     d["diverged"] = c.diverged;
+    d["learning_runs"] = ToPython(c.runs.ToJson());
     checkpoints.append(d);
   }
   py::dict out;

@@ -50,9 +50,11 @@ def make_plant(plant: Union[str, Dict[str, Any], _taskff.Scene] = "arm", *, seed
 
 @dataclasses.dataclass
 class RunResult:
-    """A run's results: the held-out checkpoints (tasks, mean_y0, mean_y, reduction,
-    diverged, plant_runs), the online ‖Y(k)‖, summary.json and timing.json as dicts, and
-    the folder."""
+    """A run's results: the held-out checkpoints, dicts of
+    {tasks: int, mean_y0: float, mean_y: float, reduction: float, diverged: int,
+    learning_runs: dict} (learning_runs: what the learner had spent by purpose, as
+    summary.json's plant_runs); the online ‖Y(k)‖; summary.json and timing.json as dicts;
+    and the folder."""
 
     checkpoints: List[Dict[str, Any]]
     online_norm_y: npt.NDArray[np.float64]
@@ -73,9 +75,13 @@ class RunResult:
 
 @dataclasses.dataclass
 class CompareResult:
-    """A comparison's results: its table (a row per learner: label, name, the median, min
-    and max of the final R over seeds, the learning runs, R_j, tasks to R = 10 and 20, the
-    seconds per run) and the folder holding comparison.md/.csv, the plots and cells/."""
+    """A comparison's results: its table, a row per learner of
+    {label: str, name: str, reduction_median: float, reduction_min: float,
+    reduction_max: float, reduction_lo: float, reduction_hi: float, tasks_to_r10: float,
+    tasks_to_r20: float, seconds: float, learning_runs: float, refinement: list}
+    (R: the final one over seeds, its 95 % interval lo–hi; −inf where it diverged, NaN where
+    there is none; tasks to R = 10 and 20: inf where never reached; refinement: the median
+    R_j, as floats), and the folder holding comparison.md/.csv, the plots and cells/."""
 
     table: List[Dict[str, Any]]
     out: str
@@ -173,4 +179,26 @@ def compare(scene: SceneLike, out: PathLike, jobs: int = 1,
         raise ValueError(f"jobs: {jobs!r} (an integer ≥ 1)")
     cache = default_cache_dir() if cache_dir is None else os.fspath(cache_dir)
     table = _taskff._compare(scene, os.fspath(out), int(jobs), cache)
-    return CompareResult(list(table), os.fspath(out))
+    return CompareResult([_numbers(dict(row)) for row in table], os.fspath(out))
+
+
+def _number(x: Any) -> Any:
+    """A figure of the program's JSON as a float: "diverged" → −inf, "inf"/"nan" and None
+    (no number) → inf/NaN; other values as they are."""
+    if x is None:
+        return float("nan")
+    if isinstance(x, str) and x in ("inf", "-inf", "nan"):
+        return float(x)
+    if x == "diverged":
+        return float("-inf")
+    if isinstance(x, (int, float)) and not isinstance(x, bool):
+        return float(x)
+    return x
+
+
+def _numbers(row: Dict[str, Any]) -> Dict[str, Any]:
+    out: Dict[str, Any] = {}
+    for k, v in row.items():
+        out[k] = [_number(x) for x in v] if k == "refinement" else (
+            v if k in ("label", "name") else _number(v))
+    return out
