@@ -20,14 +20,8 @@ namespace taskff {
 
 namespace {
 
-// The colour of the l-th learner of a comparison plot: twelve distinct colours (gnuplot's
-// default cycle repeats after eight, and a ninth learner took the first one's colour).
-std::string LearnerColor(std::size_t l) {
-  static const char* const kColors[] = {"#7f7f7f", "#1b9e77", "#1f78b4", "#e6ab02",
-                                        "#a6761d", "#e7298a", "#66a61e", "#d95f02",
-                                        "#7570b3", "#e31a1c", "#000000", "#17becf"};
-  return std::string("rgb '") + kColors[l % 12] + "'";
-}
+// The colour of the l-th learner in every plot of a comparison (plot.h).
+std::string LearnerColor(std::size_t l) { return SeriesColor(l); }
 
 std::vector<std::string> LearnerColors(std::size_t n) {
   std::vector<std::string> colors;

@@ -115,7 +115,7 @@ double OnlineReduction(const RunResult& r) {
 std::vector<RunsSeries> Series(const std::vector<LoadedRun>& runs) {
   std::vector<RunsSeries> series;
   for (const LoadedRun& r : runs) {
-    RunsSeries s{r.run.label, {}, false};
+    RunsSeries s{r.run.label, {}, false, {}, SeriesColor(series.size() + 1)};
     for (const Checkpoint& c : r.result.checkpoints)
       s.points.emplace_back(static_cast<double>(c.runs.total()), RankedR(c.reduction));
     try {
@@ -263,10 +263,10 @@ void WriteCurves(const std::string& dir, const std::vector<LoadedRun>& runs) {
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string label = runs[i].run.label;
     gp << (i ? ", " : "") << "'learning_curves.csv' every ::1 using 1:" << i + 2
-       << " with points pt 7 ps 0.3 lc " << i + 1 << " title "
+       << " with points pt 7 ps 0.3 lc " << SeriesColor(i + 1) << " title "
        << GnuplotQuote(label + ": online ‖Y(k)‖") << ", 'heldout_curves.csv' every ::1 using "
-       << 2 * i + 2 << ":" << 2 * i + 3 << " with linespoints lw 3 pt 5 lc " << i + 1 << " title "
-       << GnuplotQuote(label + ": held-out mean ‖Y‖");
+       << 2 * i + 2 << ":" << 2 * i + 3 << " with linespoints lw 3 pt 5 lc " << SeriesColor(i + 1)
+       << " title " << GnuplotQuote(label + ": held-out mean ‖Y‖");
   }
   gp << ", 'heldout_curves.csv' every ::1::1 using 2:("
      << FormatDouble(runs[0].result.checkpoints.front().mean_y0)
@@ -314,25 +314,57 @@ void WriteTestMotion(const std::string& dir, const std::vector<LoadedRun>& runs)
   const auto u_column = [&](std::size_t i, std::size_t j) { return 2 + 2 * n * i + j; };
   const auto dq_column = [&](std::size_t i, std::size_t j) { return 2 + 2 * n * i + n + j; };
   const std::string last = std::to_string(n);  // the papers' elbow: the last joint
+  const Trajectory& zero = motions[0];
+  // The task from the motion itself: the start (q at t = 0), the goal (the reference at the
+  // end), T (the first sample at which the reference has arrived) and Tf (the last).
+  const std::size_t end = rows - 1;
+  std::string start = "[", goal = "[";
+  double motion_time = zero.at(end, zero.column("t"));
+  for (std::size_t j = 1; j <= n; ++j) {
+    const std::size_t qd = zero.column("qd" + std::to_string(j));
+    start += (j > 1 ? ", " : "") +
+             FormatFixed(zero.at(0, zero.column("q" + std::to_string(j))) * 180 / M_PI, 0);
+    goal += (j > 1 ? ", " : "") + FormatFixed(zero.at(end, qd) * 180 / M_PI, 0);
+    for (std::size_t row = 0; row <= end; ++row) {
+      if (zero.at(row, qd) == zero.at(end, qd)) {
+        motion_time = std::min(motion_time, zero.at(row, zero.column("t")));
+        break;
+      }
+    }
+  }
+  const double tf = zero.at(end, zero.column("t"));
+  std::ostringstream window;  // T marked, the window Y is measured in shaded, on each panel
+  window << "set object 1 rect from " << FormatDouble(motion_time) << ", graph 0 to "
+         << FormatDouble(tf) << ", graph 1 fc rgb '#ececec' fs solid 1.0 noborder behind\n"
+         << "set arrow 1 from " << FormatDouble(motion_time) << ", graph 0 to "
+         << FormatDouble(motion_time) << ", graph 1 nohead dt 3\n"
+         << "set label 1 'T' at " << FormatDouble(motion_time)
+         << ", graph 0.95 right offset -0.5, 0\n"
+         << "set label 2 'Y measured' at " << FormatDouble(0.5 * (motion_time + tf))
+         << ", graph 0.93 center\n";
   std::ostringstream gp;
-  gp << "set datafile separator ','\nset multiplot layout 2,1 title 'the test motion (Figs. 6-8)'\n"
-     << "set grid\nset key outside right\nset lmargin 12\nset rmargin 36\n"
-     << "set ylabel 'feedforward u'\nplot ";
+  gp << "set datafile separator ','\nset multiplot layout 2,1 title "
+     << GnuplotQuote("the test motion (Figs. 6-8): joints " + start + "]° → " + goal +
+                     "]° in T = " + FormatSignificant(motion_time, 3) + " s")
+     << "\nset grid\nset key below horizontal\nset lmargin 12\nset xrange [0:" << FormatDouble(tf)
+     << "]\n"
+     << window.str() << "set ylabel 'feedforward u (N m)'\nplot ";
   for (std::size_t i = 1; i < motions.size(); ++i) {
     const std::string label = runs[i - 1].run.label;
     for (std::size_t j = 0; j < n; ++j) {
       gp << (i > 1 || j > 0 ? ", " : "") << (j == 0 ? "'test_motion.csv'" : "''")
          << " every ::1 using 1:" << u_column(i, j) << " with lines lw 2"
-         << (j > 0 ? " dt " + std::to_string(j + 1) : "") << " lc " << i << " title "
+         << (j > 0 ? " dt " + std::to_string(j + 1) : "") << " lc " << SeriesColor(i) << " title "
          << GnuplotQuote(label + ": " + JointName(j, n) + " u" + std::to_string(j + 1));
     }
   }
-  gp << "\nset xlabel 't (s)'\nset ylabel '" << JointName(n - 1, n) << " q" << last << " − γ"
-     << last << "'\nplot 'test_motion.csv' every ::1 using 1:" << dq_column(0, n - 1)
-     << " with lines lw 2 lc 0 title 'zero feedforward'";
+  gp << "\nset xlabel 't (s)'\nset ylabel '" << JointName(n - 1, n) << " deformation q" << last
+     << " − γ" << last
+     << " (rad)'\nplot 'test_motion.csv' every ::1 using 1:" << dq_column(0, n - 1)
+     << " with lines lw 2 lc " << SeriesColor(0) << " title 'zero feedforward'";
   for (std::size_t i = 1; i < motions.size(); ++i)
-    gp << ", '' every ::1 using 1:" << dq_column(i, n - 1) << " with lines lw 2 lc " << i
-       << " title " << GnuplotQuote(runs[i - 1].run.label);
+    gp << ", '' every ::1 using 1:" << dq_column(i, n - 1) << " with lines lw 2 lc "
+       << SeriesColor(i) << " title " << GnuplotQuote(runs[i - 1].run.label);
   gp << "\nunset multiplot\n";
   Plot(dir, "test_motion", gp.str(), 1000, 800);
 }

@@ -278,16 +278,29 @@ void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& r
   if (links == 0) return;  // no test motion recorded
   const std::vector<std::string>& c = motion_columns;
   const auto index = [](std::size_t i) { return std::to_string(i + 1); };
+  // T marked, and the window after it in which Y is measured shaded.
+  const std::string at = FormatDouble(motion_time);
+  const std::string window =
+      motion_time > 0
+          ? "set object 1 rect from first " + at +
+                ", graph 0 to graph 1, graph 1 fc rgb '#ececec' fs solid 1.0 "
+                "noborder behind\nset arrow 1 from " +
+                at + ", graph 0 to " + at + ", graph 1 nohead dt 3\nset label 1 'T' at " + at +
+                ", graph 0.95 right offset -0.5, 0\nset label 2 'Y measured' at graph 0.97, graph "
+                "0.06 right\n"
+          : "";
   Plot(dir, "fig6_feedforward",
-       "set title 'learned feedforward u(t), test motion'\nset xlabel 't'\nset ylabel 'u'\nset "
-       "grid\n" +
+       "set title 'learned feedforward u(t), test motion'\nset xlabel 't (s)'\nset ylabel 'u (N "
+       "m)'\nset grid\nset key top right\n" +
+           window +
            JointLines(
                "test_motion_learned.csv", links,
                [&](std::size_t i) { return ColumnOf(c, "u" + index(i)); },
                [&](std::size_t i) { return JointName(i, links) + " u" + index(i); }));
-  const std::string deformation = "set xlabel 't'\nset ylabel 'q − γ'\nset grid\nset arrow from " +
-                                  FormatDouble(motion_time) + ", graph 0 to " +
-                                  FormatDouble(motion_time) + ", graph 1 nohead dt 3\n";
+  const std::string deformation =
+      "set xlabel 't (s)'\nset ylabel 'joint deformation q − γ (rad)'\nset grid\nset key top "
+      "right\n" +
+      window;
   for (const auto& [file, name, title] :
        {std::tuple<const char*, const char*, const char*>{
             "test_motion_learned.csv", "fig7_deformation_learned", "learned feedforward"},

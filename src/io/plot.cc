@@ -107,4 +107,11 @@ std::vector<std::string> PlotFiles(const std::string& name) {
   return {name + ".png", name + ".gp", name + ".gp.log"};
 }
 
+std::string SeriesColor(std::size_t i) {
+  static const char* const kColors[] = {"#7f7f7f", "#1b9e77", "#1f78b4", "#e6ab02",
+                                        "#a6761d", "#e7298a", "#66a61e", "#d95f02",
+                                        "#7570b3", "#e31a1c", "#000000", "#17becf"};
+  return std::string("rgb '") + kColors[i % 12] + "'";
+}
+
 }  // namespace taskff

@@ -2,6 +2,7 @@
 // run in that folder, so a researcher can edit and rerun it.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,10 @@ std::string GnuplotQuote(const std::string& text);
 /// false (with a warning on stderr) if gnuplot is missing or fails; plots never fail a run.
 bool Plot(const std::string& dir, const std::string& name, const std::string& script,
           int width = 900, int height = 560);
+/// The colour of the i-th learner or run of a comparison's or a report's plots, the same in
+/// every plot of it: twelve distinct colours ("rgb '#1b9e77'"; gnuplot's own cycle repeats
+/// after eight). Index 0 is grey.
+std::string SeriesColor(std::size_t i);
 /// The files Plot writes for `name` (name.png, name.gp, name.gp.log), for an output's list.
 std::vector<std::string> PlotFiles(const std::string& name);
 

@@ -113,18 +113,22 @@ class EncoderQueue {
   std::thread thread_;  // last: starts after the members it uses
 };
 
-// "start [0, 60] deg -> goal [70, 105] deg": the task's joint angles.
+// "p = [1.047, 1.833, 1.222] rad: start [0, 60] deg -> goal [70, 105] deg": the task as
+// the program takes it (radians), and its joint angles in degrees.
 std::string TaskText(const ArmPlant& plant, const Eigen::VectorXd& p) {
-  const auto degrees = [](const Eigen::VectorXd& q) {
+  const auto vector = [](const Eigen::VectorXd& q, double scale, const char* format) {
     std::string s = "[";
     char b[32];
     for (Eigen::Index i = 0; i < q.size(); ++i) {
-      std::snprintf(b, sizeof b, "%s%.0f", i ? ", " : "", q[i] * 180 / M_PI);
+      std::snprintf(b, sizeof b, format, i ? ", " : "", q[i] * scale);
       s += b;
     }
     return s + "]";
   };
-  return "start " + degrees(plant.Start(p)) + " deg -> goal " + degrees(plant.Goal(p)) + " deg";
+  const double deg = 180 / M_PI;
+  return "p = " + vector(p, 1.0, "%s%.3f") + " rad: start " +
+         vector(plant.Start(p), deg, "%s%.0f") + " deg -> goal " +
+         vector(plant.Goal(p), deg, "%s%.0f") + " deg";
 }
 
 }  // namespace
