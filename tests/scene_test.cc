@@ -159,13 +159,14 @@ TEST_P(SceneBad, NamesTheFieldAndTheValue) {
 INSTANTIATE_TEST_SUITE_P(
     Fields, SceneBad,
     ::testing::Values(
-        BadCase{R"({"sede": 1})", "field 'sede' = 1: unknown field"},
+        BadCase{R"({"sede": 1})", "field 'sede' = 1: unknown field (did you mean 'seed'?)"},
         BadCase{R"({"seed": -1})",
                 "field 'seed' = -1.0: must be an integer in [0, 9000000000000000]"},
         BadCase{R"({"seed": "one"})", "field 'seed' = \"one\": must be a number"},
         BadCase{R"({"plant": {"type": "crane"}})",
                 "field 'plant.type' = \"crane\": must be arm or analytic"},
-        BadCase{R"({"plant": {"stiffnes": 1}})", "field 'plant.stiffnes' = 1: unknown field"},
+        BadCase{R"({"plant": {"stiffnes": 1}})",
+                "field 'plant.stiffnes' = 1: unknown field (did you mean 'stiffness'?)"},
         BadCase{R"({"plant": {"stiffness": [1, 2, 3]}})",
                 "field 'plant.stiffness' = [1,2,3]: needs one value for every joint or one per "
                 "joint (the model's arm has 2 links)"},
@@ -185,11 +186,12 @@ INSTANTIATE_TEST_SUITE_P(
             "box [-1.5707963267948966, 1.5707963267948966]"},
         BadCase{R"({"learner": {"options": {}}})", "field 'learner.name' = null: is required"},
         BadCase{R"({"learner": {"name": "zero", "option": {}}})",
-                "field 'learner.option' = {}: unknown field"},
+                "field 'learner.option' = {}: unknown field (did you mean 'options'?)"},
         BadCase{R"({"heldout": {"count": 0}})", "field 'heldout.count' = 0: must be ≥ 1"},
         BadCase{R"({"heldout": {"at": [600]}})",
                 "field 'heldout.at' = [600]: every entry must be ≤ tasks.count = 500"},
-        BadCase{R"({"output": {"plot": true}})", "field 'output.plot' = true: unknown field"},
+        BadCase{R"({"output": {"plot": true}})",
+                "field 'output.plot' = true: unknown field (did you mean 'plots'?)"},
         BadCase{R"({"compare": {"seeds": [1.5]}})",
                 "field 'compare.seeds' = [1.5]: every entry must be an integer in [0, "
                 "9000000000000000]"},
