@@ -91,7 +91,9 @@ const LearnerRegistration& Find(const std::string& name) {
     throw std::invalid_argument(
         "unknown learner '" + name + "' (" +
         (hint.rfind("did you", 0) == 0 ? hint + "; known: " + known : "known: " + known) +
-        (Resolver() ? "" : "; a learner written in Python runs from the taskff Python module") +
+        (Resolver() ? ""
+                    : "; a learner written in Python, named module:Class, runs with python3 -m "
+                      "taskff run") +
         ")");
   }
   return *found;

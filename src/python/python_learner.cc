@@ -184,7 +184,9 @@ void RegisterPythonLearner(const std::string& name, py::object cls) {
 
 void InstallPythonResolver() {
   SetLearnerResolver([](const std::string& name) {
-    const std::size_t dot = name.rfind('.');
+    // "module:Class" or "module.Class" (the last dot).
+    const std::size_t colon = name.find(':');
+    const std::size_t dot = colon != std::string::npos ? colon : name.rfind('.');
     if (dot == std::string::npos || dot == 0 || dot + 1 == name.size()) return false;
     py::gil_scoped_acquire gil;
     py::object cls;

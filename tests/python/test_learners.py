@@ -206,7 +206,7 @@ def test_the_program_refuses_a_python_learner_with_a_hint(scenes, tmp_path):
     r = cli("run", scenes / "illustrative.json", "--out", tmp_path, "--set",
             "learner.name=taskff.examples.AffineRls", check=False)
     assert r.returncode != 0
-    assert "a learner written in Python runs from the taskff Python module" in r.stderr
+    assert "a learner written in Python, named module:Class, runs with python3 -m taskff run" in r.stderr
 
 
 def test_taskff_run_writes_exactly_the_programs_files(scenes, tmp_path):
