@@ -294,7 +294,8 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
   md << "\nPaired differences (the same draws of seeds and held-out tasks for both learners): "
         "the ratio of their R and the probability that a does better than b on a seed's "
         "held-out task, P(a > b), with 95 % intervals; **not resolved** where the ratio's "
-        "interval includes 1 (comparison_pairs.csv):\n\n"
+        "interval includes 1. A budget at which neither learner of a pair spent more than at the "
+        "row above is left out (comparison_pairs.csv has every one):\n\n"
      << stats.WritePairs(out_dir, RunBudgets(series));
   PlotReductionAgainstRuns(
       out_dir, "comparison_runs",

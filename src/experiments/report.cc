@@ -213,8 +213,8 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
         });
   md << "\nPaired differences on the same held-out tasks (resampled together; one seed each): the "
         "ratio of the runs' R and the probability that a does better than b on a held-out task, "
-        "P(a > b), with 95 % intervals; **not resolved** where the ratio's interval includes 1 "
-        "(pairs.csv):\n\n"
+        "P(a > b), with 95 % intervals; **not resolved** where the ratio's interval includes 1; a "
+        "budget that changes nothing for a pair is left out (pairs.csv has every one):\n\n"
      << stats.WritePairs(dir, RunBudgets(series), "pairs.csv");
   *markdown = md.str();
   WriteFileDurably(dir + "/main_table.md", *markdown);
