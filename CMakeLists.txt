@@ -306,6 +306,27 @@ if(TASKFF_BUILD_TESTS)
   # names.
   taskff_add_tests(registry_tests unit taskff_experiments tests/registry_test.cc
                    tests/plant_runs_test.cc)
+  # The README's C++ learner as written (its ```cpp block and its registry line), compiled
+  # and run by tests/recipe_test.cc; copied only when the README's text of them changes.
+  file(READ ${CMAKE_CURRENT_SOURCE_DIR}/README.md taskff_readme)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS README.md)
+  string(REGEX MATCH "```cpp\n// learners/my_learner.h\n([^`]*)```" taskff_recipe "${taskff_readme}")
+  if(NOT taskff_recipe)
+    message(FATAL_ERROR "README.md: the C++ learner's block (```cpp, // learners/my_learner.h) is not there")
+  endif()
+  file(WRITE ${CMAKE_BINARY_DIR}/recipe/my_learner.h.new "${CMAKE_MATCH_1}")
+  string(REGEX MATCH "`(Entry<MyLearner>[^`]*\\)),`" taskff_recipe_line "${taskff_readme}")
+  if(NOT taskff_recipe_line)
+    message(FATAL_ERROR "README.md: the registry line `Entry<MyLearner>(…),` is not there")
+  endif()
+  file(WRITE ${CMAKE_BINARY_DIR}/recipe/registry_line.inc.new "${CMAKE_MATCH_1}\n")
+  configure_file(${CMAKE_BINARY_DIR}/recipe/my_learner.h.new
+                 ${CMAKE_BINARY_DIR}/recipe/learners/my_learner.h COPYONLY)
+  configure_file(${CMAKE_BINARY_DIR}/recipe/registry_line.inc.new
+                 ${CMAKE_BINARY_DIR}/recipe/registry_line.inc COPYONLY)
+  taskff_add_tests(recipe_tests unit taskff_experiments tests/recipe_test.cc)
+  target_include_directories(recipe_tests PRIVATE ${CMAKE_BINARY_DIR}/recipe)
+
   # The program's own tests run taskff itself.
   taskff_test_files(files taskff_cli refusal hostile_input folder_lock hostile_folders)
   taskff_add_tests(program_tests unit taskff_experiments ${files})

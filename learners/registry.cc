@@ -13,6 +13,7 @@
 #include "learners/identified_model.h"
 #include "learners/learner.h"
 #include "learners/probed_gauss_newton.h"
+#include "learners/registry_entry.h"
 #include "learners/sensitivity.h"
 #include "learners/single_task.h"
 #include "learners/zero.h"
@@ -22,30 +23,7 @@ namespace taskff {
 
 namespace {
 
-using Model = LearnerTraits::Model;
-
-// A learner's line of the registry: its name (L::kName), its factory and its traits.
-template <class L>
-std::pair<const std::string, LearnerRegistration> Entry(LearnerTraits traits) {
-  LearnerRegistration r;
-  r.make = [](const Json& o, const LearnerContext& c) { return std::make_unique<L>(o, c); };
-  r.traits = traits;
-  return {L::kName, std::move(r)};
-}
-
-// For learners with offline work: their CheckOptions reads the options without doing it.
-template <class L>
-std::pair<const std::string, LearnerRegistration> CheckedEntry(LearnerTraits traits) {
-  auto entry = Entry<L>(traits);
-  entry.second.check = &L::CheckOptions;
-  return entry;
-}
-
-LearnerTraits Traits(Model model) {
-  LearnerTraits t;
-  t.model = model;
-  return t;
-}
+using namespace registry;  // Entry, CheckedEntry, Traits, Model (registry_entry.h)
 
 std::map<std::string, LearnerRegistration>& Registry() {
   static std::map<std::string, LearnerRegistration> registry = {

@@ -143,7 +143,8 @@ std::string ComparisonStats::WritePairs(const std::string& out_dir,
                     {Cells(a, WithinBudgetCheckpoints(a, budget)),
                      Cells(b, WithinBudgetCheckpoints(b, budget))}});
     }
-    std::string previous;  // the pair's last row in the table: a budget that changes nothing is left out
+    std::string
+        previous;  // the pair's last row in the table: a budget that changes nothing is left out
     for (const auto& [where, cells] : at) {
       const Estimate ratio = boot_.Ratio(cells.first, cells.second);
       const Estimate p = boot_.ProbabilityOfImprovement(cells.first, cells.second);
@@ -153,18 +154,19 @@ std::string ComparisonStats::WritePairs(const std::string& out_dir,
                Field(p.value), Field(p.lo), Field(p.hi), resolved, note});
       if (!ratio.has_value() && !p.has_value()) continue;  // neither had spent so little
       const std::string figures =
-          (ratio.has_value() ? FormatSignificant(ratio.value, 3) + " [" +
-                                   FormatSignificant(ratio.lo, 3) + ", " +
-                                   FormatSignificant(ratio.hi, 3) + "]"
-                             : "—") +
-          " | " +
-          (p.has_value()
-               ? FormatFixed(p.value, 2) + " [" + FormatFixed(p.lo, 2) + ", " + FormatFixed(p.hi, 2) + "]"
+          (ratio.has_value()
+               ? FormatSignificant(ratio.value, 3) + " [" + FormatSignificant(ratio.lo, 3) + ", " +
+                     FormatSignificant(ratio.hi, 3) + "]"
                : "—") +
+          " | " +
+          (p.has_value() ? FormatFixed(p.value, 2) + " [" + FormatFixed(p.lo, 2) + ", " +
+                               FormatFixed(p.hi, 2) + "]"
+                         : "—") +
           " | " + (resolved == "not resolved" ? "**not resolved**" : resolved);
       if (figures == previous) continue;
       previous = figures;
-      md << "| " << labels_[a] << " | " << labels_[b] << " | " << where << " | " << figures << " |\n";
+      md << "| " << labels_[a] << " | " << labels_[b] << " | " << where << " | " << figures
+         << " |\n";
     }
   }
   csv.Close();
