@@ -199,6 +199,7 @@ add_executable(taskff
   src/cli/collect.cc
   src/cli/compare.cc
   src/cli/eval.cc
+  src/cli/list.cc
   src/cli/jobs.cc
   src/cli/main.cc
   src/cli/render.cc

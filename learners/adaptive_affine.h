@@ -59,6 +59,9 @@ class AdaptiveAffine final : public LearnerBase<AdaptiveAffine> {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "adaptive_affine";
+  static constexpr char kDescription[] =
+      "the papers' learner: an affine RBF model of Y(U) and K learned from nothing, with "
+      "self-excitation [T]";
   const RbfNetwork& network() const { return net_; }
   const Eigen::MatrixXd& weights() const { return k_; }    // K, NU × Na
   const Eigen::MatrixXd& model() const { return theta_; }  // Θ, NY × Na(NU+1)

@@ -63,6 +63,9 @@ class BestFit final : public LearnerBase<BestFit, FixedWeightsLearner> {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "best_fit";
+  static constexpr char kDescription[] =
+      "the network's floor: the least-squares best K over training tasks of the true plant "
+      "(offline)";
 
   const BestFitReport& report() const { return report_; }
   /// The training tasks, Np × M.

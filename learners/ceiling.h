@@ -55,6 +55,8 @@ class Ceiling final : public LearnerBase<Ceiling> {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "ceiling";
+  static constexpr char kDescription[] =
+      "an oracle: every held-out task solved on its own by Levenberg–Marquardt on the plant";
   /// U*(p) and how it was found (computed, or from memory or the disk cache).
   TaskOptimum Optimum(const Eigen::Ref<const Eigen::VectorXd>& p) const;
 

@@ -30,6 +30,8 @@ class FixedInterpolation final : public LearnerBase<FixedInterpolation, FixedWei
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "fixed_interpolation";
+  static constexpr char kDescription[] =
+      "exact RBF interpolation of the model's offline optima at the nodes [S 3.4]";
 
   const NodeOptima& node_optima() const { return nodes_; }
   double condition_number() const { return condition_; }

@@ -51,6 +51,9 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "identified_model";
+  static constexpr char kDescription[] =
+      "identify, then invert: the arm's physical parameters fitted to its runs, each task planned "
+      "on that model";
 
   /// The model's values now (Identification::values' form).
   const Json& values() const { return values_; }

@@ -330,6 +330,7 @@ struct LearnerRegistration {
   LearnerFactory make;
   LearnerCheck check;  // null: the options are checked by building the learner without a model
   LearnerTraits traits;
+  std::string description;  // one line, for `taskff list learners` (L::kDescription)
 };
 
 /// Adds a learner to the registry. Throws std::logic_error if the name is taken. Returns
@@ -346,6 +347,8 @@ void CheckLearnerOptions(const std::string& name, const Json& options,
                          const LearnerContext& context);
 /// The registered traits of a learner; throws std::invalid_argument for an unknown name.
 const LearnerTraits& TraitsOfLearner(const std::string& name);
+/// Its one-line description (empty if it was registered without one).
+const std::string& DescriptionOfLearner(const std::string& name);
 
 /// Called with a name the registry does not hold, before it is refused: registers it
 /// (RegisterLearner) and returns true, or returns false. The Python module sets one that

@@ -51,6 +51,8 @@ class ProbedGaussNewton final : public LearnerBase<ProbedGaussNewton> {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "probed_gauss_newton";
+  static constexpr char kDescription[] =
+      "every task's Jacobian measured by NU probe runs; K by the certainty-equivalent solve";
   /// What its report (Report(), learner_report) holds: the tasks kept and how many of their
   /// measured Jacobians have a dead input, a column below kDeadInput of the task's largest (a drive
   /// saturated over that weight's whole support, or a joint stuck by friction: the plant is only

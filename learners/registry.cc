@@ -103,6 +103,8 @@ void CheckLearnerOptions(const std::string& name, const Json& options,
 
 const LearnerTraits& TraitsOfLearner(const std::string& name) { return Find(name).traits; }
 
+const std::string& DescriptionOfLearner(const std::string& name) { return Find(name).description; }
+
 void SetLearnerResolver(LearnerResolver resolver) { Resolver() = std::move(resolver); }
 
 std::vector<std::string> LearnerNames() {

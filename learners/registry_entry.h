@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "learners/learner.h"
@@ -14,11 +15,22 @@ namespace taskff::registry {
 
 using Model = LearnerTraits::Model;
 
+/// L::kDescription where the class has one (a line for `taskff list learners`), else "".
+template <class L, class = void>
+struct DescriptionOf {
+  static constexpr const char* value = "";
+};
+template <class L>
+struct DescriptionOf<L, std::void_t<decltype(L::kDescription)>> {
+  static constexpr const char* value = L::kDescription;
+};
+
 template <class L>
 std::pair<const std::string, LearnerRegistration> Entry(LearnerTraits traits) {
   LearnerRegistration r;
   r.make = [](const Json& o, const LearnerContext& c) { return std::make_unique<L>(o, c); };
   r.traits = traits;
+  r.description = DescriptionOf<L>::value;
   return {L::kName, std::move(r)};
 }
 

@@ -27,6 +27,9 @@ class SensitivityLearner final : public LearnerBase<SensitivityLearner> {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "sensitivity";
+  static constexpr char kDescription[] =
+      "the sensitivity update: K corrected along the model's Jacobians interpolated over p [S 60, "
+      "63]";
   const Eigen::MatrixXd& weights() const { return k_; }
   /// Ĝ(p), NY × NU.
   Eigen::MatrixXd Jacobian(const Eigen::Ref<const Eigen::VectorXd>& p) const;

@@ -34,6 +34,9 @@ class SingleTaskLearner final : public LearnerBase<SingleTaskLearner> {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "single_task";
+  static constexpr char kDescription[] =
+      "Levenberg–Marquardt on one task, with a given, Broyden-updated or projection-estimated "
+      "Jacobian [S 44]";
   /// Replaces Ĝ (the "given" and "broyden" variants), e.g. with a known Jacobian.
   void SetJacobian(const Eigen::Ref<const Eigen::MatrixXd>& g);
   const Eigen::MatrixXd& jacobian() const { return g_; }

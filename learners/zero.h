@@ -14,6 +14,7 @@ class ZeroLearner final : public LearnerBase<ZeroLearner> {
 
   /// The registry name, written here only (registry.cc reads it).
   static constexpr char kName[] = "zero";
+  static constexpr char kDescription[] = "U = 0: the baseline every R is measured against";
 
  protected:
   void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,

@@ -22,7 +22,7 @@ PREFIXES = ("src/", "learners/", "scenes/", "tests/", "tools/", "models/", "docs
 TOP_FILES = {"README.md", "CHANGELOG.md", "CMakeLists.txt", "CMakePresets.json",
              "pyproject.toml", "setup.py", ".clang-format", ".gitignore"}
 FLAG = re.compile(r"(?<![\w-])--[a-z][a-z0-9-]*")
-SUBCOMMAND = re.compile(r"\btaskff (run|compare|sweep|collect|eval|simulate|render|report)\b")
+SUBCOMMAND = re.compile(r"\btaskff (run|compare|sweep|collect|eval|simulate|render|report|list)\b")
 
 
 def markdown_files(root: str) -> List[str]:

@@ -2,10 +2,9 @@
 // build/recipe/learners/my_learner.h and its registry line to build/recipe/registry_line.inc
 // at configure time; this test compiles them, registers the learner with that line, and
 // runs it in a scene. A recipe that no longer compiles or runs fails here.
-#include "learners/my_learner.h"  // the README's block, unchanged
-
 #include <gtest/gtest.h>
 
+#include "learners/my_learner.h"  // the README's block, unchanged
 #include "learners/registry_entry.h"
 #include "src/experiments/experiment.h"
 #include "tests/test_util.h"
@@ -23,11 +22,10 @@ const bool kRegistered = RegisterLearner(MyLearner::kName, (
 
 TEST(Recipe, TheReadmesLearnerCompilesRegistersAndRunsInAScene) {
   ASSERT_TRUE(kRegistered);
-  const std::vector<std::string> settings = {
-      R"(learner={"name": "my_learner"})", "tasks.count=3", "heldout.count=4", "heldout.at=[3]",
-      "output.plots=false"};
-  const Scene scene =
-      LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/fig5.json", settings);
+  const std::vector<std::string> settings = {R"(learner={"name": "my_learner"})", "tasks.count=3",
+                                             "heldout.count=4", "heldout.at=[3]",
+                                             "output.plots=false"};
+  const Scene scene = LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/fig5.json", settings);
   RunOptions o;
   o.out_dir = testing_util::FreshTempDir("taskff_recipe");
   o.threads = 2;
@@ -41,8 +39,7 @@ TEST(Recipe, TheReadmesLearnerCompilesRegistersAndRunsInAScene) {
     CheckSceneRunnable(LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/fig5.json",
                                  {R"(learner={"name": "my_learner", "options": {"rho": 1}})"}));
   });
-  EXPECT_NE(error.find("learner 'my_learner': option 'rho' = 1: unknown option"),
-            std::string::npos)
+  EXPECT_NE(error.find("learner 'my_learner': option 'rho' = 1: unknown option"), std::string::npos)
       << error;
 }
 

@@ -31,6 +31,24 @@ Output RunTaskff(const std::string& args) {
   return {WEXITSTATUS(status), out};
 }
 
+TEST(TaskffList, NamesEveryLearnerPlantAndSceneWithALineOnEach) {
+  const Output learners = RunTaskff("list learners");
+  EXPECT_EQ(learners.code, 0) << learners.out;
+  EXPECT_NE(learners.out.find("zero                   U = 0: the baseline"), std::string::npos)
+      << learners.out;
+  for (const char* name : {"adaptive_affine", "probed_gauss_newton", "identified_model", "ceiling"})
+    EXPECT_NE(learners.out.find(std::string("\n") + name + " "), std::string::npos) << name;
+  const Output plants = RunTaskff("list plants");
+  EXPECT_NE(plants.out.find("arm                    the elastic-joint arm"), std::string::npos)
+      << plants.out;
+  const Output scenes = RunTaskff("list scenes");
+  EXPECT_EQ(scenes.code, 0);
+  EXPECT_NE(scenes.out.find("fig5.json "), std::string::npos) << scenes.out;
+  EXPECT_EQ(scenes.out.find("does not load"), std::string::npos) << scenes.out;
+  const Output bad = RunTaskff("list learner");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+}
+
 TEST(TaskffSimulate, PrintsYAtFullPrecision) {
   const Output o =
       RunTaskff("simulate --task 1.0471975511965976,1.8325957145940461,1.2217304763960306");

@@ -47,6 +47,7 @@ std::unique_ptr<Command> CollectCommand();
 std::unique_ptr<Command> EvalCommand();
 std::unique_ptr<Command> ReportCommand();
 std::unique_ptr<Command> RenderCommand();  // a notice where the render library is not built
+std::unique_ptr<Command> ListCommand();
 
 /// The flags of `taskff run` that a sweep's job line gives (jobs.cc).
 struct RunFlags {

@@ -57,7 +57,8 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", std::string("taskff ") + TASKFF_VERSION);
   std::vector<std::unique_ptr<cli::Command>> commands;
   for (auto make : {cli::SimulateCommand, cli::RunCommand, cli::CompareCommand, cli::SweepCommand,
-                    cli::CollectCommand, cli::EvalCommand, cli::ReportCommand, cli::RenderCommand})
+                    cli::CollectCommand, cli::EvalCommand, cli::ReportCommand, cli::RenderCommand,
+                    cli::ListCommand})
     commands.push_back(make());
   std::vector<CLI::App*> subcommands;
   for (const auto& c : commands) subcommands.push_back(c->Add(app));

@@ -16,8 +16,16 @@ namespace {
 // plant is looked up from a comparison's threads while a test or a module registers one).
 std::deque<std::pair<std::string, PlantRegistration>>& Registry() {
   static std::deque<std::pair<std::string, PlantRegistration>> registry = {
-      {"arm", {&ArmPlant::FromOptions, {"model_path"}, &ArmPlant::NominalOptions}},
-      {"analytic", {&AnalyticPlant::FromOptions, {}, nullptr}},
+      {"arm",
+       {&ArmPlant::FromOptions,
+        {"model_path"},
+        &ArmPlant::NominalOptions,
+        "the elastic-joint arm of N links in MuJoCo, from its MJCF (SPEC §1, §10)"}},
+      {"analytic",
+       {&AnalyticPlant::FromOptions,
+        {},
+        nullptr,
+        "the papers' illustrative example: scalar Y affine in U, p in the unit square [T 83]"}},
   };
   return registry;
 }
@@ -56,6 +64,13 @@ std::vector<std::string> PlantTypes() {
   std::vector<std::string> types;
   for (const auto& entry : Registry()) types.push_back(entry.first);
   return types;
+}
+
+std::string DescriptionOfPlant(const std::string& type) {
+  std::lock_guard<std::mutex> lock(RegistryMutex());
+  for (const auto& entry : Registry())
+    if (entry.first == type) return entry.second.description;
+  return "";
 }
 
 }  // namespace taskff

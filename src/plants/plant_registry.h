@@ -29,6 +29,7 @@ struct PlantRegistration {
   /// The plant object of the nominal plant of a plant object (a learner's offline model by
   /// default, SPEC §10): what an offline model of the real plant knows; null: the same.
   std::function<Json(const Json& plant)> nominal = nullptr;
+  std::string description;  // one line, for `taskff list plants`
 };
 
 /// Adds a plant type. Throws std::logic_error if the name is taken; returns true.
@@ -38,5 +39,8 @@ bool RegisterPlant(const std::string& type, PlantRegistration registration);
 const PlantRegistration* FindPlant(const std::string& type);
 /// The registered types, in registration order ("arm" first: the default).
 std::vector<std::string> PlantTypes();
+/// A registered plant's one-line description (empty if none); nullptr-safe: "" for an
+/// unknown type.
+std::string DescriptionOfPlant(const std::string& type);
 
 }  // namespace taskff
