@@ -37,7 +37,8 @@ TEST(TaskffList, NamesEveryLearnerPlantAndSceneWithALineOnEach) {
   EXPECT_NE(learners.out.find("zero                   U = 0: the baseline"), std::string::npos)
       << learners.out;
   for (const char* name : {"adaptive_affine", "probed_gauss_newton", "identified_model", "ceiling"})
-    EXPECT_NE(learners.out.find(std::string("\n") + name + " "), std::string::npos) << name;
+    EXPECT_NE(("\n" + learners.out).find(std::string("\n") + name + " "), std::string::npos)
+        << name;
   const Output plants = RunTaskff("list plants");
   EXPECT_NE(plants.out.find("arm                    the elastic-joint arm"), std::string::npos)
       << plants.out;

@@ -66,7 +66,8 @@ class List final : public Command {
         std::printf("%-22s %s\n", type.c_str(), DescriptionOfPlant(type).c_str());
     } else {
       const std::string dir = dir_.empty() ? DefaultScenesDir() : dir_;
-      if (!fs::is_directory(dir)) throw std::invalid_argument("--dir '" + dir + "' is not a folder");
+      if (!fs::is_directory(dir))
+        throw std::invalid_argument("--dir '" + dir + "' is not a folder");
       std::vector<fs::path> files;
       for (const auto& e : fs::directory_iterator(dir))
         if (e.path().extension() == ".json") files.push_back(e.path());
