@@ -182,13 +182,18 @@ TEST(Experiment, CompareWritesTheTable) {
   EXPECT_EQ(md[budgets + 2].rfind("| 100 | 1 [1, 1] | ", 0), 0u) << md[budgets + 2];
   // And the pair, at the last checkpoint and within the budget.
   line("| adaptive | zero | last checkpoint | ");
-  line("| adaptive | zero | within 100 learning runs | ");
+  // (within 100 runs both had spent all they spend: the table leaves that row out, the CSV
+  // file has it)
   const std::string pairs = ReadTextFile(out + "/comparison_pairs.csv");
   EXPECT_EQ(pairs.rfind("a,b,at,ratio,ratio_lo,ratio_hi,p_improvement,p_lo,p_hi,resolved,note\n"
                         "adaptive,zero,last checkpoint,",
                         0),
             0u)
       << pairs;
+  EXPECT_NE(pairs.find("\nadaptive,zero,within 100 learning runs,"), std::string::npos) << pairs;
+  EXPECT_EQ(md.end(), std::find_if(md.begin(), md.end(), [](const std::string& l) {
+              return l.rfind("| adaptive | zero | within 100 learning runs |", 0) == 0;
+            }));
   EXPECT_EQ(table[1]["learning_runs"], 6);
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_runs.csv"));
   // The held-out R at every checkpoint (0 is not one here; 3 and the last, 6), per learner.

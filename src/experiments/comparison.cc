@@ -212,6 +212,7 @@ std::vector<RunsSeries> ComparisonSeries(
       }
       s.points.emplace_back(Median(runs), Median(r));
     }
+    s.refinement = RefinementMedians(by_learner[l]);
     series.push_back(std::move(s));
   }
   return series;

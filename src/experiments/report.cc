@@ -118,6 +118,8 @@ std::vector<RunsSeries> Series(const std::vector<LoadedRun>& runs) {
     RunsSeries s{r.run.label, {}, false, {}, SeriesColor(series.size() + 1)};
     for (const Checkpoint& c : r.result.checkpoints)
       s.points.emplace_back(static_cast<double>(c.runs.total()), RankedR(c.reduction));
+    for (const double rj : r.result.checkpoints.back().refinement)
+      s.refinement.push_back(RankedR(rj));
     try {
       s.oracle = TraitsOfLearner(r.result.summary.value("learner", "")).oracle;
     } catch (const std::invalid_argument&) {  // a learner this program does not know

@@ -19,12 +19,45 @@ void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
      << "set xlabel 'learning runs (online + probe + offline), log scale'\n"
      << "set ylabel 'held-out R'\nset logscale x\nset grid\nset key below horizontal noenhanced\n";
   int drawn = 0;
-  double lowest = INFINITY;
+  double lowest = INFINITY, highest = 0;
   for (const RunsSeries& s : series)
     for (const auto& [runs, r] : s.points)
-      if (runs > 0) lowest = std::min(lowest, runs);
+      if (runs > 0) lowest = std::min(lowest, runs), highest = std::max(highest, runs);
   if (!std::isfinite(lowest)) return;  // nothing spent: nothing to draw on a log axis
-  int row = 0;                         // rows of the CSV written so far, its header not counted
+  gp << "set xrange [" << FormatDouble(lowest / 1.5) << ":" << FormatDouble(highest * 1.5)
+     << "]\n";     // the data's range, not gnuplot's decades
+  double top = 0;  // the y range holds every point, band, oracle line and R_J
+  for (const RunsSeries& s : series) {
+    for (const auto& [runs, r] : s.points)
+      if (std::isfinite(r)) top = std::max(top, r);
+    for (const auto& [lo, hi] : s.band)
+      if (std::isfinite(hi)) top = std::max(top, hi);
+    if (!s.refinement.empty() && std::isfinite(s.refinement.back()))
+      top = std::max(top, s.refinement.back());
+  }
+  if (top > 0) gp << "set yrange [0:" << FormatDouble(top * 1.08) << "]\n";
+  int label = 0;  // R_J of the learners that refine: a circle at the last point's cost
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    const RunsSeries& s = series[i];
+    if (s.refinement.size() < 2 || s.points.empty() || s.oracle) continue;
+    const double rj = s.refinement.back();
+    const double runs = s.points.back().first;
+    if (!(rj > 0) || !std::isfinite(rj) || !(runs > 0)) continue;
+    const std::string color = s.color.empty() ? std::to_string(i + 1) : s.color;
+    gp << "set label " << ++label << " "
+       << GnuplotQuote("R_" + std::to_string(s.refinement.size()) + " = " +
+                       FormatSignificant(rj, 3))
+       << " at " << FormatDouble(runs) << ", " << FormatDouble(rj)
+       << (runs > highest / 3 ? " right" : " left")  // inside the frame at the right edge
+       << " point pt 6 ps 1.6 lc " << color << " offset " << (runs > highest / 3 ? "-1.2" : "1.2")
+       << ", 0 tc " << color << "\n";
+  }
+  if (label > 0) {
+    gp << "set label " << ++label
+       << " 'circles: R_J, the held-out tasks after J runs each of the new-task refinement' at "
+          "graph 0.01, graph 0.97 left font ',9'\n";
+  }
+  int row = 0;  // rows of the CSV written so far, its header not counted
   bool banded = false;
   for (std::size_t i = 0; i < series.size(); ++i) {
     const RunsSeries& s = series[i];
