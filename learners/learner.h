@@ -330,7 +330,7 @@ struct LearnerRegistration {
   LearnerFactory make;
   LearnerCheck check;  // null: the options are checked by building the learner without a model
   LearnerTraits traits;
-  std::string description;  // one line, for `taskff list learners` (L::kDescription)
+  std::string description = {};  // one line, for `taskff list learners` (L::kDescription)
 };
 
 /// Adds a learner to the registry. Throws std::logic_error if the name is taken. Returns

@@ -31,8 +31,8 @@ struct Checkpoint {
   // Per held-out task (a run read back from its folder: heldout.csv; else empty): ‖Y‖ at
   // U = 0 on the plant the checkpoint was measured on, and with the learner's feedforward
   // (+∞: diverged); the final checkpoint's after j = 2 … J runs of the refinement.
-  std::vector<double> norm_y0, norm_y;
-  std::vector<std::vector<double>> refined_norm_y;
+  std::vector<double> norm_y0 = {}, norm_y = {};
+  std::vector<std::vector<double>> refined_norm_y = {};
 };
 
 // Every plant run of a run, by purpose (SPEC §9).

@@ -17,11 +17,11 @@ namespace taskff {
 
 struct RunsSeries {
   std::string label;
-  std::vector<std::pair<double, double>> points;  // (learning runs, R) per checkpoint
-  bool oracle = false;                            // drawn as a line at the last R
-  std::vector<std::pair<double, double>> band;    // (lo, hi) per point, drawn as a band; or none
-  std::string color;               // a gnuplot colour ("rgb '#1b9e77'"); or the cycle's
-  std::vector<double> refinement;  // R_1 … R_J of the new-task refinement; or none
+  std::vector<std::pair<double, double>> points;     // (learning runs, R) per checkpoint
+  bool oracle = false;                               // drawn as a line at the last R
+  std::vector<std::pair<double, double>> band = {};  // (lo, hi) per point, as a band; or none
+  std::string color = {};               // a gnuplot colour ("rgb '#1b9e77'"); or the cycle's
+  std::vector<double> refinement = {};  // R_1 … R_J of the new-task refinement; or none
 };
 
 /// name.csv (label index, runs, R) and name.png in dir, titled `title`.

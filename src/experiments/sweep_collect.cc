@@ -29,9 +29,9 @@ struct CellResult {
   double reduction, first10,
       last50;  // the final R, the online mean ‖Y‖ of the first 10 and last 50 tasks
   double total_s;
-  LearningRuns runs;                      // what the learner spent in all (an oracle too)
-  std::vector<double> refinement;         // R_1 … R_J of the new-task refinement, if any
-  std::vector<double> final_y0, final_y;  // ‖Y‖ per held-out task at the last checkpoint
+  LearningRuns runs;               // what the learner spent in all (an oracle too)
+  std::vector<double> refinement;  // R_1 … R_J of the new-task refinement, if any
+  std::vector<double> final_y0 = {}, final_y = {};  // ‖Y‖ per held-out task, last checkpoint
 };
 
 // A figure of summary.json: a number, or "nan", "inf", "-inf" as the run writes them.

@@ -29,7 +29,7 @@ struct PlantRegistration {
   /// The plant object of the nominal plant of a plant object (a learner's offline model by
   /// default, SPEC §10): what an offline model of the real plant knows; null: the same.
   std::function<Json(const Json& plant)> nominal = nullptr;
-  std::string description;  // one line, for `taskff list plants`
+  std::string description = {};  // one line, for `taskff list plants`
 };
 
 /// Adds a plant type. Throws std::logic_error if the name is taken; returns true.
