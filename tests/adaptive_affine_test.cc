@@ -125,7 +125,8 @@ TEST(AdaptiveAffine, BadOptions) {
   EXPECT_EQ(error({{"nodes", {3, 3, 3}}}),
             "learner 'adaptive_affine': option 'nodes' = [3,3,3]: needs one entry per task "
             "parameter (2)");
-  EXPECT_EQ(error({{"rh0", 1}}), "learner 'adaptive_affine': option 'rh0' = 1: unknown option");
+  EXPECT_EQ(error({{"rh0", 1}}),
+            "learner 'adaptive_affine': option 'rh0' = 1: unknown option (did you mean 'rho'?)");
   EXPECT_EQ(error({{"kernel", "cubic"}}),
             "kernel must be gaussian, multiquadric or inverse_multiquadric, got 'cubic'");
   EXPECT_EQ(

@@ -193,7 +193,8 @@ TEST(BestFit, NeedsAModelAndNamesBadOptions) {
             "learner 'best_fit': option 'max_iterations' = 0: must be ≥ 1");
   EXPECT_EQ(error("fd_step", -1e-3),
             "learner 'best_fit': option 'fd_step' = -0.001: must be positive");
-  EXPECT_EQ(error("trainig", 3), "learner 'best_fit': option 'trainig' = 3: unknown option");
+  EXPECT_EQ(error("trainig", 3),
+            "learner 'best_fit': option 'trainig' = 3: unknown option (did you mean 'training'?)");
 }
 
 }  // namespace

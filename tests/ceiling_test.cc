@@ -170,7 +170,7 @@ TEST(Ceiling, OnlineItAppliesZeroUnlessAsked) {
   EXPECT_EQ(ErrorOf([&] {
               Ceiling(Json{{"rh", kRho}}, WithModel(plant, model));
             }),
-            "learner 'ceiling': option 'rh' = 0.01: unknown option");
+            "learner 'ceiling': option 'rh' = 0.01: unknown option (did you mean 'rho'?)");
 }
 
 }  // namespace

@@ -39,8 +39,8 @@ TEST(Registry, BuildsEveryLearnerByName) {
   EXPECT_EQ(ErrorOf([&] { MakeLearner("newton", Json::object(), c); }),
             "unknown learner 'newton' (known: adaptive_affine, best_fit, ceiling, "
             "fixed_interpolation, identified_model, probed_gauss_newton, sensitivity, "
-            "single_task, zero; a learner written in Python runs from the taskff Python "
-            "module)");
+            "single_task, zero; a learner written in Python, named module:Class, runs with "
+            "python3 -m taskff run)");
 }
 
 TEST(Registry, AResolverRegistersAnUnknownNameOnce) {
