@@ -260,7 +260,8 @@ void WriteCurves(const std::string& dir, const std::vector<LoadedRun>& runs) {
   WriteFileDurably(dir + "/heldout_curves.csv", heldout.str());
   std::ostringstream gp;
   gp << "set title 'learning curves: the same tasks, the same held-out set'\n"
-     << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key top right\n"
+     << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key below "
+        "horizontal\n"
      << "set datafile separator ','\nset datafile missing ''\nplot ";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const std::string label = runs[i].run.label;

@@ -264,7 +264,8 @@ void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& r
   std::ostringstream fig5;
   fig5 << "set title " << GnuplotQuote(scene.name + ": learning curve (online ‖Y‖ per task)")
        << "\n"
-       << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key top right\n"
+       << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key below "
+          "horizontal\n"
        << EventLines(scene) << "plot 'curve.csv' every ::1 using 1:" << (2 + np)
        << " with linespoints pt 7 ps 0.4 lw 1 title 'online ‖Y(k)‖'";
   if (!result.checkpoints.empty()) {
@@ -291,15 +292,15 @@ void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& r
           : "";
   Plot(dir, "fig6_feedforward",
        "set title 'learned feedforward u(t), test motion'\nset xlabel 't (s)'\nset ylabel 'u (N "
-       "m)'\nset grid\nset key top right\n" +
+       "m)'\nset grid\nset key below horizontal\n" +
            window +
            JointLines(
                "test_motion_learned.csv", links,
                [&](std::size_t i) { return ColumnOf(c, "u" + index(i)); },
                [&](std::size_t i) { return JointName(i, links) + " u" + index(i); }));
   const std::string deformation =
-      "set xlabel 't (s)'\nset ylabel 'joint deformation q − γ (rad)'\nset grid\nset key top "
-      "right\n" +
+      "set xlabel 't (s)'\nset ylabel 'joint deformation q − γ (rad)'\nset grid\nset key below "
+      "horizontal\n" +
       window;
   for (const auto& [file, name, title] :
        {std::tuple<const char*, const char*, const char*>{
