@@ -132,13 +132,14 @@ std::vector<RunsSeries> Series(const std::vector<LoadedRun>& runs) {
 // The table: a row per checkpoint of any run; a run without that checkpoint shows its last
 // value (marked †) past its end and "—" inside it.
 void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std::string* markdown) {
+  const std::vector<RunsSeries> series = Series(runs);
   std::vector<std::vector<const RunResult*>> one_seed;
   std::vector<std::string> labels;
   std::vector<bool> oracle;
-  for (const LoadedRun& r : runs) {
-    one_seed.push_back({&r.result});
-    labels.push_back(r.run.label);
-    oracle.push_back(Series({r}).front().oracle);
+  for (std::size_t l = 0; l < runs.size(); ++l) {
+    one_seed.push_back({&runs[l].result});
+    labels.push_back(runs[l].run.label);
+    oracle.push_back(series[l].oracle);
   }
   const ComparisonStats stats(one_seed, labels, oracle);
   std::set<int> at;
@@ -207,7 +208,6 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
     md << " " << FormatFixed(r.result.timing.at("total_s").get<double>(), 1) << " |";
   md << "\n";
   if (any_carried) md << "\n† a shorter run's last value, carried (it ran no more tasks)\n";
-  const std::vector<RunsSeries> series = Series(runs);
   md << "\nHeld-out R [95 % over held-out tasks] within a budget of learning runs (each run's "
         "last checkpoint within it):\n\n"
      << BudgetTable(series, [&](std::size_t l, double budget) {

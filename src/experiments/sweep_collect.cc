@@ -62,9 +62,8 @@ CellResult ReadCell(const std::string& dir, const SweepCell& cell, const Json& s
     const Json& on = summary.at("online");
     r.first10 = Figure(on.at("mean_norm_y_first10"));
     r.last50 = Figure(on.at("mean_norm_y_last50"));
-    const Json timing = Json::parse(ReadRunFile(CellDir(dir, cell), "timing.json"));
-    r.total_s = Figure(timing.at("total_s"));
-    const RunResult run = LoadRunResult(CellDir(dir, cell));  // checked against its seal
+    const RunResult run = LoadRunResult(CellDir(dir, cell));  // every file checked against its seal
+    r.total_s = Figure(run.timing.at("total_s"));
     r.final_y0 = run.checkpoints.back().norm_y0;
     r.final_y = run.checkpoints.back().norm_y;
     return r;

@@ -732,10 +732,10 @@ double ArmPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
   minus.y.resize(ny());
   Servo servo;
   double deflection[kMaxArmLinks] = {};
+  Prepare(p, perturbed.data(), &servo, deflection);  // once: every run reads perturbed's weights
   ActiveServoScope<Servo> scope(&servo);
   const auto run_from = [&](int span, double value, TaskResult* r, int j) {
     perturbed[j] = value;
-    Prepare(p, perturbed.data(), &servo, deflection);
     RestoreState(&states[static_cast<std::size_t>(span) * StateSize()]);
     r->status = TaskStatus::kOk;
     Integrate(&servo, span * span_steps, deflection, nullptr, r, nullptr);
