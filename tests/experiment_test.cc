@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "src/experiments/comparison_stats.h"
 #include "src/io/files.h"
 #include "src/io/plot.h"
 #include "src/plants/arm_plant.h"
@@ -149,6 +150,54 @@ TEST(Experiment, SingleTaskScene) {
   const RunResult r = RunScene(scene, o);
   ASSERT_EQ(r.online_norm_y.size(), 4u);
   EXPECT_LT(r.online_norm_y.back(), 0.1 * r.online_norm_y.front());
+}
+
+TEST(Experiment, PairsAreEveryPairUpToSixLearnersElseEachWithTheBaseline) {
+  using Pairs = std::vector<std::pair<std::size_t, std::size_t>>;
+  EXPECT_EQ(ComparedPairs(3, 0), (Pairs{{1, 0}, {2, 0}, {2, 1}}));
+  EXPECT_EQ(ComparedPairs(3, 2), (Pairs{{1, 0}, {2, 0}, {2, 1}}));  // all pairs: no baseline
+  EXPECT_EQ(ComparedPairs(6, 0).size(), 15u);
+  EXPECT_EQ(ComparedPairs(8, 7), (Pairs{{0, 7}, {1, 7}, {2, 7}, {3, 7}, {4, 7}, {5, 7}, {6, 7}}));
+  EXPECT_EQ(ComparedPairs(7, 0).size(), 6u);
+  EXPECT_TRUE(ComparedPairs(1, 0).empty());
+}
+
+TEST(Experiment, CompareBaselineIsALabelOfTheComparedLearners) {
+  const Scene scene =
+      Shipped("ablation_illustrative", {R"(compare.baseline="rls_model+ce_control")"});
+  EXPECT_EQ(scene.compare_learners[scene.compare_baseline].label, "rls_model+ce_control");
+  try {
+    Shipped("ablation_illustrative", {R"(compare.baseline="rls_model+ce_contrl")"});
+    FAIL() << "an unknown baseline was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'rls_model+ce_control'?"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Experiment, ACompareThatGainsALearnerReusesItsDoneCells) {
+  const std::vector<std::string> base = {"tasks.count=4", "heldout.count=2", "heldout.at=[2]",
+                                         "compare.seeds=[1]", "compare.table_at=[]"};
+  std::vector<std::string> one = base, two = base;
+  one.push_back(R"(compare.learners=[{"name":"zero"},{"label":"z","name":"zero"}])");
+  two.push_back(R"(compare.learners=[{"name":"zero"},{"label":"z","name":"zero"},)"
+                R"({"label":"adaptive","name":"adaptive_affine"}])");
+  two.push_back(R"(compare.baseline="adaptive")");
+  two.push_back("compare.table_at=[2]");
+  const std::string out = testing_util::FreshTempDir("taskff_compare_grows");
+  RunComparison(Shipped("compare", one), out, 1, "");
+  const std::string zero = out + "/cells/zero_seed=1/summary.json";
+  const auto written = std::filesystem::last_write_time(zero);
+  const std::string before = ReadTextFile(zero);
+  const Json table = RunComparison(Shipped("compare", two), out, 1, "");
+  ASSERT_EQ(table.size(), 3u);
+  EXPECT_EQ(std::filesystem::last_write_time(zero), written);  // not run again
+  EXPECT_EQ(ReadTextFile(zero), before);
+  EXPECT_TRUE(std::filesystem::exists(out + "/cells/adaptive_seed=1/summary.json"));
+  // But a change that does change the runs is refused, naming the folder.
+  std::vector<std::string> other = two;
+  other.push_back("tasks.count=5");
+  EXPECT_THROW(RunComparison(Shipped("compare", other), out, 1, ""), std::exception);
 }
 
 TEST(Experiment, CompareWritesTheTable) {

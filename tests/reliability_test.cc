@@ -338,6 +338,7 @@ const FieldCase kFieldCases[] = {
     {"compare.foo=1", "compare.foo", "1"},
     {"compare.table_at=[123]", "compare.table_at", "[123]"},
     {"compare.table_at=\"x\"", "compare.table_at", "\"x\""},
+    {"compare.baseline=\"zeroo\"", "compare.baseline", "zeroo"},
     {"events=5", "events", "5"},
     {"events=[7]", "events[0]", "7"},
     {"events=[{\"set\":{\"plant.payload\":0.1}}]", "events[0].at", "null"},

@@ -383,7 +383,7 @@ Json WriteComparisonOfRuns(const Scene& scene, const std::string& out_dir,
     labels.push_back(spec.label);
     oracle.push_back(TraitsOfLearner(spec.name).oracle);
   }
-  const ComparisonStats stats(ByLearner(scene, all), labels, oracle);
+  const ComparisonStats stats(ByLearner(scene, all), labels, oracle, scene.compare_baseline);
   WriteHeldoutComparison(out_dir, scene, ByLearner(scene, all), stats);
   Json table = WriteComparisonTable(out_dir, scene, all, stats);
   stats.WriteProfile(out_dir,

@@ -55,12 +55,17 @@ std::string IntervalCell(const Estimate& e, int digits) {
 
 ComparisonStats::ComparisonStats(std::vector<std::vector<const RunResult*>> runs,
                                  std::vector<std::string> labels, std::vector<bool> oracle,
-                                 int resamples)
+                                 std::size_t baseline, int resamples)
     : runs_(std::move(runs)),
       labels_(std::move(labels)),
       oracle_(std::move(oracle)),
+      baseline_(baseline),
       tasks_(HeldoutTasks(runs_)),
-      boot_(static_cast<int>(runs_.front().size()), tasks_, resamples) {}
+      boot_(static_cast<int>(runs_.front().size()), tasks_, resamples) {
+  if (baseline_ >= runs_.size())
+    throw std::invalid_argument("ComparisonStats: baseline " + std::to_string(baseline_) +
+                                " is not one of the " + std::to_string(runs_.size()) + " learners");
+}
 
 HeldoutCells ComparisonStats::Cells(std::size_t l,
                                     const std::vector<int>& checkpoint_of_seed) const {
@@ -118,12 +123,16 @@ Estimate ComparisonStats::WithinBudget(std::size_t l, double budget) const {
   return boot_.Reduction(Cells(l, WithinBudgetCheckpoints(l, budget)));
 }
 
-std::vector<std::pair<std::size_t, std::size_t>> ComparisonStats::Pairs() const {
+std::vector<std::pair<std::size_t, std::size_t>> ComparedPairs(std::size_t n,
+                                                               std::size_t baseline) {
   std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (a, b): a against b
-  const std::size_t n = learners();
-  for (std::size_t a = 1; a < n; ++a)
-    for (std::size_t b = 0; b < a; ++b)
-      if (n <= 6 || b == 0) pairs.emplace_back(a, b);
+  for (std::size_t a = 0; a < n; ++a) {
+    if (n > 6) {
+      if (a != baseline) pairs.emplace_back(a, baseline);
+      continue;
+    }
+    for (std::size_t b = 0; b < a; ++b) pairs.emplace_back(a, b);
+  }
   return pairs;
 }
 
@@ -135,7 +144,7 @@ std::string ComparisonStats::WritePairs(const std::string& out_dir,
   std::ostringstream md;
   md << "| a | b | at | R_a / R_b [95 %] | P(a > b) [95 %] | resolved "
         "|\n|---|---|---|---|---|---|\n";
-  for (const auto& [a, b] : Pairs()) {
+  for (const auto& [a, b] : ComparedPairs(learners(), baseline_)) {
     std::vector<std::pair<std::string, std::pair<HeldoutCells, HeldoutCells>>> at;
     at.push_back({"last checkpoint", {Cells(a, LastCheckpoints(a)), Cells(b, LastCheckpoints(b))}});
     for (const double budget : budgets) {

@@ -4,7 +4,7 @@
 //
 // - per learner, R (the median over seeds) with its 95 % interval at every checkpoint and
 //   within every budget of learning runs (each seed's last checkpoint within it);
-// - for every pair of learners (each against the first when there are more than six), at
+// - for every pair of learners (each against the baseline when there are more than six), at
 //   the last checkpoint and within every budget: the ratio of their R and the probability
 //   of improvement P(a > b), with intervals, and whether the interval resolves them
 //   (comparison_pairs.csv and a table);
@@ -28,14 +28,19 @@ namespace taskff {
 /// "—" with no number.
 std::string IntervalCell(const Estimate& e, int digits = 3);
 
+/// The pairs (a, b), a compared with b, of n learners: every pair (a after b) up to six
+/// learners, else every other learner with `baseline`.
+std::vector<std::pair<std::size_t, std::size_t>> ComparedPairs(std::size_t n, std::size_t baseline);
+
 class ComparisonStats {
  public:
   /// runs[l][s]: learner l on seed s, every learner the same seeds and checkpoints, read
   /// back with their held-out cells (LoadRunResult); oracle[l]: its R at any budget is its
-  /// last (the per-task ceiling). Throws std::invalid_argument when the runs' held-out sets
-  /// differ in size.
+  /// last (the per-task ceiling); baseline: the learner the others are paired with when there
+  /// are more than six (ComparedPairs). Throws std::invalid_argument when the runs' held-out
+  /// sets differ in size.
   ComparisonStats(std::vector<std::vector<const RunResult*>> runs, std::vector<std::string> labels,
-                  std::vector<bool> oracle, int resamples = 2000);
+                  std::vector<bool> oracle, std::size_t baseline = 0, int resamples = 2000);
 
   std::size_t learners() const { return runs_.size(); }
   int seeds() const { return static_cast<int>(runs_.front().size()); }
@@ -60,11 +65,11 @@ class ComparisonStats {
   HeldoutCells Cells(std::size_t l, const std::vector<int>& checkpoint_of_seed) const;
   std::vector<int> LastCheckpoints(std::size_t l) const;
   std::vector<int> WithinBudgetCheckpoints(std::size_t l, double budget) const;
-  std::vector<std::pair<std::size_t, std::size_t>> Pairs() const;
 
   std::vector<std::vector<const RunResult*>> runs_;
   std::vector<std::string> labels_;
   std::vector<bool> oracle_;
+  std::size_t baseline_ = 0;
   int tasks_ = 0;
   PairedBootstrap boot_;
 };

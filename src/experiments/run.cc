@@ -165,7 +165,7 @@ void SceneRun::Open() {
 // with (a model file changed since is refused, naming it).
 CheckpointState SceneRun::OpenResumable() const {
   CheckpointState cp = CheckpointState::FromJson(OpenCheckpoint(dir_));
-  if (cp.scene != scene_.json) {
+  if (!SameRun(cp.scene, scene_.json)) {
     throw std::invalid_argument(
         "cannot resume: the checkpoint in '" + dir_ +
         "' is of another scene or seed (run it with that scene, or use another --out)");

@@ -214,6 +214,22 @@ void ParseOutput(OptionReader* top, const std::string& context, Scene* s) {
   o.Finish();
 }
 
+// compare.baseline: the label of one of compare.learners (the first when it is not given).
+void ParseBaseline(OptionReader* c, Scene* s) {
+  const std::string baseline = c->String("baseline", "");
+  if (baseline.empty()) return;
+  std::vector<std::string> labels;
+  for (const LearnerSpec& l : s->compare_learners) labels.push_back(l.label);
+  const auto it = std::find(labels.begin(), labels.end(), baseline);
+  if (it == labels.end()) {
+    const std::string hint = Suggestion(baseline, labels);
+    c->Fail("baseline", baseline,
+            "must be the label of one of compare.learners" +
+                (hint.empty() ? std::string() : " (" + hint + ")"));
+  }
+  s->compare_baseline = static_cast<std::size_t>(it - labels.begin());
+}
+
 // "compare": the learners, seeds and table columns of taskff compare.
 void ParseCompare(OptionReader* top, const std::string& context, Scene* s) {
   const Json* compare = top->Object("compare");
@@ -255,6 +271,7 @@ void ParseCompare(OptionReader* top, const std::string& context, Scene* s) {
              "every entry must be a held-out checkpoint (heldout.at or tasks.count)");
     }
   }
+  ParseBaseline(&c, s);
   c.Finish();
 }
 
@@ -354,6 +371,14 @@ void ParseEvents(OptionReader* top, const std::string& context, const PlantShape
 }
 
 }  // namespace
+
+bool SameRun(const Json& a, const Json& b) {
+  if (!a.is_object() || !b.is_object()) return a == b;
+  Json x = a, y = b;
+  x.erase("compare");
+  y.erase("compare");
+  return x == y;
+}
 
 Scene ParseScene(const Json& json, const std::string& file) {
   const std::string context = "scene '" + file + "'";

@@ -20,7 +20,10 @@
 //              from task `at` on (any option of the plant but its type; the sizes of U, Y
 //              and the task box must stay); in task order, one event per task
 //   "compare": {"learners": [{"label": …, "name": …, "options": {…}}], "seeds": [1, 2, 3],
-//               "table_at": [100, 250]}   checkpoints whose R the table shows (besides the last)
+//               "table_at": [100, 250],   checkpoints whose R the table shows (besides the last)
+//               "baseline": "label"}      with more than six learners, the one every other is
+//                                        paired with in the paired differences (default the
+//                                        first); up to six, every pair is
 // }
 // Every object may hold a "comment" string. Every field is checked on load: an
 // unknown or malformed field is an error naming the file, the field and the value.
@@ -99,6 +102,7 @@ struct Scene {
   std::vector<LearnerSpec> compare_learners;
   std::vector<std::uint64_t> compare_seeds;
   std::vector<int> compare_table_at;  // task counts whose R the comparison table shows
+  std::size_t compare_baseline = 0;   // index into compare_learners: the paired differences' b
   std::vector<SceneEvent> events;     // in task order
   Json json;                          // the scene as loaded (after --set), echoed in summaries
   /// One line per field a shortened run trimmed (ShortenToTaskCount), for the user to see.
@@ -128,6 +132,10 @@ Json ReadSceneJson(const std::string& path);
 /// SceneWith(ReadSceneJson(path), settings, path)).
 Scene SceneWith(Json json, const std::vector<std::string>& settings, const std::string& file);
 Scene ParseScene(const Json& json, const std::string& file);
+/// Whether two scenes' JSON give the same run: equal but for the compare section (which
+/// learners, seeds and tables taskff compare shows), which a run does not read. So a
+/// comparison that gains a learner, a seed or a table column reuses its done cells.
+bool SameRun(const Json& a, const Json& b);
 
 /// A plant from a spec; noise_seed seeds its measurement noise.
 std::unique_ptr<Plant> MakePlant(const PlantSpec& spec, std::uint64_t noise_seed);

@@ -32,9 +32,10 @@ RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json, std::s
   } catch (const std::invalid_argument& e) {  // not finished, damaged or not a run's: not done
     if (damage != nullptr && marker && !marker->sealed.is_null()) *damage = e.what();
   }
-  if (s.is_object() && s.contains("scene") && s["scene"] == scene_json) return RunStatus::kDone;
+  if (s.is_object() && s.contains("scene") && SameRun(s["scene"], scene_json))
+    return RunStatus::kDone;
   if (fs::exists(checkpoint)) {
-    if (OpenCheckpoint(out_dir).at("scene") == scene_json) return RunStatus::kResumable;
+    if (SameRun(OpenCheckpoint(out_dir).at("scene"), scene_json)) return RunStatus::kResumable;
     throw std::runtime_error(
         "folder '" + out_dir +
         "' holds a run of another scene (its checkpoint.json): use another --out");
