@@ -200,6 +200,36 @@ TEST(Experiment, ACompareThatGainsALearnerReusesItsDoneCells) {
   EXPECT_THROW(RunComparison(Shipped("compare", other), out, 1, ""), std::exception);
 }
 
+TEST(Experiment, CompareGivesTheRefinementsRjWithIntervals) {
+  const Scene scene = Shipped(
+      "fig5_probe",
+      {"tasks.count=3", "heldout.count=3", "heldout.at=[]", "heldout.refine=3",
+       "compare.seeds=[1,2]",
+       R"(compare.learners=[{"name":"zero"},{"label":"probed","name":"probed_gauss_newton","options":{"nodes":[2,2,2],"width":4.0}}])"});
+  const std::string out = testing_util::FreshTempDir("taskff_compare_refine");
+  const Json table = RunComparison(scene, out, 2, "");
+  ASSERT_EQ(table[1]["refinement"].size(), 3u);
+  const double r3 = table[1]["refinement"][2].get<double>();  // the median over seeds of R_3
+  ASSERT_GT(r3, table[1]["refinement"][0].get<double>());     // refining helps
+  const auto md = Lines(ReadTextFile(out + "/comparison.md"));
+  std::size_t header = md.size();
+  for (std::size_t i = 0; i < md.size(); ++i)
+    if (md[i].rfind("| learner |", 0) == 0) header = i;
+  ASSERT_LT(header + 3, md.size());
+  const auto cells = [](const std::string& line) {
+    std::vector<std::string> c;
+    std::stringstream in(line);
+    for (std::string f; std::getline(in, f, '|');) c.push_back(f);
+    return c;
+  };
+  const std::vector<std::string> names = cells(md[header]), probed = cells(md[header + 3]);
+  const auto column = std::find(names.begin(), names.end(), " R_3 (refined) [95 %] ");
+  ASSERT_NE(column, names.end()) << md[header];
+  const std::string cell = probed[static_cast<std::size_t>(column - names.begin())];
+  // The point of the interval is the median over seeds of R_3, and the interval holds it.
+  EXPECT_EQ(cell.rfind(" " + FormatSignificant(r3, 3) + " [", 0), 0u) << cell;
+}
+
 TEST(Experiment, CompareWritesTheTable) {
   const Scene scene = Shipped(
       "compare",

@@ -239,7 +239,7 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
   std::size_t refined = 0;
   for (const auto& runs : by_learner) refined = std::max(refined, RefinementMedians(runs).size());
   md << " R [95 %] | R min–max |";
-  for (std::size_t j = 2; j <= refined; ++j) md << " R_" << j << " (median) |";
+  for (std::size_t j = 2; j <= refined; ++j) md << " R_" << j << " (refined) [95 %] |";
   md << " learning runs (median) | tasks to R=10 (median) | tasks to R=20 (median) | time per "
         "run (s) |\n|---|";
   for (std::size_t i = 0; i < scene.compare_table_at.size() + 6 + (refined ? refined - 1 : 0); ++i)
@@ -269,8 +269,7 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
     for (int at : scene.compare_table_at) md << IntervalCell(stats.AtTasks(l, at)) << " | ";
     md << IntervalCell(last) << " | " << RCell(row[3], 4, FormatSignificant) << "–"
        << RCell(row[4], 4, FormatSignificant) << " | ";
-    for (std::size_t j = 2; j <= refined; ++j)
-      md << (j <= rj.size() ? RCell(rj[j - 1], 4, FormatSignificant) : "—") << " | ";
+    for (std::size_t j = 2; j <= refined; ++j) md << IntervalCell(stats.Refined(l, j)) << " | ";
     md << FormatCount(row[8]) << " | ";
     for (int c = 5; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
     table.push_back({{"label", spec.label},

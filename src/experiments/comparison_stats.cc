@@ -67,8 +67,8 @@ ComparisonStats::ComparisonStats(std::vector<std::vector<const RunResult*>> runs
                                 " is not one of the " + std::to_string(runs_.size()) + " learners");
 }
 
-HeldoutCells ComparisonStats::Cells(std::size_t l,
-                                    const std::vector<int>& checkpoint_of_seed) const {
+HeldoutCells ComparisonStats::Cells(std::size_t l, const std::vector<int>& checkpoint_of_seed,
+                                    std::size_t j) const {
   const int s_count = seeds();
   HeldoutCells c{Eigen::MatrixXd::Constant(s_count, tasks_, kNaN),
                  Eigen::MatrixXd::Constant(s_count, tasks_, kNaN)};
@@ -77,9 +77,11 @@ HeldoutCells ComparisonStats::Cells(std::size_t l,
     if (k < 0) continue;  // no checkpoint: NaN, no number
     const Checkpoint& cp =
         runs_[l][static_cast<std::size_t>(s)]->checkpoints[static_cast<std::size_t>(k)];
+    if (j >= 2 && cp.refined_norm_y.size() < j - 1) continue;  // no R_j: NaN, no number
+    const std::vector<double>& y = j >= 2 ? cp.refined_norm_y[j - 2] : cp.norm_y;
     for (int t = 0; t < tasks_; ++t) {
       c.y0(s, t) = cp.norm_y0[static_cast<std::size_t>(t)];
-      c.y(s, t) = cp.norm_y[static_cast<std::size_t>(t)];
+      c.y(s, t) = y[static_cast<std::size_t>(t)];
     }
   }
   return c;
@@ -117,6 +119,10 @@ Estimate ComparisonStats::AtTasks(std::size_t l, int tasks) const {
     k.push_back(found);
   }
   return boot_.Reduction(Cells(l, k));
+}
+
+Estimate ComparisonStats::Refined(std::size_t l, std::size_t j) const {
+  return boot_.Reduction(Cells(l, LastCheckpoints(l), j));
 }
 
 Estimate ComparisonStats::WithinBudget(std::size_t l, double budget) const {

@@ -48,6 +48,9 @@ class ComparisonStats {
   Estimate AtCheckpoint(std::size_t l, std::size_t c) const;
   /// Learner l's R at the checkpoint after `tasks` tasks (no number if it has none).
   Estimate AtTasks(std::size_t l, int tasks) const;
+  /// Learner l's R_j at the last checkpoint (new-task refinement, j ≥ 1; R_1 is its R):
+  /// no number where a seed has no R_j.
+  Estimate Refined(std::size_t l, std::size_t j) const;
   /// Learner l's R within `budget` learning runs (no number where a seed had not spent so
   /// little).
   Estimate WithinBudget(std::size_t l, double budget) const;
@@ -62,7 +65,10 @@ class ComparisonStats {
   std::string SeedsNote() const;
 
  private:
-  HeldoutCells Cells(std::size_t l, const std::vector<int>& checkpoint_of_seed) const;
+  /// Learner l's cells at checkpoint_of_seed[s] of each seed s (−1: none, NaN), with ‖Y‖
+  /// after run j of the refinement (j = 1: the feedforward's own).
+  HeldoutCells Cells(std::size_t l, const std::vector<int>& checkpoint_of_seed,
+                     std::size_t j = 1) const;
   std::vector<int> LastCheckpoints(std::size_t l) const;
   std::vector<int> WithinBudgetCheckpoints(std::size_t l, double budget) const;
 

@@ -198,10 +198,7 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
     refined = std::max(refined, r.result.checkpoints.back().refinement.size());
   for (std::size_t j = 2; j <= refined; ++j) {
     md << "\n| R_" << j << ": " << j << " runs per new task (refinement) |";
-    for (const LoadedRun& r : runs) {
-      const std::vector<double>& rj = r.result.checkpoints.back().refinement;
-      md << " " << (j <= rj.size() ? RCell(RankedR(rj[j - 1]), 2) : "—") << " |";
-    }
+    for (std::size_t l = 0; l < runs.size(); ++l) md << " " << IntervalCell(stats.Refined(l, j)) << " |";
   }
   md << "\n| time (s) |";
   for (const LoadedRun& r : runs)

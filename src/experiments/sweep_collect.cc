@@ -277,7 +277,8 @@ std::string FieldRows(const SweepPlan& plan, const std::vector<CellResult>& done
 }
 
 // sweep_<field>.csv/.gp/.png: median final R and its min–max band against the field's
-// value, one line per learner, over every other field and seed.
+// value, one line per learner, over every other field and seed. The band pools settings, so
+// it is a range, not an interval: each setting's interval over its seeds is in sweep.md.
 void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<CellResult>& done,
                std::size_t f) {
   const GridField& g = plan.grid[f];
@@ -286,7 +287,9 @@ void PlotField(const std::string& dir, const SweepPlan& plan, const std::vector<
   std::ostringstream data, script;
   script << "set title " << GnuplotQuote(g.field) << " noenhanced\nset xlabel "
          << GnuplotQuote(g.field) << " noenhanced\n"
-         << "set ylabel 'held-out R (median, min–max over seeds)'\nset key top left noenhanced\n"
+         << "set ylabel 'held-out R (median, min–max over seeds"
+         << (plan.grid.size() > 1 ? " and the other fields" : "")
+         << "; intervals per setting: sweep.md)'\nset key top left noenhanced\n"
          << "set style fill transparent solid 0.2 noborder\nset offsets graph 0.05, graph 0.05, 0, "
             "0\n";
   if (numeric && std::all_of(g.values.begin(), g.values.end(),
