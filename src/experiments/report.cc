@@ -198,7 +198,8 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
     refined = std::max(refined, r.result.checkpoints.back().refinement.size());
   for (std::size_t j = 2; j <= refined; ++j) {
     md << "\n| R_" << j << ": " << j << " runs per new task (refinement) |";
-    for (std::size_t l = 0; l < runs.size(); ++l) md << " " << IntervalCell(stats.Refined(l, j)) << " |";
+    for (std::size_t l = 0; l < runs.size(); ++l)
+      md << " " << IntervalCell(stats.Refined(l, j)) << " |";
   }
   md << "\n| time (s) |";
   for (const LoadedRun& r : runs)
