@@ -325,7 +325,36 @@ if(TASKFF_BUILD_TESTS)
                  ${CMAKE_BINARY_DIR}/recipe/learners/my_learner.h COPYONLY)
   configure_file(${CMAKE_BINARY_DIR}/recipe/registry_line.inc.new
                  ${CMAKE_BINARY_DIR}/recipe/registry_line.inc COPYONLY)
-  taskff_add_tests(recipe_tests unit taskff_experiments tests/recipe_test.cc)
+  # tools/new_learner.py as a user runs it, on a scratch copy of the two files it edits
+  # (CMakeLists.txt, learners/registry.cc): the learner's pair and test it writes are
+  # compiled into recipe_tests, and registered there by the line it added to the registry.
+  find_package(Python3 COMPONENTS Interpreter REQUIRED)
+  set(taskff_nl ${CMAKE_BINARY_DIR}/recipe/new_learner)
+  file(REMOVE_RECURSE ${taskff_nl})
+  file(COPY ${CMAKE_CURRENT_SOURCE_DIR}/CMakeLists.txt DESTINATION ${taskff_nl})
+  file(COPY ${CMAKE_CURRENT_SOURCE_DIR}/learners/registry.cc DESTINATION ${taskff_nl}/learners)
+  file(MAKE_DIRECTORY ${taskff_nl}/tests)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS tools/new_learner.py
+                                                                  learners/registry.cc)
+  execute_process(COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/new_learner.py
+                          template_learner --root ${taskff_nl}
+                  RESULT_VARIABLE taskff_nl_rc OUTPUT_QUIET ERROR_VARIABLE taskff_nl_err)
+  if(NOT taskff_nl_rc EQUAL 0)
+    message(FATAL_ERROR "tools/new_learner.py failed on a copy of the tree: ${taskff_nl_err}")
+  endif()
+  file(READ ${taskff_nl}/learners/registry.cc taskff_nl_registry)
+  string(REGEX MATCH "(Entry<TemplateLearner>[^\n]*\\)),\n" taskff_nl_line "${taskff_nl_registry}")
+  if(NOT taskff_nl_line)
+    message(FATAL_ERROR "tools/new_learner.py: no Entry<TemplateLearner>(…) line in the registry it wrote")
+  endif()
+  file(WRITE ${taskff_nl}/template_line.inc "${CMAKE_MATCH_1}\n")
+  foreach(f learners/template_learner.h learners/template_learner.cc tests/template_learner_test.cc
+            template_line.inc)
+    configure_file(${taskff_nl}/${f} ${CMAKE_BINARY_DIR}/recipe/${f} COPYONLY)
+  endforeach()
+  taskff_add_tests(recipe_tests unit taskff_experiments tests/recipe_test.cc
+                   ${CMAKE_BINARY_DIR}/recipe/learners/template_learner.cc
+                   ${CMAKE_BINARY_DIR}/recipe/tests/template_learner_test.cc)
   target_include_directories(recipe_tests PRIVATE ${CMAKE_BINARY_DIR}/recipe)
 
   # The program's own tests run taskff itself.
