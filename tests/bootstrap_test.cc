@@ -18,20 +18,25 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// A simulated comparison: y0 = 1 on every cell, y = exp(μ + σ_seed z_s + σ_task w_si):
-// seeds differ (a learner's run on a seed), tasks within a seed differ.
-HeldoutCells Simulated(Rng* rng, int seeds, int tasks, double mu, double seed_sd, double task_sd) {
+// A simulated comparison as a comparison is made, crossed: every seed is evaluated on the
+// same held-out set. y0 = 1 on every cell, y = exp(μ + σ_seed z_s + σ_task w_i + σ_cell e_si):
+// seeds differ (a learner's run on a seed), tasks differ the same way on every seed (a
+// hard task is hard for every run), and each run does a little better or worse on each.
+HeldoutCells Simulated(Rng* rng, int seeds, int tasks, double mu, double seed_sd, double task_sd,
+                       double cell_sd = 0.3) {
   HeldoutCells c{Eigen::MatrixXd::Ones(seeds, tasks), Eigen::MatrixXd(seeds, tasks)};
+  Eigen::VectorXd w(tasks);
+  for (int t = 0; t < tasks; ++t) w(t) = rng->Normal();
   for (int s = 0; s < seeds; ++s) {
     const double z = rng->Normal();
     for (int t = 0; t < tasks; ++t)
-      c.y(s, t) = std::exp(mu + seed_sd * z + task_sd * rng->Normal());
+      c.y(s, t) = std::exp(mu + seed_sd * z + task_sd * w(t) + cell_sd * rng->Normal());
   }
   return c;
 }
 
-// The median over seeds of R_s of the population: R_s = N / Σ_i y_si for a seed drawn
-// afresh; its median, by simulation of many seeds.
+// The median over seeds of R_s of the population: R_s = N / Σ_i y_si for a seed and a
+// held-out set of N tasks drawn afresh; its median, by simulation.
 double PopulationMedian(int tasks, double mu, double seed_sd, double task_sd) {
   Rng rng(99);
   std::vector<double> r;
@@ -57,24 +62,31 @@ TEST(Bootstrap, IntervalsOfRCoverTheTrueMedianNearNinetyFivePercent) {
   const double coverage = static_cast<double>(covered) / trials;
   std::printf("R: coverage of the true median %.4g by the 95 %% interval: %.3f (%d trials)\n",
               truth, coverage, trials);
-  // Binomial sd at 0.95 over 300 trials: 0.013; the two-stage scheme is a little
-  // conservative (the tasks' variation is counted inside every seed as well).
+  // Binomial sd at 0.95 over 300 trials: 0.013; the crossed scheme may be a little
+  // conservative (the cells' own variation is counted with the seeds' and the tasks').
   EXPECT_GT(coverage, 0.90);
   EXPECT_LE(coverage, 0.995);
 }
 
 TEST(Bootstrap, IntervalsOfTheProbabilityOfImprovementCoverItsTrueValue) {
-  // a's error is b's times exp(δ + noise) on every cell: P(a > b) = Φ(−δ/σ) exactly.
+  // a's error is b's times exp(δ + σ_t w_i + σ_s z_s + σ_c e_si): a gains more on some
+  // tasks (on every seed) and on some seeds; P(a > b) = Φ(−δ/σ), σ² = σ_t² + σ_s² + σ_c².
   const int seeds = 10, tasks = 30, trials = 300;
-  const double delta = -0.2, sd = 0.5;
+  const double delta = -0.2, task_sd = 0.3, seed_sd = 0.2, cell_sd = 0.3;
+  const double sd = std::sqrt(task_sd * task_sd + seed_sd * seed_sd + cell_sd * cell_sd);
   const double truth = 0.5 * std::erfc(delta / sd / std::sqrt(2.0));
   Rng rng(11);
   int covered = 0;
   for (int k = 0; k < trials; ++k) {
     const HeldoutCells b = Simulated(&rng, seeds, tasks, -3, 0.3, 0.8);
     HeldoutCells a = b;
-    for (int s = 0; s < seeds; ++s)
-      for (int t = 0; t < tasks; ++t) a.y(s, t) *= std::exp(delta + sd * rng.Normal());
+    Eigen::VectorXd w(tasks);
+    for (int t = 0; t < tasks; ++t) w(t) = task_sd * rng.Normal();
+    for (int s = 0; s < seeds; ++s) {
+      const double z = seed_sd * rng.Normal();
+      for (int t = 0; t < tasks; ++t)
+        a.y(s, t) *= std::exp(delta + w(t) + z + cell_sd * rng.Normal());
+    }
     covered += PairedBootstrap(seeds, tasks, 1000, 5000 + k)
                    .ProbabilityOfImprovement(a, b)
                    .Contains(truth);
@@ -169,9 +181,17 @@ TEST(Bootstrap, DegenerateCasesSaySoInsteadOfANumber) {
   // A diverged cell: that seed's R is 0 when drawn, and ranks below every number.
   HeldoutCells diverged = flat;
   diverged.y(0, 0) = kInf;
-  const Estimate d = PairedBootstrap(5, 4, 300).Reduction(diverged);
+  const PairedBootstrap many(5, 4, 20000);
+  const Estimate d = many.Reduction(diverged);
   EXPECT_DOUBLE_EQ(d.value, 10.0);  // four seeds of five at 10
-  EXPECT_EQ(d.lo, 10.0);            // the median over five draws is 0 only with three of seed 0
+  // The median over five drawn seeds is 0 with three or more draws of seed 0 (5.79 % of
+  // resamples) when task 0 is among the resample's four tasks (68.4 %): 3.96 % of them,
+  // more than the 2.5 % below the interval.
+  const std::vector<double> dist = many.ReductionDistribution(diverged);
+  const double zero = static_cast<double>(std::count(dist.begin(), dist.end(), 0.0)) / dist.size();
+  EXPECT_NEAR(zero, 0.0579 * 0.6836, 0.0015);  // 3 sd of 20 000 draws
+  EXPECT_EQ(d.lo, 0.0);
+  EXPECT_EQ(d.hi, 10.0);
   HeldoutCells most = flat;
   for (int s = 0; s < 3; ++s) most.y(s, 1) = kInf;
   EXPECT_EQ(PairedBootstrap(5, 4, 300).Reduction(most).value, 0.0);

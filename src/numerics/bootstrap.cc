@@ -79,27 +79,25 @@ void PairedBootstrap::Check(const HeldoutCells& c, const char* which) const {
   }
 }
 
-// The draws in order: per resample, per drawn seed its index, then its N task indices. f
-// is called once per drawn seed with (resample, draw j, seed index, rng positioned at its
-// tasks) and must take exactly N indices from the stream (Index(rng, N)).
+// The draws in order: per resample, its S seed indices, then its N task indices (so that
+// with one seed the stream is a two-stage bootstrap's, draw for draw). f is called once per
+// drawn seed with (resample, draw j, seed index, the resample's tasks).
 template <typename F>
 void PairedBootstrap::ForEachDraw(F&& f) const {
   Rng rng(seed_);
+  std::vector<int> seeds(static_cast<std::size_t>(seeds_)), tasks(static_cast<std::size_t>(tasks_));
   for (int r = 0; r < resamples_; ++r) {
-    for (int j = 0; j < seeds_; ++j) {
-      const int s = Index(&rng, seeds_);
-      f(r, j, s, &rng);
-    }
+    for (int& s : seeds) s = Index(&rng, seeds_);
+    for (int& t : tasks) t = Index(&rng, tasks_);
+    for (int j = 0; j < seeds_; ++j) f(r, j, seeds[static_cast<std::size_t>(j)], tasks);
   }
 }
 
 std::vector<std::pair<int, int>> PairedBootstrap::Draws(int r) const {
   std::vector<std::pair<int, int>> out;
-  ForEachDraw([&](int rr, int, int s, Rng* rng) {
-    for (int i = 0; i < tasks_; ++i) {
-      const int t = Index(rng, tasks_);
-      if (rr == r) out.emplace_back(s, t);
-    }
+  ForEachDraw([&](int rr, int, int s, const std::vector<int>& tasks) {
+    if (rr == r)
+      for (const int t : tasks) out.emplace_back(s, t);
   });
   return out;
 }
@@ -107,10 +105,9 @@ std::vector<std::pair<int, int>> PairedBootstrap::Draws(int r) const {
 std::vector<double> PairedBootstrap::ReductionDistribution(const HeldoutCells& a) const {
   Check(a, "a");
   std::vector<double> out(static_cast<std::size_t>(resamples_)), rs(seeds_);
-  ForEachDraw([&](int r, int j, int s, Rng* rng) {
+  ForEachDraw([&](int r, int j, int s, const std::vector<int>& tasks) {
     double n0 = 0, n1 = 0;
-    for (int i = 0; i < tasks_; ++i) {
-      const int t = Index(rng, tasks_);
+    for (const int t : tasks) {
       n0 += a.y0(s, t);
       n1 += a.y(s, t);
     }
@@ -165,10 +162,9 @@ Estimate PairedBootstrap::Ratio(const HeldoutCells& a, const HeldoutCells& b) co
   const double value = RatioOf(MedianOf(&ra), MedianOf(&rb));
   if (std::isnan(value)) return NoNumber("both diverged");
   std::vector<double> out(static_cast<std::size_t>(resamples_));
-  ForEachDraw([&](int r, int j, int s, Rng* rng) {
+  ForEachDraw([&](int r, int j, int s, const std::vector<int>& tasks) {
     double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
-    for (int i = 0; i < tasks_; ++i) {
-      const int t = Index(rng, tasks_);
+    for (const int t : tasks) {
       a0 += a.y0(s, t);
       a1 += a.y(s, t);
       b0 += b.y0(s, t);
@@ -192,10 +188,9 @@ Estimate PairedBootstrap::ProbabilityOfImprovement(const HeldoutCells& a,
   value /= static_cast<double>(seeds_) * tasks_;
   std::vector<double> out(static_cast<std::size_t>(resamples_));
   double sum = 0;
-  ForEachDraw([&](int r, int j, int s, Rng* rng) {
+  ForEachDraw([&](int r, int j, int s, const std::vector<int>& tasks) {
     if (j == 0) sum = 0;
-    for (int i = 0; i < tasks_; ++i) {
-      const int t = Index(rng, tasks_);
+    for (const int t : tasks) {
       sum += Better(a.y0(s, t), a.y(s, t), b.y0(s, t), b.y(s, t));
     }
     if (j == seeds_ - 1) out[r] = sum / (static_cast<double>(seeds_) * tasks_);

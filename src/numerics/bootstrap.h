@@ -7,9 +7,14 @@
 // s's reduction is R_s = Σ_i y0_si / Σ_i y_si (SPEC §6), the learner's R the median over
 // seeds of R_s (a diverged R_s is 0: below every number, as the tables rank it).
 //
-// The bootstrap, two-stage and paired: a resample draws S seeds with replacement, then,
-// within each drawn seed, N of its tasks with replacement; the statistic is computed on
-// the drawn cells. The draws come from one seeded stream and depend only on S, N, the
+// The bootstrap, crossed and paired: every seed of a comparison is evaluated on the same
+// held-out set, so seeds and tasks are crossed factors, and a resample draws S seeds and N
+// tasks, each with replacement and independently (Owen's pigeonhole bootstrap, 2007), the
+// same N tasks for every drawn seed; the statistic is computed on the drawn cells. (Drawing
+// tasks afresh within each seed, as for nested data, would average the held-out set's own
+// error over the seeds: on crossed data its intervals covered 75 % instead of 95 %.) A
+// crossed bootstrap counts the cells' own variation twice, so it errs on the wide side.
+// The draws come from one seeded stream and depend only on S, N, the
 // number of resamples and the seed, so every learner of a comparison is resampled with
 // the same seeds and tasks (differences are paired) and the same data give the same
 // numbers on every machine. A 95 % interval is the 2.5th and 97.5th percentiles of the
@@ -65,12 +70,12 @@ class PairedBootstrap {
   /// The statistic of Reduction on every resample, in draw order (for checks against
   /// other tools).
   std::vector<double> ReductionDistribution(const HeldoutCells& a) const;
-  /// The drawn (seed, task) index pairs of resample r (0-based), seed by seed: what every
-  /// statistic sees.
+  /// The drawn (seed, task) index pairs of resample r (0-based), seed by seed (every drawn
+  /// seed with the resample's same N tasks): what every statistic sees.
   std::vector<std::pair<int, int>> Draws(int r) const;
 
  private:
-  // Calls f(r, seed_index_of_draw j, task indices of draw j) for every draw.
+  // Calls f(r, draw j, seed index of draw j, the task indices of resample r) for every draw.
   template <typename F>
   void ForEachDraw(F&& f) const;
   void Check(const HeldoutCells& c, const char* which) const;

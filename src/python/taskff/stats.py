@@ -4,9 +4,10 @@ A comparison's data are cells: per seed s and held-out task i, the error ‖Y‖
 feedforward (y0) and with a learner's (y; inf for a diverged task), arrays of shape
 (seeds, tasks). A seed's R_s = Σ_i y0 / Σ_i y; a learner's R is the median over seeds.
 
-Intervals come from a two-stage paired bootstrap: a resample draws the seeds with
-replacement, then within each drawn seed its held-out tasks with replacement; every
-learner is resampled with the same draws, so differences are paired. The 95 % interval
+Intervals come from a crossed, paired bootstrap: every seed is evaluated on the same
+held-out set, so a resample draws the seeds with replacement and, independently, the
+held-out tasks with replacement, the same tasks for every drawn seed; every learner is
+resampled with the same draws, so differences are paired. The 95 % interval
 is the 2.5th and 97.5th percentiles over the resamples (numpy's linear interpolation);
 the point estimate is the statistic of the data. The same data and seed give the same
 numbers as the C++ program (this module calls it). See docs/statistics.md.
