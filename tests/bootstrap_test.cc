@@ -68,6 +68,23 @@ TEST(Bootstrap, IntervalsOfRCoverTheTrueMedianNearNinetyFivePercent) {
   EXPECT_LE(coverage, 0.995);
 }
 
+// b as Simulated, a = b × exp(δ + σ_t w_i + σ_s z_s + σ_c e_si): a's gain varies by task
+// (on every seed), by seed and by cell.
+std::pair<HeldoutCells, HeldoutCells> SimulatedPair(Rng* rng, int seeds, int tasks, double delta,
+                                                    double task_sd, double seed_sd,
+                                                    double cell_sd) {
+  const HeldoutCells b = Simulated(rng, seeds, tasks, -3, 0.3, 0.8);
+  HeldoutCells a = b;
+  Eigen::VectorXd w(tasks);
+  for (int t = 0; t < tasks; ++t) w(t) = task_sd * rng->Normal();
+  for (int s = 0; s < seeds; ++s) {
+    const double z = seed_sd * rng->Normal();
+    for (int t = 0; t < tasks; ++t)
+      a.y(s, t) *= std::exp(delta + w(t) + z + cell_sd * rng->Normal());
+  }
+  return {a, b};
+}
+
 TEST(Bootstrap, IntervalsOfTheProbabilityOfImprovementCoverItsTrueValue) {
   // a's error is b's times exp(δ + σ_t w_i + σ_s z_s + σ_c e_si): a gains more on some
   // tasks (on every seed) and on some seeds; P(a > b) = Φ(−δ/σ), σ² = σ_t² + σ_s² + σ_c².
@@ -78,21 +95,39 @@ TEST(Bootstrap, IntervalsOfTheProbabilityOfImprovementCoverItsTrueValue) {
   Rng rng(11);
   int covered = 0;
   for (int k = 0; k < trials; ++k) {
-    const HeldoutCells b = Simulated(&rng, seeds, tasks, -3, 0.3, 0.8);
-    HeldoutCells a = b;
-    Eigen::VectorXd w(tasks);
-    for (int t = 0; t < tasks; ++t) w(t) = task_sd * rng.Normal();
-    for (int s = 0; s < seeds; ++s) {
-      const double z = seed_sd * rng.Normal();
-      for (int t = 0; t < tasks; ++t)
-        a.y(s, t) *= std::exp(delta + w(t) + z + cell_sd * rng.Normal());
-    }
+    const auto [a, b] = SimulatedPair(&rng, seeds, tasks, delta, task_sd, seed_sd, cell_sd);
     covered += PairedBootstrap(seeds, tasks, 1000, 5000 + k)
                    .ProbabilityOfImprovement(a, b)
                    .Contains(truth);
   }
   const double coverage = static_cast<double>(covered) / trials;
   std::printf("P(a > b) = %.4f: coverage %.3f (%d trials)\n", truth, coverage, trials);
+  EXPECT_GT(coverage, 0.90);
+  EXPECT_LE(coverage, 0.995);
+}
+
+TEST(Bootstrap, IntervalsOfTheRatioCoverTheRatioOfThePopulationsMedians) {
+  const int seeds = 10, tasks = 30, trials = 300;
+  const double delta = -0.3, gain_sd = 0.2;
+  // The truth: R_a and R_b's medians over fresh seeds and held-out sets, by simulation.
+  Rng truth_rng(123);
+  std::vector<double> ra, rb;
+  for (int k = 0; k < 100001; ++k) {
+    const auto [a, b] = SimulatedPair(&truth_rng, 1, tasks, delta, gain_sd, gain_sd, gain_sd);
+    ra.push_back(tasks / a.y.sum());
+    rb.push_back(tasks / b.y.sum());
+  }
+  std::nth_element(ra.begin(), ra.begin() + 50000, ra.end());
+  std::nth_element(rb.begin(), rb.begin() + 50000, rb.end());
+  const double truth = ra[50000] / rb[50000];
+  Rng rng(13);
+  int covered = 0;
+  for (int k = 0; k < trials; ++k) {
+    const auto [a, b] = SimulatedPair(&rng, seeds, tasks, delta, gain_sd, gain_sd, gain_sd);
+    covered += PairedBootstrap(seeds, tasks, 1000, 9000 + k).Ratio(a, b).Contains(truth);
+  }
+  const double coverage = static_cast<double>(covered) / trials;
+  std::printf("R_a / R_b = %.4f: coverage %.3f (%d trials)\n", truth, coverage, trials);
   EXPECT_GT(coverage, 0.90);
   EXPECT_LE(coverage, 0.995);
 }
