@@ -97,6 +97,7 @@ add_library(taskff_plants
   src/plants/analytic_plant.cc
   src/plants/arm_options.cc
   src/plants/arm_plant.cc
+  src/plants/arm_servo.cc
   src/plants/arm_structure.cc
   src/plants/counting_plant.cc
   src/plants/lm.cc

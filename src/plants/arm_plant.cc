@@ -11,6 +11,7 @@
 
 #include "src/io/files.h"
 #include "src/io/text.h"
+#include "src/plants/arm_servo.h"
 
 namespace taskff {
 
@@ -101,91 +102,6 @@ Json ArmPlant::NominalOptions(const Json& plant) {
   nominal["nominal"] = true;
   return nominal;
 }
-
-// The servo of one Run(): the control callback reads it through a thread-local
-// pointer, so each thread's plant has its own.
-struct ArmPlant::Servo {
-  const ArmPlant* plant = nullptr;
-  const double* weights = nullptr;  // U, NU
-  double lambda[kMaxArmLinks] = {};
-  double nu[kMaxArmLinks] = {};
-  // With gravity: ĝ(q_d) at the stage times j·h/2 of [0, T] (links() per time), and at ν.
-  std::vector<double> gravity;
-  double gravity_goal[kMaxArmLinks] = {};
-  // With a delay: the torques commanded at the steps taken so far (links() per step).
-  std::vector<double> commanded;
-  double t_mid = 0;  // midpoint of the current step: selects the polynomial pieces
-
-  // The commanded τ, u and q_d at time t for the state of d.
-  void Compute(const mjData* d, double t, double* tau, double* u, double* qd) const {
-    const ArmOptions& o = plant->options_;
-    const int n = plant->links();
-    double s = 1.0;
-    double s_dot = 0.0;
-    const bool moving = t_mid < o.motion_time;
-    if (moving) {
-      const double x = t / o.motion_time;
-      s = x * x * (3.0 - 2.0 * x);
-      s_dot = 6.0 * x * (1.0 - x) / o.motion_time;
-    }
-    plant->basis_.Evaluate(t, plant->basis_.Span(t_mid), weights, u);
-    const double* g = nullptr;  // ĝ(q_d(t)), or none
-    if (!gravity.empty()) {
-      const long j = std::lround(2.0 * t / plant->timestep_);
-      g = moving && j < static_cast<long>(gravity.size()) / n ? &gravity[j * n] : gravity_goal;
-    }
-    for (int i = 0; i < n; ++i) {
-      qd[i] = lambda[i] + (nu[i] - lambda[i]) * s;
-      const double qd_dot = (nu[i] - lambda[i]) * s_dot;
-      const double gamma = d->qpos[plant->arm_.gadr[i]];
-      const double gamma_dot = d->qvel[plant->arm_.gdof[i]];
-      const double hold = g != nullptr ? g[i] : 0.0;  // ĝ: held by the spring's deflection
-      const double gamma_d = qd[i] + hold / plant->nominal_stiffness_[i];
-      tau[i] =
-          plant->kp_[i] * (gamma_d - gamma) + plant->kd_[i] * (qd_dot - gamma_dot) + hold + u[i];
-    }
-  }
-
-  // The torque applied at time t: commanded (then) δ before, saturated by the drives.
-  void Applied(const mjData* d, double t, double* tau, double* u, double* qd) const {
-    Compute(d, t, tau, u, qd);
-    const int n = plant->links();
-    if (!commanded.empty()) {  // τ(t − δ), linear between the steps (δ ≥ h: all taken)
-      const double x = std::max(0.0, (t - plant->options_.delay) / plant->timestep_);
-      const std::size_t j = std::min(static_cast<std::size_t>(x), commanded.size() / n - 1);
-      const std::size_t next = std::min(j + 1, commanded.size() / n - 1);
-      const double w = std::min(1.0, x - static_cast<double>(j));
-      for (int i = 0; i < n; ++i)
-        tau[i] = (1 - w) * commanded[j * n + i] + w * commanded[next * n + i];
-    }
-    const ArmParameters& p = plant->params_;
-    for (int i = 0; i < n; ++i) tau[i] = std::min(std::max(tau[i], p.drive_min[i]), p.drive_max[i]);
-  }
-
-  static thread_local const Servo* active;
-
-  // At every stage: the drives' torques, and the forces MuJoCo does not apply itself:
-  // Coulomb friction F tanh(v / v_s) on every joint, the springs' stiffening K3 e³.
-  static void Callback(const mjModel* /*m*/, mjData* d) {
-    if (active == nullptr) return;
-    const ArmPlant& plant = *active->plant;
-    double tau[kMaxArmLinks], u[kMaxArmLinks], qd[kMaxArmLinks];
-    active->Applied(d, d->time, tau, u, qd);
-    for (int i = 0; i < plant.links(); ++i) d->ctrl[plant.arm_.actuator[i]] = tau[i];
-    if (!plant.extra_forces_) return;
-    const ArmParameters& p = plant.params_;
-    const double vs = plant.options_.friction_velocity;
-    for (int i = 0; i < plant.links(); ++i) {
-      const int q = plant.arm_.qdof[i], g = plant.arm_.gdof[i];
-      const double e = d->qpos[plant.arm_.qadr[i]] - d->qpos[plant.arm_.gadr[i]];
-      const double stiffening = p.stiffening[i] * e * e * e;
-      d->qfrc_applied[q] = -p.link_friction[i] * std::tanh(d->qvel[q] / vs) - stiffening;
-      d->qfrc_applied[g] = -p.rotor_friction[i] * std::tanh(d->qvel[g] / vs) + stiffening;
-    }
-  }
-};
-
-thread_local const ArmPlant::Servo* ArmPlant::Servo::active = nullptr;
 
 namespace {
 // Makes a servo the active one for this thread for a scope.
