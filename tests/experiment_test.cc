@@ -12,6 +12,7 @@
 #include "src/experiments/comparison_stats.h"
 #include "src/io/files.h"
 #include "src/io/plot.h"
+#include "src/io/text.h"
 #include "src/plants/arm_plant.h"
 #include "src/plants/trajectory.h"
 #include "tests/test_util.h"
@@ -216,13 +217,8 @@ TEST(Experiment, CompareGivesTheRefinementsRjWithIntervals) {
   for (std::size_t i = 0; i < md.size(); ++i)
     if (md[i].rfind("| learner |", 0) == 0) header = i;
   ASSERT_LT(header + 3, md.size());
-  const auto cells = [](const std::string& line) {
-    std::vector<std::string> c;
-    std::stringstream in(line);
-    for (std::string f; std::getline(in, f, '|');) c.push_back(f);
-    return c;
-  };
-  const std::vector<std::string> names = cells(md[header]), probed = cells(md[header + 3]);
+  const std::vector<std::string> names = SplitAt(md[header], '|'),
+                                 probed = SplitAt(md[header + 3], '|');
   const auto column = std::find(names.begin(), names.end(), " R_3 (refined) [95 %] ");
   ASSERT_NE(column, names.end()) << md[header];
   const std::string cell = probed[static_cast<std::size_t>(column - names.begin())];

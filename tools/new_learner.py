@@ -21,7 +21,7 @@ import re
 import shutil
 import subprocess
 import sys
-from typing import Dict, List, NoReturn
+from typing import Dict, List, NoReturn, Tuple
 
 NAME = re.compile(r"^[a-z][a-z0-9]*(_[a-z0-9]+)*$")
 MAX_NAME = 40
@@ -165,8 +165,9 @@ def add_test(text: str, name: str) -> str:
     return text[: m.start(1)] + stems + f" {name}" + text[m.start(1) + len(stems):]
 
 
-def plan(root: str, name: str, description: str) -> Dict[str, str]:
-    """Every file to write, with its new text; refuses before anything is written."""
+def plan(root: str, name: str, description: str) -> Tuple[Dict[str, str], Dict[str, str]]:
+    """The new files and the edited ones, each with its text; refuses before anything is
+    written."""
     if len(name) > MAX_NAME or not NAME.match(name):
         fail(f"name '{name}': must be lower_case_with_underscores, a letter first, at most {MAX_NAME} characters")
     if any(c in description for c in '"\\\n'):
@@ -189,14 +190,14 @@ def plan(root: str, name: str, description: str) -> Dict[str, str]:
         fail(f"learners/registry.cc already names {cls}")
     with open(cmake_path, encoding="utf-8") as f:
         cmake = f.read()
-    files["learners/registry.cc"] = add_entry(add_include(registry, name), cls)
-    files["CMakeLists.txt"] = add_test(add_source(cmake, name), name)
-    return files
+    edits = {"learners/registry.cc": add_entry(add_include(registry, name), cls),
+             "CMakeLists.txt": add_test(add_source(cmake, name), name)}
+    return files, edits
 
 
-def write(root: str, files: Dict[str, str]) -> List[str]:
+def write(root: str, new: Dict[str, str], edits: Dict[str, str]) -> List[str]:
     written = []
-    for path, text in files.items():
+    for path, text in {**new, **edits}.items():
         target = os.path.join(root, path)
         temporary = target + ".new_learner"
         with open(temporary, "w", encoding="utf-8") as f:
@@ -204,8 +205,8 @@ def write(root: str, files: Dict[str, str]) -> List[str]:
         os.replace(temporary, target)
         written.append(path)
     formatter = shutil.which("clang-format")
-    if formatter is not None:  # the tree's .clang-format, as every file of it
-        subprocess.run([formatter, "-i"] + [os.path.join(root, p) for p in written[:3]], check=False)
+    if formatter is not None:  # the new files by the tree's .clang-format, as every file of it
+        subprocess.run([formatter, "-i"] + [os.path.join(root, p) for p in new], check=False)
     return written
 
 
@@ -217,7 +218,7 @@ def main(argv: List[str]) -> int:
     parser.add_argument("--description", default="a new learner (write what it does here)",
                         help="its line in `taskff list learners`")
     args = parser.parse_args(argv)
-    written = write(args.root, plan(args.root, args.name, args.description))
+    written = write(args.root, *plan(args.root, args.name, args.description))
     print(f"new_learner: wrote {', '.join(written)}")
     print(f"  build and run its test: cmake --build build && ctest --test-dir build -R {class_name(args.name)}")
     print(f"  a scene names it: \"learner\": {{\"name\": \"{args.name}\"}}")

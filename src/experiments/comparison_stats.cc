@@ -133,11 +133,11 @@ std::vector<std::pair<std::size_t, std::size_t>> ComparedPairs(std::size_t n,
                                                                std::size_t baseline) {
   std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (a, b): a against b
   for (std::size_t a = 0; a < n; ++a) {
-    if (n > 6) {
-      if (a != baseline) pairs.emplace_back(a, baseline);
-      continue;
+    if (n <= 6) {
+      for (std::size_t b = 0; b < a; ++b) pairs.emplace_back(a, b);
+    } else if (a != baseline) {
+      pairs.emplace_back(a, baseline);
     }
-    for (std::size_t b = 0; b < a; ++b) pairs.emplace_back(a, b);
   }
   return pairs;
 }
