@@ -95,7 +95,9 @@ target_link_libraries(taskff_numerics PUBLIC taskff_io PRIVATE taskff_warnings)
 
 add_library(taskff_plants
   src/plants/analytic_plant.cc
+  src/plants/arm_model.cc
   src/plants/arm_options.cc
+  src/plants/arm_parameters.cc
   src/plants/arm_plant.cc
   src/plants/arm_servo.cc
   src/plants/arm_structure.cc
@@ -294,7 +296,7 @@ if(TASKFF_BUILD_TESTS)
     target_precompile_headers(numerics_tests PRIVATE ${TASKFF_PCH_HEADERS} <gtest/gtest.h>)
   endif()
   if(TASKFF_ALL_TESTS)  # (the sanitizer build runs the learners through the layers above)
-    taskff_test_files(files certainty_equivalent analytic_plant arm_plant arm_family lm identification)  # (the affine test plant is a plant)
+    taskff_test_files(files certainty_equivalent analytic_plant arm_plant arm_parameters arm_family lm identification)  # (the affine test plant is a plant)
     taskff_add_tests(plants_tests unit taskff_plants ${files})
     taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine
                       adaptive_affine_illustrative best_fit

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "src/io/text.h"
 #include "src/numerics/random.h"
 
 namespace taskff {
@@ -12,33 +13,43 @@ namespace {
 
 std::string IdentifiedWho() { return LearnerWho(IdentifiedModel::kName); }
 
-const std::vector<std::string> kIdentifiable = {"stiffness", "rotor_inertia", "drive_damping",
-                                                "link_damping", "payload"};
 const std::vector<std::string> kDefaultIdentify = {"stiffness", "rotor_inertia", "drive_damping",
                                                    "payload"};
 
-std::vector<std::string> ReadIdentify(OptionReader* r) {
+// The names of the plant's identifiable values (Plant::identifiable), as a list for messages.
+std::vector<std::string> Identifiable(const LearnerContext& c) {
+  std::vector<std::string> names;
+  for (const IdentifiableValue& v : c.identifiable) names.push_back(v.name);
+  return names;
+}
+
+std::vector<std::string> ReadIdentify(OptionReader* r, const LearnerContext& c) {
+  const std::vector<std::string> known = Identifiable(c);
+  const std::string one_of = OneOf(known);
   const Json* given = r->Raw("identify");
   if (given == nullptr) return kDefaultIdentify;
   std::vector<std::string> names;
-  const bool list = given->is_array() && !given->empty() && given->size() <= kIdentifiable.size();
+  const bool list = given->is_array() && !given->empty() && given->size() <= known.size();
   for (std::size_t i = 0; list && i < given->size(); ++i) {
     const Json& x = (*given)[i];
     if (!x.is_string() ||
-        std::find(kIdentifiable.begin(), kIdentifiable.end(), x.get<std::string>()) ==
-            kIdentifiable.end() ||
+        std::find(known.begin(), known.end(), x.get<std::string>()) == known.end() ||
         std::find(names.begin(), names.end(), x.get<std::string>()) != names.end())
       r->Fail("identify", *given,
-              "entry " + std::to_string(i + 1) +
-                  " is not one of stiffness, rotor_inertia, "
-                  "drive_damping, link_damping, payload (each once)");
+              "entry " + std::to_string(i + 1) + " is not one of " + one_of + " (each once)");
     names.push_back(x.get<std::string>());
   }
   if (!list)
     r->Fail("identify", *given,
-            "must be a list of 1 to 5 of stiffness, rotor_inertia, drive_damping, link_damping, "
-            "payload");
+            "must be a list of 1 to " + std::to_string(known.size()) + " of " + one_of);
   return names;
+}
+
+// The typical size of a value the plant names (its start draw's range when it starts at 0).
+double ScaleOf(const LearnerContext& c, const std::string& name) {
+  for (const IdentifiableValue& v : c.identifiable)
+    if (v.name == name) return v.scale;
+  return 1;
 }
 
 Eigen::MatrixXd Columns(const std::vector<MeasuredRun>& runs, Eigen::VectorXd MeasuredRun::*field,
@@ -77,7 +88,7 @@ struct IdentifiedModel::Config {
   static Config Parse(const Json& options, const LearnerContext& context) {
     OptionReader r(options, IdentifiedWho());
     Config f;
-    f.identify.parameters = ReadIdentify(&r);
+    f.identify.parameters = ReadIdentify(&r, context);
     f.window = r.Integer("window", 40, 1, 10000);
     f.gap = r.Integer("identify_gap", 50, 1, 1000000);
     f.identify.max_iterations = r.Integer("identify_iterations", 15, 1, 1000);
@@ -215,14 +226,15 @@ void IdentifiedModel::Reidentify() {
 }
 
 // Start s of the identification: the model's values, each times a factor in [0.5, 1.5] (a
-// zero one: a value in [0, zero_scale]), a pure function of s.
+// zero one: a value in [0, its scale]), a pure function of s.
 Json IdentifiedModel::OtherStart(int s) const {
   Rng rng(DeriveSeed(static_cast<std::uint64_t>(s), "identified_model start"));
-  const auto draw = [&](double x) {
-    return x > 0 ? x * rng.Uniform(0.5, 1.5) : rng.Uniform(0, identify_.zero_scale);
-  };
   Json start = start_;
   for (auto& [key, value] : start.items()) {
+    const double scale = ScaleOf(context(), key);
+    const auto draw = [&](double x) {
+      return x > 0 ? x * rng.Uniform(0.5, 1.5) : rng.Uniform(0, scale);
+    };
     if (value.is_number()) {
       value = draw(value.get<double>());
     } else {

@@ -17,6 +17,7 @@ LearnerContext LearnerContext::ForPlant(const Plant& plant) {
   c.ny = plant.ny();
   c.box_lower = plant.task_box().lower();
   c.box_upper = plant.task_box().upper();
+  c.identifiable = plant.identifiable();
   return c;
 }
 
@@ -26,6 +27,7 @@ void LearnerContext::SetModel(const Plant& plant, std::string id) {
   std::unique_ptr<Plant> copy = plant.Clone();
   copy->SetMeasurementNoise(0.0, 0);  // offline: exact evaluations
   model_runs = std::make_shared<RunCounter>();
+  identifiable = copy->identifiable();
   model = std::make_shared<CountingPlant>(std::move(copy), model_runs);
   model_id = std::move(id);
 }

@@ -68,6 +68,9 @@ struct LearnerContext {
   std::shared_ptr<RunCounter> model_runs;
   /// Identifies the model's configuration (its options), for caches.
   std::string model_id;
+  /// The values of the plant (and its model) that an identification may fit
+  /// (Plant::identifiable), so that options naming them are checked without a model.
+  std::vector<IdentifiableValue> identifiable;
   /// The model is the plant itself (the floor, the ceiling, a scene's "model": "plant"): its
   /// runs are plant runs (offline); else they are compute (model; SPEC §10).
   bool model_is_plant = false;

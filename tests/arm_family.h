@@ -25,8 +25,9 @@ struct ArmSpec {
   std::vector<double> stiffness{200, 200}, rotor_inertia{2, 2}, drive_damping{0, 0};
   std::vector<double> link_damping{0, 0};
   std::vector<double> link_friction{0, 0}, rotor_friction{0, 0};  // Coulomb (frictionloss)
-  std::vector<double> force_limit;  // the drives' forcerange ±this (none where 0 or absent)
-  double payload = 0;               // a point mass at the tip (a body "payload")
+  std::vector<double> link_armature;  // inertia on q<i> itself (its joint's armature; 0 if absent)
+  std::vector<double> force_limit;    // the drives' forcerange ±this (none where 0 or absent)
+  double payload = 0;                 // a point mass at the tip (a body "payload")
   bool vertical = false;  // hinge axes along -y, gravity (0 0 -9.81): moves in x-z, loaded
   bool payload_body = true;
   double gravity = 9.81;
@@ -62,7 +63,8 @@ inline std::string ArmXml(const ArmSpec& a) {
       << "<body name=\"link" << n << "\" pos=\"" << offset << " 0 0\">"
       << "<joint name=\"q" << n << "\" type=\"hinge\" axis=\"" << axis << "\" damping=\""
       << a.link_damping[i] << "\" frictionloss=\""
-      << ValueOr0(a.link_friction, static_cast<std::size_t>(i)) << "\"/>"
+      << ValueOr0(a.link_friction, static_cast<std::size_t>(i)) << "\" armature=\""
+      << ValueOr0(a.link_armature, static_cast<std::size_t>(i)) << "\"/>"
       << "<inertial pos=\"" << l / 2 << " 0 0\" mass=\"" << m << "\" diaginertia=\"1e-4 " << inertia
       << " " << inertia << "\"/>"
       << "<geom type=\"capsule\" fromto=\"0 0 0 " << l << " 0 0\" size=\"0.04\"/>\n";
@@ -154,6 +156,8 @@ struct ReferenceChain {
       m += arm.mass[i] * arm.length[i] * arm.length[i] / 12 * w.transpose() * w;
     }
     m += arm.payload * jac[n()].transpose() * jac[n()];
+    for (int i = 0; i < n(); ++i)
+      m(i, i) += ValueOr0(arm.link_armature, static_cast<std::size_t>(i));
     return m;
   }
 

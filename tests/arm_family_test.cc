@@ -111,9 +111,10 @@ void ExpectRealArmMatches(RealArm a, const std::string& name) {
   a.options.model_path = WriteArm(Path(name + ".xml"), a.spec);
   const ArmPlant plant(a.options);
   a.ref.arm = a.spec;
-  if (!a.options.stiffness.empty()) {  // the servo's K̂ is the file's, the arm's the scene's
+  if (!a.options.physical[ArmValue::kStiffness]
+           .empty()) {  // the servo's K̂ is the file's, the arm's the scene's
     a.ref.servo_stiffness = a.spec.stiffness;
-    a.ref.arm.stiffness = a.options.stiffness;
+    a.ref.arm.stiffness = a.options.physical[ArmValue::kStiffness];
   }
   const Eigen::VectorXd p = plant.TestMotion();
   ArmPlant run = plant;
@@ -141,12 +142,12 @@ TEST(ArmFamily, FrictionMatchesTheReference) {
   ExpectRealArmMatches(a, "friction");
   a.options.model_path = Path("friction.xml");
   const ArmPlant plant(a.options);
-  EXPECT_EQ(plant.physical().link_friction, (std::vector<double>{0.3, 0.3}));
+  EXPECT_EQ(plant.physical()[ArmValue::kLinkFriction], (std::vector<double>{0.3, 0.3}));
 }
 
 TEST(ArmFamily, TorqueLimitsMatchTheReferenceAndAreReached) {
   RealArm a;
-  a.options.torque_limit = {12, 6};
+  a.options.physical[ArmValue::kTorqueLimit] = {12, 6};
   a.ref.torque_limit = {12, 6};
   ExpectRealArmMatches(a, "limits");
   a.options.model_path = Path("limits.xml");
@@ -161,7 +162,7 @@ TEST(ArmFamily, TorqueLimitsMatchTheReferenceAndAreReached) {
   from_file.spec.force_limit = {12, 6};
   from_file.options.model_path = WriteArm(Path("forcerange.xml"), from_file.spec);
   ArmPlant limited(from_file.options);
-  EXPECT_EQ(limited.physical().drive_max, (std::vector<double>{12, 6}));
+  EXPECT_EQ(limited.physical()[ArmValue::kTorqueLimit], (std::vector<double>{12, 6}));
   ArmPlant run = plant;
   EXPECT_EQ(limited.Run(plant.TestMotion(), SomeU(plant.nu())).y,
             run.Run(plant.TestMotion(), SomeU(plant.nu())).y);
@@ -169,17 +170,17 @@ TEST(ArmFamily, TorqueLimitsMatchTheReferenceAndAreReached) {
 
 TEST(ArmFamily, ADelayMatchesTheReference) {
   RealArm a;
-  a.options.delay = 0.0075;
+  a.options.physical[ArmValue::kDelay] = {0.0075};
   a.ref.delay = 0.0075;
   ExpectRealArmMatches(a, "delay");
-  a.options.delay = 0.001;  // under the time step: refused, naming it
+  a.options.physical[ArmValue::kDelay] = {0.001};  // under the time step: refused, naming it
   EXPECT_NE(ErrorOf([&] { ArmPlant plant(a.options); }).find("option 'delay' = 0.001"),
             std::string::npos);
 }
 
 TEST(ArmFamily, AStiffeningSpringMatchesTheReference) {
   RealArm a;
-  a.options.stiffening = {2e4, 1e4};
+  a.options.physical[ArmValue::kStiffening] = {2e4, 1e4};
   a.ref.stiffening = {2e4, 1e4};
   ExpectRealArmMatches(a, "stiffening");
 }
@@ -190,12 +191,13 @@ TEST(ArmFamily, AVerticalRealArmWithEverythingMatchesTheReference) {
   a.spec.link_friction = {0.3, 0.3};
   a.spec.rotor_friction = {1.0, 1.0};
   a.spec.drive_damping = {0.5, 0.5};
-  a.options.stiffness = {180, 220};  // the real springs, 10 % off the file's (the servo's)
-  a.options.torque_limit = {25, 12};
+  a.options.physical[ArmValue::kStiffness] = {
+      180, 220};  // the real springs, 10 % off the file's (the servo's)
+  a.options.physical[ArmValue::kTorqueLimit] = {25, 12};
   a.ref.torque_limit = {25, 12};
-  a.options.delay = 0.005;
+  a.options.physical[ArmValue::kDelay] = {0.005};
   a.ref.delay = 0.005;
-  a.options.stiffening = {5e3, 5e3};
+  a.options.physical[ArmValue::kStiffening] = {5e3, 5e3};
   a.ref.stiffening = {5e3, 5e3};
   ExpectRealArmMatches(a, "real");
 }
@@ -231,12 +233,12 @@ TEST(ArmFamily, TheModelFilesValuesAreThePlantsAndAnOverrideIsVisible) {
   const std::string edited = Path("edited.xml");
   std::ofstream(edited) << xml;
   ArmPlant from_file = PlantOf(edited);
-  EXPECT_EQ(from_file.physical().stiffness, (std::vector<double>{150, 150}));
-  EXPECT_EQ(from_file.physical().rotor_inertia, (std::vector<double>{3, 3}));
+  EXPECT_EQ(from_file.physical()[ArmValue::kStiffness], (std::vector<double>{150, 150}));
+  EXPECT_EQ(from_file.physical()[ArmValue::kRotorInertia], (std::vector<double>{3, 3}));
   EXPECT_EQ(from_file.parameters()["overridden"], Json::array());
   ArmOptions o;
-  o.stiffness = {150};
-  o.rotor_inertia = {3};
+  o.physical[ArmValue::kStiffness] = {150};
+  o.physical[ArmValue::kRotorInertia] = {3};
   ArmPlant overridden(o);
   EXPECT_EQ(overridden.parameters()["overridden"], (Json{"stiffness", "rotor_inertia"}));
   ArmPlant stock;
@@ -287,7 +289,7 @@ TEST(ArmFamily, AFileThatDoesNotFollowTheConventionIsRefusedNamingWhatIsWrong) {
   const std::string no_payload = WriteArm(Path("no_payload.xml"), a);
   ArmOptions o;
   o.model_path = no_payload;
-  o.payload = 0.2;
+  o.physical[ArmValue::kPayload] = {0.2};
   EXPECT_NE(ErrorOf([&] { ArmPlant plant(o); }).find("has no body named 'payload'"),
             std::string::npos);
   EXPECT_EQ(PlantOf(no_payload).links(), 3);  // without a payload option, fine
@@ -297,6 +299,51 @@ TEST(ArmFamily, AFileThatDoesNotFollowTheConventionIsRefusedNamingWhatIsWrong) {
   EXPECT_EQ(ErrorOf([&] { ArmPlant plant(o); }),
             "option 'kp' = [100.0,100.0]: needs one value for every joint or one per joint (the "
             "model's arm has 3 links)");
+}
+
+// A link-side armature (a gear's reflected inertia on the link: MuJoCo adds it to the
+// link joint's diagonal of M) from the file and from the scene, against the reference.
+TEST(ArmFamily, ALinkSideArmatureMatchesTheReference) {
+  ArmSpec a;
+  a.link_armature = {0.3, 0.15};
+  ExpectMatchesReference(a, "link_armature");
+  EXPECT_EQ(PlantOf(Path("link_armature.xml")).physical()[ArmValue::kLinkArmature],
+            (std::vector<double>{0.3, 0.15}));
+  ArmOptions set;  // the scene's, over a file without one
+  set.model_path = WriteArm(Path("no_link_armature.xml"), ArmSpec());
+  set.physical[ArmValue::kLinkArmature] = {0.3, 0.15};
+  ArmPlant plant(set);
+  ReferenceChain ref;
+  ref.arm.link_armature = {0.3, 0.15};
+  const Eigen::VectorXd p = plant.TestMotion(), u = SomeU(plant.nu());
+  const TaskResult r = plant.Run(p, u);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LT(RelativeError(r.y, ref.Run(plant.Start(p), plant.Goal(p), u, 8)), kPlantTolerance);
+}
+
+// The motion and output windows and the grids are the plant's options: T = 1 s, 13 knot
+// intervals, 8 output samples (NU = 2 · 12, NY = 2 · 2 · 8), against the reference.
+TEST(ArmFamily, OtherWindowsAndGridsMatchTheReference) {
+  ArmOptions o;
+  o.model_path = WriteArm(Path("windows.xml"), ArmSpec());
+  o.motion_time = 1.0;
+  o.spline_intervals = 13;
+  o.samples = 8;
+  const ArmPlant plant(o);
+  EXPECT_EQ(plant.nu(), 24);
+  EXPECT_EQ(plant.ny(), 32);
+  ReferenceChain ref;
+  ref.T = 1.0;
+  ref.Tf = 1.5;
+  ref.intervals = 13;
+  ref.samples = 8;
+  const Eigen::VectorXd p = plant.TestMotion(), u = SomeU(plant.nu());
+  ArmPlant run = plant;
+  const TaskResult r = run.Run(p, u);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const double err = RelativeError(r.y, ref.Run(plant.Start(p), plant.Goal(p), u, 8));
+  std::printf("T = 1 s, n = 13, L = 8: |dY|/|Y| = %.3g\n", err);
+  EXPECT_LT(err, kPlantTolerance);
 }
 
 }  // namespace

@@ -79,12 +79,12 @@ TEST(ArmPlant, OtherTasksMatchReference) {
 
 TEST(ArmPlant, OverriddenParametersAndPayloadMatchReference) {
   ArmOptions options;
-  options.stiffness = {150, 250};
-  options.rotor_inertia = {1.5, 2.5};
-  options.drive_damping = {0.5, 1.0};
+  options.physical[ArmValue::kStiffness] = {150, 250};
+  options.physical[ArmValue::kRotorInertia] = {1.5, 2.5};
+  options.physical[ArmValue::kDriveDamping] = {0.5, 1.0};
   options.kp = {80, 120};
   options.kd = {30, 50};
-  options.payload = 0.4;
+  options.physical[ArmValue::kPayload] = {0.4};
   ArmPlant plant(options);
   ReferenceArm ref;
   ref.K[0] = 150, ref.K[1] = 250;
@@ -221,10 +221,10 @@ TEST(ArmPlant, JacobianFromTheKnotsEqualsFullRunsBitForBit) {
   cases[4].what = "cubic splines";
   cases[4].options.spline_degree = 3;
   cases[5].what = "friction, stiffening and drive limits";
-  cases[5].options.link_friction = {0.2};
-  cases[5].options.rotor_friction = {0.1};
-  cases[5].options.stiffening = {400};
-  cases[5].options.torque_limit = {8, 4};
+  cases[5].options.physical[ArmValue::kLinkFriction] = {0.2};
+  cases[5].options.physical[ArmValue::kRotorFriction] = {0.1};
+  cases[5].options.physical[ArmValue::kStiffening] = {400};
+  cases[5].options.physical[ArmValue::kTorqueLimit] = {8, 4};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
     ArmPlant plant(c.options);
@@ -263,7 +263,7 @@ TEST(ArmPlant, JacobianCountsTheStepsItTakesAndRunsAtUWhenTheLastRunWasElsewhere
   EXPECT_EQ((again - g).cwiseAbs().maxCoeff(), 0.0);
   // With a delay the commanded history is part of the state: every run from the start.
   ArmOptions delayed;
-  delayed.delay = 0.01;
+  delayed.physical[ArmValue::kDelay] = {0.01};
   ArmPlant late(delayed);
   const Eigen::VectorXd y_late = late.Run(p, u).y;
   EXPECT_EQ(late.Jacobian(p, u, y_late, 1e-3, Differences::kForward, &g), late.nu());
@@ -445,7 +445,7 @@ TEST(ArmPlantBadInput, MissingBrokenOrWrongModelFile) {
 
 TEST(ArmPlantBadInput, InvalidOptionsNameTheOption) {
   ArmOptions options;
-  options.stiffness = {200, -1};
+  options.physical[ArmValue::kStiffness] = {200, -1};
   EXPECT_EQ(ErrorOf([&] { ArmPlant plant(options); }),
             "arm options: stiffness must be positive, got [200, -1]");
   options = ArmOptions();

@@ -4,7 +4,8 @@ Every Markdown link of the README and docs/ leads to a file (and heading) of the
 every repository path they name in code (`src/…`, `scenes/….json`, `tools/…`, …) exists;
 every `build/NAME` is a target of CMakeLists.txt; every flag given to a `taskff`
 subcommand is one of that subcommand's `--help`; and the synopsis of docs/cli.md lists
-exactly the flags of each subcommand's `--help`, and every subcommand.
+exactly the flags of each subcommand's `--help`, and every subcommand; a block a page
+marks as `taskff list X`'s output is what the program prints.
 
     python3 tests/docs_test.py --tool build/taskff --root .
 """
@@ -158,6 +159,23 @@ def check_synopsis(root: str, flags: Dict[str, Set[str]], subs: Set[str]) -> Lis
     return errors
 
 
+def check_generated(root: str, tool: str) -> List[str]:
+    """A block of a page between `<!-- taskff list X: begin -->` and its end marker is what
+    `taskff list X` prints: the page cannot fall out of step with the program's table."""
+    errors: List[str] = []
+    for path in markdown_files(root):
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+        for m in re.finditer(r"<!-- taskff list (\w+): begin -->\n(.*?)<!-- taskff list \1: end -->",
+                             text, re.S):
+            printed = subprocess.run([tool, "list", m.group(1)], capture_output=True, text=True,
+                                     check=True).stdout
+            if m.group(2) != printed:
+                errors.append(f"{path}: the block of `taskff list {m.group(1)}` is not what the "
+                              f"program prints (paste its output between the markers)")
+    return errors
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tool", required=True, help="the taskff program")
@@ -166,6 +184,7 @@ def main() -> int:
     flags, subs = help_flags(args.tool)
     targets = cmake_targets(args.root)
     errors = check_synopsis(args.root, flags, subs)
+    errors += check_generated(args.root, args.tool)
     files = markdown_files(args.root)
     for path in files:
         with open(path, encoding="utf-8") as f:

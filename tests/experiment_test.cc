@@ -370,7 +370,7 @@ TEST(SceneEvents, ThePlantChangesExactlyAtTheEventsTask) {
   const RunResult r = RunScene(scene, o);
   const std::unique_ptr<Plant> before = MakePlant(scene.plant, 0),
                                after = MakePlant(scene.events[0].plant, 0);
-  EXPECT_EQ(dynamic_cast<const ArmPlant&>(*after).physical().stiffness,
+  EXPECT_EQ(dynamic_cast<const ArmPlant&>(*after).physical()[ArmValue::kStiffness],
             (std::vector<double>{160, 200}));
   const std::vector<Eigen::VectorXd> tasks = SceneTasks(scene, before->task_box());
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(before->nu());

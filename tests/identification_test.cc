@@ -34,13 +34,13 @@ std::vector<MeasuredRun> RandomRuns(Plant* plant, int count, std::uint64_t seed)
 
 TEST(Identification, RecoversTheParametersOfAPerturbedArmFromItsRuns) {
   ArmOptions truth;  // the papers' arm (K = 200, J = 2, B = 0) carrying 0.3 kg
-  truth.payload = 0.3;
+  truth.physical[ArmValue::kPayload] = {0.3};
   ArmPlant arm(truth);
   ArmOptions wrong;  // the model: every parameter 25 % off, no payload, damping where none is
-  wrong.stiffness = {150};
-  wrong.rotor_inertia = {2.5};
-  wrong.drive_damping = {0.5};
-  wrong.payload = 0.0;
+  wrong.physical[ArmValue::kStiffness] = {150};
+  wrong.physical[ArmValue::kRotorInertia] = {2.5};
+  wrong.physical[ArmValue::kDriveDamping] = {0.5};
+  wrong.physical[ArmValue::kPayload] = {0.0};
   const ArmPlant model(wrong);
   IdentificationOptions o;
   o.parameters = kParameters;

@@ -18,10 +18,10 @@ using testing_util::ErrorOf;
 // 2.5 (2), drive damping 0.5 (0); the model's runs counted.
 LearnerContext WrongModel(const ArmPlant& arm) {
   ArmOptions wrong;
-  wrong.stiffness = {150};
-  wrong.rotor_inertia = {2.5};
-  wrong.drive_damping = {0.5};
-  wrong.payload = 0.0;
+  wrong.physical[ArmValue::kStiffness] = {150};
+  wrong.physical[ArmValue::kRotorInertia] = {2.5};
+  wrong.physical[ArmValue::kDriveDamping] = {0.5};
+  wrong.physical[ArmValue::kPayload] = {0.0};
   LearnerContext c = LearnerContext::ForPlant(arm);
   c.SetModel(ArmPlant(wrong), "wrong arm");
   c.threads = 2;

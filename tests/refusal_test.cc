@@ -244,6 +244,35 @@ TEST(Refusal, PhysicsLimitsAreInputErrorsOrDivergedTasks) {
                 3, "the run's held-out R diverged");
 }
 
+// A model file's value out of its range, or one the plant does not model, is refused when
+// the model loads, through every command that builds the arm: exit 2, the element and the
+// attribute named, no output folder made.
+TEST(Refusal, AModelFilesValuesAreCheckedAsAScenesAre) {
+  const std::string d = Dir("model_values");
+  fs::create_directories(d);
+  std::string arm = ReadTextFile(std::string(TASKFF_SOURCE_DIR) + "/models/flexible_arm.xml");
+  const std::string gamma1 = "armature=\"2\" damping=\"0\"/>";
+  arm.replace(arm.find(gamma1), gamma1.size(), "armature=\"-1\" damping=\"0\"/>");
+  Write(d + "/bad.xml", arm);
+  const std::string says = "joint 'gamma1' armature = -1: must be positive (rotor_inertia)";
+  ExpectRefused("run " + kScenes + "fig5.json --out " + d + "/run --set plant.model_path=" + d +
+                    "/bad.xml" + kSmall,
+                2, says);
+  EXPECT_FALSE(fs::exists(d + "/run"));
+  ExpectRefused("simulate --model " + d + "/bad.xml", 2, says);
+  ExpectRefused("compare " + kScenes + "compare.json --out " + d + "/cmp --set plant.model_path=" +
+                    d + "/bad.xml --set tasks.count=3 --set heldout.count=2",
+                2, says);
+  EXPECT_FALSE(fs::exists(d + "/cmp"));
+  std::string spring = ReadTextFile(std::string(TASKFF_SOURCE_DIR) + "/models/flexible_arm.xml");
+  const std::string q1 = "<joint name=\"q1\" type=\"hinge\" axis=\"0 0 1\"/>";
+  spring.replace(spring.find(q1), q1.size(),
+                 "<joint name=\"q1\" type=\"hinge\" axis=\"0 0 1\" stiffness=\"5\"/>");
+  Write(d + "/spring.xml", spring);
+  ExpectRefused("simulate --model " + d + "/spring.xml", 2,
+                "joint 'q1' stiffness = 5: a spring on a joint's own angle is not part");
+}
+
 }  // namespace
 }  // namespace refusal_test
 }  // namespace taskff

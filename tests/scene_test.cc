@@ -67,15 +67,15 @@ TEST(Scene, TheDefaultModelIsThePlantsNominalArm) {
               "payload": 0.2},
     "learner": {"name": "fixed_interpolation"}})"));
   const ArmParameters real = ArmOf(s.plant), model = ArmOf(s.model_spec());
-  EXPECT_EQ(real.stiffness, (std::vector<double>{180, 180}));
-  EXPECT_EQ(real.link_friction, (std::vector<double>{0.3, 0.3}));
-  EXPECT_EQ(real.drive_max, (std::vector<double>{40, 40}));
-  EXPECT_EQ(model.stiffness, (std::vector<double>{200, 200}));
-  EXPECT_EQ(model.link_friction, (std::vector<double>{0, 0}));
-  EXPECT_EQ(model.rotor_friction, (std::vector<double>{0, 0}));
-  EXPECT_EQ(model.drive_max, (std::vector<double>{INFINITY, INFINITY}));
-  EXPECT_EQ(model.stiffening, (std::vector<double>{0, 0}));
-  EXPECT_EQ(model.payload, 0.2);  // the load stays: it is not the arm's
+  EXPECT_EQ(real[ArmValue::kStiffness], (std::vector<double>{180, 180}));
+  EXPECT_EQ(real[ArmValue::kLinkFriction], (std::vector<double>{0.3, 0.3}));
+  EXPECT_EQ(real[ArmValue::kTorqueLimit], (std::vector<double>{40, 40}));
+  EXPECT_EQ(model[ArmValue::kStiffness], (std::vector<double>{200, 200}));
+  EXPECT_EQ(model[ArmValue::kLinkFriction], (std::vector<double>{0, 0}));
+  EXPECT_EQ(model[ArmValue::kRotorFriction], (std::vector<double>{0, 0}));
+  EXPECT_EQ(model[ArmValue::kTorqueLimit], (std::vector<double>{INFINITY, INFINITY}));
+  EXPECT_EQ(model[ArmValue::kStiffening], (std::vector<double>{0, 0}));
+  EXPECT_EQ(model.at(ArmValue::kPayload), 0.2);  // the load stays: it is not the arm's
   EXPECT_EQ(s.model_spec().noise, 0.0);
   EXPECT_EQ(s.model_spec().json["nominal"], true);
   EXPECT_EQ(s.model_spec().json["delay"], 0.0);
@@ -90,9 +90,9 @@ TEST(Scene, DefaultsCommentsAndValues) {
     "learner": {"name": "adaptive_affine", "options": {"rho": 1e-6}},
     "heldout": {"count": 30, "seed": 5, "at": [10, 20]} })"));
   EXPECT_EQ(s.seed, 7u);
-  EXPECT_EQ(ArmOf(s.plant).stiffness, (std::vector<double>{150, 250}));
-  EXPECT_EQ(ArmOf(s.plant).payload, 0.2);
-  EXPECT_EQ(ArmOf(s.model_spec()).stiffness, (std::vector<double>{180, 180}));
+  EXPECT_EQ(ArmOf(s.plant)[ArmValue::kStiffness], (std::vector<double>{150, 250}));
+  EXPECT_EQ(ArmOf(s.plant).at(ArmValue::kPayload), 0.2);
+  EXPECT_EQ(ArmOf(s.model_spec())[ArmValue::kStiffness], (std::vector<double>{180, 180}));
   EXPECT_EQ(s.plant.noise, 1e-4);
   EXPECT_EQ(s.generator, TaskGenerator::kUniform);
   EXPECT_EQ(s.task_count, 40);
@@ -140,7 +140,7 @@ TEST(Scene, SetOverridesAField) {
   EXPECT_EQ(s.task_count, 12);
   EXPECT_EQ(s.learner.name, "adaptive_affine");
   EXPECT_EQ(s.learner.options["rho"], 1e-7);
-  EXPECT_EQ(ArmOf(s.plant).stiffness, (std::vector<double>{100, 120}));
+  EXPECT_EQ(ArmOf(s.plant)[ArmValue::kStiffness], (std::vector<double>{100, 120}));
   EXPECT_THROW(LoadScene(path, {"tasks.count"}), std::invalid_argument);
 }
 

@@ -1,6 +1,7 @@
-// taskff list learners|plants|scenes: the names the program knows, each with its one-line
-// description (learners' kDescription, the plant registry's, a scene's "description" or its
-// first comment line), so that a name need not be guessed.
+// taskff list learners|plants|scenes|parameters: the names the program knows, each with its
+// one-line description (learners' kDescription, the plant registry's, a scene's
+// "description" or its first comment line), so that a name need not be guessed; and the
+// arm's table of physical values (arm_parameters.h) as docs/plant.md holds it.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -10,6 +11,7 @@
 #include "src/cli/cli.h"
 #include "src/experiments/experiment.h"
 #include "src/plants/arm_options.h"
+#include "src/plants/arm_parameters.h"
 #include "src/plants/plant_registry.h"
 
 namespace taskff::cli {
@@ -50,9 +52,11 @@ class List final : public Command {
   CLI::App* Add(CLI::App& app) override {
     CLI::App* l = app.add_subcommand(
         "list", "List the learners, plants or shipped scenes, each with a line on what it is.");
-    l->add_option("what", what_, "learners, plants or scenes")
+    l->add_option("what", what_,
+                  "learners, plants, scenes or parameters (the arm's physical values: a Markdown "
+                  "table)")
         ->required()
-        ->check(CLI::IsMember({"learners", "plants", "scenes"}));
+        ->check(CLI::IsMember({"learners", "plants", "scenes", "parameters"}));
     l->add_option("--dir", dir_, "The scenes' folder (default: the source tree's scenes/)");
     return l;
   }
@@ -61,6 +65,8 @@ class List final : public Command {
     if (what_ == "learners") {
       for (const std::string& name : LearnerNames())
         std::printf("%-22s %s\n", name.c_str(), DescriptionOfLearner(name).c_str());
+    } else if (what_ == "parameters") {
+      std::printf("%s", ArmValueTableMarkdown().c_str());
     } else if (what_ == "plants") {
       for (const std::string& type : PlantTypes())
         std::printf("%-22s %s\n", type.c_str(), DescriptionOfPlant(type).c_str());

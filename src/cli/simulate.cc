@@ -9,6 +9,7 @@
 #include "src/experiments/scene.h"
 #include "src/io/text.h"
 #include "src/plants/arm_options.h"
+#include "src/plants/arm_plant.h"
 #include "src/plants/trajectory.h"
 
 namespace taskff::cli {
@@ -67,6 +68,9 @@ class Simulate final : public Command {
     std::cout << "\nnorm_Y: " << FormatDouble(result.y.norm()) << "\n";
     if (const Json parameters = plant->parameters(); !parameters.is_null())
       std::cout << "parameters: " << parameters.dump() << "\n";
+    if (const auto* arm = dynamic_cast<const ArmPlant*>(plant.get()))
+      std::cout << "values (the model file's, set by an option, or the plant's own):\n"
+                << ArmValuesText(arm->physical(), arm->options().physical);
     if (!trajectory_.empty()) WriteTrajectoryCsv(trajectory, trajectory_);
     return kExitOk;
   }

@@ -18,14 +18,6 @@
 namespace taskff {
 namespace {
 
-// One word list for messages: "a", "a or b", "a, b or c".
-std::string OneOf(const std::vector<std::string>& names) {
-  std::string s;
-  for (std::size_t i = 0; i < names.size(); ++i)
-    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
-  return s;
-}
-
 // Reads a plant object (the keys every plant has, then the type's own through the plant
 // registry) and builds the plant; *spec receives what was read.
 std::unique_ptr<Plant> ReadAndBuildPlant(const Json& j, const std::string& context,

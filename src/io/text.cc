@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -56,6 +57,20 @@ std::string FormatDouble(double x) {
   char buffer[32];
   // %.17g always reads back exactly; it is longer than needed but portable.
   std::snprintf(buffer, sizeof buffer, "%.17g", x);
+  return buffer;
+}
+
+std::string FormatShortest(double x) {
+  if (!std::isfinite(x)) return FormatDouble(x);
+  char buffer[32];
+  if (x == std::floor(x) && std::abs(x) < 1e15) {  // an integer: its digits, never 1e+01
+    std::snprintf(buffer, sizeof buffer, "%.0f", x);
+    return buffer;
+  }
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buffer, sizeof buffer, "%.*g", digits, x);
+    if (std::strtod(buffer, nullptr) == x) break;
+  }
   return buffer;
 }
 
@@ -200,6 +215,13 @@ std::string Suggestion(const std::string& given, const std::vector<std::string>&
   for (std::size_t i = 0; i < closest.size() && i < 3; ++i)
     out += (i ? (i + 1 == closest.size() || i == 2 ? " or '" : ", '") : "'") + closest[i] + "'";
   return out + "?";
+}
+
+std::string OneOf(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    s += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return s;
 }
 
 }  // namespace taskff

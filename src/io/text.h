@@ -10,6 +10,9 @@ namespace taskff {
 /// Shortest decimal text that reads back to the same double; non-finite values as
 /// nan, inf, -inf.
 std::string FormatDouble(double x);
+/// The shortest text that reads back as x ("0.1", not FormatDouble's "0.10000000000000001"),
+/// for messages; "nan", "inf", "-inf" as FormatDouble.
+std::string FormatShortest(double x);
 
 /// A finite number written whole, as strtod reads it ("0.5x", "", " 1", "1e400" and "nan"
 /// are refused). Returns false, *out untouched, if not.
@@ -54,5 +57,8 @@ int EditDistance(const std::string& a, const std::string& b);
 /// closest of `names` within an edit distance of max(1, |given| / 3) (the closest few if
 /// they tie), else "valid: a, b, …" (every name); empty when there are no names.
 std::string Suggestion(const std::string& given, const std::vector<std::string>& names);
+
+/// One word list for messages: "a", "a or b", "a, b or c".
+std::string OneOf(const std::vector<std::string>& names);
 
 }  // namespace taskff

@@ -35,26 +35,75 @@ std::vector<double> Expanded(const JointValues& values, int n, const char* optio
   throw std::invalid_argument(os.str());
 }
 
+double ArmOptions::delay() const {
+  const std::vector<double>& v = physical[ArmValue::kDelay];
+  return v.empty() ? RowOf(ArmValue::kDelay).fallback : v[0];
+}
+
+double ArmOptions::friction_velocity() const {
+  const std::vector<double>& v = physical[ArmValue::kFrictionVelocity];
+  return v.empty() ? RowOf(ArmValue::kFrictionVelocity).fallback : v[0];
+}
+
+namespace {
+
+// The check of one entry of a row's range, as the reader takes it.
+bool (*Predicate(ArmRange range))(double) {
+  switch (range) {
+    case ArmRange::kPositive:
+    case ArmRange::kLimit:
+      return Positive;
+    case ArmRange::kNonNegative:
+      return NonNegative;
+    case ArmRange::kDelay:
+      return [](double x) { return InRange(ArmRange::kDelay, x); };
+  }
+  return Positive;
+}
+
+}  // namespace
+
+void ReadArmValues(OptionReader* r, ArmValues* values) {
+  for (const ArmValueRow& row : kArmValueTable) {
+    if (!row.settable) continue;
+    std::vector<double>& v = (*values)[row.id];
+    const char* rule = RangeRule(row.range);
+    if (row.per_joint) {  // absent: not recorded (the file's, or the row's fallback)
+      v = r->NumberOrList(row.name, v, kMaxArmLinks, rule, Predicate(row.range));
+    } else if (row.element == ArmElement::kPlant) {  // the plant's own: recorded with its value
+      const bool given = r->Raw(row.name) != nullptr;
+      const double x =
+          r->Number(row.name, v.empty() ? row.fallback : v[0], rule, Predicate(row.range));
+      if (given) v = {x};
+    } else if (r->Raw(row.name) != nullptr) {  // the file's unless given
+      v = {r->Number(row.name, 0.0, rule, Predicate(row.range))};
+    }
+  }
+}
+
 ArmOptions ReadArmOptions(OptionReader* r) {
   ArmOptions a;
   constexpr std::size_t n = kMaxArmLinks;
   a.model_path = r->String("model_path", a.model_path);
-  a.stiffness = r->NumberOrList("stiffness", a.stiffness, n, "positive", Positive);
-  a.rotor_inertia = r->NumberOrList("rotor_inertia", a.rotor_inertia, n, "positive", Positive);
-  a.drive_damping = r->NumberOrList("drive_damping", a.drive_damping, n, "≥ 0", NonNegative);
+  ReadArmValues(r, &a.physical);
   a.kp = r->NumberOrList("kp", a.kp, n, "≥ 0", NonNegative);
   a.kd = r->NumberOrList("kd", a.kd, n, "≥ 0", NonNegative);
-  if (r->Raw("payload") != nullptr) a.payload = r->Number("payload", 0.0, "≥ 0", NonNegative);
-  a.link_damping = r->NumberOrList("link_damping", a.link_damping, n, "≥ 0", NonNegative);
-  a.link_friction = r->NumberOrList("link_friction", a.link_friction, n, "≥ 0", NonNegative);
-  a.rotor_friction = r->NumberOrList("rotor_friction", a.rotor_friction, n, "≥ 0", NonNegative);
-  a.torque_limit = r->NumberOrList("torque_limit", a.torque_limit, n, "positive", Positive);
-  a.stiffening = r->NumberOrList("stiffening", a.stiffening, n, "≥ 0", NonNegative);
-  a.delay = r->Number("delay", a.delay, "≥ 0", NonNegative);
-  a.friction_velocity = r->Number("friction_velocity", a.friction_velocity, "positive", Positive);
   a.nominal = r->Bool("nominal", a.nominal);
   a.payload_is_task_parameter = r->Bool("payload_is_task_parameter", a.payload_is_task_parameter);
   a.payload_max = r->Number("payload_max", a.payload_max, "positive", Positive);
+  // The windows and grids: recorded only when given (a scene that leaves them has the
+  // papers' and the identity it had before they were settable).
+  if (r->Raw("motion_time") != nullptr)
+    a.motion_time = r->Number("motion_time", a.motion_time, "in [0.1, 10] s",
+                              [](double x) { return x >= 0.1 && x <= 10; });
+  if (r->Raw("observe_time") != nullptr)
+    a.observe_time = r->Number("observe_time", a.observe_time, "in [0.01, 10] s",
+                               [](double x) { return x >= 0.01 && x <= 10; });
+  if (r->Raw("samples") != nullptr)
+    a.samples = r->Integer("samples", a.samples, 1, ArmOptions::kMaxSamples);
+  if (r->Raw("spline_intervals") != nullptr)
+    a.spline_intervals =
+        r->Integer("spline_intervals", a.spline_intervals, 2, ArmOptions::kMaxSplineIntervals);
   a.spline_degree = r->Integer("spline_degree", a.spline_degree, 0);
   a.max_timestep = r->Number("max_timestep", a.max_timestep, "positive", Positive);
   a.integrator = r->String("integrator", a.integrator);
@@ -65,59 +114,47 @@ ArmOptions ReadArmOptions(OptionReader* r) {
 
 bool ArmOptions::IsValid(std::string* why) const {
   std::ostringstream os;
+  for (const ArmValueRow& row : kArmValueTable) {
+    if (os.tellp() > 0) break;
+    if (!physical[row.id].empty() && !row.settable)
+      os << row.name << " is the model file's (not an option)";
+    else
+      os << CheckOptionValues(row, physical[row.id]);
+  }
+  if (os.tellp() == 0) os << CheckNumerics();
+  if (why != nullptr) *why = os.str();
+  return os.str().empty();
+}
+
+std::string ArmOptions::CheckNumerics() const {
+  std::ostringstream os;
   const double max_step = std::min(KnotSpacing(), SampleSpacing());
-  auto positive = [](const JointValues& v, bool zero_ok) {
-    for (const double x : v)
-      if (!std::isfinite(x) || x < 0 || (!zero_ok && x == 0)) return false;
-    return true;
+  const auto gains = [](const JointValues& v) {
+    return !v.empty() && std::all_of(v.begin(), v.end(), NonNegative);
   };
-  auto list = [](const JointValues& v) {
+  const auto list = [](const JointValues& v) {
     std::ostringstream s;
     s << "[";
     for (std::size_t i = 0; i < v.size(); ++i) s << (i ? ", " : "") << v[i];
     return s.str() + "]";
   };
-  if (!positive(stiffness, false))
-    os << "stiffness must be positive, got " << list(stiffness);
-  else if (!positive(rotor_inertia, false))
-    os << "rotor_inertia must be positive, got " << list(rotor_inertia);
-  else if (!positive(drive_damping, true))
-    os << "drive_damping must be ≥ 0, got " << list(drive_damping);
-  else if (kp.empty() || !positive(kp, true))
+  if (!gains(kp))
     os << "kp must be ≥ 0, got " << list(kp);
-  else if (kd.empty() || !positive(kd, true))
+  else if (!gains(kd))
     os << "kd must be ≥ 0, got " << list(kd);
-  else if (payload && (!std::isfinite(*payload) || *payload < 0))
-    os << "payload must be ≥ 0, got " << *payload;
-  else if (!positive(link_damping, true))
-    os << "link_damping must be ≥ 0, got " << list(link_damping);
-  else if (!positive(link_friction, true))
-    os << "link_friction must be ≥ 0, got " << list(link_friction);
-  else if (!positive(rotor_friction, true))
-    os << "rotor_friction must be ≥ 0, got " << list(rotor_friction);
-  else if (!positive(torque_limit, false))
-    os << "torque_limit must be positive, got " << list(torque_limit);
-  else if (!positive(stiffening, true))
-    os << "stiffening must be ≥ 0, got " << list(stiffening);
-  else if (!std::isfinite(delay) || delay < 0 || delay > kMaxDelay)
-    os << "delay must be in [0, " << kMaxDelay << "] s, got " << delay;
-  else if (!std::isfinite(friction_velocity) || !(friction_velocity > 0))
-    os << "friction_velocity must be positive, got " << friction_velocity;
-  else if (nominal && (!link_friction.empty() || !rotor_friction.empty() || !torque_limit.empty() ||
-                       !stiffening.empty() || delay > 0))
-    os << "a nominal arm has no Coulomb friction, limits, stiffening or delay of the scene's";
   else if (!std::isfinite(payload_max) || !(payload_max > 0))
     os << "payload_max must be positive, got " << payload_max;
-  else if (!std::isfinite(motion_time) || !(motion_time > 0))
-    os << "motion_time must be positive, got " << motion_time;
-  else if (!std::isfinite(observe_time) || !(observe_time > 0))
-    os << "observe_time must be positive, got " << observe_time;
-  else if (samples < 1)
-    os << "samples must be ≥ 1, got " << samples;
+  else if (!(motion_time >= 0.1 && motion_time <= 10))
+    os << "motion_time must be in [0.1, 10] s, got " << motion_time;
+  else if (!(observe_time >= 0.01 && observe_time <= 10))
+    os << "observe_time must be in [0.01, 10] s, got " << observe_time;
+  else if (samples < 1 || samples > kMaxSamples)
+    os << "samples must be in [1, " << kMaxSamples << "], got " << samples;
   else if (spline_degree < 0 || spline_degree > 3)
     os << "spline_degree must be 0, 1, 2 or 3, got " << spline_degree;
-  else if (spline_intervals < 2)
-    os << "spline_intervals must be ≥ 2, got " << spline_intervals;
+  else if (spline_intervals < 2 || spline_intervals > kMaxSplineIntervals)
+    os << "spline_intervals must be in [2, " << kMaxSplineIntervals << "], got "
+       << spline_intervals;
   else if (!std::isfinite(max_timestep) || !(max_timestep >= kMinTimestep) ||
            max_timestep > max_step)
     os << "max_timestep must be in [" << kMinTimestep << ", " << max_step
@@ -126,8 +163,7 @@ bool ArmOptions::IsValid(std::string* why) const {
        << max_timestep;
   else if (integrator != "RK4" && integrator != "Euler" && integrator != "implicit")
     os << "integrator must be RK4, Euler or implicit, got '" << integrator << "'";
-  if (why != nullptr) *why = os.str();
-  return os.str().empty();
+  return os.str();
 }
 
 }  // namespace taskff

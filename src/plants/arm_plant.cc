@@ -19,48 +19,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 
-constexpr EnumName<mjtIntegrator> kIntegratorNames[] = {
-    {mjINT_RK4, "RK4"}, {mjINT_EULER, "Euler"}, {mjINT_IMPLICIT, "implicit"}};
-
-mjtIntegrator ParseIntegrator(const std::string& name) {
-  if (const auto i = ValueOf(name, kIntegratorNames)) return *i;
-  throw std::invalid_argument("integrator must be " + NamesOf(kIntegratorNames) + ", got '" + name +
-                              "'");
-}
-
-// The fixed step: the largest h ≤ max_timestep such that the knot spacing T/n and the
-// sample spacing (Tf − T)/(L − 1) are both whole numbers of steps.
-struct TimeGrid {
-  double h = 0;
-  int steps = 0;
-  std::vector<int> sample_steps;
-};
-
-TimeGrid MakeTimeGrid(const ArmOptions& o) {
-  const double knot = o.KnotSpacing(), sample = o.SampleSpacing();
-  double base = 0;
-  for (int m = 1; m <= 100000 && base == 0; ++m) {
-    const double ratio = sample * m / knot;
-    if (std::abs(ratio - std::round(ratio)) < 1e-9 * std::max(1.0, ratio)) base = knot / m;
-  }
-  if (base == 0) {
-    std::ostringstream os;
-    os << "no time step lands on both the knot spacing " << knot << " and the sample spacing "
-       << sample;
-    throw std::invalid_argument(os.str());
-  }
-  TimeGrid grid;
-  const int substeps = static_cast<int>(std::ceil(base / o.max_timestep - 1e-9));
-  grid.h = base / std::max(1, substeps);
-  const double tf = o.motion_time + o.observe_time;
-  grid.steps = static_cast<int>(std::lround(tf / grid.h));
-  for (int i = 0; i < o.samples; ++i) {
-    grid.sample_steps.push_back(
-        static_cast<int>(std::lround((o.motion_time + i * sample) / grid.h)));
-  }
-  return grid;
-}
-
 }  // namespace
 
 std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& object) {
@@ -76,13 +34,8 @@ std::unique_ptr<Plant> ArmPlant::FromOptions(OptionReader* reader, const Json& o
 
 std::unique_ptr<Plant> ArmPlant::WithParameters(const Json& values) const {
   OptionReader r(values, "arm parameters", "parameter");
-  constexpr std::size_t n = kMaxArmLinks;
   ArmOptions o = options_;
-  o.stiffness = r.NumberOrList("stiffness", o.stiffness, n, "positive", Positive);
-  o.rotor_inertia = r.NumberOrList("rotor_inertia", o.rotor_inertia, n, "positive", Positive);
-  o.drive_damping = r.NumberOrList("drive_damping", o.drive_damping, n, "≥ 0", NonNegative);
-  o.link_damping = r.NumberOrList("link_damping", o.link_damping, n, "≥ 0", NonNegative);
-  if (r.Raw("payload") != nullptr) o.payload = r.Number("payload", 0.0, "≥ 0", NonNegative);
+  ReadArmValues(&r, &o.physical);
   r.Finish();
   try {
     return std::make_unique<ArmPlant>(o);
@@ -92,15 +45,16 @@ std::unique_ptr<Plant> ArmPlant::WithParameters(const Json& values) const {
   }
 }
 
-Json ArmPlant::NominalOptions(const Json& plant) {
-  Json nominal = plant;
-  for (const char* real :
-       {"noise", "stiffness", "rotor_inertia", "drive_damping", "link_damping", "link_friction",
-        "rotor_friction", "torque_limit", "stiffening", "delay", "friction_velocity"}) {
-    nominal.erase(real);
+Json ArmPlant::NominalOptions(const Json& plant) { return NominalArmOptions(plant); }
+
+std::vector<IdentifiableValue> ArmPlant::identifiable() const {
+  std::vector<IdentifiableValue> values;
+  for (const ArmValueRow& r : kArmValueTable) {
+    if (!r.identifiable || (r.element == ArmElement::kPayloadBody && arm_.payload_body < 0))
+      continue;
+    values.push_back({r.name, r.range != ArmRange::kPositive, r.scale});
   }
-  nominal["nominal"] = true;
-  return nominal;
+  return values;
 }
 
 namespace {
@@ -157,50 +111,31 @@ TaskBox MakeArmTaskBox(const ArmOptions& options, const ArmStructure& arm) {
   return box;
 }
 
-// The model's arm, checked, with the options that must fit it.
-ArmStructure FindArm(const mjModel& m, const ArmOptions& o) {
-  ArmStructure arm = ArmStructure::Find(m, o.model_path);
-  if (arm.payload_body < 0 && (o.payload || o.payload_is_task_parameter)) {
-    throw ArmOptionError(o.payload ? "payload" : "payload_is_task_parameter",
-                         o.payload ? Json(*o.payload) : Json(true),
-                         "the model '" + o.model_path + "' has no body named 'payload'");
-  }
-  return arm;
-}
-
-std::vector<double> ExpandedOption(const JointValues& v, int n, const char* option) {
-  if (v.size() == 1 || static_cast<int>(v.size()) == n) return Expanded(v, n, option);
-  throw ArmOptionError(option, v.size() == 1 ? Json(v[0]) : Json(v),
-                       "needs one value for every joint or one per joint (the model's arm has " +
-                           std::to_string(n) + " links)");
-}
-
 }  // namespace
 
 ArmPlant::ArmPlant(const ArmOptions& options)
-    : ArmPlant(Validated(options), LoadMujocoModel(options.model_path)) {}
+    : ArmPlant(options, BuildArmModel(Validated(options))) {}
 
-ArmPlant::ArmPlant(const ArmOptions& options, MjModelPtr model)
+ArmPlant::ArmPlant(const ArmOptions& options, ArmModel built)
     : options_(options),
-      arm_(FindArm(*model, options_)),
-      kp_(ExpandedOption(options_.kp, arm_.links, "kp")),
-      kd_(ExpandedOption(options_.kd, arm_.links, "kd")),
+      arm_(std::move(built.arm)),
+      params_(std::move(built.parameters)),
+      kp_(std::move(built.kp)),
+      kd_(std::move(built.kd)),
       basis_(options_.spline_degree, options_.spline_intervals, options_.motion_time, arm_.links),
-      box_(MakeArmTaskBox(options_, arm_)) {
-  // The nominal model the servo compensates gravity with: the file's (K̂, ĝ).
-  for (int i = 0; i < links(); ++i)
-    nominal_stiffness_.push_back(model->tendon_stiffness[arm_.tendon[i]]);
-  if (arm_.gravity) {
-    nominal_model_ =
-        std::shared_ptr<const mjModel>(CopyMujocoModel(*model).release(), MjModelDeleter());
-  }
-  ApplyOverrides(model.get());
-  params_ = ArmParameters::Of(*model, arm_);
-  params_.stiffening = options_.stiffening.empty()
-                           ? std::vector<double>(links(), 0.0)
-                           : ExpandedOption(options_.stiffening, links(), "stiffening");
-  FinishModel(model.get());
-  model_ = std::shared_ptr<const mjModel>(model.release(), MjModelDeleter());
+      box_(MakeArmTaskBox(options_, arm_)),
+      nominal_stiffness_(std::move(built.nominal_stiffness)),
+      extra_forces_(built.extra_forces),
+      model_(built.model.release(), MjModelDeleter()),
+      nominal_model_(built.nominal
+                         ? std::shared_ptr<const mjModel>(built.nominal.release(), MjModelDeleter())
+                         : nullptr),
+      timestep_(built.grid.h),
+      steps_(built.grid.steps),
+      motion_steps_(built.grid.motion_steps),
+      sample_steps_(std::move(built.grid.sample_steps)) {
+  InstallMujocoHandlers();
+  mjcb_control = &Servo::Callback;
   if (options_.payload_is_task_parameter) payload_model_ = CopyMujocoModel(*model_);
   data_.reset(mj_makeData(Model()));
   if (!data_) throw std::runtime_error("mj_makeData failed for '" + options_.model_path + "'");
@@ -230,134 +165,7 @@ ArmPlant::ArmPlant(const ArmPlant& other)
 
 std::unique_ptr<Plant> ArmPlant::Clone() const { return std::make_unique<ArmPlant>(*this); }
 
-// The scene's overrides of the model file's physical values (a nominal arm: the file's
-// values without its friction and drive limits).
-void ArmPlant::ApplyOverrides(mjModel* m) {
-  const int n = links();
-  const auto set = [&](const JointValues& values, const char* option,
-                       const std::function<void(int, double)>& apply) {
-    if (values.empty()) return;
-    const std::vector<double> v = ExpandedOption(values, n, option);
-    for (int i = 0; i < n; ++i) apply(i, v[i]);
-  };
-  if (options_.nominal) {
-    for (int i = 0; i < n; ++i) {
-      m->dof_damping[arm_.qdof[i]] = 0;
-      m->dof_frictionloss[arm_.qdof[i]] = m->dof_frictionloss[arm_.gdof[i]] = 0;
-      m->actuator_ctrllimited[arm_.actuator[i]] = m->actuator_forcelimited[arm_.actuator[i]] = 0;
-    }
-  }
-  set(options_.stiffness, "stiffness",
-      [&](int i, double k) { m->tendon_stiffness[arm_.tendon[i]] = k; });
-  set(options_.rotor_inertia, "rotor_inertia",
-      [&](int i, double j) { m->dof_armature[arm_.gdof[i]] = j; });
-  set(options_.drive_damping, "drive_damping",
-      [&](int i, double b) { m->dof_damping[arm_.gdof[i]] = b; });
-  set(options_.link_damping, "link_damping",
-      [&](int i, double b) { m->dof_damping[arm_.qdof[i]] = b; });
-  set(options_.link_friction, "link_friction",
-      [&](int i, double f) { m->dof_frictionloss[arm_.qdof[i]] = f; });
-  set(options_.rotor_friction, "rotor_friction",
-      [&](int i, double f) { m->dof_frictionloss[arm_.gdof[i]] = f; });
-  set(options_.torque_limit, "torque_limit", [&](int i, double limit) {
-    const int a = arm_.actuator[i];
-    m->actuator_ctrllimited[a] = 1;
-    m->actuator_ctrlrange[2 * a] = -limit;
-    m->actuator_ctrlrange[2 * a + 1] = limit;
-  });
-  if (options_.payload) m->body_mass[arm_.payload_body] = *options_.payload;
-  for (int i = 0; i < n; ++i) {
-    if (!(m->tendon_stiffness[arm_.tendon[i]] > 0)) {
-      throw ArmOptionError("stiffness", m->tendon_stiffness[arm_.tendon[i]],
-                           "the spring of joint q" + std::to_string(i + 1) +
-                               " must have a positive stiffness (model '" + options_.model_path +
-                               "')");
-    }
-  }
-}
-
-// The numerical settings, and the forces the plant applies itself: Coulomb friction (the
-// file's frictionloss, and the scene's) as F tanh(v / v_s), MuJoCo's own frictionloss
-// constraint off (a soft constraint of 20 ms time constant: 0.8 % off the Coulomb law on
-// the papers' arm), so that what is integrated is the law of SPEC §10.
-void ArmPlant::FinishModel(mjModel* m) {
-  const TimeGrid grid = MakeTimeGrid(options_);
-  timestep_ = grid.h;
-  steps_ = grid.steps;
-  motion_steps_ = static_cast<int>(std::lround(options_.motion_time / grid.h));
-  sample_steps_ = grid.sample_steps;
-  m->opt.timestep = timestep_;
-  m->opt.integrator = ParseIntegrator(options_.integrator);
-  if (options_.delay > 0 && options_.delay < timestep_ * (1 - 1e-12)) {
-    throw ArmOptionError("delay", options_.delay,
-                         "must be 0 or at least the time step h = " + FormatDouble(timestep_) +
-                             " s (the applied torque is the one commanded at the steps taken)");
-  }
-  for (int i = 0; i < links(); ++i) {
-    m->dof_frictionloss[arm_.qdof[i]] = m->dof_frictionloss[arm_.gdof[i]] = 0;
-    extra_forces_ = extra_forces_ || params_.link_friction[i] > 0 ||
-                    params_.rotor_friction[i] > 0 || params_.stiffening[i] > 0;
-  }
-  // Constants that MuJoCo derives at compile time from these fields (the rotor
-  // armature among them) must be recomputed, or the overrides act only in part.
-  MjDataPtr scratch(mj_makeData(m));
-  mj_setConst(m, scratch.get());
-  CheckFrictionIntegrable(m, scratch.get());
-  InstallMujocoHandlers();
-  mjcb_control = &Servo::Callback;
-}
-
-// F tanh(v / v_s) acts near v = 0 as a damping F / v_s, which the fixed step must resolve:
-// h F / (v_s I) ≤ 2 (RK4 is stable to 2.78 for a real decay) for every joint, I its own
-// inertia (the diagonal of M at rest, the rotor's armature).
-void ArmPlant::CheckFrictionIntegrable(const mjModel* m, mjData* d) const {
-  if (!extra_forces_) return;  // no Coulomb friction (nor stiffening): nothing to resolve
-  mj_forward(m, d);
-  std::vector<mjtNum> mass(static_cast<std::size_t>(m->nv) * m->nv);
-  mj_fullM(m, mass.data(), d->qM);
-  const double vs = options_.friction_velocity;
-  for (int i = 0; i < links(); ++i) {
-    for (const auto& [dof, force, what] :
-         {std::tuple<int, double, const char*>{arm_.qdof[i], params_.link_friction[i], "link"},
-          {arm_.gdof[i], params_.rotor_friction[i], "rotor"}}) {
-      const double inertia = mass[static_cast<std::size_t>(dof) * m->nv + dof];
-      if (force > 0 && timestep_ * force / (vs * inertia) > 2) {
-        throw ArmOptionError(
-            "friction_velocity", vs,
-            std::string("too small for the time step: the ") + what + " friction " +
-                FormatDouble(force) + " of joint " + std::to_string(i + 1) + " needs v_s ≥ " +
-                FormatDouble(timestep_ * force / (2 * inertia)) +
-                " rad/s at h = " + FormatDouble(timestep_) + " s (or a smaller max_timestep)");
-      }
-    }
-  }
-}
-
-Json ArmPlant::parameters() const {
-  Json j = params_.ToJson();
-  j["kp"] = kp_;
-  j["kd"] = kd_;
-  j["model_fnv1a64"] = Fnv1a64Hex(ReadTextFile(options_.model_path));
-  Json set = Json::array();  // what the scene set on top of the model file
-  if (!options_.stiffness.empty()) set.push_back("stiffness");
-  if (!options_.rotor_inertia.empty()) set.push_back("rotor_inertia");
-  if (!options_.drive_damping.empty()) set.push_back("drive_damping");
-  if (options_.payload) set.push_back("payload");
-  for (const auto& [name, values] :
-       {std::pair<const char*, const JointValues&>{"link_damping", options_.link_damping},
-        {"link_friction", options_.link_friction},
-        {"rotor_friction", options_.rotor_friction},
-        {"torque_limit", options_.torque_limit},
-        {"stiffening", options_.stiffening}}) {
-    if (!values.empty()) set.push_back(name);
-  }
-  j["overridden"] = set;
-  j["stiffening"] = params_.stiffening;
-  j["delay"] = options_.delay;
-  j["friction_velocity"] = options_.friction_velocity;
-  j["nominal"] = options_.nominal;
-  return j;
-}
+Json ArmPlant::parameters() const { return ArmParametersJson(options_, params_, kp_, kd_); }
 
 Eigen::VectorXd ArmPlant::Start(const Eigen::Ref<const Eigen::VectorXd>& p) const {
   const int n = links();
@@ -440,7 +248,7 @@ Eigen::VectorXd ArmPlant::TestMotion() const {
     p.segment(n - 1, n - 1) = nu.tail(n - 1);
     p[2 * n - 2] = nu[0];
   }
-  if (options_.payload_is_task_parameter) p[np() - 1] = params_.payload;
+  if (options_.payload_is_task_parameter) p[np() - 1] = params_.at(ArmValue::kPayload);
   return p;
 }
 
@@ -523,7 +331,7 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
   if (!result->ok()) return;
   span_states_.p = p;
   span_states_.u = u;
-  span_states_.valid = options_.delay <= 0;
+  span_states_.valid = !delayed();
 }
 
 // The state a step reads (with the servo's stages computed from it): positions,
@@ -559,12 +367,12 @@ void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection,
   double tau[kMaxArmLinks], uff[kMaxArmLinks], qd[kMaxArmLinks];
   // With a delay: the torque commanded at the step just reached, for later stages.
   const auto command = [&](int k) {
-    if (options_.delay <= 0) return;
+    if (!delayed()) return;
     servo->t_mid = (k + 0.5) * timestep_;
     servo->Compute(data_.get(), k * timestep_, tau, uff, qd);
     servo->commanded.insert(servo->commanded.end(), tau, tau + n);
   };
-  if (options_.delay > 0) servo->commanded.reserve(static_cast<std::size_t>(steps_ + 1) * n);
+  if (delayed()) servo->commanded.reserve(static_cast<std::size_t>(steps_ + 1) * n);
   command(first_step);
   auto append_row = [&](double t) {
     servo->Applied(data_.get(), t, tau, uff, qd);
@@ -628,7 +436,7 @@ double ArmPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
                             const Eigen::Ref<const Eigen::VectorXd>& u,
                             const Eigen::Ref<const Eigen::VectorXd>& y, double step,
                             Differences differences, Eigen::MatrixXd* jacobian) {
-  if (options_.delay > 0)  // the commanded history would have to be restored too
+  if (delayed())  // the commanded history would have to be restored too
     return Plant::DoJacobian(p, u, y, step, differences, jacobian);
   double runs = 0;
   if (!span_states_.valid || span_states_.p != p || span_states_.u != u) {
@@ -706,7 +514,7 @@ std::vector<double> ArmPlant::ModalPeriods(const Eigen::Ref<const Eigen::VectorX
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(m->nq);
   for (int i = 0; i < links(); ++i) {
     q0[arm_.qadr[i]] = q_links[i];
-    q0[arm_.gadr[i]] = q_links[i] + g0[i] / params_.stiffness[i];  // at rest
+    q0[arm_.gadr[i]] = q_links[i] + g0[i] / params_.at(ArmValue::kStiffness, i);  // at rest
   }
   // Generalized force at rest for configuration q: springs (passive), gravity and the
   // servo holding the drives at their reference (ctrl = K* (γ0 − γ) + ĝ).

@@ -41,25 +41,13 @@
 
 #include "src/io/json_util.h"
 #include "src/numerics/bspline.h"
+#include "src/plants/arm_model.h"
 #include "src/plants/arm_options.h"
 #include "src/plants/arm_structure.h"
 #include "src/plants/mujoco_util.h"
 #include "src/plants/plant.h"
 
 namespace taskff {
-
-/// A value of the options that does not fit the model (a per-joint option of another
-/// length, a payload for a model with no payload body): named by the option.
-struct ArmOptionError : std::invalid_argument {
-  ArmOptionError(std::string name, Json given, std::string reason)
-      : std::invalid_argument("option '" + name + "' = " + given.dump() + ": " + reason),
-        option(std::move(name)),
-        value(std::move(given)),
-        why(std::move(reason)) {}
-  std::string option;
-  Json value;
-  std::string why;
-};
 
 class ArmPlant final : public Plant {
  public:
@@ -71,10 +59,8 @@ class ArmPlant final : public Plant {
   /// (a per-joint option is a number for every joint or one per joint) and builds the
   /// arm; a model file that does not load, or is not an arm, fails as option "model_path".
   static std::unique_ptr<Plant> FromOptions(OptionReader* reader, const Json& object);
-  /// The plant object of the nominal arm of a plant object: the same model file, servo and
-  /// numerics, "nominal": true, without the measurement noise and the options of the real
-  /// arm alone (the overrides of stiffness, rotor inertia and damping; friction, limits,
-  /// stiffening, delay). The payload stays: it is the load, not the arm.
+  /// The plant object of the nominal arm of a plant object (NominalArmOptions, arm_model.h):
+  /// the same model file, servo and numerics without the noise and the real arm's values.
   static Json NominalOptions(const Json& plant);
   ArmPlant(const ArmPlant& other);
   ArmPlant& operator=(const ArmPlant&) = delete;
@@ -85,10 +71,11 @@ class ArmPlant final : public Plant {
   const TaskBox& task_box() const override { return box_; }
   std::unique_ptr<Plant> Clone() const override;
   Json parameters() const override;
-  /// The arm with the stiffness, rotor_inertia, drive_damping or link_damping of each joint
-  /// (an array of one per joint, or one number for all) or the payload replaced; the
-  /// servo's nominal values stay the model file's.
+  /// The arm with any settable value of the table (arm_parameters.h) replaced: an array of
+  /// one per joint, or one number for all; the servo's nominal values stay the model file's.
   std::unique_ptr<Plant> WithParameters(const Json& values) const override;
+  /// The rows of the table marked identifiable (the payload where the model has its body).
+  std::vector<IdentifiableValue> identifiable() const override;
 
   const ArmOptions& options() const { return options_; }
   const ArmStructure& structure() const { return arm_; }
@@ -134,7 +121,8 @@ class ArmPlant final : public Plant {
 
  private:
   struct Servo;  // the per-run servo context read by the control callback
-  ArmPlant(const ArmOptions& options, MjModelPtr model);
+  ArmPlant(const ArmOptions& options, ArmModel built);
+  bool delayed() const { return params_.at(ArmValue::kDelay) > 0; }
   void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                 const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                 TaskResult* result) override;
@@ -153,9 +141,6 @@ class ArmPlant final : public Plant {
   void RestoreState(const double* in);
   int StateSize() const;
   const mjModel* Model() const { return payload_model_ ? payload_model_.get() : model_.get(); }
-  void ApplyOverrides(mjModel* m);
-  void FinishModel(mjModel* m);
-  void CheckFrictionIntegrable(const mjModel* m, mjData* scratch) const;
   void SetInitialState(const double* lambda, const double* gamma);
   void GravityTable(Servo* servo) const;
   std::string CheckDiverged() const;

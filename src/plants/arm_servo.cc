@@ -39,15 +39,15 @@ void ArmPlant::Servo::Applied(const mjData* d, double t, double* tau, double* u,
   Compute(d, t, tau, u, qd);
   const int n = plant->links();
   if (!commanded.empty()) {  // τ(t − δ), linear between the steps (δ ≥ h: all taken)
-    const double x = std::max(0.0, (t - plant->options_.delay) / plant->timestep_);
+    const double x = std::max(0.0, (t - plant->params_.at(ArmValue::kDelay)) / plant->timestep_);
     const std::size_t j = std::min(static_cast<std::size_t>(x), commanded.size() / n - 1);
     const std::size_t next = std::min(j + 1, commanded.size() / n - 1);
     const double w = std::min(1.0, x - static_cast<double>(j));
     for (int i = 0; i < n; ++i)
       tau[i] = (1 - w) * commanded[j * n + i] + w * commanded[next * n + i];
   }
-  const ArmParameters& p = plant->params_;
-  for (int i = 0; i < n; ++i) tau[i] = std::min(std::max(tau[i], p.drive_min[i]), p.drive_max[i]);
+  const std::vector<double>& limit = plant->params_[ArmValue::kTorqueLimit];
+  for (int i = 0; i < n; ++i) tau[i] = std::min(std::max(tau[i], -limit[i]), limit[i]);
 }
 
 void ArmPlant::Servo::Callback(const mjModel* /*m*/, mjData* d) {
@@ -58,13 +58,15 @@ void ArmPlant::Servo::Callback(const mjModel* /*m*/, mjData* d) {
   for (int i = 0; i < plant.links(); ++i) d->ctrl[plant.arm_.actuator[i]] = tau[i];
   if (!plant.extra_forces_) return;
   const ArmParameters& p = plant.params_;
-  const double vs = plant.options_.friction_velocity;
+  const double vs = p.at(ArmValue::kFrictionVelocity);
+  const std::vector<double>&k3 = p[ArmValue::kStiffening], &fq = p[ArmValue::kLinkFriction],
+        &fg = p[ArmValue::kRotorFriction];
   for (int i = 0; i < plant.links(); ++i) {
     const int q = plant.arm_.qdof[i], g = plant.arm_.gdof[i];
     const double e = d->qpos[plant.arm_.qadr[i]] - d->qpos[plant.arm_.gadr[i]];
-    const double stiffening = p.stiffening[i] * e * e * e;
-    d->qfrc_applied[q] = -p.link_friction[i] * std::tanh(d->qvel[q] / vs) - stiffening;
-    d->qfrc_applied[g] = -p.rotor_friction[i] * std::tanh(d->qvel[g] / vs) + stiffening;
+    const double stiffening = k3[i] * e * e * e;
+    d->qfrc_applied[q] = -fq[i] * std::tanh(d->qvel[q] / vs) - stiffening;
+    d->qfrc_applied[g] = -fg[i] * std::tanh(d->qvel[g] / vs) + stiffening;
   }
 }
 

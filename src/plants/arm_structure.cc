@@ -3,8 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <stdexcept>
+#include <tuple>
 
+#include "src/io/text.h"
+#include "src/plants/arm_parameters.h"
 #include "src/plants/mujoco_util.h"
 
 namespace taskff {
@@ -27,7 +31,7 @@ int Element(const mjModel& m, mjtObj type, const std::string& name, const std::s
   return id;
 }
 
-void Refuse(const std::string& file, const std::string& why) {
+[[noreturn]] void Refuse(const std::string& file, const std::string& why) {
   throw std::invalid_argument("model '" + file + "': " + why);
 }
 
@@ -106,6 +110,9 @@ ArmStructure ArmStructure::Find(const mjModel& m, const std::string& file) {
       if (m.jnt_type[j] != mjJNT_HINGE)
         Refuse(file, std::string("joint '") + mj_id2name(&m, mjOBJ_JOINT, j) + "' must be a hinge");
     }
+    arm.qjoint.push_back(q);
+    arm.gjoint.push_back(g);
+    arm.rotor_body.push_back(m.jnt_bodyid[g]);
     arm.qadr.push_back(m.jnt_qposadr[q]);
     arm.gadr.push_back(m.jnt_qposadr[g]);
     arm.qdof.push_back(m.jnt_dofadr[q]);
@@ -132,46 +139,154 @@ ArmStructure ArmStructure::Find(const mjModel& m, const std::string& file) {
   return arm;
 }
 
-ArmParameters ArmParameters::Of(const mjModel& m, const ArmStructure& arm) {
-  ArmParameters p;
-  p.links = arm.links;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  for (int i = 0; i < arm.links; ++i) {
-    p.stiffness.push_back(m.tendon_stiffness[arm.tendon[i]]);
-    p.rotor_inertia.push_back(m.dof_armature[arm.gdof[i]]);
-    p.drive_damping.push_back(m.dof_damping[arm.gdof[i]]);
-    p.link_damping.push_back(m.dof_damping[arm.qdof[i]]);
-    p.link_friction.push_back(m.dof_frictionloss[arm.qdof[i]]);
-    p.rotor_friction.push_back(m.dof_frictionloss[arm.gdof[i]]);
-    p.link_mass.push_back(m.body_mass[arm.link_body[i]]);
-    const int a = arm.actuator[i];
-    // The drive's torque: its control range and its force range, where limited (gear 1).
-    const bool ctrl = m.actuator_ctrllimited[a] != 0, force = m.actuator_forcelimited[a] != 0;
-    p.drive_min.push_back(std::max(ctrl ? m.actuator_ctrlrange[2 * a] : -kInf,
-                                   force ? m.actuator_forcerange[2 * a] : -kInf));
-    p.drive_max.push_back(std::min(ctrl ? m.actuator_ctrlrange[2 * a + 1] : kInf,
-                                   force ? m.actuator_forcerange[2 * a + 1] : kInf));
-  }
-  p.payload = arm.payload_body >= 0 ? m.body_mass[arm.payload_body] : 0.0;
-  p.gravity = Eigen::Vector3d(m.opt.gravity[0], m.opt.gravity[1], m.opt.gravity[2]);
-  p.gravity_in_plane = arm.gravity;
-  return p;
+namespace {
+
+// "model 'F': ELEMENT ATTRIBUTE = VALUE: WHY".
+[[noreturn]] void RefuseValue(const std::string& file, const std::string& element,
+                              const char* attribute, const std::string& value,
+                              const std::string& why) {
+  Refuse(file, element + " " + attribute + " = " + value + ": " + why);
 }
 
-Json ArmParameters::ToJson() const {
-  return Json{{"links", links},
-              {"stiffness", stiffness},
-              {"rotor_inertia", rotor_inertia},
-              {"drive_damping", drive_damping},
-              {"link_damping", link_damping},
-              {"link_friction", link_friction},
-              {"rotor_friction", rotor_friction},
-              {"link_mass", link_mass},
-              {"drive_min", NumbersToJson(drive_min)},
-              {"drive_max", NumbersToJson(drive_max)},
-              {"payload", payload},
-              {"gravity", {gravity[0], gravity[1], gravity[2]}},
-              {"gravity_in_plane", gravity_in_plane}};
+std::string Named(const mjModel& m, mjtObj type, int id, const char* kind) {
+  const char* name = mj_id2name(&m, type, id);
+  return std::string(kind) + " '" + (name != nullptr ? name : "#" + std::to_string(id)) + "'";
+}
+
+bool AllFinite(const mjtNum* x, int n) {
+  return std::all_of(x, x + n, [](mjtNum v) { return std::isfinite(v); });
+}
+
+// A body's geometry and mass, every number finite; its mass and inertias ≥ 0.
+void CheckBodyNumbers(const mjModel& m, int b, const std::string& file) {
+  const std::string body = Named(m, mjOBJ_BODY, b, "body");
+  const struct {
+    const mjtNum* x;
+    int n;
+    const char* attribute;
+  } fields[] = {{m.body_pos + 3 * b, 3, "pos"},   {m.body_quat + 4 * b, 4, "quat"},
+                {m.body_ipos + 3 * b, 3, "ipos"}, {m.body_iquat + 4 * b, 4, "iquat"},
+                {m.body_mass + b, 1, "mass"},     {m.body_inertia + 3 * b, 3, "inertia"}};
+  for (const auto& f : fields) {
+    if (!AllFinite(f.x, f.n)) RefuseValue(file, body, f.attribute, "nan or inf", "must be finite");
+  }
+  if (m.body_mass[b] < 0)
+    RefuseValue(file, body, "mass", FormatShortest(m.body_mass[b]), "must be ≥ 0");
+  for (int d = 0; d < 3; ++d) {
+    if (m.body_inertia[3 * b + d] < 0)
+      RefuseValue(file, body, "inertia", FormatShortest(m.body_inertia[3 * b + d]), "must be ≥ 0");
+  }
+}
+
+// Masses only where the arm has them: its links, its rotors (a token) and the payload (a
+// point mass).
+void CheckMasses(const mjModel& m, const ArmStructure& arm, const std::string& file) {
+  const std::set<int> links(arm.link_body.begin(), arm.link_body.end());
+  const std::set<int> rotors(arm.rotor_body.begin(), arm.rotor_body.end());
+  for (int b = 1; b < m.nbody; ++b) {
+    CheckBodyNumbers(m, b, file);
+    const std::string body = Named(m, mjOBJ_BODY, b, "body");
+    const double mass = m.body_mass[b];
+    const double inertia =
+        std::max({m.body_inertia[3 * b], m.body_inertia[3 * b + 1], m.body_inertia[3 * b + 2]});
+    if (rotors.count(b) != 0) {
+      if (mass > ArmStructure::kTokenMass || inertia > ArmStructure::kTokenMass)
+        RefuseValue(file, body, mass > ArmStructure::kTokenMass ? "mass" : "inertia",
+                    FormatShortest(mass > ArmStructure::kTokenMass ? mass : inertia),
+                    "a rotor's body carries a token mass (at most 1e-6): its inertia is its "
+                    "joint's armature (rotor_inertia), its mass the link's that carries it");
+    } else if (b == arm.payload_body) {
+      if (inertia != 0)
+        RefuseValue(file, body, "inertia", FormatShortest(inertia),
+                    "the payload is a point mass (diaginertia 0 0 0): a tool's inertia belongs "
+                    "to the last link's body");
+    } else if (links.count(b) == 0 && (mass != 0 || inertia != 0)) {
+      RefuseValue(file, body, mass != 0 ? "mass" : "inertia",
+                  FormatShortest(mass != 0 ? mass : inertia),
+                  "only the links' bodies (of q<i>), the rotors' and the payload carry mass: "
+                  "merge it into its link's inertial");
+    }
+  }
+}
+
+// Springs and limits only where the arm has them.
+void CheckJointsAndTendons(const mjModel& m, const ArmStructure& arm, const std::string& file) {
+  for (int j = 0; j < m.njnt; ++j) {
+    const std::string joint = Named(m, mjOBJ_JOINT, j, "joint");
+    if (m.jnt_stiffness[j] != 0)
+      RefuseValue(file, joint, "stiffness", FormatShortest(m.jnt_stiffness[j]),
+                  "a spring on a joint's own angle is not part of an elastic-joint arm (its "
+                  "elasticity is the tendon spring<i> on q<i> − gamma<i>)");
+    if (m.jnt_limited[j] != 0)
+      RefuseValue(file, joint, "limited", "true", "joint limits are not modelled");
+    if (!AllFinite(m.jnt_axis + 3 * j, 3) || !AllFinite(m.jnt_pos + 3 * j, 3))
+      RefuseValue(file, joint, "axis, pos", "nan or inf", "must be finite");
+  }
+  const std::set<int> springs(arm.tendon.begin(), arm.tendon.end());
+  for (int t = 0; t < m.ntendon; ++t) {
+    const std::string tendon = Named(m, mjOBJ_TENDON, t, "tendon");
+    if (m.tendon_damping[t] != 0)
+      RefuseValue(file, tendon, "damping", FormatShortest(m.tendon_damping[t]),
+                  "damping on a spring is not modelled (the arm's viscous friction is "
+                  "link_damping and drive_damping)");
+    if (m.tendon_limited[t] != 0)
+      RefuseValue(file, tendon, "limited", "true", "tendon limits are not modelled");
+    if (springs.count(t) == 0 && m.tendon_stiffness[t] != 0)
+      RefuseValue(file, tendon, "stiffness", FormatShortest(m.tendon_stiffness[t]),
+                  "the arm's only springs are spring<i>");
+  }
+}
+
+// The drives' limits are symmetric, |τ| ≤ torque_limit.
+void CheckDriveRanges(const mjModel& m, const ArmStructure& arm, const std::string& file) {
+  for (const int a : arm.actuator) {
+    const std::string drive = Named(m, mjOBJ_ACTUATOR, a, "actuator");
+    for (const auto& [limited, range, attribute] :
+         {std::tuple<int, const mjtNum*, const char*>{m.actuator_ctrllimited[a],
+                                                      m.actuator_ctrlrange + 2 * a, "ctrlrange"},
+          {m.actuator_forcelimited[a], m.actuator_forcerange + 2 * a, "forcerange"}}) {
+      if (limited != 0 && !(range[1] > 0 && range[0] == -range[1]))
+        RefuseValue(file, drive, attribute,
+                    FormatShortest(range[0]) + " " + FormatShortest(range[1]),
+                    "a drive's limit is symmetric and positive, -L L (torque_limit)");
+    }
+  }
+}
+
+// Forces from outside the arm: fluids, contacts, equality constraints.
+void CheckWorld(const mjModel& m, const std::string& file) {
+  if (!AllFinite(m.opt.gravity, 3))
+    RefuseValue(file, "option", "gravity", "nan or inf", "must be finite");
+  if (m.opt.density != 0 || m.opt.viscosity != 0 || m.opt.wind[0] != 0 || m.opt.wind[1] != 0 ||
+      m.opt.wind[2] != 0)
+    RefuseValue(file, "option", "density, viscosity, wind",
+                FormatShortest(m.opt.density) + ", " + FormatShortest(m.opt.viscosity),
+                "fluid forces are not modelled (0)");
+  if (m.neq > 0)
+    Refuse(file,
+           "equality constraints are not modelled (the model has " + std::to_string(m.neq) + ")");
+  if ((m.opt.disableflags & mjDSBL_CONTACT) != 0) return;
+  for (int a = 0; a < m.ngeom; ++a) {
+    for (int b = a + 1; b < m.ngeom; ++b) {
+      if ((m.geom_contype[a] & m.geom_conaffinity[b]) != 0 ||
+          (m.geom_contype[b] & m.geom_conaffinity[a]) != 0)
+        Refuse(file,
+               "contacts are not modelled: disable them (<option><flag contact=\"disable\"/>) "
+               "or give every geom contype=\"0\" conaffinity=\"0\" (" +
+                   Named(m, mjOBJ_GEOM, a, "geom") + " and " + Named(m, mjOBJ_GEOM, b, "geom") +
+                   " may collide)");
+    }
+  }
+}
+
+}  // namespace
+
+void ArmStructure::RefuseUnmodelled(const mjModel& m, const std::string& file) const {
+  CheckWorld(m, file);
+  CheckJointsAndTendons(m, *this, file);
+  CheckDriveRanges(m, *this, file);
+  CheckMasses(m, *this, file);
+  CheckModelValues(m, *this, file);
 }
 
 }  // namespace taskff

@@ -13,28 +13,28 @@
 // actuators). A model that does not follow the convention is refused, naming what is
 // missing or wrong.
 //
-// Every physical value comes from the model file: masses and inertias of the links, K
-// (tendon stiffness), the rotor inertias J (the rotor joints' armature), the drive
-// damping B (their damping), the links' joint damping and friction loss, gravity. A
-// scene may override K, J, B and the payload (ArmOptions); what the plant runs with is
-// ArmParameters, which every run's summary lists.
+// Every physical value comes from the model file, as arm_parameters.h's table lists them
+// (a scene may override those it marks settable); what the file holds that the plant does
+// not model is refused (RefuseUnmodelled): a spring on a joint's own angle, damping on a
+// spring, joint limits, a mass on a body that is not a link, a rotor's body beyond a token
+// mass, fluid forces, contacts, equality constraints, a value that is not finite.
 #pragma once
 
 #include <mujoco/mujoco.h>
 
-#include <Eigen/Core>
 #include <string>
 #include <vector>
 
-#include "src/io/json_util.h"
 #include "src/plants/arm_options.h"
 
 namespace taskff {
 
 struct ArmStructure {
   int links = 0;                      // N
-  std::vector<int> qadr, gadr;        // qpos addresses of q_i and γ_i
+  std::vector<int> qjoint, gjoint;    // the joints q_i and γ_i
+  std::vector<int> qadr, gadr;        // their qpos addresses
   std::vector<int> qdof, gdof;        // their dof addresses
+  std::vector<int> rotor_body;        // the body γ_i moves (rotor i)
   std::vector<int> link_body;         // the body q_i moves (link i)
   std::vector<int> actuator, tendon;  // drive<i>, spring<i>
   int payload_body = -1;              // the body "payload", or −1
@@ -46,26 +46,15 @@ struct ArmStructure {
   /// The arm of m, named `file` in messages. Throws std::invalid_argument naming the file
   /// and the first element missing or wrong.
   static ArmStructure Find(const mjModel& m, const std::string& file);
-};
 
-/// The physical values of the arm as it runs (SPEC §10), per joint i = 1 … N.
-struct ArmParameters {
-  int links = 0;
-  std::vector<double> stiffness;             // K_i: spring<i>'s stiffness
-  std::vector<double> rotor_inertia;         // J_i: gamma<i>'s armature
-  std::vector<double> drive_damping;         // B_i: gamma<i>'s damping
-  std::vector<double> link_damping;          // q<i>'s damping (viscous friction b)
-  std::vector<double> link_friction;         // q<i>'s frictionloss (Coulomb friction)
-  std::vector<double> rotor_friction;        // gamma<i>'s frictionloss
-  std::vector<double> link_mass;             // the body q<i> moves
-  std::vector<double> drive_min, drive_max;  // drive<i>'s ctrlrange ∩ forcerange, ±∞ unlimited
-  std::vector<double> stiffening;            // K3: the springs' K e + K3 e³ (the plant's option)
-  double payload = 0;                        // the payload body's mass (0 without one)
-  Eigen::Vector3d gravity = Eigen::Vector3d::Zero();
-  bool gravity_in_plane = false;
+  /// Refuses (std::invalid_argument naming the file, the element, the attribute and its
+  /// value) what m holds that the plant does not model (the header), and a physical value
+  /// out of its range (CheckModelValues).
+  void RefuseUnmodelled(const mjModel& m, const std::string& file) const;
 
-  static ArmParameters Of(const mjModel& m, const ArmStructure& arm);
-  Json ToJson() const;
+  /// The most mass (kg) and inertia (kg m²) of a rotor's body: a token, as MuJoCo needs of
+  /// a moving body; the rotor's inertia is its joint's armature (Spong's assumption).
+  static constexpr double kTokenMass = 1e-6;
 };
 
 }  // namespace taskff

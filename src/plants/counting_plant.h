@@ -41,6 +41,7 @@ class CountingPlant final : public Plant {
   Json parameters() const override { return inner_->parameters(); }
   /// The inner plant's variant, counting its runs in this plant's counter.
   std::unique_ptr<Plant> WithParameters(const Json& values) const override;
+  std::vector<IdentifiableValue> identifiable() const override { return inner_->identifiable(); }
   std::optional<Eigen::VectorXd> test_motion() const override { return inner_->test_motion(); }
   std::optional<double> TimeBareSteppingTask() const override {
     return inner_->TimeBareSteppingTask();

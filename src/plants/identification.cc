@@ -23,21 +23,30 @@ struct Layout {
   Eigen::VectorXd scale, lower, theta0, start;
 };
 
-bool MayBeZero(const std::string& key) {
-  return key == "payload" || key.find("damping") != std::string::npos;
+// What the model says of each value it lets an identification fit.
+const IdentifiableValue& Describe(const std::vector<IdentifiableValue>& values,
+                                  const std::string& key) {
+  for (const IdentifiableValue& v : values)
+    if (v.name == key) return v;
+  throw std::invalid_argument("identification: parameter '" + key +
+                              "': the model cannot identify it");
 }
 
-Layout MakeLayout(const Json& start, const std::vector<std::string>& parameters,
-                  double zero_scale) {
+Layout MakeLayout(const Plant& model, const Json& start,
+                  const std::vector<std::string>& parameters) {
+  const std::vector<IdentifiableValue> known = model.identifiable();
+  std::vector<const IdentifiableValue*> of;
   Layout l;
   std::vector<double> values;
   for (const std::string& key : parameters) {
+    const IdentifiableValue& described = Describe(known, key);
     const Json& v = start.at(key);
     const auto add = [&](double x, int index) {
       l.key.push_back(key);
       l.index.push_back(index);
       l.names.push_back(index < 0 ? key : key + "[" + std::to_string(index + 1) + "]");
       values.push_back(x);
+      of.push_back(&described);
     };
     if (v.is_number()) {
       add(v.get<double>(), -1);
@@ -49,9 +58,9 @@ Layout MakeLayout(const Json& start, const std::vector<std::string>& parameters,
   l.scale.resize(n), l.lower.resize(n), l.theta0.resize(n), l.start.resize(n);
   for (int k = 0; k < n; ++k) {
     l.start[k] = values[k];
-    l.scale[k] = values[k] > 0 ? values[k] : zero_scale;
+    l.scale[k] = values[k] > 0 ? values[k] : of[k]->scale;
     l.theta0[k] = values[k] > 0 ? 1.0 : 0.0;
-    l.lower[k] = MayBeZero(l.key[k]) ? 0.0 : IdentificationOptions::kMinRelative;
+    l.lower[k] = of[k]->may_be_zero ? 0.0 : IdentificationOptions::kMinRelative;
   }
   return l;
 }
@@ -206,7 +215,7 @@ Identification Identify(const Plant& model, const Json& start, const std::vector
                         const IdentificationOptions& o) {
   CheckRuns(model, runs);
   if (o.parameters.empty()) throw std::invalid_argument("identification: no parameters named");
-  const Layout layout = MakeLayout(start, o.parameters, o.zero_scale);
+  const Layout layout = MakeLayout(model, start, o.parameters);
   IdentificationProblem problem(model, layout, runs, o);
   Identification id;
   id.names = layout.names;

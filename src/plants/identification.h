@@ -1,12 +1,13 @@
 // Identification of a model plant's physical parameters from measured runs (SPEC §10): the
 // engineer's first step, before computing a feedforward on the identified model.
 //
-// The parameters are named values of Plant::parameters() (the arm's stiffness,
-// rotor_inertia, drive_damping, link_damping: one per joint; payload), each joint's value
-// one parameter. They are scaled by their start, value_k = s_k θ_k: s_k = the start value
-// and θ_k⁰ = 1, or, for a value that starts at 0, s_k = zero_scale and θ_k⁰ = 0; θ_k ≥ 0
-// for values that may be zero (damping, payload), θ_k ≥ kMinRelative for the others
-// (a spring or an inertia of zero is not an arm). From the runs (p_i, U_i, Y_i) it minimizes
+// The parameters are named values of Plant::parameters() that the plant lists as
+// identifiable (Plant::identifiable(); the arm's: the rows of its table so marked), each
+// joint's value one parameter. They are scaled by their start, value_k = s_k θ_k: s_k = the
+// start value and θ_k⁰ = 1, or, for a value that starts at 0, s_k = the value's scale (the
+// plant's typical size of it) and θ_k⁰ = 0; θ_k ≥ 0 for values that may be zero (damping,
+// payload), θ_k ≥ kMinRelative for the others (a spring or an inertia of zero is not an arm). From
+// the runs (p_i, U_i, Y_i) it minimizes
 //   c(θ) = Σ_i ‖Y(θ; p_i, U_i) − Y_i‖²
 // by Levenberg–Marquardt (the one solver, src/numerics/levenberg_marquardt.h, Nielsen's
 // gain-ratio damping on Marquardt's scaling diag(JᵀJ)), with the Jacobian J = ∂r/∂θ by
@@ -35,7 +36,6 @@ struct IdentificationOptions {
   int max_iterations = 15;              // Jacobian evaluations
   double fd_step = 1e-5;                // forward-difference step in θ (relative to s_k)
   double tolerance = 1e-10;             // stop when a step lowers c by ≤ this · c
-  double zero_scale = 0.1;              // s_k of a value that starts at 0
   int threads = 1;                      // model runs side by side
   static constexpr double kMinRelative = 0.05;
 };

@@ -40,8 +40,12 @@ namespace {
 // A copy of the compiled model is what a plant gets, as if it had been loaded again.
 struct CompiledModels {
   std::mutex mutex;
-  std::deque<std::pair<std::string, MjModelPtr>>
-      entries;  // (path + '\0' + content, model), newest last
+  struct Entry {
+    std::string key;  // path + '\0' + content
+    MjModelPtr model;
+    std::string warning;  // what MuJoCo's parser warned of, or ""
+  };
+  std::deque<Entry> entries;  // newest last
 };
 
 CompiledModels& Compiled() {
@@ -52,7 +56,22 @@ CompiledModels& Compiled() {
 
 }  // namespace
 
-MjModelPtr LoadMujocoModel(const std::string& path) {
+namespace {
+
+// The model, or a refusal of one that loaded with a warning unless the caller takes it.
+MjModelPtr Warned(MjModelPtr model, const std::string& path, const std::string& warning,
+                  std::string* taken) {
+  if (taken != nullptr) {
+    *taken = warning;
+  } else if (!warning.empty()) {
+    throw std::runtime_error("model file '" + path + "' loads with MuJoCo's warning: " + warning);
+  }
+  return model;
+}
+
+}  // namespace
+
+MjModelPtr LoadMujocoModel(const std::string& path, std::string* warning) {
   InstallMujocoHandlers();
   std::ifstream in(path, std::ios::binary);
   if (!in.good()) {
@@ -64,21 +83,23 @@ MjModelPtr LoadMujocoModel(const std::string& path) {
   CompiledModels& cache = Compiled();
   {
     std::lock_guard<std::mutex> lock(cache.mutex);
-    for (const auto& [k, model] : cache.entries) {
-      if (k == key) return CopyMujocoModel(*model);
+    for (const CompiledModels::Entry& e : cache.entries) {
+      if (e.key == key) return Warned(CopyMujocoModel(*e.model), path, e.warning, warning);
     }
   }
-  MjModelPtr loaded = CompileMujocoModel(path);
+  std::string warned;
+  MjModelPtr loaded = CompileMujocoModel(path, &warned);
   MjModelPtr copy = CopyMujocoModel(*loaded);
   std::lock_guard<std::mutex> lock(cache.mutex);
-  cache.entries.emplace_back(key, std::move(loaded));
+  cache.entries.push_back({key, std::move(loaded), warned});
   if (cache.entries.size() > 8) cache.entries.pop_front();
-  return copy;
+  return Warned(std::move(copy), path, warned, warning);
 }
 
-MjModelPtr CompileMujocoModel(const std::string& path) {
+MjModelPtr CompileMujocoModel(const std::string& path, std::string* warning) {
   InstallMujocoHandlers();
   char error[1024] = "";
+  TakeMujocoWarning();  // forget this thread's earlier warnings: what follows is the load's
   const bool binary = path.size() > 4 && path.compare(path.size() - 4, 4, ".mjb") == 0;
   mjModel* m = binary ? mj_loadModel(path.c_str(), nullptr)
                       : mj_loadXML(path.c_str(), nullptr, error, sizeof error);
@@ -87,7 +108,9 @@ MjModelPtr CompileMujocoModel(const std::string& path) {
     if (why.empty()) why = "unknown reason";
     throw std::runtime_error("model file '" + path + "' failed to load: " + why);
   }
-  return MjModelPtr(m);
+  // The parser's warnings come through the handler (InstallMujocoHandlers), or the buffer.
+  const std::string warned = error[0] != '\0' ? std::string(error) : TakeMujocoWarning();
+  return Warned(MjModelPtr(m), path, warned, warning);
 }
 
 MjModelPtr CopyMujocoModel(const mjModel& model) {

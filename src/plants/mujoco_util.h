@@ -33,11 +33,14 @@ void InstallMujocoHandlers();
 std::string TakeMujocoWarning();
 
 /// Loads and compiles an MJCF (or .mjb) file. Throws std::runtime_error with the
-/// file name and MuJoCo's own message on failure. A file of the same path and content
-/// is compiled once per process (the last 8 kept): later loads are copies of it.
-MjModelPtr LoadMujocoModel(const std::string& path);
+/// file name and MuJoCo's own message on failure, and for a model that loads with a
+/// warning of MuJoCo's parser (a NaN it reads as 0, a singular inertia at the first step)
+/// unless `warning` takes it (a caller that checks the model first, then refuses). A file
+/// of the same path and content is compiled once per process (the last 8 kept): later
+/// loads are copies of it.
+MjModelPtr LoadMujocoModel(const std::string& path, std::string* warning = nullptr);
 /// The same, always compiled afresh.
-MjModelPtr CompileMujocoModel(const std::string& path);
+MjModelPtr CompileMujocoModel(const std::string& path, std::string* warning = nullptr);
 
 /// A deep copy of a model.
 MjModelPtr CopyMujocoModel(const mjModel& model);

@@ -22,6 +22,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "src/io/enum_names.h"
 #include "src/io/json_util.h"
@@ -44,6 +45,15 @@ struct TaskResult {
   Eigen::VectorXd y;    // NY, the motion error; NaN when diverged
   std::string message;  // why the task failed, empty when ok
   bool ok() const { return status == TaskStatus::kOk; }
+};
+
+/// A physical value of a plant that WithParameters sets and an identification may fit
+/// (identification.h): named as parameters() names it (a number, or an array of one per
+/// joint).
+struct IdentifiableValue {
+  std::string name;
+  bool may_be_zero = false;  // ≥ 0 (a damping, a friction, a payload); else positive
+  double scale = 1;          // a typical size: the scale of a value that starts at 0
 };
 
 /// How a Jacobian ∂Y/∂U is differenced: forward, from Y(U) and NU perturbed runs; central,
@@ -105,10 +115,12 @@ class Plant {
   /// model file and the scene's overrides), for the run's summary; null if it has none.
   virtual Json parameters() const { return Json(); }
   /// The same plant with some of its physical values replaced, named as parameters()
-  /// names them (the arm's: stiffness, rotor_inertia, drive_damping, link_damping, arrays
-  /// of one per joint; payload, a number): a model's variant for identification. Throws
+  /// names them (the arm's: the settable rows of its table, arm_parameters.h, an array of
+  /// one per joint or a number): a model's variant for identification. Throws
   /// std::invalid_argument naming a value the plant cannot set, or a bad one.
   virtual std::unique_ptr<Plant> WithParameters(const Json& values) const;
+  /// The values an identification may fit (none by default).
+  virtual std::vector<IdentifiableValue> identifiable() const { return {}; }
 
   /// Tasks outside the box are an error unless extrapolation is allowed.
   void set_allow_extrapolation(bool allow) { allow_extrapolation_ = allow; }

@@ -148,7 +148,8 @@ ArmPose GoalPose(const ArmPlant& plant, const Eigen::VectorXd& p) {
   ArmPose goal;
   for (int i = 0; i < plant.links(); ++i) {
     goal.q.push_back(nu[i]);
-    goal.gamma.push_back(nu[i] + hold[i] / plant.physical().stiffness[i]);  // at rest
+    goal.gamma.push_back(nu[i] + hold[i] / plant.physical().at(ArmValue::kStiffness,
+                                                               static_cast<int>(i)));  // at rest
   }
   return goal;
 }

@@ -1,0 +1,437 @@
+#include "src/plants/arm_parameters.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "src/io/text.h"
+#include "src/plants/arm_options.h"
+#include "src/plants/arm_structure.h"
+
+namespace taskff {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+using V = ArmValue;
+using E = ArmElement;
+using R = ArmRange;
+using N = ArmNominal;
+
+}  // namespace
+
+// name, symbol, element, attribute, per joint, unit, range, nominal, settable,
+// identifiable, scale, fallback, doc.
+const std::array<ArmValueRow, kArmValueCount> kArmValueTable = {{
+    {V::kStiffness, "stiffness", "K", E::kSpring, "stiffness", true, "N m/rad", R::kPositive,
+     N::kFile, true, true, 100, 0, "the joint's spring on e = q − γ: torque K e"},
+    {V::kRotorInertia, "rotor_inertia", "J", E::kRotorJoint, "armature", true, "kg m²",
+     R::kPositive, N::kFile, true, true, 1, 0, "the rotor's inertia (its kinetic energy J γ̇²/2)"},
+    {V::kDriveDamping, "drive_damping", "B", E::kRotorJoint, "damping", true, "N m s/rad",
+     R::kNonNegative, N::kFile, true, true, 0.1, 0, "viscous friction B γ̇ on the rotor"},
+    {V::kLinkDamping, "link_damping", "b_q", E::kLinkJoint, "damping", true, "N m s/rad",
+     R::kNonNegative, N::kDropped, true, true, 0.1, 0, "viscous friction b_q q̇ on the link"},
+    {V::kLinkFriction, "link_friction", "F_q", E::kLinkJoint, "frictionloss", true, "N m",
+     R::kNonNegative, N::kDropped, true, false, 0.1, 0,
+     "Coulomb friction F_q tanh(q̇ / v_s) on the link"},
+    {V::kRotorFriction, "rotor_friction", "F_γ", E::kRotorJoint, "frictionloss", true, "N m",
+     R::kNonNegative, N::kDropped, true, false, 0.1, 0,
+     "Coulomb friction F_γ tanh(γ̇ / v_s) on the rotor"},
+    {V::kLinkArmature, "link_armature", "J_q", E::kLinkJoint, "armature", true, "kg m²",
+     R::kNonNegative, N::kFile, true, false, 0.01, 0,
+     "inertia on the link's own angle (a gear's reflected inertia on the link side)"},
+    {V::kTorqueLimit, "torque_limit", "τ_max", E::kDrive, "ctrlrange, forcerange", true, "N m",
+     R::kLimit, N::kDropped, true, false, 10, kInf,
+     "the drive saturates: τ within ±τ_max (the narrower of the two ranges; inf: none)"},
+    {V::kStiffening, "stiffening", "K3", E::kPlant, "", true, "N m/rad³", R::kNonNegative,
+     N::kDropped, true, false, 1000, 0, "the spring stiffens: torque K e + K3 e³"},
+    {V::kDelay, "delay", "δ", E::kPlant, "", false, "s", R::kDelay, N::kDropped, true, false, 0.005,
+     0, "the torque applied is the one commanded δ before (0, or h ≤ δ ≤ 0.1 s)"},
+    {V::kFrictionVelocity, "friction_velocity", "v_s", E::kPlant, "", false, "rad/s", R::kPositive,
+     N::kDropped, true, false, 0.01, 0.01,
+     "the smoothing of sign(v) in Coulomb friction F tanh(v / v_s)"},
+    {V::kPayload, "payload", "μ", E::kPayloadBody, "mass", false, "kg", R::kNonNegative, N::kLoad,
+     true, true, 0.1, 0, "the tip's point mass (body payload)"},
+    {V::kLinkMass, "link_mass", "m", E::kLinkBody, "mass", true, "kg", R::kPositive, N::kFile, true,
+     false, 1, 0, "the link's mass (body of q<i>)"},
+    {V::kLinkCom, "link_com", "c", E::kLinkBody, "ipos", true, "m", R::kNonNegative, N::kFile, true,
+     false, 0.5, 0, "the distance of the link's centre of mass from its joint's axis"},
+    {V::kLinkInertia, "link_inertia", "I", E::kLinkBody, "inertia, iquat", true, "kg m²",
+     R::kPositive, N::kFile, true, false, 0.1, 0,
+     "the link's inertia about its centre of mass, on the joint's axis"},
+    {V::kLinkLength, "link_length", "l", E::kLinkBody, "pos", true, "m", R::kNonNegative, N::kFile,
+     false, false, 1, 0,
+     "the distance from the joint's axis to the next joint's (the last link: to the payload; "
+     "nan without one)"},
+}};
+
+namespace {
+
+constexpr bool InTableOrder() {
+  for (int i = 0; i < kArmValueCount; ++i)
+    if (static_cast<int>(kArmValueTable[static_cast<std::size_t>(i)].id) != i) return false;
+  return true;
+}
+
+}  // namespace
+
+const ArmValueRow& RowOf(ArmValue value) {
+  static_assert(kArmValueTable.size() == static_cast<std::size_t>(kArmValueCount));
+  static const bool ordered = InTableOrder();
+  if (!ordered) throw std::logic_error("kArmValueTable is not in ArmValue's order");
+  return kArmValueTable[static_cast<std::size_t>(value)];
+}
+
+const ArmValueRow* FindArmValue(const std::string& name) {
+  for (const ArmValueRow& r : kArmValueTable)
+    if (name == r.name) return &r;
+  return nullptr;
+}
+
+const char* RangeRule(ArmRange range) {
+  switch (range) {
+    case R::kPositive:
+    case R::kLimit:
+      return "positive";
+    case R::kNonNegative:
+      return "≥ 0";
+    case R::kDelay:
+      return "in [0, 0.1] s";
+  }
+  return "";
+}
+
+bool InRange(ArmRange range, double x) {
+  switch (range) {
+    case R::kPositive:
+      return Positive(x);
+    case R::kNonNegative:
+      return NonNegative(x);
+    case R::kLimit:
+      return x > 0;  // +∞: no limit
+    case R::kDelay:
+      return NonNegative(x) && x <= ArmOptions::kMaxDelay;
+  }
+  return false;
+}
+
+namespace {
+
+// The body that link i's next joint (or, for the last link, the payload) sits on, or −1.
+int NextBody(const mjModel& m, const ArmStructure& arm, int i) {
+  if (i + 1 < arm.links) return arm.link_body[static_cast<std::size_t>(i) + 1];
+  const int payload = arm.payload_body;
+  return payload >= 0 && m.body_parentid[payload] == arm.link_body.back() ? payload : -1;
+}
+
+Eigen::Vector3d Vec(const mjtNum* x) { return Eigen::Vector3d(x[0], x[1], x[2]); }
+
+Eigen::Quaterniond Quat(const mjtNum* q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); }
+
+// The hinge of q<i>: its axis and a point of it, in its body's frame.
+struct Hinge {
+  Eigen::Vector3d axis, point;
+};
+Hinge HingeOf(const mjModel& m, const ArmStructure& arm, int i) {
+  const int j = arm.qjoint[static_cast<std::size_t>(i)];
+  return {Vec(m.jnt_axis + 3 * j).normalized(), Vec(m.jnt_pos + 3 * j)};
+}
+
+// The part of x − point across the axis.
+Eigen::Vector3d Across(const Hinge& h, const Eigen::Vector3d& x) {
+  const Eigen::Vector3d d = x - h.point;
+  return d - d.dot(h.axis) * h.axis;
+}
+
+// The link's inertia about the axis through its centre: aᵀ R diag(I) Rᵀ a.
+double AxisInertia(const mjModel& m, int body, const Eigen::Vector3d& axis) {
+  const Eigen::Vector3d a = Quat(m.body_iquat + 4 * body).normalized().conjugate() * axis;
+  const Eigen::Vector3d inertia = Vec(m.body_inertia + 3 * body);
+  return (a.array().square() * inertia.array()).sum();
+}
+
+// The drive's limit: the narrower of its control and force ranges (symmetric), +∞ for none.
+double TorqueLimit(const mjModel& m, int a) {
+  double limit = kInf;
+  if (m.actuator_ctrllimited[a]) limit = std::min(limit, m.actuator_ctrlrange[2 * a + 1]);
+  if (m.actuator_forcelimited[a]) limit = std::min(limit, m.actuator_forcerange[2 * a + 1]);
+  return limit;
+}
+
+}  // namespace
+
+double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueRow& r, int i) {
+  const std::size_t k = static_cast<std::size_t>(i);
+  switch (r.id) {
+    case V::kStiffness:
+      return m.tendon_stiffness[arm.tendon[k]];
+    case V::kRotorInertia:
+      return m.dof_armature[arm.gdof[k]];
+    case V::kDriveDamping:
+      return m.dof_damping[arm.gdof[k]];
+    case V::kLinkDamping:
+      return m.dof_damping[arm.qdof[k]];
+    case V::kLinkFriction:
+      return m.dof_frictionloss[arm.qdof[k]];
+    case V::kRotorFriction:
+      return m.dof_frictionloss[arm.gdof[k]];
+    case V::kLinkArmature:
+      return m.dof_armature[arm.qdof[k]];
+    case V::kTorqueLimit:
+      return TorqueLimit(m, arm.actuator[k]);
+    case V::kPayload:
+      return arm.payload_body >= 0 ? m.body_mass[arm.payload_body] : 0.0;
+    case V::kLinkMass:
+      return m.body_mass[arm.link_body[k]];
+    case V::kLinkCom: {
+      const int b = arm.link_body[k];
+      return Across(HingeOf(m, arm, i), Vec(m.body_ipos + 3 * b)).norm();
+    }
+    case V::kLinkInertia:
+      return AxisInertia(m, arm.link_body[k], HingeOf(m, arm, i).axis);
+    case V::kLinkLength: {
+      const int next = NextBody(m, arm, i);
+      if (next < 0) return std::nan("");
+      Eigen::Vector3d at = Vec(m.body_pos + 3 * next);  // the next joint's point, in link i's frame
+      if (i + 1 < arm.links) {
+        const int j = arm.qjoint[k + 1];
+        at += Quat(m.body_quat + 4 * next).normalized() * Vec(m.jnt_pos + 3 * j);
+      }
+      return Across(HingeOf(m, arm, i), at).norm();
+    }
+    case V::kStiffening:
+    case V::kDelay:
+    case V::kFrictionVelocity:
+    case V::kCount:
+      break;
+  }
+  throw std::logic_error(std::string("ReadModelValue: '") + r.name + "' is not in the model");
+}
+
+void WriteModelValue(mjModel* m, const ArmStructure& arm, const ArmValueRow& r, int i, double x) {
+  const std::size_t k = static_cast<std::size_t>(i);
+  switch (r.id) {
+    case V::kStiffness:
+      m->tendon_stiffness[arm.tendon[k]] = x;
+      return;
+    case V::kRotorInertia:
+      m->dof_armature[arm.gdof[k]] = x;
+      return;
+    case V::kDriveDamping:
+      m->dof_damping[arm.gdof[k]] = x;
+      return;
+    case V::kLinkDamping:
+      m->dof_damping[arm.qdof[k]] = x;
+      return;
+    case V::kLinkFriction:
+      m->dof_frictionloss[arm.qdof[k]] = x;
+      return;
+    case V::kRotorFriction:
+      m->dof_frictionloss[arm.gdof[k]] = x;
+      return;
+    case V::kLinkArmature:
+      m->dof_armature[arm.qdof[k]] = x;
+      return;
+    case V::kTorqueLimit: {  // the control range is the limit; the force range none
+      const int a = arm.actuator[k];
+      const bool limited = std::isfinite(x);
+      m->actuator_ctrllimited[a] = limited ? 1 : 0;
+      m->actuator_forcelimited[a] = 0;
+      m->actuator_ctrlrange[2 * a] = limited ? -x : 0;
+      m->actuator_ctrlrange[2 * a + 1] = limited ? x : 0;
+      return;
+    }
+    case V::kPayload:
+      m->body_mass[arm.payload_body] = x;
+      return;
+    case V::kLinkMass:
+      m->body_mass[arm.link_body[k]] = x;
+      return;
+    case V::kLinkCom: {  // along the centre's direction from the axis (the link's x without one)
+      const int b = arm.link_body[k];
+      const Hinge h = HingeOf(*m, arm, i);
+      const Eigen::Vector3d c = Vec(m->body_ipos + 3 * b), across = Across(h, c);
+      const Eigen::Vector3d dir =
+          across.norm() > 0 ? across.normalized() : Eigen::Vector3d::UnitX();
+      const Eigen::Vector3d moved = c - across + x * dir;
+      for (int d = 0; d < 3; ++d) m->body_ipos[3 * b + d] = moved[d];
+      return;
+    }
+    case V::kLinkInertia: {  // every principal moment scaled: the frame stays
+      const int b = arm.link_body[k];
+      const double now = AxisInertia(*m, b, HingeOf(*m, arm, i).axis);
+      if (!(now > 0))
+        throw std::invalid_argument("link_inertia: the model's link " + std::to_string(i + 1) +
+                                    " has no inertia about its axis to scale");
+      for (int d = 0; d < 3; ++d) m->body_inertia[3 * b + d] *= x / now;
+      return;
+    }
+    case V::kLinkLength:
+    case V::kStiffening:
+    case V::kDelay:
+    case V::kFrictionVelocity:
+    case V::kCount:
+      break;
+  }
+  throw std::logic_error(std::string("WriteModelValue: '") + r.name + "' is not set in the model");
+}
+
+std::string ElementName(const ArmValueRow& r, const mjModel& m, const ArmStructure& arm, int i) {
+  const std::size_t k = static_cast<std::size_t>(i);
+  const auto named = [&](const char* kind, mjtObj type, int id) {
+    const char* name = mj_id2name(&m, type, id);
+    return std::string(kind) + " '" + (name != nullptr ? name : "?") + "'";
+  };
+  switch (r.element) {
+    case E::kSpring:
+      return named("tendon", mjOBJ_TENDON, arm.tendon[k]);
+    case E::kRotorJoint:
+      return named("joint", mjOBJ_JOINT, arm.gjoint[k]);
+    case E::kLinkJoint:
+      return named("joint", mjOBJ_JOINT, arm.qjoint[k]);
+    case E::kDrive:
+      return named("actuator", mjOBJ_ACTUATOR, arm.actuator[k]);
+    case E::kLinkBody:
+      return named("body", mjOBJ_BODY, arm.link_body[k]);
+    case E::kPayloadBody:
+      return named("body", mjOBJ_BODY, arm.payload_body);
+    case E::kPlant:
+      break;
+  }
+  return "the plant's options";
+}
+
+ArmParameters ArmParameters::Of(const mjModel& m, const ArmStructure& arm, const ArmValues& own) {
+  ArmParameters p;
+  p.links = arm.links;
+  for (const ArmValueRow& r : kArmValueTable) {
+    const int n = r.per_joint ? arm.links : 1;
+    std::vector<double>& v = p.values[r.id];
+    if (r.element == E::kPlant) {
+      const std::vector<double>& given = own[r.id];
+      v = given.empty() ? std::vector<double>(static_cast<std::size_t>(n), r.fallback)
+                        : Expanded(given, n, r.name);
+      continue;
+    }
+    for (int i = 0; i < n; ++i) v.push_back(ReadModelValue(m, arm, r, i));
+  }
+  for (int d = 0; d < 3; ++d) p.gravity[d] = m.opt.gravity[d];
+  p.gravity_in_plane = arm.gravity;
+  return p;
+}
+
+Json ArmParameters::ToJson() const {
+  Json j = Json::object();
+  for (const ArmValueRow& r : kArmValueTable) {
+    const std::vector<double>& v = values[r.id];
+    j[r.name] = r.per_joint ? NumbersToJson(v) : JsonNumber(v.at(0));
+  }
+  j["links"] = links;
+  j["gravity"] = {gravity[0], gravity[1], gravity[2]};
+  j["gravity_in_plane"] = gravity_in_plane;
+  return j;
+}
+
+std::string CheckOptionValues(const ArmValueRow& r, const std::vector<double>& values) {
+  if (std::all_of(values.begin(), values.end(), [&](double x) { return InRange(r.range, x); }))
+    return "";
+  std::ostringstream os;
+  os << r.name << " must be " << RangeRule(r.range) << ", got ";
+  if (!r.per_joint && values.size() == 1) {
+    os << values[0];
+    return os.str();
+  }
+  os << "[";
+  for (std::size_t i = 0; i < values.size(); ++i) os << (i ? ", " : "") << values[i];
+  os << "]";
+  return os.str();
+}
+
+void CheckModelValues(const mjModel& m, const ArmStructure& arm, const std::string& file) {
+  for (const ArmValueRow& r : kArmValueTable) {
+    if (r.element == E::kPlant || r.id == V::kLinkLength) continue;
+    if (r.element == E::kPayloadBody && arm.payload_body < 0) continue;
+    for (int i = 0; i < (r.per_joint ? arm.links : 1); ++i) {
+      const double x = ReadModelValue(m, arm, r, i);
+      if (InRange(r.range, x)) continue;
+      throw std::invalid_argument("model '" + file + "': " + ElementName(r, m, arm, i) + " " +
+                                  r.attribute + " = " + FormatShortest(x) + ": must be " +
+                                  RangeRule(r.range) + " (" + r.name + ")");
+    }
+  }
+}
+
+namespace {
+
+const char* ElementText(ArmElement e) {
+  switch (e) {
+    case E::kSpring:
+      return "tendon `spring<i>`";
+    case E::kRotorJoint:
+      return "joint `gamma<i>`";
+    case E::kLinkJoint:
+      return "joint `q<i>`";
+    case E::kDrive:
+      return "motor `drive<i>`";
+    case E::kLinkBody:
+      return "body of `q<i>`";
+    case E::kPayloadBody:
+      return "body `payload`";
+    case E::kPlant:
+      break;
+  }
+  return "— (the plant's)";
+}
+
+// s followed by spaces to `width` characters (UTF-8 code points), at least one.
+std::string Padded(const std::string& s, std::size_t width) {
+  const std::size_t chars = static_cast<std::size_t>(
+      std::count_if(s.begin(), s.end(), [](char c) { return (c & 0xC0) != 0x80; }));
+  return s + std::string(chars < width ? width - chars : 1, ' ');
+}
+
+const char* NominalText(ArmNominal n) {
+  switch (n) {
+    case N::kFile:
+      return "the file's";
+    case N::kDropped:
+      return "none";
+    case N::kLoad:
+      return "the scene's";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string ArmValueTableMarkdown() {
+  std::ostringstream os;
+  os << "| value | symbol | from the model file | unit | range | nominal arm | a scene sets it | "
+        "identified | what |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const ArmValueRow& r : kArmValueTable) {
+    std::string where = ElementText(r.element);
+    if (*r.attribute != '\0') where += " `" + std::string(r.attribute) + "`";
+    os << "| `" << r.name << "` | " << r.symbol << " | " << where << " | " << r.unit << " | "
+       << RangeRule(r.range) << (r.per_joint ? ", per joint" : "") << " | "
+       << NominalText(r.nominal) << " | " << (r.settable ? "yes" : "no") << " | "
+       << (r.identifiable ? "yes" : "no") << " | " << r.doc << " |\n";
+  }
+  return os.str();
+}
+
+std::string ArmValuesText(const ArmParameters& p, const ArmValues& options) {
+  std::ostringstream os;
+  for (const ArmValueRow& r : kArmValueTable) {
+    std::string values;
+    for (const double x : p[r.id]) values += (values.empty() ? "" : ", ") + FormatSignificant(x, 6);
+    const char* from = !options[r.id].empty() ? "set" : r.element == E::kPlant ? "plant" : "file";
+    os << "  " << Padded(r.name, 19) << Padded(r.symbol, 7) << values << " " << r.unit << "  ["
+       << from << "]\n";
+  }
+  return os.str();
+}
+
+}  // namespace taskff
