@@ -69,7 +69,7 @@ target_compile_options(taskff_warnings INTERFACE
 # LM on a plant) < learners/ < experiments (scenes, the run, held-out, checkpoints,
 # results, comparisons, sweeps); rendering sits on plants. An include that runs upward
 # is a link error.
-add_library(taskff_io src/io/cache.cc src/io/csv.cc src/io/files.cc src/io/json_util.cc
+add_library(taskff_io src/io/cache.cc src/io/csv.cc src/io/files.cc src/io/json_util.cc src/io/parallel.cc
                       src/io/output_folder.cc src/io/plot.cc src/io/text.cc)
 target_include_directories(taskff_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(taskff_io PUBLIC cxx_std_17)
@@ -96,13 +96,14 @@ target_link_libraries(taskff_numerics PUBLIC taskff_io PRIVATE taskff_warnings)
 add_library(taskff_plants
   src/plants/analytic_plant.cc
   src/plants/arm_model.cc
+  src/plants/arm_modes.cc
   src/plants/arm_options.cc
   src/plants/arm_parameters.cc
   src/plants/arm_plant.cc
   src/plants/arm_servo.cc
   src/plants/arm_structure.cc
   src/plants/counting_plant.cc
-  src/plants/lm.cc
+  src/plants/task_plan.cc
   src/plants/identification.cc
   src/plants/mujoco_util.cc
   src/plants/plant.cc
@@ -120,6 +121,8 @@ add_library(taskff_learners
   learners/ceiling.cc
   learners/fixed_interpolation.cc
   learners/learner.cc
+  learners/learner_toolkit.cc
+  learners/node_optima.cc
   learners/probed_gauss_newton.cc
   learners/identified_model.cc
   learners/registry.cc
@@ -138,7 +141,10 @@ add_library(taskff_experiments
   src/experiments/learning_probes.cc
   src/experiments/refinement.cc
   src/experiments/report.cc
-  src/experiments/results.cc
+  src/experiments/run_files.cc
+  src/experiments/run_folder.cc
+  src/experiments/run_plots.cc
+  src/experiments/run_result.cc
   src/experiments/run.cc
   src/experiments/runs_plot.cc
   src/experiments/saved_learner.cc
@@ -296,7 +302,7 @@ if(TASKFF_BUILD_TESTS)
     target_precompile_headers(numerics_tests PRIVATE ${TASKFF_PCH_HEADERS} <gtest/gtest.h>)
   endif()
   if(TASKFF_ALL_TESTS)  # (the sanitizer build runs the learners through the layers above)
-    taskff_test_files(files certainty_equivalent analytic_plant arm_plant arm_parameters arm_family lm identification)  # (the affine test plant is a plant)
+    taskff_test_files(files certainty_equivalent analytic_plant arm_plant arm_parameters arm_family task_plan identification)  # (the affine test plant is a plant)
     taskff_add_tests(plants_tests unit taskff_plants ${files})
     taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine
                       adaptive_affine_illustrative best_fit

@@ -334,7 +334,7 @@ void AdaptiveAffine::DoRefine(const TaskRecord& first, Refinement* refinement) c
   GaussNewtonRefinement(std::move(g), rho_, refine_mu_, first.u, first.result, refinement);
 }
 
-Json AdaptiveAffine::State() const {
+Json AdaptiveAffine::DoSaveState() const {
   Json state{
       {"K", MatrixToJson(k_, "K")}, {"Theta", MatrixToJson(theta_, "Theta")}, {"tasks", tasks_}};
   if (model_rls_) state["P_Theta"] = MatrixToJson(model_rls_->Covariance(), "P_Theta");
@@ -344,7 +344,7 @@ Json AdaptiveAffine::State() const {
   return state;
 }
 
-void AdaptiveAffine::SetState(const Json& state) {
+void AdaptiveAffine::DoLoadState(const Json& state) {
   const std::string what = "adaptive_affine state ";
   k_ = MatrixFromJson(state.at("K"), what + "K", k_.rows(), k_.cols());
   theta_ = MatrixFromJson(state.at("Theta"), what + "Theta", theta_.rows(), theta_.cols());

@@ -45,7 +45,7 @@
 #include <optional>
 #include <utility>
 
-#include "learners/learner.h"
+#include "learners/learner_toolkit.h"
 #include "src/numerics/certainty_equivalent.h"
 #include "src/numerics/change_detector.h"
 #include "src/numerics/rbf.h"
@@ -87,8 +87,8 @@ class AdaptiveAffine final : public LearnerBase<AdaptiveAffine> {
                  Eigen::Ref<Eigen::VectorXd> u) const override;
   Outcome DoObserve(const TaskRecord& task) override;
   void DoRefine(const TaskRecord& first, Refinement* refinement) const override;
-  Json State() const override;
-  void SetState(const Json& state) override;
+  Json DoSaveState() const override;
+  void DoLoadState(const Json& state) override;
 
  private:
   struct Config;

@@ -8,7 +8,7 @@
 #include "src/io/cache.h"
 #include "src/io/files.h"
 #include "src/numerics/random.h"
-#include "src/plants/lm.h"
+#include "src/plants/task_plan.h"
 
 namespace taskff {
 
@@ -76,7 +76,7 @@ double Evaluate(const Plant& model, const LearnerContext& c, const RbfNetwork& n
     const TaskResult r = plant->Run(p, u);
     cost[i] = r.ok() ? r.y.squaredNorm() + rho * u.squaredNorm() : INFINITY;
     y->col(i) = r.ok() ? r.y : Eigen::VectorXd::Zero(c.ny);
-    if (g != nullptr && r.ok()) (*g)[i] = FiniteDifferenceJacobian(plant, p, u, fd_step);
+    if (g != nullptr && r.ok()) (*g)[i] = CentralDifferenceJacobian(plant, p, u, fd_step);
   });
   return cost.mean();
 }
@@ -283,14 +283,14 @@ double BestFit::Linearize(const Config& o, const Eigen::MatrixXd& y,
 
 Json BestFit::DoReport() const { return ReportToJson(report_); }
 
-Json BestFit::State() const {
-  Json state = FixedWeightsLearner::State();
+Json BestFit::DoSaveState() const {
+  Json state = FixedWeightsLearner::DoSaveState();
   state["report"] = ReportToJson(report_);
   return state;
 }
 
-void BestFit::SetState(const Json& state) {
-  FixedWeightsLearner::SetState(state);
+void BestFit::DoLoadState(const Json& state) {
+  FixedWeightsLearner::DoLoadState(state);
   report_ = ReportFromJson(state.at("report"));
 }
 

@@ -36,7 +36,7 @@
 #include <utility>
 #include <vector>
 
-#include "learners/learner.h"
+#include "learners/learner_toolkit.h"
 #include "src/numerics/certainty_equivalent.h"
 #include "src/numerics/levenberg_marquardt.h"
 #include "src/numerics/rbf.h"
@@ -73,8 +73,8 @@ class BestFit final : public LearnerBase<BestFit, FixedWeightsLearner> {
 
  protected:
   Json DoReport() const override;
-  Json State() const override;  // K and the report
-  void SetState(const Json& state) override;
+  Json DoSaveState() const override;  // K and the report
+  void DoLoadState(const Json& state) override;
 
  private:
   struct Config;

@@ -47,18 +47,18 @@ namespace {
 
 struct Config {
   Json options;
-  LmOptions lm;
+  TaskPlanOptions lm;
   bool online;
 };
 
 Config Parse(const Json& options) {
   OptionReader r(options, LearnerWho(Ceiling::kName));
-  LmOptions defaults;
+  TaskPlanOptions defaults;
   defaults.rho = 1e-7;
-  defaults.mu = 1e-6;
-  defaults.max_iterations = 30;
-  defaults.tolerance = 1e-6;
-  const LmOptions lm = LmOptions::FromReader(&r, defaults);
+  defaults.solver.initial_damping = 1e-6;
+  defaults.solver.max_iterations = 30;
+  defaults.solver.cost_tolerance = 1e-6;
+  const TaskPlanOptions lm = TaskPlanOptions::FromReader(&r, defaults);
   const bool online = r.Bool("online", false);
   return Config{r.Finish(), lm, online};
 }
@@ -92,7 +92,7 @@ TaskOptimum Ceiling::Solve(const Eigen::VectorXd& p) const {
   const std::unique_ptr<Plant> plant =
       std::make_unique<CountingPlant>(context().model->Clone(), runs);
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(nu());
-  const LmResult r = MinimizeTask(plant.get(), p, zero, lm_);
+  const TaskPlan r = PlanTask(plant.get(), p, zero, lm_);
   if (r.status == LmStatus::kFailed)
     throw std::runtime_error(LearnerWho(Ceiling::kName) + ": " + r.message);
   o.u = r.u;
@@ -192,14 +192,14 @@ Json Ceiling::DoReport() const {
   return report;
 }
 
-Json Ceiling::State() const {
+Json Ceiling::DoSaveState() const {
   Json optima = Json::array();
   std::lock_guard<std::mutex> lock(memory_->mutex);
   for (const auto& [p, o] : memory_->optima) optima.push_back(OptimumToJson(p, o));
   return Json{{"optima", optima}};
 }
 
-void Ceiling::SetState(const Json& state) {
+void Ceiling::DoLoadState(const Json& state) {
   std::map<std::vector<double>, TaskOptimum> optima;
   for (const Json& j : state.at("optima")) {
     const std::vector<double> p = j.at("p").get<std::vector<double>>();

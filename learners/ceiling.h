@@ -1,11 +1,11 @@
 // The per-task ceiling R_ceiling(ρ) (SPEC §8): every task solved on its own on the true
 // plant,
 //   U*(p) = argmin_U ‖S(U, p)‖² + ρ‖U‖²,
-// by Levenberg–Marquardt with fresh central-difference Jacobians from U = 0 (src/plants/lm.h,
-// MinimizeTask on the one solver: the step (GᵀG + (ρ+μ)I)⁻¹(GᵀY + ρU), μ ÷ 3 on an accepted
-// step, × 4 on a rejected one). No map p ↦ U, and so no learner, beats it at that ρ: it is the line
-// every learner and every floor (learners/best_fit.h) is drawn against. It is an oracle, not a
-// learner: it runs the plant itself for every task it is asked about.
+// by Levenberg–Marquardt with fresh central-difference Jacobians from U = 0
+// (src/plants/task_plan.h, PlanTask on the one solver: the step (GᵀG + (ρ+μ)I)⁻¹(GᵀY + ρU), μ ÷ 3
+// on an accepted step, × 4 on a rejected one). No map p ↦ U, and so no learner, beats it at that ρ:
+// it is the line every learner and every floor (learners/best_fit.h) is drawn against. It is an
+// oracle, not a learner: it runs the plant itself for every task it is asked about.
 //
 // Predict(p) is U*(p). Each optimum is computed once: held in memory (shared by the
 // clones, which the held-out snapshots are, so a later checkpoint costs nothing; a thread
@@ -31,7 +31,7 @@
 #include <vector>
 
 #include "learners/learner.h"
-#include "src/plants/lm.h"
+#include "src/plants/task_plan.h"
 
 namespace taskff {
 
@@ -70,8 +70,8 @@ class Ceiling final : public LearnerBase<Ceiling> {
   /// {"tasks", "converged", "stopped_by", "gradient_ratio_max", "gradient_ratio_median",
   /// "iterations_max"} over the optima computed, with a "note" when solves stalled.
   Json DoReport() const override;
-  Json State() const override;
-  void SetState(const Json& state) override;
+  Json DoSaveState() const override;
+  void DoLoadState(const Json& state) override;
 
  private:
   struct Memory {  // the optima computed so far, by p; shared by the clones
@@ -84,7 +84,7 @@ class Ceiling final : public LearnerBase<Ceiling> {
   static void ReportProgress(std::size_t known);
   TaskOptimum Solve(const Eigen::VectorXd& p) const;
 
-  LmOptions lm_;
+  TaskPlanOptions lm_;
   bool online_;
   std::shared_ptr<Memory> memory_;
 };

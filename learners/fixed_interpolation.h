@@ -1,7 +1,7 @@
 // Fixed RBF interpolation of offline optima [S 3.4] (Problem 1).
 //
 // Offline: U*(Q_j) at every RBF node by Levenberg–Marquardt on the context's model
-// plant (src/plants/lm.h; nodes in parallel; cached in the context's cache folder), then
+// plant (learners/node_optima.h; nodes in parallel; cached in the context's cache folder), then
 // K = [U*_1 … U*_Na] H⁻¹ [S 41]. Online: U = K Φ(p), no update. With the true model,
 // its error is the approximation floor δU of the network [S 43].
 //
@@ -11,16 +11,11 @@
 
 #include <utility>
 
-#include "learners/learner.h"
+#include "learners/learner_toolkit.h"
+#include "learners/node_optima.h"
 #include "src/numerics/rbf.h"
-#include "src/plants/lm.h"
 
 namespace taskff {
-
-/// The node optima of the context's model for a network (cached if the context has
-/// a cache folder). Throws std::invalid_argument if the context has no model.
-NodeOptima OfflineNodeOptima(const LearnerContext& context, const RbfNetwork& net,
-                             const LmOptions& lm, const std::string& learner);
 
 class FixedInterpolation final : public LearnerBase<FixedInterpolation, FixedWeightsLearner> {
  public:

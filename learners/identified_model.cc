@@ -65,7 +65,7 @@ Eigen::MatrixXd Columns(const std::vector<MeasuredRun>& runs, Eigen::VectorXd Me
 struct IdentifiedModel::Config {
   Json options;
   IdentificationOptions identify;
-  LmOptions lm;
+  TaskPlanOptions lm;
   double refine_mu = 0;
   int window = 0, gap = 0;
   int starts = 1;
@@ -94,15 +94,15 @@ struct IdentifiedModel::Config {
     f.identify.max_iterations = r.Integer("identify_iterations", 15, 1, 1000);
     f.identify.fd_step = r.Number("identify_fd_step", 1e-5, "positive", Positive);
     f.identify.threads = context.threads;
-    LmOptions plan;
+    TaskPlanOptions plan;
     plan.rho = 3e-9;
-    plan.max_iterations = 20;
-    plan.tolerance = 1e-9;
-    f.lm = LmOptions::FromReader(&r, plan);
+    plan.solver.max_iterations = 20;
+    plan.solver.cost_tolerance = 1e-9;
+    f.lm = TaskPlanOptions::FromReader(&r, plan);
     const std::string differences = r.String("differences", "forward");
     if (differences != "forward" && differences != "central")
       r.Fail("differences", differences, "must be forward or central");
-    f.lm.forward_differences = differences == "forward";
+    f.lm.differences = differences == "forward" ? Differences::kForward : Differences::kCentral;
     f.refine_mu = r.Number("refine_mu", 1e-8, "≥ 0", NonNegative);
     f.starts = r.Integer("identify_starts", 4, 1, 100);
     f.ParseResidual(&r, context);
@@ -147,11 +147,11 @@ IdentifiedModel::IdentifiedModel(const Config& c, const LearnerContext& context,
 void IdentifiedModel::Rebuild() { current_ = context().model->WithParameters(values_); }
 
 // U(p) = argmin ‖Y_θ̂(p, U)‖² + ρ‖U‖² on the identified model, from U = 0.
-LmResult IdentifiedModel::Plan(const Eigen::Ref<const Eigen::VectorXd>& p, bool jacobian) const {
+TaskPlan IdentifiedModel::Plan(const Eigen::Ref<const Eigen::VectorXd>& p, bool jacobian) const {
   const std::unique_ptr<Plant> model = current_->Clone();
-  LmOptions o = lm_;
+  TaskPlanOptions o = lm_;
   o.final_jacobian = jacobian;
-  LmResult r = MinimizeTask(model.get(), p, Eigen::VectorXd::Zero(nu()), o);
+  TaskPlan r = PlanTask(model.get(), p, Eigen::VectorXd::Zero(nu()), o);
   if (r.status == LmStatus::kFailed) r.u = Eigen::VectorXd::Zero(nu());  // no plan: U = 0
   return r;
 }
@@ -164,7 +164,7 @@ void IdentifiedModel::DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
 
 void IdentifiedModel::DoPropose(const Eigen::Ref<const Eigen::VectorXd>& p,
                                 Eigen::Ref<Eigen::VectorXd> u) {
-  const LmResult plan = Plan(p, residual_net_.has_value());
+  const TaskPlan plan = Plan(p, residual_net_.has_value());
   u = plan.u;
   last_g_.resize(0, 0);
   if (!residual_net_) return;
@@ -249,7 +249,7 @@ void IdentifiedModel::DoRefine(const TaskRecord& first, Refinement* refinement) 
   const std::unique_ptr<Plant> model = current_->Clone();
   Eigen::MatrixXd g;
   try {
-    g = FiniteDifferenceJacobian(model.get(), first.p, first.u, lm_.fd_step);
+    g = CentralDifferenceJacobian(model.get(), first.p, first.u, lm_.fd_step);
   } catch (const std::runtime_error&) {
     return;  // the model diverges near the plan: no slope to step with
   }
@@ -265,7 +265,7 @@ Json IdentifiedModel::DoReport() const {
   return report;
 }
 
-Json IdentifiedModel::State() const {
+Json IdentifiedModel::DoSaveState() const {
   return Json{{"values", values_},
               {"p", MatrixToJson(Columns(runs_, &MeasuredRun::p, np()), "p")},
               {"u", MatrixToJson(Columns(runs_, &MeasuredRun::u, nu()), "u")},
@@ -278,7 +278,7 @@ Json IdentifiedModel::State() const {
               {"residual", residual_net_ ? MatrixToJson(k_r_, "K_r") : Json()}};
 }
 
-void IdentifiedModel::SetState(const Json& state) {
+void IdentifiedModel::DoLoadState(const Json& state) {
   const std::string what = IdentifiedWho() + " state ";
   const Eigen::MatrixXd p = MatrixFromJson(state.at("p"), what + "p", np(), -1);
   const Eigen::Index n = p.cols();

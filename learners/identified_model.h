@@ -3,8 +3,8 @@
 // free physical parameters of its model arm from them (src/plants/identification.h: nonlinear
 // least squares on Y, with standard errors), and plans each task's feedforward on the
 // identified model by a per-task Levenberg–Marquardt solve:
-//   Propose = Predict:  U(p) = argmin_U ‖Y_θ̂(p, U)‖² + ρ‖U‖²      (src/plants/lm.h, from U = 0)
-//   Observe:            the run (p, U, Y) kept (the last `window`); θ̂ re-identified, from the
+//   Propose = Predict:  U(p) = argmin_U ‖Y_θ̂(p, U)‖² + ρ‖U‖²      (src/plants/task_plan.h, from U =
+//   0) Observe:            the run (p, U, Y) kept (the last `window`); θ̂ re-identified, from the
 //                       last estimate, after tasks 1, 2, 3, 5, 8, … (each ⌈1.5×⌉ the one
 //                       before, at most identify_gap apart)
 // With "residual" (an RBF network's options, and mu), a correction of what the identified
@@ -36,10 +36,10 @@
 #include <optional>
 #include <vector>
 
-#include "learners/learner.h"
+#include "learners/learner_toolkit.h"
 #include "src/numerics/rbf.h"
 #include "src/plants/identification.h"
-#include "src/plants/lm.h"
+#include "src/plants/task_plan.h"
 
 namespace taskff {
 
@@ -73,8 +73,8 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
   /// The last identification (values with their standard errors, the start), how many
   /// were made and their model runs.
   Json DoReport() const override;
-  Json State() const override;
-  void SetState(const Json& state) override;
+  Json DoSaveState() const override;
+  void DoLoadState(const Json& state) override;
 
  private:
   struct Config;
@@ -85,11 +85,11 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
   void Rebuild();  // current_ from values_
   // The plan on the identified model (LM from U = 0; with its Jacobian at the plan if
   // `jacobian`); status kFailed if it diverges there.
-  LmResult Plan(const Eigen::Ref<const Eigen::VectorXd>& p, bool jacobian) const;
+  TaskPlan Plan(const Eigen::Ref<const Eigen::VectorXd>& p, bool jacobian) const;
   void UpdateResidual(const TaskRecord& task);
 
   IdentificationOptions identify_;
-  LmOptions lm_;
+  TaskPlanOptions lm_;
   double refine_mu_;
   int window_, gap_;
   int starts_;  // identification starts when the warm one does not fit

@@ -21,7 +21,6 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,8 +28,6 @@
 #include "src/io/cache.h"
 #include "src/io/enum_names.h"
 #include "src/io/json_util.h"
-#include "src/numerics/levenberg_marquardt.h"
-#include "src/numerics/rbf.h"
 #include "src/plants/counting_plant.h"
 #include "src/plants/plant.h"
 
@@ -222,8 +219,8 @@ class Learner {
   virtual void DoRefine(const TaskRecord& /*first*/, Refinement* /*refinement*/) const {}
   virtual Json DoReport() const { return nullptr; }
   /// The state that SaveState writes and LoadState restores; default: none.
-  virtual Json State() const { return Json::object(); }
-  virtual void SetState(const Json& /*state*/) {}
+  virtual Json DoSaveState() const { return Json::object(); }
+  virtual void DoLoadState(const Json& /*state*/) {}
 
  private:
   // p of NP finite entries and U of NU; std::invalid_argument naming the learner and method.
@@ -250,116 +247,5 @@ class LearnerBase : public Base {
  protected:
   using Base::Base;
 };
-
-/// Base of the offline learners whose online behaviour is U = KΦ(p) with a K fixed
-/// before the first task (fixed_interpolation, best_fit): Propose = Predict, no update,
-/// and the state is K (NU × Na).
-class FixedWeightsLearner : public Learner {
- public:
-  const RbfNetwork& network() const { return net_; }
-  const Eigen::MatrixXd& weights() const { return k_; }  // K, NU × Na
-
- protected:
-  /// K = 0 until the derived learner sets it.
-  FixedWeightsLearner(LearnerContext context, RbfNetwork net, Json options);
-  void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
-                 Eigen::Ref<Eigen::VectorXd> u) const override;
-  Json State() const override;
-  void SetState(const Json& state) override;
-
-  RbfNetwork net_;
-  Eigen::MatrixXd k_;  // NU × Na
-};
-
-/// Limits of "nodes": the least-squares learners hold matrices of (13·Na)² doubles, 1.4 GB
-/// at Na = 1000.
-inline constexpr int kMaxNodesPerAxis = 64;
-inline constexpr int kMaxNodes = 1000;
-
-/// The default grid of "nodes", from the task box: 6 × 6 on a box of two parameters (the
-/// illustrative example, [T V-B]); else a node every π/4 or so on each axis (its range over
-/// π/4, rounded, plus one; 2 to 9), the papers' reading of the arm's 3 × 3 × 5 mesh
-/// [T VI-B], which this gives for its box; the widest axes thinned to at most kMaxNodes.
-std::vector<int> DefaultRbfGrid(const LearnerContext& context);
-
-/// Reads the RBF network options "kernel", "nodes" (per axis) and "width". Defaults:
-/// Gaussian; DefaultRbfGrid; width 1.5 grid spacings of the first axis with more than one
-/// node. "width" is a number (every axis) or one width per task parameter.
-RbfNetwork ReadRbfOptions(OptionReader* reader, const LearnerContext& context);
-
-/// A refinement by damped Gauss–Newton steps (SPEC §9), the per-task correction of the
-/// learners with a slope: from run 1 (u, first), every run left is
-///   U ← U_b − (ĜᵀĜ + (ρ + μ)I)⁻¹ (ĜᵀY_b + ρU_b)
-/// from the best point b so far (the lowest ‖Y‖² + ρ‖U‖²), with Ĝ = g at first and updated
-/// after every step by Broyden's rule [S 50], Ĝ += (ΔY − ĜΔU) ΔUᵀ / ‖ΔU‖² (not after a step
-/// too short for the secant to be above round-off). Stops when a run diverges.
-void GaussNewtonRefinement(Eigen::MatrixXd g, double rho, double mu,
-                           const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-                           Refinement* refinement);
-
-/// The self-excitation ξ(k) of [T 53]: uniform, |ξ_i(k)| ≤ amplitude / k, a pure
-/// function of (seed, k), so it needs no saved state. Allocates nothing.
-void SelfExcitation(std::uint64_t seed, long k, double amplitude, Eigen::Ref<Eigen::VectorXd> xi);
-
-// --- the registry: every learner by name, with what the experiment needs to know of it.
-// A new learner is a file pair in learners/ and one line in registry.cc's table (or one
-// RegisterLearner call, e.g. from a test file or Python).
-
-using LearnerFactory =
-    std::function<std::unique_ptr<Learner>(const Json& options, const LearnerContext&)>;
-/// Checks options as the factory would, without the offline work; throws std::invalid_argument.
-using LearnerCheck = std::function<void(const Json& options, const LearnerContext&)>;
-
-struct LearnerTraits {
-  /// The offline model the learner is given: none; the scene's model (or the plant with the
-  /// scene's "model": "plant"); or always the plant itself (the network's floor).
-  enum class Model { kNone, kScene, kPlant };
-  Model model = Model::kNone;
-  /// Takes a "seed" option, which the experiment derives from the scene seed when unset.
-  bool seeded = false;
-  /// Builds costly, cached offline results: a comparison builds them once before its runs.
-  bool offline_work = false;
-  /// An oracle rather than a learner (the per-task ceiling): its offline runs are made
-  /// while it is evaluated, and it is drawn as a line at its R, not at a cost.
-  bool oracle = false;
-
-  // Named setters, so that a registration reads as what it says.
-  LearnerTraits& Seeded() { return seeded = true, *this; }
-  LearnerTraits& WithOfflineWork() { return offline_work = true, *this; }
-  LearnerTraits& Oracle() { return oracle = true, *this; }
-};
-
-struct LearnerRegistration {
-  LearnerFactory make;
-  LearnerCheck check;  // null: the options are checked by building the learner without a model
-  LearnerTraits traits;
-  std::string description = {};  // one line, for `taskff list learners` (L::kDescription)
-};
-
-/// Adds a learner to the registry. Throws std::logic_error if the name is taken. Returns
-/// true, so that `static const bool r = RegisterLearner(...)` registers at start-up.
-bool RegisterLearner(const std::string& name, LearnerRegistration registration);
-
-/// Builds a learner by name from JSON options; throws std::invalid_argument for an
-/// unknown name (listing the known ones) or bad options.
-std::unique_ptr<Learner> MakeLearner(const std::string& name, const Json& options,
-                                     const LearnerContext& context);
-/// Checks a learner's options as MakeLearner would, without its offline work. Throws
-/// std::invalid_argument like MakeLearner.
-void CheckLearnerOptions(const std::string& name, const Json& options,
-                         const LearnerContext& context);
-/// The registered traits of a learner; throws std::invalid_argument for an unknown name.
-const LearnerTraits& TraitsOfLearner(const std::string& name);
-/// Its one-line description (empty if it was registered without one).
-const std::string& DescriptionOfLearner(const std::string& name);
-
-/// Called with a name the registry does not hold, before it is refused: registers it
-/// (RegisterLearner) and returns true, or returns false. The Python module sets one that
-/// imports "module.Class" learners written in Python. Set it before any run starts.
-using LearnerResolver = std::function<bool(const std::string& name)>;
-void SetLearnerResolver(LearnerResolver resolver);
-
-/// Names known to MakeLearner, sorted.
-std::vector<std::string> LearnerNames();
 
 }  // namespace taskff

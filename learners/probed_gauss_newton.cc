@@ -201,7 +201,7 @@ Json ProbedGaussNewton::DoReport() const {
   return report;
 }
 
-Json ProbedGaussNewton::State() const {
+Json ProbedGaussNewton::DoSaveState() const {
   const int n = tasks();
   Eigen::MatrixXd p(np(), n), u(nu(), n), y(ny(), n), j(ny() * nu(), n);
   for (int k = 0; k < n; ++k) {
@@ -217,7 +217,7 @@ Json ProbedGaussNewton::State() const {
               {"jacobians", MatrixToJson(j, "jacobians")}};
 }
 
-void ProbedGaussNewton::SetState(const Json& state) {
+void ProbedGaussNewton::DoLoadState(const Json& state) {
   const std::string what = "probed_gauss_newton state ";
   const Eigen::MatrixXd p = MatrixFromJson(state.at("p"), what + "p", np(), -1);
   const int n = static_cast<int>(p.cols());

@@ -39,7 +39,7 @@
 #include <utility>
 #include <vector>
 
-#include "learners/learner.h"
+#include "learners/learner_toolkit.h"
 #include "src/numerics/certainty_equivalent.h"
 #include "src/numerics/rbf.h"
 
@@ -82,8 +82,8 @@ class ProbedGaussNewton final : public LearnerBase<ProbedGaussNewton> {
   void DoExplore(const TaskRecord& task, Probes* probes) override;
   void DoRefine(const TaskRecord& first, Refinement* refinement) const override;
   Json DoReport() const override;
-  Json State() const override;
-  void SetState(const Json& state) override;
+  Json DoSaveState() const override;
+  void DoLoadState(const Json& state) override;
 
  private:
   struct Stage {

@@ -1,7 +1,9 @@
 // The learner registry: the one table of every learner's factory and traits, by the name
-// its class declares (kName) (learner.h: MakeLearner, RegisterLearner, LearnerNames). A new
+// its class declares (kName) (registry.h: MakeLearner, RegisterLearner, LearnerNames). A new
 // C++ learner is a file pair in learners/ with its test, a line here, and its two files'
 // lines in CMakeLists.txt (which lists sources by name, never by glob).
+#include "learners/registry.h"
+
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -11,7 +13,6 @@
 #include "learners/ceiling.h"
 #include "learners/fixed_interpolation.h"
 #include "learners/identified_model.h"
-#include "learners/learner.h"
 #include "learners/probed_gauss_newton.h"
 #include "learners/registry_entry.h"
 #include "learners/sensitivity.h"

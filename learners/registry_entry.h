@@ -9,7 +9,7 @@
 #include <type_traits>
 #include <utility>
 
-#include "learners/learner.h"
+#include "learners/registry.h"
 
 namespace taskff::registry {
 

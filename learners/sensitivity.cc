@@ -8,7 +8,7 @@ struct SensitivityLearner::Config {
   Json options;
   RbfNetwork net;
   double rho, mu, deadzone;
-  LmOptions lm;
+  TaskPlanOptions lm;
 
   static Config Parse(const Json& options, const LearnerContext& ctx) {
     OptionReader r(options, LearnerWho(SensitivityLearner::kName));
@@ -21,7 +21,7 @@ struct SensitivityLearner::Config {
     Json offline_options = offline != nullptr ? *offline : Json::object();
     if (!offline_options.contains("rho")) offline_options["rho"] = rho;
     OptionReader lr(offline_options, LearnerWho(SensitivityLearner::kName) + " option 'offline'");
-    const LmOptions lm = LmOptions::FromReader(&lr);
+    const TaskPlanOptions lm = TaskPlanOptions::FromReader(&lr);
     Json resolved = r.Finish();
     resolved["offline"] = lr.Finish();
     return Config{resolved, std::move(net), rho, mu, deadzone, lm};
@@ -90,9 +90,9 @@ Outcome SensitivityLearner::DoObserve(const TaskRecord& task) {
   return Outcome::kUpdated;
 }
 
-Json SensitivityLearner::State() const { return Json{{"K", MatrixToJson(k_, "K")}}; }
+Json SensitivityLearner::DoSaveState() const { return Json{{"K", MatrixToJson(k_, "K")}}; }
 
-void SensitivityLearner::SetState(const Json& state) {
+void SensitivityLearner::DoLoadState(const Json& state) {
   k_ = MatrixFromJson(state.at("K"), "sensitivity state K", k_.rows(), k_.cols());
 }
 

@@ -13,9 +13,9 @@
 #include <Eigen/Cholesky>
 #include <utility>
 
-#include "learners/learner.h"
+#include "learners/learner_toolkit.h"
 #include "src/numerics/rbf.h"
-#include "src/plants/lm.h"
+#include "src/plants/task_plan.h"
 
 namespace taskff {
 
@@ -40,8 +40,8 @@ class SensitivityLearner final : public LearnerBase<SensitivityLearner> {
   void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
                  Eigen::Ref<Eigen::VectorXd> u) const override;
   Outcome DoObserve(const TaskRecord& task) override;
-  Json State() const override;
-  void SetState(const Json& state) override;
+  Json DoSaveState() const override;
+  void DoLoadState(const Json& state) override;
 
  private:
   struct Config;

@@ -2,8 +2,9 @@
 
 #include <stdexcept>
 
+#include "learners/learner_toolkit.h"
 #include "src/numerics/rbf.h"
-#include "src/plants/lm.h"
+#include "src/plants/task_plan.h"
 
 namespace taskff {
 
@@ -91,7 +92,7 @@ void SingleTaskLearner::CheckOneTask(const Eigen::Ref<const Eigen::VectorXd>& p)
   has_task_ = true;
   if (variant_ != Jacobian::kProjection && context().model) {
     std::unique_ptr<Plant> model = context().model->Clone();
-    g_ = FiniteDifferenceJacobian(model.get(), task_, Eigen::VectorXd::Zero(nu()), fd_step_);
+    g_ = CentralDifferenceJacobian(model.get(), task_, Eigen::VectorXd::Zero(nu()), fd_step_);
   }
 }
 
@@ -161,7 +162,7 @@ Outcome SingleTaskLearner::DoObserve(const TaskRecord& task) {
   return Outcome::kNoUpdate;
 }
 
-Json SingleTaskLearner::State() const {
+Json SingleTaskLearner::DoSaveState() const {
   Json j{{"u", MatrixToJson(u_, "u")},
          {"G", MatrixToJson(g_, "G")},
          {"theta", MatrixToJson(theta_, "theta")},
@@ -174,7 +175,7 @@ Json SingleTaskLearner::State() const {
   return j;
 }
 
-void SingleTaskLearner::SetState(const Json& s) {
+void SingleTaskLearner::DoLoadState(const Json& s) {
   u_ = MatrixFromJson(s.at("u"), "single_task state u", nu(), 1);
   g_ = MatrixFromJson(s.at("G"), "single_task state G", ny(), nu());
   theta_ = MatrixFromJson(s.at("theta"), "single_task state theta", ny(), nu() + 1);

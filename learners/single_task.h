@@ -48,8 +48,8 @@ class SingleTaskLearner final : public LearnerBase<SingleTaskLearner> {
   void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
                  Eigen::Ref<Eigen::VectorXd> u) const override;
   Outcome DoObserve(const TaskRecord& task) override;
-  Json State() const override;
-  void SetState(const Json& state) override;
+  Json DoSaveState() const override;
+  void DoLoadState(const Json& state) override;
 
  private:
   struct Config;

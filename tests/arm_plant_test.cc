@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "src/numerics/svd.h"
+#include "src/plants/arm_modes.h"
 #include "tests/arm_reference.h"
 #include "tests/test_util.h"
 
@@ -156,8 +157,8 @@ TEST(ArmPlant, StepLandsOnKnotsAndSamples) {
 TEST(ArmPlant, LowestModePeriods) {
   ArmPlant plant;
   // SPEC §1: about 1.11 at elbow 3π/4 ("about 1" in [S 6.4]), about 1.46 at π/4.
-  const std::vector<double> at_135 = plant.ModalPeriods(3 * M_PI / 4);
-  const std::vector<double> at_45 = plant.ModalPeriods(M_PI / 4);
+  const std::vector<double> at_135 = ModalPeriods(plant, 3 * M_PI / 4);
+  const std::vector<double> at_45 = ModalPeriods(plant, M_PI / 4);
   std::printf("lowest-mode period: %.4f at 3pi/4, %.4f at pi/4\n", at_135[0], at_45[0]);
   EXPECT_NEAR(at_135[0], 1.11, 0.01);
   EXPECT_NEAR(at_45[0], 1.46, 0.01);

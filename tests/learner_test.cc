@@ -1,8 +1,8 @@
 // The registry and the state envelope shared by every learner.
-#include "learners/learner.h"
-
 #include <gtest/gtest.h>
 
+#include "learners/learner_toolkit.h"
+#include "learners/registry.h"
 #include "src/plants/arm_plant.h"
 #include "tests/affine_plant.h"
 

@@ -13,14 +13,14 @@
 #include "learners/best_fit.h"
 #include "learners/ceiling.h"
 #include "learners/fixed_interpolation.h"
-#include "learners/learner.h"
 #include "learners/probed_gauss_newton.h"
+#include "learners/registry.h"
 #include "src/experiments/experiment.h"
 #include "src/experiments/learning_probes.h"
 #include "src/io/files.h"
 #include "src/io/text.h"
 #include "src/plants/analytic_plant.h"
-#include "src/plants/lm.h"
+#include "src/plants/task_plan.h"
 #include "test_util.h"
 
 namespace taskff {

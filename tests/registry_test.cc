@@ -2,6 +2,8 @@
 // plant defined and registered in this file, and nowhere else, run a scene end to end,
 // are checked like the shipped ones, are restored from their saved state, and take part
 // in a comparison.
+#include "learners/registry.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,7 +12,6 @@
 #include <sstream>
 #include <thread>
 
-#include "learners/learner.h"
 #include "src/experiments/experiment.h"
 #include "src/plants/plant_registry.h"
 #include "test_util.h"
@@ -58,8 +59,8 @@ class ConstantLearner final : public LearnerBase<ConstantLearner> {
     ++seen_;
     return Outcome::kUpdated;
   }
-  Json State() const override { return Json{{"seen", seen_}}; }
-  void SetState(const Json& state) override { seen_ = state.at("seen").get<int>(); }
+  Json DoSaveState() const override { return Json{{"seen", seen_}}; }
+  void DoLoadState(const Json& state) override { seen_ = state.at("seen").get<int>(); }
 
  private:
   static Json Read(const Json& options) {

@@ -8,7 +8,7 @@
 // perturbed run from its weight's first knot) against NU full runs, and a linearization
 // along the trajectory priced by MuJoCo's mjd_transitionFD (one call per step, forward
 // differences) against mj_step: what a trajectory's linearization would cost in runs.
-// And a task's plan as identified_model makes it (src/plants/lm.h: 20 LM iterations of
+// And a task's plan as identified_model makes it (src/plants/task_plan.h: 20 LM iterations of
 // forward differences at rho 3e-9, from U = 0, on the papers' arm), with the Jacobians
 // from the knots and of full runs: seconds of one core (the target: 1 s).
 #include <benchmark/benchmark.h>
@@ -17,7 +17,7 @@
 #include <string>
 
 #include "src/plants/arm_plant.h"
-#include "src/plants/lm.h"
+#include "src/plants/task_plan.h"
 #include "tools/bench_ratio.h"
 
 namespace {
@@ -133,14 +133,14 @@ void BM_PlanOneTask(benchmark::State& state) {
   FullRuns full(arm);
   taskff::Plant* plant = state.range(0) == 0 ? static_cast<taskff::Plant*>(&arm) : &full;
   const Eigen::VectorXd p = arm.TestMotion();
-  taskff::LmOptions o;
+  taskff::TaskPlanOptions o;
   o.rho = 3e-9;
-  o.max_iterations = 20;
-  o.forward_differences = true;
+  o.solver.max_iterations = 20;
+  o.differences = taskff::Differences::kForward;
   o.final_jacobian = false;
   int runs = 0;
   for (auto _ : state) {
-    const taskff::LmResult r = taskff::MinimizeTask(plant, p, Eigen::VectorXd::Zero(arm.nu()), o);
+    const taskff::TaskPlan r = taskff::PlanTask(plant, p, Eigen::VectorXd::Zero(arm.nu()), o);
     runs = r.evaluations;
     benchmark::DoNotOptimize(r.u.data());
   }

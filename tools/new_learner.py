@@ -7,7 +7,7 @@ entries in CMakeLists.txt (the learners' sources and the learners' test list).
 
 The learner it writes compiles, registers, refuses unknown options and runs in a scene
 with U = 0; its test checks that much. What it learns is then the author's: DoPredict,
-DoObserve, State/SetState (docs/learners.md), and a test that it converges to a known
+DoObserve, DoSaveState/DoLoadState (docs/learners.md), and a test that it converges to a known
 answer (tests/affine_plant.h has a plant whose optimum is known).
 
 Nothing is written unless every edit can be made: a name that is taken, a file that
@@ -53,8 +53,8 @@ class {cls} final : public LearnerBase<{cls}> {{
  protected:
   void DoPredict(const Eigen::Ref<const Eigen::VectorXd>& p,
                  Eigen::Ref<Eigen::VectorXd> u) const override;
-  // If it learns: Outcome DoObserve(const TaskRecord& task) override, and Json State() /
-  // void SetState(const Json&) override for its learned state (a resumed run restores it);
+  // If it learns: Outcome DoObserve(const TaskRecord& task) override, and Json DoSaveState() const /
+  // void DoLoadState(const Json&) override for its learned state (a resumed run restores it);
   // DoExplore(task, probes) spends probe runs through the loop, which counts them.
 }};
 

@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "learners/learner.h"
+#include "learners/registry.h"
 #include "src/cli/cli.h"
 #include "src/experiments/experiment.h"
 #include "src/plants/arm_options.h"

@@ -12,6 +12,7 @@
 
 #include "src/experiments/comparison_stats.h"
 #include "src/experiments/run.h"
+#include "src/experiments/run_folder.h"
 #include "src/experiments/runs_plot.h"
 #include "src/io/csv.h"
 #include "src/io/plot.h"

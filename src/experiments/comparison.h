@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "src/experiments/results.h"
+#include "src/experiments/run_result.h"
 #include "src/experiments/scene.h"
 
 namespace taskff {

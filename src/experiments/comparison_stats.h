@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "src/experiments/results.h"
+#include "src/experiments/run_result.h"
 #include "src/numerics/bootstrap.h"
 
 namespace taskff {

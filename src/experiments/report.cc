@@ -8,9 +8,11 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "learners/learner.h"
+#include "learners/registry.h"
 #include "src/experiments/comparison_stats.h"
-#include "src/experiments/results.h"
+#include "src/experiments/run_folder.h"
+#include "src/experiments/run_plots.h"
+#include "src/experiments/run_result.h"
 #include "src/experiments/runs_plot.h"
 #include "src/io/csv.h"
 #include "src/io/files.h"
@@ -356,10 +358,10 @@ void WriteTestMotion(const std::string& dir, const std::vector<LoadedRun>& runs)
       gp << (i > 1 || j > 0 ? ", " : "") << (j == 0 ? "'test_motion.csv'" : "''")
          << " every ::1 using 1:" << u_column(i, j) << " with lines lw 2"
          << (j > 0 ? " dt " + std::to_string(j + 1) : "") << " lc " << SeriesColor(i) << " title "
-         << GnuplotQuote(label + ": " + JointName(j, n) + " u" + std::to_string(j + 1));
+         << GnuplotQuote(label + ": " + JointLabel(j, n) + " u" + std::to_string(j + 1));
     }
   }
-  gp << "\nset xlabel 't (s)'\nset ylabel '" << JointName(n - 1, n) << " deformation q" << last
+  gp << "\nset xlabel 't (s)'\nset ylabel '" << JointLabel(n - 1, n) << " deformation q" << last
      << " − γ" << last
      << " (rad)'\nplot 'test_motion.csv' every ::1 using 1:" << dq_column(0, n - 1)
      << " with lines lw 2 lc " << SeriesColor(0) << " title 'zero feedforward'";

@@ -12,6 +12,8 @@
 #include "src/experiments/checkpoint.h"
 #include "src/experiments/heldout_pool.h"
 #include "src/experiments/learning_probes.h"
+#include "src/experiments/run_files.h"
+#include "src/experiments/run_plots.h"
 #include "src/experiments/stop.h"
 #include "src/io/files.h"
 #include "src/io/text.h"

@@ -16,7 +16,7 @@
 #include <string>
 
 #include "learners/learner.h"
-#include "src/experiments/results.h"
+#include "src/experiments/run_result.h"
 #include "src/experiments/scene.h"
 #include "src/experiments/scene_learner.h"
 #include "src/io/output_folder.h"

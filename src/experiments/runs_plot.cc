@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "src/experiments/results.h"
+#include "src/experiments/run_result.h"
 #include "src/io/files.h"
 #include "src/io/plot.h"
 #include "src/io/text.h"

@@ -6,7 +6,7 @@
 #include <memory>
 #include <string>
 
-#include "learners/learner.h"
+#include "learners/registry.h"
 #include "src/experiments/scene.h"
 
 namespace taskff {

@@ -1,6 +1,5 @@
 #include "src/plants/arm_plant.h"
 
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -191,47 +190,6 @@ Eigen::VectorXd ArmPlant::Goal(const Eigen::Ref<const Eigen::VectorXd>& p) const
   return q;
 }
 
-Eigen::VectorXd ArmPlant::GravityTorque(const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  Eigen::VectorXd g = Eigen::VectorXd::Zero(links());
-  if (!arm_.gravity) return g;
-  const mjModel* m = nominal_model_.get();
-  MjDataPtr d(mj_makeData(m));
-  mj_resetData(m, d.get());
-  for (int i = 0; i < links(); ++i) d->qpos[arm_.qadr[i]] = d->qpos[arm_.gadr[i]] = q[i];
-  mj_kinematics(m, d.get());
-  mj_comPos(m, d.get());
-  std::vector<mjtNum> bias(m->nv);
-  mj_rne(m, d.get(), 0, bias.data());  // zero velocity: the gravity forces alone
-  for (int i = 0; i < links(); ++i) g[i] = bias[arm_.qdof[i]];
-  return g;
-}
-
-// ĝ(q_d(t)) at every stage time t = j·h/2 of [0, T] and at the goal, on the nominal model.
-void ArmPlant::GravityTable(Servo* servo) const {
-  const int n = links();
-  const mjModel* m = nominal_model_.get();
-  mjData* d = gravity_data_.get();
-  std::vector<mjtNum> bias(m->nv);
-  auto torques = [&](const double* q, double* out) {
-    for (int i = 0; i < n; ++i) d->qpos[arm_.qadr[i]] = d->qpos[arm_.gadr[i]] = q[i];
-    mj_kinematics(m, d);
-    mj_comPos(m, d);
-    mj_rne(m, d, 0, bias.data());
-    for (int i = 0; i < n; ++i) out[i] = bias[arm_.qdof[i]];
-  };
-  mj_resetData(m, d);
-  const int points = 2 * motion_steps_ + 1;
-  servo->gravity.resize(static_cast<std::size_t>(points) * n);
-  double qd[kMaxArmLinks];
-  for (int j = 0; j < points; ++j) {
-    const double x = std::min(1.0, j * 0.5 * timestep_ / options_.motion_time);
-    const double s = x * x * (3.0 - 2.0 * x);
-    for (int i = 0; i < n; ++i) qd[i] = servo->lambda[i] + (servo->nu[i] - servo->lambda[i]) * s;
-    torques(qd, &servo->gravity[static_cast<std::size_t>(j) * n]);
-  }
-  torques(servo->nu, servo->gravity_goal);
-}
-
 Eigen::VectorXd ArmPlant::TestMotion() const {
   const int n = links();
   Eigen::VectorXd lambda(n), nu(n);
@@ -290,33 +248,6 @@ std::string ArmPlant::CheckDiverged() const {
     if (!std::isfinite(data_->qvel[i])) return "non-finite joint velocity";
   }
   return {};
-}
-
-// The servo of task p with the weights u, the arm at its nominal rest at λ (the rotors where
-// the nominal springs hold the links against the nominal gravity), and Y's deflection
-// from the nominal one at rest at the goal.
-void ArmPlant::Prepare(const Eigen::Ref<const Eigen::VectorXd>& p, const double* u, Servo* servo,
-                       double* deflection) {
-  const int n = links();
-  if (payload_model_) {  // the payload of this run: a task parameter
-    if (!(p[np() - 1] >= 0)) throw std::invalid_argument("arm: payload must be ≥ 0");
-    payload_model_->body_mass[arm_.payload_body] = p[np() - 1];
-  }
-  servo->plant = this;
-  servo->weights = u;
-  const Eigen::VectorXd lambda = Start(p), nu = Goal(p);
-  for (int i = 0; i < n; ++i) {
-    servo->lambda[i] = lambda[i];
-    servo->nu[i] = nu[i];
-  }
-  double gamma0[kMaxArmLinks];
-  if (arm_.gravity) GravityTable(servo);
-  for (int i = 0; i < n; ++i) {
-    const double g0 = arm_.gravity ? servo->gravity[i] : 0.0;
-    gamma0[i] = lambda[i] + g0 / nominal_stiffness_[i];
-    deflection[i] = arm_.gravity ? -servo->gravity_goal[i] / nominal_stiffness_[i] : 0.0;
-  }
-  SetInitialState(servo->lambda, gamma0);
 }
 
 void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
@@ -498,59 +429,6 @@ double ArmPlant::TimeBareStepping() const {
   for (int k = 0; k < steps_; ++k) mj_step(model, data.get());
   const auto end = std::chrono::steady_clock::now();
   return std::chrono::duration<double>(end - begin).count();
-}
-
-std::vector<double> ArmPlant::ModalPeriods(double elbow) const {
-  Eigen::VectorXd q = Eigen::VectorXd::Constant(links(), elbow);
-  q[0] = 0.0;
-  return ModalPeriods(q);
-}
-
-std::vector<double> ArmPlant::ModalPeriods(const Eigen::Ref<const Eigen::VectorXd>& q_links) const {
-  const mjModel* m = Model();
-  MjDataPtr d(mj_makeData(m));
-  const int nv = m->nv;
-  const Eigen::VectorXd g0 = GravityTorque(q_links);
-  Eigen::VectorXd q0 = Eigen::VectorXd::Zero(m->nq);
-  for (int i = 0; i < links(); ++i) {
-    q0[arm_.qadr[i]] = q_links[i];
-    q0[arm_.gadr[i]] = q_links[i] + g0[i] / params_.at(ArmValue::kStiffness, i);  // at rest
-  }
-  // Generalized force at rest for configuration q: springs (passive), gravity and the
-  // servo holding the drives at their reference (ctrl = K* (γ0 − γ) + ĝ).
-  auto force = [&](const Eigen::VectorXd& q) {
-    mj_resetData(m, d.get());
-    for (int i = 0; i < m->nq; ++i) d->qpos[i] = q[i];
-    for (int i = 0; i < links(); ++i) {
-      d->ctrl[arm_.actuator[i]] = kp_[i] * (q0[arm_.gadr[i]] - q[arm_.gadr[i]]) + g0[i];
-    }
-    mj_forward(m, d.get());
-    Eigen::VectorXd f(nv);
-    for (int i = 0; i < nv; ++i) f[i] = d->qfrc_passive[i] + d->qfrc_actuator[i] - d->qfrc_bias[i];
-    return f;
-  };
-  mj_resetData(m, d.get());
-  for (int i = 0; i < m->nq; ++i) d->qpos[i] = q0[i];
-  mj_forward(m, d.get());
-  Eigen::MatrixXd mass(nv, nv);
-  mj_fullM(m, mass.data(), d->qM);  // symmetric, so row/column order does not matter
-  Eigen::MatrixXd stiffness(nv, nv);
-  const double eps = 1e-6;
-  for (int j = 0; j < nv; ++j) {  // hinge joints: qpos and dof indices coincide
-    Eigen::VectorXd qp = q0, qm = q0;
-    qp[j] += eps;
-    qm[j] -= eps;
-    stiffness.col(j) = -(force(qp) - force(qm)) / (2 * eps);
-  }
-  const Eigen::MatrixXd k_sym = 0.5 * (stiffness + stiffness.transpose());
-  Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(k_sym, mass);
-  std::vector<double> periods;
-  for (int i = 0; i < nv; ++i) {
-    const double w2 = solver.eigenvalues()[i];
-    periods.push_back(w2 > 0 ? 2 * M_PI / std::sqrt(w2) : INFINITY);
-  }
-  std::sort(periods.rbegin(), periods.rend());
-  return periods;
 }
 
 }  // namespace taskff

@@ -83,6 +83,7 @@ class ArmPlant final : public Plant {
   int links() const { return arm_.links; }
   bool gravity() const { return arm_.gravity; }
   const FeedforwardBasis& basis() const { return basis_; }
+  const std::vector<double>& kp() const { return kp_; }  // K* per joint
   /// The model runs use: shared by every clone (const), or this plant's own copy when the
   /// payload is a task parameter (each run sets its mass).
   const mjModel& model() const { return *Model(); }
@@ -101,13 +102,6 @@ class ArmPlant final : public Plant {
   /// for two links; for N, every relative joint 60° → 105° and the shoulder 0° → 70°
   /// (vertical: −20° → 25°); the payload appended when it is a task parameter.
   Eigen::VectorXd TestMotion() const;
-
-  /// Periods of the undamped linearization at rest at the link angles q (drives held by
-  /// K* at their reference), from MuJoCo's mass matrix and finite differences of its
-  /// forces; sorted from the longest (the lowest mode). ModalPeriods(elbow): a two-link
-  /// arm's, shoulder at 0.
-  std::vector<double> ModalPeriods(const Eigen::Ref<const Eigen::VectorXd>& q) const;
-  std::vector<double> ModalPeriods(double elbow) const;
 
   /// The "bare stepping" baseline of the speed targets: seconds for a plain mj_step
   /// loop of steps() steps on this model with data of its own, with no servo active, from

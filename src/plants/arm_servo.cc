@@ -70,4 +70,72 @@ void ArmPlant::Servo::Callback(const mjModel* /*m*/, mjData* d) {
   }
 }
 
+Eigen::VectorXd ArmPlant::GravityTorque(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(links());
+  if (!arm_.gravity) return g;
+  const mjModel* m = nominal_model_.get();
+  MjDataPtr d(mj_makeData(m));
+  mj_resetData(m, d.get());
+  for (int i = 0; i < links(); ++i) d->qpos[arm_.qadr[i]] = d->qpos[arm_.gadr[i]] = q[i];
+  mj_kinematics(m, d.get());
+  mj_comPos(m, d.get());
+  std::vector<mjtNum> bias(m->nv);
+  mj_rne(m, d.get(), 0, bias.data());  // zero velocity: the gravity forces alone
+  for (int i = 0; i < links(); ++i) g[i] = bias[arm_.qdof[i]];
+  return g;
+}
+
+// ĝ(q_d(t)) at every stage time t = j·h/2 of [0, T] and at the goal, on the nominal model.
+void ArmPlant::GravityTable(Servo* servo) const {
+  const int n = links();
+  const mjModel* m = nominal_model_.get();
+  mjData* d = gravity_data_.get();
+  std::vector<mjtNum> bias(m->nv);
+  auto torques = [&](const double* q, double* out) {
+    for (int i = 0; i < n; ++i) d->qpos[arm_.qadr[i]] = d->qpos[arm_.gadr[i]] = q[i];
+    mj_kinematics(m, d);
+    mj_comPos(m, d);
+    mj_rne(m, d, 0, bias.data());
+    for (int i = 0; i < n; ++i) out[i] = bias[arm_.qdof[i]];
+  };
+  mj_resetData(m, d);
+  const int points = 2 * motion_steps_ + 1;
+  servo->gravity.resize(static_cast<std::size_t>(points) * n);
+  double qd[kMaxArmLinks];
+  for (int j = 0; j < points; ++j) {
+    const double x = std::min(1.0, j * 0.5 * timestep_ / options_.motion_time);
+    const double s = x * x * (3.0 - 2.0 * x);
+    for (int i = 0; i < n; ++i) qd[i] = servo->lambda[i] + (servo->nu[i] - servo->lambda[i]) * s;
+    torques(qd, &servo->gravity[static_cast<std::size_t>(j) * n]);
+  }
+  torques(servo->nu, servo->gravity_goal);
+}
+
+// The servo of task p with the weights u, the arm at its nominal rest at λ (the rotors where
+// the nominal springs hold the links against the nominal gravity), and Y's deflection
+// from the nominal one at rest at the goal.
+void ArmPlant::Prepare(const Eigen::Ref<const Eigen::VectorXd>& p, const double* u, Servo* servo,
+                       double* deflection) {
+  const int n = links();
+  if (payload_model_) {  // the payload of this run: a task parameter
+    if (!(p[np() - 1] >= 0)) throw std::invalid_argument("arm: payload must be ≥ 0");
+    payload_model_->body_mass[arm_.payload_body] = p[np() - 1];
+  }
+  servo->plant = this;
+  servo->weights = u;
+  const Eigen::VectorXd lambda = Start(p), nu = Goal(p);
+  for (int i = 0; i < n; ++i) {
+    servo->lambda[i] = lambda[i];
+    servo->nu[i] = nu[i];
+  }
+  double gamma0[kMaxArmLinks];
+  if (arm_.gravity) GravityTable(servo);
+  for (int i = 0; i < n; ++i) {
+    const double g0 = arm_.gravity ? servo->gravity[i] : 0.0;
+    gamma0[i] = lambda[i] + g0 / nominal_stiffness_[i];
+    deflection[i] = arm_.gravity ? -servo->gravity_goal[i] / nominal_stiffness_[i] : 0.0;
+  }
+  SetInitialState(servo->lambda, gamma0);
+}
+
 }  // namespace taskff

@@ -7,7 +7,7 @@
 #include <stdexcept>
 
 #include "src/numerics/levenberg_marquardt.h"
-#include "src/plants/lm.h"
+#include "src/plants/task_plan.h"
 
 namespace taskff {
 

@@ -1,9 +1,13 @@
 #include "src/plants/plant.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
+
+#include "src/io/parallel.h"
 
 namespace taskff {
 
@@ -135,6 +139,24 @@ void Plant::AddMeasurementNoise(TaskResult* result) {
         "the measured Y (with noise of stddev " + std::to_string(noise_stddev_) + ") is not finite";
     result->y.setConstant(std::numeric_limits<double>::quiet_NaN());
   }
+}
+
+void ForEachTaskParallel(const Plant& model, int count, int threads, const std::string& label,
+                         const std::function<void(Plant*, int)>& fn) {
+  std::vector<std::unique_ptr<Plant>> clones;
+  for (int t = 0; t < std::max(1, threads); ++t) clones.push_back(model.Clone());
+  ParallelFor(count, threads, label, [&](int worker, int i) { fn(clones[worker].get(), i); });
+}
+
+std::optional<double> BareSteppingTask(const Plant& plant) {
+  std::vector<double> t;
+  for (int i = 0; i < 5; ++i) {
+    const std::optional<double> s = plant.TimeBareSteppingTask();
+    if (!s) return std::nullopt;
+    t.push_back(*s);
+  }
+  std::sort(t.begin(), t.end());
+  return t[2];
 }
 
 }  // namespace taskff

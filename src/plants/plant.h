@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -165,6 +166,16 @@ class Plant {
   double noise_stddev_ = 0.0;
   Rng noise_rng_{0};
 };
+
+/// The time of one task at the bare-stepping cost, the median of five measurements, where
+/// the plant can measure it (the arm); nullopt otherwise. The unit of the speed targets.
+std::optional<double> BareSteppingTask(const Plant& plant);
+
+/// Runs fn(plant, i) for every i in [0, count) on `threads` clones of the model, each i once
+/// (ParallelFor, src/io/parallel.h: its progress line and its refusal naming the first failed
+/// i).
+void ForEachTaskParallel(const Plant& model, int count, int threads, const std::string& label,
+                         const std::function<void(Plant*, int)>& fn);
 
 /// Checks a vector's size and finiteness; throws std::invalid_argument naming `what`.
 void CheckVector(const Eigen::Ref<const Eigen::VectorXd>& v, Eigen::Index expected,

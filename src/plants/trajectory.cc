@@ -44,4 +44,9 @@ Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& what) 
   return t;
 }
 
+std::string JointLabel(std::size_t i, std::size_t links) {
+  if (i == 0) return "shoulder";
+  return links == 2 ? "elbow" : "joint " + std::to_string(i + 1);
+}
+
 }  // namespace taskff

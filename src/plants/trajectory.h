@@ -30,4 +30,8 @@ Trajectory ReadTrajectoryCsv(const std::string& path);
 /// text, a row of another width and a cell that is not a number are refused.
 Trajectory ParseTrajectoryCsv(const std::string& text, const std::string& what);
 
+/// Joint i's name (0-based) in plots of an arm of `links` links: the papers' shoulder and
+/// elbow for two links, else shoulder, joint 2, joint 3, ….
+std::string JointLabel(std::size_t i, std::size_t links);
+
 }  // namespace taskff

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "learners/learner.h"
+#include "learners/registry.h"
 #include "src/experiments/experiment.h"
 #include "src/experiments/scene_learner.h"
 #ifdef TASKFF_WITH_RENDER

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "learners/adaptive_affine.h"
-#include "learners/learner.h"
+#include "learners/registry.h"
 #include "src/numerics/rbf.h"
 #include "src/python/bindings.h"
 #include "src/python/convert.h"

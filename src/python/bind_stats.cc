@@ -6,7 +6,7 @@
 #include <string>
 #include <tuple>
 
-#include "src/experiments/results.h"
+#include "src/experiments/run_result.h"
 #include "src/numerics/bootstrap.h"
 #include "src/python/bindings.h"
 #include "src/python/convert.h"

@@ -146,12 +146,12 @@ Json PythonLearner::DoReport() const {
   return ToJson(Call("report"), "learner '" + name_ + "': report()");
 }
 
-Json PythonLearner::State() const {
+Json PythonLearner::DoSaveState() const {
   py::gil_scoped_acquire gil;
   return ToJson(Call("state"), "learner '" + name_ + "': state()");
 }
 
-void PythonLearner::SetState(const Json& state) {
+void PythonLearner::DoLoadState(const Json& state) {
   py::gil_scoped_acquire gil;
   Call("set_state", ToPython(state));
 }

@@ -55,8 +55,8 @@ class PythonLearner final : public Learner {
   void DoExplore(const TaskRecord& task, Probes* probes) override;
   void DoRefine(const TaskRecord& first, Refinement* refinement) const override;
   Json DoReport() const override;
-  Json State() const override;
-  void SetState(const Json& state) override;
+  Json DoSaveState() const override;
+  void DoLoadState(const Json& state) override;
 
  private:
   // Calls instance.method(args...) with the GIL; a Python exception is rethrown as

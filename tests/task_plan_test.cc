@@ -1,4 +1,4 @@
-#include "src/plants/lm.h"
+#include "src/plants/task_plan.h"
 
 #include <gtest/gtest.h>
 
@@ -8,13 +8,13 @@ namespace taskff {
 namespace lm_test {
 namespace {
 
-TEST(MinimizeTask, FindsTheClosedFormOptimumOfAnAffinePlant) {
+TEST(PlanTask, FindsTheClosedFormOptimumOfAnAffinePlant) {
   testing_util::AffinePlant plant(3, 5, 4);
-  LmOptions options;
+  TaskPlanOptions options;
   options.rho = 1e-3;
   options.fd_step = 1e-2;
   const Eigen::Vector2d p(0.6, 0.2);
-  const LmResult r = MinimizeTask(&plant, p, Eigen::VectorXd::Zero(3), options);
+  const TaskPlan r = PlanTask(&plant, p, Eigen::VectorXd::Zero(3), options);
   EXPECT_EQ(r.status, LmStatus::kCostConverged);
   EXPECT_TRUE(r.converged());
   const Eigen::VectorXd u_star = plant.Optimum(p, 1e-3);
@@ -23,18 +23,18 @@ TEST(MinimizeTask, FindsTheClosedFormOptimumOfAnAffinePlant) {
   EXPECT_LT((r.jacobian - plant.G(p)).norm(), 1e-10);  // central differences are exact here
 }
 
-TEST(MinimizeTask, BadOptions) {
+TEST(PlanTask, BadOptions) {
   testing_util::AffinePlant plant(3, 5, 4);
-  LmOptions options;
+  TaskPlanOptions options;
   options.rho = -1;
-  EXPECT_THROW(MinimizeTask(&plant, Eigen::Vector2d(0.5, 0.5), Eigen::VectorXd::Zero(3), options),
+  EXPECT_THROW(PlanTask(&plant, Eigen::Vector2d(0.5, 0.5), Eigen::VectorXd::Zero(3), options),
                std::invalid_argument);
 }
 
 // An affine plant Y = z + G U near U₀, and 100 higher everywhere else: the central
 // differences (step 1e-7) see the affine slope, every Levenberg–Marquardt step (≥ 1e-3 long
 // however damped) leaves the valley and raises the cost. The solver must say so: no descent,
-// not converged (before the one solver, MinimizeTask reported such a run as converged).
+// not converged (before the one solver, PlanTask reported such a run as converged).
 class Valley final : public Plant {
  public:
   Valley() : box_(Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 1), {"p1", "p2"}) {}
@@ -54,12 +54,11 @@ class Valley final : public Plant {
   TaskBox box_;
 };
 
-TEST(MinimizeTask, AllAttemptsFailingIsNoDescentNotConvergence) {
+TEST(PlanTask, AllAttemptsFailingIsNoDescentNotConvergence) {
   Valley plant;
-  LmOptions options;
+  TaskPlanOptions options;
   options.fd_step = 1e-7;
-  const LmResult r =
-      MinimizeTask(&plant, Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Zero(), options);
+  const TaskPlan r = PlanTask(&plant, Eigen::Vector2d(0.5, 0.5), Eigen::Vector2d::Zero(), options);
   EXPECT_EQ(r.status, LmStatus::kNoDescent);
   EXPECT_FALSE(r.converged());
   EXPECT_EQ(r.iterations, 1);

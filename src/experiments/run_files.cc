@@ -1,40 +1,16 @@
-#include "src/experiments/results.h"
+#include "src/experiments/run_files.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <functional>
-#include <numeric>
-#include <sstream>
 #include <stdexcept>
-#include <tuple>
 
 #include "src/io/csv.h"
-#include "src/io/output_folder.h"
-#include "src/io/plot.h"
 #include "src/plants/mujoco_util.h"
+#include "src/plants/trajectory.h"
 #include "taskff_version.h"
 
 namespace taskff {
-
-double RankedR(double r) { return std::isfinite(r) && r > 0 ? r : kDivergedR; }
-
-std::string RCell(double r, int digits, std::string (*format)(double, int)) {
-  if (r == kDivergedR) return "diverged";
-  return format(r, digits);  // NaN: "—"
-}
-
-std::string RField(double r) {
-  if (r == kDivergedR) return "diverged";
-  return std::isnan(r) ? "" : FormatDouble(r);
-}
-
-Json RJson(double r) {
-  if (r == kDivergedR) return "diverged";
-  return std::isnan(r) ? Json() : Json(r);
-}
 
 std::vector<std::string> RunFileNames() {
   std::vector<std::string> names = {"curve.csv",
@@ -80,10 +56,6 @@ std::string PColumns(int np) {
   std::string s;
   for (int i = 0; i < np; ++i) s += ",p" + std::to_string(i + 1);
   return s;
-}
-
-double Mean(const std::vector<double>& v) {
-  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
 }
 
 // heldout.csv (‖Y‖ per held-out task and checkpoint) and heldout_curve.csv (the means).
@@ -205,218 +177,6 @@ Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result) {
               {"tasks_to_90pct_resolution", JsonNumber(resolution)}};
 }
 
-namespace {
-
-// The scene's events as labelled vertical lines of a plot over tasks (none without events).
-std::string EventLines(const Scene& scene) {
-  std::ostringstream gp;
-  for (std::size_t e = 0; e < scene.events.size(); ++e) {
-    const int a = scene.events[e].at;
-    gp << "set arrow from " << a << ", graph 0 to " << a
-       << ", graph 1 nohead dt 2 lw 1.5 lc rgb '#d62728'\n"
-       << "set label 'event " << e + 1 << "' at " << a
-       << ", graph 0.97 offset 0.5, 0 tc rgb '#d62728'\n";
-  }
-  return gp.str();
-}
-
-}  // namespace
-
-std::string JointName(std::size_t i, std::size_t links) {
-  if (i == 0) return "shoulder";
-  return links == 2 ? "elbow" : "joint " + std::to_string(i + 1);
-}
-
-namespace {
-
-// gnuplot's column number of a recorded channel (1-based), from its name.
-std::string ColumnOf(const std::vector<std::string>& columns, const std::string& name) {
-  const auto it = std::find(columns.begin(), columns.end(), name);
-  if (it == columns.end()) throw std::logic_error("the test motion records no '" + name + "'");
-  return std::to_string(it - columns.begin() + 1);
-}
-
-// The lines of one plot, a line per joint: the first solid, the others dashed (dt 2, 3, …).
-std::string JointLines(const std::string& file, std::size_t links,
-                       const std::function<std::string(std::size_t)>& using_of,
-                       const std::function<std::string(std::size_t)>& title_of) {
-  std::string plot = "plot ";
-  for (std::size_t i = 0; i < links; ++i) {
-    plot += (i ? ", '' every ::1 using 1:" : "'" + file + "' every ::1 using 1:") + using_of(i) +
-            " with lines lw 2" + (i ? " dt " + std::to_string(i + 1) : "") + " title '" +
-            title_of(i) + "'";
-  }
-  return plot;
-}
-
-}  // namespace
-
-std::size_t LinksOf(const std::vector<std::string>& motion_columns) {
-  std::size_t links = 0;
-  while (std::find(motion_columns.begin(), motion_columns.end(), "q" + std::to_string(links + 1)) !=
-         motion_columns.end())
-    ++links;
-  return links;
-}
-
-void DrawRunPlots(const std::string& dir, const Scene& scene, const RunResult& result, int np,
-                  const std::vector<std::string>& motion_columns, double motion_time) {
-  std::ostringstream fig5;
-  fig5 << "set title " << GnuplotQuote(scene.name + ": learning curve (online ‖Y‖ per task)")
-       << "\n"
-       << "set xlabel 'task k'\nset ylabel '‖Y‖'\nset logscale y\nset grid\nset key below "
-          "horizontal\n"
-       << EventLines(scene) << "plot 'curve.csv' every ::1 using 1:" << (2 + np)
-       << " with linespoints pt 7 ps 0.4 lw 1 title 'online ‖Y(k)‖'";
-  if (!result.checkpoints.empty()) {
-    fig5 << ", 'heldout_curve.csv' every ::1 using 1:3 with linespoints lw 2 pt 5 title 'held-out "
-            "mean ‖Y‖',"
-         << " 'heldout_curve.csv' every ::1 using 1:2 with lines dt 2 lw 2 title 'held-out mean "
-            "‖Y‖, U = 0'";
-  }
-  Plot(dir, "fig5_learning_curve", fig5.str());
-  const std::size_t links = LinksOf(motion_columns);
-  if (links == 0) return;  // no test motion recorded
-  const std::vector<std::string>& c = motion_columns;
-  const auto index = [](std::size_t i) { return std::to_string(i + 1); };
-  // T marked, and the window after it in which Y is measured shaded.
-  const std::string at = FormatDouble(motion_time);
-  const std::string window =
-      motion_time > 0
-          ? "set object 1 rect from first " + at +
-                ", graph 0 to graph 1, graph 1 fc rgb '#ececec' fs solid 1.0 "
-                "noborder behind\nset arrow 1 from " +
-                at + ", graph 0 to " + at + ", graph 1 nohead dt 3\nset label 1 'T' at " + at +
-                ", graph 0.95 right offset -0.5, 0\nset label 2 'Y measured' at graph 0.97, graph "
-                "0.06 right\n"
-          : "";
-  Plot(dir, "fig6_feedforward",
-       "set title 'learned feedforward u(t), test motion'\nset xlabel 't (s)'\nset ylabel 'u (N "
-       "m)'\nset grid\nset key below horizontal\n" +
-           window +
-           JointLines(
-               "test_motion_learned.csv", links,
-               [&](std::size_t i) { return ColumnOf(c, "u" + index(i)); },
-               [&](std::size_t i) { return JointName(i, links) + " u" + index(i); }));
-  const std::string deformation =
-      "set xlabel 't (s)'\nset ylabel 'joint deformation q − γ (rad)'\nset grid\nset key below "
-      "horizontal\n" +
-      window;
-  for (const auto& [file, name, title] :
-       {std::tuple<const char*, const char*, const char*>{
-            "test_motion_learned.csv", "fig7_deformation_learned", "learned feedforward"},
-        {"test_motion_zero.csv", "fig8_deformation_zero", "zero feedforward"}}) {
-    Plot(dir, name,
-         std::string("set title 'joint deformation, ") + title + "'\n" + deformation +
-             JointLines(
-                 file, links,
-                 [&](std::size_t i) {
-                   return "($" + ColumnOf(c, "q" + index(i)) + "-$" +
-                          ColumnOf(c, "gamma" + index(i)) + ")";
-                 },
-                 [&](std::size_t i) {
-                   return JointName(i, links) + " q" + index(i) + " − γ" + index(i);
-                 }));
-  }
-}
-
-namespace {
-
-// A column of heldout.csv as numbers ("inf" for a diverged task).
-std::vector<double> HeldoutColumn(const CsvTable& t, const std::string& name,
-                                  const std::string& what) {
-  const std::size_t c = t.Column(name, what);
-  std::vector<double> v;
-  for (std::size_t k = 0; k < t.rows.size(); ++k)
-    v.push_back(CsvNumber(t.rows[k][c], what + ": row " + std::to_string(k + 1) + ", " + name));
-  return v;
-}
-
-// Every checkpoint's ‖Y‖ per held-out task from heldout.csv, checked against summary.json's
-// means: the U = 0 column is the one of the checkpoint's plant (the epoch whose mean it
-// reports), and the checkpoint's own column must give its mean.
-void ReadHeldoutNorms(const std::string& dir, const std::string& text,
-                      std::vector<Checkpoint>* checkpoints) {
-  const std::string what = "'" + dir + "/heldout.csv'";
-  const CsvTable t = ParseCsv(text, what);
-  std::vector<std::vector<double>> zero;
-  for (const std::string& name : t.header)
-    if (name.rfind("norm_y0", 0) == 0) zero.push_back(HeldoutColumn(t, name, what));
-  const auto same = [](double a, double b) {
-    return a == b || std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b));
-  };
-  for (Checkpoint& cp : *checkpoints) {
-    cp.norm_y = HeldoutColumn(t, "norm_y_k" + std::to_string(cp.tasks), what);
-    cp.norm_y0.clear();
-    for (const std::vector<double>& z : zero)
-      if (same(Mean(z), cp.mean_y0)) cp.norm_y0 = z;
-    if (cp.norm_y0.empty() || !same(Mean(cp.norm_y), cp.mean_y)) {
-      throw std::invalid_argument(what +
-                                  " does not hold the held-out means summary.json gives at " +
-                                  std::to_string(cp.tasks) + " tasks");
-    }
-  }
-  Checkpoint& last = checkpoints->back();
-  for (std::size_t j = 2; j <= last.refinement.size(); ++j)
-    last.refined_norm_y.push_back(HeldoutColumn(t, "norm_y_refined" + std::to_string(j), what));
-}
-
-RunResult ReadRunFolder(const std::string& dir) {
-  const OutputMarker marker = ReadOutputMarker(dir, OutputKind::kRun);
-  auto read = [&](const std::string& name) {
-    return ParseJson(ReadSealedFile(dir, name, marker), "'" + dir + "/" + name + "'");
-  };  // throws Json::exception for a wrong shape below
-  RunResult r;
-  r.summary = read("summary.json");
-  r.timing = read("timing.json");
-  for (const Json& c : r.summary.at("heldout").at("checkpoints")) {
-    const std::vector<double> v =
-        NormsFromJson(Json::array({c.at("mean_norm_y0"), c.at("mean_norm_y"), c.at("reduction")}));
-    r.checkpoints.push_back(Checkpoint{IntegerAs<int>(c.at("tasks"), "tasks"),
-                                       v[0],
-                                       v[1],
-                                       v[2],
-                                       IntegerAs<int>(c.at("diverged"), "diverged"),
-                                       LearningRuns::FromJson(c.at("plant_runs")),
-                                       {}});
-  }
-  if (r.checkpoints.empty()) throw std::invalid_argument("run folder '" + dir + "': no checkpoint");
-  const Json refinement = r.summary.at("heldout").value("refinement", Json::object());
-  std::vector<double>& by_runs = r.checkpoints.back().refinement;  // keys "1" … "J"
-  by_runs.assign(refinement.size(), NAN);
-  for (std::size_t j = 0; j < by_runs.size(); ++j)
-    by_runs[j] = NormsFromJson(Json::array({refinement.at(std::to_string(j + 1))}))[0];
-  const Json& runs = r.summary.at("plant_runs");
-  r.plant_runs = {LearningRuns::FromJson(runs), IntegerAs<long>(runs.at("heldout"), "heldout")};
-  ReadHeldoutNorms(dir, ReadSealedFile(dir, "heldout.csv", marker), &r.checkpoints);
-  const std::string what = "'" + dir + "/curve.csv'";
-  const CsvTable curve = ParseCsv(ReadSealedFile(dir, "curve.csv", marker), what);
-  const std::size_t norm_y = curve.Column("norm_y", what);
-  for (std::size_t k = 0; k < curve.rows.size(); ++k)  // "inf" for a diverged task
-    r.online_norm_y.push_back(
-        CsvNumber(curve.rows[k][norm_y], what + ": row " + std::to_string(k + 1)));
-  if (r.online_norm_y.size() !=
-      static_cast<std::size_t>(r.summary.at("online").at("tasks").get<int>())) {
-    throw std::invalid_argument(what + " does not hold every task of the run");
-  }
-  return r;
-}
-
-}  // namespace
-
-std::string ReadRunFile(const std::string& dir, const std::string& name) {
-  return ReadSealedFile(dir, name, ReadOutputMarker(dir, OutputKind::kRun));
-}
-
-RunResult LoadRunResult(const std::string& dir) {
-  try {
-    return ReadRunFolder(dir);
-  } catch (const Json::exception& e) {  // a file of the wrong shape: bad input, named
-    throw std::invalid_argument("run folder '" + dir +
-                                "': summary.json or timing.json is damaged (" + e.what() + ")");
-  }
-}
-
 std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::string& dir) {
   char line[512];
   std::string text;
@@ -472,17 +232,6 @@ std::vector<std::string> WriteTestMotionFiles(const std::string& dir, Plant& pla
   WriteTrajectoryCsv(learned, dir + "/test_motion_learned.csv");
   WriteTrajectoryCsv(zero, dir + "/test_motion_zero.csv");
   return learned.columns;
-}
-
-std::optional<double> BareSteppingTask(const Plant& plant) {
-  std::vector<double> t;
-  for (int i = 0; i < 5; ++i) {
-    const std::optional<double> s = plant.TimeBareSteppingTask();
-    if (!s) return std::nullopt;
-    t.push_back(*s);
-  }
-  std::sort(t.begin(), t.end());
-  return t[2];
 }
 
 }  // namespace taskff
