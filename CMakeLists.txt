@@ -69,8 +69,9 @@ target_compile_options(taskff_warnings INTERFACE
 # LM on a plant) < learners/ < experiments (scenes, the run, held-out, checkpoints,
 # results, comparisons, sweeps); rendering sits on plants. An include that runs upward
 # is a link error.
-add_library(taskff_io src/io/cache.cc src/io/csv.cc src/io/files.cc src/io/json_util.cc src/io/parallel.cc
-                      src/io/output_folder.cc src/io/plot.cc src/io/text.cc)
+add_library(taskff_io src/io/cache.cc src/io/csv.cc src/io/files.cc src/io/json_numbers.cc
+                      src/io/json_parse.cc src/io/option_reader.cc src/io/output_folder.cc
+                      src/io/parallel.cc src/io/plot.cc src/io/sealed_json.cc src/io/text.cc)
 target_include_directories(taskff_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(taskff_io PUBLIC cxx_std_17)
 target_link_libraries(taskff_io PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
@@ -141,8 +142,10 @@ add_library(taskff_experiments
   src/experiments/learning_probes.cc
   src/experiments/refinement.cc
   src/experiments/report.cc
+  src/experiments/report_motion.cc
   src/experiments/run_files.cc
   src/experiments/run_folder.cc
+  src/experiments/run_logs.cc
   src/experiments/run_plots.cc
   src/experiments/run_result.cc
   src/experiments/run.cc

@@ -180,7 +180,7 @@ TEST(ArmModelFile, WhatThePlantDoesNotModelIsRefusedWithTheReason) {
       {"link_spring", q1, "<joint name=\"q1\" type=\"hinge\" axis=\"0 0 1\" stiffness=\"5\"/>",
        "joint 'q1' stiffness = 5: a spring on a joint's own angle is not part"},
       {"limited", q1, "<joint name=\"q1\" type=\"hinge\" axis=\"0 0 1\" range=\"-1 1\"/>",
-       "joint 'q1' limited = true: joint limits are not modelled"},
+       "joint 'q1' limited = true: limits are not modelled"},
       {"spring_damping", "<fixed name=\"spring1\" stiffness=\"200\" damping=\"0\"",
        "<fixed name=\"spring1\" stiffness=\"200\" damping=\"3\"",
        "tendon 'spring1' damping = 3: damping on a spring is not modelled"},

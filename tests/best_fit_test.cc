@@ -10,6 +10,7 @@
 #include "src/io/files.h"
 #include "src/plants/arm_plant.h"
 #include "tests/affine_plant.h"
+#include "tests/learn_util.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -18,15 +19,7 @@ namespace {
 
 using testing_util::AffinePlant;
 using testing_util::ErrorOf;
-
-LearnerContext WithModel(const AffinePlant& plant, const std::string& cache = "") {
-  LearnerContext c = LearnerContext::ForPlant(plant);
-  c.model = std::make_shared<AffinePlant>(plant);
-  c.model_id = "affine test plant";
-  c.cache = OfflineCache(cache);
-  c.threads = 2;
-  return c;
-}
+using testing_util::WithAffineModel;
 
 // min_K Σ_i ‖Z_i + G_i K Φ_i‖² + ρ‖KΦ_i‖², written out with explicit Kronecker products:
 // vec(G K Φ) = (Φᵀ ⊗ G) vec(K).
@@ -58,7 +51,7 @@ TEST(BestFit, ReturnsTheLeastSquaresKOfItsTrainingTasksOnAnAffinePlant) {
   // The affine plant has G and Z in the span of a 3 × 3 network of width 0.75; best_fit
   // fits a narrower network (0.5), so the floor is not zero: K* is a real compromise.
   AffinePlant plant(2, 5, 17);
-  const BestFit fit(Options(), WithModel(plant));
+  const BestFit fit(Options(), WithAffineModel(plant));
   const Eigen::MatrixXd expected = LeastSquaresK(plant, fit.network(), fit.training(), 1e-3);
   const double err = (fit.weights() - expected).norm() / expected.norm();
   std::printf(
@@ -84,7 +77,7 @@ TEST(BestFit, FromAHeavilyDampedStartTheDampingFallsAndTheFitConverges) {
   // 4e-12, where no step lowers the cost any more (a stop by no descent, not convergence).
   o["gradient_tolerance"] = 1e-11;
   o["tolerance"] = 0.0;
-  const BestFit fit(o, WithModel(plant));
+  const BestFit fit(o, WithAffineModel(plant));
   const std::vector<double>& mu = fit.report().mu;
   ASSERT_GE(mu.size(), 3u);
   for (std::size_t i = 1; i < mu.size(); ++i) EXPECT_LT(mu[i], mu[i - 1]) << "step " << i;
@@ -98,8 +91,8 @@ TEST(BestFit, FromAHeavilyDampedStartTheDampingFallsAndTheFitConverges) {
 // Restoring a saved state (taskff eval, render) takes K and the report from it: no fit.
 TEST(BestFit, RestoringASavedStateDoesNoOfflineWork) {
   AffinePlant plant(2, 5, 17);
-  const BestFit fit(Options(), WithModel(plant));
-  LearnerContext c = WithModel(plant);
+  const BestFit fit(Options(), WithAffineModel(plant));
+  LearnerContext c = WithAffineModel(plant);
   c.restoring = true;
   BestFit restored(Options(), c);
   EXPECT_EQ(restored.report().iterations, 0);  // nothing was computed
@@ -112,26 +105,26 @@ TEST(BestFit, RestoringASavedStateDoesNoOfflineWork) {
 
 TEST(BestFit, TrainingTasksComeFromTheirOwnSeedInsideTheBox) {
   AffinePlant plant(2, 5, 17);
-  const BestFit a(Options(), WithModel(plant));
+  const BestFit a(Options(), WithAffineModel(plant));
   Json other = Options();
   other["training_seed"] = 1;
-  const BestFit b(other, WithModel(plant));
+  const BestFit b(other, WithAffineModel(plant));
   EXPECT_EQ(a.training().cols(), 60);
   EXPECT_NE(a.training(), b.training());
   EXPECT_GE(a.training().minCoeff(), 0.0);
   EXPECT_LT(a.training().maxCoeff(), 1.0);
-  EXPECT_EQ(a.training(), BestFit(Options(), WithModel(plant)).training());
+  EXPECT_EQ(a.training(), BestFit(Options(), WithAffineModel(plant)).training());
 }
 
 TEST(BestFit, CachedResultIsReadBackIdentically) {
   AffinePlant plant(2, 5, 17);
   const std::string dir =
       testing_util::FreshTempDir("/best_fit_cache_" + std::to_string(::getpid()));
-  const BestFit first(Options(), WithModel(plant, dir));
+  const BestFit first(Options(), WithAffineModel(plant, dir));
   ASSERT_EQ(testing_util::EntriesOf(dir).size(), 1u);
   AffinePlant changed = plant;
   changed.PerturbJacobian(0.5, 3);  // same model_id: the cache must be what answers
-  const BestFit second(Options(), WithModel(changed, dir));
+  const BestFit second(Options(), WithAffineModel(changed, dir));
   EXPECT_EQ(second.weights(), first.weights());
   EXPECT_EQ(second.report().cost, first.report().cost);
   std::filesystem::remove_all(dir);

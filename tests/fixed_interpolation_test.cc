@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "tests/affine_plant.h"
+#include "tests/learn_util.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -14,21 +15,13 @@ namespace {
 
 using testing_util::AffinePlant;
 using testing_util::ErrorOf;
-
-LearnerContext WithModel(const Plant& plant, const std::string& cache_dir = "") {
-  LearnerContext c = LearnerContext::ForPlant(plant);
-  c.model = std::make_shared<AffinePlant>(dynamic_cast<const AffinePlant&>(plant));
-  c.model_id = "affine-11";
-  c.cache = OfflineCache(cache_dir);
-  c.threads = 2;
-  return c;
-}
+using testing_util::WithAffineModel;
 
 const Json kOptions{{"nodes", {3, 3}}, {"width", 0.5}, {"rho", 1e-3}, {"fd_step", 1e-2}};
 
 TEST(FixedInterpolation, ReproducesTheNodeOptimaExactlyAtTheNodes) {
   AffinePlant plant(2, 3, 11);
-  FixedInterpolation learner(kOptions, WithModel(plant));
+  FixedInterpolation learner(kOptions, WithAffineModel(plant));
   const RbfNetwork& net = learner.network();
   for (int j = 0; j < net.size(); ++j) {
     const Eigen::VectorXd q = net.centers().row(j).transpose();
@@ -50,11 +43,11 @@ TEST(FixedInterpolation, CachesTheNodeOptima) {
   const std::string dir = testing_util::FreshTempDir("taskff_cache_test");
   std::filesystem::create_directories(dir);
   AffinePlant plant(2, 3, 11);
-  FixedInterpolation first(kOptions, WithModel(plant, dir));
+  FixedInterpolation first(kOptions, WithAffineModel(plant, dir));
   const std::vector<std::string> files = testing_util::EntriesOf(dir);
   ASSERT_EQ(files.size(), 1u);
   EXPECT_EQ(std::filesystem::path(files[0]).extension(), ".json");
-  FixedInterpolation second(kOptions, WithModel(plant, dir));
+  FixedInterpolation second(kOptions, WithAffineModel(plant, dir));
   EXPECT_EQ(first.weights(), second.weights());  // bit-identical from the cache
 }
 
@@ -63,11 +56,11 @@ TEST(FixedInterpolation, SingularInterpolationAndBadOptions) {
   // A very wide Gaussian makes H numerically singular.
   EXPECT_NE(ErrorOf([&] {
               FixedInterpolation l(Json{{"nodes", {3, 3}}, {"width", 1e4}, {"fd_step", 1e-2}},
-                                   WithModel(plant));
+                                   WithAffineModel(plant));
             }).find("is singular (condition number"),
             std::string::npos);
   EXPECT_EQ(ErrorOf([&] {
-              FixedInterpolation l(Json{{"max_iterations", 0}}, WithModel(plant));
+              FixedInterpolation l(Json{{"max_iterations", 0}}, WithAffineModel(plant));
             }),
             "learner 'fixed_interpolation': option 'max_iterations' = 0: must be ≥ 1");
   EXPECT_EQ(ErrorOf([&] { FixedInterpolation l(Json::object(), LearnerContext::ForPlant(plant)); }),

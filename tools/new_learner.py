@@ -124,9 +124,11 @@ def fail(message: str) -> NoReturn:
 
 
 def add_include(text: str, name: str) -> str:
-    """The include, in the sorted block of learners/*.h includes."""
+    """The include, in the sorted block of learners/*.h includes (not the file's own header,
+    learners/registry.h, which stands first)."""
     lines = text.split("\n")
-    includes = [i for i, l in enumerate(lines) if re.match(r'#include "learners/[a-z0-9_]+\.h"$', l)]
+    includes = [i for i, l in enumerate(lines)
+                if re.match(r'#include "learners/[a-z0-9_]+\.h"$', l) and l != '#include "learners/registry.h"']
     if not includes:
         fail("learners/registry.cc: no '#include \"learners/….h\"' block to add to")
     new = f'#include "learners/{name}.h"'

@@ -26,6 +26,8 @@ bash tools/setup.sh
 echo "== formatting: .clang-format (Google, 100 columns) on every C++ file =="
 if git rev-parse --is-inside-work-tree > /dev/null 2>&1; then
   git ls-files -z '*.h' '*.cc' | xargs -0 clang-format --dry-run --Werror
+  echo "== sizes: no file of src/ or learners/ over 450 lines, no function over 60 =="
+  python3 tools/sizes.py
 fi
 bash tools/configure.sh default
 start=$SECONDS
@@ -43,7 +45,7 @@ TASKFF_CMAKE_BUILD="$PWD/build" "$package/V/bin/pip" install --quiet --no-build-
   'import taskff; print("taskff", taskff.__version__, "imports from", taskff.__file__)')
 rm -rf "$package" build-python src/python/taskff.egg-info
 /usr/bin/python3 -m mypy --config-file pyproject.toml src/python/taskff tools/model_error.py \
-  tools/real_arm_effects.py tools/heldout_subset.py tools/new_learner.py
+  tools/real_arm_effects.py tools/heldout_subset.py tools/new_learner.py tools/sizes.py
 if [ "${TASKFF_QUICK:-0}" = 1 ]; then exit 0; fi
 echo "== a sweep on a one-node Slurm (at ${SECONDS} s) =="
 ctest --preset slurm

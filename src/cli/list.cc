@@ -52,9 +52,7 @@ class List final : public Command {
   CLI::App* Add(CLI::App& app) override {
     CLI::App* l = app.add_subcommand(
         "list", "List the learners, plants or shipped scenes, each with a line on what it is.");
-    l->add_option("what", what_,
-                  "learners, plants, scenes or parameters (the arm's physical values: a Markdown "
-                  "table)")
+    l->add_option("what", what_, "learners, plants, scenes or parameters (of the arm)")
         ->required()
         ->check(CLI::IsMember({"learners", "plants", "scenes", "parameters"}));
     l->add_option("--dir", dir_, "The scenes' folder (default: the source tree's scenes/)");

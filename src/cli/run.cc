@@ -27,11 +27,7 @@ Scene SceneOfCheckpoint(const std::string& dir) {
 // notice says why and the run still succeeds.
 void WriteMotionStrip(const Scene& scene, const std::string& dir) {
 #ifdef TASKFF_WITH_RENDER
-  try {
-    WriteRunStrip(*MakePlant(scene.plant, 0), dir);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "taskff run: no motion_strip.png: %s\n", e.what());
-  }
+  TryWriteRunStrip(*MakePlant(scene.plant, 0), dir, "taskff run");
 #else
   (void)scene;
   (void)dir;

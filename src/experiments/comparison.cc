@@ -225,20 +225,16 @@ Json RefinementJson(const std::vector<double>& rj) {
   return j;
 }
 
-// comparison.csv (deterministic: the same for any --jobs), comparison.md (with the
-// wall-clock seconds, the intervals, the paired differences) and the table as JSON.
-Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
-                          const std::vector<CompareJob>& all, const ComparisonStats& stats) {
-  const std::vector<std::vector<const RunResult*>> by_learner = ByLearner(scene, all);
-  std::ofstream md(out_dir + "/comparison.md");
+// comparison.md's opening and its table's header (R at the scene's columns, the last R,
+// the refinement's R_j, the runs, the tasks to R = 10 and 20, the time).
+void WriteTableHeader(std::ostream& md, const Scene& scene, const ComparisonStats& stats,
+                      std::size_t refined) {
   md << stats.SeedsNote();
   md << "R: the median over " << stats.seeds()
      << " seeds of each seed's held-out R, with its 95 % interval in brackets (a bootstrap "
         "resampling seeds and, within each, held-out tasks: docs/statistics.md).\n\n";
   md << "| learner |";
   for (int at : scene.compare_table_at) md << " R at " << at << " [95 %] |";
-  std::size_t refined = 0;
-  for (const auto& runs : by_learner) refined = std::max(refined, RefinementMedians(runs).size());
   md << " R [95 %] | R min–max |";
   for (std::size_t j = 2; j <= refined; ++j) md << " R_" << j << " (refined) [95 %] |";
   md << " learning runs (median) | tasks to R=10 (median) | tasks to R=20 (median) | time per "
@@ -246,46 +242,66 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
   for (std::size_t i = 0; i < scene.compare_table_at.size() + 6 + (refined ? refined - 1 : 0); ++i)
     md << "---|";
   md << "\n";
+}
+
+std::vector<std::string> TableColumns(std::size_t refined) {
   std::vector<std::string> columns = {"learner_index", "seeds",        "r_median", "r_min",
                                       "r_max",         "r_lo",         "r_hi",     "tasks_to_r10",
                                       "tasks_to_r20",  "learning_runs"};
   for (std::size_t j = 1; j <= refined; ++j) columns.push_back("r_refined_" + std::to_string(j));
-  CsvWriter csv(out_dir + "/comparison.csv", columns);
+  return columns;
+}
+
+// Learner l's row of the table in comparison.md, comparison.csv and the JSON table.
+Json WriteTableRow(std::size_t l, const Scene& scene, const std::vector<CompareJob>& all,
+                   const std::vector<const RunResult*>& runs, const ComparisonStats& stats,
+                   std::size_t refined, std::ostream& md, CsvWriter* csv) {
+  const LearnerSpec& spec = scene.compare_learners[l];
+  std::vector<double> row = ComparisonRow(all, l);
+  row.insert(row.begin(), static_cast<double>(l));
+  const std::vector<double> rj = RefinementMedians(runs);
+  const Estimate last = stats.AtCheckpoint(l, runs.front()->checkpoints.size() - 1);
+  std::vector<std::string> csv_row = {std::to_string(l), FormatDouble(row[1])};
+  AppendRFields(&row[2], &csv_row);
+  csv_row.push_back(last.has_value() ? RField(RankedR(last.lo)) : "");
+  csv_row.push_back(last.has_value() ? RField(RankedR(last.hi)) : "");
+  for (int c : {5, 6, 8}) csv_row.push_back(FormatDouble(row[c]));  // all but the seconds
+  for (std::size_t j = 0; j < refined; ++j) csv_row.push_back(RField(j < rj.size() ? rj[j] : NAN));
+  csv->Row(csv_row);
+  md << "| " << spec.label << " | ";
+  for (int at : scene.compare_table_at) md << IntervalCell(stats.AtTasks(l, at)) << " | ";
+  md << IntervalCell(last) << " | " << RCell(row[3], 4, FormatSignificant) << "–"
+     << RCell(row[4], 4, FormatSignificant) << " | ";
+  for (std::size_t j = 2; j <= refined; ++j) md << IntervalCell(stats.Refined(l, j)) << " | ";
+  md << FormatCount(row[8]) << " | ";
+  for (int c = 5; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
+  return Json{{"label", spec.label},
+              {"name", spec.name},
+              {"reduction_median", RJson(row[2])},
+              {"reduction_min", RJson(row[3])},
+              {"reduction_max", RJson(row[4])},
+              {"reduction_lo", last.has_value() ? RJson(RankedR(last.lo)) : Json()},
+              {"reduction_hi", last.has_value() ? RJson(RankedR(last.hi)) : Json()},
+              {"tasks_to_r10", JsonNumber(row[5])},
+              {"tasks_to_r20", JsonNumber(row[6])},
+              {"seconds", row[7]},
+              {"learning_runs", JsonNumber(row[8])},
+              {"refinement", RefinementJson(rj)}};
+}
+
+// comparison.csv (deterministic: the same for any --jobs), comparison.md (with the
+// wall-clock seconds, the intervals, the paired differences) and the table as JSON.
+Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
+                          const std::vector<CompareJob>& all, const ComparisonStats& stats) {
+  const std::vector<std::vector<const RunResult*>> by_learner = ByLearner(scene, all);
+  std::size_t refined = 0;
+  for (const auto& runs : by_learner) refined = std::max(refined, RefinementMedians(runs).size());
+  std::ofstream md(out_dir + "/comparison.md");
+  WriteTableHeader(md, scene, stats, refined);
+  CsvWriter csv(out_dir + "/comparison.csv", TableColumns(refined));
   Json table = Json::array();
-  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
-    const LearnerSpec& spec = scene.compare_learners[l];
-    std::vector<double> row = ComparisonRow(all, l);
-    row.insert(row.begin(), static_cast<double>(l));
-    const std::vector<double> rj = RefinementMedians(by_learner[l]);
-    const Estimate last = stats.AtCheckpoint(l, by_learner[l].front()->checkpoints.size() - 1);
-    std::vector<std::string> csv_row = {std::to_string(l), FormatDouble(row[1])};
-    AppendRFields(&row[2], &csv_row);
-    csv_row.push_back(last.has_value() ? RField(RankedR(last.lo)) : "");
-    csv_row.push_back(last.has_value() ? RField(RankedR(last.hi)) : "");
-    for (int c : {5, 6, 8}) csv_row.push_back(FormatDouble(row[c]));  // all but the seconds
-    for (std::size_t j = 0; j < refined; ++j)
-      csv_row.push_back(RField(j < rj.size() ? rj[j] : NAN));
-    csv.Row(csv_row);
-    md << "| " << spec.label << " | ";
-    for (int at : scene.compare_table_at) md << IntervalCell(stats.AtTasks(l, at)) << " | ";
-    md << IntervalCell(last) << " | " << RCell(row[3], 4, FormatSignificant) << "–"
-       << RCell(row[4], 4, FormatSignificant) << " | ";
-    for (std::size_t j = 2; j <= refined; ++j) md << IntervalCell(stats.Refined(l, j)) << " | ";
-    md << FormatCount(row[8]) << " | ";
-    for (int c = 5; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
-    table.push_back({{"label", spec.label},
-                     {"name", spec.name},
-                     {"reduction_median", RJson(row[2])},
-                     {"reduction_min", RJson(row[3])},
-                     {"reduction_max", RJson(row[4])},
-                     {"reduction_lo", last.has_value() ? RJson(RankedR(last.lo)) : Json()},
-                     {"reduction_hi", last.has_value() ? RJson(RankedR(last.hi)) : Json()},
-                     {"tasks_to_r10", JsonNumber(row[5])},
-                     {"tasks_to_r20", JsonNumber(row[6])},
-                     {"seconds", row[7]},
-                     {"learning_runs", JsonNumber(row[8])},
-                     {"refinement", RefinementJson(rj)}});
-  }
+  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l)
+    table.push_back(WriteTableRow(l, scene, all, by_learner[l], stats, refined, md, &csv));
   csv.Close();
   const std::vector<RunsSeries> series = ComparisonSeries(scene, by_learner, stats);
   md << "\nHeld-out R (median over seeds [95 % interval]) within a budget of learning runs:\n\n"

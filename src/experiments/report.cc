@@ -10,6 +10,7 @@
 
 #include "learners/registry.h"
 #include "src/experiments/comparison_stats.h"
+#include "src/experiments/report_motion.h"
 #include "src/experiments/run_folder.h"
 #include "src/experiments/run_plots.h"
 #include "src/experiments/run_result.h"
@@ -48,16 +49,6 @@ std::vector<std::string> CurveTasks(const std::string& dir) {
     tasks.push_back(p);
   }
   return tasks;
-}
-
-// Whether a finished run recorded a file (a plant without a test motion records none).
-bool RunHas(const std::string& dir, const std::string& name) {
-  try {
-    ReadRunFile(dir, name);
-    return true;
-  } catch (const std::invalid_argument&) {
-    return false;
-  }
 }
 
 // Refuses runs that are not of the same plant, task sequence and held-out set.
@@ -131,36 +122,13 @@ std::vector<RunsSeries> Series(const std::vector<LoadedRun>& runs) {
   return series;
 }
 
-// The table: a row per checkpoint of any run; a run without that checkpoint shows its last
-// value (marked †) past its end and "—" inside it.
-void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std::string* markdown) {
-  const std::vector<RunsSeries> series = Series(runs);
-  std::vector<std::vector<const RunResult*>> one_seed;
-  std::vector<std::string> labels;
-  std::vector<bool> oracle;
-  for (std::size_t l = 0; l < runs.size(); ++l) {
-    one_seed.push_back({&runs[l].result});
-    labels.push_back(runs[l].run.label);
-    oracle.push_back(series[l].oracle);
-  }
-  const ComparisonStats stats(one_seed, labels, oracle);
+// One row per checkpoint of any run, in Markdown and CSV; a run without that checkpoint
+// shows its last value (marked †) past its end and "—" inside it. True if any is carried.
+bool WriteCheckpointRows(const std::vector<LoadedRun>& runs, const ComparisonStats& stats,
+                         std::ostream& md, std::ostream& csv) {
   std::set<int> at;
   for (const LoadedRun& r : runs)
     for (const Checkpoint& c : r.result.checkpoints) at.insert(c.tasks);
-  std::ostringstream md, csv;
-  md << "R of each run on the shared held-out set, with a 95 % interval over its held-out tasks "
-        "(one seed per run: the interval does not cover the variation between seeds; "
-        "docs/statistics.md).\n\n| tasks |";
-  csv << "tasks";
-  for (const LoadedRun& r : runs) {
-    md << " R " << r.run.label << " (" << r.result.summary.value("name", "") << ") |";
-    csv << ",R_" << r.run.label << ",carried_" << r.run.label << ",R_lo_" << r.run.label << ",R_hi_"
-        << r.run.label;
-  }
-  md << "\n|---|";
-  for (std::size_t i = 0; i < runs.size(); ++i) md << "---|";
-  md << "\n";
-  csv << "\n";
   bool any_carried = false;
   const auto bounds = [](const Estimate& e) {
     return "," + (e.has_value() ? RField(RankedR(e.lo)) : "") + "," +
@@ -190,6 +158,13 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
     md << "\n";
     csv << "\n";
   }
+  return any_carried;
+}
+
+// The rows after the checkpoints: the online reduction, the learning runs, the refinement's
+// R_j, the time.
+void WriteRunRows(const std::vector<LoadedRun>& runs, const ComparisonStats& stats,
+                  std::ostream& md) {
   md << "| online ‖Y‖, first 10 / last 50 tasks (with the excitation) |";
   for (const LoadedRun& r : runs) md << " " << FormatFixed(OnlineReduction(r.result), 2) << " |";
   md << "\n| learning runs (online + probe + offline) |";
@@ -207,6 +182,43 @@ void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std:
   for (const LoadedRun& r : runs)
     md << " " << FormatFixed(r.result.timing.at("total_s").get<double>(), 1) << " |";
   md << "\n";
+}
+
+// One seed a run: the statistics over its held-out tasks.
+ComparisonStats RunStats(const std::vector<LoadedRun>& runs,
+                         const std::vector<RunsSeries>& series) {
+  std::vector<std::vector<const RunResult*>> one_seed;
+  std::vector<std::string> labels;
+  std::vector<bool> oracle;
+  for (std::size_t l = 0; l < runs.size(); ++l) {
+    one_seed.push_back({&runs[l].result});
+    labels.push_back(runs[l].run.label);
+    oracle.push_back(series[l].oracle);
+  }
+  return ComparisonStats(one_seed, labels, oracle);
+}
+
+// The table: main_table.md (the checkpoints, the runs, R within budgets, the pairs) and
+// main_table.csv.
+void WriteTable(const std::string& dir, const std::vector<LoadedRun>& runs, std::string* markdown) {
+  const std::vector<RunsSeries> series = Series(runs);
+  const ComparisonStats stats = RunStats(runs, series);
+  std::ostringstream md, csv;
+  md << "R of each run on the shared held-out set, with a 95 % interval over its held-out tasks "
+        "(one seed per run: the interval does not cover the variation between seeds; "
+        "docs/statistics.md).\n\n| tasks |";
+  csv << "tasks";
+  for (const LoadedRun& r : runs) {
+    md << " R " << r.run.label << " (" << r.result.summary.value("name", "") << ") |";
+    csv << ",R_" << r.run.label << ",carried_" << r.run.label << ",R_lo_" << r.run.label << ",R_hi_"
+        << r.run.label;
+  }
+  md << "\n|---|";
+  for (std::size_t i = 0; i < runs.size(); ++i) md << "---|";
+  md << "\n";
+  csv << "\n";
+  const bool any_carried = WriteCheckpointRows(runs, stats, md, csv);
+  WriteRunRows(runs, stats, md);
   if (any_carried) md << "\n† a shorter run's last value, carried (it ran no more tasks)\n";
   md << "\nHeld-out R [95 % over held-out tasks] within a budget of learning runs (each run's "
         "last checkpoint within it):\n\n"
@@ -277,101 +289,6 @@ void WriteCurves(const std::string& dir, const std::vector<LoadedRun>& runs) {
   Plot(dir, "learning_curves", gp.str(), 1000, 600);
 }
 
-// test_motion.csv: t, then u1, u2, q1 − γ1, q2 − γ2 with zero feedforward and per run;
-// test_motion.png: the feedforward (top) and the elbow's deformation (bottom).
-void WriteTestMotion(const std::string& dir, const std::vector<LoadedRun>& runs) {
-  for (const LoadedRun& r : runs)  // a plant without a test motion records none
-    if (!RunHas(r.run.dir, "test_motion_learned.csv")) return;
-  std::vector<Trajectory> motions = {ReadRunMotion(runs[0].run.dir, "test_motion_zero.csv")};
-  for (const LoadedRun& r : runs)
-    motions.push_back(ReadRunMotion(r.run.dir, "test_motion_learned.csv"));
-  const std::size_t n = LinksOf(motions[0].columns);
-  for (const Trajectory& m : motions) {
-    if (LinksOf(m.columns) != n)
-      throw std::invalid_argument("the runs' test motions are of arms of different links");
-  }
-  std::size_t rows = motions[0].rows();
-  for (const Trajectory& m : motions) rows = std::min(rows, m.rows());
-  // Per motion i (zero feedforward, then each run) 2n columns: u1 … un, then the joints'
-  // deformations dq1 … dqn (q − γ).
-  std::ostringstream csv;
-  csv << "t";
-  for (std::size_t i = 0; i < motions.size(); ++i) {
-    for (const char* channel : {"u", "dq"})
-      for (std::size_t j = 1; j <= n; ++j) csv << "," << channel << j << "_" << i;
-  }
-  csv << "\n";
-  for (std::size_t row = 0; row < rows; ++row) {
-    csv << FormatDouble(motions[0].at(row, motions[0].column("t")));
-    for (const Trajectory& m : motions) {
-      const auto at = [&](const std::string& c) { return m.at(row, m.column(c)); };
-      for (std::size_t j = 1; j <= n; ++j) csv << "," << FormatDouble(at("u" + std::to_string(j)));
-      for (std::size_t j = 1; j <= n; ++j) {
-        const std::string joint = std::to_string(j);
-        csv << "," << FormatDouble(at("q" + joint) - at("gamma" + joint));
-      }
-    }
-    csv << "\n";
-  }
-  WriteFileDurably(dir + "/test_motion.csv", csv.str());
-  const auto u_column = [&](std::size_t i, std::size_t j) { return 2 + 2 * n * i + j; };
-  const auto dq_column = [&](std::size_t i, std::size_t j) { return 2 + 2 * n * i + n + j; };
-  const std::string last = std::to_string(n);  // the papers' elbow: the last joint
-  const Trajectory& zero = motions[0];
-  // The task from the motion itself: the start (q at t = 0), the goal (the reference at the
-  // end), T (the first sample at which the reference has arrived) and Tf (the last).
-  const std::size_t end = rows - 1;
-  std::string start = "[", goal = "[";
-  double motion_time = zero.at(end, zero.column("t"));
-  for (std::size_t j = 1; j <= n; ++j) {
-    const std::size_t qd = zero.column("qd" + std::to_string(j));
-    start += (j > 1 ? ", " : "") +
-             FormatFixed(zero.at(0, zero.column("q" + std::to_string(j))) * 180 / M_PI, 0);
-    goal += (j > 1 ? ", " : "") + FormatFixed(zero.at(end, qd) * 180 / M_PI, 0);
-    for (std::size_t row = 0; row <= end; ++row) {
-      if (zero.at(row, qd) == zero.at(end, qd)) {
-        motion_time = std::min(motion_time, zero.at(row, zero.column("t")));
-        break;
-      }
-    }
-  }
-  const double tf = zero.at(end, zero.column("t"));
-  std::ostringstream window;  // T marked, the window Y is measured in shaded, on each panel
-  window << "set object 1 rect from " << FormatDouble(motion_time) << ", graph 0 to "
-         << FormatDouble(tf) << ", graph 1 fc rgb '#ececec' fs solid 1.0 noborder behind\n"
-         << "set arrow 1 from " << FormatDouble(motion_time) << ", graph 0 to "
-         << FormatDouble(motion_time) << ", graph 1 nohead dt 3\n"
-         << "set label 1 'T' at " << FormatDouble(motion_time)
-         << ", graph 0.95 right offset -0.5, 0\n"
-         << "set label 2 'Y measured' at " << FormatDouble(0.5 * (motion_time + tf))
-         << ", graph 0.93 center\n";
-  std::ostringstream gp;
-  gp << "set datafile separator ','\nset multiplot layout 2,1 title "
-     << GnuplotQuote("the test motion (Figs. 6-8): joints " + start + "]° → " + goal +
-                     "]° in T = " + FormatSignificant(motion_time, 3) + " s")
-     << "\nset grid\nset key below horizontal\nset lmargin 12\nset xrange [0:" << FormatDouble(tf)
-     << "]\n"
-     << window.str() << "set ylabel 'feedforward u (N m)'\nplot ";
-  for (std::size_t i = 1; i < motions.size(); ++i) {
-    const std::string label = runs[i - 1].run.label;
-    for (std::size_t j = 0; j < n; ++j) {
-      gp << (i > 1 || j > 0 ? ", " : "") << (j == 0 ? "'test_motion.csv'" : "''")
-         << " every ::1 using 1:" << u_column(i, j) << " with lines lw 2"
-         << (j > 0 ? " dt " + std::to_string(j + 1) : "") << " lc " << SeriesColor(i) << " title "
-         << GnuplotQuote(label + ": " + JointLabel(j, n) + " u" + std::to_string(j + 1));
-    }
-  }
-  gp << "\nset xlabel 't (s)'\nset ylabel '" << JointLabel(n - 1, n) << " deformation q" << last
-     << " − γ" << last
-     << " (rad)'\nplot 'test_motion.csv' every ::1 using 1:" << dq_column(0, n - 1)
-     << " with lines lw 2 lc " << SeriesColor(0) << " title 'zero feedforward'";
-  for (std::size_t i = 1; i < motions.size(); ++i)
-    gp << ", '' every ::1 using 1:" << dq_column(i, n - 1) << " with lines lw 2 lc "
-       << SeriesColor(i) << " title " << GnuplotQuote(runs[i - 1].run.label);
-  gp << "\nunset multiplot\n";
-  Plot(dir, "test_motion", gp.str(), 1000, 800);
-}
-
 }  // namespace
 
 ReportRun ParseReportRun(const std::string& text) {
@@ -398,10 +315,6 @@ std::vector<std::string> ReportFileNames() {
   return names;
 }
 
-Trajectory ReadRunMotion(const std::string& dir, const std::string& name) {
-  return ParseTrajectoryCsv(ReadRunFile(dir, name), "'" + dir + "/" + name + "'");
-}
-
 std::string WriteRunsReport(const std::string& out_dir, const std::vector<ReportRun>& runs,
                             const std::function<void(OutputFolder&)>& extra_files) {
   std::vector<std::string> inputs;
@@ -418,7 +331,12 @@ std::string WriteRunsReport(const std::string& out_dir, const std::vector<Report
                            "held-out R against the learning runs spent: the same tasks, the same "
                            "held-out set",
                            Series(loaded));
-  WriteTestMotion(out_dir, loaded);
+  std::vector<std::string> labels, dirs;
+  for (const LoadedRun& r : loaded) {
+    labels.push_back(r.run.label);
+    dirs.push_back(r.run.dir);
+  }
+  WriteReportTestMotion(out_dir, labels, dirs);
   if (extra_files) extra_files(folder);
   folder.Seal();
   return markdown;

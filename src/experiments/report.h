@@ -44,7 +44,5 @@ std::string WriteRunsReport(const std::string& out_dir, const std::vector<Report
                             const std::function<void(OutputFolder&)>& extra_files = {});
 /// The files a report writes (its folder's marker lists them).
 std::vector<std::string> ReportFileNames();
-/// A motion file (test_motion_*.csv) of a finished run, checked against its seal.
-Trajectory ReadRunMotion(const std::string& dir, const std::string& name);
 
 }  // namespace taskff

@@ -13,6 +13,7 @@
 #include "src/experiments/heldout_pool.h"
 #include "src/experiments/learning_probes.h"
 #include "src/experiments/run_files.h"
+#include "src/experiments/run_logs.h"
 #include "src/experiments/run_plots.h"
 #include "src/experiments/stop.h"
 #include "src/io/files.h"
@@ -53,15 +54,14 @@ class SceneRun {
   void Open();
   CheckpointState OpenResumable() const;
   void Resume(const CheckpointState& cp);
-  void OpenLogs();
   void CloseLogs();
   void SubmitSnapshotsDue();
   void SwitchPlant(const SceneEvent& event);
   void ApplyEventsDue();
   std::size_t events_applied() const { return heldout_plants_.size() - 1; }
   CheckpointState Snapshot();
-  void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const double seconds[5]);
-  void Explore(const TaskRecord& task, double seconds[5]);
+  void Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome, const TaskTimes& times);
+  void Explore(const TaskRecord& task, TaskTimes* times);
   // What the learner has spent now. An oracle's offline runs are made while it is
   // evaluated, on the held-out workers (they are in the total, TotalRuns): at a checkpoint
   // it has spent those of its construction only, whatever the workers have done by then.
@@ -74,7 +74,6 @@ class SceneRun {
     return r;
   }
   PlantRuns TotalRuns() const;
-  void PrintProgress(double norm_y) const;
   std::vector<Checkpoint> HeldoutResults() const;
   void WriteHeldoutFiles(const std::vector<Checkpoint>& checkpoints) const;
   void WriteTestMotion();
@@ -105,8 +104,7 @@ class SceneRun {
   std::vector<int> slots_;               // one per entry of at_ reached
   std::vector<LearningRuns> slot_runs_;  // what the learner had spent at each
   LearningProbes probes_;
-  std::FILE* curve_ = nullptr;
-  std::FILE* timing_ = nullptr;
+  RunLogs logs_;
   Eigen::VectorXd u_;
   std::vector<std::string> motion_columns_;  // the test motion's channels (none: no test motion)
   const bool tty_ = isatty(fileno(stderr)) != 0;
@@ -144,7 +142,7 @@ SceneRun::SceneRun(const Scene& scene, const RunOptions& options, OutputFolder* 
     Resume(*resumed);
   else
     Open();
-  OpenLogs();
+  logs_.Open(dir_);
   SubmitSnapshotsDue();  // the learner before any task (at = 0)
   ApplyEventsDue();      // an event at task 1
 }
@@ -157,8 +155,7 @@ void SceneRun::Open() {
                  dir_.c_str(), removed);
   }
   folder_->Own(RunFileNames());
-  WriteFileDurably(dir_ + "/curve.csv", "k" + PColumns(plant_->np()) + ",norm_y,norm_u,outcome\n");
-  WriteFileDurably(dir_ + "/timing.csv", "k,propose_us,plant_ms,observe_us,explore_us,probes_ms\n");
+  RunLogs::Create(dir_, plant_->np());
   zero_slots_.push_back(pool_->Submit(nullptr, heldout_plants_[0]));
   probes_.SetLog(dir_ + "/probes.csv", plant_->np());
 }
@@ -198,13 +195,10 @@ void SceneRun::Resume(const CheckpointState& cp) {
   }
   folder_->RemoveTemporaries();  // of a write the kill interrupted
   // The rows after the checkpoint are recomputed; those before must be this run's.
-  const std::string curve = KeepRows(dir_ + "/curve.csv", progress_.tasks_done);
-  CheckCurveRows(
-      dir_, curve, plant_->np(),
+  RunLogs::CutBack(
+      dir_, plant_->np(),
       std::vector<Eigen::VectorXd>(tasks_.begin(), tasks_.begin() + progress_.tasks_done),
       progress_.online_norm_y);
-  WriteFileDurably(dir_ + "/curve.csv", curve);
-  WriteFileDurably(dir_ + "/timing.csv", KeepRows(dir_ + "/timing.csv", progress_.tasks_done));
   const std::string probes = dir_ + "/probes.csv";  // a file only once a probe was made
   if (progress_.probe_runs > 0)
     WriteFileDurably(probes, KeepRows(probes, static_cast<int>(progress_.probe_runs)));
@@ -214,17 +208,8 @@ void SceneRun::Resume(const CheckpointState& cp) {
   probes_.SetLog(probes, plant_->np());
 }
 
-void SceneRun::OpenLogs() {
-  curve_ = std::fopen((dir_ + "/curve.csv").c_str(), "a");
-  timing_ = std::fopen((dir_ + "/timing.csv").c_str(), "a");
-  if (curve_ == nullptr || timing_ == nullptr)
-    throw std::runtime_error("cannot write '" + dir_ + "/curve.csv'");
-}
-
 void SceneRun::CloseLogs() {
-  if (curve_ != nullptr) std::fclose(curve_);
-  if (timing_ != nullptr) std::fclose(timing_);
-  curve_ = timing_ = nullptr;
+  logs_.Close();
   probes_.CloseLog();
 }
 
@@ -280,21 +265,22 @@ CheckpointState SceneRun::Snapshot() {
 
 void SceneRun::LearnTask() {
   const Eigen::VectorXd& p = tasks_[progress_.tasks_done];
+  TaskTimes times;
   const Clock::time_point t0 = Clock::now();
   learner_->Propose(p, u_);
   const Clock::time_point t1 = Clock::now();
   const TaskResult r = plant_->Run(p, u_);
   const Clock::time_point t2 = Clock::now();
   const Outcome outcome = learner_->Observe(p, u_, r);
-  const Clock::time_point t3 = Clock::now();
-  double seconds[5] = {Seconds(t0, t1), Seconds(t1, t2), Seconds(t2, t3), 0, 0};
-  Explore(TaskRecord{p, u_, r}, seconds);
-  Record(p, r.ok() ? r.y.norm() : INFINITY, outcome, seconds);
+  times.propose = Seconds(t0, t1);
+  times.plant = Seconds(t1, t2);
+  times.observe = Seconds(t2, Clock::now());
+  Explore(TaskRecord{p, u_, r}, &times);
+  Record(p, r.ok() ? r.y.norm() : INFINITY, outcome, times);
 }
 
-// The learner's probes after task k (= tasks_done + 1); seconds[3], [4]: the learner's
-// own time in Explore and the probes' plant time.
-void SceneRun::Explore(const TaskRecord& task, double seconds[5]) {
+// The learner's probes after task k (= tasks_done + 1), and their times.
+void SceneRun::Explore(const TaskRecord& task, TaskTimes* times) {
   const long before = probes_.runs();
   const Clock::time_point t0 = Clock::now();
   probes_.Begin(plant_.get(), progress_.tasks_done + 1);
@@ -305,28 +291,19 @@ void SceneRun::Explore(const TaskRecord& task, double seconds[5]) {
     throw;
   }
   probes_.End();
-  seconds[4] = probes_.plant_seconds();
-  seconds[3] = Seconds(t0, Clock::now()) - seconds[4];
+  times->probes = probes_.plant_seconds();
+  times->explore = Seconds(t0, Clock::now()) - times->probes;
   progress_.probe_runs += probes_.runs() - before;
 }
 
-// seconds: propose, plant, observe, explore (less its probes), probes.
 void SceneRun::Record(const Eigen::VectorXd& p, double norm_y, Outcome outcome,
-                      const double seconds[5]) {
+                      const TaskTimes& times) {
   const int k = ++progress_.tasks_done;
-  progress_.physics_s += seconds[1] + seconds[4];
-  progress_.learner_s += seconds[0] + seconds[2] + seconds[3];
+  progress_.physics_s += times.physics();
+  progress_.learner_s += times.learner();
   ++progress_.outcomes[ToString(outcome)];
   progress_.online_norm_y.push_back(norm_y);
-  std::fprintf(curve_, "%d", k);
-  for (Eigen::Index i = 0; i < p.size(); ++i)
-    std::fprintf(curve_, ",%s", FormatDouble(p[i]).c_str());
-  std::fprintf(curve_, ",%s,%s,%s\n", FormatDouble(norm_y).c_str(), FormatDouble(u_.norm()).c_str(),
-               ToString(outcome));
-  std::fflush(curve_);  // a killed run leaves a readable curve up to its last task
-  std::fprintf(timing_, "%d,%.3f,%.4f,%.3f,%.3f,%.4f\n", k, seconds[0] * 1e6, seconds[1] * 1e3,
-               seconds[2] * 1e6, seconds[3] * 1e6, seconds[4] * 1e3);
-  std::fflush(timing_);
+  logs_.Append(k, p, norm_y, u_.norm(), ToString(outcome), times);
 }
 
 void SceneRun::BetweenTasks() {
@@ -337,17 +314,8 @@ void SceneRun::BetweenTasks() {
   ApplyEventsDue();
   const int every = std::max(1, scene_.task_count / (tty_ ? 200 : 10));
   if (options_.progress && (k % every == 0 || k == scene_.task_count))
-    PrintProgress(progress_.online_norm_y.back());
-}
-
-void SceneRun::PrintProgress(double norm_y) const {
-  const std::vector<double>& on = progress_.online_norm_y;
-  const int k = progress_.tasks_done;
-  const int window = std::min(k, 20);
-  const double recent = std::accumulate(on.end() - window, on.end(), 0.0) / window;
-  std::fprintf(stderr, "%staskff run %s: task %d/%d  ‖Y‖ %.4g  mean of last %d %.4g  %.1f s%s",
-               tty_ ? "\r" : "", scene_.name.c_str(), k, scene_.task_count, norm_y, window, recent,
-               Seconds(start_, Clock::now()), tty_ ? "" : "\n");
+    PrintProgress(scene_.name, scene_.task_count, progress_.online_norm_y,
+                  Seconds(start_, Clock::now()), tty_);
 }
 
 RunResult SceneRun::Finish() {
@@ -371,19 +339,11 @@ RunResult SceneRun::Finish() {
                    {"learner", learner_->SaveState()}};
   WriteFileDurably(dir_ + "/learner_state.json",
                    SealJson(kLearnerStateFormat, kLearnerStateVersion, state));
-  result.summary = RunSummary(scene_, result, progress_.outcomes);
-  if (const Json report = learner_->Report(); !report.is_null())
-    result.summary["learner_report"] = report;
-  // What the plant ran with (every physical value: the model file's and the scene's
-  // overrides), at the start and after each event.
-  if (Json p = heldout_plants_.front()->parameters(); !p.is_null())
-    result.summary["plant_parameters"] = p;
-  for (std::size_t e = 0; e < scene_.events.size(); ++e) {
-    result.summary["events"].push_back(EventRecovery(scene_, e, result));
-    if (Json p = e + 1 < heldout_plants_.size() ? heldout_plants_[e + 1]->parameters() : Json();
-        !p.is_null())
-      result.summary["events"].back()["plant_parameters"] = p;
-  }
+  std::vector<Json> plant_parameters;  // of the plant at the start and after each event
+  for (const std::shared_ptr<const Plant>& plant : heldout_plants_)
+    plant_parameters.push_back(plant->parameters());
+  result.summary =
+      RunSummary(scene_, result, progress_.outcomes, learner_->Report(), plant_parameters);
   WriteFileDurably(dir_ + "/summary.json", result.summary.dump(2) + "\n");
   result.timing = Timing(heldout_tail_s, result.plant_runs);
   WriteFileDurably(dir_ + "/timing.json", result.timing.dump(2) + "\n");
@@ -444,31 +404,17 @@ void SceneRun::WriteTestMotion() {
   motion_columns_ = WriteTestMotionFiles(dir_, *heldout_plants_.back()->Clone(), *test, u_);
 }
 
-// The speed target's unit: one task at the bare-stepping cost (where the plant can
-// measure it: the arm), else the measured cost of a run. The budget: the online runs one
-// after another, the probes (run in batches) and the held-out runs spread over the threads.
 Json SceneRun::Timing(double heldout_tail_s, const PlantRuns& runs) const {
-  const double total_s = Seconds(start_, Clock::now());
-  const double physics_s = progress_.physics_s;
-  const double learning_runs = static_cast<double>(runs.learning.online + runs.learning.probe);
-  const double bare_task = BareSteppingTask(*plant_).value_or(physics_s / learning_runs);
-  const double heldout_tasks = static_cast<double>(runs.heldout);
-  const double budget =
-      bare_task * (runs.learning.online + static_cast<double>(runs.learning.probe) / threads_ +
-                   heldout_tasks / threads_);
-  return Json{{"total_s", total_s},
-              {"offline_s", offline_s_},
-              {"model_runs_s", model_counter_ ? model_counter_->seconds() : 0.0},
-              {"physics_s", physics_s},
-              {"learner_s", progress_.learner_s},
-              {"heldout_tail_s", heldout_tail_s},
-              {"run_cost_ms", physics_s / learning_runs * 1e3},
-              {"bare_stepping_task_ms", bare_task * 1e3},
-              {"heldout_tasks", heldout_tasks},
-              {"threads", threads_},
-              {"physics_budget_s", budget},
-              {"ratio_to_physics", (total_s - offline_s_) / budget},
-              {"resumed", options_.resume}};
+  RunTimes t;
+  t.total_s = Seconds(start_, Clock::now());
+  t.offline_s = offline_s_;
+  t.model_runs_s = model_counter_ ? model_counter_->seconds() : 0.0;
+  t.physics_s = progress_.physics_s;
+  t.learner_s = progress_.learner_s;
+  t.heldout_tail_s = heldout_tail_s;
+  t.threads = threads_;
+  t.resumed = options_.resume;
+  return TimingJson(t, runs, BareSteppingTask(*plant_));
 }
 
 }  // namespace

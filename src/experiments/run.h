@@ -1,5 +1,5 @@
 // One run of a scene: the learning loop, the held-out checkpoints, the checkpoint file and
-// the results, in files by concern (heldout_pool.h, checkpoint.h, results.h).
+// the results, in files by concern (heldout_pool.h, checkpoint.h, run_files.h, run_logs.h).
 //
 // RunScene owns the task sequence, the metrics and the files; the plant and the
 // learner know nothing of them. Per task k: U = Propose(p_k), Y = plant(p_k, U),

@@ -96,8 +96,10 @@ void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd
   hc.Close();
 }
 
-Json RunSummary(const Scene& scene, const RunResult& result,
-                const std::map<std::string, int>& outcomes) {
+namespace {
+
+Json Summary(const Scene& scene, const RunResult& result,
+             const std::map<std::string, int>& outcomes) {
   Json checkpoints = Json::array();
   Json reduction_at = Json::object();
   for (const Checkpoint& cp : result.checkpoints) {
@@ -175,6 +177,45 @@ Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result) {
               {"tasks_to_90pct",
                std::isnan(recovered) ? Json("not reached") : Json(static_cast<int>(recovered))},
               {"tasks_to_90pct_resolution", JsonNumber(resolution)}};
+}
+
+}  // namespace
+
+Json RunSummary(const Scene& scene, const RunResult& result,
+                const std::map<std::string, int>& outcomes, const Json& learner_report,
+                const std::vector<Json>& plant_parameters) {
+  Json summary = Summary(scene, result, outcomes);
+  if (!learner_report.is_null()) summary["learner_report"] = learner_report;
+  if (!plant_parameters.empty() && !plant_parameters[0].is_null())
+    summary["plant_parameters"] = plant_parameters[0];
+  for (std::size_t e = 0; e < scene.events.size(); ++e) {
+    summary["events"].push_back(EventRecovery(scene, e, result));
+    if (e + 1 < plant_parameters.size() && !plant_parameters[e + 1].is_null())
+      summary["events"].back()["plant_parameters"] = plant_parameters[e + 1];
+  }
+  return summary;
+}
+
+Json TimingJson(const RunTimes& t, const PlantRuns& runs, std::optional<double> bare) {
+  const double learning_runs = static_cast<double>(runs.learning.online + runs.learning.probe);
+  const double bare_task = bare.value_or(t.physics_s / learning_runs);
+  const double heldout_tasks = static_cast<double>(runs.heldout);
+  const double budget =
+      bare_task * (runs.learning.online + static_cast<double>(runs.learning.probe) / t.threads +
+                   heldout_tasks / t.threads);
+  return Json{{"total_s", t.total_s},
+              {"offline_s", t.offline_s},
+              {"model_runs_s", t.model_runs_s},
+              {"physics_s", t.physics_s},
+              {"learner_s", t.learner_s},
+              {"heldout_tail_s", t.heldout_tail_s},
+              {"run_cost_ms", t.physics_s / learning_runs * 1e3},
+              {"bare_stepping_task_ms", bare_task * 1e3},
+              {"heldout_tasks", heldout_tasks},
+              {"threads", t.threads},
+              {"physics_budget_s", budget},
+              {"ratio_to_physics", (t.total_s - t.offline_s) / budget},
+              {"resumed", t.resumed}};
 }
 
 std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::string& dir) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,11 +41,27 @@ void WriteHeldoutFiles(const std::string& dir, const std::vector<Eigen::VectorXd
                        const std::vector<std::vector<double>>& refined,
                        const std::vector<Checkpoint>& checkpoints);
 
-/// What summary.json holds, less the learner's report and the events (deterministic).
+/// What summary.json holds (deterministic): the scene, R at every checkpoint and the runs
+/// spent, the online figures with the learner's outcomes, the learner's report (unless
+/// null), what the plant ran with (plant_parameters: of the plant at the start, then after
+/// each event; null: the plant lists none) and each event's recovery figures (docs/scenes.md:
+/// scene events).
 Json RunSummary(const Scene& scene, const RunResult& result,
-                const std::map<std::string, int>& outcomes);
-/// The recovery figures of event e (docs/scenes.md: scene events).
-Json EventRecovery(const Scene& scene, std::size_t e, const RunResult& result);
+                const std::map<std::string, int>& outcomes, const Json& learner_report,
+                const std::vector<Json>& plant_parameters);
+
+/// Where a run's time went (s), for timing.json.
+struct RunTimes {
+  double total_s = 0, offline_s = 0, model_runs_s = 0, physics_s = 0, learner_s = 0;
+  double heldout_tail_s = 0;  // waiting for the held-out evaluation after the last task
+  int threads = 1;
+  bool resumed = false;
+};
+/// timing.json: the times, and the speed target's unit — one task at the bare-stepping cost
+/// (bare_task, where the plant can measure it: the arm), else the measured cost of a run —
+/// with the budget it gives: the online runs one after another, the probes (run in batches)
+/// and the held-out runs spread over the threads.
+Json TimingJson(const RunTimes& times, const PlantRuns& runs, std::optional<double> bare_task);
 
 /// A run's figures as text: its scene, R at every checkpoint with the learning runs spent,
 /// the refinement's R_j, the time split and where its results are (what `taskff run`

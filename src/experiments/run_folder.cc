@@ -106,4 +106,17 @@ RunResult LoadRunResult(const std::string& dir) {
   }
 }
 
+bool RunHas(const std::string& dir, const std::string& name) {
+  try {
+    ReadRunFile(dir, name);
+    return true;
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+}
+
+Trajectory ReadRunMotion(const std::string& dir, const std::string& name) {
+  return ParseTrajectoryCsv(ReadRunFile(dir, name), "'" + dir + "/" + name + "'");
+}
+
 }  // namespace taskff

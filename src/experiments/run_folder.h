@@ -6,6 +6,7 @@
 #include <string>
 
 #include "src/experiments/run_result.h"
+#include "src/plants/trajectory.h"
 
 namespace taskff {
 
@@ -19,5 +20,11 @@ RunResult LoadRunResult(const std::string& dir);
 /// is believed (output_folder.h: ReadSealedFile); std::invalid_argument naming the folder
 /// or the file otherwise.
 std::string ReadRunFile(const std::string& dir, const std::string& name);
+
+/// Whether a finished run recorded a file (a plant without a test motion records none).
+bool RunHas(const std::string& dir, const std::string& name);
+/// A recorded motion of a finished run (test_motion_learned.csv, test_motion_zero.csv),
+/// checked against the seal.
+Trajectory ReadRunMotion(const std::string& dir, const std::string& name);
 
 }  // namespace taskff

@@ -11,22 +11,24 @@
 
 namespace taskff {
 
-void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
-                              const std::string& title, const std::vector<RunsSeries>& series) {
-  std::ostringstream csv, gp;
-  csv << "series,learning_runs,reduction,reduction_lo,reduction_hi\n";
-  gp << "set title " << GnuplotQuote(title) << " noenhanced\n"
-     << "set xlabel 'learning runs (online + probe + offline), log scale'\n"
-     << "set ylabel 'held-out R'\nset logscale x\nset grid\nset key below horizontal noenhanced\n";
-  int drawn = 0;
-  double lowest = INFINITY, highest = 0;
+namespace {
+
+std::string ColorOf(const RunsSeries& s, std::size_t i) {
+  return s.color.empty() ? std::to_string(i + 1) : s.color;
+}
+
+// The axes' ranges: x the data's (not gnuplot's decades), y every point, band and R_J.
+// False if nothing was spent (nothing to draw on a log axis).
+bool WriteRanges(const std::vector<RunsSeries>& series, std::ostream& gp, double* highest) {
+  double lowest = INFINITY;
+  *highest = 0;
   for (const RunsSeries& s : series)
     for (const auto& [runs, r] : s.points)
-      if (runs > 0) lowest = std::min(lowest, runs), highest = std::max(highest, runs);
-  if (!std::isfinite(lowest)) return;  // nothing spent: nothing to draw on a log axis
-  gp << "set xrange [" << FormatDouble(lowest / 1.5) << ":" << FormatDouble(highest * 1.5)
-     << "]\n";     // the data's range, not gnuplot's decades
-  double top = 0;  // the y range holds every point, band, oracle line and R_J
+      if (runs > 0) lowest = std::min(lowest, runs), *highest = std::max(*highest, runs);
+  if (!std::isfinite(lowest)) return false;
+  gp << "set xrange [" << FormatDouble(lowest / 1.5) << ":" << FormatDouble(*highest * 1.5)
+     << "]\n";
+  double top = 0;
   for (const RunsSeries& s : series) {
     for (const auto& [runs, r] : s.points)
       if (std::isfinite(r)) top = std::max(top, r);
@@ -36,14 +38,20 @@ void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
       top = std::max(top, s.refinement.back());
   }
   if (top > 0) gp << "set yrange [0:" << FormatDouble(top * 1.08) << "]\n";
-  int label = 0;  // R_J of the learners that refine: a circle at the last point's cost
+  return true;
+}
+
+// R_J of the learners that refine: a circle at the last point's cost, and a note.
+void WriteRefinementLabels(const std::vector<RunsSeries>& series, double highest,
+                           std::ostream& gp) {
+  int label = 0;
   for (std::size_t i = 0; i < series.size(); ++i) {
     const RunsSeries& s = series[i];
     if (s.refinement.size() < 2 || s.points.empty() || s.oracle) continue;
     const double rj = s.refinement.back();
     const double runs = s.points.back().first;
     if (!(rj > 0) || !std::isfinite(rj) || !(runs > 0)) continue;
-    const std::string color = s.color.empty() ? std::to_string(i + 1) : s.color;
+    const std::string color = ColorOf(s, i);
     gp << "set label " << ++label << " "
        << GnuplotQuote("R_" + std::to_string(s.refinement.size()) + " = " +
                        FormatSignificant(rj, 3))
@@ -57,40 +65,61 @@ void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
        << " 'circles: R_J, the held-out tasks after J runs each of the new-task refinement' at "
           "graph 0.01, graph 0.97 left font ',9'\n";
   }
-  int row = 0;  // rows of the CSV written so far, its header not counted
+}
+
+// Series i's rows of the CSV (from *row on) and its plot: an oracle a line at its R, a
+// learner its points and band (none where it spent nothing).
+void WriteSeries(const RunsSeries& s, std::size_t i, const std::string& name, int* row,
+                 std::ostream& csv, std::ostream& gp, bool* banded) {
+  const std::string color = ColorOf(s, i);
+  if (s.oracle) {
+    gp << FormatDouble(s.points.back().second) << " with lines dt 2 lw 2 lc " << color << " title "
+       << GnuplotQuote(s.label + " (oracle: each task on its own)");
+    return;
+  }
+  const int first = *row + 1;  // gnuplot's row numbers count the header as 0
+  for (std::size_t k = 0; k < s.points.size(); ++k) {
+    const auto& [runs, r] = s.points[k];
+    if (!(runs > 0)) continue;
+    const bool has_band = k < s.band.size();
+    csv << i << "," << FormatDouble(runs) << "," << RField(r) << ","
+        << (has_band ? RField(s.band[k].first) : "") << ","
+        << (has_band ? RField(s.band[k].second) : "") << "\n";
+    ++*row;
+  }
+  if (*row < first) {  // nothing spent at any point: nothing of it on a log axis
+    gp << "1/0 notitle";
+    return;
+  }
+  const std::string rows = " every ::" + std::to_string(first) + "::" + std::to_string(*row);
+  if (!s.band.empty()) {
+    *banded = true;
+    gp << GnuplotQuote(name + ".csv") << rows << " using 2:4:5 with filledcurves lc " << color
+       << " notitle, ";
+  }
+  gp << GnuplotQuote(name + ".csv") << rows << " using 2:3 with linespoints lw 2 pt 7 lc " << color
+     << " title " << GnuplotQuote(s.label);
+}
+
+}  // namespace
+
+void PlotReductionAgainstRuns(const std::string& dir, const std::string& name,
+                              const std::string& title, const std::vector<RunsSeries>& series) {
+  std::ostringstream csv, gp;
+  csv << "series,learning_runs,reduction,reduction_lo,reduction_hi\n";
+  gp << "set title " << GnuplotQuote(title) << " noenhanced\n"
+     << "set xlabel 'learning runs (online + probe + offline), log scale'\n"
+     << "set ylabel 'held-out R'\nset logscale x\nset grid\nset key below horizontal noenhanced\n";
+  double highest = 0;
+  if (!WriteRanges(series, gp, &highest)) return;
+  WriteRefinementLabels(series, highest, gp);
+  int drawn = 0, row = 0;  // series drawn; rows of the CSV written, its header not counted
   bool banded = false;
   for (std::size_t i = 0; i < series.size(); ++i) {
     const RunsSeries& s = series[i];
     if (s.points.empty() || (s.oracle && s.points.back().second == kDivergedR)) continue;
-    const std::string color = s.color.empty() ? std::to_string(i + 1) : s.color;
     gp << (drawn++ ? ", " : "plot ");
-    if (s.oracle) {
-      gp << FormatDouble(s.points.back().second) << " with lines dt 2 lw 2 lc " << color
-         << " title " << GnuplotQuote(s.label + " (oracle: each task on its own)");
-      continue;
-    }
-    const int first = row + 1;  // gnuplot's row numbers count the header as 0
-    for (std::size_t k = 0; k < s.points.size(); ++k) {
-      const auto& [runs, r] = s.points[k];
-      if (!(runs > 0)) continue;
-      const bool has_band = k < s.band.size();
-      csv << i << "," << FormatDouble(runs) << "," << RField(r) << ","
-          << (has_band ? RField(s.band[k].first) : "") << ","
-          << (has_band ? RField(s.band[k].second) : "") << "\n";
-      ++row;
-    }
-    if (row < first) {  // nothing spent at any point: nothing of it on a log axis
-      gp << "1/0 notitle";
-      continue;
-    }
-    const std::string rows = " every ::" + std::to_string(first) + "::" + std::to_string(row);
-    if (!s.band.empty()) {
-      banded = true;
-      gp << GnuplotQuote(name + ".csv") << rows << " using 2:4:5 with filledcurves lc " << color
-         << " notitle, ";
-    }
-    gp << GnuplotQuote(name + ".csv") << rows << " using 2:3 with linespoints lw 2 pt 7 lc "
-       << color << " title " << GnuplotQuote(s.label);
+    WriteSeries(s, i, name, &row, csv, gp, &banded);
   }
   gp << "\n";
   WriteFileDurably(dir + "/" + name + ".csv", csv.str());

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/io/enum_names.h"
 #include "src/io/text.h"
 #include "src/plants/arm_options.h"
 #include "src/plants/arm_structure.h"
@@ -91,18 +92,24 @@ const ArmValueRow* FindArmValue(const std::string& name) {
   return nullptr;
 }
 
-const char* RangeRule(ArmRange range) {
-  switch (range) {
-    case R::kPositive:
-    case R::kLimit:
-      return "positive";
-    case R::kNonNegative:
-      return "≥ 0";
-    case R::kDelay:
-      return "in [0, 0.1] s";
-  }
-  return "";
-}
+namespace {
+
+constexpr EnumName<ArmRange> kRangeRules[] = {{R::kPositive, "positive"},
+                                              {R::kNonNegative, "≥ 0"},
+                                              {R::kLimit, "positive"},
+                                              {R::kDelay, "in [0, 0.1] s"}};
+// docs/plant.md's words for where a value is and what the nominal arm has of it.
+constexpr EnumName<ArmElement> kElementTexts[] = {
+    {E::kSpring, "tendon `spring<i>`"}, {E::kRotorJoint, "joint `gamma<i>`"},
+    {E::kLinkJoint, "joint `q<i>`"},    {E::kDrive, "motor `drive<i>`"},
+    {E::kLinkBody, "body of `q<i>`"},   {E::kPayloadBody, "body `payload`"},
+    {E::kPlant, "— (the plant's)"}};
+constexpr EnumName<ArmNominal> kNominalTexts[] = {
+    {N::kFile, "the file's"}, {N::kDropped, "none"}, {N::kLoad, "the scene's"}};
+
+}  // namespace
+
+const char* RangeRule(ArmRange range) { return NameOf(range, kRangeRules); }
 
 bool InRange(ArmRange range, double x) {
   switch (range) {
@@ -161,25 +168,39 @@ double TorqueLimit(const mjModel& m, int a) {
   return limit;
 }
 
+// The rows that are one number of a joint's or a spring's: the model's field and whose
+// index it takes (per joint k).
+enum class Index { kTendon, kLinkDof, kRotorDof };
+const struct {
+  ArmValue value;
+  mjtNum* mjModel::*field;
+  Index index;
+} kFields[] = {{V::kStiffness, &mjModel::tendon_stiffness, Index::kTendon},
+               {V::kRotorInertia, &mjModel::dof_armature, Index::kRotorDof},
+               {V::kDriveDamping, &mjModel::dof_damping, Index::kRotorDof},
+               {V::kLinkDamping, &mjModel::dof_damping, Index::kLinkDof},
+               {V::kLinkFriction, &mjModel::dof_frictionloss, Index::kLinkDof},
+               {V::kRotorFriction, &mjModel::dof_frictionloss, Index::kRotorDof},
+               {V::kLinkArmature, &mjModel::dof_armature, Index::kLinkDof}};
+
+// The field of such a row at joint k, or null for the others.
+mjtNum* Field(mjModel* m, const ArmStructure& arm, ArmValue v, std::size_t k) {
+  for (const auto& f : kFields) {
+    if (f.value != v) continue;
+    const std::vector<int>& at = f.index == Index::kTendon    ? arm.tendon
+                                 : f.index == Index::kLinkDof ? arm.qdof
+                                                              : arm.gdof;
+    return m->*f.field + at[k];
+  }
+  return nullptr;
+}
+
 }  // namespace
 
 double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueRow& r, int i) {
   const std::size_t k = static_cast<std::size_t>(i);
+  if (const mjtNum* field = Field(const_cast<mjModel*>(&m), arm, r.id, k)) return *field;
   switch (r.id) {
-    case V::kStiffness:
-      return m.tendon_stiffness[arm.tendon[k]];
-    case V::kRotorInertia:
-      return m.dof_armature[arm.gdof[k]];
-    case V::kDriveDamping:
-      return m.dof_damping[arm.gdof[k]];
-    case V::kLinkDamping:
-      return m.dof_damping[arm.qdof[k]];
-    case V::kLinkFriction:
-      return m.dof_frictionloss[arm.qdof[k]];
-    case V::kRotorFriction:
-      return m.dof_frictionloss[arm.gdof[k]];
-    case V::kLinkArmature:
-      return m.dof_armature[arm.qdof[k]];
     case V::kTorqueLimit:
       return TorqueLimit(m, arm.actuator[k]);
     case V::kPayload:
@@ -202,48 +223,18 @@ double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueR
       }
       return Across(HingeOf(m, arm, i), at).norm();
     }
-    case V::kStiffening:
-    case V::kDelay:
-    case V::kFrictionVelocity:
-    case V::kCount:
+    default:
       break;
   }
   throw std::logic_error(std::string("ReadModelValue: '") + r.name + "' is not in the model");
 }
 
-void WriteModelValue(mjModel* m, const ArmStructure& arm, const ArmValueRow& r, int i, double x) {
+namespace {
+
+// The values of the bodies: the payload's mass, a link's mass, centre and inertia.
+void WriteBodyValue(mjModel* m, const ArmStructure& arm, const ArmValueRow& r, int i, double x) {
   const std::size_t k = static_cast<std::size_t>(i);
   switch (r.id) {
-    case V::kStiffness:
-      m->tendon_stiffness[arm.tendon[k]] = x;
-      return;
-    case V::kRotorInertia:
-      m->dof_armature[arm.gdof[k]] = x;
-      return;
-    case V::kDriveDamping:
-      m->dof_damping[arm.gdof[k]] = x;
-      return;
-    case V::kLinkDamping:
-      m->dof_damping[arm.qdof[k]] = x;
-      return;
-    case V::kLinkFriction:
-      m->dof_frictionloss[arm.qdof[k]] = x;
-      return;
-    case V::kRotorFriction:
-      m->dof_frictionloss[arm.gdof[k]] = x;
-      return;
-    case V::kLinkArmature:
-      m->dof_armature[arm.qdof[k]] = x;
-      return;
-    case V::kTorqueLimit: {  // the control range is the limit; the force range none
-      const int a = arm.actuator[k];
-      const bool limited = std::isfinite(x);
-      m->actuator_ctrllimited[a] = limited ? 1 : 0;
-      m->actuator_forcelimited[a] = 0;
-      m->actuator_ctrlrange[2 * a] = limited ? -x : 0;
-      m->actuator_ctrlrange[2 * a + 1] = limited ? x : 0;
-      return;
-    }
     case V::kPayload:
       m->body_mass[arm.payload_body] = x;
       return;
@@ -269,14 +260,31 @@ void WriteModelValue(mjModel* m, const ArmStructure& arm, const ArmValueRow& r, 
       for (int d = 0; d < 3; ++d) m->body_inertia[3 * b + d] *= x / now;
       return;
     }
-    case V::kLinkLength:
-    case V::kStiffening:
-    case V::kDelay:
-    case V::kFrictionVelocity:
-    case V::kCount:
+    default:
       break;
   }
   throw std::logic_error(std::string("WriteModelValue: '") + r.name + "' is not set in the model");
+}
+
+}  // namespace
+
+void WriteModelValue(mjModel* m, const ArmStructure& arm, const ArmValueRow& r, int i, double x) {
+  const std::size_t k = static_cast<std::size_t>(i);
+  if (r.element == E::kLinkBody || r.element == E::kPayloadBody) {
+    WriteBodyValue(m, arm, r, i, x);
+  } else if (mjtNum* field = Field(m, arm, r.id, k)) {
+    *field = x;
+  } else if (r.id == V::kTorqueLimit) {  // the control range is the limit; the force range none
+    const int a = arm.actuator[k];
+    const bool limited = std::isfinite(x);
+    m->actuator_ctrllimited[a] = limited ? 1 : 0;
+    m->actuator_forcelimited[a] = 0;
+    m->actuator_ctrlrange[2 * a] = limited ? -x : 0;
+    m->actuator_ctrlrange[2 * a + 1] = limited ? x : 0;
+  } else {
+    throw std::logic_error(std::string("WriteModelValue: '") + r.name +
+                           "' is not set in the model");
+  }
 }
 
 std::string ElementName(const ArmValueRow& r, const mjModel& m, const ArmStructure& arm, int i) {
@@ -366,43 +374,11 @@ void CheckModelValues(const mjModel& m, const ArmStructure& arm, const std::stri
 
 namespace {
 
-const char* ElementText(ArmElement e) {
-  switch (e) {
-    case E::kSpring:
-      return "tendon `spring<i>`";
-    case E::kRotorJoint:
-      return "joint `gamma<i>`";
-    case E::kLinkJoint:
-      return "joint `q<i>`";
-    case E::kDrive:
-      return "motor `drive<i>`";
-    case E::kLinkBody:
-      return "body of `q<i>`";
-    case E::kPayloadBody:
-      return "body `payload`";
-    case E::kPlant:
-      break;
-  }
-  return "— (the plant's)";
-}
-
 // s followed by spaces to `width` characters (UTF-8 code points), at least one.
 std::string Padded(const std::string& s, std::size_t width) {
   const std::size_t chars = static_cast<std::size_t>(
       std::count_if(s.begin(), s.end(), [](char c) { return (c & 0xC0) != 0x80; }));
   return s + std::string(chars < width ? width - chars : 1, ' ');
-}
-
-const char* NominalText(ArmNominal n) {
-  switch (n) {
-    case N::kFile:
-      return "the file's";
-    case N::kDropped:
-      return "none";
-    case N::kLoad:
-      return "the scene's";
-  }
-  return "";
 }
 
 }  // namespace
@@ -412,11 +388,11 @@ std::string ArmValueTableMarkdown() {
   os << "| value | symbol | from the model file | unit | range | nominal arm | a scene sets it | "
         "identified | what |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const ArmValueRow& r : kArmValueTable) {
-    std::string where = ElementText(r.element);
+    std::string where = NameOf(r.element, kElementTexts);
     if (*r.attribute != '\0') where += " `" + std::string(r.attribute) + "`";
     os << "| `" << r.name << "` | " << r.symbol << " | " << where << " | " << r.unit << " | "
        << RangeRule(r.range) << (r.per_joint ? ", per joint" : "") << " | "
-       << NominalText(r.nominal) << " | " << (r.settable ? "yes" : "no") << " | "
+       << NameOf(r.nominal, kNominalTexts) << " | " << (r.settable ? "yes" : "no") << " | "
        << (r.identifiable ? "yes" : "no") << " | " << r.doc << " |\n";
   }
   return os.str();

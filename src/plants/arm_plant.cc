@@ -292,6 +292,39 @@ int ArmPlant::StateSize() const {
   return m->nq + 2 * m->nv + m->na;
 }
 
+// The trajectory's channels, and its row at time t: the state and the servo's q_d, u, τ.
+void ArmPlant::StartRecord(Servo* servo, Trajectory* record) const {
+  record->columns = {"t"};
+  for (const char* channel : {"q", "gamma", "qd", "u", "tau"})
+    for (int i = 0; i < links(); ++i) record->columns.push_back(channel + std::to_string(i + 1));
+  record->values.clear();
+  record->values.reserve(static_cast<std::size_t>(steps_ + 1) * record->columns.size());
+  servo->t_mid = 0.5 * timestep_;
+  AppendRow(*servo, 0.0, record);
+}
+
+void ArmPlant::AppendRow(const Servo& servo, double t, Trajectory* record) const {
+  const int n = links();
+  double tau[kMaxArmLinks], uff[kMaxArmLinks], qd[kMaxArmLinks];
+  servo.Applied(data_.get(), t, tau, uff, qd);
+  record->values.push_back(t);
+  for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.qadr[i]]);
+  for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.gadr[i]]);
+  record->values.insert(record->values.end(), qd, qd + n);
+  record->values.insert(record->values.end(), uff, uff + n);
+  record->values.insert(record->values.end(), tau, tau + n);
+}
+
+// Y's sample at the state now [T 89]: [q − ν; (q − γ) − δ_ν].
+void ArmPlant::Sample(const Servo& servo, const double* deflection, double* y) const {
+  const int n = links();
+  for (int i = 0; i < n; ++i) {
+    const double q = data_->qpos[arm_.qadr[i]];
+    y[i] = q - servo.nu[i];
+    y[n + i] = q - data_->qpos[arm_.gadr[i]] - deflection[i];
+  }
+}
+
 void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection, Trajectory* record,
                          TaskResult* result, std::vector<double>* span_states) {
   const int n = links();
@@ -305,24 +338,7 @@ void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection,
   };
   if (delayed()) servo->commanded.reserve(static_cast<std::size_t>(steps_ + 1) * n);
   command(first_step);
-  auto append_row = [&](double t) {
-    servo->Applied(data_.get(), t, tau, uff, qd);
-    record->values.push_back(t);
-    for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.qadr[i]]);
-    for (int i = 0; i < n; ++i) record->values.push_back(data_->qpos[arm_.gadr[i]]);
-    record->values.insert(record->values.end(), qd, qd + n);
-    record->values.insert(record->values.end(), uff, uff + n);
-    record->values.insert(record->values.end(), tau, tau + n);
-  };
-  if (record != nullptr) {
-    record->columns = {"t"};
-    for (const char* channel : {"q", "gamma", "qd", "u", "tau"})
-      for (int i = 0; i < n; ++i) record->columns.push_back(channel + std::to_string(i + 1));
-    record->values.clear();
-    record->values.reserve(static_cast<std::size_t>(steps_ + 1) * record->columns.size());
-    servo->t_mid = 0.5 * timestep_;
-    append_row(0.0);
-  }
+  if (record != nullptr) StartRecord(servo, record);
   if (span_states != nullptr) span_states->clear();
   const int span_steps = motion_steps_ / basis_.intervals();
   TakeMujocoWarning();  // forget warnings of earlier runs on this thread
@@ -344,16 +360,9 @@ void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection,
       result->message = os.str();
       return;
     }
-    while (next_sample < sample_steps_.size() && sample_steps_[next_sample] == k + 1) {
-      double* y = result->y.data() + 2 * n * next_sample;
-      for (int i = 0; i < n; ++i) {
-        const double q = data_->qpos[arm_.qadr[i]];
-        y[i] = q - servo->nu[i];
-        y[n + i] = q - data_->qpos[arm_.gadr[i]] - deflection[i];
-      }
-      ++next_sample;
-    }
-    if (record != nullptr) append_row((k + 1) * timestep_);
+    for (; next_sample < sample_steps_.size() && sample_steps_[next_sample] == k + 1; ++next_sample)
+      Sample(*servo, deflection, result->y.data() + 2 * n * next_sample);
+    if (record != nullptr) AppendRow(*servo, (k + 1) * timestep_, record);
   }
   if (next_sample != sample_steps_.size()) {
     throw std::logic_error("arm: not every output sample was taken");

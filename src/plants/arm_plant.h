@@ -131,6 +131,9 @@ class ArmPlant final : public Plant {
   /// the state at every knot of [0, T) into *span_states if not null.
   void Integrate(Servo* servo, int first_step, const double* deflection, Trajectory* record,
                  TaskResult* result, std::vector<double>* span_states);
+  void StartRecord(Servo* servo, Trajectory* record) const;
+  void AppendRow(const Servo& servo, double t, Trajectory* record) const;
+  void Sample(const Servo& servo, const double* deflection, double* y) const;
   void SaveState(std::vector<double>* out) const;
   void RestoreState(const double* in);
   int StateSize() const;

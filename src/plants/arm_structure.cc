@@ -209,31 +209,37 @@ void CheckMasses(const mjModel& m, const ArmStructure& arm, const std::string& f
   }
 }
 
+// A value the arm must not have (any but 0), refused with the reason.
+void RefuseNonzero(const std::string& file, const std::string& element, const char* attribute,
+                   double x, const std::string& why) {
+  if (x != 0) RefuseValue(file, element, attribute, FormatShortest(x), why);
+}
+
+void RefuseLimited(const std::string& file, const std::string& element, int limited) {
+  if (limited != 0) RefuseValue(file, element, "limited", "true", "limits are not modelled");
+}
+
 // Springs and limits only where the arm has them.
 void CheckJointsAndTendons(const mjModel& m, const ArmStructure& arm, const std::string& file) {
   for (int j = 0; j < m.njnt; ++j) {
     const std::string joint = Named(m, mjOBJ_JOINT, j, "joint");
-    if (m.jnt_stiffness[j] != 0)
-      RefuseValue(file, joint, "stiffness", FormatShortest(m.jnt_stiffness[j]),
+    RefuseNonzero(file, joint, "stiffness", m.jnt_stiffness[j],
                   "a spring on a joint's own angle is not part of an elastic-joint arm (its "
                   "elasticity is the tendon spring<i> on q<i> − gamma<i>)");
-    if (m.jnt_limited[j] != 0)
-      RefuseValue(file, joint, "limited", "true", "joint limits are not modelled");
+    RefuseLimited(file, joint, m.jnt_limited[j]);
     if (!AllFinite(m.jnt_axis + 3 * j, 3) || !AllFinite(m.jnt_pos + 3 * j, 3))
       RefuseValue(file, joint, "axis, pos", "nan or inf", "must be finite");
   }
   const std::set<int> springs(arm.tendon.begin(), arm.tendon.end());
   for (int t = 0; t < m.ntendon; ++t) {
     const std::string tendon = Named(m, mjOBJ_TENDON, t, "tendon");
-    if (m.tendon_damping[t] != 0)
-      RefuseValue(file, tendon, "damping", FormatShortest(m.tendon_damping[t]),
+    RefuseNonzero(file, tendon, "damping", m.tendon_damping[t],
                   "damping on a spring is not modelled (the arm's viscous friction is "
                   "link_damping and drive_damping)");
-    if (m.tendon_limited[t] != 0)
-      RefuseValue(file, tendon, "limited", "true", "tendon limits are not modelled");
-    if (springs.count(t) == 0 && m.tendon_stiffness[t] != 0)
-      RefuseValue(file, tendon, "stiffness", FormatShortest(m.tendon_stiffness[t]),
-                  "the arm's only springs are spring<i>");
+    RefuseLimited(file, tendon, m.tendon_limited[t]);
+    if (springs.count(t) == 0)
+      RefuseNonzero(file, tendon, "stiffness", m.tendon_stiffness[t],
+                    "the arm's only springs are spring<i>");
   }
 }
 

@@ -79,11 +79,7 @@ py::dict ResultToPython(const RunResult& r) {
 // one-line notice if it cannot be drawn).
 void WriteStrip(const Scene& scene, const std::string& dir) {
 #ifdef TASKFF_WITH_RENDER
-  try {
-    WriteRunStrip(*MakePlant(scene.plant, 0), dir);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "taskff.run: no motion_strip.png: %s\n", e.what());
-  }
+  TryWriteRunStrip(*MakePlant(scene.plant, 0), dir, "taskff.run");
 #else
   (void)scene;
   (void)dir;

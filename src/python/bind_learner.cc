@@ -88,9 +88,7 @@ RbfNetwork MakeRbfNetwork(const py::handle& lower, const py::handle& upper, std:
   return RbfNetwork(box, std::move(nodes), std::move(widths), ParseRbfKernel(kernel));
 }
 
-}  // namespace
-
-void BindLearner(py::module_& m) {
+void BindOutcome(py::module_& m) {
   py::enum_<Outcome> outcome(m, "Outcome", R"doc(
 What a learner's observe did with a task; str(o) is the name curve.csv writes. A Python
 learner's observe may return one, its name ('updated', …) or None (updated).)doc");
@@ -101,7 +99,9 @@ learner's observe may return one, its name ('updated', …) or None (updated).)d
   }
   outcome.attr("__str__") =
       py::cpp_function([](Outcome o) { return std::string(ToString(o)); }, py::is_method(outcome));
+}
 
+void BindRbfNetwork(py::module_& m) {
   py::class_<RbfNetwork>(m, "RbfNetwork", R"doc(
 An RBF network on a uniform grid over a box (the learners' networks; docs/learners.md):
 RbfNetwork(lower, upper, nodes, width, kernel="gaussian"), width one number or one per
@@ -117,7 +117,9 @@ axis. regressor(p) is Φ(p), one entry per node.)doc")
             return VectorArray(n.Regressor(ToVector(p, n.dim(), "p")));
           },
           py::arg("p"), "Φ(p) (size,).");
+}
 
+void BindLearnerContext(py::module_& m) {
   py::class_<LearnerContext>(m, "LearnerContext", R"doc(
 What a learner may know of the set-up: sizes, the task box and, for the model-based
 learners, an offline model plant (possibly with wrong parameters).)doc")
@@ -144,53 +146,60 @@ learners, an offline model plant (possibly with wrong parameters).)doc")
         return "<taskff.LearnerContext np=" + std::to_string(c.np) + " nu=" + std::to_string(c.nu) +
                " ny=" + std::to_string(c.ny) + (c.model ? " with a model>" : ">");
       });
+}
 
-  py::class_<Learner, std::shared_ptr<Learner>>(m, "CppLearner", R"doc(
+// propose, predict and observe, each releasing the GIL while the learner works.
+void BindLearnerCalls(py::class_<Learner, std::shared_ptr<Learner>>* learner) {
+  learner->def(
+      "propose",
+      [](Learner& l, const py::handle& p) {
+        const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
+        Eigen::VectorXd u(l.nu());
+        {
+          py::gil_scoped_release release;
+          l.Propose(pv, u);
+        }
+        return VectorArray(u);
+      },
+      py::arg("p"),
+      "The input to apply for task p (with self-excitation where the learner uses it).");
+  learner->def(
+      "predict",
+      [](const Learner& l, const py::handle& p) {
+        const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
+        Eigen::VectorXd u(l.nu());
+        {
+          py::gil_scoped_release release;
+          l.Predict(pv, u);
+        }
+        return VectorArray(u);
+      },
+      py::arg("p"), "The learned feedforward for p, without excitation. Changes nothing.");
+  learner->def(
+      "observe",
+      [](Learner& l, const py::handle& p, const py::handle& u, const py::handle& y) {
+        const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
+        const Eigen::VectorXd uv = ToVector(u, l.nu(), "u");
+        const TaskResult r = ResultFrom(y, l.ny());
+        Outcome o;
+        {
+          py::gil_scoped_release release;
+          o = l.Observe(pv, uv, r);
+        }
+        return o;
+      },
+      py::arg("p"), py::arg("u"), py::arg("y"),
+      "Learns from task p run with U and measured Y (a Y with NaN: a diverged task). Returns "
+      "the outcome (a taskff.Outcome).");
+}
+
+void BindCppLearner(py::module_& m) {
+  py::class_<Learner, std::shared_ptr<Learner>> learner(m, "CppLearner", R"doc(
 A learner of the C++ registry (taskff.make_learner builds one): propose(p) -> U,
-observe(p, U, Y) -> outcome, predict(p) -> U, its state as a dict.)doc")
-      .def_property_readonly("name", &Learner::name)
+observe(p, U, Y) -> outcome, predict(p) -> U, its state as a dict.)doc");
+  BindLearnerCalls(&learner);
+  learner.def_property_readonly("name", &Learner::name)
       .def_property_readonly("options", [](const Learner& l) { return ToPython(l.options()); })
-      .def(
-          "propose",
-          [](Learner& l, const py::handle& p) {
-            const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
-            Eigen::VectorXd u(l.nu());
-            {
-              py::gil_scoped_release release;
-              l.Propose(pv, u);
-            }
-            return VectorArray(u);
-          },
-          py::arg("p"),
-          "The input to apply for task p (with self-excitation where the learner uses it).")
-      .def(
-          "predict",
-          [](const Learner& l, const py::handle& p) {
-            const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
-            Eigen::VectorXd u(l.nu());
-            {
-              py::gil_scoped_release release;
-              l.Predict(pv, u);
-            }
-            return VectorArray(u);
-          },
-          py::arg("p"), "The learned feedforward for p, without excitation. Changes nothing.")
-      .def(
-          "observe",
-          [](Learner& l, const py::handle& p, const py::handle& u, const py::handle& y) {
-            const Eigen::VectorXd pv = ToVector(p, l.np(), "p");
-            const Eigen::VectorXd uv = ToVector(u, l.nu(), "u");
-            const TaskResult r = ResultFrom(y, l.ny());
-            Outcome o;
-            {
-              py::gil_scoped_release release;
-              o = l.Observe(pv, uv, r);
-            }
-            return o;
-          },
-          py::arg("p"), py::arg("u"), py::arg("y"),
-          "Learns from task p run with U and measured Y (a Y with NaN: a diverged task). Returns "
-          "the outcome (a taskff.Outcome).")
       .def(
           "save_state", [](const Learner& l) { return ToPython(l.SaveState()); },
           "The complete state as a dict, as learner_state.json holds it.")
@@ -219,7 +228,9 @@ observe(p, U, Y) -> outcome, predict(p) -> U, its state as a dict.)doc")
       .def("__deepcopy__",
            [](const Learner& l, py::dict) { return std::shared_ptr<Learner>(l.Clone()); })
       .def("__repr__", [](const Learner& l) { return "<taskff.CppLearner " + l.name() + ">"; });
+}
 
+void BindRegistry(py::module_& m) {
   m.def("make_learner", &MakeLearnerFromPython, py::arg("name"), py::arg("options") = py::none(),
         py::arg("context"), R"doc(
 Builds a registered learner (a C++ one, or one written in Python and registered, or named
@@ -230,6 +241,16 @@ Registers a subclass of taskff.Learner under `name`, so that scenes, taskff.run 
 taskff.compare can name it. Traits from class attributes: model ('none', 'scene' or
 'plant': the offline model it is given) and seeded (it takes a 'seed' option).)doc");
   m.def("learner_names", &LearnerNames, "The registered learners' names, sorted.");
+}
+
+}  // namespace
+
+void BindLearner(py::module_& m) {
+  BindOutcome(m);
+  BindRbfNetwork(m);
+  BindLearnerContext(m);
+  BindCppLearner(m);
+  BindRegistry(m);
 }
 
 }  // namespace taskff::python

@@ -106,15 +106,31 @@ py::array_t<double> RunMany(PlantHandle& handle, const py::handle& p_rows, const
   return MatrixArray(y);
 }
 
+// The plant's runs: one, its trajectory, many on threads.
+void BindRuns(py::class_<PlantHandle, std::shared_ptr<PlantHandle>>* plant) {
+  plant->def("run", &RunOne, py::arg("p"), py::arg("u"), R"doc(
+Runs task p with feedforward U; returns Y (ny,). Raises DivergedError if the motion diverged.)doc");
+  plant->def("trajectory", &RunTrajectory, py::arg("p"), py::arg("u"), R"doc(
+Runs task p with feedforward U; returns the recorded motion as a dict of 1-D arrays, one
+per column (t first; for the arm q1, q2, the rotor angles, torques, ...).)doc");
+  plant->def("run_many", &RunMany, py::arg("P"), py::arg("U"), py::arg("threads") = 0,
+             py::arg("diverged") = "raise", py::arg("seed") = 0, R"doc(
+Runs the tasks P (n, np) with feedforward U (n, nu) on `threads` C++ worker threads (0: all
+cores) with the GIL released; returns Y (n, ny). diverged='raise' raises DivergedError
+naming the first diverged row, 'nan' leaves NaN rows. With measurement noise, task i draws
+its noise from a stream seeded by (seed, i): the result does not depend on threads.)doc");
+}
+
 }  // namespace
 
 void BindPlant(py::module_& m) {
-  py::class_<PlantHandle, std::shared_ptr<PlantHandle>>(m, "Plant", R"doc(
+  py::class_<PlantHandle, std::shared_ptr<PlantHandle>> plant(m, "Plant", R"doc(
 A plant: task parameters p (inside its task box) and a feedforward program U give the
 measured motion error Y. Build one with taskff.make_plant. Arrays are float64; a wrong
 shape, a non-finite entry or a task outside the box is ValueError naming the argument, a
-diverged motion taskff.DivergedError.)doc")
-      .def_property_readonly("name", [](const PlantHandle& h) { return h.plant->name(); })
+diverged motion taskff.DivergedError.)doc");
+  BindRuns(&plant);
+  plant.def_property_readonly("name", [](const PlantHandle& h) { return h.plant->name(); })
       .def_property_readonly(
           "np", [](const PlantHandle& h) { return h.plant->np(); }, "Number of task parameters.")
       .def_property_readonly(
@@ -144,17 +160,6 @@ diverged motion taskff.DivergedError.)doc")
           "parameters", [](const PlantHandle& h) { return ToPython(h.plant->parameters()); },
           "The physical values the plant runs with (the arm's per joint, from its model file "
           "and the overrides), as a dict; None if it has none.")
-      .def("run", &RunOne, py::arg("p"), py::arg("u"), R"doc(
-Runs task p with feedforward U; returns Y (ny,). Raises DivergedError if the motion diverged.)doc")
-      .def("trajectory", &RunTrajectory, py::arg("p"), py::arg("u"), R"doc(
-Runs task p with feedforward U; returns the recorded motion as a dict of 1-D arrays, one
-per column (t first; for the arm q1, q2, the rotor angles, torques, ...).)doc")
-      .def("run_many", &RunMany, py::arg("P"), py::arg("U"), py::arg("threads") = 0,
-           py::arg("diverged") = "raise", py::arg("seed") = 0, R"doc(
-Runs the tasks P (n, np) with feedforward U (n, nu) on `threads` C++ worker threads (0: all
-cores) with the GIL released; returns Y (n, ny). diverged='raise' raises DivergedError
-naming the first diverged row, 'nan' leaves NaN rows. With measurement noise, task i draws
-its noise from a stream seeded by (seed, i): the result does not depend on threads.)doc")
       .def(
           "clone",
           [](const PlantHandle& h) { return std::make_shared<PlantHandle>(h.plant->Clone()); },

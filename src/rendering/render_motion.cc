@@ -230,6 +230,90 @@ MotionStats RenderMotion(const ArmPlant& plant, const Eigen::VectorXd& p, const 
   return RenderMotionPanels(plant, p, panels, out_dir, options);
 }
 
+namespace {
+
+// The render's folder, claimed and cleared, owning its frames (and the video, if inside it).
+void ClaimFrames(const std::string& out_dir, const MotionOptions& options, int frames,
+                 std::optional<OutputFolder>* folder) {
+  if (!options.frames) return;
+  folder->emplace(out_dir, OutputKind::kRender);
+  (*folder)->Clear();  // an earlier render's frames: what is left is this render's
+  std::vector<std::string> own;
+  for (int f = 0; f < frames; ++f) own.push_back(FrameName(f));
+  const std::filesystem::path video(options.video);
+  if (!options.video.empty() && PathWithin(video.parent_path().string(), out_dir) &&
+      PathWithin(out_dir, video.parent_path().string()))
+    own.push_back(video.filename().string());
+  (*folder)->Own(own);
+}
+
+// Every panel's motion, noise-free; a diverged one is refused, naming its feedforward.
+std::vector<Trajectory> PanelMotions(const ArmPlant& plant, const Eigen::VectorXd& p,
+                                     const std::vector<MotionPanel>& panels) {
+  std::unique_ptr<Plant> sim = plant.Clone();
+  sim->SetMeasurementNoise(0.0, 0);
+  std::vector<Trajectory> motions(panels.size());
+  for (std::size_t i = 0; i < panels.size(); ++i) {
+    const TaskResult r = sim->Run(p, panels[i].u, &motions[i]);
+    if (!r.ok())
+      throw std::invalid_argument("the task diverged, nothing to render (feedforward '" +
+                                  panels[i].label + "'): " + r.message);
+  }
+  return motions;
+}
+
+// Every frame of the panels' motions, drawn, read back and handed to the PNG and video
+// encoders; their times into *stats.
+void RenderFrames(const ArmPlant& plant, const Eigen::VectorXd& p,
+                  const std::vector<MotionPanel>& panels, const std::vector<Trajectory>& motions,
+                  const std::string& out_dir, const MotionOptions& options, MotionStats* stats) {
+  const int w = options.render.width, n = static_cast<int>(panels.size());
+  const double tf = plant.options().motion_time + plant.options().observe_time;
+  ArmRenderer renderer(plant, options.render);
+  stats->backend = renderer.backend();
+  const ArmPose goal = GoalPose(plant, p);
+  std::vector<const Trajectory*> shown;
+  for (const Trajectory& m : motions) shown.push_back(&m);
+  renderer.FitTo(MotionPoses(shown, goal, tf));
+  const std::string task = TaskText(plant, p);
+  std::unique_ptr<VideoPipe> video;
+  if (!options.video.empty())
+    video = std::make_unique<VideoPipe>(options.video, options.render.width, options.render.height,
+                                        options.fps);
+  const auto sink = [&](int index, const unsigned char* rgb) {
+    if (options.frames)
+      WritePngBottomUp(out_dir + "/" + FrameName(index), rgb, options.render.width,
+                       options.render.height, options.png);
+    if (video) video->Write(rgb);
+  };
+  EncoderQueue encoder(options.render.width, options.render.height, sink);
+  for (int f = 0; f < stats->frames; ++f) {
+    const double t = f / options.fps;
+    std::vector<unsigned char> frame = encoder.Buffer();
+    const Clock::time_point t0 = Clock::now();
+    for (int i = 0; i < n; ++i) {  // panel i: [i·w/n, (i+1)·w/n)
+      const std::string text =
+          options.overlay ? PanelText(panels, i, t, plant.options().motion_time, task) : "";
+      renderer.Draw(PoseAt(motions[i], t), options.ghost ? &goal : nullptr, text, i * w / n,
+                    (i + 1) * w / n - i * w / n);
+    }
+    renderer.Finish();
+    const Clock::time_point t1 = Clock::now();
+    renderer.Read(&frame);
+    stats->render_s += Seconds(t0, t1);
+    stats->read_s += Seconds(t1, Clock::now());
+    encoder.Push(f, std::move(frame));
+  }
+  encoder.Finish();
+  stats->encode_s = encoder.encode_s();
+  if (video) {
+    video->Finish();
+    stats->video = options.video;
+  }
+}
+
+}  // namespace
+
 MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
                                const std::vector<MotionPanel>& panels, const std::string& out_dir,
                                const MotionOptions& options) {
@@ -248,71 +332,11 @@ MotionStats RenderMotionPanels(const ArmPlant& plant, const Eigen::VectorXd& p,
                                 " frames, more than the limit of " + std::to_string(kMaxFrames));
   }
   std::optional<OutputFolder> folder;  // one writer, and only a render's folder
-  if (options.frames) {
-    folder.emplace(out_dir, OutputKind::kRender);
-    folder->Clear();  // an earlier render's frames: what is left is this render's
-    std::vector<std::string> own;
-    for (int f = 0; f < stats.frames; ++f) own.push_back(FrameName(f));
-    const std::filesystem::path video(options.video);
-    if (!options.video.empty() && PathWithin(video.parent_path().string(), out_dir) &&
-        PathWithin(out_dir, video.parent_path().string()))
-      own.push_back(video.filename().string());
-    folder->Own(own);
-  }
-
-  std::unique_ptr<Plant> sim = plant.Clone();
-  sim->SetMeasurementNoise(0.0, 0);
-  std::vector<Trajectory> motions(panels.size());
-  for (std::size_t i = 0; i < panels.size(); ++i) {
-    const TaskResult r = sim->Run(p, panels[i].u, &motions[i]);
-    if (!r.ok())
-      throw std::invalid_argument("the task diverged, nothing to render (feedforward '" +
-                                  panels[i].label + "'): " + r.message);
-  }
+  ClaimFrames(out_dir, options, stats.frames, &folder);
+  const std::vector<Trajectory> motions = PanelMotions(plant, p, panels);
   stats.simulate_s = Seconds(start, Clock::now());
 
-  ArmRenderer renderer(plant, options.render);
-  stats.backend = renderer.backend();
-  const ArmPose goal = GoalPose(plant, p);
-  std::vector<const Trajectory*> shown;
-  for (const Trajectory& m : motions) shown.push_back(&m);
-  renderer.FitTo(MotionPoses(shown, goal, tf));
-  const std::string task = TaskText(plant, p);
-  std::unique_ptr<VideoPipe> video;
-  if (!options.video.empty())
-    video = std::make_unique<VideoPipe>(options.video, options.render.width, options.render.height,
-                                        options.fps);
-  const auto sink = [&](int index, const unsigned char* rgb) {
-    if (options.frames)
-      WritePngBottomUp(out_dir + "/" + FrameName(index), rgb, options.render.width,
-                       options.render.height, options.png);
-    if (video) video->Write(rgb);
-  };
-  EncoderQueue encoder(options.render.width, options.render.height, sink);
-  for (int f = 0; f < stats.frames; ++f) {
-    const double t = f / options.fps;
-    std::vector<unsigned char> frame = encoder.Buffer();
-    const Clock::time_point t0 = Clock::now();
-    for (int i = 0; i < n; ++i) {  // panel i: [i·w/n, (i+1)·w/n)
-      const std::string text =
-          options.overlay ? PanelText(panels, i, t, plant.options().motion_time, task) : "";
-      renderer.Draw(PoseAt(motions[i], t), options.ghost ? &goal : nullptr, text, i * w / n,
-                    (i + 1) * w / n - i * w / n);
-    }
-    renderer.Finish();
-    const Clock::time_point t1 = Clock::now();
-    renderer.Read(&frame);
-    const Clock::time_point t2 = Clock::now();
-    stats.render_s += Seconds(t0, t1);
-    stats.read_s += Seconds(t1, t2);
-    encoder.Push(f, std::move(frame));
-  }
-  encoder.Finish();
-  stats.encode_s = encoder.encode_s();
-  if (video) {
-    video->Finish();
-    stats.video = options.video;
-  }
+  RenderFrames(plant, p, panels, motions, out_dir, options, &stats);
   if (folder) folder->Seal();
   stats.total_s = Seconds(start, Clock::now());
   return stats;
@@ -371,6 +395,14 @@ bool WriteRunStrip(const Plant& plant, const std::string& dir) {
   RenderMotionStrip(*arm, *test, {{"learned", &learned}, {"zero feedforward", &zero}},
                     dir + "/motion_strip.png");
   return true;
+}
+
+void TryWriteRunStrip(const Plant& plant, const std::string& dir, const std::string& who) {
+  try {
+    WriteRunStrip(plant, dir);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: no motion_strip.png: %s\n", who.c_str(), e.what());
+  }
 }
 
 }  // namespace taskff

@@ -92,6 +92,9 @@ int RenderMotionStrip(const ArmPlant& plant, const Eigen::VectorXd& p,
 /// for a plant that is not the arm or has no test motion. Throws like RenderMotionStrip
 /// (and std::runtime_error for a missing recording).
 bool WriteRunStrip(const Plant& plant, const std::string& dir);
+/// The same as a picture, not a result: if it cannot be drawn, a one-line notice on stderr
+/// says why ("WHO: no motion_strip.png: …") and nothing is thrown.
+void TryWriteRunStrip(const Plant& plant, const std::string& dir, const std::string& who);
 /// The goal pose of task p, at rest: q = ν, and γ where the springs hold the links
 /// against gravity (γ = ν for a horizontal arm).
 ArmPose GoalPose(const ArmPlant& plant, const Eigen::VectorXd& p);
