@@ -2,8 +2,8 @@
 // experiment; a run (run.h) learns its task sequence and measures the held-out set
 // (heldout_pool.h), writing checkpoints (checkpoint.h) and results (run_files.h,
 // run_plots.h; a run read back: run_folder.h); a saved learner is restored from its state
-// (saved_learner.h); comparisons (comparison.h) and sweeps (sweep.h) are many runs. The layer includes learners/, plants, numerics and io,
-// never rendering or the program.
+// (saved_learner.h); comparisons (comparison.h) and sweeps (sweep.h) are many runs. The layer
+// includes learners/, plants, numerics and io, never rendering or the program.
 #pragma once
 
 #include "src/experiments/checkpoint.h"
