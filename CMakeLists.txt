@@ -71,7 +71,8 @@ target_compile_options(taskff_warnings INTERFACE
 # is a link error.
 add_library(taskff_io src/io/cache.cc src/io/csv.cc src/io/files.cc src/io/json_numbers.cc
                       src/io/json_parse.cc src/io/option_reader.cc src/io/output_folder.cc
-                      src/io/parallel.cc src/io/plot.cc src/io/sealed_json.cc src/io/text.cc)
+                      src/io/parallel.cc src/io/plot.cc src/io/sealed_json.cc src/io/stop.cc
+                      src/io/text.cc)
 target_include_directories(taskff_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_features(taskff_io PUBLIC cxx_std_17)
 target_link_libraries(taskff_io PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads
@@ -103,6 +104,7 @@ add_library(taskff_plants
   src/plants/arm_plant.cc
   src/plants/arm_servo.cc
   src/plants/arm_structure.cc
+  src/plants/channel_map_plant.cc
   src/plants/counting_plant.cc
   src/plants/task_plan.cc
   src/plants/identification.cc
@@ -123,6 +125,7 @@ add_library(taskff_learners
   learners/fixed_interpolation.cc
   learners/learner.cc
   learners/learner_toolkit.cc
+  learners/model_plans.cc
   learners/node_optima.cc
   learners/probed_gauss_newton.cc
   learners/identified_model.cc
@@ -156,7 +159,6 @@ add_library(taskff_experiments
   src/experiments/scene_learner.cc
   src/experiments/sweep.cc
   src/experiments/sweep_run.cc
-  src/experiments/stop.cc
   src/experiments/sweep_collect.cc
   src/experiments/tasks.cc
 )

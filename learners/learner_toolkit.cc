@@ -64,7 +64,8 @@ RbfNetwork ReadRbfOptions(OptionReader* r, const LearnerContext& c) {
 
 void GaussNewtonRefinement(Eigen::MatrixXd g, double rho, double mu,
                            const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-                           Refinement* refinement) {
+                           Refinement* refinement, bool adaptive) {
+  const double mu0 = mu;
   const auto cost = [rho](const Eigen::VectorXd& y, const Eigen::VectorXd& v) {
     return y.squaredNorm() + rho * v.squaredNorm();
   };
@@ -79,6 +80,7 @@ void GaussNewtonRefinement(Eigen::MatrixXd g, double rho, double mu,
     if (step.norm() > 1e-6 * (1 + best_u.norm()))
       g += (r.y - best_y - g * step) * step.transpose() / step.squaredNorm();
     const double c = cost(r.y, next_u);
+    if (adaptive) mu = c < best_cost ? std::max(mu0, mu / 3) : 4 * std::max(mu, 1e-12);
     if (c < best_cost) best_u = next_u, best_y = r.y, best_cost = c;
   }
 }

@@ -56,9 +56,11 @@ RbfNetwork ReadRbfOptions(OptionReader* reader, const LearnerContext& context);
 /// from the best point b so far (the lowest ‖Y‖² + ρ‖U‖²), with Ĝ = g at first and updated
 /// after every step by Broyden's rule [S 50], Ĝ += (ΔY − ĜΔU) ΔUᵀ / ‖ΔU‖² (not after a step
 /// too short for the secant to be above round-off). Stops when a run diverges.
+/// With `adaptive` (SPEC §11 (b): model-based ILC under model error), μ grows × 4 after a
+/// run that is not better and falls ÷ 3 (to the given μ at least) after one that is.
 void GaussNewtonRefinement(Eigen::MatrixXd g, double rho, double mu,
                            const Eigen::Ref<const Eigen::VectorXd>& u, const TaskResult& first,
-                           Refinement* refinement);
+                           Refinement* refinement, bool adaptive = false);
 
 /// The self-excitation ξ(k) of [T 53]: uniform, |ξ_i(k)| ≤ amplitude / k, a pure
 /// function of (seed, k), so it needs no saved state. Allocates nothing.

@@ -20,6 +20,7 @@ constexpr int kCarrySample = 1000;  // points of the box that carry K over to a 
 struct ProbedGaussNewton::Config {
   Json options;
   double rho = 0, mu = 0, ridge = 0, forgetting = 1, fd_step = 0, refine_mu = 0;
+  double dead_ridge = 0, dead_threshold = kDeadInput;
   int solve_every = 1;
   std::vector<Stage> stages;
 
@@ -35,6 +36,11 @@ struct ProbedGaussNewton::Config {
     f.fd_step = r.Number("fd_step", 1e-3, "positive", Positive);
     f.solve_every = r.Integer("solve_every", 1, 1, 100000);
     f.refine_mu = r.Number("refine_mu", 1e-8, "≥ 0", NonNegative);
+    if (r.Raw("dead_ridge") != nullptr)  // recorded only when given
+      f.dead_ridge = r.Number("dead_ridge", 0.0, "≥ 0", NonNegative);
+    if (r.Raw("dead_threshold") != nullptr)
+      f.dead_threshold = r.Number("dead_threshold", kDeadInput, "in (0, 1)",
+                                  [](double x) { return x > 0 && x < 1; });
     if (f.rho + f.refine_mu <= 0) r.Fail("refine_mu", f.refine_mu, "rho + refine_mu must be > 0");
     const Json stages = f.ParseStages(&r, c);
     f.options = r.Finish();
@@ -76,6 +82,8 @@ ProbedGaussNewton::ProbedGaussNewton(Config c, const LearnerContext& context, st
       forgetting_(c.forgetting),
       fd_step_(c.fd_step),
       refine_mu_(c.refine_mu),
+      dead_ridge_(c.dead_ridge),
+      dead_threshold_(c.dead_threshold),
       solve_every_(c.solve_every),
       stages_(std::move(c.stages)),
       net_(stages_.front().net),
@@ -133,7 +141,19 @@ void ProbedGaussNewton::Solve() {
     z = y_[k];
     z.noalias() -= j_[k] * u_[k];
     const double s = std::sqrt(w);
-    solver.Add(s * phi, j_[k], s * z);
+    const std::vector<int> dead = dead_ridge_ > 0 ? DeadInputs(j_[k]) : std::vector<int>();
+    if (dead.empty()) {
+      solver.Add(s * phi, j_[k], s * z);
+      continue;
+    }
+    // Its dead inputs pulled towards 0: rows √ρ_d e_iᵀ below Ĝ_k, zeros below Ẑ_k.
+    Eigen::MatrixXd g = Eigen::MatrixXd::Zero(ny() + static_cast<int>(dead.size()), nu());
+    Eigen::VectorXd zz = Eigen::VectorXd::Zero(g.rows());
+    g.topRows(ny()) = j_[k];
+    zz.head(ny()) = s * z;
+    for (std::size_t d = 0; d < dead.size(); ++d)
+      g(ny() + static_cast<int>(d), dead[d]) = std::sqrt(dead_ridge_);
+    solver.Add(s * phi, g, zz);
   }
   solver.Solve(CertaintyEquivalentOptions{rho_, mu_, ridge_}, k_, &k_);  // K kept if it fails
 }
@@ -180,12 +200,19 @@ void ProbedGaussNewton::DoRefine(const TaskRecord& first, Refinement* refinement
   GaussNewtonRefinement(j_[nearest], rho_, refine_mu_, first.u, first.result, refinement);
 }
 
+std::vector<int> ProbedGaussNewton::DeadInputs(const Eigen::MatrixXd& j) const {
+  const Eigen::VectorXd norms = j.colwise().norm().transpose();
+  const double largest = norms.maxCoeff();
+  std::vector<int> dead;
+  for (int i = 0; i < nu(); ++i)
+    if (norms[i] <= dead_threshold_ * largest) dead.push_back(i);
+  return dead;
+}
+
 Json ProbedGaussNewton::DoReport() const {
   int dead_tasks = 0, dead_max = 0;
   for (const Eigen::MatrixXd& j : j_) {
-    const Eigen::VectorXd norms = j.colwise().norm().transpose();
-    const double largest = norms.maxCoeff();
-    const int dead = static_cast<int>((norms.array() <= kDeadInput * largest).count());
+    const int dead = static_cast<int>(DeadInputs(j).size());
     dead_tasks += dead > 0 ? 1 : 0;
     dead_max = std::max(dead_max, dead);
   }
@@ -196,7 +223,8 @@ Json ProbedGaussNewton::DoReport() const {
                      " measured Jacobians have inputs with no effect (up to " +
                      std::to_string(dead_max) + " of " + std::to_string(nu()) +
                      "): the plant is not smooth there (a saturated drive or a stuck joint), "
-                     "its probes measured secants, and those weights move by rho and mu alone";
+                     "its probes measured secants, and those weights move by rho and mu alone" +
+                     std::string(dead_ridge_ > 0 ? " and dead_ridge, which pulls them to 0" : "");
   }
   return report;
 }

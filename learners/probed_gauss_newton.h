@@ -20,6 +20,10 @@
 //                 + ε‖K − K_old‖²_F                     (src/numerics/certainty_equivalent.h)
 // μ bounds the step where a task's linearization, made at an older K, no longer holds (an
 // LM damping, as in [T 48]); λ < 1 forgets old linearizations. A task costs NU + 1 runs.
+// A dead input of a task (its column of J_k at most dead_threshold of the largest: a drive
+// saturated over that weight's support, a joint stuck by friction) says nothing of its slope;
+// with dead_ridge ρ_d > 0 the task adds ρ_d (KΦ_k)_i² for each, pulling that weight of the
+// feedforward back from the saturation that killed it (SPEC §11).
 //
 // Growth (option "stages"): from the task counts given, the network is a finer one (e.g.
 // 45 → 112 → 225 nodes); K is carried over by least squares on the feedforward the
@@ -33,7 +37,7 @@
 //
 // Options: kernel, nodes, width (the first network); rho (ρ), mu (μ), ridge (ε),
 // forgetting (λ), fd_step (h), solve_every, stages ([{"at": tasks, "nodes": […],
-// "width": w}, …], in task order), refine_mu (μ_r).
+// "width": w}, …], in task order), refine_mu (μ_r), dead_ridge (ρ_d), dead_threshold.
 #pragma once
 
 #include <utility>
@@ -95,7 +99,11 @@ class ProbedGaussNewton final : public LearnerBase<ProbedGaussNewton> {
   void GrowTo(std::size_t stage);
   int Nearest(const Eigen::Ref<const Eigen::VectorXd>& p) const;
 
+  // A measured Jacobian's dead inputs: columns of at most dead_threshold of its largest.
+  std::vector<int> DeadInputs(const Eigen::MatrixXd& j) const;
+
   double rho_, mu_, ridge_, forgetting_, fd_step_, refine_mu_;
+  double dead_ridge_, dead_threshold_;  // ρ_d on a task's dead inputs (0: none), and "dead"
   int solve_every_;
   std::vector<Stage> stages_;  // stages_[0]: the first network, at 0
   // State.

@@ -26,8 +26,13 @@ struct ArmSpec {
   std::vector<double> link_damping{0, 0};
   std::vector<double> link_friction{0, 0}, rotor_friction{0, 0};  // Coulomb (frictionloss)
   std::vector<double> link_armature;  // inertia on q<i> itself (its joint's armature; 0 if absent)
-  std::vector<double> force_limit;    // the drives' forcerange ±this (none where 0 or absent)
-  double payload = 0;                 // a point mass at the tip (a body "payload")
+  // Passive joints (SPEC §11), per link, none where 0 or absent: a hinge flex<i> at this
+  // fraction of the link's length, with its spring and damper; a gear between rotor and link
+  // of this inertia, with the motor-side spring (the arm-side is `stiffness`) and damping.
+  std::vector<double> flex_at, flex_stiffness, flex_damping;
+  std::vector<double> gear_inertia, gear_stiffness, gear_damping;
+  std::vector<double> force_limit;  // the drives' forcerange ±this (none where 0 or absent)
+  double payload = 0;               // a point mass at the tip (a body "payload")
   bool vertical = false;  // hinge axes along -y, gravity (0 0 -9.81): moves in x-z, loaded
   bool payload_body = true;
   double gravity = 9.81;
@@ -50,26 +55,44 @@ inline std::string ArmXml(const ArmSpec& a) {
     << "<camera name=\"oblique\" pos=\"0.5 -6 2\" xyaxes=\"1 0 0 0 0.3 0.95\"/>\n"
     << "<camera name=\"top\" pos=\"0.5 0.5 8\" xyaxes=\"1 0 0 0 1 0\"/>\n";
   std::string close;
-  double offset = 0;  // the body's position along its parent's x
+  double offset = 0;                                  // the body's position along its parent's x
+  const auto rod = [&](double mass, double length) {  // a uniform rod along x from 0
+    x << "<inertial pos=\"" << length / 2 << " 0 0\" mass=\"" << mass << "\" diaginertia=\"1e-4 "
+      << mass * length * length / 12 << " " << mass * length * length / 12 << "\"/>"
+      << "<geom type=\"capsule\" fromto=\"0 0 0 " << length << " 0 0\" size=\"0.04\"/>\n";
+  };
   for (int i = 0; i < a.links(); ++i) {
     const std::string n = std::to_string(i + 1);
-    const double l = a.length[i], m = a.mass[i], inertia = m * l * l / 12;
+    const std::size_t k = static_cast<std::size_t>(i);
+    const double l = a.length[i], m = a.mass[i], at = ValueOr0(a.flex_at, k) * l;
     x << "<body name=\"rotor" << n << "\" pos=\"" << offset << " 0 0\">"
       << "<joint name=\"gamma" << n << "\" type=\"hinge\" axis=\"" << axis << "\" armature=\""
       << a.rotor_inertia[i] << "\" damping=\"" << a.drive_damping[i] << "\" frictionloss=\""
-      << ValueOr0(a.rotor_friction, static_cast<std::size_t>(i)) << "\"/>"
+      << ValueOr0(a.rotor_friction, k) << "\"/>"
       << "<inertial pos=\"0 0 0\" mass=\"1e-9\" diaginertia=\"1e-12 1e-12 1e-12\"/>"
-      << "<geom type=\"sphere\" size=\"0.1\"/></body>\n"
-      << "<body name=\"link" << n << "\" pos=\"" << offset << " 0 0\">"
+      << "<geom type=\"sphere\" size=\"0.1\"/></body>\n";
+    if (ValueOr0(a.gear_inertia, k) > 0) {
+      x << "<body name=\"gearbody" << n << "\" pos=\"" << offset << " 0 0\">"
+        << "<joint name=\"gear" << n << "\" type=\"hinge\" axis=\"" << axis << "\" armature=\""
+        << a.gear_inertia[k] << "\" damping=\"" << ValueOr0(a.gear_damping, k) << "\"/>"
+        << "<inertial pos=\"0 0 0\" mass=\"1e-9\" diaginertia=\"1e-12 1e-12 1e-12\"/></body>\n";
+    }
+    x << "<body name=\"link" << n << "\" pos=\"" << offset << " 0 0\">"
       << "<joint name=\"q" << n << "\" type=\"hinge\" axis=\"" << axis << "\" damping=\""
-      << a.link_damping[i] << "\" frictionloss=\""
-      << ValueOr0(a.link_friction, static_cast<std::size_t>(i)) << "\" armature=\""
-      << ValueOr0(a.link_armature, static_cast<std::size_t>(i)) << "\"/>"
-      << "<inertial pos=\"" << l / 2 << " 0 0\" mass=\"" << m << "\" diaginertia=\"1e-4 " << inertia
-      << " " << inertia << "\"/>"
-      << "<geom type=\"capsule\" fromto=\"0 0 0 " << l << " 0 0\" size=\"0.04\"/>\n";
+      << a.link_damping[i] << "\" frictionloss=\"" << ValueOr0(a.link_friction, k)
+      << "\" armature=\"" << ValueOr0(a.link_armature, k) << "\"/>";
+    if (at > 0) {  // two rods: before the hinge and after it
+      rod(m * at / l, at);
+      x << "<body name=\"link" << n << "b\" pos=\"" << at << " 0 0\"><joint name=\"flex" << n
+        << "\" type=\"hinge\" axis=\"" << axis << "\" stiffness=\"" << a.flex_stiffness[k]
+        << "\" damping=\"" << ValueOr0(a.flex_damping, k) << "\"/>";
+      rod(m * (l - at) / l, l - at);
+      close += "</body>";
+    } else {
+      rod(m, l);
+    }
     close += "</body>";
-    offset = l;
+    offset = l - at;
   }
   if (a.payload_body) {
     x << "<body name=\"payload\" pos=\"" << offset << " 0 0\"><inertial pos=\"0 0 0\" mass=\""
@@ -78,9 +101,15 @@ inline std::string ArmXml(const ArmSpec& a) {
   x << close << "\n</worldbody>\n<tendon>\n";
   for (int i = 0; i < a.links(); ++i) {
     const std::string n = std::to_string(i + 1);
+    const bool gear = ValueOr0(a.gear_inertia, static_cast<std::size_t>(i)) > 0;
     x << "<fixed name=\"spring" << n << "\" stiffness=\"" << a.stiffness[i]
-      << "\" springlength=\"0\"><joint joint=\"q" << n << "\" coef=\"1\"/><joint joint=\"gamma" << n
-      << "\" coef=\"-1\"/></fixed>\n";
+      << "\" springlength=\"0\"><joint joint=\"q" << n << "\" coef=\"1\"/><joint joint=\""
+      << (gear ? "gear" : "gamma") << n << "\" coef=\"-1\"/></fixed>\n";
+    if (gear) {
+      x << "<fixed name=\"gearspring" << n << "\" stiffness=\"" << a.gear_stiffness[i]
+        << "\" springlength=\"0\"><joint joint=\"gear" << n << "\" coef=\"1\"/><joint joint=\"gamma"
+        << n << "\" coef=\"-1\"/></fixed>\n";
+    }
   }
   x << "</tendon>\n<actuator>\n";
   for (int i = 0; i < a.links(); ++i) {
@@ -117,78 +146,114 @@ struct ReferenceChain {
 
   int n() const { return arm.links(); }
 
-  // Link i's COM (m_i at l_i/2) and the tip (the payload), and their Jacobians, in the
-  // plane (x, y up) of absolute angles θ_i = q_1 + … + q_i.
-  void Points(const Eigen::VectorXd& q, std::vector<Eigen::Vector2d>* pos,
+  // The chain's coordinates c (SPEC §11): per link q_i, then flex_i where it has a hinge;
+  // segment s of the chain begins at coordinate s (the rods before and after a hinge).
+  struct Chain {
+    std::vector<int> link, flex;       // link i's coordinates (flex: −1 where rigid)
+    std::vector<double> length, mass;  // of each segment
+    std::vector<int> gear;             // link i's gear index in [0, G), or −1
+    int gears = 0;
+    int size() const { return static_cast<int>(length.size()); }
+  };
+  Chain MakeChain() const {
+    Chain c;
+    for (int i = 0; i < n(); ++i) {
+      const std::size_t k = static_cast<std::size_t>(i);
+      const double l = arm.length[i], at = ValueOr0(arm.flex_at, k) * l;
+      c.link.push_back(c.size());
+      c.length.push_back(at > 0 ? at : l);
+      c.mass.push_back(arm.mass[i] * c.length.back() / l);
+      c.flex.push_back(at > 0 ? c.size() : -1);
+      if (at > 0) {
+        c.length.push_back(l - at);
+        c.mass.push_back(arm.mass[i] * (l - at) / l);
+      }
+      c.gear.push_back(ValueOr0(arm.gear_inertia, k) > 0 ? c.gears++ : -1);
+    }
+    return c;
+  }
+
+  // Each segment's COM (at its middle) and the tip (the payload), with their Jacobians in
+  // the chain's coordinates, in the plane (x, y up) of absolute angles: a segment's angle is
+  // the sum of the coordinates up to its own.
+  void Points(const Chain& ch, const Eigen::VectorXd& c, std::vector<Eigen::Vector2d>* pos,
               std::vector<Eigen::MatrixXd>* jac) const {
     pos->clear();
     jac->clear();
+    const int C = ch.size();
     Eigen::Vector2d base(0, 0);
-    Eigen::MatrixXd base_jac = Eigen::MatrixXd::Zero(2, n());
+    Eigen::MatrixXd base_jac = Eigen::MatrixXd::Zero(2, C);
     double theta = 0;
-    for (int i = 0; i <= n(); ++i) {
-      if (i == n()) {
-        pos->push_back(base);  // the tip
-        jac->push_back(base_jac);
-        break;
-      }
-      theta += q[i];
+    for (int s = 0; s < C; ++s) {
+      theta += c[s];
+      const double l = ch.length[static_cast<std::size_t>(s)];
       const Eigen::Vector2d dir(std::cos(theta), std::sin(theta)),
           perp(-std::sin(theta), std::cos(theta));
       Eigen::MatrixXd j = base_jac;
-      for (int k = 0; k <= i; ++k) j.col(k) += arm.length[i] / 2 * perp;
-      pos->push_back(base + arm.length[i] / 2 * dir);
+      for (int k = 0; k <= s; ++k) j.col(k) += l / 2 * perp;
+      pos->push_back(base + l / 2 * dir);
       jac->push_back(j);
-      for (int k = 0; k <= i; ++k) base_jac.col(k) += arm.length[i] * perp;
-      base += arm.length[i] * dir;
+      for (int k = 0; k <= s; ++k) base_jac.col(k) += l * perp;
+      base += l * dir;
     }
+    pos->push_back(base);  // the tip
+    jac->push_back(base_jac);
   }
 
-  Eigen::MatrixXd Mass(const Eigen::VectorXd& q) const {
+  Eigen::MatrixXd Mass(const Chain& ch, const Eigen::VectorXd& c) const {
     std::vector<Eigen::Vector2d> pos;
     std::vector<Eigen::MatrixXd> jac;
-    Points(q, &pos, &jac);
-    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(n(), n());
-    for (int i = 0; i < n(); ++i) {
-      m += arm.mass[i] * jac[i].transpose() * jac[i];
-      Eigen::RowVectorXd w = Eigen::RowVectorXd::Zero(n());
-      w.head(i + 1).setOnes();  // the link's angular velocity θ_i'
-      m += arm.mass[i] * arm.length[i] * arm.length[i] / 12 * w.transpose() * w;
+    Points(ch, c, &pos, &jac);
+    const int C = ch.size();
+    Eigen::MatrixXd m = Eigen::MatrixXd::Zero(C, C);
+    for (int s = 0; s < C; ++s) {
+      const double ms = ch.mass[static_cast<std::size_t>(s)],
+                   l = ch.length[static_cast<std::size_t>(s)];
+      m += ms * jac[s].transpose() * jac[s];
+      Eigen::RowVectorXd w = Eigen::RowVectorXd::Zero(C);
+      w.head(s + 1).setOnes();  // the segment's angular velocity
+      m += ms * l * l / 12 * w.transpose() * w;
     }
-    m += arm.payload * jac[n()].transpose() * jac[n()];
-    for (int i = 0; i < n(); ++i)
-      m(i, i) += ValueOr0(arm.link_armature, static_cast<std::size_t>(i));
+    m += arm.payload * jac[C].transpose() * jac[C];
+    for (int i = 0; i < n(); ++i) {
+      const int q = ch.link[static_cast<std::size_t>(i)];
+      m(q, q) += ValueOr0(arm.link_armature, static_cast<std::size_t>(i));
+    }
     return m;
   }
 
-  Eigen::VectorXd Gravity(const Eigen::VectorXd& q) const {
-    Eigen::VectorXd g = Eigen::VectorXd::Zero(n());
+  // The gravity forces on the chain's coordinates (a vertical arm has no passive joints).
+  Eigen::VectorXd Gravity(const Chain& ch, const Eigen::VectorXd& c) const {
+    const int C = ch.size();
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(C);
     if (!arm.vertical) return g;
     std::vector<Eigen::Vector2d> pos;
     std::vector<Eigen::MatrixXd> jac;
-    Points(q, &pos, &jac);
-    for (int i = 0; i <= n(); ++i) {
-      const double m = i < n() ? arm.mass[i] : arm.payload;
-      g += m * arm.gravity * jac[i].row(1).transpose();  // ∂(m g y)/∂q
+    Points(ch, c, &pos, &jac);
+    for (int s = 0; s <= C; ++s) {
+      const double m = s < C ? ch.mass[static_cast<std::size_t>(s)] : arm.payload;
+      g += m * arm.gravity * jac[s].row(1).transpose();  // ∂(m g y)/∂c
     }
     return g;
   }
 
-  // C(q, q')_k = Σ_ij (∂M_ki/∂q_j − ½ ∂M_ij/∂q_k) q'_i q'_j.
-  Eigen::VectorXd Coriolis(const Eigen::VectorXd& q, const Eigen::VectorXd& qd) const {
+  // C(c, c')_k = Σ_ij (∂M_ki/∂c_j − ½ ∂M_ij/∂c_k) c'_i c'_j.
+  Eigen::VectorXd Coriolis(const Chain& ch, const Eigen::VectorXd& c,
+                           const Eigen::VectorXd& cd) const {
     const double h = 1e-6;
-    std::vector<Eigen::MatrixXd> dm(n());
-    for (int j = 0; j < n(); ++j) {
-      Eigen::VectorXd qp = q, qm = q;
-      qp[j] += h;
-      qm[j] -= h;
-      dm[j] = (Mass(qp) - Mass(qm)) / (2 * h);
+    const int C = ch.size();
+    std::vector<Eigen::MatrixXd> dm(C);
+    for (int j = 0; j < C; ++j) {
+      Eigen::VectorXd cp = c, cm = c;
+      cp[j] += h;
+      cm[j] -= h;
+      dm[j] = (Mass(ch, cp) - Mass(ch, cm)) / (2 * h);
     }
-    Eigen::VectorXd c = Eigen::VectorXd::Zero(n());
-    for (int k = 0; k < n(); ++k)
-      for (int i = 0; i < n(); ++i)
-        for (int j = 0; j < n(); ++j) c[k] += (dm[j](k, i) - 0.5 * dm[k](i, j)) * qd[i] * qd[j];
-    return c;
+    Eigen::VectorXd f = Eigen::VectorXd::Zero(C);
+    for (int k = 0; k < C; ++k)
+      for (int i = 0; i < C; ++i)
+        for (int j = 0; j < C; ++j) f[k] += (dm[j](k, i) - 0.5 * dm[k](i, j)) * cd[i] * cd[j];
+    return f;
   }
 
   double Feedforward(const Eigen::VectorXd& u, double t, int span, int c) const {
@@ -199,11 +264,12 @@ struct ReferenceChain {
     return (1 - w) * left + w * right;
   }
 
-  // The servo's commanded τ at time t for the state x = [q, q', γ, γ'].
-  Eigen::VectorXd Commanded(const Eigen::VectorXd& x, double t, double t_mid,
+  // The state x = [c (C), c' (C), γ (N), γ' (N), gear (G), gear' (G)].
+  // The servo's commanded τ at time t for the state x.
+  Eigen::VectorXd Commanded(const Chain& ch, const Eigen::VectorXd& x, double t, double t_mid,
                             const Eigen::VectorXd& u, const Eigen::VectorXd& lambda,
                             const Eigen::VectorXd& nu) const {
-    const int N = n();
+    const int N = n(), C = ch.size();
     double s = 1, sd = 0;
     if (t_mid < T) {
       const double r = t / T;
@@ -211,12 +277,12 @@ struct ReferenceChain {
       sd = (6 * r - 6 * r * r) / T;
     }
     const Eigen::VectorXd qref = lambda + (nu - lambda) * s, qref_d = (nu - lambda) * sd;
-    const Eigen::VectorXd hold = Gravity(qref);
+    const Eigen::VectorXd hold = Gravity(ch, qref);  // C = N where gravity acts
     const int span = t_mid < T ? static_cast<int>(t_mid / (T / intervals)) : intervals;
     Eigen::VectorXd tau(N);
     for (int i = 0; i < N; ++i) {
       const double gamma_ref = qref[i] + hold[i] / ServoStiffness(i);
-      tau[i] = kp * (gamma_ref - x[2 * N + i]) + kd * (qref_d[i] - x[3 * N + i]) + hold[i] +
+      tau[i] = kp * (gamma_ref - x[2 * C + i]) + kd * (qref_d[i] - x[2 * C + N + i]) + hold[i] +
                Feedforward(u, t, span, i);
     }
     return tau;
@@ -227,29 +293,40 @@ struct ReferenceChain {
   }
 
   // x' for the applied drive torques tau (already delayed and saturated).
-  Eigen::VectorXd Derivative(const Eigen::VectorXd& x, const Eigen::VectorXd& tau) const {
-    const int N = n();
-    const Eigen::VectorXd q = x.segment(0, N), qd = x.segment(N, N), g = x.segment(2 * N, N),
-                          gd = x.segment(3 * N, N);
-    Eigen::VectorXd spring(N), coulomb(N);
+  Eigen::VectorXd Derivative(const Chain& ch, const Eigen::VectorXd& x,
+                             const Eigen::VectorXd& tau) const {
+    const int N = n(), C = ch.size(), G = ch.gears;
+    const Eigen::VectorXd c = x.segment(0, C), cd = x.segment(C, C), g = x.segment(2 * C, N),
+                          gd = x.segment(2 * C + N, N), r = x.segment(2 * C + 2 * N, G),
+                          rd = x.segment(2 * C + 2 * N + G, G);
+    Eigen::VectorXd force = Eigen::VectorXd::Zero(C);  // on the chain's coordinates
+    Eigen::VectorXd dx(2 * C + 2 * N + 2 * G);
     for (int i = 0; i < N; ++i) {
-      const double e = q[i] - g[i];
-      spring[i] = arm.stiffness[i] * e + (stiffening.empty() ? 0.0 : stiffening[i] * e * e * e);
-      coulomb[i] = ValueOr0(arm.link_friction, static_cast<std::size_t>(i)) *
-                       std::tanh(qd[i] / friction_velocity) +
-                   arm.link_damping[i] * qd[i];
+      const std::size_t k = static_cast<std::size_t>(i);
+      const int q = ch.link[k], f = ch.flex[k], gi = ch.gear[k];
+      const double drive_side = gi >= 0 ? r[gi] : g[i];  // spring<i>: q − gear, or q − γ
+      const double e = c[q] - drive_side;
+      const double spring =
+          arm.stiffness[i] * e + (stiffening.empty() ? 0.0 : stiffening[i] * e * e * e);
+      force[q] += spring + ValueOr0(arm.link_friction, k) * std::tanh(cd[q] / friction_velocity) +
+                  arm.link_damping[i] * cd[q];
+      if (f >= 0) force[f] += arm.flex_stiffness[k] * c[f] + ValueOr0(arm.flex_damping, k) * cd[f];
+      // The rotor's torques: the drive's, friction, and the spring it holds (to the gear or link).
+      const double held = gi >= 0 ? arm.gear_stiffness[k] * (r[gi] - g[i]) : spring;
+      dx[2 * C + N + i] =
+          (tau[i] - arm.drive_damping[i] * gd[i] -
+           ValueOr0(arm.rotor_friction, k) * std::tanh(gd[i] / friction_velocity) + held) /
+          arm.rotor_inertia[i];
+      if (gi >= 0) {  // the gear between the two springs
+        dx[2 * C + 2 * N + G + gi] = (spring - arm.gear_stiffness[k] * (r[gi] - g[i]) -
+                                      ValueOr0(arm.gear_damping, k) * rd[gi]) /
+                                     arm.gear_inertia[k];
+      }
     }
-    Eigen::VectorXd dx(4 * N);
-    dx.segment(0, N) = qd;
-    dx.segment(N, N) = Mass(q).ldlt().solve(-Coriolis(q, qd) - Gravity(q) - spring - coulomb);
-    dx.segment(2 * N, N) = gd;
-    for (int i = 0; i < N; ++i) {
-      dx[3 * N + i] = (tau[i] - arm.drive_damping[i] * gd[i] -
-                       ValueOr0(arm.rotor_friction, static_cast<std::size_t>(i)) *
-                           std::tanh(gd[i] / friction_velocity) +
-                       spring[i]) /
-                      arm.rotor_inertia[i];
-    }
+    dx.segment(0, C) = cd;
+    dx.segment(C, C) = Mass(ch, c).ldlt().solve(-Coriolis(ch, c, cd) - Gravity(ch, c) - force);
+    dx.segment(2 * C, N) = gd;
+    dx.segment(2 * C + 2 * N, G) = rd;
     return dx;
   }
 
@@ -259,13 +336,17 @@ struct ReferenceChain {
   Eigen::VectorXd Run(const Eigen::VectorXd& lambda, const Eigen::VectorXd& nu,
                       const Eigen::VectorXd& u, int steps_per_unit) const {
     const int N = n();
+    const Chain ch = MakeChain();
+    const int C = ch.size(), G = ch.gears, F = C - N;
     const double h = 1.0 / 182 / steps_per_unit;
     const int steps = static_cast<int>(std::lround(Tf / h));
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(4 * N);
-    const Eigen::VectorXd g0 = Gravity(lambda), goal_hold = Gravity(nu);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(2 * C + 2 * N + 2 * G);
+    const Eigen::VectorXd g0 = Gravity(ch, lambda), goal_hold = Gravity(ch, nu);
     for (int i = 0; i < N; ++i) {
-      x[i] = lambda[i];
-      x[2 * N + i] = lambda[i] + g0[i] / ServoStiffness(i);
+      const std::size_t k = static_cast<std::size_t>(i);
+      x[ch.link[k]] = lambda[i];
+      x[2 * C + i] = lambda[i] + g0[i] / ServoStiffness(i);
+      if (ch.gear[k] >= 0) x[2 * C + 2 * N + ch.gear[k]] = x[2 * C + i];
     }
     std::vector<Eigen::VectorXd> history;  // τ commanded at every step's start
     double t_mid = 0;
@@ -273,37 +354,58 @@ struct ReferenceChain {
       Eigen::VectorXd tau;
       if (delay > 0) {
         const double at = std::max(0.0, (t - delay) / h);
-        const std::size_t j = std::min(static_cast<std::size_t>(at), history.size() - 1);
-        const std::size_t next = std::min(j + 1, history.size() - 1);
-        const double w = std::min(1.0, at - static_cast<double>(j));
-        tau = (1 - w) * history[j] + w * history[next];
+        const std::size_t last = history.size() - 1;
+        if (at > static_cast<double>(last)) {  // δ < h: toward the command now
+          const double t_last = static_cast<double>(last) * h;
+          const double w = (t - delay - t_last) / (t - t_last);
+          tau = (1 - w) * history[last] + w * Commanded(ch, state, t, t_mid, u, lambda, nu);
+        } else {
+          const std::size_t j = std::min(static_cast<std::size_t>(at), last);
+          const std::size_t next = std::min(j + 1, last);
+          const double w = std::min(1.0, at - static_cast<double>(j));
+          tau = (1 - w) * history[j] + w * history[next];
+        }
       } else {
-        tau = Commanded(state, t, t_mid, u, lambda, nu);
+        tau = Commanded(ch, state, t, t_mid, u, lambda, nu);
       }
       for (int i = 0; i < N; ++i)
         if (!torque_limit.empty()) tau[i] = std::clamp(tau[i], -torque_limit[i], torque_limit[i]);
       return tau;
     };
-    Eigen::VectorXd y(2 * N * samples);
+    const int per_sample = 2 * N + G + F;
+    Eigen::VectorXd y(per_sample * samples);
     int sample = 0;
     const double sample_dt = (Tf - T) / (samples - 1);
     for (int k = 0; k < steps; ++k) {
       const double t = k * h;
       t_mid = t + 0.5 * h;
-      if (delay > 0) history.push_back(Commanded(x, t, t_mid, u, lambda, nu));
-      const Eigen::VectorXd k1 = Derivative(x, applied(x, t));
+      if (delay > 0) history.push_back(Commanded(ch, x, t, t_mid, u, lambda, nu));
+      const Eigen::VectorXd k1 = Derivative(ch, x, applied(x, t));
       const Eigen::VectorXd x2 = x + 0.5 * h * k1;
-      const Eigen::VectorXd k2 = Derivative(x2, applied(x2, t + 0.5 * h));
+      const Eigen::VectorXd k2 = Derivative(ch, x2, applied(x2, t + 0.5 * h));
       const Eigen::VectorXd x3 = x + 0.5 * h * k2;
-      const Eigen::VectorXd k3 = Derivative(x3, applied(x3, t + 0.5 * h));
+      const Eigen::VectorXd k3 = Derivative(ch, x3, applied(x3, t + 0.5 * h));
       const Eigen::VectorXd x4 = x + h * k3;
-      const Eigen::VectorXd k4 = Derivative(x4, applied(x4, t + h));
+      const Eigen::VectorXd k4 = Derivative(ch, x4, applied(x4, t + h));
       x += h / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
       if (sample < samples && std::abs((k + 1) * h - (T + sample * sample_dt)) < 0.25 * h) {
+        // [θ − ν; the springs' deflections: spring<i>, then the gears', then the hinges']
+        double* out = y.data() + per_sample * sample;
         for (int i = 0; i < N; ++i) {
-          y[2 * N * sample + i] = x[i] - nu[i];
-          y[2 * N * sample + N + i] = x[i] - x[2 * N + i] + goal_hold[i] / ServoStiffness(i);
+          const std::size_t ik = static_cast<std::size_t>(i);
+          const double q = x[ch.link[ik]], flex = ch.flex[ik] >= 0 ? x[ch.flex[ik]] : 0.0;
+          const double drive_side =
+              ch.gear[ik] >= 0 ? x[2 * C + 2 * N + ch.gear[ik]] : x[2 * C + i];
+          out[i] = q + flex - nu[i];
+          out[N + i] = q - drive_side + goal_hold[i] / ServoStiffness(i);
         }
+        double* extra = out + 2 * N;
+        for (int i = 0; i < N; ++i)
+          if (ch.gear[static_cast<std::size_t>(i)] >= 0)
+            *extra++ = x[2 * C + 2 * N + ch.gear[static_cast<std::size_t>(i)]] - x[2 * C + i];
+        for (int i = 0; i < N; ++i)
+          if (ch.flex[static_cast<std::size_t>(i)] >= 0)
+            *extra++ = x[ch.flex[static_cast<std::size_t>(i)]];
         ++sample;
       }
     }

@@ -12,6 +12,7 @@
 
 #include "src/io/files.h"
 #include "src/plants/arm_plant.h"
+#include "src/plants/channel_map_plant.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -123,8 +124,14 @@ void ExpectRealArmMatches(RealArm a, const std::string& name) {
   ASSERT_TRUE(r.ok()) << r.message;
   const Eigen::VectorXd y = a.ref.Run(plant.Start(p), plant.Goal(p), u, 8);
   ReferenceChain ideal;
-  ideal.arm = ArmSpec();
+  ideal.arm = ArmSpec();  // the same joints, none of the real arm's effects
   ideal.arm.vertical = a.spec.vertical;
+  ideal.arm.flex_at = a.spec.flex_at;
+  ideal.arm.flex_stiffness = a.spec.flex_stiffness;
+  ideal.arm.flex_damping = a.spec.flex_damping;
+  ideal.arm.gear_inertia = a.spec.gear_inertia;
+  ideal.arm.gear_stiffness = a.spec.gear_stiffness;
+  ideal.arm.gear_damping = a.spec.gear_damping;
   const Eigen::VectorXd y_ideal = ideal.Run(plant.Start(p), plant.Goal(p), u, 8);
   const double err = RelativeError(r.y, y), effect = RelativeError(y, y_ideal);
   std::printf("%s: |Y| = %.6f, |dY|/|Y| = %.3g (the effect on Y: %.3g)\n", name.c_str(), y.norm(),
@@ -173,9 +180,33 @@ TEST(ArmFamily, ADelayMatchesTheReference) {
   a.options.physical[ArmValue::kDelay] = {0.0075};
   a.ref.delay = 0.0075;
   ExpectRealArmMatches(a, "delay");
-  a.options.physical[ArmValue::kDelay] = {0.001};  // under the time step: refused, naming it
-  EXPECT_NE(ErrorOf([&] { ArmPlant plant(a.options); }).find("option 'delay' = 0.001"),
-            std::string::npos);
+}
+
+// A delay under the time step h: the applied torque between the last step's command and the
+// command now, so that Y is continuous in δ from 0 (a delay an identification may fit from
+// none) through h.
+TEST(ArmFamily, ADelayUnderTheTimeStepMatchesTheReferenceAndYIsContinuousInIt) {
+  RealArm a;
+  a.options.physical[ArmValue::kDelay] = {0.0015};
+  a.ref.delay = 0.0015;
+  a.options.model_path = WriteArm(Path("short_delay.xml"), a.spec);
+  ArmPlant plant(a.options);
+  a.ref.arm = a.spec;
+  const Eigen::VectorXd p = plant.TestMotion(), u = SomeU(plant.nu());
+  const TaskResult r = plant.Run(p, u);
+  ASSERT_TRUE(r.ok()) << r.message;
+  EXPECT_LT(RelativeError(r.y, a.ref.Run(plant.Start(p), plant.Goal(p), u, 8)), kPlantTolerance);
+  const auto y_at = [&](double delay) {
+    ArmOptions o = a.options;
+    o.physical[ArmValue::kDelay] = {delay};
+    ArmPlant at(o);
+    return at.Run(p, u).y;
+  };
+  const double h = plant.timestep();
+  const Eigen::VectorXd y0 = y_at(0), yh = y_at(h);
+  EXPECT_LT((y_at(1e-9) - y0).norm(), 1e-6 * y0.norm());
+  EXPECT_LT((y_at(h * (1 - 1e-9)) - yh).norm(), 1e-6 * yh.norm());
+  EXPECT_GT((y_at(0.5 * h) - y0).norm(), 1e-6 * y0.norm());  // and it acts
 }
 
 TEST(ArmFamily, AStiffeningSpringMatchesTheReference) {
@@ -271,7 +302,8 @@ TEST(ArmFamily, AFileThatDoesNotFollowTheConventionIsRefusedNamingWhatIsWrong) {
                 .find("no joint named 'gamma2' (the rotor of q2)"),
             std::string::npos);
   EXPECT_NE(refusal("<joint joint=\"gamma1\" coef=\"-1\"/>", "<joint joint=\"gamma1\" coef=\"1\"/>")
-                .find("tendon 'spring1' must be the fixed tendon of its joint and rotor"),
+                .find("tendon 'spring1' must be the fixed tendon of 'q1' and 'gamma1' with "
+                      "coefficients 1 and -1"),
             std::string::npos);
   EXPECT_NE(refusal("joint=\"gamma3\" gear=\"1\"", "joint=\"gamma3\" gear=\"2\"")
                 .find("actuator 'drive3' must be a motor of gear 1 on joint 'gamma3'"),
@@ -344,6 +376,136 @@ TEST(ArmFamily, OtherWindowsAndGridsMatchTheReference) {
   const double err = RelativeError(r.y, ref.Run(plant.Start(p), plant.Goal(p), u, 8));
   std::printf("T = 1 s, n = 13, L = 8: |dY|/|Y| = %.3g\n", err);
   EXPECT_LT(err, kPlantTolerance);
+}
+
+// Passive joints (SPEC §11) against the reference: a flexible link (a hinge with its own
+// spring and damper inside link 2), a three-mass drive (a gear between rotor and link on
+// joint 1), and both with friction, limits and a delay. Y holds the far-end angles and every
+// spring's deflection: NY = 14 · (2N + gears + hinges).
+TEST(ArmFamily, PassiveJointsMatchTheReference) {
+  ArmSpec flex;
+  flex.flex_at = {0, 0.5};
+  flex.flex_stiffness = {0, 30};
+  flex.flex_damping = {0, 0.03};
+  ExpectMatchesReference(flex, "flexlink");
+  const ArmPlant flexible = PlantOf(Path("flexlink.xml"));
+  EXPECT_EQ(flexible.ny(), 14 * 5);
+  EXPECT_EQ(flexible.nu(), 12);
+  EXPECT_EQ(flexible.np(), 3);  // the actuated joints' task
+  EXPECT_EQ(flexible.physical()[ArmValue::kFlexStiffness], (std::vector<double>{0, 30}));
+  EXPECT_EQ(flexible.physical()[ArmValue::kFlexAt], (std::vector<double>{0, 0.5}));
+
+  ArmSpec gear;
+  gear.gear_inertia = {0.5, 0};
+  gear.gear_stiffness = {400, 0};
+  gear.gear_damping = {0.1, 0};
+  ExpectMatchesReference(gear, "threemass");
+  EXPECT_EQ(PlantOf(Path("threemass.xml")).ny(), 14 * 5);
+
+  ArmSpec both = flex;
+  both.gear_inertia = {0.5, 0.3};
+  both.gear_stiffness = {400, 300};
+  both.link_friction = {0.3, 0.3};
+  both.rotor_friction = {1.0, 0.8};
+  RealArm real;
+  real.spec = both;
+  real.options.physical[ArmValue::kTorqueLimit] = {25, 12};
+  real.ref.torque_limit = {25, 12};
+  real.options.physical[ArmValue::kDelay] = {0.0055};
+  real.ref.delay = 0.0055;
+  ExpectRealArmMatches(real, "passive_real");
+}
+
+// A flexible link's deflection is in Y: a motion that bends it leaves it vibrating after T,
+// and the far-end angle is the link's angle plus the deflection.
+TEST(ArmFamily, AFlexibleLinksDeflectionIsMeasured) {
+  ArmSpec flex;
+  flex.flex_at = {0, 0.5};
+  flex.flex_stiffness = {0, 30};
+  ArmOptions o;
+  o.model_path = WriteArm(Path("flexlink_y.xml"), flex);
+  ArmPlant plant(o);
+  Trajectory motion;
+  const TaskResult r = plant.Run(plant.TestMotion(), Eigen::VectorXd::Zero(plant.nu()), &motion);
+  ASSERT_TRUE(r.ok()) << r.message;
+  const std::size_t flex2 = motion.column("flex2");
+  double most = 0;
+  for (std::size_t row = 0; row < motion.rows(); ++row)
+    most = std::max(most, std::abs(motion.at(row, flex2)));
+  EXPECT_GT(most, 1e-3);  // it bends
+  const int per_sample = plant.ny() / 14;
+  EXPECT_EQ(per_sample, 5);
+  const Eigen::VectorXd nu = plant.Goal(plant.TestMotion());
+  const std::size_t last = motion.rows() - 1;  // Tf, the last sample
+  EXPECT_NEAR(r.y[13 * per_sample + 1],
+              motion.at(last, motion.column("q2")) + motion.at(last, flex2) - nu[1], 1e-12);
+  EXPECT_NEAR(r.y[13 * per_sample + 4], motion.at(last, flex2), 1e-12);
+}
+
+// What the convention refuses of passive joints, naming it.
+TEST(ArmFamily, PassiveJointsOffTheConventionAreRefused) {
+  ArmSpec flex;
+  flex.flex_at = {0, 0.5};
+  flex.flex_stiffness = {0, 30};
+  const std::string good = arm_family::ArmXml(flex);
+  const auto refusal = [&](const std::string& from, const std::string& to) {
+    std::string xml = good;
+    const std::size_t at = xml.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    xml.replace(at, from.size(), to);
+    std::ofstream(Path("bad_passive.xml")) << xml;
+    return ErrorOf([&] { PlantOf(Path("bad_passive.xml")); });
+  };
+  EXPECT_NE(refusal("stiffness=\"30\"", "stiffness=\"0\"")
+                .find("joint 'flex2' stiffness = 0: must be positive (flex_stiffness)"),
+            std::string::npos);
+  EXPECT_NE(refusal("<joint name=\"flex2\" type=\"hinge\" axis=\"0 0 1\"",
+                    "<joint name=\"flex2\" type=\"hinge\" axis=\"0 1 0\"")
+                .find("joint 'flex2' must turn about an axis parallel to q2's"),
+            std::string::npos);
+  ArmSpec vertical = flex;
+  vertical.vertical = true;
+  EXPECT_NE(ErrorOf([&] {
+              PlantOf(WriteArm(Path("vertical_flex.xml"), vertical));
+            }).find("passive joints (flex<i>, gear<i>) on an arm that gravity loads"),
+            std::string::npos);
+  ArmOptions rigid;
+  rigid.model_path = WriteArm(Path("rigid_for_flex.xml"), ArmSpec());
+  rigid.physical[ArmValue::kFlexStiffness] = {0, 40};
+  EXPECT_NE(ErrorOf([&] { ArmPlant plant(rigid); }).find("the model has no joint 'flex2'"),
+            std::string::npos);
+}
+
+// A model without the passive joint, measured as the flexible arm measures: its Y re-laid
+// in the plant's channels, the hinge's deflection 0, its Jacobian's rows moved alike.
+TEST(ArmFamily, ARigidModelIsMeasuredInTheFlexibleArmsChannels) {
+  ArmSpec flex;
+  flex.flex_at = {0, 0.5};
+  flex.flex_stiffness = {0, 30};
+  const ArmPlant plant = PlantOf(WriteArm(Path("flex_for_map.xml"), flex));
+  const ArmPlant rigid = PlantOf(WriteArm(Path("rigid_for_map.xml"), ArmSpec()));
+  EXPECT_EQ(plant.y_channels(),
+            (std::vector<std::string>{"theta1", "theta2", "spring1", "spring2", "flex2"}));
+  std::unique_ptr<Plant> model = ChannelMapPlant::MeasuredAs(rigid.Clone(), plant);
+  ASSERT_EQ(model->ny(), plant.ny());
+  const Eigen::VectorXd p = plant.TestMotion(), u = SomeU(plant.nu());
+  ArmPlant own = rigid;
+  const TaskResult a = own.Run(p, u), b = model->Run(p, u);
+  ASSERT_TRUE(a.ok() && b.ok());
+  for (int s = 0; s < 14; ++s) {
+    EXPECT_EQ(b.y.segment(5 * s, 4), a.y.segment(4 * s, 4)) << "sample " << s;
+    EXPECT_EQ(b.y[5 * s + 4], 0.0);
+  }
+  Eigen::MatrixXd g_model, g_rigid;
+  model->Jacobian(p, u, b.y, 1e-4, Differences::kForward, &g_model);
+  own.Jacobian(p, u, a.y, 1e-4, Differences::kForward, &g_rigid);
+  EXPECT_EQ(g_model.row(5 * 3 + 1), g_rigid.row(4 * 3 + 1));
+  EXPECT_EQ(g_model.row(5 * 3 + 4).norm(), 0.0);
+  EXPECT_EQ(ChannelMapPlant::MeasuredAs(rigid.Clone(), rigid)->ny(), rigid.ny());  // as it was
+  EXPECT_NE(ErrorOf([&] {
+              ChannelMapPlant::MeasuredAs(plant.Clone(), rigid);
+            }).find("the model measures 'flex2', which the plant does not"),
+            std::string::npos);
 }
 
 }  // namespace

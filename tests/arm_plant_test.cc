@@ -211,7 +211,7 @@ TEST(ArmPlant, JacobianFromTheKnotsEqualsFullRunsBitForBit) {
     const char* what;
     ArmOptions options;
   };
-  std::vector<Case> cases(6);
+  std::vector<Case> cases(7);
   cases[0].what = "the papers' arm";
   cases[1].what = "a vertical arm (gravity compensated)";
   cases[1].options.model_path = TASKFF_SOURCE_DIR "/models/arm2_vertical.xml";
@@ -226,6 +226,10 @@ TEST(ArmPlant, JacobianFromTheKnotsEqualsFullRunsBitForBit) {
   cases[5].options.physical[ArmValue::kRotorFriction] = {0.1};
   cases[5].options.physical[ArmValue::kStiffening] = {400};
   cases[5].options.physical[ArmValue::kTorqueLimit] = {8, 4};
+  cases[6].what = "a delay (the commanded torques restored at the knot) and a flexible link";
+  cases[6].options.model_path = TASKFF_SOURCE_DIR "/models/arm2_flexlink.xml";
+  cases[6].options.physical[ArmValue::kDelay] = {0.0075};
+  cases[6].options.physical[ArmValue::kTorqueLimit] = {8, 4};
   for (const Case& c : cases) {
     SCOPED_TRACE(c.what);
     ArmPlant plant(c.options);
@@ -262,12 +266,12 @@ TEST(ArmPlant, JacobianCountsTheStepsItTakesAndRunsAtUWhenTheLastRunWasElsewhere
   Eigen::MatrixXd again;
   EXPECT_NEAR(plant.Jacobian(p, u, y, 1e-3, Differences::kForward, &again), expected + 1, 1e-12);
   EXPECT_EQ((again - g).cwiseAbs().maxCoeff(), 0.0);
-  // With a delay the commanded history is part of the state: every run from the start.
+  // With a delay the commanded history is restored with the state: the same count.
   ArmOptions delayed;
   delayed.physical[ArmValue::kDelay] = {0.01};
   ArmPlant late(delayed);
   const Eigen::VectorXd y_late = late.Run(p, u).y;
-  EXPECT_EQ(late.Jacobian(p, u, y_late, 1e-3, Differences::kForward, &g), late.nu());
+  EXPECT_NEAR(late.Jacobian(p, u, y_late, 1e-3, Differences::kForward, &g), expected, 1e-12);
   EXPECT_EQ((g - JacobianOfRuns(&late, p, u, 1e-3, false)).cwiseAbs().maxCoeff(), 0.0);
   // Bad input is refused as Run refuses it.
   EXPECT_THROW(plant.Jacobian(p, u, y, 0.0, Differences::kForward, &g), std::invalid_argument);

@@ -120,7 +120,7 @@ TEST(IdentifiedModel, RefusesParametersItCannotIdentifyNamingThem) {
             std::string::npos);
   EXPECT_NE(ErrorOf([&] {
               IdentifiedModel(Json{{"identify", "stiffness"}}, c);
-            }).find("must be a list"),
+            }).find("must be \"all\" or a list"),
             std::string::npos);
   LearnerContext none = LearnerContext::ForPlant(arm);
   EXPECT_EQ(ErrorOf([&] { IdentifiedModel(Json::object(), none); }),

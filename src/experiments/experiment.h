@@ -16,5 +16,5 @@
 #include "src/experiments/run_result.h"
 #include "src/experiments/saved_learner.h"
 #include "src/experiments/scene.h"
-#include "src/experiments/stop.h"
 #include "src/experiments/sweep.h"
+#include "src/io/stop.h"

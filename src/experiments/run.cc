@@ -15,8 +15,8 @@
 #include "src/experiments/run_files.h"
 #include "src/experiments/run_logs.h"
 #include "src/experiments/run_plots.h"
-#include "src/experiments/stop.h"
 #include "src/io/files.h"
+#include "src/io/stop.h"
 #include "src/io/text.h"
 #include "src/numerics/random.h"
 

@@ -20,6 +20,7 @@
 #include "src/experiments/scene.h"
 #include "src/experiments/scene_learner.h"
 #include "src/io/output_folder.h"
+#include "src/io/stop.h"
 
 namespace taskff {
 
@@ -43,9 +44,6 @@ struct RunOptions {
 };
 
 /// A run stopped by RunOptions::interrupted: its checkpoint is the last one written.
-struct RunInterrupted : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 using Clock = std::chrono::steady_clock;
 inline double Seconds(Clock::time_point a, Clock::time_point b) {

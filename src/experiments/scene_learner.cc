@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "src/numerics/random.h"
+#include "src/plants/channel_map_plant.h"
 
 namespace taskff {
 
@@ -28,7 +29,8 @@ LearnerContext MakeLearnerContext(const Scene& scene, const LearnerSpec& spec, c
   if (wants != LearnerTraits::Model::kNone) {
     const bool plant_itself = spec.true_model || wants == LearnerTraits::Model::kPlant;
     const PlantSpec& model = plant_itself ? scene.plant : scene.model_spec();
-    c.SetModel(*MakePlant(model, 0), model.json.dump());
+    // A model without the plant's passive joints is measured in the plant's channels.
+    c.SetModel(*ChannelMapPlant::MeasuredAs(MakePlant(model, 0), plant), model.json.dump());
     c.model_is_plant = plant_itself;
   }
   c.cache = OfflineCache(cache_dir);

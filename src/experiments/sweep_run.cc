@@ -11,10 +11,10 @@
 
 #include "src/experiments/experiment.h"
 #include "src/experiments/scene.h"
-#include "src/experiments/stop.h"
 #include "src/experiments/sweep.h"
 #include "src/io/files.h"
 #include "src/io/output_folder.h"
+#include "src/io/stop.h"
 
 namespace taskff {
 

@@ -59,6 +59,10 @@ ArmStructure FindArm(const mjModel& m, const ArmOptions& o) {
                          "the model '" + o.model_path + "' has no body named 'payload'");
   }
   arm.RefuseUnmodelled(m, o.model_path);
+  if (arm.gravity && arm.passive())  // the servo's gravity compensation knows one spring a joint
+    throw std::invalid_argument("model '" + o.model_path +
+                                "': passive joints (flex<i>, gear<i>) on an arm that gravity "
+                                "loads are not supported: give its plane no gravity");
   return arm;
 }
 
@@ -118,12 +122,6 @@ void FinishModel(const ArmOptions& o, ArmModel* b) {
   b->grid = MakeTimeGrid(o);
   m->opt.timestep = b->grid.h;
   m->opt.integrator = ParseIntegrator(o.integrator);
-  const double delay = o.delay();
-  if (delay > 0 && delay < b->grid.h * (1 - 1e-12)) {
-    throw ArmOptionError("delay", delay,
-                         "must be 0 or at least the time step h = " + FormatDouble(b->grid.h) +
-                             " s (the applied torque is the one commanded at the steps taken)");
-  }
   for (int i = 0; i < b->arm.links; ++i) {
     m->dof_frictionloss[b->arm.qdof[i]] = m->dof_frictionloss[b->arm.gdof[i]] = 0;
     b->extra_forces = b->extra_forces || b->parameters.at(ArmValue::kLinkFriction, i) > 0 ||

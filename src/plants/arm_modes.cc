@@ -23,8 +23,8 @@ std::vector<double> ModalPeriods(const ArmPlant& plant,
   Eigen::VectorXd q0 = Eigen::VectorXd::Zero(m->nq);
   for (int i = 0; i < links; ++i) {
     q0[arm_.qadr[i]] = q_links[i];
-    q0[arm_.gadr[i]] =
-        q_links[i] + g0[i] / plant.physical().at(ArmValue::kStiffness, i);  // at rest
+    q0[arm_.gadr[i]] = q_links[i] + g0[i] / plant.physical().at(ArmValue::kStiffness, i);
+    if (arm_.gearadr[i] >= 0) q0[arm_.gearadr[i]] = q0[arm_.gadr[i]];  // flex: 0  // at rest
   }
   // Generalized force at rest for configuration q: springs (passive), gravity and the
   // servo holding the drives at their reference (ctrl = K* (γ0 − γ) + ĝ).

@@ -11,6 +11,7 @@
 #include "src/io/text.h"
 #include "src/plants/arm_options.h"
 #include "src/plants/arm_structure.h"
+#include "src/plants/mujoco_util.h"
 
 namespace taskff {
 
@@ -26,7 +27,7 @@ using N = ArmNominal;
 
 // name, symbol, element, attribute, per joint, unit, range, nominal, settable,
 // identifiable, scale, fallback, doc.
-const std::array<ArmValueRow, kArmValueCount> kArmValueTable = {{
+constexpr std::array<ArmValueRow, kArmValueCount> kArmValueTable = {{
     {V::kStiffness, "stiffness", "K", E::kSpring, "stiffness", true, "N m/rad", R::kPositive,
      N::kFile, true, true, 100, 0, "the joint's spring on e = q − γ: torque K e"},
     {V::kRotorInertia, "rotor_inertia", "J", E::kRotorJoint, "armature", true, "kg m²",
@@ -36,55 +37,71 @@ const std::array<ArmValueRow, kArmValueCount> kArmValueTable = {{
     {V::kLinkDamping, "link_damping", "b_q", E::kLinkJoint, "damping", true, "N m s/rad",
      R::kNonNegative, N::kDropped, true, true, 0.1, 0, "viscous friction b_q q̇ on the link"},
     {V::kLinkFriction, "link_friction", "F_q", E::kLinkJoint, "frictionloss", true, "N m",
-     R::kNonNegative, N::kDropped, true, false, 0.1, 0,
+     R::kNonNegative, N::kDropped, true, true, 0.1, 0,
      "Coulomb friction F_q tanh(q̇ / v_s) on the link"},
     {V::kRotorFriction, "rotor_friction", "F_γ", E::kRotorJoint, "frictionloss", true, "N m",
-     R::kNonNegative, N::kDropped, true, false, 0.1, 0,
+     R::kNonNegative, N::kDropped, true, true, 0.1, 0,
      "Coulomb friction F_γ tanh(γ̇ / v_s) on the rotor"},
     {V::kLinkArmature, "link_armature", "J_q", E::kLinkJoint, "armature", true, "kg m²",
-     R::kNonNegative, N::kFile, true, false, 0.01, 0,
+     R::kNonNegative, N::kFile, true, true, 0.01, 0,
      "inertia on the link's own angle (a gear's reflected inertia on the link side)"},
     {V::kTorqueLimit, "torque_limit", "τ_max", E::kDrive, "ctrlrange, forcerange", true, "N m",
      R::kLimit, N::kDropped, true, false, 10, kInf,
      "the drive saturates: τ within ±τ_max (the narrower of the two ranges; inf: none)"},
     {V::kStiffening, "stiffening", "K3", E::kPlant, "", true, "N m/rad³", R::kNonNegative,
-     N::kDropped, true, false, 1000, 0, "the spring stiffens: torque K e + K3 e³"},
-    {V::kDelay, "delay", "δ", E::kPlant, "", false, "s", R::kDelay, N::kDropped, true, false, 0.005,
-     0, "the torque applied is the one commanded δ before (0, or h ≤ δ ≤ 0.1 s)"},
+     N::kDropped, true, true, 1000, 0, "the spring stiffens: torque K e + K3 e³"},
+    {V::kDelay, "delay", "δ", E::kPlant, "", false, "s", R::kDelay, N::kDropped, true, true, 0.005,
+     0, "the torque applied is the one commanded δ before (linear between the steps taken)"},
     {V::kFrictionVelocity, "friction_velocity", "v_s", E::kPlant, "", false, "rad/s", R::kPositive,
      N::kDropped, true, false, 0.01, 0.01,
      "the smoothing of sign(v) in Coulomb friction F tanh(v / v_s)"},
     {V::kPayload, "payload", "μ", E::kPayloadBody, "mass", false, "kg", R::kNonNegative, N::kLoad,
      true, true, 0.1, 0, "the tip's point mass (body payload)"},
     {V::kLinkMass, "link_mass", "m", E::kLinkBody, "mass", true, "kg", R::kPositive, N::kFile, true,
-     false, 1, 0, "the link's mass (body of q<i>)"},
+     true, 1, 0, "the link's mass (body of q<i>)"},
     {V::kLinkCom, "link_com", "c", E::kLinkBody, "ipos", true, "m", R::kNonNegative, N::kFile, true,
-     false, 0.5, 0, "the distance of the link's centre of mass from its joint's axis"},
+     true, 0.5, 0, "the distance of the link's centre of mass from its joint's axis"},
     {V::kLinkInertia, "link_inertia", "I", E::kLinkBody, "inertia, iquat", true, "kg m²",
-     R::kPositive, N::kFile, true, false, 0.1, 0,
+     R::kPositive, N::kFile, true, true, 0.1, 0,
      "the link's inertia about its centre of mass, on the joint's axis"},
     {V::kLinkLength, "link_length", "l", E::kLinkBody, "pos", true, "m", R::kNonNegative, N::kFile,
      false, false, 1, 0,
      "the distance from the joint's axis to the next joint's (the last link: to the payload; "
      "nan without one)"},
+    {V::kFlexStiffness, "flex_stiffness", "K_f", E::kFlexJoint, "stiffness", true, "N m/rad",
+     R::kPositive, N::kFile, true, false, 100, 0,
+     "a flexible link's spring at its passive hinge flex<i> (0: a rigid link)"},
+    {V::kFlexDamping, "flex_damping", "d_f", E::kFlexJoint, "damping", true, "N m s/rad",
+     R::kNonNegative, N::kFile, true, false, 0.1, 0, "viscous damping of the hinge flex<i>"},
+    {V::kFlexAt, "flex_at", "a_f", E::kFlexBody, "pos", true, "m", R::kNonNegative, N::kFile, false,
+     false, 0.5, 0, "the distance of the hinge flex<i> from the link's joint axis"},
+    {V::kFlexMass, "flex_mass", "m_f", E::kFlexBody, "mass", true, "kg", R::kPositive, N::kFile,
+     false, false, 1, 0,
+     "the mass of a flexible link beyond its hinge (link_mass is the part before it)"},
+    {V::kGearInertia, "gear_inertia", "J_g", E::kGearJoint, "armature", true, "kg m²", R::kPositive,
+     N::kFile, true, false, 1, 0, "a three-mass drive's gear inertia (joint gear<i>; 0: no gear)"},
+    {V::kGearDamping, "gear_damping", "B_g", E::kGearJoint, "damping", true, "N m s/rad",
+     R::kNonNegative, N::kFile, true, false, 0.1, 0, "viscous friction on the gear"},
+    {V::kGearStiffness, "gear_stiffness", "K_m", E::kGearSpring, "stiffness", true, "N m/rad",
+     R::kPositive, N::kFile, true, false, 100, 0,
+     "the motor-side spring gear<i> − gamma<i> (spring<i> is then q<i> − gear<i>)"},
 }};
 
 namespace {
 
 constexpr bool InTableOrder() {
-  for (int i = 0; i < kArmValueCount; ++i)
-    if (static_cast<int>(kArmValueTable[static_cast<std::size_t>(i)].id) != i) return false;
+  for (int i = 0; i < kArmValueCount; ++i) {
+    const ArmValueRow& r = kArmValueTable[static_cast<std::size_t>(i)];
+    if (static_cast<int>(r.id) != i || r.name == nullptr || r.attribute == nullptr) return false;
+  }
   return true;
 }
 
 }  // namespace
 
-const ArmValueRow& RowOf(ArmValue value) {
-  static_assert(kArmValueTable.size() == static_cast<std::size_t>(kArmValueCount));
-  static const bool ordered = InTableOrder();
-  if (!ordered) throw std::logic_error("kArmValueTable is not in ArmValue's order");
-  return kArmValueTable[static_cast<std::size_t>(value)];
-}
+static_assert(InTableOrder(), "kArmValueTable must hold every ArmValue once, in its order");
+
+const ArmValueRow& RowOf(ArmValue value) { return kArmValueTable[static_cast<std::size_t>(value)]; }
 
 const ArmValueRow* FindArmValue(const std::string& name) {
   for (const ArmValueRow& r : kArmValueTable)
@@ -99,11 +116,17 @@ constexpr EnumName<ArmRange> kRangeRules[] = {{R::kPositive, "positive"},
                                               {R::kLimit, "positive"},
                                               {R::kDelay, "in [0, 0.1] s"}};
 // docs/plant.md's words for where a value is and what the nominal arm has of it.
-constexpr EnumName<ArmElement> kElementTexts[] = {
-    {E::kSpring, "tendon `spring<i>`"}, {E::kRotorJoint, "joint `gamma<i>`"},
-    {E::kLinkJoint, "joint `q<i>`"},    {E::kDrive, "motor `drive<i>`"},
-    {E::kLinkBody, "body of `q<i>`"},   {E::kPayloadBody, "body `payload`"},
-    {E::kPlant, "— (the plant's)"}};
+constexpr EnumName<ArmElement> kElementTexts[] = {{E::kSpring, "tendon `spring<i>`"},
+                                                  {E::kRotorJoint, "joint `gamma<i>`"},
+                                                  {E::kLinkJoint, "joint `q<i>`"},
+                                                  {E::kDrive, "motor `drive<i>`"},
+                                                  {E::kLinkBody, "body of `q<i>`"},
+                                                  {E::kPayloadBody, "body `payload`"},
+                                                  {E::kPlant, "— (the plant's)"},
+                                                  {E::kFlexJoint, "joint `flex<i>`"},
+                                                  {E::kFlexBody, "body of `flex<i>`"},
+                                                  {E::kGearJoint, "joint `gear<i>`"},
+                                                  {E::kGearSpring, "tendon `gearspring<i>`"}};
 constexpr EnumName<ArmNominal> kNominalTexts[] = {
     {N::kFile, "the file's"}, {N::kDropped, "none"}, {N::kLoad, "the scene's"}};
 
@@ -127,16 +150,22 @@ bool InRange(ArmRange range, double x) {
 
 namespace {
 
-// The body that link i's next joint (or, for the last link, the payload) sits on, or −1.
-int NextBody(const mjModel& m, const ArmStructure& arm, int i) {
-  if (i + 1 < arm.links) return arm.link_body[static_cast<std::size_t>(i) + 1];
-  const int payload = arm.payload_body;
-  return payload >= 0 && m.body_parentid[payload] == arm.link_body.back() ? payload : -1;
-}
-
 Eigen::Vector3d Vec(const mjtNum* x) { return Eigen::Vector3d(x[0], x[1], x[2]); }
 
 Eigen::Quaterniond Quat(const mjtNum* q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); }
+
+// The distance across q<i>'s axis, at the model's reference pose, from the axis to `joint`'s
+// anchor, or (joint < 0) to body `body`'s origin; nan for neither.
+double DistanceFromAxis(const mjModel& m, const ArmStructure& arm, int i, int joint, int body) {
+  if (joint < 0 && body < 0) return std::nan("");
+  MjDataPtr d(mj_makeData(&m));
+  mj_kinematics(&m, d.get());
+  const int q = arm.qjoint[static_cast<std::size_t>(i)];
+  const Eigen::Vector3d axis = Vec(d->xaxis + 3 * q), anchor = Vec(d->xanchor + 3 * q);
+  const Eigen::Vector3d to =
+      (joint >= 0 ? Vec(d->xanchor + 3 * joint) : Vec(d->xpos + 3 * body)) - anchor;
+  return (to - to.dot(axis) * axis).norm();
+}
 
 // The hinge of q<i>: its axis and a point of it, in its body's frame.
 struct Hinge {
@@ -170,7 +199,7 @@ double TorqueLimit(const mjModel& m, int a) {
 
 // The rows that are one number of a joint's or a spring's: the model's field and whose
 // index it takes (per joint k).
-enum class Index { kTendon, kLinkDof, kRotorDof };
+enum class Index { kTendon, kLinkDof, kRotorDof, kFlexJoint, kFlexDof, kGearDof, kGearTendon };
 const struct {
   ArmValue value;
   mjtNum* mjModel::*field;
@@ -181,24 +210,65 @@ const struct {
                {V::kLinkDamping, &mjModel::dof_damping, Index::kLinkDof},
                {V::kLinkFriction, &mjModel::dof_frictionloss, Index::kLinkDof},
                {V::kRotorFriction, &mjModel::dof_frictionloss, Index::kRotorDof},
-               {V::kLinkArmature, &mjModel::dof_armature, Index::kLinkDof}};
+               {V::kLinkArmature, &mjModel::dof_armature, Index::kLinkDof},
+               {V::kFlexStiffness, &mjModel::jnt_stiffness, Index::kFlexJoint},
+               {V::kFlexDamping, &mjModel::dof_damping, Index::kFlexDof},
+               {V::kGearInertia, &mjModel::dof_armature, Index::kGearDof},
+               {V::kGearDamping, &mjModel::dof_damping, Index::kGearDof},
+               {V::kGearStiffness, &mjModel::tendon_stiffness, Index::kGearTendon}};
 
-// The field of such a row at joint k, or null for the others.
+const std::vector<int>& Indices(const ArmStructure& arm, Index index) {
+  switch (index) {
+    case Index::kTendon:
+      return arm.tendon;
+    case Index::kLinkDof:
+      return arm.qdof;
+    case Index::kRotorDof:
+      return arm.gdof;
+    case Index::kFlexJoint:
+      return arm.fjoint;
+    case Index::kFlexDof:
+      return arm.fdof;
+    case Index::kGearDof:
+      return arm.geardof;
+    case Index::kGearTendon:
+      break;
+  }
+  return arm.gear_tendon;
+}
+
+// The field of such a row at joint k, or null for the others (and for a passive joint the
+// link does not have).
 mjtNum* Field(mjModel* m, const ArmStructure& arm, ArmValue v, std::size_t k) {
   for (const auto& f : kFields) {
     if (f.value != v) continue;
-    const std::vector<int>& at = f.index == Index::kTendon    ? arm.tendon
-                                 : f.index == Index::kLinkDof ? arm.qdof
-                                                              : arm.gdof;
-    return m->*f.field + at[k];
+    const int at = Indices(arm, f.index)[k];
+    return at >= 0 ? m->*f.field + at : nullptr;
   }
   return nullptr;
 }
 
 }  // namespace
 
+bool HasElement(const ArmStructure& arm, const ArmValueRow& r, int i) {
+  const std::size_t k = static_cast<std::size_t>(i);
+  switch (r.element) {
+    case E::kFlexJoint:
+    case E::kFlexBody:
+      return arm.fjoint[k] >= 0;
+    case E::kGearJoint:
+    case E::kGearSpring:
+      return arm.gearjoint[k] >= 0;
+    case E::kPayloadBody:
+      return arm.payload_body >= 0;
+    default:
+      return true;
+  }
+}
+
 double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueRow& r, int i) {
   const std::size_t k = static_cast<std::size_t>(i);
+  if (!HasElement(arm, r, i)) return 0.0;  // a passive joint the link does not have
   if (const mjtNum* field = Field(const_cast<mjModel*>(&m), arm, r.id, k)) return *field;
   switch (r.id) {
     case V::kTorqueLimit:
@@ -213,16 +283,13 @@ double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueR
     }
     case V::kLinkInertia:
       return AxisInertia(m, arm.link_body[k], HingeOf(m, arm, i).axis);
-    case V::kLinkLength: {
-      const int next = NextBody(m, arm, i);
-      if (next < 0) return std::nan("");
-      Eigen::Vector3d at = Vec(m.body_pos + 3 * next);  // the next joint's point, in link i's frame
-      if (i + 1 < arm.links) {
-        const int j = arm.qjoint[k + 1];
-        at += Quat(m.body_quat + 4 * next).normalized() * Vec(m.jnt_pos + 3 * j);
-      }
-      return Across(HingeOf(m, arm, i), at).norm();
-    }
+    case V::kFlexAt:
+      return DistanceFromAxis(m, arm, i, arm.fjoint[k], -1);
+    case V::kFlexMass:
+      return m.body_mass[arm.flex_body[k]];
+    case V::kLinkLength:  // to the next joint, or the last link's to the payload
+      return i + 1 < arm.links ? DistanceFromAxis(m, arm, i, arm.qjoint[k + 1], -1)
+                               : DistanceFromAxis(m, arm, i, -1, arm.payload_body);
     default:
       break;
   }
@@ -270,6 +337,18 @@ void WriteBodyValue(mjModel* m, const ArmStructure& arm, const ArmValueRow& r, i
 
 void WriteModelValue(mjModel* m, const ArmStructure& arm, const ArmValueRow& r, int i, double x) {
   const std::size_t k = static_cast<std::size_t>(i);
+  if (!HasElement(arm, r, i)) {  // a passive joint the link does not have: only "none"
+    if (x == 0) return;
+    throw std::invalid_argument(
+        std::string(r.name) + ": the model has no " +
+        (r.element == E::kPayloadBody
+             ? std::string("body 'payload'")
+             : (r.element == E::kFlexJoint ? "joint 'flex" : "joint 'gear") +
+                   std::to_string(i + 1) + "'"));
+  }
+  if (!InRange(r.range, x))
+    throw std::invalid_argument(std::string(r.name) + " = " + FormatShortest(x) + " at joint " +
+                                std::to_string(i + 1) + ": must be " + RangeRule(r.range));
   if (r.element == E::kLinkBody || r.element == E::kPayloadBody) {
     WriteBodyValue(m, arm, r, i, x);
   } else if (mjtNum* field = Field(m, arm, r.id, k)) {
@@ -306,6 +385,14 @@ std::string ElementName(const ArmValueRow& r, const mjModel& m, const ArmStructu
       return named("body", mjOBJ_BODY, arm.link_body[k]);
     case E::kPayloadBody:
       return named("body", mjOBJ_BODY, arm.payload_body);
+    case E::kFlexJoint:
+      return named("joint", mjOBJ_JOINT, arm.fjoint[k]);
+    case E::kFlexBody:
+      return named("body", mjOBJ_BODY, arm.flex_body[k]);
+    case E::kGearJoint:
+      return named("joint", mjOBJ_JOINT, arm.gearjoint[k]);
+    case E::kGearSpring:
+      return named("tendon", mjOBJ_TENDON, arm.gear_tendon[k]);
     case E::kPlant:
       break;
   }
@@ -344,7 +431,12 @@ Json ArmParameters::ToJson() const {
 }
 
 std::string CheckOptionValues(const ArmValueRow& r, const std::vector<double>& values) {
-  if (std::all_of(values.begin(), values.end(), [&](double x) { return InRange(r.range, x); }))
+  // A passive joint's value may be 0 for a link without that joint (WriteModelValue refuses
+  // 0 where the link has it).
+  const bool passive =
+      r.element == E::kFlexJoint || r.element == E::kGearJoint || r.element == E::kGearSpring;
+  if (std::all_of(values.begin(), values.end(),
+                  [&](double x) { return InRange(r.range, x) || (passive && x == 0); }))
     return "";
   std::ostringstream os;
   os << r.name << " must be " << RangeRule(r.range) << ", got ";
@@ -360,9 +452,9 @@ std::string CheckOptionValues(const ArmValueRow& r, const std::vector<double>& v
 
 void CheckModelValues(const mjModel& m, const ArmStructure& arm, const std::string& file) {
   for (const ArmValueRow& r : kArmValueTable) {
-    if (r.element == E::kPlant || r.id == V::kLinkLength) continue;
-    if (r.element == E::kPayloadBody && arm.payload_body < 0) continue;
+    if (r.element == E::kPlant || r.id == V::kLinkLength || r.id == V::kFlexAt) continue;
     for (int i = 0; i < (r.per_joint ? arm.links : 1); ++i) {
+      if (!HasElement(arm, r, i)) continue;
       const double x = ReadModelValue(m, arm, r, i);
       if (InRange(r.range, x)) continue;
       throw std::invalid_argument("model '" + file + "': " + ElementName(r, m, arm, i) + " " +

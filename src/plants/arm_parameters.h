@@ -41,20 +41,40 @@ enum class ArmValue : int {
   kLinkCom,
   kLinkInertia,
   kLinkLength,
+  kFlexStiffness,
+  kFlexDamping,
+  kFlexAt,
+  kFlexMass,
+  kGearInertia,
+  kGearDamping,
+  kGearStiffness,
   kCount
 };
 inline constexpr int kArmValueCount = static_cast<int>(ArmValue::kCount);
 
 /// Where a value lives: an element of the convention (arm_structure.h) per joint i, the
-/// payload body, or the plant's own options (not in MJCF).
-enum class ArmElement { kSpring, kRotorJoint, kLinkJoint, kDrive, kLinkBody, kPayloadBody, kPlant };
+/// payload body, or the plant's own options (not in MJCF). The passive joints' elements
+/// (flex<i>, gear<i>, gearspring<i>) may be absent on a link: their value there is 0.
+enum class ArmElement {
+  kSpring,
+  kRotorJoint,
+  kLinkJoint,
+  kDrive,
+  kLinkBody,
+  kPayloadBody,
+  kPlant,
+  kFlexJoint,
+  kFlexBody,
+  kGearJoint,
+  kGearSpring
+};
 
 /// The values a row may take.
 enum class ArmRange {
   kPositive,     // > 0 and finite
   kNonNegative,  // ≥ 0 and finite
   kLimit,        // > 0, +∞ for none (a drive's torque limit)
-  kDelay,        // in [0, ArmOptions::kMaxDelay]; 0 or at least the time step (the plant's check)
+  kDelay,        // in [0, ArmOptions::kMaxDelay]
 };
 
 /// What the nominal arm (a learner's offline model by default) has of a value.
@@ -110,9 +130,11 @@ class ArmValues {
 
 /// The value of row r at joint i in model m (kPlant rows have none: not called for them).
 double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueRow& r, int i);
+/// Whether joint i has the element of row r (a passive joint's may be absent).
+bool HasElement(const ArmStructure& arm, const ArmValueRow& r, int i);
 /// Sets it (a settable row). The caller recomputes MuJoCo's derived constants after
 /// (mj_setConst). Throws std::invalid_argument where the model cannot take it (a link
-/// inertia to scale from zero).
+/// inertia to scale from zero, a nonzero value for a passive joint the link does not have).
 void WriteModelValue(mjModel* m, const ArmStructure& arm, const ArmValueRow& r, int i, double x);
 
 /// The physical values of the arm as it runs (SPEC §10), every row filled: N entries a

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -17,6 +18,7 @@ namespace taskff {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
@@ -46,12 +48,24 @@ std::unique_ptr<Plant> ArmPlant::WithParameters(const Json& values) const {
 
 Json ArmPlant::NominalOptions(const Json& plant) { return NominalArmOptions(plant); }
 
+std::vector<std::string> ArmPlant::y_channels() const {
+  std::vector<std::string> names;
+  for (const char* kind : {"theta", "spring"})
+    for (int i = 0; i < links(); ++i) names.push_back(kind + std::to_string(i + 1));
+  for (int i = 0; i < links(); ++i)
+    if (arm_.gearadr[i] >= 0) names.push_back("gearspring" + std::to_string(i + 1));
+  for (int i = 0; i < links(); ++i)
+    if (arm_.fadr[i] >= 0) names.push_back("flex" + std::to_string(i + 1));
+  return names;
+}
+
 std::vector<IdentifiableValue> ArmPlant::identifiable() const {
   std::vector<IdentifiableValue> values;
   for (const ArmValueRow& r : kArmValueTable) {
     if (!r.identifiable || (r.element == ArmElement::kPayloadBody && arm_.payload_body < 0))
       continue;
-    values.push_back({r.name, r.range != ArmRange::kPositive, r.scale});
+    values.push_back({r.name, r.range != ArmRange::kPositive, r.scale,
+                      r.range == ArmRange::kDelay ? ArmOptions::kMaxDelay : kInfinity});
   }
   return values;
 }
@@ -210,11 +224,14 @@ Eigen::VectorXd ArmPlant::TestMotion() const {
   return p;
 }
 
+// At rest at λ: the rotors at γ, a gear where its rotor is, a flexible link straight.
 void ArmPlant::SetInitialState(const double* lambda, const double* gamma) {
   mj_resetData(Model(), data_.get());
   for (int i = 0; i < links(); ++i) {
     data_->qpos[arm_.qadr[i]] = lambda[i];
     data_->qpos[arm_.gadr[i]] = gamma[i];
+    if (arm_.gearadr[i] >= 0) data_->qpos[arm_.gearadr[i]] = gamma[i];
+    if (arm_.fadr[i] >= 0) data_->qpos[arm_.fadr[i]] = 0;
   }
 }
 
@@ -259,10 +276,12 @@ void ArmPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
   ActiveServoScope<Servo> scope(&servo);
   span_states_.valid = false;
   Integrate(&servo, 0, deflection, record, result, &span_states_.states);
+  result->saturated = servo.saturated;
   if (!result->ok()) return;
   span_states_.p = p;
   span_states_.u = u;
-  span_states_.valid = !delayed();
+  span_states_.commanded = std::move(servo.commanded);  // with a delay, part of the state
+  span_states_.valid = true;
 }
 
 // The state a step reads (with the servo's stages computed from it): positions,
@@ -297,6 +316,10 @@ void ArmPlant::StartRecord(Servo* servo, Trajectory* record) const {
   record->columns = {"t"};
   for (const char* channel : {"q", "gamma", "qd", "u", "tau"})
     for (int i = 0; i < links(); ++i) record->columns.push_back(channel + std::to_string(i + 1));
+  for (int i = 0; i < links(); ++i)  // the passive joints, where the arm has them
+    if (arm_.gearadr[i] >= 0) record->columns.push_back("gear" + std::to_string(i + 1));
+  for (int i = 0; i < links(); ++i)
+    if (arm_.fadr[i] >= 0) record->columns.push_back("flex" + std::to_string(i + 1));
   record->values.clear();
   record->values.reserve(static_cast<std::size_t>(steps_ + 1) * record->columns.size());
   servo->t_mid = 0.5 * timestep_;
@@ -313,16 +336,30 @@ void ArmPlant::AppendRow(const Servo& servo, double t, Trajectory* record) const
   record->values.insert(record->values.end(), qd, qd + n);
   record->values.insert(record->values.end(), uff, uff + n);
   record->values.insert(record->values.end(), tau, tau + n);
+  for (int i = 0; i < n; ++i)
+    if (arm_.gearadr[i] >= 0) record->values.push_back(data_->qpos[arm_.gearadr[i]]);
+  for (int i = 0; i < n; ++i)
+    if (arm_.fadr[i] >= 0) record->values.push_back(data_->qpos[arm_.fadr[i]]);
 }
 
-// Y's sample at the state now [T 89]: [q − ν; (q − γ) − δ_ν].
+// Y's sample at the state now [T 89], SPEC §11: [θ − ν; (q − γ) − δ_ν], θ_i = q_i + the
+// deflection of link i's own hinge; with passive joints the springs of the gears (gear − γ)
+// and of the flexible links (flex) follow, in link order, and spring<i> is q − gear.
 void ArmPlant::Sample(const Servo& servo, const double* deflection, double* y) const {
   const int n = links();
+  const double* x = data_->qpos;
   for (int i = 0; i < n; ++i) {
-    const double q = data_->qpos[arm_.qadr[i]];
-    y[i] = q - servo.nu[i];
-    y[n + i] = q - data_->qpos[arm_.gadr[i]] - deflection[i];
+    const double q = x[arm_.qadr[i]];
+    const double flex = arm_.fadr[i] >= 0 ? x[arm_.fadr[i]] : 0.0;
+    const double drive_side = arm_.gearadr[i] >= 0 ? x[arm_.gearadr[i]] : x[arm_.gadr[i]];
+    y[i] = q + flex - servo.nu[i];
+    y[n + i] = q - drive_side - deflection[i];
   }
+  double* extra = y + 2 * n;
+  for (int i = 0; i < n; ++i)
+    if (arm_.gearadr[i] >= 0) *extra++ = x[arm_.gearadr[i]] - x[arm_.gadr[i]];
+  for (int i = 0; i < n; ++i)
+    if (arm_.fadr[i] >= 0) *extra++ = x[arm_.fadr[i]];
 }
 
 void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection, Trajectory* record,
@@ -361,7 +398,7 @@ void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection,
       return;
     }
     for (; next_sample < sample_steps_.size() && sample_steps_[next_sample] == k + 1; ++next_sample)
-      Sample(*servo, deflection, result->y.data() + 2 * n * next_sample);
+      Sample(*servo, deflection, result->y.data() + (ny() / options_.samples) * next_sample);
     if (record != nullptr) AppendRow(*servo, (k + 1) * timestep_, record);
   }
   if (next_sample != sample_steps_.size()) {
@@ -370,14 +407,13 @@ void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection,
 }
 
 // A weight acts from the first span of its coefficient on: before it, the perturbed run is
-// the run at U step for step (the same state, the same servo), so it begins there, from the
-// state the run at U saved, and takes only the steps after. Bit for bit the full run's Y.
+// the run at U step for step (the same state, the same servo, the same torques commanded for
+// a delay), so it begins there, from the state the run at U saved, and takes only the steps
+// after. Bit for bit the full run's Y.
 double ArmPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
                             const Eigen::Ref<const Eigen::VectorXd>& u,
                             const Eigen::Ref<const Eigen::VectorXd>& y, double step,
                             Differences differences, Eigen::MatrixXd* jacobian) {
-  if (delayed())  // the commanded history would have to be restored too
-    return Plant::DoJacobian(p, u, y, step, differences, jacobian);
   double runs = 0;
   if (!span_states_.valid || span_states_.p != p || span_states_.u != u) {
     const TaskResult at_u = RunWithoutNoise(p, u);
@@ -387,6 +423,7 @@ double ArmPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
           name() + ": finite-difference Jacobian: the task at U diverged: " + at_u.message);
   }
   const std::vector<double> states = span_states_.states;  // the perturbed runs overwrite it
+  const std::vector<double> commanded = span_states_.commanded;
   span_states_.valid = false;
   const bool central = differences == Differences::kCentral;
   const int span_steps = motion_steps_ / basis_.intervals();
@@ -401,6 +438,10 @@ double ArmPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
   const auto run_from = [&](int span, double value, TaskResult* r, int j) {
     perturbed[j] = value;
     RestoreState(&states[static_cast<std::size_t>(span) * StateSize()]);
+    if (delayed())  // the torques commanded before the knot: the run at U's
+      servo.commanded.assign(
+          commanded.begin(),
+          commanded.begin() + static_cast<std::ptrdiff_t>(span) * span_steps * links());
     r->status = TaskStatus::kOk;
     Integrate(&servo, span * span_steps, deflection, nullptr, r, nullptr);
     for (Eigen::Index i = 0; r->ok() && i < r->y.size(); ++i)

@@ -67,7 +67,10 @@ class ArmPlant final : public Plant {
 
   std::string name() const override { return "arm"; }
   int nu() const override { return basis_.size(); }
-  int ny() const override { return 2 * links() * options_.samples; }
+  /// L · (2N + gears + flexible links): Y's sample is [θ − ν; spring deflections] (SPEC §11).
+  int ny() const override {
+    return (2 * links() + arm_.gears() + arm_.flexes()) * options_.samples;
+  }
   const TaskBox& task_box() const override { return box_; }
   std::unique_ptr<Plant> Clone() const override;
   Json parameters() const override;
@@ -76,6 +79,8 @@ class ArmPlant final : public Plant {
   std::unique_ptr<Plant> WithParameters(const Json& values) const override;
   /// The rows of the table marked identifiable (the payload where the model has its body).
   std::vector<IdentifiableValue> identifiable() const override;
+  /// theta1 … thetaN, spring1 … springN, gearspring<i> and flex<i> where it has them.
+  std::vector<std::string> y_channels() const override;
 
   const ArmOptions& options() const { return options_; }
   const ArmStructure& structure() const { return arm_; }
@@ -166,6 +171,7 @@ class ArmPlant final : public Plant {
   struct SpanStates {
     Eigen::VectorXd p, u;
     std::vector<double> states;
+    std::vector<double> commanded;  // the torques commanded at every step (with a delay)
     bool valid = false;
   } span_states_;
 };

@@ -38,16 +38,28 @@ void ArmPlant::Servo::Compute(const mjData* d, double t, double* tau, double* u,
 void ArmPlant::Servo::Applied(const mjData* d, double t, double* tau, double* u, double* qd) const {
   Compute(d, t, tau, u, qd);
   const int n = plant->links();
-  if (!commanded.empty()) {  // τ(t − δ), linear between the steps (δ ≥ h: all taken)
-    const double x = std::max(0.0, (t - plant->params_.at(ArmValue::kDelay)) / plant->timestep_);
-    const std::size_t j = std::min(static_cast<std::size_t>(x), commanded.size() / n - 1);
-    const std::size_t next = std::min(j + 1, commanded.size() / n - 1);
-    const double w = std::min(1.0, x - static_cast<double>(j));
-    for (int i = 0; i < n; ++i)
-      tau[i] = (1 - w) * commanded[j * n + i] + w * commanded[next * n + i];
+  if (!commanded.empty()) {  // τ(t − δ), linear between the steps taken
+    const double h = plant->timestep_, delay = plant->params_.at(ArmValue::kDelay);
+    const std::size_t last = commanded.size() / n - 1;  // the step just reached, at t_k
+    const double x = std::max(0.0, (t - delay) / h);
+    if (x > static_cast<double>(last)) {  // δ < h: between τ(t_k) and the command now
+      const double t_last = static_cast<double>(last) * h;
+      const double w = (t - delay - t_last) / (t - t_last);
+      for (int i = 0; i < n; ++i) tau[i] = (1 - w) * commanded[last * n + i] + w * tau[i];
+    } else {
+      const std::size_t j = std::min(static_cast<std::size_t>(x), last);
+      const std::size_t next = std::min(j + 1, last);
+      const double w = std::min(1.0, x - static_cast<double>(j));
+      for (int i = 0; i < n; ++i)
+        tau[i] = (1 - w) * commanded[j * n + i] + w * commanded[next * n + i];
+    }
   }
   const std::vector<double>& limit = plant->params_[ArmValue::kTorqueLimit];
-  for (int i = 0; i < n; ++i) tau[i] = std::min(std::max(tau[i], -limit[i]), limit[i]);
+  for (int i = 0; i < n; ++i) {
+    const double clipped = std::min(std::max(tau[i], -limit[i]), limit[i]);
+    if (clipped != tau[i]) saturated = true;
+    tau[i] = clipped;
+  }
 }
 
 void ArmPlant::Servo::Callback(const mjModel* /*m*/, mjData* d) {

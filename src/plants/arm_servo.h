@@ -25,7 +25,8 @@ struct ArmPlant::Servo {
   double gravity_goal[kMaxArmLinks] = {};
   // With a delay: the torques commanded at the steps taken so far (links() per step).
   std::vector<double> commanded;
-  double t_mid = 0;  // midpoint of the current step: selects the polynomial pieces
+  double t_mid = 0;                // midpoint of the current step: selects the polynomial pieces
+  mutable bool saturated = false;  // a drive's limit clipped the torque during the run
 
   // The commanded τ, u and q_d at time t for the state of d.
   void Compute(const mjData* d, double t, double* tau, double* u, double* qd) const;

@@ -1,5 +1,6 @@
 #include "src/plants/arm_structure.h"
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -35,7 +36,7 @@ int Element(const mjModel& m, mjtObj type, const std::string& name, const std::s
   throw std::invalid_argument("model '" + file + "': " + why);
 }
 
-// spring<i> must be the fixed tendon q<i> − gamma<i> at rest at q = γ.
+// spring<i> must be the fixed tendon q<i> − gamma<i> (or − gear<i>) at rest at q = γ.
 void CheckSpring(const mjModel& m, int tendon, int q_joint, int gamma_joint,
                  const std::string& name, const std::string& file) {
   const int adr = m.tendon_adr[tendon], num = m.tendon_num[tendon];
@@ -47,9 +48,9 @@ void CheckSpring(const mjModel& m, int tendon, int q_joint, int gamma_joint,
     if (m.wrap_objid[w] == gamma_joint) coef_g = m.wrap_prm[w];
   }
   if (!ok || coef_q != 1.0 || coef_g != -1.0) {
-    Refuse(file, "tendon '" + name +
-                     "' must be the fixed tendon of its joint and rotor with "
-                     "coefficients 1 and -1 (q - gamma)");
+    Refuse(file, "tendon '" + name + "' must be the fixed tendon of '" +
+                     mj_id2name(&m, mjOBJ_JOINT, q_joint) + "' and '" +
+                     mj_id2name(&m, mjOBJ_JOINT, gamma_joint) + "' with coefficients 1 and -1");
   }
   if (std::abs(m.tendon_lengthspring[tendon]) > 1e-12) {
     Refuse(file, "tendon '" + name + "' has springlength " +
@@ -93,7 +94,75 @@ bool GravityActs(const mjModel& m, const ArmStructure& arm) {
   return false;
 }
 
+// Whether body b lies below body `above` in the tree (or is it).
+bool Below(const mjModel& m, int b, int above) {
+  for (; b > 0; b = m.body_parentid[b])
+    if (b == above) return true;
+  return above == 0;
+}
+
+// A hinge's axis in the world frame at the model's reference pose.
+Eigen::Vector3d WorldAxis(const mjData* d, int joint) {
+  return Eigen::Vector3d(d->xaxis[3 * joint], d->xaxis[3 * joint + 1], d->xaxis[3 * joint + 2]);
+}
+
+// The passive joints of link i (flex<i>, gear<i>), checked where they sit.
+void FindPassive(const mjModel& m, int i, const std::string& file, ArmStructure* arm) {
+  const std::string link = std::to_string(i + 1);
+  const int f = mj_name2id(&m, mjOBJ_JOINT, Name("flex", i).c_str());
+  const int gear = mj_name2id(&m, mjOBJ_JOINT, Name("gear", i).c_str());
+  for (const int j : {f, gear}) {
+    if (j >= 0 && m.jnt_type[j] != mjJNT_HINGE)
+      Refuse(file, std::string("joint '") + mj_id2name(&m, mjOBJ_JOINT, j) + "' must be a hinge");
+  }
+  arm->fjoint.push_back(f);
+  arm->fadr.push_back(f >= 0 ? m.jnt_qposadr[f] : -1);
+  arm->fdof.push_back(f >= 0 ? m.jnt_dofadr[f] : -1);
+  arm->flex_body.push_back(f >= 0 ? m.jnt_bodyid[f] : -1);
+  if (f >= 0 &&
+      (m.jnt_bodyid[f] == arm->link_body[i] || !Below(m, m.jnt_bodyid[f], arm->link_body[i])))
+    Refuse(file, "joint 'flex" + link + "' must be inside link " + link +
+                     " (on a body below the body of q" + link + ")");
+  arm->gearjoint.push_back(gear);
+  arm->gearadr.push_back(gear >= 0 ? m.jnt_qposadr[gear] : -1);
+  arm->geardof.push_back(gear >= 0 ? m.jnt_dofadr[gear] : -1);
+  arm->gear_body.push_back(gear >= 0 ? m.jnt_bodyid[gear] : -1);
+  arm->gear_tendon.push_back(-1);
+  if (gear < 0) return;
+  if (m.body_parentid[m.jnt_bodyid[gear]] != m.body_parentid[arm->link_body[i]])
+    Refuse(file, "joint 'gear" + link + "' must be on the same parent as q" + link + " (as gamma" +
+                     link + " is)");
+  const std::string spring = Name("gearspring", i);
+  arm->gear_tendon.back() =
+      Element(m, mjOBJ_TENDON, spring, "tendon", "the motor-side spring of gear" + link, file);
+  CheckSpring(m, arm->gear_tendon.back(), gear, arm->gjoint[i], spring, file);
+}
+
+// Every passive hinge turns about an axis parallel to its link's joint: the arm stays planar.
+void CheckPlanar(const mjModel& m, const ArmStructure& arm, const std::string& file) {
+  MjDataPtr d(mj_makeData(&m));
+  mj_kinematics(&m, d.get());
+  for (int i = 0; i < arm.links; ++i) {
+    const Eigen::Vector3d axis = WorldAxis(d.get(), arm.qjoint[i]);
+    for (const int j : {arm.fjoint[i], arm.gearjoint[i]}) {
+      if (j >= 0 && (WorldAxis(d.get(), j) - axis).norm() > 1e-9)
+        Refuse(file, std::string("joint '") + mj_id2name(&m, mjOBJ_JOINT, j) +
+                         "' must turn about an axis parallel to q" + std::to_string(i + 1) + "'s");
+    }
+  }
+}
+
 }  // namespace
+
+int ArmStructure::flexes() const {
+  return static_cast<int>(
+      std::count_if(fjoint.begin(), fjoint.end(), [](int j) { return j >= 0; }));
+}
+
+int ArmStructure::gears() const {
+  return static_cast<int>(
+      std::count_if(gearjoint.begin(), gearjoint.end(), [](int j) { return j >= 0; }));
+}
 
 ArmStructure ArmStructure::Find(const mjModel& m, const std::string& file) {
   ArmStructure arm;
@@ -118,22 +187,26 @@ ArmStructure ArmStructure::Find(const mjModel& m, const std::string& file) {
     arm.qdof.push_back(m.jnt_dofadr[q]);
     arm.gdof.push_back(m.jnt_dofadr[g]);
     arm.link_body.push_back(m.jnt_bodyid[q]);
+    FindPassive(m, i, file, &arm);
     const std::string spring = Name("spring", i), drive = Name("drive", i);
     arm.tendon.push_back(
         Element(m, mjOBJ_TENDON, spring, "tendon", "the spring of q" + link, file));
-    CheckSpring(m, arm.tendon.back(), q, g, spring, file);
+    CheckSpring(m, arm.tendon.back(), q, arm.gearjoint[i] >= 0 ? arm.gearjoint[i] : g, spring,
+                file);
     arm.actuator.push_back(
         Element(m, mjOBJ_ACTUATOR, drive, "actuator", "the drive of gamma" + link, file));
     CheckDrive(m, arm.actuator.back(), g, drive, file);
   }
-  if (m.nq != 2 * arm.links || m.nv != 2 * arm.links || m.nu != arm.links) {
-    Refuse(file, "an arm of " + std::to_string(arm.links) + " links has " +
-                     std::to_string(2 * arm.links) + " hinge joints and " +
-                     std::to_string(arm.links) +
+  const int joints = 2 * arm.links + arm.flexes() + arm.gears();
+  if (m.nq != joints || m.nv != joints || m.nu != arm.links) {
+    Refuse(file, "an arm of " + std::to_string(arm.links) + " links with " +
+                     std::to_string(arm.flexes() + arm.gears()) + " passive joints has " +
+                     std::to_string(joints) + " hinge joints and " + std::to_string(arm.links) +
                      " actuators; this model has nq = " + std::to_string(m.nq) +
                      ", nv = " + std::to_string(m.nv) + ", nu = " + std::to_string(m.nu) +
                      " (an element not named by the convention?)");
   }
+  CheckPlanar(m, arm, file);
   arm.payload_body = mj_name2id(&m, mjOBJ_BODY, "payload");
   arm.gravity = GravityActs(m, arm);
   return arm;
@@ -181,8 +254,10 @@ void CheckBodyNumbers(const mjModel& m, int b, const std::string& file) {
 // Masses only where the arm has them: its links, its rotors (a token) and the payload (a
 // point mass).
 void CheckMasses(const mjModel& m, const ArmStructure& arm, const std::string& file) {
-  const std::set<int> links(arm.link_body.begin(), arm.link_body.end());
-  const std::set<int> rotors(arm.rotor_body.begin(), arm.rotor_body.end());
+  std::set<int> links(arm.link_body.begin(), arm.link_body.end());
+  links.insert(arm.flex_body.begin(), arm.flex_body.end());  // a flexible link's distal part
+  std::set<int> rotors(arm.rotor_body.begin(), arm.rotor_body.end());
+  rotors.insert(arm.gear_body.begin(), arm.gear_body.end());  // a gear: its inertia its armature
   for (int b = 1; b < m.nbody; ++b) {
     CheckBodyNumbers(m, b, file);
     const std::string body = Named(m, mjOBJ_BODY, b, "body");
@@ -221,16 +296,23 @@ void RefuseLimited(const std::string& file, const std::string& element, int limi
 
 // Springs and limits only where the arm has them.
 void CheckJointsAndTendons(const mjModel& m, const ArmStructure& arm, const std::string& file) {
+  const std::set<int> flexes(arm.fjoint.begin(), arm.fjoint.end());
   for (int j = 0; j < m.njnt; ++j) {
     const std::string joint = Named(m, mjOBJ_JOINT, j, "joint");
-    RefuseNonzero(file, joint, "stiffness", m.jnt_stiffness[j],
-                  "a spring on a joint's own angle is not part of an elastic-joint arm (its "
-                  "elasticity is the tendon spring<i> on q<i> − gamma<i>)");
+    if (flexes.count(j) != 0) {  // its spring is the link's own (a table value, checked there)
+      RefuseNonzero(file, joint, "springref", m.qpos_spring[m.jnt_qposadr[j]],
+                    "a flexible link is straight at rest (springref 0)");
+    } else {
+      RefuseNonzero(file, joint, "stiffness", m.jnt_stiffness[j],
+                    "a spring on a joint's own angle is not part of an elastic-joint arm (its "
+                    "elasticity is the tendon spring<i> on q<i> − gamma<i>)");
+    }
     RefuseLimited(file, joint, m.jnt_limited[j]);
     if (!AllFinite(m.jnt_axis + 3 * j, 3) || !AllFinite(m.jnt_pos + 3 * j, 3))
       RefuseValue(file, joint, "axis, pos", "nan or inf", "must be finite");
   }
-  const std::set<int> springs(arm.tendon.begin(), arm.tendon.end());
+  std::set<int> springs(arm.tendon.begin(), arm.tendon.end());
+  springs.insert(arm.gear_tendon.begin(), arm.gear_tendon.end());
   for (int t = 0; t < m.ntendon; ++t) {
     const std::string tendon = Named(m, mjOBJ_TENDON, t, "tendon");
     RefuseNonzero(file, tendon, "damping", m.tendon_damping[t],
@@ -239,7 +321,7 @@ void CheckJointsAndTendons(const mjModel& m, const ArmStructure& arm, const std:
     RefuseLimited(file, tendon, m.tendon_limited[t]);
     if (springs.count(t) == 0)
       RefuseNonzero(file, tendon, "stiffness", m.tendon_stiffness[t],
-                    "the arm's only springs are spring<i>");
+                    "the arm's only springs are spring<i> and gearspring<i>");
   }
 }
 

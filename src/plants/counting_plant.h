@@ -42,6 +42,7 @@ class CountingPlant final : public Plant {
   /// The inner plant's variant, counting its runs in this plant's counter.
   std::unique_ptr<Plant> WithParameters(const Json& values) const override;
   std::vector<IdentifiableValue> identifiable() const override { return inner_->identifiable(); }
+  std::vector<std::string> y_channels() const override { return inner_->y_channels(); }
   std::optional<Eigen::VectorXd> test_motion() const override { return inner_->test_motion(); }
   std::optional<double> TimeBareSteppingTask() const override {
     return inner_->TimeBareSteppingTask();

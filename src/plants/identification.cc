@@ -6,6 +6,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "src/io/stop.h"
+#include "src/io/text.h"
 #include "src/numerics/levenberg_marquardt.h"
 #include "src/plants/task_plan.h"
 
@@ -20,7 +22,8 @@ struct Layout {
   std::vector<std::string> key;  // the named value
   std::vector<int> index;        // its entry (−1: a number)
   std::vector<std::string> names;
-  Eigen::VectorXd scale, lower, theta0, start;
+  Eigen::VectorXd scale, lower, upper, theta0, start;
+  Eigen::VectorXd typical, prior;  // σ_k, and the prior in θ (v⁰ / scale)
 };
 
 // What the model says of each value it lets an identification fit.
@@ -32,8 +35,22 @@ const IdentifiableValue& Describe(const std::vector<IdentifiableValue>& values,
                               "': the model cannot identify it");
 }
 
-Layout MakeLayout(const Plant& model, const Json& start,
-                  const std::vector<std::string>& parameters) {
+// The entries of `values` (a number, or an array) for the keys, in the layout's order.
+std::vector<double> Flat(const Json& values, const std::vector<std::string>& parameters) {
+  std::vector<double> flat;
+  for (const std::string& key : parameters) {
+    const Json& v = values.at(key);
+    if (v.is_number()) {
+      flat.push_back(v.get<double>());
+    } else {
+      for (const Json& x : v) flat.push_back(x.get<double>());
+    }
+  }
+  return flat;
+}
+
+Layout MakeLayout(const Plant& model, const Json& start, const std::vector<std::string>& parameters,
+                  const Json& prior) {
   const std::vector<IdentifiableValue> known = model.identifiable();
   std::vector<const IdentifiableValue*> of;
   Layout l;
@@ -55,12 +72,19 @@ Layout MakeLayout(const Plant& model, const Json& start,
     }
   }
   const int n = static_cast<int>(values.size());
-  l.scale.resize(n), l.lower.resize(n), l.theta0.resize(n), l.start.resize(n);
+  const std::vector<double> centre = Flat(prior, parameters);
+  if (static_cast<int>(centre.size()) != n)
+    throw std::invalid_argument("identification: the prior is not of the start's shape");
+  l.scale.resize(n), l.lower.resize(n), l.upper.resize(n), l.theta0.resize(n), l.start.resize(n);
+  l.typical.resize(n), l.prior.resize(n);
   for (int k = 0; k < n; ++k) {
     l.start[k] = values[k];
     l.scale[k] = values[k] > 0 ? values[k] : of[k]->scale;
     l.theta0[k] = values[k] > 0 ? 1.0 : 0.0;
     l.lower[k] = of[k]->may_be_zero ? 0.0 : IdentificationOptions::kMinRelative;
+    l.upper[k] = of[k]->upper / l.scale[k];
+    l.typical[k] = of[k]->scale;
+    l.prior[k] = centre[static_cast<std::size_t>(k)] / l.scale[k];
   }
   return l;
 }
@@ -84,14 +108,27 @@ class IdentificationProblem final : public LeastSquaresProblem {
  public:
   IdentificationProblem(const Plant& model, const Layout& layout,
                         const std::vector<MeasuredRun>& runs, const IdentificationOptions& o)
-      : model_(model), layout_(layout), runs_(runs), o_(o), theta_(layout.theta0) {}
+      : model_(model), layout_(layout), runs_(runs), o_(o), theta_(layout.theta0) {
+    double y2 = 0;
+    for (const MeasuredRun& r : runs_) y2 += r.y.squaredNorm();
+    // A prior row k: √(w Σ‖Y‖²) (v_k − v⁰_k) / σ_k, v_k = scale_k θ_k.
+    prior_rows_ = std::sqrt(o_.prior_weight * y2) * layout_.scale.cwiseQuotient(layout_.typical);
+  }
 
   // The residual at θ; false if a run diverged or the values are refused.
   bool Residual(const Eigen::VectorXd& theta, Eigen::VectorXd* r) {
-    const std::unique_ptr<Plant> variant = model_.WithParameters(ValuesOf(layout_, theta));
+    std::unique_ptr<Plant> variant;
+    try {  // values the model refuses (a friction its step cannot resolve): no such trial
+      variant = model_.WithParameters(ValuesOf(layout_, theta));
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
     const int m = static_cast<int>(runs_.size());
     const int ny = static_cast<int>(runs_[0].y.size());
-    r->resize(static_cast<Eigen::Index>(m) * ny);
+    const Eigen::Index data = static_cast<Eigen::Index>(m) * ny;
+    r->resize(data + (o_.prior_weight > 0 ? theta.size() : 0));
+    if (o_.prior_weight > 0)
+      r->tail(theta.size()) = prior_rows_.cwiseProduct(theta - layout_.prior);
     std::vector<char> ok(m, 0);
     ForEachTaskParallel(*variant, m, o_.threads, "", [&](Plant* plant, int i) {
       const TaskResult result = plant->Run(runs_[i].p, runs_[i].u);
@@ -106,6 +143,7 @@ class IdentificationProblem final : public LeastSquaresProblem {
   double Start() { return Residual(theta_, &r_) ? r_.squaredNorm() : kInf; }
 
   double Linearize() override {
+    ThrowIfStopRequested("an identification");
     const Eigen::Index n = theta_.size();
     j_.resize(r_.size(), n);
     Eigen::VectorXd rk;
@@ -127,7 +165,7 @@ class IdentificationProblem final : public LeastSquaresProblem {
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(a);
     if (ldlt.info() != Eigen::Success) return false;
     const Eigen::VectorXd delta = -ldlt.solve(g_);
-    trial_ = (theta_ + delta).cwiseMax(layout_.lower);
+    trial_ = (theta_ + delta).cwiseMax(layout_.lower).cwiseMin(layout_.upper);
     step_ = trial_ - theta_;
     return trial_.allFinite();
   }
@@ -150,6 +188,10 @@ class IdentificationProblem final : public LeastSquaresProblem {
   double ParameterNorm() const override { return theta_.norm(); }
 
   const Eigen::VectorXd& theta() const { return theta_; }
+  // The data's part of the cost, and the prior's, at θ.
+  double PriorCost() const {
+    return o_.prior_weight > 0 ? prior_rows_.cwiseProduct(theta_ - layout_.prior).squaredNorm() : 0;
+  }
   const Eigen::VectorXd& residual() const { return r_; }
   const Eigen::MatrixXd& jtj() const { return jtj_; }
   long runs() const { return runs_made_; }
@@ -161,6 +203,7 @@ class IdentificationProblem final : public LeastSquaresProblem {
   const IdentificationOptions& o_;
   Eigen::VectorXd theta_, trial_, step_, r_, r_trial_, g_;
   Eigen::MatrixXd j_, jtj_;
+  Eigen::VectorXd prior_rows_;
   double accepted_step_ = 0;
   long runs_made_ = 0;
 };
@@ -198,24 +241,68 @@ Json StartValues(const Plant& model, const std::vector<std::string>& names) {
 Json Identification::ToJson() const {
   Json j = Json::object();
   for (std::size_t k = 0; k < names.size(); ++k) {
-    j["parameters"][names[k]] = {
-        {"start", start[k]},
-        {"value", value[k]},
-        {"std_error", std::isfinite(std_error[k]) ? Json(std_error[k]) : Json()}};
+    Json entry = {{"start", start[k]},
+                  {"value", value[k]},
+                  {"std_error", std::isfinite(std_error[k]) ? Json(std_error[k]) : Json()},
+                  {"typical", typical[k]},
+                  {"determined", determined[k]}};
+    if (!correlated[k].empty()) entry["correlated_with"] = correlated[k];
+    j["parameters"][names[k]] = entry;
   }
+  std::vector<std::string> undetermined;
+  for (std::size_t k = 0; k < names.size(); ++k)
+    if (!determined[k]) undetermined.push_back(names[k]);
+  if (!undetermined.empty())
+    j["note"] = "not determined by these runs (kept near the prior): " + OneOf(undetermined);
   j["cost_start"] = cost_start;
   j["cost"] = cost;
+  j["data_cost"] = data_cost;
   j["iterations"] = iterations;
   j["stopped_by"] = stopped_by;
   j["runs"] = runs;
   return j;
 }
 
+namespace {
+
+// The standard errors, the determined flags and the strongest correlation of each value,
+// from Cov = σ̂² (JᵀJ + P)⁻¹ at the estimate (σ̂² from the data's part of the cost).
+void Uncertainty(const Layout& layout, IdentificationProblem* problem, std::size_t data_rows,
+                 Identification* id) {
+  const Eigen::Index n = problem->theta().size();
+  const Eigen::Index m = static_cast<Eigen::Index>(data_rows);
+  id->std_error = Eigen::VectorXd::Constant(n, std::nan(""));
+  id->typical = layout.typical;
+  id->determined.assign(static_cast<std::size_t>(n), false);
+  id->correlated.assign(static_cast<std::size_t>(n), "");
+  if (!std::isfinite(id->cost) || m <= n || !std::isfinite(problem->Linearize())) return;
+  const Eigen::LDLT<Eigen::MatrixXd> ldlt(problem->jtj());
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive()) return;
+  const Eigen::MatrixXd cov =
+      (id->data_cost / static_cast<double>(m - n)) * ldlt.solve(Eigen::MatrixXd::Identity(n, n));
+  for (Eigen::Index k = 0; k < n; ++k) {
+    if (!(cov(k, k) >= 0)) continue;
+    id->std_error[k] = layout.scale[k] * std::sqrt(cov(k, k));
+    id->determined[static_cast<std::size_t>(k)] =
+        id->std_error[k] < IdentificationOptions::kDetermined * layout.typical[k];
+    double strongest = IdentificationOptions::kCorrelated;
+    for (Eigen::Index l = 0; l < n; ++l) {
+      const double c = cov(k, l) / std::sqrt(cov(k, k) * cov(l, l));
+      if (l != k && std::abs(c) > strongest) {
+        strongest = std::abs(c);
+        id->correlated[static_cast<std::size_t>(k)] = id->names[static_cast<std::size_t>(l)];
+      }
+    }
+  }
+}
+
+}  // namespace
+
 Identification Identify(const Plant& model, const Json& start, const std::vector<MeasuredRun>& runs,
-                        const IdentificationOptions& o) {
+                        const IdentificationOptions& o, const Json* prior) {
   CheckRuns(model, runs);
   if (o.parameters.empty()) throw std::invalid_argument("identification: no parameters named");
-  const Layout layout = MakeLayout(model, start, o.parameters);
+  const Layout layout = MakeLayout(model, start, o.parameters, prior != nullptr ? *prior : start);
   IdentificationProblem problem(model, layout, runs, o);
   Identification id;
   id.names = layout.names;
@@ -229,22 +316,13 @@ Identification Identify(const Plant& model, const Json& start, const std::vector
   solver.step_tolerance = 1e-12;
   const LevenbergMarquardtSummary summary = MinimizeLeastSquares(&problem, id.cost_start, solver);
   id.cost = summary.cost.empty() ? id.cost_start : summary.cost.back();
+  id.prior_cost = problem.PriorCost();
+  id.data_cost = id.cost - id.prior_cost;
   id.iterations = summary.iterations;
   id.stopped_by = ToString(summary.status);
   id.value = layout.scale.cwiseProduct(problem.theta());
   id.values = ValuesOf(layout, problem.theta());
-  // The standard errors of the linearization at the estimate.
-  const Eigen::Index n = problem.theta().size(), m = problem.residual().size();
-  id.std_error = Eigen::VectorXd::Constant(n, std::nan(""));
-  if (std::isfinite(id.cost) && m > n && std::isfinite(problem.Linearize())) {
-    const Eigen::LDLT<Eigen::MatrixXd> ldlt(problem.jtj());
-    if (ldlt.info() == Eigen::Success && ldlt.isPositive()) {
-      const Eigen::MatrixXd cov =
-          (id.cost / static_cast<double>(m - n)) * ldlt.solve(Eigen::MatrixXd::Identity(n, n));
-      for (Eigen::Index k = 0; k < n; ++k)
-        if (cov(k, k) >= 0) id.std_error[k] = layout.scale[k] * std::sqrt(cov(k, k));
-    }
-  }
+  Uncertainty(layout, &problem, runs.size() * static_cast<std::size_t>(runs[0].y.size()), &id);
   id.runs = problem.runs();
   return id;
 }

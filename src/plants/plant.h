@@ -20,6 +20,7 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -43,8 +44,9 @@ const char* ToString(TaskStatus status);
 
 struct TaskResult {
   TaskStatus status = TaskStatus::kOk;
-  Eigen::VectorXd y;    // NY, the motion error; NaN when diverged
-  std::string message;  // why the task failed, empty when ok
+  Eigen::VectorXd y;       // NY, the motion error; NaN when diverged
+  std::string message;     // why the task failed, empty when ok
+  bool saturated = false;  // a drive's limit clipped the torque (the arm's; else false)
   bool ok() const { return status == TaskStatus::kOk; }
 };
 
@@ -54,7 +56,9 @@ struct TaskResult {
 struct IdentifiableValue {
   std::string name;
   bool may_be_zero = false;  // ≥ 0 (a damping, a friction, a payload); else positive
-  double scale = 1;          // a typical size: the scale of a value that starts at 0
+  double scale = 1;          // a typical size: the scale of a value that starts at 0, and
+                             // of its prior (identification.h)
+  double upper = std::numeric_limits<double>::infinity();  // the most it may be (a delay's)
 };
 
 /// How a Jacobian ∂Y/∂U is differenced: forward, from Y(U) and NU perturbed runs; central,
@@ -122,6 +126,10 @@ class Plant {
   virtual std::unique_ptr<Plant> WithParameters(const Json& values) const;
   /// The values an identification may fit (none by default).
   virtual std::vector<IdentifiableValue> identifiable() const { return {}; }
+  /// The names of one output sample's entries, Y being the stack of samples of them (the
+  /// arm's: theta1 … thetaN, spring1 …, then gearspring<i>, flex<i>: SPEC §11); empty: Y's
+  /// entries are not named.
+  virtual std::vector<std::string> y_channels() const { return {}; }
 
   /// Tasks outside the box are an error unless extrapolation is allowed.
   void set_allow_extrapolation(bool allow) { allow_extrapolation_ = allow; }

@@ -4,6 +4,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/io/stop.h"
+
 namespace taskff {
 
 LevenbergMarquardtOptions PlanSolverDefaults() {
@@ -84,16 +86,27 @@ Eigen::MatrixXd TaskJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorX
 class TaskCost final : public LeastSquaresProblem {
  public:
   TaskCost(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p, const TaskPlanOptions& o,
-           TaskPlan* res)
-      : plant_(plant), p_(p), o_(o), res_(res), step_(plant->nu()), s_(plant->nu()) {}
+           const Eigen::MatrixXd* g0, TaskPlan* res)
+      : plant_(plant), p_(p), o_(o), res_(res), step_(plant->nu()), s_(plant->nu()) {
+    if (g0 != nullptr) g_ = *g0;
+  }
 
+  // A fresh Jacobian, but where one is given or Broyden's updates of it are still to be used.
   double Linearize() override {
-    const Eigen::MatrixXd g = TaskJacobian(plant_, p_, o_, res_);
-    gtg_ = g.transpose() * g;
-    grad_ = g.transpose() * res_->y + o_.rho * res_->u;
+    ThrowIfStopRequested("a plan");
+    const bool reuse = g_.size() > 0 && (res_->iterations == 0 || updated_ < o_.broyden_iterations);
+    if (reuse) {
+      ++updated_;
+    } else {
+      g_ = TaskJacobian(plant_, p_, o_, res_);
+      updated_ = 0;
+    }
+    gtg_ = g_.transpose() * g_;
+    grad_ = g_.transpose() * res_->y + o_.rho * res_->u;
     if (res_->iterations++ == 0) res_->gradient_start = grad_.norm();
     return grad_.norm();
   }
+  const Eigen::MatrixXd& jacobian() const { return g_; }
   bool SolveDamped(double mu) override {
     if (!step_.FromNormal(gtg_, grad_, o_.rho, mu, s_)) return false;
     trial_u_ = res_->u + s_;
@@ -102,12 +115,17 @@ class TaskCost final : public LeastSquaresProblem {
   double TrialCost() override {
     trial_ = plant_->Run(p_, trial_u_);
     ++res_->evaluations;
-    return trial_.ok() ? trial_.y.squaredNorm() + o_.rho * trial_u_.squaredNorm() : INFINITY;
+    if (!trial_.ok()) return INFINITY;
+    // Broyden's update [S 50] from every trial: G += (ΔY − GΔU) ΔUᵀ / ‖ΔU‖².
+    if (o_.broyden_iterations > 0 && s_.squaredNorm() > 0)
+      g_ += (trial_.y - res_->y - g_ * s_) * s_.transpose() / s_.squaredNorm();
+    return trial_.y.squaredNorm() + o_.rho * trial_u_.squaredNorm();
   }
   double GainRatio(double /*actual*/) const override { return NAN; }  // kFixedFactors
   void AcceptTrial() override {
     res_->u = trial_u_;
     res_->y = trial_.y;
+    res_->saturated = trial_.saturated;
   }
   double StepNorm() const override { return s_.norm(); }
   double ParameterNorm() const override { return res_->u.norm(); }
@@ -118,7 +136,8 @@ class TaskCost final : public LeastSquaresProblem {
   const TaskPlanOptions& o_;
   TaskPlan* res_;
   DampedStep step_;
-  Eigen::MatrixXd gtg_;
+  Eigen::MatrixXd g_, gtg_;  // the Jacobian in use, its normal matrix
+  int updated_ = 0;          // linearizations on Broyden's updates since a fresh Jacobian
   Eigen::VectorXd grad_, s_, trial_u_;
   TaskResult trial_;
 };
@@ -126,7 +145,8 @@ class TaskCost final : public LeastSquaresProblem {
 }  // namespace
 
 TaskPlan PlanTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
-                  const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskPlanOptions& o) {
+                  const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskPlanOptions& o,
+                  const Eigen::MatrixXd* jacobian0) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument("plan options: " + why);
   TaskPlan res;
@@ -138,12 +158,21 @@ TaskPlan PlanTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
     return res;
   }
   res.y = r.y;
-  TaskCost cost(plant, p, o, &res);
+  res.saturated = r.saturated;
+  if (jacobian0 != nullptr &&
+      (jacobian0->rows() != plant->ny() || jacobian0->cols() != plant->nu()))
+    throw std::invalid_argument("plan: a starting Jacobian of " +
+                                std::to_string(jacobian0->rows()) + " × " +
+                                std::to_string(jacobian0->cols()) + ", not NY × NU");
+  TaskCost cost(plant, p, o, jacobian0, &res);
   const LevenbergMarquardtSummary summary =
       MinimizeLeastSquares(&cost, res.y.squaredNorm() + o.rho * res.u.squaredNorm(), o.solver);
   res.status = summary.status;
   res.cost = summary.cost.back();
-  if (!o.final_jacobian) return res;
+  if (!o.final_jacobian) {
+    res.jacobian = cost.jacobian();  // the last one in use
+    return res;
+  }
   res.jacobian = TaskJacobian(plant, p, o, &res);
   res.gradient_end = (res.jacobian.transpose() * res.y + o.rho * res.u).norm();
   return res;

@@ -26,7 +26,10 @@ struct TaskPlanOptions {
   double rho = 1e-6;                                // J = ‖Y‖² + ρ‖U‖²
   double fd_step = 1e-3;                            // the difference step in each U component
   Differences differences = Differences::kCentral;  // forward: NU runs a Jacobian, not 2·NU
-  bool final_jacobian = true;                       // TaskPlan::jacobian at U* (a Jacobian more)
+  bool final_jacobian = true;  // TaskPlan::jacobian fresh at U* (a Jacobian more)
+  // Linearizations on Broyden's updates of the Jacobian [S 50], from the trial runs, before a
+  // fresh one (0: every linearization fresh, the default).
+  int broyden_iterations = 0;
   LevenbergMarquardtOptions solver = PlanSolverDefaults();
   bool IsValid(std::string* why) const;
   /// The scene's keys of a plan (caches keep them as their keys): rho, mu (the solver's
@@ -40,12 +43,13 @@ struct TaskPlanOptions {
 struct TaskPlan {
   Eigen::VectorXd u;          // U*
   Eigen::VectorXd y;          // Y(U*)
-  Eigen::MatrixXd jacobian;   // ∂Y/∂U at U*, NY × NU (final_jacobian)
+  Eigen::MatrixXd jacobian;   // ∂Y/∂U at U*, NY × NU (final_jacobian; else the last in use)
   double cost = 0;            // J(U*)
   double gradient_start = 0;  // ‖GᵀY + ρU‖ at u0 (∇J / 2)
   double gradient_end = 0;    // the same at U*, with the Jacobian at U*
   int iterations = 0;
-  int evaluations = 0;  // plant runs (a Jacobian's as Plant::Jacobian counts them, rounded up)
+  int evaluations = 0;     // plant runs (a Jacobian's as Plant::Jacobian counts them, rounded up)
+  bool saturated = false;  // the run at U* clips a drive's torque at its limit
   LmStatus status = LmStatus::kFailed;  // kFailed: the start diverged (message says why)
   std::string message;
   bool converged() const {  // stopped by the cost tolerance, not by no descent or iterations
@@ -53,9 +57,12 @@ struct TaskPlan {
   }
 };
 
-/// The plan of task p on `plant` from u0. Throws std::invalid_argument on bad options.
+/// The plan of task p on `plant` from u0; its first linearization `jacobian0` where given (a
+/// nearby task's, say: no runs spent on it). Throws std::invalid_argument on bad options or
+/// a jacobian0 that is not NY × NU.
 TaskPlan PlanTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
-                  const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskPlanOptions& options);
+                  const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskPlanOptions& options,
+                  const Eigen::MatrixXd* jacobian0 = nullptr);
 
 /// ∂Y/∂U at u by central differences (Plant::Jacobian: 2·NU runs, or the plant's cheaper
 /// equivalent). Throws std::runtime_error if a perturbed task diverges.

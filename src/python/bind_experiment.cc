@@ -104,6 +104,10 @@ py::dict Run(const ScenePtr& scene, const std::string& out, bool resume, int thr
   };
   RunResult r;
   {
+    // SIGINT and SIGTERM stop the run at its next step (a task, a plan's, an identification's),
+    // wherever it is: Python's own handler would raise inside a learner's code instead.
+    ClearStopRequest();  // a session goes on after a stopped run: this one starts afresh
+    const StopOnSignals stop_on_signals;
     py::gil_scoped_release release;  // a Python learner takes the GIL when it is called
     CheckSceneRunnable(*scene);
     r = RunScene(*scene, options);
@@ -119,6 +123,8 @@ py::object Compare(const ScenePtr& scene, const std::string& out, int jobs,
   if (jobs < 1) throw std::invalid_argument("jobs: " + std::to_string(jobs) + " (≥ 1)");
   Json table;
   {
+    ClearStopRequest();
+    const StopOnSignals stop_on_signals;
     py::gil_scoped_release release;
     table = RunComparison(*scene, out, jobs, cache_dir);  // the program's sweep, in-process
   }

@@ -9,6 +9,7 @@
 #include "learners/adaptive_affine.h"
 #include "learners/registry.h"
 #include "src/numerics/rbf.h"
+#include "src/plants/channel_map_plant.h"
 #include "src/python/bindings.h"
 #include "src/python/convert.h"
 #include "src/python/plant_handle.h"
@@ -26,7 +27,8 @@ LearnerContext MakeContext(const std::shared_ptr<PlantHandle>& plant,
   LearnerContext c = LearnerContext::ForPlant(*plant->plant);
   if (model) {
     std::lock_guard<std::mutex> lock(model->mutex);
-    c.SetModel(*model->plant, "python:" + model->plant->name());
+    c.SetModel(*ChannelMapPlant::MeasuredAs(model->plant->Clone(), *plant->plant),
+               "python:" + model->plant->name());
   }
   c.cache = OfflineCache(cache_dir);
   c.threads = threads;

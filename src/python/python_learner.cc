@@ -33,6 +33,20 @@ LearnerTraits::Model ModelTrait(const py::object& cls, const std::string& name) 
 
 }  // namespace
 
+void RethrowPythonError(py::error_already_set& e, const std::string& who,
+                        const std::string& during) {
+  if (e.matches(PyExc_KeyboardInterrupt)) {  // Ctrl-C (or SIGINT) inside Python: the run stops
+    e.restore();
+    PyErr_Clear();
+    throw RunInterrupted("the run was interrupted (a signal in " + who + "'s " + during +
+                         "); resume it from its checkpoint");
+  }
+  const bool value_error = e.matches(PyExc_ValueError);  // a refusal (ValueError from Python)
+  const std::string text = who + ": " + during + " raised\n" + DescribePythonError(e);
+  if (value_error) throw std::invalid_argument(text);  // bad options, as a C++ learner's
+  throw std::runtime_error(text);
+}
+
 PythonLearner::PythonLearner(std::string name, Json options, LearnerContext context,
                              py::object instance)
     : Learner(std::move(context), std::move(options)),
@@ -56,17 +70,7 @@ py::object PythonLearner::Call(const char* method, Args&&... args) const {
   try {
     return instance_->attr(method)(std::forward<Args>(args)...);
   } catch (py::error_already_set& e) {
-    if (e.matches(PyExc_KeyboardInterrupt)) {  // Ctrl-C inside the learner: the run stops
-      e.restore();
-      PyErr_Clear();
-      throw RunInterrupted("the run was interrupted (Ctrl-C in the learner's " +
-                           std::string(method) + "); resume it from its checkpoint");
-    }
-    const bool value_error = e.matches(PyExc_ValueError);  // a refusal (ValueError from Python)
-    const std::string text =
-        "learner '" + name_ + "': " + method + " raised\n" + DescribePythonError(e);
-    if (value_error) throw std::invalid_argument(text);
-    throw std::runtime_error(text);
+    RethrowPythonError(e, "learner '" + name_ + "'", method);
   }
 }
 
@@ -173,10 +177,7 @@ void RegisterPythonLearner(const std::string& name, py::object cls) {
       return std::unique_ptr<Learner>(
           std::make_unique<PythonLearner>(name, options, context, std::move(instance)));
     } catch (py::error_already_set& e) {
-      const bool value_error = e.matches(PyExc_ValueError);
-      const std::string text = "learner '" + name + "': " + DescribePythonError(e);
-      if (value_error) throw std::invalid_argument(text);  // bad options, as a C++ learner's
-      throw std::runtime_error(text);
+      RethrowPythonError(e, "learner '" + name + "'", "__init__");
     }
   };
   RegisterLearner(name, std::move(r));
@@ -193,6 +194,8 @@ void InstallPythonResolver() {
     try {
       cls = py::module_::import(name.substr(0, dot).c_str()).attr(name.substr(dot + 1).c_str());
     } catch (py::error_already_set& e) {
+      if (e.matches(PyExc_KeyboardInterrupt))
+        RethrowPythonError(e, "learner '" + name + "'", "import");
       throw std::invalid_argument("learner '" + name +
                                   "': cannot import it from Python: " + DescribePythonError(e));
     }

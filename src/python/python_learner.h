@@ -89,4 +89,10 @@ void RegisterPythonLearner(const std::string& name, py::object cls);
 /// registers the class (a scene's learner or compare list can name it).
 void InstallPythonResolver();
 
+/// A Python exception as the run takes it, naming `who` and what it was `during`: a
+/// KeyboardInterrupt (a signal) is a stop (RunInterrupted), a ValueError a refusal
+/// (std::invalid_argument), anything else std::runtime_error with its traceback.
+[[noreturn]] void RethrowPythonError(py::error_already_set& e, const std::string& who,
+                                     const std::string& during);
+
 }  // namespace taskff::python

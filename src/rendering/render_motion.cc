@@ -177,6 +177,15 @@ ArmPose PoseAt(const Trajectory& trajectory, double t) {
   for (std::size_t j = 0; j < q.size(); ++j) {
     pose.q.push_back(lerp(q[j]));
     pose.gamma.push_back(lerp(g[j]));
+    // A passive joint recorded under its channel (gear<j>, flex<j>), where the arm has one.
+    const auto passive = [&](const std::string& name, double otherwise) {
+      const auto c = std::find(trajectory.columns.begin(), trajectory.columns.end(), name);
+      return c == trajectory.columns.end()
+                 ? otherwise
+                 : lerp(static_cast<std::size_t>(c - trajectory.columns.begin()));
+    };
+    pose.gear.push_back(passive("gear" + std::to_string(j + 1), pose.gamma.back()));
+    pose.flex.push_back(passive("flex" + std::to_string(j + 1), 0.0));
   }
   return pose;
 }

@@ -142,9 +142,14 @@ void ArmRenderer::SetPose(mjData* d, const ArmPose& pose) const {
     throw std::invalid_argument("a pose of " + std::to_string(pose.q.size()) +
                                 " joints for an arm of " + std::to_string(arm_.links));
   }
+  const auto at = [](const std::vector<double>& v, int i, double otherwise) {
+    return static_cast<std::size_t>(i) < v.size() ? v[static_cast<std::size_t>(i)] : otherwise;
+  };
   for (int i = 0; i < arm_.links; ++i) {
     d->qpos[arm_.qadr[i]] = pose.q[i];
     d->qpos[arm_.gadr[i]] = pose.gamma[i];
+    if (arm_.gearadr[i] >= 0) d->qpos[arm_.gearadr[i]] = at(pose.gear, i, pose.gamma[i]);
+    if (arm_.fadr[i] >= 0) d->qpos[arm_.fadr[i]] = at(pose.flex, i, 0.0);
   }
   mj_kinematics(model_.get(), d);
   mj_camlight(model_.get(), d);

@@ -47,6 +47,9 @@ struct RenderOptions {
 struct ArmPose {
   std::vector<double> q;
   std::vector<double> gamma;
+  /// The passive joints (SPEC §11) per link, where the arm has them (empty: 0, and a gear at
+  /// its rotor's angle).
+  std::vector<double> gear = {}, flex = {};
   /// At rest: γ = q.
   static ArmPose AtRest(std::vector<double> q) { return {q, q}; }
 };
