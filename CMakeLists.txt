@@ -101,7 +101,9 @@ add_library(taskff_plants
   src/plants/arm_modes.cc
   src/plants/arm_options.cc
   src/plants/arm_parameters.cc
+  src/plants/arm_model_values.cc
   src/plants/arm_plant.cc
+  src/plants/arm_record.cc
   src/plants/arm_servo.cc
   src/plants/arm_structure.cc
   src/plants/channel_map_plant.cc

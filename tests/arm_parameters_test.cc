@@ -15,6 +15,7 @@
 #include "src/io/files.h"
 #include "src/plants/arm_model.h"
 #include "src/plants/arm_plant.h"
+#include "tests/arm_family.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -63,15 +64,26 @@ TEST(ArmValueTable, IsInTheOrderOfItsEnumAndNamesEveryValueOnce) {
 
 // Each settable row is a key of the scene's plant object and of WithParameters, and the
 // value set is the value the plant runs with; the others are refused as unknown keys.
+// (An arm with every passive joint, so that their rows have elements to set.)
 TEST(ArmValueTable, EverySettableRowIsAKeyTheReaderAndWithParametersTake) {
-  const ArmPlant stock{ArmOptions()};
+  arm_family::ArmSpec spec;
+  spec.flex_at = {0.5, 0.5};
+  spec.flex_stiffness = {30, 30};
+  spec.flex_damping = {0.03, 0.03};
+  spec.gear_inertia = {0.5, 0.5};
+  spec.gear_stiffness = {400, 400};
+  spec.gear_damping = {0.1, 0.1};
+  ArmOptions passive;
+  passive.model_path =
+      arm_family::WriteArm(::testing::TempDir() + "taskff_table_passive.xml", spec);
+  const ArmPlant stock{passive};
   for (const ArmValueRow& r : kArmValueTable) {
     const double x = SomeValue(r);
-    const Json set{{r.name, x}};
+    const Json value{{r.name, x}}, set{{"model_path", passive.model_path}, {r.name, x}};
     if (!r.settable) {
       EXPECT_NE(ErrorOf([&] { ReadOptions(set); }).find("unknown field"), std::string::npos)
           << r.name;
-      EXPECT_NE(ErrorOf([&] { stock.WithParameters(set); }).find("unknown parameter"),
+      EXPECT_NE(ErrorOf([&] { stock.WithParameters(value); }).find("unknown parameter"),
                 std::string::npos)
           << r.name;
       continue;
@@ -82,7 +94,7 @@ TEST(ArmValueTable, EverySettableRowIsAKeyTheReaderAndWithParametersTake) {
     const std::vector<double> expected(r.per_joint ? 2 : 1, x);
     for (std::size_t i = 0; i < expected.size(); ++i)
       EXPECT_NEAR(plant.physical()[r.id][i], x, 1e-12 * x) << r.name;
-    const std::unique_ptr<Plant> variant = stock.WithParameters(set);
+    const std::unique_ptr<Plant> variant = stock.WithParameters(value);
     const Json reported = variant->parameters();
     ASSERT_TRUE(reported.contains(r.name)) << r.name;
     EXPECT_EQ(reported["overridden"], Json::array({r.name})) << r.name;

@@ -175,15 +175,19 @@ CheckpointState SceneRun::OpenResumable() const {
 }
 
 void SceneRun::Resume(const CheckpointState& cp) {
+  // Everything that can refuse the resume first, before the folder is touched: a refused
+  // resume leaves every byte of it, its marker and seal included.
+  if (cp.event_zero.size() > scene_.events.size())
+    throw std::invalid_argument("cannot resume: the checkpoint has more events than the scene");
+  const std::vector<Eigen::VectorXd> done(tasks_.begin(), tasks_.begin() + cp.progress.tasks_done);
+  RunLogs::Check(dir_, plant_->np(), done, cp.progress.online_norm_y);
+  learner_->LoadState(cp.learner);
   folder_->Own(RunFileNames());  // no longer sealed: its files change from here on
   progress_ = cp.progress;
-  learner_->LoadState(cp.learner);
   // The model's runs as they were at the checkpoint (its construction's are among them).
   if (model_counter_ && cp.progress.model_runs >= 0)
     model_counter_->Add(cp.progress.model_runs - model_counter_->value());
   zero_slots_.push_back(pool_->AddCompleted(cp.zero));
-  if (cp.event_zero.size() > scene_.events.size())
-    throw std::invalid_argument("cannot resume: the checkpoint has more events than the scene");
   for (std::size_t e = 0; e < cp.event_zero.size(); ++e) {  // the plant as it was at the checkpoint
     SwitchPlant(scene_.events[e]);
     zero_slots_.push_back(pool_->AddCompleted(cp.event_zero[e]));
@@ -195,10 +199,7 @@ void SceneRun::Resume(const CheckpointState& cp) {
   }
   folder_->RemoveTemporaries();  // of a write the kill interrupted
   // The rows after the checkpoint are recomputed; those before must be this run's.
-  RunLogs::CutBack(
-      dir_, plant_->np(),
-      std::vector<Eigen::VectorXd>(tasks_.begin(), tasks_.begin() + progress_.tasks_done),
-      progress_.online_norm_y);
+  RunLogs::CutBack(dir_, plant_->np(), done, progress_.online_norm_y);
   const std::string probes = dir_ + "/probes.csv";  // a file only once a probe was made
   if (progress_.probe_runs > 0)
     WriteFileDurably(probes, KeepRows(probes, static_cast<int>(progress_.probe_runs)));

@@ -25,6 +25,12 @@ void RunLogs::Create(const std::string& dir, int np) {
   WriteFileDurably(dir + "/timing.csv", "k,propose_us,plant_ms,observe_us,explore_us,probes_ms\n");
 }
 
+void RunLogs::Check(const std::string& dir, int np, const std::vector<Eigen::VectorXd>& tasks,
+                    const std::vector<double>& norm_y) {
+  CheckCurveRows(dir, KeepRows(dir + "/curve.csv", static_cast<int>(tasks.size())), np, tasks,
+                 norm_y);
+}
+
 void RunLogs::CutBack(const std::string& dir, int np, const std::vector<Eigen::VectorXd>& tasks,
                       const std::vector<double>& norm_y) {
   const int k = static_cast<int>(tasks.size());

@@ -36,8 +36,11 @@ class RunLogs {
 
   /// The logs of a new run in dir: their headers (np task parameters).
   static void Create(const std::string& dir, int np);
-  /// The logs of a resumed run cut back to its checkpoint's tasks, whose rows must be the
-  /// checkpoint's (CheckCurveRows: a curve.csv of another run is refused, never mixed in).
+  /// Refuses (std::invalid_argument) logs whose rows before the checkpoint are not the
+  /// checkpoint's tasks (CheckCurveRows: a curve.csv of another run), writing nothing.
+  static void Check(const std::string& dir, int np, const std::vector<Eigen::VectorXd>& tasks,
+                    const std::vector<double>& norm_y);
+  /// The logs of a resumed run cut back to its checkpoint's tasks, checked as Check does.
   static void CutBack(const std::string& dir, int np, const std::vector<Eigen::VectorXd>& tasks,
                       const std::vector<double>& norm_y);
 

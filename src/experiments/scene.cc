@@ -39,10 +39,13 @@ std::unique_ptr<Plant> ReadAndBuildPlant(const Json& j, const std::string& conte
   for (const std::string& key : registration->file_options) {
     if (!spec->json.contains(key) || !spec->json[key].is_string()) continue;
     const std::string path = spec->json[key].get<std::string>();
-    const std::string hash = Fnv1a64Hex(ReadTextFile(path));  // the builder has just read it
+    // The plant's identity: every file it is built from, by content (an included file too).
     spec->json.erase(key);
-    spec->json[key + "_fnv1a64"] = hash;
-    spec->files.push_back({path, hash});
+    spec->json[key + "_fnv1a64"] =
+        registration->hash_of ? registration->hash_of(path) : Fnv1a64Hex(ReadTextFile(path));
+    const std::vector<std::string> files =
+        registration->files_of ? registration->files_of(path) : std::vector<std::string>{path};
+    for (const std::string& f : files) spec->files.push_back({f, Fnv1a64Hex(ReadTextFile(f))});
   }
   plant->set_allow_extrapolation(spec->allow_extrapolation);
   return plant;

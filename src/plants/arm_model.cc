@@ -171,8 +171,8 @@ Json ArmParametersJson(const ArmOptions& o, const ArmParameters& parameters,
   Json j = parameters.ToJson();
   j["kp"] = kp;
   j["kd"] = kd;
-  j["model_fnv1a64"] = Fnv1a64Hex(ReadTextFile(o.model_path));
-  Json set = Json::array();  // what the options set on top of the model file
+  j["model_fnv1a64"] = ModelHash(o.model_path);  // every file it is built from
+  Json set = Json::array();                      // what the options set on top of the model file
   for (const ArmValueRow& r : kArmValueTable)
     if (!o.physical[r.id].empty()) set.push_back(r.name);
   j["overridden"] = set;

@@ -8,7 +8,7 @@
 // plant_parameters, `taskff simulate`'s listing and the table of docs/plant.md (a test
 // checks it against kArmValueTable). Adding a value is one row here and one entry of
 // ArmValue, plus its physics: where it lives in the model (ReadModelValue and
-// WriteModelValue, arm_parameters.cc) or what the plant does with it (arm_servo.cc).
+// WriteModelValue, arm_model_values.cc) or what the plant does with it (arm_servo.cc).
 #pragma once
 
 #include <mujoco/mujoco.h>

@@ -1,10 +1,16 @@
 #include "src/plants/mujoco_util.h"
 
+#include <algorithm>
 #include <deque>
+#include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
+#include <regex>
 #include <sstream>
 #include <utility>
+
+#include "src/io/sealed_json.h"
 
 namespace taskff {
 namespace {
@@ -71,15 +77,85 @@ MjModelPtr Warned(MjModelPtr model, const std::string& path, const std::string& 
 
 }  // namespace
 
+namespace {
+
+// The value of attribute `name` of the tag starting at `tag` (up to its '>'), if any.
+std::optional<std::string> Attribute(const std::string& text, std::size_t tag,
+                                     const std::string& name) {
+  const std::size_t end = text.find('>', tag);
+  const std::regex pattern("\\b" + name + "\\s*=\\s*(\"([^\"]*)\"|'([^']*)')");
+  std::smatch m;
+  const std::string element =
+      text.substr(tag, end == std::string::npos ? std::string::npos : end - tag);
+  if (!std::regex_search(element, m, pattern)) return std::nullopt;
+  return m[2].matched ? m[2].str() : m[3].str();
+}
+
+std::string TextOrEmpty(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream content;
+  if (in.good()) content << in.rdbuf();
+  return content.str();
+}
+
+}  // namespace
+
+std::vector<std::string> ModelFiles(const std::string& path) {
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  const auto beside = [&](const std::string& dir, const std::string& file) {
+    const std::filesystem::path f(file);
+    return f.is_absolute() ? f.string() : (folder / dir / f).lexically_normal().string();
+  };
+  std::vector<std::string> files = {path};
+  std::string meshdir, texturedir;
+  static const std::regex kTag("<(include|mesh|skin|hfield|texture|compiler)\\b");
+  for (std::size_t next = 0; next < files.size(); ++next) {
+    const std::string text = TextOrEmpty(files[next]);
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), kTag);
+         it != std::sregex_iterator(); ++it) {
+      const std::string tag = (*it)[1].str();
+      const std::size_t at = static_cast<std::size_t>(it->position());
+      if (tag == "compiler") {
+        if (const auto d = Attribute(text, at, "assetdir")) meshdir = texturedir = *d;
+        if (const auto d = Attribute(text, at, "meshdir")) meshdir = *d;
+        if (const auto d = Attribute(text, at, "texturedir")) texturedir = *d;
+        continue;
+      }
+      const auto file = Attribute(text, at, "file");
+      if (!file) continue;
+      const std::string named = beside(tag == "include"   ? ""
+                                       : tag == "texture" ? texturedir
+                                                          : meshdir,
+                                       *file);
+      if (std::find(files.begin(), files.end(), named) != files.end()) continue;
+      if (files.size() >= kMaxModelFiles)
+        throw std::invalid_argument("model file '" + path + "' names more than " +
+                                    std::to_string(kMaxModelFiles) + " files");
+      files.push_back(named);
+    }
+  }
+  return files;
+}
+
+std::string ModelHash(const std::string& path) {
+  const std::vector<std::string> files = ModelFiles(path);
+  if (files.size() == 1) return Fnv1a64Hex(TextOrEmpty(path));  // a file alone: its own hash
+  std::string all;
+  const std::filesystem::path folder = std::filesystem::path(path).parent_path();
+  for (const std::string& f : files)
+    all +=
+        std::filesystem::path(f).lexically_relative(folder).string() + '\0' + TextOrEmpty(f) + '\0';
+  return Fnv1a64Hex(all);
+}
+
 MjModelPtr LoadMujocoModel(const std::string& path, std::string* warning) {
   InstallMujocoHandlers();
   std::ifstream in(path, std::ios::binary);
   if (!in.good()) {
     throw std::runtime_error("model file '" + path + "' cannot be opened");
   }
-  std::ostringstream content;
-  content << in.rdbuf();
-  const std::string key = path + '\0' + content.str();
+  std::string key = path;  // the model's every file: an edited include is another model
+  for (const std::string& f : ModelFiles(path)) key += '\0' + f + '\0' + TextOrEmpty(f);
   CompiledModels& cache = Compiled();
   {
     std::lock_guard<std::mutex> lock(cache.mutex);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace taskff {
 
@@ -41,6 +42,18 @@ std::string TakeMujocoWarning();
 MjModelPtr LoadMujocoModel(const std::string& path, std::string* warning = nullptr);
 /// The same, always compiled afresh.
 MjModelPtr CompileMujocoModel(const std::string& path, std::string* warning = nullptr);
+
+/// Every file an MJCF model is built from: the file itself, every file it includes
+/// (<include file>, recursively; MuJoCo resolves every include from the main file's folder)
+/// and every asset file it names (mesh, skin, hfield, texture; from the compiler's meshdir,
+/// texturedir or assetdir), in the order met, each once; a file that cannot be read is listed
+/// too (the load names it). At most kMaxModelFiles, or std::invalid_argument naming the model.
+std::vector<std::string> ModelFiles(const std::string& path);
+inline constexpr std::size_t kMaxModelFiles = 1000;
+/// FNV-1a 64 of every one of them (its path relative to the main file's folder and its
+/// content): the model's identity in caches, checkpoints and summaries. An edit of an included
+/// file is a change of the model.
+std::string ModelHash(const std::string& path);
 
 /// A deep copy of a model.
 MjModelPtr CopyMujocoModel(const mjModel& model);

@@ -7,6 +7,7 @@
 
 #include "src/plants/analytic_plant.h"
 #include "src/plants/arm_plant.h"
+#include "src/plants/mujoco_util.h"
 
 namespace taskff {
 namespace {
@@ -20,7 +21,9 @@ std::deque<std::pair<std::string, PlantRegistration>>& Registry() {
        {&ArmPlant::FromOptions,
         {"model_path"},
         &ArmPlant::NominalOptions,
-        "the elastic-joint arm of N links in MuJoCo, from its MJCF (SPEC §1, §10)"}},
+        "the elastic-joint arm of N links in MuJoCo, from its MJCF (SPEC §1, §10)",
+        &ModelFiles,
+        &ModelHash}},
       {"analytic",
        {&AnalyticPlant::FromOptions,
         {},

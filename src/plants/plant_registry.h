@@ -30,6 +30,10 @@ struct PlantRegistration {
   /// default, SPEC §10): what an offline model of the real plant knows; null: the same.
   std::function<Json(const Json& plant)> nominal = nullptr;
   std::string description = {};  // one line, for `taskff list plants`
+  /// Every file a file option's file is built from (the arm's MJCF and what it includes)
+  /// and their joint identity (KEY_fnv1a64); null: the file alone and its content's hash.
+  std::function<std::vector<std::string>(const std::string& path)> files_of = nullptr;
+  std::function<std::string(const std::string& path)> hash_of = nullptr;
 };
 
 /// Adds a plant type. Throws std::logic_error if the name is taken; returns true.
