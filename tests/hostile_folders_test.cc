@@ -12,8 +12,10 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "src/io/files.h"
 #include "src/io/json_util.h"
@@ -142,6 +144,42 @@ TEST(HostileFolders, AReportIntoItsOwnInputIsRefusedAndARenderReplacesItsFrames)
              "contains its input");
 }
 
+// Every file under dir (hidden ones, the marker and its seals, included) and its bytes.
+std::map<std::string, std::string> FolderBytes(const std::string& dir) {
+  std::map<std::string, std::string> bytes;
+  for (const fs::directory_entry& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file())
+      bytes[fs::relative(e.path(), dir).string()] = ReadTextFile(e.path().string());
+  return bytes;
+}
+
+// A refused command leaves every byte of the folders it was given: a resume of a finished
+// run that holds another run's checkpoint, a report or a render into a run's folder. The
+// run stays sealed: a report of it still runs.
+TEST(HostileFolders, ARefusedCommandLeavesEveryByteOfItsFolders) {
+  const std::string d = Dir("refused"), run = d + "/run", other = d + "/other";
+  ASSERT_EQ(RunTaskffTool("run " + kScenes + "fig5.json --out " + run + kSmall).first, 0);
+  ASSERT_EQ(
+      RunTaskffTool("run " + kScenes + "fig5.json --out " + other + kSmall + " --set tasks.count=4")
+          .first,
+      0);
+  fs::copy_file(other + "/checkpoint.json", run + "/checkpoint.json",
+                fs::copy_options::overwrite_existing);
+  const std::map<std::string, std::string> before = FolderBytes(run), theirs = FolderBytes(other);
+  ASSERT_TRUE(before.count(".taskff"));
+  ExpectExit(RunTaskffTool("run --resume " + run + " --no-plots"), 2, "cannot resume");
+  EXPECT_EQ(FolderBytes(run), before);
+  ExpectExit(RunTaskffTool("report --out " + run + " a=" + run + " b=" + other), 2,
+             "a writer never writes over what it reads");
+  ExpectExit(RunTaskffTool("report --out " + other + " a=" + run + " b=" + run), 2, "");
+  ExpectExit(RunTaskffTool("render --out " + run + " --state " + other + "/learner_state.json"), 2,
+             "");
+  EXPECT_EQ(FolderBytes(run), before);
+  EXPECT_EQ(FolderBytes(other), theirs);
+  const auto report = RunTaskffTool("report --out " + d + "/report a=" + other + " b=" + other);
+  EXPECT_EQ(report.first, 0) << report.second;  // the other run, still sealed, is reported
+}
+
 TEST(HostileFolders, ADamagedCacheEntryIsRecomputedAndAnotherArmsIsNotUsed) {
   const std::string d = Dir("cache"), cache = d + "/cache";
   // Fixed interpolation on the analytic plant: node optima in a few milliseconds.
@@ -230,6 +268,87 @@ TEST(HostileFolders, AResumeRefusesAModelFileOrACacheEntryChangedSince) {
   }
   ExpectExit(RunTaskffTool("run --resume " + cached + " --no-plots"), 2,
              "is not the one this run used before it was interrupted");
+}
+
+// The papers' arm split as a user splits a model: its bodies in parts/bodies.xml, which the
+// main file includes. Returns {main file, included file}.
+std::pair<std::string, std::string> SplitArm(const std::string& dir) {
+  const std::string xml = ReadTextFile(TASKFF_SOURCE_DIR "/models/flexible_arm.xml");
+  const std::size_t a = xml.find("  <worldbody>");
+  const std::size_t b = xml.find("</worldbody>") + std::string("</worldbody>").size();
+  fs::create_directories(dir + "/parts");
+  const std::string main = dir + "/split_arm.xml", bodies = dir + "/parts/bodies.xml";
+  Write(bodies, "<mujoco>\n" + xml.substr(a, b - a) + "\n</mujoco>\n");
+  Write(main, xml.substr(0, a) + "  <include file=\"parts/bodies.xml\"/>" + xml.substr(b));
+  return {main, bodies};
+}
+
+// Link 1 of the bodies in `path` made heavier (mass 1 → 1.5), in place.
+void EditLink1(const std::string& path) {
+  std::string xml = ReadTextFile(path);
+  const std::string link1 = "<inertial pos=\"0.5 0 0\" mass=\"1\"";
+  ASSERT_NE(xml.find(link1), std::string::npos);
+  xml.replace(xml.find(link1), link1.size(), "<inertial pos=\"0.5 0 0\" mass=\"1.5\"");
+  Write(path, xml);
+}
+
+// An included file is the model as much as the main file: an edit of it is another arm to
+// the offline cache (its own node optima, as a run with no cache computes them) and to a
+// resume (refused, naming the included file).
+TEST(HostileFolders, AnEditedIncludedFileIsAnotherArmToTheCacheAndToAResume) {
+  const std::string d = Dir("include");
+  const auto [main, bodies] = SplitArm(d);
+  const std::string scene = kScenes + "fixed_interpolation.json", cache = d + "/cache";
+  const std::string arm = " --set plant.model_path=" + main;
+  const auto before =
+      RunTaskffTool("run " + scene + " --out " + d + "/a --cache " + cache + kCached + arm);
+  ASSERT_EQ(before.first, 0) << before.second;
+  EditLink1(bodies);
+  const auto shared =
+      RunTaskffTool("run " + scene + " --out " + d + "/b --cache " + cache + kCached + arm);
+  const auto cold = RunTaskffTool("run " + scene + " --out " + d + "/c --cache " + d +
+                                  "/empty_cache" + kCached + arm);
+  ASSERT_EQ(shared.first, 0) << shared.second;
+  ASSERT_EQ(cold.first, 0) << cold.second;
+  EXPECT_EQ(PrintedR(shared.second), PrintedR(cold.second));
+  EXPECT_NE(PrintedR(shared.second), PrintedR(before.second));
+  // A run interrupted, the included file edited back, the resume refused.
+  const std::string run = d + "/run";
+  KillAfter({testing_util::TaskffTool(), "run", kScenes + "fig5.json", "--out", run, "--no-plots",
+             "--set", "tasks.count=400", "--set", "heldout.count=4", "--set",
+             "output.checkpoint_every=10", "--set", "plant.model_path=" + main},
+            run, 30);
+  Write(bodies, ReadTextFile(d + "/parts/bodies.xml") + "<!-- edited -->\n");
+  ExpectExit(RunTaskffTool("run --resume " + run + " --no-plots"), 2,
+             "the file '" + bodies + "' it is built from has changed since its checkpoint");
+}
+
+// A comparison's done cell is of the files it was made from: with the included file edited
+// (the scene unchanged) the cells run again, said so, and the table is the edited arm's.
+TEST(HostileFolders, AComparisonRedoesTheCellsOfAnEditedIncludedFile) {
+  const std::string d = Dir("include_cells");
+  const auto [main, bodies] = SplitArm(d);
+  const std::string compare =
+      "compare " + kScenes + "compare.json --out " + d + "/cmp --cache " + d +
+      "/cache --jobs 2 --set plant.model_path=" + main +
+      " --set tasks.count=4 --set heldout.count=3 --set 'heldout.at=[2]'"
+      " --set 'compare.learners=[{\"label\":\"papers\",\"name\":\"adaptive_affine\"}]'"
+      " --set 'compare.seeds=[1,2]'";
+  const auto first = RunTaskffTool(compare);
+  ASSERT_EQ(first.first, 0) << first.second;
+  const auto again = RunTaskffTool(compare);  // nothing changed: nothing run
+  ASSERT_EQ(again.first, 0) << again.second;
+  EXPECT_NE(again.second.find("2 cells, 2 done before, running 0"), std::string::npos)
+      << again.second;
+  const std::string table = ReadTextFile(d + "/cmp/comparison.md");
+  EditLink1(bodies);
+  const auto edited = RunTaskffTool(compare);
+  ASSERT_EQ(edited.first, 0) << edited.second;
+  EXPECT_NE(edited.second.find("2 cells, 0 done before, running 2"), std::string::npos)
+      << edited.second;
+  EXPECT_NE(edited.second.find("it is built from has changed since it ran"), std::string::npos)
+      << edited.second;
+  EXPECT_NE(ReadTextFile(d + "/cmp/comparison.md"), table);
 }
 
 TEST(HostileFolders, AReportOnARunWhoseCurveIsCutEmptyOrMissingIsRefusedNamingIt) {

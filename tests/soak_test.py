@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """The soak test (ctest -L soak): for a bounded time, several runs, a sweep and a Python run
 at once, each stopped at a seeded moment by SIGKILL, SIGTERM or SIGINT and resumed; every
-run's result files must equal those of an uninterrupted run. Then one Python process runs
-the same scene again and again in-process: the memory it holds after each (resident, with
-freed memory returned) must not grow; its peak (getrusage) is printed beside it. Under the sanitizer build, every taskff that
+run's result files must equal those of an uninterrupted run. Before them, signals at chosen
+moments (a marker file tells when): amid identified_model's identification or plan through
+the program, and while a Python learner is checked, constructed, asked for U or told Y.
+Then one Python process runs the same scene again and again in-process: the memory it holds
+after each (resident, with freed memory returned) must not grow; its peak (getrusage) is
+printed beside it. Under the sanitizer build, every taskff that
 exits by itself is checked by LeakSanitizer (a leak is a non-zero exit, and fails here).
 What the repeated runs leave resident must stay flat after three warm-up runs.
 
@@ -122,7 +125,10 @@ def soak_round(round_no, work, job_list, references, rng, env):
             raise SystemExit(f"soak: {job.name} stopped by {sig.name} after {delay:.2f} s exited "
                              f"{code} (not {sorted(allowed)}):\n{stderr}")
         if code != 0:
-            resumable = (pathlib.Path(out) / "checkpoint.json").exists() or job.name == "sweep"
+            # A run resumes from its checkpoint, a sweep from its plan (sweep.json); stopped
+            # before either was written, it starts again.
+            marker = "sweep.json" if job.name == "sweep" else "checkpoint.json"
+            resumable = (pathlib.Path(out) / marker).exists()
             if resumable:
                 finish(job.resume(out), env, f"{job.name} resumed after {sig.name}")
             else:  # stopped before its first checkpoint: started again
@@ -137,6 +143,119 @@ def soak_round(round_no, work, job_list, references, rng, env):
               f"(exit {code}), resumed: the same files", flush=True)
         shutil.rmtree(out, ignore_errors=True)
         shutil.rmtree(out + "_cache", ignore_errors=True)
+
+
+# A Python run of AffineRls (the python job's, its same files) that pauses once, at a chosen
+# moment, after writing a marker file: the moment a signal is sent on purpose.
+MOMENT_SCRIPT = """
+import os, sys, time, taskff
+from taskff.examples import AffineRls
+scene_file, where, marker, out, resume = sys.argv[1:6]
+calls = {}
+
+def pause(at):
+    calls[at] = calls.get(at, 0) + 1
+    if where == f"{at}#{calls[at]}" and not os.path.exists(marker):
+        open(marker, "w").close()
+        time.sleep(1.0)
+
+class Paused(AffineRls):
+    def __init__(self, options, context):
+        pause("init")
+        super().__init__(options, context)
+    def propose(self, p):
+        pause("propose")
+        return super().propose(p)
+    def observe(self, p, u, y):
+        pause("observe")
+        return super().observe(p, u, y)
+
+s = taskff.load_scene(scene_file, set=SETTINGS)
+taskff.run(s, out=out, learner=Paused, plots=False, progress=False, resume=resume == "1")
+"""
+
+# The moments: the learner checked as the scene is made (Python's own handler), constructed
+# as the run starts, asked for U and told Y (the run's handler) -- each by SIGINT and SIGTERM.
+MOMENTS = ["init#1", "init#2", "propose#3", "observe#2"]
+
+
+def stopped_as_it_should(code, stderr, sig, moment):
+    """A stop, never an internal error: KeyboardInterrupt (exit -2 or 130) with the run's
+    words; SIGTERM before the run began (Python's default handler) ends the process."""
+    if sig == signal.SIGTERM and moment == "init#1":
+        return code == -signal.SIGTERM
+    return (code in (-signal.SIGINT, 130) and "KeyboardInterrupt: the run was" in stderr
+            and "taskff._taskff.Error" not in stderr)
+
+
+def python_moments(work, source, env):
+    settings = ("{'tasks.count': 80, 'heldout.count': 6, 'heldout.at': [0, 40], "
+                "'output.checkpoint_every': 5}")
+    script = MOMENT_SCRIPT.replace("SETTINGS", settings)
+    scene = str(source / "scenes" / "illustrative.json")
+    ref = work / "moment_ref"
+    finish([sys.executable, "-c", script, scene, "none", str(work / "no_marker"), str(ref), "0"],
+           env, "the Python run (uninterrupted)")
+    reference = read_results(ref, RESULT_FILES)
+    for moment in MOMENTS:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            out, marker = work / f"moment_{moment}_{sig.name}", work / f"marker_{moment}_{sig.name}"
+            command = [sys.executable, "-c", script, scene, moment, str(marker), str(out)]
+            proc = subprocess.Popen(command + ["0"], env=env, stdout=subprocess.DEVNULL,
+                                    stderr=subprocess.PIPE, text=True)
+            deadline = time.monotonic() + 120
+            while not marker.exists() and proc.poll() is None and time.monotonic() < deadline:
+                time.sleep(0.005)
+            proc.send_signal(sig)
+            code, stderr = proc.wait(timeout=600), proc.stderr.read()
+            if not marker.exists() or not stopped_as_it_should(code, stderr, sig, moment):
+                raise SystemExit(f"soak: the Python run sent {sig.name} in {moment} exited "
+                                 f"{code}:\n{stderr}")
+            if (out / "checkpoint.json").exists():
+                finish(command + ["1"], env, f"the Python run resumed after {sig.name} in {moment}")
+            else:
+                shutil.rmtree(out, ignore_errors=True)
+                finish(command + ["0"], env, f"the Python run started again after {moment}")
+            if read_results(out, RESULT_FILES) != reference:
+                raise SystemExit(f"soak: the Python run stopped by {sig.name} in {moment} did "
+                                 f"not resume to the uninterrupted files")
+            print(f"moment {moment}: {sig.name} stopped the Python run (exit {code}), "
+                  f"resumed: the same files", flush=True)
+
+
+def program_moments(tool, source, work, env, rng):
+    """identified_model through the program, a signal amid its first identification or plan
+    after task 1 (its tasks are those phases, ~1 s each): a stop (130), resumed to the files
+    of an uninterrupted run."""
+    scene = str(source / "scenes" / "fig5_identified.json")
+    args = [tool, "run", scene, "--no-plots", "--threads", "1",
+            *run_settings("tasks.count=6", "heldout.count=3", "heldout.at=[3]",
+                          "heldout.refine=1", "output.checkpoint_every=1")]
+    reference = work / "identified_ref"
+    finish(args + ["--out", str(reference)], env, "identified_model (uninterrupted)")
+    expected = read_results(reference, RESULT_FILES)
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        out = work / f"identified_{sig.name}"
+        proc = subprocess.Popen(args + ["--out", str(out)], env=env, stdout=subprocess.DEVNULL,
+                                stderr=subprocess.PIPE, text=True)
+        curve = out / "curve.csv"
+        while proc.poll() is None and (not curve.exists() or
+                                       curve.read_text().count("\n") < 2):
+            time.sleep(0.005)
+        time.sleep(rng.uniform(0.05, 0.5))
+        proc.send_signal(sig)
+        code, stderr = proc.wait(timeout=600), proc.stderr.read()
+        if code != 128 + sig or "Traceback" in stderr or "internal" in stderr:
+            raise SystemExit(f"soak: identified_model sent {sig.name} amid a task exited "
+                             f"{code} (not {128 + sig}):\n{stderr}")
+        finish([tool, "run", "--resume", str(out), "--no-plots"], env,
+               f"identified_model resumed after {sig.name}")
+        if read_results(out, RESULT_FILES) != expected:
+            raise SystemExit(f"soak: identified_model stopped by {sig.name} did not resume to "
+                             f"the uninterrupted files")
+        said = stderr.strip().splitlines()[-1] if stderr.strip() else ""
+        print(f"moment identification/plan: {sig.name} stopped identified_model (exit {code}: "
+              f"{said[:90]}), resumed: the same files", flush=True)
 
 
 MEMORY_SCRIPT = """
@@ -200,6 +319,9 @@ def main():
             out = str(work / f"{job.name}_ref")
             finish(job.start(out), env, f"{job.name} (uninterrupted)")
             references[job.name] = read_results(out, job.files)
+        program_moments(args.tool, args.source, work, env, rng)
+        if python_path is not None:
+            python_moments(work, args.source, env)
         rounds = 0
         while rounds < 1 or time.monotonic() - start < args.seconds:
             soak_round(rounds, work, job_list, references, rng, env)

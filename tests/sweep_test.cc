@@ -190,6 +190,26 @@ TEST(Sweep, TwoSweepsAtOnceShareOneCache) {
   }
 }
 
+// A model file given on the command line relative to the folder the plan is made in: the
+// job lines name it absolute, so that one runs from any other folder (as a scheduler may).
+TEST(Sweep, AJobLineRunsFromAnyFolderWithAModelFileGivenRelative) {
+  const std::string d = Dir("relative"), work = Dir("relative_work");
+  fs::create_directories(work);
+  fs::copy_file(TASKFF_SOURCE_DIR "/models/flexible_arm.xml", work + "/my_arm.xml");
+  const std::string compare =
+      "cd " + work + " && " + testing_util::TaskffTool() + " compare " + TASKFF_SOURCE_DIR +
+      "/scenes/compare.json --out " + d + " --cache " + Dir("cache_relative") +
+      " --set plant.model_path=my_arm.xml --set 'compare.seeds=[1]'"
+      " --set 'compare.learners=[{\"label\":\"papers\",\"name\":\"adaptive_affine\"}]'"
+      " --set tasks.count=3 --set heldout.count=2 --set 'heldout.at=[]' --plan";
+  const auto [planned, planned_out] = RunShell(compare);
+  ASSERT_EQ(planned, 0) << planned_out;
+  const std::string jobs = ReadTextFile(d + "/jobs.txt");
+  EXPECT_NE(jobs.find("plant.model_path=" + work + "/my_arm.xml"), std::string::npos) << jobs;
+  const auto [ran, ran_out] = RunShell("cd / && head -n 1 " + d + "/jobs.txt | bash");
+  EXPECT_EQ(ran, 0) << ran_out;
+}
+
 TEST(Sweep, SlurmScriptRunsTheLineOfItsArrayTask) {
   const std::string d = Dir("sbatch");
   ASSERT_EQ(RunTaskffTool("sweep " + SmallSweep(d, Dir("cache_sbatch")) + " --plan").first, 0);

@@ -14,6 +14,11 @@
 // equivalent solve over the tasks kept, Explore less its probes) after 76 and 230 tasks
 // (1000 and 3000 learning runs of scenes/fig5_probe.json), per run of the task's 13, against
 // one arm run. Target: at most 2× the plant's time per run.
+//
+// A task's plan on identified_model's model (learners/model_plans.h; the papers' arm, its
+// default plan: ρ = 3e-9, 20 LM iterations, forward differences), cold from U = 0 and warm
+// from the plan of a task 0.05 rad away, in ms of one core and in model runs. Target (a new
+// task's plan): 0.1 s of one core.
 #include <benchmark/benchmark.h>
 
 #include <atomic>
@@ -22,6 +27,7 @@
 #include <new>
 
 #include "learners/adaptive_affine.h"
+#include "learners/model_plans.h"
 #include "learners/probed_gauss_newton.h"
 #include "src/numerics/random.h"
 #include "src/plants/arm_plant.h"
@@ -154,6 +160,33 @@ void BM_PlantRun(benchmark::State& state) {
 }
 BENCHMARK(BM_PlantRun)->Unit(benchmark::kMillisecond);
 
+taskff::ModelPlanOptions PlanOptions(bool warm) {
+  taskff::ModelPlanOptions o;
+  o.plan.rho = 3e-9;
+  o.plan.solver.max_iterations = 20;
+  o.plan.solver.cost_tolerance = 1e-9;
+  o.warm = warm;
+  return o;
+}
+
+// state.range(0): 0 cold, 1 warm (from a plan made before, 0.05 rad away in every axis).
+void BM_ModelPlan(benchmark::State& state) {
+  const taskff::ArmPlant model;
+  const Eigen::VectorXd p = model.TestMotion();
+  const bool warm = state.range(0) == 1;
+  taskff::ModelPlans seeded(PlanOptions(warm), model.task_box());
+  if (warm) seeded.Propose(model, p + Eigen::VectorXd::Constant(p.size(), 0.05), false);
+  double runs = 0, count = 0;
+  for (auto _ : state) {
+    taskff::ModelPlans plans = seeded;  // the same start every time
+    const taskff::TaskPlan r = plans.Propose(model, p, false);
+    runs += r.evaluations;
+    count += 1;
+  }
+  state.counters["model_runs"] = runs / count;
+}
+BENCHMARK(BM_ModelPlan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 long AllocationsIn100Tasks(const taskff::Json& options) {
   ArmSized s(options);
   const long before = allocations.load();
@@ -206,6 +239,17 @@ int main(int argc, char** argv) {
         "  after 3000 runs (230 tasks kept):               %.4f ms, ratio %.3f (target <= 2.0)\n",
         probed1000 / runs / ms, probed1000 / runs / plant, probed3000 / runs / ms,
         probed3000 / runs / plant);
+  }
+  const double cold = reporter.time("BM_ModelPlan/0") * ms;
+  const double warm = reporter.time("BM_ModelPlan/1") * ms;
+  if (plant > 0 && cold > 0) {
+    std::printf(
+        "a task's plan on the papers' arm model (identified_model's defaults), against one arm\n"
+        "run:\n"
+        "  cold, from U = 0:                               %.1f ms, %.0f arm runs' time\n"
+        "  warm, from a plan 0.05 rad away:                %.1f ms, %.0f arm runs' time "
+        "(target <= 100 ms)\n",
+        cold / ms, cold / plant, warm / ms, warm / plant);
   }
   benchmark::Shutdown();
   return 0;

@@ -232,7 +232,8 @@ void WriteTableHeader(std::ostream& md, const Scene& scene, const ComparisonStat
   md << stats.SeedsNote();
   md << "R: the median over " << stats.seeds()
      << " seeds of each seed's held-out R, with its 95 % interval in brackets (a bootstrap "
-        "resampling seeds and, within each, held-out tasks: docs/statistics.md).\n\n";
+        "drawing seeds and held-out tasks independently, the crossed scheme of "
+        "docs/statistics.md).\n\n";
   md << "| learner |";
   for (int at : scene.compare_table_at) md << " R at " << at << " [95 %] |";
   md << " R [95 %] | R min–max |";

@@ -137,7 +137,8 @@ Json Summary(const Scene& scene, const RunResult& result,
          JsonNumber(Mean(std::vector<double>(on.begin(), on.begin() + head)))},
         {"mean_norm_y_last50", JsonNumber(Mean(std::vector<double>(on.end() - tail, on.end())))},
         {"outcomes", outcomes}}},
-      {"scene", scene.json}};
+      {"scene", scene.json},
+      {"input_files", scene.InputFiles()}};  // what its done cell is checked against
 }
 
 // What an event did and how the learner recovered: the online mean ‖Y‖ over the 10 tasks
@@ -252,8 +253,10 @@ std::string RunSummaryText(const Scene& scene, const RunResult& r, const std::st
   const Json& t = r.timing;
   if (r.plant_runs.learning.model > 0) {
     std::snprintf(line, sizeof line,
-                  "  runs of the offline model: %ld (compute, not plant runs; %.1f s)\n",
-                  r.plant_runs.learning.model, t.value("model_runs_s", 0.0));
+                  "  runs of the offline model: %ld (compute, not plant runs; %.1f s): %.1f per "
+                  "run of the plant (%ld)\n",
+                  r.plant_runs.learning.model, t.value("model_runs_s", 0.0),
+                  r.plant_runs.model_per_plant_run(), r.plant_runs.plant());
     text += line;
   }
   std::snprintf(

@@ -34,9 +34,16 @@ struct Checkpoint {
 struct PlantRuns {
   LearningRuns learning;  // the learner's: its tasks', its probes and its offline model's
   long heldout = 0;       // the evaluation's (U = 0, the snapshots, the refinement)
+  long plant() const { return learning.total() + heldout; }  // every run of the plant
+  /// Runs of the offline model per run of the plant (what a model-based learner's compute
+  /// costs beside what it spends), 0 without plant runs.
+  double model_per_plant_run() const {
+    return plant() > 0 ? static_cast<double>(learning.model) / static_cast<double>(plant()) : 0.0;
+  }
   Json ToJson() const {
     Json j = learning.ToJson();
     j["heldout"] = heldout;
+    if (learning.model > 0) j["model_per_plant_run"] = model_per_plant_run();
     return j;
   }
 };

@@ -16,6 +16,7 @@
 #include "src/io/files.h"
 #include "src/io/plot.h"
 #include "src/io/text.h"
+#include "src/plants/plant_registry.h"
 
 namespace taskff {
 
@@ -316,6 +317,45 @@ SweepPlan PlanCells(SweepPlan plan, const std::vector<GridField>& grid,
   return plan;
 }
 
+// Whether a setting's last key is a file option of some plant type (model_path).
+bool IsFileKey(const std::string& key) {
+  const std::string last = key.substr(key.find_last_of('.') + 1);
+  for (const std::string& type : PlantTypes()) {
+    const PlantRegistration* r = FindPlant(type);
+    if (r != nullptr &&
+        std::find(r->file_options.begin(), r->file_options.end(), last) != r->file_options.end())
+      return true;
+  }
+  return false;
+}
+
+// A file named on the command line is named from the working directory; a job line runs from
+// any folder (a scheduler's), so the plan holds it absolute. `text` is a bare path or a JSON
+// string; anything else is left as it is (the scene's check names it).
+std::string AbsoluteFileValue(const std::string& text) {
+  std::string path = text;
+  const bool quoted = text.size() >= 2 && text.front() == '"' && text.back() == '"';
+  if (quoted) {
+    try {
+      path = Json::parse(text).get<std::string>();
+    } catch (const Json::exception&) {
+      return text;
+    }
+  }
+  if (path.empty() || fs::path(path).is_absolute()) return text;
+  const std::string absolute = fs::absolute(path).lexically_normal().string();
+  return quoted ? Json(absolute).dump() : absolute;
+}
+
+std::vector<std::string> WithAbsoluteFiles(std::vector<std::string> settings) {
+  for (std::string& s : settings) {
+    const std::size_t eq = s.find('=');
+    if (eq == std::string::npos || !IsFileKey(s.substr(0, eq))) continue;
+    s = s.substr(0, eq + 1) + AbsoluteFileValue(s.substr(eq + 1));
+  }
+  return settings;
+}
+
 }  // namespace
 
 SweepPlan MakeSweepPlan(const std::string& scene_file,
@@ -324,8 +364,12 @@ SweepPlan MakeSweepPlan(const std::string& scene_file,
   SweepPlan plan;
   plan.scene_file = fs::absolute(scene_file).lexically_normal().string();
   plan.scene = ReadSceneJson(plan.scene_file);
-  plan.base_settings = base_settings;
-  return PlanCells(std::move(plan), grid, std::move(seeds));
+  plan.base_settings = WithAbsoluteFiles(base_settings);
+  std::vector<GridField> absolute_grid = grid;
+  for (GridField& g : absolute_grid)
+    if (IsFileKey(g.field))
+      for (std::string& v : g.values) v = AbsoluteFileValue(v);
+  return PlanCells(std::move(plan), absolute_grid, std::move(seeds));
 }
 
 SweepPlan MakeSweepPlanOf(const Scene& scene, const std::vector<GridField>& grid,

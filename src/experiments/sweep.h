@@ -135,10 +135,13 @@ Json RunComparison(const Scene& scene, const std::string& out_dir, int jobs,
 /// (sealed, its summary.json and timing.json whole and of this scene), resumable (a
 /// checkpoint of this scene), or fresh (nothing of a run). A folder with another scene's
 /// results is std::runtime_error naming it: it is never overwritten. *damage (if given)
-/// receives why a sealed run is not done (a file cut or changed since), else stays.
+/// receives why a sealed run is not done (a file cut or changed since), else stays. A
+/// finished run of this scene made from other contents of the files its plants are built
+/// from (summary.json's input_files: a model file or one it includes edited since) is not
+/// done: fresh, and *stale (if given) says which file changed.
 enum class RunStatus { kDone, kResumable, kFresh };
-RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json,
-                      std::string* damage = nullptr);
+RunStatus StatusOfRun(const std::string& out_dir, const Scene& scene, std::string* damage = nullptr,
+                      std::string* stale = nullptr);
 
 /// A cell, for collect: done; missing (no folder); failed (not done, and its log ends
 /// in taskff's error line); unfinished (half-written: killed, or still running).

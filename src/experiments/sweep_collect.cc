@@ -87,13 +87,16 @@ std::string CsvField(const std::string& s) {
 CellStatus StatusOfCell(const std::string& dir, const SweepPlan& plan, const SweepCell& cell,
                         Json* summary) {
   const std::string out = CellDir(dir, cell);
-  const Json scene = CellScene(plan, cell).json;
-  std::string damage;
-  if (fs::exists(out) && StatusOfRun(out, scene, &damage) == RunStatus::kDone) {
+  const Scene scene = CellScene(plan, cell);
+  std::string damage, stale;
+  if (fs::exists(out) && StatusOfRun(out, scene, &damage, &stale) == RunStatus::kDone) {
     *summary = Json::parse(ReadRunFile(out, "summary.json"));  // checked by StatusOfRun already
     return CellStatus::kDone;
   }
   if (!damage.empty()) throw std::invalid_argument("sweep cell '" + cell.name + "': " + damage);
+  if (!stale.empty())
+    throw std::invalid_argument("sweep cell '" + cell.name + "' is not of the arm it names: " +
+                                stale + "; run the sweep again to redo it");
   if (LogEndsInError(out + ".log")) return CellStatus::kFailed;
   return fs::exists(out) || fs::exists(out + ".log") ? CellStatus::kUnfinished
                                                      : CellStatus::kMissing;

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -20,7 +21,32 @@ namespace taskff {
 
 namespace fs = std::filesystem;
 
-RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json, std::string* damage) {
+namespace {
+
+// Why a finished run's summary is not of the files the scene's plants are built from now
+// (the first file that differs, by content), or "".
+std::string StaleInputs(const Json& summary, const Scene& scene) {
+  const std::map<std::string, std::string> now = scene.InputFiles();
+  if (!summary.contains("input_files") || !summary["input_files"].is_object())
+    return "its summary.json records no input files";
+  const Json& then = summary["input_files"];
+  for (const auto& [path, hash] : now) {
+    const std::string was = then.contains(path) && then[path].is_string()
+                                ? then[path].get<std::string>()
+                                : std::string("not used");
+    if (was != hash)
+      return "the file '" + path + "' it is built from has changed since it ran (FNV-1a 64 " + was +
+             ", now " + hash + ")";
+  }
+  if (then.size() != now.size()) return "it was built from files the scene no longer uses";
+  return "";
+}
+
+}  // namespace
+
+RunStatus StatusOfRun(const std::string& out_dir, const Scene& scene, std::string* damage,
+                      std::string* stale) {
+  const Json& scene_json = scene.json;
   const std::string checkpoint = out_dir + "/checkpoint.json";
   Json s;
   std::optional<OutputMarker> marker;
@@ -32,8 +58,12 @@ RunStatus StatusOfRun(const std::string& out_dir, const Json& scene_json, std::s
   } catch (const std::invalid_argument& e) {  // not finished, damaged or not a run's: not done
     if (damage != nullptr && marker && !marker->sealed.is_null()) *damage = e.what();
   }
-  if (s.is_object() && s.contains("scene") && SameRun(s["scene"], scene_json))
-    return RunStatus::kDone;
+  if (s.is_object() && s.contains("scene") && SameRun(s["scene"], scene_json)) {
+    const std::string why = StaleInputs(s, scene);
+    if (why.empty()) return RunStatus::kDone;
+    if (stale != nullptr) *stale = why;
+    return RunStatus::kFresh;  // run again, over the stale results
+  }
   if (fs::exists(checkpoint)) {
     if (SameRun(OpenCheckpoint(out_dir).at("scene"), scene_json)) return RunStatus::kResumable;
     throw std::runtime_error(
@@ -56,7 +86,11 @@ void LogCell(const std::string& log, const std::string& text) {
 
 bool ContinueRun(const Scene& scene, RunOptions options, RunResult* result) {
   OutputFolder folder(options.out_dir, OutputKind::kRun, FolderLock::Mode::kWait);
-  const RunStatus status = StatusOfRun(options.out_dir, scene.json);
+  std::string stale;
+  const RunStatus status = StatusOfRun(options.out_dir, scene, nullptr, &stale);
+  if (!stale.empty())
+    std::fprintf(stderr, "taskff: the finished run in '%s' is run again: %s\n",
+                 options.out_dir.c_str(), stale.c_str());
   if (status == RunStatus::kDone) return false;
   options.resume = status == RunStatus::kResumable;
   options.folder = &folder;  // claimed here
@@ -123,7 +157,7 @@ std::vector<std::string> RunSweepCells(const std::string& dir, int jobs) {
   const SweepFolder folder = ReadSweepFolder(dir);
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < plan.cells.size(); ++i) {
-    const Json scene = CellScene(plan, plan.cells[i]).json;
+    const Scene scene = CellScene(plan, plan.cells[i]);
     if (StatusOfRun(CellDir(dir, plan.cells[i]), scene) != RunStatus::kDone) todo.push_back(i);
   }
   std::fprintf(stderr, "taskff sweep: %zu cells, %zu done before, running %zu, %d at a time\n",
