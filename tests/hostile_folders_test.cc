@@ -180,6 +180,20 @@ TEST(HostileFolders, ARefusedCommandLeavesEveryByteOfItsFolders) {
   EXPECT_EQ(report.first, 0) << report.second;  // the other run, still sealed, is reported
 }
 
+// Another arm (`arm`: its settings) run with a cache of the stock arm's (`before`: that
+// run's output) gets its own node optima: the R of a run with no cache at all.
+void ExpectItsOwnOptima(const std::string& scene, const std::string& d, const std::string& cache,
+                        const std::string& arm, const std::pair<int, std::string>& before) {
+  const auto shared =
+      RunTaskffTool("run " + scene + " --out " + d + "/shared --cache " + cache + kCached + arm);
+  const auto cold = RunTaskffTool("run " + scene + " --out " + d + "/cold --cache " + d +
+                                  "/empty_cache" + kCached + arm);
+  ASSERT_EQ(shared.first, 0) << shared.second;
+  ASSERT_EQ(cold.first, 0) << cold.second;
+  EXPECT_EQ(PrintedR(shared.second), PrintedR(cold.second));
+  EXPECT_NE(PrintedR(shared.second), PrintedR(before.second));
+}
+
 TEST(HostileFolders, ADamagedCacheEntryIsRecomputedAndAnotherArmsIsNotUsed) {
   const std::string d = Dir("cache"), cache = d + "/cache";
   // Fixed interpolation on the analytic plant: node optima in a few milliseconds.
@@ -209,15 +223,7 @@ TEST(HostileFolders, ADamagedCacheEntryIsRecomputedAndAnotherArmsIsNotUsed) {
   const auto stock =
       RunTaskffTool("run " + scene + " --out " + d + "/stock --cache " + cache + kCached);
   ASSERT_EQ(stock.first, 0) << stock.second;
-  const std::string heavier = " --set plant.model_path=" + HeavierArm(d);
-  const auto shared =
-      RunTaskffTool("run " + scene + " --out " + d + "/c --cache " + cache + kCached + heavier);
-  const auto cold = RunTaskffTool("run " + scene + " --out " + d + "/d --cache " + d +
-                                  "/empty_cache" + kCached + heavier);
-  ASSERT_EQ(shared.first, 0) << shared.second;
-  ASSERT_EQ(cold.first, 0) << cold.second;
-  EXPECT_EQ(PrintedR(shared.second), PrintedR(cold.second));
-  EXPECT_NE(PrintedR(shared.second), PrintedR(stock.second));
+  ExpectItsOwnOptima(scene, d, cache, " --set plant.model_path=" + HeavierArm(d), stock);
 }
 
 // Starts a run, kills it (SIGKILL) once its curve has `rows` rows (a checkpoint every 10
@@ -304,14 +310,7 @@ TEST(HostileFolders, AnEditedIncludedFileIsAnotherArmToTheCacheAndToAResume) {
       RunTaskffTool("run " + scene + " --out " + d + "/a --cache " + cache + kCached + arm);
   ASSERT_EQ(before.first, 0) << before.second;
   EditLink1(bodies);
-  const auto shared =
-      RunTaskffTool("run " + scene + " --out " + d + "/b --cache " + cache + kCached + arm);
-  const auto cold = RunTaskffTool("run " + scene + " --out " + d + "/c --cache " + d +
-                                  "/empty_cache" + kCached + arm);
-  ASSERT_EQ(shared.first, 0) << shared.second;
-  ASSERT_EQ(cold.first, 0) << cold.second;
-  EXPECT_EQ(PrintedR(shared.second), PrintedR(cold.second));
-  EXPECT_NE(PrintedR(shared.second), PrintedR(before.second));
+  ExpectItsOwnOptima(scene, d, cache, arm, before);
   // A run interrupted, the included file edited back, the resume refused.
   const std::string run = d + "/run";
   KillAfter({testing_util::TaskffTool(), "run", kScenes + "fig5.json", "--out", run, "--no-plots",

@@ -203,9 +203,10 @@ TEST(PlantRuns, RunsOfAModelApartFromThePlantAreComputeNotLearningRuns) {
     const RunOptions o = Options(plant_itself ? "modelled_plant" : "modelled");
     const RunResult r = RunScene(scene, o);
     const Json summary = Json::parse(ReadTextFile(o.out_dir + "/summary.json"));
-    const Json expected =
+    Json expected =
         plant_itself ? R"({"online": 6, "probe": 0, "offline": 7, "model": 0, "heldout": 9})"_json
                      : R"({"online": 6, "probe": 0, "offline": 0, "model": 7, "heldout": 9})"_json;
+    if (!plant_itself) expected["model_per_plant_run"] = 7.0 / 15.0;  // of the 6 + 9 runs
     EXPECT_EQ(summary["plant_runs"], expected);
     EXPECT_EQ(r.checkpoints.back().runs.total(), plant_itself ? 13 : 6);
     const Json timing = Json::parse(ReadTextFile(o.out_dir + "/timing.json"));

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 #include <utility>
 
 #include "src/io/files.h"
@@ -271,6 +272,63 @@ TEST(Refusal, AModelFilesValuesAreCheckedAsAScenesAre) {
   Write(d + "/spring.xml", spring);
   ExpectRefused("simulate --model " + d + "/spring.xml", 2,
                 "joint 'q1' stiffness = 5: a spring on a joint's own angle is not part");
+}
+
+// Every attribute the plant reads, out of its range in the model file, through the program:
+// exit 2 naming the element and attribute (or MuJoCo's own refusal naming the body), and a
+// run given that file writes nothing.
+TEST(Refusal, EveryModelFileValueOutOfRangeIsRefusedNamingIt) {
+  const std::string d = Dir("model_attributes");
+  fs::create_directories(d);
+  const std::string arm = ReadTextFile(std::string(TASKFF_SOURCE_DIR) + "/models/flexible_arm.xml");
+  const std::string rotor1 = "armature=\"2\" damping=\"0\"/>\n      <inertial pos=\"0 0 0\" mass";
+  const std::string link1 =
+      "mass=\"1\" diaginertia=\"1e-4 0.0833333333333333 0.0833333333333333\"/>\n      <geom "
+      "name=\"link1\"";
+  const std::string q1 = "<joint name=\"q1\" type=\"hinge\" axis=\"0 0 1\"/>";
+  struct Case {
+    std::string old_text, new_text, says;
+  };
+  const std::vector<Case> cases = {
+      {"name=\"spring1\" stiffness=\"200\"", "name=\"spring1\" stiffness=\"-200\"",
+       "tendon 'spring1' stiffness = -200: must be positive (stiffness)"},
+      {"name=\"spring1\" stiffness=\"200\"", "name=\"spring1\" stiffness=\"0\"",
+       "tendon 'spring1' stiffness = 0: must be positive (stiffness)"},
+      {rotor1, "armature=\"2\" damping=\"-1\"/>\n      <inertial pos=\"0 0 0\" mass",
+       "joint 'gamma1' damping = -1: must be ≥ 0 (drive_damping)"},
+      {rotor1, "armature=\"nan\" damping=\"0\"/>\n      <inertial pos=\"0 0 0\" mass",
+       "joint 'gamma1' armature = nan: must be positive (rotor_inertia)"},
+      {q1, "<joint name=\"q1\" type=\"hinge\" axis=\"0 0 1\" frictionloss=\"-0.1\"/>",
+       "joint 'q1' frictionloss = -0.1: must be ≥ 0 (link_friction)"},
+      {q1, "<joint name=\"q1\" type=\"hinge\" axis=\"0 0 1\" damping=\"-0.1\"/>",
+       "joint 'q1' damping = -0.1: must be ≥ 0 (link_damping)"},
+      {"name=\"spring2\" stiffness=\"200\" damping=\"0\"",
+       "name=\"spring2\" stiffness=\"200\" damping=\"-3\"",
+       "tendon 'spring2' damping = -3: damping on a spring is not modelled"},
+      {link1,
+       "mass=\"0\" diaginertia=\"1e-4 0.0833333333333333 0.0833333333333333\"/>\n      <geom "
+       "name=\"link1\"",
+       "mass and inertia of moving bodies must be larger than mjMINVAL\nObject name = link1"},
+      {link1, "mass=\"1\" diaginertia=\"0 0 0\"/>\n      <geom name=\"link1\"",
+       "Object name = link1"},
+      {link1,
+       "mass=\"1\" diaginertia=\"1e-4 -0.0833333333333333 0.0833333333333333\"/>\n      <geom "
+       "name=\"link1\"",
+       "Object name = link1"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const Case& c = cases[k];
+    std::string xml = arm;
+    ASSERT_NE(xml.find(c.old_text), std::string::npos) << c.old_text;
+    xml.replace(xml.find(c.old_text), c.old_text.size(), c.new_text);
+    const std::string file = d + "/case" + std::to_string(k) + ".xml";
+    Write(file, xml);
+    ExpectRefused("simulate --model " + file, 2, c.says);
+  }
+  ExpectRefused("run " + kScenes + "fig5.json --out " + d + "/run --set plant.model_path=" + d +
+                    "/case0.xml" + kSmall,
+                2, cases[0].says);
+  EXPECT_FALSE(fs::exists(d + "/run"));
 }
 
 }  // namespace

@@ -2,19 +2,21 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <utility>
 
 namespace taskff {
 
 ChannelMapPlant::ChannelMapPlant(std::unique_ptr<Plant> inner, std::vector<std::string> channels,
                                  int samples)
-    : inner_(std::move(inner)), channels_(std::move(channels)), samples_(samples) {
-  const std::vector<std::string> own = inner_->y_channels();
+    : WrappedPlant(std::move(inner)), channels_(std::move(channels)), samples_(samples) {
+  const std::vector<std::string> own = WrappedPlant::inner().y_channels();
   if (own.empty())
-    throw std::invalid_argument("the model (plant '" + inner_->name() +
+    throw std::invalid_argument("the model (plant '" + WrappedPlant::inner().name() +
                                 "') names no output channels to measure it as the plant does");
   const int per = static_cast<int>(own.size());
-  if (inner_->ny() != per * samples_)
-    throw std::invalid_argument("the model's output has " + std::to_string(inner_->ny() / per) +
+  if (WrappedPlant::inner().ny() != per * samples_)
+    throw std::invalid_argument("the model's output has " +
+                                std::to_string(WrappedPlant::inner().ny() / per) +
                                 " samples, the plant's " + std::to_string(samples_));
   for (const std::string& c : own) {
     if (std::find(channels_.begin(), channels_.end(), c) == channels_.end())
@@ -26,8 +28,6 @@ ChannelMapPlant::ChannelMapPlant(std::unique_ptr<Plant> inner, std::vector<std::
       from_.push_back(it == own.end() ? -1 : s * per + static_cast<int>(it - own.begin()));
     }
   }
-  set_allow_extrapolation(inner_->allow_extrapolation());
-  inner_->set_allow_extrapolation(true);  // the box is checked here, once
 }
 
 std::unique_ptr<Plant> ChannelMapPlant::MeasuredAs(std::unique_ptr<Plant> inner,
@@ -43,14 +43,14 @@ std::unique_ptr<Plant> ChannelMapPlant::MeasuredAs(std::unique_ptr<Plant> inner,
 }
 
 std::unique_ptr<Plant> ChannelMapPlant::Clone() const {
-  auto clone = std::make_unique<ChannelMapPlant>(inner_->Clone(), channels_, samples_);
+  auto clone = std::make_unique<ChannelMapPlant>(inner().Clone(), channels_, samples_);
   clone->set_allow_extrapolation(allow_extrapolation());
   return clone;
 }
 
 std::unique_ptr<Plant> ChannelMapPlant::WithParameters(const Json& values) const {
   auto variant =
-      std::make_unique<ChannelMapPlant>(inner_->WithParameters(values), channels_, samples_);
+      std::make_unique<ChannelMapPlant>(inner().WithParameters(values), channels_, samples_);
   variant->set_allow_extrapolation(allow_extrapolation());
   return variant;
 }
@@ -64,13 +64,13 @@ void ChannelMapPlant::Map(const Eigen::Ref<const Eigen::MatrixXd>& in, Eigen::Ma
 void ChannelMapPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                                const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                                TaskResult* result) {
-  TaskResult inner = inner_->RunWithoutNoise(p, u, record);
-  result->status = inner.status;
-  result->message = inner.message;
-  result->saturated = inner.saturated;
-  if (!inner.ok()) return;
+  const TaskResult own = inner().RunWithoutNoise(p, u, record);
+  result->status = own.status;
+  result->message = own.message;
+  result->saturated = own.saturated;
+  if (!own.ok()) return;
   Eigen::MatrixXd y;
-  Map(inner.y, &y);
+  Map(own.y, &y);
   result->y = y.col(0);
 }
 
@@ -80,12 +80,12 @@ double ChannelMapPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
                                    Differences differences, Eigen::MatrixXd* jacobian) {
   Eigen::VectorXd inner_y;  // this layout's y back in inner's (only forward differences use it)
   if (y.size() > 0) {
-    inner_y.setZero(inner_->ny());
+    inner_y.setZero(inner().ny());
     for (std::size_t i = 0; i < from_.size(); ++i)
       if (from_[i] >= 0) inner_y[from_[i]] = y[static_cast<Eigen::Index>(i)];
   }
   Eigen::MatrixXd g;
-  const double runs = inner_->Jacobian(p, u, inner_y, step, differences, &g);
+  const double runs = inner().Jacobian(p, u, inner_y, step, differences, &g);
   Map(g, jacobian);
   return runs;
 }

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "src/plants/plant.h"
+#include "src/plants/wrapped_plant.h"
 
 namespace taskff {
 
-class ChannelMapPlant final : public Plant {
+class ChannelMapPlant final : public WrappedPlant {
  public:
   /// Y of `inner` in the layout of `channels` (one sample's names; the samples as inner's).
   /// Throws std::invalid_argument if inner has no named channels or one that `channels`
@@ -23,17 +23,10 @@ class ChannelMapPlant final : public Plant {
   /// inner as measured in the layout of `plant`; inner itself where the layouts are one.
   static std::unique_ptr<Plant> MeasuredAs(std::unique_ptr<Plant> inner, const Plant& plant);
 
-  std::string name() const override { return inner_->name(); }
-  int nu() const override { return inner_->nu(); }
   int ny() const override { return static_cast<int>(channels_.size()) * samples_; }
-  const TaskBox& task_box() const override { return inner_->task_box(); }
   std::unique_ptr<Plant> Clone() const override;
-  Json parameters() const override { return inner_->parameters(); }
   std::unique_ptr<Plant> WithParameters(const Json& values) const override;
-  std::vector<IdentifiableValue> identifiable() const override { return inner_->identifiable(); }
   std::vector<std::string> y_channels() const override { return channels_; }
-  std::optional<Eigen::VectorXd> test_motion() const override { return inner_->test_motion(); }
-  std::optional<double> motion_time() const override { return inner_->motion_time(); }
 
  protected:
   void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
@@ -48,7 +41,6 @@ class ChannelMapPlant final : public Plant {
   // inner's Y (or a row of its Jacobian) in this layout: out[i] = in[from_[i]], 0 where −1.
   void Map(const Eigen::Ref<const Eigen::MatrixXd>& in, Eigen::MatrixXd* out) const;
 
-  std::unique_ptr<Plant> inner_;
   std::vector<std::string> channels_;
   int samples_ = 0;
   std::vector<int> from_;  // per entry of this Y, inner's entry or −1

@@ -15,20 +15,18 @@ long long NanosecondsSince(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 CountingPlant::CountingPlant(std::unique_ptr<Plant> inner, std::shared_ptr<RunCounter> counter)
-    : inner_(std::move(inner)), counter_(std::move(counter)) {
-  if (!inner_ || !counter_) throw std::logic_error("CountingPlant: a plant and a counter");
-  set_allow_extrapolation(inner_->allow_extrapolation());  // the wrapper's own Run checks
-  inner_->set_allow_extrapolation(true);                   // the box, once
+    : WrappedPlant(std::move(inner)), counter_(std::move(counter)) {
+  if (!counter_) throw std::logic_error("CountingPlant: a plant and a counter");
 }
 
 std::unique_ptr<Plant> CountingPlant::Clone() const {
-  auto clone = std::make_unique<CountingPlant>(inner_->Clone(), counter_);
+  auto clone = std::make_unique<CountingPlant>(inner().Clone(), counter_);
   clone->set_allow_extrapolation(allow_extrapolation());
   return clone;
 }
 
 std::unique_ptr<Plant> CountingPlant::WithParameters(const Json& values) const {
-  auto variant = std::make_unique<CountingPlant>(inner_->WithParameters(values), counter_);
+  auto variant = std::make_unique<CountingPlant>(inner().WithParameters(values), counter_);
   variant->set_allow_extrapolation(allow_extrapolation());
   return variant;
 }
@@ -38,7 +36,7 @@ void CountingPlant::Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                              TaskResult* result) {
   counter_->Add(1);
   const auto start = std::chrono::steady_clock::now();
-  *result = inner_->RunWithoutNoise(p, u, record);
+  *result = inner().RunWithoutNoise(p, u, record);
   counter_->AddNanoseconds(NanosecondsSince(start));
 }
 
@@ -49,7 +47,7 @@ double CountingPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
   const auto start = std::chrono::steady_clock::now();
   double runs = 0;
   try {
-    runs = inner_->Jacobian(p, u, y, step, differences, jacobian);
+    runs = inner().Jacobian(p, u, y, step, differences, jacobian);
   } catch (...) {
     counter_->AddNanoseconds(NanosecondsSince(start));
     throw;

@@ -9,7 +9,7 @@
 #include <atomic>
 #include <memory>
 
-#include "src/plants/plant.h"
+#include "src/plants/wrapped_plant.h"
 
 namespace taskff {
 
@@ -29,24 +29,13 @@ class RunCounter {
 
 /// Forwards every run to `inner` (noise-free: the wrapper adds its own noise, off by
 /// default) and counts it in `counter`; clones share the counter.
-class CountingPlant final : public Plant {
+class CountingPlant final : public WrappedPlant {
  public:
   CountingPlant(std::unique_ptr<Plant> inner, std::shared_ptr<RunCounter> counter);
 
-  std::string name() const override { return inner_->name(); }
-  int nu() const override { return inner_->nu(); }
-  int ny() const override { return inner_->ny(); }
-  const TaskBox& task_box() const override { return inner_->task_box(); }
   std::unique_ptr<Plant> Clone() const override;
-  Json parameters() const override { return inner_->parameters(); }
   /// The inner plant's variant, counting its runs in this plant's counter.
   std::unique_ptr<Plant> WithParameters(const Json& values) const override;
-  std::vector<IdentifiableValue> identifiable() const override { return inner_->identifiable(); }
-  std::vector<std::string> y_channels() const override { return inner_->y_channels(); }
-  std::optional<Eigen::VectorXd> test_motion() const override { return inner_->test_motion(); }
-  std::optional<double> TimeBareSteppingTask() const override {
-    return inner_->TimeBareSteppingTask();
-  }
   const std::shared_ptr<RunCounter>& counter() const { return counter_; }
 
  protected:
@@ -60,7 +49,6 @@ class CountingPlant final : public Plant {
                     Differences differences, Eigen::MatrixXd* jacobian) override;
 
  private:
-  std::unique_ptr<Plant> inner_;
   std::shared_ptr<RunCounter> counter_;
 };
 
