@@ -8,8 +8,8 @@
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <vector>
 #include <utility>
+#include <vector>
 
 #include "src/io/files.h"
 #include "tests/test_util.h"
