@@ -189,7 +189,7 @@ def stopped_as_it_should(code, stderr, sig, moment):
 
 
 def python_moments(work, source, env):
-    settings = ("{'tasks.count': 80, 'heldout.count': 6, 'heldout.at': [0, 40], "
+    settings = ("{'tasks.count': 30, 'heldout.count': 4, 'heldout.at': [0, 15], "
                 "'output.checkpoint_every': 5}")
     script = MOMENT_SCRIPT.replace("SETTINGS", settings)
     scene = str(source / "scenes" / "illustrative.json")
@@ -224,13 +224,15 @@ def python_moments(work, source, env):
 
 
 def program_moments(tool, source, work, env, rng):
-    """identified_model through the program, a signal amid its first identification or plan
-    after task 1 (its tasks are those phases, ~1 s each): a stop (130), resumed to the files
-    of an uninterrupted run."""
+    """identified_model through the program, a signal within task 2 (its plan, its
+    identification or its run; plans of 6 iterations, so that the sanitizer build runs it in
+    seconds): a stop at the phase's next step or after the task (128 + the signal, either
+    way), resumed to the files of an uninterrupted run."""
     scene = str(source / "scenes" / "fig5_identified.json")
     args = [tool, "run", scene, "--no-plots", "--threads", "1",
-            *run_settings("tasks.count=6", "heldout.count=3", "heldout.at=[3]",
-                          "heldout.refine=1", "output.checkpoint_every=1")]
+            *run_settings("tasks.count=3", "heldout.count=2", "heldout.at=[]",
+                          "heldout.refine=1", "output.checkpoint_every=1",
+                          "learner.options.max_iterations=6")]
     reference = work / "identified_ref"
     finish(args + ["--out", str(reference)], env, "identified_model (uninterrupted)")
     expected = read_results(reference, RESULT_FILES)
