@@ -121,6 +121,10 @@ def soak_round(round_no, work, job_list, references, rng, env):
         code = proc.wait(timeout=600)
         stderr = proc.stderr.read()
         allowed = {0, -signal.SIGKILL, 128 + sig, -sig}  # done first, killed, or stopped
+        if job.name == "python" and sig != signal.SIGKILL:
+            # taskff.run's stop is KeyboardInterrupt, whichever signal: Python then ends by
+            # SIGINT (a signal before the run began ends it as its own default does).
+            allowed |= {-signal.SIGINT, 130}
         if code not in allowed:
             raise SystemExit(f"soak: {job.name} stopped by {sig.name} after {delay:.2f} s exited "
                              f"{code} (not {sorted(allowed)}):\n{stderr}")
