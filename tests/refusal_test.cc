@@ -41,38 +41,47 @@ void ExpectRefused(const std::string& args, int code, const std::string& says) {
   EXPECT_NE(out.find(says), std::string::npos) << args << "\n" << out;
 }
 
+// One refusal: what follows the command's common part, and what the message must hold.
+struct Refused {
+  std::string args;
+  std::string says;
+};
+
+// Runs `common + args` of each, every one refused with exit 2 and its message.
+void ExpectAllRefused(const std::string& common, const std::vector<Refused>& cases) {
+  for (const auto& c : cases) ExpectRefused(common + c.args, 2, c.says);
+}
+
 // A name the program does not know gets the closest it does, or the list of them.
 TEST(Refusal, UnknownNamesGetTheClosestKnownOne) {
   const std::string fig5 = "run " + kScenes + "fig5.json --out " + Dir("names") + kSmall;
-  ExpectRefused(fig5 + " --set tasks.cout=3", 2,
-                "'tasks.cout' = 3: unknown field (did you mean 'count'?)");
-  ExpectRefused(fig5 + " --set learner.options.rhoo=1", 2,
-                "option 'rhoo' = 1: unknown option (did you mean 'rho'?)");
-  ExpectRefused(fig5 + " --set learner.options.zzzzzz=1", 2, "unknown option (valid: c, ");
-  ExpectRefused(fig5 + " --set learner.name=adaptive_afine", 2,
-                "unknown learner 'adaptive_afine' (did you mean 'adaptive_affine'?");
-  ExpectRefused(fig5 + " --set plant.type=armm", 2,
-                "must be arm or analytic (did you mean 'arm'?)");
-  ExpectRefused(fig5 + " --set tasks.generator=chaned", 2, "(did you mean 'chained'?)");
-  ExpectRefused(fig5 + " --sed 2", 2, "taskff run: '--sed': did you mean '--seed' or '--set'?");
+  ExpectAllRefused(
+      fig5,
+      {{" --set tasks.cout=3", "'tasks.cout' = 3: unknown field (did you mean 'count'?)"},
+       {" --set learner.options.rhoo=1", "option 'rhoo' = 1: unknown option (did you mean 'rho'?)"},
+       {" --set learner.options.zzzzzz=1", "unknown option (valid: c, "},
+       {" --set learner.name=adaptive_afine",
+        "unknown learner 'adaptive_afine' (did you mean 'adaptive_affine'?"},
+       {" --set plant.type=armm", "must be arm or analytic (did you mean 'arm'?)"},
+       {" --set tasks.generator=chaned", "(did you mean 'chained'?)"},
+       {" --sed 2", "taskff run: '--sed': did you mean '--seed' or '--set'?"}});
   ExpectRefused("runn", 2, "unknown subcommand 'runn' (did you mean 'run'?; known: simulate");
 }
 
 TEST(Refusal, IntegersThatWouldWrapAroundAreNamed) {
   const std::string d = Dir("wrap");
   const std::string run = "run " + kScenes + "fig5.json --out " + d + " --no-plots --set ";
-  ExpectRefused(run + "tasks.count=4294967297", 2, "'tasks.count' = 4294967297: must be ≤ 1000000");
-  ExpectRefused(run + "heldout.count=4294967297", 2,
-                "'heldout.count' = 4294967297: must be ≤ 100000");
-  ExpectRefused(run + "'heldout.at=[4294967297]'", 2,
-                "'heldout.at' = [4294967297]: every entry must be an integer in");
-  ExpectRefused(run + "'events=[{\"at\": 4294967297, \"set\": {\"plant.payload\": 0.1}}]'", 2,
-                "'events[0].at' = 4294967297: must be ≤");
-  ExpectRefused(run + "'learner.options.nodes=[3,3,4294967301]'", 2,
-                "'nodes' = [3,3,4294967301]: every entry");
-  ExpectRefused(run + "'learner.options.nodes=[30,30,30]'", 2, "at most 1000 nodes in all");
-  ExpectRefused(run + "tasks.count=1e9", 2, "'tasks.count' = 1000000000.0: must be an integer");
-  ExpectRefused(run + "heldout.count=1e9", 2, "'heldout.count' = 1000000000.0: must be an integer");
+  ExpectAllRefused(
+      run, {{"tasks.count=4294967297", "'tasks.count' = 4294967297: must be ≤ 1000000"},
+            {"heldout.count=4294967297", "'heldout.count' = 4294967297: must be ≤ 100000"},
+            {"'heldout.at=[4294967297]'",
+             "'heldout.at' = [4294967297]: every entry must be an integer in"},
+            {"'events=[{\"at\": 4294967297, \"set\": {\"plant.payload\": 0.1}}]'",
+             "'events[0].at' = 4294967297: must be ≤"},
+            {"'learner.options.nodes=[3,3,4294967301]'", "'nodes' = [3,3,4294967301]: every entry"},
+            {"'learner.options.nodes=[30,30,30]'", "at most 1000 nodes in all"},
+            {"tasks.count=1e9", "'tasks.count' = 1000000000.0: must be an integer"},
+            {"heldout.count=1e9", "'heldout.count' = 1000000000.0: must be an integer"}});
   ExpectRefused("run " + kScenes + "fig5.json --out " + d + " --seed 18446744073709551615", 2,
                 "--seed 18446744073709551615: must be an integer in [0, 9000000000000000]");
   ExpectRefused("run " + kScenes + "fig5.json --out " + d + " --threads 100000", 2, "--threads");

@@ -148,6 +148,15 @@ void BM_PlanOneTask(benchmark::State& state) {
 }
 BENCHMARK(BM_PlanOneTask)->Unit(benchmark::kMillisecond)->DenseRange(0, 1)->Iterations(3);
 
+// Calls print(time of a, time of b) when both benchmarks ran (a filter may leave one out).
+template <class Print>
+void IfBothRan(const taskff::RatioReporter& reporter, const std::string& a, const std::string& b,
+               Print print) {
+  const double ta = reporter.time(a);
+  const double tb = reporter.time(b);
+  if (ta > 0 && tb > 0) print(ta, tb);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -157,35 +166,28 @@ int main(int argc, char** argv) {
   std::printf("\n");
   for (int i = 0; i < 3; ++i) {
     const std::string arg = "/" + std::to_string(i);
-    const double bare = reporter.time("BM_BareStep" + arg);
-    const double run = reporter.time("BM_PlantRun" + arg);
-    if (bare > 0 && run > 0) {
+    IfBothRan(reporter, "BM_BareStep" + arg, "BM_PlantRun" + arg, [&](double bare, double run) {
       std::printf("%-14s plant / bare mj_step loop = %.3f (target <= 1.10); %.0f tasks/s\n",
                   kModels[i], run / bare, 1e6 / run);
-    }
+    });
   }
-  const double knots = reporter.time("BM_JacobianFromKnots");
-  const double full = reporter.time("BM_JacobianOfFullRuns");
-  if (knots > 0 && full > 0) {
-    std::printf("Jacobian from the knots / of full runs (each with its run at U) = %.3f\n",
-                knots / full);
-  }
-  const double step = reporter.time("BM_OneStep");
-  const double transition = reporter.time("BM_TransitionFD");
-  if (step > 0 && transition > 0) {
+  IfBothRan(
+      reporter, "BM_JacobianFromKnots", "BM_JacobianOfFullRuns", [](double knots, double full) {
+        std::printf("Jacobian from the knots / of full runs (each with its run at U) = %.3f\n",
+                    knots / full);
+      });
+  IfBothRan(reporter, "BM_OneStep", "BM_TransitionFD", [](double step, double transition) {
     std::printf(
         "mjd_transitionFD / mj_step = %.2f: a linearization along the trajectory costs %.1f runs "
         "(A and B at every step), before ∂u/∂U and the servo's feedback\n",
         transition / step, transition / step);
-  }
-  const double plan = reporter.time("BM_PlanOneTask/0");
-  const double plan_full = reporter.time("BM_PlanOneTask/1");
-  if (plan > 0 && plan_full > 0) {
+  });
+  IfBothRan(reporter, "BM_PlanOneTask/0", "BM_PlanOneTask/1", [](double plan, double plan_full) {
     std::printf(
         "a task's plan: %.2f s of one core (target <= 1), %.2f s with Jacobians of full "
         "runs (ratio %.3f)\n",
         plan * 1e-3, plan_full * 1e-3, plan / plan_full);
-  }
+  });
   benchmark::Shutdown();
   return 0;
 }
