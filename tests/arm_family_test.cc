@@ -8,11 +8,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "src/io/files.h"
 #include "src/plants/arm_plant.h"
 #include "src/plants/channel_map_plant.h"
+#include "src/plants/mujoco_util.h"
 #include "tests/test_util.h"
 
 namespace taskff {
@@ -506,6 +509,29 @@ TEST(ArmFamily, ARigidModelIsMeasuredInTheFlexibleArmsChannels) {
               ChannelMapPlant::MeasuredAs(plant.Clone(), rigid);
             }).find("the model measures 'flex2', which the plant does not"),
             std::string::npos);
+}
+
+// A model's files: its includes (below its folder, each read in turn) and its assets (below
+// the compiler's meshdir, texturedir or assetdir), whichever quotes and blanks around '='; a
+// name that only ends in "file", or a value that says "file", names nothing.
+TEST(ArmFamily, AModelsFilesAreItsIncludesAndAssetsHoweverQuoted) {
+  const std::string d = testing_util::FreshTempDir("taskff_model_files");
+  std::filesystem::create_directories(d + "/parts");
+  const auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(d + "/" + name) << text;
+  };
+  write("main.xml",
+        "<mujoco>\n  <compiler meshdir = 'meshes' texturedir=\"tex\"/>\n"
+        "  <include file=\"parts/a.xml\"/>\n  <asset>\n"
+        "    <mesh name=\"file\" file = \"link.stl\"/>\n"
+        "    <texture name=\"t\" type=\"2d\"\n             file='wood.png'/>\n"
+        "    <hfield name=\"h\" nrow=\"2\" ncol=\"2\" size=\"1 1 1 1\" xfile=\"no.png\"/>\n"
+        "  </asset>\n</mujoco>\n");
+  write("parts/a.xml", "<mujoco><include file=\"b.xml\"/></mujoco>");
+  write("b.xml", "<mujoco/>");
+  const std::vector<std::string> want = {d + "/main.xml", d + "/parts/a.xml",
+                                         d + "/meshes/link.stl", d + "/tex/wood.png", d + "/b.xml"};
+  EXPECT_EQ(ModelFiles(d + "/main.xml"), want);
 }
 
 }  // namespace

@@ -149,6 +149,7 @@ ArmModel BuildArmModel(const ArmOptions& o) {
   std::string warning;  // refused after the arm's own checks, which say more
   b.model = LoadMujocoModel(o.model_path, &warning);
   mjModel* m = b.model.get();
+  m->nstack = std::min(m->nstack, ArmModel::StackSize(m->nv));
   b.arm = FindArm(*m, o);
   if (!warning.empty())
     throw std::runtime_error("model file '" + o.model_path +

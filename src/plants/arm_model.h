@@ -38,6 +38,14 @@ struct ArmModel {
   bool extra_forces = false;  // Coulomb friction or stiffening for the plant to apply
   MjModelPtr model;           // the values and numerics applied
   MjModelPtr nominal;         // the file's as compiled (ĝ), for a vertical arm; else null
+
+  /// The stack (mjData's arena, in mjtNum) a model of nv DOFs gets at most. MuJoCo sizes it
+  /// for njmax constraint rows (1.27 M numbers, 10 MB, for the shipped arms, cleared by every
+  /// mj_makeData); an arm has no constraint rows (contacts, limits, equalities and MuJoCo's
+  /// frictionloss are refused or its own) and a step of the shipped arms uses at most 180
+  /// (MuJoCo's maxuse_stack): this bound is over a hundred times that. A model over it would
+  /// stop with MuJoCo's "insufficient memory" error, thrown as MujocoError, never run wrong.
+  static constexpr int StackSize(int nv) { return 20000 + 200 * nv * nv; }
 };
 
 /// The model of `options` (valid: ArmOptions::IsValid). Throws ArmOptionError for an option

@@ -17,16 +17,15 @@ Eigen::Vector3d Vec(const mjtNum* x) { return Eigen::Vector3d(x[0], x[1], x[2]);
 
 Eigen::Quaterniond Quat(const mjtNum* q) { return Eigen::Quaterniond(q[0], q[1], q[2], q[3]); }
 
-// The distance across q<i>'s axis, at the model's reference pose, from the axis to `joint`'s
-// anchor, or (joint < 0) to body `body`'s origin; nan for neither.
-double DistanceFromAxis(const mjModel& m, const ArmStructure& arm, int i, int joint, int body) {
+// The distance across q<i>'s axis, at the model's reference pose (`pose`: mj_kinematics of
+// m), from the axis to `joint`'s anchor, or (joint < 0) to body `body`'s origin; nan for
+// neither.
+double DistanceFromAxis(const mjData& pose, const ArmStructure& arm, int i, int joint, int body) {
   if (joint < 0 && body < 0) return std::nan("");
-  MjDataPtr d(mj_makeData(&m));
-  mj_kinematics(&m, d.get());
   const int q = arm.qjoint[static_cast<std::size_t>(i)];
-  const Eigen::Vector3d axis = Vec(d->xaxis + 3 * q), anchor = Vec(d->xanchor + 3 * q);
+  const Eigen::Vector3d axis = Vec(pose.xaxis + 3 * q), anchor = Vec(pose.xanchor + 3 * q);
   const Eigen::Vector3d to =
-      (joint >= 0 ? Vec(d->xanchor + 3 * joint) : Vec(d->xpos + 3 * body)) - anchor;
+      (joint >= 0 ? Vec(pose.xanchor + 3 * joint) : Vec(pose.xpos + 3 * body)) - anchor;
   return (to - to.dot(axis) * axis).norm();
 }
 
@@ -129,8 +128,22 @@ bool HasElement(const ArmStructure& arm, const ArmValueRow& r, int i) {
   }
 }
 
-double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueRow& r, int i) {
+MjDataPtr ReferencePose(const mjModel& m) {
+  MjDataPtr d(mj_makeData(&m));
+  if (!d) throw std::runtime_error("mj_makeData failed");
+  mj_kinematics(&m, d.get());
+  return d;
+}
+
+double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueRow& r, int i,
+                      const mjData* pose) {
   const std::size_t k = static_cast<std::size_t>(i);
+  MjDataPtr own;  // the reference pose, made here if the caller gave none
+  const auto reference = [&]() -> const mjData& {
+    if (pose) return *pose;
+    own = ReferencePose(m);
+    return *own;
+  };
   if (!HasElement(arm, r, i)) return 0.0;  // a passive joint the link does not have
   if (const mjtNum* field = Field(const_cast<mjModel*>(&m), arm, r.id, k)) return *field;
   switch (r.id) {
@@ -147,12 +160,12 @@ double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueR
     case V::kLinkInertia:
       return AxisInertia(m, arm.link_body[k], HingeOf(m, arm, i).axis);
     case V::kFlexAt:
-      return DistanceFromAxis(m, arm, i, arm.fjoint[k], -1);
+      return DistanceFromAxis(reference(), arm, i, arm.fjoint[k], -1);
     case V::kFlexMass:
       return m.body_mass[arm.flex_body[k]];
     case V::kLinkLength:  // to the next joint, or the last link's to the payload
-      return i + 1 < arm.links ? DistanceFromAxis(m, arm, i, arm.qjoint[k + 1], -1)
-                               : DistanceFromAxis(m, arm, i, -1, arm.payload_body);
+      return i + 1 < arm.links ? DistanceFromAxis(reference(), arm, i, arm.qjoint[k + 1], -1)
+                               : DistanceFromAxis(reference(), arm, i, -1, arm.payload_body);
     default:
       break;
   }

@@ -151,6 +151,7 @@ bool InRange(ArmRange range, double x) {
 ArmParameters ArmParameters::Of(const mjModel& m, const ArmStructure& arm, const ArmValues& own) {
   ArmParameters p;
   p.links = arm.links;
+  const MjDataPtr pose = ReferencePose(m);  // one for every distance read
   for (const ArmValueRow& r : kArmValueTable) {
     const int n = r.per_joint ? arm.links : 1;
     std::vector<double>& v = p.values[r.id];
@@ -160,7 +161,7 @@ ArmParameters ArmParameters::Of(const mjModel& m, const ArmStructure& arm, const
                         : Expanded(given, n, r.name);
       continue;
     }
-    for (int i = 0; i < n; ++i) v.push_back(ReadModelValue(m, arm, r, i));
+    for (int i = 0; i < n; ++i) v.push_back(ReadModelValue(m, arm, r, i, pose.get()));
   }
   for (int d = 0; d < 3; ++d) p.gravity[d] = m.opt.gravity[d];
   p.gravity_in_plane = arm.gravity;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "src/io/json_util.h"
+#include "src/plants/mujoco_util.h"
 
 namespace taskff {
 
@@ -129,7 +130,12 @@ class ArmValues {
 };
 
 /// The value of row r at joint i in model m (kPlant rows have none: not called for them).
-double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueRow& r, int i);
+/// The distances (link_length, flex_at) are read at the model's reference pose: `pose`, the
+/// caller's ReferencePose(m) when it reads many, or one made for this call.
+double ReadModelValue(const mjModel& m, const ArmStructure& arm, const ArmValueRow& r, int i,
+                      const mjData* pose = nullptr);
+/// m's kinematics at its reference pose (qpos0), for ReadModelValue.
+MjDataPtr ReferencePose(const mjModel& m);
 /// Whether joint i has the element of row r (a passive joint's may be absent).
 bool HasElement(const ArmStructure& arm, const ArmValueRow& r, int i);
 /// Sets it (a settable row). The caller recomputes MuJoCo's derived constants after

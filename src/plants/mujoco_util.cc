@@ -79,16 +79,27 @@ MjModelPtr Warned(MjModelPtr model, const std::string& path, const std::string& 
 
 namespace {
 
-// The value of attribute `name` of the tag starting at `tag` (up to its '>'), if any.
+// The value of attribute `name` of the tag starting at `tag` (up to its '>'), if any: the
+// name standing alone (after a blank), then '=' and a quoted value, blanks allowed around
+// '='. A scan, not a regular expression: a model is read each time a plant is built.
 std::optional<std::string> Attribute(const std::string& text, std::size_t tag,
                                      const std::string& name) {
-  const std::size_t end = text.find('>', tag);
-  const std::regex pattern("\\b" + name + "\\s*=\\s*(\"([^\"]*)\"|'([^']*)')");
-  std::smatch m;
-  const std::string element =
-      text.substr(tag, end == std::string::npos ? std::string::npos : end - tag);
-  if (!std::regex_search(element, m, pattern)) return std::nullopt;
-  return m[2].matched ? m[2].str() : m[3].str();
+  const std::size_t end = std::min(text.find('>', tag), text.size());
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; };
+  for (std::size_t at = text.find(name, tag); at != std::string::npos && at < end;
+       at = text.find(name, at + 1)) {
+    if (!blank(text[at - 1])) continue;  // the tail of another name (at > tag: '<' is first)
+    std::size_t k = at + name.size();
+    while (k < end && blank(text[k])) ++k;
+    if (k >= end || text[k] != '=') continue;
+    ++k;
+    while (k < end && blank(text[k])) ++k;
+    if (k >= end || (text[k] != '"' && text[k] != '\'')) continue;
+    const std::size_t close = text.find(text[k], k + 1);
+    if (close == std::string::npos || close > end) return std::nullopt;
+    return text.substr(k + 1, close - k - 1);
+  }
+  return std::nullopt;
 }
 
 std::string TextOrEmpty(const std::string& path) {
