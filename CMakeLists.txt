@@ -140,6 +140,8 @@ target_link_libraries(taskff_learners PUBLIC taskff_plants PRIVATE taskff_warnin
 
 # --- experiments (scenes, the loop, held-out evaluation, result files, comparisons, sweeps)
 add_library(taskff_experiments
+  src/experiments/bench.cc
+  src/experiments/bench_scorecard.cc
   src/experiments/checkpoint.cc
   src/experiments/comparison.cc
   src/experiments/comparison_stats.cc
@@ -212,6 +214,7 @@ endif()
 
 # --- programs --------------------------------------------------------------------------
 add_executable(taskff
+  src/cli/bench.cc
   src/cli/collect.cc
   src/cli/compare.cc
   src/cli/eval.cc
@@ -226,6 +229,9 @@ add_executable(taskff
   src/cli/sweep.cc
 )
 target_link_libraries(taskff PRIVATE taskff_experiments CLI11::CLI11 taskff_warnings)
+# The bench's protocols and stored baselines (docs/results/bench), found by name.
+target_compile_definitions(taskff PRIVATE
+  TASKFF_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/docs/results/bench")
 taskff_reuse_pch(taskff_io taskff)
 if(TASKFF_UNITY)  # one file per subcommand, compiled together: CLI11 parsed once per batch
   set_target_properties(taskff PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 16)

@@ -48,6 +48,11 @@ std::unique_ptr<Command> EvalCommand();
 std::unique_ptr<Command> ReportCommand();
 std::unique_ptr<Command> RenderCommand();  // a notice where the render library is not built
 std::unique_ptr<Command> ListCommand();
+std::unique_ptr<Command> BenchCommand();
+
+/// `taskff collect` of a bench folder (bench.json): every arm's comparison collected, then
+/// the scorecard (or a store's baselines stored); kExitTaskFailed while cells are not done.
+int CollectBench(const std::string& dir);
 
 /// The flags of `taskff run` that a sweep's job line gives (jobs.cc).
 struct RunFlags {
@@ -63,6 +68,11 @@ struct RunFlags {
 /// argument quoted for sh, its output into cells/NAME.log), slurm.sbatch (a job array over
 /// its lines) and README.txt (how to run them) in folder.dir.
 void WriteJobList(const SweepPlan& plan, const SweepFolder& folder);
+
+/// One job list of several sweep folders' cells in `dir` (jobs.txt, the lines of each
+/// folder's own jobs.txt in turn; slurm.sbatch over it; README.txt), for `who`.
+void WriteCombinedJobList(const std::string& dir, const std::vector<std::string>& sweeps,
+                          const std::string& who);
 
 /// A sweep's plan written into `dir` (sweep.json, and the job list) with a line saying so.
 void WritePlanAndJobs(const SweepPlan& plan, const std::string& dir, const std::string& cache,

@@ -22,6 +22,11 @@ class CollectCells final : public Command {
     return c;
   }
   int Run() override {
+    if (std::filesystem::exists(dir_ + "/bench.json")) {  // a bench's: its arms, its scorecard
+      ReadOutputMarker(dir_, OutputKind::kBench);
+      const OutputFolder folder(dir_, OutputKind::kBench);
+      return CollectBench(folder.dir());
+    }
     ReadOutputMarker(dir_, OutputKind::kSweep);           // a sweep's folder, not made here
     const OutputFolder folder(dir_, OutputKind::kSweep);  // one writer per folder
     return Collect(dir_);

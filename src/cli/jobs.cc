@@ -1,5 +1,6 @@
 // A sweep's job list for a cluster: a `taskff run … --continue` line per cell (the flags
 // of the run subcommand, RunFlags), a Slurm job array over the lines and how to run them.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -28,13 +29,13 @@ std::string CellCommand(const SweepPlan& plan, const SweepCell& cell, const Swee
   return s.str();
 }
 
-std::string SbatchScript(const SweepPlan& plan, const SweepFolder& folder) {
+std::string SbatchScript(std::size_t lines, const std::string& dir) {
   std::ostringstream s;
   s << "#!/bin/bash\n"
     << "# A Slurm job array over jobs.txt: array task i runs line i. Submit: sbatch slurm.sbatch\n"
     << "#SBATCH --job-name=taskff-sweep\n"
-    << "#SBATCH --array=1-" << plan.cells.size() << "\n"
-    << "#SBATCH --output=" << folder.dir << "/slurm-%A_%a.out\n"
+    << "#SBATCH --array=1-" << lines << "\n"
+    << "#SBATCH --output=" << dir << "/slurm-%A_%a.out\n"
     << "# --- edit for your cluster: one cell is one single-threaded taskff run ---\n"
     << "#SBATCH --cpus-per-task=1   # EDIT\n"
     << "#SBATCH --mem=2G            # EDIT\n"
@@ -42,7 +43,7 @@ std::string SbatchScript(const SweepPlan& plan, const SweepFolder& folder) {
     << "##SBATCH --partition=...    # EDIT (remove one #)\n"
     << "# ---\n"
     << "set -euo pipefail\n"
-    << "line=$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" " << ShellQuote(folder.dir + "/jobs.txt") << ")\n"
+    << "line=$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" " << ShellQuote(dir + "/jobs.txt") << ")\n"
     << "[ -n \"$line\" ] || { echo \"no line ${SLURM_ARRAY_TASK_ID} in jobs.txt\" >&2; exit 2; }\n"
     << "bash -c \"$line\"\n";
   return s.str();
@@ -73,8 +74,28 @@ void WriteJobList(const SweepPlan& plan, const SweepFolder& folder) {
   std::string jobs;
   for (const SweepCell& cell : plan.cells) jobs += CellCommand(plan, cell, folder) + "\n";
   WriteFileDurably(folder.dir + "/jobs.txt", jobs);
-  WriteFileDurably(folder.dir + "/slurm.sbatch", SbatchScript(plan, folder));
+  WriteFileDurably(folder.dir + "/slurm.sbatch", SbatchScript(plan.cells.size(), folder.dir));
   WriteFileDurably(folder.dir + "/README.txt", ReadmeText(plan, folder));
+}
+
+void WriteCombinedJobList(const std::string& dir, const std::vector<std::string>& sweeps,
+                          const std::string& who) {
+  std::string jobs;
+  std::size_t lines = 0;
+  for (const std::string& sweep : sweeps) {
+    const std::string text = ReadTextFile(sweep + "/jobs.txt");
+    jobs += text;
+    lines += static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  }
+  WriteFileDurably(dir + "/jobs.txt", jobs);
+  WriteFileDurably(dir + "/slurm.sbatch", SbatchScript(lines, dir));
+  std::ostringstream s;
+  s << "The cells of a " << who << " (" << lines << " lines of jobs.txt, each self-contained and\n"
+    << "safe to run again: a finished cell is skipped, a killed one resumes).\n\n"
+    << "  parallel -j N < " << dir << "/jobs.txt\n"
+    << "or (edit the lines marked EDIT first)\n  sbatch " << dir << "/slurm.sbatch\n"
+    << "Then:\n  " << Program() << " collect " << dir << "\n";
+  WriteFileDurably(dir + "/README.txt", s.str());
 }
 
 void WritePlanAndJobs(const SweepPlan& plan, const std::string& dir, const std::string& cache,

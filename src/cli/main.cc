@@ -116,7 +116,7 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<cli::Command>> commands;
   for (auto make : {cli::SimulateCommand, cli::RunCommand, cli::CompareCommand, cli::SweepCommand,
                     cli::CollectCommand, cli::EvalCommand, cli::ReportCommand, cli::RenderCommand,
-                    cli::ListCommand})
+                    cli::ListCommand, cli::BenchCommand})
     commands.push_back(make());
   std::vector<CLI::App*> subcommands;
   for (const auto& c : commands) subcommands.push_back(c->Add(app));

@@ -37,15 +37,14 @@ std::string Number(double x, int digits) {
 
 std::string Field(double x) { return std::isnan(x) ? "" : FormatDouble(x); }
 
-// "a better", "b better" or "not resolved" by where the ratio's interval lies.
+}  // namespace
+
 std::string Resolved(const Estimate& ratio) {
   if (!ratio.has_value()) return "no number";
   if (ratio.lo > 1) return "a better";
   if (ratio.hi < 1) return "b better";
   return "not resolved";
 }
-
-}  // namespace
 
 std::string IntervalCell(const Estimate& e, int digits) {
   if (!e.has_value()) return "—";
@@ -55,13 +54,13 @@ std::string IntervalCell(const Estimate& e, int digits) {
 
 ComparisonStats::ComparisonStats(std::vector<std::vector<const RunResult*>> runs,
                                  std::vector<std::string> labels, std::vector<bool> oracle,
-                                 std::size_t baseline, int resamples)
+                                 std::size_t baseline, int resamples, std::uint64_t seed)
     : runs_(std::move(runs)),
       labels_(std::move(labels)),
       oracle_(std::move(oracle)),
       baseline_(baseline),
       tasks_(HeldoutTasks(runs_)),
-      boot_(static_cast<int>(runs_.front().size()), tasks_, resamples) {
+      boot_(static_cast<int>(runs_.front().size()), tasks_, resamples, seed) {
   if (baseline_ >= runs_.size())
     throw std::invalid_argument("ComparisonStats: baseline " + std::to_string(baseline_) +
                                 " is not one of the " + std::to_string(runs_.size()) + " learners");
@@ -127,6 +126,30 @@ Estimate ComparisonStats::Refined(std::size_t l, std::size_t j) const {
 
 Estimate ComparisonStats::WithinBudget(std::size_t l, double budget) const {
   return boot_.Reduction(Cells(l, WithinBudgetCheckpoints(l, budget)));
+}
+
+HeldoutCells ComparisonStats::CellsWithin(std::size_t l, std::optional<double> budget) const {
+  return Cells(l, budget ? WithinBudgetCheckpoints(l, *budget) : LastCheckpoints(l));
+}
+
+Estimate ComparisonStats::RatioWithin(std::size_t a, std::size_t b,
+                                      std::optional<double> budget) const {
+  return boot_.Ratio(CellsWithin(a, budget), CellsWithin(b, budget));
+}
+
+Estimate ComparisonStats::RefinedRatio(std::size_t a, std::size_t j, std::size_t b) const {
+  return boot_.Ratio(Cells(a, LastCheckpoints(a), j),
+                     Cells(b, LastCheckpoints(b), oracle_[b] ? 1 : j));
+}
+
+Estimate ComparisonStats::ImprovementWithin(std::size_t a, std::size_t b,
+                                            std::optional<double> budget) const {
+  return boot_.ProbabilityOfImprovement(CellsWithin(a, budget), CellsWithin(b, budget));
+}
+
+std::vector<double> ComparisonStats::RatioDistributionWithin(std::size_t a, std::size_t b,
+                                                             std::optional<double> budget) const {
+  return boot_.RatioDistribution(CellsWithin(a, budget), CellsWithin(b, budget));
 }
 
 std::vector<std::pair<std::size_t, std::size_t>> ComparedPairs(std::size_t n,

@@ -16,6 +16,8 @@
 // paired; the same runs give the same numbers.
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -32,6 +34,10 @@ std::string IntervalCell(const Estimate& e, int digits = 3);
 /// learners, else every other learner with `baseline`.
 std::vector<std::pair<std::size_t, std::size_t>> ComparedPairs(std::size_t n, std::size_t baseline);
 
+/// "a better", "b better" or "not resolved" by where a ratio R_a / R_b's interval lies
+/// (above 1, below 1, across it); "no number" without one.
+std::string Resolved(const Estimate& ratio);
+
 class ComparisonStats {
  public:
   /// runs[l][s]: learner l on seed s, every learner the same seeds and checkpoints, read
@@ -40,7 +46,8 @@ class ComparisonStats {
   /// are more than six (ComparedPairs). Throws std::invalid_argument when the runs' held-out
   /// sets differ in size.
   ComparisonStats(std::vector<std::vector<const RunResult*>> runs, std::vector<std::string> labels,
-                  std::vector<bool> oracle, std::size_t baseline = 0, int resamples = 2000);
+                  std::vector<bool> oracle, std::size_t baseline = 0, int resamples = 2000,
+                  std::uint64_t seed = 20211206);
 
   std::size_t learners() const { return runs_.size(); }
   int seeds() const { return static_cast<int>(runs_.front().size()); }
@@ -54,6 +61,15 @@ class ComparisonStats {
   /// Learner l's R within `budget` learning runs (no number where a seed had not spent so
   /// little).
   Estimate WithinBudget(std::size_t l, double budget) const;
+  /// R_a / R_b and P(a > b), each learner within `budget` learning runs (an oracle at its
+  /// last checkpoint; no budget: both at their last), and the ratio on every resample.
+  Estimate RatioWithin(std::size_t a, std::size_t b, std::optional<double> budget) const;
+  Estimate ImprovementWithin(std::size_t a, std::size_t b, std::optional<double> budget) const;
+  /// R_J of a over R_J of b (b's R for an oracle, whose refinement is its own) at the last
+  /// checkpoints.
+  Estimate RefinedRatio(std::size_t a, std::size_t j, std::size_t b) const;
+  std::vector<double> RatioDistributionWithin(std::size_t a, std::size_t b,
+                                              std::optional<double> budget) const;
 
   /// The pairs' CSV file (comparison_pairs.csv) in out_dir; returns its Markdown table.
   std::string WritePairs(const std::string& out_dir, const std::vector<double>& budgets,
@@ -69,6 +85,7 @@ class ComparisonStats {
   /// after run j of the refinement (j = 1: the feedforward's own).
   HeldoutCells Cells(std::size_t l, const std::vector<int>& checkpoint_of_seed,
                      std::size_t j = 1) const;
+  HeldoutCells CellsWithin(std::size_t l, std::optional<double> budget) const;
   std::vector<int> LastCheckpoints(std::size_t l) const;
   std::vector<int> WithinBudgetCheckpoints(std::size_t l, double budget) const;
 

@@ -28,12 +28,14 @@ enum class OutputKind {
   kReport,  // taskff report
   kRender,  // taskff render: the frames (and OUT/motion.mp4)
   kCache,   // the offline results shared by runs (no lock: entries are written by rename)
+  kBench,   // taskff bench: bench.json, a comparison folder per arm, the job list, the scorecard
 };
 inline constexpr EnumName<OutputKind> kOutputKindNames[] = {{OutputKind::kRun, "run"},
                                                             {OutputKind::kSweep, "sweep"},
                                                             {OutputKind::kReport, "report"},
                                                             {OutputKind::kRender, "render"},
-                                                            {OutputKind::kCache, "cache"}};
+                                                            {OutputKind::kCache, "cache"},
+                                                            {OutputKind::kBench, "bench"}};
 
 inline constexpr char kMarkerFormat[] = "taskff-output";
 inline constexpr int kMarkerVersion = 1;

@@ -154,14 +154,11 @@ Estimate PairedBootstrap::Reduction(const HeldoutCells& a) const {
   return FromDistribution(MedianOf(&rs), ReductionDistribution(a), seeds_);
 }
 
-Estimate PairedBootstrap::Ratio(const HeldoutCells& a, const HeldoutCells& b) const {
+std::vector<double> PairedBootstrap::RatioDistribution(const HeldoutCells& a,
+                                                      const HeldoutCells& b) const {
   Check(a, "a");
   Check(b, "b");
-  if (HasNaN(a) || HasNaN(b)) return NoNumber("a held-out cell has no value (NaN)");
-  std::vector<double> ra = SeedReductions(a), rb = SeedReductions(b);
-  const double value = RatioOf(MedianOf(&ra), MedianOf(&rb));
-  if (std::isnan(value)) return NoNumber("both diverged");
-  std::vector<double> out(static_cast<std::size_t>(resamples_));
+  std::vector<double> out(static_cast<std::size_t>(resamples_)), ra(seeds_), rb(seeds_);
   ForEachDraw([&](int r, int j, int s, const std::vector<int>& tasks) {
     double a0 = 0, a1 = 0, b0 = 0, b1 = 0;
     for (const int t : tasks) {
@@ -174,7 +171,17 @@ Estimate PairedBootstrap::Ratio(const HeldoutCells& a, const HeldoutCells& b) co
     rb[j] = SeedR(b0, b1);
     if (j == seeds_ - 1) out[r] = RatioOf(MedianOf(&ra), MedianOf(&rb));
   });
-  return FromDistribution(value, std::move(out), seeds_);
+  return out;
+}
+
+Estimate PairedBootstrap::Ratio(const HeldoutCells& a, const HeldoutCells& b) const {
+  Check(a, "a");
+  Check(b, "b");
+  if (HasNaN(a) || HasNaN(b)) return NoNumber("a held-out cell has no value (NaN)");
+  std::vector<double> ra = SeedReductions(a), rb = SeedReductions(b);
+  const double value = RatioOf(MedianOf(&ra), MedianOf(&rb));
+  if (std::isnan(value)) return NoNumber("both diverged");
+  return FromDistribution(value, RatioDistribution(a, b), seeds_);
 }
 
 Estimate PairedBootstrap::ProbabilityOfImprovement(const HeldoutCells& a,

@@ -70,6 +70,9 @@ class PairedBootstrap {
   /// The statistic of Reduction on every resample, in draw order (for checks against
   /// other tools).
   std::vector<double> ReductionDistribution(const HeldoutCells& a) const;
+  /// The statistic of Ratio on every resample, in draw order (for aggregates over
+  /// comparisons: the bench's fraction of the ceiling over arms).
+  std::vector<double> RatioDistribution(const HeldoutCells& a, const HeldoutCells& b) const;
   /// The drawn (seed, task) index pairs of resample r (0-based), seed by seed (every drawn
   /// seed with the resample's same N tasks): what every statistic sees.
   std::vector<std::pair<int, int>> Draws(int r) const;

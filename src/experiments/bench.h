@@ -1,0 +1,95 @@
+// The bench (docs/bench.md): one learner scored on a fixed, versioned protocol — the arms of
+// the family, seeds, a held-out set, checkpoints and budgets of learning runs — against
+// stored baselines of the shipped learners on the same tasks, with paired statistics.
+//
+// A protocol is a file (docs/results/bench/NAME/protocol.json): its name and version, the
+// seeds, the held-out tasks per arm, the checkpoints (tasks) and budgets (learning runs),
+// the refinement runs per new task, and per arm its scene (plant, task generator, held-out
+// seed) and its baseline learners. Every run of the bench is a cell of a comparison per arm
+// (sweep.h): the arm's scene with the protocol's settings and the learners to score; so
+// cells resume, run on GNU parallel or Slurm from a job list, and are collected as any
+// comparison's. A learner scores R within each budget (the last checkpoint within it),
+// its fraction of the per-task ceiling, its R_J after J runs on each new held-out task, and
+// its ratio to every baseline with a 95 % crossed-bootstrap interval (bootstrap.h), each
+// arm's draws its own.
+//
+// The stored baselines are, per arm, the baseline learners' run folders (the files a
+// comparison reads, under the run's seal) and baseline.json: the protocol's name, version
+// and checksum they were made under, the plant each seed ran (summary.json's
+// plant_parameters and scene), the commit and the command that made them. A scorecard
+// never runs a baseline, and refuses one made under another protocol or on another plant.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "src/io/json_util.h"
+
+namespace taskff {
+
+struct BenchArm {
+  std::string name;   // a word: the folder of its runs and its baselines
+  std::string scene;  // its scene file, absolute
+  Json baselines;     // the learner objects of its stored baselines ({label, name, options})
+};
+
+struct BenchProtocol {
+  std::string file;  // protocol.json, absolute
+  std::string name;
+  int version = 0;
+  std::string checksum;  // FNV-1a 64 of the file's text
+  std::vector<std::uint64_t> seeds;
+  int heldout_count = 0;
+  std::vector<int> checkpoints;  // tasks (0 among them); the last is tasks.count
+  std::vector<double> budgets;   // learning runs
+  int refine = 1;                // runs per new held-out task at the last checkpoint (R_J)
+  std::vector<BenchArm> arms;
+
+  /// The folder of the protocol's stored baselines: per arm, DIR/<arm>/.
+  std::string BaselinesDir() const;
+};
+
+/// A protocol by name (a folder of bench_dir holding protocol.json) or by the path of its
+/// file. Throws std::invalid_argument naming the file and the field for anything out of
+/// shape or range (and an unknown name, with the known ones).
+BenchProtocol ReadBenchProtocol(const std::string& name_or_file, const std::string& bench_dir);
+
+/// A learner to score: a learner object (JSON text: {"name", "options", "label"}; the label
+/// defaults to the name) or a scene file whose learner it is (labelled by the scene's name).
+/// Throws std::invalid_argument naming what is wrong.
+Json BenchLearner(const std::string& object_or_scene);
+
+/// The --set settings of arm's comparison of `learners` under the protocol: its seeds,
+/// tasks, held-out set, checkpoints, refinement and compare section.
+std::vector<std::string> BenchSettings(const BenchProtocol& protocol, const BenchArm& arm,
+                                       const Json& learners);
+
+/// What a bench folder (bench.json) holds: the protocol, the learners run and whether they
+/// are the protocol's baselines (a store) or learners to score.
+struct BenchFolder {
+  BenchProtocol protocol;
+  Json learners;  // the scored learner objects (one), or null for a store of the baselines
+  bool store = false;
+  std::string provenance;  // a store's: the commit and command that made it
+  Json ToJson() const;
+  static BenchFolder FromJson(const Json& j, const std::string& what,
+                              const std::string& bench_dir);
+};
+
+/// The learner objects the folder's arms run: its learner, or the arm's baselines.
+Json BenchLearnersOf(const BenchFolder& folder, const BenchArm& arm);
+
+/// Writes a store's baselines: for every arm, the baseline runs of `out_dir/<arm>/` (every
+/// cell done) copied into protocol.BaselinesDir()/<arm>/ with baseline.json; an arm folder
+/// there that is not a store's is never written. Throws std::invalid_argument naming a cell
+/// that is not done.
+void StoreBaselines(const BenchFolder& folder, const std::string& out_dir);
+
+/// The scorecard of a bench folder whose cells are done: scorecard.md (returned), .csv and
+/// its plots in out_dir. Throws std::invalid_argument naming a stored baseline that is
+/// missing, of another protocol version or checksum, or of another plant or held-out set.
+std::string WriteScorecard(const BenchFolder& folder, const std::string& out_dir);
+
+}  // namespace taskff
