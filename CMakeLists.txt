@@ -380,7 +380,7 @@ if(TASKFF_BUILD_TESTS)
   target_include_directories(recipe_tests PRIVATE ${CMAKE_BINARY_DIR}/recipe)
 
   # The program's own tests run taskff itself.
-  taskff_test_files(files taskff_cli refusal hostile_input folder_lock hostile_folders)
+  taskff_test_files(files taskff_cli refusal hostile_input folder_lock hostile_folders bench)
   taskff_add_tests(program_tests unit taskff_experiments ${files})
   add_dependencies(program_tests taskff)
   # End to end: real runs and sweeps killed, stopped and resumed, many processes each.

@@ -118,4 +118,27 @@ if ! diff <(strip_time "$work/local/sweep.csv") <(strip_time "$work/slurm/sweep.
   fail "the Slurm sweep's sweep.csv differs from the --jobs 2 one"
 fi
 echo "slurm: 4 cells by a job array, sweep.csv identical to --jobs 2 (time aside)"
+
+# A bench's job list (every arm's cells in one array), collected into the scorecard: on a
+# protocol of one arm of the analytic plant, its baselines stored first by the program.
+mkdir -p "$work/protocol"
+cp "$src/scenes/illustrative.json" "$work/protocol/arm.json"
+cat > "$work/protocol/protocol.json" << PROTOCOL
+{"format": "taskff-bench-protocol", "name": "tiny", "version": 1, "seeds": [1, 2], "heldout": 5,
+ "checkpoints": [0, 5, 10], "budgets": [5, 10], "refine": 2,
+ "arms": [{"name": "flat", "scene": "arm.json",
+           "baselines": [{"label": "zero", "name": "zero"},
+                         {"label": "ceiling", "name": "ceiling", "options": {}}]}]}
+PROTOCOL
+bench=(bench --protocol "$work/protocol/protocol.json" --cache "$work/cache")
+"$taskff" "${bench[@]}" --store --out "$work/bench_store" --jobs 2 > "$work/bench_store.out" 2>&1 \
+  || fail "bench --store: $(cat "$work/bench_store.out")"
+"$taskff" "${bench[@]}" --learner '{"name": "zero", "label": "mine"}' --plan --out "$work/bench" \
+  > /dev/null || fail "bench --plan"
+sed -i 's/^#SBATCH --mem=2G/#SBATCH --mem=500M/' "$work/bench/slurm.sbatch"
+timeout 600 sbatch --wait "$work/bench/slurm.sbatch" || fail "sbatch --wait of the bench failed"
+"$taskff" collect "$work/bench" > "$work/bench.out" 2>&1 || fail "collect of the bench: $(cat "$work/bench.out")"
+grep -q "^pair,flat,within 10 learning runs,zero,1," "$work/bench/scorecard.csv" \
+  || fail "the bench's scorecard does not pair zero with its stored self: $(cat "$work/bench/scorecard.csv")"
+echo "slurm: a bench's job array collected into its scorecard"
 exit 0

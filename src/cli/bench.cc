@@ -1,12 +1,13 @@
 // taskff bench: one learner scored on a bench protocol against its stored baselines
 // (src/experiments/bench.h), run here or planned (--plan) as one job list over every arm;
 // --store runs the protocol's baselines and stores them beside the protocol.
+#include "src/experiments/bench.h"
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 
 #include "src/cli/cli.h"
-#include "src/experiments/bench.h"
 #include "src/experiments/experiment.h"
 #include "src/io/files.h"
 #include "src/io/json_parse.h"
@@ -26,12 +27,7 @@ namespace {
 // The bench folder's plan: bench.json (the same as the one there, if any) and a comparison
 // folder per arm with its plan and job list; then the job list of every arm's cells.
 void PlanBench(const BenchFolder& f, const std::string& out, const std::string& cache) {
-  const std::string file = out + "/bench.json";
-  const Json j = f.ToJson();
-  if (fs::exists(file) && ParseJson(ReadTextFile(file), "'" + file + "'") != j)
-    throw std::invalid_argument("bench folder '" + out +
-                                "' holds another bench (its bench.json): choose another --out");
-  WriteFileDurably(file, j.dump(2) + "\n");
+  WriteBenchJson(f, out);
   std::vector<std::string> dirs;
   for (const BenchArm& arm : f.protocol.arms) {
     dirs.push_back(out + "/" + arm.name);
@@ -106,8 +102,9 @@ class Bench final : public Command {
     if (plan_) return kExitOk;
     for (const BenchArm& arm : f.protocol.arms) {
       const std::string dir = folder.dir() + "/" + arm.name;
-      PrecomputeOffline(LoadScene(arm.scene, BenchSettings(f.protocol, arm, BenchLearnersOf(f, arm))),
-                        WorkerThreads(jobs_), cache_);
+      PrecomputeOffline(
+          LoadScene(arm.scene, BenchSettings(f.protocol, arm, BenchLearnersOf(f, arm))),
+          WorkerThreads(jobs_), cache_);
       std::printf("== arm %s ==\n", arm.name.c_str());
       std::fflush(stdout);
       for (const std::string& cell : RunSweepCells(dir, WorkerThreads(jobs_)))

@@ -11,6 +11,7 @@
 #include "src/io/files.h"
 #include "src/io/json_parse.h"
 #include "src/io/option_reader.h"
+#include "src/io/output_folder.h"
 #include "src/io/sealed_json.h"
 
 namespace taskff {
@@ -41,8 +42,9 @@ void CheckAscending(OptionReader* r, const std::string& key, const std::vector<T
     r->Fail(key, Json(v), "needs 1 to " + std::to_string(most) + " entries");
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (v[i] < lo || v[i] > hi || (i > 0 && v[i] <= v[i - 1]))
-      r->Fail(key, Json(v), "entries must rise, each in [" + FormatShortest(lo) + ", " +
-                                FormatShortest(hi) + "]");
+      r->Fail(
+          key, Json(v),
+          "entries must rise, each in [" + FormatShortest(lo) + ", " + FormatShortest(hi) + "]");
   }
 }
 
@@ -121,8 +123,8 @@ BenchProtocol ReadBenchProtocol(const std::string& name_or_file, const std::stri
 
 Json BenchLearner(const std::string& object_or_scene) {
   const std::string& t = object_or_scene;
-  const bool object = t.find_first_not_of(" \t\n") != std::string::npos &&
-                      t[t.find_first_not_of(" \t\n")] == '{';
+  const bool object =
+      t.find_first_not_of(" \t\n") != std::string::npos && t[t.find_first_not_of(" \t\n")] == '{';
   Json learner;
   if (object) {
     learner = ParseJson(t, "--learner", JsonLimits{1 << 20, 16, false});
@@ -130,8 +132,8 @@ Json BenchLearner(const std::string& object_or_scene) {
       throw std::invalid_argument("--learner " + t + ": needs a learner object with a name");
   } else {
     const Scene scene = LoadScene(t, {});
-    learner = {{"name", scene.learner.name}, {"options", scene.learner.options},
-               {"label", scene.name}};
+    learner = {
+        {"name", scene.learner.name}, {"options", scene.learner.options}, {"label", scene.name}};
   }
   if (!learner.contains("label")) learner["label"] = learner["name"];
   const std::string label = learner["label"].is_string() ? learner["label"].get<std::string>() : "";
@@ -213,6 +215,31 @@ void CheckCellsDone(const std::string& dir) {
 
 }  // namespace
 
+void WriteBenchJson(const BenchFolder& f, const std::string& out_dir) {
+  const std::string file = out_dir + "/bench.json";
+  const Json j = f.ToJson();
+  if (fs::exists(file) && ParseJson(ReadTextFile(file), "'" + file + "'") != j)
+    throw std::invalid_argument("bench folder '" + out_dir +
+                                "' holds another bench (its bench.json): choose another --out");
+  WriteFileDurably(file, j.dump(2) + "\n");
+}
+
+std::string RunBench(const BenchFolder& f, const std::string& out_dir, int jobs,
+                     const std::string& cache_dir) {
+  const OutputFolder folder(out_dir, OutputKind::kBench);
+  WriteBenchJson(f, folder.dir());
+  for (const BenchArm& arm : f.protocol.arms) {
+    const Scene scene =
+        LoadScene(arm.scene, BenchSettings(f.protocol, arm, BenchLearnersOf(f, arm)));
+    RunComparison(scene, folder.dir() + "/" + arm.name, jobs, cache_dir);
+  }
+  if (f.store) {
+    StoreBaselines(f, folder.dir());
+    return "";
+  }
+  return WriteScorecard(f, folder.dir());
+}
+
 void StoreBaselines(const BenchFolder& folder, const std::string& out_dir) {
   const BenchProtocol& p = folder.protocol;
   for (const BenchArm& arm : p.arms) {
@@ -230,14 +257,14 @@ void StoreBaselines(const BenchFolder& folder, const std::string& out_dir) {
       fs::create_directories(to);
       for (const char* f : kRunFiles) fs::copy_file(fs::path(CellDir(src, cell)) / f, to / f);
     }
-    const Json baseline = {{"format", kBaselineFormat},
-                           {"version", 1},
-                           {"protocol",
-                            {{"name", p.name}, {"version", p.version}, {"fnv1a64", p.checksum}}},
-                           {"arm", arm.name},
-                           {"learners", arm.baselines},
-                           {"seeds", p.seeds},
-                           {"provenance", folder.provenance}};
+    const Json baseline = {
+        {"format", kBaselineFormat},
+        {"version", 1},
+        {"protocol", {{"name", p.name}, {"version", p.version}, {"fnv1a64", p.checksum}}},
+        {"arm", arm.name},
+        {"learners", arm.baselines},
+        {"seeds", p.seeds},
+        {"provenance", folder.provenance}};
     WriteFileDurably(tmp + "/baseline.json", baseline.dump(2) + "\n");
     fs::remove_all(dest);
     fs::rename(tmp, dest);

@@ -74,12 +74,21 @@ struct BenchFolder {
   bool store = false;
   std::string provenance;  // a store's: the commit and command that made it
   Json ToJson() const;
-  static BenchFolder FromJson(const Json& j, const std::string& what,
-                              const std::string& bench_dir);
+  static BenchFolder FromJson(const Json& j, const std::string& what, const std::string& bench_dir);
 };
 
 /// The learner objects the folder's arms run: its learner, or the arm's baselines.
 Json BenchLearnersOf(const BenchFolder& folder, const BenchArm& arm);
+
+/// Writes out_dir/bench.json, or checks that the one there is this bench's (else
+/// std::invalid_argument: the folder holds another bench).
+void WriteBenchJson(const BenchFolder& folder, const std::string& out_dir);
+
+/// The bench run in this process (Python's, with its learners): out_dir claimed, bench.json,
+/// every arm's comparison run `jobs` cells at a time (RunComparison: done cells skipped),
+/// then the store's baselines stored (returns "") or the scorecard written (returned).
+std::string RunBench(const BenchFolder& folder, const std::string& out_dir, int jobs,
+                     const std::string& cache_dir);
 
 /// Writes a store's baselines: for every arm, the baseline runs of `out_dir/<arm>/` (every
 /// cell done) copied into protocol.BaselinesDir()/<arm>/ with baseline.json; an arm folder

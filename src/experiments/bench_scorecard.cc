@@ -40,7 +40,7 @@ Json Identity(const RunResult& r) {
   const Json& s = r.summary;
   const Json scene = s.value("scene", Json::object());
   return {{"plant", scene.value("plant", Json())},  // as the scene gives it (a model file by its
-                                                   // content: plant_parameters)
+                                                    // content: plant_parameters)
           {"plant_parameters", s.value("plant_parameters", Json())},
           {"tasks", scene.value("tasks", Json())},
           {"heldout", scene.value("heldout", Json())},
@@ -59,8 +59,9 @@ std::string FirstDifference(const Json& a, const Json& b, const std::string& at 
     return "";
   }
   if (a == b) return "";
-  return at.empty() ? "the value" : at.substr(0, at.size() - 1) + " = " + a.dump() +
-                                        " here, " + b.dump() + " in the baseline";
+  return at.empty() ? "the value"
+                    : at.substr(0, at.size() - 1) + " = " + a.dump() + " here, " + b.dump() +
+                          " in the baseline";
 }
 
 // The stored baselines of arm, checked against the protocol and the scored runs.
@@ -164,21 +165,23 @@ std::string ArmSection(const BenchProtocol& p, const BenchArm& arm, std::size_t 
         : refined      ? stats.RefinedRatio(0, static_cast<std::size_t>(p.refine), a.ceiling)
                        : stats.RatioWithin(0, a.ceiling, budget);
     if (!refined) {
-      (*fractions)[b].push_back(a.ceiling == 0 ? std::vector<double>()
-                                               : stats.RatioDistributionWithin(0, a.ceiling, budget));
+      (*fractions)[b].push_back(a.ceiling == 0
+                                    ? std::vector<double>()
+                                    : stats.RatioDistributionWithin(0, a.ceiling, budget));
       (*points)[b].push_back(fraction.value);
     }
-    csv->Row({"score", arm.name, at, a.labels[0], ScoreField(r.value), ScoreField(r.lo), ScoreField(r.hi),
-              ScoreField(fraction.value), ScoreField(fraction.lo), ScoreField(fraction.hi), "", "", "", "",
-              r.note});
+    csv->Row({"score", arm.name, at, a.labels[0], ScoreField(r.value), ScoreField(r.lo),
+              ScoreField(r.hi), ScoreField(fraction.value), ScoreField(fraction.lo),
+              ScoreField(fraction.hi), "", "", "", "", r.note});
     md << "| " << at << " | " << ScoreCell(r) << " | " << ScoreCell(fraction) << " |";
     for (std::size_t k = 1; k < a.labels.size(); ++k) {
       const Estimate ratio = refined ? stats.RefinedRatio(0, static_cast<std::size_t>(p.refine), k)
                                      : stats.RatioWithin(0, k, budget);
-      const Estimate pi = refined ? Estimate{NAN, NAN, NAN, ""} : stats.ImprovementWithin(0, k, budget);
+      const Estimate pi =
+          refined ? Estimate{NAN, NAN, NAN, ""} : stats.ImprovementWithin(0, k, budget);
       csv->Row({"pair", arm.name, at, a.labels[k], ScoreField(ratio.value), ScoreField(ratio.lo),
-                ScoreField(ratio.hi), "", "", "", ScoreField(pi.value), ScoreField(pi.lo), ScoreField(pi.hi),
-                Verdict(ratio), ratio.note});
+                ScoreField(ratio.hi), "", "", "", ScoreField(pi.value), ScoreField(pi.lo),
+                ScoreField(pi.hi), Verdict(ratio), ratio.note});
       md << " " << ScoreCell(ratio) << " " << Verdict(ratio) << " |";
     }
     md << "\n";
@@ -231,8 +234,8 @@ std::string Aggregate(const BenchProtocol& p,
       PercentileInterval(&draws, &e.lo, &e.hi);
     }
     const std::string at = FormatCount(p.budgets[b]) + " learning runs";
-    csv->Row({"aggregate", "all", "within " + at, "iqm", "", "", "", ScoreField(e.value), ScoreField(e.lo),
-              ScoreField(e.hi), "", "", "", "", ""});
+    csv->Row({"aggregate", "all", "within " + at, "iqm", "", "", "", ScoreField(e.value),
+              ScoreField(e.lo), ScoreField(e.hi), "", "", "", "", ""});
     md << "| " << at << " | " << ScoreCell(e) << " | " << FormatSignificant(Median(points[b]), 3)
        << " |\n";
   }
@@ -289,9 +292,10 @@ std::string WriteScorecard(const BenchFolder& f, const std::string& out_dir) {
         "intervals are 95 % crossed bootstraps over seeds and held-out tasks (docs/statistics.md), "
         "ratios paired on the same draws. \"better\" / \"worse\": the ratio's interval lies "
         "above / below 1.\n\n"
-     << "## Over the arms\n\n" << aggregate
-     << "\n![fraction of the ceiling against the budget](scorecard_fraction.png)\n\n"
-     << "## Per arm\n" << sections << "\n## Cost of " << arms[0].labels[0]
+     << "## Over the arms\n\n"
+     << aggregate << "\n![fraction of the ceiling against the budget](scorecard_fraction.png)\n\n"
+     << "## Per arm\n"
+     << sections << "\n## Cost of " << arms[0].labels[0]
      << "\n\n| arm | learning runs (median over seeds) | held-out runs | model runs (sum) | "
         "seconds of one core (sum) |\n|---|---|---|---|---|\n"
      << cost;

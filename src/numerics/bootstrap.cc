@@ -155,7 +155,7 @@ Estimate PairedBootstrap::Reduction(const HeldoutCells& a) const {
 }
 
 std::vector<double> PairedBootstrap::RatioDistribution(const HeldoutCells& a,
-                                                      const HeldoutCells& b) const {
+                                                       const HeldoutCells& b) const {
   Check(a, "a");
   Check(b, "b");
   std::vector<double> out(static_cast<std::size_t>(resamples_)), ra(seeds_), rb(seeds_);

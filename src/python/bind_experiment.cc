@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "learners/registry.h"
+#include "src/experiments/bench.h"
 #include "src/experiments/experiment.h"
 #include "src/experiments/scene_learner.h"
 #ifdef TASKFF_WITH_RENDER
@@ -131,6 +132,18 @@ py::object Compare(const ScenePtr& scene, const std::string& out, int jobs,
   return ToPython(table);
 }
 
+// The bench of one learner (a learner object as JSON text, or a scene file) in this process.
+std::string Bench(const std::string& protocol, const std::string& learner, const std::string& out,
+                  int jobs, const std::string& cache_dir, const std::string& bench_dir) {
+  if (jobs < 1) throw std::invalid_argument("jobs: " + std::to_string(jobs) + " (≥ 1)");
+  const BenchFolder f{ReadBenchProtocol(protocol, bench_dir), Json::array({BenchLearner(learner)}),
+                      false, ""};
+  ClearStopRequest();
+  const StopOnSignals stop_on_signals;
+  py::gil_scoped_release release;
+  return RunBench(f, out, jobs, cache_dir);
+}
+
 }  // namespace
 
 void BindExperiment(py::module_& m) {
@@ -160,6 +173,9 @@ scene is ValueError naming the file, the field and the value (the CLI's message)
         py::arg("progress"), py::arg("plots"), py::arg("cache_dir"));
   m.def("_compare", &Compare, py::arg("scene"), py::arg("out"), py::arg("jobs"),
         py::arg("cache_dir"));
+  m.def("_bench", &Bench, py::arg("protocol"), py::arg("learner"), py::arg("out"), py::arg("jobs"),
+        py::arg("cache_dir"), py::arg("bench_dir"));
+  m.attr("_bench_dir") = TASKFF_BENCH_DIR;  // the protocols, as the program finds them
   m.def("default_cache_dir", &DefaultCacheDir,
         "The offline cache the taskff program uses: $TASKFF_CACHE, else ~/.cache/taskff.");
   m.def("worker_threads", &WorkerThreads, py::arg("requested"),

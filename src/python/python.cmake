@@ -28,6 +28,8 @@ pybind11_add_module(taskff_python MODULE
   src/python/bind_stats.cc
   src/python/python_learner.cc)
 target_link_libraries(taskff_python PRIVATE taskff_experiments taskff_warnings)
+target_compile_definitions(taskff_python PRIVATE  # the bench's protocols, as the program's
+  TASKFF_BENCH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/docs/results/bench")
 if(TASKFF_BUILD_RENDER)  # motion_strip.png after a run, as the program draws it
   target_link_libraries(taskff_python PRIVATE taskff_render)
   target_compile_definitions(taskff_python PRIVATE TASKFF_WITH_RENDER=1)

@@ -58,3 +58,31 @@ def test_a_scene_naming_a_python_learner_runs_from_the_command_line(tmp_path):
     assert c.returncode == 0, c.stderr
     assert "half: R = " in c.stdout
     assert (tmp_path / "cmp" / "comparison_pairs.csv").exists()
+
+
+def test_a_python_learner_is_scored_by_the_bench_against_stored_baselines(tmp_path):
+    """python3 -m taskff bench: a Python learner scored on a small protocol (one arm of the
+    analytic plant) against baselines stored by the program; every baseline paired."""
+    (tmp_path / "half_learner.py").write_text(LEARNER)
+    proto = tmp_path / "proto"
+    proto.mkdir()
+    (proto / "arm.json").write_text((SOURCE / "scenes" / "illustrative.json").read_text())
+    (proto / "protocol.json").write_text(json.dumps({
+        "format": "taskff-bench-protocol", "name": "tiny", "version": 1, "seeds": [1, 2],
+        "heldout": 6, "checkpoints": [0, 5, 10], "budgets": [5, 10], "refine": 2,
+        "arms": [{"name": "flat", "scene": "arm.json",
+                  "baselines": [{"label": "zero", "name": "zero"},
+                                {"label": "ceiling", "name": "ceiling", "options": {}}]}]}))
+    from conftest import cli
+    store = cli("bench", "--protocol", proto / "protocol.json", "--store", "--jobs", 2,
+                "--out", tmp_path / "store", check=False)
+    assert store.returncode == 0, store.stderr
+    r = module_run(tmp_path, "bench", "--protocol", proto / "protocol.json", "--learner",
+                   '{"name": "half_learner:Half", "label": "half"}', "--jobs", 2,
+                   "--out", tmp_path / "bench")
+    assert r.returncode == 0, r.stderr
+    assert "# Scorecard: half on the bench protocol tiny v1" in r.stdout
+    rows = (tmp_path / "bench" / "scorecard.csv").read_text().splitlines()
+    pairs = [row.split(",") for row in rows if row.startswith("pair,")]
+    assert {p[3] for p in pairs} == {"zero", "ceiling"}  # every baseline paired
+    assert all(p[4] for p in pairs)  # with a ratio each

@@ -3,6 +3,7 @@
     python3 -m taskff run SCENE [--out DIR] [--set key.path=value ...] [--seed N]
                                 [--threads N] [--resume] [--no-plots] [--cache DIR]
     python3 -m taskff compare SCENE [--out DIR] [--set ...] [--jobs N] [--cache DIR]
+    python3 -m taskff bench --learner LEARNER [--protocol quick] [--out DIR] [--jobs N]
 
 The same runs, flags and files as `taskff run` and `taskff compare`, in this Python
 process, so that a scene's learner (or a compare learner) may be a class written in
@@ -16,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from typing import Any, Dict, List, Optional
 
@@ -52,12 +54,40 @@ def _parser() -> argparse.ArgumentParser:
     r.add_argument("--resume", action="store_true", help="Continue from the checkpoint")
     r.add_argument("--no-plots", action="store_true", help="Write no plots")
     c.add_argument("--jobs", type=int, default=1, help="Runs at once (1: one after another)")
+    b = sub.add_parser("bench", help="Score a learner on a bench protocol against the stored "
+                       "baselines (docs/bench.md).")
+    b.add_argument("--learner", required=True,
+                   help='A learner object (JSON: {"name": "module:Class", "options": {...}, '
+                        '"label": ...}) or a scene file whose learner it is')
+    b.add_argument("--protocol", default="quick", help="quick, full, or a protocol.json file")
+    b.add_argument("--out", help="Output folder (default: out/bench_<protocol>_<label>)")
+    b.add_argument("--jobs", type=int, default=0, help="Runs at once (0: all cores)")
+    b.add_argument("--cache", default=default_cache_dir(), help="Folder for offline results")
     return p
+
+
+def _bench(a: argparse.Namespace) -> int:
+    learner = a.learner
+    label = "learner"
+    if learner.lstrip().startswith("{"):
+        label = str(json.loads(learner).get("label", json.loads(learner).get("name", label)))
+    else:
+        label = _taskff.load_scene(learner).name
+    safe = "".join(c if c.isalnum() or c in "_-." else "_" for c in label)
+    name = (os.path.basename(os.path.dirname(os.path.abspath(a.protocol)))
+            if a.protocol.endswith(".json") else a.protocol)
+    out = a.out or f"out/bench_{name}_{safe}"
+    jobs = _taskff.worker_threads(a.jobs)
+    print(_taskff._bench(a.protocol, learner, out, jobs, a.cache, _taskff._bench_dir), end="")
+    print(f"scorecard in {out}/scorecard.md, scorecard.csv, scorecard_fraction.png, profiles/")
+    return 0
 
 
 def main(argv: Optional[List[str]] = None) -> int:
     a = _parser().parse_args(argv)
     try:
+        if a.command == "bench":
+            return _bench(a)
         settings = _settings(a.set)
         if a.command == "run" and a.seed is not None:
             settings["seed"] = a.seed

@@ -1,0 +1,137 @@
+// The bench through the program (src/experiments/bench.h, docs/bench.md), on a protocol of one
+// arm of the analytic plant small enough to run in seconds: the stored baselines made by
+// --store; a learner scored against them, paired (a baseline against itself: ratio 1, not
+// resolved); a changed protocol or plant refused; the job list run from another folder and
+// collected into the scorecard.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "src/io/csv.h"
+#include "tests/test_util.h"
+
+namespace taskff {
+namespace bench_test {
+namespace {
+
+namespace fs = std::filesystem;
+using testing_util::RunShell;
+using testing_util::RunTaskffTool;
+
+const std::string kPapers =
+    R"({"name": "adaptive_affine", "options": {"nodes": [6, 6], "width": 0.3, "rho": 0.0004,
+        "mu": 0.002, "c": 1, "deadzone": 0.002, "excitation": 1.0}})";
+
+void Write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A protocol of one arm (a copy of the illustrative scene, in dir) with the papers' learner
+// and the ceiling as its baselines, at `version`.
+std::string WriteProtocol(const std::string& dir, int version) {
+  fs::create_directories(dir);
+  if (!fs::exists(dir + "/arm.json"))
+    fs::copy_file(std::string(TASKFF_SOURCE_DIR) + "/scenes/illustrative.json", dir + "/arm.json");
+  std::string papers = kPapers;
+  papers.insert(1, R"("label": "papers", )");
+  Write(dir + "/protocol.json",
+        R"({"format": "taskff-bench-protocol", "name": "tiny", "version": )" +
+            std::to_string(version) +
+            R"(, "seeds": [1, 2], "heldout": 8, "checkpoints": [0, 10, 30], "budgets": [10, 30],
+  "refine": 3, "arms": [{"name": "flat", "scene": "arm.json", "baselines": [)" +
+            papers + R"(, {"label": "ceiling", "name": "ceiling", "options": {}}]}]})");
+  return dir + "/protocol.json";
+}
+
+// The scorecard.csv rows of kind `kind` against `learner`.
+std::vector<std::vector<std::string>> Rows(const std::string& dir, const std::string& kind,
+                                           const std::string& learner) {
+  const CsvTable t = ParseCsv(Read(dir + "/scorecard.csv"), "scorecard.csv");
+  std::vector<std::vector<std::string>> rows;
+  for (const auto& row : t.rows)
+    if (row[t.Column("kind", "")] == kind && row[t.Column("learner", "")] == learner)
+      rows.push_back(row);
+  return rows;
+}
+
+TEST(Bench, ABaselineScoredAgainstItselfIsRatioOneNotResolved) {
+  const std::string d = testing_util::FreshTempDir("taskff_bench_self");
+  const std::string protocol = WriteProtocol(d + "/protocol", 1);
+  auto [rc, out] = RunTaskffTool("bench --protocol " + protocol +
+                                 " --store --provenance test --jobs 2 --out " + d + "/store");
+  ASSERT_EQ(rc, 0) << out;
+  ASSERT_TRUE(fs::exists(d + "/protocol/flat/baseline.json"));
+  std::tie(rc, out) = RunTaskffTool("bench --protocol " + protocol + " --learner '" + kPapers +
+                                    "' --jobs 2 --out " + d + "/mine");
+  ASSERT_EQ(rc, 0) << out;
+  const auto pairs = Rows(d + "/mine", "pair", "papers");
+  ASSERT_EQ(pairs.size(), 3u) << out;  // within 10, within 30, R_3
+  const CsvTable t = ParseCsv(Read(d + "/mine/scorecard.csv"), "scorecard.csv");
+  for (const auto& row : pairs) {
+    EXPECT_EQ(std::stod(row[t.Column("value", "")]), 1.0) << row[t.Column("at", "")];
+    EXPECT_EQ(row[t.Column("verdict", "")], "not resolved");
+  }
+  // Against the ceiling it is resolved: far below on the analytic plant.
+  for (const auto& row : Rows(d + "/mine", "pair", "ceiling"))
+    EXPECT_EQ(row[t.Column("verdict", "")], "worse") << row[t.Column("at", "")];
+  EXPECT_NE(Read(d + "/mine/scorecard.md").find("| within 30 learning runs |"), std::string::npos);
+}
+
+TEST(Bench, StoredBaselinesOfAnotherProtocolVersionOrPlantAreRefused) {
+  const std::string d = testing_util::FreshTempDir("taskff_bench_refused");
+  std::string protocol = WriteProtocol(d + "/protocol", 1);
+  auto [rc, out] = RunTaskffTool("bench --protocol " + protocol +
+                                 " --store --provenance test --jobs 2 --out " + d + "/store");
+  ASSERT_EQ(rc, 0) << out;
+  protocol = WriteProtocol(d + "/protocol", 2);  // the protocol changed, the baselines not
+  std::tie(rc, out) = RunTaskffTool("bench --protocol " + protocol + " --learner '" + kPapers +
+                                    "' --jobs 2 --out " + d + "/v2");
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("were made under"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"version\":1"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(d + "/v2/scorecard.md"));
+  // The same protocol, the arm's plant changed since the baselines were made.
+  protocol = WriteProtocol(d + "/protocol", 1);
+  std::string arm = Read(d + "/protocol/arm.json");
+  arm.replace(arm.find(R"("type": "analytic")"), 18, R"("type": "analytic", "noise": 0.01)");
+  Write(d + "/protocol/arm.json", arm);
+  std::tie(rc, out) = RunTaskffTool("bench --protocol " + protocol + " --learner '" + kPapers +
+                                    "' --jobs 2 --out " + d + "/noisy");
+  EXPECT_EQ(rc, 2) << out;
+  EXPECT_NE(out.find("is not on the baseline's plant and tasks"), std::string::npos) << out;
+  EXPECT_NE(out.find("plant.noise"), std::string::npos) << out;
+}
+
+TEST(Bench, ThePlannedJobListRunsFromAnotherFolderAndCollectsIntoTheScorecard) {
+  const std::string d = testing_util::FreshTempDir("taskff_bench_plan");
+  const std::string protocol = WriteProtocol(d + "/protocol", 1);
+  ASSERT_EQ(RunTaskffTool("bench --protocol " + protocol + " --store --provenance test --jobs 2 " +
+                          "--out " + d + "/store")
+                .first,
+            0);
+  auto [rc, out] = RunTaskffTool("bench --protocol " + protocol + " --learner '" + kPapers +
+                                 "' --plan --out " + d + "/planned");
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_FALSE(fs::exists(d + "/planned/scorecard.md"));
+  EXPECT_NE(Read(d + "/planned/slurm.sbatch").find("#SBATCH --array=1-2"), std::string::npos);
+  std::tie(rc, out) = RunTaskffTool("collect " + d + "/planned");  // nothing run yet
+  EXPECT_EQ(rc, 3) << out;
+  std::tie(rc, out) = RunShell("cd / && bash -e " + d + "/planned/jobs.txt");
+  ASSERT_EQ(rc, 0) << out;
+  std::tie(rc, out) = RunTaskffTool("collect " + d + "/planned");
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(Read(d + "/planned/scorecard.md").find("# Scorecard: adaptive_affine"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace bench_test
+}  // namespace taskff
