@@ -30,7 +30,7 @@ std::vector<int> DefaultRbfGrid(const LearnerContext& c) {
     const double range = c.box_upper[a] - c.box_lower[a];
     nodes.push_back(std::clamp(static_cast<int>(std::lround(range / (M_PI / 4))) + 1, 2, 9));
   }
-  while (NodeCount(nodes, kMaxNodes) > kMaxNodes) {  // the widest axis loses a node
+  while (NodeCount(nodes, kMaxNodes) > kMaxDefaultNodes) {  // the widest axis loses a node
     int& widest = *std::max_element(nodes.begin(), nodes.end());
     if (widest <= 2) break;
     --widest;

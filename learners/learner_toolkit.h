@@ -42,7 +42,11 @@ inline constexpr int kMaxNodes = 1000;
 /// The default grid of "nodes", from the task box: 6 × 6 on a box of two parameters (the
 /// illustrative example, [T V-B]); else a node every π/4 or so on each axis (its range over
 /// π/4, rounded, plus one; 2 to 9), the papers' reading of the arm's 3 × 3 × 5 mesh
-/// [T VI-B], which this gives for its box; the widest axes thinned to at most kMaxNodes.
+/// [T VI-B], which this gives for its box; the widest axes thinned to at most
+/// kMaxDefaultNodes (a three-link arm's box gives 2 × 2 × 2 × 3 × 3: the full 3 × 3 × 3 × 3 × 5
+/// grid is 405 nodes, whose least-squares matrices took 11 GB), so that a default network is
+/// one every learner can hold; "nodes" sets a larger one.
+inline constexpr int kMaxDefaultNodes = 100;
 std::vector<int> DefaultRbfGrid(const LearnerContext& context);
 
 /// Reads the RBF network options "kernel", "nodes" (per axis) and "width". Defaults:

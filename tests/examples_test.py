@@ -8,7 +8,8 @@ Python blocks run there with the built module on PYTHONPATH. Quick mode: every s
 block runs gets `tasks.count=20` and `heldout.count=5` added (`taskff run|compare|sweep
 SCENE …` through the wrapper, `taskff.load_scene` and the scene paths of `taskff.run` and
 `taskff.compare` in Python), so the shortened-run rule (docs/scenes.md) trims what the
-scenes list beyond. A block that fails is named by its file and line.
+scenes list beyond. Each block runs within 300 s and 8 GiB of address space (MEMORY). A
+block that fails is named by its file and line.
 
   examples_test.py --tool build/taskff --python build/python --root .
 """
@@ -17,12 +18,19 @@ import argparse
 import os
 import pathlib
 import re
+import resource
 import subprocess
 import sys
 import tempfile
 import time
 
 QUICK = ["tasks.count=20", "heldout.count=5"]
+MEMORY = 8 << 30  # bytes of address space a block may take (and 300 s)
+
+
+def _bounded() -> None:
+    """In a block's process, before it starts: at most MEMORY bytes of address space."""
+    resource.setrlimit(resource.RLIMIT_AS, (MEMORY, MEMORY))
 FENCE = re.compile(r"^```(\w*)\s*$")
 NOT_RUN = re.compile(r"^<!-- not run: (.+) -->$")
 
@@ -92,7 +100,8 @@ def run_block(root, tool, python_path, language, text):
     else:
         command = ["bash", "-e", "-c", text]
     start = time.monotonic()
-    r = subprocess.run(command, cwd=d, env=env, capture_output=True, text=True, timeout=300)
+    r = subprocess.run(command, cwd=d, env=env, capture_output=True, text=True, timeout=300,
+                       preexec_fn=_bounded)
     return r, time.monotonic() - start
 
 

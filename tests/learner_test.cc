@@ -161,6 +161,22 @@ TEST(SelfExcitation, BoundedByAmplitudeOverK) {
   EXPECT_EQ(xi, again);
 }
 
+// The default grid: the papers' 3 × 3 × 5 on the arm's box, and a network every learner can
+// hold on a box of five task parameters (a three-link arm's): at most kMaxDefaultNodes.
+TEST(Registry, TheDefaultGridIsThePapersMeshAndStaysSmallOnLargerBoxes) {
+  LearnerContext c;
+  c.np = 3;
+  c.box_lower = Eigen::Vector3d(M_PI / 4, M_PI / 4, -M_PI / 2);
+  c.box_upper = Eigen::Vector3d(3 * M_PI / 4, 3 * M_PI / 4, M_PI / 2);
+  EXPECT_EQ(DefaultRbfGrid(c), (std::vector<int>{3, 3, 5}));
+  c.np = 5;
+  c.box_lower.resize(5);
+  c.box_upper.resize(5);
+  c.box_lower << M_PI / 4, M_PI / 4, M_PI / 4, M_PI / 4, -M_PI / 2;
+  c.box_upper << 3 * M_PI / 4, 3 * M_PI / 4, 3 * M_PI / 4, 3 * M_PI / 4, M_PI / 2;
+  EXPECT_EQ(DefaultRbfGrid(c), (std::vector<int>{2, 2, 2, 3, 3}));  // 72 nodes, not 405
+}
+
 }  // namespace
 }  // namespace learner_test
 }  // namespace taskff

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace taskff {
 namespace text_test {
 namespace {
@@ -27,6 +29,16 @@ TEST(Suggestion, TheClosestNameOrEveryValidOne) {
   // A short name is not "close" to everything: one edit at most below six letters.
   EXPECT_EQ(Suggestion("mu", {"rho", "nodes"}), "valid: rho, nodes");
   EXPECT_EQ(Suggestion(std::string(10000, 'a'), {"a"}), "valid: a");  // no quadratic work
+}
+
+TEST(Text, DurationsReadAsAProgressLineSaysThem) {
+  EXPECT_EQ(FormatDuration(0), "0 s");
+  EXPECT_EQ(FormatDuration(59.9), "59 s");
+  EXPECT_EQ(FormatDuration(200), "3 min 20 s");
+  EXPECT_EQ(FormatDuration(7500), "2 h 05 min");
+  EXPECT_EQ(FormatDuration(-3), "0 s");
+  EXPECT_EQ(FormatDuration(std::nan("")), "0 s");
+  EXPECT_EQ(FormatDuration(1e300), "277777 h 46 min");  // bounded, no overflow
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // lock, and the cells of a sweep or a comparison on a pool of threads (sweep.h).
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -16,6 +17,7 @@
 #include "src/io/files.h"
 #include "src/io/output_folder.h"
 #include "src/io/stop.h"
+#include "src/io/text.h"
 
 namespace taskff {
 
@@ -166,17 +168,32 @@ std::vector<std::string> RunSweepCells(const std::string& dir, int jobs) {
   std::mutex mutex;
   std::vector<std::string> failed;
   std::size_t finished = 0;
+  const auto start = std::chrono::steady_clock::now();
+  // "…; 3 min 20 s elapsed, about 5 min left" (the cells so far at the rate so far).
+  const auto times = [&](std::size_t done) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::size_t left = todo.size() - done;
+    return FormatDuration(elapsed) + " elapsed" +
+           (left > 0 ? ", about " +
+                           FormatDuration(elapsed / static_cast<double>(done) *
+                                          static_cast<double>(left)) +
+                           " left"
+                     : "");
+  };
   auto worker = [&] {
     for (std::size_t k; StopRequested() == 0 && (k = next++) < todo.size();) {
       const SweepCell& cell = plan.cells[todo[k]];
       const bool done = RunSweepCell(folder, plan, cell);
       std::lock_guard<std::mutex> lock(mutex);
       if (!done) failed.push_back(cell.name);
-      std::fprintf(stderr, "taskff sweep: %zu/%zu cells run (%s: %s)\n", ++finished, todo.size(),
+      ++finished;
+      std::fprintf(stderr, "taskff sweep: %zu/%zu cells run (%s: %s; %s)\n", finished, todo.size(),
                    cell.name.c_str(),
                    StopRequested() != 0 ? "stopped"
                    : done               ? "done"
-                                        : ("failed, see cells/" + cell.name + ".log").c_str());
+                                        : ("failed, see cells/" + cell.name + ".log").c_str(),
+                   times(finished).c_str());
     }
   };
   std::vector<std::thread> pool;

@@ -50,6 +50,10 @@ std::string FormatFixed(double x, int decimals);
 std::string FormatSignificant(double x, int digits);
 std::string FormatCount(double x);
 
+/// A wall-clock duration for a progress line: "45 s", "3 min 20 s", "2 h 05 min" (rounded
+/// down to its last unit; negative or NaN as "0 s").
+std::string FormatDuration(double seconds);
+
 /// The edit distance (insertions, deletions, substitutions; a transposition counts as one)
 /// between two names, in bytes.
 int EditDistance(const std::string& a, const std::string& b);
