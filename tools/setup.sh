@@ -18,6 +18,7 @@ packages=(
   ccache                             # compiler cache: a rebuild recompiles only what changed
   pybind11-dev python3-dev python3-numpy python3-pytest   # the Python module (src/python)
   python3-scipy                      # taskff.stats is checked against scipy.stats.bootstrap
+  python3-pandas                     # taskff.load_run, load_comparison, load_bench (DataFrames)
   python3-venv python3-pip python3-setuptools python3-wheel   # pip install . (pyproject.toml)
   python3-mypy python3-hypothesis    # the package's type check and property-based tests
   ffmpeg                             # video of motions (taskff render --video)

@@ -86,3 +86,8 @@ def test_a_python_learner_is_scored_by_the_bench_against_stored_baselines(tmp_pa
     pairs = [row.split(",") for row in rows if row.startswith("pair,")]
     assert {p[3] for p in pairs} == {"zero", "ceiling"}  # every baseline paired
     assert all(p[4] for p in pairs)  # with a ratio each
+    pd = __import__("pytest").importorskip("pandas")
+    import taskff
+    df = taskff.load_bench(tmp_path / "bench")
+    assert isinstance(df, pd.DataFrame) and set(df.arm) == {"flat"}
+    assert set(df.label) == {"half"} and set(df.seed) == {1, 2}

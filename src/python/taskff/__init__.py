@@ -41,6 +41,7 @@ from .runs import CompareResult, RunResult, compare, default_cache_dir, make_pla
 from .env import TaskEnv  # noqa: F401
 from . import diagnostics  # noqa: F401  (python3 -m taskff.diagnostics)
 from . import stats  # noqa: F401  (intervals and paired differences of comparisons)
+from .frames import load_bench, load_comparison, load_run  # noqa: F401  (pandas DataFrames)
 
 import pathlib as _pathlib
 
@@ -53,6 +54,7 @@ if _MODEL.is_file():
 __all__ = [
     "CompareResult", "CppLearner", "DivergedError", "Error", "Learner", "LearnerContext",
     "Outcome", "Plant", "Probes", "RunResult", "Scene", "TaskEnv", "__version__", "compare",
-    "default_cache_dir", "diagnostics", "learner_names", "load_scene", "make_learner",
+    "default_cache_dir", "diagnostics", "learner_names", "load_bench", "load_comparison",
+    "load_run", "load_scene", "make_learner",
     "make_plant", "register_learner", "run", "scene_from_dict", "stats",
 ]
