@@ -43,7 +43,7 @@ ScenePtr LoadSceneFromPython(const std::string& path, const py::dict& set) {
   auto scene = std::make_shared<Scene>(LoadScene(path, Settings(set)));
   CheckKnownLearner(*scene);
   for (const std::string& notice : scene->notices) {
-    if (PyErr_WarnEx(PyExc_UserWarning, ("taskff: " + notice).c_str(), 1) < 0)
+    if (PyErr_WarnEx(PyExc_UserWarning, ("taskff: note: " + notice).c_str(), 1) < 0)
       throw py::error_already_set();  // warnings turned into errors
   }
   return scene;

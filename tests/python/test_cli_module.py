@@ -6,7 +6,7 @@ import os
 import subprocess
 import sys
 
-from conftest import SOURCE
+from conftest import SOURCE, cli
 
 
 LEARNER = '''
@@ -56,8 +56,29 @@ def test_a_scene_naming_a_python_learner_runs_from_the_command_line(tmp_path):
                    "tasks.count=3", "--set", "heldout.count=2", "--set", "heldout.at=[2]",
                    "--jobs", 2)
     assert c.returncode == 0, c.stderr
-    assert "half: R = " in c.stdout
-    assert (tmp_path / "cmp" / "comparison_pairs.csv").exists()
+    # It prints what the program prints: the comparison's page (table, paired differences,
+    # the warning of fewer than five seeds), then where the files are.
+    page = (tmp_path / "cmp" / "comparison.md").read_text()
+    assert page in c.stdout and "fewer than five" in page and "P(a > b)" in page
+    assert c.stdout.endswith(f"results in {tmp_path / 'cmp'}/sweep.csv, sweep.md, comparison.md\n")
+    # C++ learners alone, through the program and the module: the same printed page (but
+    # for the wall-clock column) and the same paired differences, to the digit.
+    s["compare"]["learners"] = [{"label": "zero", "name": "zero"},
+                                {"label": "papers", "name": "adaptive_affine",
+                                 "options": {"nodes": [2, 2, 2]}}]
+    scene.write_text(json.dumps(s))
+    short = ["--set", "tasks.count=3", "--set", "heldout.count=2", "--set", "heldout.at=[2]",
+             "--jobs", 2, "--cache", tmp_path / "cache"]
+    py = module_run(tmp_path, "compare", scene, "--out", tmp_path / "py", *short)
+    prog = cli("compare", scene, "--out", tmp_path / "prog", *short)
+    assert py.returncode == 0, py.stderr
+    def table(text, out):  # the page as printed, without the time column and the folder
+        lines = [l.rsplit("|", 2)[0] if l.startswith("| ") and "time per run" not in l else l
+                 for l in text.splitlines() if "cells planned" not in l]
+        return "\n".join(lines).replace(str(out), "OUT")
+    assert table(py.stdout, tmp_path / "py") == table(prog.stdout, tmp_path / "prog")
+    assert ((tmp_path / "py" / "comparison_pairs.csv").read_text()
+            == (tmp_path / "prog" / "comparison_pairs.csv").read_text())
 
 
 def test_a_python_learner_is_scored_by_the_bench_against_stored_baselines(tmp_path):
@@ -91,3 +112,27 @@ def test_a_python_learner_is_scored_by_the_bench_against_stored_baselines(tmp_pa
     df = taskff.load_bench(tmp_path / "bench")
     assert isinstance(df, pd.DataFrame) and set(df.arm) == {"flat"}
     assert set(df.label) == {"half"} and set(df.seed) == {1, 2}
+
+
+def test_the_module_finds_a_learner_beside_its_scene_resumes_a_folder_and_prints_notes(tmp_path):
+    """A learner module in the scene's folder is found from another folder; --resume DIR as
+    the program takes it; a scene's note is a note line, not a Python warning."""
+    beside = tmp_path / "experiment"
+    beside.mkdir()
+    (beside / "half_beside.py").write_text(LEARNER)
+    base = (SOURCE / "scenes" / "fig5.json").read_text()
+    s = json.loads("\n".join(l for l in base.splitlines() if not l.lstrip().startswith("//")))
+    s["learner"] = {"name": "half_beside:Half"}
+    s["plant"]["model_path"] = str(SOURCE / "models" / "flexible_arm.xml")
+    (beside / "scene.json").write_text(json.dumps(s))
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    r = module_run(elsewhere, "run", beside / "scene.json", "--out", tmp_path / "out",
+                   "--set", "tasks.count=3", "--set", "heldout.count=2", "--no-plots")
+    assert r.returncode == 0, r.stderr
+    assert "taskff: note: heldout.at" in r.stderr and "Warning" not in r.stderr, r.stderr
+    # A finished run's folder resumed: nothing to continue, said by name.
+    again = module_run(elsewhere, "run", "--resume", tmp_path / "out")
+    assert again.returncode in (0, 2), again.stderr
+    both = module_run(elsewhere, "run", beside / "scene.json", "--resume", tmp_path / "out")
+    assert both.returncode == 2 and "a scene, or --resume DIR" in both.stderr

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import os
+import sys
 from typing import Any, Dict, List, Optional, Union
 
 import numpy as np
@@ -125,12 +126,22 @@ def _learner_name(learner: Union[str, type]) -> str:
     raise ValueError(f"learner: a registered name or a subclass of taskff.Learner, got {learner!r}")
 
 
+def importable_beside(scene_file: str) -> None:
+    """A learner module in the scene's folder ("module:Class") is found too: the folder is
+    appended to sys.path, after the current folder and PYTHONPATH, which come first."""
+    folder = os.path.dirname(os.path.abspath(scene_file))
+    if os.path.isdir(folder) and folder not in sys.path:
+        sys.path.append(folder)
+
+
 def _scene(scene: SceneLike, learner: Union[str, type, None] = None,
            options: Optional[Dict[str, Any]] = None) -> _taskff.Scene:
     if isinstance(scene, (str, os.PathLike)):
+        importable_beside(os.fspath(scene))
         scene = _taskff.load_scene(os.fspath(scene))
     if not isinstance(scene, _taskff.Scene):
         raise ValueError(f"scene: a path or a taskff.Scene, got a {type(scene).__name__}")
+    importable_beside(scene.file)
     if learner is None and options is None:
         return scene
     json = scene.json
