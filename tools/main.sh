@@ -19,7 +19,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 bash tools/configure.sh default
-cmake --build --preset default -j "$(nproc)" --target taskff
+# The program and the Python package (build/python/taskff: python3 -m taskff with
+# PYTHONPATH=build/python, for learners written in Python).
+cmake --build --preset default -j "$(nproc)" --target taskff taskff_python
 start=$SECONDS
 ./build/taskff run scenes/fig5.json --out out/fig5/papers --threads 1 "$@" &
 papers=$!
@@ -36,3 +38,4 @@ fi
 echo "== the three runs done in $((SECONDS - start)) s =="
 ./build/taskff report --out out/fig5/report --video out/fig5/report/test_motion.mp4 \
   papers=out/fig5/papers least_squares=out/fig5/least_squares probed=out/fig5/probed
+echo "== the Python package is in build/python: PYTHONPATH=build/python python3 -m taskff run SCENE (docs/python.md) =="

@@ -18,6 +18,15 @@ Errors: bad input is ValueError naming the argument and the value; a diverged mo
 taskff.DivergedError; a run that cannot go on taskff.Error (both RuntimeError).
 """
 
+try:
+    from . import _taskff  # noqa: F401  (the C++ core, built by CMake beside this file)
+except ImportError as _missing:  # the sources' package, or a build without the module
+    raise ImportError(
+        "taskff's C++ module (taskff._taskff) is not built beside " + __file__ + ": build it "
+        "with `cmake --build build --target taskff_python` (bash tools/main.sh and "
+        "bash tools/test.sh build it), then use PYTHONPATH=build/python, or pip install ."
+    ) from _missing
+
 from ._taskff import (  # noqa: F401  (the C++ core)
     CppLearner,
     DivergedError,
