@@ -67,6 +67,11 @@ TEST(TaskffSimulate, PrintsYAtFullPrecision) {
   const Eigen::VectorXd expected = plant.Run(plant.TestMotion(), Eigen::VectorXd::Zero(12)).y;
   EXPECT_EQ(y, expected);  // bit-identical: printed with round-trip precision
   EXPECT_EQ(norm, expected.norm());
+  // The task it ran, and U, said back.
+  EXPECT_NE(o.out.find("task: 1.0471975511965976 1.8325957145940461 1.2217304763960306 (--task); "
+                       "U of 12 weights, norm 0\n"),
+            std::string::npos)
+      << o.out;
 }
 
 // The number after "norm_Y:" in what simulate printed.

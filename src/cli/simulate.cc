@@ -66,6 +66,10 @@ class Simulate final : public Command {
     for (Eigen::Index i = 0; i < result.y.size(); ++i)
       std::cout << ' ' << FormatDouble(result.y[i]);
     std::cout << "\nnorm_Y: " << FormatDouble(result.y.norm()) << "\n";
+    std::cout << "task:";  // what it ran: p (the test motion's unless --task) and U's norm
+    for (Eigen::Index i = 0; i < p.size(); ++i) std::cout << ' ' << FormatDouble(p[i]);
+    std::cout << (task_.empty() && test ? " (the test motion)" : " (--task)") << "; U of "
+              << u.size() << " weights, norm " << FormatDouble(u.norm()) << "\n";
     if (const Json parameters = plant->parameters(); !parameters.is_null())
       std::cout << "parameters: " << parameters.dump() << "\n";
     if (const auto* arm = dynamic_cast<const ArmPlant*>(plant.get()))
