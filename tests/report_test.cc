@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "src/experiments/experiment.h"
@@ -87,6 +88,34 @@ TEST(Report, RunsOfOtherTasksAreRefusedNamingWhatDiffers) {
   EXPECT_NE(ErrorOf([&] { ParseReportRun("bad label=" + one); }).find("LABEL=DIR"),
             std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(out + "/main_table.md"));
+}
+
+// A comparison folder reported: each learner's run of its median seed by final R (the lower
+// middle of an even count), its own task sequence, on the same plant and held-out set.
+TEST(Report, AComparisonIsReportedByEachLearnersMedianSeed) {
+  const std::string cmp = testing_util::FreshTempDir("taskff_report_comparison");
+  RunComparison(
+      LoadScene(std::string(TASKFF_SOURCE_DIR) + "/scenes/fig5.json",
+                {"tasks.count=6", "heldout.count=6", "heldout.at=[0,3]", "compare.seeds=[1,2,3,4]",
+                 "compare.table_at=[]",
+                 R"(compare.learners=[{"label":"zero","name":"zero"},)"
+                 R"({"label":"papers","name":"adaptive_affine","options":{"nodes":[2,2,2]}}])"}),
+      cmp, 2, "");
+  std::string chosen;
+  const std::vector<ReportRun> runs = ComparisonMedianRuns(cmp, &chosen);
+  ASSERT_EQ(runs.size(), 2u);
+  std::vector<std::pair<double, std::string>> papers;  // every seed's final R, by hand
+  for (const std::uint64_t seed : {1, 2, 3, 4}) {
+    const std::string dir = cmp + "/cells/" + CompareRunName("papers", seed);
+    papers.push_back({LoadRunResult(dir).checkpoints.back().reduction, dir});
+  }
+  std::sort(papers.begin(), papers.end());
+  EXPECT_EQ(runs[1].label, "papers");
+  EXPECT_EQ(runs[1].dir, papers[1].second);  // the lower middle of four
+  EXPECT_NE(chosen.find("the median of 4 seeds"), std::string::npos) << chosen;
+  const std::string out = testing_util::FreshTempDir("taskff_report_comparison_out");
+  const std::string table = WriteRunsReport(out, runs);  // other seeds: other sequences
+  EXPECT_NE(table.find("papers"), std::string::npos);
 }
 
 }  // namespace

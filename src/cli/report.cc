@@ -66,7 +66,9 @@ class Report final : public Command {
     CLI::App* r = app.add_subcommand(
         "report",
         "Finished runs of the same tasks side by side: one table, plots, a strip, a video.");
-    r->add_option("runs", runs_, "LABEL=DIR of each run (taskff run --out DIR), 2 to 8")
+    r->add_option("runs", runs_,
+                  "LABEL=DIR of each run (taskff run --out DIR), 2 to 8; or one comparison "
+                  "folder (taskff compare --out DIR): each learner's median seed")
         ->required();
     r->add_option("--out", out_, "Output folder of the report")->required();
     r->add_option("--video", video_,
@@ -76,7 +78,17 @@ class Report final : public Command {
 
   int Run() override {
     std::vector<ReportRun> runs;
-    for (const std::string& r : runs_) runs.push_back(ParseReportRun(r));
+    if (runs_.size() == 1 && runs_[0].find('=') == std::string::npos &&
+        std::filesystem::exists(runs_[0] + "/sweep.json")) {  // a comparison: median seeds
+      std::string chosen;
+      runs = ComparisonMedianRuns(runs_[0], &chosen);
+      std::printf(
+          "the median seed of each learner of %s (every seed, with intervals: its "
+          "comparison_runs.png and comparison.md):\n%s",
+          runs_[0].c_str(), chosen.c_str());
+    } else {
+      for (const std::string& r : runs_) runs.push_back(ParseReportRun(r));
+    }
 #ifdef TASKFF_WITH_RENDER
     std::cout << WriteRunsReport(out_, runs, [&](OutputFolder& folder) {
       const std::filesystem::path video(video_);  // the report's own file, when it is inside

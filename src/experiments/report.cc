@@ -15,6 +15,7 @@
 #include "src/experiments/run_plots.h"
 #include "src/experiments/run_result.h"
 #include "src/experiments/runs_plot.h"
+#include "src/experiments/sweep.h"
 #include "src/io/csv.h"
 #include "src/io/files.h"
 #include "src/io/output_folder.h"
@@ -70,7 +71,8 @@ void CheckSameTasks(const std::vector<LoadedRun>& runs) {
            b.result.summary.at("heldout").at("count"));
     differ("the mean held-out ‖Y(U = 0)‖", a.result.checkpoints.front().mean_y0,
            b.result.checkpoints.front().mean_y0);
-    const std::size_t n = std::min(a.tasks.size(), b.tasks.size());
+    const std::size_t n =
+        a.run.own_sequence && b.run.own_sequence ? 0 : std::min(a.tasks.size(), b.tasks.size());
     for (std::size_t k = 0; k < n; ++k) {
       if (a.tasks[k] != b.tasks[k])
         throw std::invalid_argument("runs " + both + " differ at task " + std::to_string(k + 1) +
@@ -340,6 +342,29 @@ std::string WriteRunsReport(const std::string& out_dir, const std::vector<Report
   if (extra_files) extra_files(folder);
   folder.Seal();
   return markdown;
+}
+
+std::vector<ReportRun> ComparisonMedianRuns(const std::string& dir, std::string* chosen) {
+  const SweepPlan plan = ReadSweepPlan(dir);
+  std::vector<ReportRun> runs;
+  for (const std::string& label : plan.learners) {
+    std::vector<std::pair<double, const SweepCell*>> by_r;  // final R (ranked), cell
+    for (const SweepCell& cell : plan.cells) {
+      if (cell.learner != label) continue;
+      const RunResult r = LoadRunResult(CellDir(dir, cell));
+      by_r.push_back({RankedR(r.checkpoints.back().reduction), &cell});
+    }
+    if (by_r.empty()) continue;
+    std::stable_sort(by_r.begin(), by_r.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    const auto& [r, cell] = by_r[(by_r.size() - 1) / 2];
+    runs.push_back({label, CellDir(dir, *cell), true});
+    if (chosen)
+      *chosen += "  " + label + ": seed " + std::to_string(cell->seed) +
+                 " (R = " + RCell(r, 3, &FormatSignificant) + ", the median of " +
+                 std::to_string(by_r.size()) + " seeds)\n";
+  }
+  return runs;
 }
 
 }  // namespace taskff

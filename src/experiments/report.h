@@ -27,10 +27,20 @@ namespace taskff {
 struct ReportRun {
   std::string label;  // [A-Za-z0-9_.-], 1 to 40 characters: the table's column
   std::string dir;    // a finished run's folder (taskff run --out)
+  // A comparison's median seed: its own task sequence (the same plant and held-out set as
+  // the others, checked; the sequence is the seed's).
+  bool own_sequence = false;
 };
 
 /// "label=dir" as the command line gives it; throws std::invalid_argument naming it.
 ReportRun ParseReportRun(const std::string& text);
+
+/// The runs of a comparison folder (`taskff compare --out`: sweep.json) to report: each
+/// learner's median seed by its final held-out R (the lower middle of an even count), named
+/// by its label; *chosen (if given) receives a line per learner naming the seed. Throws
+/// std::invalid_argument naming a cell that is not a finished run.
+std::vector<ReportRun> ComparisonMedianRuns(const std::string& comparison_dir,
+                                            std::string* chosen = nullptr);
 
 /// Writes the report of `runs` into out_dir (a new or empty folder, or a report's: an
 /// earlier report's files are removed first) and returns the table as Markdown;
