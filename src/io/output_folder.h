@@ -30,12 +30,9 @@ enum class OutputKind {
   kCache,   // the offline results shared by runs (no lock: entries are written by rename)
   kBench,   // taskff bench: bench.json, a comparison folder per arm, the job list, the scorecard
 };
-inline constexpr EnumName<OutputKind> kOutputKindNames[] = {{OutputKind::kRun, "run"},
-                                                            {OutputKind::kSweep, "sweep"},
-                                                            {OutputKind::kReport, "report"},
-                                                            {OutputKind::kRender, "render"},
-                                                            {OutputKind::kCache, "cache"},
-                                                            {OutputKind::kBench, "bench"}};
+inline constexpr EnumName<OutputKind> kOutputKindNames[] = {
+    {OutputKind::kRun, "run"},       {OutputKind::kSweep, "sweep"}, {OutputKind::kReport, "report"},
+    {OutputKind::kRender, "render"}, {OutputKind::kCache, "cache"}, {OutputKind::kBench, "bench"}};
 
 inline constexpr char kMarkerFormat[] = "taskff-output";
 inline constexpr int kMarkerVersion = 1;
