@@ -45,6 +45,38 @@ PairedBootstrap BootstrapFor(const HeldoutCells& c, int resamples, std::uint64_t
                          seed);
 }
 
+// A finished run's held-out norms per checkpoint (and refinement run), its runs by purpose,
+// learner, seed and seconds: what taskff.frames makes its DataFrame rows of.
+py::dict RunFrame(const std::string& dir) {
+  const RunResult r = LoadRunResult(dir);  // every file checked against the run's seal
+  const auto list = [](const std::vector<double>& v) {
+    py::list l;
+    for (const double x : v) l.append(x);
+    return l;
+  };
+  py::list checkpoints;
+  for (const Checkpoint& cp : r.checkpoints) {
+    py::dict c;
+    c["tasks"] = cp.tasks;
+    c["online"] = cp.runs.online;
+    c["probe"] = cp.runs.probe;
+    c["offline"] = cp.runs.offline;
+    c["model"] = cp.runs.model;
+    c["norm_y0"] = list(cp.norm_y0);
+    c["norm_y"] = list(cp.norm_y);
+    py::list refined;
+    for (const std::vector<double>& v : cp.refined_norm_y) refined.append(list(v));
+    c["refined_norm_y"] = refined;
+    checkpoints.append(c);
+  }
+  py::dict out;
+  out["learner"] = r.summary.value("learner", "");
+  out["seed"] = r.summary.value("seed", Json(0)).get<long long>();
+  out["seconds"] = r.timing.value("total_s", 0.0);
+  out["checkpoints"] = checkpoints;
+  return out;
+}
+
 }  // namespace
 
 void BindStats(py::module_& m) {
@@ -102,38 +134,7 @@ void BindStats(py::module_& m) {
         return out;
       },
       py::arg("run_dir"));
-  m.def(
-      "_run_frame",
-      [](const std::string& dir) {
-        const RunResult r = LoadRunResult(dir);  // every file checked against the run's seal
-        const auto list = [](const std::vector<double>& v) {
-          py::list l;
-          for (const double x : v) l.append(x);
-          return l;
-        };
-        py::list checkpoints;
-        for (const Checkpoint& cp : r.checkpoints) {
-          py::dict c;
-          c["tasks"] = cp.tasks;
-          c["online"] = cp.runs.online;
-          c["probe"] = cp.runs.probe;
-          c["offline"] = cp.runs.offline;
-          c["model"] = cp.runs.model;
-          c["norm_y0"] = list(cp.norm_y0);
-          c["norm_y"] = list(cp.norm_y);
-          py::list refined;
-          for (const std::vector<double>& v : cp.refined_norm_y) refined.append(list(v));
-          c["refined_norm_y"] = refined;
-          checkpoints.append(c);
-        }
-        py::dict out;
-        out["learner"] = r.summary.value("learner", "");
-        out["seed"] = r.summary.value("seed", Json(0)).get<long long>();
-        out["seconds"] = r.timing.value("total_s", 0.0);
-        out["checkpoints"] = checkpoints;
-        return out;
-      },
-      py::arg("run_dir"));
+  m.def("_run_frame", &RunFrame, py::arg("run_dir"));
 }
 
 }  // namespace taskff::python
