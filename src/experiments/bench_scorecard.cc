@@ -286,12 +286,13 @@ std::string WriteScorecard(const BenchFolder& f, const std::string& out_dir) {
      << p.version << "\n\n"
      << "Protocol " << p.name << " version " << p.version << " (" << p.file << ", FNV-1a 64 "
      << p.checksum << "): seeds " << Json(p.seeds).dump() << ", " << p.heldout_count
-     << " held-out tasks per arm, checkpoints at " << Json(p.checkpoints).dump()
-     << " tasks. R is the held-out mean ‖Y‖ with zero feedforward over that with the "
-        "learner's, the median over seeds, at each seed's last checkpoint within the budget; "
-        "intervals are 95 % crossed bootstraps over seeds and held-out tasks (docs/statistics.md), "
-        "ratios paired on the same draws. \"better\" / \"worse\": the ratio's interval lies "
-        "above / below 1.\n\n"
+     << " held-out tasks per arm, checkpoints at " << Json(p.checkpoints).dump() << " tasks.\n\n"
+     << SeedsNote(static_cast<int>(p.seeds.size()))
+     << "R is the held-out mean ‖Y‖ with zero feedforward over that with the learner's, the "
+        "median over seeds, at each seed's last checkpoint within the budget, with "
+     << kSeedIntervalsText
+     << "; ratios are paired on the same draws. \"better\" / \"worse\": the ratio's interval "
+        "lies above / below 1.\n\n"
      << "## Over the arms\n\n"
      << aggregate << "\n![fraction of the ceiling against the budget](scorecard_fraction.png)\n\n"
      << "## Per arm\n"
@@ -299,8 +300,6 @@ std::string WriteScorecard(const BenchFolder& f, const std::string& out_dir) {
      << "\n\n| arm | learning runs (median over seeds) | held-out runs | model runs (sum) | "
         "seconds of one core (sum) |\n|---|---|---|---|---|\n"
      << cost;
-  if (p.seeds.size() < 5)
-    md << "\nFewer than 5 seeds: the intervals are unreliable (docs/statistics.md).\n";
   WriteFileDurably(out_dir + "/scorecard.md", md.str());
   return md.str();
 }

@@ -230,10 +230,8 @@ Json RefinementJson(const std::vector<double>& rj) {
 void WriteTableHeader(std::ostream& md, const Scene& scene, const ComparisonStats& stats,
                       std::size_t refined) {
   md << stats.SeedsNote();
-  md << "R: the median over " << stats.seeds()
-     << " seeds of each seed's held-out R, with its 95 % interval in brackets (a bootstrap "
-        "drawing seeds and held-out tasks independently, the crossed scheme of "
-        "docs/statistics.md).\n\n";
+  md << "R: the median over " << stats.seeds() << " seeds of each seed's held-out R, with "
+     << kSeedIntervalsText << " in brackets.\n\n";
   md << "| learner |";
   for (int at : scene.compare_table_at) md << " R at " << at << " [95 %] |";
   md << " R [95 %] | R min–max |";

@@ -254,8 +254,9 @@ void ComparisonStats::WriteProfile(const std::string& out_dir, const std::string
   Plot(out_dir, "comparison_profile", gp.str());
 }
 
-std::string ComparisonStats::SeedsNote() const {
-  const int s = seeds();
+std::string ComparisonStats::SeedsNote() const { return taskff::SeedsNote(seeds()); }
+
+std::string SeedsNote(int s) {
   if (s >= 5) return "";
   return "**" + std::to_string(s) + (s == 1 ? " seed" : " seeds") +
          ": fewer than five; every interval here is unreliable" +

@@ -34,6 +34,15 @@ std::string IntervalCell(const Estimate& e, int digits = 3);
 /// learners, else every other learner with `baseline`.
 std::vector<std::pair<std::size_t, std::size_t>> ComparedPairs(std::size_t n, std::size_t baseline);
 
+/// The one description of the intervals of every table over seeds (comparison.md, sweep.md,
+/// the bench's scorecard), after "with ".
+inline constexpr const char* kSeedIntervalsText =
+    "its 95 % interval (a bootstrap drawing seeds and held-out tasks independently, the "
+    "crossed scheme of docs/statistics.md)";
+
+/// What `seeds` seeds allow: a warning with fewer than five, else empty (the one text of it).
+std::string SeedsNote(int seeds);
+
 /// "a better", "b better" or "not resolved" by where a ratio R_a / R_b's interval lies
 /// (above 1, below 1, across it); "no number" without one.
 std::string Resolved(const Estimate& ratio);

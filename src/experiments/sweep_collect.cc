@@ -238,10 +238,8 @@ void WriteSweepMd(const std::string& dir, const SweepPlan& plan,
     for (int t : at) row << " " << RCell(Median(FinalR(g.second, t)), 2) << " |";
     table += row.str() + "\n";
   }
-  table +=
-      "\nR final: the median over the seeds of a setting, with its 95 % interval (a bootstrap "
-      "over seeds and held-out tasks, docs/statistics.md; fewer than five seeds make it "
-      "unreliable).\n";
+  table += std::string("\nR final: the median over the seeds of a setting, with ") +
+           kSeedIntervalsText + "; fewer than five seeds make it unreliable.\n";
   table += "\n" + std::to_string(report.done) + " of " + std::to_string(plan.cells.size()) +
            " cells done.";
   if (!report.left_out.empty()) {
