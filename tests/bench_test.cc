@@ -83,6 +83,15 @@ TEST(Bench, ABaselineScoredAgainstItselfIsRatioOneNotResolved) {
   for (const auto& row : Rows(d + "/mine", "pair", "ceiling"))
     EXPECT_EQ(row[t.Column("verdict", "")], "worse") << row[t.Column("at", "")];
   EXPECT_NE(Read(d + "/mine/scorecard.md").find("| within 30 learning runs |"), std::string::npos);
+  // Options of one arm (per_arm) reach that arm's runs: here another grid, another learner.
+  std::string other = kPapers;
+  other.insert(other.size() - 1, R"(, "per_arm": {"flat": {"nodes": [3, 3]}})");
+  std::tie(rc, out) = RunTaskffTool("bench --protocol " + protocol + " --learner '" + other +
+                                    "' --jobs 2 --out " + d + "/per_arm");
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(Read(d + "/per_arm/flat/sweep.json").find(R"(nodes\":[3,3])"), std::string::npos);
+  for (const auto& row : Rows(d + "/per_arm", "pair", "papers"))
+    EXPECT_NE(std::stod(row[t.Column("value", "")]), 1.0) << row[t.Column("at", "")];
 }
 
 TEST(Bench, StoredBaselinesOfAnotherProtocolVersionOrPlantAreRefused) {

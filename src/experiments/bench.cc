@@ -141,9 +141,19 @@ Json BenchLearner(const std::string& object_or_scene) {
     throw std::invalid_argument("--learner: label '" + learner["label"].dump() +
                                 "' must be a name of letters, digits, '_', '-' and '.'");
   for (const auto& [key, value] : learner.items())
-    if (key != "name" && key != "options" && key != "label" && key != "model")
+    if (key != "name" && key != "options" && key != "label" && key != "model" && key != "per_arm")
       throw std::invalid_argument("--learner: field '" + key + "' = " + value.dump() +
-                                  ": unknown field (known: name, options, label, model)");
+                                  ": unknown field (known: name, options, label, model, per_arm)");
+  if (learner.contains("per_arm")) {
+    const Json& per_arm = learner["per_arm"];
+    if (!per_arm.is_object())
+      throw std::invalid_argument("--learner: field 'per_arm' = " + per_arm.dump() +
+                                  ": must be an object of arm names and options");
+    for (const auto& [arm, options] : per_arm.items())
+      if (!IsWord(arm) || !options.is_object())
+        throw std::invalid_argument("--learner: field 'per_arm." + arm + "' = " + options.dump() +
+                                    ": must be the options an arm adds (an object)");
+  }
   return learner;
 }
 
@@ -197,7 +207,19 @@ BenchFolder BenchFolder::FromJson(const Json& j, const std::string& what,
 }
 
 Json BenchLearnersOf(const BenchFolder& folder, const BenchArm& arm) {
-  return folder.store ? arm.baselines : folder.learners;
+  if (folder.store) return arm.baselines;
+  Json learners = Json::array();
+  for (Json l : folder.learners) {  // per_arm's options of this arm on top of the options
+    if (l.contains("per_arm")) {
+      if (l["per_arm"].contains(arm.name)) {
+        if (!l.contains("options")) l["options"] = Json::object();
+        for (const auto& [key, value] : l["per_arm"][arm.name].items()) l["options"][key] = value;
+      }
+      l.erase("per_arm");
+    }
+    learners.push_back(l);
+  }
+  return learners;
 }
 
 namespace {

@@ -56,8 +56,9 @@ struct BenchProtocol {
 /// shape or range (and an unknown name, with the known ones).
 BenchProtocol ReadBenchProtocol(const std::string& name_or_file, const std::string& bench_dir);
 
-/// A learner to score: a learner object (JSON text: {"name", "options", "label"}; the label
-/// defaults to the name) or a scene file whose learner it is (labelled by the scene's name).
+/// A learner to score: a learner object (JSON text: {"name", "options", "label", "model",
+/// "per_arm"}; the label defaults to the name; per_arm: {ARM: options}, added to the options
+/// on that arm) or a scene file whose learner it is (labelled by the scene's name).
 /// Throws std::invalid_argument naming what is wrong.
 Json BenchLearner(const std::string& object_or_scene);
 
@@ -77,7 +78,8 @@ struct BenchFolder {
   static BenchFolder FromJson(const Json& j, const std::string& what, const std::string& bench_dir);
 };
 
-/// The learner objects the folder's arms run: its learner, or the arm's baselines.
+/// The learner objects the folder's arms run: its learner (with its per_arm options of this
+/// arm), or the arm's baselines.
 Json BenchLearnersOf(const BenchFolder& folder, const BenchArm& arm);
 
 /// Writes out_dir/bench.json, or checks that the one there is this bench's (else
