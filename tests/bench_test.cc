@@ -106,7 +106,7 @@ TEST(Bench, StoredBaselinesOfAnotherProtocolVersionOrPlantAreRefused) {
   EXPECT_EQ(rc, 2) << out;
   EXPECT_NE(out.find("were made under"), std::string::npos) << out;
   EXPECT_NE(out.find("\"version\":1"), std::string::npos) << out;
-  EXPECT_FALSE(fs::exists(d + "/v2/scorecard.md"));
+  EXPECT_FALSE(fs::exists(d + "/v2"));  // refused before any run
   // The same protocol, the arm's plant changed since the baselines were made.
   protocol = WriteProtocol(d + "/protocol", 1);
   std::string arm = Read(d + "/protocol/arm.json");

@@ -93,7 +93,10 @@ class Bench final : public Command {
       throw std::invalid_argument(store_ ? "taskff bench --store runs the protocol's baselines: "
                                            "give no --learner"
                                          : "taskff bench: --learner is required");
-    if (!store_) f.learners = Json::array({BenchLearner(learner_)});
+    if (!store_) {
+      f.learners = Json::array({BenchLearner(learner_)});
+      CheckBaselinesStored(f.protocol);  // before any run, not at the scorecard
+    }
     const std::string label = store_ ? "baselines" : f.learners[0]["label"].get<std::string>();
     const std::string out =
         out_.empty() ? "out/bench_" + f.protocol.name + "_" + FolderName(label) : out_;

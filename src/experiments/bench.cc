@@ -248,6 +248,7 @@ void WriteBenchJson(const BenchFolder& f, const std::string& out_dir) {
 
 std::string RunBench(const BenchFolder& f, const std::string& out_dir, int jobs,
                      const std::string& cache_dir) {
+  if (!f.store) CheckBaselinesStored(f.protocol);
   const OutputFolder folder(out_dir, OutputKind::kBench);
   WriteBenchJson(f, folder.dir());
   for (const BenchArm& arm : f.protocol.arms) {

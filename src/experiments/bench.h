@@ -98,6 +98,13 @@ std::string RunBench(const BenchFolder& folder, const std::string& out_dir, int 
 /// that is not done.
 void StoreBaselines(const BenchFolder& folder, const std::string& out_dir);
 
+/// Arm's baseline.json, checked: there, and of this protocol's name, version and checksum;
+/// std::invalid_argument naming the file and what to run otherwise.
+Json CheckedBaselineJson(const BenchProtocol& protocol, const BenchArm& arm);
+/// Every arm's baselines stored for this protocol (CheckedBaselineJson): checked before a
+/// learner is run, so that a bench never runs for hours to be refused at its scorecard.
+void CheckBaselinesStored(const BenchProtocol& protocol);
+
 /// The scorecard of a bench folder whose cells are done: scorecard.md (returned), .csv and
 /// its plots in out_dir. Throws std::invalid_argument naming a stored baseline that is
 /// missing, of another protocol version or checksum, or of another plant or held-out set.

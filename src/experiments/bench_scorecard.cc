@@ -64,10 +64,10 @@ std::string FirstDifference(const Json& a, const Json& b, const std::string& at 
                           " in the baseline";
 }
 
-// The stored baselines of arm, checked against the protocol and the scored runs.
-void ReadBaselines(const BenchProtocol& p, const BenchArm& arm, ArmRuns* a) {
-  const std::string dir = p.BaselinesDir() + "/" + arm.name;
-  const std::string file = dir + "/baseline.json";
+}  // namespace
+
+Json CheckedBaselineJson(const BenchProtocol& p, const BenchArm& arm) {
+  const std::string file = p.BaselinesDir() + "/" + arm.name + "/baseline.json";
   if (!fs::is_regular_file(file))
     throw std::invalid_argument("bench: no stored baselines of arm '" + arm.name + "' (" + file +
                                 "): make them with tools/bench_baselines.sh " + p.name);
@@ -78,6 +78,19 @@ void ReadBaselines(const BenchProtocol& p, const BenchArm& arm, ArmRuns* a) {
                                 b.value("protocol", Json()).dump() + ", not this protocol " +
                                 want.dump() + ": make them again (tools/bench_baselines.sh " +
                                 p.name + ")");
+  return b;
+}
+
+void CheckBaselinesStored(const BenchProtocol& p) {
+  for (const BenchArm& arm : p.arms) CheckedBaselineJson(p, arm);
+}
+
+namespace {
+
+// The stored baselines of arm, checked against the protocol and the scored runs.
+void ReadBaselines(const BenchProtocol& p, const BenchArm& arm, ArmRuns* a) {
+  const std::string dir = p.BaselinesDir() + "/" + arm.name;
+  const Json b = CheckedBaselineJson(p, arm);
   a->provenance = b.value("provenance", "");
   for (const Json& learner : arm.baselines) {
     a->labels.push_back(learner.at("label").get<std::string>());
