@@ -97,9 +97,7 @@ class Bench final : public Command {
       f.learners = Json::array({BenchLearner(learner_)});
       CheckBaselinesStored(f.protocol);  // before any run, not at the scorecard
     }
-    const std::string label = store_ ? "baselines" : f.learners[0]["label"].get<std::string>();
-    const std::string out =
-        out_.empty() ? "out/bench_" + f.protocol.name + "_" + FolderName(label) : out_;
+    const std::string out = out_.empty() ? DefaultBenchOut(f) : out_;
     const OutputFolder folder(out, OutputKind::kBench);
     PlanBench(f, folder.dir(), cache_);
     if (plan_) return kExitOk;

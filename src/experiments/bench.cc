@@ -13,6 +13,7 @@
 #include "src/io/option_reader.h"
 #include "src/io/output_folder.h"
 #include "src/io/sealed_json.h"
+#include "src/io/text.h"
 
 namespace taskff {
 
@@ -204,6 +205,11 @@ BenchFolder BenchFolder::FromJson(const Json& j, const std::string& what,
   f.store = j.at("store").get<bool>();
   f.provenance = j.at("provenance").get<std::string>();
   return f;
+}
+
+std::string DefaultBenchOut(const BenchFolder& f) {
+  const std::string label = f.store ? "baselines" : f.learners.at(0).at("label").get<std::string>();
+  return "out/bench_" + f.protocol.name + "_" + FolderName(label);
 }
 
 Json BenchLearnersOf(const BenchFolder& folder, const BenchArm& arm) {

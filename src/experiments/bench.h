@@ -78,6 +78,10 @@ struct BenchFolder {
   static BenchFolder FromJson(const Json& j, const std::string& what, const std::string& bench_dir);
 };
 
+/// Where a bench writes when no --out is given: out/bench_<protocol>_<label> (the scored
+/// learner's label, or "baselines" for a store).
+std::string DefaultBenchOut(const BenchFolder& folder);
+
 /// The learner objects the folder's arms run: its learner (with its per_arm options of this
 /// arm), or the arm's baselines.
 Json BenchLearnersOf(const BenchFolder& folder, const BenchArm& arm);

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <utility>
 
 #include "learners/registry.h"
 #include "src/experiments/bench.h"
@@ -132,16 +133,20 @@ py::object Compare(const ScenePtr& scene, const std::string& out, int jobs,
   return ToPython(table);
 }
 
-// The bench of one learner (a learner object as JSON text, or a scene file) in this process.
-std::string Bench(const std::string& protocol, const std::string& learner, const std::string& out,
-                  int jobs, const std::string& cache_dir, const std::string& bench_dir) {
+// The bench of one learner (a learner object as JSON text, or a scene file) in this process,
+// into `out` (empty: the program's default); returns the folder and the scorecard.
+std::pair<std::string, std::string> Bench(const std::string& protocol, const std::string& learner,
+                                          const std::string& out, int jobs,
+                                          const std::string& cache_dir,
+                                          const std::string& bench_dir) {
   if (jobs < 1) throw std::invalid_argument("jobs: " + std::to_string(jobs) + " (≥ 1)");
   const BenchFolder f{ReadBenchProtocol(protocol, bench_dir), Json::array({BenchLearner(learner)}),
                       false, ""};
+  const std::string dir = out.empty() ? DefaultBenchOut(f) : out;
   ClearStopRequest();
   const StopOnSignals stop_on_signals;
   py::gil_scoped_release release;
-  return RunBench(f, out, jobs, cache_dir);
+  return {dir, RunBench(f, dir, jobs, cache_dir)};
 }
 
 }  // namespace

@@ -119,21 +119,6 @@ void BindStats(py::module_& m) {
         return PerformanceProfile(CellsOf(a0, a, "a"), taus);
       },
       py::arg("a0"), py::arg("a"), py::arg("taus"));
-  m.def(
-      "_heldout_cells",
-      [](const std::string& dir) {
-        const RunResult r = LoadRunResult(dir);  // every file checked against the run's seal
-        py::list out;
-        for (const Checkpoint& cp : r.checkpoints) {
-          const auto vec = [](const std::vector<double>& v) {
-            return VectorArray(
-                Eigen::Map<const Eigen::VectorXd>(v.data(), static_cast<Eigen::Index>(v.size())));
-          };
-          out.append(py::make_tuple(cp.tasks, cp.runs.total(), vec(cp.norm_y0), vec(cp.norm_y)));
-        }
-        return out;
-      },
-      py::arg("run_dir"));
   m.def("_run_frame", &RunFrame, py::arg("run_dir"));
 }
 

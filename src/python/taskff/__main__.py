@@ -72,18 +72,10 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _bench(a: argparse.Namespace) -> int:
-    learner = a.learner
-    label = "learner"
-    if learner.lstrip().startswith("{"):
-        label = str(json.loads(learner).get("label", json.loads(learner).get("name", label)))
-    else:
-        label = _taskff.load_scene(learner).name
-    safe = "".join(c if c.isalnum() or c in "_-." else "_" for c in label)
-    name = (os.path.basename(os.path.dirname(os.path.abspath(a.protocol)))
-            if a.protocol.endswith(".json") else a.protocol)
-    out = a.out or f"out/bench_{name}_{safe}"
-    jobs = _taskff.worker_threads(a.jobs)
-    print(_taskff._bench(a.protocol, learner, out, jobs, a.cache, _taskff._bench_dir), end="")
+    jobs = _taskff.worker_threads(a.jobs)  # the folder by default as the program names it
+    out, scorecard = _taskff._bench(a.protocol, a.learner, a.out or "", jobs, a.cache,
+                                    _taskff._bench_dir)
+    print(scorecard, end="")
     print(f"scorecard in {out}/scorecard.md, scorecard.csv, scorecard_fraction.png, profiles/")
     return 0
 

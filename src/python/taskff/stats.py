@@ -131,8 +131,10 @@ def performance_profile(a: Union[Cells, Tuple[npt.ArrayLike, npt.ArrayLike]],
 def run_cells(run_dir: PathLike) -> Dict[int, Tuple[int, Array, Array]]:
     """A finished run's held-out cells: {tasks: (learning runs, y0, y)} per checkpoint, read
     through the run's seal (a changed or cut file is ValueError)."""
-    return {int(t): (int(runs), np.asarray(y0), np.asarray(y))
-            for t, runs, y0, y in _taskff._heldout_cells(str(run_dir))}
+    return {int(c["tasks"]): (int(c["online"] + c["probe"] + c["offline"]),
+                              np.asarray(c["norm_y0"], dtype=float),
+                              np.asarray(c["norm_y"], dtype=float))
+            for c in _taskff._run_frame(str(run_dir))["checkpoints"]}
 
 
 def comparison_cells(folder: PathLike, at: Optional[int] = None) -> Dict[str, Cells]:
