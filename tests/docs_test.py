@@ -5,13 +5,17 @@ every repository path they name in code (`src/…`, `scenes/….json`, `tools/�
 every `build/NAME` is a target of CMakeLists.txt; every flag given to a `taskff`
 subcommand is one of that subcommand's `--help`; and the synopsis of docs/cli.md lists
 exactly the flags of each subcommand's `--help`, and every subcommand; a block a page
-marks as `taskff list X`'s output is what the program prints.
+marks as `taskff list X`'s output is what the program prints; and a results page
+(docs/results/) quotes in its prose only numbers of its own tables: every R it quotes
+("R = 91.5", "R_3 25.3") and every estimate with its interval ("1.44 [1.36, 1.56]") is a
+number of a table on that page, at the precision the prose shows.
 
     python3 tests/docs_test.py --tool build/taskff --root .
 """
 from __future__ import annotations
 
 import argparse
+import decimal
 import glob
 import os
 import re
@@ -176,6 +180,100 @@ def check_generated(root: str, tool: str) -> List[str]:
     return errors
 
 
+NUMBER = r"-?\d+(?:\.\d+)?"
+R_QUOTE = re.compile(r"\bR(?:_\w+)?\s*(?:=|is|of|:)?\s*\**\s*(" + NUMBER + r")(?!\.?\d)")
+ESTIMATE = re.compile(r"(?<![\w.])(" + NUMBER + r")\**\s*\[(" + NUMBER + r"),\s*(" + NUMBER + r")\]")
+
+
+def places(number: str) -> int:
+    return len(number.split(".")[1]) if "." in number else 0
+
+
+def tabled(value: str, table: List[str]) -> bool:
+    """Whether a number of the prose agrees with one of the table's at the coarser of their
+    two precisions (18.79 quotes a table's 18.8, 4.2 its 4.21; 3.3 does not quote 3.56, and
+    no decimal quotes a table's integer, which would match nearly anything)."""
+    for t in table:
+        if float(t) == float(value):
+            return True
+        shown = min(places(t), places(value))
+        if places(t) == 0 and places(value) > 0:
+            continue
+        step = decimal.Decimal(1).scaleb(-shown)
+        if (decimal.Decimal(t).quantize(step, decimal.ROUND_HALF_UP) ==
+                decimal.Decimal(value).quantize(step, decimal.ROUND_HALF_UP)):
+            return True
+    return False
+
+
+def page_parts(text: str) -> Tuple[List[str], List[List[Tuple[int, str]]]]:
+    """A page's table numbers, and its prose as paragraphs of (line number, text) with code,
+    comments and link targets left out."""
+    table: List[str] = []
+    paragraphs: List[List[Tuple[int, str]]] = [[]]
+    in_code = False
+    for number, line in enumerate(text.split("\n"), 1):
+        if line.startswith("```"):
+            in_code = not in_code
+        elif not in_code and line.lstrip().startswith("|"):
+            table += re.findall(NUMBER, line)
+        elif not in_code and line.strip():
+            paragraphs[-1].append((number, re.sub(r"<!--.*?-->|`[^`]*`", "", line)))
+        elif paragraphs[-1]:
+            paragraphs.append([])
+    return table, paragraphs
+
+
+def check_quotes(path: str, text: str, tables: Dict[str, List[str]]) -> List[str]:
+    """A results page's prose quotes only tables: the R values and the estimates with
+    intervals of its prose are numbers of its own tables or of a results page the same
+    paragraph links to (`tables`: each results page's table numbers, by file name)."""
+    table, paragraphs = page_parts(text)
+    errors = []
+    for paragraph in paragraphs:
+        linked = [os.path.basename(n) for _, line in paragraph
+                  for n in re.findall(r"\]\(([\w./]+\.md)", line)]
+        allowed = table + [v for n in linked for v in tables.get(n, [])]
+        for number, line in paragraph:
+            line = re.sub(r"\]\([^)]*\)", "]", line)
+            quoted = [m.group(1) for m in R_QUOTE.finditer(line)]
+            quoted += [v for m in ESTIMATE.finditer(line) for v in m.groups()]
+            errors += [f"{path}:{number}: {v} is quoted in the prose but is not in a table of "
+                       f"the page or of a results page the paragraph links to (at that "
+                       f"precision): table it, or quote the table" for v in quoted
+                       if not tabled(v, allowed)]
+    return errors
+
+
+def check_results_pages(root: str) -> List[str]:
+    """check_quotes on every results page, after proving on a page that contradicts itself
+    that it would say so."""
+    contradiction = "| learner | R |\n|---|---|\n| probed | 4.28 [2.05, 6.45] |\n\nprobed: R = 4.2.\n"
+    assert len(check_quotes("self-test", contradiction, {})) == 1, "check_quotes missed 4.2 ≠ 4.28"
+    assert not check_quotes("self-test", contradiction.replace("4.2.", "4.28 [2.05, 6.45]."), {}),\
+        "check_quotes refused a number of the table"
+    linking = "See [runs](runs.md): R = 4.2.\n"
+    assert check_quotes("self-test", linking, {}) and \
+        not check_quotes("self-test", linking, {"runs.md": ["4.21"]}), "a linked page's table"
+    pages = {os.path.basename(p): p for p in glob.glob(os.path.join(root, "docs", "results", "*.md"))}
+    texts = {}
+    for name, path in pages.items():
+        with open(path, encoding="utf-8") as f:
+            texts[name] = f.read()
+    tables = {name: page_parts(text)[0] for name, text in texts.items()}
+    errors: List[str] = []
+    for name in sorted(pages):
+        errors += check_quotes(pages[name], texts[name], tables)
+    # The README quotes the main job: its prose as a results page's, its table from the page.
+    readme = os.path.join(root, "README.md")
+    with open(readme, encoding="utf-8") as f:
+        text = f.read()
+    errors += check_quotes(readme, text, tables)
+    errors += [f"{readme}: {v} of its table is not in docs/results/main_job.md's tables"
+               for v in page_parts(text)[0] if "." in v and not tabled(v, tables["main_job.md"])]
+    return errors
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--tool", required=True, help="the taskff program")
@@ -185,6 +283,7 @@ def main() -> int:
     targets = cmake_targets(args.root)
     errors = check_synopsis(args.root, flags, subs)
     errors += check_generated(args.root, args.tool)
+    errors += check_results_pages(args.root)
     files = markdown_files(args.root)
     for path in files:
         with open(path, encoding="utf-8") as f:

@@ -19,9 +19,10 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tools/setup.sh
 bash tools/configure.sh default
-# The program and the Python package (build/python/taskff: python3 -m taskff with
-# PYTHONPATH=build/python, for learners written in Python).
+# The program and the Python package (build/python/taskff, for learners written in Python),
+# which python3 -m taskff then finds from any folder (tools/python_site.sh: one path file).
 cmake --build --preset default -j "$(nproc)" --target taskff taskff_python
+bash tools/python_site.sh
 start=$SECONDS
 ./build/taskff run scenes/fig5.json --out out/fig5/papers --threads 1 "$@" &
 papers=$!
@@ -38,4 +39,4 @@ fi
 echo "== the three runs done in $((SECONDS - start)) s =="
 ./build/taskff report --out out/fig5/report --video out/fig5/report/test_motion.mp4 \
   papers=out/fig5/papers least_squares=out/fig5/least_squares probed=out/fig5/probed
-echo "== the Python package is in build/python: PYTHONPATH=build/python python3 -m taskff run SCENE (docs/python.md) =="
+echo "== the Python package is built: python3 -m taskff run SCENE (docs/python.md) =="

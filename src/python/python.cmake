@@ -49,6 +49,10 @@ foreach(source ${TASKFF_PY_SOURCES})
                      DEPENDS ${source})
   list(APPEND TASKFF_PY_COPIES ${TASKFF_PYTHON_DIR}/${file})
 endforeach()
+# Where this build's sources are: the package of a build tree says when it is older than
+# them (taskff/build_tree.py); an installed package has no such file.
+file(CONFIGURE OUTPUT ${TASKFF_PYTHON_DIR}/_build_tree.py
+     CONTENT "\"\"\"Written by CMake: the sources this build tree's package is built from.\"\"\"\n\nSOURCE_DIR = \"${CMAKE_CURRENT_SOURCE_DIR}\"\n")
 add_custom_target(taskff_python_files ALL DEPENDS ${TASKFF_PY_COPIES})
 add_dependencies(taskff_python taskff_python_files)
 

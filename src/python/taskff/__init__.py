@@ -27,6 +27,15 @@ except ImportError as _missing:  # the sources' package, or a build without the 
         "bash tools/test.sh build it), then use PYTHONPATH=build/python, or pip install ."
     ) from _missing
 
+import pathlib as _pathlib
+import sys as _sys
+
+from .build_tree import note_if_stale as _note_if_stale
+
+_STALE = _note_if_stale(_pathlib.Path(__file__).parent)
+if _STALE:  # a build tree older than its sources: say what to run before anything fails
+    print(_STALE, file=_sys.stderr)
+
 from ._taskff import (  # noqa: F401  (the C++ core)
     CppLearner,
     DivergedError,
@@ -51,8 +60,6 @@ from .env import TaskEnv  # noqa: F401
 from . import diagnostics  # noqa: F401  (python3 -m taskff.diagnostics)
 from . import stats  # noqa: F401  (intervals and paired differences of comparisons)
 from .frames import load_bench, load_comparison, load_run  # noqa: F401  (pandas DataFrames)
-
-import pathlib as _pathlib
 
 # An installed package carries the arm's model (models/flexible_arm.xml beside this file):
 # it is the default, unless TASKFF_MODEL says otherwise; a build tree uses its sources'.
