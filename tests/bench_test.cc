@@ -139,6 +139,29 @@ TEST(Bench, ThePlannedJobListRunsFromAnotherFolderAndCollectsIntoTheScorecard) {
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(Read(d + "/planned/scorecard.md").find("# Scorecard: adaptive_affine"),
             std::string::npos);
+  // A bench.json edited on disk is checked before it is believed: each field of the wrong
+  // type is refused (exit 2) by name, and the scorecard is left as it was.
+  const std::string good = Read(d + "/planned/bench.json");
+  const std::string card = Read(d + "/planned/scorecard.md");
+  const std::vector<std::pair<std::string, std::string>> edits = {
+      {R"("store": false)", R"("store": "no")"},
+      {R"("version": 1
+  },)", R"("version": "1"
+  },)"},
+      {R"("provenance": "")", R"("provenance": 7)"},
+      {R"("learners": [)", R"("learners": 3, "x": [)"}};
+  const std::vector<std::string> named = {"'store'", "'protocol.version'", "'provenance'",
+                                          "'learners'"};
+  for (std::size_t i = 0; i < edits.size(); ++i) {
+    std::string bad = good;
+    ASSERT_NE(bad.find(edits[i].first), std::string::npos) << edits[i].first << " in " << good;
+    bad.replace(bad.find(edits[i].first), edits[i].first.size(), edits[i].second);
+    Write(d + "/planned/bench.json", bad);
+    std::tie(rc, out) = RunTaskffTool("collect " + d + "/planned");
+    EXPECT_EQ(rc, 2) << named[i] << ": " << out;
+    EXPECT_NE(out.find(named[i]), std::string::npos) << out;
+    EXPECT_EQ(Read(d + "/planned/scorecard.md"), card);
+  }
 }
 
 }  // namespace

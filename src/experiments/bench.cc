@@ -191,19 +191,37 @@ BenchFolder BenchFolder::FromJson(const Json& j, const std::string& what,
                                   const std::string& bench_dir) {
   if (!j.is_object() || j.value("format", "") != kBenchFormat || j.value("version", 0) != 1)
     throw std::invalid_argument(what + " is not a bench folder's bench.json of version 1");
+  OptionReader r(j, what, "field");  // every field typed before it is believed
+  r.String("format", kBenchFormat);
+  r.Integer("version", 1, 1, 1);
+  const Json* p = r.Object("protocol");
+  if (p == nullptr) r.Fail("protocol", nullptr, "is missing");
+  OptionReader pr(*p, what, "field", "protocol.");
+  const std::string file = pr.String("file", "");
+  pr.String("name", "");
+  const int version = pr.Integer("version", 0, 1);
+  const std::string checksum = pr.String("fnv1a64", "");
+  pr.Finish();
   BenchFolder f;
-  const Json& p = j.at("protocol");
-  f.protocol = ReadBenchProtocol(p.at("file").get<std::string>(), bench_dir);
-  if (f.protocol.checksum != p.at("fnv1a64").get<std::string>() ||
-      f.protocol.version != p.at("version").get<int>())
+  f.protocol = ReadBenchProtocol(file, bench_dir);
+  if (f.protocol.checksum != checksum || f.protocol.version != version)
     throw std::invalid_argument(what + ": the protocol file '" + f.protocol.file +
                                 "' has changed since the bench was planned (version " +
-                                p.at("version").dump() + ", FNV-1a 64 " + p.at("fnv1a64").dump() +
-                                "; now " + std::to_string(f.protocol.version) + ", " +
-                                f.protocol.checksum + ")");
-  f.learners = j.at("learners");
-  f.store = j.at("store").get<bool>();
-  f.provenance = j.at("provenance").get<std::string>();
+                                std::to_string(version) + ", FNV-1a 64 " + checksum + "; now " +
+                                std::to_string(f.protocol.version) + ", " + f.protocol.checksum +
+                                ")");
+  const Json* learners = r.Raw("learners");
+  f.learners = learners == nullptr ? Json() : *learners;
+  f.store = r.Bool("store", false);
+  f.provenance = r.String("provenance", "");
+  const bool one_learner = f.learners.is_array() && f.learners.size() == 1 &&
+                           f.learners[0].is_object() && f.learners[0].contains("label") &&
+                           f.learners[0]["label"].is_string();
+  if (f.store ? !f.learners.is_null() : !one_learner)
+    r.Fail("learners", f.learners,
+           f.store ? "a store of the baselines names no learner (null)"
+                   : "must be a list of the one learner scored, an object with its label");
+  r.Finish();
   return f;
 }
 
