@@ -145,9 +145,7 @@ TEST(Bench, ThePlannedJobListRunsFromAnotherFolderAndCollectsIntoTheScorecard) {
   const std::string card = Read(d + "/planned/scorecard.md");
   const std::vector<std::pair<std::string, std::string>> edits = {
       {R"("store": false)", R"("store": "no")"},
-      {R"("version": 1
-  },)", R"("version": "1"
-  },)"},
+      {"\"version\": 1\n  },", "\"version\": \"1\"\n  },"},
       {R"("provenance": "")", R"("provenance": 7)"},
       {R"("learners": [)", R"("learners": 3, "x": [)"}};
   const std::vector<std::string> named = {"'store'", "'protocol.version'", "'provenance'",
