@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "src/experiments/comparison_stats.h"
+#include "src/experiments/run_folder.h"
 #include "src/io/files.h"
 #include "src/io/plot.h"
 #include "src/io/text.h"
@@ -271,6 +272,9 @@ TEST(Experiment, CompareWritesTheTable) {
               return l.rfind("| adaptive | zero | within 100 learning runs |", 0) == 0;
             }));
   EXPECT_EQ(table[1]["learning_runs"], 6);
+  // No learner here runs a model: the table has no column for its cost, the CSV file's is 0.
+  EXPECT_EQ(md[header].find("model runs"), std::string::npos) << md[header];
+  EXPECT_EQ(table[1]["model_per_plant_run"], 0);
   EXPECT_TRUE(std::filesystem::exists(out + "/comparison_runs.csv"));
   // The held-out R at every checkpoint (0 is not one here; 3 and the last, 6), per learner.
   const auto heldout = Lines(ReadTextFile(out + "/comparison_heldout.csv"));
@@ -294,6 +298,32 @@ TEST(Experiment, CompareWritesTheTable) {
                         "cells/adaptive_seed=1/learner_state.json"}) {
     EXPECT_TRUE(ReadTextFile(out + "/" + f) == ReadTextFile(serial + "/" + f)) << f;
   }
+}
+
+TEST(Experiment, CompareShowsTheModelsRunsPerPlantRunWhereALearnerHasAModel) {
+  const Scene scene = Shipped(
+      "fig5_identified",
+      {"tasks.count=3", "heldout.count=2", "heldout.at=[3]", "heldout.refine=1",
+       "compare.seeds=[1]", "compare.table_at=[3]",
+       R"(compare.learners=[{"name":"zero"},{"label":"identified","name":"identified_model",)"
+       R"("options":{"max_iterations":2,"identify_iterations":2,"identify_starts":1}}])"});
+  const std::string out = testing_util::FreshTempDir("taskff_compare_model");
+  const Json table = RunComparison(scene, out, 2, "");
+  ASSERT_EQ(table.size(), 2u);
+  const RunResult run = LoadRunResult(out + "/cells/identified_seed=1");
+  ASSERT_GT(run.plant_runs.learning.model, 0);
+  EXPECT_EQ(table[0]["model_per_plant_run"], 0);
+  EXPECT_DOUBLE_EQ(table[1]["model_per_plant_run"].get<double>(),
+                   run.plant_runs.model_per_plant_run());
+  const std::string md = ReadTextFile(out + "/comparison.md");
+  EXPECT_NE(md.find("| learning runs (median) | model runs per plant run (median) | tasks to"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find(" | " + FormatSignificant(run.plant_runs.model_per_plant_run(), 3) + " | "),
+            std::string::npos)
+      << md;
+  EXPECT_NE(ReadTextFile(out + "/comparison.csv").find(",learning_runs,model_per_plant_run"),
+            std::string::npos);
 }
 
 TEST(Experiment, UnwritableOutputFolderFailsBeforeAnyWork) {

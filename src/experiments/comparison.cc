@@ -157,9 +157,10 @@ std::string TableCell(double x) {
 }
 
 // One learner's row of the comparison table: seeds, R median, min, max, median tasks to
-// R = 10 and 20, median seconds per run, median learning runs at the last checkpoint.
+// R = 10 and 20, median seconds per run, median learning runs at the last checkpoint, median
+// runs of its model per run of the plant (compute: 0 for a learner without a model).
 std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_t l) {
-  std::vector<double> r, t10, t20, secs, runs;
+  std::vector<double> r, t10, t20, secs, runs, model;
   for (const CompareJob& job : all) {
     if (job.learner != l) continue;
     r.push_back(RankedR(job.result.checkpoints.back().reduction));
@@ -167,6 +168,7 @@ std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_
     t20.push_back(FirstReaching(job.result, 20));
     secs.push_back(job.seconds);
     runs.push_back(static_cast<double>(job.result.plant_runs.learning.total()));  // an oracle's too
+    model.push_back(job.result.plant_runs.model_per_plant_run());
   }
   return {static_cast<double>(r.size()),
           Median(r),
@@ -175,7 +177,8 @@ std::vector<double> ComparisonRow(const std::vector<CompareJob>& all, std::size_
           Median(t10),
           Median(t20),
           Median(secs),
-          Median(runs)};
+          Median(runs),
+          Median(model)};
 }
 
 // The median over seeds of R_j (new-task refinement) of a learner's runs, j = 1 … J.
@@ -226,9 +229,10 @@ Json RefinementJson(const std::vector<double>& rj) {
 }
 
 // comparison.md's opening and its table's header (R at the scene's columns, the last R,
-// the refinement's R_j, the runs, the tasks to R = 10 and 20, the time).
+// the refinement's R_j, the runs, the model's runs per plant run where a learner has a model,
+// the tasks to R = 10 and 20, the time).
 void WriteTableHeader(std::ostream& md, const Scene& scene, const ComparisonStats& stats,
-                      std::size_t refined) {
+                      std::size_t refined, bool model) {
   md << stats.SeedsNote();
   md << "R: the median over " << stats.seeds() << " seeds of each seed's held-out R, with "
      << kSeedIntervalsText << " in brackets.\n\n";
@@ -236,17 +240,27 @@ void WriteTableHeader(std::ostream& md, const Scene& scene, const ComparisonStat
   for (int at : scene.compare_table_at) md << " R at " << at << " [95 %] |";
   md << " R [95 %] | R min–max |";
   for (std::size_t j = 2; j <= refined; ++j) md << " R_" << j << " (refined) [95 %] |";
-  md << " learning runs (median) | tasks to R=10 (median) | tasks to R=20 (median) | time per "
-        "run (s) |\n|---|";
-  for (std::size_t i = 0; i < scene.compare_table_at.size() + 6 + (refined ? refined - 1 : 0); ++i)
+  md << " learning runs (median) |";
+  if (model) md << " model runs per plant run (median) |";
+  md << " tasks to R=10 (median) | tasks to R=20 (median) | time per run (s) |\n|---|";
+  for (std::size_t i = 0;
+       i < scene.compare_table_at.size() + 6 + (refined ? refined - 1 : 0) + (model ? 1 : 0); ++i)
     md << "---|";
   md << "\n";
 }
 
 std::vector<std::string> TableColumns(std::size_t refined) {
-  std::vector<std::string> columns = {"learner_index", "seeds",        "r_median", "r_min",
-                                      "r_max",         "r_lo",         "r_hi",     "tasks_to_r10",
-                                      "tasks_to_r20",  "learning_runs"};
+  std::vector<std::string> columns = {"learner_index",
+                                      "seeds",
+                                      "r_median",
+                                      "r_min",
+                                      "r_max",
+                                      "r_lo",
+                                      "r_hi",
+                                      "tasks_to_r10",
+                                      "tasks_to_r20",
+                                      "learning_runs",
+                                      "model_per_plant_run"};
   for (std::size_t j = 1; j <= refined; ++j) columns.push_back("r_refined_" + std::to_string(j));
   return columns;
 }
@@ -254,7 +268,7 @@ std::vector<std::string> TableColumns(std::size_t refined) {
 // Learner l's row of the table in comparison.md, comparison.csv and the JSON table.
 Json WriteTableRow(std::size_t l, const Scene& scene, const std::vector<CompareJob>& all,
                    const std::vector<const RunResult*>& runs, const ComparisonStats& stats,
-                   std::size_t refined, std::ostream& md, CsvWriter* csv) {
+                   std::size_t refined, bool model, std::ostream& md, CsvWriter* csv) {
   const LearnerSpec& spec = scene.compare_learners[l];
   std::vector<double> row = ComparisonRow(all, l);
   row.insert(row.begin(), static_cast<double>(l));
@@ -264,7 +278,7 @@ Json WriteTableRow(std::size_t l, const Scene& scene, const std::vector<CompareJ
   AppendRFields(&row[2], &csv_row);
   csv_row.push_back(last.has_value() ? RField(RankedR(last.lo)) : "");
   csv_row.push_back(last.has_value() ? RField(RankedR(last.hi)) : "");
-  for (int c : {5, 6, 8}) csv_row.push_back(FormatDouble(row[c]));  // all but the seconds
+  for (int c : {5, 6, 8, 9}) csv_row.push_back(FormatDouble(row[c]));  // all but the seconds
   for (std::size_t j = 0; j < refined; ++j) csv_row.push_back(RField(j < rj.size() ? rj[j] : NAN));
   csv->Row(csv_row);
   md << "| " << spec.label << " | ";
@@ -273,6 +287,7 @@ Json WriteTableRow(std::size_t l, const Scene& scene, const std::vector<CompareJ
      << RCell(row[4], 4, FormatSignificant) << " | ";
   for (std::size_t j = 2; j <= refined; ++j) md << IntervalCell(stats.Refined(l, j)) << " | ";
   md << FormatCount(row[8]) << " | ";
+  if (model) md << FormatSignificant(row[9], 3) << " | ";
   for (int c = 5; c <= 7; ++c) md << TableCell(row[c]) << (c < 7 ? " | " : " |\n");
   return Json{{"label", spec.label},
               {"name", spec.name},
@@ -285,6 +300,7 @@ Json WriteTableRow(std::size_t l, const Scene& scene, const std::vector<CompareJ
               {"tasks_to_r20", JsonNumber(row[6])},
               {"seconds", row[7]},
               {"learning_runs", JsonNumber(row[8])},
+              {"model_per_plant_run", JsonNumber(row[9])},
               {"refinement", RefinementJson(rj)}};
 }
 
@@ -295,12 +311,15 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
   const std::vector<std::vector<const RunResult*>> by_learner = ByLearner(scene, all);
   std::size_t refined = 0;
   for (const auto& runs : by_learner) refined = std::max(refined, RefinementMedians(runs).size());
+  bool model = false;  // a learner of the comparison runs a model: the table shows its cost
+  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l)
+    model = model || ComparisonRow(all, l)[8] > 0;  // (before the index is put first)
   std::ofstream md(out_dir + "/comparison.md");
-  WriteTableHeader(md, scene, stats, refined);
+  WriteTableHeader(md, scene, stats, refined, model);
   CsvWriter csv(out_dir + "/comparison.csv", TableColumns(refined));
   Json table = Json::array();
   for (std::size_t l = 0; l < scene.compare_learners.size(); ++l)
-    table.push_back(WriteTableRow(l, scene, all, by_learner[l], stats, refined, md, &csv));
+    table.push_back(WriteTableRow(l, scene, all, by_learner[l], stats, refined, model, md, &csv));
   csv.Close();
   const std::vector<RunsSeries> series = ComparisonSeries(scene, by_learner, stats);
   md << "\nHeld-out R (median over seeds [95 % interval]) within a budget of learning runs:\n\n"

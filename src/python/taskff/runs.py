@@ -79,10 +79,12 @@ class CompareResult:
     """A comparison's results: its table, a row per learner of
     {label: str, name: str, reduction_median: float, reduction_min: float,
     reduction_max: float, reduction_lo: float, reduction_hi: float, tasks_to_r10: float,
-    tasks_to_r20: float, seconds: float, learning_runs: float, refinement: list}
+    tasks_to_r20: float, seconds: float, learning_runs: float, model_per_plant_run: float,
+    refinement: list}
     (R: the final one over seeds, its 95 % interval lo–hi; −inf where it diverged, NaN where
-    there is none; tasks to R = 10 and 20: inf where never reached; refinement: the median
-    R_j, as floats), and the folder holding comparison.md/.csv, the plots and cells/."""
+    there is none; tasks to R = 10 and 20: inf where never reached; model_per_plant_run: the
+    median runs of the learner's model per run of the plant, 0 without one; refinement: the
+    median R_j, as floats), and the folder holding comparison.md/.csv, the plots and cells/."""
 
     table: List[Dict[str, Any]]
     out: str
