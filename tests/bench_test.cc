@@ -1,8 +1,8 @@
 // The bench through the program (src/experiments/bench.h, docs/bench.md), on a protocol of one
 // arm of the analytic plant small enough to run in seconds: the stored baselines made by
 // --store; a learner scored against them, paired (a baseline against itself: ratio 1, not
-// resolved); a changed protocol or plant refused; the job list run from another folder and
-// collected into the scorecard.
+// resolved); a changed protocol or plant refused; the job list run by GNU parallel from another
+// folder and collected into the scorecard (tests/slurm_test.sh runs one as a Slurm array).
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -133,7 +133,10 @@ TEST(Bench, ThePlannedJobListRunsFromAnotherFolderAndCollectsIntoTheScorecard) {
   EXPECT_NE(Read(d + "/planned/slurm.sbatch").find("#SBATCH --array=1-2"), std::string::npos);
   std::tie(rc, out) = RunTaskffTool("collect " + d + "/planned");  // nothing run yet
   EXPECT_EQ(rc, 3) << out;
-  std::tie(rc, out) = RunShell("cd / && bash -e " + d + "/planned/jobs.txt");
+  // The job list run by GNU parallel from another folder, as a cluster's node would.
+  ASSERT_EQ(RunShell("parallel --version").first, 0) << "GNU parallel (tools/setup.sh installs it)";
+  std::tie(rc, out) =
+      RunShell("cd / && parallel -j 2 --halt now,fail=1 < " + d + "/planned/jobs.txt");
   ASSERT_EQ(rc, 0) << out;
   std::tie(rc, out) = RunTaskffTool("collect " + d + "/planned");
   ASSERT_EQ(rc, 0) << out;
