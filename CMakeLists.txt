@@ -141,6 +141,7 @@ target_link_libraries(taskff_learners PUBLIC taskff_plants PRIVATE taskff_warnin
 # --- experiments (scenes, the loop, held-out evaluation, result files, comparisons, sweeps)
 add_library(taskff_experiments
   src/experiments/bench.cc
+  src/experiments/bench_baselines.cc
   src/experiments/bench_scorecard.cc
   src/experiments/checkpoint.cc
   src/experiments/comparison.cc

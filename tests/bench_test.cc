@@ -83,6 +83,32 @@ TEST(Bench, ABaselineScoredAgainstItselfIsRatioOneNotResolved) {
   for (const auto& row : Rows(d + "/mine", "pair", "ceiling"))
     EXPECT_EQ(row[t.Column("verdict", "")], "worse") << row[t.Column("at", "")];
   EXPECT_NE(Read(d + "/mine/scorecard.md").find("| within 30 learning runs |"), std::string::npos);
+  // The stored baselines' table (nothing run) gives the baseline the R the scorecard gave the
+  // same learner scored against it, at every budget and R_3, and the ceiling all of itself.
+  std::tie(rc, out) =
+      RunTaskffTool("bench --protocol " + protocol + " --baselines --out " + d + "/table");
+  ASSERT_EQ(rc, 0) << out;
+  const CsvTable table = ParseCsv(Read(d + "/table/baselines.csv"), "baselines.csv");
+  const auto scores = Rows(d + "/mine", "score", "adaptive_affine");  // kPapers, unlabelled
+  ASSERT_EQ(scores.size(), 3u);
+  int checked = 0;
+  for (const auto& row : table.rows) {
+    const std::string at = row[table.Column("at", "")];
+    if (row[table.Column("learner", "")] == "ceiling") {
+      EXPECT_EQ(std::stod(row[table.Column("fraction_of_ceiling", "")]), 1.0) << at;
+      continue;
+    }
+    for (const auto& score : scores)
+      if (score[t.Column("at", "")] == at) {
+        EXPECT_EQ(row[table.Column("value", "")], score[t.Column("value", "")]) << at;
+        EXPECT_EQ(row[table.Column("fraction_of_ceiling", "")],
+                  score[t.Column("fraction_of_ceiling", "")])
+            << at;
+        ++checked;
+      }
+  }
+  EXPECT_EQ(checked, 3);
+  EXPECT_NE(out.find("| flat | papers |"), std::string::npos) << out;
   // Options of one arm (per_arm) reach that arm's runs: here another grid, another learner.
   std::string other = kPapers;
   other.insert(other.size() - 1, R"(, "per_arm": {"flat": {"nodes": [3, 3]}})");
@@ -115,8 +141,34 @@ TEST(Bench, StoredBaselinesOfAnotherProtocolVersionOrPlantAreRefused) {
   std::tie(rc, out) = RunTaskffTool("bench --protocol " + protocol + " --learner '" + kPapers +
                                     "' --jobs 2 --out " + d + "/noisy");
   EXPECT_EQ(rc, 2) << out;
-  EXPECT_NE(out.find("is not on the baseline's plant and tasks"), std::string::npos) << out;
-  EXPECT_NE(out.find("plant.noise"), std::string::npos) << out;
+  EXPECT_NE(out.find("are not on the arm's plant and tasks"), std::string::npos) << out;
+  EXPECT_NE(out.find("plant.noise (absent from the baseline)"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(d + "/noisy"));  // refused before any run, as for the version
+}
+
+// The shipped protocols' baselines are stored, for the protocol as it is and on the arms as
+// their scenes and model files are now (a changed model file fails here, not after a bench
+// has run for hours): a plan of each writes one job per arm and seed.
+TEST(Bench, TheShippedProtocolsHaveTheirBaselinesOnTodaysArmsAndPlanAJobPerArmAndSeed) {
+  const std::string d = testing_util::FreshTempDir("taskff_bench_shipped");
+  for (const auto& [name, jobs] : {std::pair<std::string, int>{"quick", 4 * 3}, {"full", 4 * 5}}) {
+    auto [rc, out] = RunTaskffTool("bench --protocol " + name +
+                                   R"( --learner '{"name": "adaptive_affine", "label": "mine"}')" +
+                                   " --plan --out " + d + "/" + name);
+    ASSERT_EQ(rc, 0) << name << ": " << out;
+    std::ifstream list(d + "/" + name + "/jobs.txt");
+    int lines = 0;
+    for (std::string line; std::getline(list, line);) {
+      ++lines;
+      EXPECT_NE(line.find(" run "), std::string::npos) << line;
+      EXPECT_NE(line.find("--continue"), std::string::npos) << line;
+    }
+    EXPECT_EQ(lines, jobs) << name;
+    EXPECT_NE(
+        Read(d + "/" + name + "/slurm.sbatch").find("#SBATCH --array=1-" + std::to_string(jobs)),
+        std::string::npos)
+        << name;
+  }
 }
 
 TEST(Bench, ThePlannedJobListRunsFromAnotherFolderAndCollectsIntoTheScorecard) {

@@ -84,11 +84,14 @@ class Bench final : public Command {
                 "Run the protocol's baselines and store them beside the protocol (no --learner)");
     c->add_option("--provenance", provenance_,
                   "With --store: the commit and command recorded with the baselines");
+    c->add_flag("--baselines", baselines_,
+                "Only write the stored baselines' table (baselines.md, .csv); run nothing");
     return c;
   }
 
   int Run() override {
     BenchFolder f{ReadBenchProtocol(protocol_, TASKFF_BENCH_DIR), Json(), store_, provenance_};
+    if (baselines_) return Baselines(f.protocol);
     if (store_ == !learner_.empty())
       throw std::invalid_argument(store_ ? "taskff bench --store runs the protocol's baselines: "
                                            "give no --learner"
@@ -117,9 +120,22 @@ class Bench final : public Command {
   }
 
  private:
+  // --baselines: the stored baselines' table, alone.
+  int Baselines(const BenchProtocol& p) const {
+    if (store_ || plan_ || !learner_.empty())
+      throw std::invalid_argument(
+          "taskff bench --baselines writes the stored baselines' table: give no --learner, "
+          "--store or --plan");
+    const OutputFolder folder(out_.empty() ? "out/bench_" + p.name + "_stored" : out_,
+                              OutputKind::kBench);
+    std::cout << WriteBaselinesTable(p, folder.dir()) << "\ntable in " << folder.dir()
+              << "/baselines.md, baselines.csv\n";
+    return kExitOk;
+  }
+
   std::string protocol_ = "quick", learner_, out_, cache_ = DefaultCacheDir(), provenance_;
   int jobs_ = 0;
-  bool plan_ = false, store_ = false;
+  bool plan_ = false, store_ = false, baselines_ = false;
 };
 
 }  // namespace

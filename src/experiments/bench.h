@@ -105,13 +105,24 @@ void StoreBaselines(const BenchFolder& folder, const std::string& out_dir);
 /// Arm's baseline.json, checked: there, and of this protocol's name, version and checksum;
 /// std::invalid_argument naming the file and what to run otherwise.
 Json CheckedBaselineJson(const BenchProtocol& protocol, const BenchArm& arm);
-/// Every arm's baselines stored for this protocol (CheckedBaselineJson): checked before a
-/// learner is run, so that a bench never runs for hours to be refused at its scorecard.
+/// Every arm's baselines stored for this protocol (CheckedBaselineJson) and on the plant,
+/// tasks and held-out set the arm's scene gives now (a model file by its content): checked
+/// before a learner is run, so that a bench never runs for hours to be refused at its
+/// scorecard.
 void CheckBaselinesStored(const BenchProtocol& protocol);
+
+/// The bootstrap of arm k of a protocol draws with this seed + k (a scorecard, the table of
+/// the baselines).
+inline constexpr std::uint64_t kBenchBootstrapSeed = 20211206;
 
 /// The scorecard of a bench folder whose cells are done: scorecard.md (returned), .csv and
 /// its plots in out_dir. Throws std::invalid_argument naming a stored baseline that is
 /// missing, of another protocol version or checksum, or of another plant or held-out set.
 std::string WriteScorecard(const BenchFolder& folder, const std::string& out_dir);
+
+/// The stored baselines' table (CheckBaselinesStored first; nothing is run): each baseline's
+/// R within every budget of the protocol and R_J, and its fraction of the per-task ceiling,
+/// with intervals, into out_dir/baselines.md (returned) and baselines.csv.
+std::string WriteBaselinesTable(const BenchProtocol& protocol, const std::string& out_dir);
 
 }  // namespace taskff

@@ -10,6 +10,7 @@
 #include "src/experiments/comparison.h"
 #include "src/experiments/comparison_stats.h"
 #include "src/experiments/run_folder.h"
+#include "src/experiments/scene.h"
 #include "src/experiments/sweep.h"
 #include "src/io/csv.h"
 #include "src/io/files.h"
@@ -22,8 +23,6 @@ namespace taskff {
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr std::uint64_t kBootstrapSeed = 20211206;  // arm k draws with this + k
 
 // One arm's runs: [learner][seed], the scored learner first, then the baselines.
 struct ArmRuns {
@@ -82,7 +81,27 @@ Json CheckedBaselineJson(const BenchProtocol& p, const BenchArm& arm) {
 }
 
 void CheckBaselinesStored(const BenchProtocol& p) {
-  for (const BenchArm& arm : p.arms) CheckedBaselineJson(p, arm);
+  for (const BenchArm& arm : p.arms) {
+    CheckedBaselineJson(p, arm);
+    // The arm as its scene gives it now against the first baseline's first seed (the seed
+    // apart: each cell has its own).
+    const Scene scene = LoadScene(arm.scene, BenchSettings(p, arm, arm.baselines));
+    const Json now = {{"plant", scene.json.value("plant", Json())},
+                      {"plant_parameters", MakePlant(scene.plant, 0)->parameters()},
+                      {"tasks", scene.json.value("tasks", Json())},
+                      {"heldout", scene.json.value("heldout", Json())}};
+    const std::string cell =
+        p.BaselinesDir() + "/" + arm.name + "/" +
+        CompareRunName(arm.baselines.at(0).at("label").get<std::string>(), p.seeds.at(0));
+    Json stored = Identity(LoadRunResult(cell));
+    stored.erase("seed");
+    const std::string d = FirstDifference(now, stored);
+    if (!d.empty())
+      throw std::invalid_argument("bench: arm '" + arm.name + "': the stored baselines (" + cell +
+                                  ") are not on the arm's plant and tasks as its scene gives " +
+                                  "them now: " + d +
+                                  ": make them again (tools/bench_baselines.sh " + p.name + ")");
+  }
 }
 
 namespace {
@@ -144,8 +163,6 @@ std::string Verdict(const Estimate& ratio) {
 
 std::string ScoreCell(const Estimate& e) { return IntervalCell(e, 3); }
 
-std::string ScoreField(double x) { return std::isnan(x) ? "" : FormatDouble(x); }
-
 // One arm's part of the scorecard: its table (returned), its CSV rows, its profile plot and
 // the fraction of the ceiling within each budget on every resample (into fractions[b]).
 std::string ArmSection(const BenchProtocol& p, const BenchArm& arm, std::size_t index,
@@ -157,7 +174,7 @@ std::string ArmSection(const BenchProtocol& p, const BenchArm& arm, std::size_t 
     runs.emplace_back();
     for (const RunResult& r : l) runs.back().push_back(&r);
   }
-  const ComparisonStats stats(runs, a.labels, a.oracle, 0, 2000, kBootstrapSeed + index);
+  const ComparisonStats stats(runs, a.labels, a.oracle, 0, 2000, kBenchBootstrapSeed + index);
   std::ostringstream md;
   md << "\n### " << arm.name << "\n\n| at | R [95 %] | of the ceiling [95 %] |";
   for (std::size_t k = 1; k < a.labels.size(); ++k) md << " ÷ " << a.labels[k] << " |";
@@ -183,18 +200,20 @@ std::string ArmSection(const BenchProtocol& p, const BenchArm& arm, std::size_t 
                                     : stats.RatioDistributionWithin(0, a.ceiling, budget));
       (*points)[b].push_back(fraction.value);
     }
-    csv->Row({"score", arm.name, at, a.labels[0], ScoreField(r.value), ScoreField(r.lo),
-              ScoreField(r.hi), ScoreField(fraction.value), ScoreField(fraction.lo),
-              ScoreField(fraction.hi), "", "", "", "", r.note});
+    csv->Row({"score", arm.name, at, a.labels[0], FormatDoubleOrEmpty(r.value),
+              FormatDoubleOrEmpty(r.lo), FormatDoubleOrEmpty(r.hi),
+              FormatDoubleOrEmpty(fraction.value), FormatDoubleOrEmpty(fraction.lo),
+              FormatDoubleOrEmpty(fraction.hi), "", "", "", "", r.note});
     md << "| " << at << " | " << ScoreCell(r) << " | " << ScoreCell(fraction) << " |";
     for (std::size_t k = 1; k < a.labels.size(); ++k) {
       const Estimate ratio = refined ? stats.RefinedRatio(0, static_cast<std::size_t>(p.refine), k)
                                      : stats.RatioWithin(0, k, budget);
       const Estimate pi =
           refined ? Estimate{NAN, NAN, NAN, ""} : stats.ImprovementWithin(0, k, budget);
-      csv->Row({"pair", arm.name, at, a.labels[k], ScoreField(ratio.value), ScoreField(ratio.lo),
-                ScoreField(ratio.hi), "", "", "", ScoreField(pi.value), ScoreField(pi.lo),
-                ScoreField(pi.hi), Verdict(ratio), ratio.note});
+      csv->Row({"pair", arm.name, at, a.labels[k], FormatDoubleOrEmpty(ratio.value),
+                FormatDoubleOrEmpty(ratio.lo), FormatDoubleOrEmpty(ratio.hi), "", "", "",
+                FormatDoubleOrEmpty(pi.value), FormatDoubleOrEmpty(pi.lo),
+                FormatDoubleOrEmpty(pi.hi), Verdict(ratio), ratio.note});
       md << " " << ScoreCell(ratio) << " " << Verdict(ratio) << " |";
     }
     md << "\n";
@@ -247,8 +266,8 @@ std::string Aggregate(const BenchProtocol& p,
       PercentileInterval(&draws, &e.lo, &e.hi);
     }
     const std::string at = FormatCount(p.budgets[b]) + " learning runs";
-    csv->Row({"aggregate", "all", "within " + at, "iqm", "", "", "", ScoreField(e.value),
-              ScoreField(e.lo), ScoreField(e.hi), "", "", "", "", ""});
+    csv->Row({"aggregate", "all", "within " + at, "iqm", "", "", "", FormatDoubleOrEmpty(e.value),
+              FormatDoubleOrEmpty(e.lo), FormatDoubleOrEmpty(e.hi), "", "", "", "", ""});
     md << "| " << at << " | " << ScoreCell(e) << " | " << FormatSignificant(Median(points[b]), 3)
        << " |\n";
   }

@@ -266,11 +266,11 @@ std::vector<std::string> TableColumns(std::size_t refined) {
 }
 
 // Learner l's row of the table in comparison.md, comparison.csv and the JSON table.
-Json WriteTableRow(std::size_t l, const Scene& scene, const std::vector<CompareJob>& all,
+// row: its ComparisonRow.
+Json WriteTableRow(std::size_t l, const Scene& scene, std::vector<double> row,
                    const std::vector<const RunResult*>& runs, const ComparisonStats& stats,
                    std::size_t refined, bool model, std::ostream& md, CsvWriter* csv) {
   const LearnerSpec& spec = scene.compare_learners[l];
-  std::vector<double> row = ComparisonRow(all, l);
   row.insert(row.begin(), static_cast<double>(l));
   const std::vector<double> rj = RefinementMedians(runs);
   const Estimate last = stats.AtCheckpoint(l, runs.front()->checkpoints.size() - 1);
@@ -311,15 +311,19 @@ Json WriteComparisonTable(const std::string& out_dir, const Scene& scene,
   const std::vector<std::vector<const RunResult*>> by_learner = ByLearner(scene, all);
   std::size_t refined = 0;
   for (const auto& runs : by_learner) refined = std::max(refined, RefinementMedians(runs).size());
+  std::vector<std::vector<double>> rows;
   bool model = false;  // a learner of the comparison runs a model: the table shows its cost
-  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l)
-    model = model || ComparisonRow(all, l)[8] > 0;  // (before the index is put first)
+  for (std::size_t l = 0; l < scene.compare_learners.size(); ++l) {
+    rows.push_back(ComparisonRow(all, l));
+    model = model || rows.back()[8] > 0;
+  }
   std::ofstream md(out_dir + "/comparison.md");
   WriteTableHeader(md, scene, stats, refined, model);
   CsvWriter csv(out_dir + "/comparison.csv", TableColumns(refined));
   Json table = Json::array();
   for (std::size_t l = 0; l < scene.compare_learners.size(); ++l)
-    table.push_back(WriteTableRow(l, scene, all, by_learner[l], stats, refined, model, md, &csv));
+    table.push_back(
+        WriteTableRow(l, scene, rows[l], by_learner[l], stats, refined, model, md, &csv));
   csv.Close();
   const std::vector<RunsSeries> series = ComparisonSeries(scene, by_learner, stats);
   md << "\nHeld-out R (median over seeds [95 % interval]) within a budget of learning runs:\n\n"

@@ -35,8 +35,6 @@ std::string Number(double x, int digits) {
   return FormatSignificant(x, digits);
 }
 
-std::string Field(double x) { return std::isnan(x) ? "" : FormatDouble(x); }
-
 }  // namespace
 
 std::string Resolved(const Estimate& ratio) {
@@ -188,8 +186,10 @@ std::string ComparisonStats::WritePairs(const std::string& out_dir,
       const Estimate p = boot_.ProbabilityOfImprovement(cells.first, cells.second);
       const std::string resolved = Resolved(ratio);
       std::string note = ratio.note.empty() ? p.note : ratio.note;
-      csv.Row({labels_[a], labels_[b], where, Field(ratio.value), Field(ratio.lo), Field(ratio.hi),
-               Field(p.value), Field(p.lo), Field(p.hi), resolved, note});
+      csv.Row({labels_[a], labels_[b], where, FormatDoubleOrEmpty(ratio.value),
+               FormatDoubleOrEmpty(ratio.lo), FormatDoubleOrEmpty(ratio.hi),
+               FormatDoubleOrEmpty(p.value), FormatDoubleOrEmpty(p.lo), FormatDoubleOrEmpty(p.hi),
+               resolved, note});
       if (!ratio.has_value() && !p.has_value()) continue;  // neither had spent so little
       const std::string figures =
           (ratio.has_value()

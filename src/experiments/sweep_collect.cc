@@ -8,6 +8,7 @@
 
 #include "src/experiments/comparison.h"
 #include "src/experiments/comparison_stats.h"
+#include "src/experiments/run_folder.h"
 #include "src/experiments/scene.h"
 #include "src/experiments/sweep.h"
 #include "src/io/files.h"

@@ -61,6 +61,8 @@ std::string FormatDouble(double x) {
   return buffer;
 }
 
+std::string FormatDoubleOrEmpty(double x) { return std::isnan(x) ? "" : FormatDouble(x); }
+
 std::string FormatShortest(double x) {
   if (!std::isfinite(x)) return FormatDouble(x);
   char buffer[32];

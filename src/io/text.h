@@ -10,6 +10,8 @@ namespace taskff {
 /// Shortest decimal text that reads back to the same double; non-finite values as
 /// nan, inf, -inf.
 std::string FormatDouble(double x);
+/// FormatDouble, or "" for NaN (a CSV's empty field: no number).
+std::string FormatDoubleOrEmpty(double x);
 /// The shortest text that reads back as x ("0.1", not FormatDouble's "0.10000000000000001"),
 /// for messages; "nan", "inf", "-inf" as FormatDouble.
 std::string FormatShortest(double x);
