@@ -320,7 +320,7 @@ if(TASKFF_BUILD_TESTS)
     taskff_add_tests(plants_tests unit taskff_plants ${files})
     taskff_test_files(files learner zero fixed_interpolation single_task sensitivity adaptive_affine
                       adaptive_affine_illustrative best_fit
-                      ceiling probed_gauss_newton identified_model)
+                      ceiling probed_gauss_newton identified_model model_plans)
     taskff_add_tests(learners_tests unit taskff_learners ${files})
   endif()
   taskff_test_files(files tasks scene experiment report runs_plot)

@@ -132,6 +132,8 @@ struct IdentifiedModel::Config {
       plans.broyden = r->Integer("warm_broyden", plans.broyden, 0, 1000);
     if (r->Raw("warm_window") != nullptr)
       plans.window = r->Integer("warm_window", plans.window, 1, 1000);
+    if (r->Raw("warm_mu") != nullptr)
+      plans.warm_mu = r->Number("warm_mu", 1e-4, "positive", Positive);
   }
 
   static Config Parse(const Json& options, const LearnerContext& context) {

@@ -43,6 +43,7 @@ TaskPlan ModelPlans::PlanFrom(const Plant& model, const Eigen::Ref<const Eigen::
   if (start != nullptr) {
     o.solver.max_iterations = options_.warm_iterations;
     o.broyden_iterations = options_.broyden;
+    if (options_.warm_mu > 0) o.solver.initial_damping = options_.warm_mu;
     r = PlanTask(plant.get(), p, start->u, o, start->g.size() > 0 ? &start->g : nullptr);
   } else {
     r = PlanTask(plant.get(), p, Eigen::VectorXd::Zero(model.nu()), o);

@@ -5,7 +5,9 @@
 //          unit cube) where its U* does better there than U = 0 (two runs tell), its U* and
 //          its Jacobian at U* as the first linearization, then at most warm_iterations
 //          linearizations, `broyden` of them on Broyden's updates from the trial runs
-//          [S 50] before a fresh one; else cold.
+//          [S 50] before a fresh one, from damping warm_mu (a start near U* needs little
+//          of the cold plan's μ₀, which it spends its first linearizations lowering); else
+//          cold.
 // A learner's held-out evaluation asks the same tasks at every checkpoint: a held-out plan
 // starts from the plans made before the model last changed (a set that changes only with the
 // model), so that it is a function of the model and the task alone, and is memoized under
@@ -32,6 +34,7 @@ struct ModelPlanOptions {
   int warm_iterations = 6;  // linearizations from a warm start at most
   int broyden = 4;          // of them on Broyden's updates before a fresh Jacobian
   int window = 40;          // the plans kept for warm starts (the last ones)
+  double warm_mu = 0;       // the warm plan's initial damping μ₀ (0: the cold plan's)
 };
 
 class ModelPlans {

@@ -163,6 +163,17 @@ std::string Verdict(const Estimate& ratio) {
 
 std::string ScoreCell(const Estimate& e) { return IntervalCell(e, 3); }
 
+// The head of an arm's table: a column per baseline's ratio.
+std::string ArmTableHead(const BenchArm& arm, const ArmRuns& a) {
+  std::ostringstream md;
+  md << "\n### " << arm.name << "\n\n| at | R [95 %] | of the ceiling [95 %] |";
+  for (std::size_t k = 1; k < a.labels.size(); ++k) md << " ÷ " << a.labels[k] << " |";
+  md << "\n|---|---|---|";
+  for (std::size_t k = 1; k < a.labels.size(); ++k) md << "---|";
+  md << "\n";
+  return md.str();
+}
+
 // One arm's part of the scorecard: its table (returned), its CSV rows, its profile plot and
 // the fraction of the ceiling within each budget on every resample (into fractions[b]).
 std::string ArmSection(const BenchProtocol& p, const BenchArm& arm, std::size_t index,
@@ -176,11 +187,7 @@ std::string ArmSection(const BenchProtocol& p, const BenchArm& arm, std::size_t 
   }
   const ComparisonStats stats(runs, a.labels, a.oracle, 0, 2000, kBenchBootstrapSeed + index);
   std::ostringstream md;
-  md << "\n### " << arm.name << "\n\n| at | R [95 %] | of the ceiling [95 %] |";
-  for (std::size_t k = 1; k < a.labels.size(); ++k) md << " ÷ " << a.labels[k] << " |";
-  md << "\n|---|---|---|";
-  for (std::size_t k = 1; k < a.labels.size(); ++k) md << "---|";
-  md << "\n";
+  md << ArmTableHead(arm, a);
   for (std::size_t b = 0; b <= p.budgets.size(); ++b) {
     const bool refined = b == p.budgets.size();
     if (refined && p.refine < 2) break;
