@@ -132,6 +132,13 @@ struct IdentifiedModel::Config {
       plans.broyden = r->Integer("warm_broyden", plans.broyden, 0, 1000);
     if (r->Raw("warm_window") != nullptr)
       plans.window = r->Integer("warm_window", plans.window, 1, 1000);
+    if (r->Raw("warm_tangent") != nullptr) plans.tangent = r->Bool("warm_tangent", false);
+    if (r->Raw("warm_heldout") != nullptr) {
+      const std::string from = r->String("warm_heldout", "frozen");
+      if (from != "frozen" && from != "current")
+        r->Fail("warm_heldout", from, "must be frozen or current");
+      plans.heldout_current = from == "current";
+    }
     if (r->Raw("warm_mu") != nullptr)
       plans.warm_mu = r->Number("warm_mu", 1e-4, "positive", Positive);
   }

@@ -37,7 +37,8 @@
 // identify_when (schedule | misfit), misfit_tolerance (identification);
 // residual ({kernel, nodes, width, mu, update, delta, forgetting}: off when absent);
 // rho, mu, max_iterations, fd_step, tolerance, differences (forward | central: the plan's LM
-// Jacobians); warm_start, warm_iterations, warm_broyden, warm_window, warm_mu (the plans' starts);
+// Jacobians); warm_start, warm_iterations, warm_broyden, warm_window, warm_mu, warm_tangent,
+// warm_heldout (frozen | current) (the plans' starts);
 // refine (broyden | ilc), refine_mu.
 #pragma once
 

@@ -1,5 +1,7 @@
 #include "learners/model_plans.h"
 
+#include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -25,18 +27,38 @@ const ModelPlans::Entry* ModelPlans::Nearest(const std::vector<Entry>& entries,
   return best;
 }
 
+Eigen::MatrixXd ModelPlans::Slope(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                                  const TaskPlan& r) const {
+  const Eigen::MatrixXd& g = r.jacobian;
+  Eigen::MatrixXd yp(g.rows(), p.size());
+  for (Eigen::Index a = 0; a < p.size(); ++a) {
+    Eigen::VectorXd q = p;
+    const double h = 1e-5 * range_[a];
+    q[a] += h;
+    const TaskResult run = plant->Run(q, r.u);
+    if (!run.ok()) return {};
+    yp.col(a) = (run.y - r.y) / h;
+  }
+  Eigen::MatrixXd a = g.transpose() * g;
+  a.diagonal().array() += options_.plan.rho;
+  return -a.ldlt().solve(g.transpose() * yp);
+}
+
 TaskPlan ModelPlans::PlanFrom(const Plant& model, const Eigen::Ref<const Eigen::VectorXd>& p,
                               const std::vector<Entry>& starts, bool jacobian) const {
   const std::unique_ptr<Plant> plant = model.Clone();
   TaskPlanOptions o = options_.plan;
   o.final_jacobian = jacobian;
   const Entry* start = options_.warm ? Nearest(starts, p) : nullptr;
+  Eigen::VectorXd u0;
   if (start != nullptr) {  // a neighbour's plan worse than none here: none (a run to tell)
+    u0 = start->u;
+    if (start->dudp.size() > 0) u0 += start->dudp * (p - start->p);
     const TaskResult at_zero = plant->Run(p, Eigen::VectorXd::Zero(model.nu()));
-    const TaskResult at_start = plant->Run(p, start->u);
+    const TaskResult at_start = plant->Run(p, u0);
     const double zero_cost = at_zero.ok() ? at_zero.y.squaredNorm() : INFINITY;
     const double start_cost =
-        at_start.ok() ? at_start.y.squaredNorm() + o.rho * start->u.squaredNorm() : INFINITY;
+        at_start.ok() ? at_start.y.squaredNorm() + o.rho * u0.squaredNorm() : INFINITY;
     if (!(start_cost < zero_cost)) start = nullptr;
   }
   TaskPlan r;
@@ -44,7 +66,7 @@ TaskPlan ModelPlans::PlanFrom(const Plant& model, const Eigen::Ref<const Eigen::
     o.solver.max_iterations = options_.warm_iterations;
     o.broyden_iterations = options_.broyden;
     if (options_.warm_mu > 0) o.solver.initial_damping = options_.warm_mu;
-    r = PlanTask(plant.get(), p, start->u, o, start->g.size() > 0 ? &start->g : nullptr);
+    r = PlanTask(plant.get(), p, u0, o, start->g.size() > 0 ? &start->g : nullptr);
   } else {
     r = PlanTask(plant.get(), p, Eigen::VectorXd::Zero(model.nu()), o);
   }
@@ -56,15 +78,21 @@ TaskPlan ModelPlans::Propose(const Plant& model, const Eigen::Ref<const Eigen::V
                              bool jacobian) {
   TaskPlan r = PlanFrom(model, p, recent_, jacobian || options_.warm);
   if (options_.warm && r.status != LmStatus::kFailed) {
-    recent_.push_back({p, r.u, r.jacobian});
+    Eigen::MatrixXd dudp;
+    if (options_.tangent) dudp = Slope(model.Clone().get(), p, r);
+    recent_.push_back({p, r.u, r.jacobian, dudp});
     if (static_cast<int>(recent_.size()) > options_.window) recent_.erase(recent_.begin());
+    if (options_.heldout_current && static_cast<int>(current_.size()) < options_.window)
+      current_.push_back(recent_.back());
   }
   return r;
 }
 
 Eigen::VectorXd ModelPlans::Predict(const Plant& model, const std::string& model_key,
                                     const Eigen::Ref<const Eigen::VectorXd>& p) const {
-  const std::string version = model_key + "#" + std::to_string(changes_);
+  const bool current = !current_.empty();
+  const std::string version = model_key + "#" + std::to_string(changes_) +
+                              (current ? "#" + std::to_string(current_.size()) : "");
   std::string task;
   for (Eigen::Index a = 0; a < p.size(); ++a) task += FormatDouble(p[a]) + ",";
   {
@@ -75,7 +103,7 @@ Eigen::VectorXd ModelPlans::Predict(const Plant& model, const std::string& model
       if (it != m->second.end()) return it->second;
     }
   }
-  Eigen::VectorXd u = PlanFrom(model, p, frozen_, false).u;
+  Eigen::VectorXd u = PlanFrom(model, p, current ? current_ : frozen_, false).u;
   std::lock_guard<std::mutex> lock(memo_->mutex);
   if (memo_->plans.count(version) == 0) {  // a model's plans: the last few models' kept
     memo_->order.push_back(version);
@@ -91,16 +119,19 @@ Eigen::VectorXd ModelPlans::Predict(const Plant& model, const std::string& model
 void ModelPlans::ModelChanged() {
   frozen_ = recent_;
   ++changes_;
+  current_.clear();
 }
 
 namespace {
 
 Json EntriesToJson(const std::vector<ModelPlans::Entry>& entries) {
   Json list = Json::array();
-  for (const ModelPlans::Entry& e : entries)
+  for (const ModelPlans::Entry& e : entries) {
     list.push_back({{"p", MatrixToJson(e.p, "p")},
                     {"u", MatrixToJson(e.u, "u")},
                     {"g", MatrixToJson(e.g, "g")}});
+    if (e.dudp.size() > 0) list.back()["dudp"] = MatrixToJson(e.dudp, "dudp");
+  }
   return list;
 }
 
@@ -113,7 +144,9 @@ std::vector<ModelPlans::Entry> EntriesFromJson(const Json& list, int np, int nu,
   for (const Json& e : list) {
     entries.push_back({MatrixFromJson(e.at("p"), what + " p", np, 1),
                        MatrixFromJson(e.at("u"), what + " u", nu, 1),
-                       MatrixFromJson(e.at("g"), what + " g", ny, nu)});
+                       MatrixFromJson(e.at("g"), what + " g", ny, nu),
+                       e.contains("dudp") ? MatrixFromJson(e.at("dudp"), what + " dudp", nu, np)
+                                          : Eigen::MatrixXd()});
   }
   return entries;
 }
@@ -123,7 +156,8 @@ std::vector<ModelPlans::Entry> EntriesFromJson(const Json& list, int np, int nu,
 Json ModelPlans::ToJson() const {
   return Json{{"recent", EntriesToJson(recent_)},
               {"frozen", EntriesToJson(frozen_)},
-              {"changes", changes_}};
+              {"changes", changes_},
+              {"current", EntriesToJson(current_)}};
 }
 
 void ModelPlans::FromJson(const Json& state, int np, int nu, int ny, const std::string& what) {
@@ -134,9 +168,14 @@ void ModelPlans::FromJson(const Json& state, int np, int nu, int ny, const std::
       EntriesFromJson(state.at("frozen"), np, nu, ny, most, what + "frozen");
   const long changes =
       IntegerIn(state.at("changes"), what + "changes", 0, std::numeric_limits<long>::max());
+  std::vector<Entry> current =
+      state.contains("current")
+          ? EntriesFromJson(state.at("current"), np, nu, ny, most, what + "current")
+          : std::vector<Entry>();
   recent_ = std::move(recent);
   frozen_ = std::move(frozen);
   changes_ = changes;
+  current_ = std::move(current);
   memo_ = std::make_shared<Memo>();  // another state: none of the plans memoized is its
 }
 

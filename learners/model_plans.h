@@ -7,12 +7,19 @@
 //          linearizations, `broyden` of them on Broyden's updates from the trial runs
 //          [S 50] before a fresh one, from damping warm_mu (a start near U* needs little
 //          of the cold plan's μ₀, which it spends its first linearizations lowering); else
-//          cold.
+//          cold. With `tangent`, the start is the neighbour's optimum carried to p to first
+//          order, U*(p_n) + (∂U*/∂p)(p − p_n), with the implicit function theorem's slope at
+//          the Gauss–Newton level: GᵀY + ρU = 0 at U*, so
+//            ∂U*/∂p = −(GᵀG + ρI)⁻¹ Gᵀ ∂Y/∂p   (∂Y/∂p at U* by forward differences: NP runs
+//          when a plan is kept).
 // A learner's held-out evaluation asks the same tasks at every checkpoint: a held-out plan
 // starts from the plans made before the model last changed (a set that changes only with the
 // model), so that it is a function of the model and the task alone, and is memoized under
-// them — asked again while the model has not changed, it costs nothing. The memo is shared
-// by the learner and its frozen copies (thread-safe); it holds results, never state.
+// them — asked again while the model has not changed, it costs nothing. With
+// `heldout_current`, a held-out plan starts instead from the first `window` online plans made
+// on the current model (the plans before it, made on other models, start it badly), once
+// there is one: a set that grows until it has `window`, so the memo's key holds its size. The memo
+// is shared by the learner and its frozen copies (thread-safe); it holds results, never state.
 #pragma once
 
 #include <Eigen/Core>
@@ -29,20 +36,23 @@
 namespace taskff {
 
 struct ModelPlanOptions {
-  TaskPlanOptions plan;     // the cold plan's (from U = 0)
-  bool warm = false;        // warm starts (else every plan cold)
-  int warm_iterations = 6;  // linearizations from a warm start at most
-  int broyden = 4;          // of them on Broyden's updates before a fresh Jacobian
-  int window = 40;          // the plans kept for warm starts (the last ones)
-  double warm_mu = 0;       // the warm plan's initial damping μ₀ (0: the cold plan's)
+  TaskPlanOptions plan;          // the cold plan's (from U = 0)
+  bool warm = false;             // warm starts (else every plan cold)
+  int warm_iterations = 6;       // linearizations from a warm start at most
+  int broyden = 4;               // of them on Broyden's updates before a fresh Jacobian
+  int window = 40;               // the plans kept for warm starts (the last ones)
+  double warm_mu = 0;            // the warm plan's initial damping μ₀ (0: the cold plan's)
+  bool tangent = false;          // starts carried to p by the neighbour's ∂U*/∂p
+  bool heldout_current = false;  // held-out plans from the online plans on the current model
 };
 
 class ModelPlans {
  public:
-  /// A plan made: its task, its U* and the Jacobian at it (NY × NU).
+  /// A plan made: its task, its U*, the Jacobian at it (NY × NU) and, with `tangent`,
+  /// ∂U*/∂p (NU × NP; else empty).
   struct Entry {
     Eigen::VectorXd p, u;
-    Eigen::MatrixXd g;
+    Eigen::MatrixXd g, dudp;
   };
 
   ModelPlans(const ModelPlanOptions& options, const TaskBox& box);
@@ -69,6 +79,9 @@ class ModelPlans {
                     const std::vector<Entry>& starts, bool jacobian) const;
   const Entry* Nearest(const std::vector<Entry>& entries,
                        const Eigen::Ref<const Eigen::VectorXd>& p) const;
+  // ∂U*/∂p of plan r of task p (NP runs of `plant`); empty if a perturbed run fails.
+  Eigen::MatrixXd Slope(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                        const TaskPlan& r) const;
 
   // The held-out plans by the model's key (the last few models) and by task.
   struct Memo {
@@ -83,6 +96,7 @@ class ModelPlans {
   std::vector<Entry> recent_;      // the last `window` online plans
   std::vector<Entry> frozen_;      // recent_ when the model last changed: held-out starts
   long changes_ = 0;               // how often it changed (in the memo's key)
+  std::vector<Entry> current_;     // the first `window` online plans on the current model
   std::shared_ptr<Memo> memo_ = std::make_shared<Memo>();
 };
 

@@ -2,11 +2,15 @@
 // optimum reaches the cold plan's cost at a fraction of its model runs once it starts with
 // little damping (warm_mu) and fresh Jacobians; from the cold plan's μ₀ it spends its few
 // linearizations lowering the damping and stops short (here 46 % above the optimum's cost).
+// Carried to the task by the neighbour's ∂U*/∂p (tangent), a start further away is better
+// than none where the neighbour's own U* is worse than U = 0. Held-out plans start from the
+// plans on the current model (heldout_current), and a copy plans them the same.
 #include "learners/model_plans.h"
 
 #include <gtest/gtest.h>
 
 #include "src/plants/arm_plant.h"
+#include "src/plants/counting_plant.h"
 
 namespace taskff {
 namespace model_plans_test {
@@ -47,6 +51,62 @@ TEST(ModelPlans, AWarmPlanWithLittleDampingReachesTheColdPlansCostForFewerRuns) 
   EXPECT_LT(cost[0], 1.05 * reference.cost) << "cold " << reference.cost;
   EXPECT_LT(runs[0], reference.evaluations / 2) << "cold " << reference.evaluations;
   EXPECT_GT(cost[1], 1.2 * cost[0]) << "the cold plan's μ₀ from a warm start";
+}
+
+TEST(ModelPlans, ATangentStartReachesTheOptimumWhereTheNeighboursOwnIsWorseThanNone) {
+  const ArmPlant arm;
+  const TaskBox& box = arm.task_box();
+  const Eigen::VectorXd p0 = box.lower() + 0.4 * (box.upper() - box.lower());
+  Eigen::VectorXd step = 0.1 * (box.upper() - box.lower());
+  for (Eigen::Index a = 1; a < step.size(); a += 2) step[a] = -step[a];
+  const Eigen::VectorXd p1 = p0 + step;  // 0.1 of the box along each axis
+  ModelPlans cold(Options(false, 0), box);
+  const TaskPlan reference = cold.Propose(arm, p1, false);
+  double cost[2];
+  int runs[2];
+  for (int k = 0; k < 2; ++k) {
+    ModelPlanOptions o = Options(true, 1e-8);
+    o.warm_iterations = 3;
+    o.tangent = k == 0;
+    ModelPlans warm(o, box);
+    warm.Propose(arm, p0, true);
+    const TaskPlan r = warm.Propose(arm, p1, false);
+    cost[k] = r.cost;
+    runs[k] = r.evaluations;
+  }
+  EXPECT_LT(cost[0], 1.01 * reference.cost);  // tangent: three linearizations
+  EXPECT_LT(runs[0], reference.evaluations / 3) << reference.evaluations;
+  EXPECT_GE(runs[1], reference.evaluations) << "without it: p0's U* worse than none, cold";
+}
+
+TEST(ModelPlans, HeldOutPlansStartFromThePlansOnTheCurrentModelAndACopyPlansThemTheSame) {
+  const ArmPlant arm;
+  const TaskBox& box = arm.task_box();
+  auto counter = std::make_shared<RunCounter>();
+  const CountingPlant model(arm.Clone(), counter);
+  ModelPlanOptions o = Options(true, 1e-8);
+  o.tangent = true;
+  o.heldout_current = true;
+  ModelPlans plans(o, box);
+  const Eigen::VectorXd p0 = box.lower() + 0.4 * (box.upper() - box.lower());
+  const Eigen::VectorXd p1 = p0 + 0.03 * (box.upper() - box.lower());
+  plans.ModelChanged();  // a new model: no plan on it yet, none before it
+  long before = counter->value();
+  const Eigen::VectorXd from_frozen = plans.Predict(model, "m", p1);
+  const long frozen_runs = counter->value() - before;  // cold
+  plans.Propose(model, p0, true);                      // on the current model
+  const ModelPlans copy = plans;                       // as a held-out worker's frozen learner
+  before = counter->value();
+  const Eigen::VectorXd u = copy.Predict(model, "m", p1);
+  const long current_runs = counter->value() - before;
+  EXPECT_LT(current_runs, frozen_runs / 2) << frozen_runs;  // a start on this model: near
+  before = counter->value();
+  EXPECT_EQ(plans.Predict(model, "m", p1), u);  // memoized under the same set: no runs
+  EXPECT_EQ(counter->value(), before);
+  ModelPlans other(o, box);  // the same plans by another route: the same held-out plan
+  other.FromJson(plans.ToJson(), arm.np(), arm.nu(), arm.ny(), "state ");
+  EXPECT_EQ(other.Predict(model, "m", p1), u);
+  EXPECT_NE(from_frozen, u);  // the memo keeps the set a plan started from
 }
 
 }  // namespace

@@ -163,11 +163,12 @@ TEST(Resume, AProbingRunKilledAmidItsProbesResumesToIdenticalFiles) {
 }
 
 TEST(Resume, AnIdentifyingLearnerResumesToIdenticalFiles) {
-  // Its runs kept, its values and the schedule of its identifications are in the state
-  // (short plans and identifications: the test is of the state, not of the plans).
+  // Its runs kept, its values, the schedule of its identifications and the plans its warm
+  // starts begin from are in the state (short plans and identifications: the test is of the
+  // state, not of the plans).
   KillAndResume("identified",
-                {"learner.options.max_iterations=1", "learner.options.window=3",
-                 "learner.options.identify=[\"stiffness\"]",
+                {"learner.options.max_iterations=1", "learner.options.warm_iterations=1",
+                 "learner.options.window=3", "learner.options.identify=[\"stiffness\"]",
                  "learner.options.identify_iterations=3", "heldout.refine=2"},
                 "fig5_identified");
 }

@@ -160,21 +160,32 @@ void BM_PlantRun(benchmark::State& state) {
 }
 BENCHMARK(BM_PlantRun)->Unit(benchmark::kMillisecond);
 
-taskff::ModelPlanOptions PlanOptions(bool warm) {
+// 0 cold, 1 warm (the learner's warm defaults), 2 warm as scenes/fig5_identified.json plans:
+// carried by the neighbour's ∂U*/∂p, 8 fresh linearizations from damping 1e-8, forward
+// differences.
+taskff::ModelPlanOptions PlanOptions(int kind) {
   taskff::ModelPlanOptions o;
   o.plan.rho = 3e-9;
   o.plan.solver.max_iterations = 20;
   o.plan.solver.cost_tolerance = 1e-9;
-  o.warm = warm;
+  o.warm = kind > 0;
+  if (kind == 2) {
+    o.plan.differences = taskff::Differences::kForward;
+    o.tangent = true;
+    o.warm_mu = 1e-8;
+    o.warm_iterations = 8;
+    o.broyden = 0;
+  }
   return o;
 }
 
-// state.range(0): 0 cold, 1 warm (from a plan made before, 0.05 rad away in every axis).
+// state.range(0): PlanOptions' kind; warm from a plan made before, 0.05 rad away in every
+// axis.
 void BM_ModelPlan(benchmark::State& state) {
   const taskff::ArmPlant model;
   const Eigen::VectorXd p = model.TestMotion();
-  const bool warm = state.range(0) == 1;
-  taskff::ModelPlans seeded(PlanOptions(warm), model.task_box());
+  const bool warm = state.range(0) > 0;
+  taskff::ModelPlans seeded(PlanOptions(static_cast<int>(state.range(0))), model.task_box());
   if (warm) seeded.Propose(model, p + Eigen::VectorXd::Constant(p.size(), 0.05), false);
   double runs = 0, count = 0;
   for (auto _ : state) {
@@ -185,7 +196,7 @@ void BM_ModelPlan(benchmark::State& state) {
   }
   state.counters["model_runs"] = runs / count;
 }
-BENCHMARK(BM_ModelPlan)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ModelPlan)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 long AllocationsIn100Tasks(const taskff::Json& options) {
   ArmSized s(options);
@@ -242,14 +253,17 @@ int main(int argc, char** argv) {
   }
   const double cold = reporter.time("BM_ModelPlan/0") * ms;
   const double warm = reporter.time("BM_ModelPlan/1") * ms;
+  const double tangent = reporter.time("BM_ModelPlan/2") * ms;
   if (plant > 0 && cold > 0) {
     std::printf(
         "a task's plan on the papers' arm model (identified_model's defaults), against one arm\n"
         "run:\n"
         "  cold, from U = 0:                               %.1f ms, %.0f arm runs' time\n"
         "  warm, from a plan 0.05 rad away:                %.1f ms, %.0f arm runs' time "
+        "(target <= 100 ms)\n"
+        "  the same, as fig5_identified plans (tangent):   %.1f ms, %.0f arm runs' time "
         "(target <= 100 ms)\n",
-        cold / ms, cold / plant, warm / ms, warm / plant);
+        cold / ms, cold / plant, warm / ms, warm / plant, tangent / ms, tangent / plant);
   }
   benchmark::Shutdown();
   return 0;

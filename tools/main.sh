@@ -8,9 +8,12 @@
 #   probed Gauss–Newton        scenes/fig5_probe.json  (the same network, 230 tasks of 13
 #                              runs each: 12 probes measure every task's Jacobian)
 #                              -> out/fig5/probed/
-# (the first two one per core, then the third on both), then `taskff report`: one table
-# (R at every checkpoint, the learning runs spent, R within budgets of runs, the probed
-# learner's refinement R_j), R against the learning runs (runs_plot.png), the learning
+#   identify, then invert      scenes/fig5_identified.json  (a wrong model of the arm,
+#                              identified from its runs, every task planned on it: 50 tasks)
+#                              -> out/fig5/identified/
+# (the first two one per core, then the third and the fourth on both), then `taskff report`:
+# one table (R at every checkpoint, the learning runs spent, R within budgets of runs, the
+# refinement R_j), R against the learning runs (runs_plot.png), the learning
 # curves, the test motion with zero and each learner's feedforward, a motion strip and a
 # video (out/fig5/report/test_motion.mp4, where ffmpeg is installed), into out/fig5/report/
 # (a writer never writes into a folder of its inputs).
@@ -36,7 +39,9 @@ if [ "$status" != 0 ]; then
   exit "$status"
 fi
 ./build/taskff run scenes/fig5_probe.json --out out/fig5/probed --threads 2 "$@"
-echo "== the three runs done in $((SECONDS - start)) s =="
+./build/taskff run scenes/fig5_identified.json --out out/fig5/identified --threads 2 "$@"
+echo "== the four runs done in $((SECONDS - start)) s =="
 ./build/taskff report --out out/fig5/report --video out/fig5/report/test_motion.mp4 \
-  papers=out/fig5/papers least_squares=out/fig5/least_squares probed=out/fig5/probed
+  papers=out/fig5/papers least_squares=out/fig5/least_squares probed=out/fig5/probed \
+  identified=out/fig5/identified
 echo "== the Python package is built: python3 -m taskff run SCENE (docs/python.md) =="
