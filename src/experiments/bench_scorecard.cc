@@ -33,13 +33,19 @@ struct ArmRuns {
   std::size_t ceiling = 0;  // the index of the per-task ceiling (0: none)
 };
 
+// A scene's plant section as a run's identity holds it: without the model file's path (the
+// folder of a clone), whose content plant_parameters holds (its model_fnv1a64).
+Json PlantSection(Json plant) {
+  if (plant.is_object()) plant.erase("model_path");
+  return plant;
+}
+
 // What must be the same for a run to be paired with a baseline's: the plant it ran, its
 // task sequence, its held-out set and its seed.
 Json Identity(const RunResult& r) {
   const Json& s = r.summary;
   const Json scene = s.value("scene", Json::object());
-  return {{"plant", scene.value("plant", Json())},  // as the scene gives it (a model file by its
-                                                    // content: plant_parameters)
+  return {{"plant", PlantSection(scene.value("plant", Json()))},
           {"plant_parameters", s.value("plant_parameters", Json())},
           {"tasks", scene.value("tasks", Json())},
           {"heldout", scene.value("heldout", Json())},
@@ -86,7 +92,7 @@ void CheckBaselinesStored(const BenchProtocol& p) {
     // The arm as its scene gives it now against the first baseline's first seed (the seed
     // apart: each cell has its own).
     const Scene scene = LoadScene(arm.scene, BenchSettings(p, arm, arm.baselines));
-    const Json now = {{"plant", scene.json.value("plant", Json())},
+    const Json now = {{"plant", PlantSection(scene.json.value("plant", Json()))},
                       {"plant_parameters", MakePlant(scene.plant, 0)->parameters()},
                       {"tasks", scene.json.value("tasks", Json())},
                       {"heldout", scene.json.value("heldout", Json())}};

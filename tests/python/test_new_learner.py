@@ -66,15 +66,17 @@ def test_writes_the_pair_the_test_the_registry_line_and_the_cmake_entries(tmp_pa
     assert lines[j + 1].strip() == "};"
     # CMakeLists.txt: the source among the learners' sources, the stem in their test list.
     removed, cmake = changes(before["CMakeLists.txt"], after["CMakeLists.txt"])
-    assert removed == ["                      ceiling probed_gauss_newton identified_model)"]
+    assert removed == [
+        "                      ceiling probed_gauss_newton identified_model model_plans)"]
     assert cmake == ["  learners/friction_aware.cc",
-                     "                      ceiling probed_gauss_newton identified_model friction_aware)"]
+                     "                      ceiling probed_gauss_newton identified_model model_plans "
+                     "friction_aware)"]
     text = after["CMakeLists.txt"]
     library = text[text.index("add_library(taskff_learners"):]
     assert "  learners/friction_aware.cc\n" in library[:library.index(")")]
     tests = text[:text.index("taskff_add_tests(learners_tests ")]
     assert tests[tests.rindex("taskff_test_files(files "):].rstrip().endswith(
-        "identified_model friction_aware)")
+        "identified_model model_plans friction_aware)")
 
 
 @pytest.mark.parametrize("name", ["MyLearner", "my-learner", "1st", "_x", "x__y", "a" * 41, "",
