@@ -6,6 +6,7 @@ is newer than the built extension, or a Python file differs from its copy: then 
 says what to run, by name. The check reads file times and a dozen small files (milliseconds).
 """
 
+import importlib
 import os
 import pathlib
 from typing import Optional
@@ -35,8 +36,8 @@ def stale_source(package: pathlib.Path, source_dir: pathlib.Path) -> Optional[pa
 
 def note_if_stale(package: pathlib.Path) -> Optional[str]:
     """The note for a stale build tree's package (None for a current or installed one)."""
-    try:
-        from . import _build_tree  # type: ignore[attr-defined]
+    try:  # (by name: mypy may or may not see the file, as a user's site names a build tree)
+        _build_tree = importlib.import_module("._build_tree", __package__)
     except ImportError:
         return None
     source = stale_source(package, pathlib.Path(_build_tree.SOURCE_DIR))
