@@ -64,6 +64,23 @@ TEST(Identification, RecoversTheParametersOfAPerturbedArmFromItsRuns) {
     EXPECT_LT((identified->Run(r.p, r.u).y - r.y).norm(), 1e-5 * r.y.norm());
 }
 
+// A value at its upper bound (a delay's, 0.1 s) is differenced backward: the forward point
+// is no arm, and the fit went on from there (it stopped, its Jacobian not a number, before).
+TEST(Identification, AValueAtItsUpperBoundIsDifferencedBackward) {
+  ArmOptions truth;
+  truth.physical[ArmValue::kDelay] = {0.08};
+  ArmPlant arm(truth);
+  ArmOptions at_bound;
+  at_bound.physical[ArmValue::kDelay] = {ArmOptions::kMaxDelay};
+  const ArmPlant model(at_bound);
+  IdentificationOptions o;
+  o.parameters = {"delay"};
+  const Identification id =
+      Identify(model, StartValues(model, o.parameters), RandomRuns(&arm, 4, 11), o);
+  EXPECT_NE(id.stopped_by, "no_linearization") << id.ToJson();
+  EXPECT_NEAR(id.value[0], 0.08, 1e-4) << id.ToJson();
+}
+
 TEST(Identification, RefusesWhatItCannotIdentifyNamingIt) {
   const ArmPlant model;
   EXPECT_EQ(ErrorOf([&] { StartValues(model, {"stiffnes"}); }),

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
 #include <deque>
 
 #include "tests/test_util.h"
@@ -20,7 +21,9 @@ class Scripted final : public LeastSquaresProblem {
  public:
   Scripted(std::deque<double> trials, double ratio = 1.0)
       : trials_(std::move(trials)), ratio_(ratio) {}
-  double Linearize() override { return gradient_ /= 2; }
+  double Linearize() override {
+    return ++linearizations == fail_linearization_at ? std::nan("") : gradient_ /= 2;
+  }
   bool SolveDamped(double mu) override {
     mus.push_back(mu);
     return true;
@@ -37,6 +40,7 @@ class Scripted final : public LeastSquaresProblem {
   std::vector<double> mus;
   int accepted = 0;
   double step = 1.0;
+  int linearizations = 0, fail_linearization_at = 0;
 
  private:
   std::deque<double> trials_;
@@ -130,6 +134,15 @@ TEST(LevenbergMarquardt, EveryStatus) {
   {  // a start that cannot be evaluated
     Scripted p({});
     EXPECT_EQ(MinimizeLeastSquares(&p, INFINITY, o).status, LmStatus::kFailed);
+  }
+  {  // a linearization that fails (a perturbed run diverged): no solve of a model it lacks
+    Scripted p({9, 8});
+    p.fail_linearization_at = 2;
+    const auto s = MinimizeLeastSquares(&p, 10, o);
+    EXPECT_EQ(s.status, LmStatus::kNoLinearization);
+    EXPECT_EQ(p.mus.size(), 1u);  // the first linearization's solve only
+    EXPECT_EQ(s.cost.back(), 9);  // at the last accepted point
+    EXPECT_STREQ(ToString(s.status), "no_linearization");
   }
   o.max_attempts = 0;
   Scripted p({});

@@ -74,6 +74,10 @@ LevenbergMarquardtSummary MinimizeLeastSquares(LeastSquaresProblem* problem, dou
     }
     summary.iterations = iteration;
     summary.gradient.push_back(problem->Linearize());
+    if (!std::isfinite(summary.gradient.back())) {  // no model to solve: where it is
+      summary.status = LmStatus::kNoLinearization;
+      break;
+    }
     if (o.gradient_tolerance > 0 &&
         summary.gradient.back() <= o.gradient_tolerance * summary.gradient.front()) {
       summary.status = LmStatus::kGradientConverged;

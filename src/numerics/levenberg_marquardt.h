@@ -6,7 +6,8 @@
 // The problem owns its model and its linear algebra (a dense NU × NU system for one task,
 // the certainty-equivalent solve over many for best_fit); the solver owns the iteration:
 //   cost c₀ given; for each iteration (one linearization, e.g. fresh Jacobians):
-//     g = Linearize();  stop if g ≤ gradient_tolerance · g₀
+//     g = Linearize();  stop if g ≤ gradient_tolerance · g₀, or (kNoLinearization) if g is
+//     not a number (a perturbed evaluation failed: the problem's model is not usable there)
 //     for at most max_attempts damped solves, μ from the damping rule:
 //       a trial point from the damped model (μ); accepted if its true cost c < the cost,
 //       else μ grows and the model is solved again
@@ -56,11 +57,16 @@ enum class LmStatus {
   kNoDescent,          // no damping of max_attempts gave a lower cost
   kMaxIterations,      // max_iterations linearizations, no tolerance met
   kFailed,             // the problem could not be evaluated at the start
+  kNoLinearization,    // a linearization failed (NaN): stopped at the last accepted point
 };
 inline constexpr EnumName<LmStatus> kLmStatusNames[] = {
-    {LmStatus::kCostConverged, "cost"},           {LmStatus::kGradientConverged, "gradient"},
-    {LmStatus::kStepConverged, "step"},           {LmStatus::kNoDescent, "no_descent"},
-    {LmStatus::kMaxIterations, "max_iterations"}, {LmStatus::kFailed, "failed"}};
+    {LmStatus::kCostConverged, "cost"},
+    {LmStatus::kGradientConverged, "gradient"},
+    {LmStatus::kStepConverged, "step"},
+    {LmStatus::kNoDescent, "no_descent"},
+    {LmStatus::kMaxIterations, "max_iterations"},
+    {LmStatus::kFailed, "failed"},
+    {LmStatus::kNoLinearization, "no_linearization"}};
 const char* ToString(LmStatus status);
 
 struct LevenbergMarquardtSummary {

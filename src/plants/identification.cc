@@ -149,9 +149,11 @@ class IdentificationProblem final : public LeastSquaresProblem {
     Eigen::VectorXd rk;
     for (Eigen::Index k = 0; k < n; ++k) {
       Eigen::VectorXd t = theta_;
-      t[k] += o_.fd_step;
+      // Backward at the upper bound, where the forward point is not a parameter of the arm.
+      const double h = theta_[k] + o_.fd_step <= layout_.upper[k] ? o_.fd_step : -o_.fd_step;
+      t[k] += h;
       if (!Residual(t, &rk)) return std::nan("");
-      j_.col(k) = (rk - r_) / o_.fd_step;
+      j_.col(k) = (rk - r_) / h;
     }
     jtj_ = j_.transpose() * j_;
     g_ = j_.transpose() * r_;
