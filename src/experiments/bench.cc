@@ -174,6 +174,15 @@ std::vector<std::string> BenchSettings(const BenchProtocol& p, const BenchArm& a
           "compare.learners=" + learners.dump()};
 }
 
+std::size_t BenchColumns(const BenchProtocol& p) {
+  return p.budgets.size() + (p.refine >= 2 ? 1 : 0);
+}
+
+std::string BenchColumnName(const BenchProtocol& p, std::size_t b) {
+  return b < p.budgets.size() ? "within " + FormatCount(p.budgets[b]) + " learning runs"
+                              : "R_" + std::to_string(p.refine) + " (new tasks)";
+}
+
 Json BenchFolder::ToJson() const {
   return {{"format", kBenchFormat},
           {"version", 1},

@@ -111,6 +111,11 @@ Json CheckedBaselineJson(const BenchProtocol& protocol, const BenchArm& arm);
 /// scorecard.
 void CheckBaselinesStored(const BenchProtocol& protocol);
 
+/// The columns of a protocol's tables: its budgets, then R_J where it refines (refine ≥ 2).
+std::size_t BenchColumns(const BenchProtocol& protocol);
+/// Column b's name: "within 50 learning runs", or "R_3 (new tasks)" past the budgets.
+std::string BenchColumnName(const BenchProtocol& protocol, std::size_t b);
+
 /// The bootstrap of arm k of a protocol draws with this seed + k (a scorecard, the table of
 /// the baselines).
 inline constexpr std::uint64_t kBenchBootstrapSeed = 20211206;

@@ -28,12 +28,6 @@ std::vector<std::vector<RunResult>> StoredRuns(const BenchProtocol& p, const Ben
   return runs;
 }
 
-// "within 50 learning runs" for budget b, "R_3 (new tasks)" past the last.
-std::string AtText(const BenchProtocol& p, std::size_t b) {
-  return b < p.budgets.size() ? "within " + FormatCount(p.budgets[b]) + " learning runs"
-                              : "R_" + std::to_string(p.refine) + " (new tasks)";
-}
-
 // One arm's rows of both tables (R, fraction of the ceiling) and of the CSV.
 void ArmRows(const BenchProtocol& p, std::size_t index, std::ostream& r_md,
              std::ostream& fraction_md, CsvWriter* csv) {
@@ -51,13 +45,11 @@ void ArmRows(const BenchProtocol& p, std::size_t index, std::ostream& r_md,
     if (oracle.back()) ceiling = k;
   }
   const ComparisonStats stats(runs, labels, oracle, 0, 2000, kBenchBootstrapSeed + index);
-  const bool refines = p.refine >= 2;
-  const std::size_t columns = p.budgets.size() + (refines ? 1 : 0);
   const auto j = static_cast<std::size_t>(p.refine);
   for (std::size_t k = 0; k < labels.size(); ++k) {
     r_md << "| " << arm.name << " | " << labels[k] << " |";
     fraction_md << "| " << arm.name << " | " << labels[k] << " |";
-    for (std::size_t b = 0; b < columns; ++b) {
+    for (std::size_t b = 0; b < BenchColumns(p); ++b) {
       const bool refined = b == p.budgets.size();
       const Estimate r = refined ? stats.Refined(k, j) : stats.WithinBudget(k, p.budgets[b]);
       const Estimate fraction = !ceiling  ? Estimate{NAN, NAN, NAN, "no ceiling"}
@@ -65,7 +57,7 @@ void ArmRows(const BenchProtocol& p, std::size_t index, std::ostream& r_md,
                                           : stats.RatioWithin(k, *ceiling, p.budgets[b]);
       r_md << " " << IntervalCell(r) << " |";
       fraction_md << " " << IntervalCell(fraction) << " |";
-      csv->Row({arm.name, labels[k], AtText(p, b), FormatDoubleOrEmpty(r.value),
+      csv->Row({arm.name, labels[k], BenchColumnName(p, b), FormatDoubleOrEmpty(r.value),
                 FormatDoubleOrEmpty(r.lo), FormatDoubleOrEmpty(r.hi),
                 FormatDoubleOrEmpty(fraction.value), FormatDoubleOrEmpty(fraction.lo),
                 FormatDoubleOrEmpty(fraction.hi), r.note});
@@ -81,10 +73,9 @@ std::string WriteBaselinesTable(const BenchProtocol& p, const std::string& out_d
   CheckBaselinesStored(p);
   std::ostringstream head, r_md, fraction_md;
   head << "| arm | learner |";
-  for (std::size_t b = 0; b < p.budgets.size() + (p.refine >= 2 ? 1 : 0); ++b)
-    head << " " << AtText(p, b) << " |";
+  for (std::size_t b = 0; b < BenchColumns(p); ++b) head << " " << BenchColumnName(p, b) << " |";
   head << "\n|---|---|";
-  for (std::size_t b = 0; b < p.budgets.size() + (p.refine >= 2 ? 1 : 0); ++b) head << "---|";
+  for (std::size_t b = 0; b < BenchColumns(p); ++b) head << "---|";
   head << "\n";
   CsvWriter csv(out_dir + "/baselines.csv",
                 {"arm", "learner", "at", "value", "lo", "hi", "fraction_of_ceiling", "fraction_lo",

@@ -194,13 +194,11 @@ std::string ArmSection(const BenchProtocol& p, const BenchArm& arm, std::size_t 
   const ComparisonStats stats(runs, a.labels, a.oracle, 0, 2000, kBenchBootstrapSeed + index);
   std::ostringstream md;
   md << ArmTableHead(arm, a);
-  for (std::size_t b = 0; b <= p.budgets.size(); ++b) {
+  for (std::size_t b = 0; b < BenchColumns(p); ++b) {
     const bool refined = b == p.budgets.size();
-    if (refined && p.refine < 2) break;
     const std::optional<double> budget =
         refined ? std::nullopt : std::optional<double>(p.budgets[b]);
-    const std::string at = refined ? "R_" + std::to_string(p.refine) + " (new tasks)"
-                                   : "within " + FormatCount(p.budgets[b]) + " learning runs";
+    const std::string at = BenchColumnName(p, b);
     const Estimate r = refined ? stats.Refined(0, static_cast<std::size_t>(p.refine))
                                : stats.WithinBudget(0, *budget);
     const Estimate fraction =
