@@ -141,6 +141,9 @@ struct IdentifiedModel::Config {
     }
     if (r->Raw("warm_mu") != nullptr)
       plans.warm_mu = r->Number("warm_mu", 1e-4, "positive", Positive);
+    if (r->Raw("warm_fresh") != nullptr) plans.fresh = r->Bool("warm_fresh", false);
+    if (r->Raw("warm_heldout_iterations") != nullptr)
+      plans.heldout_iterations = r->Integer("warm_heldout_iterations", 0, 1, 1000);
   }
 
   static Config Parse(const Json& options, const LearnerContext& context) {

@@ -38,7 +38,7 @@
 // residual ({kernel, nodes, width, mu, update, delta, forgetting}: off when absent);
 // rho, mu, max_iterations, fd_step, tolerance, differences (forward | central: the plan's LM
 // Jacobians); warm_start, warm_iterations, warm_broyden, warm_window, warm_mu, warm_tangent,
-// warm_heldout (frozen | current) (the plans' starts);
+// warm_heldout (frozen | current), warm_fresh, warm_heldout_iterations (the plans' starts);
 // refine (broyden | ilc), refine_mu.
 #pragma once
 

@@ -45,17 +45,19 @@ Eigen::MatrixXd ModelPlans::Slope(Plant* plant, const Eigen::Ref<const Eigen::Ve
 }
 
 TaskPlan ModelPlans::PlanFrom(const Plant& model, const Eigen::Ref<const Eigen::VectorXd>& p,
-                              const std::vector<Entry>& starts, bool jacobian) const {
+                              const std::vector<Entry>& starts, bool jacobian,
+                              int warm_iterations) const {
   const std::unique_ptr<Plant> plant = model.Clone();
   TaskPlanOptions o = options_.plan;
   o.final_jacobian = jacobian;
   const Entry* start = options_.warm ? Nearest(starts, p) : nullptr;
   Eigen::VectorXd u0;
+  TaskResult at_start;
   if (start != nullptr) {  // a neighbour's plan worse than none here: none (a run to tell)
     u0 = start->u;
     if (start->dudp.size() > 0) u0 += start->dudp * (p - start->p);
     const TaskResult at_zero = plant->Run(p, Eigen::VectorXd::Zero(model.nu()));
-    const TaskResult at_start = plant->Run(p, u0);
+    at_start = plant->Run(p, u0);
     const double zero_cost = at_zero.ok() ? at_zero.y.squaredNorm() : INFINITY;
     const double start_cost =
         at_start.ok() ? at_start.y.squaredNorm() + o.rho * u0.squaredNorm() : INFINITY;
@@ -63,10 +65,11 @@ TaskPlan ModelPlans::PlanFrom(const Plant& model, const Eigen::Ref<const Eigen::
   }
   TaskPlan r;
   if (start != nullptr) {
-    o.solver.max_iterations = options_.warm_iterations;
+    o.solver.max_iterations = warm_iterations;
     o.broyden_iterations = options_.broyden;
     if (options_.warm_mu > 0) o.solver.initial_damping = options_.warm_mu;
-    r = PlanTask(plant.get(), p, u0, o, start->g.size() > 0 ? &start->g : nullptr);
+    const bool neighbour = !options_.fresh && start->g.size() > 0;
+    r = PlanTaskFrom(plant.get(), p, u0, at_start, o, neighbour ? &start->g : nullptr);
   } else {
     r = PlanTask(plant.get(), p, Eigen::VectorXd::Zero(model.nu()), o);
   }
@@ -76,7 +79,7 @@ TaskPlan ModelPlans::PlanFrom(const Plant& model, const Eigen::Ref<const Eigen::
 
 TaskPlan ModelPlans::Propose(const Plant& model, const Eigen::Ref<const Eigen::VectorXd>& p,
                              bool jacobian) {
-  TaskPlan r = PlanFrom(model, p, recent_, jacobian || options_.warm);
+  TaskPlan r = PlanFrom(model, p, recent_, jacobian || options_.warm, options_.warm_iterations);
   if (options_.warm && r.status != LmStatus::kFailed) {
     Eigen::MatrixXd dudp;
     if (options_.tangent) dudp = Slope(model.Clone().get(), p, r);
@@ -103,7 +106,9 @@ Eigen::VectorXd ModelPlans::Predict(const Plant& model, const std::string& model
       if (it != m->second.end()) return it->second;
     }
   }
-  Eigen::VectorXd u = PlanFrom(model, p, current ? current_ : frozen_, false).u;
+  const int iterations =
+      options_.heldout_iterations > 0 ? options_.heldout_iterations : options_.warm_iterations;
+  Eigen::VectorXd u = PlanFrom(model, p, current ? current_ : frozen_, false, iterations).u;
   std::lock_guard<std::mutex> lock(memo_->mutex);
   if (memo_->plans.count(version) == 0) {  // a model's plans: the last few models' kept
     memo_->order.push_back(version);

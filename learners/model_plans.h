@@ -7,8 +7,11 @@
 //          linearizations, `broyden` of them on Broyden's updates from the trial runs
 //          [S 50] before a fresh one, from damping warm_mu (a start near U* needs little
 //          of the cold plan's μ₀, which it spends its first linearizations lowering); else
-//          cold. With `tangent`, the start is the neighbour's optimum carried to p to first
-//          order, U*(p_n) + (∂U*/∂p)(p − p_n), with the implicit function theorem's slope at
+//          cold. With `fresh`, the first linearization is a fresh Jacobian at the start, not
+//          the neighbour's at its optimum (whose step from a start carried away from it is
+//          rejected until the damping has grown, and the plan's few linearizations go on
+//          from that damping). With `tangent`, the start is the neighbour's optimum carried to p to
+//          first order, U*(p_n) + (∂U*/∂p)(p − p_n), with the implicit function theorem's slope at
 //          the Gauss–Newton level: GᵀY + ρU = 0 at U*, so
 //            ∂U*/∂p = −(GᵀG + ρI)⁻¹ Gᵀ ∂Y/∂p   (∂Y/∂p at U* by forward differences: NP runs
 //          when a plan is kept).
@@ -44,6 +47,8 @@ struct ModelPlanOptions {
   double warm_mu = 0;            // the warm plan's initial damping μ₀ (0: the cold plan's)
   bool tangent = false;          // starts carried to p by the neighbour's ∂U*/∂p
   bool heldout_current = false;  // held-out plans from the online plans on the current model
+  bool fresh = false;            // a warm start's first linearization fresh (else the neighbour's)
+  int heldout_iterations = 0;    // a held-out plan's warm linearizations (0: warm_iterations)
 };
 
 class ModelPlans {
@@ -76,7 +81,7 @@ class ModelPlans {
 
  private:
   TaskPlan PlanFrom(const Plant& model, const Eigen::Ref<const Eigen::VectorXd>& p,
-                    const std::vector<Entry>& starts, bool jacobian) const;
+                    const std::vector<Entry>& starts, bool jacobian, int warm_iterations) const;
   const Entry* Nearest(const std::vector<Entry>& entries,
                        const Eigen::Ref<const Eigen::VectorXd>& p) const;
   // ∂U*/∂p of plan r of task p (NP runs of `plant`); empty if a perturbed run fails.

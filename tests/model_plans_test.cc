@@ -4,7 +4,8 @@
 // linearizations lowering the damping and stops short (here 46 % above the optimum's cost).
 // Carried to the task by the neighbour's ∂U*/∂p (tangent), a start further away is better
 // than none where the neighbour's own U* is worse than U = 0. Held-out plans start from the
-// plans on the current model (heldout_current), and a copy plans them the same.
+// plans on the current model (heldout_current), and a copy plans them the same. A fresh
+// Jacobian at a carried start (fresh) beats the neighbour's there.
 #include "learners/model_plans.h"
 
 #include <gtest/gtest.h>
@@ -77,6 +78,51 @@ TEST(ModelPlans, ATangentStartReachesTheOptimumWhereTheNeighboursOwnIsWorseThanN
   EXPECT_LT(cost[0], 1.01 * reference.cost);  // tangent: three linearizations
   EXPECT_LT(runs[0], reference.evaluations / 3) << reference.evaluations;
   EXPECT_GE(runs[1], reference.evaluations) << "without it: p0's U* worse than none, cold";
+}
+
+// The neighbour's Jacobian at its optimum is a poor model at a start carried 0.3 of the box
+// away: its step is rejected until the damping has grown, and the plan's two linearizations go
+// on from there. A fresh Jacobian at the start (fresh) reaches near the cold plan's cost. A
+// held-out plan takes heldout_iterations linearizations, not warm_iterations.
+TEST(ModelPlans, AFreshFirstJacobianAtACarriedStartGoesFurtherAndHeldOutPlansTakeTheirOwnCount) {
+  const ArmPlant arm;
+  const TaskBox& box = arm.task_box();
+  auto counter = std::make_shared<RunCounter>();
+  const CountingPlant model(arm.Clone(), counter);
+  const Eigen::VectorXd p0 = box.lower() + 0.4 * (box.upper() - box.lower());
+  Eigen::VectorXd step = 0.3 * (box.upper() - box.lower());
+  for (Eigen::Index a = 0; a < step.size(); a += 2) step[a] = -step[a];
+  const Eigen::VectorXd p1 = p0 + step;  // 0.3 of the box along each axis
+  ModelPlans cold(Options(false, 0), box);
+  const double reference = cold.Propose(arm, p1, false).cost;
+  // The neighbour's plan, made once: each variant starts from a copy of its state.
+  auto variant = [&](bool fresh, int heldout_iterations) {
+    ModelPlanOptions o = Options(true, 1e-8);
+    o.warm_iterations = 2;
+    o.tangent = o.heldout_current = true;
+    o.fresh = fresh;
+    o.heldout_iterations = heldout_iterations;
+    return ModelPlans(o, box);
+  };
+  ModelPlans seed = variant(false, 0);
+  seed.Propose(model, p0, true);
+  const Json state = seed.ToJson();
+  double cost[2];
+  long runs[2];
+  for (int k = 0; k < 2; ++k) {
+    ModelPlans warm = variant(k == 0, 0);
+    warm.FromJson(state, arm.np(), arm.nu(), arm.ny(), "state ");
+    cost[k] = warm.Propose(model, p1, false).cost;
+    ModelPlans heldout = variant(true, k == 0 ? 1 : 3);
+    heldout.FromJson(state, arm.np(), arm.nu(), arm.ny(), "state ");
+    const long before = counter->value();
+    heldout.Predict(model, "m", p1);
+    runs[k] = counter->value() - before;
+  }
+  EXPECT_LT(cost[0], 1.25 * reference) << "cold " << reference;         // 1.16 when written
+  EXPECT_GT(cost[1], 2 * cost[0]) << "the neighbour's Jacobian first";  // 3.1
+  EXPECT_LE(runs[0], 2 + arm.nu() + 4);  // the zero and start runs, a Jacobian, its trials
+  EXPECT_GT(runs[1], runs[0] + arm.nu());
 }
 
 TEST(ModelPlans, HeldOutPlansStartFromThePlansOnTheCurrentModelAndACopyPlansThemTheSame) {

@@ -168,6 +168,7 @@ TEST(Resume, AnIdentifyingLearnerResumesToIdenticalFiles) {
   // state, not of the plans).
   KillAndResume("identified",
                 {"learner.options.max_iterations=1", "learner.options.warm_iterations=1",
+                 "learner.options.warm_heldout_iterations=1", "learner.options.warm_fresh=false",
                  "learner.options.window=3", "learner.options.identify=[\"stiffness\"]",
                  "learner.options.identify_iterations=3", "heldout.refine=2"},
                 "fig5_identified");

@@ -169,12 +169,17 @@ taskff::ModelPlanOptions PlanOptions(int kind) {
   o.plan.solver.max_iterations = 20;
   o.plan.solver.cost_tolerance = 1e-9;
   o.warm = kind > 0;
-  if (kind == 2) {
+  if (kind >= 2) {  // 2: the earlier fig5_identified settings; 3: today's
     o.plan.differences = taskff::Differences::kForward;
     o.tangent = true;
     o.warm_mu = 1e-8;
-    o.warm_iterations = 8;
+    o.warm_iterations = kind == 2 ? 8 : 5;
     o.broyden = 0;
+  }
+  if (kind == 3) {
+    o.fresh = true;
+    o.heldout_current = true;
+    o.heldout_iterations = 3;
   }
   return o;
 }
@@ -196,7 +201,21 @@ void BM_ModelPlan(benchmark::State& state) {
   }
   state.counters["model_runs"] = runs / count;
 }
-BENCHMARK(BM_ModelPlan)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ModelPlan)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+// A new task's plan as a held-out task (or a task to plan, not to learn from) gets it:
+// ModelPlans::Predict, with scenes/fig5_identified.json's settings (kind 3), from the same
+// neighbour 0.05 rad away; each iteration under a model key of its own (the memo answers a
+// key it has seen with no runs).
+void BM_ModelPredict(benchmark::State& state) {
+  const taskff::ArmPlant model;
+  const Eigen::VectorXd p = model.TestMotion();
+  taskff::ModelPlans plans(PlanOptions(3), model.task_box());
+  plans.Propose(model, p + Eigen::VectorXd::Constant(p.size(), 0.05), false);
+  long key = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(plans.Predict(model, std::to_string(++key), p));
+}
+BENCHMARK(BM_ModelPredict)->Unit(benchmark::kMillisecond);
 
 long AllocationsIn100Tasks(const taskff::Json& options) {
   ArmSized s(options);
@@ -207,6 +226,33 @@ long AllocationsIn100Tasks(const taskff::Json& options) {
     s.learner->UpdateModel(s.u, s.y);
   }
   return allocations.load() - before;
+}
+
+// The plans' times against one arm run (plant, in s) measured in the same run.
+void PrintPlans(const taskff::RatioReporter& reporter, double plant) {
+  const double ms = 1e-3;
+  const double cold = reporter.time("BM_ModelPlan/0") * ms;
+  const double warm = reporter.time("BM_ModelPlan/1") * ms;
+  const double tangent = reporter.time("BM_ModelPlan/2") * ms;
+  const double fresh = reporter.time("BM_ModelPlan/3") * ms;
+  const double predict = reporter.time("BM_ModelPredict") * ms;
+  if (plant > 0 && cold > 0) {
+    std::printf(
+        "a task's plan on the papers' arm model (identified_model's defaults), against one arm\n"
+        "run:\n"
+        "  cold, from U = 0:                               %.1f ms, %.0f arm runs' time\n"
+        "  warm, from a plan 0.05 rad away:                %.1f ms, %.0f arm runs' time "
+        "(target <= 100 ms)\n"
+        "  the same, as fig5_identified plans (tangent):   %.1f ms, %.0f arm runs' time "
+        "(target <= 100 ms)\n"
+        "  online as fig5_identified plans now (5 fresh,\n"
+        "  with the Jacobian and slope kept for later):    %.1f ms, %.0f arm runs' time\n"
+        "  a new task's plan as fig5_identified makes it\n"
+        "  (Predict: tangent start, 3 fresh):              %.1f ms, %.0f arm runs' time "
+        "(target <= 100 ms)\n",
+        cold / ms, cold / plant, warm / ms, warm / plant, tangent / ms, tangent / plant, fresh / ms,
+        fresh / plant, predict / ms, predict / plant);
+  }
 }
 
 }  // namespace
@@ -251,20 +297,7 @@ int main(int argc, char** argv) {
         probed1000 / runs / ms, probed1000 / runs / plant, probed3000 / runs / ms,
         probed3000 / runs / plant);
   }
-  const double cold = reporter.time("BM_ModelPlan/0") * ms;
-  const double warm = reporter.time("BM_ModelPlan/1") * ms;
-  const double tangent = reporter.time("BM_ModelPlan/2") * ms;
-  if (plant > 0 && cold > 0) {
-    std::printf(
-        "a task's plan on the papers' arm model (identified_model's defaults), against one arm\n"
-        "run:\n"
-        "  cold, from U = 0:                               %.1f ms, %.0f arm runs' time\n"
-        "  warm, from a plan 0.05 rad away:                %.1f ms, %.0f arm runs' time "
-        "(target <= 100 ms)\n"
-        "  the same, as fig5_identified plans (tangent):   %.1f ms, %.0f arm runs' time "
-        "(target <= 100 ms)\n",
-        cold / ms, cold / plant, warm / ms, warm / plant, tangent / ms, tangent / plant);
-  }
+  PrintPlans(reporter, reporter.time("BM_PlantRun") * 1e-3);
   benchmark::Shutdown();
   return 0;
 }

@@ -147,11 +147,16 @@ class TaskCost final : public LeastSquaresProblem {
 TaskPlan PlanTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                   const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskPlanOptions& o,
                   const Eigen::MatrixXd* jacobian0) {
+  return PlanTaskFrom(plant, p, u0, plant->Run(p, u0), o, jacobian0);
+}
+
+TaskPlan PlanTaskFrom(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                      const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskResult& r,
+                      const TaskPlanOptions& o, const Eigen::MatrixXd* jacobian0) {
   std::string why;
   if (!o.IsValid(&why)) throw std::invalid_argument("plan options: " + why);
   TaskPlan res;
   res.u = u0;
-  const TaskResult r = plant->Run(p, res.u);
   ++res.evaluations;
   if (!r.ok()) {
     res.message = "initial task diverged: " + r.message;

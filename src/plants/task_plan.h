@@ -64,6 +64,11 @@ TaskPlan PlanTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                   const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskPlanOptions& options,
                   const Eigen::MatrixXd* jacobian0 = nullptr);
 
+/// The same, where the run at u0 has been made (`first`: counted among the plan's runs).
+TaskPlan PlanTaskFrom(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
+                      const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskResult& first,
+                      const TaskPlanOptions& options, const Eigen::MatrixXd* jacobian0 = nullptr);
+
 /// ∂Y/∂U at u by central differences (Plant::Jacobian: 2·NU runs, or the plant's cheaper
 /// equivalent). Throws std::runtime_error if a perturbed task diverges.
 Eigen::MatrixXd CentralDifferenceJacobian(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
