@@ -69,6 +69,12 @@ TEST(Bench, ABaselineScoredAgainstItselfIsRatioOneNotResolved) {
                                  " --store --provenance test --jobs 2 --out " + d + "/store");
   ASSERT_EQ(rc, 0) << out;
   ASSERT_TRUE(fs::exists(d + "/protocol/flat/baseline.json"));
+  // A stored run names its scene relative to the folder that holds the scenes' folder (the
+  // repository), never by the path of the clone that made it; its seal is made again (the
+  // scorecard below reads it through the seal).
+  const std::string stored = Read(d + "/protocol/flat/papers_seed=1/summary.json");
+  EXPECT_NE(stored.find(R"("scene_file": "protocol/arm.json")"), std::string::npos) << stored;
+  EXPECT_EQ(stored.find(d), std::string::npos) << stored;
   std::tie(rc, out) = RunTaskffTool("bench --protocol " + protocol + " --learner '" + kPapers +
                                     "' --jobs 2 --out " + d + "/mine");
   ASSERT_EQ(rc, 0) << out;

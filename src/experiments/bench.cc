@@ -296,6 +296,39 @@ std::string RunBench(const BenchFolder& f, const std::string& out_dir, int jobs,
   return WriteScorecard(f, folder.dir());
 }
 
+namespace {
+
+// A path under root (which ends in '/') relative to it; any other text as it is.
+std::string UnderRoot(const std::string& text, const std::string& root) {
+  return text.rfind(root, 0) == 0 ? text.substr(root.size()) : text;
+}
+
+// j with every string and key that is a path under root made relative to it.
+Json RelativeTo(const Json& j, const std::string& root) {
+  if (j.is_string()) return UnderRoot(j.get<std::string>(), root);
+  if (j.is_array()) {
+    Json a = Json::array();
+    for (const Json& e : j) a.push_back(RelativeTo(e, root));
+    return a;
+  }
+  if (!j.is_object()) return j;
+  Json o = Json::object();
+  for (auto it = j.begin(); it != j.end(); ++it)
+    o[UnderRoot(it.key(), root)] = RelativeTo(*it, root);
+  return o;
+}
+
+}  // namespace
+
+void StoreRunRelativeTo(const std::string& run_dir, const std::string& root) {
+  const std::string path = run_dir + "/summary.json";
+  const Json summary = ParseJson(ReadTextFile(path), path);
+  const std::string prefix = fs::path(root).lexically_normal().string();
+  WriteFileDurably(
+      path, RelativeTo(summary, prefix.back() == '/' ? prefix : prefix + "/").dump(2) + "\n");
+  OutputFolder(run_dir, OutputKind::kRun).Seal();  // its marker: summary.json's new size
+}
+
 void StoreBaselines(const BenchFolder& folder, const std::string& out_dir) {
   const BenchProtocol& p = folder.protocol;
   for (const BenchArm& arm : p.arms) {
@@ -312,6 +345,9 @@ void StoreBaselines(const BenchFolder& folder, const std::string& out_dir) {
       const fs::path to = fs::path(tmp) / CompareRunName(cell.learner, cell.seed);
       fs::create_directories(to);
       for (const char* f : kRunFiles) fs::copy_file(fs::path(CellDir(src, cell)) / f, to / f);
+      // The scenes' and model files' paths relative to the folder that holds scenes/ (the
+      // repository): a stored baseline does not name the clone that made it.
+      StoreRunRelativeTo(to.string(), fs::path(arm.scene).parent_path().parent_path().string());
     }
     const Json baseline = {
         {"format", kBaselineFormat},

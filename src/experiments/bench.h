@@ -98,9 +98,14 @@ std::string RunBench(const BenchFolder& folder, const std::string& out_dir, int 
 
 /// Writes a store's baselines: for every arm, the baseline runs of `out_dir/<arm>/` (every
 /// cell done) copied into protocol.BaselinesDir()/<arm>/ with baseline.json; an arm folder
-/// there that is not a store's is never written. Throws std::invalid_argument naming a cell
-/// that is not done.
+/// there that is not a store's is never written; each run's summary.json names its scene
+/// and model files relative to the folder that holds scenes/ (StoreRunRelativeTo). Throws
+/// std::invalid_argument naming a cell that is not done.
 void StoreBaselines(const BenchFolder& folder, const std::string& out_dir);
+
+/// A stored run's summary.json with every path under `root` made relative to it, and the
+/// run folder's seal made again for it.
+void StoreRunRelativeTo(const std::string& run_dir, const std::string& root);
 
 /// Arm's baseline.json, checked: there, and of this protocol's name, version and checksum;
 /// std::invalid_argument naming the file and what to run otherwise.
