@@ -3,6 +3,8 @@
 // --store; a learner scored against them, paired (a baseline against itself: ratio 1, not
 // resolved); a changed protocol or plant refused; the job list run by GNU parallel from another
 // folder and collected into the scorecard (tests/slurm_test.sh runs one as a Slurm array).
+#include "src/experiments/bench.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -75,6 +77,12 @@ TEST(Bench, ABaselineScoredAgainstItselfIsRatioOneNotResolved) {
   const std::string stored = Read(d + "/protocol/flat/papers_seed=1/summary.json");
   EXPECT_NE(stored.find(R"("scene_file": "protocol/arm.json")"), std::string::npos) << stored;
   EXPECT_EQ(stored.find(d), std::string::npos) << stored;
+  // A file changed since its run sealed it is refused, not sealed again.
+  fs::copy(d + "/protocol/flat/papers_seed=1", d + "/changed");
+  std::ofstream(d + "/changed/heldout.csv", std::ios::app) << "1,2,3\n";
+  EXPECT_NE(
+      testing_util::ErrorOf([&] { StoreRunRelativeTo(d + "/changed", d); }).find("heldout.csv"),
+      std::string::npos);
   std::tie(rc, out) = RunTaskffTool("bench --protocol " + protocol + " --learner '" + kPapers +
                                     "' --jobs 2 --out " + d + "/mine");
   ASSERT_EQ(rc, 0) << out;

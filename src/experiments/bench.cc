@@ -321,8 +321,17 @@ Json RelativeTo(const Json& j, const std::string& root) {
 }  // namespace
 
 void StoreRunRelativeTo(const std::string& run_dir, const std::string& root) {
+  // Every file read through its seal first: a new seal must not vouch for a file the old one
+  // refuses.
+  const OutputMarker marker = ReadOutputMarker(run_dir, OutputKind::kRun);
+  std::string text;
+  for (const std::string f : kRunFiles)
+    if (f != kMarkerFileName) {
+      std::string checked = ReadSealedFile(run_dir, f, marker);
+      if (f == "summary.json") text = std::move(checked);
+    }
   const std::string path = run_dir + "/summary.json";
-  const Json summary = ParseJson(ReadTextFile(path), path);
+  const Json summary = ParseJson(text, path);
   const std::string prefix = fs::path(root).lexically_normal().string();
   WriteFileDurably(
       path, RelativeTo(summary, prefix.back() == '/' ? prefix : prefix + "/").dump(2) + "\n");

@@ -104,7 +104,8 @@ std::string RunBench(const BenchFolder& folder, const std::string& out_dir, int 
 void StoreBaselines(const BenchFolder& folder, const std::string& out_dir);
 
 /// A stored run's summary.json with every path under `root` made relative to it, and the
-/// run folder's seal made again for it.
+/// run folder's seal made again for it; every run file is checked against the old seal first
+/// (std::invalid_argument naming a file that is changed or cut).
 void StoreRunRelativeTo(const std::string& run_dir, const std::string& root);
 
 /// Arm's baseline.json, checked: there, and of this protocol's name, version and checksum;

@@ -142,19 +142,24 @@ class TaskCost final : public LeastSquaresProblem {
   TaskResult trial_;
 };
 
+void CheckPlanOptions(const TaskPlanOptions& o) {
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument("plan options: " + why);
+}
+
 }  // namespace
 
 TaskPlan PlanTask(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                   const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskPlanOptions& o,
                   const Eigen::MatrixXd* jacobian0) {
+  CheckPlanOptions(o);  // before the first run
   return PlanTaskFrom(plant, p, u0, plant->Run(p, u0), o, jacobian0);
 }
 
 TaskPlan PlanTaskFrom(Plant* plant, const Eigen::Ref<const Eigen::VectorXd>& p,
                       const Eigen::Ref<const Eigen::VectorXd>& u0, const TaskResult& r,
                       const TaskPlanOptions& o, const Eigen::MatrixXd* jacobian0) {
-  std::string why;
-  if (!o.IsValid(&why)) throw std::invalid_argument("plan options: " + why);
+  CheckPlanOptions(o);
   TaskPlan res;
   res.u = u0;
   ++res.evaluations;
