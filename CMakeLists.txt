@@ -105,6 +105,7 @@ add_library(taskff_plants
   src/plants/arm_plant.cc
   src/plants/arm_record.cc
   src/plants/arm_servo.cc
+  src/plants/arm_tangent.cc
   src/plants/arm_structure.cc
   src/plants/channel_map_plant.cc
   src/plants/counting_plant.cc

@@ -162,9 +162,11 @@ struct IdentifiedModel::Config {
     plan.solver.cost_tolerance = 1e-9;
     f.lm = TaskPlanOptions::FromReader(&r, plan);
     const std::string differences = r.String("differences", "forward");
-    if (differences != "forward" && differences != "central")
-      r.Fail("differences", differences, "must be forward or central");
-    f.lm.differences = differences == "forward" ? Differences::kForward : Differences::kCentral;
+    if (differences != "forward" && differences != "central" && differences != "tangent")
+      r.Fail("differences", differences, "must be forward, central or tangent");
+    f.lm.differences = differences == "forward"   ? Differences::kForward
+                       : differences == "central" ? Differences::kCentral
+                                                  : Differences::kTangent;
     f.refine_mu = r.Number("refine_mu", 1e-8, "≥ 0", NonNegative);
     f.starts = r.Integer("identify_starts", 4, 1, 100);
     f.ParseSchedule(&r);
@@ -330,12 +332,20 @@ Json IdentifiedModel::OtherStart(int s) const {
   return start;
 }
 
-// Gauss–Newton steps on the plant from the plan, with the identified model's Jacobian there.
+// Gauss–Newton steps on the plant from the plan, with the identified model's Jacobian there:
+// by central differences, or by the tangent equations where the plans use them (the model's
+// Y at U a run more: what a model without them differences forward from).
 void IdentifiedModel::DoRefine(const TaskRecord& first, Refinement* refinement) const {
   const std::unique_ptr<Plant> model = current_->Clone();
   Eigen::MatrixXd g;
   try {
-    g = CentralDifferenceJacobian(model.get(), first.p, first.u, lm_.fd_step);
+    if (lm_.differences == Differences::kTangent) {
+      const TaskResult at_u = model->Run(first.p, first.u);
+      if (!at_u.ok()) return;
+      model->Jacobian(first.p, first.u, at_u.y, lm_.fd_step, Differences::kTangent, &g);
+    } else {
+      g = CentralDifferenceJacobian(model.get(), first.p, first.u, lm_.fd_step);
+    }
   } catch (const std::runtime_error&) {
     return;  // the model diverges near the plan: no slope to step with
   }

@@ -36,10 +36,11 @@
 // identify_gap, identify_iterations, identify_fd_step, identify_starts, identify_prior,
 // identify_when (schedule | misfit), misfit_tolerance (identification);
 // residual ({kernel, nodes, width, mu, update, delta, forgetting}: off when absent);
-// rho, mu, max_iterations, fd_step, tolerance, differences (forward | central: the plan's LM
-// Jacobians); warm_start, warm_iterations, warm_broyden, warm_window, warm_mu, warm_tangent,
-// warm_heldout (frozen | current), warm_fresh, warm_heldout_iterations (the plans' starts);
-// refine (broyden | ilc), refine_mu.
+// rho, mu, max_iterations, fd_step, tolerance, differences (forward | central | tangent: the
+// plan's LM Jacobians, tangent by the model's linearized dynamics where it has them);
+// warm_start, warm_iterations, warm_broyden, warm_window, warm_mu, warm_tangent, warm_heldout
+// (frozen | current), warm_fresh, warm_heldout_iterations (the plans' starts); refine
+// (broyden | ilc), refine_mu.
 #pragma once
 
 #include <memory>

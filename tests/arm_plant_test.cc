@@ -206,12 +206,15 @@ Eigen::MatrixXd JacobianOfRuns(ArmPlant* plant, const Eigen::VectorXd& p, const 
 
 // A perturbed run begins at the knot its weight acts after, from the state the run at U
 // saved there: the same numbers as full runs, bit for bit, on every kind of arm.
-TEST(ArmPlant, JacobianFromTheKnotsEqualsFullRunsBitForBit) {
-  struct Case {
-    const char* what;
-    ArmOptions options;
-  };
-  std::vector<Case> cases(7);
+// An arm of each kind: the papers', vertical, three links, the payload a task parameter,
+// cubic splines, friction and stiffening; a Jacobian's test adds what it needs.
+struct JacobianCase {
+  const char* what;
+  ArmOptions options;
+  double tolerance = 1e-3;
+};
+std::vector<JacobianCase> ArmKinds(std::size_t count) {
+  std::vector<JacobianCase> cases(count);
   cases[0].what = "the papers' arm";
   cases[1].what = "a vertical arm (gravity compensated)";
   cases[1].options.model_path = TASKFF_SOURCE_DIR "/models/arm2_vertical.xml";
@@ -221,16 +224,22 @@ TEST(ArmPlant, JacobianFromTheKnotsEqualsFullRunsBitForBit) {
   cases[3].options.payload_is_task_parameter = true;
   cases[4].what = "cubic splines";
   cases[4].options.spline_degree = 3;
-  cases[5].what = "friction, stiffening and drive limits";
+  cases[5].what = "friction and stiffening";
   cases[5].options.physical[ArmValue::kLinkFriction] = {0.2};
   cases[5].options.physical[ArmValue::kRotorFriction] = {0.1};
   cases[5].options.physical[ArmValue::kStiffening] = {400};
+  return cases;
+}
+
+TEST(ArmPlant, JacobianFromTheKnotsEqualsFullRunsBitForBit) {
+  std::vector<JacobianCase> cases = ArmKinds(7);
+  cases[5].what = "friction, stiffening and drive limits";
   cases[5].options.physical[ArmValue::kTorqueLimit] = {8, 4};
   cases[6].what = "a delay (the commanded torques restored at the knot) and a flexible link";
   cases[6].options.model_path = TASKFF_SOURCE_DIR "/models/arm2_flexlink.xml";
   cases[6].options.physical[ArmValue::kDelay] = {0.0075};
   cases[6].options.physical[ArmValue::kTorqueLimit] = {8, 4};
-  for (const Case& c : cases) {
+  for (const JacobianCase& c : cases) {
     SCOPED_TRACE(c.what);
     ArmPlant plant(c.options);
     const Eigen::VectorXd p = plant.TestMotion();
@@ -277,6 +286,65 @@ TEST(ArmPlant, JacobianCountsTheStepsItTakesAndRunsAtUWhenTheLastRunWasElsewhere
   EXPECT_THROW(plant.Jacobian(p, u, y, 0.0, Differences::kForward, &g), std::invalid_argument);
   EXPECT_THROW(plant.Jacobian(p, u, y.head(3), 1e-3, Differences::kForward, &g),
                std::invalid_argument);
+}
+
+// The tangent equations' Jacobian against central differences of full runs (whose own error
+// at a step of 1e-4 is below 1e-7 of it), on every kind of arm it solves: within 1e-3 where
+// the dynamics are smooth (measured: 3e-6 to 4e-5; 5e-4 with a delay, friction and a
+// flexible link). A drive's limit is a kink, where A jumps within a step and the tangent's A
+// at the step's ends is first-order: within 2e-2 there (measured 7.2e-3), and about half of
+// it at half the step. A delay shorter than a step is forward differences, bit for bit. It
+// costs the run once more and 1 + N + 2·nv evaluations of the dynamics a step, where a run
+// makes four.
+TEST(ArmPlant, TangentJacobianAgreesWithDifferencesOfRuns) {
+  std::vector<JacobianCase> cases = ArmKinds(11);
+  cases[6].what = "a flexible link (a passive hinge)";
+  cases[6].options.model_path = TASKFF_SOURCE_DIR "/models/arm2_flexlink.xml";
+  cases[7].what = "drive limits";
+  cases[7].options.physical[ArmValue::kTorqueLimit] = {8, 4};
+  cases[7].tolerance = 2e-2;
+  cases[8] = cases[7];
+  cases[8].what = "drive limits, half the step";
+  cases[8].options.max_timestep = ArmPlant().timestep() / 2;
+  cases[9].what = "a delay of 7.5 ms";
+  cases[9].options.physical[ArmValue::kDelay] = {0.0075};
+  cases[10].what = "a delay, friction and a flexible link";
+  cases[10].options.model_path = TASKFF_SOURCE_DIR "/models/arm2_flexlink.xml";
+  cases[10].options.physical[ArmValue::kDelay] = {0.0075};
+  cases[10].options.physical[ArmValue::kLinkFriction] = {0.2};
+  cases[10].options.physical[ArmValue::kRotorFriction] = {0.1};
+  std::vector<double> errors;
+  for (const JacobianCase& c : cases) {
+    SCOPED_TRACE(c.what);
+    ArmPlant plant(c.options);
+    const Eigen::VectorXd p = plant.TestMotion();
+    Eigen::VectorXd u = Eigen::VectorXd::Zero(plant.nu());
+    for (int i = 0; i < u.size(); ++i) u[i] = 2.0 * std::sin(1.7 * i + 0.3);
+    const Eigen::MatrixXd want = JacobianOfRuns(&plant, p, u, 1e-4, true);
+    const Eigen::VectorXd y = plant.Run(p, u).y;
+    Eigen::MatrixXd got;
+    const double runs = plant.Jacobian(p, u, y, 1e-3, Differences::kTangent, &got);
+    errors.push_back((got - want).norm() / want.norm());
+    std::printf("  %-45s relative error %.2e\n", c.what, errors.back());
+    EXPECT_LT(errors.back(), c.tolerance);
+    const int nv = plant.model().nv;
+    EXPECT_NEAR(runs,
+                1.0 + (plant.steps() + 1.0) * (1 + plant.links() + 2 * nv) / (4.0 * plant.steps()),
+                1e-12);
+    // The knots' states it saved serve a difference Jacobian at the same U.
+    Eigen::MatrixXd forward;
+    EXPECT_LT(plant.Jacobian(p, u, y, 1e-3, Differences::kForward, &forward), plant.nu());
+    EXPECT_EQ((forward - JacobianOfRuns(&plant, p, u, 1e-3, false)).cwiseAbs().maxCoeff(), 0.0);
+  }
+  EXPECT_LT(errors[8], 0.6 * errors[7]);  // first order in the step: the kinks'
+  ArmOptions delayed;  // shorter than a step: the servo blends the command made now
+  delayed.physical[ArmValue::kDelay] = {0.5 * ArmPlant().timestep()};
+  ArmPlant late(delayed);
+  const Eigen::VectorXd p = late.TestMotion(), u = SomeU() * 0.1;
+  const Eigen::VectorXd y = late.Run(p, u).y;
+  Eigen::MatrixXd g;
+  late.Jacobian(p, u, y, 1e-3, Differences::kTangent, &g);
+  EXPECT_EQ((g - JacobianOfRuns(&late, p, u, 1e-3, false)).cwiseAbs().maxCoeff(), 0.0);
 }
 
 TEST(ArmPlant, CloneGivesIdenticalResultsOnOtherThreads) {

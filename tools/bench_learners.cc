@@ -160,9 +160,10 @@ void BM_PlantRun(benchmark::State& state) {
 }
 BENCHMARK(BM_PlantRun)->Unit(benchmark::kMillisecond);
 
-// 0 cold, 1 warm (the learner's warm defaults), 2 warm as scenes/fig5_identified.json plans:
-// carried by the neighbour's ∂U*/∂p, 8 fresh linearizations from damping 1e-8, forward
-// differences.
+// 0 cold, 1 warm (the learner's warm defaults), 2 warm as scenes/fig5_identified.json planned
+// first: carried by the neighbour's ∂U*/∂p, 8 linearizations from damping 1e-8, forward
+// differences; 3 as it planned next: 5, the first a fresh Jacobian; 4 as it plans now: the
+// same by the tangent equations.
 taskff::ModelPlanOptions PlanOptions(int kind) {
   taskff::ModelPlanOptions o;
   o.plan.rho = 3e-9;
@@ -176,11 +177,12 @@ taskff::ModelPlanOptions PlanOptions(int kind) {
     o.warm_iterations = kind == 2 ? 8 : 5;
     o.broyden = 0;
   }
-  if (kind == 3) {
+  if (kind >= 3) {
     o.fresh = true;
     o.heldout_current = true;
     o.heldout_iterations = 3;
   }
+  if (kind == 4) o.plan.differences = taskff::Differences::kTangent;  // 4: the tangent Jacobian
   return o;
 }
 
@@ -201,21 +203,29 @@ void BM_ModelPlan(benchmark::State& state) {
   }
   state.counters["model_runs"] = runs / count;
 }
-BENCHMARK(BM_ModelPlan)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ModelPlan)->Arg(0)->Arg(1)->Arg(2)->Arg(3)->Arg(4)->Unit(benchmark::kMillisecond);
 
 // A new task's plan as a held-out task (or a task to plan, not to learn from) gets it:
-// ModelPlans::Predict, with scenes/fig5_identified.json's settings (kind 3), from the same
-// neighbour 0.05 rad away; each iteration under a model key of its own (the memo answers a
-// key it has seen with no runs).
+// ModelPlans::Predict, with PlanOptions' kind state.range(0) and state.range(1) held-out
+// linearizations (scenes/fig5_identified.json: 4, 4), from the same neighbour 0.05 rad away;
+// each iteration under a model key of its own (the memo answers a key it has seen with no
+// runs).
 void BM_ModelPredict(benchmark::State& state) {
   const taskff::ArmPlant model;
   const Eigen::VectorXd p = model.TestMotion();
-  taskff::ModelPlans plans(PlanOptions(3), model.task_box());
+  taskff::ModelPlanOptions options = PlanOptions(static_cast<int>(state.range(0)));
+  options.heldout_iterations = static_cast<int>(state.range(1));
+  taskff::ModelPlans plans(options, model.task_box());
   plans.Propose(model, p + Eigen::VectorXd::Constant(p.size(), 0.05), false);
   long key = 0;
   for (auto _ : state) benchmark::DoNotOptimize(plans.Predict(model, std::to_string(++key), p));
 }
-BENCHMARK(BM_ModelPredict)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ModelPredict)
+    ->Args({3, 3})
+    ->Args({4, 3})
+    ->Args({4, 4})
+    ->Args({4, 5})
+    ->Unit(benchmark::kMillisecond);
 
 long AllocationsIn100Tasks(const taskff::Json& options) {
   ArmSized s(options);
@@ -231,28 +241,24 @@ long AllocationsIn100Tasks(const taskff::Json& options) {
 // The plans' times against one arm run (plant, in s) measured in the same run.
 void PrintPlans(const taskff::RatioReporter& reporter, double plant) {
   const double ms = 1e-3;
-  const double cold = reporter.time("BM_ModelPlan/0") * ms;
-  const double warm = reporter.time("BM_ModelPlan/1") * ms;
-  const double tangent = reporter.time("BM_ModelPlan/2") * ms;
-  const double fresh = reporter.time("BM_ModelPlan/3") * ms;
-  const double predict = reporter.time("BM_ModelPredict") * ms;
-  if (plant > 0 && cold > 0) {
-    std::printf(
-        "a task's plan on the papers' arm model (identified_model's defaults), against one arm\n"
-        "run:\n"
-        "  cold, from U = 0:                               %.1f ms, %.0f arm runs' time\n"
-        "  warm, from a plan 0.05 rad away:                %.1f ms, %.0f arm runs' time "
-        "(target <= 100 ms)\n"
-        "  the same, as fig5_identified plans (tangent):   %.1f ms, %.0f arm runs' time "
-        "(target <= 100 ms)\n"
-        "  online as fig5_identified plans now (5 fresh,\n"
-        "  with the Jacobian and slope kept for later):    %.1f ms, %.0f arm runs' time\n"
-        "  a new task's plan as fig5_identified makes it\n"
-        "  (Predict: tangent start, 3 fresh):              %.1f ms, %.0f arm runs' time "
-        "(target <= 100 ms)\n",
-        cold / ms, cold / plant, warm / ms, warm / plant, tangent / ms, tangent / plant, fresh / ms,
-        fresh / plant, predict / ms, predict / plant);
-  }
+  const auto line = [&](const char* what, const char* name, const char* target) {
+    const double s = reporter.time(name) * ms;
+    std::printf("  %-47s %.1f ms, %.0f arm runs' time%s\n", what, s / ms, s / plant, target);
+  };
+  if (!(plant > 0 && reporter.time("BM_ModelPlan/0") > 0)) return;
+  std::printf(
+      "a task's plan on the papers' arm model (identified_model's defaults), against one arm\n"
+      "run:\n");
+  line("cold, from U = 0:", "BM_ModelPlan/0", "");
+  line("warm, from a plan 0.05 rad away:", "BM_ModelPlan/1", "");
+  line("carried by the slope, 8 linearizations:", "BM_ModelPlan/2", "");
+  line("online, 5 fresh, forward differences:", "BM_ModelPlan/3", "");
+  line("online as fig5_identified plans (tangent):", "BM_ModelPlan/4", "");
+  std::printf("a new task's plan (Predict: a carried start, fresh linearizations):\n");
+  line("3, forward differences (the scene before):", "BM_ModelPredict/3/3", "");
+  line("3, tangent equations:", "BM_ModelPredict/4/3", "");
+  line("4, tangent (as fig5_identified makes it):", "BM_ModelPredict/4/4", " (target <= 100 ms)");
+  line("5, tangent:", "BM_ModelPredict/4/5", "");
 }
 
 }  // namespace

@@ -71,16 +71,6 @@ std::vector<IdentifiableValue> ArmPlant::identifiable() const {
 }
 
 namespace {
-// Makes a servo the active one for this thread for a scope.
-template <typename S>
-class ActiveServoScope {
- public:
-  explicit ActiveServoScope(const S* servo) { S::active = servo; }
-  ~ActiveServoScope() { S::active = nullptr; }
-  ActiveServoScope(const ActiveServoScope&) = delete;
-  ActiveServoScope& operator=(const ActiveServoScope&) = delete;
-};
-
 const ArmOptions& Validated(const ArmOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("arm options: " + why);
@@ -311,17 +301,19 @@ int ArmPlant::StateSize() const {
   return m->nq + 2 * m->nv + m->na;
 }
 
+// With a delay: the torque commanded at step k, just reached, for later stages.
+void ArmPlant::Command(Servo* servo, int k) const {
+  if (!delayed()) return;
+  double tau[kMaxArmLinks], uff[kMaxArmLinks], qd[kMaxArmLinks];
+  servo->t_mid = (k + 0.5) * timestep_;
+  servo->Compute(data_.get(), k * timestep_, tau, uff, qd);
+  servo->commanded.insert(servo->commanded.end(), tau, tau + links());
+}
+
 void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection, Trajectory* record,
                          TaskResult* result, std::vector<double>* span_states) {
   const int n = links();
-  double tau[kMaxArmLinks], uff[kMaxArmLinks], qd[kMaxArmLinks];
-  // With a delay: the torque commanded at the step just reached, for later stages.
-  const auto command = [&](int k) {
-    if (!delayed()) return;
-    servo->t_mid = (k + 0.5) * timestep_;
-    servo->Compute(data_.get(), k * timestep_, tau, uff, qd);
-    servo->commanded.insert(servo->commanded.end(), tau, tau + n);
-  };
+  const auto command = [&](int k) { Command(servo, k); };
   if (delayed()) servo->commanded.reserve(static_cast<std::size_t>(steps_ + 1) * n);
   command(first_step);
   if (record != nullptr) StartRecord(servo, record);
@@ -363,6 +355,7 @@ double ArmPlant::DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
                             const Eigen::Ref<const Eigen::VectorXd>& u,
                             const Eigen::Ref<const Eigen::VectorXd>& y, double step,
                             Differences differences, Eigen::MatrixXd* jacobian) {
+  if (differences == Differences::kTangent && HasTangent()) return TangentJacobian(p, u, jacobian);
   double runs = 0;
   if (!span_states_.valid || span_states_.p != p || span_states_.u != u) {
     const TaskResult at_u = RunWithoutNoise(p, u);

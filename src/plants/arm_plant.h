@@ -119,23 +119,31 @@ class ArmPlant final : public Plant {
   std::optional<double> TimeBareSteppingTask() const override { return TimeBareStepping(); }
 
  private:
-  struct Servo;  // the per-run servo context read by the control callback
+  struct Servo;   // the per-run servo context read by the control callback
+  class Tangent;  // the tangent equations' pass over a run (arm_tangent.cc)
   ArmPlant(const ArmOptions& options, ArmModel built);
   bool delayed() const { return params_.at(ArmValue::kDelay) > 0; }
   void Simulate(const Eigen::Ref<const Eigen::VectorXd>& p,
                 const Eigen::Ref<const Eigen::VectorXd>& u, Trajectory* record,
                 TaskResult* result) override;
-  /// Each perturbed run begins at the first knot its weight acts after (Plant::Jacobian).
+  /// Each perturbed run begins at the first knot its weight acts after (Plant::Jacobian);
+  /// kTangent solves the tangent equations where HasTangent(), else forward differences.
   double DoJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
                     const Eigen::Ref<const Eigen::VectorXd>& u,
                     const Eigen::Ref<const Eigen::VectorXd>& y, double step,
                     Differences differences, Eigen::MatrixXd* jacobian) override;
+  /// Whether DoJacobian can solve the tangent equations (no delay, hinges, no activations).
+  bool HasTangent() const;
+  /// ∂Y/∂U by the tangent equations along the run at U (arm_tangent.cc); its cost in runs.
+  double TangentJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
+                         const Eigen::Ref<const Eigen::VectorXd>& u, Eigen::MatrixXd* jacobian);
   void Prepare(const Eigen::Ref<const Eigen::VectorXd>& p, const double* u, Servo* servo,
                double* deflection);
   /// Steps from first_step (the state in data_) to Tf, filling Y's samples after it; saves
   /// the state at every knot of [0, T) into *span_states if not null.
   void Integrate(Servo* servo, int first_step, const double* deflection, Trajectory* record,
                  TaskResult* result, std::vector<double>* span_states);
+  void Command(Servo* servo, int k) const;
   void StartRecord(Servo* servo, Trajectory* record) const;
   void AppendRow(const Servo& servo, double t, Trajectory* record) const;
   void Sample(const Servo& servo, const double* deflection, double* y) const;

@@ -56,6 +56,7 @@ void ArmPlant::Servo::Applied(const mjData* d, double t, double* tau, double* u,
   }
   const std::vector<double>& limit = plant->params_[ArmValue::kTorqueLimit];
   for (int i = 0; i < n; ++i) {
+    tau[i] += extra[i];
     const double clipped = std::min(std::max(tau[i], -limit[i]), limit[i]);
     if (clipped != tau[i]) saturated = true;
     tau[i] = clipped;

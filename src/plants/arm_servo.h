@@ -25,7 +25,10 @@ struct ArmPlant::Servo {
   double gravity_goal[kMaxArmLinks] = {};
   // With a delay: the torques commanded at the steps taken so far (links() per step).
   std::vector<double> commanded;
-  double t_mid = 0;                // midpoint of the current step: selects the polynomial pieces
+  double t_mid = 0;  // midpoint of the current step: selects the polynomial pieces
+  // Added to the torque applied (after the delay, before the drives' limits): 0 in a run;
+  // the tangent Jacobian's perturbation of it (arm_tangent.cc).
+  double extra[kMaxArmLinks] = {};
   mutable bool saturated = false;  // a drive's limit clipped the torque during the run
 
   // The commanded τ, u and q_d at time t for the state of d.
@@ -39,6 +42,17 @@ struct ArmPlant::Servo {
   // At every stage: the drives' torques, and the forces MuJoCo does not apply itself:
   // Coulomb friction F tanh(v / v_s) on every joint, the springs' stiffening K3 e³.
   static void Callback(const mjModel* m, mjData* d);
+};
+
+// Makes a servo the active one for this thread for a scope (S: ArmPlant::Servo, named
+// where the plant's members may name it).
+template <typename S>
+class ActiveServoScope {
+ public:
+  explicit ActiveServoScope(const S* servo) { S::active = servo; }
+  ~ActiveServoScope() { S::active = nullptr; }
+  ActiveServoScope(const ActiveServoScope&) = delete;
+  ActiveServoScope& operator=(const ActiveServoScope&) = delete;
 };
 
 }  // namespace taskff

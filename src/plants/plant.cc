@@ -88,7 +88,7 @@ double Plant::Jacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
                        const Eigen::Ref<const Eigen::VectorXd>& y, double step,
                        Differences differences, Eigen::MatrixXd* jacobian) {
   CheckTask(p, u);
-  if (differences == Differences::kForward) CheckVector(y, ny(), name() + ": Y at U");
+  if (differences != Differences::kCentral) CheckVector(y, ny(), name() + ": Y at U");
   if (!(step > 0) || !std::isfinite(step)) {
     std::ostringstream os;
     os << name() << ": a Jacobian's difference step must be positive and finite, got " << step;

@@ -61,9 +61,10 @@ struct IdentifiableValue {
   double upper = std::numeric_limits<double>::infinity();  // the most it may be (a delay's)
 };
 
-/// How a Jacobian ∂Y/∂U is differenced: forward, from Y(U) and NU perturbed runs; central,
-/// from 2·NU.
-enum class Differences { kForward, kCentral };
+/// How a Jacobian ∂Y/∂U is made: forward, from Y(U) and NU perturbed runs; central, from
+/// 2·NU; tangent, by the plant's linearized dynamics along the run at U, where it has them
+/// (the arm without a delay: arm_tangent.cc), else as forward.
+enum class Differences { kForward, kCentral, kTangent };
 
 class Plant {
  public:

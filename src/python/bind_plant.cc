@@ -55,6 +55,40 @@ py::dict RunTrajectory(PlantHandle& handle, const py::handle& p, const py::handl
   return out;
 }
 
+// ∂Y/∂U at (p, u) as Plant::Jacobian makes it, by `method` (forward, central or tangent) with
+// difference step `step`; Y at u from a run of its own.
+py::array_t<double> JacobianOf(PlantHandle& handle, const py::handle& p, const py::handle& u,
+                               const std::string& method, double step) {
+  Differences differences = Differences::kForward;
+  if (method == "central")
+    differences = Differences::kCentral;
+  else if (method == "tangent")
+    differences = Differences::kTangent;
+  else if (method != "forward")
+    throw std::invalid_argument("method: '" + method +
+                                "' (one of 'forward', 'central', 'tangent')");
+  const Eigen::VectorXd pv = ToVector(p, handle.plant->np(), "p");
+  const Eigen::VectorXd uv = ToVector(u, handle.plant->nu(), "u");
+  Eigen::MatrixXd g;
+  std::string failed;
+  {
+    py::gil_scoped_release release;
+    std::lock_guard<std::mutex> lock(handle.mutex);
+    const TaskResult at_u = handle.plant->Run(pv, uv);
+    if (!at_u.ok()) {
+      failed = "the motion at u diverged: " + at_u.message;
+    } else {
+      try {
+        handle.plant->Jacobian(pv, uv, at_u.y, step, differences, &g);
+      } catch (const std::runtime_error& e) {
+        failed = e.what();
+      }
+    }
+  }
+  if (!failed.empty()) throw DivergedTask(failed);
+  return MatrixArray(g);
+}
+
 // The rows of P and U, `threads` workers each with its own copy of the plant; task i's
 // measurement noise (if any) from its own stream, DeriveSeed(seed, "run_many/i"), so that
 // the result does not depend on the number of threads.
@@ -113,6 +147,12 @@ Runs task p with feedforward U; returns Y (ny,). Raises DivergedError if the mot
   plant->def("trajectory", &RunTrajectory, py::arg("p"), py::arg("u"), R"doc(
 Runs task p with feedforward U; returns the recorded motion as a dict of 1-D arrays, one
 per column (t first; for the arm q1, q2, the rotor angles, torques, ...).)doc");
+  plant->def("jacobian", &JacobianOf, py::arg("p"), py::arg("u"), py::arg("method") = "forward",
+             py::arg("step") = 1e-3, R"doc(
+∂Y/∂U at task p and feedforward u, (ny, nu), as the program's plans make it: 'forward'
+(NU runs by differences of `step`), 'central' (2·NU), or 'tangent' (the arm's linearized
+dynamics along the run at u, about four runs' time; forward differences where the arm has a
+delay). A perturbed run that diverges raises DivergedError.)doc");
   plant->def("run_many", &RunMany, py::arg("P"), py::arg("U"), py::arg("threads") = 0,
              py::arg("diverged") = "raise", py::arg("seed") = 0, R"doc(
 Runs the tasks P (n, np) with feedforward U (n, nu) on `threads` C++ worker threads (0: all

@@ -46,6 +46,28 @@ def test_run_many_equals_run_per_task_on_any_number_of_threads():
     np.testing.assert_array_equal(one[4], plant.run(P[4], U[4]))
 
 
+def test_jacobian_is_differences_of_runs_and_the_tangent_agrees_with_them():
+    plant = taskff.make_plant("arm")
+    p, u, h = plant.test_motion, 0.1 * U12, 1e-3
+    forward = plant.jacobian(p, u)
+    assert forward.shape == (plant.ny, plant.nu)
+    y = plant.run(p, u)
+    for j in (0, 7):
+        e = np.zeros(plant.nu)
+        e[j] = h
+        np.testing.assert_array_equal(forward[:, j], (plant.run(p, u + e) - y) / h)
+    central = plant.jacobian(p, u, method="central", step=1e-4)
+    tangent = plant.jacobian(p, u, method="tangent")
+    assert np.linalg.norm(tangent - central) < 1e-3 * np.linalg.norm(central)
+    assert not np.array_equal(tangent, forward)  # a solution of the linearized dynamics
+    with pytest.raises(ValueError, match="method: 'adjoint'"):
+        plant.jacobian(p, u, method="adjoint")
+    with pytest.raises(ValueError, match="step must be positive"):
+        plant.jacobian(p, u, step=0.0)
+    with pytest.raises(taskff.DivergedError, match="diverged"):
+        plant.jacobian(p, np.full(plant.nu, 1e12))
+
+
 def test_noisy_run_many_does_not_depend_on_threads():
     plant = taskff.make_plant("arm", noise=0.01)
     P = np.tile(plant.test_motion, (4, 1))
