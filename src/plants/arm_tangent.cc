@@ -248,6 +248,8 @@ void ArmPlant::Tangent::Run(Eigen::MatrixXd* jacobian) {
   }
   if (sample != arm_.sample_steps_.size())
     throw std::logic_error("arm: not every sample was taken");
+  if (!jacobian->allFinite())  // a linearization's difference that MuJoCo did not flag
+    throw std::runtime_error(arm_.name() + ": tangent Jacobian: not finite");
 }
 
 double ArmPlant::TangentJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
