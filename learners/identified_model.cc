@@ -162,11 +162,9 @@ struct IdentifiedModel::Config {
     plan.solver.cost_tolerance = 1e-9;
     f.lm = TaskPlanOptions::FromReader(&r, plan);
     const std::string differences = r.String("differences", "forward");
-    if (differences != "forward" && differences != "central" && differences != "tangent")
-      r.Fail("differences", differences, "must be forward, central or tangent");
-    f.lm.differences = differences == "forward"   ? Differences::kForward
-                       : differences == "central" ? Differences::kCentral
-                                                  : Differences::kTangent;
+    const std::optional<Differences> named = ValueOf(differences, kDifferencesNames);
+    if (!named) r.Fail("differences", differences, "must be " + NamesOf(kDifferencesNames));
+    f.lm.differences = *named;
     f.refine_mu = r.Number("refine_mu", 1e-8, "≥ 0", NonNegative);
     f.starts = r.Integer("identify_starts", 4, 1, 100);
     f.ParseSchedule(&r);

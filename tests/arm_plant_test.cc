@@ -208,6 +208,13 @@ Eigen::MatrixXd JacobianOfRuns(ArmPlant* plant, const Eigen::VectorXd& p, const 
 // saved there: the same numbers as full runs, bit for bit, on every kind of arm.
 // An arm of each kind: the papers', vertical, three links, the payload a task parameter,
 // cubic splines, friction and stiffening; a Jacobian's test adds what it needs.
+// A feedforward of every weight at its own size, 2 sin(1.7 i + 0.3).
+Eigen::VectorXd WavyU(int nu) {
+  Eigen::VectorXd u(nu);
+  for (int i = 0; i < nu; ++i) u[i] = 2.0 * std::sin(1.7 * i + 0.3);
+  return u;
+}
+
 struct JacobianCase {
   const char* what;
   ArmOptions options;
@@ -242,9 +249,7 @@ TEST(ArmPlant, JacobianFromTheKnotsEqualsFullRunsBitForBit) {
   for (const JacobianCase& c : cases) {
     SCOPED_TRACE(c.what);
     ArmPlant plant(c.options);
-    const Eigen::VectorXd p = plant.TestMotion();
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(plant.nu());
-    for (int i = 0; i < u.size(); ++i) u[i] = 2.0 * std::sin(1.7 * i + 0.3);
+    const Eigen::VectorXd p = plant.TestMotion(), u = WavyU(plant.nu());
     for (const bool central : {false, true}) {
       const Eigen::MatrixXd want = JacobianOfRuns(&plant, p, u, 1e-3, central);
       const Eigen::VectorXd y = plant.Run(p, u).y;
@@ -317,9 +322,7 @@ TEST(ArmPlant, TangentJacobianAgreesWithDifferencesOfRuns) {
   for (const JacobianCase& c : cases) {
     SCOPED_TRACE(c.what);
     ArmPlant plant(c.options);
-    const Eigen::VectorXd p = plant.TestMotion();
-    Eigen::VectorXd u = Eigen::VectorXd::Zero(plant.nu());
-    for (int i = 0; i < u.size(); ++i) u[i] = 2.0 * std::sin(1.7 * i + 0.3);
+    const Eigen::VectorXd p = plant.TestMotion(), u = WavyU(plant.nu());
     const Eigen::MatrixXd want = JacobianOfRuns(&plant, p, u, 1e-4, true);
     const Eigen::VectorXd y = plant.Run(p, u).y;
     Eigen::MatrixXd got;

@@ -311,11 +311,10 @@ void ArmPlant::Command(Servo* servo, int k) const {
 }
 
 void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection, Trajectory* record,
-                         TaskResult* result, std::vector<double>* span_states) {
-  const int n = links();
-  const auto command = [&](int k) { Command(servo, k); };
-  if (delayed()) servo->commanded.reserve(static_cast<std::size_t>(steps_ + 1) * n);
-  command(first_step);
+                         TaskResult* result, std::vector<double>* span_states,
+                         const std::function<void(int)>& at_step) {
+  if (delayed()) servo->commanded.reserve(static_cast<std::size_t>(steps_ + 1) * links());
+  Command(servo, first_step);
   if (record != nullptr) StartRecord(servo, record);
   if (span_states != nullptr) span_states->clear();
   const int span_steps = motion_steps_ / basis_.intervals();
@@ -323,13 +322,14 @@ void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection,
   std::size_t next_sample = static_cast<std::size_t>(
       std::upper_bound(sample_steps_.begin(), sample_steps_.end(), first_step) -
       sample_steps_.begin());
+  if (at_step) at_step(first_step);
   for (int k = first_step; k < steps_; ++k) {
     if (span_states != nullptr && k % span_steps == 0 && k / span_steps < basis_.intervals())
       SaveState(span_states);
     data_->time = k * timestep_;
     servo->t_mid = (k + 0.5) * timestep_;
     mj_step(Model(), data_.get());
-    command(k + 1);
+    Command(servo, k + 1);
     const std::string diverged = CheckDiverged();
     if (!diverged.empty()) {
       std::ostringstream os;
@@ -338,6 +338,7 @@ void ArmPlant::Integrate(Servo* servo, int first_step, const double* deflection,
       result->message = os.str();
       return;
     }
+    if (at_step) at_step(k + 1);
     for (; next_sample < sample_steps_.size() && sample_steps_[next_sample] == k + 1; ++next_sample)
       Sample(*servo, deflection, result->y.data() + (ny() / options_.samples) * next_sample);
     if (record != nullptr) AppendRow(*servo, (k + 1) * timestep_, record);

@@ -35,6 +35,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -141,8 +142,11 @@ class ArmPlant final : public Plant {
                double* deflection);
   /// Steps from first_step (the state in data_) to Tf, filling Y's samples after it; saves
   /// the state at every knot of [0, T) into *span_states if not null.
+  /// at_step, if given, is called at every step's state from first_step on, after the torque
+  /// commanded there (the tangent pass linearizes there).
   void Integrate(Servo* servo, int first_step, const double* deflection, Trajectory* record,
-                 TaskResult* result, std::vector<double>* span_states);
+                 TaskResult* result, std::vector<double>* span_states,
+                 const std::function<void(int)>& at_step = nullptr);
   void Command(Servo* servo, int k) const;
   void StartRecord(Servo* servo, Trajectory* record) const;
   void AppendRow(const Servo& servo, double t, Trajectory* record) const;

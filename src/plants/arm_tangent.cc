@@ -33,11 +33,6 @@ namespace {
 constexpr double kStateStep = 1e-6;   // rad, rad/s: the differences of A
 constexpr double kTorqueStep = 1e-6;  // N m: the differences of b
 
-// The closed loop's linearization at one step's state.
-struct StepLinearization {
-  Eigen::MatrixXd aq, av, b;  // nv × nv, nv × nv, nv × N
-};
-
 }  // namespace
 
 bool ArmPlant::HasTangent() const {
@@ -54,6 +49,11 @@ bool ArmPlant::HasTangent() const {
 // data of its own.
 class ArmPlant::Tangent {
  public:
+  // The closed loop's linearization at one step's state.
+  struct StepLinearization {
+    Eigen::MatrixXd aq, av, b;  // nv × nv, nv × nv, nv × N
+  };
+
   Tangent(ArmPlant* arm, Servo* servo, const double* deflection)
       : arm_(*arm),
         m_(arm->Model()),
@@ -71,12 +71,13 @@ class ArmPlant::Tangent {
         mid_(now_),
         sq_(Eigen::MatrixXd::Zero(nv_, weights_)),
         sv_(sq_),
-        force_(Eigen::MatrixXd::Zero(n_, weights_)) {
+        force_(Eigen::MatrixXd::Zero(n_, weights_)),
+        deflection_(deflection) {
     OutputMap(deflection);
     if (arm_.delayed()) commands_.reserve(static_cast<std::size_t>(arm_.steps_ + 1));
   }
 
-  // Steps the run from its start, filling ∂Y/∂U.
+  // Runs the task from its start (ArmPlant::Integrate), filling ∂Y/∂U at its samples.
   void Run(Eigen::MatrixXd* jacobian);
 
  private:
@@ -88,6 +89,8 @@ class ArmPlant::Tangent {
   void Derivative(const Eigen::MatrixXd& sq, const Eigen::MatrixXd& sv, const StepLinearization& a,
                   int k, double t, double t_mid);
   void Propagate(int k);
+  void Sensitivity(int k);
+  void AtStep(int k, Eigen::MatrixXd* jacobian);
 
   ArmPlant& arm_;
   const mjModel* m_;
@@ -101,6 +104,8 @@ class ArmPlant::Tangent {
   StepLinearization now_, next_, mid_;
   Eigen::MatrixXd sq_, sv_, tq_, tv_, accq_, accv_, dq_, dv_, force_;
   std::vector<Eigen::MatrixXd> commands_;  // Σ_c,k, N × NU (with a delay)
+  const double* deflection_;
+  std::size_t sample_ = 0;  // the next of Y's samples
 };
 
 // C = ∂(a sample)/∂q: Sample is linear in q, so unit differences are exact.
@@ -207,46 +212,43 @@ void ArmPlant::Tangent::Propagate(int k) {
   sv_ += (h_ / 6) * accv_;
 }
 
-void ArmPlant::Tangent::Run(Eigen::MatrixXd* jacobian) {
-  mjData* d = arm_.data_.get();
-  const int per = arm_.ny() / arm_.options_.samples;
-  const int span_steps = arm_.motion_steps_ / arm_.basis_.intervals();
-  // Σ_c,k of the command made at step k (with a delay): its PD law on the rotors' S, W(t_k).
-  const auto sensitivity = [&](int k) {
-    if (!arm_.delayed()) return;
-    Spline(k * h_, (k + 0.5) * h_);
-    Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n_, weights_);
-    for (int j = 0; j < weights_; ++j) c(j % n_, j) = bc_[j / n_];
-    for (int i = 0; i < n_; ++i) {
-      const int g = arm_.arm_.gadr[i], gv = arm_.arm_.gdof[i];
-      c.row(i) -= arm_.kp_[i] * sq_.row(g) + arm_.kd_[i] * sv_.row(gv);
-    }
-    commands_.push_back(std::move(c));
-  };
-  arm_.Command(&servo_, 0);
-  sensitivity(0);
-  Linearize(0, &now_);
-  std::size_t sample = 0;
-  TakeMujocoWarning();
-  for (int k = 0; k < arm_.steps_; ++k) {
-    if (k % span_steps == 0 && k / span_steps < arm_.basis_.intervals())
-      arm_.SaveState(&arm_.span_states_.states);
-    d->time = k * h_;
-    servo_.t_mid = (k + 0.5) * h_;
-    mj_step(m_, d);
-    const std::string diverged = arm_.CheckDiverged();
-    if (!diverged.empty())
-      throw std::runtime_error(arm_.name() + ": tangent Jacobian: the task at U diverged: " +
-                               diverged + " in the step from t = " + std::to_string(k * h_));
-    arm_.Command(&servo_, k + 1);  // the history first: the linearization reads it
-    Linearize(k + 1, &next_);
-    Propagate(k);
-    sensitivity(k + 1);  // from S at step k + 1
-    std::swap(now_, next_);
-    for (; sample < arm_.sample_steps_.size() && arm_.sample_steps_[sample] == k + 1; ++sample)
-      jacobian->middleRows(static_cast<Eigen::Index>(sample) * per, per).noalias() = c_ * sq_;
+// Σ_c,k of the command made at step k (with a delay): its PD law on the rotors' S, W(t_k).
+void ArmPlant::Tangent::Sensitivity(int k) {
+  if (!arm_.delayed()) return;
+  Spline(k * h_, (k + 0.5) * h_);
+  Eigen::MatrixXd c = Eigen::MatrixXd::Zero(n_, weights_);
+  for (int j = 0; j < weights_; ++j) c(j % n_, j) = bc_[j / n_];
+  for (int i = 0; i < n_; ++i) {
+    const int g = arm_.arm_.gadr[i], gv = arm_.arm_.gdof[i];
+    c.row(i) -= arm_.kp_[i] * sq_.row(g) + arm_.kd_[i] * sv_.row(gv);
   }
-  if (sample != arm_.sample_steps_.size())
+  commands_.push_back(std::move(c));
+}
+
+// At step k's state, its command made: the linearization there, S over the step before,
+// Σ_c,k from S at k, and ∂Y/∂U's rows of a sample taken there.
+void ArmPlant::Tangent::AtStep(int k, Eigen::MatrixXd* jacobian) {
+  Linearize(k, k == 0 ? &now_ : &next_);
+  if (k > 0) {
+    Propagate(k - 1);
+    std::swap(now_, next_);
+  }
+  Sensitivity(k);
+  const int per = arm_.ny() / arm_.options_.samples;
+  for (; sample_ < arm_.sample_steps_.size() && arm_.sample_steps_[sample_] == k; ++sample_)
+    jacobian->middleRows(static_cast<Eigen::Index>(sample_) * per, per).noalias() = c_ * sq_;
+}
+
+void ArmPlant::Tangent::Run(Eigen::MatrixXd* jacobian) {
+  TaskResult at_u;
+  at_u.y.resize(arm_.ny());
+  at_u.status = TaskStatus::kOk;
+  arm_.Integrate(&servo_, 0, deflection_, nullptr, &at_u, &arm_.span_states_.states,
+                 [&](int k) { AtStep(k, jacobian); });
+  if (!at_u.ok())
+    throw std::runtime_error(arm_.name() +
+                             ": tangent Jacobian: the task at U diverged: " + at_u.message);
+  if (sample_ != arm_.sample_steps_.size())
     throw std::logic_error("arm: not every sample was taken");
   if (!jacobian->allFinite())  // a linearization's difference that MuJoCo did not flag
     throw std::runtime_error(arm_.name() + ": tangent Jacobian: not finite");
@@ -260,8 +262,6 @@ double ArmPlant::TangentJacobian(const Eigen::Ref<const Eigen::VectorXd>& p,
   Prepare(p, u.data(), &servo, deflection);
   ActiveServoScope<Servo> scope(&servo);
   span_states_.valid = false;  // data_ runs again; the knots' states are saved again
-  span_states_.states.clear();
-  if (delayed()) servo.commanded.reserve(static_cast<std::size_t>(steps_ + 1) * links());
   Tangent(this, &servo, deflection).Run(jacobian);
   span_states_.p = p;
   span_states_.u = u;

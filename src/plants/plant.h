@@ -65,6 +65,9 @@ struct IdentifiableValue {
 /// 2·NU; tangent, by the plant's linearized dynamics along the run at U, where it has them
 /// (the arm without a delay: arm_tangent.cc), else as forward.
 enum class Differences { kForward, kCentral, kTangent };
+inline constexpr EnumName<Differences> kDifferencesNames[] = {{Differences::kForward, "forward"},
+                                                              {Differences::kCentral, "central"},
+                                                              {Differences::kTangent, "tangent"}};
 
 class Plant {
  public:

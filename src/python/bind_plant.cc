@@ -59,14 +59,9 @@ py::dict RunTrajectory(PlantHandle& handle, const py::handle& p, const py::handl
 // difference step `step`; Y at u from a run of its own.
 py::array_t<double> JacobianOf(PlantHandle& handle, const py::handle& p, const py::handle& u,
                                const std::string& method, double step) {
-  Differences differences = Differences::kForward;
-  if (method == "central")
-    differences = Differences::kCentral;
-  else if (method == "tangent")
-    differences = Differences::kTangent;
-  else if (method != "forward")
-    throw std::invalid_argument("method: '" + method +
-                                "' (one of 'forward', 'central', 'tangent')");
+  const std::optional<Differences> differences = ValueOf(method, kDifferencesNames);
+  if (!differences)
+    throw std::invalid_argument("method: '" + method + "' (" + NamesOf(kDifferencesNames) + ")");
   const Eigen::VectorXd pv = ToVector(p, handle.plant->np(), "p");
   const Eigen::VectorXd uv = ToVector(u, handle.plant->nu(), "u");
   Eigen::MatrixXd g;
@@ -79,7 +74,7 @@ py::array_t<double> JacobianOf(PlantHandle& handle, const py::handle& p, const p
       failed = "the motion at u diverged: " + at_u.message;
     } else {
       try {
-        handle.plant->Jacobian(pv, uv, at_u.y, step, differences, &g);
+        handle.plant->Jacobian(pv, uv, at_u.y, step, *differences, &g);
       } catch (const std::runtime_error& e) {
         failed = e.what();
       }
