@@ -204,10 +204,6 @@ Eigen::MatrixXd JacobianOfRuns(ArmPlant* plant, const Eigen::VectorXd& p, const 
   return g;
 }
 
-// A perturbed run begins at the knot its weight acts after, from the state the run at U
-// saved there: the same numbers as full runs, bit for bit, on every kind of arm.
-// An arm of each kind: the papers', vertical, three links, the payload a task parameter,
-// cubic splines, friction and stiffening; a Jacobian's test adds what it needs.
 // A feedforward of every weight at its own size, 2 sin(1.7 i + 0.3).
 Eigen::VectorXd WavyU(int nu) {
   Eigen::VectorXd u(nu);
@@ -215,6 +211,10 @@ Eigen::VectorXd WavyU(int nu) {
   return u;
 }
 
+// A perturbed run begins at the knot its weight acts after, from the state the run at U
+// saved there: the same numbers as full runs, bit for bit, on every kind of arm.
+// An arm of each kind: the papers', vertical, three links, the payload a task parameter,
+// cubic splines, friction and stiffening; a Jacobian's test adds what it needs.
 struct JacobianCase {
   const char* what;
   ArmOptions options;
