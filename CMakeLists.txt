@@ -161,6 +161,7 @@ add_library(taskff_experiments
   src/experiments/runs_plot.cc
   src/experiments/saved_learner.cc
   src/experiments/scene.cc
+  src/experiments/scene_compare.cc
   src/experiments/scene_settings.cc
   src/experiments/scene_learner.cc
   src/experiments/sweep.cc

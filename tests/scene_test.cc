@@ -196,7 +196,16 @@ INSTANTIATE_TEST_SUITE_P(
                 "field 'compare.seeds' = [1.5]: every entry must be an integer in [0, "
                 "9000000000000000]"},
         BadCase{R"({"compare": {"learners": [{"label": "x"}]}})",
-                "field 'compare.learners[0].name' = null: is required"}),
+                "field 'compare.learners[0].name' = null: is required"},
+        BadCase{R"({"compare": {"learners": [{"from": "scene"}]}})",
+                "field 'compare.learners[0].from' = \"scene\": must be learner (the scene's "
+                "learner)"},
+        BadCase{R"({"compare": {"learners": [{"from": "learner", "name": "zero"}]}})",
+                "field 'compare.learners[0].name' = \"zero\": must not be given with from (the "
+                "scene's learner names it)"},
+        BadCase{R"({"compare": {"learners": [{"from": "learner", "option": {}}]}})",
+                "field 'compare.learners[0].option' = {}: unknown field (did you mean "
+                "'options'?)"}),
     // Stable names (the default would print the struct's pointers).
     [](const ::testing::TestParamInfo<BadCase>& param) {
       return "case" + std::to_string(param.index);
@@ -229,6 +238,42 @@ TEST(ShortenedRun, KeepsTheReachableCheckpointsAndEventsWithANotice) {
   EXPECT_EQ(s.notices[2], "events at 300 dropped: beyond tasks.count = 200 (set)");
   // The trimmed scene is what the run echoes (and a resume parses again).
   EXPECT_EQ(s.json["heldout"]["at"], Json::parse("[0, 100, 200]"));
+}
+
+// A comparison's entry "from": "learner" is the scene's learner with its options patched.
+TEST(Scene, ACompareEntryFromTheLearnerPatchesItsOptions) {
+  const char* const text = R"({"learner": {"name": "identified_model", "options": {
+      "rho": 5e-9, "refine": "ilc", "residual": {"nodes": [3, 3, 5], "update": "lms"}}},
+    "compare": {"learners": [{"from": "learner"},
+                             {"from": "learner", "label": "rls", "model": "plant",
+                              "options": {"residual": {"update": "rls"}, "refine": null}}]}})";
+  const Scene s = LoadScene(Write(OwnName(".json"), text), {"learner.options.rho=1e-8"});
+  ASSERT_EQ(s.compare_learners.size(), 2u);
+  const LearnerSpec& same = s.compare_learners[0];
+  EXPECT_EQ(same.label, "identified_model");
+  EXPECT_EQ(same.name, "identified_model");
+  EXPECT_EQ(same.options, s.learner.options);  // a setting of the learner reaches it too
+  EXPECT_EQ(same.options["rho"], 1e-8);
+  EXPECT_FALSE(same.true_model);
+  const LearnerSpec& rls = s.compare_learners[1];
+  EXPECT_EQ(rls.label, "rls");
+  EXPECT_TRUE(rls.true_model);
+  EXPECT_EQ(rls.options, Json::parse(R"({"rho": 1e-8,
+      "residual": {"nodes": [3, 3, 5], "update": "rls"}})"));
+  // Two entries of one label are refused, as for learner objects.
+  EXPECT_NE(ErrorOf(R"({"compare": {"learners": [{"from": "learner"}, {"name": "zero"}]}})")
+                .find("labels must differ"),
+            std::string::npos);
+}
+
+// A held-out setting that drops a column of the comparison's table says what to set.
+TEST(Scene, ATableColumnThatIsNoCheckpointNamesTheCheckpointsThereAre) {
+  const std::string e = ErrorWith(kFaultLike, {"heldout.at=[0,250]"});
+  EXPECT_NE(e.find("'compare.table_at' = [100,400]: every entry must be a held-out checkpoint "
+                   "(heldout.at or tasks.count): 100 is not (heldout.at = [0,250], tasks.count = "
+                   "500); a setting of heldout.at needs one of compare.table_at from its entries"),
+            std::string::npos)
+      << e;
 }
 
 TEST(ShortenedRun, TheShippedFig5SceneAt200TasksChecksAt0_50_100_200) {

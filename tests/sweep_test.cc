@@ -251,6 +251,29 @@ TEST(Sweep, BadGridIsRefusedBeforeAnyCellRuns) {
   EXPECT_NE(out.find("--seeds '5-1'"), std::string::npos) << out;
 }
 
+// A comparison entry "from": "learner" reaches its cells as the learner it resolved to: the
+// scene's, with the entry's label and its options patched in.
+TEST(Sweep, ACellOfAnEntryFromTheLearnerRunsTheSceneLearnerPatched) {
+  const std::string d = Dir("from");
+  fs::create_directories(d);
+  const std::string file = d + "/from.json";
+  WriteFileDurably(file, R"({"learner": {"name": "adaptive_affine",
+      "options": {"rho": 1e-6, "mu": 1e-5, "nodes": [3, 3, 5]}},
+    "compare": {"learners": [{"from": "learner", "label": "a"},
+                             {"from": "learner", "label": "b", "options": {"mu": null,
+                                                                         "rho": 1e-7}}],
+                "seeds": [3]}})");
+  const SweepPlan plan = MakeSweepPlan(file, {}, {}, {});
+  ASSERT_EQ(plan.cells.size(), 2u);
+  EXPECT_EQ(plan.learners, (std::vector<std::string>{"a", "b"}));
+  const Scene a = CellScene(plan, plan.cells[0]), b = CellScene(plan, plan.cells[1]);
+  EXPECT_EQ(a.learner.label, "a");
+  EXPECT_EQ(a.learner.options, Json::parse(R"({"rho": 1e-6, "mu": 1e-5, "nodes": [3, 3, 5]})"));
+  EXPECT_EQ(b.learner.name, "adaptive_affine");
+  EXPECT_EQ(b.learner.options, Json::parse(R"({"rho": 1e-7, "nodes": [3, 3, 5]})"));
+  EXPECT_EQ(b.seed, 3u);
+}
+
 }  // namespace
 }  // namespace sweep_test
 }  // namespace taskff

@@ -45,7 +45,8 @@ TASKFF_CMAKE_BUILD="$PWD/build" "$package/V/bin/pip" install --quiet --no-build-
   'import taskff; print("taskff", taskff.__version__, "imports from", taskff.__file__)')
 rm -rf "$package" build-python src/python/taskff.egg-info
 /usr/bin/python3 -m mypy --config-file pyproject.toml src/python/taskff tools/model_error.py \
-  tools/real_arm_effects.py tools/heldout_subset.py tools/new_learner.py tools/sizes.py
+  tools/real_arm_effects.py tools/heldout_subset.py tools/new_learner.py tools/sizes.py \
+  tools/hinge_rows.py
 if [ "${TASKFF_QUICK:-0}" = 1 ]; then exit 0; fi
 echo "== a sweep on a one-node Slurm (at ${SECONDS} s) =="
 ctest --preset slurm

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "src/experiments/scene_compare.h"
 #include "src/experiments/scene_settings.h"
 #include "src/io/files.h"
 #include "src/io/text.h"
@@ -57,22 +58,6 @@ std::uint64_t ReadSeed(OptionReader* r, const std::string& key, std::uint64_t fa
     r->Fail(key, x, "must be an integer in [0, " + std::to_string(kMaxSeed) + "]");
   }
   return static_cast<std::uint64_t>(x);
-}
-
-LearnerSpec ParseLearner(const Json& j, const std::string& context, const std::string& prefix) {
-  OptionReader r(j, context, "field", prefix);
-  r.String("comment", "");
-  LearnerSpec spec;
-  spec.name = r.String("name", "");
-  if (spec.name.empty()) r.Fail("name", j.value("name", Json()), "is required");
-  spec.label = r.String("label", spec.name);
-  const Json* options = r.Object("options");
-  spec.options = options != nullptr ? *options : Json::object();
-  const std::string model = r.String("model", "scene");
-  if (model != "scene" && model != "plant") r.Fail("model", model, "must be scene or plant");
-  spec.true_model = model == "plant";
-  r.Finish();
-  return spec;
 }
 
 }  // namespace
@@ -207,67 +192,6 @@ void ParseOutput(OptionReader* top, const std::string& context, Scene* s) {
   s->plots = o.Bool("plots", true);
   s->checkpoint_every = o.Integer("checkpoint_every", 50, 0);
   o.Finish();
-}
-
-// compare.baseline: the label of one of compare.learners (the first when it is not given).
-void ParseBaseline(OptionReader* c, Scene* s) {
-  const std::string baseline = c->String("baseline", "");
-  if (baseline.empty()) return;
-  std::vector<std::string> labels;
-  for (const LearnerSpec& l : s->compare_learners) labels.push_back(l.label);
-  const auto it = std::find(labels.begin(), labels.end(), baseline);
-  if (it == labels.end()) {
-    const std::string hint = Suggestion(baseline, labels);
-    c->Fail("baseline", baseline,
-            "must be the label of one of compare.learners" +
-                (hint.empty() ? std::string() : " (" + hint + ")"));
-  }
-  s->compare_baseline = static_cast<std::size_t>(it - labels.begin());
-}
-
-// "compare": the learners, seeds and table columns of taskff compare.
-void ParseCompare(OptionReader* top, const std::string& context, Scene* s) {
-  const Json* compare = top->Object("compare");
-  if (compare == nullptr) return;
-  OptionReader c(*compare, context, "field", "compare.");
-  c.String("comment", "");
-  if (const Json* list = c.Raw("learners")) {
-    if (!list->is_array() || list->empty()) c.Fail("learners", *list, "must be a non-empty array");
-    for (std::size_t i = 0; i < list->size(); ++i) {
-      const std::string prefix = "compare.learners[" + std::to_string(i) + "].";
-      s->compare_learners.push_back(ParseLearner(list->at(i), context, prefix));
-      for (std::size_t j = 0; j < i;
-           ++j) {  // a label names the runs' folders: two must differ there too
-        if (SafeName(s->compare_learners[j].label) == SafeName(s->compare_learners.back().label)) {
-          throw std::invalid_argument(
-              context + ": field '" + prefix + "label' = \"" + s->compare_learners.back().label +
-              "\": the runs of compare.learners[" + std::to_string(j) + "] (\"" +
-              s->compare_learners[j].label + "\") have that folder name; labels must differ");
-        }
-      }
-    }
-  }
-  for (double seed : c.NumberVector("seeds", {1, 2, 3, 4, 5})) {
-    if (!(seed >= 0 && seed <= static_cast<double>(kMaxSeed)) || seed != std::floor(seed)) {
-      c.Fail("seeds", compare->at("seeds"),
-             "every entry must be an integer in [0, " + std::to_string(kMaxSeed) + "]");
-    }
-    if (std::find(s->compare_seeds.begin(), s->compare_seeds.end(),
-                  static_cast<std::uint64_t>(seed)) != s->compare_seeds.end()) {
-      c.Fail("seeds", compare->at("seeds"), "the seed " + FormatDouble(seed) + " is given twice");
-    }
-    s->compare_seeds.push_back(static_cast<std::uint64_t>(seed));
-  }
-  s->compare_table_at = c.IntVector("table_at", {}, 0, /*allow_empty=*/true, kMaxTaskCount);
-  for (int at : s->compare_table_at) {
-    if (at != s->task_count &&
-        std::find(s->heldout_at.begin(), s->heldout_at.end(), at) == s->heldout_at.end()) {
-      c.Fail("table_at", s->compare_table_at,
-             "every entry must be a held-out checkpoint (heldout.at or tasks.count)");
-    }
-  }
-  ParseBaseline(&c, s);
-  c.Finish();
 }
 
 // One event: its task and its settings, applied to *plant (the plant object so far).

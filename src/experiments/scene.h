@@ -20,6 +20,8 @@
 //              from task `at` on (any option of the plant but its type; the sizes of U, Y
 //              and the task box must stay); in task order, one event per task
 //   "compare": {"learners": [{"label": …, "name": …, "options": {…}}], "seeds": [1, 2, 3],
+//               (an entry {"label": …, "from": "learner", "options": {…}}: the scene's learner,
+//               its options merge-patched by the entry's)
 //               "table_at": [100, 250],   checkpoints whose R the table shows (besides the last)
 //               "baseline": "label"}      with more than six learners, the one every other is
 //                                        paired with in the paired differences (default the
