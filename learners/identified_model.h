@@ -118,7 +118,7 @@ class IdentifiedModel final : public LearnerBase<IdentifiedModel> {
   long tasks_ = 0, next_identify_ = 1;
   int identifications_ = 0;
   long identification_runs_ = 0;
-  double fit_level_ = 0;       // the last identification's Σ‖Ŷ − Y‖² / Σ‖Y‖²
+  double fit_level_ = 0;       // the last identification's Σ‖Ŷ − Y‖² a run kept
   long plans_saturated_ = 0;   // online plans whose optimum saturates a drive
   Json last_;                  // the last identification's report
   Eigen::MatrixXd k_r_;        // the residual's weights, NU × Na
