@@ -23,16 +23,9 @@ from typing import Any, Dict, List, Optional
 import numpy as np
 import numpy.typing as npt
 import taskff
+from taskff.diagnostics import jacobian
 
 Array = npt.NDArray[np.float64]
-
-
-def jacobian(plant: taskff.Plant, p: Array, u: Array, step: float) -> Array:
-    """∂Y/∂U at (p, U) by central differences: NY × NU."""
-    nu = len(u)
-    shifts = np.vstack([np.eye(nu), -np.eye(nu)]) * step
-    ys = plant.run_many(np.tile(p, (2 * nu, 1)), u + shifts)
-    return np.asarray((ys[:nu] - ys[nu:]).T / (2 * step))
 
 
 def in_plant_channels(g: Array, per_model: int, per_plant: int) -> Array:

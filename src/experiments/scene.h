@@ -66,6 +66,9 @@ struct LearnerSpec {
   std::string name;
   Json options = Json::object();
   bool true_model = false;  // "model": "plant" — the offline model is the plant itself
+  // The object a comparison's cell is given as its learner (--set learner=…): as written,
+  // or for an entry "from" the scene's learner, the learner it resolved to.
+  Json section;
 };
 
 /// A change of the plant during a run (the learner is not told): from task `at` on, the

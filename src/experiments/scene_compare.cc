@@ -29,6 +29,7 @@ LearnerSpec ParseLearner(const Json& j, const std::string& context, const std::s
   spec.options = options != nullptr ? *options : Json::object();
   spec.true_model = ReadTrueModel(&r, false);
   r.Finish();
+  spec.section = j;
   return spec;
 }
 
@@ -69,6 +70,8 @@ LearnerSpec ParseCompareLearner(const Json& j, const std::string& context,
   if (const Json* patch = r.Object("options")) spec.options.merge_patch(*patch);
   spec.true_model = ReadTrueModel(&r, scene_learner.true_model);
   r.Finish();
+  spec.section = {{"label", spec.label}, {"name", spec.name}, {"options", spec.options}};
+  if (spec.true_model) spec.section["model"] = "plant";
   return spec;
 }
 

@@ -58,25 +58,11 @@ std::vector<std::string> FieldNames(const std::vector<GridField>& grid) {
   return names;
 }
 
-// A comparison's learner entry as the cell's learner section: as written, or — an entry
-// "from": "learner" — the learner it resolved to (the scene's, its options patched).
-Json CellLearner(const Json& entry, const LearnerSpec& spec) {
-  if (!entry.is_object() || !entry.contains("from")) return entry;
-  Json learner = {{"label", spec.label}, {"name", spec.name}, {"options", spec.options}};
-  if (spec.true_model) learner["model"] = "plant";
-  return learner;
-}
-
 // The learners of a scene: (label, --set assignment), the compare section's or its own.
 std::vector<std::pair<std::string, std::string>> SweptLearners(const Scene& scene) {
   std::vector<std::pair<std::string, std::string>> learners;
-  const Json& json = scene.json;
-  if (json.contains("compare") && json["compare"].contains("learners")) {
-    for (std::size_t i = 0; i < scene.compare_learners.size(); ++i) {
-      const Json entry = CellLearner(json["compare"]["learners"][i], scene.compare_learners[i]);
-      learners.emplace_back(scene.compare_learners[i].label, "learner=" + entry.dump());
-    }
-  }
+  for (const LearnerSpec& spec : scene.compare_learners)
+    learners.emplace_back(spec.label, "learner=" + spec.section.dump());
   if (learners.empty()) learners.emplace_back(scene.learner.label, "");
   return learners;
 }
